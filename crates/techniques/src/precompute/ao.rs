@@ -1,4 +1,4 @@
-//! Ambient-occlusion baking by ray casting (BVH from `obvhs`).
+//! Ambient-occlusion baking by ray casting against an [`OcclusionBvh`].
 //!
 //! The stored value is the **cosine-weighted accessibility** of the hemisphere around the
 //! normal: `A(p, n) = (1 / pi) * integral over the hemisphere of V(p, w) (n . w) dw`, with
@@ -15,20 +15,20 @@
 use std::time::Instant;
 
 use glam::{Vec2, Vec3, Vec3A};
-use obvhs::{
-    BvhBuildParams, cwbvh::CwBvh, cwbvh::builder::build_cwbvh_from_tris, ray::Ray,
-    rt_triangle::RtTriangle, triangle::Triangle,
-};
+use obvhs::triangle::Triangle;
 use rayon::prelude::*;
 
 use super::irradiance::progress_bar;
 use super::mesh::{MeshError, TriMesh};
+use super::occlusion::{OcclusionBvh, OcclusionError, RaysFrom};
 use super::sampling::{SplitMix64, cosine_hemisphere, hammersley, orthonormal_basis};
 
 #[derive(Debug, thiserror::Error)]
 pub enum AoError {
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    #[error(transparent)]
+    Occlusion(#[from] OcclusionError),
     #[error("AO needs per-vertex normals (call TriMesh::compute_vertex_normals)")]
     MissingNormals,
     #[error("lightmap UVs: {got} entries for {expected} vertices")]
@@ -96,11 +96,9 @@ pub struct AoTexels {
     pub seconds: f64,
 }
 
-/// The mesh's triangles in a CWBVH, ready to cast occlusion rays.
+/// The mesh's triangles in an occlusion BVH, ready to cast rays.
 pub struct AoBaker {
-    bvh: Option<CwBvh>,
-    /// Triangles in BVH primitive order, so leaf lookups are sequential.
-    tris: Vec<RtTriangle>,
+    bvh: OcclusionBvh,
     diagonal: f32,
 }
 
@@ -120,24 +118,8 @@ impl AoBaker {
                 }
             })
             .collect();
-        if tris.is_empty() {
-            return Ok(Self {
-                bvh: None,
-                tris: Vec::new(),
-                diagonal,
-            });
-        }
-        let mut build_time = std::time::Duration::default();
-        // Slower presets measured no faster traversal for AO rays here; medium builds in ~60 ms.
-        let bvh = build_cwbvh_from_tris(&tris, BvhBuildParams::medium_build(), &mut build_time);
-        let ordered = bvh
-            .primitive_indices
-            .iter()
-            .map(|&i| RtTriangle::from(&tris[i as usize]))
-            .collect();
         Ok(Self {
-            bvh: Some(bvh),
-            tris: ordered,
+            bvh: OcclusionBvh::new(&tris)?,
             diagonal,
         })
     }
@@ -148,30 +130,39 @@ impl AoBaker {
 
     /// True when the ray from `origin` along unit `dir` hits no triangle within `max_distance`.
     pub fn unoccluded(&self, origin: Vec3, dir: Vec3, max_distance: f32) -> bool {
-        let Some(bvh) = &self.bvh else {
-            return true;
-        };
-        let ray = Ray::new(Vec3A::from(origin), Vec3A::from(dir), 0.0, max_distance);
-        bvh.ray_traverse_miss(ray, |ray, id| self.tris[id].intersect(ray))
+        self.bvh.unoccluded(origin, dir, 0.0, max_distance)
     }
 
     /// Accessibility at point `p` with normal `n`; `stream` selects the sample rotation (use a
     /// different value per point).
     pub fn accessibility_at(&self, p: Vec3, n: Vec3, opts: &AoOptions, stream: u64) -> f32 {
+        self.accessibility_with(&mut self.bvh.rays_from(p), p, n, opts, stream)
+    }
+
+    /// [`Self::accessibility_at`] reusing `rays`' buffers (one per worker thread).
+    fn accessibility_with(
+        &self,
+        rays: &mut RaysFrom,
+        p: Vec3,
+        n: Vec3,
+        opts: &AoOptions,
+        stream: u64,
+    ) -> f32 {
         let samples = opts.samples.max(1);
         let Some(n) = n.try_normalize() else {
             return 1.0;
         };
         let (t, b) = orthonormal_basis(n);
-        let origin = p + n * self.offset(opts);
+        rays.set_origin(p + n * self.offset(opts));
         let mut rng = SplitMix64::new(opts.seed ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let (o1, o2) = (rng.next_f32(), rng.next_f32());
         let mut open = 0u32;
         for i in 0..samples {
             let (u1, u2) = hammersley(i, samples);
             let local = cosine_hemisphere((u1 + o1).fract(), (u2 + o2).fract());
-            let dir = (t * local.x + b * local.y + n * local.z).normalize();
-            if self.unoccluded(origin, dir, opts.max_distance) {
+            // Unit within rounding: (t, b, n) is orthonormal and `local` unit.
+            let dir = t * local.x + b * local.y + n * local.z;
+            if rays.unoccluded(dir, opts.max_distance) {
                 open += 1;
             }
         }
@@ -193,13 +184,22 @@ impl AoBaker {
         let values: Vec<f32> = (0..n)
             .into_par_iter()
             .with_min_len(64)
-            .map(|i| {
-                let v = self.accessibility_at(mesh.positions[i], mesh.normals[i], opts, i as u64);
-                if i % 64 == 0 {
-                    bar.inc(64);
-                }
-                v
-            })
+            .map_init(
+                || self.bvh.rays_from(Vec3::ZERO),
+                |rays, i| {
+                    let v = self.accessibility_with(
+                        rays,
+                        mesh.positions[i],
+                        mesh.normals[i],
+                        opts,
+                        i as u64,
+                    );
+                    if i % 64 == 0 {
+                        bar.inc(64);
+                    }
+                    v
+                },
+            )
             .collect();
         bar.finish_and_clear();
         Ok(AoVertices {
@@ -284,17 +284,22 @@ impl AoBaker {
             .par_iter()
             .enumerate()
             .with_min_len(64)
-            .map(|(i, o)| match *o {
-                None => 1.0,
-                Some((t, w)) => {
-                    let [a, b, c] = mesh.triangle(t);
-                    let p =
-                        mesh.positions[a] * w.x + mesh.positions[b] * w.y + mesh.positions[c] * w.z;
-                    let n = mesh.normals[a] * w.x + mesh.normals[b] * w.y + mesh.normals[c] * w.z;
-                    bar.inc(1);
-                    self.accessibility_at(p, n, opts, i as u64)
-                }
-            })
+            .map_init(
+                || self.bvh.rays_from(Vec3::ZERO),
+                |rays, (i, o)| match *o {
+                    None => 1.0,
+                    Some((t, w)) => {
+                        let [a, b, c] = mesh.triangle(t);
+                        let p = mesh.positions[a] * w.x
+                            + mesh.positions[b] * w.y
+                            + mesh.positions[c] * w.z;
+                        let n =
+                            mesh.normals[a] * w.x + mesh.normals[b] * w.y + mesh.normals[c] * w.z;
+                        bar.inc(1);
+                        self.accessibility_with(rays, p, n, opts, i as u64)
+                    }
+                },
+            )
             .collect();
         bar.finish_and_clear();
         Ok(AoTexels {

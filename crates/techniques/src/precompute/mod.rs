@@ -6,7 +6,9 @@
 //! * [`irradiance`]: small irradiance cube maps, brute force (the reference) and from SH.
 //! * [`prefilter`]: Phong-lobe prefiltered specular cube mip chains (importance sampled).
 //! * [`tangents`]: MikkTSpace tangents (through `bevy_mikktspace`).
-//! * [`ao`]: ambient-occlusion baking per vertex and per lightmap texel (BVH from `obvhs`).
+//! * [`ao`]: ambient-occlusion baking per vertex and per lightmap texel.
+//! * [`occlusion`]: the any-hit ray queries AO casts (hierarchy built by `obvhs`, laid out as a
+//!   4-wide BVH with shared-origin ray sets).
 //! * [`mesh`]: the minimal triangle mesh these bakers use, OBJ loading, the benchmark mesh.
 //!
 //! # Conventions (one place; the modules repeat only what they add)
@@ -26,6 +28,7 @@ pub mod ao;
 pub mod env;
 pub mod irradiance;
 pub mod mesh;
+pub mod occlusion;
 pub mod prefilter;
 mod sampling;
 pub mod sh;
