@@ -179,6 +179,34 @@ fn spirv_size(wgsl: &str) -> (usize, usize) {
     (words.len(), instructions)
 }
 
+/// The generated WGSL with core's zero-safe normalizations,
+/// `v * inverseSqrt(max(dot(v, v), 1e-30))`, written as plain `normalize(v)` as the
+/// hand-written shaders do: what the NaN guards alone cost in SPIR-V (not timed, not used).
+fn without_guards(wgsl: &str) -> String {
+    const MID: &str = " * inverseSqrt(max(dot(";
+    let mut out = String::new();
+    let mut rest = wgsl;
+    while let Some(at) = rest.find(MID) {
+        let head = &rest[..at];
+        let start = head
+            .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .map_or(0, |i| i + 1);
+        let ident = &head[start..];
+        let after = &rest[at + MID.len()..];
+        let tail = format!("{ident}, {ident}), 1e-30))");
+        if !ident.is_empty() && after.starts_with(&tail) {
+            out.push_str(&head[..start]);
+            out.push_str(&format!("normalize({ident})"));
+            rest = &after[tail.len()..];
+        } else {
+            out.push_str(&rest[..at + MID.len()]);
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 /// A hand-written shader with core's frame block in front (the files leave it out).
 fn with_frame(handwritten: &str) -> String {
     format!("{}\n{handwritten}", shadeloom_core::reflect::FRAME_WGSL)
@@ -224,6 +252,7 @@ struct Row {
     handwritten_ms: f64,
     generated_instructions: usize,
     handwritten_instructions: usize,
+    unguarded_instructions: usize,
 }
 
 fn bench(c: &mut Criterion) {
@@ -328,6 +357,7 @@ fn bench(c: &mut Criterion) {
         let (tg, th) = (median(tg), median(th));
         let (gw, gi) = spirv_size(&case.generated.wgsl);
         let (hw, hi) = spirv_size(&with_frame(case.handwritten));
+        let (_, unguarded) = spirv_size(&without_guards(&case.generated.wgsl));
         println!(
             "{}: images agree within {diff}/255; frame {:.2} ms generated vs {:.2} ms hand-written, ratio {:.3}; SPIR-V {gi} vs {hi} instructions (ratio {:.3}), {gw} vs {hw} words",
             case.name,
@@ -350,6 +380,7 @@ fn bench(c: &mut Criterion) {
             handwritten_ms: th.as_secs_f64() * 1e3,
             generated_instructions: gi,
             handwritten_instructions: hi,
+            unguarded_instructions: unguarded,
         });
     }
     group.finish();
@@ -359,19 +390,21 @@ fn bench(c: &mut Criterion) {
         mesh_data.triangle_count()
     );
     println!(
-        "{:<22} {:>10} {:>10} {:>7} {:>9} {:>9} {:>7}",
-        "material", "gen ms", "hand ms", "ratio", "gen SPV", "hand SPV", "ratio"
+        "{:<22} {:>10} {:>10} {:>7} {:>9} {:>9} {:>7} {:>20}",
+        "material", "gen ms", "hand ms", "ratio", "gen SPV", "hand SPV", "ratio", "w/o NaN guards"
     );
     for r in &rows {
         println!(
-            "{:<22} {:>10.2} {:>10.2} {:>7.3} {:>9} {:>9} {:>7.3}",
+            "{:<22} {:>10.2} {:>10.2} {:>7.3} {:>9} {:>9} {:>7.3} {:>12} {:>7.3}",
             r.name,
             r.generated_ms,
             r.handwritten_ms,
             r.generated_ms / r.handwritten_ms,
             r.generated_instructions,
             r.handwritten_instructions,
-            r.generated_instructions as f64 / r.handwritten_instructions as f64
+            r.generated_instructions as f64 / r.handwritten_instructions as f64,
+            r.unguarded_instructions,
+            r.unguarded_instructions as f64 / r.handwritten_instructions as f64
         );
     }
 }

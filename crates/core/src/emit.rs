@@ -74,7 +74,7 @@ fn safe_unit_lets(name: &str, raw: &str) -> String {
 fn builtin_lets(b: Builtin, stage: Stage) -> String {
     let name = builtin_ident(b);
     let attr = |a: Attribute| match stage {
-        Stage::Vertex => format!("vertex.{}", a.ident()),
+        Stage::Vertex => format!("vertex_{}", a.ident()),
         Stage::Fragment => format!("fragment.{}", a.ident()),
     };
     let plain = |expr: String| format!("    let {name} = {expr};\n");
@@ -282,6 +282,7 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
                 offset: 0,
                 size: 0,
                 default: value.clone(),
+                domain: spec.domain,
             });
             param_stages.insert(n.stage);
             if param_nodes.last() != Some(id) {
@@ -404,23 +405,23 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
         }
     }
 
-    // Vertex input and varyings.
+    // Vertex inputs (entry-point arguments: an input struct costs SPIR-V a composite and its
+    // extracts) and varyings.
     let mut vertex_attributes = Vec::new();
-    w.push_str("\nstruct VertexInput {\n");
+    let mut vertex_arguments = Vec::new();
     for (location, a) in attributes.iter().enumerate() {
-        let _ = writeln!(
-            w,
-            "    @location({location}) {}: {},",
+        vertex_arguments.push(format!(
+            "@location({location}) vertex_{}: {}",
             a.ident(),
             a.ty().wgsl()
-        );
+        ));
         vertex_attributes.push(VertexAttribute {
             attribute: *a,
             location: location as u32,
             ty: a.ty(),
         });
     }
-    w.push_str("}\n\nstruct Varyings {\n    @builtin(position) clip_position: vec4<f32>,\n");
+    w.push_str("\nstruct Varyings {\n    @builtin(position) clip_position: vec4<f32>,\n");
     let mut varyings = Vec::new();
     let mut push_varying = |w: &mut String, name: String, ty: ValueType| {
         let location = varyings.len() as u32;
@@ -472,23 +473,26 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
     // Vertex entry point.
     let _ = write!(
         w,
-        "\n@vertex\nfn {VERTEX_ENTRY}(vertex: VertexInput) -> Varyings {{\n    \
-         let world_position = (frame.model * vec4<f32>(vertex.position, 1.0)).xyz;\n"
+        "\n@vertex\nfn {VERTEX_ENTRY}({}) -> Varyings {{\n    \
+         let world_position = (frame.model * vec4<f32>(vertex_position, 1.0)).xyz;\n",
+        vertex_arguments.join(", ")
     );
     if attributes.contains(&Attribute::Normal)
         && builtins.iter().flatten().any(|b| *b == Builtin::Normal)
     {
+        // Unit per vertex, so that every vertex weighs the same in the interpolation (as normal
+        // map bakers assume); the fragment stage normalizes again.
         w.push_str(&safe_unit_lets(
             "world_normal",
-            "(frame.normal_matrix * vec4<f32>(vertex.normal, 0.0)).xyz",
+            "(frame.normal_matrix * vec4<f32>(vertex_normal, 0.0)).xyz",
         ));
     }
     if attributes.contains(&Attribute::Tangent) {
         w.push_str(&safe_unit_lets(
             "world_tangent_xyz",
-            "(frame.model * vec4<f32>(vertex.tangent.xyz, 0.0)).xyz",
+            "(frame.model * vec4<f32>(vertex_tangent.xyz, 0.0)).xyz",
         ));
-        w.push_str("    let world_tangent = vec4<f32>(world_tangent_xyz, vertex.tangent.w);\n");
+        w.push_str("    let world_tangent = vec4<f32>(world_tangent_xyz, vertex_tangent.w);\n");
     }
     for b in &builtins[0] {
         w.push_str(&builtin_lets(*b, Stage::Vertex));
@@ -506,7 +510,7 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
     for v in &varyings {
         let value = match v.name.as_str() {
             "world_position" | "world_normal" | "world_tangent" => v.name.clone(),
-            name if attributes.iter().any(|a| a.ident() == name) => format!("vertex.{name}"),
+            name if attributes.iter().any(|a| a.ident() == name) => format!("vertex_{name}"),
             name => name.to_string(),
         };
         let _ = writeln!(w, "    out.{} = {value};", v.name);
@@ -629,14 +633,17 @@ fn emit_nodes(
             .inputs
             .iter()
             .zip(&n.feeds)
-            .filter(|(_, feed)| {
-                matches!(
-                    feed,
-                    Feed::Builtin(
-                        Builtin::Normal | Builtin::ViewDir | Builtin::LightDir(_),
-                        crate::types::Conversion::Identity
-                    )
-                )
+            .filter(|(_, feed)| match feed {
+                Feed::Builtin(
+                    Builtin::Normal | Builtin::ViewDir | Builtin::LightDir(_),
+                    crate::types::Conversion::Identity,
+                ) => true,
+                Feed::Node {
+                    node,
+                    port,
+                    conversion: crate::types::Conversion::Identity,
+                } => linked.nodes[*node].signature.outputs[*port].unit,
+                _ => false,
             })
             .map(|(spec, _)| spec.name)
             .collect();

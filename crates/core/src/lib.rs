@@ -42,8 +42,8 @@ pub use error::{CompileError, GraphError, NagaError, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use node::{
     AddressMode, Attribute, Builtin, ColorSpace, EmitContext, Helper, InputDefault, InputSpec,
-    Node, OptionValue, Options, OutputSpec, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,
-    TextureDesc, TextureDimension,
+    Node, OptionValue, Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo,
+    Signature, Stage, TextureDesc, TextureDimension,
 };
 pub use reflect::Reflection;
 pub use registry::Registry;

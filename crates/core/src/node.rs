@@ -224,11 +224,26 @@ impl InputSpec {
 pub struct OutputSpec {
     pub name: &'static str,
     pub ty: ValueType,
+    /// The node guarantees a unit-length (or zero, never NaN) vector here, so consumers may
+    /// skip their own normalization ([`EmitContext::input_is_unit`]).
+    pub unit: bool,
 }
 
 impl OutputSpec {
     pub fn new(name: &'static str, ty: ValueType) -> Self {
-        OutputSpec { name, ty }
+        OutputSpec {
+            name,
+            ty,
+            unit: false,
+        }
+    }
+    /// A `vec3` output the node always writes unit length (or zero, never NaN).
+    pub fn unit_vec3(name: &'static str) -> Self {
+        OutputSpec {
+            name,
+            ty: ValueType::Vec3,
+            unit: true,
+        }
     }
 }
 
@@ -238,6 +253,46 @@ pub struct ParamSpec {
     pub name: &'static str,
     pub ty: ParamType,
     pub default: ParamValue,
+    pub domain: ParamDomain,
+}
+
+/// What a parameter's value is brought into before the shader sees it. Core applies it on the
+/// CPU whenever a value is written into the uniform block
+/// ([`crate::reflect::Reflection::write_uniform`], defaults included), once per change instead
+/// of per pixel, so a node's WGSL may rely on it; the reflection lists it for engines that fill
+/// the block themselves.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ParamDomain {
+    #[default]
+    Any,
+    /// A `vec3` direction scaled to unit length; zero or non-finite becomes `fallback`.
+    UnitVector { fallback: [f32; 3] },
+    /// Every component clamped into `[min, max]`; NaN becomes `min`.
+    Range { min: f32, max: f32 },
+}
+
+impl ParamDomain {
+    /// `value` brought into the domain (a no-op for [`ParamDomain::Any`]).
+    pub fn apply(&self, value: &[f32]) -> Vec<f32> {
+        match *self {
+            ParamDomain::Any => value.to_vec(),
+            ParamDomain::UnitVector { fallback } => {
+                // f64: no f32 vector is too small or too large to square there.
+                let v: Vec<f64> = value.iter().map(|&x| x as f64).collect();
+                let len = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if value.len() != 3 || !len.is_finite() || len == 0.0 {
+                    fallback.to_vec()
+                } else {
+                    v.iter().map(|x| (x / len) as f32).collect()
+                }
+            }
+            ParamDomain::Range { min, max } => value
+                .iter()
+                .map(|&x| if x.is_nan() { min } else { x.clamp(min, max) })
+                .collect(),
+        }
+    }
 }
 
 impl ParamSpec {
@@ -246,7 +301,13 @@ impl ParamSpec {
             name,
             ty,
             default: default.into(),
+            domain: ParamDomain::Any,
         }
+    }
+    /// This parameter with values brought into `domain` before upload.
+    pub fn with_domain(mut self, domain: ParamDomain) -> Self {
+        self.domain = domain;
+        self
     }
     pub fn f32(name: &'static str, default: f32) -> Self {
         Self::new(name, ParamType::Value(ValueType::F32), default)
@@ -553,13 +614,16 @@ pub trait Node: fmt::Debug + Send + Sync {
         Stage::Fragment
     }
 
-    /// WGSL functions the node's code calls.
+    /// WGSL functions the node's code calls. Prefer inline statements for code a material
+    /// runs once: a call costs every back end a function, its parameters and the call.
     fn helpers(&self) -> Vec<Helper> {
         Vec::new()
     }
 
     /// Statements computing every output: `let {ctx.output("x")} = ...;`. Use only names the
-    /// context hands out; they come from a safe alphabet.
+    /// context hands out; they come from a safe alphabet. Join cheap conditions with `&` / `|`
+    /// rather than `&&` / `||`: naga lowers the short-circuit forms into branches. Work on
+    /// parameters alone belongs in their [`ParamDomain`] (done once on upload), not here.
     fn emit(&self, ctx: &EmitContext) -> String;
 
     /// A variant of this node suited to `scene` (e.g. without a tangent attribute), or `None`
@@ -643,7 +707,8 @@ impl EmitContext {
     }
     /// Whether input `name` is fed directly by [`Builtin::Normal`], [`Builtin::ViewDir`] or
     /// [`Builtin::LightDir`], which core emits unit length (zero for degenerate geometry, never
-    /// NaN): a node may then skip its own normalization.
+    /// NaN), or by a node output declared [`OutputSpec::unit_vec3`]: a node may then skip its
+    /// own normalization.
     pub fn input_is_unit(&self, name: &str) -> bool {
         self.unit_inputs.contains(&name)
     }

@@ -10,7 +10,7 @@
 //! - entry points [`VERTEX_ENTRY`] and [`FRAGMENT_ENTRY`]; the fragment writes one
 //!   `vec4<f32>` to location 0.
 
-use crate::node::{Attribute, TextureDesc};
+use crate::node::{Attribute, ParamDomain, TextureDesc};
 use crate::types::{ParamType, ParamValue, ValueType};
 use serde::Serialize;
 
@@ -97,6 +97,8 @@ pub struct UniformField {
     pub offset: u64,
     pub size: u64,
     pub default: ParamValue,
+    /// Written values are brought into this first; the shader relies on it.
+    pub domain: ParamDomain,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -166,7 +168,7 @@ impl Reflection {
         if (field.offset + field.size) as usize > bytes.len() {
             return Err(format!("uniform buffer too small for `{name}`"));
         }
-        for (i, x) in value.iter().enumerate() {
+        for (i, x) in field.domain.apply(value).iter().enumerate() {
             let at = field.offset as usize + (i / group) * stride + (i % group) * 4;
             bytes[at..at + 4].copy_from_slice(&x.to_le_bytes());
         }

@@ -44,8 +44,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Attribute, Builtin, EmitContext, Helper, InputSpec, Node, Options, OutputSpec, ParamSpec,
-    Registry, SceneInfo, Signature, Value, ValueType,
+    Attribute, Builtin, EmitContext, Helper, InputSpec, Node, Options, OutputSpec, ParamDomain,
+    ParamSpec, Registry, SceneInfo, Signature, Value, ValueType,
 };
 
 /// Registry name.
@@ -129,12 +129,16 @@ impl AoModulate {
     }
 }
 
-/// The factor applied to the ambient term (module docs); `albedo` enables multi-bounce.
+/// The strength is clamped into [0, 1] on upload (NaN: 0), not per pixel.
+pub const STRENGTH_DOMAIN: ParamDomain = ParamDomain::Range { min: 0.0, max: 1.0 };
+
+/// The factor applied to the ambient term (module docs) for `strength` as set (the upload's
+/// [`STRENGTH_DOMAIN`] applied); `albedo` enables multi-bounce.
 #[allow(clippy::manual_clamp)] // clamp() would pass NaN through; see below
 pub fn visibility(ao: f32, strength: f32, albedo: Option<Vec3>) -> Vec3 {
     // max/min rather than clamp: they also map NaN to a bound, as the WGSL does on most GPUs.
     let ao = ao.max(0.0).min(1.0);
-    let s = strength.max(0.0).min(1.0);
+    let s = STRENGTH_DOMAIN.apply(&[strength])[0];
     let v = 1.0 + (ao - 1.0) * s;
     match albedo {
         None => Vec3::splat(v),
@@ -208,7 +212,7 @@ impl Node for AoModulate {
                 OutputSpec::new("color", ValueType::Vec3),
                 OutputSpec::new("visibility", ValueType::Vec3),
             ],
-            params: vec![ParamSpec::f32("strength", 1.0)],
+            params: vec![ParamSpec::f32("strength", 1.0).with_domain(STRENGTH_DOMAIN)],
             ..Default::default()
         }
     }
@@ -242,10 +246,11 @@ impl Node for AoModulate {
         } else {
             (format!("vec3<f32>({v})"), v.clone())
         };
-        // Written inline (a helper costs a call); min/max rather than clamp, see [`visibility`].
+        // Written inline (a helper costs a call); min/max rather than clamp, see [`visibility`];
+        // the strength arrives in [0, 1] (STRENGTH_DOMAIN).
         format!(
             "let {ao} = {raw};\n\
-             let {v} = 1.0 + (min(max({ao}, 0.0), 1.0) - 1.0) * min(max({}, 0.0), 1.0);\n\
+             let {v} = mix(1.0, min(max({ao}, 0.0), 1.0), {});\n\
              let {vis} = {f};\n\
              let {} = {} * {factor} + {};",
             ctx.param("strength"),

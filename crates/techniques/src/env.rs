@@ -64,8 +64,8 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 use shadeloom_core::{
-    Builtin, EmitContext, Helper, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry,
-    Signature, ValueType,
+    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
+    ValueType,
 };
 
 use crate::precompute::{
@@ -338,62 +338,56 @@ pub(crate) fn unit_lets(name: &str, expr: &str, fallback: &str, unit: bool) -> S
     format!(
         "let {name}_in = {expr};\n\
          let {name}_m = max(max(abs({name}_in.x), abs({name}_in.y)), abs({name}_in.z));\n\
-         let {name}_ok = {name}_m > 0.0 && {name}_m <= 3.4028235e38;\n\
+         let {name}_ok = {name}_m > 0.0 & {name}_m <= 3.4028235e38;\n\
          let {name}_w = {name}_in / select(1.0, {name}_m, {name}_ok);\n\
          let {name} = select({fallback}, {name}_w * inverseSqrt(max(dot({name}_w, {name}_w), 1.0)), {name}_ok);\n"
     )
 }
 
-const SPHERE_HELPER: Helper = Helper::new(
-    "sl_env_lookup_sphere_uv",
-    "fn sl_env_lookup_sphere_uv(d: vec3<f32>) -> vec2<f32> {
-    let m = 2.0 * sqrt(d.x * d.x + d.y * d.y + (d.z + 1.0) * (d.z + 1.0));
-    // m = 0 only at (0, 0, -1), which the map shows as its whole rim: any rim point is right.
-    let p = select(vec2<f32>(0.5, 0.0), d.xy / max(m, 1.0e-6), m > 1.0e-6);
-    // Images are stored top row first; the classic t grows upwards.
-    return vec2<f32>(0.5 + p.x, 0.5 - p.y);
-}
-",
-);
+// The map-coordinate code is written inline per node rather than as helper functions: a
+// material rarely has more than one lookup of a kind, and a call costs SPIR-V a function, its
+// parameters and the call (mirror_equirect: 27 of 280 instructions).
 
-const EQUIRECT_HELPER: Helper = Helper::new(
-    "sl_env_lookup_equirect_uv",
-    "fn sl_env_lookup_equirect_uv(d: vec3<f32>) -> vec2<f32> {
-    // atan2(0, 0) is not defined in WGSL; any u is right at the poles, take the one of +X.
-    let xz = select(vec2<f32>(1.0, 0.0), d.xz, max(abs(d.x), abs(d.z)) > 1.0e-30);
-    let u = 0.5 + atan2(xz.y, xz.x) * 0.15915494;
-    let v = 0.5 - asin(clamp(d.y, -1.0, 1.0)) * 0.31830987;
-    return vec2<f32>(u, v);
+/// Statements binding `uv` to the sphere-map coordinates of unit direction `d` (the WGSL twin
+/// of [`sphere_uv`]).
+fn sphere_uv_lets(uv: &str, d: &str) -> String {
+    format!(
+        "let {uv}_m = 2.0 * sqrt({d}.x * {d}.x + {d}.y * {d}.y + ({d}.z + 1.0) * ({d}.z + 1.0));\n\
+         // m = 0 only at (0, 0, -1), which the map shows as its whole rim: any rim point is right.\n\
+         let {uv}_p = select(vec2<f32>(0.5, 0.0), {d}.xy / max({uv}_m, 1.0e-6), {uv}_m > 1.0e-6);\n\
+         // Images are stored top row first; the classic t grows upwards.\n\
+         let {uv} = vec2<f32>(0.5 + {uv}_p.x, 0.5 - {uv}_p.y);\n"
+    )
 }
-",
-);
 
-const POLE_CLAMP_HELPER: Helper = Helper::new(
-    "sl_env_lookup_pole_clamp",
-    "fn sl_env_lookup_pole_clamp(t: texture_2d<f32>, uv: vec2<f32>) -> vec2<f32> {
-    // With repeat addressing the top row would blend with the bottom one (the other pole).
-    let h = 0.5 / f32(max(textureDimensions(t, 0).y, 1u));
-    return vec2<f32>(uv.x, clamp(uv.y, h, 1.0 - h));
+/// Statements binding `uv` to the lat-long coordinates of unit direction `d` (the WGSL twin of
+/// [`equirect_uv`]), v kept half a texel of `texture` away from the poles.
+fn equirect_uv_lets(uv: &str, d: &str, texture: &str) -> String {
+    format!(
+        "// atan2(0, 0) is not defined in WGSL; any u is right at the poles, take the one of +X.\n\
+         let {uv}_xz = select(vec2<f32>(1.0, 0.0), {d}.xz, max(abs({d}.x), abs({d}.z)) > 1.0e-30);\n\
+         // With repeat addressing the top row would blend with the bottom one (the other pole).\n\
+         let {uv}_h = 0.5 / f32(textureDimensions({texture}, 0).y);\n\
+         let {uv} = vec2<f32>(0.5 + atan2({uv}_xz.y, {uv}_xz.x) * 0.15915494, \
+         clamp(0.5 - asin(clamp({d}.y, -1.0, 1.0)) * 0.31830987, {uv}_h, 1.0 - {uv}_h));\n"
+    )
 }
-",
-);
 
-const EQUIRECT_GRAD_HELPER: Helper = Helper::new(
-    "sl_env_lookup_equirect_sample",
-    "fn sl_env_lookup_equirect_sample(t: texture_2d<f32>, s: sampler, uv: vec2<f32>) -> vec4<f32> {
-    // u jumps by 1 across the seam; fract(u + 0.5) is continuous there (and jumps on the
-    // opposite meridian), so the smaller of the two derivatives is the true one everywhere.
-    let u2 = fract(uv.x + 0.5);
-    let dx = dpdx(uv);
-    let dy = dpdy(uv);
-    let dx2 = dpdx(u2);
-    let dy2 = dpdy(u2);
-    let gx = vec2<f32>(select(dx.x, dx2, abs(dx2) < abs(dx.x)), dx.y);
-    let gy = vec2<f32>(select(dy.x, dy2, abs(dy2) < abs(dy.x)), dy.y);
-    return textureSampleGrad(t, s, uv, gx, gy);
+/// Statements binding `texel` to a lat-long sample at `uv` with seam-aware derivatives.
+fn equirect_sample_lets(texel: &str, texture: &str, sampler: &str, uv: &str) -> String {
+    format!(
+        "// u jumps by 1 across the seam; fract(u + 0.5) is continuous there (and jumps on the\n\
+         // opposite meridian), so the smaller of the two derivatives is the true one everywhere.\n\
+         let {texel}_u2 = fract({uv}.x + 0.5);\n\
+         let {texel}_dx = dpdx({uv});\n\
+         let {texel}_dy = dpdy({uv});\n\
+         let {texel}_dx2 = dpdx({texel}_u2);\n\
+         let {texel}_dy2 = dpdy({texel}_u2);\n\
+         let {texel}_gx = vec2<f32>(select({texel}_dx.x, {texel}_dx2, abs({texel}_dx2) < abs({texel}_dx.x)), {texel}_dx.y);\n\
+         let {texel}_gy = vec2<f32>(select({texel}_dy.x, {texel}_dy2, abs({texel}_dy2) < abs({texel}_dy.x)), {texel}_dy.y);\n\
+         let {texel} = textureSampleGrad({texture}, {sampler}, {uv}, {texel}_gx, {texel}_gy);\n"
+    )
 }
-",
-);
 
 impl Node for EnvLookup {
     fn kind(&self) -> &str {
@@ -469,22 +463,6 @@ impl Node for EnvLookup {
         }
     }
 
-    fn helpers(&self) -> Vec<Helper> {
-        let mut h = Vec::new();
-        match self.mapping {
-            Mapping::Cube => {}
-            Mapping::Sphere => h.push(SPHERE_HELPER),
-            Mapping::Equirect => {
-                h.push(EQUIRECT_HELPER);
-                h.push(POLE_CLAMP_HELPER);
-                if self.lod == Lod::Auto {
-                    h.push(EQUIRECT_GRAD_HELPER);
-                }
-            }
-        }
-        h
-    }
-
     fn emit(&self, ctx: &EmitContext) -> String {
         let d = ctx.local("dir");
         let world = self.space == Space::World;
@@ -522,23 +500,26 @@ impl Node for EnvLookup {
             cur = l;
         }
         let (t, s) = (ctx.texture("map"), ctx.sampler("map"));
+        let (uv, texel) = (ctx.local("uv"), ctx.local("texel"));
+        let coordinates = match self.mapping {
+            Mapping::Cube => cur.clone(),
+            Mapping::Sphere => {
+                code += &sphere_uv_lets(&uv, &cur);
+                uv.clone()
+            }
+            Mapping::Equirect => {
+                code += &equirect_uv_lets(&uv, &cur, t);
+                uv.clone()
+            }
+        };
         let texel = match (self.mapping, self.lod) {
-            (Mapping::Cube, Lod::Auto) => format!("textureSample({t}, {s}, {cur})"),
-            (Mapping::Cube, Lod::Explicit) => {
-                format!("textureSampleLevel({t}, {s}, {cur}, {})", ctx.param("lod"))
+            (Mapping::Equirect, Lod::Auto) => {
+                code += &equirect_sample_lets(&texel, t, s, &uv);
+                texel
             }
-            (Mapping::Sphere, Lod::Auto) => {
-                format!("textureSample({t}, {s}, sl_env_lookup_sphere_uv({cur}))")
-            }
-            (Mapping::Sphere, Lod::Explicit) => format!(
-                "textureSampleLevel({t}, {s}, sl_env_lookup_sphere_uv({cur}), {})",
-                ctx.param("lod")
-            ),
-            (Mapping::Equirect, Lod::Auto) => format!(
-                "sl_env_lookup_equirect_sample({t}, {s}, sl_env_lookup_pole_clamp({t}, sl_env_lookup_equirect_uv({cur})))"
-            ),
-            (Mapping::Equirect, Lod::Explicit) => format!(
-                "textureSampleLevel({t}, {s}, sl_env_lookup_pole_clamp({t}, sl_env_lookup_equirect_uv({cur})), {})",
+            (_, Lod::Auto) => format!("textureSample({t}, {s}, {coordinates})"),
+            (_, Lod::Explicit) => format!(
+                "textureSampleLevel({t}, {s}, {coordinates}, {})",
                 ctx.param("lod")
             ),
         };

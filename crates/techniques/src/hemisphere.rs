@@ -33,8 +33,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
-    ValueType,
+    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamDomain, ParamSpec, Registry,
+    Signature, ValueType,
 };
 
 use crate::env::{safe_unit, unit_lets};
@@ -86,10 +86,17 @@ impl HemisphereAmbient {
     }
 }
 
-/// CPU reference of the `sky_weight` output (same arithmetic as the WGSL, f32).
+/// The `sky_direction` parameter is made unit length (zero or non-finite: +Y) on upload, so
+/// the shader uses it as is instead of normalizing it per pixel.
+pub const SKY_DIRECTION_DOMAIN: ParamDomain = ParamDomain::UnitVector {
+    fallback: [0.0, 1.0, 0.0],
+};
+
+/// CPU reference of the `sky_weight` output (same arithmetic as the WGSL, f32), for the
+/// `sky_direction` value as set (the upload's [`SKY_DIRECTION_DOMAIN`] applied here too).
 pub fn sky_weight(form: HemisphereForm, normal: Vec3, sky_direction: Vec3) -> f32 {
     let n = safe_unit(normal, Vec3::ZERO);
-    let s = safe_unit(sky_direction, Vec3::Y);
+    let s = Vec3::from_slice(&SKY_DIRECTION_DOMAIN.apply(&sky_direction.to_array()));
     sky_weight_from_cos(form, n.dot(s).clamp(-1.0, 1.0))
 }
 
@@ -134,7 +141,7 @@ impl Node for HemisphereAmbient {
             params: vec![
                 ParamSpec::vec3("sky_color", [0.60, 0.70, 0.90]),
                 ParamSpec::vec3("ground_color", [0.20, 0.17, 0.13]),
-                ParamSpec::vec3("sky_direction", [0.0, 1.0, 0.0]),
+                ParamSpec::vec3("sky_direction", [0.0, 1.0, 0.0]).with_domain(SKY_DIRECTION_DOMAIN),
             ],
             ..Default::default()
         }
@@ -152,11 +159,11 @@ impl Node for HemisphereAmbient {
                 )
             }
         };
-        let (n, sky) = (ctx.local("n"), ctx.local("sky"));
-        // The sky direction is a uniform that need not be unit (zero or huge: +Y), so it keeps
-        // the guard; a builtin normal is already unit (zero: cos 0, the neutral weight).
+        let n = ctx.local("n");
+        // A builtin normal is already unit (zero: cos 0, the neutral weight); the sky
+        // direction arrives unit (SKY_DIRECTION_DOMAIN).
         format!(
-            "{}{}let {c} = clamp(dot({n}, {sky}), -1.0, 1.0);\n\
+            "{}let {c} = clamp(dot({n}, {}), -1.0, 1.0);\n\
              {pre}let {w} = {a};\n\
              let {color} = mix({}, {}, {w});",
             unit_lets(
@@ -165,12 +172,7 @@ impl Node for HemisphereAmbient {
                 "vec3<f32>(0.0)",
                 ctx.input_is_unit("normal")
             ),
-            unit_lets(
-                &sky,
-                ctx.param("sky_direction"),
-                "vec3<f32>(0.0, 1.0, 0.0)",
-                false
-            ),
+            ctx.param("sky_direction"),
             ctx.param("ground_color"),
             ctx.param("sky_color"),
             w = ctx.output("sky_weight"),
@@ -346,5 +348,46 @@ mod tests {
         assert!(!cosine.wgsl.contains("sqrt(max(1.0 - "));
         let legacy = crate::ibl::check_example("hemisphere_legacy.ron");
         assert!(legacy.wgsl.contains("sqrt(max(1.0 - "));
+    }
+
+    /// The shader reads `sky_direction` without normalizing it: the uniform write must.
+    #[test]
+    fn sky_direction_is_made_unit_when_written() {
+        let m = crate::ibl::check_example("hemisphere.ron");
+        assert!(
+            !m.wgsl.contains("sky_m"),
+            "no per-pixel normalization of the uniform"
+        );
+        let field = m
+            .reflection
+            .uniforms
+            .iter()
+            .find(|u| u.param == "sky_direction")
+            .expect("sky_direction uniform");
+        assert_eq!(field.domain, SKY_DIRECTION_DOMAIN);
+        assert!(m.reflection.to_json().contains("unit_vector"));
+        let read = |bytes: &[u8]| -> Vec<f32> {
+            (0..3)
+                .map(|i| {
+                    let at = field.offset as usize + 4 * i;
+                    f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap())
+                })
+                .collect()
+        };
+        let mut bytes = m.reflection.default_uniform_bytes();
+        for (set, stored) in [
+            ([0.0, 5.0, 0.0], [0.0, 1.0, 0.0]),
+            ([3.0, 0.0, -4.0], [0.6, 0.0, -0.8]),
+            ([0.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        ] {
+            m.reflection
+                .write_uniform(&mut bytes, &field.name, &set)
+                .unwrap();
+            let got = read(&bytes);
+            assert!(
+                got.iter().zip(stored).all(|(g, s)| (g - s).abs() < 1e-6),
+                "{set:?} -> {got:?}"
+            );
+        }
     }
 }

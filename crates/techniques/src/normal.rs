@@ -207,18 +207,23 @@ fn decode_wgsl(encoding: Encoding, name: &str, c: &str, strength: &str) -> Strin
          // Mid-gray (0.5, or 128/255 in 8 bit) decodes to ~zero: no direction, keep the surface normal.\n\
          let {name}_m = {name}_d * vec3<f32>({strength}, {strength}, 1.0);\n\
          let {name}_m2 = dot({name}_m, {name}_m);\n\
-         let {name} = select(vec3<f32>(0.0, 0.0, 1.0), {name}_m * inverseSqrt(max({name}_m2, 1e-30)), dot({name}_d, {name}_d) >= 1e-4 && {name}_m2 > 1e-12);\n"
+         let {name} = select(vec3<f32>(0.0, 0.0, 1.0), {name}_m * inverseSqrt(max({name}_m2, 1e-30)), dot({name}_d, {name}_d) >= 1e-4 & {name}_m2 > 1e-12);\n"
     )
 }
 
-const VERTEX_FRAME_WGSL: &str = "fn sl_perturb_normal_vertex_frame(n: vec3<f32>, normal: vec3<f32>, tangent: vec4<f32>) -> vec3<f32> {
-    // Only the sign of w matters; interpolation between mirrored vertices shrinks it.
-    let b = select(-1.0, 1.0, tangent.w >= 0.0) * cross(normal, tangent.xyz);
-    let p = tangent.xyz * n.x + b * n.y + normal * n.z;
-    let p2 = dot(p, p);
-    return select(normal, p * inverseSqrt(max(p2, 1e-30)), p2 > 1e-12);
+/// Statements binding `out` to tangent-space `ts` brought to world space with the vertex frame
+/// T, B = sign(w) N x T, N (inline: one use per node, and a call costs SPIR-V a function).
+fn vertex_frame_lets(out: &str, ts: &str, normal: &str, tangent: &str) -> String {
+    format!(
+        "let {out}_n = {normal};\n\
+         let {out}_t = {tangent};\n\
+         // Only the sign of w matters; interpolation between mirrored vertices shrinks it.\n\
+         let {out}_b = select(-1.0, 1.0, {out}_t.w >= 0.0) * cross({out}_n, {out}_t.xyz);\n\
+         let {out}_p = {out}_t.xyz * {ts}.x + {out}_b * {ts}.y + {out}_n * {ts}.z;\n\
+         let {out}_p2 = dot({out}_p, {out}_p);\n\
+         let {out} = select({out}_n, {out}_p * inverseSqrt(max({out}_p2, 1e-30)), {out}_p2 > 1e-12);"
+    )
 }
-";
 
 const COTANGENT_WGSL: &str = "fn sl_perturb_normal_cotangent(n: vec3<f32>, normal: vec3<f32>, dp1: vec3<f32>, dp2: vec3<f32>, duv1: vec2<f32>, duv2: vec2<f32>) -> vec3<f32> {
     // T and B are linear in dp and in duv and only their directions and ratio matter: scale
@@ -284,8 +289,8 @@ impl Node for PerturbNormal {
         Signature {
             inputs,
             outputs: vec![
-                OutputSpec::new("normal", ValueType::Vec3),
-                OutputSpec::new("tangent_normal", ValueType::Vec3),
+                OutputSpec::unit_vec3("normal"),
+                OutputSpec::unit_vec3("tangent_normal"),
             ],
             params: vec![ParamSpec::f32("strength", 1.0)],
             ..Default::default()
@@ -293,11 +298,8 @@ impl Node for PerturbNormal {
     }
     fn helpers(&self) -> Vec<Helper> {
         let mut h = Vec::new();
-        if self.space == Space::World {
-            h.push(match self.frame {
-                Frame::Vertex => Helper::new("sl_perturb_normal_vertex_frame", VERTEX_FRAME_WGSL),
-                Frame::Cotangent => Helper::new("sl_perturb_normal_cotangent", COTANGENT_WGSL),
-            });
+        if (self.space, self.frame) == (Space::World, Frame::Cotangent) {
+            h.push(Helper::new("sl_perturb_normal_cotangent", COTANGENT_WGSL));
         }
         h
     }
@@ -313,10 +315,11 @@ impl Node for PerturbNormal {
         let out = ctx.output("normal");
         match (self.space, self.frame) {
             (Space::Tangent, _) => code.push_str(&format!("let {out} = {ts};")),
-            (Space::World, Frame::Vertex) => code.push_str(&format!(
-                "let {out} = sl_perturb_normal_vertex_frame({ts}, {}, {});",
+            (Space::World, Frame::Vertex) => code.push_str(&vertex_frame_lets(
+                out,
+                ts,
                 ctx.input("normal"),
-                ctx.input("tangent")
+                ctx.input("tangent"),
             )),
             (Space::World, Frame::Cotangent) => {
                 let p = ctx.local("p");
@@ -381,12 +384,6 @@ pub enum NormalError {
     LightCount(u8),
 }
 
-const TO_TANGENT_WGSL: &str = "fn sl_to_tangent_space_apply(v: vec3<f32>, normal: vec3<f32>, tangent: vec4<f32>) -> vec3<f32> {
-    let b = select(-1.0, 1.0, tangent.w >= 0.0) * cross(normal, tangent.xyz);
-    return vec3<f32>(dot(tangent.xyz, v), dot(b, v), dot(normal, v));
-}
-";
-
 impl Node for ToTangentSpace {
     fn kind(&self) -> &str {
         "to-tangent-space"
@@ -421,23 +418,28 @@ impl Node for ToTangentSpace {
             ..Default::default()
         }
     }
-    fn helpers(&self) -> Vec<Helper> {
-        vec![Helper::new("sl_to_tangent_space_apply", TO_TANGENT_WGSL)]
-    }
     fn emit(&self, ctx: &EmitContext) -> String {
-        let (n, t) = (ctx.input("normal"), ctx.input("tangent"));
+        // One bitangent for the view and every light: rows T, B = sign(w) N x T, N.
+        let (n, t, b) = (ctx.local("n"), ctx.local("t"), ctx.local("b"));
         let mut code = format!(
-            "let {} = sl_to_tangent_space_apply({} - {}, {n}, {t});\n",
+            "let {n} = {};\nlet {t} = {};\n\
+             let {b} = select(-1.0, 1.0, {t}.w >= 0.0) * cross({n}, {t}.xyz);\n",
+            ctx.input("normal"),
+            ctx.input("tangent"),
+        );
+        let mut apply = |out: &str, v: String| {
+            let v_local = format!("{out}_in");
+            code.push_str(&format!(
+                "let {v_local} = {v};\n\
+                 let {out} = vec3<f32>(dot({t}.xyz, {v_local}), dot({b}, {v_local}), dot({n}, {v_local}));\n"
+            ));
+        };
+        apply(
             ctx.output("view"),
-            ctx.input("camera"),
-            ctx.input("position"),
+            format!("{} - {}", ctx.input("camera"), ctx.input("position")),
         );
         for name in &LIGHT_NAMES[..usize::from(self.lights)] {
-            code.push_str(&format!(
-                "let {} = sl_to_tangent_space_apply({}, {n}, {t});\n",
-                ctx.output(name),
-                ctx.input(name)
-            ));
+            apply(ctx.output(name), ctx.input(name).to_string());
         }
         code
     }
@@ -479,7 +481,7 @@ pub mod reference {
             / 255.0
     }
 
-    /// `sl_perturb_normal_vertex_frame`: tangent-space `n` to world with T, B = sign(w) N x T, N.
+    /// The vertex-frame WGSL: tangent-space `n` to world with T, B = sign(w) N x T, N.
     pub fn vertex_frame(n: Vec3, normal: Vec3, tangent: Vec4) -> Vec3 {
         let w = if tangent.w >= 0.0 { 1.0 } else { -1.0 };
         let t = tangent.xyz();
@@ -790,7 +792,8 @@ mod tests {
         assert!(m.wgsl.contains("sl_perturb_normal_cotangent("));
         assert!(!m.wgsl.contains("tangent: vec4"));
         let m = validate_node(Arc::new(PerturbNormal::new())).unwrap();
-        assert!(m.wgsl.contains("sl_perturb_normal_vertex_frame("));
+        assert!(!m.wgsl.contains("sl_perturb_normal_cotangent"));
+        assert!(m.wgsl.contains("vertex_tangent: vec4"));
     }
 
     #[test]

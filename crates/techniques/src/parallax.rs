@@ -351,7 +351,7 @@ impl March {
     var h = scale * dot(textureSampleGrad(t, s, uv + slope * z, ddx, ddy), mask) - bias;
 {prev_decl}    var i = 0;
     loop {{
-        if (h >= z || i >= layers) {{
+        if (h >= z | i >= layers) {{
             break;
         }}
 {prev_set}        i = i + 1;

@@ -15,7 +15,7 @@
 //! specular = specular_color * gloss * sum_i(light_color_i * s_i)
 //! color    = ambient * base + diffuse + specular
 //! ```
-//! `n = clamp(exponent, 1, 10000)`: below 1 the lobe is no highlight and `pow(0, 0)` is
+//! `n = clamp(exponent, 1, 10000)`, applied on upload ([`EXPONENT_DOMAIN`]): below 1 the lobe is no highlight and `pow(0, 0)` is
 //! undefined; `pow` only ever sees a positive base. `k = 1` (the lecture's form) or, with
 //! `normalized: true`, the energy normalization in these units (diffuse without 1/pi, i.e.
 //! radiance = pi * BRDF * light * cos): `k = (n + 2) / 2` for Phong (Lewis 1994),
@@ -37,8 +37,8 @@
 //! normalize); no texture fetch.
 
 use shadeloom_core::{
-    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
-    Value, ValueType,
+    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamDomain, ParamSpec, Registry,
+    Signature, Value, ValueType,
 };
 use std::sync::Arc;
 
@@ -94,6 +94,13 @@ const LIGHT_COLORS: [&str; 4] = [
 
 /// Largest exponent: beyond it the lobe is narrower than f32 can resolve near c = 1.
 pub const MAX_EXPONENT: f32 = 10000.0;
+
+/// The exponent is clamped into [1, MAX_EXPONENT] on upload (below 1 the lobe is no highlight
+/// and `pow(0, 0)` is undefined), once per change rather than per pixel.
+pub const EXPONENT_DOMAIN: ParamDomain = ParamDomain::Range {
+    min: 1.0,
+    max: MAX_EXPONENT,
+};
 
 impl Lighting {
     /// Phong with one light, the lecture's (unnormalized) lobe.
@@ -183,7 +190,7 @@ impl Node for Lighting {
             ],
             params: vec![
                 ParamSpec::vec3("specular_color", [0.5, 0.5, 0.5]),
-                ParamSpec::f32("exponent", 32.0),
+                ParamSpec::f32("exponent", 32.0).with_domain(EXPONENT_DOMAIN),
                 ParamSpec::vec3("ambient", [0.03, 0.03, 0.03]),
             ],
             ..Default::default()
@@ -202,8 +209,7 @@ impl Node for Lighting {
         code += &unit_let(&v, ctx.input("view"), ctx.input_is_unit("view"));
         code += &format!(
             "let {base} = {};\n\
-             // Below 1 the lobe is no highlight and pow(0, 0) is undefined.\n\
-             let {e} = clamp({}, 1.0, 10000.0);\n",
+             let {e} = {};\n",
             ctx.input("base_color"),
             ctx.param("exponent"),
         );
@@ -246,7 +252,7 @@ impl Node for Lighting {
                 String::new()
             };
             code += &format!(
-                "let {s} = select(0.0, {factor}pow(max({c}, 0.0), {e}), {ndl} > 0.0 && {c} > 0.0);\n"
+                "let {s} = select(0.0, {factor}pow(max({c}, 0.0), {e}), {ndl} > 0.0 & {c} > 0.0);\n"
             );
             let color = ctx.input(LIGHT_COLORS[j]);
             dsum.push(format!("({color}) * max({ndl}, 0.0)"));
@@ -271,7 +277,7 @@ impl Node for Lighting {
 
 /// CPU reference: the same f32 function as the WGSL.
 pub mod reference {
-    use super::{MAX_EXPONENT, Model};
+    use super::{EXPONENT_DOMAIN, Model};
     use glam::{Vec2, Vec3};
 
     /// One light: direction towards the light and color times intensity.
@@ -321,7 +327,7 @@ pub mod reference {
     /// The emitted per-light code: (diffuse factor max(N.L, 0), specular factor) for unit n, v, l.
     pub fn lobe(model: Model, normalized: bool, n: Vec3, v: Vec3, l: Vec3, exponent: f32) -> Vec2 {
         let ndl = n.dot(l);
-        let e = exponent.clamp(1.0, MAX_EXPONENT);
+        let e: f32 = EXPONENT_DOMAIN.apply(&[exponent])[0];
         let r = 2.0 * ndl * n - l;
         let c = match model {
             Model::Phong => r.dot(v),
@@ -706,7 +712,8 @@ mod brick_wall {
             "sl_parallax_offset_march_occlusion(",
             "inverseSqrt(max(",
             "pow(max(",
-            "sl_to_tangent_space_apply(",
+            // to-tangent-space's bitangent, written inline
+            "_b = select(-1.0, 1.0, ",
         ] {
             assert!(m.wgsl.contains(f), "{f}");
         }
@@ -723,7 +730,8 @@ mod brick_wall {
     #[test]
     fn bump_only_compiles_with_and_without_tangents() {
         let m = compile_everywhere("brick_wall_bump_only.ron", &SceneInfo::default());
-        assert!(m.wgsl.contains("sl_perturb_normal_vertex_frame("));
+        // The vertex frame, written inline.
+        assert!(m.wgsl.contains("_p2 > 1e-12") && !m.wgsl.contains("sl_perturb_normal_cotangent"));
         assert!(!m.wgsl.contains("sl_parallax_offset"));
         let no_tangents = SceneInfo {
             attributes: vec![Attribute::Normal, Attribute::Uv0],

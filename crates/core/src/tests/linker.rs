@@ -361,3 +361,29 @@ fn every_target_writes_a_material() {
         assert!(!files.is_empty());
     }
 }
+
+#[test]
+fn param_domains_bring_values_in_before_upload() {
+    let unit = ParamDomain::UnitVector {
+        fallback: [0.0, 1.0, 0.0],
+    };
+    assert_eq!(unit.apply(&[0.0, 0.0, 0.0]), vec![0.0, 1.0, 0.0]);
+    assert_eq!(unit.apply(&[f32::NAN, 1.0, 0.0]), vec![0.0, 1.0, 0.0]);
+    assert_eq!(unit.apply(&[0.0, f32::INFINITY, 0.0]), vec![0.0, 1.0, 0.0]);
+    assert_eq!(unit.apply(&[0.0, 0.0, -4.0]), vec![0.0, 0.0, -1.0]);
+    // Squares of these overflow / flush to zero in f32, not in f64.
+    assert_eq!(
+        unit.apply(&[3e38, 0.0, 3e38]),
+        vec![0.70710677, 0.0, 0.70710677]
+    );
+    assert_eq!(unit.apply(&[1e-40, 0.0, 0.0]), vec![1.0, 0.0, 0.0]);
+    let range = ParamDomain::Range { min: 1.0, max: 8.0 };
+    assert_eq!(
+        range.apply(&[-3.0, 4.0, 1e30, f32::NAN]),
+        vec![1.0, 4.0, 8.0, 1.0]
+    );
+    assert_eq!(
+        ParamDomain::Any.apply(&[f32::NAN])[0].to_bits(),
+        f32::NAN.to_bits()
+    );
+}
