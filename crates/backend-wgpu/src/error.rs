@@ -82,6 +82,8 @@ pub enum RenderError {
     Param { name: String, message: String },
     #[error("the scene has {0} lights; the frame block holds at most 4")]
     TooManyLights(usize),
+    #[error("camera: {0}")]
+    Camera(String),
     #[error("target size {width}x{height} is outside 1..={max}")]
     TargetSize { width: u32, height: u32, max: u32 },
     #[error("GPU error while {context}: {message}")]

@@ -34,6 +34,7 @@ impl FrameUniform {
         if scene.lights.len() > MAX_LIGHTS {
             return Err(RenderError::TooManyLights(scene.lights.len()));
         }
+        scene.camera.validate()?;
         let view = scene.camera.view();
         let proj = scene.camera.projection_matrix(aspect);
         let mut lights = [LightUniform::default(); MAX_LIGHTS];
@@ -146,6 +147,30 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// Checks what generated shaders rely on: a near plane in front of the eye (so every
+    /// rasterized point is at least `near` from it and the view direction is never zero), a
+    /// far plane beyond it, and an eye that is not the target.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        let (near, far) = match self.projection {
+            Projection::Perspective { near, far, .. } => (near, far),
+            Projection::Orthographic { near, far, .. } => (near, far),
+        };
+        if !(near.is_finite() && far.is_finite() && near > 0.0 && far > near) {
+            return Err(RenderError::Camera(format!(
+                "near {near} and far {far} must be finite with 0 < near < far"
+            )));
+        }
+        if !(self.eye.is_finite() && self.target.is_finite() && self.up.is_finite())
+            || self.eye == self.target
+        {
+            return Err(RenderError::Camera(format!(
+                "eye {} must differ from target {} (all finite)",
+                self.eye, self.target
+            )));
+        }
+        Ok(())
+    }
+
     /// A 40 degree perspective camera at `eye` looking at `target`.
     pub fn look_at(eye: Vec3, target: Vec3) -> Self {
         Camera {
@@ -262,6 +287,34 @@ mod tests {
         assert_eq!([f(288), f(292), f(296), f(300)], [1.0, 1.0, 1.0, 1.0]);
         // Unused light slots are zero.
         assert!(bytes[304..].iter().all(|b| *b == 0));
+    }
+
+    /// Fragment shaders normalize the view direction unguarded: the frame must refuse cameras
+    /// whose near plane lets a rasterized point sit at the eye.
+    #[test]
+    fn frames_refuse_cameras_without_a_near_plane_in_front() {
+        let mut scene = Scene::default();
+        assert!(FrameUniform::new(&scene, 1.0).is_ok());
+        for (near, far) in [(0.0, 10.0), (-1.0, 10.0), (1.0, 0.5), (f32::NAN, 10.0)] {
+            for projection in [
+                Projection::Perspective {
+                    fovy: 0.7,
+                    near,
+                    far,
+                },
+                Projection::Orthographic {
+                    half_height: 1.0,
+                    near,
+                    far,
+                },
+            ] {
+                scene.camera.projection = projection;
+                let err = FrameUniform::new(&scene, 1.0).expect_err("degenerate camera");
+                assert!(err.to_string().contains("0 < near < far"), "{err}");
+            }
+        }
+        scene.camera = Camera::look_at(Vec3::ONE, Vec3::ONE);
+        assert!(FrameUniform::new(&scene, 1.0).is_err());
     }
 
     #[test]

@@ -95,8 +95,13 @@ fn builtin_lets(b: Builtin, stage: Stage) -> String {
         (Builtin::Uv1, _) => plain(attr(Attribute::Uv1)),
         (Builtin::Color, _) => plain(attr(Attribute::Color)),
         (Builtin::Occlusion, _) => plain(attr(Attribute::Occlusion)),
-        (Builtin::ViewDir, _) => {
+        // A vertex may sit at the camera; a rasterized fragment is at least the near-plane
+        // distance away (back ends keep near > 0), so V is never zero there.
+        (Builtin::ViewDir, Stage::Vertex) => {
             safe_unit_lets(&name, "frame.camera_position.xyz - world_position")
+        }
+        (Builtin::ViewDir, Stage::Fragment) => {
+            plain("normalize(frame.camera_position.xyz - world_position)".into())
         }
         (Builtin::CameraPosition, _) => plain("frame.camera_position.xyz".into()),
         // w = 0: directional (xyz points towards the light); w = 1: a point light at xyz.
@@ -474,7 +479,8 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
     let _ = write!(
         w,
         "\n@vertex\nfn {VERTEX_ENTRY}({}) -> Varyings {{\n    \
-         let world_position = (frame.model * vec4<f32>(vertex_position, 1.0)).xyz;\n",
+         let world_position4 = frame.model * vec4<f32>(vertex_position, 1.0);\n    \
+         let world_position = world_position4.xyz;\n",
         vertex_arguments.join(", ")
     );
     if attributes.contains(&Attribute::Normal)
@@ -497,7 +503,10 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
     for b in &builtins[0] {
         w.push_str(&builtin_lets(*b, Stage::Vertex));
     }
-    w.push_str("    var out: Varyings;\n    out.clip_position = frame.view_proj * vec4<f32>(world_position, 1.0);\n");
+    // The model matrix is affine (w = 1): project the homogeneous point as is.
+    w.push_str(
+        "    var out: Varyings;\n    out.clip_position = frame.view_proj * world_position4;\n",
+    );
     emit_nodes(
         linked,
         Stage::Vertex,

@@ -40,7 +40,9 @@ pub enum Builtin {
     Color,
     /// Per-vertex baked ambient occlusion (accessibility), `f32`.
     Occlusion,
-    /// Unit vector from the surface point to the camera, world space, `vec3`.
+    /// Unit vector from the surface point to the camera, world space, `vec3`. In the fragment
+    /// stage it assumes the camera's near plane is in front of the eye (`near > 0`, which the
+    /// wgpu back end enforces): no rasterized point is then at the eye.
     ViewDir,
     /// Camera position in world space, `vec3`.
     CameraPosition,

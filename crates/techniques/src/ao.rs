@@ -136,7 +136,8 @@ pub const STRENGTH_DOMAIN: ParamDomain = ParamDomain::Range { min: 0.0, max: 1.0
 /// [`STRENGTH_DOMAIN`] applied); `albedo` enables multi-bounce.
 #[allow(clippy::manual_clamp)] // clamp() would pass NaN through; see below
 pub fn visibility(ao: f32, strength: f32, albedo: Option<Vec3>) -> Vec3 {
-    // max/min rather than clamp: they also map NaN to a bound, as the WGSL does on most GPUs.
+    // max/min rather than clamp: NaN data (never from the baker) maps to a bound, as the
+    // shader's saturate() does on lavapipe and most GPUs (SPIR-V leaves it undefined).
     let ao = ao.max(0.0).min(1.0);
     let s = STRENGTH_DOMAIN.apply(&[strength])[0];
     let v = 1.0 + (ao - 1.0) * s;
@@ -246,11 +247,11 @@ impl Node for AoModulate {
         } else {
             (format!("vec3<f32>({v})"), v.clone())
         };
-        // Written inline (a helper costs a call); min/max rather than clamp, see [`visibility`];
-        // the strength arrives in [0, 1] (STRENGTH_DOMAIN).
+        // Written inline (a helper costs a call); the strength arrives in [0, 1]
+        // (STRENGTH_DOMAIN).
         format!(
             "let {ao} = {raw};\n\
-             let {v} = mix(1.0, min(max({ao}, 0.0), 1.0), {});\n\
+             let {v} = mix(1.0, saturate({ao}), {});\n\
              let {vis} = {f};\n\
              let {} = {} * {factor} + {};",
             ctx.param("strength"),

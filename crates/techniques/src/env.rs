@@ -312,12 +312,10 @@ pub fn sphere_uv_to_dir(uv: Vec2) -> Vec3 {
 /// Equirect texture coordinate of unit direction `d`, as the shader computes it (`u = 0.5` at
 /// the poles). Equals [`crate::precompute::dir_to_equirect_uv`] for unit vectors off the poles.
 pub fn equirect_uv(d: Vec3) -> Vec2 {
-    let (x, z) = if d.x.abs().max(d.z.abs()) > 1.0e-30 {
-        (d.x, d.z)
-    } else {
-        (1.0, 0.0)
-    };
-    let u = 0.5 + z.atan2(x) * std::f32::consts::FRAC_1_PI * 0.5;
+    // atan2(0, 0) is undefined on GPUs: x is pushed 1e-30 away from zero (a no-op off the
+    // poles), so at the poles u = 0.5, the meridian of +X.
+    let x = d.x + if d.x < 0.0 { -1.0e-30 } else { 1.0e-30 };
+    let u = 0.5 + d.z.atan2(x) * std::f32::consts::FRAC_1_PI * 0.5;
     let v = 0.5 - d.y.clamp(-1.0, 1.0).asin() * std::f32::consts::FRAC_1_PI;
     Vec2::new(u, v)
 }
@@ -364,11 +362,12 @@ fn sphere_uv_lets(uv: &str, d: &str) -> String {
 /// [`equirect_uv`]), v kept half a texel of `texture` away from the poles.
 fn equirect_uv_lets(uv: &str, d: &str, texture: &str) -> String {
     format!(
-        "// atan2(0, 0) is not defined in WGSL; any u is right at the poles, take the one of +X.\n\
-         let {uv}_xz = select(vec2<f32>(1.0, 0.0), {d}.xz, max(abs({d}.x), abs({d}.z)) > 1.0e-30);\n\
+        "// atan2(0, 0) is not defined in WGSL: x pushed 1e-30 away from zero (a no-op off the\n\
+         // poles) gives u = 0.5, the meridian of +X, at the poles.\n\
+         let {uv}_x = {d}.x + select(1.0e-30, -1.0e-30, {d}.x < 0.0);\n\
          // With repeat addressing the top row would blend with the bottom one (the other pole).\n\
          let {uv}_h = 0.5 / f32(textureDimensions({texture}, 0).y);\n\
-         let {uv} = vec2<f32>(0.5 + atan2({uv}_xz.y, {uv}_xz.x) * 0.15915494, \
+         let {uv} = vec2<f32>(0.5 + atan2({d}.z, {uv}_x) * 0.15915494, \
          clamp(0.5 - asin(clamp({d}.y, -1.0, 1.0)) * 0.31830987, {uv}_h, 1.0 - {uv}_h));\n"
     )
 }
@@ -806,10 +805,20 @@ mod tests {
 
     #[test]
     fn equirect_poles_and_seam_are_defined() {
-        for d in [Vec3::Y, -Vec3::Y, Vec3::new(1e-35, 1.0, -1e-35)] {
+        for d in [Vec3::Y, -Vec3::Y, Vec3::new(-0.0, 1.0, -0.0)] {
             let uv = equirect_uv(d);
-            assert_eq!(uv.x, 0.5);
+            assert_eq!(uv.x, 0.5, "{d}");
             assert!(uv.y == 0.0 || uv.y == 1.0);
+        }
+        // Next to the poles u stays defined (any u is right there), also where x + 1e-30
+        // alone would have made atan2(0, 0).
+        for d in [
+            Vec3::new(1e-35, 1.0, -1e-35),
+            Vec3::new(-1e-33, -1.0, 1e-36),
+            Vec3::new(-1e-30, 1.0, 0.0),
+        ] {
+            let uv = equirect_uv(d);
+            assert!(uv.is_finite() && (0.0..=1.0).contains(&uv.x), "{d}: {uv}");
         }
         // Both sides of the seam (-X) land at u near 0 or 1 and the same texel column.
         let a = equirect_uv(Vec3::new(-1.0, 0.0, 1e-4).normalize());

@@ -97,7 +97,9 @@ pub const SKY_DIRECTION_DOMAIN: ParamDomain = ParamDomain::UnitVector {
 pub fn sky_weight(form: HemisphereForm, normal: Vec3, sky_direction: Vec3) -> f32 {
     let n = safe_unit(normal, Vec3::ZERO);
     let s = Vec3::from_slice(&SKY_DIRECTION_DOMAIN.apply(&sky_direction.to_array()));
-    sky_weight_from_cos(form, n.dot(s).clamp(-1.0, 1.0))
+    // Unit n and s: |N.S| <= 1 up to rounding, which neither form needs clamped (the legacy
+    // one takes sqrt(max(1 - c^2, 0))).
+    sky_weight_from_cos(form, n.dot(s))
 }
 
 /// The sky weight as a function of `cos theta` in [-1, 1].
@@ -163,7 +165,7 @@ impl Node for HemisphereAmbient {
         // A builtin normal is already unit (zero: cos 0, the neutral weight); the sky
         // direction arrives unit (SKY_DIRECTION_DOMAIN).
         format!(
-            "{}let {c} = clamp(dot({n}, {}), -1.0, 1.0);\n\
+            "{}let {c} = dot({n}, {});\n\
              {pre}let {w} = {a};\n\
              let {color} = mix({}, {}, {w});",
             unit_lets(
@@ -316,7 +318,11 @@ mod tests {
             for n in bad {
                 for s in bad {
                     let a = sky_weight(form, n, s);
-                    assert!(a.is_finite() && (0.0..=1.0).contains(&a), "{n} {s}");
+                    // In [0, 1] up to the rounding of a dot product of unit vectors.
+                    assert!(
+                        a.is_finite() && (-1e-6..=1.0 + 1e-6).contains(&a),
+                        "{n} {s}"
+                    );
                 }
             }
             // Degenerate normal: the neutral weight; degenerate sky: +Y.
