@@ -691,11 +691,18 @@ fn emit_nodes(
             .collect();
         let code = drop_unused_lets(&code, &unused);
         let start = w.len();
+        // Re-indented under the entry point, keeping the node's own nesting (loop bodies).
+        let common = code
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| l.len() - l.trim_start().len())
+            .min()
+            .unwrap_or(0);
         for line in code.lines() {
             let line = line.trim_end();
-            if !line.is_empty() {
+            if !line.trim_start().is_empty() {
                 w.push_str("    ");
-                w.push_str(line.trim_start());
+                w.push_str(&line[common.min(line.len() - line.trim_start().len())..]);
                 w.push('\n');
             }
         }

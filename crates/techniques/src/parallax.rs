@@ -38,8 +38,7 @@
 //! shifted coordinate's jumps.
 
 use shadeloom_core::{
-    EmitContext, Helper, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
-    ValueType,
+    EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature, ValueType,
 };
 use std::sync::Arc;
 
@@ -231,143 +230,155 @@ impl ParallaxOffset {
     }
 }
 
-const HEIGHT_WGSL: &str = "fn sl_parallax_offset_height(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>, mask: vec4<f32>) -> f32 {
-    return dot(textureSampleGrad(t, s, uv, ddx, ddy), mask);
-}
+// The variants are written inline into the fragment stage (one instance per material is the
+// rule, and a helper call costs SPIR-V a function, its parameters and the call: 24 of the brick
+// wall's instructions). Templates use `$name` placeholders (no brace escaping): `$p` the node's
+// local prefix, `$t $s` texture and sampler, `$uv $ddx $ddy` the input uv and its derivatives,
+// `$view $scale $bias`, `$out` the output; `height(uv)` is [`height_at`].
+
+/// Unit view, zero -> straight on; z clamped to 0.05 so grazing and back-facing interpolated
+/// views (z <= 0 at silhouettes) give a finite, bounded offset. Binds `$p_v`.
+const DIR_WGSL: &str = "let $p_l2 = dot($view, $view);
+let $p_vn = select(vec3<f32>(0.0, 0.0, 1.0), $view * inverseSqrt(max($p_l2, 1e-30)), $p_l2 > 1e-20);
+let $p_v = vec3<f32>($p_vn.xy, max($p_vn.z, 0.05));
 ";
 
-const DIR_WGSL: &str = "fn sl_parallax_offset_dir(view: vec3<f32>) -> vec3<f32> {
-    // Unit view, zero -> straight on; z clamped to 0.05 so grazing and back-facing
-    // interpolated views (z <= 0 at silhouettes) give a finite, bounded offset.
-    let l2 = dot(view, view);
-    let v = select(vec3<f32>(0.0, 0.0, 1.0), view * inverseSqrt(max(l2, 1e-30)), l2 > 1e-20);
-    return vec3<f32>(v.xy, max(v.z, 0.05));
+/// The sampled height channel at `uv` (in [0, 1]).
+fn height_at(uv: &str) -> String {
+    format!("dot(textureSampleGrad($t, $s, {uv}, $ddx, $ddy), $mask)")
 }
-";
 
-const LIMITING_WGSL: &str = "fn sl_parallax_offset_limiting(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>, mask: vec4<f32>, view: vec3<f32>, scale: f32, bias: f32) -> vec2<f32> {
-    let v = sl_parallax_offset_dir(view);
-    let h = scale * sl_parallax_offset_height(t, s, uv, ddx, ddy, mask) - bias;
-    return uv + h * v.xy;
-}
-";
-
-const KANEKO_WGSL: &str = "fn sl_parallax_offset_kaneko(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>, mask: vec4<f32>, view: vec3<f32>, scale: f32, bias: f32) -> vec2<f32> {
-    let v = sl_parallax_offset_dir(view);
-    let h = scale * sl_parallax_offset_height(t, s, uv, ddx, ddy, mask) - bias;
-    return uv + h * (v.xy / v.z);
-}
-";
-
-const ITERATIVE_WGSL: &str = "fn sl_parallax_offset_iterative(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>, mask: vec4<f32>, view: vec3<f32>, scale: f32, bias: f32, steps: i32) -> vec2<f32> {
-    let v = sl_parallax_offset_dir(view);
-    var p = vec3<f32>(uv, 0.0);
-    for (var i = 0; i < steps; i = i + 1) {
-        let h = scale * sl_parallax_offset_height(t, s, p.xy, ddx, ddy, mask) - bias;
-        p = p + (h - p.z) * v;
-    }
-    return p.xy;
-}
-";
-
-/// The layered march of `steep`, `occlusion` and `relief`, one helper per variant (no
-/// `binary` / `interpolate` arguments whose dead branches every back end would keep).
+/// The layered march of `steep`, `occlusion` and `relief`, each written out for its variant
+/// (no `binary` / `interpolate` switches whose dead branches every back end would keep).
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum March {
     /// `layers` equal steps, the first sample below.
-    Steep,
+    Steep { layers: u32 },
     /// Layers from the view angle (`min_layers`..`max_layers`), then the linear crossing.
-    Occlusion,
+    Occlusion { min_layers: u32, max_layers: u32 },
     /// `layers` linear steps, then `binary` (>= 1) bisections.
-    Relief,
+    Relief { layers: u32, binary: u32 },
 }
 
 impl March {
-    fn name(self) -> &'static str {
-        match self {
-            March::Steep => "sl_parallax_offset_march_steep",
-            March::Occlusion => "sl_parallax_offset_march_occlusion",
-            March::Relief => "sl_parallax_offset_march_relief",
-        }
-    }
-
     fn wgsl(self) -> String {
-        let (extra, layers) = match self {
-            March::Steep => (", layers: i32", ""),
-            March::Occlusion => (
-                ", min_layers: f32, max_layers: f32",
-                "    let layers = i32(floor(mix(max_layers, min_layers, min(v.z, 1.0)) + 0.5));\n",
+        let layers = match self {
+            March::Steep { layers } | March::Relief { layers, .. } => {
+                format!("let $p_layers = {layers};\n")
+            }
+            March::Occlusion {
+                min_layers,
+                max_layers,
+            } => format!(
+                "let $p_layers = i32(floor(mix({max_layers}.0, {min_layers}.0, min($p_v.z, 1.0)) + 0.5));\n"
             ),
-            March::Relief => (", layers: i32, binary: i32", ""),
         };
+        let sample = |at: &str| format!("$scale * {} - $bias", height_at(at));
         let tail = match self {
-            March::Steep => "    return uv + slope * z;\n",
-            March::Occlusion => {
-                "    if (i == 0) {
-        return uv + slope * z;
-    }
+            March::Steep { .. } => "let $out = $uv + $p_slope * $p_z;\n".to_string(),
+            March::Occlusion { .. } => "var $p_uv = $uv + $p_slope * $p_z;
+if ($p_i != 0) {
     // Where the ray crosses the line through the last sample above and the first below.
-    let above = z_prev - h_prev;
-    let below = max(h - z, 0.0);
-    let f = select(1.0, above / (above + below), above + below > 1e-20);
-    return uv + slope * mix(z_prev, z, f);
+    let $p_above = $p_z_prev - $p_h_prev;
+    let $p_below = max($p_h - $p_z, 0.0);
+    let $p_f = select(1.0, $p_above / ($p_above + $p_below), $p_above + $p_below > 1e-20);
+    $p_uv = $uv + $p_slope * mix($p_z_prev, $p_z, $p_f);
+}
+let $out = $p_uv;
 "
-            }
-            March::Relief => {
-                "    if (i == 0) {
-        return uv + slope * z;
-    }
-    var lo = z_prev;
-    var hi = z;
-    for (var k = 0; k < binary; k = k + 1) {
-        let mid = 0.5 * (lo + hi);
-        let hm = scale * dot(textureSampleGrad(t, s, uv + slope * mid, ddx, ddy), mask) - bias;
-        if (hm >= mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    return uv + slope * (0.5 * (lo + hi));
-"
-            }
+            .to_string(),
+            March::Relief { binary, .. } => format!(
+                "var $p_uv = $uv + $p_slope * $p_z;
+if ($p_i != 0) {{
+    var $p_lo = $p_z_prev;
+    var $p_hi = $p_z;
+    for (var $p_k = 0; $p_k < {binary}; $p_k = $p_k + 1) {{
+        let $p_mid = 0.5 * ($p_lo + $p_hi);
+        let $p_hm = {};
+        if ($p_hm >= $p_mid) {{
+            $p_hi = $p_mid;
+        }} else {{
+            $p_lo = $p_mid;
+        }}
+    }}
+    $p_uv = $uv + $p_slope * (0.5 * ($p_lo + $p_hi));
+}}
+let $out = $p_uv;
+",
+                sample("$uv + $p_slope * $p_mid")
+            ),
         };
         // Steep needs neither the previous sample nor the previous height.
-        let (prev_decl, prev_set) = if self == March::Steep {
+        let steep = matches!(self, March::Steep { .. });
+        let (prev_decl, prev_set) = if steep {
             ("", "")
         } else {
             (
-                "    var z_prev = z;\n    var h_prev = h;\n",
-                "        z_prev = z;\n        h_prev = h;\n",
+                "var $p_z_prev = $p_z;\nvar $p_h_prev = $p_h;\n",
+                "    $p_z_prev = $p_z;\n    $p_h_prev = $p_h;\n",
             )
         };
+        let first = sample("$uv + $p_slope * $p_z");
         format!(
-            "fn {name}(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>, mask: vec4<f32>, view: vec3<f32>, scale: f32, bias: f32{extra}) -> vec2<f32> {{
-    let v = sl_parallax_offset_dir(view);
-{layers}    let slope = v.xy / v.z;
-    let top = scale - bias;
-    let dz = scale / f32(layers);
-    var z = top;
-    var h = scale * dot(textureSampleGrad(t, s, uv + slope * z, ddx, ddy), mask) - bias;
-{prev_decl}    var i = 0;
-    loop {{
-        if (h >= z | i >= layers) {{
-            break;
-        }}
-{prev_set}        i = i + 1;
-        z = top - f32(i) * dz;
-        h = scale * dot(textureSampleGrad(t, s, uv + slope * z, ddx, ddy), mask) - bias;
+            "{DIR_WGSL}{layers}let $p_slope = $p_v.xy / $p_v.z;
+let $p_top = $scale - $bias;
+let $p_dz = $scale / f32($p_layers);
+var $p_z = $p_top;
+var $p_h = {first};
+{prev_decl}var $p_i = 0;
+loop {{
+    if ($p_h >= $p_z | $p_i >= $p_layers) {{
+        break;
     }}
-{tail}}}
-",
-            name = self.name()
+{prev_set}    $p_i = $p_i + 1;
+    $p_z = $p_top - f32($p_i) * $p_dz;
+    $p_h = {first};
+}}
+{tail}"
         )
     }
+}
 
-    fn helper(self) -> Helper {
-        Helper {
-            name: self.name(),
-            source: std::borrow::Cow::Owned(self.wgsl()),
+impl ParallaxOffset {
+    /// The variant's statements, placeholders unfilled.
+    fn template(&self) -> String {
+        let height = |at: &str| format!("$scale * {} - $bias", height_at(at));
+        match self.variant {
+            Variant::OffsetLimiting => format!(
+                "{DIR_WGSL}let $p_h = {};\nlet $out = $uv + $p_h * $p_v.xy;\n",
+                height("$uv")
+            ),
+            Variant::Kaneko => format!(
+                "{DIR_WGSL}let $p_h = {};\nlet $out = $uv + $p_h * ($p_v.xy / $p_v.z);\n",
+                height("$uv")
+            ),
+            Variant::Iterative { steps } => format!(
+                "{DIR_WGSL}var $p_p = vec3<f32>($uv, 0.0);
+for (var $p_i = 0; $p_i < {steps}; $p_i = $p_i + 1) {{
+    let $p_h = {};
+    $p_p = $p_p + ($p_h - $p_p.z) * $p_v;
+}}
+let $out = $p_p.xy;
+",
+                height("$p_p.xy")
+            ),
+            Variant::Steep { layers } => March::Steep { layers }.wgsl(),
+            Variant::Occlusion {
+                min_layers,
+                max_layers,
+            } => March::Occlusion {
+                min_layers,
+                max_layers,
+            }
+            .wgsl(),
+            Variant::Relief {
+                linear_steps,
+                binary_steps,
+            } => March::Relief {
+                layers: linear_steps,
+                binary: binary_steps,
+            }
+            .wgsl(),
         }
     }
 }
@@ -410,64 +421,28 @@ impl Node for ParallaxOffset {
             ..Default::default()
         }
     }
-    fn helpers(&self) -> Vec<Helper> {
-        let mut h = vec![Helper::new("sl_parallax_offset_dir", DIR_WGSL)];
-        if matches!(
-            self.variant,
-            Variant::OffsetLimiting | Variant::Kaneko | Variant::Iterative { .. }
-        ) {
-            h.push(Helper::new("sl_parallax_offset_height", HEIGHT_WGSL));
-        }
-        h.push(match self.variant {
-            Variant::OffsetLimiting => Helper::new("sl_parallax_offset_limiting", LIMITING_WGSL),
-            Variant::Kaneko => Helper::new("sl_parallax_offset_kaneko", KANEKO_WGSL),
-            Variant::Iterative { .. } => {
-                Helper::new("sl_parallax_offset_iterative", ITERATIVE_WGSL)
-            }
-            Variant::Steep { .. } => March::Steep.helper(),
-            Variant::Occlusion { .. } => March::Occlusion.helper(),
-            Variant::Relief { .. } => March::Relief.helper(),
-        });
-        h
-    }
     fn emit(&self, ctx: &EmitContext) -> String {
         let uv = ctx.local("uv_in");
         let ddx = ctx.local("ddx");
         let ddy = ctx.local("ddy");
-        let args = format!(
-            "{}, {}, {uv}, {ddx}, {ddy}, {}, {}, {}, {}",
-            ctx.texture("map"),
-            ctx.sampler("map"),
-            self.mask(),
-            ctx.input("view"),
-            ctx.param("scale"),
-            ctx.param("bias"),
-        );
-        let call = match self.variant {
-            Variant::OffsetLimiting => format!("sl_parallax_offset_limiting({args})"),
-            Variant::Kaneko => format!("sl_parallax_offset_kaneko({args})"),
-            Variant::Iterative { steps } => {
-                format!("sl_parallax_offset_iterative({args}, {steps})")
-            }
-            Variant::Steep { layers } => {
-                format!("sl_parallax_offset_march_steep({args}, {layers})")
-            }
-            Variant::Occlusion {
-                min_layers,
-                max_layers,
-            } => format!(
-                "sl_parallax_offset_march_occlusion({args}, {min_layers}.0, {max_layers}.0)"
-            ),
-            Variant::Relief {
-                linear_steps,
-                binary_steps,
-            } => format!("sl_parallax_offset_march_relief({args}, {linear_steps}, {binary_steps})"),
-        };
+        // Longest placeholders first: `$p` is a prefix of none of the others.
+        let code = self
+            .template()
+            .replace("$mask", self.mask())
+            .replace("$view", ctx.input("view"))
+            .replace("$scale", ctx.param("scale"))
+            .replace("$bias", ctx.param("bias"))
+            .replace("$ddx", &ddx)
+            .replace("$ddy", &ddy)
+            .replace("$out", ctx.output("uv"))
+            .replace("$uv", &uv)
+            .replace("$t", ctx.texture("map"))
+            .replace("$s", ctx.sampler("map"))
+            .replace("$p", &ctx.local("pom"));
         // Derivatives before any loop: uniform control flow, and the footprint of the surface.
         format!(
-            "let {uv} = {};\nlet {ddx} = dpdx({uv});\nlet {ddy} = dpdy({uv});\nlet {} = {call};",
+            "let {uv} = {};\nlet {ddx} = dpdx({uv});\nlet {ddy} = dpdy({uv});\n{code}",
             ctx.input("uv"),
-            ctx.output("uv"),
         )
     }
 }
@@ -477,7 +452,7 @@ pub mod reference {
     use super::{MIN_VIEW_Z, ParallaxOffset, Variant};
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
-    /// `sl_parallax_offset_dir`: unit view with z clamped to [`MIN_VIEW_Z`].
+    /// The WGSL's view direction: unit view with z clamped to [`MIN_VIEW_Z`].
     pub fn view_dir(view: Vec3) -> Vec3 {
         let l2 = view.dot(view);
         let v = if l2 > 1e-20 {

@@ -709,7 +709,8 @@ mod brick_wall {
     fn brick_wall_compiles_for_every_target() {
         let m = compile_everywhere("brick_wall.ron", &SceneInfo::default());
         for f in [
-            "sl_parallax_offset_march_occlusion(",
+            // parallax occlusion's march, written inline
+            "loop {",
             "inverseSqrt(max(",
             "pow(max(",
             // to-tangent-space's bitangent, written inline
@@ -732,7 +733,7 @@ mod brick_wall {
         let m = compile_everywhere("brick_wall_bump_only.ron", &SceneInfo::default());
         // The vertex frame, written inline.
         assert!(m.wgsl.contains("_p2 > 1e-12") && !m.wgsl.contains("sl_perturb_normal_cotangent"));
-        assert!(!m.wgsl.contains("sl_parallax_offset"));
+        assert!(!m.wgsl.contains("_pom_"), "no parallax");
         let no_tangents = SceneInfo {
             attributes: vec![Attribute::Normal, Attribute::Uv0],
         };
