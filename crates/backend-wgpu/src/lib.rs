@@ -30,7 +30,7 @@
 //! * [`texture`]: image / HDR / EXR / DDS / KTX2 / cube-face loading, equirect -> cube, mips,
 //!   generated patterns, DDS / KTX2 writing.
 //! * [`mesh`]: built-in plane / sphere / cube / torus, OBJ and glTF, normals and tangents.
-//! * [`env`]: the scene environment (`@environment`, `@irradiance`, `@specular`).
+//! * [`env`](mod@env): the scene environment (`@environment`, `@irradiance`, `@specular`).
 //! * [`frame`]: camera, lights and the frame block.
 //! * [`harness`]: renders a material with analytically known per-pixel inputs and compares it
 //!   with a CPU reference, pixel by pixel — the GPU-vs-CPU test harness for techniques.

@@ -2,7 +2,7 @@
 //! registered by name in a [`Registry`]) form a [`Graph`], built in Rust or loaded from a RON
 //! material file ([`material`]); the linker ([`link`]) orders, prunes and type-checks it for a
 //! scene; the emitter ([`emit`]) writes one WGSL module with a source map; naga parses and
-//! validates it ([`compile`]); [`back`] cross-compiles it to GLSL, HLSL, MSL and SPIR-V; the
+//! validates it ([`compile()`]); [`back`] cross-compiles it to GLSL, HLSL, MSL and SPIR-V; the
 //! [`Reflection`] says what to bind. Core knows no lighting technique.
 //!
 //! ```

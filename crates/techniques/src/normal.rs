@@ -9,7 +9,7 @@
 //!   its transpose (columns T, B, N) brings a tangent-space normal out. As in MikkTSpace the
 //!   interpolated T and N are used as they come (no per-pixel Gram-Schmidt), so a map baked
 //!   against MikkTSpace tangents reproduces the baker's normals.
-//! - Normal-map texels `c` in [0,1]^3 decode to `n = 2c - 1`, then normalize. The default
+//! - Normal-map texels `c` in \[0,1\]^3 decode to `n = 2c - 1`, then normalize. The default
 //!   encoding is OpenGL-style (green = B = the image's up); `directx` maps flip green (`n.y = -n.y`);
 //!   `two-channel` maps (BC5 / RG) reconstruct `z = sqrt(max(0, 1 - x^2 - y^2))`.
 //! - A texel that decodes to (almost) the zero vector (|n| < 0.01: mid-gray, 0.5 exactly or
@@ -454,7 +454,7 @@ pub mod reference {
         if cond { t } else { f }
     }
 
-    /// The emitted decode: texel rgb in [0,1] -> unit tangent-space normal.
+    /// The emitted decode: texel rgb in \[0,1\] -> unit tangent-space normal.
     pub fn decode(texel: Vec3, encoding: Encoding, strength: f32) -> Vec3 {
         let mut n = texel * 2.0 - Vec3::ONE;
         if encoding.flip_green() {

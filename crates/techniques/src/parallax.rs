@@ -5,7 +5,7 @@
 //! - Tangent space as in [`crate::normal`]: +X = +u, +Y = +v, +Z = the surface normal. `view`
 //!   is the tangent-space vector from the surface point to the eye (e.g. `to-tangent-space`'s
 //!   `view`); it need not be unit length.
-//! - Height `h_t` in [0,1] is read from one channel of the height map (1 = highest). The
+//! - Height `h_t` in \[0,1\] is read from one channel of the height map (1 = highest). The
 //!   surface height in tangent units (UV units) is `H(uv) = h_t(uv) * scale - bias`; the
 //!   polygon is at height 0, so the relief spans `[-bias, scale - bias]`.
 //! - The eye ray through the fragment (uv, 0) reaches height `z` at `uv + z * V.xy / V.z`.
@@ -472,7 +472,7 @@ pub mod reference {
     }
 
     /// The shifted uv of `node` at `uv` for tangent-space `view`; `height(uv)` is the sampled
-    /// height channel h_t in [0,1] (the GPU samples it with `textureSampleGrad`).
+    /// height channel h_t in \[0,1\] (the GPU samples it with `textureSampleGrad`).
     pub fn parallax_uv(
         node: &ParallaxOffset,
         uv: Vec2,

@@ -138,7 +138,7 @@ pub fn sanitize(texels: &mut [Rgb]) -> SanitizeReport {
 // Direction conventions
 // ---------------------------------------------------------------------------------------------
 
-/// Equirect (u, v) in [0,1]^2 -> unit direction (module docs for the convention).
+/// Equirect (u, v) in \[0,1\]^2 -> unit direction (module docs for the convention).
 pub fn equirect_uv_to_dir(u: f32, v: f32) -> Vec3 {
     let phi = (u - 0.5) * std::f32::consts::TAU;
     let lat = (0.5 - v) * std::f32::consts::PI;
@@ -241,7 +241,7 @@ fn face_point(face: CubeFace, a: f32, b: f32) -> Vec3 {
     }
 }
 
-/// (face, s, t) -> unit direction; exact inverse of [`cube_dir_to_face_uv`] on [0,1]^2.
+/// (face, s, t) -> unit direction; exact inverse of [`cube_dir_to_face_uv`] on \[0,1\]^2.
 pub fn cube_face_uv_to_dir(face: CubeFace, s: f32, t: f32) -> Vec3 {
     face_point(face, 2.0 * s - 1.0, 2.0 * t - 1.0).normalize()
 }

@@ -1,6 +1,6 @@
 //! Precomputation from real data: what the IBL, SH, AO and normal-mapping nodes consume.
 //!
-//! * [`env`]: HDR environment input (`.hdr`, `.exr`, six cube faces), the direction conventions
+//! * [`env`](mod@env): HDR environment input (`.hdr`, `.exr`, six cube faces), the direction conventions
 //!   shared with the `env-lookup` node, equirect <-> cube resampling, exact texel solid angles.
 //! * [`sh`]: spherical-harmonic projection (orders 1..=3), irradiance evaluation, windowing.
 //! * [`irradiance`]: small irradiance cube maps, brute force (the reference) and from SH.

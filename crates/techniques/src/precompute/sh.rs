@@ -242,7 +242,7 @@ impl ShCoefficients {
     }
 
     /// Minimum over the sphere (and over the channels) of the irradiance, with the normal where
-    /// it occurs (see [`IrradianceQuadric::min`] for how it is found).
+    /// it occurs (see `IrradianceQuadric::min` for how it is found).
     pub fn min_irradiance(&self) -> (f64, Vec3) {
         let (v, n) = IrradianceQuadric::new(self).min(&fibonacci_sphere(MIN_SEARCH_DIRS), 1.0, 1.0);
         (v, n.as_vec3())
