@@ -205,9 +205,10 @@ fn decode_wgsl(encoding: Encoding, name: &str, c: &str, strength: &str) -> Strin
         "let {name}_c = {c} * 2.0 - vec3<f32>(1.0);\n\
          let {name}_d = {d};\n\
          // Mid-gray (0.5, or 128/255 in 8 bit) decodes to ~zero: no direction, keep the surface normal.\n\
+         // (normalize() only matters where select keeps it; a sampled texel is never folded as a constant.)\n\
          let {name}_m = {name}_d * vec3<f32>({strength}, {strength}, 1.0);\n\
          let {name}_m2 = dot({name}_m, {name}_m);\n\
-         let {name} = select(vec3<f32>(0.0, 0.0, 1.0), {name}_m * inverseSqrt(max({name}_m2, 1e-30)), dot({name}_d, {name}_d) >= 1e-4 & {name}_m2 > 1e-12);\n"
+         let {name} = select(vec3<f32>(0.0, 0.0, 1.0), normalize({name}_m), dot({name}_d, {name}_d) >= 1e-4 & {name}_m2 > 1e-12);\n"
     )
 }
 
@@ -221,7 +222,7 @@ fn vertex_frame_lets(out: &str, ts: &str, normal: &str, tangent: &str) -> String
          let {out}_b = select(-1.0, 1.0, {out}_t.w >= 0.0) * cross({out}_n, {out}_t.xyz);\n\
          let {out}_p = {out}_t.xyz * {ts}.x + {out}_b * {ts}.y + {out}_n * {ts}.z;\n\
          let {out}_p2 = dot({out}_p, {out}_p);\n\
-         let {out} = select({out}_n, {out}_p * inverseSqrt(max({out}_p2, 1e-30)), {out}_p2 > 1e-12);"
+         let {out} = select({out}_n, normalize({out}_p), {out}_p2 > 1e-12);"
     )
 }
 
