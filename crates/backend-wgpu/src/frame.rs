@@ -62,14 +62,36 @@ impl FrameUniform {
     }
 }
 
-/// Inverse transpose of `model`; a singular model (scale 0) keeps the plain model instead of
-/// producing NaNs.
+/// The matrix that takes normals to world space: the inverse transpose of `model`'s upper
+/// 3x3, scaled so that its largest entry is 1 (only directions matter, and the shader then
+/// normalizes values of order 1 even for tiny or huge models). Always full rank, which the
+/// vertex stage's unguarded `normalize` relies on: a singular or nearly singular model
+/// (flattened to a plane or less) gets the identity instead of a matrix that would send some
+/// normals to zero.
 pub fn normal_matrix(model: Mat4) -> Mat4 {
-    if model.determinant().abs() < 1e-20 {
-        model
-    } else {
-        model.inverse().transpose()
+    // Directions are invariant under a uniform scale of the model: bring its entries to at
+    // most 1 first, so the products below neither overflow nor flush to zero.
+    let m = glam::Mat3::from_mat4(model);
+    let biggest = m
+        .to_cols_array()
+        .iter()
+        .fold(0.0f32, |acc, x| acc.max(x.abs()));
+    if !m.is_finite() || biggest == 0.0 {
+        return Mat4::IDENTITY;
     }
+    let m = m * (1.0 / biggest);
+    let (a, b, c) = (m.x_axis, m.y_axis, m.z_axis);
+    // Columns of det(M) * M^-T; finite for every finite model.
+    let cofactor = glam::Mat3::from_cols(b.cross(c), c.cross(a), a.cross(b));
+    let det = m.determinant();
+    if det.abs() <= 1e-6 * a.length() * b.length() * c.length() {
+        return Mat4::IDENTITY;
+    }
+    let largest = cofactor
+        .to_cols_array()
+        .iter()
+        .fold(0.0f32, |acc, x| acc.max(x.abs()));
+    Mat4::from_mat3(cofactor * (det.signum() / largest))
 }
 
 /// A light in world space.
@@ -269,6 +291,7 @@ impl Default for Scene {
 mod tests {
     use super::*;
     use encase::ShaderSize;
+    use glam::Mat3;
 
     #[test]
     fn frame_block_matches_core_layout() {
@@ -287,6 +310,51 @@ mod tests {
         assert_eq!([f(288), f(292), f(296), f(300)], [1.0, 1.0, 1.0, 1.0]);
         // Unused light slots are zero.
         assert!(bytes[304..].iter().all(|b| *b == 0));
+    }
+
+    /// The vertex stage normalizes `normal_matrix * n` unguarded: the matrix must point like
+    /// the inverse transpose, stay full rank and of order 1 for every model.
+    #[test]
+    fn normal_matrix_points_like_the_inverse_transpose_and_never_collapses() {
+        let dirs = [
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            Vec3::new(0.3, -0.8, 0.5).normalize(),
+        ];
+        let rotation = Mat4::from_rotation_y(0.7) * Mat4::from_rotation_x(-0.4);
+        for model in [
+            rotation,
+            rotation * Mat4::from_scale(Vec3::new(2.0, 0.5, 3.0)),
+            Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * rotation, // mirrored
+            Mat4::from_scale(Vec3::splat(1e-20)) * rotation,
+            Mat4::from_scale(Vec3::splat(1e20)) * rotation,
+        ] {
+            let got = normal_matrix(model);
+            let want = model.inverse().transpose();
+            for d in dirs {
+                let g = got.transform_vector3(d);
+                assert!(
+                    g.is_finite() && g.length() > 1e-3 && g.length() < 2.0,
+                    "{model} {g}"
+                );
+                let w = Mat3::from_mat4(want) * d;
+                if w.is_finite() && w.length() > 0.0 {
+                    assert!(
+                        g.normalize().dot(w.normalize()) > 0.99999,
+                        "{model}: {g} vs {w}"
+                    );
+                }
+            }
+        }
+        // Flattened onto a plane, or not finite: the identity, never a zero normal.
+        for model in [
+            Mat4::from_scale(Vec3::new(1.0, 0.0, 1.0)),
+            Mat4::ZERO,
+            Mat4::from_scale(Vec3::new(f32::NAN, 1.0, 1.0)),
+        ] {
+            assert_eq!(normal_matrix(model), Mat4::IDENTITY);
+        }
     }
 
     /// Fragment shaders normalize the view direction unguarded: the frame must refuse cameras

@@ -116,6 +116,31 @@ impl MeshData {
         );
     }
 
+    /// The normals as uploaded: generated shaders normalize the vertex normal without a zero
+    /// guard, so a zero or non-finite normal is replaced by the area-weighted normal of the
+    /// vertex's triangles (+Y where those have no area). `None` without normals; borrowed when
+    /// nothing needs replacing.
+    pub fn upload_normals(&self) -> Option<std::borrow::Cow<'_, [[f32; 3]]>> {
+        let normals = self.normals.as_deref()?;
+        let usable = |n: &[f32; 3]| {
+            let v = Vec3::from(*n);
+            v.is_finite() && v.length_squared() > 1e-30
+        };
+        if normals.iter().all(usable) {
+            return Some(std::borrow::Cow::Borrowed(normals));
+        }
+        let mut generated = self.clone();
+        generated.generate_normals();
+        let fallback = generated.normals.unwrap_or_default();
+        Some(std::borrow::Cow::Owned(
+            normals
+                .iter()
+                .zip(fallback)
+                .map(|(n, f)| if usable(n) { *n } else { f })
+                .collect(),
+        ))
+    }
+
     /// MikkTSpace tangents from `uv0` (through `shadeloom_techniques::precompute::tangents`).
     /// MikkTSpace yields one tangent per triangle corner; vertices whose corners disagree (UV
     /// seams, mirroring) are split, every attribute copied, so the vertex count may grow. The
@@ -594,6 +619,40 @@ mod tests {
             assert!(n.dot(tv).abs() < 1e-4, "{}: N.T = {}", m.name, n.dot(tv));
             assert!(t[3] == 1.0 || t[3] == -1.0);
         }
+    }
+
+    /// Shaders normalize vertex normals unguarded: zero and non-finite ones are replaced on
+    /// upload, usable ones kept as they are.
+    #[test]
+    fn upload_replaces_zero_and_non_finite_normals() {
+        let plane = MeshData::plane(1.0);
+        assert!(matches!(
+            plane.upload_normals(),
+            Some(std::borrow::Cow::Borrowed(_))
+        ));
+        let mut bad = plane.clone();
+        let normals = bad.normals.as_mut().unwrap();
+        normals[0] = [0.0; 3];
+        normals[1] = [f32::NAN, 0.0, 1.0];
+        normals[2] = [0.0, 0.5, 0.0];
+        let up = bad.upload_normals().unwrap();
+        let face = Vec3::from(plane.normals.as_ref().unwrap()[0]);
+        for i in [0, 1] {
+            assert!(
+                (Vec3::from(up[i]) - face).length() < 1e-5,
+                "{i}: {:?}",
+                up[i]
+            );
+        }
+        assert_eq!(up[2], [0.0, 0.5, 0.0], "usable normals are kept");
+        assert!(
+            MeshData {
+                normals: None,
+                ..plane
+            }
+            .upload_normals()
+            .is_none()
+        );
     }
 
     #[test]

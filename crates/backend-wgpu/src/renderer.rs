@@ -482,10 +482,11 @@ impl Renderer {
                 Attribute::Position,
                 make("position", bytemuck::cast_slice(&mesh.positions), v),
             )];
+            let normals = mesh.upload_normals();
             let optional: [(Attribute, Option<&[u8]>); 6] = [
                 (
                     Attribute::Normal,
-                    mesh.normals.as_deref().map(bytemuck::cast_slice),
+                    normals.as_deref().map(bytemuck::cast_slice),
                 ),
                 (
                     Attribute::Tangent,

@@ -595,6 +595,59 @@ fn harness_inputs_match_what_core_materials_see_per_pixel() {
     assert!(naive.check(2e-5, 2e-6).is_err(), "{naive:?}");
 }
 
+/// Generated materials normalize the vertex normal without a zero guard; the back end keeps
+/// that safe: zero and NaN mesh normals are replaced on upload, and singular, tiny and huge
+/// models get a full-rank normal matrix of order 1.
+#[test]
+fn degenerate_normals_and_models_render_finite() {
+    let Some(renderer) = test_renderer() else {
+        return;
+    };
+    let mut data = MeshData::builtin("sphere").unwrap();
+    let normals = data.normals.as_mut().unwrap();
+    for (i, n) in normals.iter_mut().enumerate() {
+        match i % 3 {
+            0 => *n = [0.0; 3],
+            1 => *n = [f32::NAN, 0.0, 1.0],
+            _ => {}
+        }
+    }
+    let mesh = renderer.upload_mesh(&data).unwrap();
+    let mut g = Graph::new("normal as color");
+    g.output("color", Builtin::Normal);
+    let compiled = compile(
+        &g,
+        &SceneInfo {
+            attributes: data.attributes(),
+        },
+    )
+    .unwrap();
+    assert!(compiled.wgsl.contains("normalize((frame.normal_matrix"));
+    let mat = GpuMaterial::from_compiled(&renderer, &compiled, &mut default_resources()).unwrap();
+    let target = renderer
+        .create_target(48, 48, TargetFormat::Rgba32Float)
+        .unwrap();
+    for model in [
+        glam::Mat4::IDENTITY,
+        // Flattened along the poles' normals (seen from above, below).
+        glam::Mat4::from_scale(Vec3::new(1.0, 0.0, 1.0)),
+        glam::Mat4::from_scale(Vec3::splat(1e-19)),
+        glam::Mat4::from_scale(Vec3::new(1e19, 1e19, 1e18)),
+    ] {
+        let scene = Scene {
+            model,
+            camera: Camera::look_at(Vec3::new(0.0, 3.0, 1.5), Vec3::ZERO),
+            ..Scene::default()
+        };
+        let frame = FrameUniform::new(&scene, 1.0).unwrap();
+        renderer
+            .render(&mat, &mesh, &frame, &target, [0.0; 4])
+            .unwrap();
+        let rb = renderer.read_target(&target).unwrap();
+        assert_eq!(rb.non_finite_count(), 0, "{model}");
+    }
+}
+
 #[test]
 fn built_in_meshes_render_with_sane_normals() {
     let Some(renderer) = test_renderer() else {

@@ -105,11 +105,13 @@ fn builtin_lets(b: Builtin, stage: Stage) -> String {
         }
         (Builtin::CameraPosition, _) => plain("frame.camera_position.xyz".into()),
         // w = 0: directional (xyz points towards the light); w = 1: a point light at xyz.
-        (Builtin::LightDir(i), _) => safe_unit_lets(
-            &name,
-            &format!(
-                "frame.lights[{i}].position.xyz - world_position * frame.lights[{i}].position.w"
-            ),
+        // One load of the light's position for both of its uses.
+        (Builtin::LightDir(i), _) => format!(
+            "    let {name}_light = frame.lights[{i}].position;\n{}",
+            safe_unit_lets(
+                &name,
+                &format!("{name}_light.xyz - world_position * {name}_light.w"),
+            )
         ),
         (Builtin::LightColor(i), _) => plain(format!("frame.lights[{i}].color.rgb")),
         (Builtin::ViewRotation, _) => {
@@ -125,6 +127,17 @@ fn feed_expr(
     out_names: &[Vec<String>],
     want: ValueType,
 ) -> String {
+    let (expr, conversion) = feed_source(linked, feed, stage, out_names);
+    convert_expr(&expr, conversion, want)
+}
+
+/// The expression a feed reads, before its conversion, and that conversion.
+fn feed_source(
+    linked: &Linked,
+    feed: &Feed,
+    stage: Stage,
+    out_names: &[Vec<String>],
+) -> (String, crate::types::Conversion) {
     match feed {
         Feed::Node {
             node,
@@ -137,10 +150,10 @@ fn feed_expr(
             } else {
                 out_names[*node][*port].clone()
             };
-            convert_expr(&name, *conversion, want)
+            (name, *conversion)
         }
-        Feed::Value(v, c) => convert_expr(&v.wgsl(), *c, want),
-        Feed::Builtin(b, c) => convert_expr(&builtin_ident(*b), *c, want),
+        Feed::Value(v, c) => (v.wgsl(), *c),
+        Feed::Builtin(b, c) => (builtin_ident(*b), *c),
     }
 }
 
@@ -487,11 +500,11 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
         && builtins.iter().flatten().any(|b| *b == Builtin::Normal)
     {
         // Unit per vertex, so that every vertex weighs the same in the interpolation (as normal
-        // map bakers assume); the fragment stage normalizes again.
-        w.push_str(&safe_unit_lets(
-            "world_normal",
-            "(frame.normal_matrix * vec4<f32>(vertex_normal, 0.0)).xyz",
-        ));
+        // map bakers assume); the fragment stage normalizes again. No zero guard: back ends
+        // upload non-zero normals and a full-rank normal matrix (see Builtin::Normal).
+        w.push_str(
+            "    let world_normal = normalize((frame.normal_matrix * vec4<f32>(vertex_normal, 0.0)).xyz);\n",
+        );
     }
     if attributes.contains(&Attribute::Tangent) {
         w.push_str(&safe_unit_lets(
@@ -615,6 +628,7 @@ fn emit_nodes(
             .map(|(r, (t, s))| (r.name, t.clone(), s.clone()))
             .collect();
         let mut inputs = Vec::with_capacity(sig.inputs.len());
+        let mut scalar_inputs = Vec::new();
         for (spec, feed) in sig.inputs.iter().zip(&n.feeds) {
             if spec.ty.is_resource() {
                 if let Feed::Node { node, port, .. } = feed {
@@ -633,6 +647,11 @@ fn emit_nodes(
                 spec.name,
                 feed_expr(linked, feed, stage, out_names, spec.ty),
             ));
+            if let (scalar, crate::types::Conversion::Splat) =
+                feed_source(linked, feed, stage, out_names)
+            {
+                scalar_inputs.push((spec.name, scalar));
+            }
         }
         let mut builtins = BTreeMap::new();
         for b in &sig.builtins {
@@ -647,6 +666,10 @@ fn emit_nodes(
                     Builtin::Normal | Builtin::ViewDir | Builtin::LightDir(_),
                     crate::types::Conversion::Identity,
                 ) => true,
+                // The fragment stage's tangent has unit xyz and w exactly +-1.
+                Feed::Builtin(Builtin::Tangent, crate::types::Conversion::Identity) => {
+                    stage == Stage::Fragment
+                }
                 Feed::Node {
                     node,
                     port,
@@ -674,6 +697,7 @@ fn emit_nodes(
             resources,
             builtins,
             unit_inputs,
+            scalar_inputs,
             misuse: Default::default(),
         };
         let code = n.node.emit(&ctx);

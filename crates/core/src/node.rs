@@ -28,7 +28,11 @@ pub enum Stage {
 pub enum Builtin {
     /// World-space position, `vec3`.
     Position,
-    /// World-space geometric normal, unit length, `vec3`.
+    /// World-space geometric normal, unit length (zero only where interpolation across a
+    /// triangle cancels opposing vertex normals), `vec3`. The vertex stage normalizes
+    /// `normal_matrix * normal` without a zero guard: whoever fills the frame block must pass
+    /// non-zero vertex normals and a full-rank normal matrix (the wgpu back end replaces zero
+    /// normals on upload and falls back to the identity for singular models).
     Normal,
     /// World-space tangent in xyz, handedness (+1 or -1, as glTF `TANGENT.w`) in w, `vec4`.
     Tangent,
@@ -647,6 +651,8 @@ pub struct EmitContext {
     pub(crate) builtins: BTreeMap<Builtin, String>,
     /// Inputs fed directly by a builtin that core already wrote unit length (or zero).
     pub(crate) unit_inputs: Vec<&'static str>,
+    /// Inputs fed by an `f32` that core splats into the declared vector, with that `f32`.
+    pub(crate) scalar_inputs: Vec<(&'static str, String)>,
     pub(crate) misuse: RefCell<Vec<String>>,
 }
 
@@ -710,9 +716,19 @@ impl EmitContext {
     /// Whether input `name` is fed directly by [`Builtin::Normal`], [`Builtin::ViewDir`] or
     /// [`Builtin::LightDir`], which core emits unit length (zero for degenerate geometry, never
     /// NaN), or by a node output declared [`OutputSpec::unit_vec3`]: a node may then skip its
-    /// own normalization.
+    /// own normalization. For [`Builtin::Tangent`] in the fragment stage it means unit (or zero)
+    /// xyz and a handedness `w` of exactly +1 or -1.
     pub fn input_is_unit(&self, name: &str) -> bool {
         self.unit_inputs.contains(&name)
+    }
+    /// The `f32` expression behind input `name` when core splats it into the declared vector
+    /// type (`vec3<f32>(x)`), so arithmetic that WGSL allows between a vector and a scalar can
+    /// skip the splat; `None` when the input is not a splat.
+    pub fn input_scalar(&self, name: &str) -> Option<&str> {
+        self.scalar_inputs
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, e)| e.as_str())
     }
     /// A fresh local identifier private to this node instance.
     pub fn local(&self, suffix: &str) -> String {

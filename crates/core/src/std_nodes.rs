@@ -328,14 +328,26 @@ impl Node for Math {
         }
     }
     fn emit(&self, ctx: &EmitContext) -> String {
-        let (_, arity, template, _) = self.entry();
+        let (op, arity, template, _) = self.entry();
         let wrap = |s: &str| format!("({s})");
-        let mut expr = template.replace("{a}", &wrap(ctx.input("a")));
+        // WGSL mixes a vector and a scalar in + - * / (and takes a scalar t in mix): one
+        // splatted operand may stay scalar, which saves a construct per use.
+        let mixed = matches!(op, "add" | "subtract" | "multiply" | "divide");
+        let mut a = ctx.input("a");
+        let mut b = if arity >= 2 { ctx.input("b") } else { "" };
+        if mixed {
+            match (ctx.input_scalar("a"), ctx.input_scalar("b")) {
+                (Some(s), None) => a = s,
+                (None, Some(s)) => b = s,
+                _ => {}
+            }
+        }
+        let mut expr = template.replace("{a}", &wrap(a));
         if arity >= 2 {
-            expr = expr.replace("{b}", &wrap(ctx.input("b")));
+            expr = expr.replace("{b}", &wrap(b));
         }
         if arity == 3 {
-            expr = expr.replace("{t}", ctx.input("t"));
+            expr = expr.replace("{t}", ctx.input_scalar("t").unwrap_or(ctx.input("t")));
         }
         let (zero, one) = if self.ty == ValueType::F32 {
             ("0.0".to_string(), "1.0".to_string())

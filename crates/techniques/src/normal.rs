@@ -206,7 +206,8 @@ fn decode_wgsl(encoding: Encoding, name: &str, c: &str, strength: &str) -> Strin
          let {name}_d = {d};\n\
          // Mid-gray (0.5, or 128/255 in 8 bit) decodes to ~zero: no direction, keep the surface normal.\n\
          // (normalize() only matters where select keeps it; a sampled texel is never folded as a constant.)\n\
-         let {name}_m = {name}_d * vec3<f32>({strength}, {strength}, 1.0);\n\
+         let {name}_s = {strength};\n\
+         let {name}_m = {name}_d * vec3<f32>({name}_s, {name}_s, 1.0);\n\
          let {name}_m2 = dot({name}_m, {name}_m);\n\
          let {name} = select(vec3<f32>(0.0, 0.0, 1.0), normalize({name}_m), dot({name}_d, {name}_d) >= 1e-4 & {name}_m2 > 1e-12);\n"
     )
@@ -214,12 +215,24 @@ fn decode_wgsl(encoding: Encoding, name: &str, c: &str, strength: &str) -> Strin
 
 /// Statements binding `out` to tangent-space `ts` brought to world space with the vertex frame
 /// T, B = sign(w) N x T, N (inline: one use per node, and a call costs SPIR-V a function).
-fn vertex_frame_lets(out: &str, ts: &str, normal: &str, tangent: &str) -> String {
+/// `unit_tangent`: the tangent's w is already exactly +-1 (core's fragment-stage builtin).
+fn vertex_frame_lets(
+    out: &str,
+    ts: &str,
+    normal: &str,
+    tangent: &str,
+    unit_tangent: bool,
+) -> String {
+    // Only the sign of w matters; interpolation between mirrored vertices shrinks it.
+    let sign = if unit_tangent {
+        format!("{out}_t.w")
+    } else {
+        format!("select(-1.0, 1.0, {out}_t.w >= 0.0)")
+    };
     format!(
         "let {out}_n = {normal};\n\
          let {out}_t = {tangent};\n\
-         // Only the sign of w matters; interpolation between mirrored vertices shrinks it.\n\
-         let {out}_b = select(-1.0, 1.0, {out}_t.w >= 0.0) * cross({out}_n, {out}_t.xyz);\n\
+         let {out}_b = {sign} * cross({out}_n, {out}_t.xyz);\n\
          let {out}_p = {out}_t.xyz * {ts}.x + {out}_b * {ts}.y + {out}_n * {ts}.z;\n\
          let {out}_p2 = dot({out}_p, {out}_p);\n\
          let {out} = select({out}_n, normalize({out}_p), {out}_p2 > 1e-12);"
@@ -321,6 +334,7 @@ impl Node for PerturbNormal {
                 ts,
                 ctx.input("normal"),
                 ctx.input("tangent"),
+                ctx.input_is_unit("tangent"),
             )),
             (Space::World, Frame::Cotangent) => {
                 let p = ctx.local("p");

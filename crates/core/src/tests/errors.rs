@@ -119,7 +119,23 @@ fn scalar_splats_into_vectors() {
         .connect(l, m, "a")
         .connect(Builtin::Normal, m, "b");
     g.output("color", m);
-    assert!(compile_ok(&g).wgsl.contains("vec3<f32>(n0_out)"));
+    // Arithmetic mixes the scalar in as is (WGSL allows vector * scalar) ...
+    let wgsl = compile_ok(&g).wgsl;
+    assert!(wgsl.contains("(n0_out) * (b_normal)"), "{wgsl}");
+    assert!(!wgsl.contains("vec3<f32>(n0_out)"), "{wgsl}");
+    // ... other operators get the splat.
+    let mut g = Graph::new("splat");
+    let l = g.add_arc("len", std_node("math", &[("op", "length")]));
+    let m = g.add_arc("m", std_node("math", &[("op", "min")]));
+    g.connect(Builtin::Normal, l, "a")
+        .connect(l, m, "a")
+        .connect(Builtin::Normal, m, "b");
+    g.output("color", m);
+    assert!(
+        compile_ok(&g)
+            .wgsl
+            .contains("min((vec3<f32>(n0_out)), (b_normal))")
+    );
 }
 
 #[test]
