@@ -112,30 +112,23 @@ fn narrowing_needs_a_swizzle() {
 
 #[test]
 fn scalar_splats_into_vectors() {
-    let mut g = Graph::new("splat");
-    let l = g.add_arc("len", std_node("math", &[("op", "length")]));
-    let m = g.add_arc("m", std_node("math", &[("op", "multiply")]));
-    g.connect(Builtin::Normal, l, "a")
-        .connect(l, m, "a")
-        .connect(Builtin::Normal, m, "b");
-    g.output("color", m);
+    // length(N) <op> N: an f32 meets a vec3.
+    let wgsl = |op: &str| {
+        let mut g = Graph::new("splat");
+        let l = g.add_arc("len", std_node("math", &[("op", "length")]));
+        let m = g.add_arc("m", std_node("math", &[("op", op)]));
+        g.connect(Builtin::Normal, l, "a")
+            .connect(l, m, "a")
+            .connect(Builtin::Normal, m, "b");
+        g.output("color", m);
+        compile_ok(&g).wgsl
+    };
     // Arithmetic mixes the scalar in as is (WGSL allows vector * scalar) ...
-    let wgsl = compile_ok(&g).wgsl;
-    assert!(wgsl.contains("(n0_out) * (b_normal)"), "{wgsl}");
-    assert!(!wgsl.contains("vec3<f32>(n0_out)"), "{wgsl}");
+    let multiply = wgsl("multiply");
+    assert!(multiply.contains("(n0_out) * (b_normal)"), "{multiply}");
+    assert!(!multiply.contains("vec3<f32>(n0_out)"), "{multiply}");
     // ... other operators get the splat.
-    let mut g = Graph::new("splat");
-    let l = g.add_arc("len", std_node("math", &[("op", "length")]));
-    let m = g.add_arc("m", std_node("math", &[("op", "min")]));
-    g.connect(Builtin::Normal, l, "a")
-        .connect(l, m, "a")
-        .connect(Builtin::Normal, m, "b");
-    g.output("color", m);
-    assert!(
-        compile_ok(&g)
-            .wgsl
-            .contains("min((vec3<f32>(n0_out)), (b_normal))")
-    );
+    assert!(wgsl("min").contains("min((vec3<f32>(n0_out)), (b_normal))"));
 }
 
 #[test]
