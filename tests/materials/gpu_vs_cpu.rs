@@ -898,7 +898,7 @@ fn env_lookup_matches_reference_for_cube_equirect_and_sphere() {
     let rot = Mat3::from_axis_angle(Vec3::new(1.0, 0.4, -0.3).normalize(), 2.2);
     let normals = Harness::new(&r, wide_normals(48, rot, 0.15)).unwrap();
     let scale = Vec3::new(1.0, 0.8, 1.2);
-    let cube_cases = [
+    let lookups = [
         ("cube reflect", EnvLookup::mirror_cube(), &reflect),
         (
             "cube reflect levo",
@@ -906,32 +906,6 @@ fn env_lookup_matches_reference_for_cube_equirect_and_sphere() {
             &reflect,
         ),
         ("cube normal", EnvLookup::irradiance_cube(), &normals),
-    ];
-    for (name, node, h) in cube_cases {
-        let m = gpu_material(
-            &r,
-            &env_graph(node, "@gvc_cube", TextureDimension::Cube, scale),
-            &mut res,
-        );
-        case(&format!("env-lookup {name}"), h, &m, HDR, |p| {
-            let d = node.lookup_direction(p.normal, p.view_dir, p.view_rotation);
-            // Seamless cross-face filtering differs from the CPU's extended-plane taps.
-            if cube_edge_texels(d, CUBE) < 1.5 {
-                return None;
-            }
-            let c = node
-                .reference(
-                    EnvSource::Cube(&cube),
-                    p.normal,
-                    p.view_dir,
-                    p.view_rotation,
-                    scale,
-                )
-                .unwrap();
-            Some(c.extend(1.0))
-        });
-    }
-    for (name, node, h) in [
         (
             "equirect reflect",
             EnvLookup::new(Mapping::Equirect, Direction::Reflect),
@@ -942,32 +916,6 @@ fn env_lookup_matches_reference_for_cube_equirect_and_sphere() {
             EnvLookup::new(Mapping::Equirect, Direction::Normal),
             &normals,
         ),
-    ] {
-        let m = gpu_material(
-            &r,
-            &env_graph(node, "@gvc_equirect", TextureDimension::D2, scale),
-            &mut res,
-        );
-        case(&format!("env-lookup {name}"), h, &m, HDR, |p| {
-            let d = node.lookup_direction(p.normal, p.view_dir, p.view_rotation);
-            // The GPU clamps v to the first / last row centres; the CPU continues over the pole.
-            let v = envl::equirect_uv(d).y * eq.height() as f32;
-            if v < 1.0 || v > eq.height() as f32 - 1.0 {
-                return None;
-            }
-            let c = node
-                .reference(
-                    EnvSource::Equirect(&eq),
-                    p.normal,
-                    p.view_dir,
-                    p.view_rotation,
-                    scale,
-                )
-                .unwrap();
-            Some(c.extend(1.0))
-        });
-    }
-    for (name, node, h) in [
         (
             "sphere reflect",
             EnvLookup::new(Mapping::Sphere, Direction::Reflect),
@@ -978,20 +926,38 @@ fn env_lookup_matches_reference_for_cube_equirect_and_sphere() {
             EnvLookup::new(Mapping::Sphere, Direction::Normal),
             &normals,
         ),
-    ] {
-        let m = gpu_material(
-            &r,
-            &env_graph(node, "@gvc_sphere", TextureDimension::D2, scale),
-            &mut res,
-        );
+    ];
+    for (name, node, h) in lookups {
+        let (resource, dimension) = match node.mapping {
+            Mapping::Cube => ("@gvc_cube", TextureDimension::Cube),
+            Mapping::Equirect => ("@gvc_equirect", TextureDimension::D2),
+            Mapping::Sphere => ("@gvc_sphere", TextureDimension::D2),
+        };
+        let m = gpu_material(&r, &env_graph(node, resource, dimension, scale), &mut res);
         case(&format!("env-lookup {name}"), h, &m, HDR, |p| {
             let d = node.lookup_direction(p.normal, p.view_dir, p.view_rotation);
-            // Near R = (0, 0, -1) the map is singular (the whole rim is one direction).
-            if d.z < -0.9 {
-                return None;
-            }
-            let uv = node.texture_uv(d).unwrap();
-            Some((sphere.sample(uv).xyz() * scale).extend(1.0))
+            let reference = |source| {
+                node.reference(source, p.normal, p.view_dir, p.view_rotation, scale)
+                    .unwrap()
+            };
+            let c = match node.mapping {
+                // Seamless cross-face filtering differs from the CPU's extended-plane taps.
+                Mapping::Cube if cube_edge_texels(d, CUBE) < 1.5 => return None,
+                Mapping::Cube => reference(EnvSource::Cube(&cube)),
+                Mapping::Equirect => {
+                    // The GPU clamps v to the first / last row centres; the CPU continues
+                    // over the pole.
+                    let v = envl::equirect_uv(d).y * eq.height() as f32;
+                    if v < 1.0 || v > eq.height() as f32 - 1.0 {
+                        return None;
+                    }
+                    reference(EnvSource::Equirect(&eq))
+                }
+                // Near R = (0, 0, -1) the map is singular (the whole rim is one direction).
+                Mapping::Sphere if d.z < -0.9 => return None,
+                Mapping::Sphere => sphere.sample(node.texture_uv(d).unwrap()).xyz() * scale,
+            };
+            Some(c.extend(1.0))
         });
     }
 }

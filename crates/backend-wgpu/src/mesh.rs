@@ -101,6 +101,12 @@ impl MeshData {
 
     /// Area-weighted smooth vertex normals (replacing any present).
     pub fn generate_normals(&mut self) {
+        self.normals = Some(self.area_weighted_normals());
+    }
+
+    /// The normalized sum of the adjacent triangles' area-weighted normals per vertex (+Y where
+    /// they have no area).
+    fn area_weighted_normals(&self) -> Vec<[f32; 3]> {
         let mut acc = vec![Vec3::ZERO; self.positions.len()];
         for tri in self.indices.chunks_exact(3) {
             let [a, b, c] = [0, 1, 2].map(|k| Vec3::from(self.positions[tri[k] as usize]));
@@ -109,11 +115,9 @@ impl MeshData {
                 acc[i as usize] += n;
             }
         }
-        self.normals = Some(
-            acc.into_iter()
-                .map(|n| n.try_normalize().unwrap_or(Vec3::Y).to_array())
-                .collect(),
-        );
+        acc.into_iter()
+            .map(|n| n.try_normalize().unwrap_or(Vec3::Y).to_array())
+            .collect()
     }
 
     /// The normals as uploaded: generated shaders normalize the vertex normal without a zero
@@ -129,9 +133,7 @@ impl MeshData {
         if normals.iter().all(usable) {
             return Some(std::borrow::Cow::Borrowed(normals));
         }
-        let mut generated = self.clone();
-        generated.generate_normals();
-        let fallback = generated.normals.unwrap_or_default();
+        let fallback = self.area_weighted_normals();
         Some(std::borrow::Cow::Owned(
             normals
                 .iter()

@@ -536,7 +536,7 @@ pub mod reference {
         select(normal, p * (1.0 / p2.max(1e-30).sqrt()), p2 > 1e-12)
     }
 
-    /// `sl_to_tangent_space_apply`: world vector -> tangent space (rows T, B, N), unnormalized.
+    /// The to-tangent-space WGSL: world vector -> tangent space (rows T, B, N), unnormalized.
     pub fn to_tangent_space(v: Vec3, normal: Vec3, tangent: Vec4) -> Vec3 {
         let w = if tangent.w >= 0.0 { 1.0 } else { -1.0 };
         let b = w * normal.cross(tangent.xyz());

@@ -9,7 +9,7 @@
 //! per vertex, it gave 2.3 M rays/s (9.6 nodes and 4.8 triangles per ray). The same rays
 //! through [`OcclusionBvh::unoccluded`] give 3.5 M rays/s, and through
 //! [`OcclusionBvh::rays_from`], which exploits that AO rays share their origin, 5.8 M rays/s
-//! (`cargo bench -p shadeloom-techniques --bench precompute`: 11.5 M rays/s on two cores).
+//! (`cargo bench -p shadeloom-techniques --bench precompute`: 11.5–13.1 M rays/s on two cores).
 //! All three answer identically on those rays; the tests compare this module with brute force.
 
 use glam::{Vec3, Vec3A, Vec4};
