@@ -176,3 +176,37 @@ fn example_materials_pass_external_validators() {
     println!("external validators ran on {ran} files");
     assert!(ran > 0);
 }
+
+/// The SPIR-V instruction count of every example material may not rise above the figure in
+/// `tests/out/spirv_instructions.txt`. Those figures were measured on the string-template
+/// emitter before the emit builder replaced it (the builder had to match or beat them); lower
+/// them when a change makes a material cheaper.
+#[test]
+fn example_materials_stay_within_their_spirv_budget() {
+    let budget_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/out/spirv_instructions.txt");
+    let text = std::fs::read_to_string(&budget_file).unwrap();
+    let budget: std::collections::BTreeMap<&str, usize> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let (name, n) = l.split_once(char::is_whitespace).unwrap();
+            (name, n.trim().parse().unwrap())
+        })
+        .collect();
+    let mut report = String::new();
+    let mut over = Vec::new();
+    for path in example_materials() {
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let size = back::spirv_size(&compile_file(&path)).unwrap();
+        let limit = *budget
+            .get(name.as_str())
+            .unwrap_or_else(|| panic!("{name} has no budget in {}", budget_file.display()));
+        report += &format!("{name} {} (budget {limit})\n", size.instructions);
+        if size.instructions > limit {
+            over.push(name);
+        }
+    }
+    println!("{report}");
+    assert!(over.is_empty(), "over their SPIR-V budget: {over:?}\n{report}");
+    assert_eq!(budget.len(), example_materials().len(), "stale budget entries");
+}

@@ -263,3 +263,39 @@ pub fn texture_pairs(reflection: &Reflection) -> Vec<(String, String)> {
         })
         .collect()
 }
+
+/// Size of a module as SPIR-V: what the example materials' cost is tracked by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct SpirvSize {
+    pub words: usize,
+    pub instructions: usize,
+}
+
+/// The material's SPIR-V size without debug info (the writer flags of [`Target::SpirV`]).
+pub fn spirv_size(material: &CompiledMaterial) -> Result<SpirvSize, CompileError> {
+    spirv_size_of(&material.module, &material.info)
+}
+
+/// [`spirv_size`] of any validated module (hand-written WGSL in benchmarks).
+pub fn spirv_size_of(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+) -> Result<SpirvSize, CompileError> {
+    let options = naga::back::spv::Options {
+        flags: naga::back::spv::WriterFlags::empty(),
+        ..Default::default()
+    };
+    let words = naga::back::spv::write_vec(module, info, &options, None)
+        .map_err(|e| backend_error(Target::SpirV, e))?;
+    // After the 5-word header each instruction's first word holds its word count in the high
+    // half.
+    let (mut at, mut instructions) = (5, 0);
+    while at < words.len() {
+        instructions += 1;
+        at += ((words[at] >> 16) as usize).max(1);
+    }
+    Ok(SpirvSize {
+        words: words.len(),
+        instructions,
+    })
+}
