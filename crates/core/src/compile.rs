@@ -41,7 +41,7 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
             .types
             .iter()
             .find_map(|(_, ty)| match (&ty.name, &ty.inner) {
-                (Some(name), naga::TypeInner::Struct { members, span }) if name == "Material" => {
+                (Some(name), naga::TypeInner::Struct { members, span }) if name == crate::reflect::MATERIAL_STRUCT => {
                     Some((members.clone(), *span))
                 }
                 _ => None,
@@ -49,7 +49,7 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
         let (members, span) = layout.ok_or_else(|| NagaError {
             stage: "reflection",
             node: None,
-            message: "the Material struct is missing from the parsed module".into(),
+            message: format!("the {} struct is missing from the parsed module", crate::reflect::MATERIAL_STRUCT),
         })?;
         let mut layouter = naga::proc::Layouter::default();
         layouter.update(module.to_ctx()).map_err(|e| NagaError {
@@ -63,7 +63,7 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
         }
         reflection.uniform_size = u64::from(span);
         for b in &mut reflection.bindings {
-            if b.name == "material" {
+            if b.name == crate::reflect::MATERIAL_VAR {
                 b.kind = BindingKind::UniformBuffer {
                     size: u64::from(span),
                 };

@@ -12,6 +12,16 @@ pub struct NodeAt {
     pub location: Option<Location>,
 }
 
+impl NodeAt {
+    /// A place without a RON position (core's own outputs, graphs built in Rust).
+    pub fn unlocated(id: &str) -> NodeAt {
+        NodeAt {
+            id: id.to_string(),
+            location: None,
+        }
+    }
+}
+
 impl fmt::Display for NodeAt {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.location {

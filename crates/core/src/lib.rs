@@ -41,10 +41,11 @@ pub use compile::{CompiledMaterial, compile};
 pub use error::{CompileError, GraphError, NagaError, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use node::{
-    AddressMode, Attribute, Builtin, ColorSpace, EmitContext, Helper, InputDefault, InputSpec,
-    Node, OptionValue, Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo,
-    Signature, Stage, TextureDesc, TextureDimension,
+    AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, Node, OptionValue,
+    Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,
+    TextureDesc, TextureDimension,
 };
+pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use reflect::Reflection;
 pub use registry::Registry;
 pub use types::{ParamType, ParamValue, Value, ValueType};

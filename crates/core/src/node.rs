@@ -6,10 +6,9 @@
 //! material's uniform block. Core knows no particular node: techniques, and third-party crates,
 //! implement this trait the same way.
 
+pub use crate::emit::NodeBuilder;
 use crate::types::{ParamType, ParamValue, Value, ValueType};
 use serde::{Deserialize, Serialize};
-use std::borrow::Cow;
-use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -231,7 +230,8 @@ pub struct OutputSpec {
     pub name: &'static str,
     pub ty: ValueType,
     /// The node guarantees a unit-length (or zero, never NaN) vector here, so consumers may
-    /// skip their own normalization ([`EmitContext::input_is_unit`]).
+    /// skip their own normalization ([`crate::emit::Expr::is_unit`]); the builder checks that
+    /// the value written is known to be unit.
     pub unit: bool,
 }
 
@@ -368,45 +368,6 @@ pub struct TextureDesc {
     /// (`@environment`, `@irradiance`, `@specular`, or a generated pattern such as `@checker`).
     pub source: String,
     pub address: AddressMode,
-}
-
-/// A WGSL function a node needs once per module, however many instances use it.
-/// Helpers with the same name must have the same source; prefix names with the node kind.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Helper {
-    pub name: &'static str,
-    pub source: Cow<'static, str>,
-}
-
-impl Helper {
-    pub const fn new(name: &'static str, source: &'static str) -> Self {
-        Helper {
-            name,
-            source: Cow::Borrowed(source),
-        }
-    }
-}
-
-/// `sl_safe_normalize(v: vec3<f32>) -> vec3<f32>`: normalization that maps a zero vector
-/// (degenerate normals, zero-UV-area tangents, a constant zero input) to zero instead of NaN
-/// (or, for constants, a naga error); nodes then apply their own fallbacks. Core writes the
-/// same formula inline for the builtins; nodes may list this helper.
-pub const SAFE_NORMALIZE: Helper = Helper::new(
-    "sl_safe_normalize",
-    "fn sl_safe_normalize(v: vec3<f32>) -> vec3<f32> {
-    // Zero times a large finite factor stays zero.
-    return v * inverseSqrt(max(dot(v, v), 1e-30));
-}
-",
-);
-
-/// The guard of [`SAFE_NORMALIZE`] written inline as two statements, `let <name>_raw = <raw>;`
-/// and `let <name> = <name>_raw * inverseSqrt(max(dot(..), 1e-30));`: no call in the output.
-/// Core binds its direction builtins this way; nodes use it for their own vectors.
-pub fn safe_unit_lets(name: &str, raw: &str) -> String {
-    format!(
-        "let {name}_raw = {raw};\nlet {name} = {name}_raw * inverseSqrt(max(dot({name}_raw, {name}_raw), 1e-30));\n"
-    )
 }
 
 /// Everything a node declares about itself.
@@ -620,123 +581,16 @@ pub trait Node: fmt::Debug + Send + Sync {
         Stage::Fragment
     }
 
-    /// WGSL functions the node's code calls. Prefer inline statements for code a material
-    /// runs once: a call costs every back end a function, its parameters and the call.
-    fn helpers(&self) -> Vec<Helper> {
-        Vec::new()
-    }
-
-    /// Statements computing every output: `let {ctx.output("x")} = ...;`. Use only names the
-    /// context hands out; they come from a safe alphabet. Join cheap conditions with `&` / `|`
-    /// rather than `&&` / `||`: naga lowers the short-circuit forms into branches. Work on
+    /// Writes the node's code: reads inputs, parameters, textures and builtins from the
+    /// builder as typed expressions and writes every value output once
+    /// ([`NodeBuilder::output`]). Core names, lays out, folds and prunes it; misuse (an unknown
+    /// port, a type error, an output not written) is reported with the node's id. Work on
     /// parameters alone belongs in their [`ParamDomain`] (done once on upload), not here.
-    fn emit(&self, ctx: &EmitContext) -> String;
+    fn emit(&self, b: &mut NodeBuilder<'_>);
 
     /// A variant of this node suited to `scene` (e.g. without a tangent attribute), or `None`
     /// to keep it. Called before linking.
     fn specialize(&self, _scene: &SceneInfo) -> Option<Box<dyn Node>> {
         None
-    }
-}
-
-/// The names a node's code may use, handed to [`Node::emit`].
-#[derive(Debug)]
-pub struct EmitContext {
-    pub(crate) stage: Stage,
-    pub(crate) prefix: String,
-    pub(crate) inputs: Vec<(&'static str, String)>,
-    pub(crate) outputs: Vec<(&'static str, String)>,
-    pub(crate) params: Vec<(&'static str, String)>,
-    pub(crate) resources: Vec<(&'static str, String, String)>,
-    pub(crate) builtins: BTreeMap<Builtin, String>,
-    /// Inputs fed directly by a builtin that core already wrote unit length (or zero).
-    pub(crate) unit_inputs: Vec<&'static str>,
-    /// Inputs fed by an `f32` that core splats into the declared vector, with that `f32`.
-    pub(crate) scalar_inputs: Vec<(&'static str, String)>,
-    pub(crate) misuse: RefCell<Vec<String>>,
-}
-
-impl EmitContext {
-    fn lookup<'a>(&'a self, list: &'a [(&'static str, String)], what: &str, name: &str) -> &'a str {
-        match list.iter().find(|(n, _)| *n == name) {
-            Some((_, expr)) => expr,
-            None => {
-                self.misuse
-                    .borrow_mut()
-                    .push(format!("asked for unknown {what} `{name}`"));
-                "sl_invalid_name"
-            }
-        }
-    }
-
-    /// The WGSL expression of an input (already converted to the declared type).
-    pub fn input(&self, name: &str) -> &str {
-        self.lookup(&self.inputs, "input", name)
-    }
-    /// The identifier an output must be bound to.
-    pub fn output(&self, name: &str) -> &str {
-        self.lookup(&self.outputs, "output", name)
-    }
-    /// The expression reading a parameter from the uniform block.
-    pub fn param(&self, name: &str) -> &str {
-        self.lookup(&self.params, "parameter", name)
-    }
-    /// The texture identifier of a texture-typed input or an owned resource.
-    pub fn texture(&self, name: &str) -> &str {
-        self.resource(name).0
-    }
-    /// The sampler bound next to a texture-typed input or an owned resource.
-    pub fn sampler(&self, name: &str) -> &str {
-        self.resource(name).1
-    }
-    fn resource(&self, name: &str) -> (&str, &str) {
-        match self.resources.iter().find(|(n, _, _)| *n == name) {
-            Some((_, t, s)) => (t, s),
-            None => {
-                self.misuse
-                    .borrow_mut()
-                    .push(format!("asked for unknown texture `{name}`"));
-                ("sl_invalid_name", "sl_invalid_name")
-            }
-        }
-    }
-    /// The expression of a builtin; it must be listed in the signature's `builtins`.
-    pub fn builtin(&self, builtin: Builtin) -> &str {
-        match self.builtins.get(&builtin) {
-            Some(expr) => expr,
-            None => {
-                self.misuse.borrow_mut().push(format!(
-                    "used builtin `{}` without declaring it in its signature",
-                    builtin.name()
-                ));
-                "sl_invalid_name"
-            }
-        }
-    }
-    /// Whether input `name` is fed directly by [`Builtin::Normal`], [`Builtin::ViewDir`] or
-    /// [`Builtin::LightDir`], which core emits unit length (zero for degenerate geometry, never
-    /// NaN), or by a node output declared [`OutputSpec::unit_vec3`]: a node may then skip its
-    /// own normalization. For [`Builtin::Tangent`] in the fragment stage it means unit (or zero)
-    /// xyz and a handedness `w` of exactly +1 or -1.
-    pub fn input_is_unit(&self, name: &str) -> bool {
-        self.unit_inputs.contains(&name)
-    }
-    /// The `f32` expression behind input `name` when core splats it into the declared vector
-    /// type (`vec3<f32>(x)`), so arithmetic that WGSL allows between a vector and a scalar can
-    /// skip the splat; `None` when the input is not a splat.
-    pub fn input_scalar(&self, name: &str) -> Option<&str> {
-        self.scalar_inputs
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, e)| e.as_str())
-    }
-    /// A fresh local identifier private to this node instance.
-    pub fn local(&self, suffix: &str) -> String {
-        debug_assert!(crate::ident::is_safe_suffix(suffix));
-        format!("{}_{}", self.prefix, crate::ident::sanitize(suffix))
-    }
-    /// The stage the code runs in.
-    pub fn stage(&self) -> Stage {
-        self.stage
     }
 }

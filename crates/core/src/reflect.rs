@@ -17,6 +17,12 @@ use serde::Serialize;
 pub const VERTEX_ENTRY: &str = "vs_main";
 pub const FRAGMENT_ENTRY: &str = "fs_main";
 pub const FRAME_GROUP: u32 = 0;
+/// The frame block's WGSL struct and variable (declared in [`FRAME_WGSL`]).
+pub const FRAME_STRUCT: &str = "Frame";
+pub const FRAME_VAR: &str = "frame";
+/// The material uniform block's WGSL struct and variable: the one place these names live.
+pub const MATERIAL_STRUCT: &str = "Material";
+pub const MATERIAL_VAR: &str = "material";
 pub const MATERIAL_GROUP: u32 = 1;
 
 /// The frame uniform block every material declares at group 0, binding 0. Lights with

@@ -5,9 +5,10 @@
 
 use crate::ident::is_safe_suffix;
 use crate::node::{
-    AddressMode, Builtin, ColorSpace, EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec,
+    AddressMode, Builtin, ColorSpace, InputSpec, Node, Options, OutputSpec, ParamSpec,
     ResourceSpec, Signature, TextureDesc, TextureDimension,
 };
+use crate::emit::{Expr, NodeBuilder, Ty};
 use crate::registry::Registry;
 use crate::types::{ParamType, ParamValue, ValueType};
 use std::sync::Arc;
@@ -82,8 +83,9 @@ impl Node for Geometry {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        format!("let {} = {};", ctx.output("out"), ctx.input("in"))
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let v = b.input("in");
+        b.output("out", v);
     }
 }
 
@@ -131,8 +133,9 @@ impl Node for Uniform {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        format!("let {} = {};", ctx.output("value"), ctx.param("value"))
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let v = b.param("value");
+        b.output("value", v);
     }
 }
 
@@ -223,30 +226,29 @@ impl Node for Texture {
             ..Default::default()
         }
     }
-    fn emit(&self, _ctx: &EmitContext) -> String {
+    fn emit(&self, _b: &mut NodeBuilder<'_>) {
         // The output is the binding itself; nothing to compute.
-        String::new()
     }
 }
 
-/// Arithmetic operators of the `math` node: (name, arity, WGSL template, result is scalar).
-const MATH_OPS: &[(&str, usize, &str, bool)] = &[
-    ("add", 2, "{a} + {b}", false),
-    ("subtract", 2, "{a} - {b}", false),
-    ("multiply", 2, "{a} * {b}", false),
-    ("divide", 2, "{a} / {b}", false),
-    ("min", 2, "min({a}, {b})", false),
-    ("max", 2, "max({a}, {b})", false),
-    ("pow", 2, "pow({a}, {b})", false),
-    ("mix", 3, "mix({a}, {b}, {t})", false),
-    ("clamp01", 1, "clamp({a}, {zero}, {one})", false),
-    ("one_minus", 1, "{one} - {a}", false),
-    ("negate", 1, "-{a}", false),
-    ("abs", 1, "abs({a})", false),
-    ("normalize", 1, "sl_safe_normalize({a})", false),
-    ("length", 1, "length({a})", true),
-    ("dot", 2, "dot({a}, {b})", true),
-    ("cross", 2, "cross({a}, {b})", false),
+/// Arithmetic operators of the `math` node: (name, arity, result is scalar).
+const MATH_OPS: &[(&str, usize, bool)] = &[
+    ("add", 2, false),
+    ("subtract", 2, false),
+    ("multiply", 2, false),
+    ("divide", 2, false),
+    ("min", 2, false),
+    ("max", 2, false),
+    ("pow", 2, false),
+    ("mix", 3, false),
+    ("clamp01", 1, false),
+    ("one_minus", 1, false),
+    ("negate", 1, false),
+    ("abs", 1, false),
+    ("normalize", 1, false),
+    ("length", 1, true),
+    ("dot", 2, true),
+    ("cross", 2, false),
 ];
 
 #[derive(Debug, Clone)]
@@ -276,7 +278,7 @@ impl Math {
         }
         Ok(Math { op, ty })
     }
-    fn entry(&self) -> (&'static str, usize, &'static str, bool) {
+    fn entry(&self) -> (&'static str, usize, bool) {
         *MATH_OPS
             .iter()
             .find(|m| m.0 == self.op)
@@ -288,20 +290,13 @@ impl Node for Math {
     fn kind(&self) -> &str {
         "math"
     }
-    fn helpers(&self) -> Vec<crate::node::Helper> {
-        if self.op == "normalize" {
-            vec![crate::node::SAFE_NORMALIZE]
-        } else {
-            vec![]
-        }
-    }
     fn options(&self) -> Options {
         Options::new()
             .with("op", self.op)
             .with("type", self.ty.name())
     }
     fn signature(&self) -> Signature {
-        let (_, arity, _, scalar) = self.entry();
+        let (_, arity, scalar) = self.entry();
         let zero = crate::types::Value::zero(self.ty).unwrap_or(crate::types::Value::F32(0.0));
         let mut inputs = vec![InputSpec::value("a", zero.clone())];
         if arity >= 2 {
@@ -327,38 +322,33 @@ impl Node for Math {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let (op, arity, template, _) = self.entry();
-        let wrap = |s: &str| format!("({s})");
-        // WGSL mixes a vector and a scalar in + - * / (and takes a scalar t in mix): one
-        // splatted operand may stay scalar, which saves a construct per use.
-        let mixed = matches!(op, "add" | "subtract" | "multiply" | "divide");
-        let mut a = ctx.input("a");
-        let mut b = if arity >= 2 { ctx.input("b") } else { "" };
-        if mixed {
-            match (ctx.input_scalar("a"), ctx.input_scalar("b")) {
-                (Some(s), None) => a = s,
-                (None, Some(s)) => b = s,
-                _ => {}
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let (op, arity, _) = self.entry();
+        let x = b.input("a");
+        // Core's arithmetic keeps a splatted operand scalar and folds the identity defaults.
+        let y = if arity >= 2 { b.input("b") } else { x.clone() };
+        let out = match op {
+            "add" => &x + &y,
+            "subtract" => &x - &y,
+            "multiply" => &x * &y,
+            "divide" => &x / &y,
+            "min" => x.min(&y),
+            "max" => x.max(&y),
+            "pow" => x.pow(&y),
+            "mix" => {
+                let t = b.input("t");
+                x.mix(&y, &t)
             }
-        }
-        let mut expr = template.replace("{a}", &wrap(a));
-        if arity >= 2 {
-            expr = expr.replace("{b}", &wrap(b));
-        }
-        if arity == 3 {
-            expr = expr.replace("{t}", ctx.input_scalar("t").unwrap_or(ctx.input("t")));
-        }
-        let (zero, one) = if self.ty == ValueType::F32 {
-            ("0.0".to_string(), "1.0".to_string())
-        } else {
-            (
-                format!("{}(0.0)", self.ty.wgsl()),
-                format!("{}(1.0)", self.ty.wgsl()),
-            )
+            "clamp01" => x.clamp(&Expr::f32(0.0), &Expr::f32(1.0)),
+            "one_minus" => 1.0 - &x,
+            "negate" => -&x,
+            "abs" => x.abs(),
+            "normalize" => b.safe_normalize("normalized", x),
+            "length" => x.length(),
+            "dot" => x.dot(&y),
+            _ => x.cross(&y),
         };
-        expr = expr.replace("{zero}", &zero).replace("{one}", &one);
-        format!("let {} = {expr};", ctx.output("out"))
+        b.output("out", out);
     }
 }
 
@@ -420,13 +410,9 @@ impl Node for Swizzle {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        format!(
-            "let {} = ({}).{};",
-            ctx.output("out"),
-            ctx.input("in"),
-            self.components
-        )
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let v = b.input("in");
+        b.output("out", v.swizzle(&self.components));
     }
 }
 
@@ -465,15 +451,10 @@ impl Node for Combine {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
         let n = self.0.components().unwrap_or(3);
-        let args: Vec<&str> = COMPONENTS[..n].iter().map(|c| ctx.input(c)).collect();
-        format!(
-            "let {} = {}({});",
-            ctx.output("out"),
-            self.0.wgsl(),
-            args.join(", ")
-        )
+        let args: Vec<Expr> = COMPONENTS[..n].iter().map(|c| b.input(c)).collect();
+        b.output("out", Expr::construct(Ty::from(self.0), &args));
     }
 }
 
@@ -510,12 +491,12 @@ impl Node for Split {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
         let n = self.0.components().unwrap_or(3);
-        COMPONENTS[..n]
-            .iter()
-            .map(|c| format!("let {} = ({}).{c};", ctx.output(c), ctx.input("in")))
-            .collect::<Vec<_>>()
-            .join("\n")
+        let input = b.input("in");
+        let v = b.bind("in", input);
+        for c in &COMPONENTS[..n] {
+            b.output(c, v.swizzle(c));
+        }
     }
 }

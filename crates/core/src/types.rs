@@ -151,14 +151,6 @@ pub fn conversion(from: ValueType, to: ValueType) -> Option<Conversion> {
     }
 }
 
-/// Applies a conversion to a WGSL expression.
-pub(crate) fn convert_expr(expr: &str, conversion: Conversion, to: ValueType) -> String {
-    match conversion {
-        Conversion::Identity => expr.to_string(),
-        Conversion::Splat => format!("{}({expr})", to.wgsl()),
-    }
-}
-
 /// A constant value for an input default or an inline constant in a graph.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Value {

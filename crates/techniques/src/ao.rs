@@ -44,7 +44,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Attribute, Builtin, EmitContext, Helper, InputSpec, Node, Options, OutputSpec, ParamDomain,
+    Attribute, Builtin, Expr, Helper, InputSpec, NodeBuilder, Ty, Node, Options, OutputSpec, ParamDomain,
     ParamSpec, Registry, SceneInfo, Signature, Value, ValueType,
 };
 
@@ -217,49 +217,31 @@ impl Node for AoModulate {
             ..Default::default()
         }
     }
-    fn helpers(&self) -> Vec<Helper> {
-        if self.multibounce {
-            vec![MULTIBOUNCE_HELPER]
-        } else {
-            Vec::new()
-        }
-    }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let ao = ctx.local("ao");
-        let v = ctx.local("v");
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
         let raw = match self.source {
-            AoSource::Vertex => ctx.input("occlusion").to_string(),
-            AoSource::Texture { channel } => format!(
-                "textureSample({}, {}, {}).{}",
-                ctx.texture("ao_map"),
-                ctx.sampler("ao_map"),
-                ctx.input("uv"),
-                CHANNELS[usize::from(channel.min(3))]
-            ),
-        };
-        // Without multibounce the scalar visibility multiplies the ambient directly (the vec3
-        // output is a splat of it).
-        let (f, factor) = if self.multibounce {
-            (
-                format!("sl_ao_modulate_multibounce({v}, {})", ctx.input("albedo")),
-                ctx.output("visibility").to_string(),
-            )
-        } else {
-            (format!("vec3<f32>({v})"), v.clone())
+            AoSource::Vertex => b.input("occlusion"),
+            AoSource::Texture { channel } => {
+                let (t, uv) = (b.texture("ao_map"), b.input("uv"));
+                t.sample(&uv).swizzle(CHANNELS[usize::from(channel.min(3))])
+            }
         };
         // Written inline (a helper costs a call); the strength arrives in [0, 1]
         // (STRENGTH_DOMAIN).
-        format!(
-            "let {ao} = {raw};\n\
-             let {v} = mix(1.0, saturate({ao}), {});\n\
-             let {vis} = {f};\n\
-             let {} = {} * {factor} + {};",
-            ctx.param("strength"),
-            ctx.output("color"),
-            ctx.input("ambient"),
-            ctx.input("direct"),
-            vis = ctx.output("visibility"),
-        )
+        let ao = b.let_("ao", raw);
+        let strength = b.param("strength");
+        let v = b.let_("v", Expr::f32(1.0).mix(&ao.saturate(), &strength));
+        // Without multibounce the scalar visibility multiplies the ambient directly (the vec3
+        // output is a splat of it).
+        let factor = if self.multibounce {
+            let albedo = b.input("albedo");
+            let f = b.call(&MULTIBOUNCE_HELPER, &[v, albedo]);
+            b.output("visibility", f)
+        } else {
+            b.output("visibility", Expr::construct(Ty::Vec3, &[v.clone()]));
+            v
+        };
+        let (ambient, direct) = (b.input("ambient"), b.input("direct"));
+        b.output("color", ambient * factor + direct);
     }
     fn specialize(&self, scene: &SceneInfo) -> Option<Box<dyn Node>> {
         let mut s = *self;

@@ -64,7 +64,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 use shadeloom_core::{
-    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
+    Builtin, Expr, InputSpec, NodeBuilder, Texture, Ty, select, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
     ValueType,
 };
 
@@ -325,67 +325,67 @@ pub fn equirect_uv_to_direction(uv: Vec2) -> Vec3 {
     equirect_uv_to_dir(uv.x, uv.y)
 }
 
-/// Statements binding `name` to [`safe_unit`]`(expr, fallback)` (inline: a helper function
-/// would be emitted even where every input is a builtin and costs a call), or to `expr`
-/// itself when core already made it unit length ([`EmitContext::input_is_unit`]).
-pub(crate) fn unit_lets(name: &str, expr: &str, fallback: &str, unit: bool) -> String {
-    if unit {
-        return format!("let {name} = {expr};\n");
-    }
-    // Dividing by the largest component first keeps dot() in range for huge and tiny vectors.
-    format!(
-        "let {name}_in = {expr};\n\
-         let {name}_m = max(max(abs({name}_in.x), abs({name}_in.y)), abs({name}_in.z));\n\
-         let {name}_ok = {name}_m > 0.0 & {name}_m <= 3.4028235e38;\n\
-         let {name}_w = {name}_in / select(1.0, {name}_m, {name}_ok);\n\
-         let {name} = select({fallback}, {name}_w * inverseSqrt(max(dot({name}_w, {name}_w), 1.0)), {name}_ok);\n"
-    )
-}
-
 // The map-coordinate code is written inline per node rather than as helper functions: a
 // material rarely has more than one lookup of a kind, and a call costs SPIR-V a function, its
 // parameters and the call (mirror_equirect: 27 of 280 instructions).
 
-/// Statements binding `uv` to the sphere-map coordinates of unit direction `d` (the WGSL twin
-/// of [`sphere_uv`]).
-fn sphere_uv_lets(uv: &str, d: &str) -> String {
-    format!(
-        "let {uv}_m = 2.0 * sqrt({d}.x * {d}.x + {d}.y * {d}.y + ({d}.z + 1.0) * ({d}.z + 1.0));\n\
-         // m = 0 only at (0, 0, -1), which the map shows as its whole rim: any rim point is right.\n\
-         let {uv}_p = select(vec2<f32>(0.5, 0.0), {d}.xy / max({uv}_m, 1.0e-6), {uv}_m > 1.0e-6);\n\
-         // Images are stored top row first; the classic t grows upwards.\n\
-         let {uv} = vec2<f32>(0.5 + {uv}_p.x, 0.5 - {uv}_p.y);\n"
-    )
+/// The sphere-map coordinates of unit direction `d` (the WGSL twin of [`sphere_uv`]).
+fn sphere_uv_expr(b: &mut NodeBuilder<'_>, d: &Expr) -> Expr {
+    let m = b.let_(
+        "uv_m",
+        2.0 * (d.x() * d.x() + d.y() * d.y() + (d.z() + 1.0) * (d.z() + 1.0)).sqrt(),
+    );
+    b.comment("m = 0 only at (0, 0, -1), which the map shows as its whole rim: any rim point is right.");
+    let p = b.let_(
+        "uv_p",
+        select(
+            &Expr::vec2(0.5, 0.0),
+            &(d.xy() / m.max(&Expr::f32(1.0e-6))),
+            &m.gt(&Expr::f32(1.0e-6)),
+        ),
+    );
+    b.comment("Images are stored top row first; the classic t grows upwards.");
+    b.let_("uv", Expr::construct(Ty::Vec2, &[0.5 + p.x(), 0.5 - p.y()]))
 }
 
-/// Statements binding `uv` to the lat-long coordinates of unit direction `d` (the WGSL twin of
-/// [`equirect_uv`]), v kept half a texel of `texture` away from the poles.
-fn equirect_uv_lets(uv: &str, d: &str, texture: &str) -> String {
-    format!(
-        "// atan2(0, 0) is not defined in WGSL: x pushed 1e-30 away from zero (a no-op off the\n\
-         // poles) gives u = 0.5, the meridian of +X, at the poles.\n\
-         let {uv}_x = {d}.x + select(1.0e-30, -1.0e-30, {d}.x < 0.0);\n\
-         // With repeat addressing the top row would blend with the bottom one (the other pole).\n\
-         let {uv}_h = 0.5 / f32(textureDimensions({texture}, 0).y);\n\
-         let {uv} = vec2<f32>(0.5 + atan2({d}.z, {uv}_x) * 0.15915494, \
-         clamp(0.5 - asin(clamp({d}.y, -1.0, 1.0)) * 0.31830987, {uv}_h, 1.0 - {uv}_h));\n"
-    )
+/// The lat-long coordinates of unit direction `d` (the WGSL twin of [`equirect_uv`]), v kept
+/// half a texel of `map` away from the poles.
+fn equirect_uv_expr(b: &mut NodeBuilder<'_>, d: &Expr, map: &Texture) -> Expr {
+    b.comment(
+        "atan2(0, 0) is not defined in WGSL: x pushed 1e-30 away from zero (a no-op off the\n\
+         poles) gives u = 0.5, the meridian of +X, at the poles.",
+    );
+    let x = b.let_(
+        "uv_x",
+        d.x() + select(&Expr::f32(1.0e-30), &Expr::f32(-1.0e-30), &d.x().lt(&Expr::f32(0.0))),
+    );
+    b.comment("With repeat addressing the top row would blend with the bottom one (the other pole).");
+    let h = b.let_("uv_h", 0.5 / map.dimensions(0).y().to_f32());
+    let u = 0.5 + d.z().atan2(&x) * 0.15915494;
+    let v = 0.5 - d.y().clamp(&Expr::f32(-1.0), &Expr::f32(1.0)).asin() * 0.31830987;
+    b.let_("uv", Expr::construct(Ty::Vec2, &[u, v.clamp(&h, &(1.0 - &h))]))
 }
 
-/// Statements binding `texel` to a lat-long sample at `uv` with seam-aware derivatives.
-fn equirect_sample_lets(texel: &str, texture: &str, sampler: &str, uv: &str) -> String {
-    format!(
-        "// u jumps by 1 across the seam; fract(u + 0.5) is continuous there (and jumps on the\n\
-         // opposite meridian), so the smaller of the two derivatives is the true one everywhere.\n\
-         let {texel}_u2 = fract({uv}.x + 0.5);\n\
-         let {texel}_dx = dpdx({uv});\n\
-         let {texel}_dy = dpdy({uv});\n\
-         let {texel}_dx2 = dpdx({texel}_u2);\n\
-         let {texel}_dy2 = dpdy({texel}_u2);\n\
-         let {texel}_gx = vec2<f32>(select({texel}_dx.x, {texel}_dx2, abs({texel}_dx2) < abs({texel}_dx.x)), {texel}_dx.y);\n\
-         let {texel}_gy = vec2<f32>(select({texel}_dy.x, {texel}_dy2, abs({texel}_dy2) < abs({texel}_dy.x)), {texel}_dy.y);\n\
-         let {texel} = textureSampleGrad({texture}, {sampler}, {uv}, {texel}_gx, {texel}_gy);\n"
-    )
+/// A lat-long sample at `uv` with seam-aware derivatives.
+fn equirect_sample(b: &mut NodeBuilder<'_>, map: &Texture, uv: &Expr) -> Expr {
+    b.comment(
+        "u jumps by 1 across the seam; fract(u + 0.5) is continuous there (and jumps on the\n\
+         opposite meridian), so the smaller of the two derivatives is the true one everywhere.",
+    );
+    let u2 = b.let_("texel_u2", (uv.x() + 0.5).fract());
+    let dx = b.let_("texel_dx", uv.dpdx());
+    let dy = b.let_("texel_dy", uv.dpdy());
+    let dx2 = b.let_("texel_dx2", u2.dpdx());
+    let dy2 = b.let_("texel_dy2", u2.dpdy());
+    let pick = |d: &Expr, d2: &Expr| {
+        Expr::construct(
+            Ty::Vec2,
+            &[select(&d.x(), d2, &d2.abs().lt(&d.x().abs())), d.y()],
+        )
+    };
+    let gx = b.let_("texel_gx", pick(&dx, &dx2));
+    let gy = b.let_("texel_gy", pick(&dy, &dy2));
+    b.let_("texel", map.sample_grad(uv, &gx, &gy))
 }
 
 impl Node for EnvLookup {
@@ -462,73 +462,57 @@ impl Node for EnvLookup {
         }
     }
 
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let d = ctx.local("dir");
-        let world = self.space == Space::World;
-        let (nb, vb) = (
-            world && ctx.input_is_unit("normal"),
-            world && ctx.input_is_unit("view"),
-        );
-        let y = "vec3<f32>(0.0, 1.0, 0.0)";
-        let mut code = match self.direction {
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let y = Expr::vec3(0.0, 1.0, 0.0);
+        let normal = b.input("normal");
+        let mut d = match self.direction {
             Direction::Reflect => {
-                let (nn, vv) = (ctx.local("n"), ctx.local("v"));
+                let n = b.robust_normalize("n", normal, y.clone());
+                let view = b.input("view");
+                let v = b.robust_normalize("v", view, n.clone());
                 // reflect(-V, N) = 2 (N.V) N - V, V pointing from the surface to the camera.
-                format!(
-                    "{}{}let {d} = reflect(-{vv}, {nn});\n",
-                    unit_lets(&nn, ctx.input("normal"), y, nb),
-                    unit_lets(&vv, ctx.input("view"), &nn, vb),
-                )
+                b.let_("dir", (-&v).reflect(&n))
             }
-            Direction::Normal => unit_lets(&d, ctx.input("normal"), y, nb),
+            Direction::Normal => b.robust_normalize("dir", normal, y.clone()),
         };
-        let mut cur = d;
         if self.space == Space::View {
-            let w = ctx.local("dir_world");
-            code += &unit_lets(
-                &w,
-                &format!("transpose({}) * {cur}", ctx.builtin(Builtin::ViewRotation)),
-                y,
-                false,
-            );
-            cur = w;
+            let rotation = b.builtin(Builtin::ViewRotation);
+            d = b.robust_normalize("dir_world", rotation.transpose() * d, y);
         }
         if self.levo {
-            let l = ctx.local("dir_levo");
-            code += &format!("let {l} = {cur} * vec3<f32>(1.0, 1.0, -1.0);\n");
-            cur = l;
+            d = b.let_("dir_levo", d * Expr::vec3(1.0, 1.0, -1.0));
         }
-        let (t, s) = (ctx.texture("map"), ctx.sampler("map"));
-        let (uv, texel) = (ctx.local("uv"), ctx.local("texel"));
-        let coordinates = match self.mapping {
-            Mapping::Cube => cur.clone(),
-            Mapping::Sphere => {
-                code += &sphere_uv_lets(&uv, &cur);
-                uv.clone()
-            }
-            Mapping::Equirect => {
-                code += &equirect_uv_lets(&uv, &cur, t);
-                uv.clone()
-            }
-        };
+        let map = b.texture("map");
         let texel = match (self.mapping, self.lod) {
-            (Mapping::Equirect, Lod::Auto) => {
-                code += &equirect_sample_lets(&texel, t, s, &uv);
-                texel
+            (Mapping::Cube, Lod::Auto) => map.sample(&d),
+            (Mapping::Cube, Lod::Explicit) => {
+                let lod = b.param("lod");
+                map.sample_level(&d, &lod)
             }
-            (_, Lod::Auto) => format!("textureSample({t}, {s}, {coordinates})"),
-            (_, Lod::Explicit) => format!(
-                "textureSampleLevel({t}, {s}, {coordinates}, {})",
-                ctx.param("lod")
-            ),
+            (Mapping::Sphere, lod) => {
+                let uv = sphere_uv_expr(b, &d);
+                match lod {
+                    Lod::Auto => map.sample(&uv),
+                    Lod::Explicit => {
+                        let level = b.param("lod");
+                        map.sample_level(&uv, &level)
+                    }
+                }
+            }
+            (Mapping::Equirect, lod) => {
+                let uv = equirect_uv_expr(b, &d, &map);
+                match lod {
+                    Lod::Auto => equirect_sample(b, &map, &uv),
+                    Lod::Explicit => {
+                        let level = b.param("lod");
+                        map.sample_level(&uv, &level)
+                    }
+                }
+            }
         };
-        code += &format!(
-            "let {} = {texel}.rgb * {};\nlet {} = {cur};",
-            ctx.output("color"),
-            ctx.param("scale"),
-            ctx.output("direction")
-        );
-        code
+        let scale = b.param("scale");
+        b.output("color", texel.rgb() * scale);
+        b.output("direction", d);
     }
 }
 

@@ -33,11 +33,12 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamDomain, ParamSpec, Registry,
+    Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamDomain, ParamSpec,
+    Registry, select,
     Signature, ValueType,
 };
 
-use crate::env::{safe_unit, unit_lets};
+use crate::env::safe_unit;
 
 /// Registry name.
 pub const KIND: &str = "hemisphere-ambient";
@@ -148,38 +149,24 @@ impl Node for HemisphereAmbient {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let c = ctx.local("cos");
-        let (pre, a) = match self.form {
-            HemisphereForm::Cosine => (String::new(), format!("0.5 + 0.5 * {c}")),
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        // A builtin normal is already unit (zero: cos 0, the neutral weight); the sky direction
+        // arrives unit (SKY_DIRECTION_DOMAIN).
+        let normal = b.input("normal");
+        let n = b.robust_normalize("n", normal, Expr::vec3(0.0, 0.0, 0.0));
+        let sky_direction = b.param("sky_direction");
+        let c = b.let_("cos", n.dot(&sky_direction));
+        let a = match self.form {
+            HemisphereForm::Cosine => 0.5 + 0.5 * &c,
             // Rost's form, continuous at 90 degrees (both branches give 1/2 there).
             HemisphereForm::LegacySin => {
-                let sn = ctx.local("sin");
-                (
-                    format!("let {sn} = sqrt(max(1.0 - {c} * {c}, 0.0));\n"),
-                    format!("select(0.5 * {sn}, 1.0 - 0.5 * {sn}, {c} >= 0.0)"),
-                )
+                let sn = b.let_("sin", (1.0 - &c * &c).max(&Expr::f32(0.0)).sqrt());
+                select(&(0.5 * &sn), &(1.0 - 0.5 * &sn), &c.ge(&Expr::f32(0.0)))
             }
         };
-        let n = ctx.local("n");
-        // A builtin normal is already unit (zero: cos 0, the neutral weight); the sky
-        // direction arrives unit (SKY_DIRECTION_DOMAIN).
-        format!(
-            "{}let {c} = dot({n}, {});\n\
-             {pre}let {w} = {a};\n\
-             let {color} = mix({}, {}, {w});",
-            unit_lets(
-                &n,
-                ctx.input("normal"),
-                "vec3<f32>(0.0)",
-                ctx.input_is_unit("normal")
-            ),
-            ctx.param("sky_direction"),
-            ctx.param("ground_color"),
-            ctx.param("sky_color"),
-            w = ctx.output("sky_weight"),
-            color = ctx.output("color"),
-        )
+        let w = b.output("sky_weight", a);
+        let (ground, sky) = (b.param("ground_color"), b.param("sky_color"));
+        b.output("color", ground.mix(&sky, &w));
     }
 }
 

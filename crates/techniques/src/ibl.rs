@@ -34,7 +34,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::std_nodes::Texture;
 use shadeloom_core::{
-    ColorSpace, EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
+    ColorSpace, InputSpec, NodeBuilder, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
     Subgraph, TextureDimension, Value, ValueType,
 };
 
@@ -91,17 +91,13 @@ impl Node for IblCombine {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let c = ctx.local("diffuse_mix");
-        let base = ctx.input("base");
-        format!(
-            "let {c} = mix({base}, {} * {base}, {});\nlet {} = mix({c}, {} + {c}, {});",
-            ctx.input("diffuse"),
-            ctx.param("diffuse_percent"),
-            ctx.output("color"),
-            ctx.input("specular"),
-            ctx.param("specular_percent"),
-        )
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let base = b.input("base");
+        let base = b.bind("base", base);
+        let (diffuse, diffuse_percent) = (b.input("diffuse"), b.param("diffuse_percent"));
+        let c = b.let_("diffuse_mix", base.mix(&(diffuse * &base), &diffuse_percent));
+        let (specular, specular_percent) = (b.input("specular"), b.param("specular_percent"));
+        b.output("color", c.mix(&(specular + &c), &specular_percent));
     }
 }
 

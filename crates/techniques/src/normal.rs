@@ -27,7 +27,7 @@
 //! normal out to world space per fragment (`space: "world"`, the default).
 
 use shadeloom_core::{
-    Attribute, Builtin, EmitContext, Helper, InputSpec, Node, Options, OutputSpec, ParamSpec,
+    Attribute, Builtin, Expr, Helper, InputSpec, NodeBuilder, Ty, select, Node, Options, OutputSpec, ParamSpec,
     Registry, SceneInfo, Signature, Stage, ValueType,
 };
 use std::sync::Arc;
@@ -188,58 +188,54 @@ impl PerturbNormal {
 
 /// The decode of texel rgb `c` (in [0, 1]) to a unit tangent-space normal, written inline
 /// and specialized to the encoding (no helper taking it as bool arguments).
-fn decode_wgsl(encoding: Encoding, name: &str, c: &str, strength: &str) -> String {
+fn decode(b: &mut NodeBuilder<'_>, encoding: Encoding, texel: Expr, strength: Expr) -> Expr {
+    let c = b.let_("c", texel * 2.0 - Expr::vec3(1.0, 1.0, 1.0));
     let d = match (encoding.flip_green(), encoding.two_channel()) {
-        (false, false) => format!("{name}_c"),
-        (flip, two) => format!(
-            "vec3<f32>({name}_c.x, {}{name}_c.y, {})",
-            if flip { "-" } else { "" },
-            if two {
-                format!("sqrt(max(0.0, 1.0 - dot({name}_c.xy, {name}_c.xy)))")
+        (false, false) => c,
+        (flip, two) => {
+            let y = if flip { -c.y() } else { c.y() };
+            let z = if two {
+                Expr::f32(0.0).max(&(1.0 - c.xy().dot(&c.xy()))).sqrt()
             } else {
-                format!("{name}_c.z")
-            }
-        ),
+                c.z()
+            };
+            Expr::construct(Ty::Vec3, &[c.x(), y, z])
+        }
     };
-    format!(
-        "let {name}_c = {c} * 2.0 - vec3<f32>(1.0);\n\
-         let {name}_d = {d};\n\
-         // Mid-gray (0.5, or 128/255 in 8 bit) decodes to ~zero: no direction, keep the surface normal.\n\
-         // (normalize() only matters where select keeps it; a sampled texel is never folded as a constant.)\n\
-         let {name}_s = {strength};\n\
-         let {name}_m = {name}_d * vec3<f32>({name}_s, {name}_s, 1.0);\n\
-         let {name}_m2 = dot({name}_m, {name}_m);\n\
-         let {name} = select(vec3<f32>(0.0, 0.0, 1.0), normalize({name}_m), dot({name}_d, {name}_d) >= 1e-4 & {name}_m2 > 1e-12);\n"
-    )
+    let d = b.let_("d", d);
+    b.comment(
+        "Mid-gray (0.5, or 128/255 in 8 bit) decodes to ~zero: no direction, keep the surface normal.\n\
+         (normalize() only matters where select keeps it; a sampled texel is never folded as a constant.)",
+    );
+    let s = b.bind("s", strength);
+    let m = b.let_("m", &d * Expr::construct(Ty::Vec3, &[s.clone(), s, Expr::f32(1.0)]));
+    let m2 = b.let_("m2", m.dot(&m));
+    let ok = d.dot(&d).ge(&Expr::f32(1e-4)) & m2.gt(&Expr::f32(1e-12));
+    // Unit: normalize() runs only where the guard keeps it.
+    select(&Expr::vec3(0.0, 0.0, 1.0), &m.normalize(), &ok).assume_unit()
 }
 
-/// Statements binding `out` to tangent-space `ts` brought to world space with the vertex frame
-/// T, B = sign(w) N x T, N (inline: one use per node, and a call costs SPIR-V a function).
-/// `unit_tangent`: the tangent's w is already exactly +-1 (core's fragment-stage builtin).
-fn vertex_frame_lets(
-    out: &str,
-    ts: &str,
-    normal: &str,
-    tangent: &str,
-    unit_tangent: bool,
-) -> String {
-    // Only the sign of w matters; interpolation between mirrored vertices shrinks it.
-    let sign = if unit_tangent {
-        format!("{out}_t.w")
+/// Tangent-space `ts` brought to world space with the vertex frame T, B = sign(w) N x T, N
+/// (inline: one use per node, and a call costs SPIR-V a function).
+fn vertex_frame(b: &mut NodeBuilder<'_>, ts: &Expr, normal: Expr, tangent: Expr) -> Expr {
+    let n = b.safe_normalize("frame_n", normal);
+    // Only the sign of w matters; interpolation between mirrored vertices shrinks it (core's
+    // fragment-stage tangent already has w = +-1).
+    let sign = if tangent.is_unit() {
+        tangent.w()
     } else {
-        format!("select(-1.0, 1.0, {out}_t.w >= 0.0)")
+        select(&Expr::f32(-1.0), &Expr::f32(1.0), &tangent.w().ge(&Expr::f32(0.0)))
     };
-    format!(
-        "let {out}_n = {normal};\n\
-         let {out}_t = {tangent};\n\
-         let {out}_b = {sign} * cross({out}_n, {out}_t.xyz);\n\
-         let {out}_p = {out}_t.xyz * {ts}.x + {out}_b * {ts}.y + {out}_n * {ts}.z;\n\
-         let {out}_p2 = dot({out}_p, {out}_p);\n\
-         let {out} = select({out}_n, normalize({out}_p), {out}_p2 > 1e-12);"
-    )
+    let t = b.bind("frame_t", tangent);
+    let bt = b.let_("frame_b", sign * n.cross(&t.xyz()));
+    let p = b.let_("frame_p", t.xyz() * ts.x() + bt * ts.y() + &n * ts.z());
+    let p2 = b.let_("frame_p2", p.dot(&p));
+    select(&n, &p.normalize(), &p2.gt(&Expr::f32(1e-12))).assume_unit()
 }
 
-const COTANGENT_WGSL: &str = "fn sl_perturb_normal_cotangent(n: vec3<f32>, normal: vec3<f32>, dp1: vec3<f32>, dp2: vec3<f32>, duv1: vec2<f32>, duv2: vec2<f32>) -> vec3<f32> {
+const COTANGENT: Helper = Helper::new(
+    "sl_perturb_normal_cotangent",
+    "fn sl_perturb_normal_cotangent(n: vec3<f32>, normal: vec3<f32>, dp1: vec3<f32>, dp2: vec3<f32>, duv1: vec2<f32>, duv2: vec2<f32>) -> vec3<f32> {
     // T and B are linear in dp and in duv and only their directions and ratio matter: scale
     // both to unit size first, so tiny derivatives (distant surfaces) stay within f32 range.
     let sp = max(dot(dp1, dp1), dot(dp2, dp2));
@@ -261,7 +257,8 @@ const COTANGENT_WGSL: &str = "fn sl_perturb_normal_cotangent(n: vec3<f32>, norma
     let p2 = dot(p, p);
     return select(normal, p * inverseSqrt(max(p2, 1e-30)), p2 > 1e-12);
 }
-";
+",
+);
 
 impl Node for PerturbNormal {
     fn kind(&self) -> &str {
@@ -310,44 +307,27 @@ impl Node for PerturbNormal {
             ..Default::default()
         }
     }
-    fn helpers(&self) -> Vec<Helper> {
-        let mut h = Vec::new();
-        if (self.space, self.frame) == (Space::World, Frame::Cotangent) {
-            h.push(Helper::new("sl_perturb_normal_cotangent", COTANGENT_WGSL));
-        }
-        h
-    }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let ts = ctx.output("tangent_normal");
-        let texel = format!(
-            "textureSample({}, {}, {}).rgb",
-            ctx.texture("map"),
-            ctx.sampler("map"),
-            ctx.input("uv"),
-        );
-        let mut code = decode_wgsl(self.encoding, ts, &texel, ctx.param("strength"));
-        let out = ctx.output("normal");
-        match (self.space, self.frame) {
-            (Space::Tangent, _) => code.push_str(&format!("let {out} = {ts};")),
-            (Space::World, Frame::Vertex) => code.push_str(&vertex_frame_lets(
-                out,
-                ts,
-                ctx.input("normal"),
-                ctx.input("tangent"),
-                ctx.input_is_unit("tangent"),
-            )),
-            (Space::World, Frame::Cotangent) => {
-                let p = ctx.local("p");
-                let uv = ctx.local("frame_uv");
-                code.push_str(&format!(
-                    "let {p} = {};\nlet {uv} = {};\nlet {out} = sl_perturb_normal_cotangent({ts}, {}, dpdx({p}), dpdy({p}), dpdx({uv}), dpdy({uv}));",
-                    ctx.input("position"),
-                    ctx.input("frame_uv"),
-                    ctx.input("normal"),
-                ));
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let (map, uv) = (b.texture("map"), b.input("uv"));
+        let strength = b.param("strength");
+        let ts = decode(b, self.encoding, map.sample(&uv).rgb(), strength);
+        let ts = b.output("tangent_normal", ts);
+        let normal = match (self.space, self.frame) {
+            (Space::Tangent, _) => ts,
+            (Space::World, Frame::Vertex) => {
+                let (n, t) = (b.input("normal"), b.input("tangent"));
+                vertex_frame(b, &ts, n, t)
             }
-        }
-        code
+            (Space::World, Frame::Cotangent) => {
+                let (p, fuv, n) = (b.input("position"), b.input("frame_uv"), b.input("normal"));
+                let p = b.bind("p", p);
+                let fuv = b.bind("frame_uv", fuv);
+                let args = [ts, n, p.dpdx(), p.dpdy(), fuv.dpdx(), fuv.dpdy()];
+                // Unit: the helper returns a normalized vector or the (unit) geometric normal.
+                b.call(&COTANGENT, &args).assume_unit()
+            }
+        };
+        b.output("normal", normal);
     }
     fn specialize(&self, scene: &SceneInfo) -> Option<Box<dyn Node>> {
         (self.space == Space::World
@@ -433,30 +413,24 @@ impl Node for ToTangentSpace {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
         // One bitangent for the view and every light: rows T, B = sign(w) N x T, N.
-        let (n, t, b) = (ctx.local("n"), ctx.local("t"), ctx.local("b"));
-        let mut code = format!(
-            "let {n} = {};\nlet {t} = {};\n\
-             let {b} = select(-1.0, 1.0, {t}.w >= 0.0) * cross({n}, {t}.xyz);\n",
-            ctx.input("normal"),
-            ctx.input("tangent"),
-        );
-        let mut apply = |out: &str, v: String| {
-            let v_local = format!("{out}_in");
-            code.push_str(&format!(
-                "let {v_local} = {v};\n\
-                 let {out} = vec3<f32>(dot({t}.xyz, {v_local}), dot({b}, {v_local}), dot({n}, {v_local}));\n"
-            ));
+        let (n, t) = (b.input("normal"), b.input("tangent"));
+        let n = b.bind("n", n);
+        let t = b.bind("t", t);
+        let sign = select(&Expr::f32(-1.0), &Expr::f32(1.0), &t.w().ge(&Expr::f32(0.0)));
+        let bt = b.let_("b", sign * n.cross(&t.xyz()));
+        let apply = |b: &mut NodeBuilder<'_>, out: &str, v: Expr| {
+            let v = b.let_(&format!("{out}_in"), v);
+            let ts = Expr::construct(Ty::Vec3, &[t.xyz().dot(&v), bt.dot(&v), n.dot(&v)]);
+            b.output(out, ts);
         };
-        apply(
-            ctx.output("view"),
-            format!("{} - {}", ctx.input("camera"), ctx.input("position")),
-        );
+        let (camera, position) = (b.input("camera"), b.input("position"));
+        apply(b, "view", camera - position);
         for name in &LIGHT_NAMES[..usize::from(self.lights)] {
-            apply(ctx.output(name), ctx.input(name).to_string());
+            let light = b.input(name);
+            apply(b, name, light);
         }
-        code
     }
 }
 

@@ -38,7 +38,7 @@
 //! shifted coordinate's jumps.
 
 use shadeloom_core::{
-    EmitContext, InputSpec, Node, Options, OutputSpec, ParamSpec, Registry, Signature, ValueType,
+    Expr, InputSpec, Node, NodeBuilder, Options, Texture, Ty, select, OutputSpec, ParamSpec, Registry, Signature, ValueType,
 };
 use std::sync::Arc;
 
@@ -220,32 +220,41 @@ impl ParallaxOffset {
     }
 
     /// The mask that picks the height channel out of the sampled texel.
-    fn mask(&self) -> &'static str {
-        [
-            "vec4<f32>(1.0, 0.0, 0.0, 0.0)",
-            "vec4<f32>(0.0, 1.0, 0.0, 0.0)",
-            "vec4<f32>(0.0, 0.0, 1.0, 0.0)",
-            "vec4<f32>(0.0, 0.0, 0.0, 1.0)",
-        ][usize::from(self.channel.min(3))]
+    fn mask(&self) -> Expr {
+        let mut m = [0.0; 4];
+        m[usize::from(self.channel.min(3))] = 1.0;
+        Expr::vec4(m[0], m[1], m[2], m[3])
     }
 }
 
 // The variants are written inline into the fragment stage (one instance per material is the
 // rule, and a helper call costs SPIR-V a function, its parameters and the call: 24 of the brick
-// wall's instructions). Templates use `$name` placeholders (no brace escaping): `$p` the node's
-// local prefix, `$t $s` texture and sampler, `$uv $ddx $ddy` the input uv and its derivatives,
-// `$view $scale $bias`, `$out` the output; `height(uv)` is [`height_at`].
+// wall's instructions).
 
-/// Unit view, zero -> straight on; z clamped to 0.05 so grazing and back-facing interpolated
-/// views (z <= 0 at silhouettes) give a finite, bounded offset. Binds `$p_v`.
-const DIR_WGSL: &str = "let $p_l2 = dot($view, $view);
-let $p_vn = select(vec3<f32>(0.0, 0.0, 1.0), $view * inverseSqrt(max($p_l2, 1e-30)), $p_l2 > 1e-20);
-let $p_v = vec3<f32>($p_vn.xy, max($p_vn.z, 0.05));
-";
+/// What every variant reads: the input uv, its derivatives (taken before any loop: uniform
+/// control flow, and the footprint of the surface), the view direction and the height field.
+struct Surface {
+    uv: Expr,
+    ddx: Expr,
+    ddy: Expr,
+    /// Unit view, z clamped to [`MIN_VIEW_Z`] so grazing and back-facing interpolated views
+    /// (z <= 0 at silhouettes) give a finite, bounded offset; zero stays zero (no offset).
+    v: Expr,
+    map: Texture,
+    mask: Expr,
+    scale: Expr,
+    bias: Expr,
+}
 
-/// The sampled height channel at `uv` (in [0, 1]).
-fn height_at(uv: &str) -> String {
-    format!("dot(textureSampleGrad($t, $s, {uv}, $ddx, $ddy), $mask)")
+impl Surface {
+    /// `scale * h_t(at) - bias`, h_t the sampled height channel in [0, 1].
+    fn height(&self, at: &Expr) -> Expr {
+        &self.scale * self.map.sample_grad(at, &self.ddx, &self.ddy).dot(&self.mask) - &self.bias
+    }
+    /// `uv + slope * z`.
+    fn at(&self, slope: &Expr, z: &Expr) -> Expr {
+        &self.uv + slope * z
+    }
 }
 
 /// The layered march of `steep`, `occlusion` and `relief`, each written out for its variant
@@ -261,108 +270,95 @@ enum March {
 }
 
 impl March {
-    fn wgsl(self) -> String {
+    fn emit(self, b: &mut NodeBuilder<'_>, s: &Surface) -> Expr {
         let layers = match self {
-            March::Steep { layers } | March::Relief { layers, .. } => {
-                format!("let $p_layers = {layers};\n")
-            }
+            March::Steep { layers } | March::Relief { layers, .. } => Expr::i32(layers as i32),
             March::Occlusion {
                 min_layers,
                 max_layers,
-            } => format!(
-                "let $p_layers = i32(floor(mix({max_layers}.0, {min_layers}.0, min($p_v.z, 1.0)) + 0.5));\n"
-            ),
+            } => {
+                let t = s.v.z().min(&Expr::f32(1.0));
+                let n = Expr::f32(max_layers as f32).mix(&Expr::f32(min_layers as f32), &t);
+                b.let_("layers", (n + 0.5).floor().to_i32())
+            }
         };
-        let sample = |at: &str| format!("$scale * {} - $bias", height_at(at));
-        let tail = match self {
-            March::Steep { .. } => "let $out = $uv + $p_slope * $p_z;\n".to_string(),
-            March::Occlusion { .. } => "var $p_uv = $uv + $p_slope * $p_z;
-if ($p_i != 0) {
-    // Where the ray crosses the line through the last sample above and the first below.
-    let $p_above = $p_z_prev - $p_h_prev;
-    let $p_below = max($p_h - $p_z, 0.0);
-    let $p_f = select(1.0, $p_above / ($p_above + $p_below), $p_above + $p_below > 1e-20);
-    $p_uv = $uv + $p_slope * mix($p_z_prev, $p_z, $p_f);
-}
-let $out = $p_uv;
-"
-            .to_string(),
-            March::Relief { binary, .. } => format!(
-                "var $p_uv = $uv + $p_slope * $p_z;
-if ($p_i != 0) {{
-    var $p_lo = $p_z_prev;
-    var $p_hi = $p_z;
-    for (var $p_k = 0; $p_k < {binary}; $p_k = $p_k + 1) {{
-        let $p_mid = 0.5 * ($p_lo + $p_hi);
-        let $p_hm = {};
-        if ($p_hm >= $p_mid) {{
-            $p_hi = $p_mid;
-        }} else {{
-            $p_lo = $p_mid;
-        }}
-    }}
-    $p_uv = $uv + $p_slope * (0.5 * ($p_lo + $p_hi));
-}}
-let $out = $p_uv;
-",
-                sample("$uv + $p_slope * $p_mid")
-            ),
-        };
+        let slope = b.let_("slope", s.v.xy() / s.v.z());
+        let top = b.let_("top", &s.scale - &s.bias);
+        let dz = b.let_("dz", &s.scale / layers.to_f32());
+        let z = b.var("z", top.clone());
+        let h = b.var("h", s.height(&s.at(&slope, &top)));
         // Steep needs neither the previous sample nor the previous height.
-        let steep = matches!(self, March::Steep { .. });
-        let (prev_decl, prev_set) = if steep {
-            ("", "")
-        } else {
-            (
-                "var $p_z_prev = $p_z;\nvar $p_h_prev = $p_h;\n",
-                "    $p_z_prev = $p_z;\n    $p_h_prev = $p_h;\n",
-            )
+        let prev = (!matches!(self, March::Steep { .. }))
+            .then(|| (b.var("z_prev", z.get()), b.var("h_prev", h.get())));
+        let i = b.var("i", Expr::i32(0));
+        b.loop_(|b| {
+            b.break_if(h.get().ge(&z.get()) | i.get().ge(&layers));
+            if let Some((z_prev, h_prev)) = &prev {
+                b.assign(z_prev, z.get());
+                b.assign(h_prev, h.get());
+            }
+            b.assign(&i, i.get() + Expr::i32(1));
+            b.assign(&z, &top - i.get().to_f32() * &dz);
+            b.assign(&h, s.height(&s.at(&slope, &z.get())));
+        });
+        let Some((z_prev, h_prev)) = prev else {
+            return s.at(&slope, &z.get());
         };
-        let first = sample("$uv + $p_slope * $p_z");
-        format!(
-            "{DIR_WGSL}{layers}let $p_slope = $p_v.xy / $p_v.z;
-let $p_top = $scale - $bias;
-let $p_dz = $scale / f32($p_layers);
-var $p_z = $p_top;
-var $p_h = {first};
-{prev_decl}var $p_i = 0;
-loop {{
-    if ($p_h >= $p_z | $p_i >= $p_layers) {{
-        break;
-    }}
-{prev_set}    $p_i = $p_i + 1;
-    $p_z = $p_top - f32($p_i) * $p_dz;
-    $p_h = {first};
-}}
-{tail}"
-        )
+        let uv = b.var("uv", s.at(&slope, &z.get()));
+        let zero = Expr::i32(0);
+        match self {
+            March::Occlusion { .. } => b.if_(i.get().ne(&zero), |b| {
+                b.comment("Where the ray crosses the line through the last sample above and the first below.");
+                let above = b.let_("above", z_prev.get() - h_prev.get());
+                let below = b.let_("below", (h.get() - z.get()).max(&Expr::f32(0.0)));
+                let sum = &above + &below;
+                let f = b.let_(
+                    "f",
+                    select(&Expr::f32(1.0), &(&above / &sum), &sum.gt(&Expr::f32(1e-20))),
+                );
+                b.assign(&uv, s.at(&slope, &z_prev.get().mix(&z.get(), &f)));
+            }),
+            March::Relief { binary, .. } => b.if_(i.get().ne(&zero), |b| {
+                let lo = b.var("lo", z_prev.get());
+                let hi = b.var("hi", z.get());
+                b.for_range("k", binary, |b, _| {
+                    let mid = b.let_("mid", 0.5 * (lo.get() + hi.get()));
+                    let hm = b.let_("hm", s.height(&s.at(&slope, &mid)));
+                    b.if_else(
+                        hm.ge(&mid),
+                        |b| b.assign(&hi, mid.clone()),
+                        |b| b.assign(&lo, mid.clone()),
+                    );
+                });
+                b.assign(&uv, s.at(&slope, &(0.5 * (lo.get() + hi.get()))));
+            }),
+            March::Steep { .. } => {}
+        }
+        uv.get()
     }
 }
 
 impl ParallaxOffset {
-    /// The variant's statements, placeholders unfilled.
-    fn template(&self) -> String {
-        let height = |at: &str| format!("$scale * {} - $bias", height_at(at));
+    /// The variant's shifted uv.
+    fn shifted_uv(&self, b: &mut NodeBuilder<'_>, s: &Surface) -> Expr {
         match self.variant {
-            Variant::OffsetLimiting => format!(
-                "{DIR_WGSL}let $p_h = {};\nlet $out = $uv + $p_h * $p_v.xy;\n",
-                height("$uv")
-            ),
-            Variant::Kaneko => format!(
-                "{DIR_WGSL}let $p_h = {};\nlet $out = $uv + $p_h * ($p_v.xy / $p_v.z);\n",
-                height("$uv")
-            ),
-            Variant::Iterative { steps } => format!(
-                "{DIR_WGSL}var $p_p = vec3<f32>($uv, 0.0);
-for (var $p_i = 0; $p_i < {steps}; $p_i = $p_i + 1) {{
-    let $p_h = {};
-    $p_p = $p_p + ($p_h - $p_p.z) * $p_v;
-}}
-let $out = $p_p.xy;
-",
-                height("$p_p.xy")
-            ),
-            Variant::Steep { layers } => March::Steep { layers }.wgsl(),
+            Variant::OffsetLimiting => {
+                let h = b.let_("h", s.height(&s.uv));
+                &s.uv + h * s.v.xy()
+            }
+            Variant::Kaneko => {
+                let h = b.let_("h", s.height(&s.uv));
+                &s.uv + h * (s.v.xy() / s.v.z())
+            }
+            Variant::Iterative { steps } => {
+                let p = b.var("p", Expr::construct(Ty::Vec3, &[s.uv.clone(), Expr::f32(0.0)]));
+                b.for_range("i", steps, |b, _| {
+                    let h = b.let_("h", s.height(&p.get().xy()));
+                    b.assign(&p, p.get() + (h - p.get().z()) * &s.v);
+                });
+                p.get().xy()
+            }
+            Variant::Steep { layers } => March::Steep { layers }.emit(b, s),
             Variant::Occlusion {
                 min_layers,
                 max_layers,
@@ -370,7 +366,7 @@ let $out = $p_p.xy;
                 min_layers,
                 max_layers,
             }
-            .wgsl(),
+            .emit(b, s),
             Variant::Relief {
                 linear_steps,
                 binary_steps,
@@ -378,7 +374,7 @@ let $out = $p_p.xy;
                 layers: linear_steps,
                 binary: binary_steps,
             }
-            .wgsl(),
+            .emit(b, s),
         }
     }
 }
@@ -421,29 +417,29 @@ impl Node for ParallaxOffset {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let uv = ctx.local("uv_in");
-        let ddx = ctx.local("ddx");
-        let ddy = ctx.local("ddy");
-        // Longest placeholders first: `$p` is a prefix of none of the others.
-        let code = self
-            .template()
-            .replace("$mask", self.mask())
-            .replace("$view", ctx.input("view"))
-            .replace("$scale", ctx.param("scale"))
-            .replace("$bias", ctx.param("bias"))
-            .replace("$ddx", &ddx)
-            .replace("$ddy", &ddy)
-            .replace("$out", ctx.output("uv"))
-            .replace("$uv", &uv)
-            .replace("$t", ctx.texture("map"))
-            .replace("$s", ctx.sampler("map"))
-            .replace("$p", &ctx.local("pom"));
-        // Derivatives before any loop: uniform control flow, and the footprint of the surface.
-        format!(
-            "let {uv} = {};\nlet {ddx} = dpdx({uv});\nlet {ddy} = dpdy({uv});\n{code}",
-            ctx.input("uv"),
-        )
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let uv = b.input("uv");
+        let uv = b.let_("uv_in", uv);
+        let ddx = b.let_("ddx", uv.dpdx());
+        let ddy = b.let_("ddy", uv.dpdy());
+        let view = b.input("view");
+        let vn = b.safe_normalize("vn", view);
+        let v = b.let_(
+            "v",
+            Expr::construct(Ty::Vec3, &[vn.xy(), vn.z().max(&Expr::f32(MIN_VIEW_Z))]),
+        );
+        let surface = Surface {
+            uv,
+            ddx,
+            ddy,
+            v,
+            map: b.texture("map"),
+            mask: self.mask(),
+            scale: b.param("scale"),
+            bias: b.param("bias"),
+        };
+        let out = self.shifted_uv(b, &surface);
+        b.output("uv", out);
     }
 }
 
@@ -452,14 +448,10 @@ pub mod reference {
     use super::{MIN_VIEW_Z, ParallaxOffset, Variant};
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
-    /// The WGSL's view direction: unit view with z clamped to [`MIN_VIEW_Z`].
+    /// The WGSL's view direction: core's safe normalization (zero stays zero: no offset),
+    /// z clamped to [`MIN_VIEW_Z`].
     pub fn view_dir(view: Vec3) -> Vec3 {
-        let l2 = view.dot(view);
-        let v = if l2 > 1e-20 {
-            view * (1.0 / l2.max(1e-30).sqrt())
-        } else {
-            Vec3::Z
-        };
+        let v = view * (1.0 / view.dot(view).max(1e-30).sqrt());
         Vec3::new(v.x, v.y, v.z.max(MIN_VIEW_Z))
     }
 

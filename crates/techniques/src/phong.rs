@@ -37,7 +37,8 @@
 //! normalize); no texture fetch.
 
 use shadeloom_core::{
-    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, ParamDomain, ParamSpec, Registry,
+    Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamDomain, ParamSpec,
+    Registry, select,
     Signature, Value, ValueType,
 };
 use std::sync::Arc;
@@ -146,17 +147,6 @@ impl Lighting {
     }
 }
 
-/// `let name = unit(expr)`: one cheap guard, `v * inverseSqrt(max(dot(v, v), 1e-30))` (zero
-/// stays zero, a huge vector whose dot overflows becomes zero, never NaN), or `expr` itself when
-/// core already normalized it that way ([`EmitContext::input_is_unit`]).
-fn unit_let(name: &str, expr: &str, unit: bool) -> String {
-    if unit {
-        format!("let {name} = {expr};\n")
-    } else {
-        shadeloom_core::node::safe_unit_lets(name, expr)
-    }
-}
-
 impl Node for Lighting {
     fn kind(&self) -> &str {
         match self.model {
@@ -196,82 +186,68 @@ impl Node for Lighting {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
         // Written inline and specialized to the model and `normalized` (no helper taking the
-        // options as arguments, whose dead branches every back end would keep).
-        let (n, v, base, e) = (
-            ctx.local("n"),
-            ctx.local("v"),
-            ctx.local("base"),
-            ctx.local("e"),
-        );
-        let mut code = unit_let(&n, ctx.input("normal"), ctx.input_is_unit("normal"));
-        code += &unit_let(&v, ctx.input("view"), ctx.input_is_unit("view"));
-        code += &format!(
-            "let {base} = {};\n\
-             let {e} = {};\n",
-            ctx.input("base_color"),
-            ctx.param("exponent"),
-        );
+        // options as arguments, whose dead branches every back end would keep). Inputs core
+        // already made unit are used as they are.
+        let normal = b.input("normal");
+        let n = b.safe_normalize("n", normal);
+        let view = b.input("view");
+        let v = b.safe_normalize("v", view);
+        let base = b.input("base_color");
+        let base = b.bind("base", base);
+        let exponent = b.param("exponent");
+        let e = b.bind("e", exponent);
         // k: the energy normalization (the lecture's lobe: 1).
-        let k = ctx.local("k");
-        if self.normalized {
-            code += &match self.model {
-                Model::Phong => format!("let {k} = ({e} + 2.0) * 0.5;\n"),
-                Model::BlinnPhong => format!(
-                    "let {k} = ({e} + 2.0) * ({e} + 4.0) / (8.0 * (exp2(-0.5 * {e}) + {e}));\n"
-                ),
-            };
-        }
-        let (mut dsum, mut ssum) = (Vec::new(), Vec::new());
-        for i in 0..self.lights {
-            let j = usize::from(i);
-            let (l, ndl, c, s) = (
-                ctx.local(&format!("l{j}")),
-                ctx.local(&format!("ndl{j}")),
-                ctx.local(&format!("c{j}")),
-                ctx.local(&format!("s{j}")),
-            );
-            code += &unit_let(&l, ctx.input(LIGHTS[j]), ctx.input_is_unit(LIGHTS[j]));
-            code += &format!("let {ndl} = dot({n}, {l});\n");
-            code += &match self.model {
-                // R.V with R = reflect(-L, N) = 2 (N.L) N - L.
-                Model::Phong => format!("let {c} = dot(reflect(-{l}, {n}), {v});\n"),
+        let k = self.normalized.then(|| {
+            let k = match self.model {
+                Model::Phong => (&e + 2.0) * 0.5,
                 Model::BlinnPhong => {
-                    let h = ctx.local(&format!("h{j}"));
-                    format!(
-                        "{}let {c} = dot({n}, {h});\n",
-                        unit_let(&h, &format!("{l} + {v}"), false)
-                    )
+                    (&e + 2.0) * (&e + 4.0) / (8.0 * ((-0.5 * &e).exp2() + &e))
                 }
             };
-            // The normalized lobe is a BRDF, so it takes the cosine of incidence; the lecture's not.
-            let factor = if self.normalized {
-                format!("{k} * {ndl} * ")
-            } else {
-                String::new()
+            b.let_("k", k)
+        });
+        let (mut diffuse, mut specular): (Option<Expr>, Option<Expr>) = (None, None);
+        let zero = Expr::f32(0.0);
+        for i in 0..usize::from(self.lights) {
+            let light = b.input(LIGHTS[i]);
+            let l = b.safe_normalize(&format!("l{i}"), light);
+            let ndl = b.let_(&format!("ndl{i}"), n.dot(&l));
+            let c = match self.model {
+                // R.V with R = reflect(-L, N) = 2 (N.L) N - L.
+                Model::Phong => (-&l).reflect(&n).dot(&v),
+                Model::BlinnPhong => {
+                    let h = b.safe_normalize(&format!("h{i}"), &l + &v);
+                    n.dot(&h)
+                }
             };
-            code += &format!(
-                "let {s} = select(0.0, {factor}pow(max({c}, 0.0), {e}), {ndl} > 0.0 & {c} > 0.0);\n"
+            let c = b.let_(&format!("c{i}"), c);
+            // The normalized lobe is a BRDF, so it takes the cosine of incidence; the lecture's not.
+            let lobe = c.max(&zero).pow(&e);
+            let lobe = match &k {
+                Some(k) => k * &ndl * lobe,
+                None => lobe,
+            };
+            let s = b.let_(
+                &format!("s{i}"),
+                select(&zero, &lobe, &(ndl.gt(&zero) & c.gt(&zero))),
             );
-            let color = ctx.input(LIGHT_COLORS[j]);
-            dsum.push(format!("({color}) * max({ndl}, 0.0)"));
-            ssum.push(format!("({color}) * {s}"));
+            let color = b.input(LIGHT_COLORS[i]);
+            let d_term = &color * ndl.max(&zero);
+            let s_term = color * s;
+            diffuse = Some(diffuse.map_or(d_term.clone(), |d| d + &d_term));
+            specular = Some(specular.map_or(s_term.clone(), |s| s + &s_term));
         }
-        let gloss = match ctx.input("gloss") {
-            "1.0" => String::new(),
-            g => format!(" * ({g})"),
-        };
-        let (d, s) = (ctx.output("diffuse"), ctx.output("specular"));
-        code.push_str(&format!(
-            "let {d} = {base} * ({});\nlet {s} = {}{gloss} * ({});\nlet {} = {} * {base} + {d} + {s};",
-            dsum.join(" + "),
-            ctx.param("specular_color"),
-            ssum.join(" + "),
-            ctx.output("color"),
-            ctx.param("ambient"),
-        ));
-        code
+        let (diffuse, specular) = (
+            diffuse.unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0)),
+            specular.unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0)),
+        );
+        let d = b.output("diffuse", &base * diffuse);
+        let (specular_color, gloss) = (b.param("specular_color"), b.input("gloss"));
+        let s = b.output("specular", specular_color * gloss * specular);
+        let ambient = b.param("ambient");
+        b.output("color", ambient * &base + d + s);
     }
 }
 

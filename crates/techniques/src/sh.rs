@@ -53,11 +53,11 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, EmitContext, Helper, InputSpec, Node, Options, OutputSpec, ParamSpec, ParamType,
+    Builtin, Expr, Helper, InputSpec, NodeBuilder, Ty, Node, Options, OutputSpec, ParamSpec, ParamType,
     ParamValue, Registry, Signature, ValueType,
 };
 
-use crate::env::{safe_unit, unit_lets};
+use crate::env::safe_unit;
 use crate::precompute::sh::{C1, C2, C3, C4, C5, ShCoefficients, ShError, sh_count};
 
 /// Registry name.
@@ -270,33 +270,15 @@ pub fn param_from_sh(sh: &ShCoefficients, order: usize) -> Result<ParamValue, Sh
 }
 
 /// The irradiance of orders 1 and 2 (order 3 is order 2: band 3 is multiplied by A3 = 0) as
-/// one expression reading the coefficient uniform `c` in place (passing the array to a helper
-/// would copy it) at the paper-frame unit normal components `x`, `y`, `z`.
-fn irradiance_wgsl(order: usize, c: &str, x: &str, y: &str, z: &str) -> String {
-    let cv = |i: usize| format!("{c}[{i}].xyz");
-    let band01 = format!(
-        "2.0 * 0.511664 * ({} * {x} + {} * {y} + {} * {z})",
-        cv(3),
-        cv(1),
-        cv(2)
-    );
-    if order == 1 {
-        return format!("0.886227 * {} + {band01}", cv(0));
-    }
-    format!(
-        "0.429043 * {} * ({x} * {x} - {y} * {y}) + 0.743125 * {} * ({z} * {z}) + 0.886227 * {}\n    \
-         - 0.247708 * {}\n    \
-         + 2.0 * 0.429043 * ({} * ({x} * {y}) + {} * ({x} * {z}) + {} * ({y} * {z}))\n    \
-         + {band01}",
-        cv(8),
-        cv(6),
-        cv(0),
-        cv(6),
-        cv(4),
-        cv(7),
-        cv(5),
-    )
-}
+/// one expression reading the coefficient uniform in place (passing the array to a helper
+/// would copy it) at the paper-frame unit normal components `{x}`, `{y}`, `{z}`; `{cI}` is
+/// coefficient I.
+const IRRADIANCE_ORDER1: &str =
+    "0.886227 * {c0} + 2.0 * 0.511664 * ({c3} * {x} + {c1} * {y} + {c2} * {z})";
+const IRRADIANCE_ORDER2: &str = "0.429043 * {c8} * ({x} * {x} - {y} * {y}) + 0.743125 * {c6} * ({z} * {z}) + 0.886227 * {c0}
+    - 0.247708 * {c6}
+    + 2.0 * 0.429043 * ({c4} * ({x} * {y}) + {c7} * ({x} * {z}) + {c5} * ({y} * {z}))
+    + 2.0 * 0.511664 * ({c3} * {x} + {c1} * {y} + {c2} * {z})";
 
 const RADIANCE4: Helper = Helper::new(
     "sl_sh_eval_radiance4",
@@ -319,17 +301,29 @@ const RADIANCE_BAND2: Helper = Helper::new(
 ",
 );
 
-/// Band 3 of the radiance, reading the coefficient uniform `c` in place.
-fn radiance_band3_wgsl(c: &str, x: &str, y: &str, z: &str) -> String {
-    format!(
-        "0.5900436 * {c}[9].xyz * ({y} * (3.0 * {x} * {x} - {y} * {y}))\n    \
-         + 2.8906114 * {c}[10].xyz * ({x} * {y} * {z})\n    \
-         + 0.4570458 * {c}[11].xyz * ({y} * (5.0 * {z} * {z} - 1.0))\n    \
-         + 0.3731763 * {c}[12].xyz * ({z} * (5.0 * {z} * {z} - 3.0))\n    \
-         + 0.4570458 * {c}[13].xyz * ({x} * (5.0 * {z} * {z} - 1.0))\n    \
-         + 1.4453057 * {c}[14].xyz * ({z} * ({x} * {x} - {y} * {y}))\n    \
-         + 0.5900436 * {c}[15].xyz * ({x} * ({x} * {x} - 3.0 * {y} * {y}))"
-    )
+/// Band 3 of the radiance, reading the coefficient uniform in place.
+const RADIANCE_BAND3: &str = "0.5900436 * {c9} * ({y} * (3.0 * {x} * {x} - {y} * {y}))
+    + 2.8906114 * {c10} * ({x} * {y} * {z})
+    + 0.4570458 * {c11} * ({y} * (5.0 * {z} * {z} - 1.0))
+    + 0.3731763 * {c12} * ({z} * (5.0 * {z} * {z} - 3.0))
+    + 0.4570458 * {c13} * ({x} * (5.0 * {z} * {z} - 1.0))
+    + 1.4453057 * {c14} * ({z} * ({x} * {x} - {y} * {y}))
+    + 0.5900436 * {c15} * ({x} * ({x} * {x} - 3.0 * {y} * {y}))";
+
+/// A snippet over the first `count` coefficients and the paper-frame components.
+fn sh_snippet(b: &mut NodeBuilder<'_>, template: &str, c: &[Expr], xyz: &[Expr; 3]) -> Expr {
+    const NAMES: [&str; 16] = [
+        "c0", "c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8", "c9", "c10", "c11", "c12", "c13",
+        "c14", "c15",
+    ];
+    let mut args: Vec<(&str, &Expr)> = NAMES
+        .iter()
+        .zip(c)
+        .filter(|(name, _)| template.contains(&format!("{{{name}}}")))
+        .map(|(name, e)| (*name, e))
+        .collect();
+    args.extend(["x", "y", "z"].into_iter().zip(xyz.iter()));
+    b.snippet(template, &args, Ty::Vec3)
 }
 
 impl Node for ShEval {
@@ -373,71 +367,43 @@ impl Node for ShEval {
             ..Default::default()
         }
     }
-    fn helpers(&self) -> Vec<Helper> {
-        match (self.quantity, self.order) {
-            (ShQuantity::Irradiance, _) => Vec::new(),
-            (ShQuantity::Radiance, 1) => vec![RADIANCE4],
-            (ShQuantity::Radiance, _) => vec![RADIANCE4, RADIANCE_BAND2],
-        }
-    }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let u = ctx.local("unit");
-        let n = ctx.local("paper");
-        let e = ctx.local("value");
-        let c = ctx.param("coefficients");
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let normal = b.input("normal");
+        let u = b.robust_normalize("unit", normal, Expr::vec3(0.0, 1.0, 0.0));
         let swizzle = match self.axes {
             ShAxes::YUp => "xzy",
             ShAxes::Direct => "xyz",
         };
-        let cv = |i: usize| format!("{c}[{i}].xyz");
-        let (x, y, z) = (ctx.local("x"), ctx.local("y"), ctx.local("z"));
+        let n = b.let_("paper", u.swizzle(swizzle));
+        let xyz = [b.let_("x", n.x()), b.let_("y", n.y()), b.let_("z", n.z())];
+        let coefficients = b.param("coefficients");
+        let c: Vec<Expr> = (0..self.count() as u32)
+            .map(|i| coefficients.index(i).xyz())
+            .collect();
         let value = match (self.quantity, self.order) {
-            (ShQuantity::Irradiance, order) => irradiance_wgsl(order, c, &x, &y, &z),
+            (ShQuantity::Irradiance, 1) => sh_snippet(b, IRRADIANCE_ORDER1, &c, &xyz),
+            (ShQuantity::Irradiance, _) => sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz),
             (ShQuantity::Radiance, order) => {
-                let mut s = format!(
-                    "sl_sh_eval_radiance4({}, {}, {}, {}, {n})",
-                    cv(0),
-                    cv(1),
-                    cv(2),
-                    cv(3)
-                );
+                let mut s = b.call(&RADIANCE4, &[c[0].clone(), c[1].clone(), c[2].clone(), c[3].clone(), n.clone()]);
                 if order >= 2 {
-                    s += &format!(
-                        " + sl_sh_eval_radiance_band2({}, {}, {}, {}, {}, {n})",
-                        cv(4),
-                        cv(5),
-                        cv(6),
-                        cv(7),
-                        cv(8)
-                    );
+                    let mut args = c[4..9].to_vec();
+                    args.push(n.clone());
+                    s = s + b.call(&RADIANCE_BAND2, &args);
                 }
                 if order >= 3 {
-                    s += &format!("\n    + {}", radiance_band3_wgsl(c, &x, &y, &z));
+                    s = s + sh_snippet(b, RADIANCE_BAND3, &c, &xyz);
                 }
                 s
             }
         };
+        let e = b.let_("value", value);
         let clamped = if self.clamp {
-            format!("max({e}, vec3<f32>(0.0))")
+            e.max(&Expr::f32(0.0))
         } else {
-            e.clone()
+            e
         };
-        format!(
-            "{}let {n} = {u}.{swizzle};\n\
-             let {x} = {n}.x;\n\
-             let {y} = {n}.y;\n\
-             let {z} = {n}.z;\n\
-             let {e} = {value};\n\
-             let {} = {clamped} * {};",
-            unit_lets(
-                &u,
-                ctx.input("normal"),
-                "vec3<f32>(0.0, 1.0, 0.0)",
-                ctx.input_is_unit("normal")
-            ),
-            ctx.output("color"),
-            ctx.param("scale"),
-        )
+        let scale = b.param("scale");
+        b.output("color", clamped * scale);
     }
 }
 

@@ -6,7 +6,7 @@
 //! binding's too.
 
 use shadeloom_core::{
-    Builtin, EmitContext, InputSpec, Node, Options, OutputSpec, Registry, Signature, Value,
+    Builtin, InputSpec, NodeBuilder, Node, Options, OutputSpec, Registry, Signature, Value,
     ValueType,
 };
 use std::sync::Arc;
@@ -99,34 +99,25 @@ impl Node for TextureSample {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        let (t, s, uv) = (
-            ctx.texture("texture"),
-            ctx.sampler("texture"),
-            ctx.input("uv"),
-        );
-        let rgba = ctx.output("rgba");
-        let mut code = match self.lod {
-            Lod::Auto => format!("let {rgba} = textureSample({t}, {s}, {uv});\n"),
-            Lod::Explicit => format!(
-                "let {rgba} = textureSampleLevel({t}, {s}, {uv}, {});\n",
-                ctx.input("lod")
-            ),
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let t = b.texture("texture");
+        let uv = b.input("uv");
+        let texel = match self.lod {
+            Lod::Auto => t.sample(&uv),
+            Lod::Explicit => {
+                let lod = b.input("lod");
+                t.sample_level(&uv, &lod)
+            }
             Lod::Grad => {
-                let g = ctx.local("grad_uv");
-                format!(
-                    "let {g} = {};\nlet {rgba} = textureSampleGrad({t}, {s}, {uv}, dpdx({g}), dpdy({g}));\n",
-                    ctx.input("grad_uv")
-                )
+                let g = b.input("grad_uv");
+                let g = b.bind("grad_uv", g);
+                t.sample_grad(&uv, &g.dpdx(), &g.dpdy())
             }
         };
-        code.push_str(&format!(
-            "let {} = {rgba}.rgb;\nlet {} = {rgba}.r;\nlet {} = {rgba}.a;",
-            ctx.output("rgb"),
-            ctx.output("r"),
-            ctx.output("a")
-        ));
-        code
+        let rgba = b.output("rgba", texel);
+        b.output("rgb", rgba.rgb());
+        b.output("r", rgba.x());
+        b.output("a", rgba.w());
     }
 }
 

@@ -14,13 +14,11 @@ impl Node for Broken {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        // A type error naga's validator (not the parser) finds: vec3 + f32 without splat is
-        // fine in WGSL, so use a vec2 + vec3 instead.
-        format!(
-            "let {} = vec3<f32>(1.0) + vec2<f32>(1.0);",
-            ctx.output("out")
-        )
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        // A type error only naga finds: the raw-snippet escape hatch is not type-checked by
+        // core (vec3 + f32 is fine in WGSL, vec3 + vec2 is not).
+        let wrong = b.snippet("vec3<f32>(1.0) + vec2<f32>(1.0)", &[], Ty::Vec3);
+        b.output("out", wrong);
     }
 }
 
@@ -37,8 +35,9 @@ impl Node for Misuses {
             ..Default::default()
         }
     }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        format!("let {} = {};", ctx.output("out"), ctx.input("not_declared"))
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let v = b.input("not_declared");
+        b.output("out", v);
     }
 }
 
@@ -125,10 +124,10 @@ fn scalar_splats_into_vectors() {
     };
     // Arithmetic mixes the scalar in as is (WGSL allows vector * scalar) ...
     let multiply = wgsl("multiply");
-    assert!(multiply.contains("(n0_out) * (b_normal)"), "{multiply}");
+    assert!(multiply.contains("n0_out * b_normal"), "{multiply}");
     assert!(!multiply.contains("vec3<f32>(n0_out)"), "{multiply}");
     // ... other operators get the splat.
-    assert!(wgsl("min").contains("min((vec3<f32>(n0_out)), (b_normal))"));
+    assert!(wgsl("min").contains("min(vec3<f32>(n0_out), b_normal)"));
 }
 
 #[test]

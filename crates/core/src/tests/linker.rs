@@ -342,7 +342,7 @@ fn subgraph_in_rust_expands_with_prefixed_ids() {
         .unwrap();
     g.output("color", inst.out("y").unwrap());
     let m = compile_ok(&g);
-    assert!(m.wgsl.contains(" * (0.5)"), "{}", m.wgsl);
+    assert!(m.wgsl.contains(" * 0.5;"), "{}", m.wgsl);
     let ids: Vec<&str> = m.source_map.entries().map(|(_, id)| id).collect();
     assert!(
         ids.contains(&"sb/mul") && ids.contains(&"sb/add"),

@@ -49,21 +49,19 @@ impl Node for Wave {
             Stage::Fragment
         }
     }
-    fn helpers(&self) -> Vec<Helper> {
-        vec![Helper::new(
-            "sl_test_wave",
-            "fn sl_test_wave(p: vec3<f32>, f: f32) -> f32 {\n    return 0.5 + 0.5 * sin(f * p.x) * sin(f * p.z);\n}\n",
-        )]
-    }
-    fn emit(&self, ctx: &EmitContext) -> String {
-        format!(
-            "let {} = sl_test_wave({}, {});",
-            ctx.output("out"),
-            ctx.input("p"),
-            ctx.param("frequency")
-        )
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let p = b.input("p");
+        let f = b.param("frequency");
+        let wave = b.call(&WAVE, &[p, f]);
+        b.output("out", wave);
     }
 }
+
+/// A module-scope helper, as a third-party node may declare one.
+pub(crate) const WAVE: Helper = Helper::new(
+    "sl_test_wave",
+    "fn sl_test_wave(p: vec3<f32>, f: f32) -> f32 {\n    return 0.5 + 0.5 * sin(f * p.x) * sin(f * p.z);\n}\n",
+);
 
 pub(crate) fn registry_with_wave() -> Registry {
     let mut r = Registry::with_std();

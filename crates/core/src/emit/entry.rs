@@ -1,0 +1,362 @@
+//! The two entry points' bodies, built with the same [`NodeBuilder`] the nodes use: core's
+//! prologue (world-space attributes, the builtins each stage reads), every live node of the
+//! stage in topological order, and the stores into the stage's outputs.
+
+use super::builder::{InputValue, NodeBuilder, OutputSlot, Texture};
+use super::expr::{Expr, Ty, ValueId, select};
+use super::interface::{Interface, stage_slot};
+use super::names::Names;
+use super::render::Body;
+use crate::error::GraphError;
+use crate::link::{Feed, Linked};
+use crate::node::{Attribute, Builtin, Stage};
+use crate::reflect::{MATERIAL_VAR, Varying};
+use crate::types::{Conversion, ParamType, ValueType};
+use std::collections::BTreeMap;
+
+/// Names of everything a node's code may read from other nodes.
+pub(crate) struct Shared<'a> {
+    pub linked: &'a Linked,
+    pub interface: &'a Interface,
+    /// Per node, the value id of each output port (`None` for resource outputs).
+    pub outputs: Vec<Vec<Option<ValueId>>>,
+    /// Per node, the parameter expressions.
+    pub params: Vec<Vec<Expr>>,
+}
+
+fn attribute_expr(a: Attribute, stage: Stage) -> Expr {
+    let ty = Ty::from(a.ty());
+    match stage {
+        Stage::Vertex => Expr::ident(&format!("vertex_{}", a.ident()), ty),
+        Stage::Fragment => Expr::ident(&format!("fragment.{}", varying_name(a)), ty),
+    }
+}
+
+/// The varying carrying attribute `a` to the fragment stage.
+pub(crate) fn varying_name(a: Attribute) -> &'static str {
+    match a {
+        Attribute::Normal => "world_normal",
+        Attribute::Tangent => "world_tangent",
+        other => other.ident(),
+    }
+}
+
+fn frame(field: &str, ty: Ty) -> Expr {
+    Expr::ident(&format!("{}.{field}", crate::reflect::FRAME_VAR), ty)
+}
+
+/// The vertex prologue: world position, normal and tangent as the attributes need them.
+struct VertexWorld {
+    position4: Expr,
+    position: Expr,
+    normal: Option<Expr>,
+    tangent: Option<Expr>,
+}
+
+fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
+    let position4 = b.let_(
+        "world_position4",
+        frame("model", Ty::Mat4)
+            * Expr::construct(
+                Ty::Vec4,
+                &[attribute_expr(Attribute::Position, Stage::Vertex), Expr::f32(1.0)],
+            ),
+    );
+    let position = b.let_("world_position", position4.xyz());
+    let reads_normal = i.builtins.iter().flatten().any(|x| *x == Builtin::Normal);
+    let normal = (i.attributes.contains(&Attribute::Normal) && reads_normal).then(|| {
+        // Unit per vertex, so every vertex weighs the same in the interpolation (as normal-map
+        // bakers assume); the fragment stage normalizes again. No zero guard: back ends upload
+        // non-zero normals and a full-rank normal matrix (see Builtin::Normal).
+        let n = frame("normal_matrix", Ty::Mat4)
+            * Expr::construct(
+                Ty::Vec4,
+                &[attribute_expr(Attribute::Normal, Stage::Vertex), Expr::f32(0.0)],
+            );
+        b.let_("world_normal", n.xyz().normalize())
+    });
+    let tangent = i.attributes.contains(&Attribute::Tangent).then(|| {
+        let t = attribute_expr(Attribute::Tangent, Stage::Vertex);
+        let xyz = frame("model", Ty::Mat4) * Expr::construct(Ty::Vec4, &[t.xyz(), Expr::f32(0.0)]);
+        let xyz = b.safe_normalize("world_tangent_xyz", xyz.xyz());
+        b.let_("world_tangent", Expr::construct(Ty::Vec4, &[xyz, t.w()]))
+    });
+    VertexWorld {
+        position4,
+        position,
+        normal,
+        tangent,
+    }
+}
+
+/// The value of builtin `builtin` in `stage`, bound as `b_<name>`.
+fn builtin_value(
+    b: &mut NodeBuilder,
+    builtin: Builtin,
+    stage: Stage,
+    world: &VertexWorld,
+) -> Expr {
+    let hint = format!("b_{}", builtin.name());
+    let position = world.position.clone();
+    match (builtin, stage) {
+        (Builtin::Position, _) => b.let_(&hint, position),
+        (Builtin::Normal, Stage::Vertex) => {
+            let n = world.normal.clone().unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0));
+            b.let_(&hint, n)
+        }
+        (Builtin::Normal, Stage::Fragment) => {
+            b.safe_normalize(&hint, attribute_expr(Attribute::Normal, stage).xyz())
+        }
+        (Builtin::Tangent, Stage::Vertex) => {
+            let t = world.tangent.clone().unwrap_or_else(|| Expr::vec4(0.0, 0.0, 0.0, 1.0));
+            b.let_(&hint, t)
+        }
+        (Builtin::Tangent, Stage::Fragment) => {
+            // Interpolation can shrink w between mirrored vertices; only its sign matters.
+            let t = attribute_expr(Attribute::Tangent, stage);
+            let xyz = b.safe_normalize(&format!("{hint}_xyz"), t.xyz());
+            let w = select(&Expr::f32(-1.0), &Expr::f32(1.0), &t.w().ge(&Expr::f32(0.0)));
+            // "Unit" for a tangent: unit (or zero) xyz and w exactly +-1.
+            b.let_(&hint, Expr::construct(Ty::Vec4, &[xyz, w]).with_unit(true))
+        }
+        (Builtin::Uv0 | Builtin::Uv1 | Builtin::Color | Builtin::Occlusion, _) => {
+            let a = builtin.attribute().expect("attribute builtins");
+            b.let_(&hint, attribute_expr(a, stage))
+        }
+        // A vertex may sit at the camera; a rasterized fragment is at least the near-plane
+        // distance away (back ends keep near > 0), so V is never zero there.
+        (Builtin::ViewDir, Stage::Vertex) => {
+            let v = frame("camera_position", Ty::Vec4).xyz() - position;
+            b.safe_normalize(&hint, v)
+        }
+        (Builtin::ViewDir, Stage::Fragment) => {
+            let v = (frame("camera_position", Ty::Vec4).xyz() - position).normalize();
+            b.let_(&hint, v.with_unit(true))
+        }
+        (Builtin::CameraPosition, _) => b.let_(&hint, frame("camera_position", Ty::Vec4).xyz()),
+        // w = 0: directional (xyz points towards the light); w = 1: a point light at xyz.
+        // One load of the light's position for both of its uses.
+        (Builtin::LightDir(i), _) => {
+            let light = b.let_(
+                &format!("{hint}_light"),
+                frame(&format!("lights[{i}].position"), Ty::Vec4),
+            );
+            b.safe_normalize(&hint, light.xyz() - position * light.w())
+        }
+        (Builtin::LightColor(i), _) => {
+            b.let_(&hint, frame(&format!("lights[{i}].color"), Ty::Vec4).rgb())
+        }
+        (Builtin::ViewRotation, _) => {
+            let col = |c: usize| frame(&format!("view[{c}]"), Ty::Vec4).xyz();
+            b.let_(&hint, Expr::construct(Ty::Mat3, &[col(0), col(1), col(2)]))
+        }
+    }
+}
+
+/// The expression a feed delivers to a consumer in `stage`, converted to `want`.
+fn feed_expr(shared: &Shared, feed: &Feed, stage: Stage, builtins: &BTreeMap<Builtin, Expr>, names: &Names, want: ValueType) -> Expr {
+    let (e, conversion) = match feed {
+        Feed::Node {
+            node,
+            port,
+            conversion,
+        } => {
+            let source = &shared.linked.nodes[*node];
+            let spec = &source.signature.outputs[*port];
+            let id = shared.outputs[*node][*port].expect("value outputs have ids");
+            let ty = Ty::from(spec.ty);
+            let e = if source.stage == Stage::Vertex && stage == Stage::Fragment {
+                // Interpolated: no longer unit.
+                Expr::ident(&format!("fragment.{}", names.get(id)), ty)
+            } else {
+                Expr::value(id, ty).with_unit(spec.unit)
+            };
+            (e, *conversion)
+        }
+        Feed::Value(v, c) => (Expr::constant(v.clone()), *c),
+        Feed::Builtin(b, c) => (builtins[b].clone(), *c),
+    };
+    match conversion {
+        Conversion::Identity => e,
+        Conversion::Splat => Expr::construct(Ty::from(want), &[e]),
+    }
+}
+
+/// One stage's body, every live node of the stage included; the node builders' first misuse
+/// becomes the error.
+pub(crate) fn stage_body(
+    shared: &Shared,
+    names: &mut Names,
+    stage: Stage,
+    varyings: &[(Varying, VaryingSource)],
+) -> Result<Body, GraphError> {
+    let linked = shared.linked;
+    let i = shared.interface;
+    let mut body = Body::default();
+    let mut pro = NodeBuilder::new(names, String::new(), stage);
+    let world = match stage {
+        Stage::Vertex => {
+            let w = vertex_world(&mut pro, i);
+            pro.effect("out.clip_position = ", frame("view_proj", Ty::Mat4) * w.position4.clone());
+            w
+        }
+        Stage::Fragment => {
+            let p = Expr::ident("fragment.world_position", Ty::Vec3);
+            let position = if i.world_position_varying {
+                pro.let_("world_position", p)
+            } else {
+                p
+            };
+            VertexWorld {
+                position4: Expr::vec4(0.0, 0.0, 0.0, 1.0),
+                position,
+                normal: None,
+                tangent: None,
+            }
+        }
+    };
+    let mut builtins = BTreeMap::new();
+    for b in &i.builtins[stage_slot(stage)] {
+        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world));
+    }
+    let (stmts, misuse) = pro.into_statements();
+    debug_assert!(misuse.is_empty(), "core's prologue: {misuse:?}");
+    body.blocks.push((None, stmts));
+
+    for (k, n) in linked.nodes.iter().enumerate() {
+        if n.stage != stage {
+            continue;
+        }
+        let mut b = NodeBuilder::new(names, format!("n{k}"), stage);
+        let mut own = i.textures[k].iter();
+        for spec in &n.signature.resources {
+            if let Some(t) = own.next() {
+                b.textures.push((spec.name, texture_handle(t)));
+            }
+        }
+        for (spec, feed) in n.signature.inputs.iter().zip(&n.feeds) {
+            let value = if spec.ty.is_resource() {
+                let Feed::Node { node, port, .. } = feed else {
+                    continue;
+                };
+                let src = &linked.nodes[*node].signature;
+                let port_name = src.outputs[*port].name;
+                let Some(ri) = src.resources.iter().position(|r| r.name == port_name) else {
+                    continue;
+                };
+                InputValue::Texture(texture_handle(&i.textures[*node][ri]))
+            } else {
+                InputValue::Value(feed_expr(shared, feed, stage, &builtins, b.names, spec.ty))
+            };
+            b.inputs.push((spec.name, value));
+        }
+        for (spec, e) in n.signature.params.iter().zip(&shared.params[k]) {
+            b.params.push((spec.name, e.clone()));
+        }
+        for builtin in &n.signature.builtins {
+            b.builtins.push((*builtin, builtins[builtin].clone()));
+        }
+        for (spec, id) in n.signature.outputs.iter().zip(&shared.outputs[k]) {
+            if let Some(id) = id {
+                b.outputs.push(OutputSlot {
+                    name: spec.name,
+                    id: *id,
+                    ty: Ty::from(spec.ty),
+                    unit: spec.unit,
+                    written: false,
+                });
+            }
+        }
+        n.node.emit(&mut b);
+        let (stmts, misuse) = b.into_statements();
+        if let Some(message) = misuse.into_iter().next() {
+            return Err(GraphError::NodeMisuse {
+                node: linked.ids[k].clone(),
+                message,
+            });
+        }
+        body.blocks.push((Some(k), stmts));
+    }
+
+    let mut epi = NodeBuilder::new(names, String::new(), stage);
+    match stage {
+        Stage::Vertex => {
+            for (v, source) in varyings {
+                let value = match source {
+                    VaryingSource::WorldPosition => Some(world.position.clone()),
+                    VaryingSource::Attribute(Attribute::Normal) => world.normal.clone(),
+                    VaryingSource::Attribute(Attribute::Tangent) => world.tangent.clone(),
+                    VaryingSource::Attribute(a) => Some(attribute_expr(*a, Stage::Vertex)),
+                    VaryingSource::Node(id) => Some(Expr::value(*id, Ty::from(v.ty))),
+                };
+                if let Some(value) = value {
+                    epi.effect(&format!("out.{} = ", v.name), value);
+                }
+            }
+            epi.effect("return ", Expr::ident("out", Ty::Vec4));
+        }
+        Stage::Fragment => {
+            let mut color = Expr::vec4(0.0, 0.0, 0.0, 1.0);
+            for (name, feed, ty) in &linked.outputs {
+                let e = feed_expr(shared, feed, stage, &builtins, epi.names, *ty);
+                if name == crate::graph::COLOR_OUTPUT {
+                    color = match ty {
+                        ValueType::Vec4 => e,
+                        ValueType::Vec3 => Expr::construct(Ty::Vec4, &[e, Expr::f32(1.0)]),
+                        _ => Expr::construct(
+                            Ty::Vec4,
+                            &[Expr::construct(Ty::Vec3, &[e]), Expr::f32(1.0)],
+                        ),
+                    };
+                } else {
+                    // Extra outputs stay observable (probes, debugging) without changing the color.
+                    epi.effect("_ = ", e);
+                }
+            }
+            epi.effect("return ", color);
+        }
+    }
+    let (stmts, misuse) = epi.into_statements();
+    debug_assert!(misuse.is_empty(), "core's epilogue: {misuse:?}");
+    body.blocks.push((None, stmts));
+    Ok(body)
+}
+
+fn texture_handle(t: &super::interface::TextureNames) -> Texture {
+    Texture {
+        texture: t.texture.as_str().into(),
+        sampler: t.sampler.as_str().into(),
+        dimension: t.dimension,
+    }
+}
+
+/// Where a varying's value comes from in the vertex stage.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum VaryingSource {
+    WorldPosition,
+    Attribute(Attribute),
+    Node(ValueId),
+}
+
+/// The parameter expressions of node `k` (`material.<field>`).
+pub(crate) fn param_exprs(linked: &Linked, i: &Interface) -> Vec<Vec<Expr>> {
+    let mut fields = i.uniform_fields.iter();
+    linked
+        .nodes
+        .iter()
+        .map(|n| {
+            n.signature
+                .params
+                .iter()
+                .map(|spec| {
+                    let f = fields.next().expect("one field per live parameter");
+                    let ty = match spec.ty {
+                        ParamType::Value(t) => Ty::from(t),
+                        ParamType::Vec4Array(n) => Ty::Vec4Array(n),
+                    };
+                    Expr::ident(&format!("{MATERIAL_VAR}.{}", f.wgsl_name), ty)
+                })
+                .collect()
+        })
+        .collect()
+}

@@ -1,0 +1,845 @@
+//! Typed shader expressions: what a node's [`emit`](crate::Node::emit) builds and core writes
+//! out. An [`Expr`] is an immutable tree that knows its [`Ty`], whether it is known to be unit
+//! length, and (for literals) its value, so core folds constants and drops identities without
+//! looking at text. Operators follow WGSL: `vecN op f32` for `+ - * /`, `mat3 * vec3`; anything
+//! else between different types is a misuse that core reports with the node's id.
+
+use crate::types::{Value, ValueType, float_literal};
+use std::fmt;
+use std::rc::Rc;
+
+/// The type of a shader expression: the graph's value types plus what node code needs inside
+/// (loop counters, texture sizes, uniform arrays).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Ty {
+    F32,
+    Vec2,
+    Vec3,
+    Vec4,
+    Mat3,
+    /// Only core's frame block has these (camera and model matrices).
+    Mat4,
+    Bool,
+    I32,
+    U32,
+    Vec2U,
+    /// `array<vec4<f32>, N>` (a uniform array parameter).
+    Vec4Array(u32),
+}
+
+impl Ty {
+    pub fn wgsl(self) -> String {
+        match self {
+            Ty::I32 => "i32".into(),
+            Ty::U32 => "u32".into(),
+            Ty::Vec2U => "vec2<u32>".into(),
+            Ty::Mat4 => "mat4x4<f32>".into(),
+            Ty::Vec4Array(n) => format!("array<vec4<f32>, {n}>"),
+            other => other.value_type().map(|t| t.wgsl()).unwrap_or("?").into(),
+        }
+    }
+
+    /// The graph type this is, if any.
+    pub fn value_type(self) -> Option<ValueType> {
+        Some(match self {
+            Ty::F32 => ValueType::F32,
+            Ty::Vec2 => ValueType::Vec2,
+            Ty::Vec3 => ValueType::Vec3,
+            Ty::Vec4 => ValueType::Vec4,
+            Ty::Mat3 => ValueType::Mat3,
+            Ty::Bool => ValueType::Bool,
+            _ => return None,
+        })
+    }
+
+    /// Float vector with `n` components (`n = 1`: `f32`).
+    pub fn float_vector(n: usize) -> Option<Ty> {
+        ValueType::float_vector(n).map(Ty::from)
+    }
+
+    /// Components of a float scalar or vector.
+    pub fn components(self) -> Option<usize> {
+        match self {
+            Ty::Vec2U => Some(2),
+            _ => self.value_type().and_then(ValueType::components),
+        }
+    }
+
+    fn is_float_vector(self) -> bool {
+        matches!(self, Ty::Vec2 | Ty::Vec3 | Ty::Vec4)
+    }
+
+    fn is_numeric_scalar(self) -> bool {
+        matches!(self, Ty::F32 | Ty::I32 | Ty::U32)
+    }
+}
+
+impl From<ValueType> for Ty {
+    fn from(t: ValueType) -> Ty {
+        match t {
+            ValueType::F32 => Ty::F32,
+            ValueType::Vec2 => Ty::Vec2,
+            ValueType::Vec3 => Ty::Vec3,
+            ValueType::Vec4 => Ty::Vec4,
+            ValueType::Mat3 => Ty::Mat3,
+            // Resources are never expressions; a misuse shows up as a type error later.
+            _ => Ty::Bool,
+        }
+    }
+}
+
+impl fmt::Display for Ty {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.wgsl())
+    }
+}
+
+/// A value bound by a statement (`let`, `var`, a node output, a builtin): identified by index,
+/// named by core's [`Names`](super::names::Names) when written out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ValueId(pub(crate) u32);
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+    /// Non-short-circuit `&`: naga lowers `&&` into branches.
+    And,
+    /// Non-short-circuit `|`.
+    Or,
+}
+
+impl BinOp {
+    fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::Lt => "<",
+            BinOp::Le => "<=",
+            BinOp::Gt => ">",
+            BinOp::Ge => ">=",
+            BinOp::Eq => "==",
+            BinOp::Ne => "!=",
+            BinOp::And => "&",
+            BinOp::Or => "|",
+        }
+    }
+    /// WGSL precedence, higher binds tighter.
+    fn precedence(self) -> u8 {
+        match self {
+            BinOp::Mul | BinOp::Div => 5,
+            BinOp::Add | BinOp::Sub => 4,
+            BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge | BinOp::Eq | BinOp::Ne => 3,
+            BinOp::And | BinOp::Or => 2,
+        }
+    }
+    fn is_comparison(self) -> bool {
+        self.precedence() == 3
+    }
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum Kind {
+    /// A statement-bound value.
+    Value(ValueId),
+    /// A name core wrote itself (uniform fields, varyings, module bindings).
+    Ident(Rc<str>),
+    Float(f32),
+    Int(i32),
+    Bool(bool),
+    Const(Value),
+    Binary(BinOp, Expr, Expr),
+    Neg(Expr),
+    Not(Expr),
+    /// A WGSL builtin function.
+    Call(&'static str, Vec<Expr>),
+    /// A module-scope helper function (written once per module when a live statement calls it).
+    Helper(&'static super::builder::Helper, Vec<Expr>),
+    Construct(Ty, Vec<Expr>),
+    Swizzle(Expr, Rc<str>),
+    Index(Expr, u32),
+    /// Checked raw WGSL ([`super::builder::Snippet`]) with its arguments.
+    Snippet(Rc<super::builder::Snippet>, Vec<Expr>),
+    /// A misuse, reported with the node's id when the node's code is collected.
+    Invalid(Rc<str>),
+}
+
+#[derive(Debug)]
+pub(crate) struct Node {
+    pub kind: Kind,
+    pub ty: Ty,
+    /// Unit length or zero, never NaN (core's builtins, safe normalizations, declared outputs).
+    pub unit: bool,
+}
+
+/// A typed WGSL expression (cheap to clone).
+#[derive(Debug, Clone)]
+pub struct Expr(pub(crate) Rc<Node>);
+
+impl Expr {
+    pub(crate) fn new(kind: Kind, ty: Ty) -> Expr {
+        Expr(Rc::new(Node {
+            kind,
+            ty,
+            unit: false,
+        }))
+    }
+    pub(crate) fn with_unit(self, unit: bool) -> Expr {
+        if self.0.unit == unit {
+            return self;
+        }
+        let kind = self.0.kind.clone();
+        Expr(Rc::new(Node {
+            kind,
+            ty: self.0.ty,
+            unit,
+        }))
+    }
+    pub(crate) fn invalid(message: impl Into<String>, ty: Ty) -> Expr {
+        Expr::new(Kind::Invalid(message.into().into()), ty)
+    }
+    pub(crate) fn ident(name: &str, ty: Ty) -> Expr {
+        Expr::new(Kind::Ident(name.into()), ty)
+    }
+    pub(crate) fn value(id: ValueId, ty: Ty) -> Expr {
+        Expr::new(Kind::Value(id), ty)
+    }
+
+    /// An `f32` literal.
+    pub fn f32(x: f32) -> Expr {
+        Expr::new(Kind::Float(x), Ty::F32)
+    }
+    /// An `i32` literal (loop counters, layer counts).
+    pub fn i32(x: i32) -> Expr {
+        Expr::new(Kind::Int(x), Ty::I32)
+    }
+    pub fn bool(b: bool) -> Expr {
+        Expr::new(Kind::Bool(b), Ty::Bool)
+    }
+    /// A constant of a graph type.
+    pub fn constant(v: Value) -> Expr {
+        match v {
+            Value::F32(x) => Expr::f32(x),
+            Value::Bool(b) => Expr::bool(b),
+            other => {
+                let ty = Ty::from(other.ty());
+                Expr::new(Kind::Const(other), ty)
+            }
+        }
+    }
+    pub fn vec2(x: f32, y: f32) -> Expr {
+        Expr::constant(Value::Vec2([x, y]))
+    }
+    pub fn vec3(x: f32, y: f32, z: f32) -> Expr {
+        Expr::constant(Value::Vec3([x, y, z]))
+    }
+    pub fn vec4(x: f32, y: f32, z: f32, w: f32) -> Expr {
+        Expr::constant(Value::Vec4([x, y, z, w]))
+    }
+    /// `ty(args..)`: a vector from scalars and vectors, or a scalar conversion (`f32(i)`).
+    pub fn construct(ty: Ty, args: &[Expr]) -> Expr {
+        if let Some(bad) = args.iter().find(|a| a.is_invalid()) {
+            return bad.clone();
+        }
+        let want = ty.components().unwrap_or(0);
+        let have: Option<usize> = args.iter().map(|a| a.ty().components()).sum();
+        let ok = match (ty, args.len()) {
+            (Ty::F32 | Ty::I32 | Ty::U32, 1) => args[0].ty().is_numeric_scalar(),
+            (_, 1) if ty.is_float_vector() => args[0].ty() == Ty::F32 || args[0].ty() == ty,
+            _ if ty.is_float_vector() => have == Some(want),
+            (Ty::Mat3, 3) => args.iter().all(|a| a.ty() == Ty::Vec3),
+            _ => false,
+        };
+        if !ok {
+            let tys: Vec<String> = args.iter().map(|a| a.ty().wgsl()).collect();
+            return Expr::invalid(format!("cannot build {ty} from ({})", tys.join(", ")), ty);
+        }
+        // A conversion to the type the value already has is the value.
+        if args.len() == 1 && args[0].ty() == ty {
+            return args[0].clone();
+        }
+        // Constant vectors fold; a splat stays one, so arithmetic can keep the scalar.
+        if args.len() > 1
+            && args.iter().all(|a| matches!(a.0.kind, Kind::Float(_)))
+            && ty.is_float_vector()
+        {
+            let f: Vec<f32> = args
+                .iter()
+                .map(|a| a.literal().unwrap_or(0.0))
+                .collect();
+            if let Some(v) = ty.value_type().and_then(|t| Value::from_floats(t, &f)) {
+                return Expr::constant(v);
+            }
+        }
+        Expr::new(Kind::Construct(ty, args.to_vec()), ty)
+    }
+
+    pub fn ty(&self) -> Ty {
+        self.0.ty
+    }
+    /// The node's promise that this value is unit length (or zero, never NaN) where core
+    /// cannot see it (a guarded `normalize`, a helper's result): consumers then skip their
+    /// normalization, and an output declared unit accepts it.
+    pub fn assume_unit(self) -> Expr {
+        self.with_unit(true)
+    }
+    /// Whether core knows this to be unit length (or zero, never NaN).
+    pub fn is_unit(&self) -> bool {
+        self.0.unit
+    }
+    /// The value of an `f32` literal.
+    pub fn literal(&self) -> Option<f32> {
+        match self.0.kind {
+            Kind::Float(x) => Some(x),
+            _ => None,
+        }
+    }
+    /// Whether every component is the constant `x` (a literal, a constant vector or a splat).
+    pub fn is_constant(&self, x: f32) -> bool {
+        match &self.0.kind {
+            Kind::Float(v) => *v == x,
+            Kind::Const(v) => v.ty() != ValueType::Mat3 && v.to_floats().iter().all(|c| *c == x),
+            Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
+                args[0].is_constant(x)
+            }
+            _ => false,
+        }
+    }
+    /// A constant vector of length 1 or 0 (what [`Expr::is_unit`] promises).
+    pub(crate) fn is_unit_constant(&self) -> bool {
+        match &self.0.kind {
+            Kind::Const(v) if v.ty() != ValueType::Mat3 => {
+                let l2: f32 = v.to_floats().iter().map(|x| x * x).sum();
+                l2 == 0.0 || (l2 - 1.0).abs() < 1e-6
+            }
+            _ => false,
+        }
+    }
+    pub(crate) fn is_invalid(&self) -> bool {
+        matches!(self.0.kind, Kind::Invalid(_))
+    }
+    /// The `f32` behind a splat (`vec3<f32>(x)`), which WGSL arithmetic takes as is.
+    fn splatted_scalar(&self) -> Option<&Expr> {
+        match &self.0.kind {
+            Kind::Construct(t, args)
+                if t.is_float_vector() && args.len() == 1 && args[0].ty() == Ty::F32 =>
+            {
+                Some(&args[0])
+            }
+            _ => None,
+        }
+    }
+    /// Whether writing the expression twice costs nothing (names and literals).
+    pub(crate) fn is_trivial(&self) -> bool {
+        matches!(
+            self.0.kind,
+            Kind::Value(_)
+                | Kind::Ident(_)
+                | Kind::Float(_)
+                | Kind::Int(_)
+                | Kind::Bool(_)
+                | Kind::Const(_)
+        )
+    }
+
+    fn binary(op: BinOp, a: &Expr, b: &Expr) -> Expr {
+        if a.is_invalid() {
+            return a.clone();
+        }
+        if b.is_invalid() {
+            return b.clone();
+        }
+        let (ta, tb) = (a.ty(), b.ty());
+        let ty = match op {
+            BinOp::And | BinOp::Or => (ta == Ty::Bool && tb == Ty::Bool).then_some(Ty::Bool),
+            _ if op.is_comparison() => {
+                (ta == tb && ta.is_numeric_scalar()).then_some(Ty::Bool)
+            }
+            _ if ta == tb && !matches!(ta, Ty::Bool | Ty::Vec4Array(_) | Ty::Mat4) => Some(ta),
+            _ if ta.is_float_vector() && tb == Ty::F32 => Some(ta),
+            _ if ta == Ty::F32 && tb.is_float_vector() => Some(tb),
+            BinOp::Mul if ta == Ty::Mat3 && tb == Ty::Vec3 => Some(Ty::Vec3),
+            BinOp::Mul if ta == Ty::Mat4 && tb == Ty::Vec4 => Some(Ty::Vec4),
+            _ => None,
+        };
+        let Some(ty) = ty else {
+            return Expr::invalid(format!("cannot apply `{}` to {ta} and {tb}", op.symbol()), ta);
+        };
+        // Constant folding: literal operands, and identities that keep the result type.
+        if let (Some(x), Some(y)) = (a.literal(), b.literal()) {
+            let folded = match op {
+                BinOp::Add => Some(x + y),
+                BinOp::Sub => Some(x - y),
+                BinOp::Mul => Some(x * y),
+                BinOp::Div if y != 0.0 => Some(x / y),
+                _ => None,
+            };
+            if let Some(v) = folded.filter(|v| v.is_finite()) {
+                return Expr::f32(v);
+            }
+        }
+        let keeps = |e: &Expr| e.ty() == ty;
+        match op {
+            BinOp::Mul if b.is_constant(1.0) && keeps(a) => return a.clone(),
+            BinOp::Mul if a.is_constant(1.0) && keeps(b) => return b.clone(),
+            BinOp::Div if b.is_constant(1.0) && keeps(a) => return a.clone(),
+            BinOp::Add if b.is_constant(0.0) && keeps(a) => return a.clone(),
+            BinOp::Add if a.is_constant(0.0) && keeps(b) => return b.clone(),
+            BinOp::Sub if b.is_constant(0.0) && keeps(a) => return a.clone(),
+            _ => {}
+        }
+        // A splat next to a vector of its type stays scalar: WGSL takes `vecN op f32`.
+        if matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div) {
+            if let (Some(s), true) = (a.splatted_scalar(), tb == ty && tb.is_float_vector()) {
+                return Expr::new(Kind::Binary(op, s.clone(), b.clone()), ty);
+            }
+            if let (Some(s), true) = (b.splatted_scalar(), ta == ty && ta.is_float_vector()) {
+                return Expr::new(Kind::Binary(op, a.clone(), s.clone()), ty);
+            }
+        }
+        Expr::new(Kind::Binary(op, a.clone(), b.clone()), ty)
+    }
+
+    /// A builtin function call whose result type is `ty`.
+    pub(crate) fn call(name: &'static str, args: &[Expr], ty: Ty) -> Expr {
+        if let Some(bad) = args.iter().find(|a| a.is_invalid()) {
+            return bad.clone();
+        }
+        Expr::new(Kind::Call(name, args.to_vec()), ty)
+    }
+
+    fn same_type_call(&self, name: &'static str, others: &[&Expr]) -> Expr {
+        let mut args = vec![self.clone()];
+        for o in others {
+            if o.ty() != self.ty() && !(o.ty() == Ty::F32 && self.ty().is_float_vector()) {
+                return Expr::invalid(
+                    format!("`{name}` of {} and {}", self.ty(), o.ty()),
+                    self.ty(),
+                );
+            }
+            // WGSL's min/max/clamp/pow want equal types: splat a scalar argument.
+            args.push(if o.ty() == self.ty() {
+                (*o).clone()
+            } else {
+                Expr::construct(self.ty(), &[(*o).clone()])
+            });
+        }
+        Expr::call(name, &args, self.ty())
+    }
+
+    fn float_only(&self, name: &'static str) -> Option<Expr> {
+        (!(self.ty() == Ty::F32 || self.ty().is_float_vector()))
+            .then(|| Expr::invalid(format!("`{name}` of {}", self.ty()), self.ty()))
+    }
+
+    fn unary_call(&self, name: &'static str) -> Expr {
+        self.float_only(name)
+            .unwrap_or_else(|| Expr::call(name, std::slice::from_ref(self), self.ty()))
+    }
+
+    pub fn abs(&self) -> Expr {
+        self.unary_call("abs")
+    }
+    pub fn sqrt(&self) -> Expr {
+        self.unary_call("sqrt")
+    }
+    pub fn inverse_sqrt(&self) -> Expr {
+        self.unary_call("inverseSqrt")
+    }
+    pub fn floor(&self) -> Expr {
+        self.unary_call("floor")
+    }
+    pub fn fract(&self) -> Expr {
+        self.unary_call("fract")
+    }
+    pub fn exp2(&self) -> Expr {
+        self.unary_call("exp2")
+    }
+    pub fn asin(&self) -> Expr {
+        self.unary_call("asin")
+    }
+    pub fn saturate(&self) -> Expr {
+        self.unary_call("saturate")
+    }
+    /// `normalize(v)`: NaN for a zero vector; see the builder's safe normalizations.
+    pub fn normalize(&self) -> Expr {
+        let n = self.unary_call("normalize");
+        if self.ty().is_float_vector() {
+            n
+        } else {
+            Expr::invalid(format!("`normalize` of {}", self.ty()), self.ty())
+        }
+    }
+    /// Screen-space derivative along x (fragment stage).
+    pub fn dpdx(&self) -> Expr {
+        self.unary_call("dpdx")
+    }
+    pub fn dpdy(&self) -> Expr {
+        self.unary_call("dpdy")
+    }
+    pub fn min(&self, other: &Expr) -> Expr {
+        self.same_type_call("min", &[other])
+    }
+    pub fn max(&self, other: &Expr) -> Expr {
+        self.same_type_call("max", &[other])
+    }
+    pub fn pow(&self, other: &Expr) -> Expr {
+        self.same_type_call("pow", &[other])
+    }
+    pub fn clamp(&self, lo: &Expr, hi: &Expr) -> Expr {
+        self.same_type_call("clamp", &[lo, hi])
+    }
+    pub fn atan2(&self, x: &Expr) -> Expr {
+        self.same_type_call("atan2", &[x])
+    }
+    /// `mix(self, other, t)`; `t` may be an `f32` for vectors.
+    pub fn mix(&self, other: &Expr, t: &Expr) -> Expr {
+        let t = t.splatted_scalar().cloned().unwrap_or_else(|| t.clone());
+        if other.ty() != self.ty() || (t.ty() != self.ty() && t.ty() != Ty::F32) {
+            return Expr::invalid(
+                format!("`mix` of {}, {} and {}", self.ty(), other.ty(), t.ty()),
+                self.ty(),
+            );
+        }
+        if t.is_constant(0.0) {
+            return self.clone();
+        }
+        if t.is_constant(1.0) {
+            return other.clone();
+        }
+        Expr::call("mix", &[self.clone(), other.clone(), t], self.ty())
+    }
+    pub fn dot(&self, other: &Expr) -> Expr {
+        if self.ty() != other.ty() || !self.ty().is_float_vector() {
+            return Expr::invalid(format!("`dot` of {} and {}", self.ty(), other.ty()), Ty::F32);
+        }
+        Expr::call("dot", &[self.clone(), other.clone()], Ty::F32)
+    }
+    pub fn length(&self) -> Expr {
+        if !self.ty().is_float_vector() {
+            return Expr::invalid(format!("`length` of {}", self.ty()), Ty::F32);
+        }
+        Expr::call("length", std::slice::from_ref(self), Ty::F32)
+    }
+    pub fn cross(&self, other: &Expr) -> Expr {
+        if self.ty() != Ty::Vec3 || other.ty() != Ty::Vec3 {
+            return Expr::invalid(format!("`cross` of {} and {}", self.ty(), other.ty()), Ty::Vec3);
+        }
+        Expr::call("cross", &[self.clone(), other.clone()], Ty::Vec3)
+    }
+    /// `reflect(self, n)`: the incident vector mirrored about the normal.
+    pub fn reflect(&self, n: &Expr) -> Expr {
+        if self.ty() != n.ty() || !self.ty().is_float_vector() {
+            return Expr::invalid(format!("`reflect` of {} and {}", self.ty(), n.ty()), self.ty());
+        }
+        Expr::call("reflect", &[self.clone(), n.clone()], self.ty())
+    }
+    pub fn transpose(&self) -> Expr {
+        if self.ty() != Ty::Mat3 {
+            return Expr::invalid(format!("`transpose` of {}", self.ty()), Ty::Mat3);
+        }
+        Expr::call("transpose", std::slice::from_ref(self), Ty::Mat3)
+    }
+    /// `f32(self)` from an integer.
+    pub fn to_f32(&self) -> Expr {
+        Expr::construct(Ty::F32, std::slice::from_ref(self))
+    }
+    /// `i32(self)` from a float (truncation).
+    pub fn to_i32(&self) -> Expr {
+        Expr::construct(Ty::I32, std::slice::from_ref(self))
+    }
+
+    /// Components by name, `xyzw` or `rgba` (1 to 4 of them).
+    pub fn swizzle(&self, components: &str) -> Expr {
+        let n = self.ty().components().unwrap_or(0);
+        let valid = |c: char| {
+            "xyzw"
+                .find(c)
+                .or_else(|| "rgba".find(c))
+                .is_some_and(|i| i < n)
+        };
+        let base = match self.ty() {
+            Ty::Vec2U => Some(Ty::U32),
+            _ => Some(Ty::F32),
+        };
+        let ty = match (self.ty(), components.len()) {
+            (Ty::Vec2U, 1) => base,
+            (Ty::Vec2U, _) => None,
+            (_, k) => Ty::float_vector(k),
+        };
+        match ty {
+            Some(ty) if n > 1 && !components.is_empty() && components.chars().all(valid) => {
+                if let Kind::Const(v) = &self.0.kind {
+                    let f = v.to_floats();
+                    let picked: Vec<f32> = components
+                        .chars()
+                        .map(|c| f["xyzw".find(c).or_else(|| "rgba".find(c)).unwrap_or(0)])
+                        .collect();
+                    if let Some(v) = ty.value_type().and_then(|t| Value::from_floats(t, &picked)) {
+                        return Expr::constant(v);
+                    }
+                }
+                Expr::new(Kind::Swizzle(self.clone(), components.into()), ty)
+            }
+            _ => Expr::invalid(format!("`.{components}` of {}", self.ty()), Ty::F32),
+        }
+    }
+    pub fn x(&self) -> Expr {
+        self.swizzle("x")
+    }
+    pub fn y(&self) -> Expr {
+        self.swizzle("y")
+    }
+    pub fn z(&self) -> Expr {
+        self.swizzle("z")
+    }
+    pub fn w(&self) -> Expr {
+        self.swizzle("w")
+    }
+    pub fn xy(&self) -> Expr {
+        self.swizzle("xy")
+    }
+    pub fn xyz(&self) -> Expr {
+        self.swizzle("xyz")
+    }
+    pub fn rgb(&self) -> Expr {
+        self.swizzle("rgb")
+    }
+    /// Element `i` of a uniform array.
+    pub fn index(&self, i: u32) -> Expr {
+        match self.ty() {
+            Ty::Vec4Array(n) if i < n => Expr::new(Kind::Index(self.clone(), i), Ty::Vec4),
+            t => Expr::invalid(format!("`[{i}]` of {t}"), Ty::Vec4),
+        }
+    }
+
+    pub fn lt(&self, o: &Expr) -> Expr {
+        Expr::binary(BinOp::Lt, self, o)
+    }
+    pub fn le(&self, o: &Expr) -> Expr {
+        Expr::binary(BinOp::Le, self, o)
+    }
+    pub fn gt(&self, o: &Expr) -> Expr {
+        Expr::binary(BinOp::Gt, self, o)
+    }
+    pub fn ge(&self, o: &Expr) -> Expr {
+        Expr::binary(BinOp::Ge, self, o)
+    }
+    pub fn eq(&self, o: &Expr) -> Expr {
+        Expr::binary(BinOp::Eq, self, o)
+    }
+    pub fn ne(&self, o: &Expr) -> Expr {
+        Expr::binary(BinOp::Ne, self, o)
+    }
+    /// `!self` for a bool.
+    pub fn not(&self) -> Expr {
+        if self.ty() != Ty::Bool {
+            return Expr::invalid(format!("`!` of {}", self.ty()), Ty::Bool);
+        }
+        Expr::new(Kind::Not(self.clone()), Ty::Bool)
+    }
+}
+
+/// `select(if_false, if_true, condition)` as WGSL orders it; a constant condition folds.
+pub fn select(if_false: &Expr, if_true: &Expr, condition: &Expr) -> Expr {
+    if condition.ty() != Ty::Bool || if_false.ty() != if_true.ty() {
+        return Expr::invalid(
+            format!(
+                "`select` of {}, {} on {}",
+                if_false.ty(),
+                if_true.ty(),
+                condition.ty()
+            ),
+            if_true.ty(),
+        );
+    }
+    let unit = if_false.is_unit() && if_true.is_unit();
+    match condition.0.kind {
+        Kind::Bool(true) => if_true.clone(),
+        Kind::Bool(false) => if_false.clone(),
+        _ => Expr::call(
+            "select",
+            &[if_false.clone(), if_true.clone(), condition.clone()],
+            if_true.ty(),
+        )
+        .with_unit(unit),
+    }
+}
+
+macro_rules! binary_ops {
+    ($($trait:ident $method:ident $op:ident),*) => {$(
+        impl std::ops::$trait<&Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr { Expr::binary(BinOp::$op, self, rhs) }
+        }
+        impl std::ops::$trait<Expr> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr { Expr::binary(BinOp::$op, &self, &rhs) }
+        }
+        impl std::ops::$trait<&Expr> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr { Expr::binary(BinOp::$op, &self, rhs) }
+        }
+        impl std::ops::$trait<Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr { Expr::binary(BinOp::$op, self, &rhs) }
+        }
+        impl std::ops::$trait<f32> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: f32) -> Expr { Expr::binary(BinOp::$op, self, &Expr::f32(rhs)) }
+        }
+        impl std::ops::$trait<f32> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: f32) -> Expr { Expr::binary(BinOp::$op, &self, &Expr::f32(rhs)) }
+        }
+        impl std::ops::$trait<&Expr> for f32 {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr { Expr::binary(BinOp::$op, &Expr::f32(self), rhs) }
+        }
+        impl std::ops::$trait<Expr> for f32 {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr { Expr::binary(BinOp::$op, &Expr::f32(self), &rhs) }
+        }
+    )*};
+}
+binary_ops!(Add add Add, Sub sub Sub, Mul mul Mul, Div div Div, BitAnd bitand And, BitOr bitor Or);
+
+impl std::ops::Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        if let Some(x) = self.literal() {
+            return Expr::f32(-x);
+        }
+        if self.ty() == Ty::Bool || matches!(self.ty(), Ty::Vec4Array(_)) {
+            return Expr::invalid(format!("`-` of {}", self.ty()), self.ty());
+        }
+        Expr::new(Kind::Neg(self.clone()), self.ty())
+    }
+}
+impl std::ops::Neg for Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        -&self
+    }
+}
+
+/// Writes expressions as WGSL text, given the names of statement-bound values.
+pub(crate) struct Writer<'a> {
+    pub names: &'a super::names::Names,
+}
+
+impl Writer<'_> {
+    pub fn write(&self, e: &Expr, out: &mut String) {
+        self.write_prec(e, 0, out);
+    }
+
+    /// Writes `e`, in parentheses when its operator binds looser than `min` (or mixes `&`/`|`
+    /// or comparisons, which WGSL forbids without them).
+    fn write_prec(&self, e: &Expr, min: u8, out: &mut String) {
+        use std::fmt::Write;
+        match &e.0.kind {
+            Kind::Value(id) => out.push_str(self.names.get(*id)),
+            Kind::Ident(s) => out.push_str(s),
+            Kind::Float(x) => {
+                let s = float_literal(*x);
+                if min > 0 && s.starts_with('-') {
+                    let _ = write!(out, "({s})");
+                } else {
+                    out.push_str(&s);
+                }
+            }
+            Kind::Int(i) if *i < 0 && min > 0 => {
+                let _ = write!(out, "({i})");
+            }
+            Kind::Int(i) => {
+                let _ = write!(out, "{i}");
+            }
+            Kind::Bool(b) => {
+                let _ = write!(out, "{b}");
+            }
+            Kind::Const(v) => out.push_str(&v.wgsl()),
+            Kind::Binary(op, a, b) => {
+                let p = op.precedence();
+                // Comparisons and `& |` do not chain in WGSL: parenthesize nested ones.
+                let tight = if p <= 3 { p + 1 } else { p };
+                let paren = p < min;
+                if paren {
+                    out.push('(');
+                }
+                self.write_prec(a, tight, out);
+                let _ = write!(out, " {} ", op.symbol());
+                // Left-associative: a right operand of equal precedence needs parentheses.
+                self.write_prec(b, p + 1, out);
+                if paren {
+                    out.push(')');
+                }
+            }
+            Kind::Neg(a) => {
+                out.push('-');
+                self.write_prec(a, 6, out);
+            }
+            Kind::Not(a) => {
+                out.push('!');
+                self.write_prec(a, 6, out);
+            }
+            Kind::Call(name, args) => self.write_call(name, args, out),
+            Kind::Helper(h, args) => self.write_call(h.name, args, out),
+            Kind::Construct(ty, args) => self.write_call(&ty.wgsl(), args, out),
+            Kind::Swizzle(a, c) => {
+                self.write_prec(a, 7, out);
+                out.push('.');
+                out.push_str(c);
+            }
+            Kind::Index(a, i) => {
+                self.write_prec(a, 7, out);
+                let _ = write!(out, "[{i}]");
+            }
+            Kind::Snippet(s, args) => s.write(self, args, min, out),
+            Kind::Invalid(_) => out.push_str("sl_invalid"),
+        }
+    }
+
+    fn write_call(&self, name: &str, args: &[Expr], out: &mut String) {
+        out.push_str(name);
+        out.push('(');
+        for (i, a) in args.iter().enumerate() {
+            if i > 0 {
+                out.push_str(", ");
+            }
+            self.write_prec(a, 0, out);
+        }
+        out.push(')');
+    }
+
+    /// An argument of a snippet: atomic, or parenthesized.
+    pub fn write_atom(&self, e: &Expr, out: &mut String) {
+        self.write_prec(e, 7, out);
+    }
+}
+
+/// Calls `f` on every sub-expression of `e` (pre-order).
+pub(crate) fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    f(e);
+    match &e.0.kind {
+        Kind::Binary(_, a, b) => {
+            visit(a, f);
+            visit(b, f);
+        }
+        Kind::Neg(a) | Kind::Not(a) | Kind::Swizzle(a, _) | Kind::Index(a, _) => visit(a, f),
+        Kind::Call(_, args)
+        | Kind::Helper(_, args)
+        | Kind::Construct(_, args)
+        | Kind::Snippet(_, args) => args.iter().for_each(|a| visit(a, f)),
+        _ => {}
+    }
+}

@@ -1,0 +1,295 @@
+//! From statements to text: which values are live (read by a live statement, transitively,
+//! from the stage's stores), and the WGSL of the live ones, indented by nesting. Dead code is
+//! dropped here, from the structure the builder made.
+
+use super::builder::{Helper, Stmt};
+use super::expr::{Expr, Kind, ValueId, Writer, visit};
+use super::names::Names;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::ops::Range;
+
+/// The statements of one stage body, block by block, each with the node that wrote it.
+#[derive(Debug, Default)]
+pub(crate) struct Body {
+    pub blocks: Vec<(Option<usize>, Vec<Stmt>)>,
+}
+
+/// Which values are live, by [`ValueId`].
+pub(crate) fn liveness(body: &Body, value_count: usize) -> Vec<bool> {
+    let mut live = vec![false; value_count];
+    loop {
+        let mut changed = false;
+        for (_, stmts) in &body.blocks {
+            mark_block(stmts, &mut live, &mut changed);
+        }
+        if !changed {
+            return live;
+        }
+    }
+}
+
+fn mark_expr(e: &Expr, live: &mut [bool], changed: &mut bool) {
+    visit(e, &mut |x| {
+        if let Kind::Value(id) = x.0.kind
+            && !live[id.0 as usize]
+        {
+            live[id.0 as usize] = true;
+            *changed = true;
+        }
+    });
+}
+
+fn set_live(id: ValueId, live: &mut [bool], changed: &mut bool) {
+    if !live[id.0 as usize] {
+        live[id.0 as usize] = true;
+        *changed = true;
+    }
+}
+
+/// Marks what the live statements of `stmts` read; whether any statement there is live.
+fn mark_block(stmts: &[Stmt], live: &mut [bool], changed: &mut bool) -> bool {
+    let mut any = false;
+    for s in stmts {
+        any |= is_live(s, live, changed);
+    }
+    any
+}
+
+fn is_live(s: &Stmt, live: &mut [bool], changed: &mut bool) -> bool {
+    match s {
+        Stmt::Let { id, value } | Stmt::Var { id, init: value } | Stmt::Assign { id, value } => {
+            let l = live[id.0 as usize];
+            if l {
+                mark_expr(value, live, changed);
+            }
+            l
+        }
+        Stmt::Loop(body) => {
+            let l = mark_block(body, live, changed);
+            if l {
+                mark_breaks(body, live, changed);
+            }
+            l
+        }
+        Stmt::For {
+            counter,
+            count,
+            body,
+        } => {
+            let l = mark_block(body, live, changed);
+            if l {
+                set_live(*counter, live, changed);
+                mark_expr(count, live, changed);
+                mark_breaks(body, live, changed);
+            }
+            l
+        }
+        Stmt::If {
+            cond,
+            then,
+            otherwise,
+        } => {
+            let a = mark_block(then, live, changed);
+            let b = mark_block(otherwise, live, changed);
+            if a || b {
+                mark_expr(cond, live, changed);
+            }
+            a || b
+        }
+        Stmt::BreakIf(_) | Stmt::Comment(_) => false,
+        Stmt::Effect { value, .. } => {
+            mark_expr(value, live, changed);
+            true
+        }
+    }
+}
+
+/// A live loop's exits decide how often its live statements run: their conditions are live.
+fn mark_breaks(stmts: &[Stmt], live: &mut [bool], changed: &mut bool) {
+    for s in stmts {
+        match s {
+            Stmt::BreakIf(c) => mark_expr(c, live, changed),
+            Stmt::If {
+                then, otherwise, ..
+            } => {
+                mark_breaks(then, live, changed);
+                mark_breaks(otherwise, live, changed);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Whether a statement is written out, given final liveness.
+fn kept(s: &Stmt, live: &[bool]) -> bool {
+    match s {
+        Stmt::Let { id, .. } | Stmt::Var { id, .. } | Stmt::Assign { id, .. } => {
+            live[id.0 as usize]
+        }
+        Stmt::Loop(b) | Stmt::For { body: b, .. } => b.iter().any(|s| kept(s, live)),
+        Stmt::If {
+            then, otherwise, ..
+        } => then.iter().chain(otherwise).any(|s| kept(s, live)),
+        // Inside a kept loop (the only place the builder allows them).
+        Stmt::BreakIf(_) => true,
+        Stmt::Comment(_) => false,
+        Stmt::Effect { .. } => true,
+    }
+}
+
+/// Writes a stage body; returns the byte ranges of each node's code (for the source map).
+pub(crate) struct Render<'a> {
+    pub names: &'a Names,
+    pub live: &'a [bool],
+    /// Helpers the written code calls, by name, with the first node calling each.
+    pub helpers: BTreeMap<&'static str, (&'static Helper, Option<usize>)>,
+    /// Two different helpers under one name: (name, first caller, second caller).
+    pub conflict: Option<(&'static str, Option<usize>, Option<usize>)>,
+}
+
+impl<'a> Render<'a> {
+    pub fn new(names: &'a Names, live: &'a [bool]) -> Self {
+        Render {
+            names,
+            live,
+            helpers: BTreeMap::new(),
+            conflict: None,
+        }
+    }
+
+    pub fn body(&mut self, body: &Body, indent: usize, out: &mut String) -> Vec<(Range<usize>, usize)> {
+        let mut ranges = Vec::new();
+        for (owner, stmts) in &body.blocks {
+            let start = out.len();
+            self.block(stmts, indent, *owner, out);
+            if let Some(k) = owner
+                && out.len() > start
+            {
+                ranges.push((start..out.len(), *k));
+            }
+        }
+        ranges
+    }
+
+    fn expr(&mut self, e: &Expr, owner: Option<usize>) -> String {
+        visit(e, &mut |x| {
+            if let Kind::Helper(h, _) = &x.0.kind {
+                match self.helpers.get(h.name) {
+                    Some((known, first)) if *known != *h && self.conflict.is_none() => {
+                        self.conflict = Some((h.name, *first, owner));
+                    }
+                    Some(_) => {}
+                    None => {
+                        self.helpers.insert(h.name, (h, owner));
+                    }
+                }
+            }
+        });
+        let w = Writer { names: self.names };
+        let mut s = String::new();
+        w.write(e, &mut s);
+        s
+    }
+
+    fn line(out: &mut String, indent: usize, text: &str) {
+        // Continuation lines of a multi-line expression sit one level deeper.
+        for (i, l) in text.lines().enumerate() {
+            let depth = if i == 0 { indent } else { indent + 1 };
+            for _ in 0..depth {
+                out.push_str("    ");
+            }
+            out.push_str(l.trim_start());
+            out.push('\n');
+        }
+    }
+
+    fn block(&mut self, stmts: &[Stmt], indent: usize, owner: Option<usize>, out: &mut String) {
+        for (i, s) in stmts.iter().enumerate() {
+            if let Stmt::Comment(text) = s {
+                if stmts.get(i + 1).is_some_and(|next| kept(next, self.live)) {
+                    for l in text.lines() {
+                        Self::line(out, indent, &format!("// {l}"));
+                    }
+                }
+                continue;
+            }
+            if !kept(s, self.live) {
+                continue;
+            }
+            match s {
+                Stmt::Let { id, value } => {
+                    let v = self.expr(value, owner);
+                    Self::line(out, indent, &format!("let {} = {v};", self.names.get(*id)));
+                }
+                Stmt::Var { id, init } => {
+                    let v = self.expr(init, owner);
+                    Self::line(out, indent, &format!("var {} = {v};", self.names.get(*id)));
+                }
+                Stmt::Assign { id, value } => {
+                    let v = self.expr(value, owner);
+                    Self::line(out, indent, &format!("{} = {v};", self.names.get(*id)));
+                }
+                Stmt::Loop(body) => {
+                    Self::line(out, indent, "loop {");
+                    self.block(body, indent + 1, owner, out);
+                    Self::line(out, indent, "}");
+                }
+                Stmt::For {
+                    counter,
+                    count,
+                    body,
+                } => {
+                    let i = self.names.get(*counter);
+                    let n = self.expr(count, owner);
+                    Self::line(
+                        out,
+                        indent,
+                        &format!("for (var {i} = 0; {i} < {n}; {i} = {i} + 1) {{"),
+                    );
+                    self.block(body, indent + 1, owner, out);
+                    Self::line(out, indent, "}");
+                }
+                Stmt::BreakIf(c) => {
+                    let c = self.expr(c, owner);
+                    Self::line(out, indent, &format!("if ({c}) {{"));
+                    Self::line(out, indent + 1, "break;");
+                    Self::line(out, indent, "}");
+                }
+                Stmt::If {
+                    cond,
+                    then,
+                    otherwise,
+                } => {
+                    let c = self.expr(cond, owner);
+                    Self::line(out, indent, &format!("if ({c}) {{"));
+                    self.block(then, indent + 1, owner, out);
+                    if otherwise.iter().any(|s| kept(s, self.live)) {
+                        Self::line(out, indent, "} else {");
+                        self.block(otherwise, indent + 1, owner, out);
+                    }
+                    Self::line(out, indent, "}");
+                }
+                Stmt::Effect { prefix, value } => {
+                    let v = self.expr(value, owner);
+                    Self::line(out, indent, &format!("{prefix}{v};"));
+                }
+                Stmt::Comment(_) => {}
+            }
+        }
+    }
+}
+
+/// Writes a body's module-scope helper functions, sorted by name.
+pub(crate) fn write_helpers(helpers: &BTreeMap<&'static str, (&'static Helper, Option<usize>)>, out: &mut String, ranges: &mut Vec<(Range<usize>, usize)>) {
+    for (h, owner) in helpers.values() {
+        let start = out.len();
+        let _ = write!(out, "{}", h.source);
+        if !h.source.ends_with('\n') {
+            out.push('\n');
+        }
+        if let Some(k) = owner {
+            ranges.push((start..out.len(), *k));
+        }
+    }
+}

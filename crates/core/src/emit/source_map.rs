@@ -1,0 +1,37 @@
+//! Byte ranges of the emitted WGSL and the node whose code they hold: naga's spans map back to
+//! node ids (and, through them, RON positions).
+
+use crate::error::NodeAt;
+use std::ops::Range;
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SourceMap {
+    ranges: Vec<(Range<usize>, usize)>,
+    nodes: Vec<NodeAt>,
+}
+
+impl SourceMap {
+    pub(crate) fn new(nodes: Vec<NodeAt>) -> Self {
+        SourceMap {
+            ranges: Vec::new(),
+            nodes,
+        }
+    }
+    pub(crate) fn push(&mut self, range: Range<usize>, node: usize) {
+        self.ranges.push((range, node));
+    }
+    /// The node whose code contains byte `offset`.
+    pub fn node_at(&self, offset: usize) -> Option<&NodeAt> {
+        self.ranges
+            .iter()
+            .filter(|(r, _)| r.contains(&offset))
+            .min_by_key(|(r, _)| r.len())
+            .map(|(_, n)| &self.nodes[*n])
+    }
+    /// Every (range, node id) pair, in output order.
+    pub fn entries(&self) -> impl Iterator<Item = (Range<usize>, &str)> {
+        self.ranges
+            .iter()
+            .map(|(r, n)| (r.clone(), self.nodes[*n].id.as_str()))
+    }
+}
