@@ -183,7 +183,8 @@ fn example_materials_pass_external_validators() {
 /// them when a change makes a material cheaper.
 #[test]
 fn example_materials_stay_within_their_spirv_budget() {
-    let budget_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/out/spirv_instructions.txt");
+    let budget_file =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/out/spirv_instructions.txt");
     let text = std::fs::read_to_string(&budget_file).unwrap();
     let budget: std::collections::BTreeMap<&str, usize> = text
         .lines()
@@ -207,6 +208,13 @@ fn example_materials_stay_within_their_spirv_budget() {
         }
     }
     println!("{report}");
-    assert!(over.is_empty(), "over their SPIR-V budget: {over:?}\n{report}");
-    assert_eq!(budget.len(), example_materials().len(), "stale budget entries");
+    assert!(
+        over.is_empty(),
+        "over their SPIR-V budget: {over:?}\n{report}"
+    );
+    assert_eq!(
+        budget.len(),
+        example_materials().len(),
+        "stale budget entries"
+    );
 }

@@ -41,7 +41,9 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
             .types
             .iter()
             .find_map(|(_, ty)| match (&ty.name, &ty.inner) {
-                (Some(name), naga::TypeInner::Struct { members, span }) if name == crate::reflect::MATERIAL_STRUCT => {
+                (Some(name), naga::TypeInner::Struct { members, span })
+                    if name == crate::reflect::MATERIAL_STRUCT =>
+                {
                     Some((members.clone(), *span))
                 }
                 _ => None,
@@ -49,7 +51,10 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
         let (members, span) = layout.ok_or_else(|| NagaError {
             stage: "reflection",
             node: None,
-            message: format!("the {} struct is missing from the parsed module", crate::reflect::MATERIAL_STRUCT),
+            message: format!(
+                "the {} struct is missing from the parsed module",
+                crate::reflect::MATERIAL_STRUCT
+            ),
         })?;
         let mut layouter = naga::proc::Layouter::default();
         layouter.update(module.to_ctx()).map_err(|e| NagaError {

@@ -38,6 +38,7 @@ pub mod types;
 
 pub use back::{ShaderFile, Target};
 pub use compile::{CompiledMaterial, compile};
+pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use error::{CompileError, GraphError, NagaError, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use node::{
@@ -45,7 +46,6 @@ pub use node::{
     Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,
     TextureDesc, TextureDimension,
 };
-pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use reflect::Reflection;
 pub use registry::Registry;
 pub use types::{ParamType, ParamValue, Value, ValueType};

@@ -3,12 +3,12 @@
 //! texture binding with its sampler), `math`, `swizzle`, `combine` and `split`. None of them
 //! knows any lighting technique.
 
+use crate::emit::{Expr, NodeBuilder, Ty};
 use crate::ident::is_safe_suffix;
 use crate::node::{
     AddressMode, Builtin, ColorSpace, InputSpec, Node, Options, OutputSpec, ParamSpec,
     ResourceSpec, Signature, TextureDesc, TextureDimension,
 };
-use crate::emit::{Expr, NodeBuilder, Ty};
 use crate::registry::Registry;
 use crate::types::{ParamType, ParamValue, ValueType};
 use std::sync::Arc;

@@ -44,8 +44,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, InputSpec, NodeBuilder, Ty, Node, Options, OutputSpec, ParamDomain,
-    ParamSpec, Registry, SceneInfo, Signature, Value, ValueType,
+    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, Options, OutputSpec,
+    ParamDomain, ParamSpec, Registry, SceneInfo, Signature, Ty, Value, ValueType,
 };
 
 /// Registry name.

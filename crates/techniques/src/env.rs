@@ -64,8 +64,8 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, NodeBuilder, Texture, Ty, select, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
-    ValueType,
+    Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, Registry,
+    Signature, Texture, Ty, ValueType, select,
 };
 
 use crate::precompute::{
@@ -335,7 +335,9 @@ fn sphere_uv_expr(b: &mut NodeBuilder<'_>, d: &Expr) -> Expr {
         "uv_m",
         2.0 * (d.x() * d.x() + d.y() * d.y() + (d.z() + 1.0) * (d.z() + 1.0)).sqrt(),
     );
-    b.comment("m = 0 only at (0, 0, -1), which the map shows as its whole rim: any rim point is right.");
+    b.comment(
+        "m = 0 only at (0, 0, -1), which the map shows as its whole rim: any rim point is right.",
+    );
     let p = b.let_(
         "uv_p",
         select(
@@ -357,13 +359,23 @@ fn equirect_uv_expr(b: &mut NodeBuilder<'_>, d: &Expr, map: &Texture) -> Expr {
     );
     let x = b.let_(
         "uv_x",
-        d.x() + select(&Expr::f32(1.0e-30), &Expr::f32(-1.0e-30), &d.x().lt(&Expr::f32(0.0))),
+        d.x()
+            + select(
+                &Expr::f32(1.0e-30),
+                &Expr::f32(-1.0e-30),
+                &d.x().lt(&Expr::f32(0.0)),
+            ),
     );
-    b.comment("With repeat addressing the top row would blend with the bottom one (the other pole).");
+    b.comment(
+        "With repeat addressing the top row would blend with the bottom one (the other pole).",
+    );
     let h = b.let_("uv_h", 0.5 / map.dimensions(0).y().to_f32());
     let u = 0.5 + d.z().atan2(&x) * 0.15915494;
     let v = 0.5 - d.y().clamp(&Expr::f32(-1.0), &Expr::f32(1.0)).asin() * 0.31830987;
-    b.let_("uv", Expr::construct(Ty::Vec2, &[u, v.clamp(&h, &(1.0 - &h))]))
+    b.let_(
+        "uv",
+        Expr::construct(Ty::Vec2, &[u, v.clamp(&h, &(1.0 - &h))]),
+    )
 }
 
 /// A lat-long sample at `uv` with seam-aware derivatives.

@@ -34,8 +34,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::{
     Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamDomain, ParamSpec,
-    Registry, select,
-    Signature, ValueType,
+    Registry, Signature, ValueType, select,
 };
 
 use crate::env::safe_unit;

@@ -34,7 +34,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::std_nodes::Texture;
 use shadeloom_core::{
-    ColorSpace, InputSpec, NodeBuilder, Node, Options, OutputSpec, ParamSpec, Registry, Signature,
+    ColorSpace, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, Registry, Signature,
     Subgraph, TextureDimension, Value, ValueType,
 };
 
@@ -95,7 +95,10 @@ impl Node for IblCombine {
         let base = b.input("base");
         let base = b.bind("base", base);
         let (diffuse, diffuse_percent) = (b.input("diffuse"), b.param("diffuse_percent"));
-        let c = b.let_("diffuse_mix", base.mix(&(diffuse * &base), &diffuse_percent));
+        let c = b.let_(
+            "diffuse_mix",
+            base.mix(&(diffuse * &base), &diffuse_percent),
+        );
         let (specular, specular_percent) = (b.input("specular"), b.param("specular_percent"));
         b.output("color", c.mix(&(specular + &c), &specular_percent));
     }

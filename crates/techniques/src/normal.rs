@@ -27,8 +27,8 @@
 //! normal out to world space per fragment (`space: "world"`, the default).
 
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, InputSpec, NodeBuilder, Ty, select, Node, Options, OutputSpec, ParamSpec,
-    Registry, SceneInfo, Signature, Stage, ValueType,
+    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec,
+    Registry, SceneInfo, Signature, Stage, Ty, ValueType, select,
 };
 use std::sync::Arc;
 
@@ -188,7 +188,7 @@ impl PerturbNormal {
 
 /// The decode of texel rgb `c` (in [0, 1]) to a unit tangent-space normal, written inline
 /// and specialized to the encoding (no helper taking it as bool arguments).
-fn decode(b: &mut NodeBuilder<'_>, encoding: Encoding, texel: Expr, strength: Expr) -> Expr {
+fn decode_wgsl(b: &mut NodeBuilder<'_>, encoding: Encoding, texel: Expr, strength: Expr) -> Expr {
     let c = b.let_("c", texel * 2.0 - Expr::vec3(1.0, 1.0, 1.0));
     let d = match (encoding.flip_green(), encoding.two_channel()) {
         (false, false) => c,
@@ -208,7 +208,10 @@ fn decode(b: &mut NodeBuilder<'_>, encoding: Encoding, texel: Expr, strength: Ex
          (normalize() only matters where select keeps it; a sampled texel is never folded as a constant.)",
     );
     let s = b.bind("s", strength);
-    let m = b.let_("m", &d * Expr::construct(Ty::Vec3, &[s.clone(), s, Expr::f32(1.0)]));
+    let m = b.let_(
+        "m",
+        &d * Expr::construct(Ty::Vec3, &[s.clone(), s, Expr::f32(1.0)]),
+    );
     let m2 = b.let_("m2", m.dot(&m));
     let ok = d.dot(&d).ge(&Expr::f32(1e-4)) & m2.gt(&Expr::f32(1e-12));
     // Unit: normalize() runs only where the guard keeps it.
@@ -217,14 +220,18 @@ fn decode(b: &mut NodeBuilder<'_>, encoding: Encoding, texel: Expr, strength: Ex
 
 /// Tangent-space `ts` brought to world space with the vertex frame T, B = sign(w) N x T, N
 /// (inline: one use per node, and a call costs SPIR-V a function).
-fn vertex_frame(b: &mut NodeBuilder<'_>, ts: &Expr, normal: Expr, tangent: Expr) -> Expr {
+fn vertex_frame_wgsl(b: &mut NodeBuilder<'_>, ts: &Expr, normal: Expr, tangent: Expr) -> Expr {
     let n = b.safe_normalize("frame_n", normal);
     // Only the sign of w matters; interpolation between mirrored vertices shrinks it (core's
     // fragment-stage tangent already has w = +-1).
     let sign = if tangent.is_unit() {
         tangent.w()
     } else {
-        select(&Expr::f32(-1.0), &Expr::f32(1.0), &tangent.w().ge(&Expr::f32(0.0)))
+        select(
+            &Expr::f32(-1.0),
+            &Expr::f32(1.0),
+            &tangent.w().ge(&Expr::f32(0.0)),
+        )
     };
     let t = b.bind("frame_t", tangent);
     let bt = b.let_("frame_b", sign * n.cross(&t.xyz()));
@@ -310,13 +317,13 @@ impl Node for PerturbNormal {
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let (map, uv) = (b.texture("map"), b.input("uv"));
         let strength = b.param("strength");
-        let ts = decode(b, self.encoding, map.sample(&uv).rgb(), strength);
+        let ts = decode_wgsl(b, self.encoding, map.sample(&uv).rgb(), strength);
         let ts = b.output("tangent_normal", ts);
         let normal = match (self.space, self.frame) {
             (Space::Tangent, _) => ts,
             (Space::World, Frame::Vertex) => {
                 let (n, t) = (b.input("normal"), b.input("tangent"));
-                vertex_frame(b, &ts, n, t)
+                vertex_frame_wgsl(b, &ts, n, t)
             }
             (Space::World, Frame::Cotangent) => {
                 let (p, fuv, n) = (b.input("position"), b.input("frame_uv"), b.input("normal"));
@@ -418,7 +425,11 @@ impl Node for ToTangentSpace {
         let (n, t) = (b.input("normal"), b.input("tangent"));
         let n = b.bind("n", n);
         let t = b.bind("t", t);
-        let sign = select(&Expr::f32(-1.0), &Expr::f32(1.0), &t.w().ge(&Expr::f32(0.0)));
+        let sign = select(
+            &Expr::f32(-1.0),
+            &Expr::f32(1.0),
+            &t.w().ge(&Expr::f32(0.0)),
+        );
         let bt = b.let_("b", sign * n.cross(&t.xyz()));
         let apply = |b: &mut NodeBuilder<'_>, out: &str, v: Expr| {
             let v = b.let_(&format!("{out}_in"), v);

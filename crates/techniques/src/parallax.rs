@@ -38,7 +38,8 @@
 //! shifted coordinate's jumps.
 
 use shadeloom_core::{
-    Expr, InputSpec, Node, NodeBuilder, Options, Texture, Ty, select, OutputSpec, ParamSpec, Registry, Signature, ValueType,
+    Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, Registry, Signature,
+    Texture, Ty, ValueType, select,
 };
 use std::sync::Arc;
 
@@ -249,7 +250,12 @@ struct Surface {
 impl Surface {
     /// `scale * h_t(at) - bias`, h_t the sampled height channel in [0, 1].
     fn height(&self, at: &Expr) -> Expr {
-        &self.scale * self.map.sample_grad(at, &self.ddx, &self.ddy).dot(&self.mask) - &self.bias
+        &self.scale
+            * self
+                .map
+                .sample_grad(at, &self.ddx, &self.ddy)
+                .dot(&self.mask)
+            - &self.bias
     }
     /// `uv + slope * z`.
     fn at(&self, slope: &Expr, z: &Expr) -> Expr {
@@ -304,7 +310,7 @@ impl March {
         let Some((z_prev, h_prev)) = prev else {
             return s.at(&slope, &z.get());
         };
-        let uv = b.var("uv", s.at(&slope, &z.get()));
+        let uv = b.var("marched_uv", s.at(&slope, &z.get()));
         let zero = Expr::i32(0);
         match self {
             March::Occlusion { .. } => b.if_(i.get().ne(&zero), |b| {
@@ -351,7 +357,10 @@ impl ParallaxOffset {
                 &s.uv + h * (s.v.xy() / s.v.z())
             }
             Variant::Iterative { steps } => {
-                let p = b.var("p", Expr::construct(Ty::Vec3, &[s.uv.clone(), Expr::f32(0.0)]));
+                let p = b.var(
+                    "p",
+                    Expr::construct(Ty::Vec3, &[s.uv.clone(), Expr::f32(0.0)]),
+                );
                 b.for_range("i", steps, |b, _| {
                     let h = b.let_("h", s.height(&p.get().xy()));
                     b.assign(&p, p.get() + (h - p.get().z()) * &s.v);

@@ -38,8 +38,7 @@
 
 use shadeloom_core::{
     Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamDomain, ParamSpec,
-    Registry, select,
-    Signature, Value, ValueType,
+    Registry, Signature, Value, ValueType, select,
 };
 use std::sync::Arc;
 
@@ -202,9 +201,7 @@ impl Node for Lighting {
         let k = self.normalized.then(|| {
             let k = match self.model {
                 Model::Phong => (&e + 2.0) * 0.5,
-                Model::BlinnPhong => {
-                    (&e + 2.0) * (&e + 4.0) / (8.0 * ((-0.5 * &e).exp2() + &e))
-                }
+                Model::BlinnPhong => (&e + 2.0) * (&e + 4.0) / (8.0 * ((-0.5 * &e).exp2() + &e)),
             };
             b.let_("k", k)
         });

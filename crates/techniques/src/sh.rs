@@ -53,8 +53,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, Expr, Helper, InputSpec, NodeBuilder, Ty, Node, Options, OutputSpec, ParamSpec, ParamType,
-    ParamValue, Registry, Signature, ValueType,
+    Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, ParamType,
+    ParamValue, Registry, Signature, Ty, ValueType,
 };
 
 use crate::env::safe_unit;
@@ -275,7 +275,8 @@ pub fn param_from_sh(sh: &ShCoefficients, order: usize) -> Result<ParamValue, Sh
 /// coefficient I.
 const IRRADIANCE_ORDER1: &str =
     "0.886227 * {c0} + 2.0 * 0.511664 * ({c3} * {x} + {c1} * {y} + {c2} * {z})";
-const IRRADIANCE_ORDER2: &str = "0.429043 * {c8} * ({x} * {x} - {y} * {y}) + 0.743125 * {c6} * ({z} * {z}) + 0.886227 * {c0}
+const IRRADIANCE_ORDER2: &str =
+    "0.429043 * {c8} * ({x} * {x} - {y} * {y}) + 0.743125 * {c6} * ({z} * {z}) + 0.886227 * {c0}
     - 0.247708 * {c6}
     + 2.0 * 0.429043 * ({c4} * ({x} * {y}) + {c7} * ({x} * {z}) + {c5} * ({y} * {z}))
     + 2.0 * 0.511664 * ({c3} * {x} + {c1} * {y} + {c2} * {z})";
@@ -384,7 +385,16 @@ impl Node for ShEval {
             (ShQuantity::Irradiance, 1) => sh_snippet(b, IRRADIANCE_ORDER1, &c, &xyz),
             (ShQuantity::Irradiance, _) => sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz),
             (ShQuantity::Radiance, order) => {
-                let mut s = b.call(&RADIANCE4, &[c[0].clone(), c[1].clone(), c[2].clone(), c[3].clone(), n.clone()]);
+                let mut s = b.call(
+                    &RADIANCE4,
+                    &[
+                        c[0].clone(),
+                        c[1].clone(),
+                        c[2].clone(),
+                        c[3].clone(),
+                        n.clone(),
+                    ],
+                );
                 if order >= 2 {
                     let mut args = c[4..9].to_vec();
                     args.push(n.clone());

@@ -6,7 +6,7 @@
 //! binding's too.
 
 use shadeloom_core::{
-    Builtin, InputSpec, NodeBuilder, Node, Options, OutputSpec, Registry, Signature, Value,
+    Builtin, InputSpec, Node, NodeBuilder, Options, OutputSpec, Registry, Signature, Value,
     ValueType,
 };
 use std::sync::Arc;

@@ -14,9 +14,18 @@ use std::rc::Rc;
 /// One statement of a stage's body.
 #[derive(Debug, Clone)]
 pub(crate) enum Stmt {
-    Let { id: ValueId, value: Expr },
-    Var { id: ValueId, init: Expr },
-    Assign { id: ValueId, value: Expr },
+    Let {
+        id: ValueId,
+        value: Expr,
+    },
+    Var {
+        id: ValueId,
+        init: Expr,
+    },
+    Assign {
+        id: ValueId,
+        value: Expr,
+    },
     Loop(Vec<Stmt>),
     /// `if (cond) { break; }` inside a loop.
     BreakIf(Expr),
@@ -34,7 +43,10 @@ pub(crate) enum Stmt {
     /// Kept only when the statement after it is.
     Comment(Rc<str>),
     /// Core's stores into the stage's output (`out.x = v;`, `_ = v;`, `return v;`): always live.
-    Effect { prefix: Rc<str>, value: Expr },
+    Effect {
+        prefix: Rc<str>,
+        value: Expr,
+    },
 }
 
 /// A mutable local (`var`).
@@ -101,7 +113,12 @@ impl Texture {
     pub fn sample_grad(&self, coords: &Expr, ddx: &Expr, ddy: &Expr) -> Expr {
         if ddx.ty() != coords.ty() || ddy.ty() != coords.ty() {
             return Expr::invalid(
-                format!("derivatives {} / {} for {} coordinates", ddx.ty(), ddy.ty(), coords.ty()),
+                format!(
+                    "derivatives {} / {} for {} coordinates",
+                    ddx.ty(),
+                    ddy.ty(),
+                    coords.ty()
+                ),
                 Ty::Vec4,
             );
         }
@@ -193,10 +210,7 @@ impl Snippet {
         while let Some(open) = rest.find('{') {
             check_text(&rest[..open])?;
             pieces.push(Piece::Text(rest[..open].to_string()));
-            let close = rest[open..]
-                .find('}')
-                .ok_or("unclosed `{` in snippet")?
-                + open;
+            let close = rest[open..].find('}').ok_or("unclosed `{` in snippet")? + open;
             let name = &rest[open + 1..close];
             let i = args
                 .iter()
@@ -261,16 +275,28 @@ fn check_text(text: &str) -> Result<(), String> {
                 || BUILTIN_FUNCTIONS.contains(&word)
                 || matches!(
                     word,
-                    "f32" | "i32" | "u32" | "bool" | "vec2" | "vec3" | "vec4" | "mat3x3" | "true"
+                    "f32"
+                        | "i32"
+                        | "u32"
+                        | "bool"
+                        | "vec2"
+                        | "vec3"
+                        | "vec4"
+                        | "mat3x3"
+                        | "true"
                         | "false"
                 );
             if !allowed {
-                return Err(format!("snippet names `{word}`, which core did not hand out"));
+                return Err(format!(
+                    "snippet names `{word}`, which core did not hand out"
+                ));
             }
         } else if "+-*/%<>=!&|()[],.? \n\t".contains(c) {
             i += 1;
         } else {
-            return Err(format!("snippet contains `{c}`: only an expression may be written"));
+            return Err(format!(
+                "snippet contains `{c}`: only an expression may be written"
+            ));
         }
     }
     Ok(())
@@ -340,7 +366,9 @@ impl<'a> NodeBuilder<'a> {
         match self.inputs.iter().find(|(n, _)| *n == name) {
             Some((_, InputValue::Value(e))) => e.clone(),
             Some((_, InputValue::Texture(_))) => {
-                self.misuse(format!("input `{name}` is a texture: use `texture(\"{name}\")`"));
+                self.misuse(format!(
+                    "input `{name}` is a texture: use `texture(\"{name}\")`"
+                ));
                 Expr::invalid("", Ty::F32)
             }
             None => {
@@ -545,7 +573,10 @@ impl<'a> NodeBuilder<'a> {
         if written {
             self.misuse(format!("wrote output `{port}` twice"));
         } else if value.ty() != ty {
-            self.misuse(format!("output `{port}` is {ty}, the code wrote {}", value.ty()));
+            self.misuse(format!(
+                "output `{port}` is {ty}, the code wrote {}",
+                value.ty()
+            ));
         } else if unit && !value.is_unit() {
             self.misuse(format!(
                 "output `{port}` is declared unit length but its value is not known to be"
@@ -566,7 +597,11 @@ impl<'a> NodeBuilder<'a> {
                     self.misuse(format!(
                         "`{}` takes ({}), called with ({})",
                         helper.name,
-                        params.iter().map(|t| t.wgsl()).collect::<Vec<_>>().join(", "),
+                        params
+                            .iter()
+                            .map(|t| t.wgsl())
+                            .collect::<Vec<_>>()
+                            .join(", "),
                         tys.iter().map(|t| t.wgsl()).collect::<Vec<_>>().join(", ")
                     ));
                     return Expr::invalid("", ret);
@@ -638,7 +673,8 @@ impl<'a> NodeBuilder<'a> {
     pub(crate) fn into_statements(mut self) -> (Vec<Stmt>, Vec<String>) {
         for o in &self.outputs {
             if !o.written {
-                self.misuse.push(format!("did not write output `{}`", o.name));
+                self.misuse
+                    .push(format!("did not write output `{}`", o.name));
             }
         }
         (self.blocks.pop().unwrap_or_default(), self.misuse)

@@ -59,7 +59,10 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
         frame("model", Ty::Mat4)
             * Expr::construct(
                 Ty::Vec4,
-                &[attribute_expr(Attribute::Position, Stage::Vertex), Expr::f32(1.0)],
+                &[
+                    attribute_expr(Attribute::Position, Stage::Vertex),
+                    Expr::f32(1.0),
+                ],
             ),
     );
     let position = b.let_("world_position", position4.xyz());
@@ -71,7 +74,10 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
         let n = frame("normal_matrix", Ty::Mat4)
             * Expr::construct(
                 Ty::Vec4,
-                &[attribute_expr(Attribute::Normal, Stage::Vertex), Expr::f32(0.0)],
+                &[
+                    attribute_expr(Attribute::Normal, Stage::Vertex),
+                    Expr::f32(0.0),
+                ],
             );
         b.let_("world_normal", n.xyz().normalize())
     });
@@ -90,32 +96,37 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
 }
 
 /// The value of builtin `builtin` in `stage`, bound as `b_<name>`.
-fn builtin_value(
-    b: &mut NodeBuilder,
-    builtin: Builtin,
-    stage: Stage,
-    world: &VertexWorld,
-) -> Expr {
+fn builtin_value(b: &mut NodeBuilder, builtin: Builtin, stage: Stage, world: &VertexWorld) -> Expr {
     let hint = format!("b_{}", builtin.name());
     let position = world.position.clone();
     match (builtin, stage) {
         (Builtin::Position, _) => b.let_(&hint, position),
         (Builtin::Normal, Stage::Vertex) => {
-            let n = world.normal.clone().unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0));
+            let n = world
+                .normal
+                .clone()
+                .unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0));
             b.let_(&hint, n)
         }
         (Builtin::Normal, Stage::Fragment) => {
-            b.safe_normalize(&hint, attribute_expr(Attribute::Normal, stage).xyz())
+            b.safe_normalize(&hint, attribute_expr(Attribute::Normal, stage))
         }
         (Builtin::Tangent, Stage::Vertex) => {
-            let t = world.tangent.clone().unwrap_or_else(|| Expr::vec4(0.0, 0.0, 0.0, 1.0));
+            let t = world
+                .tangent
+                .clone()
+                .unwrap_or_else(|| Expr::vec4(0.0, 0.0, 0.0, 1.0));
             b.let_(&hint, t)
         }
         (Builtin::Tangent, Stage::Fragment) => {
             // Interpolation can shrink w between mirrored vertices; only its sign matters.
             let t = attribute_expr(Attribute::Tangent, stage);
             let xyz = b.safe_normalize(&format!("{hint}_xyz"), t.xyz());
-            let w = select(&Expr::f32(-1.0), &Expr::f32(1.0), &t.w().ge(&Expr::f32(0.0)));
+            let w = select(
+                &Expr::f32(-1.0),
+                &Expr::f32(1.0),
+                &t.w().ge(&Expr::f32(0.0)),
+            );
             // "Unit" for a tangent: unit (or zero) xyz and w exactly +-1.
             b.let_(&hint, Expr::construct(Ty::Vec4, &[xyz, w]).with_unit(true))
         }
@@ -154,7 +165,14 @@ fn builtin_value(
 }
 
 /// The expression a feed delivers to a consumer in `stage`, converted to `want`.
-fn feed_expr(shared: &Shared, feed: &Feed, stage: Stage, builtins: &BTreeMap<Builtin, Expr>, names: &Names, want: ValueType) -> Expr {
+fn feed_expr(
+    shared: &Shared,
+    feed: &Feed,
+    stage: Stage,
+    builtins: &BTreeMap<Builtin, Expr>,
+    names: &Names,
+    want: ValueType,
+) -> Expr {
     let (e, conversion) = match feed {
         Feed::Node {
             node,
@@ -197,7 +215,10 @@ pub(crate) fn stage_body(
     let world = match stage {
         Stage::Vertex => {
             let w = vertex_world(&mut pro, i);
-            pro.effect("out.clip_position = ", frame("view_proj", Ty::Mat4) * w.position4.clone());
+            pro.effect(
+                "out.clip_position = ",
+                frame("view_proj", Ty::Mat4) * w.position4.clone(),
+            );
             w
         }
         Stage::Fragment => {

@@ -273,10 +273,7 @@ impl Expr {
             && args.iter().all(|a| matches!(a.0.kind, Kind::Float(_)))
             && ty.is_float_vector()
         {
-            let f: Vec<f32> = args
-                .iter()
-                .map(|a| a.literal().unwrap_or(0.0))
-                .collect();
+            let f: Vec<f32> = args.iter().map(|a| a.literal().unwrap_or(0.0)).collect();
             if let Some(v) = ty.value_type().and_then(|t| Value::from_floats(t, &f)) {
                 return Expr::constant(v);
             }
@@ -339,17 +336,16 @@ impl Expr {
             _ => None,
         }
     }
-    /// Whether writing the expression twice costs nothing (names and literals).
+    /// Whether writing the expression twice costs nothing: local names and literals (a field of
+    /// a struct or a uniform is a load per use).
     pub(crate) fn is_trivial(&self) -> bool {
-        matches!(
-            self.0.kind,
-            Kind::Value(_)
-                | Kind::Ident(_)
-                | Kind::Float(_)
-                | Kind::Int(_)
-                | Kind::Bool(_)
-                | Kind::Const(_)
-        )
+        match &self.0.kind {
+            Kind::Ident(name) => !name.contains(['.', '[']),
+            kind => matches!(
+                kind,
+                Kind::Value(_) | Kind::Float(_) | Kind::Int(_) | Kind::Bool(_) | Kind::Const(_)
+            ),
+        }
     }
 
     fn binary(op: BinOp, a: &Expr, b: &Expr) -> Expr {
@@ -362,9 +358,7 @@ impl Expr {
         let (ta, tb) = (a.ty(), b.ty());
         let ty = match op {
             BinOp::And | BinOp::Or => (ta == Ty::Bool && tb == Ty::Bool).then_some(Ty::Bool),
-            _ if op.is_comparison() => {
-                (ta == tb && ta.is_numeric_scalar()).then_some(Ty::Bool)
-            }
+            _ if op.is_comparison() => (ta == tb && ta.is_numeric_scalar()).then_some(Ty::Bool),
             _ if ta == tb && !matches!(ta, Ty::Bool | Ty::Vec4Array(_) | Ty::Mat4) => Some(ta),
             _ if ta.is_float_vector() && tb == Ty::F32 => Some(ta),
             _ if ta == Ty::F32 && tb.is_float_vector() => Some(tb),
@@ -373,7 +367,10 @@ impl Expr {
             _ => None,
         };
         let Some(ty) = ty else {
-            return Expr::invalid(format!("cannot apply `{}` to {ta} and {tb}", op.symbol()), ta);
+            return Expr::invalid(
+                format!("cannot apply `{}` to {ta} and {tb}", op.symbol()),
+                ta,
+            );
         };
         // Constant folding: literal operands, and identities that keep the result type.
         if let (Some(x), Some(y)) = (a.literal(), b.literal()) {
@@ -521,7 +518,10 @@ impl Expr {
     }
     pub fn dot(&self, other: &Expr) -> Expr {
         if self.ty() != other.ty() || !self.ty().is_float_vector() {
-            return Expr::invalid(format!("`dot` of {} and {}", self.ty(), other.ty()), Ty::F32);
+            return Expr::invalid(
+                format!("`dot` of {} and {}", self.ty(), other.ty()),
+                Ty::F32,
+            );
         }
         Expr::call("dot", &[self.clone(), other.clone()], Ty::F32)
     }
@@ -533,14 +533,20 @@ impl Expr {
     }
     pub fn cross(&self, other: &Expr) -> Expr {
         if self.ty() != Ty::Vec3 || other.ty() != Ty::Vec3 {
-            return Expr::invalid(format!("`cross` of {} and {}", self.ty(), other.ty()), Ty::Vec3);
+            return Expr::invalid(
+                format!("`cross` of {} and {}", self.ty(), other.ty()),
+                Ty::Vec3,
+            );
         }
         Expr::call("cross", &[self.clone(), other.clone()], Ty::Vec3)
     }
     /// `reflect(self, n)`: the incident vector mirrored about the normal.
     pub fn reflect(&self, n: &Expr) -> Expr {
         if self.ty() != n.ty() || !self.ty().is_float_vector() {
-            return Expr::invalid(format!("`reflect` of {} and {}", self.ty(), n.ty()), self.ty());
+            return Expr::invalid(
+                format!("`reflect` of {} and {}", self.ty(), n.ty()),
+                self.ty(),
+            );
         }
         Expr::call("reflect", &[self.clone(), n.clone()], self.ty())
     }
@@ -577,6 +583,12 @@ impl Expr {
             (Ty::Vec2U, _) => None,
             (_, k) => Ty::float_vector(k),
         };
+        // The identity swizzle is the value (naga would write a shuffle for it).
+        let identity = components.len() == n
+            && ("xyzw".starts_with(components) || "rgba".starts_with(components));
+        if identity {
+            return self.clone();
+        }
         match ty {
             Some(ty) if n > 1 && !components.is_empty() && components.chars().all(valid) => {
                 if let Kind::Const(v) = &self.0.kind {

@@ -50,8 +50,8 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
             sig.outputs
                 .iter()
                 .map(|o| {
-                    let resource = o.ty.is_resource()
-                        && sig.resources.iter().any(|r| r.name == o.name);
+                    let resource =
+                        o.ty.is_resource() && sig.resources.iter().any(|r| r.name == o.name);
                     (!resource).then(|| names.value(&format!("n{k}"), o.name))
                 })
                 .collect()
@@ -65,8 +65,10 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
         params: entry::param_exprs(linked, &interface),
         outputs,
     };
-    let vertex = entry::stage_body(&shared, &mut names, Stage::Vertex, &varyings)?;
-    let fragment = entry::stage_body(&shared, &mut names, Stage::Fragment, &varyings)?;
+    let vertex =
+        names.scoped(|names| entry::stage_body(&shared, names, Stage::Vertex, &varyings))?;
+    let fragment =
+        names.scoped(|names| entry::stage_body(&shared, names, Stage::Fragment, &varyings))?;
 
     // Bodies first (they decide which helpers are called), then the module in reading order.
     let mut map = SourceMap::new(linked.ids.clone());
@@ -100,7 +102,13 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
     interface::write_declarations(&interface, &mut w, &mut ranges);
     w.push_str("\nstruct Varyings {\n    @builtin(position) clip_position: vec4<f32>,\n");
     for (v, _) in &varyings {
-        let _ = writeln!(w, "    @location({}) {}: {},", v.location, v.name, v.ty.wgsl());
+        let _ = writeln!(
+            w,
+            "    @location({}) {}: {},",
+            v.location,
+            v.name,
+            v.ty.wgsl()
+        );
     }
     w.push_str("}\n");
     if !helpers.is_empty() {
@@ -182,7 +190,11 @@ fn varyings(
 ) -> Vec<(Varying, VaryingSource)> {
     let mut list: Vec<(String, ValueType, VaryingSource)> = Vec::new();
     if i.world_position_varying {
-        list.push(("world_position".into(), ValueType::Vec3, VaryingSource::WorldPosition));
+        list.push((
+            "world_position".into(),
+            ValueType::Vec3,
+            VaryingSource::WorldPosition,
+        ));
     }
     for a in &i.attribute_varyings {
         list.push((

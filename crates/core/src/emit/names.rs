@@ -10,12 +10,57 @@ use std::collections::HashSet;
 /// Words WGSL reserves or that the module declares at module scope.
 const RESERVED: &[&str] = &[
     // Keywords and a few reserved words node hints could plausibly produce.
-    "alias", "break", "case", "const", "continue", "default", "discard", "else", "enable", "false",
-    "fn", "for", "if", "let", "loop", "override", "return", "struct", "switch", "true", "var",
-    "while", "array", "atomic", "bool", "f16", "f32", "i32", "mat3x3", "ptr", "sampler", "u32",
-    "vec2", "vec3", "vec4", "texture_2d", "texture_cube", "self", "super", "type", "in", "out",
+    "alias",
+    "break",
+    "case",
+    "const",
+    "continue",
+    "default",
+    "discard",
+    "else",
+    "enable",
+    "false",
+    "fn",
+    "for",
+    "if",
+    "let",
+    "loop",
+    "override",
+    "return",
+    "struct",
+    "switch",
+    "true",
+    "var",
+    "while",
+    "array",
+    "atomic",
+    "bool",
+    "f16",
+    "f32",
+    "i32",
+    "mat3x3",
+    "ptr",
+    "sampler",
+    "u32",
+    "vec2",
+    "vec3",
+    "vec4",
+    "texture_2d",
+    "texture_cube",
+    "self",
+    "super",
+    "type",
+    "in",
+    "out",
     // Module-scope names core writes.
-    "frame", "material", "fragment", "Frame", "Light", "Material", "Varyings", "vs_main",
+    "frame",
+    "material",
+    "fragment",
+    "Frame",
+    "Light",
+    "Material",
+    "Varyings",
+    "vs_main",
     "fs_main",
 ];
 
@@ -63,6 +108,15 @@ impl Names {
         ValueId(self.values.len() as u32 - 1)
     }
 
+    /// Runs `f` in a scope of its own: names it takes are free again afterwards (the two entry
+    /// points are separate function scopes; module-scope names are taken before).
+    pub fn scoped<R>(&mut self, f: impl FnOnce(&mut Names) -> R) -> R {
+        let saved = self.taken.clone();
+        let r = f(self);
+        self.taken = saved;
+        r
+    }
+
     pub fn get(&self, id: ValueId) -> &str {
         &self.values[id.0 as usize]
     }
@@ -75,11 +129,51 @@ impl Names {
 /// WGSL builtin functions that node code may call (by [`super::expr::Expr`] methods or in a
 /// [`super::builder::Snippet`]).
 pub(crate) const BUILTIN_FUNCTIONS: &[&str] = &[
-    "abs", "acos", "asin", "atan", "atan2", "ceil", "clamp", "cos", "cross", "degrees", "dot",
-    "dpdx", "dpdy", "exp", "exp2", "floor", "fract", "fwidth", "inverseSqrt", "length", "log",
-    "log2", "max", "min", "mix", "normalize", "pow", "radians", "reflect", "refract", "round",
-    "saturate", "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "transpose",
-    "trunc", "textureSample", "textureSampleLevel", "textureSampleGrad", "textureDimensions",
+    "abs",
+    "acos",
+    "asin",
+    "atan",
+    "atan2",
+    "ceil",
+    "clamp",
+    "cos",
+    "cross",
+    "degrees",
+    "dot",
+    "dpdx",
+    "dpdy",
+    "exp",
+    "exp2",
+    "floor",
+    "fract",
+    "fwidth",
+    "inverseSqrt",
+    "length",
+    "log",
+    "log2",
+    "max",
+    "min",
+    "mix",
+    "normalize",
+    "pow",
+    "radians",
+    "reflect",
+    "refract",
+    "round",
+    "saturate",
+    "select",
+    "sign",
+    "sin",
+    "smoothstep",
+    "sqrt",
+    "step",
+    "tan",
+    "transpose",
+    "trunc",
+    "textureSample",
+    "textureSampleLevel",
+    "textureSampleGrad",
+    "textureDimensions",
 ];
 
 fn is_builtin_function(name: &str) -> bool {

@@ -158,7 +158,12 @@ impl<'a> Render<'a> {
         }
     }
 
-    pub fn body(&mut self, body: &Body, indent: usize, out: &mut String) -> Vec<(Range<usize>, usize)> {
+    pub fn body(
+        &mut self,
+        body: &Body,
+        indent: usize,
+        out: &mut String,
+    ) -> Vec<(Range<usize>, usize)> {
         let mut ranges = Vec::new();
         for (owner, stmts) in &body.blocks {
             let start = out.len();
@@ -281,7 +286,11 @@ impl<'a> Render<'a> {
 }
 
 /// Writes a body's module-scope helper functions, sorted by name.
-pub(crate) fn write_helpers(helpers: &BTreeMap<&'static str, (&'static Helper, Option<usize>)>, out: &mut String, ranges: &mut Vec<(Range<usize>, usize)>) {
+pub(crate) fn write_helpers(
+    helpers: &BTreeMap<&'static str, (&'static Helper, Option<usize>)>,
+    out: &mut String,
+    ranges: &mut Vec<(Range<usize>, usize)>,
+) {
     for (h, owner) in helpers.values() {
         let start = out.len();
         let _ = write!(out, "{}", h.source);
