@@ -8,7 +8,7 @@ use encase::ShaderType;
 use glam::{Mat4, Vec3, Vec4};
 
 /// How many lights the frame block holds (core's `MAX_LIGHTS`).
-pub const MAX_LIGHTS: usize = shadeloom_core::node::MAX_LIGHTS as usize;
+pub const MAX_LIGHTS: usize = shadeloom_core::signature::MAX_LIGHTS as usize;
 
 /// One light slot as the shader sees it.
 #[derive(Debug, Clone, Copy, PartialEq, ShaderType, Default)]

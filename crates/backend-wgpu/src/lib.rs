@@ -53,6 +53,6 @@ pub use frame::{Camera, FrameUniform, Light, LightUniform, Projection, Scene};
 pub use material::{GpuMaterial, TextureResources};
 pub use mesh::MeshData;
 pub use renderer::{
-    GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat, test_renderer,
+    Drawable, GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat, test_renderer,
 };
 pub use texture::TextureData;

@@ -4,7 +4,7 @@
 
 use crate::env::Environment;
 use crate::error::{RenderError, TextureError};
-use crate::renderer::{DEPTH_FORMAT, GpuMesh, GpuTexture, Renderer, TargetFormat};
+use crate::renderer::{DEPTH_FORMAT, Drawable, GpuMesh, GpuTexture, Renderer, TargetFormat};
 use crate::texture::{self, dimension_name};
 use shadeloom_core::reflect::{BindingKind, MATERIAL_GROUP, Reflection};
 use shadeloom_core::{Attribute, ColorSpace, Stage, TextureDesc, TextureDimension};
@@ -383,10 +383,6 @@ impl GpuMaterial {
         &self.uniform_bytes
     }
 
-    pub(crate) fn bind_group(&self) -> Option<&wgpu::BindGroup> {
-        self.bind_group.as_ref()
-    }
-
     /// Sets parameter `name` (`node.param`) to `value` (all floats of the type, matrices by
     /// column) and uploads the block; takes effect on the next draw, no recompilation.
     pub fn set_param(&mut self, name: &str, value: &[f32]) -> Result<(), RenderError> {
@@ -409,10 +405,7 @@ impl GpuMaterial {
     }
 
     /// The vertex buffers in pipeline slot order, or which attribute `mesh` lacks.
-    pub fn vertex_buffers_for<'m>(
-        &self,
-        mesh: &'m GpuMesh,
-    ) -> Result<Vec<&'m wgpu::Buffer>, RenderError> {
+    fn vertex_buffers(&self, mesh: &'_ GpuMesh) -> Result<Vec<&'_ wgpu::Buffer>, RenderError> {
         let mut attrs = self.reflection.vertex_attributes.clone();
         attrs.sort_by_key(|a| a.location);
         attrs
@@ -430,7 +423,7 @@ impl GpuMaterial {
     }
 
     /// The render pipeline for a target format, created on first use.
-    pub(crate) fn pipeline(
+    fn pipeline(
         &self,
         renderer: &Renderer,
         format: TargetFormat,
@@ -510,5 +503,27 @@ impl GpuMaterial {
             cache.insert(format, pipeline.clone());
         }
         Ok(pipeline)
+    }
+}
+
+impl Drawable for GpuMaterial {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn pipeline_for(
+        &self,
+        renderer: &Renderer,
+        format: TargetFormat,
+    ) -> Result<wgpu::RenderPipeline, RenderError> {
+        self.pipeline(renderer, format)
+    }
+    fn bind_group(&self) -> Option<&wgpu::BindGroup> {
+        self.bind_group.as_ref()
+    }
+    fn vertex_buffers_for<'m>(
+        &self,
+        mesh: &'m GpuMesh,
+    ) -> Result<Vec<&'m wgpu::Buffer>, RenderError> {
+        self.vertex_buffers(mesh)
     }
 }

@@ -2,7 +2,6 @@
 
 use crate::error::{MeshError, RenderError};
 use crate::frame::FrameUniform;
-use crate::material::GpuMaterial;
 use crate::mesh::MeshData;
 use crate::texture::{Texels, TextureData, linear_to_srgb8, mip_extent};
 use shadeloom_core::{AddressMode, Attribute, TextureDimension};
@@ -579,14 +578,14 @@ impl Renderer {
     /// Submits without waiting; [`Renderer::read_target`] or [`Renderer::wait`] wait.
     pub fn render(
         &self,
-        material: &GpuMaterial,
+        material: &impl Drawable,
         mesh: &GpuMesh,
         frame: &FrameUniform,
         target: &RenderTarget,
         clear: [f64; 4],
     ) -> Result<(), RenderError> {
         let buffers = material.vertex_buffers_for(mesh)?;
-        let pipeline = material.pipeline(self, target.format)?;
+        let pipeline = material.pipeline_for(self, target.format)?;
         self.scoped(
             &format!(
                 "drawing `{}` with material `{}`",
@@ -825,4 +824,23 @@ fn error_text(e: &wgpu::Error) -> String {
         source = s.source();
     }
     text
+}
+
+/// What [`Renderer::render`] draws with (a [`crate::GpuMaterial`]): the renderer knows only
+/// this interface, so the material module depends on the renderer and not the other way round.
+pub trait Drawable {
+    fn name(&self) -> &str;
+    /// The render pipeline for a target format.
+    fn pipeline_for(
+        &self,
+        renderer: &Renderer,
+        format: TargetFormat,
+    ) -> Result<wgpu::RenderPipeline, RenderError>;
+    /// The material's bind group (group 1), if it has bindings.
+    fn bind_group(&self) -> Option<&wgpu::BindGroup>;
+    /// The mesh's vertex buffers in pipeline slot order.
+    fn vertex_buffers_for<'m>(
+        &self,
+        mesh: &'m GpuMesh,
+    ) -> Result<Vec<&'m wgpu::Buffer>, RenderError>;
 }

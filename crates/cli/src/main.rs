@@ -2,6 +2,7 @@
 //! bake SH / IBL / AO from real data, measure techniques, and produce the showcase.
 
 mod bake;
+mod bundled;
 mod compile;
 mod diagnostic;
 mod render;

@@ -481,7 +481,7 @@ fn sh_section(md: &mut String, timer: &Timer) -> Result<(), Box<dyn std::error::
     );
     let normals = fibonacci_sphere(96);
     let luminance = |c: Vec3| f64::from(c.x + c.y + c.z) / 3.0;
-    let dir = crate::showcase::root().join("assets/hdri");
+    let dir = crate::bundled::root().join("assets/hdri");
     let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.to_string_lossy().ends_with("_256x128.hdr"))

@@ -2,6 +2,7 @@
 //! lecture's scenes into a labeled contact sheet, on the bundled assets only, and writes every
 //! example material's source for every target.
 
+use crate::bundled;
 use clap::Args;
 use glam::{Mat4, Vec3};
 use image::{Rgba, RgbaImage};
@@ -24,12 +25,6 @@ pub struct ShowcaseArgs {
     /// Tile size in pixels.
     #[arg(long, default_value_t = 320)]
     pub tile: u32,
-}
-
-/// The repository root (assets and example materials are bundled there).
-pub fn root() -> PathBuf {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    root.canonicalize().unwrap_or(root)
 }
 
 #[derive(Clone, Copy)]
@@ -174,7 +169,7 @@ fn tiles() -> Vec<Tile> {
 
 /// The bunny, centred and scaled to a height of 1.6.
 fn load_bunny() -> Result<MeshData, Box<dyn std::error::Error>> {
-    let path = root().join("assets/meshes/bunny.obj");
+    let path = bundled::root().join("assets/meshes/bunny.obj");
     let mut mesh = MeshData::load(&path)?;
     let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
     for p in &mesh.positions {
@@ -263,7 +258,7 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
     let out = &args.output;
     std::fs::create_dir_all(out.join("shaders"))?;
-    let materials_dir = root().join("examples/materials");
+    let materials_dir = bundled::root().join("examples/materials");
 
     // Every example material for every target.
     let mut written = 0;
@@ -319,7 +314,7 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
         let mut resources = TextureResources::new(materials_dir.clone());
         if !tile.env.is_empty() {
             if !environments.contains_key(tile.env) {
-                let hdr = root().join(format!("assets/hdri/{}.hdr", tile.env));
+                let hdr = bundled::root().join(format!("assets/hdri/{}.hdr", tile.env));
                 let t = Instant::now();
                 environments.insert(
                     tile.env,

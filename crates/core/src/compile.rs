@@ -4,8 +4,8 @@ use crate::emit::{Emitted, SourceMap, emit};
 use crate::error::{CompileError, NagaError};
 use crate::graph::Graph;
 use crate::link::{Linked, link};
-use crate::node::SceneInfo;
 use crate::reflect::{BindingKind, Reflection};
+use crate::signature::SceneInfo;
 
 /// A validated material: WGSL, the naga module (for the other back ends) and its reflection.
 #[derive(Debug, Clone)]

@@ -2,7 +2,8 @@
 //! outputs, plus subgraphs (named groups usable as one node). This is also the Rust builder:
 //! nodes are addressed by [`NodeRef`] handles, never by strings.
 
-use crate::node::{Builtin, Node};
+use crate::node::Node;
+use crate::signature::Builtin;
 use crate::types::{ParamValue, Value};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;

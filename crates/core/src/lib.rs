@@ -33,7 +33,9 @@ pub mod node;
 pub mod probe;
 pub mod reflect;
 pub mod registry;
+pub mod signature;
 pub mod std_nodes;
+pub mod suggest;
 pub mod types;
 
 pub use back::{ShaderFile, Target};
@@ -41,13 +43,14 @@ pub use compile::{CompiledMaterial, compile};
 pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use error::{CompileError, GraphError, NagaError, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
-pub use node::{
-    AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, Node, OptionValue,
-    Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,
-    TextureDesc, TextureDimension,
-};
+pub use node::Node;
 pub use reflect::Reflection;
 pub use registry::Registry;
+pub use signature::{
+    AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, OptionValue, Options,
+    OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage, TextureDesc,
+    TextureDimension,
+};
 pub use types::{ParamType, ParamValue, Value, ValueType};
 
 #[cfg(test)]

@@ -4,7 +4,8 @@
 
 use crate::error::{GraphError, NodeAt};
 use crate::graph::{COLOR_OUTPUT, Graph, Source};
-use crate::node::{InputDefault, Node, SceneInfo, Signature, Stage};
+use crate::node::Node;
+use crate::signature::{InputDefault, SceneInfo, Signature, Stage};
 use crate::types::{Conversion, ValueType, conversion};
 use std::sync::Arc;
 
@@ -18,7 +19,7 @@ pub(crate) enum Feed {
         conversion: Conversion,
     },
     Value(crate::types::Value, Conversion),
-    Builtin(crate::node::Builtin, Conversion),
+    Builtin(crate::signature::Builtin, Conversion),
 }
 
 /// A node that reaches a material output, in topological order.
@@ -377,7 +378,7 @@ fn output_of<'a>(
     consumer: &str,
     source_graph_index: usize,
     port: &Option<String>,
-) -> Result<(usize, usize, &'a crate::node::OutputSpec), GraphError> {
+) -> Result<(usize, usize, &'a crate::signature::OutputSpec), GraphError> {
     let unknown = || GraphError::UnknownOutput {
         consumer: consumer.to_string(),
         node: NodeAt {

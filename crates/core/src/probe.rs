@@ -4,7 +4,8 @@
 use crate::compile::{CompiledMaterial, compile};
 use crate::error::CompileError;
 use crate::graph::Graph;
-use crate::node::{InputDefault, Node, SceneInfo, Stage, TextureDimension};
+use crate::node::Node;
+use crate::signature::{InputDefault, SceneInfo, Stage, TextureDimension};
 use crate::std_nodes::Texture;
 use crate::types::{Value, ValueType};
 use std::sync::Arc;
@@ -29,7 +30,7 @@ pub fn probe_graph(node: Arc<dyn Node>) -> Graph {
                 };
                 let t = g.add(
                     &format!("{}_texture", input.name),
-                    Texture::new("@checker", dimension, crate::node::ColorSpace::Linear),
+                    Texture::new("@checker", dimension, crate::signature::ColorSpace::Linear),
                 );
                 g.connect(t, n, input.name);
             }

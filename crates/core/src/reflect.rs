@@ -10,7 +10,7 @@
 //! - entry points [`VERTEX_ENTRY`] and [`FRAGMENT_ENTRY`]; the fragment writes one
 //!   `vec4<f32>` to location 0.
 
-use crate::node::{Attribute, ParamDomain, TextureDesc};
+use crate::signature::{Attribute, ParamDomain, TextureDesc};
 use crate::types::{ParamType, ParamValue, ValueType};
 use serde::Serialize;
 

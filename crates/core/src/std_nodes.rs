@@ -5,13 +5,24 @@
 
 use crate::emit::{Expr, NodeBuilder, Ty};
 use crate::ident::is_safe_suffix;
-use crate::node::{
-    AddressMode, Builtin, ColorSpace, InputSpec, Node, Options, OutputSpec, ParamSpec,
-    ResourceSpec, Signature, TextureDesc, TextureDimension,
-};
+use crate::node::Node;
 use crate::registry::Registry;
+use crate::signature::{
+    AddressMode, Builtin, ColorSpace, InputSpec, Options, OutputSpec, ParamSpec, ResourceSpec,
+    Signature, TextureDesc, TextureDimension,
+};
 use crate::types::{ParamType, ParamValue, ValueType};
 use std::sync::Arc;
+
+impl Registry {
+    /// A registry holding core's generic nodes (`geometry`, `uniform`, `texture`, `math`,
+    /// `swizzle`, `combine`, `split`).
+    pub fn with_std() -> Self {
+        let mut r = Self::new();
+        register(&mut r);
+        r
+    }
+}
 
 pub fn register(r: &mut Registry) {
     r.register("geometry", "A pipeline builtin (`attribute`: position, normal, tangent, uv0, uv1, color, occlusion, view_dir, camera_position, light_dirN, light_colorN, view_rotation) as output `out`.", |o| {

@@ -9,8 +9,8 @@ use super::names::Names;
 use super::render::Body;
 use crate::error::GraphError;
 use crate::link::{Feed, Linked};
-use crate::node::{Attribute, Builtin, Stage};
 use crate::reflect::{MATERIAL_VAR, Varying};
+use crate::signature::{Attribute, Builtin, Stage};
 use crate::types::{Conversion, ParamType, ValueType};
 use std::collections::BTreeMap;
 

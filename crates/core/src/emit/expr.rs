@@ -4,100 +4,11 @@
 //! looking at text. Operators follow WGSL: `vecN op f32` for `+ - * /`, `mat3 * vec3`; anything
 //! else between different types is a misuse that core reports with the node's id.
 
+pub(crate) use super::names::ValueId;
+use super::snippet::{Helper, Piece, Snippet};
+pub use super::ty::Ty;
 use crate::types::{Value, ValueType, float_literal};
-use std::fmt;
 use std::rc::Rc;
-
-/// The type of a shader expression: the graph's value types plus what node code needs inside
-/// (loop counters, texture sizes, uniform arrays).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Ty {
-    F32,
-    Vec2,
-    Vec3,
-    Vec4,
-    Mat3,
-    /// Only core's frame block has these (camera and model matrices).
-    Mat4,
-    Bool,
-    I32,
-    U32,
-    Vec2U,
-    /// `array<vec4<f32>, N>` (a uniform array parameter).
-    Vec4Array(u32),
-}
-
-impl Ty {
-    pub fn wgsl(self) -> String {
-        match self {
-            Ty::I32 => "i32".into(),
-            Ty::U32 => "u32".into(),
-            Ty::Vec2U => "vec2<u32>".into(),
-            Ty::Mat4 => "mat4x4<f32>".into(),
-            Ty::Vec4Array(n) => format!("array<vec4<f32>, {n}>"),
-            other => other.value_type().map(|t| t.wgsl()).unwrap_or("?").into(),
-        }
-    }
-
-    /// The graph type this is, if any.
-    pub fn value_type(self) -> Option<ValueType> {
-        Some(match self {
-            Ty::F32 => ValueType::F32,
-            Ty::Vec2 => ValueType::Vec2,
-            Ty::Vec3 => ValueType::Vec3,
-            Ty::Vec4 => ValueType::Vec4,
-            Ty::Mat3 => ValueType::Mat3,
-            Ty::Bool => ValueType::Bool,
-            _ => return None,
-        })
-    }
-
-    /// Float vector with `n` components (`n = 1`: `f32`).
-    pub fn float_vector(n: usize) -> Option<Ty> {
-        ValueType::float_vector(n).map(Ty::from)
-    }
-
-    /// Components of a float scalar or vector.
-    pub fn components(self) -> Option<usize> {
-        match self {
-            Ty::Vec2U => Some(2),
-            _ => self.value_type().and_then(ValueType::components),
-        }
-    }
-
-    fn is_float_vector(self) -> bool {
-        matches!(self, Ty::Vec2 | Ty::Vec3 | Ty::Vec4)
-    }
-
-    fn is_numeric_scalar(self) -> bool {
-        matches!(self, Ty::F32 | Ty::I32 | Ty::U32)
-    }
-}
-
-impl From<ValueType> for Ty {
-    fn from(t: ValueType) -> Ty {
-        match t {
-            ValueType::F32 => Ty::F32,
-            ValueType::Vec2 => Ty::Vec2,
-            ValueType::Vec3 => Ty::Vec3,
-            ValueType::Vec4 => Ty::Vec4,
-            ValueType::Mat3 => Ty::Mat3,
-            // Resources are never expressions; a misuse shows up as a type error later.
-            _ => Ty::Bool,
-        }
-    }
-}
-
-impl fmt::Display for Ty {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.wgsl())
-    }
-}
-
-/// A value bound by a statement (`let`, `var`, a node output, a builtin): identified by index,
-/// named by core's [`Names`](super::names::Names) when written out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct ValueId(pub(crate) u32);
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum BinOp {
@@ -164,12 +75,12 @@ pub(crate) enum Kind {
     /// A WGSL builtin function.
     Call(&'static str, Vec<Expr>),
     /// A module-scope helper function (written once per module when a live statement calls it).
-    Helper(&'static super::builder::Helper, Vec<Expr>),
+    Helper(&'static Helper, Vec<Expr>),
     Construct(Ty, Vec<Expr>),
     Swizzle(Expr, Rc<str>),
     Index(Expr, u32),
-    /// Checked raw WGSL ([`super::builder::Snippet`]) with its arguments.
-    Snippet(Rc<super::builder::Snippet>, Vec<Expr>),
+    /// Checked raw WGSL ([`Snippet`]) with its arguments.
+    Snippet(Rc<Snippet>, Vec<Expr>),
     /// A misuse, reported with the node's id when the node's code is collected.
     Invalid(Rc<str>),
 }
@@ -816,7 +727,22 @@ impl Writer<'_> {
                 self.write_prec(a, 7, out);
                 let _ = write!(out, "[{i}]");
             }
-            Kind::Snippet(s, args) => s.write(self, args, min, out),
+            Kind::Snippet(s, args) => {
+                // One expression of unknown precedence: parenthesized inside others.
+                if min > 0 {
+                    out.push('(');
+                }
+                for p in s.pieces() {
+                    match p {
+                        Piece::Text(t) => out.push_str(t),
+                        // Arguments are atomic or parenthesized.
+                        Piece::Arg(i) => self.write_prec(&args[*i], 7, out),
+                    }
+                }
+                if min > 0 {
+                    out.push(')');
+                }
+            }
             Kind::Invalid(_) => out.push_str("sl_invalid"),
         }
     }
@@ -831,11 +757,6 @@ impl Writer<'_> {
             self.write_prec(a, 0, out);
         }
         out.push(')');
-    }
-
-    /// An argument of a snippet: atomic, or parenthesized.
-    pub fn write_atom(&self, e: &Expr, out: &mut String) {
-        self.write_prec(e, 7, out);
     }
 }
 

@@ -5,11 +5,11 @@
 use super::names::Names;
 use crate::error::{GraphError, NodeAt};
 use crate::link::{Feed, Linked};
-use crate::node::{Attribute, Builtin, MAX_LIGHTS, Stage, TextureDimension};
 use crate::reflect::{
     Binding, BindingKind, FRAME_GROUP, FRAME_SIZE, FRAME_STRUCT, FRAME_VAR, MATERIAL_GROUP,
     MATERIAL_STRUCT, MATERIAL_VAR, UniformField, VertexAttribute,
 };
+use crate::signature::{Attribute, Builtin, MAX_LIGHTS, Stage, TextureDimension};
 use crate::types::ValueType;
 use std::collections::{BTreeMap, BTreeSet};
 

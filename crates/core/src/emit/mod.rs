@@ -14,16 +14,19 @@ pub mod expr;
 mod interface;
 mod names;
 mod render;
+pub mod snippet;
 mod source_map;
+mod ty;
 
-pub use builder::{Helper, NodeBuilder, Texture, Var};
+pub use builder::{NodeBuilder, Texture, Var};
 pub use expr::{Expr, Ty, select};
+pub use snippet::{Helper, Snippet};
 pub use source_map::SourceMap;
 
 use crate::error::GraphError;
 use crate::link::Linked;
-use crate::node::Stage;
 use crate::reflect::{FRAGMENT_ENTRY, Reflection, UniformField, VERTEX_ENTRY, Varying};
+use crate::signature::Stage;
 use crate::types::ValueType;
 use entry::{Shared, VaryingSource};
 use std::fmt::Write;

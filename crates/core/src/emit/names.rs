@@ -3,7 +3,6 @@
 //! point, another node's local), built from the safe alphabet of [`crate::ident`]. Collisions
 //! are impossible by construction, not by convention.
 
-use super::expr::ValueId;
 use crate::ident::sanitize;
 use std::collections::HashSet;
 
@@ -63,6 +62,11 @@ const RESERVED: &[&str] = &[
     "vs_main",
     "fs_main",
 ];
+
+/// A value bound by a statement (`let`, `var`, a node output, a builtin): identified by index,
+/// named by core's [`Names`](super::names::Names) when written out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ValueId(pub(crate) u32);
 
 /// The identifier table of one module.
 #[derive(Debug, Default)]

@@ -2,9 +2,10 @@
 //! from the stage's stores), and the WGSL of the live ones, indented by nesting. Dead code is
 //! dropped here, from the structure the builder made.
 
-use super::builder::{Helper, Stmt};
+use super::builder::Stmt;
 use super::expr::{Expr, Kind, ValueId, Writer, visit};
 use super::names::Names;
+use super::snippet::Helper;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::ops::Range;

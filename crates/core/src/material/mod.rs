@@ -37,8 +37,8 @@
 pub mod locate;
 
 use crate::graph::{Graph, Location, NodeRef, Source, Subgraph};
-use crate::node::{Builtin, OptionValue, Options};
 use crate::registry::{KindEntry, Registry, closest};
+use crate::signature::{Builtin, OptionValue, Options};
 use crate::types::{ParamValue, Value, ValueType};
 use locate::{Pos, SpanTree};
 use serde::de::{MapAccess, Visitor};

@@ -1,0 +1,90 @@
+//! The types of shader expressions.
+
+use crate::types::ValueType;
+use std::fmt;
+
+/// The type of a shader expression: the graph's value types plus what node code needs inside
+/// (loop counters, texture sizes, uniform arrays).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Ty {
+    F32,
+    Vec2,
+    Vec3,
+    Vec4,
+    Mat3,
+    /// Only core's frame block has these (camera and model matrices).
+    Mat4,
+    Bool,
+    I32,
+    U32,
+    Vec2U,
+    /// `array<vec4<f32>, N>` (a uniform array parameter).
+    Vec4Array(u32),
+}
+
+impl Ty {
+    pub fn wgsl(self) -> String {
+        match self {
+            Ty::I32 => "i32".into(),
+            Ty::U32 => "u32".into(),
+            Ty::Vec2U => "vec2<u32>".into(),
+            Ty::Mat4 => "mat4x4<f32>".into(),
+            Ty::Vec4Array(n) => format!("array<vec4<f32>, {n}>"),
+            other => other.value_type().map(|t| t.wgsl()).unwrap_or("?").into(),
+        }
+    }
+
+    /// The graph type this is, if any.
+    pub fn value_type(self) -> Option<ValueType> {
+        Some(match self {
+            Ty::F32 => ValueType::F32,
+            Ty::Vec2 => ValueType::Vec2,
+            Ty::Vec3 => ValueType::Vec3,
+            Ty::Vec4 => ValueType::Vec4,
+            Ty::Mat3 => ValueType::Mat3,
+            Ty::Bool => ValueType::Bool,
+            _ => return None,
+        })
+    }
+
+    /// Float vector with `n` components (`n = 1`: `f32`).
+    pub fn float_vector(n: usize) -> Option<Ty> {
+        ValueType::float_vector(n).map(Ty::from)
+    }
+
+    /// Components of a float scalar or vector.
+    pub fn components(self) -> Option<usize> {
+        match self {
+            Ty::Vec2U => Some(2),
+            _ => self.value_type().and_then(ValueType::components),
+        }
+    }
+
+    pub(crate) fn is_float_vector(self) -> bool {
+        matches!(self, Ty::Vec2 | Ty::Vec3 | Ty::Vec4)
+    }
+
+    pub(crate) fn is_numeric_scalar(self) -> bool {
+        matches!(self, Ty::F32 | Ty::I32 | Ty::U32)
+    }
+}
+
+impl From<ValueType> for Ty {
+    fn from(t: ValueType) -> Ty {
+        match t {
+            ValueType::F32 => Ty::F32,
+            ValueType::Vec2 => Ty::Vec2,
+            ValueType::Vec3 => Ty::Vec3,
+            ValueType::Vec4 => Ty::Vec4,
+            ValueType::Mat3 => Ty::Mat3,
+            // Resources are never expressions; a misuse shows up as a type error later.
+            _ => Ty::Bool,
+        }
+    }
+}
+
+impl fmt::Display for Ty {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.wgsl())
+    }
+}
