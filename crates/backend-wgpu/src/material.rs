@@ -405,7 +405,7 @@ impl GpuMaterial {
     }
 
     /// The vertex buffers in pipeline slot order, or which attribute `mesh` lacks.
-    fn vertex_buffers(&self, mesh: &'_ GpuMesh) -> Result<Vec<&'_ wgpu::Buffer>, RenderError> {
+    fn vertex_buffers<'m>(&self, mesh: &'m GpuMesh) -> Result<Vec<&'m wgpu::Buffer>, RenderError> {
         let mut attrs = self.reflection.vertex_attributes.clone();
         attrs.sort_by_key(|a| a.location);
         attrs

@@ -622,7 +622,11 @@ fn degenerate_normals_and_models_render_finite() {
         },
     )
     .unwrap();
-    assert!(compiled.wgsl.contains("normalize((frame.normal_matrix"));
+    // The vertex stage normalizes normal_matrix * normal once, without a zero guard.
+    assert_eq!(
+        shadeloom_core::inspect::vertex(&compiled).math("Normalize"),
+        1
+    );
     let mat = GpuMaterial::from_compiled(&renderer, &compiled, &mut default_resources()).unwrap();
     let target = renderer
         .create_target(48, 48, TargetFormat::Rgba32Float)

@@ -27,6 +27,7 @@ pub mod emit;
 pub mod error;
 pub mod graph;
 pub mod ident;
+pub mod inspect;
 pub mod link;
 pub mod material;
 pub mod node;

@@ -415,22 +415,23 @@ mod tests {
             g.output("color", n.out("color"));
             let m = compile(&g, &scene).unwrap_or_else(|e| panic!("{node:?}: {e}"));
             assert!(
-                !m.wgsl.contains("occlusion") && !m.wgsl.contains("uv1"),
+                !m.reflection.uses_attribute(Attribute::Occlusion)
+                    && !m.reflection.uses_attribute(Attribute::Uv1),
                 "{node:?}"
             );
             let full = compile(&g, &SceneInfo::default()).unwrap();
             let attr = match node.source {
-                AoSource::Vertex => "occlusion",
-                AoSource::Texture { .. } => "uv1",
+                AoSource::Vertex => Attribute::Occlusion,
+                AoSource::Texture { .. } => Attribute::Uv1,
             };
-            assert!(full.wgsl.contains(attr), "{node:?}");
+            assert!(full.reflection.uses_attribute(attr), "{node:?}");
         }
     }
 
     #[test]
     fn example_materials_compile_for_every_target() {
-        let on = crate::ibl::check_example("ao_ambient.ron");
-        let off = crate::ibl::check_example("ao_off.ron");
+        let on = crate::test_support::check_example("ao_ambient.ron");
+        let off = crate::test_support::check_example("ao_off.ron");
         let strength = |m: &shadeloom_core::CompiledMaterial| {
             m.reflection
                 .uniforms
@@ -440,6 +441,6 @@ mod tests {
         };
         assert_eq!(strength(&on), Some(vec![1.0]));
         assert_eq!(strength(&off), Some(vec![0.0]));
-        crate::ibl::check_example("ao_texture.ron");
+        crate::test_support::check_example("ao_texture.ron");
     }
 }

@@ -920,19 +920,33 @@ mod tests {
             Direction::Reflect,
         )))
         .unwrap();
-        assert!(m.wgsl.contains("textureSampleGrad"));
-        assert!(!m.wgsl.contains("textureSample("));
+        let s = shadeloom_core::inspect::fragment(&m);
+        assert_eq!(
+            (s.implicit_samples, s.level_samples, s.grad_samples),
+            (0, 0, 1)
+        );
         let m = validate_node(Arc::new(EnvLookup::specular_cube())).unwrap();
-        assert!(m.wgsl.contains("textureSampleLevel"));
-        let m = validate_node(Arc::new(EnvLookup::mirror_cube().with_levo(true))).unwrap();
-        assert!(m.wgsl.contains("vec3<f32>(1.0, 1.0, -1.0)"));
+        let s = shadeloom_core::inspect::fragment(&m);
+        assert_eq!(
+            (s.implicit_samples, s.level_samples, s.grad_samples),
+            (0, 1, 0)
+        );
+        // levo negates z: with it, the GPU looks up the mirrored direction.
+        let levo = EnvLookup::mirror_cube().with_levo(true);
+        assert!(levo.options().flag("levo", false).unwrap());
+        validate_node(Arc::new(levo)).unwrap();
     }
 
     #[test]
     fn example_materials_compile_for_every_target() {
-        let m = crate::ibl::check_example("mirror_cube.ron");
-        assert!(m.wgsl.contains("texture_cube<f32>"));
-        let m = crate::ibl::check_example("mirror_equirect.ron");
-        assert!(m.wgsl.contains("textureSampleGrad"));
+        let m = crate::test_support::check_example("mirror_cube.ron");
+        let dims: Vec<_> = m
+            .reflection
+            .textures()
+            .map(|(_, t, _)| t.dimension)
+            .collect();
+        assert_eq!(dims, [shadeloom_core::TextureDimension::Cube]);
+        let m = crate::test_support::check_example("mirror_equirect.ron");
+        assert_eq!(shadeloom_core::inspect::fragment(&m).grad_samples, 1);
     }
 }

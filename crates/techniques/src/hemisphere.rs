@@ -336,20 +336,22 @@ mod tests {
 
     #[test]
     fn example_material_compiles_for_every_target() {
-        let cosine = crate::ibl::check_example("hemisphere.ron");
-        assert!(!cosine.wgsl.contains("sqrt(max(1.0 - "));
-        let legacy = crate::ibl::check_example("hemisphere_legacy.ron");
-        assert!(legacy.wgsl.contains("sqrt(max(1.0 - "));
+        // The legacy form takes sin from cos with one square root; the cosine form none.
+        let cosine = crate::test_support::check_example("hemisphere.ron");
+        assert_eq!(shadeloom_core::inspect::fragment(&cosine).math("Sqrt"), 0);
+        let legacy = crate::test_support::check_example("hemisphere_legacy.ron");
+        assert_eq!(shadeloom_core::inspect::fragment(&legacy).math("Sqrt"), 1);
     }
 
     /// The shader reads `sky_direction` without normalizing it: the uniform write must.
     #[test]
     fn sky_direction_is_made_unit_when_written() {
-        let m = crate::ibl::check_example("hemisphere.ron");
-        assert!(
-            !m.wgsl.contains("sky_m"),
-            "no per-pixel normalization of the uniform"
-        );
+        let m = crate::test_support::check_example("hemisphere.ron");
+        // One normalization per pixel, the interpolated normal's (core's inverseSqrt guard);
+        // none of the uniform (a robust one would add abs and max of its components).
+        let fragment = shadeloom_core::inspect::fragment(&m);
+        assert_eq!(fragment.math("InverseSqrt"), 1, "{fragment:?}");
+        assert_eq!(fragment.math("Abs"), 0, "{fragment:?}");
         let field = m
             .reflection
             .uniforms

@@ -144,25 +144,6 @@ pub fn register(r: &mut Registry) {
     r.register_subgraph(ibl_subgraph());
 }
 
-/// Loads `examples/materials/<file>` with the full registry, compiles it for the default scene
-/// and writes every back-end target; panics with the error (test helper).
-#[cfg(test)]
-pub(crate) fn check_example(file: &str) -> shadeloom_core::CompiledMaterial {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/materials")
-        .join(file);
-    let graph = shadeloom_core::material::load_file(&path, &crate::registry())
-        .unwrap_or_else(|e| panic!("{e}"));
-    let material = shadeloom_core::compile(&graph, &shadeloom_core::SceneInfo::default())
-        .unwrap_or_else(|e| panic!("{file}: {e}"));
-    for target in shadeloom_core::Target::ALL {
-        let files = shadeloom_core::back::write(&material, target)
-            .unwrap_or_else(|e| panic!("{file} {}: {e}", target.name()));
-        assert!(!files.is_empty(), "{file} {}", target.name());
-    }
-    material
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,7 +187,9 @@ mod tests {
             .unwrap();
         g.output("color", inst.out("color").unwrap());
         let m = compile(&g, &SceneInfo::default()).unwrap_or_else(|e| panic!("{e}"));
-        assert!(m.wgsl.contains("textureSampleLevel"));
+        // Irradiance at the normal (implicit LOD), specular at the prefiltered level.
+        let s = shadeloom_core::inspect::fragment(&m);
+        assert_eq!((s.implicit_samples, s.level_samples), (1, 1), "{s:?}");
         let lod = m
             .reflection
             .uniform("ibl/specular.lod")
@@ -221,8 +204,8 @@ mod tests {
 
     #[test]
     fn ibl_example_compiles_for_every_target() {
-        let m = check_example("ibl.ron");
-        assert!(m.wgsl.contains("textureSampleLevel"));
-        check_example("ibl_subgraph.ron");
+        let m = crate::test_support::check_example("ibl.ron");
+        assert_eq!(shadeloom_core::inspect::fragment(&m).level_samples, 1);
+        crate::test_support::check_example("ibl_subgraph.ron");
     }
 }

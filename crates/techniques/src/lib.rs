@@ -15,6 +15,8 @@ pub mod parallax;
 pub mod phong;
 pub mod precompute;
 pub mod sh;
+#[cfg(test)]
+mod test_support;
 pub mod texture;
 
 /// Registers every technique node kind (and core's generic nodes are expected already there).

@@ -789,11 +789,13 @@ mod tests {
         };
         let graph = shadeloom_core::probe::probe_graph(Arc::new(PerturbNormal::new()));
         let m = shadeloom_core::compile(&graph, &scene).unwrap_or_else(|e| panic!("{e}"));
-        assert!(m.wgsl.contains("sl_perturb_normal_cotangent("));
-        assert!(!m.wgsl.contains("tangent: vec4"));
+        let calls =
+            |m: &shadeloom_core::CompiledMaterial| shadeloom_core::inspect::fragment(m).calls;
+        assert_eq!(calls(&m), ["sl_perturb_normal_cotangent"]);
+        assert!(!m.reflection.uses_attribute(Attribute::Tangent));
         let m = validate_node(Arc::new(PerturbNormal::new())).unwrap();
-        assert!(!m.wgsl.contains("sl_perturb_normal_cotangent"));
-        assert!(m.wgsl.contains("vertex_tangent: vec4"));
+        assert!(calls(&m).is_empty());
+        assert!(m.reflection.uses_attribute(Attribute::Tangent));
     }
 
     #[test]

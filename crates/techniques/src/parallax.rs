@@ -968,8 +968,9 @@ mod tests {
             .chain([ParallaxOffset::steep(1).unwrap().channel(3)])
         {
             let m = validate_node(Arc::new(node)).unwrap_or_else(|e| panic!("{node:?}: {e}"));
-            assert!(m.wgsl.contains("textureSampleGrad("), "{node:?}");
-            assert!(!m.wgsl.contains("textureSample("), "{node:?}");
+            let s = shadeloom_core::inspect::fragment(&m);
+            assert!(s.grad_samples > 0, "{node:?}");
+            assert_eq!(s.implicit_samples + s.level_samples, 0, "{node:?}");
         }
     }
 

@@ -658,39 +658,20 @@ mod tests {
 
 #[cfg(test)]
 mod brick_wall {
-    use shadeloom_core::{Attribute, SceneInfo, Target, back, compile, material};
-    use std::path::PathBuf;
-
-    fn example(name: &str) -> PathBuf {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../../examples/materials")
-            .join(name)
-    }
-
-    fn compile_everywhere(name: &str, scene: &SceneInfo) -> shadeloom_core::CompiledMaterial {
-        let graph = material::load_file(&example(name), &crate::registry())
-            .unwrap_or_else(|e| panic!("{e}"));
-        let m = compile(&graph, scene).unwrap_or_else(|e| panic!("{name}: {e}"));
-        for t in Target::ALL {
-            let files = back::write(&m, t).unwrap_or_else(|e| panic!("{name} {t:?}: {e}"));
-            assert!(!files.is_empty(), "{name} {t:?}");
-        }
-        m
-    }
+    use shadeloom_core::{Attribute, SceneInfo};
 
     #[test]
     fn brick_wall_compiles_for_every_target() {
-        let m = compile_everywhere("brick_wall.ron", &SceneInfo::default());
-        for f in [
-            // parallax occlusion's march, written inline
-            "loop {",
-            "inverseSqrt(max(",
-            "pow(max(",
-            // to-tangent-space's bitangent, written inline
-            "_b = select(-1.0, 1.0, ",
-        ] {
-            assert!(m.wgsl.contains(f), "{f}");
-        }
+        let m = crate::test_support::check_example_in("brick_wall.ron", &SceneInfo::default());
+        // Parallax occlusion's march and the lighting, written inline: one loop, no calls.
+        let fragment = shadeloom_core::inspect::fragment(&m);
+        assert_eq!(fragment.loops, 1, "{fragment:?}");
+        assert!(fragment.calls.is_empty(), "{fragment:?}");
+        assert_eq!(fragment.math("Pow"), 1, "{fragment:?}");
+        // to-tangent-space's bitangent in the vertex stage, inline too.
+        let vertex = shadeloom_core::inspect::vertex(&m);
+        assert_eq!(vertex.math("Cross"), 1, "{vertex:?}");
+        assert!(vertex.calls.is_empty(), "{vertex:?}");
         // L and V cross as varyings; three textures are bound.
         assert!(
             m.reflection.varyings.len() >= 3,
@@ -703,14 +684,22 @@ mod brick_wall {
 
     #[test]
     fn bump_only_compiles_with_and_without_tangents() {
-        let m = compile_everywhere("brick_wall_bump_only.ron", &SceneInfo::default());
-        // The vertex frame, written inline.
-        assert!(m.wgsl.contains("_p2 > 1e-12") && !m.wgsl.contains("sl_perturb_normal_cotangent"));
-        assert!(!m.wgsl.contains("_pom_"), "no parallax");
+        let m = crate::test_support::check_example_in(
+            "brick_wall_bump_only.ron",
+            &SceneInfo::default(),
+        );
+        // The vertex frame, written inline; no parallax (no loop, one texture lookup per map).
+        let fragment = shadeloom_core::inspect::fragment(&m);
+        assert!(fragment.calls.is_empty(), "{fragment:?}");
+        assert_eq!(fragment.loops, 0, "{fragment:?}");
+        assert_eq!(fragment.grad_samples, 0, "{fragment:?}");
         let no_tangents = SceneInfo {
             attributes: vec![Attribute::Normal, Attribute::Uv0],
         };
-        let m = compile_everywhere("brick_wall_bump_only.ron", &no_tangents);
-        assert!(m.wgsl.contains("sl_perturb_normal_cotangent("));
+        let m = crate::test_support::check_example_in("brick_wall_bump_only.ron", &no_tangents);
+        assert_eq!(
+            shadeloom_core::inspect::fragment(&m).calls,
+            ["sl_perturb_normal_cotangent"]
+        );
     }
 }

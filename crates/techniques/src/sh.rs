@@ -736,7 +736,7 @@ mod tests {
 
     #[test]
     fn example_material_compiles_for_every_target() {
-        let m = crate::ibl::check_example("sh_uffizi.ron");
+        let m = crate::test_support::check_example("sh_uffizi.ron");
         let u = m
             .reflection
             .uniforms

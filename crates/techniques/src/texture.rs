@@ -194,12 +194,14 @@ mod tests {
         for lod in [Lod::Auto, Lod::Explicit, Lod::Grad] {
             let m = validate_node(Arc::new(TextureSample { lod }))
                 .unwrap_or_else(|e| panic!("{lod:?}: {e}"));
-            let f = match lod {
-                Lod::Auto => "textureSample(",
-                Lod::Explicit => "textureSampleLevel(",
-                Lod::Grad => "textureSampleGrad(",
+            let s = shadeloom_core::inspect::fragment(&m);
+            let kinds = (s.implicit_samples, s.level_samples, s.grad_samples);
+            let want = match lod {
+                Lod::Auto => (1, 0, 0),
+                Lod::Explicit => (0, 1, 0),
+                Lod::Grad => (0, 0, 1),
             };
-            assert!(m.wgsl.contains(f), "{lod:?}");
+            assert_eq!(kinds, want, "{lod:?}");
         }
     }
 
