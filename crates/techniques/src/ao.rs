@@ -237,7 +237,7 @@ impl Node for AoModulate {
             let f = b.call(&MULTIBOUNCE_HELPER, &[v, albedo]);
             b.output("visibility", f)
         } else {
-            b.output("visibility", Expr::construct(Ty::Vec3, &[v.clone()]));
+            b.output("visibility", Expr::construct(Ty::Vec3, std::slice::from_ref(&v)));
             v
         };
         let (ambient, direct) = (b.input("ambient"), b.input("direct"));
