@@ -1,7 +1,7 @@
 //! The whole pipeline: link -> emit -> naga parse -> naga validate -> reflection.
 
 use crate::emit::{Emitted, SourceMap, emit};
-use crate::error::{CompileError, NagaError};
+use crate::error::{CompileError, NagaError, NagaSource};
 use crate::graph::Graph;
 use crate::link::{Linked, link};
 use crate::reflect::{BindingKind, Reflection};
@@ -48,19 +48,26 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
                 }
                 _ => None,
             });
-        let (members, span) = layout.ok_or_else(|| NagaError {
-            stage: "reflection",
-            node: None,
-            message: format!(
+        let (members, span) = layout.ok_or_else(|| {
+            let message = format!(
                 "the {} struct is missing from the parsed module",
                 crate::reflect::MATERIAL_STRUCT
-            ),
+            );
+            NagaError {
+                stage: "reflection",
+                node: None,
+                message: message.clone(),
+                span: None,
+                source: NagaSource::Reflection(message),
+            }
         })?;
         let mut layouter = naga::proc::Layouter::default();
         layouter.update(module.to_ctx()).map_err(|e| NagaError {
             stage: "layout",
             node: None,
             message: e.to_string(),
+            span: None,
+            source: NagaSource::Layout(e),
         })?;
         for (field, member) in uniform_fields.iter_mut().zip(&members) {
             field.offset = u64::from(member.offset);
@@ -89,13 +96,13 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
 /// naga's WGSL front end, errors attributed to nodes.
 pub fn parse(wgsl: &str, map: &SourceMap) -> Result<naga::Module, NagaError> {
     naga::front::wgsl::parse_str(wgsl).map_err(|e| {
-        let node = e
-            .labels()
-            .find_map(|(span, _)| span.to_range().and_then(|r| map.node_at(r.start)).cloned());
+        let span = e.labels().find_map(|(span, _)| span.to_range());
         NagaError {
             stage: "WGSL parsing",
-            node,
+            node: span.as_ref().and_then(|r| map.node_at(r.start)).cloned(),
             message: e.emit_to_string(wgsl),
+            span,
+            source: NagaSource::Parse(e),
         }
     })
 }
@@ -112,13 +119,18 @@ pub fn validate_module(
     )
     .validate(module)
     .map_err(|e| {
-        let node = e
+        // The first span that falls in a node's code names the node.
+        let span = e
             .spans()
-            .find_map(|(span, _)| span.to_range().and_then(|r| map.node_at(r.start)).cloned());
+            .filter_map(|(span, _)| span.to_range())
+            .find(|r| map.node_at(r.start).is_some())
+            .or_else(|| e.spans().find_map(|(span, _)| span.to_range()));
         NagaError {
             stage: "WGSL validation",
-            node,
+            node: span.as_ref().and_then(|r| map.node_at(r.start)).cloned(),
             message: e.emit_to_string(wgsl),
+            span,
+            source: NagaSource::Validation(e),
         }
     })
 }

@@ -146,13 +146,40 @@ fn hint(from: ValueType, to: ValueType) -> &'static str {
 }
 
 /// A failure of naga on emitted WGSL, attributed to the node whose code holds the span.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 #[error("{stage} failed{}: {message}", .node.as_ref().map(|n| format!(" in the code of {n}")).unwrap_or_default())]
 pub struct NagaError {
     pub stage: &'static str,
     pub node: Option<NodeAt>,
     /// naga's diagnostic with the offending WGSL quoted.
     pub message: String,
+    /// Byte range in the emitted WGSL that naga points at first.
+    pub span: Option<std::ops::Range<usize>>,
+    /// naga's own typed error, spans and all.
+    #[source]
+    pub source: NagaSource,
+}
+
+/// naga's typed error behind a [`NagaError`].
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum NagaSource {
+    #[error("{0}")]
+    Parse(naga::front::wgsl::ParseError),
+    #[error("{0}")]
+    Validation(naga::WithSpan<naga::valid::ValidationError>),
+    #[error("{0}")]
+    Layout(naga::proc::LayoutError),
+    /// Something the reflection expected of the module is missing.
+    #[error("{0}")]
+    Reflection(String),
+}
+
+impl PartialEq for NagaError {
+    /// Equal when they say the same thing about the same place (naga's errors have no `==`).
+    fn eq(&self, other: &Self) -> bool {
+        (self.stage, &self.node, &self.message, &self.span)
+            == (other.stage, &other.node, &other.message, &other.span)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -42,7 +42,7 @@ pub mod types;
 pub use back::{ShaderFile, Target};
 pub use compile::{CompiledMaterial, compile};
 pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
-pub use error::{CompileError, GraphError, NagaError, NodeAt};
+pub use error::{CompileError, GraphError, NagaError, NagaSource, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use node::Node;
 pub use reflect::Reflection;

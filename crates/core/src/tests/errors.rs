@@ -52,7 +52,12 @@ fn naga_errors_name_the_node_whose_code_failed() {
     let err = compile(&g, &SceneInfo::default()).unwrap_err();
     let node = err.node().unwrap_or_else(|| panic!("no node in {err}"));
     assert_eq!(node.id, "culprit", "{err}");
-    assert!(matches!(err, CompileError::Naga(_)));
+    // naga's typed error is kept, with the span that located the node.
+    let CompileError::Naga(naga) = &err else {
+        panic!("not a naga error: {err}")
+    };
+    assert!(matches!(naga.source, NagaSource::Validation(_)), "{err}");
+    assert!(naga.span.is_some(), "{err}");
 }
 
 #[test]
