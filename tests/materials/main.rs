@@ -1,16 +1,20 @@
 //! Cross-crate tests of materials: every example material compiles for every target and passes
-//! the external validators; its WGSL matches a reviewed snapshot; random well-typed graphs of
-//! every registered node validate in naga and compile with every back end; every registered
-//! node validates standalone.
+//! the external validators; every target's output and the reflection match reviewed snapshots
+//! (`shader_snapshots`), and so do the errors of broken materials (`error_snapshots`); random
+//! well-typed graphs of every registered node validate in naga and compile with every back end;
+//! every registered node validates standalone.
 
 use shadeloom_core::back::{self, ShaderContents, Target};
 use shadeloom_core::material::load_file;
-use shadeloom_core::{CompiledMaterial, SceneInfo, compile};
+use shadeloom_core::{Attribute, CompiledMaterial, Options, SceneInfo, compile};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod error_snapshots;
 mod gpu_vs_cpu;
 mod random_graphs;
+mod shader_snapshots;
+mod snapshot_tree;
 
 fn example_materials() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/materials");
@@ -28,27 +32,75 @@ fn example_materials() -> Vec<PathBuf> {
     files
 }
 
+/// The scene a test material is compiled for: every attribute, unless a line
+/// `// scene: normal, uv0` lists the mesh's attributes (position is implied).
+fn scene_for(text: &str) -> SceneInfo {
+    let Some(list) = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("// scene:"))
+    else {
+        return SceneInfo::default();
+    };
+    let attributes = list
+        .split(',')
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+        .map(|n| {
+            Attribute::ALL
+                .into_iter()
+                .find(|a| a.ident() == n)
+                .unwrap_or_else(|| panic!("`// scene:` names an unknown attribute `{n}`"))
+        })
+        .collect();
+    SceneInfo { attributes }
+}
+
 fn compile_file(path: &Path) -> CompiledMaterial {
     let registry = shadeloom_techniques::registry();
     let graph = load_file(path, &registry).unwrap_or_else(|e| panic!("{e}"));
     compile(&graph, &SceneInfo::default()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// Options (as JSON) for the kinds that do not build with default ones, one representative set
+/// each.
+const STANDALONE_OPTIONS: &[(&str, &str)] = &[
+    ("geometry", r#"{ "attribute": "tangent" }"#),
+    ("swizzle", r#"{ "from": "vec4", "components": "zyx" }"#),
+    ("texture", r#"{ "source": "@checker", "dimension": "2d" }"#),
+];
+
 #[test]
 fn every_registered_node_validates_standalone() {
     let registry = shadeloom_techniques::registry();
-    let mut checked = 0;
+    for (kind, _) in STANDALONE_OPTIONS {
+        assert!(
+            registry.kinds().any(|(k, doc)| k == *kind && doc.is_some()),
+            "STANDALONE_OPTIONS names `{kind}`, which is not a registered node kind"
+        );
+        assert!(
+            registry.create(kind, &Options::new()).is_err(),
+            "`{kind}` builds with default options: drop it from STANDALONE_OPTIONS"
+        );
+    }
+    let (mut checked, mut failures) = (0, Vec::new());
     for (kind, doc) in registry.kinds() {
         if doc.is_none() {
             continue; // subgraphs are checked through the materials that use them
         }
-        // Default options; kinds that need options are covered by random_graphs' prototypes.
-        let Ok(node) = registry.create(kind, &shadeloom_core::Options::new()) else {
-            continue;
+        let options = match STANDALONE_OPTIONS.iter().find(|(k, _)| *k == kind) {
+            Some((_, json)) => serde_json::from_str::<Options>(json)
+                .unwrap_or_else(|e| panic!("STANDALONE_OPTIONS for `{kind}`: {e}")),
+            None => Options::new(),
         };
-        shadeloom_core::probe::validate_node(node).unwrap_or_else(|e| panic!("{kind}: {e}"));
-        checked += 1;
+        match registry.create(kind, &options) {
+            Err(e) => failures.push(format!("`{kind}` does not build with {options:?}: {e}")),
+            Ok(node) => match shadeloom_core::probe::validate_node(node) {
+                Err(e) => failures.push(format!("`{kind}` does not validate: {e}")),
+                Ok(_) => checked += 1,
+            },
+        }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert!(checked >= 10, "only {checked} kinds validated");
 }
 
@@ -61,17 +113,6 @@ fn example_materials_compile_for_every_target() {
                 back::write(&m, target).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(!files.is_empty());
         }
-    }
-}
-
-#[test]
-fn example_materials_match_reviewed_snapshots() {
-    for path in example_materials() {
-        let name = path.file_stem().unwrap().to_string_lossy().to_string();
-        let m = compile_file(&path);
-        insta::with_settings!({ snapshot_path => "snapshots", prepend_module_to_snapshot => false }, {
-            insta::assert_snapshot!(name, m.wgsl);
-        });
     }
 }
 

@@ -1,0 +1,97 @@
+struct Light {
+    float4 position;
+    float4 color;
+};
+
+struct Frame {
+    row_major float4x4 view_proj;
+    row_major float4x4 view;
+    row_major float4x4 model;
+    row_major float4x4 normal_matrix;
+    float4 camera_position;
+    Light lights[4];
+};
+
+struct Material {
+    float3 n0_value;
+    int _pad1_0;
+    float3 n2_scale;
+    int _pad2_0;
+    float3 n4_scale;
+    float n4_lod;
+    float n5_diffuse_percent;
+    float n5_specular_percent;
+    int _end_pad_0;
+    int _end_pad_1;
+};
+
+struct Varyings {
+    float4 clip_position : SV_Position;
+    float3 world_position : LOC0;
+    float3 world_normal : LOC1;
+};
+
+cbuffer frame : register(b0) { Frame frame; }
+cbuffer material : register(b0, space1) { Material material; }
+TextureCube<float4> t0_ : register(t1, space1);
+SamplerState nagaSamplerHeap[2048]: register(s0, space0);
+SamplerComparisonState nagaComparisonSamplerHeap[2048]: register(s0, space1);
+StructuredBuffer<uint> nagaGroup1SamplerIndexArray : register(t1, space255);
+static const SamplerState t0_sampler = nagaSamplerHeap[nagaGroup1SamplerIndexArray[2]];
+TextureCube<float4> t1_ : register(t3, space1);
+static const SamplerState t1_sampler = nagaSamplerHeap[nagaGroup1SamplerIndexArray[4]];
+
+struct VertexOutput_vs_main {
+    float3 world_position : LOC0;
+    float3 world_normal : LOC1;
+    float4 clip_position : SV_Position;
+};
+
+struct FragmentInput_fs_main {
+    float3 world_position_1 : LOC0;
+    float3 world_normal_1 : LOC1;
+    float4 clip_position_1 : SV_Position;
+};
+
+VertexOutput_vs_main vs_main(float3 vertex_position : LOC0, float3 vertex_normal : LOC1)
+{
+    Varyings out_ = (Varyings)0;
+
+    float4x4 _e5 = frame.model;
+    float4 world_position4_ = mul(float4(vertex_position, 1.0), _e5);
+    float3 world_position_2 = world_position4_.xyz;
+    float4x4 _e12 = frame.normal_matrix;
+    float3 world_normal_2 = normalize(mul(float4(vertex_normal, 0.0), _e12).xyz);
+    float4x4 _e21 = frame.view_proj;
+    out_.clip_position = mul(world_position4_, _e21);
+    out_.world_position = world_position_2;
+    out_.world_normal = world_normal_2;
+    Varyings _e25 = out_;
+    const Varyings varyings = _e25;
+    const VertexOutput_vs_main varyings_1 = { varyings.world_position, varyings.world_normal, varyings.clip_position };
+    return varyings_1;
+}
+
+float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
+{
+    Varyings fragment = { fragmentinput_fs_main.clip_position_1, fragmentinput_fs_main.world_position_1, fragmentinput_fs_main.world_normal_1 };
+    float3 world_position_3 = fragment.world_position;
+    float3 b_normal_raw = fragment.world_normal;
+    float3 b_normal = (b_normal_raw * rsqrt(max(dot(b_normal_raw, b_normal_raw), 1e-30)));
+    float4 _e10 = frame.camera_position;
+    float3 b_view_dir = normalize((_e10.xyz - world_position_3));
+    float3 n0_value = material.n0_value;
+    float4 _e19 = t0_.Sample(t0_sampler, b_normal);
+    float3 _e23 = material.n2_scale;
+    float3 n2_color = (_e19.xyz * _e23);
+    float3 n4_dir = reflect(-(b_view_dir), b_normal);
+    float _e31 = material.n4_lod;
+    float4 _e32 = t1_.SampleLevel(t1_sampler, n4_dir, _e31);
+    float3 _e36 = material.n4_scale;
+    float3 n4_color = (_e32.xyz * _e36);
+    float _e41 = material.n5_diffuse_percent;
+    float3 n5_diffuse_mix = lerp(n0_value, (n2_color * n0_value), _e41);
+    float _e46 = material.n5_specular_percent;
+    float3 n5_color = lerp(n5_diffuse_mix, (n4_color + n5_diffuse_mix), _e46);
+    return float4(n5_color, 1.0);
+}

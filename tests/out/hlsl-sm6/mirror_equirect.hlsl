@@ -1,0 +1,95 @@
+struct Light {
+    float4 position;
+    float4 color;
+};
+
+struct Frame {
+    row_major float4x4 view_proj;
+    row_major float4x4 view;
+    row_major float4x4 model;
+    row_major float4x4 normal_matrix;
+    float4 camera_position;
+    Light lights[4];
+};
+
+struct Material {
+    float3 n1_scale;
+    int _end_pad_0;
+};
+
+struct Varyings {
+    float4 clip_position : SV_Position;
+    float3 world_position : LOC0;
+    float3 world_normal : LOC1;
+};
+
+cbuffer frame : register(b0) { Frame frame; }
+cbuffer material : register(b0, space1) { Material material; }
+Texture2D<float4> t0_ : register(t1, space1);
+SamplerState nagaSamplerHeap[2048]: register(s0, space0);
+SamplerComparisonState nagaComparisonSamplerHeap[2048]: register(s0, space1);
+StructuredBuffer<uint> nagaGroup1SamplerIndexArray : register(t1, space255);
+static const SamplerState t0_sampler = nagaSamplerHeap[nagaGroup1SamplerIndexArray[2]];
+
+struct VertexOutput_vs_main {
+    float3 world_position : LOC0;
+    float3 world_normal : LOC1;
+    float4 clip_position : SV_Position;
+};
+
+struct FragmentInput_fs_main {
+    float3 world_position_1 : LOC0;
+    float3 world_normal_1 : LOC1;
+    float4 clip_position_1 : SV_Position;
+};
+
+VertexOutput_vs_main vs_main(float3 vertex_position : LOC0, float3 vertex_normal : LOC1)
+{
+    Varyings out_ = (Varyings)0;
+
+    float4x4 _e5 = frame.model;
+    float4 world_position4_ = mul(float4(vertex_position, 1.0), _e5);
+    float3 world_position_2 = world_position4_.xyz;
+    float4x4 _e12 = frame.normal_matrix;
+    float3 world_normal_2 = normalize(mul(float4(vertex_normal, 0.0), _e12).xyz);
+    float4x4 _e21 = frame.view_proj;
+    out_.clip_position = mul(world_position4_, _e21);
+    out_.world_position = world_position_2;
+    out_.world_normal = world_normal_2;
+    Varyings _e25 = out_;
+    const Varyings varyings = _e25;
+    const VertexOutput_vs_main varyings_1 = { varyings.world_position, varyings.world_normal, varyings.clip_position };
+    return varyings_1;
+}
+
+uint2 NagaMipDimensions2D(Texture2D<float4> tex, uint mip_level)
+{
+    uint4 ret;
+    tex.GetDimensions(mip_level, ret.x, ret.y, ret.z);
+    return ret.xy;
+}
+
+float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
+{
+    Varyings fragment = { fragmentinput_fs_main.clip_position_1, fragmentinput_fs_main.world_position_1, fragmentinput_fs_main.world_normal_1 };
+    float3 world_position_3 = fragment.world_position;
+    float3 b_normal_raw = fragment.world_normal;
+    float3 b_normal = (b_normal_raw * rsqrt(max(dot(b_normal_raw, b_normal_raw), 1e-30)));
+    float4 _e10 = frame.camera_position;
+    float3 b_view_dir = normalize((_e10.xyz - world_position_3));
+    float3 n1_dir = reflect(-(b_view_dir), b_normal);
+    float n1_uv_x = (n1_dir.x + ((n1_dir.x < 0.0) ? -1e-30 : 1e-30));
+    float n1_uv_h = (0.5 / float(NagaMipDimensions2D(t0_, int(0)).y));
+    float2 n1_uv = float2((0.5 + (atan2(n1_dir.z, n1_uv_x) * 0.15915494)), clamp((0.5 - (asin(clamp(n1_dir.y, -1.0, 1.0)) * 0.31830987)), n1_uv_h, (1.0 - n1_uv_h)));
+    float n1_texel_u2_ = frac((n1_uv.x + 0.5));
+    float2 n1_texel_dx = ddx(n1_uv);
+    float2 n1_texel_dy = ddy(n1_uv);
+    float n1_texel_dx2_ = ddx(n1_texel_u2_);
+    float n1_texel_dy2_ = ddy(n1_texel_u2_);
+    float2 n1_texel_gx = float2(((abs(n1_texel_dx2_) < abs(n1_texel_dx.x)) ? n1_texel_dx2_ : n1_texel_dx.x), n1_texel_dx.y);
+    float2 n1_texel_gy = float2(((abs(n1_texel_dy2_) < abs(n1_texel_dy.x)) ? n1_texel_dy2_ : n1_texel_dy.x), n1_texel_dy.y);
+    float4 n1_texel = t0_.SampleGrad(t0_sampler, n1_uv, n1_texel_gx, n1_texel_gy);
+    float3 _e80 = material.n1_scale;
+    float3 n1_color = (n1_texel.xyz * _e80);
+    return float4(n1_color, 1.0);
+}
