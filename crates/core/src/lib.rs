@@ -48,9 +48,9 @@ pub use node::Node;
 pub use reflect::Reflection;
 pub use registry::Registry;
 pub use signature::{
-    AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, OptionValue, Options,
-    OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage, TextureDesc,
-    TextureDimension,
+    AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, OptionError, OptionValue,
+    Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,
+    TextureDesc, TextureDimension,
 };
 pub use types::{ParamType, ParamValue, Value, ValueType};
 

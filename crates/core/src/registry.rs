@@ -3,12 +3,12 @@
 
 use crate::graph::Subgraph;
 use crate::node::Node;
-use crate::signature::Options;
+use crate::signature::{OptionError, Options};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// Makes a node instance from its options; the message of an `Err` names the bad option.
-pub type NodeFactory = Arc<dyn Fn(&Options) -> Result<Arc<dyn Node>, String> + Send + Sync>;
+pub type NodeFactory = Arc<dyn Fn(&Options) -> Result<Arc<dyn Node>, OptionError> + Send + Sync>;
 
 #[derive(Clone)]
 pub enum KindEntry {
@@ -38,8 +38,14 @@ pub enum RegistryError {
         kind: String,
         suggestion: Option<String>,
     },
-    #[error("bad options for `{kind}`: {message}")]
-    BadOptions { kind: String, message: String },
+    #[error("bad options for `{kind}`: {error}")]
+    BadOptions {
+        kind: String,
+        #[source]
+        error: OptionError,
+    },
+    #[error("`{kind}` is a subgraph; instantiate it with Graph::instance")]
+    Subgraph { kind: String },
 }
 
 fn did_you_mean(s: &Option<String>) -> String {
@@ -59,7 +65,7 @@ impl Registry {
         &mut self,
         kind: &str,
         doc: &'static str,
-        factory: impl Fn(&Options) -> Result<Arc<dyn Node>, String> + Send + Sync + 'static,
+        factory: impl Fn(&Options) -> Result<Arc<dyn Node>, OptionError> + Send + Sync + 'static,
     ) {
         self.kinds.insert(
             kind.to_string(),
@@ -86,14 +92,13 @@ impl Registry {
     pub fn create(&self, kind: &str, options: &Options) -> Result<Arc<dyn Node>, RegistryError> {
         match self.kinds.get(kind) {
             Some(KindEntry::Node { factory, .. }) => {
-                factory(options).map_err(|message| RegistryError::BadOptions {
+                factory(options).map_err(|error| RegistryError::BadOptions {
                     kind: kind.to_string(),
-                    message,
+                    error,
                 })
             }
-            Some(KindEntry::Subgraph(_)) => Err(RegistryError::BadOptions {
+            Some(KindEntry::Subgraph(_)) => Err(RegistryError::Subgraph {
                 kind: kind.to_string(),
-                message: "is a subgraph; instantiate it with Graph::instance".into(),
             }),
             None => Err(self.unknown(kind)),
         }

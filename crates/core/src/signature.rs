@@ -428,33 +428,26 @@ impl Options {
         key: &str,
         allowed: &[&'a str],
         default: &'a str,
-    ) -> Result<&'a str, String> {
+    ) -> Result<&'a str, OptionError> {
         match self.0.get(key) {
             None => Ok(default),
             Some(OptionValue::Text(s)) => allowed
                 .iter()
                 .find(|a| **a == s.as_str())
                 .copied()
-                .ok_or_else(|| {
-                    format!(
-                        "option `{key}` is {s:?}; expected one of {}",
-                        allowed
-                            .iter()
-                            .map(|a| format!("{a:?}"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )
+                .ok_or_else(|| OptionError::NotAllowed {
+                    key: key.to_string(),
+                    found: s.clone(),
+                    allowed: allowed.iter().map(|a| a.to_string()).collect(),
                 }),
-            Some(other) => Err(format!("option `{key}` must be text, found {other}")),
+            Some(other) => Err(OptionError::wrong_type(key, "text", other)),
         }
     }
-    pub fn number(&self, key: &str, default: f64) -> Result<f64, String> {
+    pub fn number(&self, key: &str, default: f64) -> Result<f64, OptionError> {
         match self.0.get(key) {
             None => Ok(default),
             Some(OptionValue::Number(n)) if n.is_finite() => Ok(*n),
-            Some(other) => Err(format!(
-                "option `{key}` must be a finite number, found {other}"
-            )),
+            Some(other) => Err(OptionError::wrong_type(key, "a finite number", other)),
         }
     }
     /// An integer option within `range`.
@@ -463,52 +456,127 @@ impl Options {
         key: &str,
         default: u32,
         range: std::ops::RangeInclusive<u32>,
-    ) -> Result<u32, String> {
+    ) -> Result<u32, OptionError> {
         let n = self.number(key, f64::from(default))?;
         if n.fract() != 0.0 || n < f64::from(*range.start()) || n > f64::from(*range.end()) {
-            return Err(format!(
-                "option `{key}` must be an integer in {}..={}, found {n}",
-                range.start(),
-                range.end()
-            ));
+            return Err(OptionError::OutOfRange {
+                key: key.to_string(),
+                min: *range.start(),
+                max: *range.end(),
+                found: n,
+            });
         }
         Ok(n as u32)
     }
-    pub fn flag(&self, key: &str, default: bool) -> Result<bool, String> {
+    pub fn flag(&self, key: &str, default: bool) -> Result<bool, OptionError> {
         match self.0.get(key) {
             None => Ok(default),
             Some(OptionValue::Bool(b)) => Ok(*b),
-            Some(other) => Err(format!(
-                "option `{key}` must be true or false, found {other}"
-            )),
+            Some(other) => Err(OptionError::wrong_type(key, "true or false", other)),
         }
     }
-    pub fn text(&self, key: &str) -> Result<Option<&str>, String> {
+    pub fn text(&self, key: &str) -> Result<Option<&str>, OptionError> {
         match self.0.get(key) {
             None => Ok(None),
             Some(OptionValue::Text(s)) => Ok(Some(s)),
-            Some(other) => Err(format!("option `{key}` must be text, found {other}")),
+            Some(other) => Err(OptionError::wrong_type(key, "text", other)),
         }
+    }
+    /// A text option that must be present; `what` says what it holds.
+    pub fn required_text(&self, key: &str, what: &'static str) -> Result<&str, OptionError> {
+        self.text(key)?.ok_or_else(|| OptionError::Missing {
+            key: key.to_string(),
+            what,
+        })
     }
     /// Fails on keys not in `known`, so a typo in a RON file is reported, not ignored.
-    pub fn expect_only(&self, known: &[&str]) -> Result<(), String> {
-        for key in self.0.keys() {
-            if !known.contains(&key.as_str()) {
-                let hint = crate::suggest::closest(key, known.iter().copied())
-                    .map(|s| format!(" (did you mean `{s}`?)"))
-                    .unwrap_or_default();
-                return Err(format!(
-                    "unknown option `{key}`{hint}; known options: {}",
-                    if known.is_empty() {
-                        "none".to_string()
-                    } else {
-                        known.join(", ")
-                    }
-                ));
-            }
+    pub fn expect_only(&self, known: &[&str]) -> Result<(), OptionError> {
+        match self.0.keys().find(|key| !known.contains(&key.as_str())) {
+            Some(key) => Err(OptionError::Unknown {
+                key: key.clone(),
+                suggestion: crate::suggest::closest(key, known.iter().copied()).map(str::to_string),
+                known: known.iter().map(|k| k.to_string()).collect(),
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
+}
+
+/// Why a node kind could not be made from its [`Options`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OptionError {
+    #[error(
+        "unknown option `{key}`{}; known options: {}",
+        did_you_mean(suggestion),
+        known_list(known)
+    )]
+    Unknown {
+        key: String,
+        suggestion: Option<String>,
+        known: Vec<String>,
+    },
+    #[error("option `{key}` is {found:?}; expected one of {}", quoted(allowed))]
+    NotAllowed {
+        key: String,
+        found: String,
+        allowed: Vec<String>,
+    },
+    #[error("option `{key}` must be {expected}, found {found}")]
+    WrongType {
+        key: String,
+        expected: &'static str,
+        found: String,
+    },
+    #[error("option `{key}` must be an integer in {min}..={max}, found {found}")]
+    OutOfRange {
+        key: String,
+        min: u32,
+        max: u32,
+        found: f64,
+    },
+    #[error("option `{key}` ({what}) is required")]
+    Missing { key: String, what: &'static str },
+    /// Options that are each fine but do not go together, or a value the kind rejects.
+    #[error("{message}")]
+    Invalid { message: String },
+}
+
+impl OptionError {
+    fn wrong_type(key: &str, expected: &'static str, found: &OptionValue) -> Self {
+        OptionError::WrongType {
+            key: key.to_string(),
+            expected,
+            found: found.to_string(),
+        }
+    }
+    /// A kind's own rejection (its constructor's error, a constraint between options).
+    pub fn invalid(message: impl fmt::Display) -> Self {
+        OptionError::Invalid {
+            message: message.to_string(),
+        }
+    }
+}
+
+fn did_you_mean(s: &Option<String>) -> String {
+    s.as_ref()
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default()
+}
+
+fn known_list(known: &[String]) -> String {
+    if known.is_empty() {
+        "none".to_string()
+    } else {
+        known.join(", ")
+    }
+}
+
+fn quoted(allowed: &[String]) -> String {
+    allowed
+        .iter()
+        .map(|a| format!("{a:?}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 impl From<bool> for OptionValue {

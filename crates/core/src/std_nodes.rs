@@ -8,8 +8,8 @@ use crate::ident::is_safe_suffix;
 use crate::node::Node;
 use crate::registry::Registry;
 use crate::signature::{
-    AddressMode, Builtin, ColorSpace, InputSpec, Options, OutputSpec, ParamSpec, ResourceSpec,
-    Signature, TextureDesc, TextureDimension,
+    AddressMode, Builtin, ColorSpace, InputSpec, OptionError, Options, OutputSpec, ParamSpec,
+    ResourceSpec, Signature, TextureDesc, TextureDimension,
 };
 use crate::types::{ParamType, ParamValue, ValueType};
 use std::sync::Arc;
@@ -59,9 +59,10 @@ fn vector_type(
     key: &str,
     default: &str,
     allowed: &[&'static str],
-) -> Result<ValueType, String> {
+) -> Result<ValueType, OptionError> {
     let name = o.choice(key, allowed, default)?;
-    ValueType::from_name(name).ok_or_else(|| format!("`{name}` is not a type"))
+    ValueType::from_name(name)
+        .ok_or_else(|| OptionError::invalid(format!("`{name}` is not a type")))
 }
 
 /// A builtin as a node.
@@ -69,14 +70,12 @@ fn vector_type(
 pub struct Geometry(pub Builtin);
 
 impl Geometry {
-    fn from_options(o: &Options) -> Result<Self, String> {
+    fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["attribute"])?;
-        let name = o
-            .text("attribute")?
-            .ok_or("option `attribute` is required")?;
+        let name = o.required_text("attribute", "a builtin's name")?;
         Builtin::from_name(name)
             .map(Geometry)
-            .ok_or_else(|| format!("unknown attribute `{name}`"))
+            .ok_or_else(|| OptionError::invalid(format!("unknown attribute `{name}`")))
     }
 }
 
@@ -114,7 +113,7 @@ impl Uniform {
             default: default.into(),
         }
     }
-    fn from_options(o: &Options) -> Result<Self, String> {
+    fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["type"])?;
         let ty = vector_type(o, "type", "f32", &["f32", "vec2", "vec3", "vec4", "mat3"])?;
         let default = ParamValue(
@@ -163,11 +162,9 @@ impl Texture {
             address: AddressMode::Repeat,
         })
     }
-    fn from_options(o: &Options) -> Result<Self, String> {
+    fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["source", "dimension", "color_space", "address"])?;
-        let source = o
-            .text("source")?
-            .ok_or("option `source` (a path or @role) is required")?;
+        let source = o.required_text("source", "a path or @role")?;
         let dimension = match o.choice("dimension", &["2d", "cube"], "2d")? {
             "cube" => TextureDimension::Cube,
             _ => TextureDimension::D2,
@@ -269,23 +266,23 @@ pub struct Math {
 }
 
 impl Math {
-    pub fn new(op: &str, ty: ValueType) -> Result<Self, String> {
+    pub fn new(op: &str, ty: ValueType) -> Result<Self, OptionError> {
         let o = Options::new().with("op", op).with("type", ty.name());
         Self::from_options(&o)
     }
-    fn from_options(o: &Options) -> Result<Self, String> {
+    fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["op", "type"])?;
         let names: Vec<&'static str> = MATH_OPS.iter().map(|m| m.0).collect();
         let op = o.choice("op", &names, "add")?;
         let ty = vector_type(o, "type", "vec3", &["f32", "vec2", "vec3", "vec4"])?;
         if op == "cross" && ty != ValueType::Vec3 {
-            return Err("`cross` needs type vec3".into());
+            return Err(OptionError::invalid("`cross` needs type vec3"));
         }
         if op == "normalize" && ty != ValueType::Vec3 {
-            return Err("`normalize` needs type vec3".into());
+            return Err(OptionError::invalid("`normalize` needs type vec3"));
         }
         if matches!(op, "length" | "dot") && ty == ValueType::F32 {
-            return Err(format!("`{op}` needs a vector type"));
+            return Err(OptionError::invalid(format!("`{op}` needs a vector type")));
         }
         Ok(Math { op, ty })
     }
@@ -370,19 +367,17 @@ pub struct Swizzle {
 }
 
 impl Swizzle {
-    pub fn new(from: ValueType, components: &str) -> Result<Self, String> {
+    pub fn new(from: ValueType, components: &str) -> Result<Self, OptionError> {
         Self::from_options(
             &Options::new()
                 .with("from", from.name())
                 .with("components", components),
         )
     }
-    fn from_options(o: &Options) -> Result<Self, String> {
+    fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["from", "components"])?;
         let from = vector_type(o, "from", "vec4", &["vec2", "vec3", "vec4"])?;
-        let components = o
-            .text("components")?
-            .ok_or("option `components` is required")?;
+        let components = o.required_text("components", "1-4 of xyzw/rgba")?;
         let n = from.components().unwrap_or(0);
         let valid = |c: char| {
             let i = "xyzw".find(c).or_else(|| "rgba".find(c));
@@ -393,9 +388,9 @@ impl Swizzle {
             || !components.chars().all(valid)
             || !is_safe_suffix(components)
         {
-            return Err(format!(
+            return Err(OptionError::invalid(format!(
                 "`{components}` is not a swizzle of {from} (use 1-4 of xyzw/rgba)"
-            ));
+            )));
         }
         Ok(Swizzle {
             from,
@@ -433,7 +428,7 @@ const COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
 pub struct Combine(pub ValueType);
 
 impl Combine {
-    fn from_options(o: &Options) -> Result<Self, String> {
+    fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["type"])?;
         Ok(Combine(vector_type(
             o,
@@ -473,7 +468,7 @@ impl Node for Combine {
 pub struct Split(pub ValueType);
 
 impl Split {
-    fn from_options(o: &Options) -> Result<Self, String> {
+    fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["type"])?;
         Ok(Split(vector_type(
             o,

@@ -44,8 +44,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, Options, OutputSpec,
-    ParamDomain, ParamSpec, Registry, SceneInfo, Signature, Ty, Value, ValueType,
+    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, OptionError, Options,
+    OutputSpec, ParamDomain, ParamSpec, Registry, SceneInfo, Signature, Ty, Value, ValueType,
 };
 
 /// Registry name.
@@ -96,7 +96,7 @@ impl AoModulate {
         self
     }
 
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["source", "channel", "multibounce"])?;
         let source = o.choice("source", &["vertex", "texture"], "vertex")?;
         let channel = o.choice("channel", &CHANNELS, "r")?;
@@ -107,7 +107,9 @@ impl AoModulate {
             }
             _ => {
                 if o.get("channel").is_some() {
-                    return Err("option `channel` applies only to `source: \"texture\"`".into());
+                    return Err(OptionError::invalid(
+                        "option `channel` applies only to `source: \"texture\"`",
+                    ));
                 }
                 Self::vertex()
             }
@@ -237,7 +239,10 @@ impl Node for AoModulate {
             let f = b.call(&MULTIBOUNCE_HELPER, &[v, albedo]);
             b.output("visibility", f)
         } else {
-            b.output("visibility", Expr::construct(Ty::Vec3, std::slice::from_ref(&v)));
+            b.output(
+                "visibility",
+                Expr::construct(Ty::Vec3, std::slice::from_ref(&v)),
+            );
             v
         };
         let (ambient, direct) = (b.input("ambient"), b.input("direct"));

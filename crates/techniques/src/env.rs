@@ -64,8 +64,8 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, Registry,
-    Signature, Texture, Ty, ValueType, select,
+    Builtin, Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamSpec,
+    Registry, Signature, Texture, Ty, ValueType, select,
 };
 
 use crate::precompute::{
@@ -156,7 +156,7 @@ impl EnvLookup {
         self
     }
 
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["mapping", "direction", "space", "lod", "levo"])?;
         let mapping = match o.choice("mapping", &["cube", "sphere", "equirect"], "cube")? {
             "sphere" => Mapping::Sphere,

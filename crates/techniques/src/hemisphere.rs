@@ -33,8 +33,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamDomain, ParamSpec,
-    Registry, Signature, ValueType, select,
+    Builtin, Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamDomain,
+    ParamSpec, Registry, Signature, ValueType, select,
 };
 
 use crate::env::safe_unit;
@@ -71,7 +71,7 @@ impl HemisphereAmbient {
         Self::new(HemisphereForm::LegacySin)
     }
 
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["form"])?;
         let form = match o.choice("form", &["cosine", "legacy-sin"], "cosine")? {
             "legacy-sin" => HemisphereForm::LegacySin,

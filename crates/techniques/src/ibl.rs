@@ -34,8 +34,8 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::std_nodes::Texture;
 use shadeloom_core::{
-    ColorSpace, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, Registry, Signature,
-    Subgraph, TextureDimension, Value, ValueType,
+    ColorSpace, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamSpec,
+    Registry, Signature, Subgraph, TextureDimension, Value, ValueType,
 };
 
 use crate::env::EnvLookup;
@@ -53,7 +53,7 @@ pub const SUBGRAPH_SPECULAR_LOD: f32 = 2.2;
 pub struct IblCombine;
 
 impl IblCombine {
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&[])?;
         Ok(IblCombine)
     }

@@ -27,8 +27,8 @@
 //! normal out to world space per fragment (`space: "world"`, the default).
 
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec,
-    Registry, SceneInfo, Signature, Stage, Ty, ValueType, select,
+    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, OptionError, Options,
+    OutputSpec, ParamSpec, Registry, SceneInfo, Signature, Stage, Ty, ValueType, select,
 };
 use std::sync::Arc;
 
@@ -162,7 +162,7 @@ impl PerturbNormal {
         self
     }
 
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["encoding", "frame", "space"])?;
         let names: Vec<&str> = Encoding::ALL.iter().map(|e| e.name()).collect();
         let encoding = o.choice("encoding", &names, "rgb")?;
@@ -372,10 +372,10 @@ impl ToTangentSpace {
     pub fn lights(&self) -> u8 {
         self.lights
     }
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["lights"])?;
         let n = o.integer("lights", 1, 1..=4)?;
-        Self::new(n as u8).map_err(|e| e.to_string())
+        Self::new(n as u8).map_err(OptionError::invalid)
     }
 }
 

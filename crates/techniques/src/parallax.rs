@@ -38,8 +38,8 @@
 //! shifted coordinate's jumps.
 
 use shadeloom_core::{
-    Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, Registry, Signature,
-    Texture, Ty, ValueType, select,
+    Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamSpec, Registry,
+    Signature, Texture, Ty, ValueType, select,
 };
 use std::sync::Arc;
 
@@ -181,7 +181,7 @@ impl ParallaxOffset {
         self
     }
 
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         let names = [
             "offset-limiting",
             "kaneko",
@@ -217,7 +217,8 @@ impl ParallaxOffset {
             ),
             _ => Ok(Self::offset_limiting()),
         };
-        node.map(|n| n.channel(channel)).map_err(|e| e.to_string())
+        node.map(|n| n.channel(channel))
+            .map_err(OptionError::invalid)
     }
 
     /// The mask that picks the height channel out of the sampled texel.

@@ -37,8 +37,8 @@
 //! normalize); no texture fetch.
 
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamDomain, ParamSpec,
-    Registry, Signature, Value, ValueType, select,
+    Builtin, Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamDomain,
+    ParamSpec, Registry, Signature, Value, ValueType, select,
 };
 use std::sync::Arc;
 
@@ -132,7 +132,7 @@ impl Lighting {
     pub fn light_count(&self) -> u8 {
         self.lights
     }
-    pub fn from_options(model: Model, o: &Options) -> Result<Self, String> {
+    pub fn from_options(model: Model, o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["lights", "normalized"])?;
         let lights = o.integer("lights", 1, 1..=4)? as u8;
         let normalized = o.flag("normalized", false)?;
@@ -142,7 +142,7 @@ impl Lighting {
             normalized,
         }
         .lights(lights)
-        .map_err(|e| e.to_string())
+        .map_err(OptionError::invalid)
     }
 }
 

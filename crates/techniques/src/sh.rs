@@ -53,8 +53,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, Options, OutputSpec, ParamSpec, ParamType,
-    ParamValue, Registry, Signature, Ty, ValueType,
+    Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec,
+    ParamSpec, ParamType, ParamValue, Registry, Signature, Ty, ValueType,
 };
 
 use crate::env::safe_unit;
@@ -136,7 +136,7 @@ impl ShEval {
         self
     }
 
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["order", "quantity", "axes", "clamp"])?;
         let order = o.integer("order", 2, 1..=3)? as usize;
         let quantity = match o.choice("quantity", &["irradiance", "radiance"], "irradiance")? {

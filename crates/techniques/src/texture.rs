@@ -6,8 +6,8 @@
 //! binding's too.
 
 use shadeloom_core::{
-    Builtin, InputSpec, Node, NodeBuilder, Options, OutputSpec, Registry, Signature, Value,
-    ValueType,
+    Builtin, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, Registry, Signature,
+    Value, ValueType,
 };
 use std::sync::Arc;
 
@@ -53,7 +53,7 @@ impl TextureSample {
     pub fn grad() -> Self {
         TextureSample { lod: Lod::Grad }
     }
-    pub fn from_options(o: &Options) -> Result<Self, String> {
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
         o.expect_only(&["lod"])?;
         let lod = match o.choice("lod", &["auto", "explicit", "grad"], "auto")? {
             "explicit" => Lod::Explicit,

@@ -484,7 +484,9 @@ impl Loader<'_> {
                 let options = Options(n.options.0.iter().cloned().collect());
                 let node = self.registry.create(&n.kind, &options).map_err(|e| {
                     let message = match e {
-                        crate::registry::RegistryError::BadOptions { message, .. } => message,
+                        crate::registry::RegistryError::BadOptions { error, .. } => {
+                            error.to_string()
+                        }
                         other => other.to_string(),
                     };
                     self.err(
