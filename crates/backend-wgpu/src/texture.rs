@@ -42,6 +42,7 @@
 
 use crate::error::TextureError;
 use shadeloom_core::{ColorSpace, TextureDimension};
+use shadeloom_techniques::precompute::{CubeFace, cube_face_uv_to_dir, dir_to_equirect_uv};
 use std::path::{Path, PathBuf};
 
 /// Texel storage: four channels per texel.
@@ -398,9 +399,10 @@ impl TextureData {
                     for (dx, dy) in [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)] {
                         let s = (i as f32 + dx) / n as f32;
                         let t = (j as f32 + dy) / n as f32;
-                        let d = cube_face_dir(face, s, t);
-                        let (u, v) = dir_to_equirect(d);
-                        let c = self.sample_equirect(u, v);
+                        // The mappings' one home is the precompute module (SPEC table).
+                        let d = cube_face_uv_to_dir(CubeFace::ALL[face], s, t).normalize();
+                        let uv = dir_to_equirect_uv(d);
+                        let c = self.sample_equirect(uv.x, uv.y);
                         for k in 0..4 {
                             acc[k] += c[k] * 0.25;
                         }
@@ -411,28 +413,6 @@ impl TextureData {
         }
         TextureData::new(n, n, 6, 1, false, Texels::Float(out))
     }
-}
-
-/// Direction through face coordinates (`s`, `t`) in [0, 1] of cube `face` (0..6 = +X, -X, +Y,
-/// -Y, +Z, -Z), not normalized; the inverse of the SPEC table.
-pub fn cube_face_dir(face: u32, s: f32, t: f32) -> [f32; 3] {
-    let (sc, tc) = (2.0 * s - 1.0, 2.0 * t - 1.0);
-    match face {
-        0 => [1.0, -tc, -sc],
-        1 => [-1.0, -tc, sc],
-        2 => [sc, 1.0, tc],
-        3 => [sc, -1.0, -tc],
-        4 => [sc, -tc, 1.0],
-        _ => [-sc, -tc, -1.0],
-    }
-}
-
-/// Equirect (u, v) of a direction (need not be unit length).
-pub fn dir_to_equirect(d: [f32; 3]) -> (f32, f32) {
-    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt().max(1e-30);
-    let u = 0.5 + d[2].atan2(d[0]) / std::f32::consts::TAU;
-    let v = 0.5 - (d[1] / len).clamp(-1.0, 1.0).asin() / std::f32::consts::PI;
-    (u, v)
 }
 
 fn downsample(src: &[[f32; 4]], sw: u32, sh: u32, dw: u32, dh: u32) -> Vec<[f32; 4]> {
@@ -1104,40 +1084,6 @@ mod tests {
     }
 
     #[test]
-    fn conventions_agree_with_the_techniques_crate() {
-        let faces = [
-            tech::CubeFace::PosX,
-            tech::CubeFace::NegX,
-            tech::CubeFace::PosY,
-            tech::CubeFace::NegY,
-            tech::CubeFace::PosZ,
-            tech::CubeFace::NegZ,
-        ];
-        for (i, face) in faces.into_iter().enumerate() {
-            for (s, t) in [(0.1, 0.2), (0.5, 0.5), (0.93, 0.37)] {
-                let mine = glam::Vec3::from(cube_face_dir(i as u32, s, t)).normalize();
-                let theirs = tech::cube_face_uv_to_dir(face, s, t).normalize();
-                assert!((mine - theirs).length() < 1e-5, "face {i} ({s}, {t})");
-                let (f, s2, t2) = tech::cube_dir_to_face_uv(mine);
-                assert_eq!(f, face);
-                assert!((s2 - s).abs() < 1e-5 && (t2 - t).abs() < 1e-5);
-            }
-        }
-        for d in [
-            glam::Vec3::new(0.3, 0.5, -0.8),
-            glam::Vec3::new(-0.9, -0.1, 0.2),
-            glam::Vec3::new(0.0, 0.2, 1.0),
-        ] {
-            let (u, v) = dir_to_equirect(d.to_array());
-            let theirs = tech::dir_to_equirect_uv(d.normalize());
-            assert!(
-                (u - theirs.x).abs() < 1e-5 && (v - theirs.y).abs() < 1e-5,
-                "{d}"
-            );
-        }
-    }
-
-    #[test]
     fn equirect_to_cube_reproduces_a_smooth_environment() {
         // An equirect holding its own direction: the cube texel must hold the texel direction.
         let (w, h) = (256u32, 128u32);
@@ -1153,15 +1099,15 @@ mod tests {
         }
         let eq = TextureData::from_rgba32f(w, h, v).unwrap();
         let cube = eq.equirect_to_cube(16).unwrap();
-        for face in 0..6 {
+        for face in 0..6usize {
             for (i, j) in [(3u32, 4u32), (8, 8), (12, 2)] {
-                let d = glam::Vec3::from(cube_face_dir(
-                    face,
+                let d = tech::cube_face_uv_to_dir(
+                    tech::CubeFace::ALL[face],
                     (i as f32 + 0.5) / 16.0,
                     (j as f32 + 0.5) / 16.0,
-                ))
+                )
                 .normalize();
-                let c = cube.texel_linear(face, 0, i, j);
+                let c = cube.texel_linear(face as u32, 0, i, j);
                 let got = glam::Vec3::new(c[0], c[1], c[2]);
                 assert!(
                     (got - d).length() < 0.02,
