@@ -382,8 +382,11 @@ fn equirect_sample_lets(texel: &str, texture: &str, sampler: &str, uv: &str) -> 
          let {texel}_dy = dpdy({uv});\n\
          let {texel}_dx2 = dpdx({texel}_u2);\n\
          let {texel}_dy2 = dpdy({texel}_u2);\n\
-         let {texel}_gx = vec2<f32>(select({texel}_dx.x, {texel}_dx2, abs({texel}_dx2) < abs({texel}_dx.x)), {texel}_dx.y);\n\
-         let {texel}_gy = vec2<f32>(select({texel}_dy.x, {texel}_dy2, abs({texel}_dy2) < abs({texel}_dy.x)), {texel}_dy.y);\n\
+         // A step in u spans cos(latitude) of the angle it spans at the equator: scaled so, the\n\
+         // LOD follows the footprint on the sphere, not the 1 / cos(latitude) stretch near the poles.\n\
+         let {texel}_c = sin(3.14159265 * {uv}.y);\n\
+         let {texel}_gx = vec2<f32>(select({texel}_dx.x, {texel}_dx2, abs({texel}_dx2) < abs({texel}_dx.x)) * {texel}_c, {texel}_dx.y);\n\
+         let {texel}_gy = vec2<f32>(select({texel}_dy.x, {texel}_dy2, abs({texel}_dy2) < abs({texel}_dy.x)) * {texel}_c, {texel}_dy.y);\n\
          let {texel} = textureSampleGrad({texture}, {sampler}, {uv}, {texel}_gx, {texel}_gy);\n"
     )
 }

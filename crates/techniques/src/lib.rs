@@ -15,6 +15,7 @@ pub mod parallax;
 pub mod phong;
 pub mod precompute;
 pub mod sh;
+pub mod sun_light;
 pub mod texture;
 
 /// Registers every technique node kind (and core's generic nodes are expected already there).
@@ -26,6 +27,7 @@ pub fn register(r: &mut Registry) {
     hemisphere::register(r);
     env::register(r);
     sh::register(r);
+    sun_light::register(r);
     ao::register(r);
     ibl::register(r);
 }

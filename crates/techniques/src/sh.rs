@@ -272,7 +272,7 @@ pub fn param_from_sh(sh: &ShCoefficients, order: usize) -> Result<ParamValue, Sh
 /// The irradiance of orders 1 and 2 (order 3 is order 2: band 3 is multiplied by A3 = 0) as
 /// one expression reading the coefficient uniform `c` in place (passing the array to a helper
 /// would copy it) at the paper-frame unit normal components `x`, `y`, `z`.
-fn irradiance_wgsl(order: usize, c: &str, x: &str, y: &str, z: &str) -> String {
+pub(crate) fn irradiance_wgsl(order: usize, c: &str, x: &str, y: &str, z: &str) -> String {
     let cv = |i: usize| format!("{c}[{i}].xyz");
     let band01 = format!(
         "2.0 * 0.511664 * ({} * {x} + {} * {y} + {} * {z})",

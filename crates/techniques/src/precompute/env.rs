@@ -907,7 +907,7 @@ pub fn write_rgb_image(
             })?;
             let pixels: Vec<image::Rgb<f32>> = texels
                 .iter()
-                .map(|t| image::Rgb([clean(t[0]), clean(t[1]), clean(t[2])]))
+                .map(|t| image::Rgb(nearest_rgbe([clean(t[0]), clean(t[1]), clean(t[2])])))
                 .collect();
             image::codecs::hdr::HdrEncoder::new(std::io::BufWriter::new(file))
                 .encode(&pixels, width, height)
@@ -929,6 +929,27 @@ pub fn write_rgb_image(
             message: "unknown extension (use .hdr or .exr)".to_string(),
         }),
     }
+}
+
+/// The RGBE-representable color nearest to `c` (finite, non-negative): the shared exponent of
+/// the largest channel, every mantissa rounded to the nearest of its 256 steps. `image`'s
+/// encoder truncates the mantissas (0.5 step low on average, -0.46% on a courtyard irradiance
+/// cube); it stores these values exactly (`v / 2^e * 256` is an integer), so rounding here
+/// makes the written file round to nearest. Colors whose largest channel is below f32's
+/// smallest normal (2^-126) become 0.
+pub fn nearest_rgbe(c: Rgb) -> Rgb {
+    let max = f64::from(c[0].max(c[1]).max(c[2]));
+    if !(max >= f64::from(f32::MIN_POSITIVE)) {
+        return [0.0; 3];
+    }
+    // The encoder's exponent: max in [2^(e-1), 2^e), mantissas v * 2^(8-e) in [0, 256).
+    let mut e = max.log2().floor() as i32 + 1;
+    if (max * 2f64.powi(8 - e)).round() >= 256.0 {
+        // Rounding the largest mantissa up to 256 carries into the exponent.
+        e += 1;
+    }
+    let step = 2f64.powi(e - 8);
+    c.map(|v| ((f64::from(v) / step).round() * step) as f32)
 }
 
 /// Writes the six faces of `cube` as `{stem}_{px,nx,py,ny,pz,nz}.{ext}` in `dir`; returns the
@@ -1104,6 +1125,49 @@ mod tests {
             ((int_cube - int_eq) / int_eq).abs() < 1e-3,
             "{int_cube} vs {int_eq}"
         );
+    }
+
+    #[test]
+    fn hdr_output_rounds_mantissas_to_nearest() {
+        // Values spread over mantissas and exponents (a deterministic hash, 3 decades).
+        let value = |i: usize| {
+            let h = (i as u32).wrapping_mul(0x9E37_79B9) ^ 0x85EB_CA6B;
+            let h = h.wrapping_mul(0x2C1B_3C6D) >> 8;
+            10f32.powf(h as f32 / (1u32 << 24) as f32 * 3.0 - 1.0)
+        };
+        let (w, h) = (64, 32);
+        let texels: Vec<Rgb> = (0..w * h)
+            .map(|i| [value(3 * i), value(3 * i + 1), value(3 * i + 2)])
+            .collect();
+        let dir = std::env::temp_dir().join(format!("shadeloom-rgbe-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("tmp");
+        let path = dir.join("round.hdr");
+        write_rgb_image(&path, w, h, &texels).expect("write");
+        let back = load_equirect(&path).expect("read").image;
+        std::fs::remove_dir_all(&dir).ok();
+        // Error in units of the written texel's mantissa step 2^(e - 8) (a carry into the
+        // exponent doubles it).
+        let (mut sum, mut worst, mut count) = (0.0f64, 0.0f64, 0usize);
+        for (t, b) in texels.iter().zip(back.texels()) {
+            let max = b[0].max(b[1]).max(b[2]);
+            let step = 2f64.powi(max.log2().floor() as i32 + 1 - 8);
+            for c in 0..3 {
+                let d = (f64::from(b[c]) - f64::from(t[c])) / step;
+                sum += d;
+                worst = worst.max(d.abs());
+                count += 1;
+            }
+            assert_eq!(nearest_rgbe(*b), *b, "decoded values are representable");
+        }
+        let mean = sum / count as f64;
+        println!("RGBE round trip: mean {mean:+.4} steps, max |err| {worst:.4} steps");
+        // Truncation gives a mean of -0.5 step and errors up to 1 step.
+        assert!(mean.abs() < 0.02, "{mean}");
+        assert!(worst <= 0.5 + 1e-6, "{worst}");
+        // The carry: just below a power of two rounds up to it.
+        assert_eq!(nearest_rgbe([255.9 / 256.0, 0.0, 0.0]), [1.0, 0.0, 0.0]);
+        assert_eq!(nearest_rgbe([1e-40, 0.0, 0.0]), [0.0; 3]);
+        assert_eq!(nearest_rgbe([0.75, 0.5, 0.0]), [0.75, 0.5, 0.0]);
     }
 
     #[test]

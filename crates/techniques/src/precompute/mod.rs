@@ -4,6 +4,9 @@
 //!   shared with the `env-lookup` node, equirect <-> cube resampling, exact texel solid angles.
 //! * [`sh`]: spherical-harmonic projection (orders 1..=3), irradiance evaluation, windowing.
 //! * [`irradiance`]: small irradiance cube maps, brute force (the reference) and from SH.
+//! * [`lights`]: dominant-light (sun) extraction: residual SH9 plus directional lights.
+//! * [`diffuse_error`]: irradiance error measures (mean relative, sMAPE, max, negatives) and the
+//!   diffuse variants compared on them.
 //! * [`prefilter`]: Phong-lobe prefiltered specular cube mip chains (importance sampled).
 //! * [`tangents`]: MikkTSpace tangents (through `bevy_mikktspace`).
 //! * [`ao`]: ambient-occlusion baking per vertex and per lightmap texel.
@@ -25,8 +28,10 @@
 //! * Radiance is linear, RGB, `f32` per channel in storage; sums are accumulated in `f64`.
 
 pub mod ao;
+pub mod diffuse_error;
 pub mod env;
 pub mod irradiance;
+pub mod lights;
 pub mod mesh;
 pub mod occlusion;
 pub mod prefilter;

@@ -21,12 +21,23 @@
 //! ("filtered importance sampling", Krivanek & Colbert 2008: `lod = 0.5 log2(omega_s / omega_p)`,
 //! here without their +1 bias). This trades a little extra blur for far less noise. The error against the brute-force
 //! convolution of the full-resolution source is measured on probe texels and returned.
+//!
+//! # Suns
+//!
+//! A source far smaller than a sample's share of the lobe is where filtered importance
+//! sampling errs most: read through a coarse level it is smeared over that level's texel, and
+//! where the lobe's edge grazes it (the hemisphere of the roughest mip) half of that smear
+//! falls on the wrong side (sunrise at 512 samples: mips 4-5 off by 7.6-12%, up to 127%). So
+//! the dominant lights are taken out first ([`super::lights::extract_lights`]): the pyramid is
+//! built from the residual, and the removed texels are integrated exactly against the lobe at
+//! every output texel (a few hundred texels at most; the bake time barely changes).
 
 use glam::Vec3;
 use rayon::prelude::*;
 
 use super::env::{CubeFace, CubeImage, EquirectImage, Rgb};
 use super::irradiance::{RadianceSamples, progress_bar};
+use super::lights::{LightOptions, extract_lights, luminance};
 use super::sampling::{SplitMix64, hammersley, orthonormal_basis};
 
 /// Exponent of the normalised Phong lobe for perceptual roughness `r` in [0, 1]
@@ -206,14 +217,20 @@ fn filtered_lobe(pyramid: &EquirectPyramid, r: Vec3, lobe: &[LobeSample]) -> Rgb
     acc.map(|v| (v / lobe.len().max(1) as f64) as f32)
 }
 
-fn luminance(c: [f64; 3]) -> f64 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
-}
-
 /// Bakes the mip chain from an equirect environment (see the module docs).
 pub fn prefilter_specular(
     env: &EquirectImage,
     opts: &PrefilterOptions,
+) -> Result<PrefilteredCube, PrefilterError> {
+    prefilter_with(env, opts, true)
+}
+
+/// [`prefilter_specular`]; `take_out_lights: false` is the plain filtered importance sampling
+/// of the whole environment (kept to measure what extraction gains).
+fn prefilter_with(
+    env: &EquirectImage,
+    opts: &PrefilterOptions,
+    take_out_lights: bool,
 ) -> Result<PrefilteredCube, PrefilterError> {
     if opts.levels == 0 || !(1..=MAX_BASE_SIZE).contains(&opts.base_size) || opts.samples == 0 {
         return Err(PrefilterError::BadOptions {
@@ -222,7 +239,19 @@ pub fn prefilter_specular(
             samples: opts.samples,
         });
     }
-    let pyramid = EquirectPyramid::new(env);
+    // The sun filtered through the pyramid is where the sampling errs most (a 1/2^lod-texel
+    // source smeared over a coarse texel, the lobe edge grazing it): it is integrated exactly
+    // instead, texel by texel, and the pyramid holds the rest.
+    let (pyramid, lights) = if take_out_lights {
+        let ex = extract_lights(env, &LightOptions::default());
+        let lights = RadianceSamples::from_difference(env, &ex.residual);
+        (EquirectPyramid::new(&ex.residual), lights)
+    } else {
+        (
+            EquirectPyramid::new(env),
+            RadianceSamples::from_difference(env, env),
+        )
+    };
     let reference = (opts.error_probes > 0).then(|| RadianceSamples::from_equirect(env));
     let sizes: Vec<usize> = (0..opts.levels)
         .map(|k| (opts.base_size >> k.min(63)).max(1))
@@ -251,7 +280,13 @@ pub fn prefilter_specular(
         }
         let lobe = lobe_samples(exponent, opts.samples);
         let cube = CubeImage::from_fn(size, |r| {
-            let v = filtered_lobe(&pyramid, r, &lobe);
+            let mut v = filtered_lobe(&pyramid, r, &lobe);
+            if !lights.is_empty() {
+                let exact = lights.phong_lobe(r, exponent);
+                for c in 0..3 {
+                    v[c] += exact[c] as f32;
+                }
+            }
             bar.inc(1);
             v
         });
@@ -354,6 +389,64 @@ mod tests {
             }
         }
         assert!(prefilter_specular(&env, &PrefilterOptions { samples: 0, ..opts }).is_err());
+    }
+
+    #[test]
+    fn suns_are_integrated_exactly_in_the_rough_mips() {
+        // The issue's case: sunrise (sun ~8300 x the median), 128-texel mip 0, 6 levels, 512
+        // samples; every texel of mips 3-5 against the brute-force lobe of the same image.
+        let env = load_equirect(format!(
+            "{}/../../assets/hdri/sunrise_256x128.hdr",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .expect("asset")
+        .image;
+        let opts = PrefilterOptions {
+            base_size: 128,
+            levels: 6,
+            samples: 512,
+            error_probes: 0,
+            progress: false,
+        };
+        let reference = RadianceSamples::from_equirect(&env);
+        let errors = |pre: &PrefilteredCube, mip: usize| {
+            let level = &pre.levels[mip];
+            let size = level.cube.size();
+            let errs: Vec<f64> = CubeFace::ALL
+                .par_iter()
+                .flat_map_iter(|&face| {
+                    let reference = &reference;
+                    (0..size * size).map(move |i| {
+                        let (x, y) = (i % size, i / size);
+                        let r = level.cube.texel_dir(face, x, y);
+                        let truth = luminance(reference.phong_lobe(r, level.exponent));
+                        let got = luminance(level.cube.texel(face, x, y).map(f64::from));
+                        (got - truth).abs() / truth.max(1e-30)
+                    })
+                })
+                .collect();
+            let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+            (mean, errs.iter().copied().fold(0.0, f64::max))
+        };
+        let plain = prefilter_with(&env, &opts, false).expect("bake");
+        let lit = prefilter_specular(&env, &opts).expect("bake");
+        // (mean, max) limits with the sun integrated exactly: measured, rounded up.
+        let limits = [(3, 0.0075, 0.05), (4, 0.0075, 0.06), (5, 0.005, 0.05)];
+        for (mip, mean, max) in limits {
+            let (pm, px) = errors(&plain, mip);
+            let (lm, lx) = errors(&lit, mip);
+            println!(
+                "sunrise mip {mip} (n = {:.1}): filtered IS mean {:.2}% max {:.2}%; sun exact mean {:.2}% max {:.2}%",
+                lit.levels[mip].exponent,
+                100.0 * pm,
+                100.0 * px,
+                100.0 * lm,
+                100.0 * lx
+            );
+            assert!(lm <= mean && lx <= max, "mip {mip}: {lm} {lx}");
+            // The plain sampling is what the issue measured; it fails these limits.
+            assert!(pm > mean || px > max, "mip {mip}: {pm} {px}");
+        }
     }
 
     #[test]
