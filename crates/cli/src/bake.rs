@@ -8,8 +8,8 @@
 //!   order L00, L1-1, L10, L11, L2-2, L2-1, L20, L21, L22, then band 3). `-o FILE.ron` writes the
 //!   `sh-eval` node's parameters, `{ "coefficients": [[r, g, b, 0.0], ...] }` (9 vec4, rgb in
 //!   xyz; band 3 dropped, missing bands zero). Diagnostics go to stderr.
-//! * `bake-ibl ENV -o DIR`: `irradiance_{px,nx,py,ny,pz,nz}.hdr` (brute-force cosine
-//!   convolution of the full image), `specular_m{k}_{face}.hdr` (Phong-lobe mip chain), and
+//! * `bake-ibl ENV -o DIR`: `irradiance_{px,nx,py,ny,pz,nz}.hdr` (cosine convolution, see
+//!   `precompute::irradiance::irradiance_cube`), `specular_m{k}_{face}.hdr` (Phong-lobe mip chain), and
 //!   `manifest.json` listing sizes, roughness / exponent per mip, sample counts, measured errors
 //!   and the SH9 coefficients. `--format exr` writes OpenEXR instead of Radiance HDR.
 //! * `bake-ao MESH.obj -o OUT`: per-vertex cosine-weighted accessibility (1 = open). By the
@@ -29,12 +29,15 @@ use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
 use shadeloom_techniques::precompute::env::{
     CubeFace, EquirectImage, LoadedEnv, load_equirect, write_cube_faces,
 };
-use shadeloom_techniques::precompute::irradiance::irradiance_cube_brute_force;
+use shadeloom_techniques::precompute::irradiance::irradiance_cube;
+use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions, extract_lights};
 use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj};
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use shadeloom_techniques::precompute::sh::{
     SH_CONVENTION, ShCoefficients, Window, WindowMode, choose_window, project_equirect,
 };
+
+mod lights;
 
 type BoxError = Box<dyn std::error::Error>;
 
@@ -79,6 +82,10 @@ pub struct BakeShArgs {
     /// Write the sh-eval node's parameters as RON.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Take up to N dominant lights (the sun) out before projecting; writes the residual SH
+    /// plus the lights (the sh-lights node's parameters), see `bake/lights.rs`.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
+    pub extract_lights: Option<u8>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -154,8 +161,25 @@ fn load_env(path: &Path) -> Result<EquirectImage, BoxError> {
 }
 
 /// The projected (and windowed) coefficients and the window used.
+#[cfg(test)]
 pub fn bake_sh(args: &BakeShArgs) -> Result<(ShCoefficients, Window), BoxError> {
-    let env = load_env(&args.env)?;
+    bake_sh_lit(args).map(|(sh, window, _)| (sh, window))
+}
+
+/// [`bake_sh`] of the residual after `--extract-lights`, with the lights (none without it).
+pub fn bake_sh_lit(
+    args: &BakeShArgs,
+) -> Result<(ShCoefficients, Window, Vec<ExtractedLight>), BoxError> {
+    let mut env = load_env(&args.env)?;
+    let mut lights = Vec::new();
+    if let Some(n) = args.extract_lights {
+        let opts = LightOptions {
+            max_lights: n.into(),
+            ..LightOptions::default()
+        };
+        let ex = extract_lights(&env, &opts);
+        (env, lights) = (ex.residual, ex.lights);
+    }
     let sh = project_equirect(&env, args.order as usize)?;
     let window = match (args.window, args.window_width) {
         (WindowArg::Hann, Some(w)) => Window::hann(w)?,
@@ -163,7 +187,7 @@ pub fn bake_sh(args: &BakeShArgs) -> Result<(ShCoefficients, Window), BoxError> 
         (_, Some(_)) => return Err("--window-width needs --window hann or lanczos".into()),
         (mode, None) => choose_window(&sh, mode.into()),
     };
-    Ok((sh.windowed(window), window))
+    Ok((sh.windowed(window), window, lights))
 }
 
 /// The `--json` object.
@@ -213,7 +237,7 @@ pub fn sh_ron(sh: &ShCoefficients, source: &Path, window: Window) -> String {
 }
 
 pub fn run_bake_sh(args: BakeShArgs) -> Result<(), BoxError> {
-    let (sh, window) = bake_sh(&args)?;
+    let (sh, window, lights) = bake_sh_lit(&args)?;
     if window != Window::None {
         eprintln!("window: {}", window.describe());
     }
@@ -225,12 +249,19 @@ pub fn run_bake_sh(args: BakeShArgs) -> Result<(), BoxError> {
         );
     }
     if let Some(path) = &args.output {
-        std::fs::write(path, sh_ron(&sh, &args.env, window))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let mut ron = sh_ron(&sh, &args.env, window);
+        if args.extract_lights.is_some() {
+            ron = lights::ron_with_lights(&ron, &lights);
+        }
+        std::fs::write(path, ron).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     if args.json {
         let mut stdout = std::io::stdout().lock();
-        writeln!(stdout, "{}", sh_json_text(&sh)?)?;
+        let mut text = sh_json_text(&sh)?;
+        if args.extract_lights.is_some() {
+            text = lights::json_with_lights(&text, &lights)?;
+        }
+        writeln!(stdout, "{text}")?;
     } else if args.output.is_none() {
         println!(
             "{} order {} ({})",
@@ -266,7 +297,7 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         .map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
     let ext = args.format.ext();
     let start = std::time::Instant::now();
-    let irradiance = irradiance_cube_brute_force(&env, args.irradiance_size.max(1), true);
+    let irradiance = irradiance_cube(&env, args.irradiance_size.max(1), true);
     let irradiance_files = write_cube_faces(&irradiance, &args.output, "irradiance", ext)?;
     let irradiance_seconds = start.elapsed().as_secs_f64();
 
@@ -311,7 +342,9 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
             +Y: s=+x t=+z, -Y: s=+x t=-z, +Z: s=+x t=-y, -Z: s=-x t=-y; t=0 is the first row",
         "irradiance": {
             "size": irradiance.size(),
-            "method": "brute-force cosine convolution of every source texel; E = pi for radiance 1",
+            "method": "cosine convolution: suns taken out and integrated texel by texel, the rest \
+                from the source halved to <= 8 x size wide (0.02% mean off the full brute force); \
+                E = pi for radiance 1",
             "seconds": irradiance_seconds,
             "files": irradiance_files,
         },
@@ -454,6 +487,7 @@ mod tests {
             window_width: None,
             json: true,
             output: None,
+            extract_lights: None,
         }
     }
 

@@ -171,6 +171,71 @@ mod tests {
         assert_eq!(e.negative, 1);
     }
 
+    /// The section-3 comparison on the eight bundled HDRIs (printed with `--nocapture`; the
+    /// report's variant table is built from these rows).
+    #[test]
+    fn variant_rows_on_the_bundled_hdris() {
+        let names = [
+            "city",
+            "courtyard",
+            "forest",
+            "interior",
+            "night",
+            "studio",
+            "sunrise",
+            "sunset",
+        ];
+        let tables: Vec<(&str, Vec<DiffuseVariantRow>)> = names
+            .par_iter()
+            .map(|&name| {
+                let env = super::super::env::load_equirect(format!(
+                    "{}/../../assets/hdri/{name}_256x128.hdr",
+                    env!("CARGO_MANIFEST_DIR")
+                ))
+                .expect("bundled HDRI")
+                .image;
+                let rows = diffuse_variant_rows(&env, 400, &LightOptions::default()).expect("rows");
+                (name, rows)
+            })
+            .collect();
+        println!(
+            "\ndiffuse variants vs brute force (256x128, 400 normals): mean / sMAPE / max / negatives"
+        );
+        for (name, rows) in &tables {
+            for r in rows {
+                println!(
+                    "{name:<10} {:<20} {:>6} floats {} fetch | {:>7.2}% {:>7.2}% {:>8.2}% {:>3}",
+                    r.variant,
+                    r.stored_floats,
+                    r.fetches,
+                    100.0 * r.error.mean_rel,
+                    100.0 * r.error.smape,
+                    100.0 * r.error.max_rel,
+                    r.error.negative
+                );
+            }
+            let mean = |v: &str| {
+                rows.iter()
+                    .find(|r| r.variant == v)
+                    .map(|r| r.error.mean_rel)
+                    .expect("variant")
+            };
+            // Finer cubes converge on the reference; the lights never cost accuracy; the Hann
+            // window never rings negative.
+            assert!(
+                mean("irradiance-cube-32") < mean("irradiance-cube-8"),
+                "{name}"
+            );
+            assert!(mean("irradiance-cube-32") < 0.01, "{name}");
+            assert!(mean("sh-l2-lights-4") <= mean("sh-l2") + 1e-3, "{name}");
+            assert!(mean("sh-l2") < mean("sh-l1"), "{name}");
+            assert!(
+                rows.iter()
+                    .all(|r| r.variant != "sh-l2-hann" || r.error.negative == 0)
+            );
+        }
+    }
+
     #[test]
     fn variant_rows_are_exact_on_a_constant_sky_and_serialize() {
         let env = EquirectImage::from_fn(64, 32, |_| [1.0; 3]);

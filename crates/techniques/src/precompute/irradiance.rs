@@ -191,7 +191,7 @@ pub fn irradiance_cube_brute_force(env: &EquirectImage, size: usize, progress: b
 /// brute force of the full image).
 pub fn irradiance_cube(env: &EquirectImage, size: usize, progress: bool) -> CubeImage {
     let size = size.max(1);
-    let ex = extract_lights(env, &LightOptions::default());
+    let ex = extract_lights(env, &LightOptions::compact());
     let lights = RadianceSamples::from_difference(env, &ex.residual);
     let mut source = ex.residual;
     while source.width() > 8 * size {

@@ -4,7 +4,10 @@
 //! Three SH bands cannot represent a small source: a sun of 1e4 x the sky makes the
 //! reconstruction ring (26% mean irradiance error on the bundled sunrise, negative behind the
 //! sun). Taken out, the sun's irradiance `Phi max(0, n . s)` is exact except within the
-//! sun's angular radius of the terminator, and the residual sky is smooth enough for SH9.
+//! sun's angular radius of the terminator. What is left is the residual's own SH9 truncation:
+//! on the bundled HDRIs 0.4% (studio) to 4.6% (courtyard, whose bright sky is no sun) mean
+//! irradiance error (table in the tests); a prototype measured ~1% with the residual at SH
+//! order 4 (25 coefficients), and 64 extracted lights still leave 1.1% on courtyard / forest.
 //!
 //! # Extraction ([`extract_lights`])
 //! 1. Luminance (Rec. 709) per texel; the **solid-angle weighted median** `m` (an equirect
@@ -27,9 +30,11 @@
 //!
 //! # Evaluation ([`LitSh::irradiance`])
 //! `E(n) = SH9_residual(n) + sum_i Phi_i max(0, n . s_i)`; radiance 1 everywhere gives pi.
-//! A disc correction near the terminator (the exact cap-irradiance formula) was measured on the
-//! eight bundled HDRIs and does not help on average (courtyard 2.9% -> 1.8%, sunrise
-//! 3.0% -> 3.8%, night 1.2% -> 1.4%), so the lights stay deltas: one dot product each on the GPU.
+//! A disc correction near the terminator (the exact irradiance of a uniform cap of the
+//! light's solid angle) was measured in a prototype of this extraction (4 regions at 50 x the
+//! median, no size limit) on the eight bundled HDRIs and does not help on average (courtyard
+//! 2.9% -> 1.8%, sunrise 3.0% -> 3.8%, night 1.2% -> 1.4%), so the lights stay deltas: one dot
+//! product each on the GPU.
 //!
 //! A light can instead be given to the renderer as a directional scene light (direction `s`,
 //! color `Phi`, Lambert `E = Phi max(0, n . s)`): the residual SH alone then holds the rest and
@@ -56,6 +61,10 @@ pub struct LightOptions {
     pub threshold: f64,
     /// Bright regions larger than this (steradians) stay in the residual.
     pub max_solid_angle: f64,
+    /// At most this many texels removed in all (regions that would exceed it, largest power
+    /// first, stay in the residual): bounds the work of bakes that integrate the removed
+    /// texels one by one.
+    pub max_texels: usize,
 }
 
 impl Default for LightOptions {
@@ -66,6 +75,19 @@ impl Default for LightOptions {
             max_lights: 4,
             threshold: 50.0,
             max_solid_angle: 0.2,
+            max_texels: usize::MAX,
+        }
+    }
+}
+
+impl LightOptions {
+    /// For bakes that integrate the removed texels exactly at every output texel (prefiltered
+    /// specular, irradiance cubes): suns and small lamps only, 1024 texels in all (a sun of
+    /// 1024x512 HDRIs is ~100; courtyard's bright sky patches, thousands of texels, stay).
+    pub fn compact() -> Self {
+        Self {
+            max_texels: 1024,
+            ..Self::default()
         }
     }
 }
@@ -142,6 +164,14 @@ pub fn extract_lights(env: &EquirectImage, opts: &LightOptions) -> Extraction {
         .collect();
     // Stable sort: equal powers keep scan order, so the output is deterministic.
     regions.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut budget = opts.max_texels;
+    regions.retain(|(_, r)| {
+        let fits = r.len() <= budget;
+        if fits {
+            budget -= r.len();
+        }
+        fits
+    });
     regions.truncate(opts.max_lights);
 
     let mut residual = env.clone();

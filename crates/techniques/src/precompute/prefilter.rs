@@ -243,7 +243,7 @@ fn prefilter_with(
     // source smeared over a coarse texel, the lobe edge grazing it): it is integrated exactly
     // instead, texel by texel, and the pyramid holds the rest.
     let (pyramid, lights) = if take_out_lights {
-        let ex = extract_lights(env, &LightOptions::default());
+        let ex = extract_lights(env, &LightOptions::compact());
         let lights = RadianceSamples::from_difference(env, &ex.residual);
         (EquirectPyramid::new(&ex.residual), lights)
     } else {
