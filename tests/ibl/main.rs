@@ -119,7 +119,8 @@ fn footprint_lod(h: &Harness, px: u32, py: u32, cos_scaled: bool) -> f32 {
     let wrap = |d: Vec2| Vec2::new(d.x - d.x.round(), d.y);
     let dx = wrap(uv(x0 + 1, y0) - a);
     let dy = wrap(uv(x0, y0 + 1) - a);
-    let d = h.scene().inputs(px, py).normal.normalize();
+    // lavapipe computes one LOD per quad, from its first pixel's gradients.
+    let d = h.scene().inputs(x0, y0).normal.normalize();
     let c = if cos_scaled {
         (1.0 - d.y * d.y).max(0.0).sqrt()
     } else {
@@ -147,18 +148,21 @@ fn lat_long_lod_follows_the_footprint_on_the_sphere_near_the_poles() {
     g.connect(t, e, "map");
     g.output("color", e.out("color"));
     let m = gpu_material(&r, &g, &mut res);
-    // Normals within ~19 degrees of +Y (steps of ~0.45 degrees, a third of a texel), and the
-    // same footprint at the equator.
+    // Normals within ~19 degrees of +Y (steps of ~0.45 degrees, a third of a texel: LOD 0
+    // on the sphere, up to 4 levels more from the stretched u derivative), within ~55 degrees
+    // of either pole (steps up to ~1.8 degrees: fractional LODs), and around the equator
+    // (steps up to ~3.6 degrees, LOD ~1.4, where the scaling changes little).
     for (name, origin, dx, dy) in [
-        ("north pole", Vec3::Y, Vec3::X * 0.25, Vec3::Z * 0.25),
-        ("south pole", -Vec3::Y, Vec3::Z * 0.25, Vec3::X * 0.25),
-        ("equator", Vec3::X, Vec3::Z * 0.25, Vec3::Y * 0.25),
+        ("north pole, fine", Vec3::Y, Vec3::X * 0.25, Vec3::Z * 0.25),
+        ("south pole, fine", -Vec3::Y, Vec3::Z * 0.25, Vec3::X * 0.25),
+        ("north pole, coarse", Vec3::Y, Vec3::X, Vec3::Z),
+        ("equator", Vec3::X, Vec3::Z * 2.0, Vec3::Y * 2.0),
     ] {
         let mut scene = HarnessScene::new(64, 64);
         scene.normal = Affine { origin, dx, dy };
         let h = Harness::new(&r, scene).expect("harness");
         let img = render(&h, &m);
-        let (mut worst, mut compared, mut old_off) = (0.0f32, 0, 0);
+        let (mut worst, mut sum, mut compared, mut old_off) = (0.0f32, 0.0f32, 0, 0);
         for py in 0..64 {
             for px in 0..64 {
                 let d = h.scene().inputs(px, py).normal.normalize();
@@ -169,6 +173,7 @@ fn lat_long_lod_follows_the_footprint_on_the_sphere_near_the_poles() {
                 let lod = img[(py * 64 + px) as usize].x;
                 let want = footprint_lod(&h, px, py, true);
                 worst = worst.max((lod - want).abs());
+                sum += (lod - want).abs();
                 compared += 1;
                 if (lod - footprint_lod(&h, px, py, false)).abs() > 1.0 {
                     old_off += 1;
@@ -176,10 +181,20 @@ fn lat_long_lod_follows_the_footprint_on_the_sphere_near_the_poles() {
             }
         }
         println!(
-            "equirect LOD {name}: max |lod - footprint lod| = {worst:.3} over {compared} px \
-             ({old_off} px more than 1 level from the uncorrected u-derivative LOD)"
+            "equirect LOD {name}: max |lod - footprint lod| = {worst:.3}, mean {:.4} over \
+             {compared} px ({old_off} px more than 1 level from the uncorrected u-derivative LOD)",
+            sum / compared as f32
         );
         assert!(compared > 3000, "{name}: {compared}");
-        assert!(worst <= 0.35, "{name}: LOD off by {worst}");
+        let mean_lod: f32 = img.iter().map(|p| p.x).sum::<f32>() / img.len() as f32;
+        println!("equirect LOD {name}: mean GPU LOD {mean_lod:.3}");
+        // The GPU's LOD arithmetic is a little coarser than this finite difference (measured:
+        // max 0.28, mean 0.027 of a level); the uncorrected LOD is off by more than a level on
+        // a quarter of the pole pixels.
+        let mean = sum / compared as f32;
+        assert!(
+            worst <= 0.35 && mean <= 0.05,
+            "{name}: LOD off by {worst} (mean {mean})"
+        );
     }
 }

@@ -16,8 +16,9 @@
 //! * outputs: `color` (vec3).
 //!
 //! # The sun as a scene light
-//! A bake's light is also a directional scene light (`position = (s, 0)`, `color = Phi`, whose
-//! Lambert term is `Phi max(0, n . s)`), so a renderer with shadows can take the sun over: then
+//! A bake's light is also a directional scene light, `position = (s, 0)`: `phong`'s diffuse is
+//! `base * color * max(0, n . s)` (no 1/pi), so `color = scale * Phi` (`Phi / pi` next to
+//! `scale = 1/pi`) gives the same light. A renderer with shadows can so take the sun over:
 //! light the material with `sh-eval` (or `sh-lights` with the remaining lights) on the residual
 //! coefficients, which hold no sun, and the sun is not counted twice.
 //!
@@ -36,7 +37,7 @@ use shadeloom_core::{
 
 use crate::env::unit_lets;
 use crate::precompute::lights::LitSh;
-use crate::sh::{ShAxes, coefficients_param, irradiance_wgsl, irradiance9, to_paper};
+use crate::sh::{ShAxes, ShEval, coefficients_param, irradiance_wgsl, irradiance9, to_paper};
 
 /// Registry name.
 pub const KIND: &str = "sh-lights";
@@ -135,17 +136,20 @@ impl Node for ShLights {
         Options::new().with("lights", self.lights as u32)
     }
     fn signature(&self) -> Signature {
-        let mut sky = [Vec3::ZERO; 9];
-        sky[0] = Vec3::splat(2.0 / std::f32::consts::PI.sqrt());
+        // sh-eval's default: constant radiance 1/pi, whose irradiance is 1.
+        let sky = ShEval::irradiance(2)
+            .ok()
+            .and_then(|n| {
+                n.signature()
+                    .param("coefficients")
+                    .map(|p| p.default.clone())
+            })
+            .unwrap_or_else(|| ParamValue(vec![0.0; 36]));
         Signature {
             inputs: vec![InputSpec::builtin("normal", Builtin::Normal)],
             outputs: vec![OutputSpec::new("color", ValueType::Vec3)],
             params: vec![
-                ParamSpec::new(
-                    "coefficients",
-                    ParamType::Vec4Array(9),
-                    coefficients_param(&sky),
-                ),
+                ParamSpec::new("coefficients", ParamType::Vec4Array(9), sky),
                 ParamSpec::new(
                     "lights",
                     ParamType::Vec4Array(2 * self.lights as u32),
@@ -206,7 +210,6 @@ mod tests {
     use super::*;
     use crate::precompute::env::EquirectImage;
     use crate::precompute::lights::LightOptions;
-    use crate::sh::ShEval;
     use shadeloom_core::back::{self, ShaderContents, Target};
     use shadeloom_core::probe::validate_node;
     use shadeloom_core::{Graph, SceneInfo, compile};

@@ -46,8 +46,10 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     let dy = dpdy(uv);
     let dx2 = dpdx(u2);
     let dy2 = dpdy(u2);
-    let gx = vec2<f32>(select(dx.x, dx2, abs(dx2) < abs(dx.x)), dx.y);
-    let gy = vec2<f32>(select(dy.x, dy2, abs(dy2) < abs(dy.x)), dy.y);
+    // u steps shrink to cos(latitude) of their angle near the poles.
+    let cos_lat = sin(3.14159265 * uv.y);
+    let gx = vec2<f32>(select(dx.x, dx2, abs(dx2) < abs(dx.x)) * cos_lat, dx.y);
+    let gy = vec2<f32>(select(dy.x, dy2, abs(dy2) < abs(dy.x)) * cos_lat, dy.y);
     let c = textureSampleGrad(environment, environment_sampler, uv, gx, gy).rgb * material.scale;
     return vec4<f32>(c, 1.0);
 }

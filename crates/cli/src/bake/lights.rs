@@ -4,8 +4,9 @@
 //! * RON (`-o`): the residual's `"coefficients"` followed by `"lights"`, the parameters of the
 //!   `sh-lights` node with `options: { "lights": K }` (K = the lights found): per light
 //!   `[sx, sy, sz, angular radius]`, `[Phi_r, Phi_g, Phi_b, 0.0]` (world frame, Y up, towards
-//!   the light; Phi = irradiance at normal incidence). The same direction and Phi make a
-//!   directional scene light (then use `sh-eval` on the residual: the sun is not counted twice).
+//!   the light; Phi = irradiance at normal incidence). The same direction, with color
+//!   `scale x Phi`, is a directional scene light for `phong` (then use `sh-eval` on the
+//!   residual: the sun is not counted twice; see `shadeloom_techniques::sun_light`).
 //! * JSON (`--json`): a `"lights"` array of `{direction, power, solid_angle, angular_radius,
 //!   texels}`, after the coefficients.
 

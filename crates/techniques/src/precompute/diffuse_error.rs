@@ -144,6 +144,7 @@ pub fn diffuse_variant_rows(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::precompute::bundled::{HDRIS, hdri};
     use std::f64::consts::PI;
 
     #[test]
@@ -175,25 +176,10 @@ mod tests {
     /// report's variant table is built from these rows).
     #[test]
     fn variant_rows_on_the_bundled_hdris() {
-        let names = [
-            "city",
-            "courtyard",
-            "forest",
-            "interior",
-            "night",
-            "studio",
-            "sunrise",
-            "sunset",
-        ];
-        let tables: Vec<(&str, Vec<DiffuseVariantRow>)> = names
+        let tables: Vec<(&str, Vec<DiffuseVariantRow>)> = HDRIS
             .par_iter()
             .map(|&name| {
-                let env = super::super::env::load_equirect(format!(
-                    "{}/../../assets/hdri/{name}_256x128.hdr",
-                    env!("CARGO_MANIFEST_DIR")
-                ))
-                .expect("bundled HDRI")
-                .image;
+                let env = hdri(name);
                 let rows = diffuse_variant_rows(&env, 400, &LightOptions::default()).expect("rows");
                 (name, rows)
             })

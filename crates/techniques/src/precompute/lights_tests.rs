@@ -1,28 +1,8 @@
 use super::*;
+use crate::precompute::bundled::{HDRIS, hdri};
 use crate::precompute::diffuse_error::{IrradianceError, irradiance_error, reference_irradiance};
-use crate::precompute::env::load_equirect;
 use crate::precompute::irradiance::RadianceSamples;
 use rayon::prelude::*;
-
-const HDRIS: [&str; 8] = [
-    "city",
-    "courtyard",
-    "forest",
-    "interior",
-    "night",
-    "studio",
-    "sunrise",
-    "sunset",
-];
-
-fn hdri(name: &str) -> EquirectImage {
-    load_equirect(format!(
-        "{}/../../assets/hdri/{name}_256x128.hdr",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("bundled HDRI")
-    .image
-}
 
 /// Sky gradient over a dark ground plus a sun disc of `radius_deg` at `sun` (1e4 x the sky).
 fn sun_sky(sun: Vec3, radius_deg: f32) -> EquirectImage {

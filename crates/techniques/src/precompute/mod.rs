@@ -44,3 +44,28 @@ pub use env::{
     cube_dir_to_face_uv, cube_face_uv_to_dir, dir_to_equirect_uv, equirect_uv_to_dir,
 };
 pub use sh::{SH_CONVENTION, ShCoefficients, ShError, Window, irradiance_from_sh9, sh_basis};
+
+/// The eight bundled 256x128 HDRIs (`assets/hdri/`), for the tests of this module's bakes.
+#[cfg(test)]
+pub(crate) mod bundled {
+    pub(crate) const HDRIS: [&str; 8] = [
+        "city",
+        "courtyard",
+        "forest",
+        "interior",
+        "night",
+        "studio",
+        "sunrise",
+        "sunset",
+    ];
+
+    /// `assets/hdri/{name}_256x128.hdr`.
+    pub(crate) fn hdri(name: &str) -> super::EquirectImage {
+        super::env::load_equirect(format!(
+            "{}/../../assets/hdri/{name}_256x128.hdr",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .expect("bundled HDRI")
+        .image
+    }
+}

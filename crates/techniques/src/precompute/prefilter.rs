@@ -344,7 +344,7 @@ fn measure_error(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::precompute::env::load_equirect;
+    use crate::precompute::bundled::hdri;
 
     #[test]
     fn roughness_mapping_round_trips_and_hits_the_documented_values() {
@@ -395,12 +395,7 @@ mod tests {
     fn suns_are_integrated_exactly_in_the_rough_mips() {
         // The case: sunrise (sun ~8300 x the median), 128-texel mip 0, 6 levels, 512
         // samples; every texel of mips 3-5 against the brute-force lobe of the same image.
-        let env = load_equirect(format!(
-            "{}/../../assets/hdri/sunrise_256x128.hdr",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .expect("asset")
-        .image;
+        let env = hdri("sunrise");
         let opts = PrefilterOptions {
             base_size: 128,
             levels: 6,
@@ -465,12 +460,7 @@ mod tests {
             ),
         ];
         for (name, limits) in cases {
-            let env = load_equirect(format!(
-                "{}/../../assets/hdri/{name}_256x128.hdr",
-                env!("CARGO_MANIFEST_DIR")
-            ))
-            .expect("asset")
-            .image;
+            let env = hdri(name);
             let opts = PrefilterOptions {
                 base_size: 32,
                 levels: 5,

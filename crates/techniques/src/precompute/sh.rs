@@ -1126,18 +1126,8 @@ mod tests {
     /// and the total absolute error over the total irradiance. Run with `--nocapture`.
     #[test]
     fn accuracy_on_the_eight_bundled_hdris() {
-        let names = [
-            "city",
-            "courtyard",
-            "forest",
-            "interior",
-            "night",
-            "studio",
-            "sunrise",
-            "sunset",
-        ];
         let normals = fibonacci_sphere(400);
-        let rows: Vec<Row> = names
+        let rows: Vec<Row> = crate::precompute::bundled::HDRIS
             .par_iter()
             .map(|&name| {
                 let env = load_equirect(asset(&format!("{name}_256x128.hdr")))
