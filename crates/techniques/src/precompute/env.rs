@@ -939,7 +939,7 @@ pub fn write_rgb_image(
 /// smallest normal (2^-126) become 0.
 pub fn nearest_rgbe(c: Rgb) -> Rgb {
     let max = f64::from(c[0].max(c[1]).max(c[2]));
-    if !(max >= f64::from(f32::MIN_POSITIVE)) {
+    if max.is_nan() || max < f64::from(f32::MIN_POSITIVE) {
         return [0.0; 3];
     }
     // The encoder's exponent: max in [2^(e-1), 2^e), mantissas v * 2^(8-e) in [0, 256).
