@@ -389,10 +389,15 @@ fn equirect_sample(b: &mut NodeBuilder<'_>, map: &Texture, uv: &Expr) -> Expr {
     let dy = b.let_("texel_dy", uv.dpdy());
     let dx2 = b.let_("texel_dx2", u2.dpdx());
     let dy2 = b.let_("texel_dy2", u2.dpdy());
+    b.comment(
+        "A step in u spans cos(latitude) of the angle it spans at the equator: scaled so, the\n\
+         LOD follows the footprint on the sphere, not the 1 / cos(latitude) stretch near the poles.",
+    );
+    let c = b.let_("texel_c", (3.14159265 * uv.y()).sin());
     let pick = |d: &Expr, d2: &Expr| {
         Expr::construct(
             Ty::Vec2,
-            &[select(&d.x(), d2, &d2.abs().lt(&d.x().abs())), d.y()],
+            &[select(&d.x(), d2, &d2.abs().lt(&d.x().abs())) * &c, d.y()],
         )
     };
     let gx = b.let_("texel_gx", pick(&dx, &dx2));

@@ -15,6 +15,7 @@ pub mod parallax;
 pub mod phong;
 pub mod precompute;
 pub mod sh;
+pub mod sun_light;
 #[cfg(test)]
 mod test_support;
 pub mod texture;
@@ -28,6 +29,7 @@ pub fn register(r: &mut Registry) {
     hemisphere::register(r);
     env::register(r);
     sh::register(r);
+    sun_light::register(r);
     ao::register(r);
     ibl::register(r);
 }

@@ -275,7 +275,7 @@ pub fn param_from_sh(sh: &ShCoefficients, order: usize) -> Result<ParamValue, Sh
 /// coefficient I.
 const IRRADIANCE_ORDER1: &str =
     "0.886227 * {c0} + 2.0 * 0.511664 * ({c3} * {x} + {c1} * {y} + {c2} * {z})";
-const IRRADIANCE_ORDER2: &str =
+pub(crate) const IRRADIANCE_ORDER2: &str =
     "0.429043 * {c8} * ({x} * {x} - {y} * {y}) + 0.743125 * {c6} * ({z} * {z}) + 0.886227 * {c0}
     - 0.247708 * {c6}
     + 2.0 * 0.429043 * ({c4} * ({x} * {y}) + {c7} * ({x} * {z}) + {c5} * ({y} * {z}))
@@ -312,7 +312,12 @@ const RADIANCE_BAND3: &str = "0.5900436 * {c9} * ({y} * (3.0 * {x} * {x} - {y} *
     + 0.5900436 * {c15} * ({x} * ({x} * {x} - 3.0 * {y} * {y}))";
 
 /// A snippet over the first `count` coefficients and the paper-frame components.
-fn sh_snippet(b: &mut NodeBuilder<'_>, template: &str, c: &[Expr], xyz: &[Expr; 3]) -> Expr {
+pub(crate) fn sh_snippet(
+    b: &mut NodeBuilder<'_>,
+    template: &str,
+    c: &[Expr],
+    xyz: &[Expr; 3],
+) -> Expr {
     const NAMES: [&str; 16] = [
         "c0", "c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8", "c9", "c10", "c11", "c12", "c13",
         "c14", "c15",

@@ -49,11 +49,12 @@ void main() {
     vec2 n1_texel_dy = dFdy(n1_uv);
     float n1_texel_dx2_ = dFdx(n1_texel_u2_);
     float n1_texel_dy2_ = dFdy(n1_texel_u2_);
-    vec2 n1_texel_gx = vec2(((abs(n1_texel_dx2_) < abs(n1_texel_dx.x)) ? n1_texel_dx2_ : n1_texel_dx.x), n1_texel_dx.y);
-    vec2 n1_texel_gy = vec2(((abs(n1_texel_dy2_) < abs(n1_texel_dy.x)) ? n1_texel_dy2_ : n1_texel_dy.x), n1_texel_dy.y);
+    float n1_texel_c = sin((3.1415927 * n1_uv.y));
+    vec2 n1_texel_gx = vec2((((abs(n1_texel_dx2_) < abs(n1_texel_dx.x)) ? n1_texel_dx2_ : n1_texel_dx.x) * n1_texel_c), n1_texel_dx.y);
+    vec2 n1_texel_gy = vec2((((abs(n1_texel_dy2_) < abs(n1_texel_dy.x)) ? n1_texel_dy2_ : n1_texel_dy.x) * n1_texel_c), n1_texel_dy.y);
     vec4 n1_texel = textureGrad(_group_1_binding_1_fs, vec2(n1_uv), n1_texel_gx, n1_texel_gy);
-    vec3 _e80 = _group_1_binding_0_fs.n1_scale;
-    vec3 n1_color = (n1_texel.xyz * _e80);
+    vec3 _e86 = _group_1_binding_0_fs.n1_scale;
+    vec3 n1_color = (n1_texel.xyz * _e86);
     _fs2p_location0 = vec4(n1_color, 1.0);
     return;
 }

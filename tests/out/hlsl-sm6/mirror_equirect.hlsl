@@ -86,10 +86,11 @@ float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
     float2 n1_texel_dy = ddy(n1_uv);
     float n1_texel_dx2_ = ddx(n1_texel_u2_);
     float n1_texel_dy2_ = ddy(n1_texel_u2_);
-    float2 n1_texel_gx = float2(((abs(n1_texel_dx2_) < abs(n1_texel_dx.x)) ? n1_texel_dx2_ : n1_texel_dx.x), n1_texel_dx.y);
-    float2 n1_texel_gy = float2(((abs(n1_texel_dy2_) < abs(n1_texel_dy.x)) ? n1_texel_dy2_ : n1_texel_dy.x), n1_texel_dy.y);
+    float n1_texel_c = sin((3.1415927 * n1_uv.y));
+    float2 n1_texel_gx = float2((((abs(n1_texel_dx2_) < abs(n1_texel_dx.x)) ? n1_texel_dx2_ : n1_texel_dx.x) * n1_texel_c), n1_texel_dx.y);
+    float2 n1_texel_gy = float2((((abs(n1_texel_dy2_) < abs(n1_texel_dy.x)) ? n1_texel_dy2_ : n1_texel_dy.x) * n1_texel_c), n1_texel_dy.y);
     float4 n1_texel = t0_.SampleGrad(t0_sampler, n1_uv, n1_texel_gx, n1_texel_gy);
-    float3 _e80 = material.n1_scale;
-    float3 n1_color = (n1_texel.xyz * _e80);
+    float3 _e86 = material.n1_scale;
+    float3 n1_color = (n1_texel.xyz * _e86);
     return float4(n1_color, 1.0);
 }

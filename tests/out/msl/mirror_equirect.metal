@@ -89,10 +89,11 @@ fragment fs_mainOutput fs_main(
     metal::float2 n1_texel_dy = metal::dfdy(n1_uv);
     float n1_texel_dx2_ = metal::dfdx(n1_texel_u2_);
     float n1_texel_dy2_ = metal::dfdy(n1_texel_u2_);
-    metal::float2 n1_texel_gx = metal::float2((metal::abs(n1_texel_dx2_) < metal::abs(n1_texel_dx.x)) ? n1_texel_dx2_ : n1_texel_dx.x, n1_texel_dx.y);
-    metal::float2 n1_texel_gy = metal::float2((metal::abs(n1_texel_dy2_) < metal::abs(n1_texel_dy.x)) ? n1_texel_dy2_ : n1_texel_dy.x, n1_texel_dy.y);
+    float n1_texel_c = metal::sin(3.1415927 * n1_uv.y);
+    metal::float2 n1_texel_gx = metal::float2(((metal::abs(n1_texel_dx2_) < metal::abs(n1_texel_dx.x)) ? n1_texel_dx2_ : n1_texel_dx.x) * n1_texel_c, n1_texel_dx.y);
+    metal::float2 n1_texel_gy = metal::float2(((metal::abs(n1_texel_dy2_) < metal::abs(n1_texel_dy.x)) ? n1_texel_dy2_ : n1_texel_dy.x) * n1_texel_c, n1_texel_dy.y);
     metal::float4 n1_texel = t0_.sample(t0_sampler, n1_uv, metal::gradient2d(n1_texel_gx, n1_texel_gy));
-    metal::float3 _e80 = material.n1_scale;
-    metal::float3 n1_color = n1_texel.xyz * _e80;
+    metal::float3 _e86 = material.n1_scale;
+    metal::float3 n1_color = n1_texel.xyz * _e86;
     return fs_mainOutput { metal::float4(n1_color, 1.0) };
 }

@@ -63,8 +63,11 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n1_texel_dy = dpdy(n1_uv);
     let n1_texel_dx2 = dpdx(n1_texel_u2);
     let n1_texel_dy2 = dpdy(n1_texel_u2);
-    let n1_texel_gx = vec2<f32>(select(n1_texel_dx.x, n1_texel_dx2, abs(n1_texel_dx2) < abs(n1_texel_dx.x)), n1_texel_dx.y);
-    let n1_texel_gy = vec2<f32>(select(n1_texel_dy.x, n1_texel_dy2, abs(n1_texel_dy2) < abs(n1_texel_dy.x)), n1_texel_dy.y);
+    // A step in u spans cos(latitude) of the angle it spans at the equator: scaled so, the
+    // LOD follows the footprint on the sphere, not the 1 / cos(latitude) stretch near the poles.
+    let n1_texel_c = sin(3.1415927 * n1_uv.y);
+    let n1_texel_gx = vec2<f32>(select(n1_texel_dx.x, n1_texel_dx2, abs(n1_texel_dx2) < abs(n1_texel_dx.x)) * n1_texel_c, n1_texel_dx.y);
+    let n1_texel_gy = vec2<f32>(select(n1_texel_dy.x, n1_texel_dy2, abs(n1_texel_dy2) < abs(n1_texel_dy.x)) * n1_texel_c, n1_texel_dy.y);
     let n1_texel = textureSampleGrad(t0, t0_sampler, n1_uv, n1_texel_gx, n1_texel_gy);
     let n1_color = n1_texel.rgb * material.n1_scale;
     return vec4<f32>(n1_color, 1.0);

@@ -373,6 +373,9 @@ impl Expr {
     pub fn exp2(&self) -> Expr {
         self.unary_call("exp2")
     }
+    pub fn sin(&self) -> Expr {
+        self.unary_call("sin")
+    }
     pub fn asin(&self) -> Expr {
         self.unary_call("asin")
     }

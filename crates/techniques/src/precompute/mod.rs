@@ -4,6 +4,9 @@
 //!   shared with the `env-lookup` node, equirect <-> cube resampling, exact texel solid angles.
 //! * [`sh`]: spherical-harmonic projection (orders 1..=3), irradiance evaluation, windowing.
 //! * [`irradiance`]: small irradiance cube maps, brute force (the reference) and from SH.
+//! * [`lights`]: dominant-light (sun) extraction: residual SH9 plus directional lights.
+//! * [`diffuse_error`]: irradiance error measures (mean relative, sMAPE, max, negatives) and the
+//!   diffuse variants compared on them.
 //! * [`prefilter`]: Phong-lobe prefiltered specular cube mip chains (importance sampled).
 //! * [`tangents`]: MikkTSpace tangents (through `bevy_mikktspace`).
 //! * [`ao`]: ambient-occlusion baking per vertex and per lightmap texel.
@@ -25,8 +28,10 @@
 //! * Radiance is linear, RGB, `f32` per channel in storage; sums are accumulated in `f64`.
 
 pub mod ao;
+pub mod diffuse_error;
 pub mod env;
 pub mod irradiance;
+pub mod lights;
 pub mod mesh;
 pub mod occlusion;
 pub mod prefilter;
@@ -39,3 +44,28 @@ pub use env::{
     cube_dir_to_face_uv, cube_face_uv_to_dir, dir_to_equirect_uv, equirect_uv_to_dir,
 };
 pub use sh::{SH_CONVENTION, ShCoefficients, ShError, Window, irradiance_from_sh9, sh_basis};
+
+/// The eight bundled 256x128 HDRIs (`assets/hdri/`), for the tests of this module's bakes.
+#[cfg(test)]
+pub(crate) mod bundled {
+    pub(crate) const HDRIS: [&str; 8] = [
+        "city",
+        "courtyard",
+        "forest",
+        "interior",
+        "night",
+        "studio",
+        "sunrise",
+        "sunset",
+    ];
+
+    /// `assets/hdri/{name}_256x128.hdr`.
+    pub(crate) fn hdri(name: &str) -> super::EquirectImage {
+        super::env::load_equirect(format!(
+            "{}/../../assets/hdri/{name}_256x128.hdr",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .expect("bundled HDRI")
+        .image
+    }
+}
