@@ -393,7 +393,7 @@ fn equirect_sample(b: &mut NodeBuilder<'_>, map: &Texture, uv: &Expr) -> Expr {
         "A step in u spans cos(latitude) of the angle it spans at the equator: scaled so, the\n\
          LOD follows the footprint on the sphere, not the 1 / cos(latitude) stretch near the poles.",
     );
-    let c = b.let_("texel_c", (3.14159265 * uv.y()).sin());
+    let c = b.let_("texel_c", (std::f32::consts::PI * uv.y()).sin());
     let pick = |d: &Expr, d2: &Expr| {
         Expr::construct(
             Ty::Vec2,
