@@ -32,6 +32,8 @@
 //! * [`mesh`]: built-in plane / sphere / cube / torus, OBJ and glTF, normals and tangents.
 //! * [`env`](mod@env): the scene environment (`@environment`, `@irradiance`, `@specular`).
 //! * [`frame`]: camera, lights and the frame block.
+//! * [`surface`]: presenting to a window (a swap chain, the scene target, a text overlay
+//!   composited over it, and screenshots of exactly what the window shows).
 //! * [`harness`]: renders a material with analytically known per-pixel inputs and compares it
 //!   with a CPU reference, pixel by pixel — the GPU-vs-CPU test harness for techniques.
 //!
@@ -45,6 +47,7 @@ pub mod harness;
 pub mod material;
 pub mod mesh;
 pub mod renderer;
+pub mod surface;
 pub mod texture;
 
 pub use env::{Environment, EnvironmentMaps, EnvironmentOptions};
@@ -55,4 +58,5 @@ pub use mesh::MeshData;
 pub use renderer::{
     GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat, test_renderer,
 };
+pub use surface::WindowSurface;
 pub use texture::TextureData;

@@ -44,26 +44,72 @@ pub fn parse_attributes(names: &[String]) -> Result<SceneInfo, String> {
     Ok(SceneInfo { attributes })
 }
 
-/// Loads and compiles a material file, printing diagnostics with source snippets on failure.
-pub fn load_and_compile(path: &Path, scene: &SceneInfo) -> Result<CompiledMaterial, String> {
+/// A material file that failed to read, load or compile: the file, where in it (when the error
+/// names a place) and the message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}", self.headline())]
+pub struct MaterialFailure {
+    pub file: String,
+    /// 1-based line and column.
+    pub location: Option<(usize, usize)>,
+    pub message: String,
+    /// The file's text, for the source snippet.
+    text: String,
+}
+
+impl MaterialFailure {
+    /// One line: `file:line:col: message` (or `file: message` when unlocated).
+    pub fn headline(&self) -> String {
+        match self.location {
+            Some((line, column)) => format!("{}:{line}:{column}: {}", self.file, self.message),
+            None => format!("{}: {}", self.file, self.message),
+        }
+    }
+
+    /// The headline with the offending line of the file quoted (codespan).
+    pub fn diagnostic(&self) -> String {
+        match self.location {
+            Some((line, column)) => {
+                diagnostic::render(&self.file, &self.text, line, column, &self.message)
+            }
+            None => self.headline(),
+        }
+    }
+}
+
+/// Reads, loads and compiles a material file.
+pub fn try_load_and_compile(
+    path: &Path,
+    scene: &SceneInfo,
+) -> Result<CompiledMaterial, MaterialFailure> {
     let registry = shadeloom_techniques::registry();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let file = path.display().to_string();
+    let failure = |text: &str, location, message| MaterialFailure {
+        file: file.clone(),
+        location,
+        message,
+        text: text.to_string(),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| failure("", None, e.to_string()))?;
     let graph = shadeloom_core::material::load_str(&text, &file, &registry).map_err(|e| {
-        diagnostic::render(
-            &file,
+        failure(
             &text,
-            e.location.line,
-            e.location.column,
-            &e.kind.to_string(),
+            Some((e.location.line, e.location.column)),
+            e.kind.to_string(),
         )
     })?;
     shadeloom_core::compile(&graph, scene).map_err(|e| {
-        match e.node().and_then(|n| n.location.clone()) {
-            Some(l) => diagnostic::render(&file, &text, l.line, l.column, &e.to_string()),
-            None => e.to_string(),
-        }
+        let location = e
+            .node()
+            .and_then(|n| n.location.as_ref())
+            .map(|l| (l.line, l.column));
+        failure(&text, location, e.to_string())
     })
+}
+
+/// Loads and compiles a material file, printing diagnostics with source snippets on failure.
+pub fn load_and_compile(path: &Path, scene: &SceneInfo) -> Result<CompiledMaterial, String> {
+    try_load_and_compile(path, scene).map_err(|e| e.diagnostic())
 }
 
 /// Output paths for a target's files.

@@ -1,5 +1,6 @@
 //! The `shadeloom` command line: compile materials for other engines, render them headless,
-//! bake SH / IBL / AO from real data, measure techniques, and produce the showcase.
+//! bake SH / IBL / AO from real data, measure techniques, produce the showcase, and view a
+//! material live.
 
 mod bake;
 mod compile;
@@ -7,6 +8,7 @@ mod diagnostic;
 mod render;
 mod report;
 mod showcase;
+mod view;
 
 use clap::{Parser, Subcommand};
 
@@ -37,6 +39,8 @@ enum Command {
     Report(report::ReportArgs),
     /// Render the technique showcase and write every example material for every target.
     Showcase(showcase::ShowcaseArgs),
+    /// Show a material in a window and reload it when its file or textures change.
+    View(view::ViewArgs),
 }
 
 fn main() {
@@ -58,6 +62,7 @@ fn main() {
         Command::BakeAo(args) => bake::run_bake_ao(args),
         Command::Report(args) => report::run(args),
         Command::Showcase(args) => showcase::run(args),
+        Command::View(args) => view::run(args),
     };
     if let Err(e) = result {
         // Diagnostics with a source snippet already carry their own `error:` heading.

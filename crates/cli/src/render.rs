@@ -42,7 +42,7 @@ pub struct RenderArgs {
     pub background: [f32; 3],
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("size `{s}` is not WIDTHxHEIGHT"))?;
@@ -78,6 +78,19 @@ fn parse_param(s: &str) -> Result<(String, Vec<f32>), String> {
 fn parse_rgb(s: &str) -> Result<[f32; 3], String> {
     let v = parse_floats(s)?;
     <[f32; 3]>::try_from(v).map_err(|_| format!("background `{s}` needs three numbers r,g,b"))
+}
+
+/// The command line's scene: an orbit camera around the origin (radians), a white key light
+/// from the upper right front and a dim fill from the back left.
+pub fn studio_scene(distance: f32, yaw: f32, pitch: f32) -> Scene {
+    Scene {
+        camera: Camera::orbit(glam::Vec3::ZERO, distance, yaw, pitch),
+        model: glam::Mat4::IDENTITY,
+        lights: vec![
+            Light::directional(glam::Vec3::new(0.5, 0.7, 0.6), glam::Vec3::splat(1.0)),
+            Light::directional(glam::Vec3::new(-0.6, 0.2, -0.4), glam::Vec3::splat(0.25)),
+        ],
+    }
 }
 
 pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
@@ -128,19 +141,11 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             .into());
         }
     };
-    let scene = Scene {
-        camera: Camera::orbit(
-            glam::Vec3::ZERO,
-            args.distance,
-            args.yaw.to_radians(),
-            args.pitch.to_radians(),
-        ),
-        model: glam::Mat4::IDENTITY,
-        lights: vec![
-            Light::directional(glam::Vec3::new(0.5, 0.7, 0.6), glam::Vec3::splat(1.0)),
-            Light::directional(glam::Vec3::new(-0.6, 0.2, -0.4), glam::Vec3::splat(0.25)),
-        ],
-    };
+    let scene = studio_scene(
+        args.distance,
+        args.yaw.to_radians(),
+        args.pitch.to_radians(),
+    );
     let frame = FrameUniform::new(&scene, width as f32 / height as f32)?;
     let target = renderer.create_target(width, height, format)?;
     let [r, g, b] = args.background.map(f64::from);

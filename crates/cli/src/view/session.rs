@@ -1,0 +1,361 @@
+//! The viewer's state apart from the window: the material (last good one and last error),
+//! meshes and environments to switch between, the camera, live parameters, timings, and the
+//! overlay that shows them.
+
+use super::ViewError;
+use super::controls::{Orbit, ParamEditor};
+use super::overlay::{self, ERROR, HIGHLIGHT, Line, TEXT};
+use crate::compile::try_load_and_compile;
+use crate::render::studio_scene;
+use shadeloom_core::{Attribute, SceneInfo};
+use shadeloom_wgpu::{
+    Environment, EnvironmentOptions, FrameUniform, GpuMaterial, GpuMesh, MeshData, Renderer,
+    TextureResources, WindowSurface,
+};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+const BACKGROUND: [f64; 4] = [0.02, 0.02, 0.025, 1.0];
+const BUILTIN_MESHES: [&str; 4] = ["sphere", "cube", "torus", "plane"];
+
+/// A mesh to switch to, loaded on first use.
+struct MeshSlot {
+    arg: String,
+    loaded: Option<(Vec<Attribute>, GpuMesh)>,
+}
+
+/// An environment to switch to, baked on first use.
+struct EnvSlot {
+    path: PathBuf,
+    loaded: Option<Environment>,
+}
+
+/// A material that compiled and is on the GPU, with its live parameters.
+struct Loaded {
+    material: GpuMaterial,
+    editor: ParamEditor,
+    /// Texture files it reads (sources that are not `@` roles).
+    textures: Vec<PathBuf>,
+}
+
+/// What one reload did, for the log and the tests.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reload {
+    /// Reloads so far, counting the first load as 0.
+    pub number: u32,
+    /// The located error when it failed (the previous material stays).
+    pub error: Option<String>,
+    pub took: Duration,
+}
+
+pub struct Session {
+    renderer: Renderer,
+    material_path: PathBuf,
+    base_dir: PathBuf,
+    meshes: Vec<MeshSlot>,
+    mesh_index: usize,
+    envs: Vec<EnvSlot>,
+    env_index: usize,
+    pub orbit: Orbit,
+    current: Option<Loaded>,
+    /// The last reload's error, or a failed switch or parameter edit.
+    error: Option<String>,
+    last_reload: Option<Reload>,
+    frame_time: Option<Duration>,
+}
+
+impl Session {
+    /// Opens the renderer and the first mesh and environment (both must load: a typo there is
+    /// better reported at once than in the window).
+    pub fn new(
+        renderer: Renderer,
+        material: &Path,
+        meshes: &[String],
+        envs: &[PathBuf],
+    ) -> Result<Self, ViewError> {
+        let mut mesh_args: Vec<String> = meshes.to_vec();
+        for builtin in BUILTIN_MESHES {
+            if !mesh_args.iter().any(|m| m == builtin) {
+                mesh_args.push(builtin.to_string());
+            }
+        }
+        let base_dir = match material.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let mut session = Session {
+            renderer,
+            material_path: material.to_path_buf(),
+            base_dir,
+            meshes: mesh_args
+                .into_iter()
+                .map(|arg| MeshSlot { arg, loaded: None })
+                .collect(),
+            mesh_index: 0,
+            envs: envs
+                .iter()
+                .map(|p| EnvSlot {
+                    path: p.clone(),
+                    loaded: None,
+                })
+                .collect(),
+            env_index: 0,
+            orbit: Orbit::default(),
+            current: None,
+            error: None,
+            last_reload: None,
+            frame_time: None,
+        };
+        session.ensure_mesh()?;
+        session.ensure_env()?;
+        Ok(session)
+    }
+
+    pub fn renderer(&self) -> &Renderer {
+        &self.renderer
+    }
+
+    /// The material file and every texture file the current material reads.
+    pub fn watched_files(&self) -> Vec<PathBuf> {
+        let mut files = vec![self.material_path.clone()];
+        if let Some(loaded) = &self.current {
+            files.extend(loaded.textures.iter().cloned());
+        }
+        files
+    }
+
+    fn ensure_mesh(&mut self) -> Result<(), ViewError> {
+        let slot = &mut self.meshes[self.mesh_index];
+        if slot.loaded.is_none() {
+            let data = MeshData::from_arg(&slot.arg)?;
+            let gpu = self.renderer.upload_mesh(&data)?;
+            slot.loaded = Some((data.attributes(), gpu));
+        }
+        Ok(())
+    }
+
+    fn ensure_env(&mut self) -> Result<(), ViewError> {
+        if let Some(slot) = self.envs.get_mut(self.env_index)
+            && slot.loaded.is_none()
+        {
+            let env = Environment::load(&self.renderer, &slot.path, &EnvironmentOptions::default())?;
+            slot.loaded = Some(env);
+        }
+        Ok(())
+    }
+
+    /// Recompiles the material for the current mesh and builds it with the current environment.
+    /// On failure the previous material stays on screen and the error is kept for the overlay;
+    /// either way the outcome is returned (and its number counts up).
+    pub fn reload(&mut self) -> Reload {
+        let number = self.last_reload.as_ref().map_or(0, |r| r.number + 1);
+        let start = Instant::now();
+        let error = match self.build() {
+            Ok(loaded) => {
+                self.current = Some(loaded);
+                None
+            }
+            Err(e) => Some(e),
+        };
+        self.error.clone_from(&error);
+        let reload = Reload {
+            number,
+            error,
+            took: start.elapsed(),
+        };
+        self.last_reload = Some(reload.clone());
+        reload
+    }
+
+    fn build(&mut self) -> Result<Loaded, String> {
+        let (attributes, _) = self.meshes[self.mesh_index]
+            .loaded
+            .as_ref()
+            .ok_or("no mesh is loaded")?;
+        let scene = SceneInfo {
+            attributes: attributes.clone(),
+        };
+        let compiled = try_load_and_compile(&self.material_path, &scene).map_err(|e| {
+            eprintln!("{}", e.diagnostic());
+            e.headline()
+        })?;
+        let mut resources = TextureResources::new(&self.base_dir);
+        if let Some(env) = self.environment() {
+            resources.set_environment(env.clone());
+        }
+        let gpu_error = |e: shadeloom_wgpu::RenderError| {
+            let text = format!("{}: {e}", self.material_path.display());
+            eprintln!("error: {text}");
+            text
+        };
+        let material = GpuMaterial::from_compiled(&self.renderer, &compiled, &mut resources)
+            .map_err(gpu_error)?;
+        let textures = compiled
+            .reflection
+            .textures()
+            .filter(|(_, desc, _)| !desc.source.starts_with('@'))
+            .map(|(_, desc, _)| self.base_dir.join(&desc.source))
+            .collect();
+        Ok(Loaded {
+            editor: ParamEditor::new(material.reflection()),
+            material,
+            textures,
+        })
+    }
+
+    fn environment(&self) -> Option<&Environment> {
+        self.envs
+            .get(self.env_index)
+            .and_then(|s| s.loaded.as_ref())
+    }
+
+    /// Switches to the next mesh; true when the material must be recompiled for it.
+    pub fn next_mesh(&mut self) -> bool {
+        let previous = self.mesh_index;
+        self.mesh_index = (self.mesh_index + 1) % self.meshes.len();
+        self.switched(previous, |s, i| s.mesh_index = i, Self::ensure_mesh)
+    }
+
+    /// Switches to the next environment; true when the material must be rebuilt for it.
+    pub fn next_env(&mut self) -> bool {
+        if self.envs.len() < 2 {
+            return false;
+        }
+        let previous = self.env_index;
+        self.env_index = (self.env_index + 1) % self.envs.len();
+        self.switched(previous, |s, i| s.env_index = i, Self::ensure_env)
+    }
+
+    /// Loads what a switch needs; on failure goes back to `previous` and shows the error.
+    fn switched(
+        &mut self,
+        previous: usize,
+        restore: impl Fn(&mut Self, usize),
+        load: impl Fn(&mut Self) -> Result<(), ViewError>,
+    ) -> bool {
+        match load(self) {
+            Ok(()) => true,
+            Err(e) => {
+                eprintln!("error: {e}");
+                self.error = Some(e.to_string());
+                restore(self, previous);
+                false
+            }
+        }
+    }
+
+    /// Applies `edit` to the live parameters and uploads what it returns.
+    pub fn edit_params(&mut self, edit: impl FnOnce(&mut ParamEditor) -> Vec<(String, Vec<f32>)>) {
+        let Some(loaded) = &mut self.current else {
+            return;
+        };
+        for (name, value) in edit(&mut loaded.editor) {
+            if let Err(e) = loaded.material.set_param(&name, &value) {
+                self.error = Some(e.to_string());
+            }
+        }
+    }
+
+    /// Draws the material (or the background when none has compiled yet) and presents it with
+    /// the overlay; the frame time shown next is this frame's, GPU work included.
+    pub fn draw(&mut self, surface: &mut WindowSurface) -> Result<(), ViewError> {
+        let start = Instant::now();
+        self.draw_scene(surface)?;
+        let (width, height) = surface.size();
+        let overlay = self.overlay(width, height);
+        surface.present(&self.renderer, &overlay)?;
+        self.renderer.wait()?;
+        self.frame_time = Some(start.elapsed());
+        Ok(())
+    }
+
+    /// Exactly what [`Session::draw`] presents, read back.
+    pub fn capture(&mut self, surface: &mut WindowSurface) -> Result<image::RgbaImage, ViewError> {
+        self.draw_scene(surface)?;
+        let (width, height) = surface.size();
+        let overlay = self.overlay(width, height);
+        Ok(surface.capture(&self.renderer, &overlay)?)
+    }
+
+    fn draw_scene(&mut self, surface: &WindowSurface) -> Result<(), ViewError> {
+        let (width, height) = surface.size();
+        let Some(loaded) = &self.current else {
+            surface.clear_scene(&self.renderer, BACKGROUND)?;
+            return Ok(());
+        };
+        let Some((_, mesh)) = &self.meshes[self.mesh_index].loaded else {
+            surface.clear_scene(&self.renderer, BACKGROUND)?;
+            return Ok(());
+        };
+        let scene = studio_scene(self.orbit.distance, self.orbit.yaw, self.orbit.pitch);
+        let frame = FrameUniform::new(&scene, width as f32 / height as f32)?;
+        if let Err(e) = self.renderer.render(
+            &loaded.material,
+            mesh,
+            &frame,
+            surface.scene_target(),
+            BACKGROUND,
+        ) {
+            // A material that built but cannot draw this mesh: say so, show the background.
+            self.error = Some(e.to_string());
+            surface.clear_scene(&self.renderer, BACKGROUND)?;
+        }
+        Ok(())
+    }
+
+    /// The status rows at the top (file, reload, timings; mesh and environment; parameters;
+    /// keys) and the error, in red, at the bottom.
+    pub fn overlay(&self, width: u32, height: u32) -> image::RgbaImage {
+        let ms = |d: Option<Duration>| {
+            d.map_or("-".to_string(), |d| format!("{:.1} ms", d.as_secs_f64() * 1e3))
+        };
+        let status = match &self.last_reload {
+            Some(r) if r.error.is_some() => format!("reload {} FAILED", r.number),
+            Some(r) => format!("reload {} ok", r.number),
+            None => "loading".to_string(),
+        };
+        let name = self
+            .current
+            .as_ref()
+            .map_or("-", |l| l.material.name());
+        let mut top = vec![
+            Line::new(
+                format!(
+                    "{} `{name}`  {status}  compile {}  frame {}",
+                    self.material_path.display(),
+                    ms(self.last_reload.as_ref().map(|r| r.took)),
+                    ms(self.frame_time),
+                ),
+                TEXT,
+            ),
+            Line::new(
+                format!(
+                    "[M] mesh {}  [E] env {}  drag: orbit  wheel: zoom",
+                    self.meshes[self.mesh_index].arg,
+                    self.envs
+                        .get(self.env_index)
+                        .map_or("none".to_string(), |e| e.path.display().to_string()),
+                ),
+                TEXT,
+            ),
+        ];
+        if let Some(loaded) = &self.current
+            && !loaded.editor.params.is_empty()
+        {
+            for (text, selected) in loaded.editor.rows() {
+                top.push(Line::new(text, if selected { HIGHLIGHT } else { TEXT }));
+            }
+            top.push(Line::new(
+                "[Up/Down] parameter  [Left/Right] change (Shift: x0.2)  [C] component  [R] reset",
+                TEXT,
+            ));
+        }
+        let bottom: Vec<Line> = self
+            .error
+            .iter()
+            .flat_map(|e| overlay::wrap(e, overlay::columns(width)))
+            .map(|row| Line::new(row, ERROR))
+            .collect();
+        overlay::compose(width, height, &top, &bottom)
+    }
+}
