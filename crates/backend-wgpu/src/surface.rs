@@ -169,19 +169,29 @@ impl WindowSurface {
     /// to draw.
     pub fn clear_scene(&self, renderer: &Renderer, clear: [f64; 4]) -> Result<(), RenderError> {
         renderer.scoped("clearing the scene", || {
-            let mut encoder = renderer
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("clear"),
-                });
+            let mut encoder =
+                renderer
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("clear"),
+                    });
             let [r, g, b, a] = clear;
-            color_pass(&mut encoder, &self.scene.color_view, wgpu::Color { r, g, b, a });
+            color_pass(
+                &mut encoder,
+                &self.scene.color_view,
+                wgpu::Color { r, g, b, a },
+            );
             renderer.queue.submit([encoder.finish()]);
         })
     }
 
     /// Follows a window resize (sizes are clamped to at least 1).
-    pub fn resize(&mut self, renderer: &Renderer, width: u32, height: u32) -> Result<(), RenderError> {
+    pub fn resize(
+        &mut self,
+        renderer: &Renderer,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
         let (width, height) = (width.max(1), height.max(1));
         if (width, height) == self.size() {
             return Ok(());
@@ -208,9 +218,8 @@ impl WindowSurface {
     ) -> Result<bool, RenderError> {
         self.upload_overlay(renderer, overlay)?;
         let frame = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => {
-                t
-            }
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
                 return Ok(false);
             }
@@ -257,11 +266,12 @@ impl WindowSurface {
     ) -> Result<(), RenderError> {
         let pipeline = self.pipeline(renderer, format)?;
         renderer.scoped("compositing the window image", || {
-            let mut encoder = renderer
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("composite"),
-                });
+            let mut encoder =
+                renderer
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("composite"),
+                    });
             {
                 let mut pass = color_pass(&mut encoder, view, wgpu::Color::BLACK);
                 pass.set_pipeline(&pipeline);

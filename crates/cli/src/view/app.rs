@@ -30,6 +30,7 @@ struct App {
     watch: FileWatch,
     debounce: Debounce,
     size: (u32, u32),
+    title: String,
     screenshot_dir: Option<PathBuf>,
     /// Set by a reload: the next presented frame is written as its screenshot.
     screenshot_due: Option<u32>,
@@ -61,6 +62,7 @@ pub fn run(args: ViewArgs) -> Result<(), ViewError> {
         watch,
         debounce: Debounce::new(SETTLE),
         size: args.size,
+        title: format!("shadeloom view - {}", args.material.display()),
         screenshot_dir: args.screenshot_dir,
         screenshot_due: None,
         window: None,
@@ -137,10 +139,12 @@ impl App {
                 Vec::new()
             }),
             Key::Named(NamedKey::ArrowLeft) => {
-                self.session.edit_params(|e| e.step(-step).into_iter().collect());
+                self.session
+                    .edit_params(|e| e.step(-step).into_iter().collect());
             }
             Key::Named(NamedKey::ArrowRight) => {
-                self.session.edit_params(|e| e.step(step).into_iter().collect());
+                self.session
+                    .edit_params(|e| e.step(step).into_iter().collect());
             }
             Key::Character(c) => match c.to_ascii_lowercase().as_str() {
                 "c" => self.session.edit_params(|e| {
@@ -243,7 +247,7 @@ impl ApplicationHandler<UserEvent> for App {
         }
         let (width, height) = self.size;
         let attributes = Window::default_attributes()
-            .with_title("shadeloom view")
+            .with_title(self.title.as_str())
             .with_inner_size(PhysicalSize::new(width, height));
         let opened = event_loop
             .create_window(attributes)

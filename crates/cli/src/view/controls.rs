@@ -151,7 +151,10 @@ impl ParamEditor {
                     })
                     .collect();
                 let marker = if selected { '>' } else { ' ' };
-                (format!("{marker} {} = {}", p.name, values.join(" ")), selected)
+                (
+                    format!("{marker} {} = {}", p.name, values.join(" ")),
+                    selected,
+                )
             })
             .collect()
     }
@@ -190,7 +193,9 @@ mod tests {
         e.selected = tint;
         let (name, v) = e.step(2.0).unwrap();
         assert_eq!(name, "tint.value");
-        assert!((v[0] - 0.6).abs() < 1e-6 && (v[1] - 0.35).abs() < 1e-6 && (v[2] - 1.1).abs() < 1e-6);
+        assert!(
+            (v[0] - 0.6).abs() < 1e-6 && (v[1] - 0.35).abs() < 1e-6 && (v[2] - 1.1).abs() < 1e-6
+        );
         e.next_component();
         e.next_component();
         assert_eq!(e.component, Some(1));
@@ -198,12 +203,17 @@ mod tests {
         assert!((v[0] - 0.6).abs() < 1e-6 && (v[1] - 0.3).abs() < 1e-6);
         assert!(e.rows()[tint].0.contains("[0.300]"), "{:?}", e.rows());
 
-        e.selected = exponent;
+        e.select(exponent as isize - tint as isize);
+        assert_eq!((e.selected, e.component), (exponent, None));
         let (_, v) = e.step(1.0).unwrap();
         assert!((v[0] - 25.2).abs() < 1e-4, "{v:?}");
 
         let reset = e.reset();
-        assert!(reset.iter().any(|(n, v)| n == "tint.value" && v == &[0.5, 0.25, 1.0]));
+        assert!(
+            reset
+                .iter()
+                .any(|(n, v)| n == "tint.value" && v == &[0.5, 0.25, 1.0])
+        );
         e.select(-1);
         e.select(e.params.len() as isize);
         assert!(e.selected < e.params.len());

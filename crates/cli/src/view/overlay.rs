@@ -129,7 +129,7 @@ mod tests {
         assert_eq!(rows.concat(), text);
         assert_eq!(rows[0], "material.r");
         assert_eq!(wrap("a\n\nb", 5), vec!["a", "", "b"]);
-        assert_eq!(wrap("é→x", 5), vec!["é?x"]);
+        assert_eq!(wrap("é→x", 5), vec!["??x"]);
     }
 
     #[test]

@@ -138,7 +138,8 @@ impl Session {
         if let Some(slot) = self.envs.get_mut(self.env_index)
             && slot.loaded.is_none()
         {
-            let env = Environment::load(&self.renderer, &slot.path, &EnvironmentOptions::default())?;
+            let env =
+                Environment::load(&self.renderer, &slot.path, &EnvironmentOptions::default())?;
             slot.loaded = Some(env);
         }
         Ok(())
@@ -307,17 +308,16 @@ impl Session {
     /// keys) and the error, in red, at the bottom.
     pub fn overlay(&self, width: u32, height: u32) -> image::RgbaImage {
         let ms = |d: Option<Duration>| {
-            d.map_or("-".to_string(), |d| format!("{:.1} ms", d.as_secs_f64() * 1e3))
+            d.map_or("-".to_string(), |d| {
+                format!("{:.1} ms", d.as_secs_f64() * 1e3)
+            })
         };
         let status = match &self.last_reload {
             Some(r) if r.error.is_some() => format!("reload {} FAILED", r.number),
             Some(r) => format!("reload {} ok", r.number),
             None => "loading".to_string(),
         };
-        let name = self
-            .current
-            .as_ref()
-            .map_or("-", |l| l.material.name());
+        let name = self.current.as_ref().map_or("-", |l| l.material.name());
         let mut top = vec![
             Line::new(
                 format!(
@@ -346,7 +346,7 @@ impl Session {
                 top.push(Line::new(text, if selected { HIGHLIGHT } else { TEXT }));
             }
             top.push(Line::new(
-                "[Up/Down] parameter  [Left/Right] change (Shift: x0.2)  [C] component  [R] reset",
+                "Up/Down: parameter  Left/Right: change (Shift: fine)  C: component  R: reset",
                 TEXT,
             ));
         }

@@ -81,7 +81,10 @@ impl FileWatch {
     }
 
     /// Watches exactly `files` from now on (folders no longer needed are dropped).
-    pub fn set_files(&mut self, files: impl IntoIterator<Item = PathBuf>) -> Result<(), WatchError> {
+    pub fn set_files(
+        &mut self,
+        files: impl IntoIterator<Item = PathBuf>,
+    ) -> Result<(), WatchError> {
         let files: BTreeSet<PathBuf> = files.into_iter().map(|f| watch_key(&f)).collect();
         let folders: BTreeSet<PathBuf> = files
             .iter()
