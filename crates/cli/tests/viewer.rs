@@ -1,12 +1,13 @@
 //! `shadeloom view` as a person uses it, under Xvfb: start it on an example material, look at
 //! the window, then edit the file on disk (a burst of saves changing a parameter, a syntax
-//! error, a fix that reads a texture, a new texture) and look again after each.
+//! error, a fix that reads a texture, a new texture) and look again after each; then type keys
+//! into the window (a parameter step, a mesh switch).
 //!
 //! The viewer's `--screenshot-dir` writes the picture it gives the window after each reload;
 //! `xwd` grabs the window itself from the X server once, to show the two agree. The overlay
 //! text is read back from the pixels with the `font8x8` glyphs on the viewer's text grid.
 //!
-//! Needs `Xvfb`, `xwd` (Debian `xvfb`, `x11-apps`) and a wgpu adapter (lavapipe); without them
+//! Needs `Xvfb`, `xwd`, `xdotool` (Debian `xvfb`, `x11-apps`, `xdotool`) and a wgpu adapter (lavapipe); without them
 //! the test is skipped, but with `CI=true` it fails.
 
 use image::RgbaImage;
@@ -262,6 +263,7 @@ fn solid_png(path: &Path, rgb: [u8; 3]) {
 fn viewer_reloads_edits_shows_errors_and_keeps_the_last_good_material() {
     if !require(tool_exists("Xvfb"), "Xvfb (Debian package xvfb)")
         || !require(tool_exists("xwd"), "xwd (Debian package x11-apps)")
+        || !require(tool_exists("xdotool"), "xdotool (Debian package xdotool)")
         || shadeloom_wgpu::test_renderer().is_none()
     {
         return;
@@ -436,6 +438,61 @@ fn viewer_reloads_edits_shows_errors_and_keeps_the_last_good_material() {
     let [r, g, b] = centre(&fifth);
     assert!(g > 2.0 * r && g > 2.0 * b, "green sphere, got {r} {g} {b}");
 
+    // 6. Keys, typed through the X server: Right steps the selected parameter (all its
+    //    components by 0.05), M switches to the next mesh (the cube) and recompiles.
+    let selected = |image: &RgbaImage| {
+        read_rows(image)
+            .into_iter()
+            .find_map(|(t, _)| t.strip_prefix("> ").map(str::to_string))
+            .unwrap_or_else(|| panic!("no selected parameter in\n{}", all_text(image)))
+    };
+    let before = selected(&fifth);
+    let (name, values) = before.split_once(" = ").unwrap();
+    let stepped: Vec<String> = values
+        .split(' ')
+        .map(|v| format!("{:.3}", v.parse::<f32>().unwrap() + 0.05))
+        .collect();
+    type_key(&display, title, "Right");
+    let sixth = viewer.screenshot(5, RELOAD, &dir);
+    assert_eq!(
+        selected(&sixth),
+        format!("{name} = {}", stepped.join(" ")),
+        "{}",
+        viewer.stderr()
+    );
+    assert!(
+        model_band(&fifth) != model_band(&sixth),
+        "the edit must show"
+    );
+    type_key(&display, title, "m");
+    let seventh = viewer.screenshot(6, RELOAD, &dir);
+    assert!(viewer.saw("reload 5 ok"), "{:#?}", viewer.seen);
+    assert!(
+        all_text(&seventh).contains("[M] mesh cube"),
+        "{}",
+        all_text(&seventh)
+    );
+
     drop(children);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Focuses the window and types `key` with XTEST (as a keyboard would).
+fn type_key(display: &str, title: &str, key: &str) {
+    let found = Command::new("xdotool")
+        .args(["search", "--name", title])
+        .env("DISPLAY", display)
+        .output()
+        .expect("running xdotool");
+    let window = String::from_utf8_lossy(&found.stdout)
+        .lines()
+        .next()
+        .map(str::to_string)
+        .unwrap_or_else(|| panic!("xdotool finds no window `{title}`"));
+    let status = Command::new("xdotool")
+        .args(["windowfocus", "--sync", &window, "key", key])
+        .env("DISPLAY", display)
+        .status()
+        .expect("running xdotool");
+    assert!(status.success(), "xdotool key {key} failed");
 }

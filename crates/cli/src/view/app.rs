@@ -32,8 +32,10 @@ struct App {
     size: (u32, u32),
     title: String,
     screenshot_dir: Option<PathBuf>,
-    /// Set by a reload: the next presented frame is written as its screenshot.
-    screenshot_due: Option<u32>,
+    /// Set by a reload or an edit from the keyboard: the next presented frame is written as
+    /// screenshot number `screenshots`.
+    screenshot_due: bool,
+    screenshots: u32,
     window: Option<(Arc<Window>, WindowSurface)>,
     drag: Option<PhysicalPosition<f64>>,
     cursor: PhysicalPosition<f64>,
@@ -64,7 +66,8 @@ pub fn run(args: ViewArgs) -> Result<(), ViewError> {
         size: args.size,
         title: format!("shadeloom view - {}", args.material.display()),
         screenshot_dir: args.screenshot_dir,
-        screenshot_due: None,
+        screenshot_due: false,
+        screenshots: 0,
         window: None,
         drag: None,
         cursor: PhysicalPosition::new(0.0, 0.0),
@@ -103,7 +106,7 @@ impl App {
             Some(e) => println!("reload {number} failed: {e}"),
         }
         self.watch.set_files(self.session.watched_files())?;
-        self.screenshot_due = Some(number);
+        self.screenshot_due = true;
         self.request_redraw();
         Ok(())
     }
@@ -113,7 +116,11 @@ impl App {
             return Ok(());
         };
         self.session.draw(surface)?;
-        if let (Some(number), Some(dir)) = (self.screenshot_due.take(), &self.screenshot_dir) {
+        if let Some(dir) = &self.screenshot_dir
+            && std::mem::take(&mut self.screenshot_due)
+        {
+            let number = self.screenshots;
+            self.screenshots += 1;
             let image = self.session.capture(surface)?;
             let path = dir.join(format!("shot-{number}.png"));
             image.save(&path).map_err(|e| ViewError::Screenshot {
@@ -229,8 +236,14 @@ impl App {
                         state: ElementState::Pressed,
                         ..
                     },
+                // winit replays keys held while the window gains focus; they were handled.
+                is_synthetic: false,
                 ..
-            } => self.key(event_loop, &logical_key)?,
+            } => {
+                let changed = self.key(event_loop, &logical_key)?;
+                self.screenshot_due |= changed;
+                changed
+            }
             _ => false,
         };
         if changed {

@@ -34,8 +34,9 @@ pub struct ViewArgs {
     /// Window size, WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600", value_parser = crate::render::parse_size)]
     pub size: (u32, u32),
-    /// Writes `DIR/shot-N.png`, the window's picture, after the first frame and after each
-    /// reload, and prints `screenshot N PATH` (for tests and bug reports).
+    /// Writes `DIR/shot-N.png` (N = 0, 1, ...), the window's picture, after the first frame,
+    /// each reload and each edit from the keyboard, and prints `screenshot N PATH` (for tests
+    /// and bug reports).
     #[arg(long)]
     pub screenshot_dir: Option<PathBuf>,
 }
