@@ -29,6 +29,8 @@
 //!   texture sources (files, `@` roles and patterns).
 //! * [`texture`]: image / HDR / EXR / DDS / KTX2 / cube-face loading, equirect -> cube, mips,
 //!   generated patterns, DDS / KTX2 writing.
+//! * [`gltf_material`]: a glTF asset's own material (`@mesh.*` textures with their samplers,
+//!   factors and texture parameters as uniform values, `doubleSided`).
 //! * [`mesh`]: built-in plane / sphere / cube / torus, OBJ and glTF, normals and tangents.
 //! * [`env`](mod@env): the scene environment (`@environment`, `@irradiance`, `@specular`).
 //! * [`frame`]: camera, lights and the frame block.
@@ -43,6 +45,7 @@
 pub mod env;
 pub mod error;
 pub mod frame;
+pub mod gltf_material;
 pub mod harness;
 pub mod material;
 pub mod mesh;
@@ -53,6 +56,7 @@ pub mod texture;
 pub use env::{Environment, EnvironmentMaps, EnvironmentOptions};
 pub use error::{MeshError, RenderError, TextureError};
 pub use frame::{Camera, FrameUniform, Light, LightUniform, Projection, Scene};
+pub use gltf_material::{GltfMaterial, load_mesh_with_material};
 pub use material::{GpuMaterial, TextureResources};
 pub use mesh::MeshData;
 pub use renderer::{

@@ -22,6 +22,8 @@ pub struct TextureResources {
     base_dir: PathBuf,
     environment: Option<Environment>,
     named: HashMap<String, GpuTexture>,
+    /// Samplers that come with a named texture (a glTF asset's), instead of the binding's.
+    named_samplers: HashMap<String, wgpu::SamplerDescriptor<'static>>,
     cache: HashMap<(String, TextureDimension, ColorSpace), GpuTexture>,
 }
 
@@ -52,6 +54,28 @@ impl TextureResources {
     /// Makes `source` (a path as written in materials, or an `@name`) resolve to `texture`.
     pub fn insert(&mut self, source: impl Into<String>, texture: GpuTexture) {
         self.named.insert(source.into(), texture);
+    }
+
+    /// Like [`TextureResources::insert`], with the sampler to bind it with (wrap and filter
+    /// modes of its own, e.g. a glTF sampler) in place of the binding's address mode.
+    pub fn insert_with_sampler(
+        &mut self,
+        source: impl Into<String>,
+        texture: GpuTexture,
+        sampler: wgpu::SamplerDescriptor<'static>,
+    ) {
+        let source = source.into();
+        self.named_samplers.insert(source.clone(), sampler);
+        self.named.insert(source, texture);
+    }
+
+    /// The sampler for a texture binding: the one inserted with its source, else the linear
+    /// sampler with the binding's address mode.
+    pub fn sampler(&self, renderer: &Renderer, desc: &TextureDesc) -> wgpu::Sampler {
+        match self.named_samplers.get(&desc.source) {
+            Some(d) => renderer.device.create_sampler(d),
+            None => renderer.sampler(desc.address, desc.dimension),
+        }
     }
 
     /// The texture for binding `binding` described by `desc`.
@@ -275,7 +299,7 @@ impl GpuMaterial {
                         b.name
                     ))
                 })?;
-                samplers.push((b.binding, renderer.sampler(desc.address, desc.dimension)));
+                samplers.push((b.binding, resources.sampler(renderer, desc)));
             }
         }
         let uniform_bytes = match uniform_size {

@@ -3,8 +3,8 @@
 
 use clap::Args;
 use shadeloom_wgpu::{
-    Camera, Environment, EnvironmentOptions, FrameUniform, GpuMaterial, Light, MeshData, Renderer,
-    Scene, TargetFormat, TextureResources,
+    Camera, Environment, EnvironmentOptions, FrameUniform, GpuMaterial, Light, Renderer, Scene,
+    TargetFormat, TextureResources, load_mesh_with_material,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -97,7 +97,7 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
     let registry = shadeloom_techniques::registry();
     let graph = shadeloom_core::material::load_file(&args.material, &registry)?;
-    let mesh = MeshData::from_arg(&args.mesh)?;
+    let (mesh, gltf) = load_mesh_with_material(&args.mesh)?;
     let scene_info = shadeloom_core::SceneInfo {
         attributes: mesh.attributes(),
     };
@@ -117,7 +117,9 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             &EnvironmentOptions::default(),
         )?);
     }
+    gltf.register(&renderer, &mut resources)?;
     let mut material = GpuMaterial::from_compiled(&renderer, &compiled, &mut resources)?;
+    gltf.apply(&mut material)?;
     for (name, values) in &args.params {
         material.set_param(name, values)?;
     }

@@ -9,8 +9,8 @@ use crate::compile::try_load_and_compile;
 use crate::render::studio_scene;
 use shadeloom_core::{Attribute, SceneInfo};
 use shadeloom_wgpu::{
-    Environment, EnvironmentOptions, FrameUniform, GpuMaterial, GpuMesh, MeshData, Renderer,
-    TextureResources, WindowSurface,
+    Environment, EnvironmentOptions, FrameUniform, GltfMaterial, GpuMaterial, GpuMesh, Renderer,
+    TextureResources, WindowSurface, load_mesh_with_material,
 };
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -21,7 +21,7 @@ const BUILTIN_MESHES: [&str; 4] = ["sphere", "cube", "torus", "plane"];
 /// A mesh to switch to, loaded on first use.
 struct MeshSlot {
     arg: String,
-    loaded: Option<(Vec<Attribute>, GpuMesh)>,
+    loaded: Option<(Vec<Attribute>, GpuMesh, GltfMaterial)>,
 }
 
 /// An environment to switch to, baked on first use.
@@ -127,9 +127,9 @@ impl Session {
     fn ensure_mesh(&mut self) -> Result<(), ViewError> {
         let slot = &mut self.meshes[self.mesh_index];
         if slot.loaded.is_none() {
-            let data = MeshData::from_arg(&slot.arg)?;
+            let (data, gltf) = load_mesh_with_material(&slot.arg)?;
             let gpu = self.renderer.upload_mesh(&data)?;
-            slot.loaded = Some((data.attributes(), gpu));
+            slot.loaded = Some((data.attributes(), gpu, gltf));
         }
         Ok(())
     }
@@ -169,7 +169,7 @@ impl Session {
     }
 
     fn build(&mut self) -> Result<Loaded, String> {
-        let (attributes, _) = self.meshes[self.mesh_index]
+        let (attributes, _, gltf) = self.meshes[self.mesh_index]
             .loaded
             .as_ref()
             .ok_or("no mesh is loaded")?;
@@ -189,8 +189,11 @@ impl Session {
             eprintln!("error: {text}");
             text
         };
-        let material = GpuMaterial::from_compiled(&self.renderer, &compiled, &mut resources)
+        gltf.register(&self.renderer, &mut resources)
             .map_err(gpu_error)?;
+        let mut material = GpuMaterial::from_compiled(&self.renderer, &compiled, &mut resources)
+            .map_err(gpu_error)?;
+        gltf.apply(&mut material).map_err(gpu_error)?;
         let textures = compiled
             .reflection
             .textures()
@@ -284,7 +287,7 @@ impl Session {
             surface.clear_scene(&self.renderer, BACKGROUND)?;
             return Ok(());
         };
-        let Some((_, mesh)) = &self.meshes[self.mesh_index].loaded else {
+        let Some((_, mesh, _)) = &self.meshes[self.mesh_index].loaded else {
             surface.clear_scene(&self.renderer, BACKGROUND)?;
             return Ok(());
         };

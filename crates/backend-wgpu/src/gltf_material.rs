@@ -1,0 +1,380 @@
+//! A glTF asset's own material, for materials that name it: the texture roles `@mesh.*` (the
+//! asset's images with their samplers), its factors and texture parameters as uniform values,
+//! and `doubleSided`.
+//!
+//! Texture roles (a missing texture reads as the glTF default, so a material written for glTF
+//! assets draws any mesh): `@mesh.base_color` (sRGB, default white), `@mesh.normal` (linear,
+//! default flat), `@mesh.occlusion` (linear, white), `@mesh.metallic_roughness` (linear,
+//! white), `@mesh.emissive` (sRGB, white; the factor defaults to black). The color space is the
+//! asset's, whatever the binding says.
+//!
+//! Values, written by [`GltfMaterial::apply`] into the uniform fields of these names when the
+//! material has them (matched by name, as texture roles are):
+//!
+//! | field | glTF |
+//! |---|---|
+//! | `mesh_base_color_factor.value` (vec3 / vec4) | `baseColorFactor` |
+//! | `mesh_emissive_factor.value` (vec3) | `emissiveFactor` |
+//! | `mesh_metallic_factor.value`, `mesh_roughness_factor.value` | the factors |
+//! | `mesh_normal.strength`, `mesh_normal_scale.value` | `normalTexture.scale` |
+//! | `mesh_occlusion.strength`, `mesh_occlusion_strength.value` | `occlusionTexture.strength` |
+//! | `mesh_<slot>_texcoord.value` (f32) | the slot's `texCoord` (0 or 1) |
+//! | `mesh_<slot>_uv_row0.value`, `mesh_<slot>_uv_row1.value` (vec3) | the slot's `KHR_texture_transform` as the rows of `uv' = M (u, v, 1)` |
+//!
+//! so a `perturb-normal` node with id `mesh_normal` scales its tilt by the asset's normal scale.
+//! `KHR_texture_transform` is read where glTF puts it in the `gltf` crate's model (base color,
+//! metallic-roughness, emissive); normal and occlusion textures use the identity.
+//!
+//! `doubleSided` ([`double_sided`]): the mesh is drawn with a second copy of its triangles,
+//! wound the other way, with negated normals and tangents (handedness too, so the bitangent
+//! flips as well): the back-face-culled pipeline then draws each side once, the back side
+//! with the normal facing the viewer, as glTF asks (no culling, normal flipped on back faces).
+
+use crate::error::{MeshError, RenderError};
+use crate::material::{GpuMaterial, TextureResources};
+use crate::mesh::MeshData;
+use crate::renderer::Renderer;
+use crate::texture::TextureData;
+use std::path::Path;
+
+/// The texture slots of a glTF material: role, sRGB, glTF default texel.
+pub const MESH_TEXTURES: [(&str, bool, [f32; 4]); 5] = [
+    ("@mesh.base_color", true, [1.0; 4]),
+    ("@mesh.normal", false, [0.5, 0.5, 1.0, 1.0]),
+    ("@mesh.occlusion", false, [1.0; 4]),
+    ("@mesh.metallic_roughness", false, [1.0; 4]),
+    ("@mesh.emissive", true, [1.0; 4]),
+];
+
+/// One texture of the asset's material.
+#[derive(Debug, Clone)]
+pub struct MeshTexture {
+    /// RGBA8, with mips.
+    pub data: TextureData,
+    pub sampler: wgpu::SamplerDescriptor<'static>,
+    /// The UV set (0 or 1).
+    pub texcoord: u32,
+    /// Rows of the 3x3 UV transform (`KHR_texture_transform`; identity without one).
+    pub uv_rows: [[f32; 3]; 2],
+}
+
+/// What a material reads from a glTF asset's own material.
+#[derive(Debug, Clone)]
+pub struct GltfMaterial {
+    pub name: String,
+    pub double_sided: bool,
+    /// By [`MESH_TEXTURES`] order; `None` where the asset has none.
+    pub textures: [Option<MeshTexture>; 5],
+    pub base_color_factor: [f32; 4],
+    pub emissive_factor: [f32; 3],
+    pub metallic_factor: f32,
+    pub roughness_factor: f32,
+    pub normal_scale: f32,
+    pub occlusion_strength: f32,
+}
+
+impl Default for GltfMaterial {
+    /// glTF's default material: what a mesh that is not a glTF asset reads.
+    fn default() -> Self {
+        GltfMaterial {
+            name: String::new(),
+            double_sided: false,
+            textures: Default::default(),
+            base_color_factor: [1.0; 4],
+            emissive_factor: [0.0; 3],
+            metallic_factor: 1.0,
+            roughness_factor: 1.0,
+            normal_scale: 1.0,
+            occlusion_strength: 1.0,
+        }
+    }
+}
+
+const IDENTITY_UV: [[f32; 3]; 2] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+
+/// `KHR_texture_transform`: the first two rows of `T(offset) R(rotation) S(scale)`, with the
+/// extension's rotation `R = [cos -sin; sin cos]` (its GLSL columns `(cos, sin)`, `(-sin, cos)`).
+pub fn uv_transform_rows(offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> [[f32; 3]; 2] {
+    let (s, c) = rotation.sin_cos();
+    [
+        [c * scale[0], -s * scale[1], offset[0]],
+        [s * scale[0], c * scale[1], offset[1]],
+    ]
+}
+
+fn sampler_descriptor(sampler: &gltf::texture::Sampler) -> wgpu::SamplerDescriptor<'static> {
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+        WrappingMode::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
+        WrappingMode::Repeat => wgpu::AddressMode::Repeat,
+    };
+    let nearest = wgpu::FilterMode::Nearest;
+    let linear = wgpu::FilterMode::Linear;
+    let mag = match sampler.mag_filter() {
+        Some(MagFilter::Nearest) => nearest,
+        _ => linear,
+    };
+    // Unset filters get trilinear, as viewers do.
+    let (min, mip) = match sampler.min_filter() {
+        Some(MinFilter::Nearest) => (nearest, wgpu::MipmapFilterMode::Nearest),
+        Some(MinFilter::Linear) => (linear, wgpu::MipmapFilterMode::Nearest),
+        Some(MinFilter::NearestMipmapNearest) => (nearest, wgpu::MipmapFilterMode::Nearest),
+        Some(MinFilter::LinearMipmapNearest) => (linear, wgpu::MipmapFilterMode::Nearest),
+        Some(MinFilter::NearestMipmapLinear) => (nearest, wgpu::MipmapFilterMode::Linear),
+        Some(MinFilter::LinearMipmapLinear) | None => (linear, wgpu::MipmapFilterMode::Linear),
+    };
+    wgpu::SamplerDescriptor {
+        label: Some("glTF sampler"),
+        address_mode_u: wrap(sampler.wrap_s()),
+        address_mode_v: wrap(sampler.wrap_t()),
+        address_mode_w: wgpu::AddressMode::ClampToEdge,
+        mag_filter: mag,
+        min_filter: min,
+        mipmap_filter: mip,
+        ..Default::default()
+    }
+}
+
+/// A decoded glTF image as RGBA8 (8-bit formats; 16-bit ones are cut to their high byte).
+fn rgba8(image: &gltf::image::Data) -> Result<Vec<u8>, String> {
+    use gltf::image::Format;
+    let p = &image.pixels;
+    let out: Vec<u8> = match image.format {
+        Format::R8 => p.iter().flat_map(|&r| [r, 0, 0, 255]).collect(),
+        Format::R8G8 => p
+            .chunks_exact(2)
+            .flat_map(|c| [c[0], c[1], 0, 255])
+            .collect(),
+        Format::R8G8B8 => p
+            .chunks_exact(3)
+            .flat_map(|c| [c[0], c[1], c[2], 255])
+            .collect(),
+        Format::R8G8B8A8 => p.clone(),
+        Format::R16G16B16A16 => p.chunks_exact(2).map(|c| c[1]).collect(),
+        Format::R16G16B16 => p
+            .chunks_exact(6)
+            .flat_map(|c| [c[1], c[3], c[5], 255])
+            .collect(),
+        other => return Err(format!("unsupported image format {other:?}")),
+    };
+    Ok(out)
+}
+
+impl GltfMaterial {
+    /// The material of the first triangle primitive of the default scene of a `.gltf` / `.glb`
+    /// file (an asset with several materials is read as that one); the default material when
+    /// that primitive has none.
+    pub fn load(path: &Path) -> Result<Self, MeshError> {
+        let err = |message: String| MeshError::Load {
+            path: path.to_path_buf(),
+            message,
+        };
+        let (doc, _buffers, images) = gltf::import(path).map_err(|e| err(e.to_string()))?;
+        let scene = doc
+            .default_scene()
+            .or_else(|| doc.scenes().next())
+            .ok_or_else(|| err("no scene".into()))?;
+        let mut stack: Vec<gltf::Node> = scene.nodes().collect();
+        let mut found = None;
+        while let Some(node) = stack.pop() {
+            if let Some(mesh) = node.mesh()
+                && let Some(p) = mesh
+                    .primitives()
+                    .find(|p| p.mode() == gltf::mesh::Mode::Triangles)
+            {
+                found = Some(p.material());
+                break;
+            }
+            stack.extend(node.children());
+        }
+        let Some(m) = found else {
+            return Ok(GltfMaterial::default());
+        };
+        let texture = |t: gltf::Texture, texcoord: u32, uv_rows, srgb: bool| {
+            let image = images
+                .get(t.source().index())
+                .ok_or_else(|| err(format!("texture {} has no image", t.index())))?;
+            let pixels =
+                rgba8(image).map_err(|m| err(format!("image {}: {m}", t.source().index())))?;
+            let data = TextureData::from_rgba8(image.width, image.height, pixels, srgb)
+                .map_err(|m| err(format!("image {}: {m}", t.source().index())))?
+                .with_mips();
+            Ok::<_, MeshError>(MeshTexture {
+                data,
+                sampler: sampler_descriptor(&t.sampler()),
+                texcoord,
+                uv_rows,
+            })
+        };
+        let info = |i: gltf::texture::Info, srgb: bool| {
+            let (rows, texcoord) = match i.texture_transform() {
+                Some(t) => (
+                    uv_transform_rows(t.offset(), t.rotation(), t.scale()),
+                    t.tex_coord().unwrap_or(i.tex_coord()),
+                ),
+                None => (IDENTITY_UV, i.tex_coord()),
+            };
+            texture(i.texture(), texcoord, rows, srgb)
+        };
+        let pbr = m.pbr_metallic_roughness();
+        let normal = m.normal_texture();
+        let occlusion = m.occlusion_texture();
+        Ok(GltfMaterial {
+            name: m.name().unwrap_or("").to_string(),
+            double_sided: m.double_sided(),
+            normal_scale: normal.as_ref().map_or(1.0, |n| n.scale()),
+            occlusion_strength: occlusion.as_ref().map_or(1.0, |o| o.strength()),
+            textures: [
+                pbr.base_color_texture()
+                    .map(|i| info(i, true))
+                    .transpose()?,
+                normal
+                    .map(|n| texture(n.texture(), n.tex_coord(), IDENTITY_UV, false))
+                    .transpose()?,
+                occlusion
+                    .map(|o| texture(o.texture(), o.tex_coord(), IDENTITY_UV, false))
+                    .transpose()?,
+                pbr.metallic_roughness_texture()
+                    .map(|i| info(i, false))
+                    .transpose()?,
+                m.emissive_texture().map(|i| info(i, true)).transpose()?,
+            ],
+            base_color_factor: pbr.base_color_factor(),
+            emissive_factor: m.emissive_factor(),
+            metallic_factor: pbr.metallic_factor(),
+            roughness_factor: pbr.roughness_factor(),
+        })
+    }
+
+    /// Makes every `@mesh.*` role resolve: the asset's textures with their samplers, 1x1
+    /// defaults for the slots it leaves empty.
+    pub fn register(
+        &self,
+        renderer: &Renderer,
+        resources: &mut TextureResources,
+    ) -> Result<(), RenderError> {
+        for ((role, srgb, default), texture) in MESH_TEXTURES.iter().zip(&self.textures) {
+            match texture {
+                Some(t) => {
+                    let gpu = renderer.upload_texture(&t.data, role)?;
+                    resources.insert_with_sampler(*role, gpu, t.sampler.clone());
+                }
+                None => {
+                    let gpu = renderer
+                        .upload_texture(&TextureData::solid(1, 1, 1, *default, *srgb), role)?;
+                    resources.insert(*role, gpu);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The uniform values of the module table, by field name.
+    pub fn values(&self) -> Vec<(String, Vec<f32>)> {
+        let mut v: Vec<(String, Vec<f32>)> = vec![
+            (
+                "mesh_base_color_factor.value".into(),
+                self.base_color_factor.to_vec(),
+            ),
+            (
+                "mesh_emissive_factor.value".into(),
+                self.emissive_factor.to_vec(),
+            ),
+            (
+                "mesh_metallic_factor.value".into(),
+                vec![self.metallic_factor],
+            ),
+            (
+                "mesh_roughness_factor.value".into(),
+                vec![self.roughness_factor],
+            ),
+            ("mesh_normal.strength".into(), vec![self.normal_scale]),
+            ("mesh_normal_scale.value".into(), vec![self.normal_scale]),
+            (
+                "mesh_occlusion.strength".into(),
+                vec![self.occlusion_strength],
+            ),
+            (
+                "mesh_occlusion_strength.value".into(),
+                vec![self.occlusion_strength],
+            ),
+        ];
+        for ((role, _, _), texture) in MESH_TEXTURES.iter().zip(&self.textures) {
+            let slot = role.trim_start_matches("@mesh.");
+            let (texcoord, rows) = texture
+                .as_ref()
+                .map_or((0, IDENTITY_UV), |t| (t.texcoord, t.uv_rows));
+            v.push((format!("mesh_{slot}_texcoord.value"), vec![texcoord as f32]));
+            v.push((format!("mesh_{slot}_uv_row0.value"), rows[0].to_vec()));
+            v.push((format!("mesh_{slot}_uv_row1.value"), rows[1].to_vec()));
+        }
+        v
+    }
+
+    /// Writes [`GltfMaterial::values`] into the fields `material` has; a vec4 factor feeds a
+    /// vec3 field with its first three components.
+    pub fn apply(&self, material: &mut GpuMaterial) -> Result<(), RenderError> {
+        for (name, value) in self.values() {
+            let Some(field) = material.reflection().uniform(&name) else {
+                continue;
+            };
+            let n = field.ty.float_count().min(value.len());
+            material.set_param(&name, &value[..n])?;
+        }
+        Ok(())
+    }
+}
+
+/// `mesh` with a back side: a second copy of every triangle, wound the other way, with
+/// negated normals and tangents (`w` too); see the module docs.
+pub fn double_sided(mesh: &MeshData) -> MeshData {
+    let mut back = mesh.clone();
+    if let Some(n) = &mut back.normals {
+        for v in n.iter_mut() {
+            *v = v.map(|c| -c);
+        }
+    }
+    if let Some(t) = &mut back.tangents {
+        for v in t.iter_mut() {
+            *v = v.map(|c| -c);
+        }
+    }
+    for tri in back.indices.chunks_exact_mut(3) {
+        tri.swap(1, 2);
+    }
+    let mut out = mesh.clone();
+    let base = out.positions.len() as u32;
+    out.positions.extend(back.positions);
+    macro_rules! extend {
+        ($($field:ident),*) => {$(
+            if let (Some(d), Some(s)) = (&mut out.$field, back.$field) {
+                d.extend(s);
+            }
+        )*};
+    }
+    extend!(normals, tangents, uv0, uv1, colors, occlusion);
+    out.indices.extend(back.indices.iter().map(|i| i + base));
+    out
+}
+
+/// A mesh argument (built-in name or file) with its glTF material: the asset's for `.gltf` /
+/// `.glb` files (and, when it is double-sided, the mesh with its back side), glTF's default
+/// material otherwise.
+pub fn load_mesh_with_material(arg: &str) -> Result<(MeshData, GltfMaterial), MeshError> {
+    let mesh = MeshData::from_arg(arg)?;
+    let is_gltf = Path::new(arg)
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+    if !is_gltf {
+        return Ok((mesh, GltfMaterial::default()));
+    }
+    let material = GltfMaterial::load(Path::new(arg))?;
+    let mesh = if material.double_sided {
+        double_sided(&mesh)
+    } else {
+        mesh
+    };
+    Ok((mesh, material))
+}
