@@ -359,3 +359,37 @@ fn double_sided_adds_a_reversed_flipped_copy() {
     }
     both.validate().unwrap();
 }
+
+#[test]
+fn the_assets_sampler_is_used_not_the_bindings() {
+    let Some(renderer) = test_renderer() else {
+        return;
+    };
+    // Two texels across u: flat, then tilted up. The asset's sampler filters NEAREST (the
+    // binding's default is linear): u = 0.61 reads the tilted texel exactly, u = 0.33 the
+    // flat one; linear filtering would blend them by about 30 %.
+    let dir = scratch("nearest");
+    let mut map = image::RgbaImage::new(2, 1);
+    map.put_pixel(0, 0, image::Rgba([128, 128, 255, 255]));
+    map.put_pixel(1, 0, image::Rgba([128, 204, 230, 255]));
+    map.save(dir.join("normal.png")).unwrap();
+    let (vertices, indices) = mirrored_quad();
+    let asset = write_gltf(
+        &dir,
+        &vertices,
+        &indices,
+        true,
+        r#"{"normalTexture": {"index": 0}}"#,
+    );
+    let image = render_normals(&renderer, &asset, Vec3::new(0.0, 0.0, 3.0));
+    let tilted = Vec3::new(
+        128.0 / 255.0 * 2.0 - 1.0,
+        204.0 / 255.0 * 2.0 - 1.0,
+        230.0 / 255.0 * 2.0 - 1.0,
+    )
+    .normalize();
+    let flat = Vec3::new(128.0 / 255.0 * 2.0 - 1.0, 128.0 / 255.0 * 2.0 - 1.0, 1.0).normalize();
+    assert_near(pixel(&image, 20, 32), tilted, "u = 0.61, nearest");
+    assert_near(pixel(&image, 12, 32), flat, "u = 0.33, nearest");
+    let _ = std::fs::remove_dir_all(&dir);
+}
