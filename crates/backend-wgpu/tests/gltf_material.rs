@@ -33,7 +33,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// A .gltf of one primitive facing +z (normal (0, 0, 1)) with a `quad.bin` buffer and, when
-/// given, `normal.png` as its normal texture.
+/// given, `texture.png` as its one texture.
 fn write_gltf(
     dir: &Path,
     vertices: &[Vertex],
@@ -106,7 +106,7 @@ fn write_gltf(
   "materials": [{material}],
   "textures": [{{"source": 0, "sampler": 0}}],
   "samplers": [{{"wrapS": 33071, "wrapT": 33648, "magFilter": 9728}}],
-  "images": [{{"uri": "normal.png"}}],
+  "images": [{{"uri": "texture.png"}}],
   "buffers": [{{"uri": "quad.bin", "byteLength": {}}}],
   "bufferViews": [{}],
   "accessors": [{}]
@@ -204,7 +204,7 @@ fn normal_map_on_mirrored_uvs_tilts_the_same_way_on_both_halves() {
     for (with_tangents, scale) in [(true, 1.0f32), (false, 1.0), (true, 0.5)] {
         let dir = scratch(&format!("mirror-{with_tangents}-{scale}"));
         image::RgbaImage::from_pixel(4, 4, image::Rgba(texel))
-            .save(dir.join("normal.png"))
+            .save(dir.join("texture.png"))
             .unwrap();
         let material = format!(
             r#"{{"normalTexture": {{"index": 0, "scale": {scale}}}, "doubleSided": false}}"#
@@ -241,7 +241,7 @@ fn double_sided_plane_is_drawn_from_behind_with_the_normal_towards_the_viewer() 
         let dir = scratch(&format!("double-{double}"));
         // A flat normal map: the mapped normal is the surface's.
         image::RgbaImage::from_pixel(1, 1, image::Rgba([128, 128, 255, 255]))
-            .save(dir.join("normal.png"))
+            .save(dir.join("texture.png"))
             .unwrap();
         let material = format!(r#"{{"normalTexture": {{"index": 0}}, "doubleSided": {double}}}"#);
         let asset = write_gltf(&dir, &vertices, &indices, true, &material);
@@ -271,7 +271,7 @@ fn double_sided_plane_is_drawn_from_behind_with_the_normal_towards_the_viewer() 
 fn gltf_sampler_factors_and_texture_transform_reach_the_material() {
     let dir = scratch("sampler");
     image::RgbaImage::from_pixel(2, 2, image::Rgba([10, 20, 30, 255]))
-        .save(dir.join("normal.png"))
+        .save(dir.join("texture.png"))
         .unwrap();
     let (vertices, indices) = mirrored_quad();
     let material = r#"{"normalTexture": {"index": 0, "scale": 0.25, "texCoord": 0},
@@ -372,7 +372,7 @@ fn the_assets_sampler_is_used_not_the_bindings() {
     let mut map = image::RgbaImage::new(2, 1);
     map.put_pixel(0, 0, image::Rgba([128, 128, 255, 255]));
     map.put_pixel(1, 0, image::Rgba([128, 204, 230, 255]));
-    map.save(dir.join("normal.png")).unwrap();
+    map.save(dir.join("texture.png")).unwrap();
     let (vertices, indices) = mirrored_quad();
     let asset = write_gltf(
         &dir,
@@ -392,4 +392,104 @@ fn the_assets_sampler_is_used_not_the_bindings() {
     assert_near(pixel(&image, 20, 32), tilted, "u = 0.61, nearest");
     assert_near(pixel(&image, 12, 32), flat, "u = 0.33, nearest");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `examples/materials/gltf_ibl.ron` on an asset whose base colour is red | green (nearest),
+/// with and without a KHR_texture_transform that shifts u by half: the left of the quad turns
+/// from red to green.
+#[test]
+fn starter_material_reads_the_assets_base_colour_through_its_texture_transform() {
+    let Some(renderer) = test_renderer() else {
+        return;
+    };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let defaults = EnvironmentOptions::default();
+    let opts = EnvironmentOptions {
+        cube_size: 32,
+        irradiance_size: 8,
+        irradiance_source_width: 64,
+        specular: shadeloom_techniques::precompute::prefilter::PrefilterOptions {
+            base_size: 32,
+            samples: 8,
+            ..defaults.specular.clone()
+        },
+        ..defaults
+    };
+    let env = Environment::load(
+        &renderer,
+        &root.join("assets/hdri/courtyard_256x128.hdr"),
+        &opts,
+    )
+    .unwrap();
+    let registry = shadeloom_techniques::registry();
+    let graph = shadeloom_core::material::load_file(
+        &root.join("examples/materials/gltf_ibl.ron"),
+        &registry,
+    )
+    .unwrap();
+    let (vertices, indices) = mirrored_quad();
+    let mut colours = Vec::new();
+    for transform in [
+        "",
+        r#", "extensions": {"KHR_texture_transform": {"offset": [0.5, 0.0]}}"#,
+    ] {
+        let dir = scratch(&format!("starter-{}", transform.len()));
+        let mut map = image::RgbaImage::new(2, 1);
+        map.put_pixel(0, 0, image::Rgba([230, 20, 20, 255]));
+        map.put_pixel(1, 0, image::Rgba([20, 230, 20, 255]));
+        map.save(dir.join("texture.png")).unwrap();
+        let material = format!(
+            r#"{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0{transform}}}}}}}"#
+        );
+        let asset = write_gltf(&dir, &vertices, &indices, true, &material);
+        let (mesh, gltf) = load_mesh_with_material(asset.to_str().unwrap()).unwrap();
+        let compiled = shadeloom_core::compile(
+            &graph,
+            &SceneInfo {
+                attributes: mesh.attributes(),
+            },
+        )
+        .unwrap();
+        let mut resources = TextureResources::new(".");
+        resources.set_environment(env.clone());
+        gltf.register(&renderer, &mut resources).unwrap();
+        let mut material =
+            GpuMaterial::from_compiled(&renderer, &compiled, &mut resources).unwrap();
+        gltf.apply(&mut material).unwrap();
+        let target = renderer
+            .create_target(64, 64, TargetFormat::Rgba32Float)
+            .unwrap();
+        let frame = FrameUniform::new(
+            &Scene {
+                camera: Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO),
+                ..Scene::default()
+            },
+            1.0,
+        )
+        .unwrap();
+        renderer
+            .render(
+                &material,
+                &renderer.upload_mesh(&mesh).unwrap(),
+                &frame,
+                &target,
+                [0.0; 4],
+            )
+            .unwrap();
+        colours.push(pixel(
+            &renderer.read_target(&target).unwrap().to_linear_f32(),
+            12,
+            32,
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let (plain, shifted) = (colours[0], colours[1]);
+    assert!(
+        plain.x > 3.0 * plain.y,
+        "u = 0.33 reads the red texel: {plain}"
+    );
+    assert!(
+        shifted.y > 3.0 * shifted.x,
+        "u + 0.5 reads the green texel: {shifted}"
+    );
 }
