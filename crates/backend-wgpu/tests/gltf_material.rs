@@ -403,7 +403,8 @@ fn starter_material_reads_the_assets_base_colour_through_its_texture_transform()
         return;
     };
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let defaults = EnvironmentOptions::default();
+    // Small bakes: the test reads the base colour, not the lighting's accuracy.
+    let defaults = EnvironmentOptions::default().specular;
     let opts = EnvironmentOptions {
         cube_size: 32,
         irradiance_size: 8,
@@ -411,9 +412,8 @@ fn starter_material_reads_the_assets_base_colour_through_its_texture_transform()
         specular: shadeloom_techniques::precompute::prefilter::PrefilterOptions {
             base_size: 32,
             samples: 8,
-            ..defaults.specular.clone()
+            ..defaults
         },
-        ..defaults
     };
     let env = Environment::load(
         &renderer,
