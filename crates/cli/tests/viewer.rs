@@ -439,7 +439,8 @@ fn viewer_reloads_edits_shows_errors_and_keeps_the_last_good_material() {
     assert!(g > 2.0 * r && g > 2.0 * b, "green sphere, got {r} {g} {b}");
 
     // 6. Keys, typed through the X server: Right steps the selected parameter (all its
-    //    components by 0.05), M switches to the next mesh (the cube) and recompiles.
+    //    components by 5 % of their size, at least 0.005), M switches to the next mesh (the
+    //    cube) and recompiles.
     let selected = |image: &RgbaImage| {
         read_rows(image)
             .into_iter()
@@ -450,7 +451,10 @@ fn viewer_reloads_edits_shows_errors_and_keeps_the_last_good_material() {
     let (name, values) = before.split_once(" = ").unwrap();
     let stepped: Vec<String> = values
         .split(' ')
-        .map(|v| format!("{:.3}", v.parse::<f32>().unwrap() + 0.05))
+        .map(|v| {
+            let v = v.parse::<f32>().unwrap();
+            format!("{:.3}", v + 0.05 * v.abs().max(0.1))
+        })
         .collect();
     type_key(&display, title, "Right");
     let sixth = viewer.screenshot(5, RELOAD, &dir);

@@ -105,15 +105,15 @@ impl ParamEditor {
         };
     }
 
-    /// Steps the selected component(s) up (`steps` > 0) or down: 0.05 per step for values up to
-    /// 1 in size, 5 % of the value above (an exponent of 24 moves by 1.2). Returns the
-    /// parameter's name and new value to upload.
+    /// Steps the selected component(s) up (`steps` > 0) or down by 5 % of their size per step
+    /// (at least 0.005, so zero moves too): a colour of 0.8 by 0.04, a parallax scale of 0.04
+    /// by 0.005, an exponent of 24 by 1.2. Returns the parameter's name and new value to upload.
     pub fn step(&mut self, steps: f32) -> Option<(String, Vec<f32>)> {
         let component = self.component;
         let p = self.params.get_mut(self.selected)?;
         for (i, v) in p.value.iter_mut().enumerate() {
             if component.is_none_or(|c| c == i) {
-                let size = v.abs().max(1.0);
+                let size = v.abs().max(0.1);
                 *v += steps * 0.05 * size;
             }
         }
@@ -193,20 +193,26 @@ mod tests {
         e.selected = tint;
         let (name, v) = e.step(2.0).unwrap();
         assert_eq!(name, "tint.value");
+        let near = |a: f32, b: f32| (a - b).abs() < 1e-6;
         assert!(
-            (v[0] - 0.6).abs() < 1e-6 && (v[1] - 0.35).abs() < 1e-6 && (v[2] - 1.1).abs() < 1e-6
+            near(v[0], 0.55) && near(v[1], 0.275) && near(v[2], 1.1),
+            "{v:?}"
         );
         e.next_component();
         e.next_component();
         assert_eq!(e.component, Some(1));
         let (_, v) = e.step(-1.0).unwrap();
-        assert!((v[0] - 0.6).abs() < 1e-6 && (v[1] - 0.3).abs() < 1e-6);
-        assert!(e.rows()[tint].0.contains("[0.300]"), "{:?}", e.rows());
+        assert!(near(v[0], 0.55) && near(v[1], 0.26125), "{v:?}");
+        assert!(e.rows()[tint].0.contains("[0.261]"), "{:?}", e.rows());
 
         e.select(exponent as isize - tint as isize);
         assert_eq!((e.selected, e.component), (exponent, None));
         let (_, v) = e.step(1.0).unwrap();
         assert!((v[0] - 25.2).abs() < 1e-4, "{v:?}");
+        // Zero and small values move by the floor of the step.
+        e.params[exponent].value = vec![0.0];
+        let (_, v) = e.step(-1.0).unwrap();
+        assert!(near(v[0], -0.005), "{v:?}");
 
         let reset = e.reset();
         assert!(
