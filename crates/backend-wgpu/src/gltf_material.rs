@@ -22,8 +22,8 @@
 //! | `mesh_<slot>_uv_row0.value`, `mesh_<slot>_uv_row1.value` (vec3) | the slot's `KHR_texture_transform` as the rows of `uv' = M (u, v, 1)` |
 //!
 //! so a `perturb-normal` node with id `mesh_normal` scales its tilt by the asset's normal scale.
-//! `KHR_texture_transform` is read where glTF puts it in the `gltf` crate's model (base color,
-//! metallic-roughness, emissive); normal and occlusion textures use the identity.
+//! `KHR_texture_transform` is read for every slot (for the normal and occlusion textures from
+//! the raw extension JSON, which the `gltf` crate leaves unparsed there).
 //!
 //! `doubleSided` ([`double_sided`]): the mesh is drawn with a second copy of its triangles,
 //! wound the other way, with negated normals and tangents (handedness too, so the bitangent
@@ -100,6 +100,31 @@ pub fn uv_transform_rows(offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> [[
         [c * scale[0], -s * scale[1], offset[0]],
         [s * scale[0], c * scale[1], offset[1]],
     ]
+}
+
+/// The rows and UV set of a `KHR_texture_transform` object (absent fields at their defaults).
+fn transform_from_json(
+    extension: Option<&gltf::json::Value>,
+    tex_coord: u32,
+) -> ([[f32; 3]; 2], u32) {
+    let Some(v) = extension else {
+        return (IDENTITY_UV, tex_coord);
+    };
+    let pair = |key: &str, default: [f32; 2]| {
+        v.get(key)
+            .and_then(|a| a.as_array())
+            .and_then(|a| Some([a.first()?.as_f64()? as f32, a.get(1)?.as_f64()? as f32]))
+            .unwrap_or(default)
+    };
+    let rotation = v.get("rotation").and_then(|r| r.as_f64()).unwrap_or(0.0) as f32;
+    let tex_coord = v
+        .get("texCoord")
+        .and_then(|t| t.as_u64())
+        .map_or(tex_coord, |t| t as u32);
+    (
+        uv_transform_rows(pair("offset", [0.0; 2]), rotation, pair("scale", [1.0; 2])),
+        tex_coord,
+    )
 }
 
 fn sampler_descriptor(sampler: &gltf::texture::Sampler) -> wgpu::SamplerDescriptor<'static> {
@@ -230,10 +255,22 @@ impl GltfMaterial {
                     .map(|i| info(i, true))
                     .transpose()?,
                 normal
-                    .map(|n| texture(n.texture(), n.tex_coord(), IDENTITY_UV, false))
+                    .map(|n| {
+                        let (rows, set) = transform_from_json(
+                            n.extension_value("KHR_texture_transform"),
+                            n.tex_coord(),
+                        );
+                        texture(n.texture(), set, rows, false)
+                    })
                     .transpose()?,
                 occlusion
-                    .map(|o| texture(o.texture(), o.tex_coord(), IDENTITY_UV, false))
+                    .map(|o| {
+                        let (rows, set) = transform_from_json(
+                            o.extension_value("KHR_texture_transform"),
+                            o.tex_coord(),
+                        );
+                        texture(o.texture(), set, rows, false)
+                    })
                     .transpose()?,
                 pbr.metallic_roughness_texture()
                     .map(|i| info(i, false))

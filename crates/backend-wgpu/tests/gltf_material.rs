@@ -274,7 +274,8 @@ fn gltf_sampler_factors_and_texture_transform_reach_the_material() {
         .save(dir.join("texture.png"))
         .unwrap();
     let (vertices, indices) = mirrored_quad();
-    let material = r#"{"normalTexture": {"index": 0, "scale": 0.25, "texCoord": 0},
+    let material = r#"{"normalTexture": {"index": 0, "scale": 0.25, "texCoord": 0,
+            "extensions": {"KHR_texture_transform": {"offset": [0.25, 0.5], "texCoord": 1}}},
         "occlusionTexture": {"index": 0, "strength": 0.5},
         "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1.0, 1.0],
             "baseColorTexture": {"index": 0, "extensions": {"KHR_texture_transform":
@@ -318,6 +319,16 @@ fn gltf_sampler_factors_and_texture_transform_reach_the_material() {
         uv_transform_rows([0.0; 2], 0.0, [1.0; 2]),
         [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
     );
+    // The normal texture's transform comes from the raw extension JSON; occlusion has none.
+    let normal = m.textures[1].as_ref().unwrap();
+    assert_eq!(normal.uv_rows, [[1.0, 0.0, 0.25], [0.0, 1.0, 0.5]]);
+    assert_eq!(normal.texcoord, 1);
+    let occlusion = m.textures[2].as_ref().unwrap();
+    assert_eq!(
+        occlusion.uv_rows,
+        uv_transform_rows([0.0; 2], 0.0, [1.0; 2])
+    );
+    assert_eq!(occlusion.texcoord, 0);
     let values = m.values();
     let get = |name: &str| {
         values
