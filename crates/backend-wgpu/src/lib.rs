@@ -29,9 +29,13 @@
 //!   texture sources (files, `@` roles and patterns).
 //! * [`texture`]: image / HDR / EXR / DDS / KTX2 / cube-face loading, equirect -> cube, mips,
 //!   generated patterns, DDS / KTX2 writing.
+//! * [`gltf_material`]: a glTF asset's own material (`@mesh.*` textures with their samplers,
+//!   factors and texture parameters as uniform values, `doubleSided`).
 //! * [`mesh`]: built-in plane / sphere / cube / torus, OBJ and glTF, normals and tangents.
 //! * [`env`](mod@env): the scene environment (`@environment`, `@irradiance`, `@specular`).
 //! * [`frame`]: camera, lights and the frame block.
+//! * [`surface`]: presenting to a window (a swap chain, the scene target, a text overlay
+//!   composited over it, and screenshots of exactly what the window shows).
 //! * [`harness`]: renders a material with analytically known per-pixel inputs and compares it
 //!   with a CPU reference, pixel by pixel — the GPU-vs-CPU test harness for techniques.
 //!
@@ -41,18 +45,22 @@
 pub mod env;
 pub mod error;
 pub mod frame;
+pub mod gltf_material;
 pub mod harness;
 pub mod material;
 pub mod mesh;
 pub mod renderer;
+pub mod surface;
 pub mod texture;
 
 pub use env::{Environment, EnvironmentMaps, EnvironmentOptions};
 pub use error::{MeshError, RenderError, TextureError};
 pub use frame::{Camera, FrameUniform, Light, LightUniform, Projection, Scene};
+pub use gltf_material::{GltfMaterial, load_mesh_with_material};
 pub use material::{GpuMaterial, TextureResources};
 pub use mesh::MeshData;
 pub use renderer::{
     Drawable, GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat, test_renderer,
 };
+pub use surface::WindowSurface;
 pub use texture::TextureData;
