@@ -104,6 +104,35 @@ fn every_registered_node_validates_standalone() {
     assert!(checked >= 10, "only {checked} kinds validated");
 }
 
+/// A node's ports are declared once, in its signature; the registry doc people read (`shadeloom
+/// compile --help`, node editors) is checked against it: every input, output and parameter of
+/// the kind built with default options is named there in backticks.
+#[test]
+fn every_kind_documents_the_ports_of_its_signature() {
+    let registry = shadeloom_techniques::registry();
+    let mut missing = Vec::new();
+    for (kind, doc) in registry.kinds() {
+        let Some(doc) = doc else { continue };
+        let options = match STANDALONE_OPTIONS.iter().find(|(k, _)| *k == kind) {
+            Some((_, json)) => serde_json::from_str::<Options>(json).unwrap(),
+            None => Options::new(),
+        };
+        let sig = registry.create(kind, &options).unwrap().signature();
+        let names = sig
+            .inputs
+            .iter()
+            .map(|i| i.name)
+            .chain(sig.outputs.iter().map(|o| o.name))
+            .chain(sig.params.iter().map(|p| p.name));
+        for name in names {
+            if !doc.contains(&format!("`{name}`")) {
+                missing.push(format!("`{kind}`'s doc does not name port `{name}`"));
+            }
+        }
+    }
+    assert!(missing.is_empty(), "{}", missing.join("\n"));
+}
+
 #[test]
 fn example_materials_compile_for_every_target() {
     for path in example_materials() {

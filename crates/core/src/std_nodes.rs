@@ -25,7 +25,7 @@ impl Registry {
 }
 
 pub fn register(r: &mut Registry) {
-    r.register("geometry", "A pipeline builtin (`attribute`: position, normal, tangent, uv0, uv1, color, occlusion, view_dir, camera_position, light_dirN, light_colorN, view_rotation) as output `out`.", |o| {
+    r.register("geometry", "A pipeline builtin (`attribute`: position, normal, tangent, uv0, uv1, color, occlusion, view_dir, camera_position, light_dirN, light_colorN, view_rotation) as output `out` (input `in`, fed by the builtin).", |o| {
         Ok(Arc::new(Geometry::from_options(o)?) as Arc<dyn Node>)
     });
     r.register("uniform", "A named run-time value (`type`: f32, vec2, vec3, vec4, mat3) read from the material uniform block; output `value`, parameter `value`.", |o| {
@@ -44,12 +44,12 @@ pub fn register(r: &mut Registry) {
     });
     r.register(
         "combine",
-        "Builds a vector (`type`: vec2|vec3|vec4) from f32 inputs x, y, z, w; output `out`.",
+        "Builds a vector (`type`: vec2|vec3|vec4) from f32 inputs `x`, `y`, `z`, `w`; output `out`.",
         |o| Ok(Arc::new(Combine::from_options(o)?) as Arc<dyn Node>),
     );
     r.register(
         "split",
-        "Splits a vector (`type`: vec2|vec3|vec4) into f32 outputs x, y, z, w.",
+        "Splits a vector (`type`: vec2|vec3|vec4), input `in`, into f32 outputs `x`, `y`, `z`, `w`.",
         |o| Ok(Arc::new(Split::from_options(o)?) as Arc<dyn Node>),
     );
 }

@@ -261,7 +261,7 @@ impl Node for AoModulate {
 pub fn register(r: &mut Registry) {
     r.register(
         KIND,
-        "Baked ambient occlusion on the ambient term only: color = ambient * f + direct, f = mix(1, ao, strength), optionally Jimenez 2016 multi-bounce with `albedo`. Options: `source` vertex (input `occlusion`, default the occlusion attribute) | texture (input `ao_map`, `uv` default uv1, `channel` r|g|b|a), `multibounce`. Param `strength`; outputs `color`, `visibility`.",
+        "Baked ambient occlusion on the ambient term only: color = `ambient` * f + `direct` (inputs), f = mix(1, ao, strength), optionally Jimenez 2016 multi-bounce with `albedo`. Options: `source` vertex (input `occlusion`, default the occlusion attribute) | texture (input `ao_map`, `uv` default uv1, `channel` r|g|b|a), `multibounce`. Param `strength`; outputs `color`, `visibility`.",
         |o: &Options| Ok(Arc::new(AoModulate::from_options(o)?) as Arc<dyn Node>),
     );
 }

@@ -35,12 +35,12 @@ use std::sync::Arc;
 pub fn register(r: &mut Registry) {
     r.register(
         "perturb-normal",
-        "Normal mapping: decodes a normal map (`encoding`: rgb | two-channel | directx | two-channel-directx) sampled at `uv` and outputs `normal` in world space through the vertex tangent frame or a per-pixel cotangent frame (`frame`: vertex | cotangent; vertex falls back to cotangent without tangents), or the decoded tangent-space normal (`space`: world | tangent). Param `strength` scales the xy tilt.",
+        "Normal mapping: decodes a normal map (`encoding`: rgb | two-channel | directx | two-channel-directx) sampled at `uv` and outputs `normal` in world space through the vertex tangent frame or a per-pixel cotangent frame (`frame`: vertex | cotangent; vertex falls back to cotangent without tangents), or the decoded tangent-space normal (`space`: world | tangent). Inputs `map` (texture_2d), `uv`; vertex frame: `normal`, `tangent`; cotangent frame: `normal`, `position`, `frame_uv`. Param `strength` scales the xy tilt. Outputs `normal` (unit), `tangent_normal` (the decoded tangent-space normal).",
         |o: &Options| Ok(Arc::new(PerturbNormal::from_options(o)?) as Arc<dyn Node>),
     );
     r.register(
         "to-tangent-space",
-        "Vertex stage: moves the view vector (camera - position, unnormalized) and `lights` (1-4) light directions into tangent space with rows T, B, N; outputs `view`, `light0`..; normalize per fragment.",
+        "Vertex stage: moves the view vector (camera - position, unnormalized) and `lights` (1-4) light directions into tangent space with rows T, B, N. Inputs `normal`, `tangent`, `position`, `camera` (@camera_position), `light0`.. (@light_dirN); outputs `view`, `light0`..; normalize per fragment.",
         |o: &Options| Ok(Arc::new(ToTangentSpace::from_options(o)?) as Arc<dyn Node>),
     );
 }

@@ -49,7 +49,7 @@ pub const MIN_VIEW_Z: f32 = 0.05;
 pub fn register(r: &mut Registry) {
     r.register(
         "parallax-offset",
-        "Parallax mapping: shifts `uv` by where the tangent-space `view` ray meets the height field H = h_t * scale - bias read from `map` (`channel` r|g|b|a). `variant`: offset-limiting (lecture) | kaneko | iterative (`steps`) | steep (`layers`) | occlusion (`min_layers`, `max_layers`) | relief (`linear_steps`, `binary_steps`). Output `uv`.",
+        "Parallax mapping: shifts `uv` by where the tangent-space `view` ray meets the height field H = h_t * `scale` - `bias` (params) read from `map` (`channel` r|g|b|a). `variant`: offset-limiting (lecture) | kaneko | iterative (`steps`) | steep (`layers`) | occlusion (`min_layers`, `max_layers`) | relief (`linear_steps`, `binary_steps`). Output `uv`.",
         |o: &Options| Ok(Arc::new(ParallaxOffset::from_options(o)?) as Arc<dyn Node>),
     );
 }

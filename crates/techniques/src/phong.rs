@@ -45,14 +45,14 @@ use std::sync::Arc;
 pub fn register(r: &mut Registry) {
     r.register(
         "phong",
-        "Phong lighting: base * N.L + specular_color * gloss * (R.V)^exponent per light (`lights` 1-4, `normalized` energy factor (n+2)/2), plus ambient * base. Outputs `color`, `diffuse`, `specular`.",
+        "Phong lighting: base * N.L + specular_color * gloss * (R.V)^exponent per light (`lights` 1-4, `normalized` energy factor (n+2)/2), plus ambient * base. Inputs `normal` (@normal), `view` (@view_dir), `base_color`, `gloss` (multiplies the specular), `light0`.. (@light_dirN), `light_color0`.. (@light_colorN); params `specular_color`, `exponent`, `ambient`. Outputs `color`, `diffuse`, `specular`.",
         |o: &Options| {
             Ok(Arc::new(Lighting::from_options(Model::Phong, o)?) as Arc<dyn shadeloom_core::Node>)
         },
     );
     r.register(
         "blinn-phong",
-        "Blinn-Phong lighting: base * N.L + specular_color * gloss * (N.H)^exponent per light (`lights` 1-4, `normalized` exact energy factor (n+2)(n+4)/(8(2^(-n/2)+n))), plus ambient * base. Outputs `color`, `diffuse`, `specular`.",
+        "Blinn-Phong lighting: base * N.L + specular_color * gloss * (N.H)^exponent per light (`lights` 1-4, `normalized` exact energy factor (n+2)(n+4)/(8(2^(-n/2)+n))), plus ambient * base. Inputs `normal` (@normal), `view` (@view_dir), `base_color`, `gloss` (multiplies the specular), `light0`.. (@light_dirN), `light_color0`.. (@light_colorN); params `specular_color`, `exponent`, `ambient`. Outputs `color`, `diffuse`, `specular`.",
         |o: &Options| {
             Ok(Arc::new(Lighting::from_options(Model::BlinnPhong, o)?)
                 as Arc<dyn shadeloom_core::Node>)
