@@ -311,6 +311,39 @@ const RADIANCE_BAND3: &str = "0.5900436 * {c9} * ({y} * (3.0 * {x} * {x} - {y} *
     + 1.4453057 * {c14} * ({z} * ({x} * {x} - {y} * {y}))
     + 0.5900436 * {c15} * ({x} * ({x} * {x} - 3.0 * {y} * {y}))";
 
+/// What every SH evaluation starts from: the unit normal (+Y when degenerate), its paper-frame
+/// components `[x, y, z]` under `axes`, the paper-frame vector, and the first `count`
+/// coefficients (rgb) read in place from parameter `coefficients`.
+pub(crate) struct ShInputs {
+    pub unit: Expr,
+    pub paper: Expr,
+    pub xyz: [Expr; 3],
+    pub coefficients: Vec<Expr>,
+}
+
+pub(crate) fn sh_inputs(b: &mut NodeBuilder<'_>, axes: ShAxes, count: u32) -> ShInputs {
+    let normal = b.input("normal");
+    let unit = b.robust_normalize("unit", normal, Expr::vec3(0.0, 1.0, 0.0));
+    let swizzle = match axes {
+        ShAxes::YUp => "xzy",
+        ShAxes::Direct => "xyz",
+    };
+    let paper = b.let_("paper", unit.swizzle(swizzle));
+    let xyz = [
+        b.let_("x", paper.x()),
+        b.let_("y", paper.y()),
+        b.let_("z", paper.z()),
+    ];
+    let c = b.param("coefficients");
+    let coefficients = (0..count).map(|i| c.index(i).xyz()).collect();
+    ShInputs {
+        unit,
+        paper,
+        xyz,
+        coefficients,
+    }
+}
+
 /// A snippet over the first `count` coefficients and the paper-frame components.
 pub(crate) fn sh_snippet(
     b: &mut NodeBuilder<'_>,
@@ -374,18 +407,12 @@ impl Node for ShEval {
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let normal = b.input("normal");
-        let u = b.robust_normalize("unit", normal, Expr::vec3(0.0, 1.0, 0.0));
-        let swizzle = match self.axes {
-            ShAxes::YUp => "xzy",
-            ShAxes::Direct => "xyz",
-        };
-        let n = b.let_("paper", u.swizzle(swizzle));
-        let xyz = [b.let_("x", n.x()), b.let_("y", n.y()), b.let_("z", n.z())];
-        let coefficients = b.param("coefficients");
-        let c: Vec<Expr> = (0..self.count() as u32)
-            .map(|i| coefficients.index(i).xyz())
-            .collect();
+        let ShInputs {
+            paper: n,
+            xyz,
+            coefficients: c,
+            ..
+        } = sh_inputs(b, self.axes, self.count() as u32);
         let value = match (self.quantity, self.order) {
             (ShQuantity::Irradiance, 1) => sh_snippet(b, IRRADIANCE_ORDER1, &c, &xyz),
             (ShQuantity::Irradiance, _) => sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz),

@@ -37,7 +37,8 @@ use shadeloom_core::{
 
 use crate::precompute::lights::LitSh;
 use crate::sh::{
-    IRRADIANCE_ORDER2, ShAxes, ShEval, coefficients_param, irradiance9, sh_snippet, to_paper,
+    IRRADIANCE_ORDER2, ShAxes, ShEval, ShInputs, coefficients_param, irradiance9, sh_inputs,
+    sh_snippet, to_paper,
 };
 
 /// Registry name.
@@ -162,12 +163,12 @@ impl Node for ShLights {
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let normal = b.input("normal");
-        let u = b.robust_normalize("unit", normal, Expr::vec3(0.0, 1.0, 0.0));
-        let n = b.let_("paper", u.swizzle("xzy"));
-        let xyz = [b.let_("x", n.x()), b.let_("y", n.y()), b.let_("z", n.z())];
-        let coefficients = b.param("coefficients");
-        let c: Vec<Expr> = (0..9).map(|i| coefficients.index(i).xyz()).collect();
+        let ShInputs {
+            unit: u,
+            xyz,
+            coefficients: c,
+            ..
+        } = sh_inputs(b, ShAxes::YUp, 9);
         let mut e = sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz);
         let lights = b.param("lights");
         // Unrolled: a WGSL loop costs more SPIR-V (function variables, loads, stores, the loop
