@@ -27,6 +27,8 @@ pub mod emit;
 pub mod error;
 pub mod graph;
 pub mod ident;
+pub mod input;
+pub mod limits;
 pub mod link;
 pub mod material;
 pub mod node;
@@ -40,6 +42,7 @@ pub use back::{ShaderFile, Target};
 pub use compile::{CompiledMaterial, compile};
 pub use error::{CompileError, GraphError, NagaError, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
+pub use limits::{Limit, LimitError, Limits};
 pub use node::{
     AddressMode, Attribute, Builtin, ColorSpace, EmitContext, Helper, InputDefault, InputSpec,
     Node, OptionValue, Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo,

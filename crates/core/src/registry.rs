@@ -127,10 +127,24 @@ impl Registry {
     }
 }
 
+/// Names longer than this get no suggestion: typos are made in names people type, and the
+/// edit distance costs the product of the two lengths.
+const MAX_SUGGEST_CHARS: usize = 64;
+
 /// The candidate nearest to `name` by edit distance, if it is near enough to be a typo.
+/// Bounded work: candidates whose length differs by more than the allowed distance are skipped
+/// without comparing, and names over [`MAX_SUGGEST_CHARS`] characters are not compared at all.
 pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    let limit = (name.chars().count() / 3).max(2);
+    let len = name.chars().count();
+    if len > MAX_SUGGEST_CHARS {
+        return None;
+    }
+    let limit = (len / 3).max(2);
     candidates
+        .filter(|c| {
+            let n = c.chars().count();
+            n <= MAX_SUGGEST_CHARS && n.abs_diff(len) <= limit
+        })
         .map(|c| (edit_distance(name, c), c))
         .filter(|(d, _)| *d <= limit)
         .min()
@@ -166,5 +180,17 @@ mod tests {
         );
         assert_eq!(closest("phnog", names.into_iter()), Some("phong"));
         assert_eq!(closest("completely-else", names.into_iter()), None);
+    }
+
+    #[test]
+    fn long_names_get_no_suggestion_and_cost_nothing() {
+        let long_a = "a".repeat(300_000);
+        let long_b = format!("{}b", "a".repeat(299_999));
+        assert_eq!(closest(&long_a, [long_b.as_str()].into_iter()), None);
+        // A short name is never compared with a long candidate.
+        assert_eq!(
+            closest("phong", [long_b.as_str(), "phong"].into_iter()),
+            Some("phong")
+        );
     }
 }

@@ -3,6 +3,8 @@
 //! struct field, map entry and list item starts; errors ask it for a path such as
 //! `nodes / "wall" / inputs / "uv"`.
 
+use std::collections::HashMap;
+
 /// A 1-based line and column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Pos {
@@ -15,11 +17,30 @@ pub struct Pos {
 pub struct SpanTree {
     pub pos: Pos,
     pub children: Vec<(String, SpanTree)>,
+    /// First child of each key: lookups stay O(1) in maps of 100,000 nodes.
+    index: HashMap<String, usize>,
 }
 
 impl SpanTree {
     pub fn child(&self, key: &str) -> Option<&SpanTree> {
-        self.children.iter().find(|(k, _)| k == key).map(|(_, t)| t)
+        self.index.get(key).map(|&i| &self.children[i].1)
+    }
+    fn push(&mut self, key: String, tree: SpanTree) {
+        self.index.entry(key.clone()).or_insert(self.children.len());
+        self.children.push((key, tree));
+    }
+    /// The first map key or struct field (at any depth) longer than `max` characters.
+    pub fn long_key(&self, max: usize) -> Option<(Pos, usize)> {
+        for (key, child) in &self.children {
+            let len = key.chars().count();
+            if len > max {
+                return Some((child.pos, len));
+            }
+            if let Some(found) = child.long_key(max) {
+                return Some(found);
+            }
+        }
+        None
     }
     /// All children under `key` (map keys may repeat: duplicates are what we report).
     pub fn children_named<'a>(&'a self, key: &'a str) -> impl Iterator<Item = &'a SpanTree> + 'a {
@@ -63,6 +84,43 @@ pub fn scan(text: &str) -> SpanTree {
 }
 
 const MAX_DEPTH: usize = 256;
+
+/// The position of the first bracket that opens more than `max` levels deep, if any (strings
+/// and comments skipped). Run before `ron`, whose recursive descent would otherwise go as deep
+/// as the file does.
+pub fn too_deep(text: &str, max: usize) -> Option<Pos> {
+    let mut s = Scanner {
+        chars: text.chars().collect(),
+        at: 0,
+        line: 1,
+        column: 1,
+        _text: text,
+    };
+    let mut depth = 0usize;
+    loop {
+        s.skip_trivia();
+        match s.peek() {
+            None => return None,
+            _ if s.is_string_start() => {
+                s.string();
+            }
+            Some('(' | '[' | '{') => {
+                depth += 1;
+                if depth > max {
+                    return Some(s.pos());
+                }
+                s.bump();
+            }
+            Some(')' | ']' | '}') => {
+                depth = depth.saturating_sub(1);
+                s.bump();
+            }
+            Some(_) => {
+                s.bump();
+            }
+        }
+    }
+}
 
 impl Scanner<'_> {
     fn peek(&self) -> Option<char> {
@@ -207,7 +265,7 @@ impl Scanner<'_> {
     fn value(&mut self, depth: usize) -> SpanTree {
         let mut tree = SpanTree {
             pos: self.pos(),
-            children: vec![],
+            ..Default::default()
         };
         if depth > MAX_DEPTH {
             return tree;
@@ -226,7 +284,7 @@ impl Scanner<'_> {
                         break;
                     }
                     let item = self.value(depth + 1);
-                    tree.children.push((i.to_string(), item));
+                    tree.push(i.to_string(), item);
                     i += 1;
                     self.skip_trivia();
                     if self.peek() == Some(',') {
@@ -260,7 +318,7 @@ impl Scanner<'_> {
                     self.skip_trivia();
                     let mut value = self.value(depth + 1);
                     value.pos = key_pos;
-                    tree.children.push((key, value));
+                    tree.push(key, value);
                     self.skip_trivia();
                     if self.peek() == Some(',') {
                         self.bump();
@@ -321,7 +379,7 @@ impl Scanner<'_> {
                 None => i.to_string(),
             };
             i += 1;
-            tree.children.push((key, value));
+            tree.push(key, value);
             self.skip_trivia();
             if self.peek() == Some(',') {
                 self.bump();

@@ -1,0 +1,810 @@
+//! From a parsed [`MaterialFile`] to a [`Graph`]: ids declared, subgraphs expanded (each
+//! declaration built once, the expansion counted against [`Limits::max_nodes`]), references
+//! resolved, then the whole-graph checks the linker would otherwise make without a location
+//! (missing `color`, cycles, ids clashing after expansion). Independent errors are all
+//! collected; an error inside one node stops only that node.
+
+use super::errors::{MaterialError, MaterialErrorKind, list};
+use super::locate::{Pos, SpanTree};
+use super::{Entries, InputRef, MaterialFile, NodeDecl, SubgraphDecl};
+use crate::graph::{COLOR_OUTPUT, Graph, Location, NodeRef, Source, Subgraph};
+use crate::limits::{Limit, Limits};
+use crate::node::{Builtin, Options};
+use crate::registry::{KindEntry, Registry, RegistryError, closest};
+use crate::types::{ParamValue, Value, ValueType};
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// A reported error (the message is already in [`Loader::errors`]).
+pub(super) struct Fail;
+
+type Step<T> = Result<T, Fail>;
+
+/// A node id's entry: a plain node, an expanded subgraph, or one that failed (references to
+/// it are not reported again).
+enum Declared {
+    Node(NodeRef),
+    Instance {
+        outputs: Vec<(String, Source)>,
+        inputs: Vec<(String, Vec<(NodeRef, String)>)>,
+    },
+    Failed,
+}
+
+type Scope = HashMap<String, (Declared, Pos)>;
+
+pub(super) struct Loader<'a> {
+    pub registry: &'a Registry,
+    pub file: &'a str,
+    pub spans: &'a SpanTree,
+    pub subgraphs: &'a Entries<SubgraphDecl>,
+    pub limits: &'a Limits,
+    /// Nodes built so far, in the material and in subgraph declarations.
+    created: Cell<usize>,
+    /// Declared subgraphs built so far (`None`: failed, already reported).
+    built: RefCell<HashMap<String, Option<Rc<Subgraph>>>>,
+    /// Subgraphs being built, outermost first (a name twice means recursion).
+    building: RefCell<Vec<String>>,
+    /// A limit was hit: stop rather than report consequences.
+    stop: Cell<bool>,
+    pub errors: RefCell<Vec<MaterialError>>,
+}
+
+/// The kinds a material may name that are not its own subgraphs, for did-you-mean.
+const BUILTIN_NAMES: [&str; 10] = [
+    "position",
+    "normal",
+    "tangent",
+    "uv0",
+    "uv1",
+    "color",
+    "occlusion",
+    "view_dir",
+    "camera_position",
+    "view_rotation",
+];
+
+impl<'a> Loader<'a> {
+    pub fn new(
+        registry: &'a Registry,
+        file: &'a str,
+        spans: &'a SpanTree,
+        subgraphs: &'a Entries<SubgraphDecl>,
+        limits: &'a Limits,
+    ) -> Self {
+        Loader {
+            registry,
+            file,
+            spans,
+            subgraphs,
+            limits,
+            created: Cell::new(0),
+            built: RefCell::default(),
+            building: RefCell::default(),
+            stop: Cell::new(false),
+            errors: RefCell::default(),
+        }
+    }
+
+    fn at(&self, pos: Pos) -> Location {
+        Location {
+            file: self.file.to_string(),
+            line: pos.line,
+            column: pos.column,
+        }
+    }
+    fn fail(&self, pos: Pos, kind: MaterialErrorKind) -> Fail {
+        self.errors.borrow_mut().push(MaterialError {
+            location: self.at(pos),
+            kind,
+        });
+        Fail
+    }
+    fn stopped(&self) -> bool {
+        self.stop.get()
+    }
+
+    /// Counts `n` more nodes against the node limit.
+    fn count_nodes(&self, n: usize, pos: Pos) -> Step<()> {
+        let total = self.created.get().saturating_add(n);
+        self.created.set(total);
+        self.limits
+            .check(
+                Limit::Nodes,
+                "the number of nodes after subgraph expansion",
+                total as u64,
+            )
+            .map_err(|e| {
+                self.stop.set(true);
+                self.fail(pos, MaterialErrorKind::Limit(e))
+            })
+    }
+
+    fn section_pos(&self, section: &str, index: usize) -> Pos {
+        self.spans
+            .child(section)
+            .and_then(|s| s.children.get(index))
+            .map(|(_, t)| t.pos)
+            .unwrap_or_default()
+    }
+
+    /// Every key of `entries` at `path` that repeats an earlier one.
+    fn duplicates<T>(&self, entries: &Entries<T>, path: &[&str], section: &str) {
+        let mut first: HashMap<&str, usize> = HashMap::new();
+        let tree = path.iter().try_fold(self.spans, |t, k| t.child(k));
+        for (i, (key, _)) in entries.0.iter().enumerate() {
+            let pos_of = |i: usize| {
+                tree.and_then(|t| t.children.get(i))
+                    .map(|(_, t)| t.pos)
+                    .unwrap_or_default()
+            };
+            match first.get(key.as_str()) {
+                Some(&j) => {
+                    self.fail(
+                        pos_of(i),
+                        MaterialErrorKind::DuplicateKey {
+                            section: section.to_string(),
+                            key: key.clone(),
+                            first_line: pos_of(j).line,
+                        },
+                    );
+                }
+                None => {
+                    first.insert(key, i);
+                }
+            }
+        }
+    }
+
+    fn node_duplicates(&self, n: &NodeDecl, path: &[&str], id: &str) {
+        let at = |s: &'static str| -> Vec<&str> { [path, &[s]].concat() };
+        self.duplicates(
+            &n.options,
+            &at("options"),
+            &format!("the options of `{id}`"),
+        );
+        self.duplicates(&n.params, &at("params"), &format!("the params of `{id}`"));
+        self.duplicates(&n.inputs, &at("inputs"), &format!("the inputs of `{id}`"));
+    }
+
+    /// Duplicate keys everywhere except node ids (reported as duplicate ids), and subgraph names
+    /// that would hide a registered kind.
+    fn check_keys(&self, decl: &MaterialFile) {
+        self.duplicates(&decl.outputs, &["outputs"], "the outputs");
+        self.duplicates(&decl.subgraphs, &["subgraphs"], "the subgraphs");
+        for (id, n) in &decl.nodes.0 {
+            self.node_duplicates(n, &["nodes", id], id);
+        }
+        for (i, (name, sub)) in decl.subgraphs.0.iter().enumerate() {
+            if self.registry.get(name).is_some() {
+                self.fail(
+                    self.section_pos("subgraphs", i),
+                    MaterialErrorKind::BadSubgraph {
+                        name: name.clone(),
+                        message: "has the name of a registered node kind; rename the subgraph"
+                            .into(),
+                    },
+                );
+            }
+            let base = ["subgraphs", name.as_str()];
+            self.duplicates(&sub.outputs, &[&base[..], &["outputs"]].concat(), "outputs");
+            self.duplicates(&sub.inputs, &[&base[..], &["inputs"]].concat(), "inputs");
+            for (id, n) in &sub.nodes.0 {
+                self.node_duplicates(n, &[&base[..], &["nodes", id]].concat(), id);
+            }
+        }
+    }
+
+    pub fn build(&self, decl: &MaterialFile) -> Option<Graph> {
+        self.check_keys(decl);
+        let mut graph = Graph::new(&decl.name);
+        let mut declared: Scope = HashMap::new();
+        let declare = |id: &str, pos: Pos, d: Step<Declared>, declared: &mut Scope| {
+            if id.starts_with('@') {
+                self.fail(pos, MaterialErrorKind::ReservedId { id: id.to_string() });
+                return;
+            }
+            if let Some((_, first)) = declared.get(id) {
+                self.fail(
+                    pos,
+                    MaterialErrorKind::DuplicateId {
+                        id: id.to_string(),
+                        first_line: first.line,
+                    },
+                );
+                return;
+            }
+            declared.insert(id.to_string(), (d.unwrap_or(Declared::Failed), pos));
+        };
+        // Pass 1: every id becomes a node (subgraphs expanded), so references may point forward.
+        for (i, (id, t)) in decl.textures.0.iter().enumerate() {
+            let pos = self.section_pos("textures", i);
+            let mut o = Options::new().with("source", t.source.as_str());
+            for (key, value) in [
+                ("dimension", &t.dimension),
+                ("color_space", &t.color_space),
+                ("address", &t.address),
+            ] {
+                if let Some(v) = value {
+                    o = o.with(key, v.as_str());
+                }
+            }
+            let d = self.plain(&mut graph, id, "texture", &o, pos, |message| {
+                MaterialErrorKind::BadOptions {
+                    node: id.clone(),
+                    message,
+                }
+            });
+            declare(id, pos, d, &mut declared);
+        }
+        for (i, (id, u)) in decl.uniforms.0.iter().enumerate() {
+            let pos = self.section_pos("uniforms", i);
+            let bad = |message| MaterialErrorKind::BadUniform {
+                id: id.clone(),
+                message,
+            };
+            let d = match ValueType::from_name(&u.ty) {
+                None => Err(self.fail(pos, bad(format!("unknown type `{}`", u.ty)))),
+                Some(ty) => {
+                    let o = Options::new().with("type", ty.name());
+                    self.plain(&mut graph, id, "uniform", &o, pos, bad)
+                }
+            };
+            if let (Ok(Declared::Node(r)), Some(default)) = (&d, &u.default) {
+                graph.set_param(*r, "value", ParamValue(default.flatten()));
+            }
+            declare(id, pos, d, &mut declared);
+        }
+        for (i, (id, n)) in decl.nodes.0.iter().enumerate() {
+            if self.stopped() {
+                break;
+            }
+            let pos = self.section_pos("nodes", i);
+            let d = self.instantiate(&mut graph, id, n, &["nodes", id], pos);
+            declare(id, pos, d, &mut declared);
+        }
+        if self.stopped() {
+            return None;
+        }
+        // Pass 2: connections and parameters.
+        for (id, n) in &decl.nodes.0 {
+            if let Some((d, _)) = declared.get(id) {
+                let _ = self.connect(&mut graph, &declared, id, n, d, &["nodes", id]);
+            }
+        }
+        for (i, (name, r)) in decl.outputs.0.iter().enumerate() {
+            let pos = self.section_pos("outputs", i);
+            if let Ok(source) = self.resolve(&declared, "the material outputs", name, r, pos) {
+                graph.output(name, source);
+            }
+        }
+        if !self.errors.borrow().is_empty() {
+            return None;
+        }
+        self.whole_graph_checks(&graph, decl);
+        self.errors.borrow().is_empty().then_some(graph)
+    }
+
+    /// Creates a node of a registered kind and records its location.
+    fn plain(
+        &self,
+        graph: &mut Graph,
+        id: &str,
+        kind: &str,
+        options: &Options,
+        pos: Pos,
+        bad: impl FnOnce(String) -> MaterialErrorKind,
+    ) -> Step<Declared> {
+        self.count_nodes(1, pos)?;
+        let node = self.registry.create(kind, options).map_err(|e| {
+            let message = match e {
+                RegistryError::BadOptions { message, .. } => message,
+                other => other.to_string(),
+            };
+            self.fail(pos, bad(message))
+        })?;
+        let r = graph.add_arc(id, node);
+        graph.set_location(r, self.at(pos));
+        Ok(Declared::Node(r))
+    }
+
+    /// Expands `subgraph` into `graph` under `id`, counting its nodes first.
+    fn expand(&self, graph: &mut Graph, id: &str, subgraph: &Subgraph, pos: Pos) -> Step<Declared> {
+        self.count_nodes(subgraph.graph.len(), pos)?;
+        let inst = graph.instance(id, subgraph, &[]).map_err(|e| {
+            self.fail(
+                pos,
+                MaterialErrorKind::BadSubgraph {
+                    name: subgraph.name.clone(),
+                    message: e.to_string(),
+                },
+            )
+        })?;
+        Ok(Declared::Instance {
+            outputs: inst.outputs,
+            inputs: inst.inputs,
+        })
+    }
+
+    /// Creates the node (or expands the subgraph) `id`.
+    fn instantiate(
+        &self,
+        graph: &mut Graph,
+        id: &str,
+        n: &NodeDecl,
+        path: &[&str],
+        pos: Pos,
+    ) -> Step<Declared> {
+        if self.subgraphs.get(&n.kind).is_some() {
+            let subgraph = self.subgraph(&n.kind, pos)?;
+            return self.expand(graph, id, &subgraph, pos);
+        }
+        match self.registry.get(&n.kind) {
+            Some(KindEntry::Subgraph(sub)) => self.expand(graph, id, sub, pos),
+            Some(KindEntry::Node { .. }) => {
+                let options = Options(n.options.0.iter().cloned().collect());
+                self.plain(graph, id, &n.kind, &options, pos, |message| {
+                    MaterialErrorKind::BadOptions {
+                        node: id.to_string(),
+                        message,
+                    }
+                })
+            }
+            None => {
+                let names = self
+                    .registry
+                    .kinds()
+                    .map(|(k, _)| k)
+                    .chain(self.subgraphs.0.iter().map(|(k, _)| k.as_str()));
+                let kind_pos = self.spans.find(&[path, &["kind"]].concat());
+                Err(self.fail(
+                    kind_pos,
+                    MaterialErrorKind::UnknownKind {
+                        kind: n.kind.clone(),
+                        suggestion: closest(&n.kind, names).map(str::to_string),
+                    },
+                ))
+            }
+        }
+    }
+
+    /// The declared subgraph `name`, built on first use (`pos`: where it is used).
+    fn subgraph(&self, name: &str, pos: Pos) -> Step<Rc<Subgraph>> {
+        if let Some(done) = self.built.borrow().get(name) {
+            return done.clone().ok_or(Fail);
+        }
+        let decl_pos = self.spans.find(&["subgraphs", name]);
+        let chain = {
+            let building = self.building.borrow();
+            if building.iter().any(|b| b == name)
+                || building.len() >= self.limits.max_subgraph_depth
+            {
+                Some(building.clone())
+            } else {
+                None
+            }
+        };
+        if let Some(mut chain) = chain {
+            chain.push(name.to_string());
+            let recursive = chain[..chain.len() - 1].iter().any(|b| b == name);
+            let kind = if recursive {
+                MaterialErrorKind::BadSubgraph {
+                    name: name.into(),
+                    message: format!("uses itself ({})", chain.join(" -> ")),
+                }
+            } else {
+                let e = self
+                    .limits
+                    .check(
+                        Limit::SubgraphDepth,
+                        format!("the subgraph nesting depth ({})", chain.join(" -> ")),
+                        chain.len() as u64,
+                    )
+                    .err();
+                match e {
+                    Some(e) => MaterialErrorKind::Limit(e),
+                    None => MaterialErrorKind::BadSubgraph {
+                        name: name.into(),
+                        message: "nests too deeply".into(),
+                    },
+                }
+            };
+            self.stop.set(true);
+            return Err(self.fail(if recursive { decl_pos } else { pos }, kind));
+        }
+        let Some(decl) = self.subgraphs.get(name) else {
+            return Err(Fail);
+        };
+        self.building.borrow_mut().push(name.to_string());
+        let result = self.build_subgraph(name, decl);
+        self.building.borrow_mut().pop();
+        let result = result.map(Rc::new);
+        self.built
+            .borrow_mut()
+            .insert(name.to_string(), result.as_ref().ok().cloned());
+        result
+    }
+
+    fn build_subgraph(&self, name: &str, decl: &SubgraphDecl) -> Step<Subgraph> {
+        let mut sub = Subgraph::new(name);
+        let mut declared: Scope = HashMap::new();
+        let mut failed = false;
+        for (id, n) in &decl.nodes.0 {
+            if self.stopped() {
+                return Err(Fail);
+            }
+            let path = ["subgraphs", name, "nodes", id.as_str()];
+            let npos = self.spans.find(&path);
+            if let Some((_, first)) = declared.get(id) {
+                self.fail(
+                    npos,
+                    MaterialErrorKind::DuplicateId {
+                        id: id.clone(),
+                        first_line: first.line,
+                    },
+                );
+                failed = true;
+                continue;
+            }
+            let d = self.instantiate(&mut sub.graph, id, n, &path, npos);
+            failed |= d.is_err();
+            declared.insert(id.clone(), (d.unwrap_or(Declared::Failed), npos));
+        }
+        if self.stopped() {
+            return Err(Fail);
+        }
+        for (id, n) in &decl.nodes.0 {
+            let (d, _) = &declared[id];
+            let path = ["subgraphs", name, "nodes", id];
+            failed |= self
+                .connect(&mut sub.graph, &declared, id, n, d, &path)
+                .is_err();
+        }
+        for (input, targets) in &decl.inputs.0 {
+            let ipos = self.spans.find(&["subgraphs", name, "inputs", input]);
+            for (node, port) in targets {
+                match declared.get(node) {
+                    Some((Declared::Node(r), _)) => {
+                        sub.expose_input(input, *r, port);
+                    }
+                    Some((Declared::Instance { inputs, .. }, _)) => {
+                        match inputs.iter().find(|(n, _)| n == port) {
+                            Some((_, inner)) => {
+                                for (r, p) in inner {
+                                    sub.expose_input(input, *r, p);
+                                }
+                            }
+                            None => {
+                                self.fail(
+                                    ipos,
+                                    MaterialErrorKind::BadSubgraph {
+                                        name: name.into(),
+                                        message: format!("`{node}` has no input `{port}`"),
+                                    },
+                                );
+                                failed = true;
+                            }
+                        }
+                    }
+                    Some((Declared::Failed, _)) => failed = true,
+                    None => {
+                        self.fail(
+                            ipos,
+                            MaterialErrorKind::DanglingReference {
+                                node: format!("subgraph {name}"),
+                                port: input.clone(),
+                                target: node.clone(),
+                                suggestion: closest(node, declared.keys().map(String::as_str))
+                                    .map(str::to_string),
+                            },
+                        );
+                        failed = true;
+                    }
+                }
+            }
+        }
+        for (output, r) in &decl.outputs.0 {
+            let opos = self.spans.find(&["subgraphs", name, "outputs", output]);
+            match self.resolve(&declared, &format!("subgraph {name}"), output, r, opos) {
+                Ok(source) => {
+                    sub.expose_output(output, source);
+                }
+                Err(Fail) => failed = true,
+            }
+        }
+        if failed { Err(Fail) } else { Ok(sub) }
+    }
+
+    fn connect(
+        &self,
+        graph: &mut Graph,
+        declared: &Scope,
+        id: &str,
+        n: &NodeDecl,
+        d: &Declared,
+        path: &[&str],
+    ) -> Step<()> {
+        if matches!(d, Declared::Failed) {
+            return Err(Fail);
+        }
+        let mut result = Ok(());
+        for (port, r) in &n.inputs.0 {
+            let pos = self
+                .spans
+                .find(&[path, &["inputs", port.as_str()]].concat());
+            let Ok(source) = self.resolve(declared, id, port, r, pos) else {
+                result = Err(Fail);
+                continue;
+            };
+            let names: Vec<String> = match d {
+                Declared::Node(target) => {
+                    let sig = graph.node(*target).node.signature();
+                    if sig.input(port).is_some() {
+                        graph.connect(source, *target, port);
+                        continue;
+                    }
+                    sig.inputs.iter().map(|i| i.name.to_string()).collect()
+                }
+                Declared::Instance { inputs, .. } => {
+                    if let Some((_, targets)) = inputs.iter().find(|(name, _)| name == port) {
+                        for (target, p) in targets {
+                            graph.connect(source.clone(), *target, p);
+                        }
+                        continue;
+                    }
+                    inputs.iter().map(|(n, _)| n.clone()).collect()
+                }
+                Declared::Failed => return Err(Fail),
+            };
+            let names: Vec<&str> = names.iter().map(String::as_str).collect();
+            result = Err(self.fail(
+                pos,
+                MaterialErrorKind::UnknownInput {
+                    node: id.to_string(),
+                    kind: n.kind.clone(),
+                    port: port.clone(),
+                    known: list(&names),
+                    suggestion: closest(port, names.iter().copied()).map(str::to_string),
+                },
+            ));
+        }
+        if n.params.is_empty() {
+            return result;
+        }
+        let Declared::Node(target) = d else {
+            let pos = self.spans.find(&[path, &["params"]].concat());
+            return Err(self.fail(
+                pos,
+                MaterialErrorKind::BadOptions {
+                    node: id.to_string(),
+                    message: "subgraph instances take no params".into(),
+                },
+            ));
+        };
+        let sig = graph.node(*target).node.signature();
+        for (param, value) in &n.params.0 {
+            let pos = self
+                .spans
+                .find(&[path, &["params", param.as_str()]].concat());
+            if sig.param(param).is_none() {
+                let names: Vec<&str> = sig.params.iter().map(|p| p.name).collect();
+                result = Err(self.fail(
+                    pos,
+                    MaterialErrorKind::UnknownParam {
+                        node: id.to_string(),
+                        kind: n.kind.clone(),
+                        param: param.clone(),
+                        known: list(&names),
+                        suggestion: closest(param, names.iter().copied()).map(str::to_string),
+                    },
+                ));
+                continue;
+            }
+            graph.set_param(*target, param, ParamValue(value.flatten()));
+        }
+        result
+    }
+
+    fn resolve(
+        &self,
+        declared: &Scope,
+        consumer: &str,
+        port: &str,
+        r: &InputRef,
+        pos: Pos,
+    ) -> Step<Source> {
+        let (target, out_port) = match r {
+            InputRef::Value(f) => {
+                let v = f.flatten();
+                let bad = || self.fail(pos, MaterialErrorKind::BadConstant { count: v.len() });
+                let ty = ValueType::float_vector(v.len())
+                    .or((v.len() == 9).then_some(ValueType::Mat3))
+                    .ok_or_else(bad)?;
+                return Value::from_floats(ty, &v)
+                    .map(Source::Value)
+                    .ok_or_else(bad);
+            }
+            InputRef::Node(t) => (t.as_str(), None),
+            InputRef::Port(t, p) => (t.as_str(), Some(p.as_str())),
+        };
+        if let Some(name) = target.strip_prefix('@') {
+            return Builtin::from_name(name)
+                .map(Source::Builtin)
+                .ok_or_else(|| {
+                    let lights: Vec<String> = (0..8)
+                        .flat_map(|i| [format!("light_dir{i}"), format!("light_color{i}")])
+                        .filter(|n| Builtin::from_name(n).is_some())
+                        .collect();
+                    let names: Vec<&str> = BUILTIN_NAMES
+                        .iter()
+                        .copied()
+                        .chain(lights.iter().map(String::as_str))
+                        .collect();
+                    self.fail(
+                        pos,
+                        MaterialErrorKind::UnknownBuiltin {
+                            name: name.to_string(),
+                            suggestion: closest(name, names.iter().copied())
+                                .map(|s| format!("@{s}")),
+                            known: names
+                                .iter()
+                                .map(|n| format!("@{n}"))
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                        },
+                    )
+                });
+        }
+        let Some((d, _)) = declared.get(target) else {
+            return Err(self.fail(
+                pos,
+                MaterialErrorKind::DanglingReference {
+                    node: consumer.to_string(),
+                    port: port.to_string(),
+                    target: target.to_string(),
+                    suggestion: closest(target, declared.keys().map(String::as_str))
+                        .map(str::to_string),
+                },
+            ));
+        };
+        match d {
+            Declared::Failed => Err(Fail),
+            Declared::Node(node) => Ok(Source::Output {
+                node: *node,
+                port: out_port.map(str::to_string),
+            }),
+            Declared::Instance { outputs, .. } => {
+                let found = match out_port {
+                    None => outputs.first(),
+                    Some(p) => outputs.iter().find(|(n, _)| n == p),
+                };
+                found.map(|(_, s)| s.clone()).ok_or_else(|| {
+                    let names: Vec<&str> = outputs.iter().map(|(n, _)| n.as_str()).collect();
+                    self.fail(
+                        pos,
+                        MaterialErrorKind::UnknownOutput {
+                            target: target.to_string(),
+                            port: out_port.unwrap_or("(first)").to_string(),
+                            known: list(&names),
+                            suggestion: out_port
+                                .and_then(|p| closest(p, names.iter().copied()))
+                                .map(str::to_string),
+                        },
+                    )
+                })
+            }
+        }
+    }
+
+    /// Checks the linker makes too, here with a location: the `color` output, ids clashing
+    /// after expansion, and cycles among the nodes the outputs reach.
+    fn whole_graph_checks(&self, graph: &Graph, decl: &MaterialFile) {
+        if !graph.outputs().contains_key(COLOR_OUTPUT) {
+            let names: Vec<&str> = decl.outputs.0.iter().map(|(k, _)| k.as_str()).collect();
+            let pos = self
+                .spans
+                .child("outputs")
+                .map(|t| t.pos)
+                .unwrap_or(self.spans.pos);
+            self.fail(
+                pos,
+                MaterialErrorKind::MissingColorOutput {
+                    known: list(&names),
+                    suggestion: closest(COLOR_OUTPUT, names.iter().copied()).map(str::to_string),
+                },
+            );
+        }
+        let location_of = |r: NodeRef| {
+            graph
+                .node(r)
+                .location
+                .clone()
+                .unwrap_or(self.at(Pos::default()))
+        };
+        for id in &graph.duplicate_ids {
+            let mut nodes = graph.nodes().filter(|(_, n)| &n.id == id);
+            let instance = id.rsplit_once('/').map_or(id.as_str(), |(a, _)| a);
+            if let Some((r, _)) = nodes.next() {
+                self.errors.borrow_mut().push(MaterialError {
+                    location: location_of(r),
+                    kind: MaterialErrorKind::DuplicateExpandedId {
+                        id: id.clone(),
+                        instance: instance.to_string(),
+                    },
+                });
+            }
+        }
+        if let Some(cycle) = find_cycle(graph) {
+            self.errors.borrow_mut().push(MaterialError {
+                location: location_of(cycle[0]),
+                kind: MaterialErrorKind::Cycle {
+                    nodes: cycle.iter().map(|&r| graph.node(r).id.clone()).collect(),
+                },
+            });
+        }
+    }
+}
+
+/// A cycle among the nodes reachable from the outputs (iterative, linear in the graph), as the
+/// nodes in input order ending where it started.
+fn find_cycle(graph: &Graph) -> Option<Vec<NodeRef>> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        New,
+        Open,
+        Done,
+    }
+    let inputs_of = |r: NodeRef| -> Vec<NodeRef> {
+        graph
+            .node(r)
+            .inputs
+            .values()
+            .filter_map(|s| match s {
+                Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
+                _ => None,
+            })
+            .collect()
+    };
+    let mut mark = vec![Mark::New; graph.len()];
+    let roots: Vec<NodeRef> = graph
+        .outputs()
+        .values()
+        .filter_map(|s| match s {
+            Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
+            _ => None,
+        })
+        .collect();
+    for root in roots {
+        if mark[root.index()] != Mark::New {
+            continue;
+        }
+        // The DFS path: each node with the inputs still to visit.
+        let mut path: Vec<(NodeRef, Vec<NodeRef>)> = vec![(root, inputs_of(root))];
+        mark[root.index()] = Mark::Open;
+        while let Some((node, pending)) = path.last_mut() {
+            let node = *node;
+            match pending.pop() {
+                Some(next) => match mark[next.index()] {
+                    Mark::New => {
+                        mark[next.index()] = Mark::Open;
+                        path.push((next, inputs_of(next)));
+                    }
+                    Mark::Open => {
+                        let start = path.iter().position(|(n, _)| *n == next).unwrap_or(0);
+                        let mut cycle: Vec<NodeRef> =
+                            path[start..].iter().map(|(n, _)| *n).collect();
+                        cycle.push(next);
+                        return Some(cycle);
+                    }
+                    Mark::Done => {}
+                },
+                None => {
+                    mark[node.index()] = Mark::Done;
+                    path.pop();
+                }
+            }
+        }
+    }
+    None
+}
