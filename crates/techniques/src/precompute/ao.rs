@@ -37,6 +37,18 @@ pub enum AoError {
     LightmapSize { width: usize, height: usize },
     #[error("AO needs at least one sample per point")]
     NoSamples,
+    #[error("AO max_distance {0} must be above 0 (infinite: unlimited), and not NaN")]
+    MaxDistance(f32),
+}
+
+fn check_options(opts: &AoOptions) -> Result<(), AoError> {
+    if opts.samples == 0 {
+        return Err(AoError::NoSamples);
+    }
+    if !(opts.max_distance > 0.0) {
+        return Err(AoError::MaxDistance(opts.max_distance));
+    }
+    Ok(())
 }
 
 /// Largest lightmap side [`AoBaker::bake_texels`] accepts (its rasteriser keeps 32 bytes per
@@ -96,47 +108,80 @@ pub struct AoTexels {
     pub seconds: f64,
 }
 
-/// The mesh's triangles in an occlusion BVH, ready to cast rays.
+/// The mesh's triangles in an occlusion BVH, ready to cast rays. The mesh is moved into a
+/// unit box first (centre at the origin, largest extent 1), so that ray offsets, intersection
+/// tolerances and the f32 arithmetic behave the same at every scale (a box of size 1e-20 or
+/// 1e19 bakes as a box of size 1); queries are mapped into that box.
 pub struct AoBaker {
     bvh: OcclusionBvh,
+    /// Diagonal of the unit-box mesh's bounds (1 to sqrt 3).
     diagonal: f32,
+    center: Vec3,
+    scale: f32,
 }
 
 impl AoBaker {
-    /// Builds the BVH over all (including degenerate) triangles of a valid mesh.
+    /// Builds the BVH over the triangles of a valid mesh that can occlude: zero-area triangles
+    /// and exact duplicates are left out (they change no answer and, thousands on one spot,
+    /// made the hierarchy degenerate).
     pub fn new(mesh: &TriMesh) -> Result<Self, AoError> {
         mesh.validate()?;
         let (lo, hi) = mesh.bounds();
-        let diagonal = (hi - lo).length();
+        let center = (lo + hi) * 0.5;
+        // The largest extent, not the diagonal: squaring 1e19 overflows f32.
+        let extent = (hi - lo).max_element();
+        let scale = if extent > 0.0 && extent.is_finite() {
+            1.0 / extent
+        } else {
+            1.0
+        };
+        let unit = |p: Vec3| (p - center) * scale;
+        let diagonal = ((hi - lo) * scale).length();
+        let mut seen = std::collections::HashSet::new();
         let tris: Vec<Triangle> = (0..mesh.triangle_count())
-            .map(|t| {
-                let [a, b, c] = mesh.triangle(t);
-                Triangle {
-                    v0: Vec3A::from(mesh.positions[a]),
-                    v1: Vec3A::from(mesh.positions[b]),
-                    v2: Vec3A::from(mesh.positions[c]),
+            .filter_map(|t| {
+                let [a, b, c] = mesh.triangle(t).map(|i| unit(mesh.positions[i]));
+                let area2 = (b - a).cross(c - a).length_squared();
+                if !(area2 > 1e-24) {
+                    return None;
                 }
+                let mut key = [a, b, c].map(|v| v.to_array().map(f32::to_bits));
+                key.sort_unstable();
+                seen.insert(key).then(|| Triangle {
+                    v0: Vec3A::from(a),
+                    v1: Vec3A::from(b),
+                    v2: Vec3A::from(c),
+                })
             })
             .collect();
         Ok(Self {
             bvh: OcclusionBvh::new(&tris)?,
             diagonal,
+            center,
+            scale,
         })
     }
 
+    /// Ray start offset in the unit box.
     fn offset(&self, opts: &AoOptions) -> f32 {
-        opts.ray_offset.unwrap_or(1e-4 * self.diagonal)
+        opts.ray_offset
+            .map_or(1e-4 * self.diagonal, |o| o * self.scale)
+    }
+
+    fn unit(&self, p: Vec3) -> Vec3 {
+        (p - self.center) * self.scale
     }
 
     /// True when the ray from `origin` along unit `dir` hits no triangle within `max_distance`.
     pub fn unoccluded(&self, origin: Vec3, dir: Vec3, max_distance: f32) -> bool {
-        self.bvh.unoccluded(origin, dir, 0.0, max_distance)
+        self.bvh
+            .unoccluded(self.unit(origin), dir, 0.0, max_distance * self.scale)
     }
 
     /// Accessibility at point `p` with normal `n`; `stream` selects the sample rotation (use a
     /// different value per point).
     pub fn accessibility_at(&self, p: Vec3, n: Vec3, opts: &AoOptions, stream: u64) -> f32 {
-        self.accessibility_with(&mut self.bvh.rays_from(p), p, n, opts, stream)
+        self.accessibility_with(&mut self.bvh.rays_from(self.unit(p)), p, n, opts, stream)
     }
 
     /// [`Self::accessibility_at`] reusing `rays`' buffers (one per worker thread).
@@ -153,7 +198,8 @@ impl AoBaker {
             return 1.0;
         };
         let (t, b) = orthonormal_basis(n);
-        rays.set_origin(p + n * self.offset(opts));
+        rays.set_origin(self.unit(p) + n * self.offset(opts));
+        let max_distance = opts.max_distance * self.scale;
         let mut rng = SplitMix64::new(opts.seed ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let (o1, o2) = (rng.next_f32(), rng.next_f32());
         let mut open = 0u32;
@@ -162,7 +208,7 @@ impl AoBaker {
             let local = cosine_hemisphere((u1 + o1).fract(), (u2 + o2).fract());
             // Unit within rounding: (t, b, n) is orthonormal and `local` unit.
             let dir = t * local.x + b * local.y + n * local.z;
-            if rays.unoccluded(dir, opts.max_distance) {
+            if rays.unoccluded(dir, max_distance) {
                 open += 1;
             }
         }
@@ -172,9 +218,7 @@ impl AoBaker {
     /// Accessibility at every vertex of `mesh` (its positions and normals), in parallel.
     pub fn bake_vertices(&self, mesh: &TriMesh, opts: &AoOptions) -> Result<AoVertices, AoError> {
         mesh.validate()?;
-        if opts.samples == 0 {
-            return Err(AoError::NoSamples);
-        }
+        check_options(opts)?;
         if mesh.normals.len() != mesh.positions.len() {
             return Err(AoError::MissingNormals);
         }
@@ -221,9 +265,7 @@ impl AoBaker {
         opts: &AoOptions,
     ) -> Result<AoTexels, AoError> {
         mesh.validate()?;
-        if opts.samples == 0 {
-            return Err(AoError::NoSamples);
-        }
+        check_options(opts)?;
         if mesh.normals.len() != mesh.positions.len() {
             return Err(AoError::MissingNormals);
         }
@@ -380,6 +422,53 @@ mod tests {
     /// estimator stays well inside (it only lowers the variance).
     fn tolerance(p: f64, n: u32) -> f64 {
         4.0 * (p * (1.0 - p) / n as f64).sqrt().max(1.0 / n as f64)
+    }
+
+    #[test]
+    fn ao_does_not_depend_on_the_scale_and_ignores_duplicate_and_degenerate_triangles() {
+        let base = dihedral(std::f32::consts::FRAC_PI_2, 10.0);
+        let opts = AoOptions {
+            samples: 256,
+            ..AoOptions::default()
+        };
+        let at = Vec3::new(0.0, 0.0, 1.0);
+        let reference = AoBaker::new(&base)
+            .expect("baker")
+            .accessibility_at(at, Vec3::Y, &opts, 7);
+        assert!(reference > 0.5 && reference < 1.0, "{reference}");
+        for scale in [1e-20f32, 1e-6, 1e10, 1e19] {
+            let mut scaled = base.clone();
+            scaled.positions.iter_mut().for_each(|p| *p *= scale);
+            let got = AoBaker::new(&scaled).expect("baker").accessibility_at(
+                at * scale,
+                Vec3::Y,
+                &opts,
+                7,
+            );
+            assert!(
+                (got - reference).abs() < 0.02,
+                "scale {scale}: {got} vs {reference}"
+            );
+        }
+        // The same triangles 20,000 times over, plus zero-area ones: the same answer.
+        let mut crowded = base.clone();
+        let original = crowded.indices.clone();
+        for _ in 0..20_000 {
+            crowded.indices.extend_from_slice(&original);
+        }
+        crowded.indices.extend([0, 0, 0, 1, 1, 2]);
+        let got = AoBaker::new(&crowded)
+            .expect("baker")
+            .accessibility_at(at, Vec3::Y, &opts, 7);
+        assert_eq!(got, reference);
+        let nan = AoOptions {
+            max_distance: f32::NAN,
+            ..opts
+        };
+        assert!(matches!(
+            bake_vertex_ao(&base, &nan),
+            Err(AoError::MaxDistance(_))
+        ));
     }
 
     #[test]

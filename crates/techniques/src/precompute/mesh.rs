@@ -4,6 +4,9 @@
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
+use shadeloom_core::Limits;
+use shadeloom_core::input;
+use shadeloom_core::limits::Limit;
 
 /// Indexed triangles. `normals` and `uvs` are per vertex and either empty or as long as
 /// `positions`. UV (0, 0) is the top-left of the texture (glTF / WebGPU).
@@ -37,6 +40,15 @@ pub enum MeshError {
     NonFinite(usize),
     #[error("{0} has no triangles")]
     Empty(String),
+    #[error(transparent)]
+    Input(#[from] shadeloom_core::input::InputError),
+    #[error("{name}:{line}: {error}")]
+    Limit {
+        name: String,
+        /// 1-based line of the OBJ file where the limit was crossed (0: the whole file).
+        line: usize,
+        error: shadeloom_core::LimitError,
+    },
 }
 
 impl TriMesh {
@@ -116,16 +128,80 @@ impl TriMesh {
     }
 }
 
+/// Reads the models of an OBJ file under `limits`: a regular file within the size limit whose
+/// lines, vertex and triangle counts (counted on the text, before `tobj` allocates for them)
+/// are within the limits. Materials (`mtllib`) are not read.
+pub fn read_obj_models(path: &Path, limits: &Limits) -> Result<Vec<tobj::Model>, MeshError> {
+    let name = path.display().to_string();
+    let bytes = input::read_bounded(path, Limit::FileBytes, limits.max_file_bytes)?;
+    let over = |line: usize, which: Limit, what: &str, found: usize| {
+        limits
+            .check(which, what, found as u64)
+            .map_err(|error| MeshError::Limit {
+                name: name.clone(),
+                line,
+                error,
+            })
+    };
+    let (mut vertices, mut triangles) = (0usize, 0usize);
+    for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        over(
+            i + 1,
+            Limit::LineBytes,
+            "the length of a line in bytes",
+            line.len(),
+        )?;
+        let mut words = line
+            .split(|b| b.is_ascii_whitespace())
+            .filter(|w| !w.is_empty());
+        match words.next() {
+            Some(b"v") => {
+                vertices += 1;
+                over(i + 1, Limit::Vertices, "the number of vertices", vertices)?;
+            }
+            Some(b"f") => {
+                // A polygon of k corners becomes k - 2 triangles, each with 3 new vertices
+                // in the worst case (tobj gives every distinct corner its own vertex).
+                let corners = words.count();
+                triangles += corners.saturating_sub(2);
+                over(
+                    i + 1,
+                    Limit::Triangles,
+                    "the number of triangles",
+                    triangles,
+                )?;
+                over(
+                    i + 1,
+                    Limit::Vertices,
+                    "the number of face corners",
+                    3 * triangles,
+                )?;
+            }
+            _ => {}
+        }
+    }
+    let mut reader = std::io::Cursor::new(bytes);
+    let (models, _materials) = tobj::load_obj_buf(&mut reader, &tobj::GPU_LOAD_OPTIONS, |_| {
+        Ok(Default::default())
+    })
+    .map_err(|e| MeshError::Load {
+        name: name.clone(),
+        message: e.to_string(),
+    })?;
+    Ok(models)
+}
+
 /// Loads every object of an OBJ file into one mesh (triangulated, one index per vertex).
 /// Missing normals are computed (area-weighted); missing UVs stay empty. Materials are ignored.
 pub fn load_obj(path: impl AsRef<Path>) -> Result<TriMesh, MeshError> {
+    load_obj_with(path, &Limits::default())
+}
+
+/// [`load_obj`] under `limits` (see [`read_obj_models`]).
+pub fn load_obj_with(path: impl AsRef<Path>, limits: &Limits) -> Result<TriMesh, MeshError> {
     let path = path.as_ref();
     let name = path.display().to_string();
-    let (models, _materials) =
-        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| MeshError::Load {
-            name: name.clone(),
-            message: e.to_string(),
-        })?;
+    let models = read_obj_models(path, limits)?;
     let mut mesh = TriMesh::default();
     let mut all_have_normals = true;
     let mut all_have_uvs = true;
@@ -255,6 +331,35 @@ mod tests {
         std::fs::write(&empty, "# nothing\n").expect("write");
         assert!(matches!(load_obj(&empty), Err(MeshError::Empty(_))));
         assert!(load_obj(dir.join("missing.obj")).is_err());
+        // Hostile input: endless streams, long lines and counts over the limits, each with
+        // the line where the limit was crossed.
+        assert!(matches!(
+            load_obj("/dev/zero"),
+            Err(MeshError::Input(
+                shadeloom_core::input::InputError::NotAFile { .. }
+            ))
+        ));
+        let long = dir.join("long.obj");
+        let face: String = (1..=20_000).map(|i| format!(" {i}")).collect();
+        std::fs::write(&long, format!("v 0 0 0\nv 1 0 0\nv 0 1 0\nf{face}\n")).expect("write");
+        assert!(matches!(
+            load_obj(&long),
+            Err(MeshError::Limit { line: 4, error, .. }) if error.which == Limit::LineBytes
+        ));
+        let limits = Limits {
+            max_triangles: 2,
+            ..Limits::default()
+        };
+        let many = dir.join("many.obj");
+        std::fs::write(
+            &many,
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3\nf 1 2 3\n",
+        )
+        .expect("write");
+        assert!(matches!(
+            load_obj_with(&many, &limits),
+            Err(MeshError::Limit { line: 6, error, .. }) if error.which == Limit::Triangles
+        ));
         std::fs::remove_dir_all(&dir).ok();
     }
 
