@@ -34,6 +34,13 @@ pub enum TextureError {
     NoEnvironment { role: String },
     #[error("{0}")]
     Other(String),
+    #[error(transparent)]
+    Input(#[from] shadeloom_core::input::InputError),
+    #[error("`{path}`: {error}")]
+    Limit {
+        path: PathBuf,
+        error: shadeloom_core::LimitError,
+    },
 }
 
 /// Why a mesh could not be loaded or drawn.
@@ -47,6 +54,15 @@ pub enum MeshError {
         "unknown built-in mesh `{0}`; built-ins: plane, sphere, cube, torus (or a .obj / .gltf / .glb file)"
     )]
     UnknownBuiltin(String),
+    #[error(transparent)]
+    Input(#[from] shadeloom_core::input::InputError),
+    /// `line`: 1-based line of an OBJ file, 0 when the limit is about the whole file.
+    #[error("`{path}`{}: {error}", if *.line > 0 { format!(":{}", .line) } else { String::new() })]
+    Limit {
+        path: PathBuf,
+        line: usize,
+        error: shadeloom_core::LimitError,
+    },
 }
 
 /// Every error the back end reports.

@@ -41,6 +41,7 @@
 pub mod env;
 pub mod error;
 pub mod frame;
+pub mod gltf_input;
 pub mod harness;
 pub mod material;
 pub mod mesh;

@@ -20,6 +20,8 @@ use std::sync::Mutex;
 #[derive(Debug, Default)]
 pub struct TextureResources {
     base_dir: PathBuf,
+    /// Where sources may point (default: `base_dir` only) and the limits their files obey.
+    input: Option<(shadeloom_core::input::AssetRoots, shadeloom_core::Limits)>,
     environment: Option<Environment>,
     named: HashMap<String, GpuTexture>,
     cache: HashMap<(String, TextureDimension, ColorSpace), GpuTexture>,
@@ -34,6 +36,17 @@ impl TextureResources {
             base_dir: base_dir.into(),
             ..Default::default()
         }
+    }
+
+    /// Texture files must resolve inside `roots` and obey `limits` (default: inside the base
+    /// directory, default limits).
+    pub fn with_input(
+        mut self,
+        roots: shadeloom_core::input::AssetRoots,
+        limits: shadeloom_core::Limits,
+    ) -> Self {
+        self.input = Some((roots, limits));
+        self
     }
 
     pub fn with_environment(mut self, environment: Environment) -> Self {
@@ -120,8 +133,13 @@ impl TextureResources {
                 }
             }
         } else {
-            let path = self.base_dir.join(&desc.source);
-            let data = texture::load_file(&path, desc.dimension, desc.color_space).map_err(wrap)?;
+            let (roots, limits) = self.input.clone().unwrap_or_else(|| {
+                let roots = shadeloom_core::input::AssetRoots::new(&self.base_dir);
+                (roots, shadeloom_core::Limits::default())
+            });
+            let path = texture::resolve_source(&roots, &desc.source).map_err(wrap)?;
+            let data = texture::load_file_with(&path, desc.dimension, desc.color_space, &limits)
+                .map_err(wrap)?;
             if data.mip_levels == 1 {
                 data.with_mips()
             } else {

@@ -10,7 +10,9 @@
 
 use crate::error::MeshError;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-use shadeloom_core::Attribute;
+use shadeloom_core::input::AssetRoots;
+use shadeloom_core::limits::Limit;
+use shadeloom_core::{Attribute, Limits};
 use std::f32::consts::{PI, TAU};
 use std::path::Path;
 
@@ -352,14 +354,21 @@ impl MeshData {
     /// Missing normals are generated; missing tangents are generated when normals and `uv0`
     /// exist.
     pub fn load(path: &Path) -> Result<Self, MeshError> {
+        let roots = AssetRoots::new(path.parent().unwrap_or(Path::new(".")));
+        Self::load_with(path, &Limits::default(), &roots)
+    }
+
+    /// [`Self::load`] under `limits`, glTF buffer URIs inside `roots` (the model's directory is
+    /// always one).
+    pub fn load_with(path: &Path, limits: &Limits, roots: &AssetRoots) -> Result<Self, MeshError> {
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
             .unwrap_or("")
             .to_ascii_lowercase();
         let mut mesh = match ext.as_str() {
-            "obj" => load_obj(path)?,
-            "gltf" | "glb" => load_gltf(path)?,
+            "obj" => load_obj(path, limits)?,
+            "gltf" | "glb" => load_gltf(path, limits, roots)?,
             _ => {
                 return Err(MeshError::Load {
                     path: path.to_path_buf(),
@@ -383,10 +392,20 @@ impl MeshData {
 
     /// A built-in name or a mesh file.
     pub fn from_arg(arg: &str) -> Result<Self, MeshError> {
+        let roots = AssetRoots::new(Path::new(arg).parent().unwrap_or(Path::new(".")));
+        Self::from_arg_with(arg, &Limits::default(), &roots)
+    }
+
+    /// [`Self::from_arg`] with [`Self::load_with`]'s limits and roots.
+    pub fn from_arg_with(
+        arg: &str,
+        limits: &Limits,
+        roots: &AssetRoots,
+    ) -> Result<Self, MeshError> {
         match Self::builtin(arg) {
             Ok(m) => Ok(m),
             Err(MeshError::UnknownBuiltin(_)) if Path::new(arg).extension().is_some() => {
-                Self::load(Path::new(arg))
+                Self::load_with(Path::new(arg), limits, roots)
             }
             Err(e) => Err(e),
         }
@@ -474,13 +493,21 @@ fn parametric(nu: u32, nv: u32, f: impl Fn(f32, f32) -> (Vec3, Vec3, Vec3, Vec3)
     m
 }
 
-fn load_obj(path: &Path) -> Result<MeshData, MeshError> {
+fn load_obj(path: &Path, limits: &Limits) -> Result<MeshData, MeshError> {
+    use shadeloom_techniques::precompute::mesh::{MeshError as ObjError, read_obj_models};
     let err = |message: String| MeshError::Load {
         path: path.to_path_buf(),
         message,
     };
-    let (models, _) =
-        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| err(e.to_string()))?;
+    let models = read_obj_models(path, limits).map_err(|e| match e {
+        ObjError::Input(e) => MeshError::Input(e),
+        ObjError::Limit { line, error, .. } => MeshError::Limit {
+            path: path.to_path_buf(),
+            line,
+            error,
+        },
+        other => err(other.to_string()),
+    })?;
     if models.is_empty() {
         return Err(err("no geometry".into()));
     }
@@ -517,28 +544,58 @@ fn load_obj(path: &Path) -> Result<MeshData, MeshError> {
     Ok(out)
 }
 
-fn load_gltf(path: &Path) -> Result<MeshData, MeshError> {
+fn load_gltf(path: &Path, limits: &Limits, roots: &AssetRoots) -> Result<MeshData, MeshError> {
     let err = |message: String| MeshError::Load {
         path: path.to_path_buf(),
         message,
     };
-    let (doc, buffers, _images) = gltf::import(path).map_err(|e| err(e.to_string()))?;
+    let (doc, buffers) = crate::gltf_input::import(path, limits, roots)?;
     let scene = doc
         .default_scene()
         .or_else(|| doc.scenes().next())
         .ok_or_else(|| err("no scene".into()))?;
     let mut parts = Vec::new();
-    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
-    while let Some((node, parent)) = stack.pop() {
-        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+    // Instancing a shared mesh costs its size every time: count before reading.
+    let (mut vertices, mut triangles) = (0u64, 0u64);
+    let over = |which: Limit, what: &str, found: u64| {
+        limits
+            .check(which, what, found)
+            .map_err(|error| MeshError::Limit {
+                path: path.to_path_buf(),
+                line: 0,
+                error,
+            })
+    };
+    for (node, world) in crate::gltf_input::scene_nodes(path, &scene, doc.nodes().len())? {
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
                 if prim.mode() != gltf::mesh::Mode::Triangles {
                     continue;
                 }
+                let Some(position_accessor) = prim.get(&gltf::Semantic::Positions) else {
+                    continue;
+                };
+                let count = position_accessor.count() as u64;
+                vertices += count;
+                triangles += prim.indices().map_or(count, |a| a.count() as u64) / 3;
+                over(
+                    Limit::Vertices,
+                    "the number of vertices (meshes instanced)",
+                    vertices,
+                )?;
+                over(
+                    Limit::Triangles,
+                    "the number of triangles (meshes instanced)",
+                    triangles,
+                )?;
                 let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
                 let Some(positions) = reader.read_positions() else {
-                    continue;
+                    return Err(err(format!(
+                        "mesh {} primitive {}: POSITION accessor {} lies outside its buffer",
+                        mesh.index(),
+                        prim.index(),
+                        position_accessor.index()
+                    )));
                 };
                 let positions: Vec<[f32; 3]> = positions.collect();
                 let n = positions.len() as u32;
@@ -560,7 +617,6 @@ fn load_gltf(path: &Path) -> Result<MeshData, MeshError> {
                 parts.push(part);
             }
         }
-        stack.extend(node.children().map(|c| (c, world)));
     }
     if parts.is_empty() {
         return Err(err("no triangle primitives in the default scene".into()));

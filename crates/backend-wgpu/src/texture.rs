@@ -41,7 +41,9 @@
 //! * `@uv`: R = u, G = v at texel centres (a 256 x 256 8-bit gradient), B = 0.
 
 use crate::error::TextureError;
-use shadeloom_core::{ColorSpace, TextureDimension};
+use shadeloom_core::input::{self, AssetRoots};
+use shadeloom_core::limits::Limit;
+use shadeloom_core::{ColorSpace, LimitError, Limits, TextureDimension};
 use std::path::{Path, PathBuf};
 
 /// Texel storage: four channels per texel.
@@ -501,16 +503,34 @@ fn extension(path: &Path) -> String {
 /// Loads a 2D image file (PNG, JPEG, HDR, EXR, or a 2D DDS / KTX2), base level only unless the
 /// container holds mips.
 pub fn load_2d(path: &Path, color_space: ColorSpace) -> Result<TextureData, TextureError> {
+    load_2d_with(path, color_space, &Limits::default())
+}
+
+fn over_limit(path: &Path) -> impl FnOnce(LimitError) -> TextureError + '_ {
+    move |error| TextureError::Limit {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+/// [`load_2d`] under `limits`: a regular file within the size limit, whose header declares
+/// dimensions and a decoded size within the limits (checked before decoding).
+pub fn load_2d_with(
+    path: &Path,
+    color_space: ColorSpace,
+    limits: &Limits,
+) -> Result<TextureData, TextureError> {
+    use image::ImageDecoder;
     match extension(path).as_str() {
-        "dds" => return load_dds(path, color_space),
-        "ktx2" => return load_ktx2(path, color_space),
+        "dds" => return load_dds_with(path, color_space, limits),
+        "ktx2" => return load_ktx2_with(path, color_space, limits),
         _ => {}
     }
-    let reader = image::ImageReader::open(path)
-        .map_err(io_err(path))?
+    let file = input::open_bounded(path, Limit::FileBytes, limits.max_file_bytes)?;
+    let reader = image::ImageReader::new(std::io::BufReader::new(file))
         .with_guessed_format()
         .map_err(io_err(path))?;
-    let img = reader.decode().map_err(|e| match e {
+    let decode_err = |e: image::ImageError| match e {
         image::ImageError::Unsupported(u) => TextureError::Unsupported {
             path: path.to_path_buf(),
             message: u.to_string(),
@@ -523,14 +543,29 @@ pub fn load_2d(path: &Path, color_space: ColorSpace) -> Result<TextureData, Text
             path: path.to_path_buf(),
             message: other.to_string(),
         },
-    })?;
+    };
     use image::ColorType as C;
-    let (w, h) = (img.width(), img.height());
-    let float = match img.color() {
+    let float_for = |color: C| match color {
         C::Rgb32F | C::Rgba32F => true,
         C::L16 | C::La16 | C::Rgb16 | C::Rgba16 => color_space == ColorSpace::Linear,
         _ => false,
     };
+    let mut decoder = reader.into_decoder().map_err(decode_err)?;
+    let (w, h) = decoder.dimensions();
+    let kept = if float_for(decoder.color_type()) {
+        16
+    } else {
+        4
+    };
+    limits
+        .check_image(&path.display().to_string(), w, h, kept)
+        .map_err(over_limit(path))?;
+    // The decoder's own buffers: the decoded image plus the conversion's copy.
+    let mut decoder_limits = image::Limits::default();
+    decoder_limits.max_alloc = Some(limits.max_image_bytes.saturating_mul(2));
+    decoder.set_limits(decoder_limits).map_err(decode_err)?;
+    let img = image::DynamicImage::from_decoder(decoder).map_err(decode_err)?;
+    let float = float_for(img.color());
     let data = if float {
         TextureData::from_rgba32f(w, h, img.into_rgba32f().into_raw())
     } else {
@@ -562,12 +597,21 @@ pub fn load_2d(path: &Path, color_space: ColorSpace) -> Result<TextureData, Text
 /// Loads a cube map: a DDS / KTX2 cube, six `{face}` files, or an equirect image (resampled to
 /// faces of `width / 4`).
 pub fn load_cube(path: &Path, color_space: ColorSpace) -> Result<TextureData, TextureError> {
+    load_cube_with(path, color_space, &Limits::default())
+}
+
+/// [`load_cube`] under `limits`.
+pub fn load_cube_with(
+    path: &Path,
+    color_space: ColorSpace,
+    limits: &Limits,
+) -> Result<TextureData, TextureError> {
     let text = path.to_string_lossy();
     if text.contains("{face}") {
         let mut faces = Vec::with_capacity(6);
         for suffix in FACE_SUFFIXES {
             let face_path = PathBuf::from(text.replace("{face}", suffix));
-            let face = load_2d(&face_path, color_space)?;
+            let face = load_2d_with(&face_path, color_space, limits)?;
             faces.push(face);
         }
         let faces: [TextureData; 6] = faces
@@ -576,9 +620,9 @@ pub fn load_cube(path: &Path, color_space: ColorSpace) -> Result<TextureData, Te
         return TextureData::cube_from_faces(faces).map_err(|m| invalid(path, m));
     }
     let data = match extension(path).as_str() {
-        "dds" => load_dds(path, color_space)?,
-        "ktx2" => load_ktx2(path, color_space)?,
-        _ => load_2d(path, color_space)?,
+        "dds" => load_dds_with(path, color_space, limits)?,
+        "ktx2" => load_ktx2_with(path, color_space, limits)?,
+        _ => load_2d_with(path, color_space, limits)?,
     };
     if data.layers == 6 {
         return Ok(data);
@@ -596,15 +640,37 @@ pub fn load_cube(path: &Path, color_space: ColorSpace) -> Result<TextureData, Te
         .map_err(|m| invalid(path, m))
 }
 
+/// The file a material's texture `source` names, which must lie inside `roots` (for a
+/// `{face}` pattern, each of the six faces must).
+pub fn resolve_source(roots: &AssetRoots, source: &str) -> Result<PathBuf, TextureError> {
+    if !source.contains("{face}") {
+        return Ok(roots.resolve(source)?);
+    }
+    for suffix in FACE_SUFFIXES {
+        roots.resolve(&source.replace("{face}", suffix))?;
+    }
+    Ok(roots.base().join(source))
+}
+
 /// Loads a texture file for a binding of `dimension`.
 pub fn load_file(
     path: &Path,
     dimension: TextureDimension,
     color_space: ColorSpace,
 ) -> Result<TextureData, TextureError> {
+    load_file_with(path, dimension, color_space, &Limits::default())
+}
+
+/// [`load_file`] under `limits`.
+pub fn load_file_with(
+    path: &Path,
+    dimension: TextureDimension,
+    color_space: ColorSpace,
+    limits: &Limits,
+) -> Result<TextureData, TextureError> {
     let data = match dimension {
-        TextureDimension::D2 => load_2d(path, color_space)?,
-        TextureDimension::Cube => load_cube(path, color_space)?,
+        TextureDimension::D2 => load_2d_with(path, color_space, limits)?,
+        TextureDimension::Cube => load_cube_with(path, color_space, limits)?,
     };
     if data.dimension() != dimension {
         return Err(TextureError::Dimension {
@@ -667,8 +733,17 @@ impl RawFormat {
 
 /// Reads an uncompressed DDS file (see the module docs for formats).
 pub fn load_dds(path: &Path, color_space: ColorSpace) -> Result<TextureData, TextureError> {
+    load_dds_with(path, color_space, &Limits::default())
+}
+
+/// [`load_dds`] under `limits` (file size, then the header's dimensions before decoding).
+pub fn load_dds_with(
+    path: &Path,
+    color_space: ColorSpace,
+    limits: &Limits,
+) -> Result<TextureData, TextureError> {
     use ddsfile::{D3DFormat, DxgiFormat};
-    let bytes = std::fs::read(path).map_err(io_err(path))?;
+    let bytes = input::read_bounded(path, Limit::FileBytes, limits.max_file_bytes)?;
     let dds = ddsfile::Dds::read(&bytes[..]).map_err(|e| TextureError::Decode {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -708,6 +783,10 @@ pub fn load_dds(path: &Path, color_space: ColorSpace) -> Result<TextureData, Tex
             "{layers} array layers (only 2D or a single cube)"
         )));
     }
+    let kept = if format.is_float() { 16 } else { 4 };
+    limits
+        .check_image(&path.display().to_string(), w, h, kept * u64::from(layers))
+        .map_err(over_limit(path))?;
     let mips = dds.get_num_mipmap_levels().max(1);
     if mips > full_mip_count(w, h) {
         return Err(invalid(path, format!("{mips} mip levels for {w}x{h}")));
@@ -736,7 +815,16 @@ pub fn load_dds(path: &Path, color_space: ColorSpace) -> Result<TextureData, Tex
 
 /// Reads an uncompressed KTX2 file (see the module docs for formats).
 pub fn load_ktx2(path: &Path, color_space: ColorSpace) -> Result<TextureData, TextureError> {
-    let bytes = std::fs::read(path).map_err(io_err(path))?;
+    load_ktx2_with(path, color_space, &Limits::default())
+}
+
+/// [`load_ktx2`] under `limits` (file size, then the header's dimensions before decoding).
+pub fn load_ktx2_with(
+    path: &Path,
+    color_space: ColorSpace,
+    limits: &Limits,
+) -> Result<TextureData, TextureError> {
+    let bytes = input::read_bounded(path, Limit::FileBytes, limits.max_file_bytes)?;
     let reader = ktx2::Reader::new(&bytes[..]).map_err(|e| TextureError::Decode {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -766,6 +854,10 @@ pub fn load_ktx2(path: &Path, color_space: ColorSpace) -> Result<TextureData, Te
     if faces != 1 && faces != 6 {
         return Err(invalid(path, format!("face count {faces}")));
     }
+    let kept = if format.is_float() { 16 } else { 4 };
+    limits
+        .check_image(&path.display().to_string(), w, h, kept * u64::from(faces))
+        .map_err(over_limit(path))?;
     let mips = header.level_count.max(1);
     if mips > full_mip_count(w, h) {
         return Err(invalid(path, format!("{mips} mip levels for {w}x{h}")));
@@ -1202,7 +1294,10 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("shadeloom-tex-unit-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let missing = load_2d(&dir.join("missing.png"), ColorSpace::Srgb).unwrap_err();
-        assert!(matches!(missing, TextureError::Io { .. }), "{missing}");
+        assert!(
+            matches!(missing, TextureError::Input(input::InputError::Io { .. })),
+            "{missing}"
+        );
         std::fs::write(dir.join("junk.dds"), b"DDS junk").unwrap();
         assert!(load_2d(&dir.join("junk.dds"), ColorSpace::Srgb).is_err());
         std::fs::write(dir.join("junk.ktx2"), b"\xABKTX 20\xBB\r\n\x1a\n").unwrap();

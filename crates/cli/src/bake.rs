@@ -23,6 +23,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::input::{self, InputArgs};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
@@ -30,7 +31,7 @@ use shadeloom_techniques::precompute::env::{
     CubeFace, EquirectImage, LoadedEnv, load_equirect, write_cube_faces,
 };
 use shadeloom_techniques::precompute::irradiance::irradiance_cube_brute_force;
-use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj};
+use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj_with};
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use shadeloom_techniques::precompute::sh::{
     SH_CONVENTION, ShCoefficients, Window, WindowMode, choose_window, project_equirect,
@@ -79,6 +80,8 @@ pub struct BakeShArgs {
     /// Write the sh-eval node's parameters as RON.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub input: InputArgs,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -120,6 +123,8 @@ pub struct BakeIblArgs {
     pub error_probes: usize,
     #[arg(long, value_enum, default_value_t = ImageFormat::Hdr)]
     pub format: ImageFormat,
+    #[command(flatten)]
+    pub input: InputArgs,
 }
 
 #[derive(Debug, Args)]
@@ -133,14 +138,25 @@ pub struct BakeAoArgs {
     #[arg(long, default_value_t = 256)]
     pub samples: u32,
     /// Ignore occluders farther than this (default: unlimited).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub max_distance: Option<f32>,
     /// Seed of the sample rotations.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    #[command(flatten)]
+    pub input: InputArgs,
 }
 
-fn load_env(path: &Path) -> Result<EquirectImage, BoxError> {
+/// Largest `--samples` / `--error-probes` and mip count the bakes accept (far above useful).
+const MAX_SAMPLES: u32 = 1 << 16;
+const MAX_PROBES: usize = 4096;
+const MAX_LEVELS: usize = 16;
+/// Widest source the brute-force irradiance convolves (see `run_bake_ibl`).
+const IRRADIANCE_SOURCE_WIDTH: usize = 512;
+
+fn load_env(path: &Path, input: &InputArgs) -> Result<EquirectImage, BoxError> {
+    // Float RGB as the loader keeps it; header checked before anything is decoded.
+    input::check_image_file(path, &input.limits(), 12)?;
     let LoadedEnv { image, report } = load_equirect(path)?;
     if !report.is_clean() {
         eprintln!(
@@ -155,7 +171,7 @@ fn load_env(path: &Path) -> Result<EquirectImage, BoxError> {
 
 /// The projected (and windowed) coefficients and the window used.
 pub fn bake_sh(args: &BakeShArgs) -> Result<(ShCoefficients, Window), BoxError> {
-    let env = load_env(&args.env)?;
+    let env = load_env(&args.env, &args.input)?;
     let sh = project_equirect(&env, args.order as usize)?;
     let window = match (args.window, args.window_width) {
         (WindowArg::Hann, Some(w)) => Window::hann(w)?,
@@ -213,7 +229,19 @@ pub fn sh_ron(sh: &ShCoefficients, source: &Path, window: Window) -> String {
 }
 
 pub fn run_bake_sh(args: BakeShArgs) -> Result<(), BoxError> {
+    if let Some(out) = &args.output {
+        input::check_outputs(&[&args.env], &[out])?;
+    }
     let (sh, window) = bake_sh(&args)?;
+    if !sh.sh9().iter().all(|c| c.is_finite())
+        || sh.coeffs().iter().flatten().any(|c| !c.is_finite())
+    {
+        return Err(format!(
+            "{}: the SH coefficients overflow (radiance too large for f32 sums); scale the image down",
+            args.env.display()
+        )
+        .into());
+    }
     if window != Window::None {
         eprintln!("window: {}", window.describe());
     }
@@ -225,8 +253,7 @@ pub fn run_bake_sh(args: BakeShArgs) -> Result<(), BoxError> {
         );
     }
     if let Some(path) = &args.output {
-        std::fs::write(path, sh_ron(&sh, &args.env, window))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        input::write_atomic(path, sh_ron(&sh, &args.env, window).as_bytes())?;
     }
     if args.json {
         let mut stdout = std::io::stdout().lock();
@@ -261,12 +288,43 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
             "--irradiance-size must be in 1..=1024 (small maps suffice: 32 is plenty)".into(),
         );
     }
-    let env = load_env(&args.env)?;
+    // Every option is checked before anything is written.
+    input::in_range("--specular-size", args.specular_size, 1, 4096)?;
+    input::in_range("--levels", args.levels, 1, MAX_LEVELS)?;
+    input::in_range("--samples", args.samples, 1, MAX_SAMPLES)?;
+    input::in_range("--error-probes", args.error_probes, 0, MAX_PROBES)?;
+    let ext = args.format.ext();
+    let mut planned = vec![args.output.join("manifest.json")];
+    for face in CubeFace::ALL {
+        planned.push(
+            args.output
+                .join(format!("irradiance_{}.{ext}", face.suffix())),
+        );
+        for mip in 0..args.levels {
+            planned.push(
+                args.output
+                    .join(format!("specular_m{mip}_{}.{ext}", face.suffix())),
+            );
+        }
+    }
+    let planned: Vec<&Path> = planned.iter().map(PathBuf::as_path).collect();
+    input::check_outputs(&[&args.env], &planned)?;
+    let env = load_env(&args.env, &args.input)?;
     std::fs::create_dir_all(&args.output)
         .map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
-    let ext = args.format.ext();
     let start = std::time::Instant::now();
-    let irradiance = irradiance_cube_brute_force(&env, args.irradiance_size.max(1), true);
+    // Brute force costs faces x texels x source texels: an 8192x4096 source would take hours.
+    // Irradiance is a cosine-wide blur, so a box-filtered source of at most
+    // IRRADIANCE_SOURCE_WIDTH texels (energy kept) changes it by far less than the map's own
+    // resolution does.
+    let mut small = std::borrow::Cow::Borrowed(&env);
+    while small.width() > IRRADIANCE_SOURCE_WIDTH {
+        match small.downsample2() {
+            Some(half) => small = std::borrow::Cow::Owned(half),
+            None => break,
+        }
+    }
+    let irradiance = irradiance_cube_brute_force(&small, args.irradiance_size.max(1), true);
     let irradiance_files = write_cube_faces(&irradiance, &args.output, "irradiance", ext)?;
     let irradiance_seconds = start.elapsed().as_secs_f64();
 
@@ -311,7 +369,7 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
             +Y: s=+x t=+z, -Y: s=+x t=-z, +Z: s=+x t=-y, -Z: s=-x t=-y; t=0 is the first row",
         "irradiance": {
             "size": irradiance.size(),
-            "method": "brute-force cosine convolution of every source texel; E = pi for radiance 1",
+            "method": "brute-force cosine convolution of every texel of the source, box-filtered to at most 512 texels wide; E = pi for radiance 1",
             "seconds": irradiance_seconds,
             "files": irradiance_files,
         },
@@ -325,8 +383,7 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         "sh9": sh_json(&sh),
     });
     let path = args.output.join("manifest.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&manifest)?)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    input::write_atomic(&path, serde_json::to_string_pretty(&manifest)?.as_bytes())?;
     eprintln!(
         "wrote {} (irradiance {:.2} s, specular {:.2} s)",
         args.output.display(),
@@ -379,7 +436,7 @@ fn write_ao(path: &Path, mesh: &TriMesh, ao: &[f32], samples: u32) -> Result<(),
         }
         _ => return Err(format!("{}: use a .obj, .json or .csv output", path.display()).into()),
     }
-    std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()).into())
+    input::write_atomic(path, out.as_bytes())
 }
 
 /// The renderer's mesh as the baker's triangle mesh (positions, normals, first UV set).
@@ -399,6 +456,12 @@ pub fn tri_mesh(mesh: &shadeloom_wgpu::MeshData) -> TriMesh {
 }
 
 pub fn run_bake_ao(args: BakeAoArgs) -> Result<(), BoxError> {
+    input::in_range("--samples", args.samples, 1, MAX_SAMPLES)?;
+    if let Some(d) = args.max_distance {
+        input::positive_finite("--max-distance", d)?;
+    }
+    input::check_outputs(&[&args.mesh], &[&args.output])?;
+    let limits = args.input.limits();
     let ext = args
         .mesh
         .extension()
@@ -406,9 +469,12 @@ pub fn run_bake_ao(args: BakeAoArgs) -> Result<(), BoxError> {
         .map(str::to_ascii_lowercase);
     let mesh = if matches!(ext.as_deref(), Some("gltf" | "glb")) {
         // The renderer's loader reads glTF (node transforms applied, normals generated).
-        tri_mesh(&shadeloom_wgpu::MeshData::load(&args.mesh)?)
+        let roots = args.input.roots(&args.mesh);
+        tri_mesh(&shadeloom_wgpu::MeshData::load_with(
+            &args.mesh, &limits, &roots,
+        )?)
     } else {
-        load_obj(&args.mesh)?
+        load_obj_with(&args.mesh, &limits)?
     };
     let opts = AoOptions {
         samples: args.samples,
@@ -454,6 +520,7 @@ mod tests {
             window_width: None,
             json: true,
             output: None,
+            input: InputArgs::default(),
         }
     }
 
@@ -597,6 +664,7 @@ mod tests {
             samples: 32,
             error_probes: 4,
             format: ImageFormat::Hdr,
+            input: InputArgs::default(),
         })
         .expect("bake");
         let manifest: serde_json::Value = serde_json::from_str(
@@ -653,6 +721,7 @@ mod tests {
             samples: 32,
             max_distance: None,
             seed: 1,
+            input: InputArgs::default(),
         })
         .expect("bake");
         let json: serde_json::Value =
@@ -674,6 +743,7 @@ mod tests {
                 samples: 16,
                 max_distance: None,
                 seed: 1,
+                input: InputArgs::default(),
             })
             .expect("bake");
             assert!(out.exists());
@@ -700,6 +770,7 @@ mod tests {
                 samples: 4,
                 max_distance: None,
                 seed: 1,
+                input: InputArgs::default(),
             })
             .is_err()
         );
@@ -709,7 +780,7 @@ mod tests {
     /// Reloads an OBJ written by bake-ao with the library loader; checks every `v` line carries a
     /// colour in [0, 1] and returns the vertex count.
     fn reload_coloured_obj(path: &Path) -> usize {
-        let mesh = load_obj(path).expect("reload");
+        let mesh = load_obj_with(path, &Default::default()).expect("reload");
         assert_eq!(mesh.normals.len(), mesh.positions.len());
         let text = std::fs::read_to_string(path).expect("obj");
         let mut coloured = 0;

@@ -1,8 +1,9 @@
 //! `shadeloom compile`: a RON material to shader source for one target, plus its reflection.
 
-use crate::diagnostic;
+use crate::{diagnostic, input};
 use clap::Args;
 use shadeloom_core::back::{self, ShaderFile, Target};
+use shadeloom_core::material::{self, MaterialErrors};
 use shadeloom_core::{Attribute, CompiledMaterial, SceneInfo};
 use std::path::{Path, PathBuf};
 
@@ -23,6 +24,8 @@ pub struct CompileArgs {
     /// nodes specialize to them (e.g. no tangent -> cotangent frame). Default: all.
     #[arg(long, value_delimiter = ',')]
     pub attributes: Option<Vec<String>>,
+    #[command(flatten)]
+    pub input: crate::input::InputArgs,
 }
 
 pub fn parse_target(s: &str) -> Result<Target, String> {
@@ -46,24 +49,56 @@ pub fn parse_attributes(names: &[String]) -> Result<SceneInfo, String> {
 
 /// Loads and compiles a material file, printing diagnostics with source snippets on failure.
 pub fn load_and_compile(path: &Path, scene: &SceneInfo) -> Result<CompiledMaterial, String> {
+    load_and_compile_with(path, scene, &shadeloom_core::Limits::default())
+}
+
+/// [`load_and_compile`] under `limits`; every independent error of the file is shown.
+pub fn load_and_compile_with(
+    path: &Path,
+    scene: &SceneInfo,
+    limits: &shadeloom_core::Limits,
+) -> Result<CompiledMaterial, String> {
     let registry = shadeloom_techniques::registry();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let file = path.display().to_string();
-    let graph = shadeloom_core::material::load_str(&text, &file, &registry).map_err(|e| {
-        diagnostic::render(
-            &file,
-            &text,
-            e.location.line,
-            e.location.column,
-            &e.kind.to_string(),
-        )
-    })?;
+    let text = material::read_text(path, limits).map_err(|e| located(&file, "", e))?;
+    let graph = material::load_str_with(&text, &file, &registry, limits)
+        .map_err(|e| located(&file, &text, e))?;
     shadeloom_core::compile(&graph, scene).map_err(|e| {
+        let message = material::shown(&e.to_string());
         match e.node().and_then(|n| n.location.clone()) {
-            Some(l) => diagnostic::render(&file, &text, l.line, l.column, &e.to_string()),
-            None => e.to_string(),
+            Some(l) => diagnostic::render(&file, &text, l.line, l.column, &message),
+            None => message,
         }
     })
+}
+
+/// Loads a material file for commands that render it: every independent error shown, each
+/// with its source line.
+pub fn load_material(
+    path: &Path,
+    registry: &shadeloom_core::Registry,
+    limits: &shadeloom_core::Limits,
+) -> Result<shadeloom_core::Graph, String> {
+    let file = path.display().to_string();
+    let text = material::read_text(path, limits).map_err(|e| located(&file, "", e))?;
+    material::load_str_with(&text, &file, registry, limits).map_err(|e| located(&file, &text, e))
+}
+
+/// Every error of a material file as a diagnostic with its source line.
+fn located(file: &str, text: &str, errors: MaterialErrors) -> String {
+    errors
+        .0
+        .iter()
+        .map(|e| {
+            if e.location.line == 0 {
+                // About the whole file (it could not be read): nothing to quote.
+                format!("{file}: {}", e.message())
+            } else {
+                diagnostic::render(file, text, e.location.line, e.location.column, &e.message())
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// Output paths for a target's files.
@@ -82,18 +117,29 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
         Some(names) => parse_attributes(names)?,
         None => SceneInfo::default(),
     };
-    let material = load_and_compile(&args.material, &scene)?;
+    let material = load_and_compile_with(&args.material, &scene, &args.input.limits())?;
     let files = back::write(&material, args.target)?;
-    for (file, path) in files.iter().zip(output_paths(&args.output, &files)) {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)?;
-        }
-        std::fs::write(&path, file.contents.as_bytes())?;
-        println!("wrote {}", path.display());
+    let mut outputs: Vec<(PathBuf, Vec<u8>)> = files
+        .iter()
+        .zip(output_paths(&args.output, &files))
+        .map(|(file, path)| (path, file.contents.as_bytes()))
+        .collect();
+    let json = args.reflect.as_ref().map(|_| material.reflection.to_json());
+    if let (Some(reflect), Some(json)) = (&args.reflect, &json) {
+        outputs.push((reflect.clone(), json.as_bytes().to_vec()));
     }
-    if let Some(reflect) = &args.reflect {
-        std::fs::write(reflect, material.reflection.to_json())?;
-        println!("wrote {}", reflect.display());
+    let paths: Vec<&Path> = outputs.iter().map(|(p, _)| p.as_path()).collect();
+    input::check_outputs(&[&args.material], &paths)?;
+    // Every file is staged first and moved into place only when all were written.
+    let staged = outputs
+        .iter()
+        .map(|(path, bytes)| input::Staged::with_bytes(path, bytes))
+        .collect::<Result<Vec<_>, _>>()?;
+    for s in staged {
+        s.commit()?;
+    }
+    for path in paths {
+        println!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -4,6 +4,7 @@
 mod bake;
 mod compile;
 mod diagnostic;
+mod input;
 mod render;
 mod report;
 mod showcase;
@@ -39,17 +40,29 @@ enum Command {
     Showcase(showcase::ShowcaseArgs),
 }
 
-fn main() {
-    // Mesa's Vulkan driver prints an error for every device it opens when there is no runtime
-    // directory (containers, CI); give it a private one.
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let dir = std::env::temp_dir().join(format!("shadeloom-runtime-{}", std::process::id()));
-        if std::fs::create_dir_all(&dir).is_ok() {
-            // SAFETY: nothing else runs yet: no threads exist that could read the environment.
-            unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
-        }
+/// Mesa's Vulkan driver prints an error for every device it opens when there is no runtime
+/// directory (containers, CI); commands that open a device get a private one (random name,
+/// mode 0700), removed when the command ends.
+fn private_runtime_dir(command: &Command) -> Option<tempfile::TempDir> {
+    let uses_gpu = matches!(
+        command,
+        Command::Render(_) | Command::Report(_) | Command::Showcase(_)
+    );
+    if !uses_gpu || std::env::var_os("XDG_RUNTIME_DIR").is_some() {
+        return None;
     }
+    let dir = tempfile::Builder::new()
+        .prefix("shadeloom-runtime-")
+        .tempdir()
+        .ok()?;
+    // SAFETY: nothing else runs yet: no threads exist that could read the environment.
+    unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir.path()) };
+    Some(dir)
+}
+
+fn main() {
     let cli = Cli::parse();
+    let runtime_dir = private_runtime_dir(&cli.command);
     let result = match cli.command {
         Command::Compile(args) => compile::run(args),
         Command::Render(args) => render::run_render(args),
@@ -59,6 +72,8 @@ fn main() {
         Command::Report(args) => report::run(args),
         Command::Showcase(args) => showcase::run(args),
     };
+    // `exit` below skips destructors: remove the runtime directory first.
+    drop(runtime_dir);
     if let Err(e) = result {
         // Diagnostics with a source snippet already carry their own `error:` heading.
         let text = e.to_string();

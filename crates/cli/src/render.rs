@@ -1,12 +1,13 @@
 //! `shadeloom render MATERIAL.ron --mesh sphere|plane|cube|torus|FILE --env FILE.hdr --size WxH
 //! -o out.png|out.exr`: renders one material headless and writes the image.
 
+use crate::input;
 use clap::Args;
 use shadeloom_wgpu::{
     Camera, Environment, EnvironmentOptions, FrameUniform, GpuMaterial, Light, MeshData, Renderer,
     Scene, TargetFormat, TextureResources,
 };
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Debug, Clone, Args)]
@@ -19,8 +20,8 @@ pub struct RenderArgs {
     /// Equirect HDR environment (.hdr or .exr) for @environment, @irradiance and @specular.
     #[arg(long)]
     pub env: Option<PathBuf>,
-    /// Image size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "512x512", value_parser = parse_size)]
+    /// Image size, WIDTHxHEIGHT (each at most --max-image-dimension).
+    #[arg(long, default_value = "512x512", value_parser = parse_size, allow_hyphen_values = true)]
     pub size: (u32, u32),
     /// Output image: .png (8-bit sRGB) or .exr (half-float target, linear).
     #[arg(short = 'o', long = "output", default_value = "out.png")]
@@ -32,7 +33,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
     pub pitch: f32,
     /// Camera distance from the origin.
-    #[arg(long, default_value_t = 3.5)]
+    #[arg(long, default_value_t = 3.5, allow_negative_numbers = true)]
     pub distance: f32,
     /// A parameter override, `node.param=v1,v2,...` (repeatable).
     #[arg(long = "param", value_parser = parse_param)]
@@ -40,6 +41,8 @@ pub struct RenderArgs {
     /// Background color, linear `r,g,b`.
     #[arg(long, default_value = "0.02,0.02,0.025", value_parser = parse_rgb)]
     pub background: [f32; 3],
+    #[command(flatten)]
+    pub input: crate::input::InputArgs,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -82,9 +85,25 @@ fn parse_rgb(s: &str) -> Result<[f32; 3], String> {
 
 pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
+    let limits = args.input.limits();
+    let (width, height) = args.size;
+    // RGBA8 for .png, RGBA16F for .exr: 8 bytes a texel bounds both.
+    limits.check_image("the render target (--size)", width, height, 8)?;
+    input::positive_finite("--distance", args.distance)?;
+    let mut inputs = vec![args.material.as_path()];
+    inputs.extend(args.env.as_deref());
+    let mesh_path = Path::new(&args.mesh);
+    if mesh_path.extension().is_some() {
+        inputs.push(mesh_path);
+    }
+    input::check_outputs(&inputs, &[&args.output])?;
+    if let Some(env) = &args.env {
+        // Float RGB as decoded; the renderer's cube and mips add about as much again.
+        input::check_image_file(env, &limits, 12)?;
+    }
     let registry = shadeloom_techniques::registry();
-    let graph = shadeloom_core::material::load_file(&args.material, &registry)?;
-    let mesh = MeshData::from_arg(&args.mesh)?;
+    let graph = crate::compile::load_material(&args.material, &registry, &limits)?;
+    let mesh = MeshData::from_arg_with(&args.mesh, &limits, &args.input.roots(mesh_path))?;
     let scene_info = shadeloom_core::SceneInfo {
         attributes: mesh.attributes(),
     };
@@ -96,7 +115,8 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         .parent()
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("."));
-    let mut resources = TextureResources::new(base_dir);
+    let mut resources =
+        TextureResources::new(base_dir).with_input(args.input.roots(&args.material), limits);
     if let Some(env) = &args.env {
         resources.set_environment(Environment::load(
             &renderer,
@@ -110,7 +130,6 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     let gpu_mesh = renderer.upload_mesh(&mesh)?;
 
-    let (width, height) = args.size;
     let format = match args
         .output
         .extension()
@@ -146,7 +165,9 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let [r, g, b] = args.background.map(f64::from);
     renderer.render(&material, &gpu_mesh, &frame, &target, [r, g, b, 1.0])?;
     let image = renderer.read_target(&target)?;
-    image.save(&args.output)?;
+    let staged = input::Staged::new(&args.output)?;
+    image.save(staged.temp_path())?;
+    staged.commit()?;
     println!(
         "rendered `{}` on {} ({} triangles) with {} at {width}x{height} -> {} ({:.2} s)",
         compiled.name,

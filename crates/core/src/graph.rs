@@ -66,7 +66,7 @@ impl From<[f32; 4]> for Source {
     }
 }
 
-/// Where a node was written in a RON file (1-based line and column).
+/// Where a node was written in a RON file (1-based line and column; line 0 = the whole file).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
 pub struct Location {
     pub file: String,
@@ -76,7 +76,11 @@ pub struct Location {
 
 impl std::fmt::Display for Location {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}:{}", self.file, self.line, self.column)
+        if self.line == 0 {
+            write!(f, "{}", self.file)
+        } else {
+            write!(f, "{}:{}:{}", self.file, self.line, self.column)
+        }
     }
 }
 

@@ -87,13 +87,14 @@ pub fn open_regular(path: &Path) -> Result<File, InputError> {
     Ok(file)
 }
 
-/// Checks that `path` is a regular file no larger than `max_bytes` (limit `which`) without
-/// reading it; for readers that must open the file themselves.
-pub fn check_file(path: &Path, which: Limit, max_bytes: u64) -> Result<u64, InputError> {
+/// Opens `path` if it is a regular file no larger than `max_bytes` (limit `which`), for
+/// readers that stream the file themselves (they must stop at `max_bytes` too, e.g. through
+/// `Read::take`, in case it grows).
+pub fn open_bounded(path: &Path, which: Limit, max_bytes: u64) -> Result<File, InputError> {
     let file = open_regular(path)?;
     let len = file.metadata().map_err(InputError::io(path))?.len();
     check_len(path, which, max_bytes, len)?;
-    Ok(len)
+    Ok(file)
 }
 
 fn check_len(path: &Path, which: Limit, max_bytes: u64, len: u64) -> Result<(), InputError> {
@@ -114,9 +115,8 @@ fn check_len(path: &Path, which: Limit, max_bytes: u64, len: u64) -> Result<(), 
 /// Reads a regular file of at most `max_bytes` (limit `which`). The bound holds while reading
 /// too, so a file that grows after the size check cannot exceed it.
 pub fn read_bounded(path: &Path, which: Limit, max_bytes: u64) -> Result<Vec<u8>, InputError> {
-    let file = open_regular(path)?;
+    let file = open_bounded(path, which, max_bytes)?;
     let len = file.metadata().map_err(InputError::io(path))?.len();
-    check_len(path, which, max_bytes, len)?;
     let mut bytes = Vec::with_capacity(len as usize);
     file.take(max_bytes.saturating_add(1))
         .read_to_end(&mut bytes)
@@ -154,8 +154,9 @@ impl AssetRoots {
     }
     /// The same roots with a different base (e.g. a glTF file's directory for its URIs).
     pub fn rebased(&self, base: impl Into<PathBuf>) -> Self {
-        let mut roots = vec![base.into()];
-        roots.extend(self.roots.iter().cloned());
+        let base = base.into();
+        let mut roots = vec![base.clone()];
+        roots.extend(self.roots.iter().filter(|r| **r != base).cloned());
         AssetRoots {
             roots,
             any_path: self.any_path,

@@ -12,7 +12,7 @@ pub struct Limits {
     pub max_file_bytes: u64,
     /// Bytes of a RON material file. Default 16 MiB.
     pub max_material_bytes: u64,
-    /// Nesting depth of brackets in a RON material file. Default 64 (real files use 6).
+    /// Nesting depth of brackets in a RON material file. Default 128 (real files use 6).
     pub max_nesting: usize,
     /// Nodes of a material after subgraph expansion (counting every node built while
     /// expanding). Default 250,000.
@@ -39,7 +39,7 @@ impl Default for Limits {
         Limits {
             max_file_bytes: 512 << 20,
             max_material_bytes: 16 << 20,
-            max_nesting: 64,
+            max_nesting: 128,
             max_nodes: 250_000,
             max_subgraph_depth: 16,
             max_identifier_len: 256,

@@ -209,7 +209,7 @@ pub fn load_file_with(
 }
 
 /// The text of a material file: bounded, regular files only, UTF-8 (the first invalid byte
-/// located).
+/// located). Errors about the whole file have line 0.
 pub fn read_text(path: &Path, limits: &Limits) -> Result<String, MaterialErrors> {
     let file = path.display().to_string();
     let at = |line, column, kind| {
@@ -224,8 +224,8 @@ pub fn read_text(path: &Path, limits: &Limits) -> Result<String, MaterialErrors>
     };
     let bytes = input::read_bounded(path, Limit::MaterialBytes, limits.max_material_bytes)
         .map_err(|e| match e {
-            InputError::Limit { error, .. } => at(1, 1, MaterialErrorKind::Limit(error)),
-            other => at(1, 1, MaterialErrorKind::Io(other.to_string())),
+            InputError::Limit { error, .. } => at(0, 0, MaterialErrorKind::Limit(error)),
+            other => at(0, 0, MaterialErrorKind::Io(other.to_string())),
         })?;
     String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];

@@ -1,0 +1,121 @@
+//! glTF input that may be hostile: the file and every buffer it names are read through
+//! [`shadeloom_core::input`] (regular files only, bounded sizes, URIs inside the asset roots;
+//! `gltf::import` would read `/dev/zero` or `../../etc/passwd` as asked, and panics on a
+//! percent-escape that is not UTF-8), and the node hierarchy is walked once per node (a node
+//! that is its own descendant, or has two parents, is an error instead of an endless or
+//! exponential walk).
+
+use crate::error::MeshError;
+use glam::Mat4;
+use shadeloom_core::Limits;
+use shadeloom_core::input::{self, AssetRoots};
+use shadeloom_core::limits::Limit;
+use std::path::Path;
+
+fn load_err(path: &Path, message: impl Into<String>) -> MeshError {
+    MeshError::Load {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// The document and its buffers. `roots` bounds the buffer URIs (relative ones resolve
+/// against the glTF file's directory, which is always a root).
+pub fn import(
+    path: &Path,
+    limits: &Limits,
+    roots: &AssetRoots,
+) -> Result<(gltf::Document, Vec<gltf::buffer::Data>), MeshError> {
+    let bytes = input::read_bounded(path, Limit::FileBytes, limits.max_file_bytes)?;
+    let gltf::Gltf { document, mut blob } =
+        gltf::Gltf::from_slice(&bytes).map_err(|e| load_err(path, e.to_string()))?;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let roots = roots.rebased(dir);
+    let mut buffers = Vec::new();
+    for buffer in document.buffers() {
+        let name = || {
+            buffer
+                .name()
+                .map_or(format!("buffer {}", buffer.index()), |n| {
+                    format!("buffer {} (`{n}`)", buffer.index())
+                })
+        };
+        let mut data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob
+                .take()
+                .ok_or_else(|| load_err(path, format!("{}: the GLB has no BIN chunk", name())))?,
+            gltf::buffer::Source::Uri(uri) => read_uri(uri, limits, &roots)
+                .map_err(|e| load_err(path, format!("{} (`{uri}`): {e}", name())))?,
+        };
+        if data.len() < buffer.length() {
+            return Err(load_err(
+                path,
+                format!(
+                    "{}: {} bytes, but the file declares {}",
+                    name(),
+                    data.len(),
+                    buffer.length()
+                ),
+            ));
+        }
+        // As `gltf::import` does: readers may assume 4-byte aligned ends.
+        while data.len() % 4 != 0 {
+            data.push(0);
+        }
+        buffers.push(gltf::buffer::Data(data));
+    }
+    Ok((document, buffers))
+}
+
+/// The bytes a buffer URI names: a base64 `data:` URI, or a file inside `roots`.
+fn read_uri(uri: &str, limits: &Limits, roots: &AssetRoots) -> Result<Vec<u8>, String> {
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let encoded = rest.split_once(";base64,").map_or(rest, |(_, b)| b);
+        return base64::decode(encoded).map_err(|e| format!("bad base64: {e}"));
+    }
+    let relative = if let Some(rest) = uri.strip_prefix("file://").or(uri.strip_prefix("file:")) {
+        rest.to_string()
+    } else if uri.contains(':') {
+        return Err("unsupported URI scheme (only data: and relative paths)".into());
+    } else {
+        urlencoding::decode(uri)
+            .map_err(|_| "the percent-escapes do not decode to UTF-8".to_string())?
+            .into_owned()
+    };
+    let file = roots.resolve(&relative).map_err(|e| e.to_string())?;
+    input::read_bounded(&file, Limit::FileBytes, limits.max_file_bytes).map_err(|e| e.to_string())
+}
+
+/// Every node of `scene` with its world transform, each node once. A node reached twice (a
+/// cycle, or a node with two parents, both forbidden by the glTF spec) is an error.
+pub fn scene_nodes<'a>(
+    path: &Path,
+    scene: &gltf::Scene<'a>,
+    node_count: usize,
+) -> Result<Vec<(gltf::Node<'a>, Mat4)>, MeshError> {
+    let mut seen = vec![false; node_count];
+    let mut out = Vec::new();
+    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
+    while let Some((node, parent)) = stack.pop() {
+        let visited = seen
+            .get_mut(node.index())
+            .ok_or_else(|| load_err(path, format!("node {} does not exist", node.index())))?;
+        if *visited {
+            return Err(load_err(
+                path,
+                format!(
+                    "node {} is reached twice: the node hierarchy has a cycle or a node with two parents",
+                    node.index()
+                ),
+            ));
+        }
+        *visited = true;
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        stack.extend(node.children().map(|c| (c, world)));
+        out.push((node, world));
+    }
+    Ok(out)
+}

@@ -1,0 +1,22 @@
+//! The image readers on arbitrary bytes: `.hdr` / `.exr` environments (from memory) and
+//! PNG / DDS / KTX2 / HDR / EXR textures (through a file, as materials name them), the
+//! first byte choosing the extension. Default limits: no input may allocate past them.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use shadeloom_core::ColorSpace;
+use shadeloom_techniques::precompute::env::{NonFinitePolicy, decode_rgb};
+
+fuzz_target!(|data: &[u8]| {
+    let Some((&selector, bytes)) = data.split_first() else {
+        return;
+    };
+    let _ = decode_rgb(bytes, "fuzz", NonFinitePolicy::ReplaceWithZero);
+    let ext = ["png", "dds", "ktx2", "hdr", "exr", "jpg"][selector as usize % 6];
+    let path = std::env::temp_dir().join(format!("shadeloom-fuzz-{}.{ext}", std::process::id()));
+    if std::fs::write(&path, bytes).is_ok() {
+        let space = if selector & 0x80 != 0 { ColorSpace::Linear } else { ColorSpace::Srgb };
+        let _ = shadeloom_wgpu::texture::load_2d(&path, space);
+        let _ = shadeloom_wgpu::texture::load_cube(&path, space);
+    }
+});
