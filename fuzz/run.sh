@@ -12,7 +12,9 @@ root=$(dirname "$here")
 export RUSTFLAGS="--cfg fuzzing -Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 \
 -Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table \
 -Cllvm-args=-sanitizer-coverage-trace-compares -Cdebug-assertions -Coverflow-checks"
-cargo build --release --manifest-path "$here/Cargo.toml" --bin "$target"
+# An explicit --target keeps RUSTFLAGS off build scripts and proc macros (as cargo-fuzz does).
+triple=$(rustc -vV | sed -n 's/^host: //p')
+cargo build --release --manifest-path "$here/Cargo.toml" --target "$triple" --bin "$target"
 corpus="$here/corpus/$target"
 seeds="$here/corpus/seeds-$target"
 mkdir -p "$corpus" "$seeds" "$here/artifacts/$target"
@@ -26,6 +28,6 @@ case $target in
     cp "$here"/seeds/image_* "$seeds"/ 2>/dev/null || true ;;
   mesh_readers) cp "$here"/seeds/mesh_* "$seeds"/ ;;
 esac
-exec "$here/target/release/$target" "$corpus" "$seeds" \
+exec "$here/target/$triple/release/$target" "$corpus" "$seeds" \
   -max_total_time="$seconds" -rss_limit_mb=4096 -malloc_limit_mb=2048 -timeout=10 \
   -artifact_prefix="$here/artifacts/$target/" -print_final_stats=1

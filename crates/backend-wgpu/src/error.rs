@@ -35,12 +35,24 @@ pub enum TextureError {
     #[error("{0}")]
     Other(String),
     #[error(transparent)]
-    Input(#[from] shadeloom_core::input::InputError),
+    Input(Box<shadeloom_core::input::InputError>),
     #[error("`{path}`: {error}")]
     Limit {
         path: PathBuf,
-        error: shadeloom_core::LimitError,
+        error: Box<shadeloom_core::LimitError>,
     },
+}
+
+impl From<shadeloom_core::input::InputError> for TextureError {
+    fn from(e: shadeloom_core::input::InputError) -> Self {
+        TextureError::Input(Box::new(e))
+    }
+}
+
+impl From<shadeloom_core::input::InputError> for MeshError {
+    fn from(e: shadeloom_core::input::InputError) -> Self {
+        MeshError::Input(Box::new(e))
+    }
 }
 
 /// Why a mesh could not be loaded or drawn.
@@ -55,13 +67,13 @@ pub enum MeshError {
     )]
     UnknownBuiltin(String),
     #[error(transparent)]
-    Input(#[from] shadeloom_core::input::InputError),
+    Input(Box<shadeloom_core::input::InputError>),
     /// `line`: 1-based line of an OBJ file, 0 when the limit is about the whole file.
     #[error("`{path}`{}: {error}", if *.line > 0 { format!(":{}", .line) } else { String::new() })]
     Limit {
         path: PathBuf,
         line: usize,
-        error: shadeloom_core::LimitError,
+        error: Box<shadeloom_core::LimitError>,
     },
 }
 

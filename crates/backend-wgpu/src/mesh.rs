@@ -500,11 +500,11 @@ fn load_obj(path: &Path, limits: &Limits) -> Result<MeshData, MeshError> {
         message,
     };
     let models = read_obj_models(path, limits).map_err(|e| match e {
-        ObjError::Input(e) => MeshError::Input(e),
+        ObjError::Input(e) => MeshError::from(e),
         ObjError::Limit { line, error, .. } => MeshError::Limit {
             path: path.to_path_buf(),
             line,
-            error,
+            error: Box::new(error),
         },
         other => err(other.to_string()),
     })?;
@@ -563,7 +563,7 @@ fn load_gltf(path: &Path, limits: &Limits, roots: &AssetRoots) -> Result<MeshDat
             .map_err(|error| MeshError::Limit {
                 path: path.to_path_buf(),
                 line: 0,
-                error,
+                error: Box::new(error),
             })
     };
     for (node, world) in crate::gltf_input::scene_nodes(path, &scene, doc.nodes().len())? {

@@ -509,7 +509,7 @@ pub fn load_2d(path: &Path, color_space: ColorSpace) -> Result<TextureData, Text
 fn over_limit(path: &Path) -> impl FnOnce(LimitError) -> TextureError + '_ {
     move |error| TextureError::Limit {
         path: path.to_path_buf(),
-        error,
+        error: Box::new(error),
     }
 }
 
@@ -1295,7 +1295,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let missing = load_2d(&dir.join("missing.png"), ColorSpace::Srgb).unwrap_err();
         assert!(
-            matches!(missing, TextureError::Input(input::InputError::Io { .. })),
+            matches!(&missing, TextureError::Input(e) if matches!(**e, input::InputError::Io { .. })),
             "{missing}"
         );
         std::fs::write(dir.join("junk.dds"), b"DDS junk").unwrap();

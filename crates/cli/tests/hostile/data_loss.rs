@@ -115,7 +115,7 @@ fn a_huge_sky_is_an_error_not_inf_in_the_output() {
     let dir = scratch("huge-sky");
     let sky = shadeloom_techniques::precompute::EquirectImage::from_fn(16, 8, |_| [3e38; 3]);
     shadeloom_techniques::precompute::env::write_rgb_image(
-        &dir.join("sky.exr"),
+        dir.join("sky.exr"),
         sky.width(),
         sky.height(),
         sky.texels(),

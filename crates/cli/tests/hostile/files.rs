@@ -133,7 +133,7 @@ fn texture_sources_stay_inside_the_asset_root() {
         assert!(
             matches!(
                 resolve_source(&roots, source),
-                Err(TextureError::Input(InputError::OutsideRoots { .. }))
+                Err(TextureError::Input(e)) if matches!(*e, InputError::OutsideRoots { .. })
             ),
             "{source}"
         );

@@ -212,6 +212,15 @@ fn look_alike_names_are_escaped_and_builtins_get_suggestions() {
 }
 
 #[test]
+fn a_misspelt_output_port_is_located_at_the_reference() {
+    let text = PLAIN.replace("\"color\": \"tint\"", "\"color\": (\"tint\", \"valeu\")");
+    compile("port", &text, false).fails_with(&[
+        "m.ron:4:16",
+        "`tint` has no output `valeu` (did you mean `value`?)",
+    ]);
+}
+
+#[test]
 fn independent_errors_are_all_reported() {
     let text = r#"Material(
     name: "many",

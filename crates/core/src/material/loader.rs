@@ -1,13 +1,13 @@
 //! From a parsed [`MaterialFile`] to a [`Graph`]: ids declared, subgraphs expanded (each
 //! declaration built once, the expansion counted against [`Limits::max_nodes`]), references
-//! resolved, then the whole-graph checks the linker would otherwise make without a location
+//! resolved, then the whole-graph checks of `checks.rs` that the linker would make unlocated
 //! (missing `color`, cycles, ids clashing after expansion). Independent errors are all
 //! collected; an error inside one node stops only that node.
 
 use super::errors::{MaterialError, MaterialErrorKind, list};
 use super::locate::{Pos, SpanTree};
 use super::{Entries, InputRef, MaterialFile, NodeDecl, SubgraphDecl};
-use crate::graph::{COLOR_OUTPUT, Graph, Location, NodeRef, Source, Subgraph};
+use crate::graph::{Graph, Location, NodeRef, Source, Subgraph};
 use crate::limits::{Limit, Limits};
 use crate::node::{Builtin, Options};
 use crate::registry::{KindEntry, Registry, RegistryError, closest};
@@ -87,14 +87,14 @@ impl<'a> Loader<'a> {
         }
     }
 
-    fn at(&self, pos: Pos) -> Location {
+    pub(super) fn at(&self, pos: Pos) -> Location {
         Location {
             file: self.file.to_string(),
             line: pos.line,
             column: pos.column,
         }
     }
-    fn fail(&self, pos: Pos, kind: MaterialErrorKind) -> Fail {
+    pub(super) fn fail(&self, pos: Pos, kind: MaterialErrorKind) -> Fail {
         self.errors.borrow_mut().push(MaterialError {
             location: self.at(pos),
             kind,
@@ -121,79 +121,12 @@ impl<'a> Loader<'a> {
             })
     }
 
-    fn section_pos(&self, section: &str, index: usize) -> Pos {
+    pub(super) fn section_pos(&self, section: &str, index: usize) -> Pos {
         self.spans
             .child(section)
             .and_then(|s| s.children.get(index))
             .map(|(_, t)| t.pos)
             .unwrap_or_default()
-    }
-
-    /// Every key of `entries` at `path` that repeats an earlier one.
-    fn duplicates<T>(&self, entries: &Entries<T>, path: &[&str], section: &str) {
-        let mut first: HashMap<&str, usize> = HashMap::new();
-        let tree = path.iter().try_fold(self.spans, |t, k| t.child(k));
-        for (i, (key, _)) in entries.0.iter().enumerate() {
-            let pos_of = |i: usize| {
-                tree.and_then(|t| t.children.get(i))
-                    .map(|(_, t)| t.pos)
-                    .unwrap_or_default()
-            };
-            match first.get(key.as_str()) {
-                Some(&j) => {
-                    self.fail(
-                        pos_of(i),
-                        MaterialErrorKind::DuplicateKey {
-                            section: section.to_string(),
-                            key: key.clone(),
-                            first_line: pos_of(j).line,
-                        },
-                    );
-                }
-                None => {
-                    first.insert(key, i);
-                }
-            }
-        }
-    }
-
-    fn node_duplicates(&self, n: &NodeDecl, path: &[&str], id: &str) {
-        let at = |s: &'static str| -> Vec<&str> { [path, &[s]].concat() };
-        self.duplicates(
-            &n.options,
-            &at("options"),
-            &format!("the options of `{id}`"),
-        );
-        self.duplicates(&n.params, &at("params"), &format!("the params of `{id}`"));
-        self.duplicates(&n.inputs, &at("inputs"), &format!("the inputs of `{id}`"));
-    }
-
-    /// Duplicate keys everywhere except node ids (reported as duplicate ids), and subgraph names
-    /// that would hide a registered kind.
-    fn check_keys(&self, decl: &MaterialFile) {
-        self.duplicates(&decl.outputs, &["outputs"], "the outputs");
-        self.duplicates(&decl.subgraphs, &["subgraphs"], "the subgraphs");
-        for (id, n) in &decl.nodes.0 {
-            self.node_duplicates(n, &["nodes", id], id);
-        }
-        for (i, (name, sub)) in decl.subgraphs.0.iter().enumerate() {
-            if self.registry.get(name).is_some() {
-                self.fail(
-                    self.section_pos("subgraphs", i),
-                    MaterialErrorKind::BadSubgraph {
-                        name: name.clone(),
-                        message: "has the name of a registered node kind; rename the subgraph"
-                            .into(),
-                    },
-                );
-            }
-            let base = ["subgraphs", name.as_str()];
-            self.duplicates(&sub.outputs, &[&base[..], &["outputs"]].concat(), "outputs");
-            self.duplicates(&sub.inputs, &[&base[..], &["inputs"]].concat(), "inputs");
-            for (id, n) in &sub.nodes.0 {
-                self.node_duplicates(n, &[&base[..], &["nodes", id]].concat(), id);
-            }
-        }
     }
 
     pub fn build(&self, decl: &MaterialFile) -> Option<Graph> {
@@ -275,7 +208,9 @@ impl<'a> Loader<'a> {
         }
         for (i, (name, r)) in decl.outputs.0.iter().enumerate() {
             let pos = self.section_pos("outputs", i);
-            if let Ok(source) = self.resolve(&declared, "the material outputs", name, r, pos) {
+            if let Ok(source) =
+                self.resolve(&graph, &declared, "the material outputs", name, r, pos)
+            {
                 graph.output(name, source);
             }
         }
@@ -506,7 +441,14 @@ impl<'a> Loader<'a> {
         }
         for (output, r) in &decl.outputs.0 {
             let opos = self.spans.find(&["subgraphs", name, "outputs", output]);
-            match self.resolve(&declared, &format!("subgraph {name}"), output, r, opos) {
+            match self.resolve(
+                &sub.graph,
+                &declared,
+                &format!("subgraph {name}"),
+                output,
+                r,
+                opos,
+            ) {
                 Ok(source) => {
                     sub.expose_output(output, source);
                 }
@@ -533,7 +475,7 @@ impl<'a> Loader<'a> {
             let pos = self
                 .spans
                 .find(&[path, &["inputs", port.as_str()]].concat());
-            let Ok(source) = self.resolve(declared, id, port, r, pos) else {
+            let Ok(source) = self.resolve(graph, declared, id, port, r, pos) else {
                 result = Err(Fail);
                 continue;
             };
@@ -606,8 +548,11 @@ impl<'a> Loader<'a> {
         result
     }
 
+    /// The source `r` names; `graph` holds the declared nodes (their output ports are checked
+    /// here, where the reference is written).
     fn resolve(
         &self,
+        graph: &Graph,
         declared: &Scope,
         consumer: &str,
         port: &str,
@@ -670,10 +615,27 @@ impl<'a> Loader<'a> {
         };
         match d {
             Declared::Failed => Err(Fail),
-            Declared::Node(node) => Ok(Source::Output {
-                node: *node,
-                port: out_port.map(str::to_string),
-            }),
+            Declared::Node(node) => {
+                if let Some(p) = out_port {
+                    let sig = graph.node(*node).node.signature();
+                    if !sig.outputs.iter().any(|o| o.name == p) {
+                        let names: Vec<&str> = sig.outputs.iter().map(|o| o.name).collect();
+                        return Err(self.fail(
+                            pos,
+                            MaterialErrorKind::UnknownOutput {
+                                target: target.to_string(),
+                                port: p.to_string(),
+                                known: list(&names),
+                                suggestion: closest(p, names.iter().copied()).map(str::to_string),
+                            },
+                        ));
+                    }
+                }
+                Ok(Source::Output {
+                    node: *node,
+                    port: out_port.map(str::to_string),
+                })
+            }
             Declared::Instance { outputs, .. } => {
                 let found = match out_port {
                     None => outputs.first(),
@@ -696,115 +658,4 @@ impl<'a> Loader<'a> {
             }
         }
     }
-
-    /// Checks the linker makes too, here with a location: the `color` output, ids clashing
-    /// after expansion, and cycles among the nodes the outputs reach.
-    fn whole_graph_checks(&self, graph: &Graph, decl: &MaterialFile) {
-        if !graph.outputs().contains_key(COLOR_OUTPUT) {
-            let names: Vec<&str> = decl.outputs.0.iter().map(|(k, _)| k.as_str()).collect();
-            let pos = self
-                .spans
-                .child("outputs")
-                .map(|t| t.pos)
-                .unwrap_or(self.spans.pos);
-            self.fail(
-                pos,
-                MaterialErrorKind::MissingColorOutput {
-                    known: list(&names),
-                    suggestion: closest(COLOR_OUTPUT, names.iter().copied()).map(str::to_string),
-                },
-            );
-        }
-        let location_of = |r: NodeRef| {
-            graph
-                .node(r)
-                .location
-                .clone()
-                .unwrap_or(self.at(Pos::default()))
-        };
-        for id in &graph.duplicate_ids {
-            let mut nodes = graph.nodes().filter(|(_, n)| &n.id == id);
-            let instance = id.rsplit_once('/').map_or(id.as_str(), |(a, _)| a);
-            if let Some((r, _)) = nodes.next() {
-                self.errors.borrow_mut().push(MaterialError {
-                    location: location_of(r),
-                    kind: MaterialErrorKind::DuplicateExpandedId {
-                        id: id.clone(),
-                        instance: instance.to_string(),
-                    },
-                });
-            }
-        }
-        if let Some(cycle) = find_cycle(graph) {
-            self.errors.borrow_mut().push(MaterialError {
-                location: location_of(cycle[0]),
-                kind: MaterialErrorKind::Cycle {
-                    nodes: cycle.iter().map(|&r| graph.node(r).id.clone()).collect(),
-                },
-            });
-        }
-    }
-}
-
-/// A cycle among the nodes reachable from the outputs (iterative, linear in the graph), as the
-/// nodes in input order ending where it started.
-fn find_cycle(graph: &Graph) -> Option<Vec<NodeRef>> {
-    #[derive(Clone, Copy, PartialEq)]
-    enum Mark {
-        New,
-        Open,
-        Done,
-    }
-    let inputs_of = |r: NodeRef| -> Vec<NodeRef> {
-        graph
-            .node(r)
-            .inputs
-            .values()
-            .filter_map(|s| match s {
-                Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
-                _ => None,
-            })
-            .collect()
-    };
-    let mut mark = vec![Mark::New; graph.len()];
-    let roots: Vec<NodeRef> = graph
-        .outputs()
-        .values()
-        .filter_map(|s| match s {
-            Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
-            _ => None,
-        })
-        .collect();
-    for root in roots {
-        if mark[root.index()] != Mark::New {
-            continue;
-        }
-        // The DFS path: each node with the inputs still to visit.
-        let mut path: Vec<(NodeRef, Vec<NodeRef>)> = vec![(root, inputs_of(root))];
-        mark[root.index()] = Mark::Open;
-        while let Some((node, pending)) = path.last_mut() {
-            let node = *node;
-            match pending.pop() {
-                Some(next) => match mark[next.index()] {
-                    Mark::New => {
-                        mark[next.index()] = Mark::Open;
-                        path.push((next, inputs_of(next)));
-                    }
-                    Mark::Open => {
-                        let start = path.iter().position(|(n, _)| *n == next).unwrap_or(0);
-                        let mut cycle: Vec<NodeRef> =
-                            path[start..].iter().map(|(n, _)| *n).collect();
-                        cycle.push(next);
-                        return Some(cycle);
-                    }
-                    Mark::Done => {}
-                },
-                None => {
-                    mark[node.index()] = Mark::Done;
-                    path.pop();
-                }
-            }
-        }
-    }
-    None
 }

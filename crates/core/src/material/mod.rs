@@ -34,6 +34,7 @@
 //! Subgraphs are declared in `subgraphs: { "name": (nodes: {...}, inputs: { "x": [("node",
 //! "port"), ...] }, outputs: { "y": ("node", "port") }) }` and used as `kind: "name"`.
 
+mod checks;
 mod errors;
 mod loader;
 pub mod locate;

@@ -45,7 +45,7 @@ fn check_options(opts: &AoOptions) -> Result<(), AoError> {
     if opts.samples == 0 {
         return Err(AoError::NoSamples);
     }
-    if !(opts.max_distance > 0.0) {
+    if opts.max_distance.is_nan() || opts.max_distance <= 0.0 {
         return Err(AoError::MaxDistance(opts.max_distance));
     }
     Ok(())
@@ -142,7 +142,7 @@ impl AoBaker {
             .filter_map(|t| {
                 let [a, b, c] = mesh.triangle(t).map(|i| unit(mesh.positions[i]));
                 let area2 = (b - a).cross(c - a).length_squared();
-                if !(area2 > 1e-24) {
+                if area2.is_nan() || area2 <= 1e-24 {
                     return None;
                 }
                 let mut key = [a, b, c].map(|v| v.to_array().map(f32::to_bits));
