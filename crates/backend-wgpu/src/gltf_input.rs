@@ -27,8 +27,7 @@ pub fn import(
     roots: &AssetRoots,
 ) -> Result<(gltf::Document, Vec<gltf::buffer::Data>), MeshError> {
     let bytes = input::read_bounded(path, Limit::FileBytes, limits.max_file_bytes)?;
-    let gltf::Gltf { document, mut blob } =
-        gltf::Gltf::from_slice(&bytes).map_err(|e| load_err(path, e.to_string()))?;
+    let gltf::Gltf { document, mut blob } = parse(path, &bytes)?;
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -68,6 +67,57 @@ pub fn import(
         buffers.push(gltf::buffer::Data(data));
     }
     Ok((document, buffers))
+}
+
+/// Parses and validates a glTF / GLB. `gltf-json`'s validator indexes the accessor list with
+/// a primitive's POSITION index unchecked (found by `fuzz/run.sh mesh_readers`); that index is
+/// checked first, and any other panic of the validator on input it did not anticipate is
+/// reported as an error instead of taking the caller down.
+fn parse(path: &Path, bytes: &[u8]) -> Result<gltf::Gltf, MeshError> {
+    // `gltf::binary` subtracts the 12-byte header from the declared length unchecked (an
+    // overflow panic where overflow checks are on; found by fuzzing too).
+    if bytes.starts_with(b"glTF") {
+        let declared = bytes
+            .get(8..12)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        if !declared.is_some_and(|n| (12..=bytes.len() as u64).contains(&u64::from(n))) {
+            return Err(load_err(
+                path,
+                format!(
+                    "GLB header declares {} bytes, the file has {}",
+                    declared.unwrap_or(0),
+                    bytes.len()
+                ),
+            ));
+        }
+    }
+    let unvalidated = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| load_err(path, e.to_string()))?;
+    let root = unvalidated.document.as_json();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            for (semantic, index) in &prim.attributes {
+                if index.value() >= root.accessors.len() {
+                    return Err(load_err(
+                        path,
+                        format!(
+                            "mesh {m} primitive {p}: attribute {semantic:?} names accessor {}, but there are {}",
+                            index.value(),
+                            root.accessors.len()
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    std::panic::catch_unwind(|| gltf::Gltf::from_slice(bytes))
+        .map_err(|_| {
+            load_err(
+                path,
+                "the glTF validator rejected the file (internal panic caught)",
+            )
+        })?
+        .map_err(|e| load_err(path, e.to_string()))
 }
 
 /// The bytes a buffer URI names: a base64 `data:` URI, or a file inside `roots`.
@@ -118,4 +168,20 @@ pub fn scene_nodes<'a>(
         out.push((node, world));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fuzz_finding_glb_header_shorter_than_itself_is_an_error() {
+        // fuzz/run.sh mesh_readers, minimized: a GLB header declaring 1 byte.
+        let mut glb = b"glTF".to_vec();
+        glb.extend(2u32.to_le_bytes());
+        glb.extend(1u32.to_le_bytes());
+        glb.extend(b"{}");
+        let e = parse(Path::new("x.glb"), &glb).err().expect("an error");
+        assert!(e.to_string().contains("GLB header declares 1 bytes"), "{e}");
+    }
 }

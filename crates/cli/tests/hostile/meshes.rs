@@ -113,6 +113,19 @@ fn gltf_node_cycles_and_shared_children_are_errors() {
 }
 
 #[test]
+fn fuzz_finding_position_accessor_out_of_range_is_an_error() {
+    // fuzz/run.sh mesh_readers, minimized: gltf-json's validator indexed the accessors with
+    // POSITION unchecked and panicked.
+    let dir = scratch("gltf-fuzz-1");
+    let text = gltf_with_nodes(r#"[{"mesh":0}]"#, "[0]", TRIANGLE)
+        .replace(r#""POSITION":0"#, r#""POSITION":5"#);
+    write(&dir, "bad.gltf", text);
+    let run = shadeloom(&dir, &["bake-ao", "bad.gltf", "-o", "o.json"], true);
+    run.fails_with(&["bad.gltf", "names accessor 5, but there are 1"]);
+    assert!(!run.stderr.contains("panicked"), "{}", run.stderr);
+}
+
+#[test]
 fn a_mesh_shared_by_many_nodes_counts_against_the_limits() {
     let dir = scratch("gltf-shared");
     let nodes: Vec<String> = (0..1000).map(|_| r#"{"mesh":0}"#.to_string()).collect();
