@@ -181,7 +181,9 @@ mod tests {
         glb.extend(2u32.to_le_bytes());
         glb.extend(1u32.to_le_bytes());
         glb.extend(b"{}");
-        let e = parse(Path::new("x.glb"), &glb).err().expect("an error");
+        let Err(e) = parse(Path::new("x.glb"), &glb) else {
+            panic!("a 1-byte GLB parsed");
+        };
         assert!(e.to_string().contains("GLB header declares 1 bytes"), "{e}");
     }
 }
