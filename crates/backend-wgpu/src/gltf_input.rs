@@ -96,14 +96,27 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<gltf::Gltf, MeshError> {
     let root = unvalidated.document.as_json();
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
-            for (semantic, index) in &prim.attributes {
-                if index.value() >= root.accessors.len() {
+            let attributes = prim.attributes.iter().map(|(s, i)| (Some(s), i));
+            for (semantic, index) in attributes.chain(prim.indices.iter().map(|i| (None, i))) {
+                let what =
+                    semantic.map_or("the indices".to_string(), |s| format!("attribute {s:?}"));
+                let Some(accessor) = root.accessors.get(index.value()) else {
                     return Err(load_err(
                         path,
                         format!(
-                            "mesh {m} primitive {p}: attribute {semantic:?} names accessor {}, but there are {}",
+                            "mesh {m} primitive {p}: {what} names accessor {}, but there are {}",
                             index.value(),
                             root.accessors.len()
+                        ),
+                    ));
+                };
+                if !accessor_fits(semantic, accessor) {
+                    return Err(load_err(
+                        path,
+                        format!(
+                            "mesh {m} primitive {p}: {what} uses accessor {} of type {}, which the glTF spec does not allow there",
+                            index.value(),
+                            accessor_type(accessor)
                         ),
                     ));
                 }
@@ -118,6 +131,41 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<gltf::Gltf, MeshError> {
             )
         })?
         .map_err(|e| load_err(path, e.to_string()))
+}
+
+/// Whether an accessor's type is one the spec allows for `semantic` (`None`: indices). The
+/// readers assume it (a `VEC2` POSITION tripped an assertion in `gltf`; found by fuzzing).
+fn accessor_fits(
+    semantic: Option<&gltf::json::validation::Checked<gltf::json::mesh::Semantic>>,
+    accessor: &gltf::json::Accessor,
+) -> bool {
+    use gltf::json::accessor::{ComponentType as C, GenericComponentType, Type as T};
+    use gltf::json::mesh::Semantic as S;
+    use gltf::json::validation::Checked::Valid;
+    let (Valid(ty), Valid(GenericComponentType(component))) =
+        (&accessor.type_, &accessor.component_type)
+    else {
+        return false;
+    };
+    let float_or_unorm = matches!(component, C::F32 | C::U8 | C::U16);
+    match semantic {
+        None => *ty == T::Scalar && matches!(component, C::U8 | C::U16 | C::U32),
+        Some(Valid(S::Positions | S::Normals)) => *ty == T::Vec3 && *component == C::F32,
+        Some(Valid(S::Tangents)) => *ty == T::Vec4 && *component == C::F32,
+        Some(Valid(S::TexCoords(_))) => *ty == T::Vec2 && float_or_unorm,
+        Some(Valid(S::Colors(_))) => matches!(ty, T::Vec3 | T::Vec4) && float_or_unorm,
+        // Joints, weights and extras are not read here.
+        _ => true,
+    }
+}
+
+/// `Vec2 of F32`, as the messages show an accessor's type.
+fn accessor_type(accessor: &gltf::json::Accessor) -> String {
+    use gltf::json::validation::Checked::Valid;
+    match (&accessor.type_, &accessor.component_type) {
+        (Valid(ty), Valid(c)) => format!("{ty:?} of {:?}", c.0),
+        _ => "(invalid)".into(),
+    }
 }
 
 /// The bytes a buffer URI names: a base64 `data:` URI, or a file inside `roots`.
@@ -173,6 +221,20 @@ pub fn scene_nodes<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fuzz_finding_a_vec2_position_accessor_is_an_error() {
+        // fuzz/run.sh mesh_readers, minimized: POSITION read through a VEC2 accessor.
+        let gltf = br#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+            "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+            "buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD9AAAAA"}],
+            "bufferViews":[{"buffer":0,"byteLength":36}],
+            "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC2","min":[0,0],"max":[1,1]}]}"#;
+        let Err(e) = parse(Path::new("x.gltf"), gltf) else {
+            panic!("a VEC2 POSITION parsed");
+        };
+        assert!(e.to_string().contains("of type Vec2 of F32"), "{e}");
+    }
 
     #[test]
     fn fuzz_finding_glb_header_shorter_than_itself_is_an_error() {
