@@ -34,6 +34,25 @@ pub enum TextureError {
     NoEnvironment { role: String },
     #[error("{0}")]
     Other(String),
+    #[error(transparent)]
+    Input(Box<shadeloom_core::input::InputError>),
+    #[error("`{path}`: {error}")]
+    Limit {
+        path: PathBuf,
+        error: Box<shadeloom_core::LimitError>,
+    },
+}
+
+impl From<shadeloom_core::input::InputError> for TextureError {
+    fn from(e: shadeloom_core::input::InputError) -> Self {
+        TextureError::Input(Box::new(e))
+    }
+}
+
+impl From<shadeloom_core::input::InputError> for MeshError {
+    fn from(e: shadeloom_core::input::InputError) -> Self {
+        MeshError::Input(Box::new(e))
+    }
 }
 
 /// Why a mesh could not be loaded or drawn.
@@ -47,6 +66,15 @@ pub enum MeshError {
         "unknown built-in mesh `{0}`; built-ins: plane, sphere, cube, torus (or a .obj / .gltf / .glb file)"
     )]
     UnknownBuiltin(String),
+    #[error(transparent)]
+    Input(Box<shadeloom_core::input::InputError>),
+    /// `line`: 1-based line of an OBJ file, 0 when the limit is about the whole file.
+    #[error("`{path}`{}: {error}", if *.line > 0 { format!(":{}", .line) } else { String::new() })]
+    Limit {
+        path: PathBuf,
+        line: usize,
+        error: Box<shadeloom_core::LimitError>,
+    },
 }
 
 /// Every error the back end reports.

@@ -35,6 +35,8 @@ use crate::material::{GpuMaterial, TextureResources};
 use crate::mesh::MeshData;
 use crate::renderer::Renderer;
 use crate::texture::TextureData;
+use shadeloom_core::Limits;
+use shadeloom_core::input::AssetRoots;
 use std::path::Path;
 
 /// The texture slots of a glTF material: role, sRGB, glTF default texel.
@@ -161,6 +163,61 @@ fn sampler_descriptor(sampler: &gltf::texture::Sampler) -> wgpu::SamplerDescript
     }
 }
 
+/// The images of a glTF document, decoded on demand from bytes read through bounded input:
+/// the header's dimensions are checked against the limits before any pixel is decoded.
+struct DecodedImages<'a> {
+    doc: &'a gltf::Document,
+    buffers: &'a [gltf::buffer::Data],
+    limits: &'a Limits,
+    roots: &'a AssetRoots,
+}
+
+impl DecodedImages<'_> {
+    fn decode(&self, index: usize) -> Result<gltf::image::Data, String> {
+        let image = self
+            .doc
+            .images()
+            .nth(index)
+            .ok_or_else(|| format!("image {index} does not exist"))?;
+        let bytes: Vec<u8> = match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let buffer = self
+                    .buffers
+                    .get(view.buffer().index())
+                    .ok_or("its buffer view names a missing buffer")?;
+                buffer
+                    .get(view.offset()..view.offset().saturating_add(view.length()))
+                    .ok_or("its buffer view overruns the buffer")?
+                    .to_vec()
+            }
+            gltf::image::Source::Uri { uri, .. } => {
+                crate::gltf_input::read_uri(uri, self.limits, self.roots)?
+            }
+        };
+        let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
+            .with_guessed_format()
+            .map_err(|e| e.to_string())?;
+        let (width, height) = reader
+            .into_dimensions()
+            .map_err(|e| format!("unreadable header: {e}"))?;
+        let max = self.limits.max_image_dimension;
+        if width > max || height > max {
+            return Err(format!(
+                "{width}x{height} exceeds the image dimension limit of {max} (raise it with \
+                 --max-image-dimension)"
+            ));
+        }
+        let decoded = image::load_from_memory(&bytes).map_err(|e| e.to_string())?;
+        let rgba = decoded.to_rgba8();
+        Ok(gltf::image::Data {
+            pixels: rgba.into_raw(),
+            format: gltf::image::Format::R8G8B8A8,
+            width,
+            height,
+        })
+    }
+}
+
 /// A decoded glTF image as RGBA8 (8-bit formats; 16-bit ones are cut to their high byte).
 fn rgba8(image: &gltf::image::Data) -> Result<Vec<u8>, String> {
     use gltf::image::Format;
@@ -191,11 +248,30 @@ impl GltfMaterial {
     /// file (an asset with several materials is read as that one); the default material when
     /// that primitive has none.
     pub fn load(path: &Path) -> Result<Self, MeshError> {
+        let roots = AssetRoots::new(path.parent().unwrap_or(Path::new(".")));
+        Self::load_with(path, &Limits::default(), &roots)
+    }
+
+    /// [`GltfMaterial::load`] with the file, its buffers and its images read through the
+    /// bounded input of [`crate::gltf_input`] (URIs inside `roots`), images decoded only after
+    /// their header passed `limits`.
+    pub fn load_with(path: &Path, limits: &Limits, roots: &AssetRoots) -> Result<Self, MeshError> {
         let err = |message: String| MeshError::Load {
             path: path.to_path_buf(),
             message,
         };
-        let (doc, _buffers, images) = gltf::import(path).map_err(|e| err(e.to_string()))?;
+        let (doc, buffers) = crate::gltf_input::import(path, limits, roots)?;
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let image_roots = roots.rebased(dir);
+        let images = DecodedImages {
+            doc: &doc,
+            buffers: &buffers,
+            limits,
+            roots: &image_roots,
+        };
         let scene = doc
             .default_scene()
             .or_else(|| doc.scenes().next())
@@ -218,10 +294,10 @@ impl GltfMaterial {
         };
         let texture = |t: gltf::Texture, texcoord: u32, uv_rows, srgb: bool| {
             let image = images
-                .get(t.source().index())
-                .ok_or_else(|| err(format!("texture {} has no image", t.index())))?;
+                .decode(t.source().index())
+                .map_err(|m| err(format!("image {}: {m}", t.source().index())))?;
             let pixels =
-                rgba8(image).map_err(|m| err(format!("image {}: {m}", t.source().index())))?;
+                rgba8(&image).map_err(|m| err(format!("image {}: {m}", t.source().index())))?;
             let data = TextureData::from_rgba8(image.width, image.height, pixels, srgb)
                 .map_err(|m| err(format!("image {}: {m}", t.source().index())))?
                 .with_mips();
@@ -399,7 +475,17 @@ pub fn double_sided(mesh: &MeshData) -> MeshData {
 /// `.glb` files (and, when it is double-sided, the mesh with its back side), glTF's default
 /// material otherwise.
 pub fn load_mesh_with_material(arg: &str) -> Result<(MeshData, GltfMaterial), MeshError> {
-    let mesh = MeshData::from_arg(arg)?;
+    let roots = AssetRoots::new(Path::new(arg).parent().unwrap_or(Path::new(".")));
+    load_mesh_with_material_with(arg, &Limits::default(), &roots)
+}
+
+/// [`load_mesh_with_material`] under `limits`, glTF buffers and images inside `roots`.
+pub fn load_mesh_with_material_with(
+    arg: &str,
+    limits: &Limits,
+    roots: &AssetRoots,
+) -> Result<(MeshData, GltfMaterial), MeshError> {
+    let mesh = MeshData::from_arg_with(arg, limits, roots)?;
     let is_gltf = Path::new(arg)
         .extension()
         .and_then(|e| e.to_str())
@@ -407,7 +493,7 @@ pub fn load_mesh_with_material(arg: &str) -> Result<(MeshData, GltfMaterial), Me
     if !is_gltf {
         return Ok((mesh, GltfMaterial::default()));
     }
-    let material = GltfMaterial::load(Path::new(arg))?;
+    let material = GltfMaterial::load_with(Path::new(arg), limits, roots)?;
     let mesh = if material.double_sided {
         double_sided(&mesh)
     } else {

@@ -45,6 +45,7 @@
 pub mod env;
 pub mod error;
 pub mod frame;
+pub mod gltf_input;
 pub mod gltf_material;
 pub mod harness;
 pub mod material;
@@ -56,7 +57,7 @@ pub mod texture;
 pub use env::{Environment, EnvironmentMaps, EnvironmentOptions};
 pub use error::{MeshError, RenderError, TextureError};
 pub use frame::{Camera, FrameUniform, Light, LightUniform, Projection, Scene};
-pub use gltf_material::{GltfMaterial, load_mesh_with_material};
+pub use gltf_material::{GltfMaterial, load_mesh_with_material, load_mesh_with_material_with};
 pub use material::{GpuMaterial, TextureResources};
 pub use mesh::MeshData;
 pub use renderer::{

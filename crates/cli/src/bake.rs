@@ -23,6 +23,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::input::{self, InputArgs};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
@@ -31,7 +32,7 @@ use shadeloom_techniques::precompute::env::{
 };
 use shadeloom_techniques::precompute::irradiance::irradiance_cube;
 use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions, extract_lights};
-use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj};
+use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj_with};
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use shadeloom_techniques::precompute::sh::{
     SH_CONVENTION, ShCoefficients, Window, WindowMode, choose_window, project_equirect,
@@ -86,6 +87,8 @@ pub struct BakeShArgs {
     /// plus the lights (the sh-lights node's parameters), see `bake/lights.rs`.
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
     pub extract_lights: Option<u8>,
+    #[command(flatten)]
+    pub input: InputArgs,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -127,6 +130,8 @@ pub struct BakeIblArgs {
     pub error_probes: usize,
     #[arg(long, value_enum, default_value_t = ImageFormat::Hdr)]
     pub format: ImageFormat,
+    #[command(flatten)]
+    pub input: InputArgs,
 }
 
 #[derive(Debug, Args)]
@@ -140,14 +145,23 @@ pub struct BakeAoArgs {
     #[arg(long, default_value_t = 256)]
     pub samples: u32,
     /// Ignore occluders farther than this (default: unlimited).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub max_distance: Option<f32>,
     /// Seed of the sample rotations.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    #[command(flatten)]
+    pub input: InputArgs,
 }
 
-fn load_env(path: &Path) -> Result<EquirectImage, BoxError> {
+/// Largest `--samples` / `--error-probes` and mip count the bakes accept (far above useful).
+const MAX_SAMPLES: u32 = 1 << 16;
+const MAX_PROBES: usize = 4096;
+const MAX_LEVELS: usize = 16;
+
+fn load_env(path: &Path, input: &InputArgs) -> Result<EquirectImage, BoxError> {
+    // Float RGB as the loader keeps it; header checked before anything is decoded.
+    input::check_image_file(path, &input.limits(), 12)?;
     let LoadedEnv { image, report } = load_equirect(path)?;
     if !report.is_clean() {
         eprintln!(
@@ -170,7 +184,7 @@ pub fn bake_sh(args: &BakeShArgs) -> Result<(ShCoefficients, Window), BoxError> 
 pub fn bake_sh_lit(
     args: &BakeShArgs,
 ) -> Result<(ShCoefficients, Window, Vec<ExtractedLight>), BoxError> {
-    let mut env = load_env(&args.env)?;
+    let mut env = load_env(&args.env, &args.input)?;
     let mut lights = Vec::new();
     if let Some(n) = args.extract_lights {
         let opts = LightOptions {
@@ -237,7 +251,19 @@ pub fn sh_ron(sh: &ShCoefficients, source: &Path, window: Window) -> String {
 }
 
 pub fn run_bake_sh(args: BakeShArgs) -> Result<(), BoxError> {
+    if let Some(out) = &args.output {
+        input::check_outputs(&[&args.env], &[out])?;
+    }
     let (sh, window, lights) = bake_sh_lit(&args)?;
+    if !sh.sh9().iter().all(|c| c.is_finite())
+        || sh.coeffs().iter().flatten().any(|c| !c.is_finite())
+    {
+        return Err(format!(
+            "{}: the SH coefficients overflow (radiance too large for f32 sums); scale the image down",
+            args.env.display()
+        )
+        .into());
+    }
     if window != Window::None {
         eprintln!("window: {}", window.describe());
     }
@@ -253,7 +279,7 @@ pub fn run_bake_sh(args: BakeShArgs) -> Result<(), BoxError> {
         if args.extract_lights.is_some() {
             ron = lights::ron_with_lights(&ron, &lights);
         }
-        std::fs::write(path, ron).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        input::write_atomic(path, ron.as_bytes())?;
     }
     if args.json {
         let mut stdout = std::io::stdout().lock();
@@ -292,11 +318,33 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
             "--irradiance-size must be in 1..=1024 (small maps suffice: 32 is plenty)".into(),
         );
     }
-    let env = load_env(&args.env)?;
+    // Every option is checked before anything is written.
+    input::in_range("--specular-size", args.specular_size, 1, 4096)?;
+    input::in_range("--levels", args.levels, 1, MAX_LEVELS)?;
+    input::in_range("--samples", args.samples, 1, MAX_SAMPLES)?;
+    input::in_range("--error-probes", args.error_probes, 0, MAX_PROBES)?;
+    let ext = args.format.ext();
+    let mut planned = vec![args.output.join("manifest.json")];
+    for face in CubeFace::ALL {
+        planned.push(
+            args.output
+                .join(format!("irradiance_{}.{ext}", face.suffix())),
+        );
+        for mip in 0..args.levels {
+            planned.push(
+                args.output
+                    .join(format!("specular_m{mip}_{}.{ext}", face.suffix())),
+            );
+        }
+    }
+    let planned: Vec<&Path> = planned.iter().map(PathBuf::as_path).collect();
+    input::check_outputs(&[&args.env], &planned)?;
+    let env = load_env(&args.env, &args.input)?;
     std::fs::create_dir_all(&args.output)
         .map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
-    let ext = args.format.ext();
     let start = std::time::Instant::now();
+    // The suns are integrated exactly and the rest convolved from a source halved to at most
+    // 8 x size wide: bounded time whatever the input's size.
     let irradiance = irradiance_cube(&env, args.irradiance_size.max(1), true);
     let irradiance_files = write_cube_faces(&irradiance, &args.output, "irradiance", ext)?;
     let irradiance_seconds = start.elapsed().as_secs_f64();
@@ -358,8 +406,7 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         "sh9": sh_json(&sh),
     });
     let path = args.output.join("manifest.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&manifest)?)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    input::write_atomic(&path, serde_json::to_string_pretty(&manifest)?.as_bytes())?;
     eprintln!(
         "wrote {} (irradiance {:.2} s, specular {:.2} s)",
         args.output.display(),
@@ -412,7 +459,7 @@ fn write_ao(path: &Path, mesh: &TriMesh, ao: &[f32], samples: u32) -> Result<(),
         }
         _ => return Err(format!("{}: use a .obj, .json or .csv output", path.display()).into()),
     }
-    std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()).into())
+    input::write_atomic(path, out.as_bytes())
 }
 
 /// The renderer's mesh as the baker's triangle mesh (positions, normals, first UV set).
@@ -432,6 +479,12 @@ pub fn tri_mesh(mesh: &shadeloom_wgpu::MeshData) -> TriMesh {
 }
 
 pub fn run_bake_ao(args: BakeAoArgs) -> Result<(), BoxError> {
+    input::in_range("--samples", args.samples, 1, MAX_SAMPLES)?;
+    if let Some(d) = args.max_distance {
+        input::positive_finite("--max-distance", d)?;
+    }
+    input::check_outputs(&[&args.mesh], &[&args.output])?;
+    let limits = args.input.limits();
     let ext = args
         .mesh
         .extension()
@@ -439,9 +492,12 @@ pub fn run_bake_ao(args: BakeAoArgs) -> Result<(), BoxError> {
         .map(str::to_ascii_lowercase);
     let mesh = if matches!(ext.as_deref(), Some("gltf" | "glb")) {
         // The renderer's loader reads glTF (node transforms applied, normals generated).
-        tri_mesh(&shadeloom_wgpu::MeshData::load(&args.mesh)?)
+        let roots = args.input.roots(&args.mesh);
+        tri_mesh(&shadeloom_wgpu::MeshData::load_with(
+            &args.mesh, &limits, &roots,
+        )?)
     } else {
-        load_obj(&args.mesh)?
+        load_obj_with(&args.mesh, &limits)?
     };
     let opts = AoOptions {
         samples: args.samples,
@@ -488,6 +544,7 @@ mod tests {
             json: true,
             output: None,
             extract_lights: None,
+            input: InputArgs::default(),
         }
     }
 
@@ -631,6 +688,7 @@ mod tests {
             samples: 32,
             error_probes: 4,
             format: ImageFormat::Hdr,
+            input: InputArgs::default(),
         })
         .expect("bake");
         let manifest: serde_json::Value = serde_json::from_str(
@@ -687,6 +745,7 @@ mod tests {
             samples: 32,
             max_distance: None,
             seed: 1,
+            input: InputArgs::default(),
         })
         .expect("bake");
         let json: serde_json::Value =
@@ -708,6 +767,7 @@ mod tests {
                 samples: 16,
                 max_distance: None,
                 seed: 1,
+                input: InputArgs::default(),
             })
             .expect("bake");
             assert!(out.exists());
@@ -734,6 +794,7 @@ mod tests {
                 samples: 4,
                 max_distance: None,
                 seed: 1,
+                input: InputArgs::default(),
             })
             .is_err()
         );
@@ -743,7 +804,7 @@ mod tests {
     /// Reloads an OBJ written by bake-ao with the library loader; checks every `v` line carries a
     /// colour in [0, 1] and returns the vertex count.
     fn reload_coloured_obj(path: &Path) -> usize {
-        let mesh = load_obj(path).expect("reload");
+        let mesh = load_obj_with(path, &Default::default()).expect("reload");
         assert_eq!(mesh.normals.len(), mesh.positions.len());
         let text = std::fs::read_to_string(path).expect("obj");
         let mut coloured = 0;

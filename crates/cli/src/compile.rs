@@ -1,8 +1,9 @@
 //! `shadeloom compile`: a RON material to shader source for one target, plus its reflection.
 
-use crate::diagnostic;
+use crate::{diagnostic, input};
 use clap::Args;
 use shadeloom_core::back::{self, ShaderFile, Target};
+use shadeloom_core::material::{self, MaterialErrors};
 use shadeloom_core::{Attribute, CompiledMaterial, SceneInfo};
 use std::path::{Path, PathBuf};
 
@@ -23,6 +24,8 @@ pub struct CompileArgs {
     /// nodes specialize to them (e.g. no tangent -> cotangent frame). Default: all.
     #[arg(long, value_delimiter = ',')]
     pub attributes: Option<Vec<String>>,
+    #[command(flatten)]
+    pub input: crate::input::InputArgs,
 }
 
 pub fn parse_target(s: &str) -> Result<Target, String> {
@@ -44,72 +47,120 @@ pub fn parse_attributes(names: &[String]) -> Result<SceneInfo, String> {
     Ok(SceneInfo { attributes })
 }
 
-/// A material file that failed to read, load or compile: the file, where in it (when the error
-/// names a place) and the message.
+/// A material file that failed to read, load or compile: every independent error, each with
+/// the place it names (1-based line and column; `None` when it is about the whole file).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}", self.headline())]
 pub struct MaterialFailure {
     pub file: String,
-    /// 1-based line and column.
-    pub location: Option<(usize, usize)>,
-    pub message: String,
-    /// The file's text, for the source snippet.
+    /// First error first.
+    pub errors: Vec<(Option<(usize, usize)>, String)>,
+    /// The file's text, for the source snippets.
     text: String,
 }
 
 impl MaterialFailure {
-    /// One line: `file:line:col: message` (or `file: message` when unlocated).
-    pub fn headline(&self) -> String {
-        match self.location {
-            Some((line, column)) => format!("{}:{line}:{column}: {}", self.file, self.message),
-            None => format!("{}: {}", self.file, self.message),
+    fn from_errors(file: &str, text: &str, errors: MaterialErrors) -> Self {
+        MaterialFailure {
+            file: file.to_string(),
+            errors: errors
+                .0
+                .iter()
+                .map(|e| {
+                    // Line 0: about the whole file (it could not be read).
+                    let at = (e.location.line > 0).then_some((e.location.line, e.location.column));
+                    (at, e.message())
+                })
+                .collect(),
+            text: text.to_string(),
         }
     }
 
-    /// The headline with the offending line of the file quoted (codespan).
-    pub fn diagnostic(&self) -> String {
-        match self.location {
-            Some((line, column)) => {
-                diagnostic::render(&self.file, &self.text, line, column, &self.message)
+    /// One line: `file:line:col: message` of the first error (`file: message` when unlocated).
+    pub fn headline(&self) -> String {
+        match self.errors.first() {
+            Some((Some((line, column)), message)) => {
+                format!("{}:{line}:{column}: {message}", self.file)
             }
-            None => self.headline(),
+            Some((None, message)) => format!("{}: {message}", self.file),
+            None => format!("{}: failed", self.file),
         }
+    }
+
+    /// Every error with the offending line of the file quoted (codespan).
+    pub fn diagnostic(&self) -> String {
+        self.errors
+            .iter()
+            .map(|(at, message)| match at {
+                Some((line, column)) => {
+                    diagnostic::render(&self.file, &self.text, *line, *column, message)
+                }
+                None => format!("{}: {message}", self.file),
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
     }
 }
 
-/// Reads, loads and compiles a material file.
+/// Reads, loads and compiles a material file under the default limits.
 pub fn try_load_and_compile(
     path: &Path,
     scene: &SceneInfo,
 ) -> Result<CompiledMaterial, MaterialFailure> {
+    try_load_and_compile_with(path, scene, &shadeloom_core::Limits::default())
+}
+
+/// [`try_load_and_compile`] under `limits`; every independent error of the file is kept.
+pub fn try_load_and_compile_with(
+    path: &Path,
+    scene: &SceneInfo,
+    limits: &shadeloom_core::Limits,
+) -> Result<CompiledMaterial, MaterialFailure> {
     let registry = shadeloom_techniques::registry();
     let file = path.display().to_string();
-    let failure = |text: &str, location, message| MaterialFailure {
-        file: file.clone(),
-        location,
-        message,
-        text: text.to_string(),
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| failure("", None, e.to_string()))?;
-    let graph = shadeloom_core::material::load_str(&text, &file, &registry).map_err(|e| {
-        failure(
-            &text,
-            Some((e.location.line, e.location.column)),
-            e.kind.to_string(),
-        )
-    })?;
+    let text = material::read_text(path, limits)
+        .map_err(|e| MaterialFailure::from_errors(&file, "", e))?;
+    let graph = material::load_str_with(&text, &file, &registry, limits)
+        .map_err(|e| MaterialFailure::from_errors(&file, &text, e))?;
     shadeloom_core::compile(&graph, scene).map_err(|e| {
-        let location = e
+        let at = e
             .node()
             .and_then(|n| n.location.as_ref())
             .map(|l| (l.line, l.column));
-        failure(&text, location, e.to_string())
+        MaterialFailure {
+            file: file.clone(),
+            errors: vec![(at, material::shown(&e.to_string()))],
+            text: text.clone(),
+        }
     })
 }
 
 /// Loads and compiles a material file, printing diagnostics with source snippets on failure.
 pub fn load_and_compile(path: &Path, scene: &SceneInfo) -> Result<CompiledMaterial, String> {
     try_load_and_compile(path, scene).map_err(|e| e.diagnostic())
+}
+
+/// [`load_and_compile`] under `limits`; every independent error of the file is shown.
+pub fn load_and_compile_with(
+    path: &Path,
+    scene: &SceneInfo,
+    limits: &shadeloom_core::Limits,
+) -> Result<CompiledMaterial, String> {
+    try_load_and_compile_with(path, scene, limits).map_err(|e| e.diagnostic())
+}
+
+/// Loads a material file for commands that render it: every independent error shown, each
+/// with its source line.
+pub fn load_material(
+    path: &Path,
+    registry: &shadeloom_core::Registry,
+    limits: &shadeloom_core::Limits,
+) -> Result<shadeloom_core::Graph, String> {
+    let file = path.display().to_string();
+    let text = material::read_text(path, limits)
+        .map_err(|e| MaterialFailure::from_errors(&file, "", e).diagnostic())?;
+    material::load_str_with(&text, &file, registry, limits)
+        .map_err(|e| MaterialFailure::from_errors(&file, &text, e).diagnostic())
 }
 
 /// Output paths for a target's files.
@@ -128,18 +179,29 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
         Some(names) => parse_attributes(names)?,
         None => SceneInfo::default(),
     };
-    let material = load_and_compile(&args.material, &scene)?;
+    let material = load_and_compile_with(&args.material, &scene, &args.input.limits())?;
     let files = back::write(&material, args.target)?;
-    for (file, path) in files.iter().zip(output_paths(&args.output, &files)) {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)?;
-        }
-        std::fs::write(&path, file.contents.as_bytes())?;
-        println!("wrote {}", path.display());
+    let mut outputs: Vec<(PathBuf, Vec<u8>)> = files
+        .iter()
+        .zip(output_paths(&args.output, &files))
+        .map(|(file, path)| (path, file.contents.as_bytes()))
+        .collect();
+    let json = args.reflect.as_ref().map(|_| material.reflection.to_json());
+    if let (Some(reflect), Some(json)) = (&args.reflect, &json) {
+        outputs.push((reflect.clone(), json.as_bytes().to_vec()));
     }
-    if let Some(reflect) = &args.reflect {
-        std::fs::write(reflect, material.reflection.to_json())?;
-        println!("wrote {}", reflect.display());
+    let paths: Vec<&Path> = outputs.iter().map(|(p, _)| p.as_path()).collect();
+    input::check_outputs(&[&args.material], &paths)?;
+    // Every file is staged first and moved into place only when all were written.
+    let staged = outputs
+        .iter()
+        .map(|(path, bytes)| input::Staged::with_bytes(path, bytes))
+        .collect::<Result<Vec<_>, _>>()?;
+    for s in staged {
+        s.commit()?;
+    }
+    for path in paths {
+        println!("wrote {}", path.display());
     }
     Ok(())
 }

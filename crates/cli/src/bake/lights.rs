@@ -77,6 +77,7 @@ mod tests {
             json,
             output,
             extract_lights: Some(2),
+            input: InputArgs::default(),
         }
     }
 
