@@ -19,7 +19,7 @@ const DIR: &str = "errors";
 /// unknown fields, so serde drops a misspelt `input:` and the node loses its connections
 /// silently. Each entry must still load and compile (the test fails once it does not: then drop
 /// the entry and bless its snapshot); it gets no `.txt` meanwhile.
-const NOT_REPORTED_YET: &[&str] = &["unknown_field"];
+const NOT_REPORTED_YET: &[&str] = &[];
 
 /// The first identifier of a `Debug` rendering: the enum variant's name.
 fn variant(debug: String) -> String {
