@@ -16,12 +16,14 @@ pub(crate) struct Body {
     pub blocks: Vec<(Option<usize>, Vec<Stmt>)>,
 }
 
-/// Which values are live, by [`ValueId`].
+/// Which values are live, by [`ValueId`]. Backward dataflow: statements are visited last to
+/// first, so a chain of values resolves in one pass (linear in the body); only loops, whose
+/// later statements feed earlier ones, take further passes.
 pub(crate) fn liveness(body: &Body, value_count: usize) -> Vec<bool> {
     let mut live = vec![false; value_count];
     loop {
         let mut changed = false;
-        for (_, stmts) in &body.blocks {
+        for (_, stmts) in body.blocks.iter().rev() {
             mark_block(stmts, &mut live, &mut changed);
         }
         if !changed {
@@ -51,7 +53,7 @@ fn set_live(id: ValueId, live: &mut [bool], changed: &mut bool) {
 /// Marks what the live statements of `stmts` read; whether any statement there is live.
 fn mark_block(stmts: &[Stmt], live: &mut [bool], changed: &mut bool) -> bool {
     let mut any = false;
-    for s in stmts {
+    for s in stmts.iter().rev() {
         any |= is_live(s, live, changed);
     }
     any
