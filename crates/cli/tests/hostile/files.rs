@@ -138,7 +138,7 @@ fn texture_sources_stay_inside_the_asset_root() {
             "{source}"
         );
     }
-    assert!(resolve_source(&roots.clone().with_root(&dir), "../secret.png").is_ok());
+    assert!(resolve_source(&roots.clone().with_root(&*dir), "../secret.png").is_ok());
     assert!(resolve_source(&roots.allow_any_path(true), "../secret.png").is_ok());
 }
 

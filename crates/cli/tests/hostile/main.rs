@@ -63,12 +63,29 @@ pub fn shadeloom(dir: &Path, args: &[&str], cap: bool) -> Run {
     }
 }
 
-/// A fresh directory for one case.
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadeloom-hostile-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
+/// A fresh directory for one case, removed when the case ends.
+pub struct Scratch(tempfile::TempDir);
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+pub fn scratch(name: &str) -> Scratch {
+    Scratch(
+        tempfile::Builder::new()
+            .prefix(&format!("shadeloom-hostile-{name}-"))
+            .tempdir()
+            .expect("scratch dir"),
+    )
 }
 
 pub fn write(dir: &Path, name: &str, text: impl AsRef<[u8]>) -> PathBuf {
