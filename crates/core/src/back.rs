@@ -105,8 +105,31 @@ fn backend_error(target: Target, e: impl std::fmt::Display) -> CompileError {
     }
 }
 
+/// Textures (each with its sampler) one fragment stage may bind on every target: the minimum
+/// that WebGPU (`maxSampledTexturesPerShaderStage`, `maxSamplersPerShaderStage`), GLSL ES 3.00
+/// and 4.50 (`gl_MaxTextureImageUnits`), Direct3D (16 sampler slots) and Metal guarantee.
+pub const MAX_TEXTURES_PER_STAGE: usize = 16;
+
+/// Refuses a material a target is not guaranteed to run, instead of writing source its
+/// compiler rejects (GLSL 4.50 at 41 textures: flat bindings past gl_MaxCombinedTextureImageUnits).
+fn check_limits(material: &CompiledMaterial, target: Target) -> Result<(), CompileError> {
+    let textures = material.reflection.textures().count();
+    if textures > MAX_TEXTURES_PER_STAGE {
+        return Err(backend_error(
+            target,
+            format!(
+                "the material binds {textures} textures in its fragment stage; {} guarantees \
+                 {MAX_TEXTURES_PER_STAGE} (combine maps into channels or atlases)",
+                target.name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Writes the material for `target`.
 pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFile>, CompileError> {
+    check_limits(material, target)?;
     let module = &material.module;
     let info = &material.info;
     let stages = [

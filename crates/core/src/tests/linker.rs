@@ -387,3 +387,67 @@ fn param_domains_bring_values_in_before_upload() {
         f32::NAN.to_bits()
     );
 }
+
+/// Samples its texture input at uv0 (core has no sampling node of its own).
+#[derive(Debug)]
+struct SampleAtUv;
+
+impl Node for SampleAtUv {
+    fn kind(&self) -> &str {
+        "test-sample"
+    }
+    fn signature(&self) -> Signature {
+        Signature {
+            inputs: vec![
+                InputSpec::required("texture", ValueType::Texture2d),
+                InputSpec::builtin("uv", Builtin::Uv0),
+            ],
+            outputs: vec![OutputSpec::new("rgba", ValueType::Vec4)],
+            ..Default::default()
+        }
+    }
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let (t, uv) = (b.texture("texture"), b.input("uv"));
+        b.output("rgba", t.sample(&uv));
+    }
+}
+
+#[test]
+fn a_material_over_a_targets_texture_limit_is_refused_not_written() {
+    // n textures summed: every one live.
+    let graph = |n: usize| {
+        let mut g = Graph::new("many textures");
+        let mut sum = None;
+        for i in 0..n {
+            let t = g.add_arc(
+                &format!("t{i}"),
+                std_node("texture", &[("source", "@white")]),
+            );
+            let s = g.add(&format!("s{i}"), SampleAtUv);
+            g.connect(t, s, "texture");
+            sum = Some(match sum {
+                None => s,
+                Some(prev) => {
+                    let m = g.add_arc(
+                        &format!("m{i}"),
+                        std_node("math", &[("op", "add"), ("type", "vec4")]),
+                    );
+                    g.connect(prev, m, "a").connect(s, m, "b");
+                    m
+                }
+            });
+        }
+        g.output("color", sum.unwrap());
+        compile_ok(&g)
+    };
+    let at_limit = graph(crate::back::MAX_TEXTURES_PER_STAGE);
+    let over = graph(crate::back::MAX_TEXTURES_PER_STAGE + 1);
+    for target in crate::back::Target::ALL {
+        crate::back::write(&at_limit, target).unwrap_or_else(|e| panic!("{target:?}: {e}"));
+        let err = crate::back::write(&over, target).unwrap_err().to_string();
+        assert!(
+            err.contains("17 textures") && err.contains("guarantees 16"),
+            "{err}"
+        );
+    }
+}
