@@ -181,9 +181,10 @@ impl Environment {
         opts: &EnvironmentOptions,
     ) -> Result<Self, RenderError> {
         let maps = EnvironmentMaps::load(path, opts).map_err(|error| RenderError::Texture {
+            node: None,
             binding: "environment".into(),
             source_name: path.display().to_string(),
-            error,
+            error: Box::new(error),
         })?;
         Self::upload(renderer, &maps)
     }

@@ -86,12 +86,14 @@ pub enum RenderError {
     NoAdapter,
     #[error("cannot open a device on `{adapter}`: {message}")]
     Device { adapter: String, message: String },
-    #[error("texture for binding `{binding}` (source `{source_name}`): {error}")]
+    #[error("texture {}(binding `{binding}`, source `{source_name}`): {error}", node.as_ref().map(|n| format!("node `{n}` ")).unwrap_or_default())]
     Texture {
+        /// The material's texture node (its id as written in the RON file), when known.
+        node: Option<String>,
         binding: String,
         source_name: String,
         #[source]
-        error: TextureError,
+        error: Box<TextureError>,
     },
     #[error(transparent)]
     Mesh(#[from] MeshError),

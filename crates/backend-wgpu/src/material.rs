@@ -99,9 +99,10 @@ impl TextureResources {
         desc: &TextureDesc,
     ) -> Result<GpuTexture, RenderError> {
         let wrap = |error: TextureError| RenderError::Texture {
+            node: None,
             binding: binding.to_string(),
             source_name: desc.source.clone(),
-            error,
+            error: Box::new(error),
         };
         let check = |t: GpuTexture| {
             if t.dimension == desc.dimension {
@@ -281,7 +282,23 @@ impl GpuMaterial {
                     }
                 }
                 BindingKind::Texture { texture, .. } => {
-                    let t = resources.resolve(renderer, &b.name, texture)?;
+                    // People know the texture by its node's id, not by the binding core named.
+                    let t = resources
+                        .resolve(renderer, &b.name, texture)
+                        .map_err(|e| match e {
+                            RenderError::Texture {
+                                binding,
+                                source_name,
+                                error,
+                                ..
+                            } => RenderError::Texture {
+                                node: b.nodes.first().cloned(),
+                                binding,
+                                source_name,
+                                error,
+                            },
+                            other => other,
+                        })?;
                     texture_descs.insert(b.binding, (texture, b.name.clone()));
                     let filterable = t.format != wgpu::TextureFormat::Rgba32Float
                         || device

@@ -802,8 +802,9 @@ fn bad_inputs_are_typed_errors_naming_what_failed() {
         let err = material(&renderer, "textured", fs, &refl, &mut default_resources()).unwrap_err();
         let text = err.to_string();
         assert!(matches!(err, RenderError::Texture { .. }), "{text}");
+        // Named by the texture node's id (what the RON file says), the binding beside it.
         assert!(
-            text.contains("albedo_tex") && text.contains(needle),
+            text.contains("node `albedo`") && text.contains("albedo_tex") && text.contains(needle),
             "{text}"
         );
     }
