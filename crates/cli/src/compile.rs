@@ -95,7 +95,7 @@ impl MaterialFailure {
                 Some((line, column)) => {
                     diagnostic::render(&self.file, &self.text, *line, *column, message)
                 }
-                None => format!("{}: {message}", self.file),
+                None => format!("error: {}: {message}", self.file),
             })
             .collect::<Vec<_>>()
             .join("\n")
@@ -135,18 +135,22 @@ pub fn try_load_and_compile_with(
     })
 }
 
-/// Loads and compiles a material file, printing diagnostics with source snippets on failure.
-pub fn load_and_compile(path: &Path, scene: &SceneInfo) -> Result<CompiledMaterial, String> {
-    try_load_and_compile(path, scene).map_err(|e| e.diagnostic())
+/// Loads and compiles a material file; `main` prints a failure's diagnostics with source
+/// snippets.
+pub fn load_and_compile(
+    path: &Path,
+    scene: &SceneInfo,
+) -> Result<CompiledMaterial, MaterialFailure> {
+    try_load_and_compile(path, scene)
 }
 
-/// [`load_and_compile`] under `limits`; every independent error of the file is shown.
+/// [`load_and_compile`] under `limits`; every independent error of the file is kept.
 pub fn load_and_compile_with(
     path: &Path,
     scene: &SceneInfo,
     limits: &shadeloom_core::Limits,
-) -> Result<CompiledMaterial, String> {
-    try_load_and_compile_with(path, scene, limits).map_err(|e| e.diagnostic())
+) -> Result<CompiledMaterial, MaterialFailure> {
+    try_load_and_compile_with(path, scene, limits)
 }
 
 /// Loads a material file for commands that render it: every independent error shown, each
@@ -155,12 +159,12 @@ pub fn load_material(
     path: &Path,
     registry: &shadeloom_core::Registry,
     limits: &shadeloom_core::Limits,
-) -> Result<shadeloom_core::Graph, String> {
+) -> Result<shadeloom_core::Graph, MaterialFailure> {
     let file = path.display().to_string();
     let text = material::read_text(path, limits)
-        .map_err(|e| MaterialFailure::from_errors(&file, "", e).diagnostic())?;
+        .map_err(|e| MaterialFailure::from_errors(&file, "", e))?;
     material::load_str_with(&text, &file, registry, limits)
-        .map_err(|e| MaterialFailure::from_errors(&file, &text, e).diagnostic())
+        .map_err(|e| MaterialFailure::from_errors(&file, &text, e))
 }
 
 /// Output paths for a target's files.

@@ -81,13 +81,55 @@ fn main() {
     // `exit` below skips destructors: remove the runtime directory first.
     drop(runtime_dir);
     if let Err(e) = result {
-        // Diagnostics with a source snippet already carry their own `error:` heading.
-        let text = e.to_string();
-        if text.starts_with("error") {
-            eprintln!("{text}");
-        } else {
-            eprintln!("error: {text}");
-        }
-        std::process::exit(1);
+        std::process::exit(report_error(e.as_ref()));
+    }
+}
+
+/// Prints `e` for a person and returns the exit code its type calls for: 1 when the input (a
+/// material, mesh, image or option) is at fault, 3 when this machine cannot render (no GPU
+/// adapter, no device); clap's usage errors exit with 2 before any command runs.
+fn report_error(e: &(dyn std::error::Error + 'static)) -> i32 {
+    if let Some(failure) = e.downcast_ref::<compile::MaterialFailure>() {
+        // Every located error with its source line (each carries its own `error:` heading).
+        eprintln!("{}", failure.diagnostic());
+        return 1;
+    }
+    eprintln!("error: {e}");
+    match e.downcast_ref::<shadeloom_wgpu::RenderError>() {
+        Some(
+            shadeloom_wgpu::RenderError::NoAdapter | shadeloom_wgpu::RenderError::Device { .. },
+        ) => 3,
+        _ => 1,
+    }
+}
+
+#[cfg(test)]
+mod exit_code_tests {
+    use super::report_error;
+
+    #[test]
+    fn the_exit_code_follows_the_error_type() {
+        // A located material error: the input is at fault.
+        let dir = std::env::temp_dir().join(format!("shadeloom-exit-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("typo.ron");
+        std::fs::write(
+            &path,
+            "(nodes: { \"a\": (kind: \"phnog\") }, outputs: { \"color\": \"a\" })",
+        )
+        .unwrap();
+        let failure = crate::compile::try_load_and_compile(&path, &Default::default()).unwrap_err();
+        assert!(
+            failure.diagnostic().starts_with("error:"),
+            "{}",
+            failure.diagnostic()
+        );
+        assert_eq!(report_error(&failure), 1);
+        // No GPU: the machine is at fault, not the input.
+        assert_eq!(report_error(&shadeloom_wgpu::RenderError::NoAdapter), 3);
+        // Anything else the input caused.
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "missing.obj");
+        assert_eq!(report_error(&io), 1);
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

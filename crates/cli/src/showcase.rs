@@ -245,7 +245,10 @@ fn with_ao(mut mesh: MeshData, what: &str) -> Result<MeshData, Box<dyn std::erro
     Ok(mesh)
 }
 
-fn compile_for(path: &Path, mesh: &MeshData) -> Result<CompiledMaterial, String> {
+fn compile_for(
+    path: &Path,
+    mesh: &MeshData,
+) -> Result<CompiledMaterial, crate::compile::MaterialFailure> {
     crate::compile::load_and_compile(
         path,
         &SceneInfo {
