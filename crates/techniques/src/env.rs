@@ -258,7 +258,7 @@ pub enum EnvLookupError {
 
 /// Unit vector along `v`, or `fallback` when `v` is zero or not finite. Dividing by the largest
 /// component first keeps `dot(v, v)` from overflowing (|v| > 1e19) or flushing to zero
-/// (|v| < 1e-19). The WGSL of `unit_lets` computes the same.
+/// (|v| < 1e-19). The CPU twin of core's `NodeBuilder::robust_normalize`.
 pub fn safe_unit(v: Vec3, fallback: Vec3) -> Vec3 {
     let m = v.abs().max_element();
     if v.is_finite() && m > 0.0 {

@@ -309,13 +309,23 @@ impl<'a> NodeBuilder<'a> {
         Var { id, ty }
     }
 
-    pub fn assign(&mut self, var: &Var, value: Expr) {
-        if value.ty() != var.ty && self.checked(&value) {
-            self.misuse(format!("assigned {} to a {} variable", value.ty(), var.ty));
-            return;
+    /// Records a misuse when `e` holds one, or else when it is not of type `want`; whether it is
+    /// usable.
+    fn expect(&mut self, e: &Expr, want: Ty, what: &str) -> bool {
+        if !self.checked(e) {
+            return false;
         }
-        self.checked(&value);
-        self.push(Stmt::Assign { id: var.id, value });
+        if e.ty() != want {
+            self.misuse(format!("{what} is {want}, not {}", e.ty()));
+            return false;
+        }
+        true
+    }
+
+    pub fn assign(&mut self, var: &Var, value: Expr) {
+        if self.expect(&value, var.ty, "the value assigned to a variable") {
+            self.push(Stmt::Assign { id: var.id, value });
+        }
     }
 
     fn block(&mut self, body: impl FnOnce(&mut Self)) -> Vec<Stmt> {
@@ -352,10 +362,7 @@ impl<'a> NodeBuilder<'a> {
         if self.loop_depth == 0 {
             self.misuse("`break_if` outside a loop".into());
         }
-        if cond.ty() != Ty::Bool && self.checked(&cond) {
-            self.misuse(format!("a break condition is bool, not {}", cond.ty()));
-        }
-        self.checked(&cond);
+        self.expect(&cond, Ty::Bool, "a break condition");
         self.push(Stmt::BreakIf(cond));
     }
 
@@ -371,10 +378,7 @@ impl<'a> NodeBuilder<'a> {
         then: impl FnOnce(&mut Self),
         otherwise: impl FnOnce(&mut Self),
     ) {
-        if cond.ty() != Ty::Bool && self.checked(&cond) {
-            self.misuse(format!("an if condition is bool, not {}", cond.ty()));
-        }
-        self.checked(&cond);
+        self.expect(&cond, Ty::Bool, "an if condition");
         let then = self.block(then);
         let otherwise = self.block(otherwise);
         self.push(Stmt::If {

@@ -51,14 +51,10 @@ const RESERVED: &[&str] = &[
     "type",
     "in",
     "out",
-    // Module-scope names core writes.
+    // Module-scope names core writes (its capitalized struct names no sanitized hint can be).
     "frame",
     "material",
     "fragment",
-    "Frame",
-    "Light",
-    "Material",
-    "Varyings",
     "vs_main",
     "fs_main",
 ];

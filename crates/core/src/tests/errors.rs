@@ -255,3 +255,42 @@ fn bad_options_are_errors_with_hints() {
         .to_string();
     assert!(e.contains("did you mean `math`"), "{e}");
 }
+
+/// Type errors in node code are misuses reported with the node id, never WGSL for naga.
+#[derive(Debug)]
+struct WrongCondition;
+
+impl Node for WrongCondition {
+    fn kind(&self) -> &str {
+        "test-wrong-condition"
+    }
+    fn signature(&self) -> Signature {
+        Signature {
+            outputs: vec![OutputSpec::new("out", ValueType::F32)],
+            ..Default::default()
+        }
+    }
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let x = b.var("x", Expr::f32(0.0));
+        // An f32 where a bool belongs, then a vec3 assigned to the f32 variable.
+        b.if_(Expr::f32(1.0), |b| b.assign(&x, Expr::vec3(1.0, 2.0, 3.0)));
+        b.output("out", x.get());
+    }
+}
+
+#[test]
+fn node_code_type_errors_are_misuses_with_the_node_id() {
+    let mut g = Graph::new("typed");
+    let n = g.add("culprit", WrongCondition);
+    g.output("color", n);
+    let err = compile(&g, &SceneInfo::default()).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        matches!(err, CompileError::Graph(GraphError::NodeMisuse { .. })),
+        "{text}"
+    );
+    assert!(
+        text.contains("culprit") && text.contains("an if condition is bool, not f32"),
+        "{text}"
+    );
+}
