@@ -5,7 +5,7 @@
 use crate::error::{RenderError, TextureError};
 use crate::renderer::{GpuTexture, Renderer};
 use crate::texture::{Texels, TextureData};
-use shadeloom_techniques::precompute::env::{CubeImage, EquirectImage};
+use shadeloom_techniques::precompute::env::{CubeImage, EquirectImage, SanitizeReport};
 use shadeloom_techniques::precompute::irradiance::irradiance_cube_brute_force;
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use std::path::Path;
@@ -52,6 +52,9 @@ pub struct EnvironmentMaps {
     /// Mip k prefiltered for roughness `specular_roughness[k]`; sample with an explicit LOD.
     pub specular: TextureData,
     pub specular_roughness: Vec<f32>,
+    /// What loading changed in the source texels (NaN/Inf to black, negatives to 0): callers
+    /// warn when it is not clean, as the bakes do.
+    pub sanitized: SanitizeReport,
 }
 
 fn rgb_to_rgba(texels: &[[f32; 3]], out: &mut Vec<f32>) {
@@ -137,6 +140,7 @@ impl EnvironmentMaps {
             irradiance,
             specular,
             specular_roughness: pre.levels.iter().map(|l| l.roughness).collect(),
+            sanitized: SanitizeReport::default(),
         })
     }
 
@@ -149,7 +153,9 @@ impl EnvironmentMaps {
                 message: e.to_string(),
             }
         })?;
-        Self::from_equirect(&loaded.image, opts)
+        let mut maps = Self::from_equirect(&loaded.image, opts)?;
+        maps.sanitized = loaded.report;
+        Ok(maps)
     }
 }
 
@@ -161,6 +167,8 @@ pub struct Environment {
     pub irradiance: GpuTexture,
     pub specular: GpuTexture,
     pub specular_roughness: Vec<f32>,
+    /// Carried from [`EnvironmentMaps::sanitized`].
+    pub sanitized: SanitizeReport,
 }
 
 impl Environment {
@@ -171,6 +179,7 @@ impl Environment {
             irradiance: renderer.upload_texture(&maps.irradiance, "@irradiance")?,
             specular: renderer.upload_texture(&maps.specular, "@specular")?,
             specular_roughness: maps.specular_roughness.clone(),
+            sanitized: maps.sanitized,
         })
     }
 

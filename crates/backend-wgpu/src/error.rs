@@ -68,6 +68,13 @@ pub enum MeshError {
     UnknownBuiltin(String),
     #[error(transparent)]
     Input(Box<shadeloom_core::input::InputError>),
+    /// A mistake on a line of an OBJ file (1-based).
+    #[error("{}:{line}: {message}", .path.display())]
+    Syntax {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
     /// `line`: 1-based line of an OBJ file, 0 when the limit is about the whole file.
     #[error("`{path}`{}: {error}", if *.line > 0 { format!(":{}", .line) } else { String::new() })]
     Limit {

@@ -506,6 +506,11 @@ fn load_obj(path: &Path, limits: &Limits) -> Result<MeshData, MeshError> {
             line,
             error: Box::new(error),
         },
+        ObjError::Syntax { line, message, .. } => MeshError::Syntax {
+            path: path.to_path_buf(),
+            line,
+            message,
+        },
         other => err(other.to_string()),
     })?;
     if models.is_empty() {

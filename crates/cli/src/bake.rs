@@ -164,12 +164,7 @@ fn load_env(path: &Path, input: &InputArgs) -> Result<EquirectImage, BoxError> {
     input::check_image_file(path, &input.limits(), 12)?;
     let LoadedEnv { image, report } = load_equirect(path)?;
     if !report.is_clean() {
-        eprintln!(
-            "warning: {}: {} texel(s) with NaN/Inf set to black, {} with negative channels clamped to 0",
-            path.display(),
-            report.non_finite,
-            report.negative
-        );
+        eprintln!("warning: {}: {report}", path.display());
     }
     Ok(image)
 }

@@ -132,11 +132,11 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let mut resources =
         TextureResources::new(base_dir).with_input(args.input.roots(&args.material), limits);
     if let Some(env) = &args.env {
-        resources.set_environment(Environment::load(
-            &renderer,
-            env,
-            &EnvironmentOptions::default(),
-        )?);
+        let environment = Environment::load(&renderer, env, &EnvironmentOptions::default())?;
+        if !environment.sanitized.is_clean() {
+            eprintln!("warning: {}: {}", env.display(), environment.sanitized);
+        }
+        resources.set_environment(environment);
     }
     gltf.register(&renderer, &mut resources)?;
     let mut material = GpuMaterial::from_compiled(&renderer, &compiled, &mut resources)?;

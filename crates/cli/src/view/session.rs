@@ -140,6 +140,9 @@ impl Session {
         {
             let env =
                 Environment::load(&self.renderer, &slot.path, &EnvironmentOptions::default())?;
+            if !env.sanitized.is_clean() {
+                eprintln!("warning: {}: {}", slot.path.display(), env.sanitized);
+            }
             slot.loaded = Some(env);
         }
         Ok(())

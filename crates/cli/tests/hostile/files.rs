@@ -168,3 +168,34 @@ fn runs_leave_no_runtime_directory_behind() {
         assert!(left.is_empty(), "{args:?} left {left:?}");
     }
 }
+
+#[test]
+fn non_finite_environment_texels_are_reported_when_rendering() {
+    let dir = scratch("nan-env");
+    write(&dir, "m.ron", PLAIN);
+    // RGBE cannot store NaN, so the hostile environment is an EXR: three non-finite texels and
+    // one negative one, which the loader replaces (black, clamp) and must say so.
+    let bad = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY];
+    exr::prelude::write_rgb_file(dir.join("nan.exr"), 16, 8, |x, y| match (y, x) {
+        (0, 0..3) => (0.5, bad[x], 0.5),
+        (7, 15) => (0.5, 0.5, -1.0),
+        _ => (0.5, 0.5, 0.5),
+    })
+    .expect("write exr");
+    let run = shadeloom(
+        &dir,
+        &[
+            "render", "m.ron", "--env", "nan.exr", "--size", "32x32", "-o", "o.png",
+        ],
+        false,
+    );
+    run.succeeds();
+    assert!(
+        run.stderr.contains(
+            "warning: nan.exr: 3 texel(s) with NaN/Inf set to black, 1 with negative channels clamped to 0"
+        ),
+        "{}",
+        run.stderr
+    );
+    assert!(dir.join("o.png").exists());
+}

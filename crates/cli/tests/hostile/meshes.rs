@@ -1,7 +1,7 @@
 //! Hostile meshes: OBJ lines and counts, degenerate piles of triangles, glTF node cycles,
 //! shared meshes, and buffer URIs that leave the model's directory.
 
-use crate::{scratch, shadeloom, write};
+use crate::{PLAIN, scratch, shadeloom, write};
 use std::os::unix::fs::symlink;
 
 #[test]
@@ -36,6 +36,48 @@ fn obj_limits_are_located_by_line() {
         true,
     )
     .fails_with(&["tris.obj:6:", "max_triangles"]);
+}
+
+#[test]
+fn obj_mistakes_are_located_by_line() {
+    let dir = scratch("obj-syntax");
+    write(&dir, "m.ron", PLAIN);
+    let cases = [
+        (
+            "range.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\n# a comment\nf 1 2 9\n",
+            "range.obj:5: refers to vertex 9, but the file defines 3",
+        ),
+        (
+            "number.obj",
+            "v 0 0 0\nv 1 zero 0\n",
+            "number.obj:2: `v` needs 3 numbers",
+        ),
+        (
+            "zero.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+            "zero.obj:4: face corner `0` uses index 0",
+        ),
+        // tobj would return 3 normals for 6 positions: the mistake is the second face.
+        (
+            "mixed.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n",
+            "mixed.obj:7: this face has no normals but the face on line 6",
+        ),
+    ];
+    for (name, text, expected) in cases {
+        write(&dir, name, text);
+        shadeloom(&dir, &["bake-ao", name, "-o", "o.json"], true).fails_with(&[expected]);
+        shadeloom(
+            &dir,
+            &[
+                "render", "m.ron", "--mesh", name, "--size", "16x16", "-o", "o.png",
+            ],
+            true,
+        )
+        .fails_with(&[expected]);
+    }
+    assert!(!dir.join("o.json").exists() && !dir.join("o.png").exists());
 }
 
 #[test]

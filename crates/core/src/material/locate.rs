@@ -72,13 +72,7 @@ struct Scanner<'a> {
 
 /// Scans `text`; on malformed input (which `ron` has already rejected) it returns what it saw.
 pub fn scan(text: &str) -> SpanTree {
-    let mut s = Scanner {
-        chars: text.chars().collect(),
-        at: 0,
-        line: 1,
-        column: 1,
-        _text: text,
-    };
+    let mut s = Scanner::new(text);
     s.skip_trivia();
     s.value(0)
 }
@@ -89,13 +83,7 @@ const MAX_DEPTH: usize = 256;
 /// and comments skipped). Run before `ron`, whose recursive descent would otherwise go as deep
 /// as the file does.
 pub fn too_deep(text: &str, max: usize) -> Option<Pos> {
-    let mut s = Scanner {
-        chars: text.chars().collect(),
-        at: 0,
-        line: 1,
-        column: 1,
-        _text: text,
-    };
+    let mut s = Scanner::new(text);
     let mut depth = 0usize;
     loop {
         s.skip_trivia();
@@ -122,7 +110,46 @@ pub fn too_deep(text: &str, max: usize) -> Option<Pos> {
     }
 }
 
-impl Scanner<'_> {
+/// The start of the first ordinary (not raw) string before `before` that runs over a line
+/// break. No value of a material holds a line break, so such a string is one whose closing
+/// quote is missing: `ron` reads on to the next quote and fails somewhere after it, and this is
+/// where the mistake is.
+pub fn string_spanning_lines(text: &str, before: Pos) -> Option<Pos> {
+    let mut s = Scanner::new(text);
+    loop {
+        s.skip_trivia();
+        let start = s.pos();
+        if (start.line, start.column) >= (before.line, before.column) {
+            return None;
+        }
+        match s.peek() {
+            None => return None,
+            Some('"') => {
+                s.string();
+                if s.line > start.line {
+                    return Some(start);
+                }
+            }
+            _ if s.is_string_start() => {
+                s.string();
+            }
+            Some(_) => {
+                s.bump();
+            }
+        }
+    }
+}
+
+impl<'a> Scanner<'a> {
+    fn new(text: &'a str) -> Self {
+        Scanner {
+            chars: text.chars().collect(),
+            at: 0,
+            line: 1,
+            column: 1,
+            _text: text,
+        }
+    }
     fn peek(&self) -> Option<char> {
         self.chars.get(self.at).copied()
     }

@@ -274,13 +274,19 @@ pub fn parse_with(text: &str, file: &str, limits: &Limits) -> Result<MaterialFil
         .with_recursion_limit(recursion)
         .from_str::<MaterialFile>(text)
         .map_err(|e| {
-            at(
-                Pos {
-                    line: e.span.start.line,
-                    column: e.span.start.col,
-                },
-                errors::from_ron(&e.code, limits.max_nesting),
-            )
+            let pos = Pos {
+                line: e.span.start.line,
+                column: e.span.start.col,
+            };
+            match locate::string_spanning_lines(text, pos) {
+                Some(start) => at(
+                    start,
+                    MaterialErrorKind::Syntax(
+                        "this string is not closed on its line (missing `\"`)".into(),
+                    ),
+                ),
+                None => at(pos, errors::from_ron(&e.code, limits.max_nesting)),
+            }
         })
 }
 

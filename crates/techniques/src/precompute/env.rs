@@ -117,6 +117,17 @@ impl SanitizeReport {
     }
 }
 
+/// The warning every command prints for an environment that was not clean.
+impl std::fmt::Display for SanitizeReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} texel(s) with NaN/Inf set to black, {} with negative channels clamped to 0",
+            self.non_finite, self.negative
+        )
+    }
+}
+
 /// Applies the NaN / negative policy in place and reports what it changed.
 pub fn sanitize(texels: &mut [Rgb]) -> SanitizeReport {
     let mut report = SanitizeReport::default();

@@ -8,6 +8,8 @@ use shadeloom_core::Limits;
 use shadeloom_core::input;
 use shadeloom_core::limits::Limit;
 
+use super::obj_scan::ScanError;
+
 /// Indexed triangles. `normals` and `uvs` are per vertex and either empty or as long as
 /// `positions`. UV (0, 0) is the top-left of the texture (glTF / WebGPU).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -42,6 +44,13 @@ pub enum MeshError {
     Empty(String),
     #[error(transparent)]
     Input(#[from] shadeloom_core::input::InputError),
+    #[error("{name}:{line}: {message}")]
+    Syntax {
+        name: String,
+        /// 1-based line of the OBJ file.
+        line: usize,
+        message: String,
+    },
     #[error("{name}:{line}: {error}")]
     Limit {
         name: String,
@@ -130,56 +139,23 @@ impl TriMesh {
 
 /// Reads the models of an OBJ file under `limits`: a regular file within the size limit whose
 /// lines, vertex and triangle counts (counted on the text, before `tobj` allocates for them)
-/// are within the limits. Materials (`mtllib`) are not read.
+/// are within the limits and whose mistakes are found with their line first
+/// ([`super::obj_scan`]). Materials (`mtllib`) are not read.
 pub fn read_obj_models(path: &Path, limits: &Limits) -> Result<Vec<tobj::Model>, MeshError> {
     let name = path.display().to_string();
     let bytes = input::read_bounded(path, Limit::FileBytes, limits.max_file_bytes)?;
-    let over = |line: usize, which: Limit, what: &str, found: usize| {
-        limits
-            .check(which, what, found as u64)
-            .map_err(|error| MeshError::Limit {
-                name: name.clone(),
-                line,
-                error,
-            })
-    };
-    let (mut vertices, mut triangles) = (0usize, 0usize);
-    for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
-        over(
-            i + 1,
-            Limit::LineBytes,
-            "the length of a line in bytes",
-            line.len(),
-        )?;
-        let mut words = line
-            .split(|b| b.is_ascii_whitespace())
-            .filter(|w| !w.is_empty());
-        match words.next() {
-            Some(b"v") => {
-                vertices += 1;
-                over(i + 1, Limit::Vertices, "the number of vertices", vertices)?;
-            }
-            Some(b"f") => {
-                // A polygon of k corners becomes k - 2 triangles, each with 3 new vertices
-                // in the worst case (tobj gives every distinct corner its own vertex).
-                let corners = words.count();
-                triangles += corners.saturating_sub(2);
-                over(
-                    i + 1,
-                    Limit::Triangles,
-                    "the number of triangles",
-                    triangles,
-                )?;
-                over(
-                    i + 1,
-                    Limit::Vertices,
-                    "the number of face corners",
-                    3 * triangles,
-                )?;
-            }
-            _ => {}
-        }
-    }
+    super::obj_scan::scan(&bytes, limits).map_err(|e| match e {
+        ScanError::Limit { line, error } => MeshError::Limit {
+            name: name.clone(),
+            line,
+            error,
+        },
+        ScanError::Syntax { line, message } => MeshError::Syntax {
+            name: name.clone(),
+            line,
+            message,
+        },
+    })?;
     let mut reader = std::io::Cursor::new(bytes);
     let (models, _materials) = tobj::load_obj_buf(&mut reader, &tobj::GPU_LOAD_OPTIONS, |_| {
         Ok(Default::default())

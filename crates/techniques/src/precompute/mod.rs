@@ -12,7 +12,8 @@
 //! * [`ao`]: ambient-occlusion baking per vertex and per lightmap texel.
 //! * [`occlusion`]: the any-hit ray queries AO casts (hierarchy built by `obvhs`, laid out as a
 //!   4-wide BVH with shared-origin ray sets).
-//! * [`mesh`]: the minimal triangle mesh these bakers use, OBJ loading, the benchmark mesh.
+//! * [`mesh`]: the minimal triangle mesh these bakers use, OBJ loading (checked line by line
+//!   first, `obj_scan`), the benchmark mesh.
 //!
 //! # Conventions (one place; the modules repeat only what they add)
 //!
@@ -33,6 +34,7 @@ pub mod env;
 pub mod irradiance;
 pub mod lights;
 pub mod mesh;
+mod obj_scan;
 pub mod occlusion;
 pub mod prefilter;
 mod sampling;
