@@ -179,13 +179,17 @@ fn whole_graph_errors_have_locations() {
     let shadow = r#"Material(
     name: "shadow",
     subgraphs: { "math": (nodes: { "x": (kind: "swizzle") }, outputs: { "out": "x" }) },
-    uniforms: { "u": (type: "f32") },
-    outputs: { "color": "u" },
+    nodes: { "m": (kind: "math", options: { "op": "add", "type": "vec3" }, inputs: { "a": [1.0, 0.0, 0.0], "b": "u" }) },
+    uniforms: { "u": (type: "vec3") },
+    outputs: { "color": "m" },
 )"#;
-    compile("shadow", shadow, false).fails_with(&[
+    let run = compile("shadow", shadow, false);
+    run.fails_with(&[
         "m.ron:3:18",
         "subgraph `math`: has the name of a registered node kind",
     ]);
+    // The node of kind `math` is the built-in one: no follow-on "has no input `a`".
+    assert_eq!(run.stderr.matches("error:").count(), 1, "{}", run.stderr);
 }
 
 #[test]

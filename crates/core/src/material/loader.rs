@@ -271,7 +271,10 @@ impl<'a> Loader<'a> {
         path: &[&str],
         pos: Pos,
     ) -> Step<Declared> {
-        if self.subgraphs.get(&n.kind).is_some() {
+        // A file's subgraph that takes a registered kind's name is an error of its own
+        // (`check_keys`); the nodes using that name get the registered kind, so they report
+        // nothing that follows only from the clash.
+        if self.subgraphs.get(&n.kind).is_some() && self.registry.get(&n.kind).is_none() {
             let subgraph = self.subgraph(&n.kind, pos)?;
             return self.expand(graph, id, &subgraph, pos);
         }
