@@ -163,6 +163,21 @@ impl Graph {
         self
     }
 
+    /// Gives `node` the id `id` (the fluent builder's `.named`); an id another node has is
+    /// reported by the linker as a duplicate, as with [`Graph::add`].
+    pub(crate) fn rename(&mut self, node: NodeRef, id: &str) {
+        let Some(n) = self.nodes.get_mut(node.index()) else {
+            return;
+        };
+        if self.by_id.get(&n.id) == Some(&node) {
+            self.by_id.remove(&n.id);
+        }
+        n.id = id.to_string();
+        if self.by_id.insert(id.to_string(), node).is_some() {
+            self.duplicate_ids.push(id.to_string());
+        }
+    }
+
     pub fn set_location(&mut self, node: NodeRef, location: Location) {
         if let Some(n) = self.nodes.get_mut(node.index()) {
             n.location = Some(location);

@@ -25,6 +25,7 @@ pub mod back;
 pub mod compile;
 pub mod emit;
 pub mod error;
+pub mod fluent;
 pub mod graph;
 pub mod ident;
 pub mod input;

@@ -40,12 +40,13 @@
 //! `ao` outside [0, 1] (interpolation overshoot, bad bakes) is clamped to [0, 1] first; zero and
 //! negative `strength` leaves the ambient untouched (clamped to [0, 1]).
 
+use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, OptionError, Options,
-    OutputSpec, ParamDomain, ParamSpec, Registry, SceneInfo, Signature, Ty, Value, ValueType,
+    Attribute, Builtin, Expr, Helper, InputDefault, Node, NodeBuilder, OptionError, Options,
+    ParamDomain, Registry, SceneInfo, Signature, Ty, Value,
 };
 
 /// Registry name.
@@ -171,6 +172,32 @@ const MULTIBOUNCE_HELPER: Helper = Helper::new(
 ",
 );
 
+shadeloom_core::node_ports! {
+    /// [`AoModulate`]'s typed handle (`m.node(AoModulate::vertex()).ambient(a).color`).
+    pub struct AoModulateNode for AoModulate as |ao| {
+        inputs {
+            ambient: fluent::Vec3;
+            direct: fluent::Vec3 = Value::Vec3([0.0; 3]);
+            occlusion: f32 = if ao.no_attribute {
+                InputDefault::Value(Value::F32(1.0))
+            } else {
+                InputDefault::Builtin(Builtin::Occlusion)
+            }, when ao.source == AoSource::Vertex;
+            ao_map: fluent::Texture2d, when matches!(ao.source, AoSource::Texture { .. });
+            uv: fluent::Vec2 = if ao.uv0_fallback { Builtin::Uv0 } else { Builtin::Uv1 },
+                when matches!(ao.source, AoSource::Texture { .. });
+            albedo: fluent::Vec3, when ao.multibounce;
+        }
+        outputs {
+            color: fluent::Vec3;
+            visibility: fluent::Vec3;
+        }
+        params {
+            strength: f32 = 1.0, domain STRENGTH_DOMAIN;
+        }
+    }
+}
+
 impl Node for AoModulate {
     fn kind(&self) -> &str {
         KIND
@@ -185,39 +212,7 @@ impl Node for AoModulate {
         }
     }
     fn signature(&self) -> Signature {
-        let mut inputs = vec![
-            InputSpec::required("ambient", ValueType::Vec3),
-            InputSpec::value("direct", Value::Vec3([0.0; 3])),
-        ];
-        match self.source {
-            AoSource::Vertex if self.no_attribute => {
-                inputs.push(InputSpec::value("occlusion", Value::F32(1.0)))
-            }
-            AoSource::Vertex => inputs.push(InputSpec::builtin("occlusion", Builtin::Occlusion)),
-            AoSource::Texture { .. } => {
-                inputs.push(InputSpec::required("ao_map", ValueType::Texture2d));
-                inputs.push(InputSpec::builtin(
-                    "uv",
-                    if self.uv0_fallback {
-                        Builtin::Uv0
-                    } else {
-                        Builtin::Uv1
-                    },
-                ));
-            }
-        }
-        if self.multibounce {
-            inputs.push(InputSpec::required("albedo", ValueType::Vec3));
-        }
-        Signature {
-            inputs,
-            outputs: vec![
-                OutputSpec::new("color", ValueType::Vec3),
-                OutputSpec::new("visibility", ValueType::Vec3),
-            ],
-            params: vec![ParamSpec::f32("strength", 1.0).with_domain(STRENGTH_DOMAIN)],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let raw = match self.source {

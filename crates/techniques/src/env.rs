@@ -60,12 +60,13 @@
 //! builtin (a degenerate mesh normal) then gives a finite direction (`-V`, or zero with
 //! `direction: "normal"`) instead of the fallback.
 
+use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamSpec,
-    Registry, Signature, Texture, Ty, ValueType, select,
+    Builtin, Expr, InputDefault, Node, NodeBuilder, OptionError, Options, Registry, Signature,
+    Texture, Ty, ValueType, select,
 };
 
 use crate::precompute::{
@@ -405,6 +406,59 @@ fn equirect_sample(b: &mut NodeBuilder<'_>, map: &Texture, uv: &Expr) -> Expr {
     b.let_("texel", map.sample_grad(uv, &gx, &gy))
 }
 
+shadeloom_core::node_ports! {
+    /// [`EnvLookup`]'s typed handle (`m.node(EnvLookup::mirror_cube()).map(cube).color`).
+    pub struct EnvLookupNode for EnvLookup as |env| {
+        inputs {
+            /// A cube map (`mapping` cube) or a 2D map (sphere, equirect).
+            map: EnvMap, ty env.map_type();
+            normal: fluent::Vec3 = if env.space == Space::World {
+                InputDefault::Builtin(Builtin::Normal)
+            } else {
+                InputDefault::Required
+            };
+            view: fluent::Vec3 = if env.space == Space::World {
+                InputDefault::Builtin(Builtin::ViewDir)
+            } else {
+                InputDefault::Required
+            }, when env.direction == Direction::Reflect;
+        }
+        outputs {
+            color: fluent::Vec3;
+            direction: fluent::Vec3;
+        }
+        params {
+            scale: [f32; 3] = [1.0, 1.0, 1.0];
+            lod: f32 = 0.0, when env.lod == Lod::Explicit;
+        }
+        builtins: if env.space == Space::World {
+            vec![]
+        } else {
+            vec![Builtin::ViewRotation]
+        };
+    }
+}
+
+/// The port type of `env-lookup`'s `map`: a cube or a 2D texture, as `mapping` says (the
+/// linker checks which).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnvMap {}
+
+impl fluent::PortType for EnvMap {
+    type Value = fluent::TextureCube;
+    const TYPE: ValueType = ValueType::TextureCube;
+}
+impl<'m> fluent::Feed<'m, EnvMap> for fluent::Wire<'m, fluent::TextureCube> {
+    fn feed(self, m: &'m fluent::MaterialBuilder) -> shadeloom_core::Source {
+        fluent::Feed::<fluent::TextureCube>::feed(self, m)
+    }
+}
+impl<'m> fluent::Feed<'m, EnvMap> for fluent::Wire<'m, fluent::Texture2d> {
+    fn feed(self, m: &'m fluent::MaterialBuilder) -> shadeloom_core::Source {
+        fluent::Feed::<fluent::Texture2d>::feed(self, m)
+    }
+}
+
 impl Node for EnvLookup {
     fn kind(&self) -> &str {
         KIND
@@ -445,38 +499,7 @@ impl Node for EnvLookup {
     }
 
     fn signature(&self) -> Signature {
-        let mut inputs = vec![InputSpec::required("map", self.map_type())];
-        let world = self.space == Space::World;
-        inputs.push(if world {
-            InputSpec::builtin("normal", Builtin::Normal)
-        } else {
-            InputSpec::required("normal", ValueType::Vec3)
-        });
-        if self.direction == Direction::Reflect {
-            inputs.push(if world {
-                InputSpec::builtin("view", Builtin::ViewDir)
-            } else {
-                InputSpec::required("view", ValueType::Vec3)
-            });
-        }
-        let mut params = vec![ParamSpec::vec3("scale", [1.0, 1.0, 1.0])];
-        if self.lod == Lod::Explicit {
-            params.push(ParamSpec::f32("lod", 0.0));
-        }
-        Signature {
-            inputs,
-            outputs: vec![
-                OutputSpec::new("color", ValueType::Vec3),
-                OutputSpec::new("direction", ValueType::Vec3),
-            ],
-            params,
-            resources: vec![],
-            builtins: if world {
-                vec![]
-            } else {
-                vec![Builtin::ViewRotation]
-            },
-        }
+        self.declared_signature()
     }
 
     fn emit(&self, b: &mut NodeBuilder<'_>) {

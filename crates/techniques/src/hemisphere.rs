@@ -29,12 +29,13 @@
 //! `a` over all orientations, for the cosine form); a zero sky direction falls back to +Y;
 //! huge and denormal vectors are rescaled before normalizing.
 
+use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamDomain,
-    ParamSpec, Registry, Signature, ValueType, select,
+    Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
+    select,
 };
 
 use crate::env::safe_unit;
@@ -120,6 +121,24 @@ pub fn sky_view_factor(theta: f64) -> f64 {
     0.5 * (1.0 + theta.cos())
 }
 
+shadeloom_core::node_ports! {
+    /// [`HemisphereAmbient`]'s typed handle.
+    pub struct HemisphereAmbientNode for HemisphereAmbient as |_hemisphere| {
+        inputs {
+            normal: fluent::Vec3 = Builtin::Normal;
+        }
+        outputs {
+            color: fluent::Vec3;
+            sky_weight: f32;
+        }
+        params {
+            sky_color: [f32; 3] = [0.60, 0.70, 0.90];
+            ground_color: [f32; 3] = [0.20, 0.17, 0.13];
+            sky_direction: [f32; 3] = [0.0, 1.0, 0.0], domain SKY_DIRECTION_DOMAIN;
+        }
+    }
+}
+
 impl Node for HemisphereAmbient {
     fn kind(&self) -> &str {
         KIND
@@ -134,19 +153,7 @@ impl Node for HemisphereAmbient {
         )
     }
     fn signature(&self) -> Signature {
-        Signature {
-            inputs: vec![InputSpec::builtin("normal", Builtin::Normal)],
-            outputs: vec![
-                OutputSpec::new("color", ValueType::Vec3),
-                OutputSpec::new("sky_weight", ValueType::F32),
-            ],
-            params: vec![
-                ParamSpec::vec3("sky_color", [0.60, 0.70, 0.90]),
-                ParamSpec::vec3("ground_color", [0.20, 0.17, 0.13]),
-                ParamSpec::vec3("sky_direction", [0.0, 1.0, 0.0]).with_domain(SKY_DIRECTION_DOMAIN),
-            ],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         // A builtin normal is already unit (zero: cos 0, the neutral weight); the sky direction

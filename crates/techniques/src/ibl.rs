@@ -29,13 +29,14 @@
 //! `color`, `diffuse`, `specular`. Inner parameters keep their defaults and are set at run
 //! time through the reflection (`<instance>/combine.diffuse_percent`, ...).
 
+use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::std_nodes::Texture;
 use shadeloom_core::{
-    ColorSpace, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamSpec,
-    Registry, Signature, Subgraph, TextureDimension, Value, ValueType,
+    ColorSpace, Node, NodeBuilder, OptionError, Options, Registry, Signature, Subgraph,
+    TextureDimension, Value,
 };
 
 use crate::env::EnvLookup;
@@ -72,24 +73,30 @@ pub fn ibl_combine(
     mix(c, specular + c, specular_percent)
 }
 
+shadeloom_core::node_ports! {
+    /// [`IblCombine`]'s typed handle.
+    pub struct IblCombineNode for IblCombine as |_ibl| {
+        inputs {
+            base: fluent::Vec3;
+            diffuse: fluent::Vec3;
+            specular: fluent::Vec3 = Value::Vec3([0.0; 3]);
+        }
+        outputs {
+            color: fluent::Vec3;
+        }
+        params {
+            diffuse_percent: f32 = 1.0;
+            specular_percent: f32 = 0.5;
+        }
+    }
+}
+
 impl Node for IblCombine {
     fn kind(&self) -> &str {
         KIND
     }
     fn signature(&self) -> Signature {
-        Signature {
-            inputs: vec![
-                InputSpec::required("base", ValueType::Vec3),
-                InputSpec::required("diffuse", ValueType::Vec3),
-                InputSpec::value("specular", Value::Vec3([0.0; 3])),
-            ],
-            outputs: vec![OutputSpec::new("color", ValueType::Vec3)],
-            params: vec![
-                ParamSpec::f32("diffuse_percent", 1.0),
-                ParamSpec::f32("specular_percent", 0.5),
-            ],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let base = b.input("base");

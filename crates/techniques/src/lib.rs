@@ -8,6 +8,7 @@ use shadeloom_core::Registry;
 
 pub mod ao;
 pub mod env;
+pub mod fluent;
 pub mod hemisphere;
 pub mod ibl;
 pub mod normal;

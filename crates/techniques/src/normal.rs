@@ -26,9 +26,10 @@
 //! light with the decoded tangent-space normal (`space: "tangent"`); the alternative brings the
 //! normal out to world space per fragment (`space: "world"`, the default).
 
+use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, OptionError, Options,
-    OutputSpec, ParamSpec, Registry, SceneInfo, Signature, Stage, Ty, ValueType, select,
+    Attribute, Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, Registry, SceneInfo,
+    Signature, Stage, Ty, select,
 };
 use std::sync::Arc;
 
@@ -267,6 +268,30 @@ const COTANGENT: Helper = Helper::new(
 ",
 );
 
+shadeloom_core::node_ports! {
+    /// [`PerturbNormal`]'s typed handle (`m.node(PerturbNormal::new()).map(t).normal`).
+    pub struct PerturbNormalNode for PerturbNormal as |pn| {
+        inputs {
+            map: fluent::Texture2d;
+            uv: fluent::Vec2 = Builtin::Uv0;
+            normal: fluent::Vec3 = Builtin::Normal, when pn.space == Space::World;
+            tangent: fluent::Vec4 = Builtin::Tangent,
+                when pn.space == Space::World && pn.frame == Frame::Vertex;
+            position: fluent::Vec3 = Builtin::Position,
+                when pn.space == Space::World && pn.frame == Frame::Cotangent;
+            frame_uv: fluent::Vec2 = Builtin::Uv0,
+                when pn.space == Space::World && pn.frame == Frame::Cotangent;
+        }
+        outputs {
+            normal: fluent::UnitVec3;
+            tangent_normal: fluent::UnitVec3;
+        }
+        params {
+            strength: f32 = 1.0;
+        }
+    }
+}
+
 impl Node for PerturbNormal {
     fn kind(&self) -> &str {
         "perturb-normal"
@@ -290,29 +315,7 @@ impl Node for PerturbNormal {
             )
     }
     fn signature(&self) -> Signature {
-        let mut inputs = vec![
-            InputSpec::required("map", ValueType::Texture2d),
-            InputSpec::builtin("uv", Builtin::Uv0),
-        ];
-        if self.space == Space::World {
-            inputs.push(InputSpec::builtin("normal", Builtin::Normal));
-            match self.frame {
-                Frame::Vertex => inputs.push(InputSpec::builtin("tangent", Builtin::Tangent)),
-                Frame::Cotangent => {
-                    inputs.push(InputSpec::builtin("position", Builtin::Position));
-                    inputs.push(InputSpec::builtin("frame_uv", Builtin::Uv0));
-                }
-            }
-        }
-        Signature {
-            inputs,
-            outputs: vec![
-                OutputSpec::unit_vec3("normal"),
-                OutputSpec::unit_vec3("tangent_normal"),
-            ],
-            params: vec![ParamSpec::f32("strength", 1.0)],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let (map, uv) = (b.texture("map"), b.input("uv"));
@@ -386,6 +389,29 @@ pub enum NormalError {
     LightCount(u8),
 }
 
+shadeloom_core::node_ports! {
+    /// [`ToTangentSpace`]'s typed handle; `light1`.. exist with as many lights.
+    pub struct ToTangentSpaceNode for ToTangentSpace as |tts| {
+        inputs {
+            normal: fluent::Vec3 = Builtin::Normal;
+            tangent: fluent::Vec4 = Builtin::Tangent;
+            position: fluent::Vec3 = Builtin::Position;
+            camera: fluent::Vec3 = Builtin::CameraPosition;
+            light0: fluent::Vec3 = Builtin::LightDir(0), when tts.lights > 0;
+            light1: fluent::Vec3 = Builtin::LightDir(1), when tts.lights > 1;
+            light2: fluent::Vec3 = Builtin::LightDir(2), when tts.lights > 2;
+            light3: fluent::Vec3 = Builtin::LightDir(3), when tts.lights > 3;
+        }
+        outputs {
+            view: fluent::Vec3;
+            light0: fluent::Vec3, when tts.lights > 0;
+            light1: fluent::Vec3, when tts.lights > 1;
+            light2: fluent::Vec3, when tts.lights > 2;
+            light3: fluent::Vec3, when tts.lights > 3;
+        }
+    }
+}
+
 impl Node for ToTangentSpace {
     fn kind(&self) -> &str {
         "to-tangent-space"
@@ -397,28 +423,7 @@ impl Node for ToTangentSpace {
         Stage::Vertex
     }
     fn signature(&self) -> Signature {
-        let mut inputs = vec![
-            InputSpec::builtin("normal", Builtin::Normal),
-            InputSpec::builtin("tangent", Builtin::Tangent),
-            InputSpec::builtin("position", Builtin::Position),
-            InputSpec::builtin("camera", Builtin::CameraPosition),
-        ];
-        let mut outputs = vec![OutputSpec::new("view", ValueType::Vec3)];
-        for i in 0..self.lights {
-            inputs.push(InputSpec::builtin(
-                LIGHT_NAMES[usize::from(i)],
-                Builtin::LightDir(i),
-            ));
-            outputs.push(OutputSpec::new(
-                LIGHT_NAMES[usize::from(i)],
-                ValueType::Vec3,
-            ));
-        }
-        Signature {
-            inputs,
-            outputs,
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         // One bitangent for the view and every light: rows T, B = sign(w) N x T, N.

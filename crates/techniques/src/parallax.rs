@@ -37,9 +37,9 @@
 //! uv taken before any loop, so the footprint (mip level) is that of the surface, not of the
 //! shifted coordinate's jumps.
 
+use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamSpec, Registry,
-    Signature, Texture, Ty, ValueType, select,
+    Expr, Node, NodeBuilder, OptionError, Options, Registry, Signature, Texture, Ty, select,
 };
 use std::sync::Arc;
 
@@ -389,6 +389,24 @@ impl ParallaxOffset {
     }
 }
 
+shadeloom_core::node_ports! {
+    /// [`ParallaxOffset`]'s typed handle (`m.node(ParallaxOffset::kaneko()).map(h).view(v).uv`).
+    pub struct ParallaxOffsetNode for ParallaxOffset as |_parallax| {
+        inputs {
+            map: fluent::Texture2d;
+            uv: fluent::Vec2 = shadeloom_core::Builtin::Uv0;
+            view: fluent::Vec3;
+        }
+        outputs {
+            uv: fluent::Vec2;
+        }
+        params {
+            scale: f32 = 0.04;
+            bias: f32 = 0.02;
+        }
+    }
+}
+
 impl Node for ParallaxOffset {
     fn kind(&self) -> &str {
         "parallax-offset"
@@ -416,16 +434,7 @@ impl Node for ParallaxOffset {
         }
     }
     fn signature(&self) -> Signature {
-        Signature {
-            inputs: vec![
-                InputSpec::required("map", ValueType::Texture2d),
-                InputSpec::builtin("uv", shadeloom_core::Builtin::Uv0),
-                InputSpec::required("view", ValueType::Vec3),
-            ],
-            outputs: vec![OutputSpec::new("uv", ValueType::Vec2)],
-            params: vec![ParamSpec::f32("scale", 0.04), ParamSpec::f32("bias", 0.02)],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let uv = b.input("uv");

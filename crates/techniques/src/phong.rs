@@ -36,9 +36,10 @@
 //! Cost: ~15 ALU for N and V, then per light ~30 ALU (one `pow`, Blinn-Phong one more
 //! normalize); no texture fetch.
 
+use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamDomain,
-    ParamSpec, Registry, Signature, Value, ValueType, select,
+    Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
+    Value, select,
 };
 use std::sync::Arc;
 
@@ -146,6 +147,36 @@ impl Lighting {
     }
 }
 
+shadeloom_core::node_ports! {
+    /// [`Lighting`]'s typed handle; `light1`.. exist with as many lights.
+    pub struct LightingNode for Lighting as |lit| {
+        inputs {
+            normal: fluent::Vec3 = Builtin::Normal;
+            view: fluent::Vec3 = Builtin::ViewDir;
+            base_color: fluent::Vec3 = Value::Vec3([1.0, 1.0, 1.0]);
+            gloss: f32 = Value::F32(1.0);
+            light0: fluent::Vec3 = Builtin::LightDir(0), when lit.lights > 0;
+            light_color0: fluent::Vec3 = Builtin::LightColor(0), when lit.lights > 0;
+            light1: fluent::Vec3 = Builtin::LightDir(1), when lit.lights > 1;
+            light_color1: fluent::Vec3 = Builtin::LightColor(1), when lit.lights > 1;
+            light2: fluent::Vec3 = Builtin::LightDir(2), when lit.lights > 2;
+            light_color2: fluent::Vec3 = Builtin::LightColor(2), when lit.lights > 2;
+            light3: fluent::Vec3 = Builtin::LightDir(3), when lit.lights > 3;
+            light_color3: fluent::Vec3 = Builtin::LightColor(3), when lit.lights > 3;
+        }
+        outputs {
+            color: fluent::Vec3;
+            diffuse: fluent::Vec3;
+            specular: fluent::Vec3;
+        }
+        params {
+            specular_color: [f32; 3] = [0.5, 0.5, 0.5];
+            exponent: f32 = 32.0, domain EXPONENT_DOMAIN;
+            ambient: [f32; 3] = [0.03, 0.03, 0.03];
+        }
+    }
+}
+
 impl Node for Lighting {
     fn kind(&self) -> &str {
         match self.model {
@@ -159,31 +190,7 @@ impl Node for Lighting {
             .with("normalized", self.normalized)
     }
     fn signature(&self) -> Signature {
-        let mut inputs = vec![
-            InputSpec::builtin("normal", Builtin::Normal),
-            InputSpec::builtin("view", Builtin::ViewDir),
-            InputSpec::value("base_color", Value::Vec3([1.0, 1.0, 1.0])),
-            InputSpec::value("gloss", Value::F32(1.0)),
-        ];
-        for i in 0..self.lights {
-            let k = usize::from(i);
-            inputs.push(InputSpec::builtin(LIGHTS[k], Builtin::LightDir(i)));
-            inputs.push(InputSpec::builtin(LIGHT_COLORS[k], Builtin::LightColor(i)));
-        }
-        Signature {
-            inputs,
-            outputs: vec![
-                OutputSpec::new("color", ValueType::Vec3),
-                OutputSpec::new("diffuse", ValueType::Vec3),
-                OutputSpec::new("specular", ValueType::Vec3),
-            ],
-            params: vec![
-                ParamSpec::vec3("specular_color", [0.5, 0.5, 0.5]),
-                ParamSpec::f32("exponent", 32.0).with_domain(EXPONENT_DOMAIN),
-                ParamSpec::vec3("ambient", [0.03, 0.03, 0.03]),
-            ],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         // Written inline and specialized to the model and `normalized` (no helper taking the

@@ -49,12 +49,13 @@
 //! Zero or non-finite normals fall back to world +Y; huge and denormal normals are rescaled
 //! before normalizing. Large HDR coefficients (suns near 34000) stay finite in f32.
 
+use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, Expr, Helper, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec,
-    ParamSpec, ParamType, ParamValue, Registry, Signature, Ty, ValueType,
+    Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, ParamValue, Registry,
+    Signature, Ty,
 };
 
 use crate::env::safe_unit;
@@ -365,6 +366,28 @@ pub(crate) fn sh_snippet(
     b.snippet(template, &args, Ty::Vec3)
 }
 
+shadeloom_core::node_ports! {
+    /// [`ShEval`]'s typed handle (`m.node(ShEval::lecture()).coefficients(table).color`).
+    pub struct ShEvalNode for ShEval as |sh| {
+        inputs {
+            normal: fluent::Vec3 = Builtin::Normal;
+        }
+        outputs {
+            color: fluent::Vec3;
+        }
+        params {
+            /// `(order + 1)^2` vec4s (rgb, w unused). Default: constant radiance 1/pi
+            /// (L00 = sqrt(4 pi)/pi), whose irradiance is 1.
+            coefficients: fluent::Vec4Array = {
+                let mut default = vec![Vec3::ZERO; sh.count()];
+                default[0] = Vec3::splat(2.0 / std::f32::consts::PI.sqrt());
+                coefficients_param(&default)
+            };
+            scale: f32 = 1.0;
+        }
+    }
+}
+
 impl Node for ShEval {
     fn kind(&self) -> &str {
         KIND
@@ -389,22 +412,7 @@ impl Node for ShEval {
             .with("clamp", self.clamp)
     }
     fn signature(&self) -> Signature {
-        // Default: constant radiance 1/pi (L00 = sqrt(4 pi)/pi), whose irradiance is 1.
-        let mut default = vec![Vec3::ZERO; self.count()];
-        default[0] = Vec3::splat(2.0 / std::f32::consts::PI.sqrt());
-        Signature {
-            inputs: vec![InputSpec::builtin("normal", Builtin::Normal)],
-            outputs: vec![OutputSpec::new("color", ValueType::Vec3)],
-            params: vec![
-                ParamSpec::new(
-                    "coefficients",
-                    ParamType::Vec4Array(self.count() as u32),
-                    coefficients_param(&default),
-                ),
-                ParamSpec::f32("scale", 1.0),
-            ],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let ShInputs {

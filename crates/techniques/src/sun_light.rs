@@ -27,12 +27,12 @@
 //! (unrolled). SPIR-V instructions of the whole module, measured in the tests: sh-eval 224,
 //! sh-lights 1..4 lights at most 1.3 x that.
 
+use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, Expr, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, ParamSpec,
-    ParamType, ParamValue, Registry, Signature, ValueType,
+    Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamValue, Registry, Signature,
 };
 
 use crate::precompute::lights::LitSh;
@@ -130,6 +130,32 @@ pub fn params_from_bake(lit: &LitSh, n: usize) -> (ParamValue, ParamValue) {
     (coefficients_param(&lit.sh.sh9()), lights)
 }
 
+shadeloom_core::node_ports! {
+    /// [`ShLights`]'s typed handle.
+    pub struct ShLightsNode for ShLights as |sun| {
+        inputs {
+            normal: fluent::Vec3 = Builtin::Normal;
+        }
+        outputs {
+            color: fluent::Vec3;
+        }
+        params {
+            /// 9 vec4s; default sh-eval's: constant radiance 1/pi, whose irradiance is 1.
+            coefficients: fluent::Vec4Array = ShEval::irradiance(2)
+                .ok()
+                .and_then(|n| {
+                    n.signature()
+                        .param("coefficients")
+                        .map(|p| p.default.clone())
+                })
+                .unwrap_or_else(|| ParamValue(vec![0.0; 36]));
+            /// Two vec4s per light: direction, then power.
+            lights: fluent::Vec4Array = ParamValue(vec![0.0; 8 * sun.lights]);
+            scale: f32 = 1.0;
+        }
+    }
+}
+
 impl Node for ShLights {
     fn kind(&self) -> &str {
         KIND
@@ -138,29 +164,7 @@ impl Node for ShLights {
         Options::new().with("lights", self.lights as u32)
     }
     fn signature(&self) -> Signature {
-        // sh-eval's default: constant radiance 1/pi, whose irradiance is 1.
-        let sky = ShEval::irradiance(2)
-            .ok()
-            .and_then(|n| {
-                n.signature()
-                    .param("coefficients")
-                    .map(|p| p.default.clone())
-            })
-            .unwrap_or_else(|| ParamValue(vec![0.0; 36]));
-        Signature {
-            inputs: vec![InputSpec::builtin("normal", Builtin::Normal)],
-            outputs: vec![OutputSpec::new("color", ValueType::Vec3)],
-            params: vec![
-                ParamSpec::new("coefficients", ParamType::Vec4Array(9), sky),
-                ParamSpec::new(
-                    "lights",
-                    ParamType::Vec4Array(2 * self.lights as u32),
-                    ParamValue(vec![0.0; 8 * self.lights]),
-                ),
-                ParamSpec::f32("scale", 1.0),
-            ],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let ShInputs {

@@ -5,9 +5,9 @@
 //! the sampler, so the outputs are always linear. Addressing (repeat/clamp/mirror) is the
 //! binding's too.
 
+use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Builtin, InputSpec, Node, NodeBuilder, OptionError, Options, OutputSpec, Registry, Signature,
-    Value, ValueType,
+    Builtin, Node, NodeBuilder, OptionError, Options, Registry, Signature, Value,
 };
 use std::sync::Arc;
 
@@ -64,6 +64,24 @@ impl TextureSample {
     }
 }
 
+shadeloom_core::node_ports! {
+    /// [`TextureSample`]'s typed handle (`m.node(TextureSample::new()).texture(t).rgb`).
+    pub struct TextureSampleNode for TextureSample as |ts| {
+        inputs {
+            texture: fluent::Texture2d;
+            uv: fluent::Vec2 = Builtin::Uv0;
+            lod: f32 = Value::F32(0.0), when ts.lod == Lod::Explicit;
+            grad_uv: fluent::Vec2 = Builtin::Uv0, when ts.lod == Lod::Grad;
+        }
+        outputs {
+            rgba: fluent::Vec4;
+            rgb: fluent::Vec3;
+            r: f32;
+            a: f32;
+        }
+    }
+}
+
 impl Node for TextureSample {
     fn kind(&self) -> &str {
         "texture-sample"
@@ -79,25 +97,7 @@ impl Node for TextureSample {
         )
     }
     fn signature(&self) -> Signature {
-        let mut inputs = vec![
-            InputSpec::required("texture", ValueType::Texture2d),
-            InputSpec::builtin("uv", Builtin::Uv0),
-        ];
-        match self.lod {
-            Lod::Auto => {}
-            Lod::Explicit => inputs.push(InputSpec::value("lod", Value::F32(0.0))),
-            Lod::Grad => inputs.push(InputSpec::builtin("grad_uv", Builtin::Uv0)),
-        }
-        Signature {
-            inputs,
-            outputs: vec![
-                OutputSpec::new("rgba", ValueType::Vec4),
-                OutputSpec::new("rgb", ValueType::Vec3),
-                OutputSpec::new("r", ValueType::F32),
-                OutputSpec::new("a", ValueType::F32),
-            ],
-            ..Default::default()
-        }
+        self.declared_signature()
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let t = b.texture("texture");

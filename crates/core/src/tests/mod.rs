@@ -21,10 +21,27 @@ pub(crate) fn compile_ok(g: &Graph) -> CompiledMaterial {
     compile(g, &SceneInfo::default()).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// A node as a third-party crate writes one: a vertex-stage "wave" displacement signal.
-#[derive(Debug)]
+/// A node as a third-party crate writes one: a vertex-stage "wave" displacement signal. Its
+/// ports are declared once ([`node_ports!`]), which gives both its signature and its typed
+/// handle (`m.node(Wave { vertex: true }).p(m.position()).frequency(5.0).out`).
+#[derive(Debug, Clone)]
 pub(crate) struct Wave {
     pub vertex: bool,
+}
+
+crate::node_ports! {
+    /// [`Wave`]'s typed handle.
+    pub(crate) struct WaveNode for Wave as |_wave| {
+        inputs {
+            p: fluent::Vec3 = Builtin::Position;
+        }
+        outputs {
+            out: f32;
+        }
+        params {
+            frequency: f32 = 3.0;
+        }
+    }
 }
 
 impl Node for Wave {
@@ -35,12 +52,7 @@ impl Node for Wave {
         Options::new().with("vertex", self.vertex)
     }
     fn signature(&self) -> Signature {
-        Signature {
-            inputs: vec![InputSpec::builtin("p", Builtin::Position)],
-            outputs: vec![OutputSpec::new("out", ValueType::F32)],
-            params: vec![ParamSpec::f32("frequency", 3.0)],
-            ..Default::default()
-        }
+        fluent::TypedNode::declared_signature(self)
     }
     fn stage(&self) -> Stage {
         if self.vertex {
