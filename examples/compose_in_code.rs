@@ -1,72 +1,40 @@
 //! Compose a material in Rust: the lecture's bump-mapped, Phong-lit brick wall plus a
-//! hemisphere ambient term, built from typed nodes and handles, then compiled for wgpu and
-//! for GLSL, with a parameter changed through the reflection.
+//! hemisphere ambient term, written with the typed fluent API (ports and types checked by
+//! rustc), then compiled for wgpu and for GLSL, with a parameter changed through the
+//! reflection.
+//!
+//! For graphs whose shape is only known at run time (a node editor), the string-port API of
+//! `shadeloom_core::Graph` (`add`, `connect(source, node, "port")`, `set_param`) builds the
+//! same graph; the linker checks it when compiling.
 //!
 //! `cargo run --example compose_in_code`
 
-use shadeloom_core::std_nodes::Texture;
-use shadeloom_core::{ColorSpace, Graph, SceneInfo, TextureDimension, back, compile};
-use shadeloom_techniques::hemisphere::HemisphereAmbient;
-use shadeloom_techniques::normal::PerturbNormal;
-use shadeloom_techniques::phong::Lighting;
-use shadeloom_techniques::texture::TextureSample;
+use shadeloom_core::fluent::MaterialBuilder;
+use shadeloom_core::{Attribute, ColorSpace, SceneInfo, back, compile};
+use shadeloom_techniques::fluent::{Sample, hemisphere, perturb_normal, phong};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut g = Graph::new("brick wall, composed in Rust");
-    let albedo = g.add(
-        "albedo",
-        Texture::new("@bricks_albedo", TextureDimension::D2, ColorSpace::Srgb),
-    );
-    let normal_map = g.add(
-        "normal_map",
-        Texture::new("@bricks_normal", TextureDimension::D2, ColorSpace::Linear),
-    );
-
-    let base = g.add("base", TextureSample::new());
-    g.connect(albedo, base, "texture");
-    let bump = g.add("bump", PerturbNormal::new());
-    g.connect(normal_map, bump, "map");
-
-    let sky = g.add("sky", HemisphereAmbient::cosine());
-    g.connect(bump.out("normal"), sky, "normal");
-    g.set_param(sky, "sky_color", [0.30, 0.36, 0.45]).set_param(
-        sky,
-        "ground_color",
-        [0.10, 0.08, 0.06],
-    );
-
-    let lit = g.add("lit", Lighting::phong());
-    g.connect(bump.out("normal"), lit, "normal")
-        .connect(base.out("rgb"), lit, "base_color");
-    g.set_param(lit, "exponent", 32.0);
-
+    let m = MaterialBuilder::new("brick wall, composed in Rust");
+    let albedo = m
+        .texture_2d("@bricks_albedo", ColorSpace::Srgb)
+        .sample(m.uv0());
+    let bump = perturb_normal(m.texture_2d("@bricks_normal", ColorSpace::Linear));
+    let sky = hemisphere(bump.normal)
+        .sky_color([0.30, 0.36, 0.45])
+        .ground_color([0.10, 0.08, 0.06]);
+    let lit = phong(bump.normal)
+        .base_color(albedo.rgb)
+        .exponent(32.0)
+        .named("lit");
     // Ambient from the hemisphere, times the albedo, plus the direct Phong term.
-    let registry = shadeloom::registry();
-    let ambient = g.add_arc(
-        "ambient",
-        registry.create(
-            "math",
-            &shadeloom_core::Options::new().with("op", "multiply"),
-        )?,
-    );
-    g.connect(sky.out("color"), ambient, "a")
-        .connect(base.out("rgb"), ambient, "b");
-    let sum = g.add_arc(
-        "sum",
-        registry.create("math", &shadeloom_core::Options::new().with("op", "add"))?,
-    );
-    g.connect(ambient, sum, "a")
-        .connect(lit.out("color"), sum, "b");
-    g.output("color", sum);
+    m.color(sky.color * albedo.rgb + lit.color);
+    let g = m.finish()?;
 
     // A mesh without tangents: perturb-normal specializes to the per-pixel cotangent frame.
     for scene in [
         SceneInfo::default(),
         SceneInfo {
-            attributes: vec![
-                shadeloom_core::Attribute::Normal,
-                shadeloom_core::Attribute::Uv0,
-            ],
+            attributes: vec![Attribute::Normal, Attribute::Uv0],
         },
     ] {
         let compiled = compile(&g, &scene)?;

@@ -5,6 +5,25 @@
 //! validates it ([`compile()`]); [`back`] cross-compiles it to GLSL, HLSL, MSL and SPIR-V; the
 //! [`Reflection`] says what to bind. Core knows no lighting technique.
 //!
+//! Compose in Rust with [`fluent`]: typed wires, operators and node handles, so a misspelt
+//! port or a `vec2` into a `vec3` input does not compile (the techniques' constructors are in
+//! `shadeloom_techniques::fluent`):
+//!
+//! ```
+//! use shadeloom_core::fluent::MaterialBuilder;
+//! use shadeloom_core::{SceneInfo, compile};
+//! let m = MaterialBuilder::new("tint");
+//! let tint = m.uniform([1.0, 0.5, 0.25]).named("tint");
+//! m.color(tint * m.normal().dot(m.light_dir(0)).max(0.0));
+//! let material = compile(&m.finish()?, &SceneInfo::default())?;
+//! assert_eq!(material.reflection.uniform("tint.value").unwrap().offset, 0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Graphs whose shape is known only at run time (node editors, loaders) use the string-port
+//! API the fluent one writes through: [`Graph::add`], [`Graph::connect`] by port name,
+//! [`Graph::set_param`]; the linker checks them when compiling.
+//!
 //! ```
 //! use shadeloom_core::{Graph, Registry, SceneInfo, Options, compile};
 //! let registry = Registry::with_std();

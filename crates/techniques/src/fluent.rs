@@ -151,10 +151,7 @@ impl EnvLookupNode<'_> {
 }
 
 /// The lecture's 9-coefficient irradiance (normal components used directly).
-pub fn sh_eval(
-    m: &MaterialBuilder,
-    coefficients: impl ParamArg<Vec4Array>,
-) -> ShEvalNode<'_> {
+pub fn sh_eval(m: &MaterialBuilder, coefficients: impl ParamArg<Vec4Array>) -> ShEvalNode<'_> {
     m.node(ShEval::lecture()).coefficients(coefficients)
 }
 
@@ -169,10 +166,7 @@ pub fn ao_modulate<'m>(occlusion: Wire<'m, f32>, ambient: Wire<'m, Vec3>) -> AoM
 
 /// The lecture's IBL combination of `base` with `diffuse` (and `.specular(..)`).
 pub fn ibl_combine<'m>(base: Wire<'m, Vec3>, diffuse: Wire<'m, Vec3>) -> IblCombineNode<'m> {
-    base.material()
-        .node(IblCombine)
-        .base(base)
-        .diffuse(diffuse)
+    base.material().node(IblCombine).base(base).diffuse(diffuse)
 }
 
 /// The outputs of an `ibl-cube` subgraph.
