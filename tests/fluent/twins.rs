@@ -33,6 +33,10 @@ pub const TWINS: &[(&str, Twin)] = &[
 
 type Made = Result<Graph, Box<dyn std::error::Error>>;
 
+/// 1/pi as the RON files write it (`0.31830988`), digit for digit: the twins set the same f32.
+#[allow(clippy::approx_constant)]
+const ONE_OVER_PI: f32 = 0.31830988;
+
 /// Hemisphere ambient times albedo, occluded by the vertex AO at `strength`, plus Lambert.
 fn ao_vertex(name: &str, strength: f32) -> Made {
     let m = MaterialBuilder::new(name);
@@ -171,7 +175,7 @@ fn gltf_ibl() -> Made {
     let mesh_normal = perturb_normal(normal_map).uv(uv).named("mesh_normal");
     let diffuse = env_lookup(irradiance_map)
         .normal(mesh_normal.normal)
-        .scale([0.31830988, 0.31830988, 0.31830988])
+        .scale([ONE_OVER_PI; 3])
         .named("diffuse");
     let specular = env_lookup(specular_map)
         .reflect()
@@ -225,7 +229,7 @@ fn ibl() -> Made {
         .named("specular_map");
     let base = m.uniform([0.90, 0.60, 0.30]).named("base");
     let diffuse = env_lookup(irradiance_map)
-        .scale([0.31830988, 0.31830988, 0.31830988])
+        .scale([ONE_OVER_PI; 3])
         .named("diffuse");
     let specular = env_lookup(specular_map)
         .reflect()
