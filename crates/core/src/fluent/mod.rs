@@ -41,9 +41,13 @@
 //! the linker like any graph's.
 
 mod ops;
+mod port_types;
 mod ports;
 
 pub use ops::{Numeric, Operand, Split2, Split3, Split4, Vector};
+pub use port_types::{
+    Constant, Feed, Mat3, PortType, Texture2d, TextureCube, UnitVec3, Vec2, Vec3, Vec4, WgslType,
+};
 pub use ports::{IntoDefault, NodeSlot, ParamArg, ParamKind, TypedNode, Vec4Array};
 
 use crate::graph::{Graph, NodeRef, Source, Subgraph};
@@ -54,68 +58,6 @@ use crate::types::{ParamValue, Value, ValueType};
 use std::cell::{Cell, RefCell};
 use std::marker::PhantomData;
 use std::sync::Arc;
-
-/// A WGSL type a [`Wire`] can carry (the type parameter of `Wire<'m, T>`).
-pub trait WgslType: 'static {
-    const TYPE: ValueType;
-}
-
-/// The type of a port in [`node_ports!`](crate::node_ports): a [`WgslType`], or
-/// [`UnitVec3`] for a `vec3` output the node writes unit length.
-pub trait PortType {
-    /// What a wire of this port carries.
-    type Value: WgslType;
-    const TYPE: ValueType;
-    const UNIT: bool = false;
-}
-
-macro_rules! markers {
-    ($($(#[$m:meta])* $name:ident => $ty:ident;)*) => {$(
-        $(#[$m])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub enum $name {}
-        impl WgslType for $name {
-            const TYPE: ValueType = ValueType::$ty;
-        }
-        impl PortType for $name {
-            type Value = $name;
-            const TYPE: ValueType = ValueType::$ty;
-        }
-    )*};
-}
-
-markers! {
-    /// `vec2<f32>`.
-    Vec2 => Vec2;
-    /// `vec3<f32>`.
-    Vec3 => Vec3;
-    /// `vec4<f32>`.
-    Vec4 => Vec4;
-    /// `mat3x3<f32>`.
-    Mat3 => Mat3;
-    /// A 2D texture with its sampler (`texture_2d<f32>`).
-    Texture2d => Texture2d;
-    /// A cube texture with its sampler (`texture_cube<f32>`).
-    TextureCube => TextureCube;
-}
-
-impl WgslType for f32 {
-    const TYPE: ValueType = ValueType::F32;
-}
-impl PortType for f32 {
-    type Value = f32;
-    const TYPE: ValueType = ValueType::F32;
-}
-
-/// A `vec3` output port the node guarantees unit length ([`crate::OutputSpec::unit_vec3`]);
-/// its wires are plain `Wire<'m, Vec3>`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum UnitVec3 {}
-impl PortType for UnitVec3 {
-    type Value = Vec3;
-    const TYPE: ValueType = ValueType::Vec3;
-    const UNIT: bool = true;
-}
 
 /// Where a wire comes from: an output of a node of the builder's graph, or a builtin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -225,93 +167,6 @@ impl<'m> Wire<'m, TextureCube> {
     }
 }
 
-/// What may feed an input of type `T`: a wire of that type, an `f32` wire into a vector input
-/// (splat), or a Rust constant of the type (`0.5`, `[1.0, 0.0, 0.0]`).
-#[diagnostic::on_unimplemented(
-    message = "`{Self}` cannot feed an input of type `{T}`",
-    label = "this is not a `{T}`",
-    note = "an f32 splats into a vector; nothing narrows implicitly (take components with .xyz(), .xy(), .x() ...); a texture connects only to a texture input of the same kind"
-)]
-pub trait Feed<'m, T> {
-    /// The graph source, checked to belong to `m`.
-    fn feed(self, m: &'m MaterialBuilder) -> Source;
-}
-
-impl<'m, T: WgslType> Feed<'m, T> for Wire<'m, T> {
-    fn feed(self, m: &'m MaterialBuilder) -> Source {
-        m.own(self)
-    }
-}
-
-macro_rules! splat_and_constants {
-    ($($vec:ident [$n:literal] $variant:ident;)*) => {$(
-        impl<'m> Feed<'m, $vec> for Wire<'m, f32> {
-            fn feed(self, m: &'m MaterialBuilder) -> Source {
-                m.own(self)
-            }
-        }
-        impl<'m> Feed<'m, $vec> for f32 {
-            fn feed(self, _: &'m MaterialBuilder) -> Source {
-                Source::Value(Value::F32(self))
-            }
-        }
-        impl<'m> Feed<'m, $vec> for [f32; $n] {
-            fn feed(self, _: &'m MaterialBuilder) -> Source {
-                Source::Value(Value::$variant(self))
-            }
-        }
-    )*};
-}
-
-splat_and_constants! {
-    Vec2 [2] Vec2;
-    Vec3 [3] Vec3;
-    Vec4 [4] Vec4;
-}
-
-impl<'m> Feed<'m, f32> for f32 {
-    fn feed(self, _: &'m MaterialBuilder) -> Source {
-        Source::Value(Value::F32(self))
-    }
-}
-
-/// A Rust constant that can be a uniform's value: `f32`, `[f32; 2..=4]`, `[[f32; 3]; 3]`
-/// (column-major).
-pub trait Constant {
-    type Ty: WgslType;
-    fn floats(self) -> Vec<f32>;
-}
-impl Constant for f32 {
-    type Ty = f32;
-    fn floats(self) -> Vec<f32> {
-        vec![self]
-    }
-}
-impl Constant for [f32; 2] {
-    type Ty = Vec2;
-    fn floats(self) -> Vec<f32> {
-        self.to_vec()
-    }
-}
-impl Constant for [f32; 3] {
-    type Ty = Vec3;
-    fn floats(self) -> Vec<f32> {
-        self.to_vec()
-    }
-}
-impl Constant for [f32; 4] {
-    type Ty = Vec4;
-    fn floats(self) -> Vec<f32> {
-        self.to_vec()
-    }
-}
-impl Constant for [[f32; 3]; 3] {
-    type Ty = Mat3;
-    fn floats(self) -> Vec<f32> {
-        self.iter().flatten().copied().collect()
-    }
-}
-
 /// A mistake in a fluent composition that the Rust types cannot rule out.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FluentError {
@@ -370,9 +225,12 @@ impl MaterialBuilder {
         self.errors.borrow().clone()
     }
 
-    /// Runs `f` on the graph as built so far (e.g. to mix in string-port edits).
-    pub fn with_graph<R>(&self, f: impl FnOnce(&mut Graph) -> R) -> R {
-        f(&mut self.graph.borrow_mut())
+    /// A copy of the graph as built so far (string-port edits go on the graph [`finish`]
+    /// returns).
+    ///
+    /// [`finish`]: MaterialBuilder::finish
+    pub fn snapshot(&self) -> Graph {
+        self.graph.borrow().clone()
     }
 
     /// Adds a node of a kind declared with [`node_ports!`](crate::node_ports) and returns its

@@ -112,11 +112,11 @@ fn swizzles_combines_and_splits_are_their_std_nodes() {
 #[test]
 fn clamp_is_max_then_min_and_saturate_one_node() {
     let m = MaterialBuilder::new("clamp");
-    let before = m.with_graph(|g| g.len());
+    let before = m.snapshot().len();
     let c = m.uniform(2.0).clamp(0.25, 0.75);
-    assert_eq!(m.with_graph(|g| g.len()) - before, 3);
+    assert_eq!(m.snapshot().len() - before, 3);
     let s = c.saturate();
-    assert_eq!(m.with_graph(|g| g.len()) - before, 4);
+    assert_eq!(m.snapshot().len() - before, 4);
     m.color(s);
     let g = m.finish().unwrap();
     let ops: Vec<String> = g
@@ -132,7 +132,7 @@ fn unnamed_nodes_get_distinct_ids_and_a_clashing_name_is_a_duplicate() {
     let m = MaterialBuilder::new("ids");
     let a = m.uniform(1.0);
     let b = m.uniform(2.0);
-    let ids: Vec<String> = m.with_graph(|g| g.nodes().map(|(_, n)| n.id.clone()).collect());
+    let ids: Vec<String> = m.snapshot().nodes().map(|(_, n)| n.id.clone()).collect();
     assert_eq!(ids, ["uniform#1", "uniform#2"]);
     m.color(a.named("x") + b.named("x"));
     let g = m.finish().unwrap();
