@@ -16,6 +16,7 @@ pub mod phong;
 pub mod precompute;
 pub mod sh;
 pub mod sun_light;
+pub mod sweeps;
 #[cfg(test)]
 mod test_support;
 pub mod texture;

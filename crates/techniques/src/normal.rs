@@ -533,81 +533,28 @@ pub mod reference {
 mod tests {
     use super::reference::*;
     use super::*;
-    use glam::{Mat3, Quat, Vec2, Vec3, Vec4};
+    use glam::{Vec2, Vec3, Vec4};
     use shadeloom_core::probe::validate_node;
 
-    /// The test height field, in UV units: h = A sin(k u) sin(k v).
-    const A: f32 = 0.04;
-    const K: f32 = std::f32::consts::TAU * 3.0;
+    // The height field and its frame measure are the report's (one home: the sweep).
+    use crate::sweeps::angle_deg;
+    use crate::sweeps::normal::{FrameCase, height_normal, orientation, samples};
 
-    /// Tangent-space normal of z = h(u, v): normalize(-dh/du, -dh/dv, 1).
-    fn height_normal(u: f32, v: f32) -> Vec3 {
-        let dhdu = A * K * (K * u).cos() * (K * v).sin();
-        let dhdv = A * K * (K * u).sin() * (K * v).cos();
-        Vec3::new(-dhdu, -dhdv, 1.0).normalize()
-    }
-
-    fn angle_deg(a: Vec3, b: Vec3) -> f32 {
-        // atan2 of |a x b| and a.b stays accurate for tiny angles, where acos loses digits.
-        let (a, b) = (a.normalize(), b.normalize());
-        a.cross(b).length().atan2(a.dot(b)).to_degrees()
-    }
-
-    fn samples() -> impl Iterator<Item = (f32, f32)> {
-        (0..41).flat_map(|i| (0..41).map(move |j| (i as f32 / 40.0, j as f32 / 40.0 + 0.003)))
-    }
-
-    /// An arbitrary orientation of the surface, so the test does not live in the XY plane.
-    fn orientation() -> Mat3 {
-        Mat3::from_quat(Quat::from_axis_angle(
-            Vec3::new(0.3, -0.8, 0.5).normalize(),
-            1.1,
-        ))
-    }
-
-    /// Max angle from the analytic normal, with texels exact (f32) or 8-bit quantized.
-    fn height_field_error(quantize: bool, cotangent: bool, mirrored: bool) -> f32 {
-        let r = orientation();
-        let (x_axis, y_axis, n) = (r * Vec3::X, r * Vec3::Y, r * Vec3::Z);
-        let mut worst = 0.0f32;
-        for (x, y) in samples() {
-            // World surface coordinates (x, y); mirrored meshes map u = -x.
-            let (u, sign) = if mirrored { (-x, -1.0) } else { (x, 1.0) };
-            let n_tex = height_normal(u, y);
-            let texel = if quantize {
-                encode_unorm8(n_tex)
-            } else {
-                n_tex * 0.5 + Vec3::splat(0.5)
-            };
-            let n_ts = decode(texel, Encoding::Rgb, 1.0);
-            let got = if cotangent {
-                // A screen whose pixel steps move (0.7, 0.2) and (-0.3, 0.9) surface units * 1e-3.
-                let (ex, ey) = (Vec2::new(0.7, 0.2) * 1e-3, Vec2::new(-0.3, 0.9) * 1e-3);
-                let dp1 = x_axis * ex.x + y_axis * ex.y;
-                let dp2 = x_axis * ey.x + y_axis * ey.y;
-                // v runs against y: B = -dP/dv is +y, the image's up (top-left UV origin).
-                let duv1 = Vec2::new(sign * ex.x, -ex.y);
-                let duv2 = Vec2::new(sign * ey.x, -ey.y);
-                cotangent_frame(n_ts, n, dp1, dp2, duv1, duv2)
-            } else {
-                // dP/du: the world direction of increasing u.
-                vertex_frame(n_ts, n, (x_axis * sign).extend(sign))
-            };
-            // Analytic world normal of the world height field h_w(x, y) = h(u(x), y).
-            let dhw_dx = sign * -n_tex.x / n_tex.z;
-            let dhw_dy = -n_tex.y / n_tex.z;
-            let want = (-dhw_dx * x_axis - dhw_dy * y_axis + n).normalize();
-            assert!(got.is_finite());
-            worst = worst.max(angle_deg(got, want));
-        }
-        worst
+    fn height_field_error(quantize: bool, cotangent: bool, mirrored: bool) -> f64 {
+        crate::sweeps::normal::height_field_error(FrameCase {
+            encoding: Encoding::Rgb,
+            quantize,
+            cotangent,
+            mirrored,
+        })
+        .expect("finite normals")
     }
 
     #[test]
     fn height_field_normals_match_the_analytic_normal() {
         // 8-bit: each decoded component is off by at most 1/255, so the angle is at most
         // asin(sqrt(3)/255) = 0.389 degrees.
-        let bound_8bit = (3.0f32.sqrt() / 255.0).asin().to_degrees();
+        let bound_8bit = (3.0f64.sqrt() / 255.0).asin().to_degrees();
         for cotangent in [false, true] {
             for mirrored in [false, true] {
                 let exact = height_field_error(false, cotangent, mirrored);

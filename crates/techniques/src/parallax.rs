@@ -618,94 +618,16 @@ pub mod reference {
 mod tests {
     use super::reference::*;
     use super::*;
-    use glam::{DVec2, DVec3, Vec2, Vec3};
+    use glam::{DVec2, Vec2, Vec3};
     use shadeloom_core::probe::validate_node;
 
-    const SCALE: f32 = 0.04;
-    const BIAS: f32 = 0.02;
-
-    /// A smooth analytic height field in [0,1] (a few bumps per UV period).
-    fn h64(p: DVec2) -> f64 {
-        use std::f64::consts::TAU;
-        0.5 + 0.25 * (TAU * 2.0 * p.x + 0.3).sin() + 0.25 * (TAU * 3.0 * p.y).sin()
-    }
-    fn h32(p: Vec2) -> f32 {
-        h64(p.as_dvec2()) as f32
-    }
-
-    fn view_at(theta_deg: f64, phi: f64) -> DVec3 {
-        let t = theta_deg.to_radians();
-        DVec3::new(t.sin() * phi.cos(), t.sin() * phi.sin(), t.cos())
-    }
-
-    const ANGLES: [f64; 6] = [0.0, 30.0, 60.0, 75.0, 85.0, 89.0];
+    // The height field, rays and variant list are the report's (one home: the sweep).
+    use crate::sweeps::parallax::{
+        ANGLES, BIAS, SCALE, all_rays, errors, height32 as h32, view_at,
+    };
 
     fn configs() -> Vec<(String, ParallaxOffset)> {
-        let mut c = vec![
-            (
-                "offset-limiting".to_string(),
-                ParallaxOffset::offset_limiting(),
-            ),
-            ("kaneko".to_string(), ParallaxOffset::kaneko()),
-        ];
-        for n in [4, 8, 16] {
-            c.push((
-                format!("iterative {n}"),
-                ParallaxOffset::iterative(n).unwrap(),
-            ));
-        }
-        for n in [8, 32, 128] {
-            c.push((format!("steep {n}"), ParallaxOffset::steep(n).unwrap()));
-        }
-        for (a, b) in [(4, 16), (8, 32), (16, 64)] {
-            c.push((
-                format!("occlusion {a}-{b}"),
-                ParallaxOffset::occlusion(a, b).unwrap(),
-            ));
-        }
-        for (a, b) in [(8, 4), (16, 6), (32, 8)] {
-            c.push((
-                format!("relief {a}+{b}"),
-                ParallaxOffset::relief(a, b).unwrap(),
-            ));
-        }
-        c
-    }
-
-    /// Rays: an 8x8 uv grid times 8 azimuths, with their exact hit points.
-    fn rays(theta: f64) -> Vec<(Vec2, Vec3, DVec2)> {
-        let mut out = Vec::new();
-        for i in 0..8 {
-            for j in 0..8 {
-                let uv = DVec2::new((i as f64 + 0.37) / 8.0, (j as f64 + 0.61) / 8.0);
-                for a in 0..8 {
-                    let phi = (a as f64 + 0.25) * std::f64::consts::TAU / 8.0;
-                    let v = view_at(theta, phi);
-                    let truth =
-                        ground_truth(uv, v, SCALE as f64, BIAS as f64, &h64).expect("front-facing");
-                    out.push((uv.as_vec2(), v.as_vec3(), truth));
-                }
-            }
-        }
-        out
-    }
-
-    /// (mean, max) UV error of `node` per angle of [`ANGLES`].
-    fn errors(node: &ParallaxOffset, all_rays: &[Vec<(Vec2, Vec3, DVec2)>]) -> Vec<(f64, f64)> {
-        all_rays
-            .iter()
-            .map(|rays| {
-                let (mut sum, mut max) = (0.0f64, 0.0f64);
-                for (uv, v, truth) in rays {
-                    let got = parallax_uv(node, *uv, *v, SCALE, BIAS, &h32);
-                    assert!(got.is_finite());
-                    let e = (got.as_dvec2() - *truth).length();
-                    sum += e;
-                    max = max.max(e);
-                }
-                (sum / rays.len() as f64, max)
-            })
-            .collect()
+        crate::sweeps::parallax::variants().expect("variants")
     }
 
     /// Tolerances on the mean and max UV error per angle, from the measured table (about
@@ -831,7 +753,8 @@ mod tests {
 
     #[test]
     fn uv_error_against_the_exact_intersection() {
-        let all_rays: Vec<_> = ANGLES.iter().map(|t| rays(*t)).collect();
+        let all_rays = all_rays();
+        assert!(all_rays.iter().all(|r| r.len() == 512), "every ray looks at the surface");
         let max_offset = |theta: f64| (SCALE as f64) * theta.to_radians().tan();
         println!(
             "parallax UV error vs exact ray/height-field intersection; scale {SCALE}, bias {BIAS}, h = 0.5 + 0.25 sin(4 pi u + 0.3) + 0.25 sin(6 pi v); 512 rays per angle; mean / max in UV units"

@@ -35,7 +35,7 @@ pub mod lights;
 pub mod mesh;
 pub mod occlusion;
 pub mod prefilter;
-mod sampling;
+pub(crate) mod sampling;
 pub mod sh;
 pub mod tangents;
 

@@ -1,0 +1,168 @@
+//! Accuracy sweeps: every variant of a technique measured against its ground truth on the CPU,
+//! through the same reference functions the WGSL mirrors. Each sweep returns rows that
+//! serialize; the technique's own tests assert on the very same measurements (one height
+//! field, one ray set, one set of normals), and `shadeloom report` adds the GPU cost of each
+//! variant and writes the rows out (Markdown, JSON, charts). Nothing here touches a GPU.
+
+use serde::Serialize;
+use shadeloom_core::{Node, OptionError, Options};
+
+pub mod diffuse;
+pub mod env;
+pub mod hemisphere;
+pub mod normal;
+pub mod parallax;
+
+/// One technique's variants against one ground truth.
+#[derive(Debug, Clone, Serialize)]
+pub struct Sweep {
+    /// Stable id (a node kind or a group of kinds), also the chart's file name.
+    pub id: &'static str,
+    pub title: String,
+    /// How the error was measured.
+    pub method: String,
+    /// The error columns, in the order of [`VariantRow::errors`].
+    pub measures: Vec<Measure>,
+    /// The measure charts plot and error budgets read (index into `measures`).
+    pub primary: usize,
+    pub variants: Vec<VariantRow>,
+    /// The primary measure per case (e.g. per HDRI), when the sweep runs over several.
+    pub cases: Vec<CaseRow>,
+}
+
+/// An error column.
+#[derive(Debug, Clone, Serialize)]
+pub struct Measure {
+    pub name: String,
+    pub unit: Unit,
+}
+
+impl Measure {
+    pub fn new(name: impl Into<String>, unit: Unit) -> Self {
+        Measure {
+            name: name.into(),
+            unit,
+        }
+    }
+}
+
+/// What an error value counts, so writers format it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Unit {
+    /// Distance in texture coordinates (1 = the whole texture).
+    Uv,
+    Degrees,
+    /// A relative error (0.01 = 1 %).
+    Relative,
+    /// A weight or factor in \[0, 1\] (absolute error).
+    Absolute,
+    /// max/min of a quantity (1 = uniform).
+    Ratio,
+    /// A count of cases.
+    Count,
+}
+
+/// One measured variant.
+#[derive(Debug, Clone, Serialize)]
+pub struct VariantRow {
+    pub variant: String,
+    /// The node the GPU would run for this variant; `None` where the variant is no node of its
+    /// own (then it is not timed).
+    pub node: Option<NodeSpec>,
+    /// One value per measure; `None` where the measure has no finite value (e.g. a texel spread
+    /// that is unbounded).
+    pub errors: Vec<Option<f64>>,
+}
+
+impl VariantRow {
+    /// The primary error of `sweep` for this row.
+    pub fn primary(&self, sweep: &Sweep) -> Option<f64> {
+        self.errors.get(sweep.primary).copied().flatten()
+    }
+}
+
+/// A node as the registry builds it (`registry.create(kind, options)`), with the textures a
+/// timing material binds to its texture inputs.
+#[derive(Debug, Clone, Serialize)]
+pub struct NodeSpec {
+    pub kind: String,
+    pub options: Options,
+    pub textures: Vec<BenchTexture>,
+}
+
+impl NodeSpec {
+    /// The spec of `node` with `textures` on its texture inputs.
+    pub fn of(node: &dyn Node, textures: &[BenchTexture]) -> Self {
+        NodeSpec {
+            kind: node.kind().to_string(),
+            options: node.options(),
+            textures: textures.to_vec(),
+        }
+    }
+}
+
+/// A texture bound to input `port` of a timed node (a generated pattern or a bundled file).
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchTexture {
+    pub port: String,
+    pub source: String,
+    /// `2d` or `cube`.
+    pub dimension: String,
+}
+
+impl BenchTexture {
+    pub fn new(port: &str, source: &str, dimension: &str) -> Self {
+        BenchTexture {
+            port: port.into(),
+            source: source.into(),
+            dimension: dimension.into(),
+        }
+    }
+}
+
+/// The primary error of one variant on one case.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseRow {
+    pub case: String,
+    pub variant: String,
+    pub errors: Vec<Option<f64>>,
+}
+
+/// Why a sweep could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error(transparent)]
+    Option(#[from] OptionError),
+    #[error(transparent)]
+    Parallax(#[from] crate::parallax::ParallaxError),
+    #[error(transparent)]
+    Env(#[from] crate::precompute::EnvError),
+    #[error(transparent)]
+    Sh(#[from] crate::precompute::ShError),
+    #[error("no `*_256x128.hdr` in {0}")]
+    NoHdri(std::path::PathBuf),
+    #[error("reading {path}: {source}")]
+    Io {
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// Every sweep, in report order; `hdri_dir` holds the bundled `*_256x128.hdr` environments.
+pub fn all(hdri_dir: &std::path::Path) -> Result<Vec<Sweep>, SweepError> {
+    Ok(vec![
+        parallax::sweep()?,
+        hemisphere::sweep(),
+        normal::sweep()?,
+        env::sweep()?,
+        diffuse::sweep(hdri_dir)?,
+    ])
+}
+
+/// The angle between two directions in degrees, accurate for tiny angles too (acos of an f32
+/// dot product cannot resolve below ~0.03 degrees).
+pub fn angle_deg(a: glam::Vec3, b: glam::Vec3) -> f64 {
+    let (a, b) = (a.as_dvec3().normalize(), b.as_dvec3().normalize());
+    a.cross(b).length().atan2(a.dot(b)).to_degrees()
+}
