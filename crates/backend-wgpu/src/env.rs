@@ -129,8 +129,7 @@ impl EnvironmentMaps {
             pre.levels.len() as u32,
             false,
             Texels::Float(out),
-        )
-        .map_err(TextureError::Other)?;
+        )?;
         Ok(EnvironmentMaps {
             equirect: equirect_texture(env).with_mips(),
             cube,

@@ -34,6 +34,13 @@ pub enum TextureError {
     NoEnvironment { role: String },
     #[error("{0}")]
     Other(String),
+    /// Texel data that makes no texture, with the file it came from when there is one.
+    #[error("{}{error}", .path.as_ref().map(|p| format!("`{}`: ", p.display())).unwrap_or_default())]
+    Data {
+        path: Option<PathBuf>,
+        #[source]
+        error: TextureDataError,
+    },
     #[error(transparent)]
     Input(Box<shadeloom_core::input::InputError>),
     #[error("`{path}`: {error}")]
@@ -43,9 +50,58 @@ pub enum TextureError {
     },
 }
 
+/// Why texel data does not make a texture: its size, layers, mip levels, texel count, cube faces.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TextureDataError {
+    #[error("empty texture ({width}x{height})")]
+    Empty { width: u32, height: u32 },
+    #[error("{0} layers; only 1 (2D) or 6 (cube) are supported")]
+    Layers(u32),
+    #[error("cube faces must be square, got {width}x{height}")]
+    NonSquareCube { width: u32, height: u32 },
+    #[error("{levels} mip levels for {width}x{height} (1..={max})")]
+    MipLevels {
+        levels: u32,
+        width: u32,
+        height: u32,
+        max: u32,
+    },
+    #[error(
+        "{got} channel values for {width}x{height}x{layers} with {mips} mips, expected {expected}"
+    )]
+    TexelCount {
+        got: usize,
+        width: u32,
+        height: u32,
+        layers: u32,
+        mips: u32,
+        expected: usize,
+    },
+    #[error(
+        "face {face} is {width}x{height} ({layers} layers); all faces must be {size}x{size} 2D images"
+    )]
+    FaceSize {
+        face: &'static str,
+        width: u32,
+        height: u32,
+        layers: u32,
+        size: u32,
+    },
+    #[error("face {face} mixes 8-bit and float data with face px")]
+    FaceStorage { face: &'static str },
+    #[error("an equirect source must be a 2D image, not {layers} layers")]
+    NotEquirect { layers: u32 },
+}
+
 impl From<shadeloom_core::input::InputError> for TextureError {
     fn from(e: shadeloom_core::input::InputError) -> Self {
         TextureError::Input(Box::new(e))
+    }
+}
+
+impl From<TextureDataError> for TextureError {
+    fn from(error: TextureDataError) -> Self {
+        TextureError::Data { path: None, error }
     }
 }
 
@@ -53,6 +109,52 @@ impl From<shadeloom_core::input::InputError> for MeshError {
     fn from(e: shadeloom_core::input::InputError) -> Self {
         MeshError::Input(Box::new(e))
     }
+}
+
+/// Why a URI inside an asset (a glTF buffer or image) could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum UriError {
+    #[error("bad base64: {0}")]
+    Base64(#[from] base64::DecodeError),
+    #[error("unsupported URI scheme (only data: and relative paths)")]
+    Scheme,
+    #[error("the percent-escapes do not decode to UTF-8")]
+    Escapes,
+    #[error(transparent)]
+    Input(Box<shadeloom_core::input::InputError>),
+}
+
+impl From<shadeloom_core::input::InputError> for UriError {
+    fn from(e: shadeloom_core::input::InputError) -> Self {
+        UriError::Input(Box::new(e))
+    }
+}
+
+/// Why an image of a glTF asset could not be decoded.
+#[derive(Debug, thiserror::Error)]
+pub enum GltfImageError {
+    #[error("does not exist")]
+    Missing,
+    #[error("its buffer view names a missing buffer")]
+    MissingBuffer,
+    #[error("its buffer view overruns the buffer")]
+    BufferOverrun,
+    #[error(transparent)]
+    Uri(#[from] UriError),
+    #[error("unreadable header: {0}")]
+    Header(#[source] image::ImageError),
+    #[error(
+        "{width}x{height} exceeds the image dimension limit of {max} (raise it with --max-image-dimension)"
+    )]
+    TooLarge { width: u32, height: u32, max: u32 },
+    #[error("{0}")]
+    Decode(#[source] image::ImageError),
+    #[error("cannot guess the image format: {0}")]
+    Format(#[source] std::io::Error),
+    #[error("unsupported image format {0}")]
+    PixelFormat(String),
+    #[error(transparent)]
+    Data(#[from] TextureDataError),
 }
 
 /// Why a mesh could not be loaded or drawn.
@@ -66,6 +168,22 @@ pub enum MeshError {
         "unknown built-in mesh `{0}`; built-ins: plane, sphere, cube, torus (or a .obj / .gltf / .glb file)"
     )]
     UnknownBuiltin(String),
+    #[error("cannot load mesh `{path}`: {what} (`{uri}`): {error}")]
+    Uri {
+        path: PathBuf,
+        /// Which buffer, in words.
+        what: String,
+        uri: String,
+        #[source]
+        error: UriError,
+    },
+    #[error("cannot load mesh `{path}`: image {index}: {error}")]
+    GltfImage {
+        path: PathBuf,
+        index: usize,
+        #[source]
+        error: Box<GltfImageError>,
+    },
     #[error(transparent)]
     Input(Box<shadeloom_core::input::InputError>),
     /// `line`: 1-based line of an OBJ file, 0 when the limit is about the whole file.
@@ -74,6 +192,26 @@ pub enum MeshError {
         path: PathBuf,
         line: usize,
         error: Box<shadeloom_core::LimitError>,
+    },
+}
+
+/// Which bound a GPU-vs-CPU comparison ([`crate::harness::Comparison::check`]) failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ComparisonError {
+    #[error("no pixel was compared")]
+    NothingCompared,
+    #[error("{non_finite} non-finite pixels (of {compared} compared)")]
+    NonFinite { non_finite: usize, compared: usize },
+    #[error(
+        "max abs error {max_abs:.6} (limit {max:.6}), mean {mean_abs:.6} (limit {mean:.6}); worst {worst}"
+    )]
+    Bounds {
+        max_abs: f32,
+        max: f32,
+        mean_abs: f32,
+        mean: f32,
+        /// Pixel and values (GPU, CPU) of the largest difference, in words.
+        worst: String,
     },
 }
 

@@ -5,7 +5,7 @@
 //! that is its own descendant, or has two parents, is an error instead of an endless or
 //! exponential walk).
 
-use crate::error::MeshError;
+use crate::error::{MeshError, UriError};
 use glam::Mat4;
 use shadeloom_core::Limits;
 use shadeloom_core::input::{self, AssetRoots};
@@ -46,8 +46,14 @@ pub fn import(
             gltf::buffer::Source::Bin => blob
                 .take()
                 .ok_or_else(|| load_err(path, format!("{}: the GLB has no BIN chunk", name())))?,
-            gltf::buffer::Source::Uri(uri) => read_uri(uri, limits, &roots)
-                .map_err(|e| load_err(path, format!("{} (`{uri}`): {e}", name())))?,
+            gltf::buffer::Source::Uri(uri) => {
+                read_uri(uri, limits, &roots).map_err(|error| MeshError::Uri {
+                    path: path.to_path_buf(),
+                    what: name(),
+                    uri: uri.to_string(),
+                    error,
+                })?
+            }
         };
         if data.len() < buffer.length() {
             return Err(load_err(
@@ -169,22 +175,30 @@ fn accessor_type(accessor: &gltf::json::Accessor) -> String {
 }
 
 /// The bytes a buffer URI names: a base64 `data:` URI, or a file inside `roots`.
-pub(crate) fn read_uri(uri: &str, limits: &Limits, roots: &AssetRoots) -> Result<Vec<u8>, String> {
+pub(crate) fn read_uri(
+    uri: &str,
+    limits: &Limits,
+    roots: &AssetRoots,
+) -> Result<Vec<u8>, UriError> {
     if let Some(rest) = uri.strip_prefix("data:") {
         let encoded = rest.split_once(";base64,").map_or(rest, |(_, b)| b);
-        return base64::decode(encoded).map_err(|e| format!("bad base64: {e}"));
+        return Ok(base64::decode(encoded)?);
     }
     let relative = if let Some(rest) = uri.strip_prefix("file://").or(uri.strip_prefix("file:")) {
         rest.to_string()
     } else if uri.contains(':') {
-        return Err("unsupported URI scheme (only data: and relative paths)".into());
+        return Err(UriError::Scheme);
     } else {
         urlencoding::decode(uri)
-            .map_err(|_| "the percent-escapes do not decode to UTF-8".to_string())?
+            .map_err(|_| UriError::Escapes)?
             .into_owned()
     };
-    let file = roots.resolve(&relative).map_err(|e| e.to_string())?;
-    input::read_bounded(&file, Limit::FileBytes, limits.max_file_bytes).map_err(|e| e.to_string())
+    let file = roots.resolve(&relative)?;
+    Ok(input::read_bounded(
+        &file,
+        Limit::FileBytes,
+        limits.max_file_bytes,
+    )?)
 }
 
 /// Every node of `scene` with its world transform, each node once. A node reached twice (a

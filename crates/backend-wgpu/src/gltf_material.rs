@@ -30,7 +30,7 @@
 //! flips as well): the back-face-culled pipeline then draws each side once, the back side
 //! with the normal facing the viewer, as glTF asks (no culling, normal flipped on back faces).
 
-use crate::error::{MeshError, RenderError};
+use crate::error::{GltfImageError, MeshError, RenderError};
 use crate::material::{GpuMaterial, TextureResources};
 use crate::mesh::MeshData;
 use crate::renderer::Renderer;
@@ -173,21 +173,21 @@ struct DecodedImages<'a> {
 }
 
 impl DecodedImages<'_> {
-    fn decode(&self, index: usize) -> Result<gltf::image::Data, String> {
+    fn decode(&self, index: usize) -> Result<gltf::image::Data, GltfImageError> {
         let image = self
             .doc
             .images()
             .nth(index)
-            .ok_or_else(|| format!("image {index} does not exist"))?;
+            .ok_or(GltfImageError::Missing)?;
         let bytes: Vec<u8> = match image.source() {
             gltf::image::Source::View { view, .. } => {
                 let buffer = self
                     .buffers
                     .get(view.buffer().index())
-                    .ok_or("its buffer view names a missing buffer")?;
+                    .ok_or(GltfImageError::MissingBuffer)?;
                 buffer
                     .get(view.offset()..view.offset().saturating_add(view.length()))
-                    .ok_or("its buffer view overruns the buffer")?
+                    .ok_or(GltfImageError::BufferOverrun)?
                     .to_vec()
             }
             gltf::image::Source::Uri { uri, .. } => {
@@ -196,18 +196,15 @@ impl DecodedImages<'_> {
         };
         let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
             .with_guessed_format()
-            .map_err(|e| e.to_string())?;
+            .map_err(GltfImageError::Format)?;
         let (width, height) = reader
             .into_dimensions()
-            .map_err(|e| format!("unreadable header: {e}"))?;
+            .map_err(GltfImageError::Header)?;
         let max = self.limits.max_image_dimension;
         if width > max || height > max {
-            return Err(format!(
-                "{width}x{height} exceeds the image dimension limit of {max} (raise it with \
-                 --max-image-dimension)"
-            ));
+            return Err(GltfImageError::TooLarge { width, height, max });
         }
-        let decoded = image::load_from_memory(&bytes).map_err(|e| e.to_string())?;
+        let decoded = image::load_from_memory(&bytes).map_err(GltfImageError::Decode)?;
         let rgba = decoded.to_rgba8();
         Ok(gltf::image::Data {
             pixels: rgba.into_raw(),
@@ -219,7 +216,7 @@ impl DecodedImages<'_> {
 }
 
 /// A decoded glTF image as RGBA8 (8-bit formats; 16-bit ones are cut to their high byte).
-fn rgba8(image: &gltf::image::Data) -> Result<Vec<u8>, String> {
+fn rgba8(image: &gltf::image::Data) -> Result<Vec<u8>, GltfImageError> {
     use gltf::image::Format;
     let p = &image.pixels;
     let out: Vec<u8> = match image.format {
@@ -238,7 +235,7 @@ fn rgba8(image: &gltf::image::Data) -> Result<Vec<u8>, String> {
             .chunks_exact(6)
             .flat_map(|c| [c[1], c[3], c[5], 255])
             .collect(),
-        other => return Err(format!("unsupported image format {other:?}")),
+        other => return Err(GltfImageError::PixelFormat(format!("{other:?}"))),
     };
     Ok(out)
 }
@@ -293,13 +290,16 @@ impl GltfMaterial {
             return Ok(GltfMaterial::default());
         };
         let texture = |t: gltf::Texture, texcoord: u32, uv_rows, srgb: bool| {
-            let image = images
-                .decode(t.source().index())
-                .map_err(|m| err(format!("image {}: {m}", t.source().index())))?;
-            let pixels =
-                rgba8(&image).map_err(|m| err(format!("image {}: {m}", t.source().index())))?;
+            let index = t.source().index();
+            let image_err = |e: GltfImageError| MeshError::GltfImage {
+                path: path.to_path_buf(),
+                index,
+                error: Box::new(e),
+            };
+            let image = images.decode(index).map_err(image_err)?;
+            let pixels = rgba8(&image).map_err(image_err)?;
             let data = TextureData::from_rgba8(image.width, image.height, pixels, srgb)
-                .map_err(|m| err(format!("image {}: {m}", t.source().index())))?
+                .map_err(|e| image_err(e.into()))?
                 .with_mips();
             Ok::<_, MeshError>(MeshTexture {
                 data,

@@ -34,7 +34,7 @@
 //! the view matrix, a look-at from the camera to the position field's origin). Compare away from texture-filtering edges by
 //! returning `None` from the reference for pixels to skip.
 
-use crate::error::RenderError;
+use crate::error::{ComparisonError, RenderError};
 use crate::frame::{FrameUniform, Light, LightUniform, MAX_LIGHTS};
 use crate::material::GpuMaterial;
 use crate::mesh::MeshData;
@@ -302,18 +302,27 @@ pub struct Comparison {
 impl Comparison {
     /// Ok when `max_abs <= max`, `mean_abs <= mean`, at least one pixel was compared and none
     /// was non-finite; the error text says which bound failed and where.
-    pub fn check(&self, max: f32, mean: f32) -> Result<(), String> {
+    pub fn check(&self, max: f32, mean: f32) -> Result<(), ComparisonError> {
         if self.compared == 0 {
-            return Err("no pixel was compared".into());
+            return Err(ComparisonError::NothingCompared);
         }
         if self.non_finite > 0 {
-            return Err(format!("{} non-finite pixels; {self:?}", self.non_finite));
+            return Err(ComparisonError::NonFinite {
+                non_finite: self.non_finite,
+                compared: self.compared,
+            });
         }
         if self.max_abs > max || self.mean_abs > mean {
-            return Err(format!(
-                "max abs error {:.6} (limit {max:.6}), mean {:.6} (limit {mean:.6}); worst {:?}",
-                self.max_abs, self.mean_abs, self.worst
-            ));
+            return Err(ComparisonError::Bounds {
+                max_abs: self.max_abs,
+                max,
+                mean_abs: self.mean_abs,
+                mean,
+                worst: match self.worst {
+                    Some(((x, y), gpu, cpu)) => format!("at ({x}, {y}): GPU {gpu}, CPU {cpu}"),
+                    None => "none".into(),
+                },
+            });
         }
         Ok(())
     }

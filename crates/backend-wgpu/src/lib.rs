@@ -36,6 +36,8 @@
 //! * [`frame`]: camera, lights and the frame block.
 //! * [`surface`]: presenting to a window (a swap chain, the scene target, a text overlay
 //!   composited over it, and screenshots of exactly what the window shows).
+//! * [`timing`]: GPU time of repeated draws from timestamp queries (host wall-clock only where
+//!   the device has none, labelled [`Clock::HostWallClock`]).
 //! * [`harness`]: renders a material with analytically known per-pixel inputs and compares it
 //!   with a CPU reference, pixel by pixel — the GPU-vs-CPU test harness for techniques.
 //!
@@ -53,9 +55,13 @@ pub mod mesh;
 pub mod renderer;
 pub mod surface;
 pub mod texture;
+pub mod timing;
 
 pub use env::{Environment, EnvironmentMaps, EnvironmentOptions};
-pub use error::{MeshError, RenderError, TextureError};
+pub use error::{
+    ComparisonError, GltfImageError, MeshError, RenderError, TextureDataError, TextureError,
+    UriError,
+};
 pub use frame::{Camera, FrameUniform, Light, LightUniform, Projection, Scene};
 pub use gltf_material::{GltfMaterial, load_mesh_with_material, load_mesh_with_material_with};
 pub use material::{GpuMaterial, TextureResources};
@@ -65,3 +71,4 @@ pub use renderer::{
 };
 pub use surface::WindowSurface;
 pub use texture::TextureData;
+pub use timing::{Clock, DrawTiming};

@@ -153,7 +153,7 @@ impl TextureResources {
                 TextureDimension::Cube => {
                     let face = base.base_level();
                     texture::TextureData::cube_from_faces(std::array::from_fn(|_| face.clone()))
-                        .map_err(|m| wrap(TextureError::Other(m)))?
+                        .map_err(|e| wrap(TextureError::from(e)))?
                         .with_mips()
                 }
             }

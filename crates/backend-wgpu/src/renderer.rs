@@ -190,6 +190,8 @@ pub struct Renderer {
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     float32_filterable: bool,
+    /// The device was opened with `TIMESTAMP_QUERY` (see [`crate::timing`]).
+    pub(crate) timestamp_query: bool,
     uncaptured: Arc<Mutex<Vec<String>>>,
 }
 
@@ -254,6 +256,12 @@ impl Renderer {
         if float32_filterable {
             required_features |= wgpu::Features::FLOAT32_FILTERABLE;
         }
+        let timestamp_query = adapter
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY);
+        if timestamp_query {
+            required_features |= wgpu::Features::TIMESTAMP_QUERY;
+        }
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("shadeloom"),
@@ -312,6 +320,7 @@ impl Renderer {
             frame_buffer,
             frame_bind_group,
             float32_filterable,
+            timestamp_query,
             uncaptured,
         })
     }
@@ -584,6 +593,20 @@ impl Renderer {
         target: &RenderTarget,
         clear: [f64; 4],
     ) -> Result<(), RenderError> {
+        self.render_with_timestamps(material, mesh, frame, target, clear, None)
+    }
+
+    /// [`Renderer::render`] with the pass's timestamps written where `timestamps` says
+    /// ([`crate::timing`]).
+    pub(crate) fn render_with_timestamps(
+        &self,
+        material: &impl Drawable,
+        mesh: &GpuMesh,
+        frame: &FrameUniform,
+        target: &RenderTarget,
+        clear: [f64; 4],
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> Result<(), RenderError> {
         let buffers = material.vertex_buffers_for(mesh)?;
         let pipeline = material.pipeline_for(self, target.format)?;
         self.scoped(
@@ -625,7 +648,7 @@ impl Renderer {
                             }),
                             stencil_ops: None,
                         }),
-                        timestamp_writes: None,
+                        timestamp_writes: timestamps,
                         occlusion_query_set: None,
                         multiview_mask: None,
                     });
@@ -714,7 +737,7 @@ impl Renderer {
         })
     }
 
-    fn map_read(&self, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+    pub(crate) fn map_read(&self, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
         let (tx, rx) = std::sync::mpsc::channel();
         buffer.map_async(wgpu::MapMode::Read, .., move |r| {
             let _ = tx.send(r);

@@ -40,7 +40,7 @@
 //! * `@bricks_albedo`: red-brown bricks with a per-brick hashed tint, grey mortar, sRGB.
 //! * `@uv`: R = u, G = v at texel centres (a 256 x 256 8-bit gradient), B = 0.
 
-use crate::error::TextureError;
+use crate::error::{TextureDataError, TextureError};
 use shadeloom_core::input::{self, AssetRoots};
 use shadeloom_core::limits::Limit;
 use shadeloom_core::{ColorSpace, LimitError, Limits, TextureDimension};
@@ -117,30 +117,35 @@ impl TextureData {
         mip_levels: u32,
         srgb: bool,
         texels: Texels,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, TextureDataError> {
         if width == 0 || height == 0 {
-            return Err(format!("empty texture ({width}x{height})"));
+            return Err(TextureDataError::Empty { width, height });
         }
         if layers != 1 && layers != 6 {
-            return Err(format!(
-                "{layers} layers; only 1 (2D) or 6 (cube) are supported"
-            ));
+            return Err(TextureDataError::Layers(layers));
         }
         if layers == 6 && width != height {
-            return Err(format!("cube faces must be square, got {width}x{height}"));
+            return Err(TextureDataError::NonSquareCube { width, height });
         }
-        if mip_levels == 0 || mip_levels > full_mip_count(width, height) {
-            return Err(format!(
-                "{mip_levels} mip levels for {width}x{height} (1..={})",
-                full_mip_count(width, height)
-            ));
+        let max = full_mip_count(width, height);
+        if mip_levels == 0 || mip_levels > max {
+            return Err(TextureDataError::MipLevels {
+                levels: mip_levels,
+                width,
+                height,
+                max,
+            });
         }
         let expected = Self::expected_len(width, height, layers, mip_levels);
         if texels.len() != expected {
-            return Err(format!(
-                "{} channel values for {width}x{height}x{layers} with {mip_levels} mips, expected {expected}",
-                texels.len()
-            ));
+            return Err(TextureDataError::TexelCount {
+                got: texels.len(),
+                width,
+                height,
+                layers,
+                mips: mip_levels,
+                expected,
+            });
         }
         Ok(TextureData {
             width,
@@ -152,11 +157,16 @@ impl TextureData {
         })
     }
 
-    pub fn from_rgba8(width: u32, height: u32, rgba: Vec<u8>, srgb: bool) -> Result<Self, String> {
+    pub fn from_rgba8(
+        width: u32,
+        height: u32,
+        rgba: Vec<u8>,
+        srgb: bool,
+    ) -> Result<Self, TextureDataError> {
         Self::new(width, height, 1, 1, srgb, Texels::Unorm8(rgba))
     }
 
-    pub fn from_rgba32f(width: u32, height: u32, rgba: Vec<f32>) -> Result<Self, String> {
+    pub fn from_rgba32f(width: u32, height: u32, rgba: Vec<f32>) -> Result<Self, TextureDataError> {
         Self::new(width, height, 1, 1, false, Texels::Float(rgba))
     }
 
@@ -185,7 +195,7 @@ impl TextureData {
     }
 
     /// Six square faces of the same size and storage (+X, -X, +Y, -Y, +Z, -Z), base level only.
-    pub fn cube_from_faces(faces: [TextureData; 6]) -> Result<Self, String> {
+    pub fn cube_from_faces(faces: [TextureData; 6]) -> Result<Self, TextureDataError> {
         let first = &faces[0];
         let (size, srgb) = (first.width, first.srgb);
         let float = matches!(first.texels, Texels::Float(_));
@@ -193,20 +203,22 @@ impl TextureData {
         let mut f32s = Vec::new();
         for (i, face) in faces.iter().enumerate() {
             if face.layers != 1 || face.width != size || face.height != size {
-                return Err(format!(
-                    "face {} is {}x{} ({} layers); all faces must be {size}x{size} 2D images",
-                    FACE_SUFFIXES[i], face.width, face.height, face.layers
-                ));
+                return Err(TextureDataError::FaceSize {
+                    face: FACE_SUFFIXES[i],
+                    width: face.width,
+                    height: face.height,
+                    layers: face.layers,
+                    size,
+                });
             }
             let range = face.level_range(0, 0);
             match (&face.texels, float) {
                 (Texels::Unorm8(v), false) => u8s.extend_from_slice(&v[range]),
                 (Texels::Float(v), true) => f32s.extend_from_slice(&v[range]),
                 _ => {
-                    return Err(format!(
-                        "face {} mixes 8-bit and float data with face px",
-                        FACE_SUFFIXES[i]
-                    ));
+                    return Err(TextureDataError::FaceStorage {
+                        face: FACE_SUFFIXES[i],
+                    });
                 }
             }
         }
@@ -388,9 +400,11 @@ impl TextureData {
 
     /// Resamples level 0 of an equirect 2D texture to a float cube of `face_size` (bilinear,
     /// 2 x 2 supersampled per face texel), without mips.
-    pub fn equirect_to_cube(&self, face_size: u32) -> Result<TextureData, String> {
+    pub fn equirect_to_cube(&self, face_size: u32) -> Result<TextureData, TextureDataError> {
         if self.layers != 1 {
-            return Err("equirect source must be a 2D image".into());
+            return Err(TextureDataError::NotEquirect {
+                layers: self.layers,
+            });
         }
         let n = face_size.max(1);
         let mut out = Vec::with_capacity((n * n * 6 * 4) as usize);
@@ -463,6 +477,13 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> TextureError + '_ {
     move |source| TextureError::Io {
         path: path.to_path_buf(),
         source,
+    }
+}
+
+fn data_err(path: &Path, error: TextureDataError) -> TextureError {
+    TextureError::Data {
+        path: Some(path.to_path_buf()),
+        error,
     }
 }
 
@@ -556,7 +577,7 @@ pub fn load_2d_with(
             color_space == ColorSpace::Srgb,
         )
     };
-    let data = data.map_err(|m| invalid(path, m))?;
+    let data = data.map_err(|e| data_err(path, e))?;
     if let Texels::Float(v) = &data.texels
         && let Some(i) = v.iter().position(|x| !x.is_finite())
     {
@@ -597,7 +618,7 @@ pub fn load_cube_with(
         let faces: [TextureData; 6] = faces
             .try_into()
             .map_err(|_| invalid(path, "expected six faces"))?;
-        return TextureData::cube_from_faces(faces).map_err(|m| invalid(path, m));
+        return TextureData::cube_from_faces(faces).map_err(|e| data_err(path, e));
     }
     let data = match extension(path).as_str() {
         "dds" => load_dds_with(path, color_space, limits)?,
@@ -617,7 +638,7 @@ pub fn load_cube_with(
         ));
     }
     data.equirect_to_cube((data.width / 4).max(1))
-        .map_err(|m| invalid(path, m))
+        .map_err(|e| data_err(path, e))
 }
 
 /// The file a material's texture `source` names, which must lie inside `roots` (for a
@@ -790,7 +811,7 @@ pub fn load_dds_with(
         Texels::Unorm8(u8s)
     };
     TextureData::new(w, h, layers, mips, color_space == ColorSpace::Srgb, texels)
-        .map_err(|m| invalid(path, m))
+        .map_err(|e| data_err(path, e))
 }
 
 /// Reads an uncompressed KTX2 file (see the module docs for formats).
@@ -863,7 +884,7 @@ pub fn load_ktx2_with(
         Texels::Unorm8(u8s)
     };
     TextureData::new(w, h, faces, mips, color_space == ColorSpace::Srgb, texels)
-        .map_err(|m| invalid(path, m))
+        .map_err(|e| data_err(path, e))
 }
 
 fn float_bytes(data: &TextureData) -> Vec<u8> {

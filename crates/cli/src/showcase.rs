@@ -361,7 +361,7 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
         images.len()
     );
     crate::report::run(crate::report::ReportArgs {
-        output: out.join("report.md"),
+        output: out.to_path_buf(),
         frames: 12,
     })?;
     println!("done in {:.1} s", start.elapsed().as_secs_f32());

@@ -131,7 +131,7 @@ fn measure(
     cmp
 }
 
-fn check_bound(cmp: &Comparison, bound: Bound) -> Result<(), String> {
+fn check_bound(cmp: &Comparison, bound: Bound) -> Result<(), shadeloom_wgpu::ComparisonError> {
     match bound {
         Bound::Abs { max, mean } | Bound::Rel { max, mean, .. } => cmp.check(max, mean),
     }
