@@ -8,7 +8,7 @@
 
 use super::scene_for;
 use super::snapshot_tree::{self, Tree};
-use shadeloom_core::material::{MaterialError, load_str};
+use shadeloom_core::material::{MaterialError, MaterialErrorKind, load_str};
 use shadeloom_core::{CompileError, Location, compile};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -56,6 +56,10 @@ impl Failure {
 
     fn variant(&self) -> String {
         match self {
+            Failure::Load(MaterialError {
+                kind: MaterialErrorKind::Graph(g),
+                ..
+            }) => format!("MaterialErrorKind::Graph(GraphError::{})", variant(format!("{g:?}"))),
             Failure::Load(e) => format!("MaterialErrorKind::{}", variant(format!("{:?}", e.kind))),
             Failure::Compile(CompileError::Graph(g)) => {
                 format!("GraphError::{}", variant(format!("{g:?}")))

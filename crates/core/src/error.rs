@@ -31,36 +31,52 @@ impl fmt::Display for NodeAt {
     }
 }
 
+/// ` (did you mean `x`?)` for a suggestion, nothing without one.
+pub(crate) fn suggest(s: &Option<String>) -> String {
+    s.as_ref()
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default()
+}
+
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GraphError {
     #[error("node id `{id}` is used by more than one node")]
     DuplicateId { id: String },
-    #[error("the material has no `color` output")]
-    MissingColorOutput,
+    #[error("the material has no `color` output{}; outputs: {known}", suggest(.suggestion))]
+    MissingColorOutput {
+        known: String,
+        suggestion: Option<String>,
+    },
     #[error(
         "material output `{output}` is {ty}: `color` must be vec4, vec3 or f32, other outputs any non-resource type"
     )]
     BadOutputType { output: String, ty: ValueType },
-    #[error("{node} has no input `{port}`; its inputs are: {known}")]
+    #[error("{node} (kind `{kind}`) has no input `{port}`{}; inputs: {known}", suggest(.suggestion))]
     UnknownInput {
         node: NodeAt,
+        kind: String,
         port: String,
         known: String,
+        suggestion: Option<String>,
     },
     #[error(
-        "{consumer} reads output `{port}` of {node}, which has no such output; its outputs are: {known}"
+        "{consumer} reads output `{port}` of {node}, which has no such output{}; outputs: {known}",
+        suggest(.suggestion)
     )]
     UnknownOutput {
         consumer: String,
         node: NodeAt,
         port: String,
         known: String,
+        suggestion: Option<String>,
     },
-    #[error("{node} has no parameter `{param}`; its parameters are: {known}")]
+    #[error("{node} (kind `{kind}`) has no parameter `{param}`{}; parameters: {known}", suggest(.suggestion))]
     UnknownParam {
         node: NodeAt,
+        kind: String,
         param: String,
         known: String,
+        suggestion: Option<String>,
     },
     #[error("{node}: parameter `{param}` is {ty} ({expected} floats), got {got} values")]
     BadParamValue {

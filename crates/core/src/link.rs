@@ -3,7 +3,8 @@
 //! stage assignment. Its result, [`Linked`], is what the emitter writes out.
 
 use crate::error::{GraphError, NodeAt};
-use crate::graph::{COLOR_OUTPUT, Graph, Source};
+use crate::graph::{COLOR_OUTPUT, Graph, NodeRef, Source};
+use crate::suggest::closest;
 use crate::node::Node;
 use crate::signature::{InputDefault, SceneInfo, Signature, Stage};
 use crate::types::{Conversion, ValueType, conversion};
@@ -67,15 +68,101 @@ fn at(graph: &Graph, index: usize) -> NodeAt {
     }
 }
 
-fn names<T>(items: &[T], name: impl Fn(&T) -> &str) -> String {
-    if items.is_empty() {
-        return "none".to_string();
+/// Comma-separated names, or "none".
+pub(crate) fn list(names: &[&str]) -> String {
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
     }
-    items
-        .iter()
-        .map(|i| format!("`{}`", name(i)))
-        .collect::<Vec<_>>()
-        .join(", ")
+}
+
+// The port checks, in one home: the linker makes them on a graph, the RON loader on the
+// declarations as it builds them (and adds the RON position to the error).
+
+/// Input `port` of `node` (kind `kind`) is one of `known`.
+pub(crate) fn check_input(
+    node: &NodeAt,
+    kind: &str,
+    port: &str,
+    known: &[&str],
+) -> Result<(), GraphError> {
+    if known.contains(&port) {
+        return Ok(());
+    }
+    Err(GraphError::UnknownInput {
+        node: node.clone(),
+        kind: kind.to_string(),
+        port: port.to_string(),
+        known: list(known),
+        suggestion: closest(port, known.iter().copied()).map(str::to_string),
+    })
+}
+
+/// Parameter `param` of `node` (kind `kind`) is one of `known`.
+pub(crate) fn check_param(
+    node: &NodeAt,
+    kind: &str,
+    param: &str,
+    known: &[&str],
+) -> Result<(), GraphError> {
+    if known.contains(&param) {
+        return Ok(());
+    }
+    Err(GraphError::UnknownParam {
+        node: node.clone(),
+        kind: kind.to_string(),
+        param: param.to_string(),
+        known: list(known),
+        suggestion: closest(param, known.iter().copied()).map(str::to_string),
+    })
+}
+
+/// The index among `known` of output `port` of `node` (`None`: the first output) that
+/// `consumer` reads.
+pub(crate) fn check_output(
+    consumer: &str,
+    node: &NodeAt,
+    port: Option<&str>,
+    known: &[&str],
+) -> Result<usize, GraphError> {
+    let found = match port {
+        None => (!known.is_empty()).then_some(0),
+        Some(p) => known.iter().position(|k| *k == p),
+    };
+    found.ok_or_else(|| GraphError::UnknownOutput {
+        consumer: consumer.to_string(),
+        node: node.clone(),
+        port: port.unwrap_or("(first)").to_string(),
+        known: list(known),
+        suggestion: port
+            .and_then(|p| closest(p, known.iter().copied()))
+            .map(str::to_string),
+    })
+}
+
+/// The material outputs `outputs` include `color`.
+pub(crate) fn check_color_output<'a>(
+    mut outputs: impl Iterator<Item = &'a str> + Clone,
+) -> Result<(), GraphError> {
+    if outputs.clone().any(|o| o == COLOR_OUTPUT) {
+        return Ok(());
+    }
+    let names: Vec<&str> = outputs.by_ref().collect();
+    Err(GraphError::MissingColorOutput {
+        known: list(&names),
+        suggestion: closest(COLOR_OUTPUT, names.iter().copied()).map(str::to_string),
+    })
+}
+
+/// What errors call the reader of an output: input `port` of node `id`.
+pub(crate) fn consumer_of(id: &str, port: &str) -> String {
+    format!("input `{port}` of node `{id}`")
+}
+
+/// What errors call material output `name` as the reader of an output.
+pub(crate) fn material_output(name: &str) -> String {
+    format!("material output `{name}`")
 }
 
 /// Links `graph` for `scene`.
@@ -83,9 +170,7 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
     if let Some(id) = graph.duplicate_ids.first() {
         return Err(GraphError::DuplicateId { id: id.clone() });
     }
-    if !graph.outputs.contains_key(COLOR_OUTPUT) {
-        return Err(GraphError::MissingColorOutput);
-    }
+    check_color_output(graph.outputs.keys().map(String::as_str))?;
     let count = graph.nodes.len();
     // Specialized instances and their signatures are made on first visit only: dead nodes
     // cost nothing.
@@ -97,14 +182,9 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
     // Children of a node in signature-input order; the source of an unknown input is an error.
     let children = |index: usize, signature: &Signature| -> Result<Vec<usize>, GraphError> {
         let gn = &graph.nodes[index];
+        let known: Vec<&str> = signature.inputs.iter().map(|i| i.name).collect();
         for port in gn.inputs.keys() {
-            if signature.input(port).is_none() {
-                return Err(GraphError::UnknownInput {
-                    node: at(graph, index),
-                    port: port.clone(),
-                    known: names(&signature.inputs, |i| i.name),
-                });
-            }
+            check_input(&at(graph, index), gn.node.kind(), port, &known)?;
         }
         let mut out = Vec::new();
         for spec in &signature.inputs {
@@ -202,7 +282,7 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
                         to_type: spec.ty,
                     },
                     spec.ty,
-                    &gn.id,
+                    &consumer_of(&gn.id, spec.name),
                 )?,
                 None => match &spec.default {
                     InputDefault::Required => {
@@ -238,14 +318,9 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
             }
             feeds.push(feed);
         }
+        let known: Vec<&str> = signature.params.iter().map(|p| p.name).collect();
         for name in gn.params.keys() {
-            if signature.param(name).is_none() {
-                return Err(GraphError::UnknownParam {
-                    node: at(graph, index),
-                    param: name.clone(),
-                    known: names(&signature.params, |p| p.name),
-                });
-            }
+            check_param(&at(graph, index), node.kind(), name, &known)?;
         }
         let mut params = Vec::with_capacity(signature.params.len());
         for spec in &signature.params {
@@ -312,7 +387,7 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
 
     let mut outputs = Vec::new();
     for (name, source) in &graph.outputs {
-        let feed = resolve_any(graph, &live, &topo_index, source)?;
+        let feed = resolve_any(graph, &live, &topo_index, source, &material_output(name))?;
         let ty = feed_type(&live, &feed);
         let allowed = if name == COLOR_OUTPUT {
             matches!(ty, ValueType::Vec4 | ValueType::Vec3 | ValueType::F32)
@@ -387,22 +462,18 @@ fn output_of<'a>(
         },
         port: port.clone().unwrap_or_default(),
         known: "none (the handle belongs to another graph)".into(),
+        suggestion: None,
     };
     let t = *topo_index.get(source_graph_index).ok_or_else(unknown)?;
     let source = live.get(t).ok_or_else(unknown)?;
-    let port_index = match port {
-        None => (!source.signature.outputs.is_empty()).then_some(0),
-        Some(p) => source.signature.outputs.iter().position(|o| o.name == p),
-    };
-    match port_index {
-        Some(pi) => Ok((t, pi, &source.signature.outputs[pi])),
-        None => Err(GraphError::UnknownOutput {
-            consumer: consumer.to_string(),
-            node: at(graph, source_graph_index),
-            port: port.clone().unwrap_or_else(|| "(first)".into()),
-            known: names(&source.signature.outputs, |o| o.name),
-        }),
-    }
+    let known: Vec<&str> = source.signature.outputs.iter().map(|o| o.name).collect();
+    let pi = check_output(
+        consumer,
+        &at(graph, source_graph_index),
+        port.as_deref(),
+        &known,
+    )?;
+    Ok((t, pi, &source.signature.outputs[pi]))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -455,6 +526,7 @@ fn resolve_any(
     live: &[LiveNode],
     topo_index: &[usize],
     source: &Source,
+    consumer: &str,
 ) -> Result<Feed, GraphError> {
     match source {
         Source::Output { node, port } => {
@@ -462,7 +534,7 @@ fn resolve_any(
                 graph,
                 live,
                 topo_index,
-                "the material outputs",
+                consumer,
                 node.index(),
                 port,
             )?;
@@ -498,4 +570,68 @@ fn check_crossing(live: &[LiveNode], ids: &[NodeAt], feed: &Feed) -> Result<(), 
         }
     }
     Ok(())
+}
+
+/// A cycle among the nodes reachable from the outputs through any input (iterative, linear in
+/// the graph), as the nodes in input order ending where it started: what the RON loader reports
+/// with a location before linking (the link itself finds cycles during its topological order).
+pub(crate) fn find_cycle(graph: &Graph) -> Option<Vec<NodeRef>> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        New,
+        Open,
+        Done,
+    }
+    let inputs_of = |r: NodeRef| -> Vec<NodeRef> {
+        graph
+            .node(r)
+            .inputs
+            .values()
+            .filter_map(|s| match s {
+                Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
+                _ => None,
+            })
+            .collect()
+    };
+    let mut mark = vec![Mark::New; graph.len()];
+    let roots: Vec<NodeRef> = graph
+        .outputs()
+        .values()
+        .filter_map(|s| match s {
+            Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
+            _ => None,
+        })
+        .collect();
+    for root in roots {
+        if mark[root.index()] != Mark::New {
+            continue;
+        }
+        // The DFS path: each node with the inputs still to visit.
+        let mut path: Vec<(NodeRef, Vec<NodeRef>)> = vec![(root, inputs_of(root))];
+        mark[root.index()] = Mark::Open;
+        while let Some((node, pending)) = path.last_mut() {
+            let node = *node;
+            match pending.pop() {
+                Some(next) => match mark[next.index()] {
+                    Mark::New => {
+                        mark[next.index()] = Mark::Open;
+                        path.push((next, inputs_of(next)));
+                    }
+                    Mark::Open => {
+                        let start = path.iter().position(|(n, _)| *n == next).unwrap_or(0);
+                        let mut cycle: Vec<NodeRef> =
+                            path[start..].iter().map(|(n, _)| *n).collect();
+                        cycle.push(next);
+                        return Some(cycle);
+                    }
+                    Mark::Done => {}
+                },
+                None => {
+                    mark[node.index()] = Mark::Done;
+                    path.pop();
+                }
+            }
+        }
+    }
+    None
 }

@@ -3,12 +3,13 @@
 //! otherwise report without a location (no `color` output, ids clashing after expansion,
 //! cycles among the nodes the outputs reach).
 
-use super::errors::{MaterialError, MaterialErrorKind, list};
+use super::errors::{MaterialError, MaterialErrorKind};
 use super::loader::Loader;
 use super::locate::Pos;
 use super::{Entries, MaterialFile, NodeDecl};
-use crate::graph::{COLOR_OUTPUT, Graph, NodeRef, Source};
-use crate::suggest::closest;
+use crate::error::GraphError;
+use crate::graph::{Graph, NodeRef};
+use crate::link;
 use std::collections::HashMap;
 
 impl Loader<'_> {
@@ -79,23 +80,18 @@ impl Loader<'_> {
         }
     }
 
-    /// Checks the linker makes too, here with a location: the `color` output, ids clashing
-    /// after expansion, and cycles among the nodes the outputs reach.
+    /// The linker's whole-graph checks run here to give their errors a location: the `color`
+    /// output and cycles among the nodes the outputs reach (the linker's own functions), and
+    /// ids clashing after expansion (with the instance that made the clash).
     pub(super) fn whole_graph_checks(&self, graph: &Graph, decl: &MaterialFile) {
-        if !graph.outputs().contains_key(COLOR_OUTPUT) {
-            let names: Vec<&str> = decl.outputs.0.iter().map(|(k, _)| k.as_str()).collect();
+        let names = decl.outputs.0.iter().map(|(k, _)| k.as_str());
+        if let Err(e) = link::check_color_output(names) {
             let pos = self
                 .spans
                 .child("outputs")
                 .map(|t| t.pos)
                 .unwrap_or(self.spans.pos);
-            self.fail(
-                pos,
-                MaterialErrorKind::MissingColorOutput {
-                    known: list(&names),
-                    suggestion: closest(COLOR_OUTPUT, names.iter().copied()).map(str::to_string),
-                },
-            );
+            self.fail(pos, MaterialErrorKind::Graph(e));
         }
         let location_of = |r: NodeRef| {
             graph
@@ -117,78 +113,15 @@ impl Loader<'_> {
                 });
             }
         }
-        if let Some(cycle) = find_cycle(graph) {
+        if let Some(cycle) = link::find_cycle(graph) {
             self.errors.borrow_mut().push(MaterialError {
                 location: location_of(cycle[0]),
-                kind: MaterialErrorKind::Cycle {
+                kind: MaterialErrorKind::Graph(GraphError::Cycle {
                     nodes: cycle.iter().map(|&r| graph.node(r).id.clone()).collect(),
-                },
+                }),
             });
         }
     }
-}
-
-/// A cycle among the nodes reachable from the outputs (iterative, linear in the graph), as the
-/// nodes in input order ending where it started.
-fn find_cycle(graph: &Graph) -> Option<Vec<NodeRef>> {
-    #[derive(Clone, Copy, PartialEq)]
-    enum Mark {
-        New,
-        Open,
-        Done,
-    }
-    let inputs_of = |r: NodeRef| -> Vec<NodeRef> {
-        graph
-            .node(r)
-            .inputs
-            .values()
-            .filter_map(|s| match s {
-                Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
-                _ => None,
-            })
-            .collect()
-    };
-    let mut mark = vec![Mark::New; graph.len()];
-    let roots: Vec<NodeRef> = graph
-        .outputs()
-        .values()
-        .filter_map(|s| match s {
-            Source::Output { node, .. } if node.index() < graph.len() => Some(*node),
-            _ => None,
-        })
-        .collect();
-    for root in roots {
-        if mark[root.index()] != Mark::New {
-            continue;
-        }
-        // The DFS path: each node with the inputs still to visit.
-        let mut path: Vec<(NodeRef, Vec<NodeRef>)> = vec![(root, inputs_of(root))];
-        mark[root.index()] = Mark::Open;
-        while let Some((node, pending)) = path.last_mut() {
-            let node = *node;
-            match pending.pop() {
-                Some(next) => match mark[next.index()] {
-                    Mark::New => {
-                        mark[next.index()] = Mark::Open;
-                        path.push((next, inputs_of(next)));
-                    }
-                    Mark::Open => {
-                        let start = path.iter().position(|(n, _)| *n == next).unwrap_or(0);
-                        let mut cycle: Vec<NodeRef> =
-                            path[start..].iter().map(|(n, _)| *n).collect();
-                        cycle.push(next);
-                        return Some(cycle);
-                    }
-                    Mark::Done => {}
-                },
-                None => {
-                    mark[node.index()] = Mark::Done;
-                    path.pop();
-                }
-            }
-        }
-    }
-    None
 }
 
 #[cfg(test)]
@@ -237,7 +170,7 @@ mod tests {
         let e =
             load_str_with(text, "c.ron", &Registry::with_std(), &Default::default()).unwrap_err();
         assert!(
-            matches!(&e.0[0].kind, MaterialErrorKind::Cycle { nodes } if nodes == &["i/x", "i/x"]),
+            matches!(&e.0[0].kind, MaterialErrorKind::Graph(crate::GraphError::Cycle { nodes }) if nodes == &["i/x", "i/x"]),
             "{e}"
         );
         assert_eq!(e.0[0].location.line, 3);

@@ -3,6 +3,7 @@
 //! look-alikes (`аlbedo` with a Cyrillic `а`) never read as the name they imitate; messages of
 //! the `ron` and `serde` internals are translated.
 
+use crate::error::{GraphError, suggest};
 use crate::graph::Location;
 use crate::limits::LimitError;
 use crate::suggest::closest;
@@ -86,29 +87,6 @@ pub enum MaterialErrorKind {
         target: String,
         suggestion: Option<String>,
     },
-    #[error("node `{node}` (kind `{kind}`) has no input `{port}`{}; inputs: {known}", suggest(.suggestion))]
-    UnknownInput {
-        node: String,
-        kind: String,
-        port: String,
-        known: String,
-        suggestion: Option<String>,
-    },
-    #[error("`{target}` has no output `{port}`{}; outputs: {known}", suggest(.suggestion))]
-    UnknownOutput {
-        target: String,
-        port: String,
-        known: String,
-        suggestion: Option<String>,
-    },
-    #[error("node `{node}` (kind `{kind}`) has no parameter `{param}`{}; parameters: {known}", suggest(.suggestion))]
-    UnknownParam {
-        node: String,
-        kind: String,
-        param: String,
-        known: String,
-        suggestion: Option<String>,
-    },
     #[error("unknown builtin `@{name}`{}; builtins: {known}", suggest(.suggestion))]
     UnknownBuiltin {
         name: String,
@@ -121,22 +99,13 @@ pub enum MaterialErrorKind {
     BadUniform { id: String, message: String },
     #[error("subgraph `{name}`: {message}")]
     BadSubgraph { name: String, message: String },
-    #[error("the material has no `color` output{}; outputs: {known}", suggest(.suggestion))]
-    MissingColorOutput {
-        known: String,
-        suggestion: Option<String>,
-    },
-    #[error("cycle through nodes {}", .nodes.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" -> "))]
-    Cycle { nodes: Vec<String> },
+    /// A check the linker owns (ports, the `color` output, cycles), located in the file.
+    #[error("{0}")]
+    Graph(GraphError),
     #[error("{0}")]
     Compile(String),
 }
 
-fn suggest(s: &Option<String>) -> String {
-    s.as_ref()
-        .map(|s| format!(" (did you mean `{s}`?)"))
-        .unwrap_or_default()
-}
 
 /// `text` with every character outside printable ASCII written as `\u{...}`.
 pub fn shown(text: &str) -> String {
@@ -151,14 +120,7 @@ pub fn shown(text: &str) -> String {
     out
 }
 
-/// Comma-separated names, or "none".
-pub(crate) fn list(names: &[&str]) -> String {
-    if names.is_empty() {
-        "none".into()
-    } else {
-        names.join(", ")
-    }
-}
+pub(crate) use crate::link::list;
 
 /// What a Rust schema struct is called in words.
 fn context_name(outer: Option<&str>) -> String {

@@ -4,7 +4,9 @@
 //! (missing `color`, cycles, ids clashing after expansion). Independent errors are all
 //! collected; an error inside one node stops only that node.
 
-use super::errors::{MaterialError, MaterialErrorKind, list};
+use super::errors::{MaterialError, MaterialErrorKind};
+use crate::error::NodeAt;
+use crate::link;
 use super::locate::{Pos, SpanTree};
 use super::{Entries, InputRef, MaterialFile, NodeDecl, SubgraphDecl};
 use crate::graph::{Graph, Location, NodeRef, Source, Subgraph};
@@ -50,6 +52,9 @@ pub(super) struct Loader<'a> {
     stop: Cell<bool>,
     pub errors: RefCell<Vec<MaterialError>>,
 }
+
+/// The consumer of the material's outputs, as errors name it.
+const MATERIAL_OUTPUTS: &str = "the material outputs";
 
 /// The kinds a material may name that are not its own subgraphs, for did-you-mean.
 const BUILTIN_NAMES: [&str; 10] = [
@@ -209,7 +214,7 @@ impl<'a> Loader<'a> {
         for (i, (name, r)) in decl.outputs.0.iter().enumerate() {
             let pos = self.section_pos("outputs", i);
             if let Ok(source) =
-                self.resolve(&graph, &declared, "the material outputs", name, r, pos)
+                self.resolve(&graph, &declared, MATERIAL_OUTPUTS, name, r, pos)
             {
                 graph.output(name, source);
             }
@@ -399,27 +404,32 @@ impl<'a> Loader<'a> {
         for (input, targets) in &decl.inputs.0 {
             let ipos = self.spans.find(&["subgraphs", name, "inputs", input]);
             for (node, port) in targets {
+                let kind = decl.nodes.get(node).map_or("", |n| n.kind.as_str());
+                let unknown = |known: &[&str]| {
+                    link::check_input(&NodeAt::unlocated(node), kind, port, known)
+                        .map_err(|e| self.fail(ipos, MaterialErrorKind::Graph(e)))
+                };
                 match declared.get(node) {
                     Some((Declared::Node(r), _)) => {
-                        sub.expose_input(input, *r, port);
+                        let sig = sub.graph.node(*r).node.signature();
+                        let known: Vec<&str> = sig.inputs.iter().map(|i| i.name).collect();
+                        match unknown(&known) {
+                            Ok(()) => {
+                                sub.expose_input(input, *r, port);
+                            }
+                            Err(Fail) => failed = true,
+                        }
                     }
                     Some((Declared::Instance { inputs, .. }, _)) => {
-                        match inputs.iter().find(|(n, _)| n == port) {
-                            Some((_, inner)) => {
-                                for (r, p) in inner {
+                        let known: Vec<&str> = inputs.iter().map(|(n, _)| n.as_str()).collect();
+                        match unknown(&known) {
+                            Ok(()) => {
+                                let inner = inputs.iter().filter(|(n, _)| n == port);
+                                for (r, p) in inner.flat_map(|(_, inner)| inner) {
                                     sub.expose_input(input, *r, p);
                                 }
                             }
-                            None => {
-                                self.fail(
-                                    ipos,
-                                    MaterialErrorKind::BadSubgraph {
-                                        name: name.into(),
-                                        message: format!("`{node}` has no input `{port}`"),
-                                    },
-                                );
-                                failed = true;
-                            }
+                            Err(Fail) => failed = true,
                         }
                     }
                     Some((Declared::Failed, _)) => failed = true,
@@ -479,7 +489,7 @@ impl<'a> Loader<'a> {
                 result = Err(Fail);
                 continue;
             };
-            let names: Vec<String> = match d {
+            let known: Vec<String> = match d {
                 Declared::Node(target) => {
                     let sig = graph.node(*target).node.signature();
                     if sig.input(port).is_some() {
@@ -499,17 +509,10 @@ impl<'a> Loader<'a> {
                 }
                 Declared::Failed => return Err(Fail),
             };
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            result = Err(self.fail(
-                pos,
-                MaterialErrorKind::UnknownInput {
-                    node: id.to_string(),
-                    kind: n.kind.clone(),
-                    port: port.clone(),
-                    known: list(&names),
-                    suggestion: closest(port, names.iter().copied()).map(str::to_string),
-                },
-            ));
+            let known: Vec<&str> = known.iter().map(String::as_str).collect();
+            if let Err(e) = link::check_input(&NodeAt::unlocated(id), &n.kind, port, &known) {
+                result = Err(self.fail(pos, MaterialErrorKind::Graph(e)));
+            }
         }
         if n.params.is_empty() {
             return result;
@@ -529,23 +532,36 @@ impl<'a> Loader<'a> {
             let pos = self
                 .spans
                 .find(&[path, &["params", param.as_str()]].concat());
-            if sig.param(param).is_none() {
-                let names: Vec<&str> = sig.params.iter().map(|p| p.name).collect();
-                result = Err(self.fail(
-                    pos,
-                    MaterialErrorKind::UnknownParam {
-                        node: id.to_string(),
-                        kind: n.kind.clone(),
-                        param: param.clone(),
-                        known: list(&names),
-                        suggestion: closest(param, names.iter().copied()).map(str::to_string),
-                    },
-                ));
+            let known: Vec<&str> = sig.params.iter().map(|p| p.name).collect();
+            if let Err(e) = link::check_param(&NodeAt::unlocated(id), &n.kind, param, &known) {
+                result = Err(self.fail(pos, MaterialErrorKind::Graph(e)));
                 continue;
             }
             graph.set_param(*target, param, ParamValue(value.flatten()));
         }
         result
+    }
+
+    /// The linker's output check, located at `pos`; `consumer` and its `port` as
+    /// [`Self::resolve`] takes them.
+    fn check_output(
+        &self,
+        (consumer, consumer_port): (&str, &str),
+        target: &str,
+        port: Option<&str>,
+        known: &[&str],
+        pos: Pos,
+    ) -> Step<usize> {
+        // Consumers are node ids, or the material / a subgraph's outputs in words.
+        let consumer = if consumer == MATERIAL_OUTPUTS {
+            link::material_output(consumer_port)
+        } else if let Some(name) = consumer.strip_prefix("subgraph ") {
+            format!("output `{consumer_port}` of subgraph `{name}`")
+        } else {
+            link::consumer_of(consumer, consumer_port)
+        };
+        link::check_output(&consumer, &NodeAt::unlocated(target), port, known)
+            .map_err(|e| self.fail(pos, MaterialErrorKind::Graph(e)))
     }
 
     /// The source `r` names; `graph` holds the declared nodes (their output ports are checked
@@ -616,20 +632,10 @@ impl<'a> Loader<'a> {
         match d {
             Declared::Failed => Err(Fail),
             Declared::Node(node) => {
-                if let Some(p) = out_port {
+                if out_port.is_some() {
                     let sig = graph.node(*node).node.signature();
-                    if !sig.outputs.iter().any(|o| o.name == p) {
-                        let names: Vec<&str> = sig.outputs.iter().map(|o| o.name).collect();
-                        return Err(self.fail(
-                            pos,
-                            MaterialErrorKind::UnknownOutput {
-                                target: target.to_string(),
-                                port: p.to_string(),
-                                known: list(&names),
-                                suggestion: closest(p, names.iter().copied()).map(str::to_string),
-                            },
-                        ));
-                    }
+                    let known: Vec<&str> = sig.outputs.iter().map(|o| o.name).collect();
+                    self.check_output((consumer, port), target, out_port, &known, pos)?;
                 }
                 Ok(Source::Output {
                     node: *node,
@@ -637,24 +643,9 @@ impl<'a> Loader<'a> {
                 })
             }
             Declared::Instance { outputs, .. } => {
-                let found = match out_port {
-                    None => outputs.first(),
-                    Some(p) => outputs.iter().find(|(n, _)| n == p),
-                };
-                found.map(|(_, s)| s.clone()).ok_or_else(|| {
-                    let names: Vec<&str> = outputs.iter().map(|(n, _)| n.as_str()).collect();
-                    self.fail(
-                        pos,
-                        MaterialErrorKind::UnknownOutput {
-                            target: target.to_string(),
-                            port: out_port.unwrap_or("(first)").to_string(),
-                            known: list(&names),
-                            suggestion: out_port
-                                .and_then(|p| closest(p, names.iter().copied()))
-                                .map(str::to_string),
-                        },
-                    )
-                })
+                let known: Vec<&str> = outputs.iter().map(|(n, _)| n.as_str()).collect();
+                let k = self.check_output((consumer, port), target, out_port, &known, pos)?;
+                Ok(outputs[k].1.clone())
             }
         }
     }

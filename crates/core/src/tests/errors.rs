@@ -142,7 +142,7 @@ fn structural_errors() {
     let g = Graph::new("empty");
     assert!(matches!(
         compile(&g, &scene),
-        Err(CompileError::Graph(GraphError::MissingColorOutput))
+        Err(CompileError::Graph(GraphError::MissingColorOutput { .. }))
     ));
     // Duplicate id.
     let mut g = Graph::new("dup");
@@ -158,26 +158,30 @@ fn structural_errors() {
     let a = g.add_arc("a", std_node("math", &[("op", "add")]));
     g.connect(Builtin::Normal, a, "c");
     g.output("color", a);
-    let e = compile(&g, &scene).unwrap_err().to_string();
-    assert!(e.contains("no input `c`") && e.contains("`a`, `b`"), "{e}");
+    let e = compile(&g, &scene).unwrap_err();
+    assert!(
+        matches!(&e, CompileError::Graph(GraphError::UnknownInput { node, kind, port, known, suggestion })
+            if node.id == "a" && kind == "math" && port == "c" && known == "a, b" && suggestion.as_deref() == Some("a")),
+        "{e}"
+    );
     let mut g = Graph::new("params");
     let a = g.add_arc("a", std_node("uniform", &[]));
     g.set_param(a, "valu", 1.0);
     g.output("color", a);
+    let e = compile(&g, &scene).unwrap_err();
     assert!(
-        compile(&g, &scene)
-            .unwrap_err()
-            .to_string()
-            .contains("no parameter `valu`")
+        matches!(&e, CompileError::Graph(GraphError::UnknownParam { param, suggestion, .. })
+            if param == "valu" && suggestion.as_deref() == Some("value")),
+        "{e}"
     );
     let mut g = Graph::new("outs");
     let a = g.add_arc("a", std_node("uniform", &[]));
     g.output("color", a.out("nope"));
+    let e = compile(&g, &scene).unwrap_err();
     assert!(
-        compile(&g, &scene)
-            .unwrap_err()
-            .to_string()
-            .contains("no such output")
+        matches!(&e, CompileError::Graph(GraphError::UnknownOutput { consumer, port, .. })
+            if consumer == "material output `color`" && port == "nope"),
+        "{e}"
     );
     // Bad parameter value and non-finite constants.
     let mut g = Graph::new("values");

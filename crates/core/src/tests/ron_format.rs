@@ -92,7 +92,7 @@ fn unknown_port_param_and_dangling_reference() {
         "Material(name: \"x\", nodes: {\n \"a\": (kind: \"math\", inputs: { \"aa\": \"@normal\" }),\n}, outputs: { \"color\": \"a\" })",
     );
     assert!(
-        matches!(&e.kind, MaterialErrorKind::UnknownInput { suggestion: Some(s), .. } if s == "a"),
+        matches!(&e.kind, MaterialErrorKind::Graph(GraphError::UnknownInput { suggestion: Some(s), .. }) if s == "a"),
         "{e}"
     );
     assert_eq!((e.location.line, e.location.column), (2, 32), "{e}");
@@ -101,7 +101,7 @@ fn unknown_port_param_and_dangling_reference() {
         "Material(name: \"x\", nodes: {\n \"w\": (kind: \"test-wave\", params: { \"freq\": 1.0 }),\n}, outputs: { \"color\": \"w\" })",
     );
     assert!(
-        matches!(e.kind, MaterialErrorKind::UnknownParam { .. }),
+        matches!(e.kind, MaterialErrorKind::Graph(GraphError::UnknownParam { .. })),
         "{e}"
     );
     assert_eq!(e.location.line, 2);
@@ -202,4 +202,23 @@ fn garbage_never_panics() {
     ] {
         let _ = load_str(text, "g.ron", &r);
     }
+}
+
+#[test]
+fn a_subgraph_input_naming_an_unknown_port_is_located() {
+    // The linker's input check, run by the loader where the subgraph exposes the port.
+    let e = load_err(
+        r#"Material(
+    name: "s",
+    subgraphs: { "s": (nodes: { "x": (kind: "math", options: { "op": "add", "type": "f32" }, inputs: { "b": 1.0 }) },
+                       inputs: { "in": [("x", "q")] }, outputs: { "out": "x" }) },
+    nodes: { "i": (kind: "s", inputs: { "in": 0.5 }) },
+    outputs: { "color": "i" },
+)"#,
+    );
+    assert!(
+        matches!(&e.kind, MaterialErrorKind::Graph(GraphError::UnknownInput { port, kind, .. }) if port == "q" && kind == "math"),
+        "{e}"
+    );
+    assert_eq!(e.location.line, 4, "{e}");
 }
