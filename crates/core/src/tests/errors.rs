@@ -125,14 +125,19 @@ fn scalar_splats_into_vectors() {
             .connect(l, m, "a")
             .connect(Builtin::Normal, m, "b");
         g.output("color", m);
-        compile_ok(&g).wgsl
+        compile_ok(&g)
     };
-    // Arithmetic mixes the scalar in as is (WGSL allows vector * scalar) ...
+    let fs = naga::ShaderStage::Fragment;
+    let splats = |m: &CompiledMaterial| {
+        super::entry_expressions(m, fs, |_, e| matches!(e, naga::Expression::Splat { .. }))
+    };
+    // Arithmetic mixes the scalar in as is (WGSL allows vector * scalar): no splat, and the
+    // module validated, so the multiply takes the scalar itself ...
     let multiply = wgsl("multiply");
-    assert!(multiply.contains("n0_out * b_normal"), "{multiply}");
-    assert!(!multiply.contains("vec3<f32>(n0_out)"), "{multiply}");
+    assert_eq!(splats(&multiply), 0, "{}", multiply.wgsl);
     // ... other operators get the splat.
-    assert!(wgsl("min").contains("min(vec3<f32>(n0_out), b_normal)"));
+    let min = wgsl("min");
+    assert_eq!(splats(&min), 1, "{}", min.wgsl);
 }
 
 #[test]

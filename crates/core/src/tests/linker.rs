@@ -26,6 +26,7 @@ fn chain(n: usize) -> Graph {
 fn ten_thousand_node_chain_compiles_without_recursion() {
     let g = chain(10_000);
     let m = compile_ok(&g);
+    // Text on purpose: the identifier scheme (`n<topological index>_<port>`) is what is tested.
     assert!(m.wgsl.contains("n9999_out"));
 }
 
@@ -94,7 +95,8 @@ fn dead_nodes_are_removed_and_change_nothing() {
         .map(|a| a.attribute)
         .collect();
     assert_eq!(attrs, [Attribute::Position, Attribute::Normal]);
-    assert!(!b.wgsl.contains("uv0") && !b.wgsl.contains("tangent"));
+    // The vertex entry point takes exactly those two.
+    assert_eq!(super::entry_locations(&b, naga::ShaderStage::Vertex), 2);
 }
 
 #[test]
@@ -171,6 +173,7 @@ fn hostile_ids_never_reach_the_source() {
     let u = g.add_arc(evil, std_node("uniform", &[("type", "vec3")]));
     g.output("color", u);
     let m = compile_ok(&g);
+    // Text on purpose: no byte of the id may reach the source.
     assert!(!m.wgsl.contains(evil));
     assert!(!m.wgsl.contains("evil"), "{}", m.wgsl);
     // ...but the reflection still names the node for people.
@@ -190,15 +193,15 @@ fn vertex_stage_outputs_become_varyings() {
     let m = compile_ok(&g);
     assert_eq!(m.reflection.varyings.len(), 1);
     assert_eq!(m.reflection.varyings[0].ty, ValueType::F32);
-    let vs = m.wgsl.split("@fragment").next().unwrap();
-    assert!(
-        vs.contains("sl_test_wave(") && vs.contains("out.n0_out = n0_out;"),
+    // The helper runs in the vertex stage only; the fragment stage reads its one varying.
+    let (vs, fs) = (inspect::vertex(&m), inspect::fragment(&m));
+    assert_eq!(vs.calls, ["sl_test_wave"], "{}", m.wgsl);
+    assert!(fs.calls.is_empty(), "{}", m.wgsl);
+    assert_eq!(
+        super::entry_locations(&m, naga::ShaderStage::Fragment),
+        1,
         "{}",
         m.wgsl
-    );
-    assert!(
-        m.wgsl
-            .contains("return vec4<f32>(vec3<f32>(fragment.n0_out), 1.0);")
     );
     // The material block is visible to the vertex stage.
     let block = m
@@ -342,7 +345,11 @@ fn subgraph_in_rust_expands_with_prefixed_ids() {
         .unwrap();
     g.output("color", inst.out("y").unwrap());
     let m = compile_ok(&g);
-    assert!(m.wgsl.contains(" * 0.5;"), "{}", m.wgsl);
+    // The instance's constant input reaches the inner multiply.
+    let times_half = super::entry_expressions(&m, naga::ShaderStage::Fragment, |_, e| {
+        matches!(e, naga::Expression::Literal(naga::Literal::F32(x)) if *x == 0.5)
+    });
+    assert_eq!(times_half, 1, "{}", m.wgsl);
     let ids: Vec<&str> = m.source_map.entries().map(|(_, id)| id).collect();
     assert!(
         ids.contains(&"sb/mul") && ids.contains(&"sb/add"),

@@ -73,3 +73,47 @@ pub(crate) fn registry_with_wave() -> Registry {
     });
     r
 }
+
+/// The expressions of `stage`'s entry point (its own body, not the helpers it calls) that
+/// `pred` accepts, read from the validated naga module: structural asserts that a renamed
+/// local or a reformatted line cannot pass or fail by accident.
+pub(crate) fn entry_expressions(
+    m: &CompiledMaterial,
+    stage: naga::ShaderStage,
+    pred: impl Fn(&dyn Fn(naga::Handle<naga::Expression>) -> naga::TypeInner, &naga::Expression) -> bool,
+) -> usize {
+    m.module
+        .entry_points
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.stage == stage)
+        .map(|(k, e)| {
+            let info = m.info.get_entry_point(k);
+            let ty = |h: naga::Handle<naga::Expression>| {
+                info[h].ty.inner_with(&m.module.types).clone()
+            };
+            e.function
+                .expressions
+                .iter()
+                .filter(|(_, x)| pred(&ty, x))
+                .count()
+        })
+        .sum()
+}
+
+/// The location-bound arguments (struct members included) of `stage`'s entry point.
+pub(crate) fn entry_locations(m: &CompiledMaterial, stage: naga::ShaderStage) -> usize {
+    let is_location = |b: &Option<naga::Binding>| matches!(b, Some(naga::Binding::Location { .. }));
+    m.module
+        .entry_points
+        .iter()
+        .filter(|e| e.stage == stage)
+        .flat_map(|e| &e.function.arguments)
+        .map(|a| match &m.module.types[a.ty].inner {
+            naga::TypeInner::Struct { members, .. } => {
+                members.iter().filter(|s| is_location(&s.binding)).count()
+            }
+            _ => usize::from(is_location(&a.binding)),
+        })
+        .sum()
+}

@@ -30,7 +30,8 @@ fn third_party_node_loads_from_ron_like_a_builtin() {
     let r = registry_with_wave();
     let g = load_str(GOOD, "wave.ron", &r).unwrap_or_else(|e| panic!("{e}"));
     let m = compile_ok(&g);
-    assert!(m.wgsl.contains("fn sl_test_wave("));
+    // The wave runs in the vertex stage (`vertex: true`) through its helper.
+    assert_eq!(inspect::vertex(&m).calls, ["sl_test_wave"]);
     assert_eq!(
         m.reflection.uniform("wave.frequency").unwrap().default.0,
         [5.0]
