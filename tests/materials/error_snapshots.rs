@@ -59,7 +59,10 @@ impl Failure {
             Failure::Load(MaterialError {
                 kind: MaterialErrorKind::Graph(g),
                 ..
-            }) => format!("MaterialErrorKind::Graph(GraphError::{})", variant(format!("{g:?}"))),
+            }) => format!(
+                "MaterialErrorKind::Graph(GraphError::{})",
+                variant(format!("{g:?}"))
+            ),
             Failure::Load(e) => format!("MaterialErrorKind::{}", variant(format!("{:?}", e.kind))),
             Failure::Compile(CompileError::Graph(g)) => {
                 format!("GraphError::{}", variant(format!("{g:?}")))

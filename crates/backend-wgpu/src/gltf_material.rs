@@ -197,9 +197,7 @@ impl DecodedImages<'_> {
         let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
             .with_guessed_format()
             .map_err(GltfImageError::Format)?;
-        let (width, height) = reader
-            .into_dimensions()
-            .map_err(GltfImageError::Header)?;
+        let (width, height) = reader.into_dimensions().map_err(GltfImageError::Header)?;
         let max = self.limits.max_image_dimension;
         if width > max || height > max {
             return Err(GltfImageError::TooLarge { width, height, max });

@@ -67,7 +67,8 @@ pub use gltf_material::{GltfMaterial, load_mesh_with_material, load_mesh_with_ma
 pub use material::{GpuMaterial, TextureResources};
 pub use mesh::MeshData;
 pub use renderer::{
-    Drawable, GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat, test_renderer,
+    Draw, Drawable, GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat,
+    test_renderer,
 };
 pub use surface::WindowSurface;
 pub use texture::TextureData;

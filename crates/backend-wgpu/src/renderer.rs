@@ -180,6 +180,15 @@ impl Readback {
     }
 }
 
+/// One draw: a material on a mesh with a frame block into a target, as
+/// [`Renderer::render`] takes it and [`crate::timing`] repeats it.
+pub struct Draw<'a, M: Drawable> {
+    pub material: &'a M,
+    pub mesh: &'a GpuMesh,
+    pub frame: &'a FrameUniform,
+    pub target: &'a RenderTarget,
+}
+
 /// The wgpu device and queue plus the shared frame block.
 pub struct Renderer {
     pub instance: wgpu::Instance,
@@ -256,9 +265,7 @@ impl Renderer {
         if float32_filterable {
             required_features |= wgpu::Features::FLOAT32_FILTERABLE;
         }
-        let timestamp_query = adapter
-            .features()
-            .contains(wgpu::Features::TIMESTAMP_QUERY);
+        let timestamp_query = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
         if timestamp_query {
             required_features |= wgpu::Features::TIMESTAMP_QUERY;
         }
@@ -593,17 +600,25 @@ impl Renderer {
         target: &RenderTarget,
         clear: [f64; 4],
     ) -> Result<(), RenderError> {
-        self.render_with_timestamps(material, mesh, frame, target, clear, None)
+        let draw = Draw {
+            material,
+            mesh,
+            frame,
+            target,
+        };
+        self.render_with_timestamps(&draw, clear, None)
     }
 
     /// [`Renderer::render`] with the pass's timestamps written where `timestamps` says
     /// ([`crate::timing`]).
-    pub(crate) fn render_with_timestamps(
+    pub(crate) fn render_with_timestamps<M: Drawable>(
         &self,
-        material: &impl Drawable,
-        mesh: &GpuMesh,
-        frame: &FrameUniform,
-        target: &RenderTarget,
+        &Draw {
+            material,
+            mesh,
+            frame,
+            target,
+        }: &Draw<'_, M>,
         clear: [f64; 4],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) -> Result<(), RenderError> {

@@ -4,8 +4,7 @@
 //! because it also counts submission, the driver and the wait.
 
 use crate::error::RenderError;
-use crate::frame::FrameUniform;
-use crate::renderer::{Drawable, GpuMesh, RenderTarget, Renderer};
+use crate::renderer::{Draw, Drawable, Renderer};
 use std::time::Instant;
 
 /// Which clock a [`DrawTiming`] was read from.
@@ -57,40 +56,25 @@ impl Renderer {
         }
     }
 
-    /// Draws `mesh` with `material` into `target` once untimed (pipeline creation and first-use
-    /// costs), then `frames` times (1..=2048) timed with [`Renderer::draw_clock`].
-    pub fn time_draws(
-        &self,
-        material: &impl Drawable,
-        mesh: &GpuMesh,
-        frame: &FrameUniform,
-        target: &RenderTarget,
-        frames: u32,
-    ) -> Result<DrawTiming, RenderError> {
-        self.time_draws_with(self.draw_clock(), material, mesh, frame, target, frames)
-    }
-
-    /// [`Renderer::time_draws`] with a chosen clock (`GpuTimestamps` fails on a device without
-    /// timestamp queries).
-    pub fn time_draws_with(
+    /// Renders `draw` once untimed (pipeline creation and first-use costs), then `frames`
+    /// times (1..=2048) timed with `clock` ([`Renderer::draw_clock`] is the best this device
+    /// has; `GpuTimestamps` fails on a device without timestamp queries).
+    pub fn time_draws<M: Drawable>(
         &self,
         clock: Clock,
-        material: &impl Drawable,
-        mesh: &GpuMesh,
-        frame: &FrameUniform,
-        target: &RenderTarget,
+        draw: &Draw<'_, M>,
         frames: u32,
     ) -> Result<DrawTiming, RenderError> {
         let frames = frames.clamp(1, MAX_FRAMES);
         let clear = [0.0; 4];
-        self.render(material, mesh, frame, target, clear)?;
+        self.render_with_timestamps(draw, clear, None)?;
         self.wait()?;
         let frames_ms = match clock {
             Clock::HostWallClock => {
                 let mut times = Vec::with_capacity(frames as usize);
                 for _ in 0..frames {
                     let t = Instant::now();
-                    self.render(material, mesh, frame, target, clear)?;
+                    self.render_with_timestamps(draw, clear, None)?;
                     self.wait()?;
                     times.push(t.elapsed().as_secs_f64() * 1e3);
                 }
@@ -105,10 +89,7 @@ impl Renderer {
                 }
                 let ticks = self.timestamps(frames, |set, k| {
                     self.render_with_timestamps(
-                        material,
-                        mesh,
-                        frame,
-                        target,
+                        draw,
                         clear,
                         Some(wgpu::RenderPassTimestampWrites {
                             query_set: set,
@@ -194,7 +175,7 @@ mod tests {
     use super::*;
     use crate::harness::HarnessScene;
     use crate::material::{GpuMaterial, TextureResources};
-    use crate::renderer::{TargetFormat, test_renderer};
+    use crate::renderer::{Draw, TargetFormat, test_renderer};
     use shadeloom_core::{Graph, SceneInfo, compile};
 
     /// Draws of a full-screen material: the timestamp clock is the one used on lavapipe and
@@ -208,7 +189,11 @@ mod tests {
         let on_ci = std::env::var("CI").is_ok_and(|v| v == "true");
         let info = renderer.adapter_info();
         if on_ci && info.name.contains("llvmpipe") && info.backend == wgpu::Backend::Vulkan {
-            assert_eq!(renderer.draw_clock(), Clock::GpuTimestamps, "lavapipe has them");
+            assert_eq!(
+                renderer.draw_clock(),
+                Clock::GpuTimestamps,
+                "lavapipe has them"
+            );
         }
         let mut g = Graph::new("timed");
         g.output("color", shadeloom_core::Builtin::Normal);
@@ -223,9 +208,13 @@ mod tests {
                 .create_target(size, size, TargetFormat::Rgba16Float)
                 .expect("target");
             let frame = scene.frame().expect("frame");
-            let t = renderer
-                .time_draws_with(clock, &material, &mesh, &frame, &target, 9)
-                .expect("timed");
+            let draw = Draw {
+                material: &material,
+                mesh: &mesh,
+                frame: &frame,
+                target: &target,
+            };
+            let t = renderer.time_draws(clock, &draw, 9).expect("timed");
             assert_eq!(t.clock, clock);
             assert_eq!(t.frames_ms.len(), 9);
             assert!(

@@ -4,9 +4,9 @@
 
 use crate::error::{GraphError, NodeAt};
 use crate::graph::{COLOR_OUTPUT, Graph, NodeRef, Source};
-use crate::suggest::closest;
 use crate::node::Node;
 use crate::signature::{InputDefault, SceneInfo, Signature, Stage};
+use crate::suggest::closest;
 use crate::types::{Conversion, ValueType, conversion};
 use std::sync::Arc;
 
@@ -80,6 +80,12 @@ pub(crate) fn list(names: &[&str]) -> String {
 // The port checks, in one home: the linker makes them on a graph, the RON loader on the
 // declarations as it builds them (and adds the RON position to the error).
 
+/// `None` when `name` is one of `known`, else the list of `known` and the nearest of them.
+fn unknown(name: &str, known: &[&str]) -> Option<(String, Option<String>)> {
+    let suggestion = || closest(name, known.iter().copied()).map(str::to_string);
+    (!known.contains(&name)).then(|| (list(known), suggestion()))
+}
+
 /// Input `port` of `node` (kind `kind`) is one of `known`.
 pub(crate) fn check_input(
     node: &NodeAt,
@@ -87,16 +93,16 @@ pub(crate) fn check_input(
     port: &str,
     known: &[&str],
 ) -> Result<(), GraphError> {
-    if known.contains(&port) {
-        return Ok(());
+    match unknown(port, known) {
+        None => Ok(()),
+        Some((known, suggestion)) => Err(GraphError::UnknownInput {
+            node: node.clone(),
+            kind: kind.to_string(),
+            port: port.to_string(),
+            known,
+            suggestion,
+        }),
     }
-    Err(GraphError::UnknownInput {
-        node: node.clone(),
-        kind: kind.to_string(),
-        port: port.to_string(),
-        known: list(known),
-        suggestion: closest(port, known.iter().copied()).map(str::to_string),
-    })
 }
 
 /// Parameter `param` of `node` (kind `kind`) is one of `known`.
@@ -106,15 +112,16 @@ pub(crate) fn check_param(
     param: &str,
     known: &[&str],
 ) -> Result<(), GraphError> {
-    if known.contains(&param) {
-        return Ok(());
-    }
+    let (known, suggestion) = match unknown(param, known) {
+        None => return Ok(()),
+        Some(u) => u,
+    };
     Err(GraphError::UnknownParam {
         node: node.clone(),
         kind: kind.to_string(),
         param: param.to_string(),
-        known: list(known),
-        suggestion: closest(param, known.iter().copied()).map(str::to_string),
+        known,
+        suggestion,
     })
 }
 
@@ -530,14 +537,7 @@ fn resolve_any(
 ) -> Result<Feed, GraphError> {
     match source {
         Source::Output { node, port } => {
-            let (t, pi, _) = output_of(
-                graph,
-                live,
-                topo_index,
-                consumer,
-                node.index(),
-                port,
-            )?;
+            let (t, pi, _) = output_of(graph, live, topo_index, consumer, node.index(), port)?;
             Ok(Feed::Node {
                 node: t,
                 port: pi,

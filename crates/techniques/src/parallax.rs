@@ -754,7 +754,10 @@ mod tests {
     #[test]
     fn uv_error_against_the_exact_intersection() {
         let all_rays = all_rays();
-        assert!(all_rays.iter().all(|r| r.len() == 512), "every ray looks at the surface");
+        assert!(
+            all_rays.iter().all(|r| r.len() == 512),
+            "every ray looks at the surface"
+        );
         let max_offset = |theta: f64| (SCALE as f64) * theta.to_radians().tan();
         println!(
             "parallax UV error vs exact ray/height-field intersection; scale {SCALE}, bias {BIAS}, h = 0.5 + 0.25 sin(4 pi u + 0.3) + 0.25 sin(6 pi v); 512 rays per angle; mean / max in UV units"

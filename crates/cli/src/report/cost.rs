@@ -4,10 +4,12 @@
 
 use serde::Serialize;
 use shadeloom_core::back::{self, ShaderContents, Target};
-use shadeloom_core::{Builtin, Graph, InputDefault, Node, Options, Registry, SceneInfo, Source, ValueType, compile};
+use shadeloom_core::{
+    Builtin, Graph, InputDefault, Node, Options, Registry, SceneInfo, Source, ValueType, compile,
+};
 use shadeloom_techniques::sweeps::NodeSpec;
 use shadeloom_wgpu::harness::HarnessScene;
-use shadeloom_wgpu::{Clock, GpuMaterial, Renderer, TargetFormat, TextureResources};
+use shadeloom_wgpu::{Clock, Draw, GpuMaterial, Renderer, TargetFormat, TextureResources};
 use std::sync::Arc;
 
 /// Width and height of the timed pass.
@@ -73,14 +75,19 @@ impl Timer {
             .renderer
             .create_target(SIZE, SIZE, TargetFormat::Rgba16Float)?;
         let frame = scene.frame()?;
+        let draw = Draw {
+            material: &material,
+            mesh: &mesh,
+            frame: &frame,
+            target: &target,
+        };
         let probe = self
             .renderer
-            .time_draws(&material, &mesh, &frame, &target, PROBE_FRAMES)?;
+            .time_draws(self.clock(), &draw, PROBE_FRAMES)?;
         let timing = if probe.median_ms() * f64::from(self.frames) > BUDGET_MS {
             probe
         } else {
-            self.renderer
-                .time_draws(&material, &mesh, &frame, &target, self.frames)?
+            self.renderer.time_draws(self.clock(), &draw, self.frames)?
         };
         Ok(Cost {
             gpu_ms: timing.median_ms(),
@@ -93,7 +100,11 @@ impl Timer {
 
     /// A material whose color is the node's first numeric output, its texture inputs bound
     /// as `spec` says and its required vec3 inputs fed the view direction.
-    fn material_for(&self, node: Arc<dyn Node>, spec: &NodeSpec) -> Result<Graph, Box<dyn std::error::Error>> {
+    fn material_for(
+        &self,
+        node: Arc<dyn Node>,
+        spec: &NodeSpec,
+    ) -> Result<Graph, Box<dyn std::error::Error>> {
         let sig = node.signature();
         let mut g = Graph::new(node.kind());
         let n = g.add_arc("node", node.clone());
@@ -101,7 +112,10 @@ impl Timer {
             let options = Options::new()
                 .with("source", t.source.as_str())
                 .with("dimension", t.dimension.as_str());
-            let texture = g.add_arc(&format!("texture_{}", t.port), self.registry.create("texture", &options)?);
+            let texture = g.add_arc(
+                &format!("texture_{}", t.port),
+                self.registry.create("texture", &options)?,
+            );
             g.connect(texture, n, &t.port);
         }
         for input in &sig.inputs {
@@ -122,11 +136,13 @@ impl Timer {
             ValueType::Vec2 => {
                 let split = g.add_arc(
                     "split",
-                    self.registry.create("split", &Options::new().with("type", "vec2"))?,
+                    self.registry
+                        .create("split", &Options::new().with("type", "vec2"))?,
                 );
                 let combine = g.add_arc(
                     "combine",
-                    self.registry.create("combine", &Options::new().with("type", "vec3"))?,
+                    self.registry
+                        .create("combine", &Options::new().with("type", "vec3"))?,
                 );
                 g.connect(n.out(out.name), split, "in");
                 g.connect(split.out("x"), combine, "x")

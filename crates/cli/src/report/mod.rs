@@ -125,10 +125,18 @@ mod tests {
             assert_eq!(s.costs.len(), s.sweep.variants.len(), "{}", s.sweep.id);
             for (row, cost) in s.sweep.variants.iter().zip(&s.costs) {
                 let cost = cost.as_ref().expect("every variant runs a node");
-                assert!(cost.gpu_ms.is_finite() && cost.gpu_ms > 0.0, "{}", row.variant);
+                assert!(
+                    cost.gpu_ms.is_finite() && cost.gpu_ms > 0.0,
+                    "{}",
+                    row.variant
+                );
                 assert!(cost.spirv_instructions > 100, "{}", row.variant);
                 assert_eq!(row.errors.len(), s.sweep.measures.len(), "{}", row.variant);
-                assert!(md.contains(&format!("| {} |", row.variant)), "{}", row.variant);
+                assert!(
+                    md.contains(&format!("| {} |", row.variant)),
+                    "{}",
+                    row.variant
+                );
             }
             let rows = json["sections"][k]["variants"].as_array().expect("rows");
             assert_eq!(rows.len(), s.sweep.variants.len());

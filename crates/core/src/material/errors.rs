@@ -106,7 +106,6 @@ pub enum MaterialErrorKind {
     Compile(String),
 }
 
-
 /// `text` with every character outside printable ASCII written as `\u{...}`.
 pub fn shown(text: &str) -> String {
     let mut out = String::with_capacity(text.len());

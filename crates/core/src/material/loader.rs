@@ -5,12 +5,12 @@
 //! collected; an error inside one node stops only that node.
 
 use super::errors::{MaterialError, MaterialErrorKind};
-use crate::error::NodeAt;
-use crate::link;
 use super::locate::{Pos, SpanTree};
 use super::{Entries, InputRef, MaterialFile, NodeDecl, SubgraphDecl};
+use crate::error::NodeAt;
 use crate::graph::{Graph, Location, NodeRef, Source, Subgraph};
 use crate::limits::{Limit, Limits};
+use crate::link;
 use crate::registry::{KindEntry, Registry, RegistryError, closest};
 use crate::signature::{Builtin, Options};
 use crate::types::{ParamValue, Value, ValueType};
@@ -213,9 +213,7 @@ impl<'a> Loader<'a> {
         }
         for (i, (name, r)) in decl.outputs.0.iter().enumerate() {
             let pos = self.section_pos("outputs", i);
-            if let Ok(source) =
-                self.resolve(&graph, &declared, MATERIAL_OUTPUTS, name, r, pos)
-            {
+            if let Ok(source) = self.resolve(&graph, &declared, MATERIAL_OUTPUTS, name, r, pos) {
                 graph.output(name, source);
             }
         }

@@ -346,9 +346,11 @@ fn subgraph_in_rust_expands_with_prefixed_ids() {
     g.output("color", inst.out("y").unwrap());
     let m = compile_ok(&g);
     // The instance's constant input reaches the inner multiply.
-    let times_half = super::entry_expressions(&m, naga::ShaderStage::Fragment, |_, e| {
-        matches!(e, naga::Expression::Literal(naga::Literal::F32(x)) if *x == 0.5)
-    });
+    let times_half = super::entry_expressions(
+        &m,
+        naga::ShaderStage::Fragment,
+        |_, e| matches!(e, naga::Expression::Literal(naga::Literal::F32(x)) if *x == 0.5),
+    );
     assert_eq!(times_half, 1, "{}", m.wgsl);
     let ids: Vec<&str> = m.source_map.entries().map(|(_, id)| id).collect();
     assert!(

@@ -89,9 +89,8 @@ pub(crate) fn entry_expressions(
         .filter(|(_, e)| e.stage == stage)
         .map(|(k, e)| {
             let info = m.info.get_entry_point(k);
-            let ty = |h: naga::Handle<naga::Expression>| {
-                info[h].ty.inner_with(&m.module.types).clone()
-            };
+            let ty =
+                |h: naga::Handle<naga::Expression>| info[h].ty.inner_with(&m.module.types).clone();
             e.function
                 .expressions
                 .iter()

@@ -102,7 +102,10 @@ fn unknown_port_param_and_dangling_reference() {
         "Material(name: \"x\", nodes: {\n \"w\": (kind: \"test-wave\", params: { \"freq\": 1.0 }),\n}, outputs: { \"color\": \"w\" })",
     );
     assert!(
-        matches!(e.kind, MaterialErrorKind::Graph(GraphError::UnknownParam { .. })),
+        matches!(
+            e.kind,
+            MaterialErrorKind::Graph(GraphError::UnknownParam { .. })
+        ),
         "{e}"
     );
     assert_eq!(e.location.line, 2);

@@ -68,7 +68,8 @@ pub fn sweep(hdri_dir: &Path) -> Result<Sweep, SweepError> {
     let mut cases = Vec::new();
     for (k, first) in tables[0].1.iter().enumerate() {
         let rows: Vec<&DiffuseVariantRow> = tables.iter().map(|(_, rows)| &rows[k]).collect();
-        let mean = |f: fn(&DiffuseVariantRow) -> f64| rows.iter().map(|r| f(r)).sum::<f64>() / count;
+        let mean =
+            |f: fn(&DiffuseVariantRow) -> f64| rows.iter().map(|r| f(r)).sum::<f64>() / count;
         let max_rel = rows.iter().map(|r| r.error.max_rel).fold(0.0, f64::max);
         let negative: usize = rows.iter().map(|r| r.error.negative).sum();
         variants.push(VariantRow {

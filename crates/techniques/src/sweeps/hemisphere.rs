@@ -20,7 +20,11 @@ pub fn max_error(form: HemisphereForm) -> (f64, f64) {
 
 pub fn sweep() -> Sweep {
     let variants = [
-        ("cosine", HemisphereForm::Cosine, HemisphereAmbient::cosine()),
+        (
+            "cosine",
+            HemisphereForm::Cosine,
+            HemisphereAmbient::cosine(),
+        ),
         (
             "legacy-sin (Rost)",
             HemisphereForm::LegacySin,
@@ -63,8 +67,14 @@ mod tests {
         let s = sweep();
         let cosine = s.variants[0].errors[0].unwrap();
         assert!(cosine < 1e-6, "{cosine}");
-        let (legacy, at) = (s.variants[1].errors[0].unwrap(), s.variants[1].errors[1].unwrap());
+        let (legacy, at) = (
+            s.variants[1].errors[0].unwrap(),
+            s.variants[1].errors[1].unwrap(),
+        );
         assert!((legacy - LEGACY_MAX_ERROR).abs() < 1e-4, "{legacy}");
-        assert!((at - 45.0).abs() < 0.05 || (at - 135.0).abs() < 0.05, "{at}");
+        assert!(
+            (at - 45.0).abs() < 0.05 || (at - 135.0).abs() < 0.05,
+            "{at}"
+        );
     }
 }

@@ -55,7 +55,9 @@ pub fn height_field_error(case: FrameCase) -> Option<f64> {
         let (u, sign) = if case.mirrored { (-x, -1.0) } else { (x, 1.0) };
         let n_tex = height_normal(u, y);
         let stored = match case.encoding {
-            Encoding::DirectX | Encoding::TwoChannelDirectX => Vec3::new(n_tex.x, -n_tex.y, n_tex.z),
+            Encoding::DirectX | Encoding::TwoChannelDirectX => {
+                Vec3::new(n_tex.x, -n_tex.y, n_tex.z)
+            }
             _ => n_tex,
         };
         let texel = if case.quantize {

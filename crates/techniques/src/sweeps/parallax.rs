@@ -83,7 +83,10 @@ pub fn errors(node: &ParallaxOffset, all_rays: &[Vec<Ray>]) -> Vec<(f64, f64)> {
 /// Every measured configuration, named as in the tables.
 pub fn variants() -> Result<Vec<(String, ParallaxOffset)>, SweepError> {
     let mut c = vec![
-        ("offset-limiting".to_string(), ParallaxOffset::offset_limiting()),
+        (
+            "offset-limiting".to_string(),
+            ParallaxOffset::offset_limiting(),
+        ),
         ("kaneko".to_string(), ParallaxOffset::kaneko()),
     ];
     for n in [4, 8, 16] {
