@@ -216,7 +216,7 @@ fn a_misspelt_output_port_is_located_at_the_reference() {
     let text = PLAIN.replace("\"color\": \"tint\"", "\"color\": (\"tint\", \"valeu\")");
     compile("port", &text, false).fails_with(&[
         "m.ron:4:16",
-        "`tint` has no output `valeu` (did you mean `value`?)",
+        "reads output `valeu` of node `tint`, which has no such output (did you mean `value`?)",
     ]);
 }
 
