@@ -125,14 +125,19 @@ fn scalar_splats_into_vectors() {
             .connect(l, m, "a")
             .connect(Builtin::Normal, m, "b");
         g.output("color", m);
-        compile_ok(&g).wgsl
+        compile_ok(&g)
     };
-    // Arithmetic mixes the scalar in as is (WGSL allows vector * scalar) ...
+    let fs = naga::ShaderStage::Fragment;
+    let splats = |m: &CompiledMaterial| {
+        super::entry_expressions(m, fs, |_, e| matches!(e, naga::Expression::Splat { .. }))
+    };
+    // Arithmetic mixes the scalar in as is (WGSL allows vector * scalar): no splat, and the
+    // module validated, so the multiply takes the scalar itself ...
     let multiply = wgsl("multiply");
-    assert!(multiply.contains("n0_out * b_normal"), "{multiply}");
-    assert!(!multiply.contains("vec3<f32>(n0_out)"), "{multiply}");
+    assert_eq!(splats(&multiply), 0, "{}", multiply.wgsl);
     // ... other operators get the splat.
-    assert!(wgsl("min").contains("min(vec3<f32>(n0_out), b_normal)"));
+    let min = wgsl("min");
+    assert_eq!(splats(&min), 1, "{}", min.wgsl);
 }
 
 #[test]
@@ -142,7 +147,7 @@ fn structural_errors() {
     let g = Graph::new("empty");
     assert!(matches!(
         compile(&g, &scene),
-        Err(CompileError::Graph(GraphError::MissingColorOutput))
+        Err(CompileError::Graph(GraphError::MissingColorOutput { .. }))
     ));
     // Duplicate id.
     let mut g = Graph::new("dup");
@@ -158,26 +163,30 @@ fn structural_errors() {
     let a = g.add_arc("a", std_node("math", &[("op", "add")]));
     g.connect(Builtin::Normal, a, "c");
     g.output("color", a);
-    let e = compile(&g, &scene).unwrap_err().to_string();
-    assert!(e.contains("no input `c`") && e.contains("`a`, `b`"), "{e}");
+    let e = compile(&g, &scene).unwrap_err();
+    assert!(
+        matches!(&e, CompileError::Graph(GraphError::UnknownInput { node, kind, port, known, suggestion })
+            if node.id == "a" && kind == "math" && port == "c" && known == "a, b" && suggestion.as_deref() == Some("a")),
+        "{e}"
+    );
     let mut g = Graph::new("params");
     let a = g.add_arc("a", std_node("uniform", &[]));
     g.set_param(a, "valu", 1.0);
     g.output("color", a);
+    let e = compile(&g, &scene).unwrap_err();
     assert!(
-        compile(&g, &scene)
-            .unwrap_err()
-            .to_string()
-            .contains("no parameter `valu`")
+        matches!(&e, CompileError::Graph(GraphError::UnknownParam { param, suggestion, .. })
+            if param == "valu" && suggestion.as_deref() == Some("value")),
+        "{e}"
     );
     let mut g = Graph::new("outs");
     let a = g.add_arc("a", std_node("uniform", &[]));
     g.output("color", a.out("nope"));
+    let e = compile(&g, &scene).unwrap_err();
     assert!(
-        compile(&g, &scene)
-            .unwrap_err()
-            .to_string()
-            .contains("no such output")
+        matches!(&e, CompileError::Graph(GraphError::UnknownOutput { consumer, port, .. })
+            if consumer == "material output `color`" && port == "nope"),
+        "{e}"
     );
     // Bad parameter value and non-finite constants.
     let mut g = Graph::new("values");

@@ -37,7 +37,7 @@ pub mod mesh;
 mod obj_scan;
 pub mod occlusion;
 pub mod prefilter;
-mod sampling;
+pub(crate) mod sampling;
 pub mod sh;
 pub mod tangents;
 

@@ -9,6 +9,12 @@ use crate::signature::{InputDefault, SceneInfo, Signature, Stage};
 use crate::types::{Conversion, ValueType, conversion};
 use std::sync::Arc;
 
+mod checks;
+pub(crate) use checks::{
+    check_color_output, check_input, check_output, check_param, consumer_of, find_cycle, list,
+    material_output,
+};
+
 /// Where a live node input gets its value.
 #[derive(Debug, Clone)]
 pub(crate) enum Feed {
@@ -67,25 +73,12 @@ fn at(graph: &Graph, index: usize) -> NodeAt {
     }
 }
 
-fn names<T>(items: &[T], name: impl Fn(&T) -> &str) -> String {
-    if items.is_empty() {
-        return "none".to_string();
-    }
-    items
-        .iter()
-        .map(|i| format!("`{}`", name(i)))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 /// Links `graph` for `scene`.
 pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
     if let Some(id) = graph.duplicate_ids.first() {
         return Err(GraphError::DuplicateId { id: id.clone() });
     }
-    if !graph.outputs.contains_key(COLOR_OUTPUT) {
-        return Err(GraphError::MissingColorOutput);
-    }
+    check_color_output(graph.outputs.keys().map(String::as_str))?;
     let count = graph.nodes.len();
     // Specialized instances and their signatures are made on first visit only: dead nodes
     // cost nothing.
@@ -97,14 +90,9 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
     // Children of a node in signature-input order; the source of an unknown input is an error.
     let children = |index: usize, signature: &Signature| -> Result<Vec<usize>, GraphError> {
         let gn = &graph.nodes[index];
+        let known: Vec<&str> = signature.inputs.iter().map(|i| i.name).collect();
         for port in gn.inputs.keys() {
-            if signature.input(port).is_none() {
-                return Err(GraphError::UnknownInput {
-                    node: at(graph, index),
-                    port: port.clone(),
-                    known: names(&signature.inputs, |i| i.name),
-                });
-            }
+            check_input(&at(graph, index), gn.node.kind(), port, &known)?;
         }
         let mut out = Vec::new();
         for spec in &signature.inputs {
@@ -202,7 +190,7 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
                         to_type: spec.ty,
                     },
                     spec.ty,
-                    &gn.id,
+                    &consumer_of(&gn.id, spec.name),
                 )?,
                 None => match &spec.default {
                     InputDefault::Required => {
@@ -238,14 +226,9 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
             }
             feeds.push(feed);
         }
+        let known: Vec<&str> = signature.params.iter().map(|p| p.name).collect();
         for name in gn.params.keys() {
-            if signature.param(name).is_none() {
-                return Err(GraphError::UnknownParam {
-                    node: at(graph, index),
-                    param: name.clone(),
-                    known: names(&signature.params, |p| p.name),
-                });
-            }
+            check_param(&at(graph, index), node.kind(), name, &known)?;
         }
         let mut params = Vec::with_capacity(signature.params.len());
         for spec in &signature.params {
@@ -312,7 +295,7 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
 
     let mut outputs = Vec::new();
     for (name, source) in &graph.outputs {
-        let feed = resolve_any(graph, &live, &topo_index, source)?;
+        let feed = resolve_any(graph, &live, &topo_index, source, &material_output(name))?;
         let ty = feed_type(&live, &feed);
         let allowed = if name == COLOR_OUTPUT {
             matches!(ty, ValueType::Vec4 | ValueType::Vec3 | ValueType::F32)
@@ -387,22 +370,18 @@ fn output_of<'a>(
         },
         port: port.clone().unwrap_or_default(),
         known: "none (the handle belongs to another graph)".into(),
+        suggestion: None,
     };
     let t = *topo_index.get(source_graph_index).ok_or_else(unknown)?;
     let source = live.get(t).ok_or_else(unknown)?;
-    let port_index = match port {
-        None => (!source.signature.outputs.is_empty()).then_some(0),
-        Some(p) => source.signature.outputs.iter().position(|o| o.name == p),
-    };
-    match port_index {
-        Some(pi) => Ok((t, pi, &source.signature.outputs[pi])),
-        None => Err(GraphError::UnknownOutput {
-            consumer: consumer.to_string(),
-            node: at(graph, source_graph_index),
-            port: port.clone().unwrap_or_else(|| "(first)".into()),
-            known: names(&source.signature.outputs, |o| o.name),
-        }),
-    }
+    let known: Vec<&str> = source.signature.outputs.iter().map(|o| o.name).collect();
+    let pi = check_output(
+        consumer,
+        &at(graph, source_graph_index),
+        port.as_deref(),
+        &known,
+    )?;
+    Ok((t, pi, &source.signature.outputs[pi]))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -455,17 +434,11 @@ fn resolve_any(
     live: &[LiveNode],
     topo_index: &[usize],
     source: &Source,
+    consumer: &str,
 ) -> Result<Feed, GraphError> {
     match source {
         Source::Output { node, port } => {
-            let (t, pi, _) = output_of(
-                graph,
-                live,
-                topo_index,
-                "the material outputs",
-                node.index(),
-                port,
-            )?;
+            let (t, pi, _) = output_of(graph, live, topo_index, consumer, node.index(), port)?;
             Ok(Feed::Node {
                 node: t,
                 port: pi,
