@@ -55,6 +55,7 @@ fn reflection(
             })
             .collect(),
         varyings: vec![],
+        ..Reflection::default()
     }
 }
 

@@ -98,7 +98,7 @@ pub fn flat_binding(reflection: &Reflection, group: u32, binding: u32) -> Option
         .map(|i| i as u32)
 }
 
-fn backend_error(target: Target, e: impl std::fmt::Display) -> CompileError {
+pub(crate) fn backend_error(target: Target, e: impl std::fmt::Display) -> CompileError {
     CompileError::Backend {
         target: target.name().to_string(),
         message: e.to_string(),
@@ -127,9 +127,18 @@ fn check_limits(material: &CompiledMaterial, target: Target) -> Result<(), Compi
     Ok(())
 }
 
-/// Writes the material for `target`.
+/// Writes the material for `target`, as the host it was compiled for lays it out.
 pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFile>, CompileError> {
     check_limits(material, target)?;
+    material.host.write(material, target)
+}
+
+/// The standalone host's files: both entry points through naga's back end for `target` with
+/// its default naming.
+pub fn write_entry_points(
+    material: &CompiledMaterial,
+    target: Target,
+) -> Result<Vec<ShaderFile>, CompileError> {
     let module = &material.module;
     let info = &material.info;
     let stages = [
@@ -171,16 +180,8 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
                 }
             }
             let options = glsl::Options {
-                version: if target == Target::Glsl450 {
-                    glsl::Version::Desktop(450)
-                } else {
-                    glsl::Version::Embedded {
-                        version: 300,
-                        is_webgl: false,
-                    }
-                },
                 binding_map,
-                ..Default::default()
+                ..glsl_options(target)
             };
             let mut files = Vec::new();
             for (stage, naga_stage, entry) in stages {
@@ -214,14 +215,7 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
         }
         Target::HlslSm51 | Target::HlslSm60 => {
             use naga::back::hlsl;
-            let options = hlsl::Options {
-                shader_model: if target == Target::HlslSm51 {
-                    hlsl::ShaderModel::V5_1
-                } else {
-                    hlsl::ShaderModel::V6_0
-                },
-                ..Default::default()
-            };
+            let options = hlsl_options(target);
             let pipeline = hlsl::PipelineOptions::default();
             let mut out = String::new();
             hlsl::Writer::new(&mut out, &options, &pipeline)
@@ -235,10 +229,7 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
         }
         Target::Msl => {
             use naga::back::msl;
-            let options = msl::Options {
-                lang_version: (2, 1),
-                ..Default::default()
-            };
+            let options = msl_options();
             let (out, _) =
                 msl::write_string(module, info, &options, &msl::PipelineOptions::default())
                     .map_err(|e| backend_error(target, e))?;
@@ -266,6 +257,42 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
                 contents: ShaderContents::SpirV(words),
             }])
         }
+    }
+}
+
+/// naga's GLSL options for `target` (GLSL ES 3.00 or 4.50), no binding map: the one home of
+/// the version and flags every host starts from.
+pub(crate) fn glsl_options(target: Target) -> naga::back::glsl::Options {
+    naga::back::glsl::Options {
+        version: if target == Target::Glsl450 {
+            naga::back::glsl::Version::Desktop(450)
+        } else {
+            naga::back::glsl::Version::Embedded {
+                version: 300,
+                is_webgl: false,
+            }
+        },
+        ..Default::default()
+    }
+}
+
+/// naga's HLSL options for `target` (SM 5.1 or 6.0).
+pub(crate) fn hlsl_options(target: Target) -> naga::back::hlsl::Options {
+    naga::back::hlsl::Options {
+        shader_model: if target == Target::HlslSm51 {
+            naga::back::hlsl::ShaderModel::V5_1
+        } else {
+            naga::back::hlsl::ShaderModel::V6_0
+        },
+        ..Default::default()
+    }
+}
+
+/// naga's MSL options: Metal 2.1.
+pub(crate) fn msl_options() -> naga::back::msl::Options {
+    naga::back::msl::Options {
+        lang_version: (2, 1),
+        ..Default::default()
     }
 }
 

@@ -3,9 +3,11 @@
 use crate::emit::{Emitted, SourceMap, emit};
 use crate::error::{CompileError, NagaError, NagaSource};
 use crate::graph::Graph;
+use crate::host::Host;
 use crate::link::{Linked, link};
 use crate::reflect::{BindingKind, Reflection};
 use crate::signature::SceneInfo;
+use std::sync::Arc;
 
 /// A validated material: WGSL, the naga module (for the other back ends) and its reflection.
 #[derive(Debug, Clone)]
@@ -16,18 +18,29 @@ pub struct CompiledMaterial {
     pub reflection: Reflection,
     pub module: naga::Module,
     pub info: naga::valid::ModuleInfo,
+    /// The host interface it was compiled for ([`crate::host`]); it writes the targets.
+    pub host: Arc<dyn Host>,
 }
 
-/// Links, emits and validates `graph` for `scene`.
+/// Links, emits and validates `graph` for `scene`, for the standalone host.
 pub fn compile(graph: &Graph, scene: &SceneInfo) -> Result<CompiledMaterial, CompileError> {
     let linked = link(graph, scene)?;
     let emitted = emit(&linked)?;
     validate(&linked, emitted)
 }
 
+/// [`validate_for`] the standalone host.
+pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, CompileError> {
+    validate_for(linked, emitted, crate::host::standalone())
+}
+
 /// Parses and validates emitted WGSL with naga and completes the reflection with naga's layout
 /// of the uniform block (WGSL host-shareable rules).
-pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, CompileError> {
+pub fn validate_for(
+    linked: &Linked,
+    emitted: Emitted,
+    host: Arc<dyn Host>,
+) -> Result<CompiledMaterial, CompileError> {
     let Emitted {
         wgsl,
         source_map,
@@ -90,6 +103,7 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
         reflection,
         module,
         info,
+        host,
     })
 }
 

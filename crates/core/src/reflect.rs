@@ -29,11 +29,9 @@ pub const MATERIAL_GROUP: u32 = 1;
 /// `position.w == 0` are directional (`xyz` points towards the light), `w == 1` are points.
 /// Unused light slots must hold zero color. `normal_matrix` is the inverse transpose of
 /// `model` (upper 3x3 used). Back ends write it with a matching `encase` struct.
-pub const FRAME_WGSL: &str = "struct Light {
-    position: vec4<f32>,
-    color: vec4<f32>,
-}
-
+pub const FRAME_WGSL: &str = concat!(
+    light_wgsl!(),
+    "
 struct Frame {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
@@ -44,12 +42,27 @@ struct Frame {
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
-";
+"
+);
+
+macro_rules! light_wgsl {
+    () => {
+        "struct Light {
+    position: vec4<f32>,
+    color: vec4<f32>,
+}
+"
+    };
+}
+use light_wgsl;
+
+/// The light record, shared by the frame block and the function shape's surface record.
+pub const LIGHT_WGSL: &str = light_wgsl!();
 
 /// Size in bytes of the frame block (4 mat4 + vec4 + 4 lights of 2 vec4).
 pub const FRAME_SIZE: u64 = 4 * 64 + 16 + 4 * 32;
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Reflection {
     pub vertex_entry: String,
     pub fragment_entry: String,
@@ -60,6 +73,34 @@ pub struct Reflection {
     pub uniform_size: u64,
     pub vertex_attributes: Vec<VertexAttribute>,
     pub varyings: Vec<Varying>,
+    /// Function shape ([`crate::emit::Shape::Functions`]): the surface record's fields.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub surface: Vec<SurfaceField>,
+    /// Function shape: one function per material output.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub functions: Vec<OutputFunction>,
+    /// Function shape: every function's parameter names in order (`surface`, `material`, then
+    /// each texture followed by its sampler; absent ones left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub parameters: Vec<String>,
+}
+
+/// A field of the function shape's `Surface` record (world space throughout).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SurfaceField {
+    pub name: String,
+    pub wgsl_type: String,
+}
+
+/// The function computing one material output.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputFunction {
+    /// The output's name in the material (`color`).
+    pub output: String,
+    /// The function's identifier.
+    pub name: String,
+    /// Its return type.
+    pub ty: ValueType,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -12,7 +12,24 @@ use crate::link::{Feed, Linked};
 use crate::reflect::{MATERIAL_VAR, Varying};
 use crate::signature::{Attribute, Builtin, Stage};
 use crate::types::{Conversion, ParamType, ValueType};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// How the body is wrapped, which a host's interface decides: entry points fed by vertex
+/// attributes, varyings and the frame block, or plain functions of a surface record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shape {
+    /// `vs_main` / `fs_main`: the frame block at group 0, the material block and the
+    /// texture/sampler pairs at group 1 (see [`crate::reflect`]).
+    EntryPoints,
+    /// One function per material output, `fn(surface: Surface, material: Material, textures..)`,
+    /// with no entry point and no binding: the caller's own `main` fills the surface record.
+    /// Vertex-stage nodes run inside the function (at the caller's rate).
+    Functions,
+}
+
+/// The variable the function shape's surface record is passed in.
+pub(crate) const SURFACE_VAR: &str = "surface";
 
 /// Names of everything a node's code may read from other nodes.
 pub(crate) struct Shared<'a> {
@@ -22,13 +39,15 @@ pub(crate) struct Shared<'a> {
     pub outputs: Vec<Vec<Option<ValueId>>>,
     /// Per node, the parameter expressions.
     pub params: Vec<Vec<Expr>>,
+    pub shape: Shape,
 }
 
-fn attribute_expr(a: Attribute, stage: Stage) -> Expr {
+fn attribute_expr(a: Attribute, stage: Stage, shape: Shape) -> Expr {
     let ty = Ty::from(a.ty());
-    match stage {
-        Stage::Vertex => Expr::ident(&format!("vertex_{}", a.ident()), ty),
-        Stage::Fragment => Expr::ident(&format!("fragment.{}", varying_name(a)), ty),
+    match (stage, shape) {
+        (_, Shape::Functions) => Expr::ident(&format!("{SURFACE_VAR}.{}", varying_name(a)), ty),
+        (Stage::Vertex, _) => Expr::ident(&format!("vertex_{}", a.ident()), ty),
+        (Stage::Fragment, _) => Expr::ident(&format!("fragment.{}", varying_name(a)), ty),
     }
 }
 
@@ -41,8 +60,47 @@ pub(crate) fn varying_name(a: Attribute) -> &'static str {
     }
 }
 
-fn frame(field: &str, ty: Ty) -> Expr {
-    Expr::ident(&format!("{}.{field}", crate::reflect::FRAME_VAR), ty)
+/// A frame-block field; in the function shape the surface record carries it under the same
+/// name (see [`surface_fields`]).
+fn frame(shape: Shape, field: &str, ty: Ty) -> Expr {
+    let var = match shape {
+        Shape::EntryPoints => crate::reflect::FRAME_VAR,
+        Shape::Functions => SURFACE_VAR,
+    };
+    Expr::ident(&format!("{var}.{field}"), ty)
+}
+
+/// The surface record of the function shape: the fields the prologue reads for `builtins`, in
+/// a fixed order, with their WGSL types. One home with [`builtin_value`]'s reads: the world
+/// position (position, view and light directions), the interpolated attributes as the
+/// standalone fragment stage receives them (normal and tangent not yet normalized), and the
+/// frame values (camera position, lights, view matrix).
+pub(crate) fn surface_fields(builtins: &BTreeSet<Builtin>) -> Vec<(&'static str, &'static str)> {
+    let any = |f: &dyn Fn(Builtin) -> bool| builtins.iter().any(|b| f(*b));
+    let mut fields = Vec::new();
+    if any(&|b| {
+        matches!(
+            b,
+            Builtin::Position | Builtin::ViewDir | Builtin::LightDir(_)
+        )
+    }) {
+        fields.push(("world_position", "vec3<f32>"));
+    }
+    for a in Attribute::ALL {
+        if a != Attribute::Position && any(&|b| b.attribute() == Some(a)) {
+            fields.push((varying_name(a), a.ty().wgsl()));
+        }
+    }
+    if any(&|b| matches!(b, Builtin::ViewDir | Builtin::CameraPosition)) {
+        fields.push(("camera_position", "vec4<f32>"));
+    }
+    if any(&|b| matches!(b, Builtin::LightDir(_) | Builtin::LightColor(_))) {
+        fields.push(("lights", "array<Light, 4>"));
+    }
+    if any(&|b| b == Builtin::ViewRotation) {
+        fields.push(("view", "mat4x4<f32>"));
+    }
+    fields
 }
 
 /// The vertex prologue: world position, normal and tangent as the attributes need them.
@@ -54,13 +112,14 @@ struct VertexWorld {
 }
 
 fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
+    let shape = Shape::EntryPoints;
     let position4 = b.let_(
         "world_position4",
-        frame("model", Ty::Mat4)
+        frame(shape, "model", Ty::Mat4)
             * Expr::construct(
                 Ty::Vec4,
                 &[
-                    attribute_expr(Attribute::Position, Stage::Vertex),
+                    attribute_expr(Attribute::Position, Stage::Vertex, shape),
                     Expr::f32(1.0),
                 ],
             ),
@@ -71,19 +130,20 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
         // Unit per vertex, so every vertex weighs the same in the interpolation (as normal-map
         // bakers assume); the fragment stage normalizes again. No zero guard: back ends upload
         // non-zero normals and a full-rank normal matrix (see Builtin::Normal).
-        let n = frame("normal_matrix", Ty::Mat4)
+        let n = frame(shape, "normal_matrix", Ty::Mat4)
             * Expr::construct(
                 Ty::Vec4,
                 &[
-                    attribute_expr(Attribute::Normal, Stage::Vertex),
+                    attribute_expr(Attribute::Normal, Stage::Vertex, shape),
                     Expr::f32(0.0),
                 ],
             );
         b.let_("world_normal", n.xyz().normalize())
     });
     let tangent = i.attributes.contains(&Attribute::Tangent).then(|| {
-        let t = attribute_expr(Attribute::Tangent, Stage::Vertex);
-        let xyz = frame("model", Ty::Mat4) * Expr::construct(Ty::Vec4, &[t.xyz(), Expr::f32(0.0)]);
+        let t = attribute_expr(Attribute::Tangent, Stage::Vertex, shape);
+        let xyz =
+            frame(shape, "model", Ty::Mat4) * Expr::construct(Ty::Vec4, &[t.xyz(), Expr::f32(0.0)]);
         let xyz = b.safe_normalize("world_tangent_xyz", xyz.xyz());
         b.let_("world_tangent", Expr::construct(Ty::Vec4, &[xyz, t.w()]))
     });
@@ -95,9 +155,18 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
     }
 }
 
-/// The value of builtin `builtin` in `stage`, bound as `b_<name>`.
-fn builtin_value(b: &mut NodeBuilder, builtin: Builtin, stage: Stage, world: &VertexWorld) -> Expr {
+/// The value of builtin `builtin` in `stage`, bound as `b_<name>` (the function shape reads
+/// everything in its fragment form).
+fn builtin_value(
+    b: &mut NodeBuilder,
+    builtin: Builtin,
+    stage: Stage,
+    world: &VertexWorld,
+    shape: Shape,
+) -> Expr {
     let hint = format!("b_{}", builtin.name());
+    let frame = |field: &str, ty: Ty| frame(shape, field, ty);
+    let attribute_expr = |a: Attribute, stage: Stage| attribute_expr(a, stage, shape);
     let position = world.position.clone();
     match (builtin, stage) {
         (Builtin::Position, _) => b.let_(&hint, position),
@@ -183,7 +252,8 @@ fn feed_expr(
             let spec = &source.signature.outputs[*port];
             let id = shared.outputs[*node][*port].expect("value outputs have ids");
             let ty = Ty::from(spec.ty);
-            let e = if source.stage == Stage::Vertex && stage == Stage::Fragment {
+            let crosses = source.stage == Stage::Vertex && stage == Stage::Fragment;
+            let e = if crosses && shared.shape == Shape::EntryPoints {
                 // Interpolated: no longer unit.
                 Expr::ident(&format!("fragment.{}", names.get(id)), ty)
             } else {
@@ -217,88 +287,158 @@ pub(crate) fn stage_body(
             let w = vertex_world(&mut pro, i);
             pro.effect(
                 "out.clip_position = ",
-                frame("view_proj", Ty::Mat4) * w.position4.clone(),
+                frame(shared.shape, "view_proj", Ty::Mat4) * w.position4.clone(),
             );
             w
         }
-        Stage::Fragment => {
-            let p = Expr::ident("fragment.world_position", Ty::Vec3);
-            let position = if i.world_position_varying {
-                pro.let_("world_position", p)
-            } else {
-                p
-            };
-            VertexWorld {
-                position4: Expr::vec4(0.0, 0.0, 0.0, 1.0),
-                position,
-                normal: None,
-                tangent: None,
-            }
-        }
+        Stage::Fragment => fragment_world(&mut pro, i.world_position_varying, "fragment"),
     };
     let mut builtins = BTreeMap::new();
     for b in &i.builtins[stage_slot(stage)] {
-        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world));
+        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world, shared.shape));
     }
     let (stmts, misuse) = pro.into_statements();
     debug_assert!(misuse.is_empty(), "core's prologue: {misuse:?}");
     body.blocks.push((None, stmts));
 
     for (k, n) in linked.nodes.iter().enumerate() {
-        if n.stage != stage {
-            continue;
+        if n.stage == stage {
+            body.blocks
+                .push((Some(k), node_block(shared, names, k, stage, &builtins)?));
         }
-        let mut b = NodeBuilder::new(names, format!("n{k}"), stage);
-        let mut own = i.textures[k].iter();
-        for spec in &n.signature.resources {
-            if let Some(t) = own.next() {
-                b.textures.push((spec.name, texture_handle(t)));
-            }
+    }
+    epilogue(shared, names, stage, varyings, &world, &builtins, &mut body);
+    Ok(body)
+}
+
+/// The fragment stage's world position, read from `record` (the varyings or the surface).
+fn fragment_world(pro: &mut NodeBuilder, bind: bool, record: &str) -> VertexWorld {
+    let p = Expr::ident(&format!("{record}.world_position"), Ty::Vec3);
+    let position = if bind {
+        pro.let_("world_position", p)
+    } else {
+        p
+    };
+    VertexWorld {
+        position4: Expr::vec4(0.0, 0.0, 0.0, 1.0),
+        position,
+        normal: None,
+        tangent: None,
+    }
+}
+
+/// The body of the function shape's function for material output `output`: core's prologue
+/// over the surface record (every builtin in its fragment form), every live node in
+/// topological order (vertex-stage ones too), and the output returned in its own type.
+/// Liveness later keeps only what this output reads.
+pub(crate) fn function_body(
+    shared: &Shared,
+    names: &mut Names,
+    output: usize,
+) -> Result<Body, GraphError> {
+    let i = shared.interface;
+    let stage = Stage::Fragment;
+    let mut body = Body::default();
+    let mut pro = NodeBuilder::new(names, String::new(), stage);
+    let all: BTreeSet<Builtin> = i.builtins.iter().flatten().copied().collect();
+    let reads_position = surface_fields(&all)
+        .iter()
+        .any(|(f, _)| *f == "world_position");
+    let world = fragment_world(&mut pro, reads_position, SURFACE_VAR);
+    let mut builtins = BTreeMap::new();
+    for b in &all {
+        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world, shared.shape));
+    }
+    let (stmts, misuse) = pro.into_statements();
+    debug_assert!(misuse.is_empty(), "core's prologue: {misuse:?}");
+    body.blocks.push((None, stmts));
+    for k in 0..shared.linked.nodes.len() {
+        body.blocks
+            .push((Some(k), node_block(shared, names, k, stage, &builtins)?));
+    }
+    let mut epi = NodeBuilder::new(names, String::new(), stage);
+    let (_, feed, ty) = &shared.linked.outputs[output];
+    let e = feed_expr(shared, feed, stage, &builtins, epi.names, *ty);
+    epi.effect("return ", e);
+    let (stmts, misuse) = epi.into_statements();
+    debug_assert!(misuse.is_empty(), "core's epilogue: {misuse:?}");
+    body.blocks.push((None, stmts));
+    Ok(body)
+}
+
+/// Node `k`'s statements, written through its own builder in `stage`.
+fn node_block(
+    shared: &Shared,
+    names: &mut Names,
+    k: usize,
+    stage: Stage,
+    builtins: &BTreeMap<Builtin, Expr>,
+) -> Result<Vec<super::builder::Stmt>, GraphError> {
+    let linked = shared.linked;
+    let i = shared.interface;
+    let n = &linked.nodes[k];
+    let mut b = NodeBuilder::new(names, format!("n{k}"), stage);
+    let mut own = i.textures[k].iter();
+    for spec in &n.signature.resources {
+        if let Some(t) = own.next() {
+            b.textures.push((spec.name, texture_handle(t)));
         }
-        for (spec, feed) in n.signature.inputs.iter().zip(&n.feeds) {
-            let value = if spec.ty.is_resource() {
-                let Feed::Node { node, port, .. } = feed else {
-                    continue;
-                };
-                let src = &linked.nodes[*node].signature;
-                let port_name = src.outputs[*port].name;
-                let Some(ri) = src.resources.iter().position(|r| r.name == port_name) else {
-                    continue;
-                };
-                InputValue::Texture(texture_handle(&i.textures[*node][ri]))
-            } else {
-                InputValue::Value(feed_expr(shared, feed, stage, &builtins, b.names, spec.ty))
+    }
+    for (spec, feed) in n.signature.inputs.iter().zip(&n.feeds) {
+        let value = if spec.ty.is_resource() {
+            let Feed::Node { node, port, .. } = feed else {
+                continue;
             };
-            b.inputs.push((spec.name, value));
-        }
-        for (spec, e) in n.signature.params.iter().zip(&shared.params[k]) {
-            b.params.push((spec.name, e.clone()));
-        }
-        for builtin in &n.signature.builtins {
-            b.builtins.push((*builtin, builtins[builtin].clone()));
-        }
-        for (spec, id) in n.signature.outputs.iter().zip(&shared.outputs[k]) {
-            if let Some(id) = id {
-                b.outputs.push(OutputSlot {
-                    name: spec.name,
-                    id: *id,
-                    ty: Ty::from(spec.ty),
-                    unit: spec.unit,
-                    written: false,
-                });
-            }
-        }
-        n.node.emit(&mut b);
-        let (stmts, misuse) = b.into_statements();
-        if let Some(message) = misuse.into_iter().next() {
-            return Err(GraphError::NodeMisuse {
-                node: linked.ids[k].clone(),
-                message,
+            let src = &linked.nodes[*node].signature;
+            let port_name = src.outputs[*port].name;
+            let Some(ri) = src.resources.iter().position(|r| r.name == port_name) else {
+                continue;
+            };
+            InputValue::Texture(texture_handle(&i.textures[*node][ri]))
+        } else {
+            InputValue::Value(feed_expr(shared, feed, stage, builtins, b.names, spec.ty))
+        };
+        b.inputs.push((spec.name, value));
+    }
+    for (spec, e) in n.signature.params.iter().zip(&shared.params[k]) {
+        b.params.push((spec.name, e.clone()));
+    }
+    for builtin in &n.signature.builtins {
+        b.builtins.push((*builtin, builtins[builtin].clone()));
+    }
+    for (spec, id) in n.signature.outputs.iter().zip(&shared.outputs[k]) {
+        if let Some(id) = id {
+            b.outputs.push(OutputSlot {
+                name: spec.name,
+                id: *id,
+                ty: Ty::from(spec.ty),
+                unit: spec.unit,
+                written: false,
             });
         }
-        body.blocks.push((Some(k), stmts));
     }
+    n.node.emit(&mut b);
+    let (stmts, misuse) = b.into_statements();
+    if let Some(message) = misuse.into_iter().next() {
+        return Err(GraphError::NodeMisuse {
+            node: linked.ids[k].clone(),
+            message,
+        });
+    }
+    Ok(stmts)
+}
 
+/// The entry points' stores: the varyings (vertex) or the colour (fragment).
+fn epilogue(
+    shared: &Shared,
+    names: &mut Names,
+    stage: Stage,
+    varyings: &[(Varying, VaryingSource)],
+    world: &VertexWorld,
+    builtins: &BTreeMap<Builtin, Expr>,
+    body: &mut Body,
+) {
+    let linked = shared.linked;
     let mut epi = NodeBuilder::new(names, String::new(), stage);
     match stage {
         Stage::Vertex => {
@@ -307,7 +447,9 @@ pub(crate) fn stage_body(
                     VaryingSource::WorldPosition => Some(world.position.clone()),
                     VaryingSource::Attribute(Attribute::Normal) => world.normal.clone(),
                     VaryingSource::Attribute(Attribute::Tangent) => world.tangent.clone(),
-                    VaryingSource::Attribute(a) => Some(attribute_expr(*a, Stage::Vertex)),
+                    VaryingSource::Attribute(a) => {
+                        Some(attribute_expr(*a, Stage::Vertex, Shape::EntryPoints))
+                    }
                     VaryingSource::Node(id) => Some(Expr::value(*id, Ty::from(v.ty))),
                 };
                 if let Some(value) = value {
@@ -319,7 +461,7 @@ pub(crate) fn stage_body(
         Stage::Fragment => {
             let mut color = Expr::vec4(0.0, 0.0, 0.0, 1.0);
             for (name, feed, ty) in &linked.outputs {
-                let e = feed_expr(shared, feed, stage, &builtins, epi.names, *ty);
+                let e = feed_expr(shared, feed, stage, builtins, epi.names, *ty);
                 if name == crate::graph::COLOR_OUTPUT {
                     color = match ty {
                         ValueType::Vec4 => e,
@@ -340,7 +482,6 @@ pub(crate) fn stage_body(
     let (stmts, misuse) = epi.into_statements();
     debug_assert!(misuse.is_empty(), "core's epilogue: {misuse:?}");
     body.blocks.push((None, stmts));
-    Ok(body)
 }
 
 fn texture_handle(t: &super::interface::TextureNames) -> Texture {

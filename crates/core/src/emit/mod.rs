@@ -19,13 +19,17 @@ mod source_map;
 mod ty;
 
 pub use builder::{NodeBuilder, Texture, Var};
+pub use entry::Shape;
 pub use expr::{Expr, Ty, select};
 pub use snippet::{Helper, Snippet};
 pub use source_map::SourceMap;
 
 use crate::error::GraphError;
 use crate::link::Linked;
-use crate::reflect::{FRAGMENT_ENTRY, Reflection, UniformField, VERTEX_ENTRY, Varying};
+use crate::reflect::{
+    BindingKind, FRAGMENT_ENTRY, MATERIAL_STRUCT, MATERIAL_VAR, OutputFunction, Reflection,
+    SurfaceField, UniformField, VERTEX_ENTRY, Varying,
+};
 use crate::signature::Stage;
 use crate::types::ValueType;
 use entry::{Shared, VaryingSource};
@@ -40,8 +44,14 @@ pub struct Emitted {
     pub(crate) uniform_fields: Vec<UniformField>,
 }
 
-/// Emits the module.
+/// Emits the module in the standalone shape ([`Shape::EntryPoints`]).
 pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
+    emit_shaped(linked, Shape::EntryPoints)
+}
+
+/// Emits the module in `shape`: the body is the same graph code either way; the shape decides
+/// what feeds it (varyings and bindings, or a surface record and parameters).
+pub fn emit_shaped(linked: &Linked, shape: Shape) -> Result<Emitted, GraphError> {
     let mut names = names::Names::new();
     // Output ports first: `n<topological index>_<port>`, the names a reader of the WGSL sees.
     let outputs: Vec<Vec<Option<expr::ValueId>>> = linked
@@ -61,13 +71,17 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
         })
         .collect();
     let interface = interface::plan(linked, &mut names)?;
-    let varyings = varyings(linked, &interface, &outputs, &names);
     let shared = Shared {
         linked,
         interface: &interface,
         params: entry::param_exprs(linked, &interface),
         outputs,
+        shape,
     };
+    if shape == Shape::Functions {
+        return emit_functions(&shared, names);
+    }
+    let varyings = varyings(linked, &interface, &shared.outputs, &names);
     let vertex =
         names.scoped(|names| entry::stage_body(&shared, names, Stage::Vertex, &varyings))?;
     let fragment =
@@ -75,28 +89,7 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
 
     // Bodies first (they decide which helpers are called), then the module in reading order.
     let mut map = SourceMap::new(linked.ids.clone());
-    let mut bodies = Vec::new();
-    let mut helpers = std::collections::BTreeMap::new();
-    for body in [&vertex, &fragment] {
-        let live = render::liveness(body, names.value_count());
-        let mut r = render::Render::new(&names, &live);
-        r.helpers = std::mem::take(&mut helpers);
-        let mut text = String::new();
-        let ranges = r.body(body, 1, &mut text);
-        if let Some((name, first, second)) = r.conflict {
-            let kind = |k: Option<usize>| {
-                k.map(|k| linked.nodes[k].node.kind().to_string())
-                    .unwrap_or_else(|| "core".into())
-            };
-            return Err(GraphError::HelperConflict {
-                name: name.to_string(),
-                first: kind(first),
-                second: kind(second),
-            });
-        }
-        helpers = r.helpers;
-        bodies.push((text, ranges));
-    }
+    let (mut bodies, helpers) = render_bodies(linked, &names, &[&vertex, &fragment])?;
 
     let mut w = String::with_capacity(4096 + linked.nodes.len() * 96);
     // No user text (material name, node ids) is written, not even in comments.
@@ -160,12 +153,167 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
         uniform_size: 0,
         vertex_attributes: interface.vertex_attributes.clone(),
         varyings: varyings.into_iter().map(|(v, _)| v).collect(),
+        ..Reflection::default()
     };
     Ok(Emitted {
         wgsl: w,
         source_map: map,
         reflection,
         uniform_fields: interface.uniform_fields,
+    })
+}
+
+/// Bodies rendered in order (liveness per body), with the helpers they call, once each.
+type Rendered = (
+    Vec<(String, Vec<(std::ops::Range<usize>, usize)>)>,
+    std::collections::BTreeMap<&'static str, (&'static Helper, Option<usize>)>,
+);
+
+fn render_bodies(
+    linked: &Linked,
+    names: &names::Names,
+    bodies: &[&render::Body],
+) -> Result<Rendered, GraphError> {
+    let mut out = Vec::new();
+    let mut helpers = std::collections::BTreeMap::new();
+    for body in bodies {
+        let live = render::liveness(body, names.value_count());
+        let mut r = render::Render::new(names, &live);
+        r.helpers = std::mem::take(&mut helpers);
+        let mut text = String::new();
+        let ranges = r.body(body, 1, &mut text);
+        if let Some((name, first, second)) = r.conflict {
+            let kind = |k: Option<usize>| {
+                k.map(|k| linked.nodes[k].node.kind().to_string())
+                    .unwrap_or_else(|| "core".into())
+            };
+            return Err(GraphError::HelperConflict {
+                name: name.to_string(),
+                first: kind(first),
+                second: kind(second),
+            });
+        }
+        helpers = r.helpers;
+        out.push((text, ranges));
+    }
+    Ok((out, helpers))
+}
+
+/// The function shape: the surface record and material structs, the helpers, and one function
+/// per material output taking the surface, the material block's values and each texture with
+/// its sampler as parameters. No binding, no entry point.
+fn emit_functions(shared: &Shared, mut names: names::Names) -> Result<Emitted, GraphError> {
+    let linked = shared.linked;
+    let interface = shared.interface;
+    let surface_var = names.fresh("", entry::SURFACE_VAR);
+    let function_names: Vec<String> = linked
+        .outputs
+        .iter()
+        .enumerate()
+        .map(|(k, (name, _, _))| {
+            if name == crate::graph::COLOR_OUTPUT {
+                names.fresh("", "shadeloom_color")
+            } else {
+                names.fresh("", &format!("shadeloom_output{k}"))
+            }
+        })
+        .collect();
+    let mut bodies = Vec::new();
+    for k in 0..linked.outputs.len() {
+        bodies.push(names.scoped(|names| entry::function_body(shared, names, k))?);
+    }
+    let refs: Vec<&render::Body> = bodies.iter().collect();
+    let (rendered, helpers) = render_bodies(linked, &names, &refs)?;
+
+    let all_builtins = interface.builtins.iter().flatten().copied().collect();
+    let surface: Vec<SurfaceField> = entry::surface_fields(&all_builtins)
+        .into_iter()
+        .map(|(name, wgsl_type)| SurfaceField {
+            name: name.into(),
+            wgsl_type: wgsl_type.into(),
+        })
+        .collect();
+    let mut w = String::with_capacity(4096 + linked.nodes.len() * 96);
+    w.push_str("// Generated by shadeloom.\n\n");
+    let mut ranges = Vec::new();
+    if surface.iter().any(|f| f.name == "lights") {
+        w.push_str(crate::reflect::LIGHT_WGSL);
+        w.push('\n');
+    }
+    if !surface.is_empty() {
+        w.push_str("struct Surface {\n");
+        for f in &surface {
+            let _ = writeln!(w, "    {}: {},", f.name, f.wgsl_type);
+        }
+        w.push_str("}\n\n");
+    }
+    if !interface.uniform_fields.is_empty() {
+        let _ = writeln!(w, "struct {MATERIAL_STRUCT} {{");
+        for f in &interface.uniform_fields {
+            let _ = writeln!(w, "    {}: {},", f.wgsl_name, f.ty.wgsl());
+        }
+        w.push_str("}\n\n");
+    }
+    render::write_helpers(&helpers, &mut w, &mut ranges);
+    if !helpers.is_empty() {
+        w.push('\n');
+    }
+    let mut parameters: Vec<(String, String)> = Vec::new();
+    if !surface.is_empty() {
+        parameters.push((surface_var.clone(), "Surface".into()));
+    }
+    if !interface.uniform_fields.is_empty() {
+        parameters.push((MATERIAL_VAR.into(), MATERIAL_STRUCT.into()));
+    }
+    for b in &interface.bindings {
+        if matches!(
+            b.kind,
+            BindingKind::Texture { .. } | BindingKind::Sampler { .. }
+        ) {
+            parameters.push((b.name.clone(), b.wgsl_type.clone()));
+        }
+    }
+    let signature: Vec<String> = parameters
+        .iter()
+        .map(|(name, ty)| format!("{name}: {ty}"))
+        .collect();
+    let mut functions = Vec::new();
+    for (((output, _, ty), name), (text, body_ranges)) in
+        linked.outputs.iter().zip(&function_names).zip(rendered)
+    {
+        let _ = writeln!(w, "fn {name}({}) -> {} {{", signature.join(", "), ty.wgsl());
+        append(&mut w, &text, body_ranges, &mut ranges);
+        w.push_str("}\n");
+        functions.push(OutputFunction {
+            output: output.clone(),
+            name: name.clone(),
+            ty: *ty,
+        });
+        if functions.len() < linked.outputs.len() {
+            w.push('\n');
+        }
+    }
+    let mut map = SourceMap::new(linked.ids.clone());
+    for (r, k) in ranges {
+        map.push(r, k);
+    }
+    let reflection = Reflection {
+        bindings: interface
+            .bindings
+            .iter()
+            .filter(|b| !matches!(b.kind, BindingKind::UniformBuffer { .. }))
+            .cloned()
+            .collect(),
+        surface,
+        functions,
+        parameters: parameters.into_iter().map(|(name, _)| name).collect(),
+        ..Reflection::default()
+    };
+    Ok(Emitted {
+        wgsl: w,
+        source_map: map,
+        reflection,
+        uniform_fields: interface.uniform_fields.clone(),
     })
 }
 

@@ -1,0 +1,122 @@
+//! Host interfaces: what feeds a material's body. The body (core's emitted graph code) is a
+//! function of the surface values the live graph reads (world position, normal, tangent, uvs,
+//! colour, occlusion, view direction, camera position, lights), its parameters and its
+//! textures; a [`Host`] decides how those arrive (entry points and bindings, or function
+//! parameters), what every binding is called and which conventions hold (clip space,
+//! winding), and writes the files for each target. Hosts are plug-ins registered by name in
+//! [`Hosts`], as node kinds are in [`crate::Registry`]:
+//!
+//! - `standalone` (the default): `vs_main` / `fs_main`, the frame block at group 0, the
+//!   material block and texture/sampler pairs at group 1 ([`crate::reflect`]);
+//! - `function`: one function per material output, no entry point and no binding
+//!   ([`function`]);
+//! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]).
+
+pub mod function;
+mod rename;
+pub mod standalone;
+
+use crate::back::{ShaderFile, Target};
+use crate::compile::CompiledMaterial;
+use crate::emit::Shape;
+use crate::error::CompileError;
+use crate::graph::Graph;
+use crate::signature::SceneInfo;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+/// A host interface.
+pub trait Host: Send + Sync + std::fmt::Debug {
+    /// The name `--host` takes.
+    fn name(&self) -> &'static str;
+    /// One line for `--help` and the docs.
+    fn summary(&self) -> &'static str;
+    /// How core wraps the body.
+    fn shape(&self) -> Shape;
+    /// The targets it writes, the first being the default.
+    fn targets(&self) -> &'static [Target];
+    /// The files of `material` (compiled for this host) for `target`.
+    fn write(
+        &self,
+        material: &CompiledMaterial,
+        target: Target,
+    ) -> Result<Vec<ShaderFile>, CompileError>;
+}
+
+/// Host interfaces by name.
+#[derive(Debug, Clone)]
+pub struct Hosts {
+    hosts: BTreeMap<&'static str, Arc<dyn Host>>,
+}
+
+impl Hosts {
+    /// No host.
+    pub fn empty() -> Self {
+        Hosts {
+            hosts: BTreeMap::new(),
+        }
+    }
+
+    /// The hosts core ships: `standalone`, `function`, `webgl2`.
+    pub fn with_std() -> Self {
+        let mut hosts = Hosts::empty();
+        hosts.register(Arc::new(standalone::Standalone));
+        hosts.register(Arc::new(function::Function));
+
+        hosts
+    }
+
+    /// Adds (or replaces) a host under its name.
+    pub fn register(&mut self, host: Arc<dyn Host>) {
+        self.hosts.insert(host.name(), host);
+    }
+
+    pub fn get(&self, name: &str) -> Option<Arc<dyn Host>> {
+        self.hosts.get(name).cloned()
+    }
+
+    /// Every registered host, by name.
+    pub fn iter(&self) -> impl Iterator<Item = &Arc<dyn Host>> {
+        self.hosts.values()
+    }
+
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.hosts.keys().copied()
+    }
+}
+
+impl Default for Hosts {
+    fn default() -> Self {
+        Hosts::with_std()
+    }
+}
+
+/// The default host.
+pub fn standalone() -> Arc<dyn Host> {
+    Arc::new(standalone::Standalone)
+}
+
+/// Links, emits (in `host`'s shape) and validates `graph` for `scene`.
+pub fn compile_for(
+    graph: &Graph,
+    scene: &SceneInfo,
+    host: Arc<dyn Host>,
+) -> Result<CompiledMaterial, CompileError> {
+    let linked = crate::link::link(graph, scene)?;
+    let emitted = crate::emit::emit_shaped(&linked, host.shape())?;
+    crate::compile::validate_for(&linked, emitted, host)
+}
+
+/// The error for a target a host does not write.
+pub(crate) fn unsupported(host: &dyn Host, target: Target) -> CompileError {
+    let targets: Vec<&str> = host.targets().iter().map(|t| t.name()).collect();
+    CompileError::Backend {
+        target: target.name().to_string(),
+        message: format!(
+            "the {} host writes {}, not {}",
+            host.name(),
+            targets.join(", "),
+            target.name()
+        ),
+    }
+}

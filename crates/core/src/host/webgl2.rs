@@ -1,0 +1,206 @@
+//! The `webgl2` host: GLSL ES 3.00 (`#version 300 es`, WebGL 2) in which every name a host binds
+//! is the reflection's, the same in both stages:
+//!
+//! | what | GLSL name |
+//! |---|---|
+//! | frame block (group 0) | uniform block `FrameBlock` (std140, layout in the reflection's `frame`) |
+//! | material block | uniform block `MaterialBlock` (std140, the reflection's `uniforms`) |
+//! | texture + its sampler | combined sampler named as the texture binding (`t0`, `t1`, ...) |
+//! | vertex attribute | `a_<attribute>` (`a_position`, `a_normal`, ...), also at its `layout(location)` |
+//! | varying | `v_<varying>` |
+//! | fragment output | `frag_color` (location 0, linear colour) |
+//!
+//! Conventions (the reflection's `conventions`): `gl_Position = view_proj * model * position`
+//! with no adjustment, so `view_proj` is an OpenGL projection (clip z in [-w, w], as three.js's
+//! and gl-matrix's `perspective` make; a WebGPU-style z in [0, w] also renders, with half the
+//! depth range), y up in NDC with GL's bottom-left framebuffer origin, and front faces
+//! counter-clockwise (GL's default `frontFace`). The standalone host's GLSL instead goes
+//! through naga's `ADJUST_COORDINATE_SPACE` (y flipped and z remapped for wgpu's GL back end,
+//! which renders upside down and flips on present): in a plain GL host that picture is upside
+//! down with the winding reversed, which is what this host exists to avoid.
+//!
+//! Names naga chooses are taken from its `ReflectionInfo` (uniform blocks, combined samplers);
+//! its inter-stage names follow its documented scheme (`_p2vs_location<N>`,
+//! `_vs2fs_location<N>`, `_fs2p_location<N>`), and a rename that finds one of them missing is
+//! an error, as is any naga name left over.
+
+use super::Host;
+use super::rename::rename_identifiers;
+use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target};
+use crate::compile::CompiledMaterial;
+use crate::emit::Shape;
+use crate::error::CompileError;
+use crate::reflect::{FRAME_GROUP, MATERIAL_GROUP, TargetNames, TargetSlot};
+use std::collections::BTreeMap;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct WebGl2;
+
+pub const FRAME_BLOCK: &str = "FrameBlock";
+pub const MATERIAL_BLOCK: &str = "MaterialBlock";
+pub const FRAGMENT_OUTPUT: &str = "frag_color";
+
+impl Host for WebGl2 {
+    fn name(&self) -> &'static str {
+        "webgl2"
+    }
+    fn summary(&self) -> &'static str {
+        "GLSL ES 3.00 for WebGL 2: one name per binding for both stages, the reflection's; \
+         OpenGL clip space, upright"
+    }
+    fn shape(&self) -> Shape {
+        Shape::EntryPoints
+    }
+    fn targets(&self) -> &'static [Target] {
+        &[Target::GlslEs300]
+    }
+    fn write(
+        &self,
+        material: &CompiledMaterial,
+        target: Target,
+    ) -> Result<Vec<ShaderFile>, CompileError> {
+        if target != Target::GlslEs300 {
+            return Err(super::unsupported(self, target));
+        }
+        Ok(write_stages(material)?.0)
+    }
+    fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+        Ok(vec![write_stages(material)?.1])
+    }
+}
+
+/// Both stages' GLSL with the host's names, and those names.
+fn write_stages(material: &CompiledMaterial) -> Result<(Vec<ShaderFile>, TargetNames), CompileError> {
+    use naga::back::glsl;
+    let target = Target::GlslEs300;
+    let error = |e: &dyn std::fmt::Display| crate::back::backend_error(target, e);
+    let r = &material.reflection;
+    let options = glsl::Options {
+        version: glsl::Version::Embedded {
+            version: 300,
+            is_webgl: true,
+        },
+        writer_flags: glsl::WriterFlags::empty(),
+        ..crate::back::glsl_options(target)
+    };
+    let mut names = TargetNames {
+        target: target.name().into(),
+        ..TargetNames::default()
+    };
+    for b in &r.bindings {
+        let name = match (b.group, &b.kind) {
+            (FRAME_GROUP, _) => Some(FRAME_BLOCK.to_string()),
+            (MATERIAL_GROUP, crate::reflect::BindingKind::UniformBuffer { .. }) => {
+                Some(MATERIAL_BLOCK.to_string())
+            }
+            (_, crate::reflect::BindingKind::Texture { .. }) => Some(b.name.clone()),
+            // GLSL has no separate samplers: the texture's combined sampler carries its state.
+            _ => None,
+        };
+        names.bindings.push(TargetSlot {
+            group: b.group,
+            binding: b.binding,
+            name,
+            ..TargetSlot::default()
+        });
+    }
+    let mut files = Vec::new();
+    for (stage, naga_stage, entry) in [
+        (ShaderStage::Vertex, naga::ShaderStage::Vertex, &r.vertex_entry),
+        (ShaderStage::Fragment, naga::ShaderStage::Fragment, &r.fragment_entry),
+    ] {
+        let pipeline = glsl::PipelineOptions {
+            shader_stage: naga_stage,
+            entry_point: entry.clone(),
+            multiview: None,
+        };
+        let mut out = String::new();
+        let info = glsl::Writer::new(
+            &mut out,
+            &material.module,
+            &material.info,
+            &options,
+            &pipeline,
+            naga::proc::BoundsCheckPolicies::default(),
+        )
+        .map_err(|e| error(&e))?
+        .write()
+        .map_err(|e| error(&e))?;
+        let mut map: BTreeMap<String, String> = BTreeMap::new();
+        let short = match stage {
+            ShaderStage::Vertex => "vs",
+            ShaderStage::Fragment => "fs",
+        };
+        for (handle, block) in &info.uniforms {
+            let binding = material.module.global_variables[*handle]
+                .binding
+                .ok_or_else(|| error(&"a uniform block without a binding"))?;
+            let (ours, member) = match binding.group {
+                FRAME_GROUP => (FRAME_BLOCK, crate::reflect::FRAME_VAR),
+                _ => (MATERIAL_BLOCK, crate::reflect::MATERIAL_VAR),
+            };
+            map.insert(block.clone(), ours.into());
+            // The block's one member, a global in GLSL: blocks of one name must declare the
+            // same members in both stages, and naga names it per stage.
+            map.insert(
+                format!("_group_{}_binding_{}_{short}", binding.group, binding.binding),
+                member.into(),
+            );
+        }
+        for (combined, mapping) in &info.texture_mapping {
+            let texture = &material.module.global_variables[mapping.texture];
+            let ours = texture.name.clone().ok_or_else(|| error(&"an unnamed texture"))?;
+            map.insert(combined.clone(), ours);
+        }
+        let (inputs, outputs) = match stage {
+            ShaderStage::Vertex => ("p2vs", "vs2fs"),
+            ShaderStage::Fragment => ("vs2fs", "fs2p"),
+        };
+        if stage == ShaderStage::Vertex {
+            for a in &r.vertex_attributes {
+                map.insert(
+                    format!("_{inputs}_location{}", a.location),
+                    format!("a_{}", a.attribute.ident()),
+                );
+            }
+        }
+        for v in &r.varyings {
+            let naga_name = format!(
+                "_{}_location{}",
+                if stage == ShaderStage::Vertex { outputs } else { inputs },
+                v.location
+            );
+            map.insert(naga_name, format!("v_{}", v.name));
+        }
+        if stage == ShaderStage::Fragment {
+            map.insert(format!("_{outputs}_location0"), FRAGMENT_OUTPUT.into());
+        }
+        let renamed = rename_identifiers(&out, &map);
+        // Every name looked for was there, and none of naga's interface names is left.
+        let missing: Vec<&String> = map.keys().filter(|k| !out.contains(k.as_str())).collect();
+        let left = ["_p2vs_location", "_vs2fs_location", "_fs2p_location", "_block_", "_binding_"]
+            .into_iter()
+            .find(|p| renamed.contains(p));
+        if !missing.is_empty() || left.is_some() {
+            return Err(error(&format!(
+                "naga's GLSL names changed: expected {missing:?}, left over {left:?}"
+            )));
+        }
+        files.push(ShaderFile {
+            stage: Some(stage),
+            extension: if stage == ShaderStage::Vertex {
+                "vert"
+            } else {
+                "frag"
+            },
+            contents: ShaderContents::Text(renamed),
+        });
+    }
+    names.attributes = r
+        .vertex_attributes
+        .iter()
+        .map(|a| (a.location, format!("a_{}", a.attribute.ident())))
+        .collect();
+    names.fragment_output = Some(FRAGMENT_OUTPUT.into());
+    Ok((files, names))
+}
