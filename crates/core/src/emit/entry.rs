@@ -45,7 +45,7 @@ pub(crate) struct Shared<'a> {
 fn attribute_expr(a: Attribute, stage: Stage, shape: Shape) -> Expr {
     let ty = Ty::from(a.ty());
     match (stage, shape) {
-        (_, Shape::Functions) => Expr::ident(&format!("{SURFACE_VAR}.{}", varying_name(a)), ty),
+        (_, Shape::Functions) => Expr::ident(&format!("{SURFACE_VAR}.{}", surface_name(a)), ty),
         (Stage::Vertex, _) => Expr::ident(&format!("vertex_{}", a.ident()), ty),
         (Stage::Fragment, _) => Expr::ident(&format!("fragment.{}", varying_name(a)), ty),
     }
@@ -57,6 +57,17 @@ pub(crate) fn varying_name(a: Attribute) -> &'static str {
         Attribute::Normal => "world_normal",
         Attribute::Tangent => "world_tangent",
         other => other.ident(),
+    }
+}
+
+/// The surface record's field for attribute `a`. No name ends in a digit: naga's namer
+/// appends `_` to such names in every language it writes, and a caller fills the fields by
+/// the reflection's names.
+fn surface_name(a: Attribute) -> &'static str {
+    match a {
+        Attribute::Uv0 => "uv",
+        Attribute::Uv1 => "second_uv",
+        other => varying_name(other),
     }
 }
 
@@ -88,7 +99,7 @@ pub(crate) fn surface_fields(builtins: &BTreeSet<Builtin>) -> Vec<(&'static str,
     }
     for a in Attribute::ALL {
         if a != Attribute::Position && any(&|b| b.attribute() == Some(a)) {
-            fields.push((varying_name(a), a.ty().wgsl()));
+            fields.push((surface_name(a), a.ty().wgsl()));
         }
     }
     if any(&|b| matches!(b, Builtin::ViewDir | Builtin::CameraPosition)) {

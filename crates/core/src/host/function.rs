@@ -116,8 +116,12 @@ fn write_glsl(material: &CompiledMaterial, target: Target) -> Result<String, Com
         task_payload: None,
         incoming_ray_payload: None,
     });
+    // The module passed every check when it was compiled; this pass only recomputes the
+    // analysis for the added entry point. Without flags naga leaves every function available
+    // to every stage, so the writer does not skip the ones that sample with implicit
+    // derivatives (fragment only) for an entry point that itself restricts nothing.
     let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
+        naga::valid::ValidationFlags::empty(),
         naga::valid::Capabilities::default(),
     )
     .validate(&module)
@@ -141,11 +145,12 @@ fn write_glsl(material: &CompiledMaterial, target: Target) -> Result<String, Com
     .map_err(|e| error(&e))?
     .write()
     .map_err(|e| error(&e))?;
-    const MAIN: &str = "void main() {\n    return;\n}\n\n";
+    const MAIN: &str = "void main() {\n}\n\n";
     match out.strip_suffix(MAIN) {
         Some(functions) => Ok(format!("{}\n", functions.trim_end())),
-        None => Err(error(
-            &"naga's GLSL output does not end with the empty wrapper entry point",
-        )),
+        None => Err(error(&format!(
+            "naga's GLSL output does not end with the empty wrapper entry point: {:?}",
+            &out[out.len().saturating_sub(60)..]
+        ))),
     }
 }
