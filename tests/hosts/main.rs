@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod function;
+mod reflection;
 mod webgl2;
 
 fn example_materials() -> Vec<PathBuf> {

@@ -4,7 +4,7 @@
 
 use crate::compile::CompiledMaterial;
 use crate::error::CompileError;
-use crate::reflect::{BindingKind, Reflection};
+use crate::reflect::{BindingKind, Conventions, Reflection, TargetNames, TargetSlot};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -294,6 +294,174 @@ pub(crate) fn msl_options() -> naga::back::msl::Options {
         lang_version: (2, 1),
         ..Default::default()
     }
+}
+
+/// The standalone host's names and slots of every binding for every target: GLSL's from naga's
+/// `ReflectionInfo` (its writers run once per stage), the others by the binding rules of the
+/// options [`write_entry_points`] passes (naga's defaults: HLSL `register(<b|t|s><binding>,
+/// space<group>)` with samplers through naga's sampler heap; SPIR-V set/binding = group/binding).
+pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+    let r = &material.reflection;
+    let mut all = Vec::new();
+    for target in Target::ALL {
+        let mut names = TargetNames {
+            target: target.name().into(),
+            ..TargetNames::default()
+        };
+        let glsl = match target {
+            Target::GlslEs300 | Target::Glsl450 => Some(glsl_names(material, target)?),
+            _ => None,
+        };
+        for b in &r.bindings {
+            let mut slot = TargetSlot {
+                group: b.group,
+                binding: b.binding,
+                ..TargetSlot::default()
+            };
+            let is_sampler = matches!(b.kind, BindingKind::Sampler { .. });
+            match target {
+                Target::Wgsl => {
+                    slot.name = Some(b.name.clone());
+                    slot.set = Some(b.group);
+                    slot.slot = Some(b.binding);
+                }
+                Target::SpirV => {
+                    slot.set = Some(b.group);
+                    slot.slot = Some(b.binding);
+                }
+                Target::GlslEs300 | Target::Glsl450 => {
+                    let per_stage = glsl.as_ref().and_then(|g| g.get(&(b.group, b.binding)));
+                    if let Some((vertex, fragment)) = per_stage {
+                        slot.vertex_name = vertex.clone();
+                        slot.fragment_name = fragment.clone();
+                    }
+                    if target == Target::Glsl450 && !is_sampler {
+                        slot.slot = flat_binding(r, b.group, b.binding);
+                    }
+                    if is_sampler {
+                        slot.note = Some(
+                            "GLSL has no separate samplers: set this state on the texture's combined sampler"
+                                .into(),
+                        );
+                    }
+                }
+                Target::HlslSm51 | Target::HlslSm60 => {
+                    slot.set = Some(b.group);
+                    match b.kind {
+                        BindingKind::UniformBuffer { .. } => {
+                            slot.register = Some(format!("b{}", b.binding));
+                        }
+                        BindingKind::Texture { .. } => {
+                            slot.register = Some(format!("t{}", b.binding));
+                        }
+                        BindingKind::Sampler { .. } => {
+                            slot.note = Some(format!(
+                                "naga's sampler heap: nagaSamplerHeap (s0, space0) indexed by nagaGroup{g}SamplerIndexArray[{binding}] (StructuredBuffer<uint> at t{g}, space255)",
+                                g = b.group,
+                                binding = b.binding
+                            ));
+                        }
+                    }
+                }
+                Target::Msl => {
+                    slot.note = Some(
+                        "naga's MSL without a resource map: arguments are [[user(fake0)]], bound by argument order"
+                            .into(),
+                    );
+                }
+            }
+            names.bindings.push(slot);
+        }
+        names.attributes = r
+            .vertex_attributes
+            .iter()
+            .map(|a| {
+                let name = match target {
+                    Target::GlslEs300 | Target::Glsl450 => format!("_p2vs_location{}", a.location),
+                    _ => format!("vertex_{}", a.attribute.ident()),
+                };
+                (a.location, name)
+            })
+            .collect();
+        all.push(names);
+    }
+    Ok(all)
+}
+
+/// Per (group, binding): the GLSL names naga gave it in the vertex and the fragment stage.
+type GlslStageNames = std::collections::BTreeMap<(u32, u32), (Option<String>, Option<String>)>;
+
+fn glsl_names(material: &CompiledMaterial, target: Target) -> Result<GlslStageNames, CompileError> {
+    use naga::back::glsl;
+    let r = &material.reflection;
+    let mut names = GlslStageNames::new();
+    for (fragment, stage, entry) in [
+        (false, naga::ShaderStage::Vertex, &r.vertex_entry),
+        (true, naga::ShaderStage::Fragment, &r.fragment_entry),
+    ] {
+        let pipeline = glsl::PipelineOptions {
+            shader_stage: stage,
+            entry_point: entry.clone(),
+            multiview: None,
+        };
+        let mut sink = String::new();
+        let info = glsl::Writer::new(
+            &mut sink,
+            &material.module,
+            &material.info,
+            &glsl_options(target),
+            &pipeline,
+            naga::proc::BoundsCheckPolicies::default(),
+        )
+        .map_err(|e| backend_error(target, e))?
+        .write()
+        .map_err(|e| backend_error(target, e))?;
+        let found = info.uniforms.iter().map(|(h, n)| (*h, n.clone())).chain(
+            info.texture_mapping
+                .iter()
+                .map(|(n, m)| (m.texture, n.clone())),
+        );
+        for (handle, name) in found {
+            if let Some(rb) = material.module.global_variables[handle].binding {
+                let entry = names.entry((rb.group, rb.binding)).or_default();
+                if fragment {
+                    entry.1 = Some(name);
+                } else {
+                    entry.0 = Some(name);
+                }
+            }
+        }
+    }
+    Ok(names)
+}
+
+/// The standalone host's conventions per target (naga's coordinate flags as
+/// [`write_entry_points`] sets them).
+pub fn conventions() -> Vec<Conventions> {
+    let webgpu = |target: Target| Conventions {
+        target: target.name().into(),
+        clip_space: "as WebGPU: NDC y up, x right; view_proj as wgpu builds it (framebuffer origin top-left)",
+        depth: "NDC z in [0, 1]",
+        front_face: "counter-clockwise on screen; back faces culled",
+    };
+    Target::ALL
+        .into_iter()
+        .map(|target| match target {
+            Target::GlslEs300 | Target::Glsl450 => Conventions {
+                target: target.name().into(),
+                clip_space: "y negated and z remapped to [-w, w] in the vertex stage (naga's ADJUST_COORDINATE_SPACE, for wgpu's GL back end, which renders flipped and flips on present): drawn by a plain GL host with the WebGPU view_proj the picture is upside down; use the webgl2 host",
+                depth: "NDC z in [-1, 1] (remapped from [0, 1])",
+                front_face: "clockwise in a plain GL framebuffer (the flip reverses it)",
+            },
+            Target::SpirV => Conventions {
+                target: target.name().into(),
+                clip_space: "y negated in the vertex stage (naga's ADJUST_COORDINATE_SPACE) for Vulkan's y-down clip space: with the WebGPU view_proj and a positive-height viewport the picture is upright",
+                depth: "NDC z in [0, 1]",
+                front_face: "counter-clockwise on screen",
+            },
+            _ => webgpu(target),
+        })
+        .collect()
 }
 
 /// Texture/sampler pairs as GLSL sees them (combined samplers), for binding ES 3.00 by name.

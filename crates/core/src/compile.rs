@@ -96,7 +96,7 @@ pub fn validate_for(
         }
         reflection.uniforms = uniform_fields;
     }
-    Ok(CompiledMaterial {
+    let mut material = CompiledMaterial {
         name: linked.name.clone(),
         wgsl,
         source_map,
@@ -104,7 +104,9 @@ pub fn validate_for(
         module,
         info,
         host,
-    })
+    };
+    crate::host::complete_reflection(&mut material)?;
+    Ok(material)
 }
 
 /// naga's WGSL front end, errors attributed to nodes.

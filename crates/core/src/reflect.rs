@@ -83,6 +83,144 @@ pub struct Reflection {
     /// each texture followed by its sampler; absent ones left out).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub parameters: Vec<String>,
+    /// The host interface it was compiled for.
+    pub host: String,
+    /// The frame block's layout, field by field (absent in the function shape).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame: Option<BlockLayout>,
+    /// How each texture is sampled: the sampler state the host creates and the mip levels it
+    /// must provide.
+    pub sampling: Vec<TextureSampling>,
+    /// What the fragment stage (or the colour function) writes.
+    pub output: OutputInfo,
+    /// Clip space, depth and winding, per target.
+    pub conventions: Vec<Conventions>,
+    /// For every target: the name or slot of each binding, and of the vertex attributes.
+    pub targets: Vec<TargetNames>,
+}
+
+/// A uniform block laid out by naga (WGSL host-shareable rules, equal to std140 for these
+/// types).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct BlockLayout {
+    pub size: u64,
+    pub fields: Vec<FieldLayout>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct FieldLayout {
+    pub name: String,
+    /// The WGSL type.
+    pub ty: String,
+    pub offset: u64,
+    pub size: u64,
+    /// Arrays: the element stride and, for arrays of structs, the element's fields (offsets
+    /// from the element's start).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stride: Option<u64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub element: Vec<FieldLayout>,
+    /// What the value means and how a host fills it.
+    #[serde(skip_serializing_if = "str::is_empty")]
+    pub doc: &'static str,
+}
+
+/// The sampler state of one texture binding and what its lookups need.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TextureSampling {
+    /// The texture binding's WGSL name.
+    pub texture: String,
+    pub sampler: String,
+    /// `linear` for magnification, minification and between mip levels (trilinear).
+    pub filter: &'static str,
+    /// `repeat`, `clamp_to_edge` or `mirror_repeat`; cube maps always clamp.
+    pub address_mode: &'static str,
+    /// `srgb`: 8-bit sRGB data that the texture format decodes (`*Srgb`); `linear`: data or
+    /// HDR as is.
+    pub color_space: crate::ColorSpace,
+    /// Lookups by kind in the material's code: `implicit` (screen-space derivatives),
+    /// `gradient`, `level` (explicit level of detail).
+    pub lookups: Vec<&'static str>,
+    /// Explicit levels of detail: a constant, or a uniform with its default (ibl's specular
+    /// cube at `lod` 2.2): the texture needs at least `ceil(level) + 1` mip levels.
+    pub levels: Vec<LevelOfDetail>,
+    /// Whether the texture must carry a full mip chain: any lookup other than level 0.
+    pub needs_mips: bool,
+}
+
+/// Where an explicit level of detail comes from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LevelOfDetail {
+    /// The uniform (`node.param`) it reads, when not a constant.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uniform: Option<String>,
+    /// The constant, or the uniform's default; absent when computed in the shader.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value: Option<f32>,
+}
+
+/// The material's output as the host receives it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct OutputInfo {
+    /// `linear`: the colour is scene-linear; write it to an sRGB framebuffer (or encode it) for
+    /// display.
+    pub color_space: &'static str,
+    /// Fragment output location (entry-point shape) and its type.
+    pub location: u32,
+    pub ty: String,
+}
+
+/// Clip-space and raster conventions of one target's output.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Conventions {
+    pub target: String,
+    /// What the vertex stage writes to the clip position, and what the host's `view_proj`
+    /// must be for an upright picture.
+    pub clip_space: &'static str,
+    /// Depth range of NDC z the shader produces from `view_proj`.
+    pub depth: &'static str,
+    /// Which triangles face the viewer, in the host's framebuffer.
+    pub front_face: &'static str,
+}
+
+/// How one target names and numbers the bindings.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TargetNames {
+    pub target: String,
+    pub bindings: Vec<TargetSlot>,
+    /// Vertex attributes: location and the input's name in the target's text.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub attributes: Vec<(u32, String)>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fragment_output: Option<String>,
+}
+
+/// One binding (by its WGSL group and binding) as a target sees it; only the fields the target
+/// has are present.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TargetSlot {
+    pub group: u32,
+    pub binding: u32,
+    /// The name the host binds by, the same in both stages.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Names that differ per stage (naga's GLSL: `Frame_block_0Vertex`, ...); absent when the
+    /// stage does not use the binding.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vertex_name: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fragment_name: Option<String>,
+    /// GLSL 4.50 `layout(binding)`, SPIR-V `Binding`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slot: Option<u32>,
+    /// SPIR-V `DescriptorSet`, HLSL `space`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub set: Option<u32>,
+    /// HLSL register (`b0`, `t1`) or MSL attribute (`buffer(0)`, `texture(0)`, `sampler(0)`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub register: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 /// A field of the function shape's `Surface` record (world space throughout).

@@ -27,6 +27,7 @@ use crate::back::{ShaderContents, ShaderFile, Target};
 use crate::compile::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
+use crate::reflect::{Conventions, TargetNames};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Function;
@@ -92,6 +93,22 @@ impl Host for Function {
             }
             Target::SpirV => Err(unsupported(self, target)),
         }
+    }
+    /// No bindings: textures, samplers and the material values are parameters, named in the
+    /// reflection's `parameters` (GLSL drops the sampler parameters, see the module docs).
+    fn target_names(&self, _: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+        Ok(Vec::new())
+    }
+    fn conventions(&self) -> Vec<Conventions> {
+        TARGETS
+            .iter()
+            .map(|t| Conventions {
+                target: t.name().into(),
+                clip_space: "none: the caller's main writes the position",
+                depth: "none",
+                front_face: "none",
+            })
+            .collect()
     }
 }
 

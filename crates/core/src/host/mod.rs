@@ -12,15 +12,18 @@
 //!   ([`function`]);
 //! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]).
 
+mod describe;
 pub mod function;
 mod rename;
 pub mod standalone;
+pub mod webgl2;
 
 use crate::back::{ShaderFile, Target};
 use crate::compile::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
 use crate::graph::Graph;
+use crate::reflect::{Conventions, OutputInfo, TargetNames};
 use crate::signature::SceneInfo;
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -41,6 +44,39 @@ pub trait Host: Send + Sync + std::fmt::Debug {
         material: &CompiledMaterial,
         target: Target,
     ) -> Result<Vec<ShaderFile>, CompileError>;
+    /// For each target it writes, the name or slot of every binding (the reflection's
+    /// `targets`).
+    fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError>;
+    /// Clip space, depth and winding of each target's output.
+    fn conventions(&self) -> Vec<Conventions>;
+}
+
+/// Completes `material`'s reflection with what the module and the host know: binding stages
+/// from naga's analysis, the frame block's layout, texture sampling, the output, conventions
+/// and every target's names.
+pub(crate) fn complete_reflection(material: &mut CompiledMaterial) -> Result<(), CompileError> {
+    let host = material.host.clone();
+    let r = &mut material.reflection;
+    describe::binding_stages(r, &material.module, &material.info);
+    r.host = host.name().into();
+    r.frame = describe::frame_layout(&material.module);
+    r.sampling = describe::sampling(r, &material.module);
+    r.output = OutputInfo {
+        color_space: "linear",
+        location: 0,
+        ty: match host.shape() {
+            Shape::EntryPoints => "vec4<f32>".into(),
+            Shape::Functions => r
+                .functions
+                .first()
+                .map(|f| f.ty.wgsl().to_string())
+                .unwrap_or_default(),
+        },
+    };
+    r.conventions = host.conventions();
+    let names = host.target_names(material)?;
+    material.reflection.targets = names;
+    Ok(())
 }
 
 /// Host interfaces by name.
@@ -62,6 +98,7 @@ impl Hosts {
         let mut hosts = Hosts::empty();
         hosts.register(Arc::new(standalone::Standalone));
         hosts.register(Arc::new(function::Function));
+        hosts.register(Arc::new(webgl2::WebGl2));
 
         hosts
     }

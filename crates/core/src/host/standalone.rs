@@ -8,6 +8,7 @@ use crate::back::{ShaderFile, Target};
 use crate::compile::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
+use crate::reflect::{Conventions, TargetNames};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Standalone;
@@ -31,5 +32,11 @@ impl Host for Standalone {
         target: Target,
     ) -> Result<Vec<ShaderFile>, CompileError> {
         crate::back::write_entry_points(material, target)
+    }
+    fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+        crate::back::target_names(material)
+    }
+    fn conventions(&self) -> Vec<Conventions> {
+        crate::back::conventions()
     }
 }

@@ -30,7 +30,7 @@ use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target};
 use crate::compile::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
-use crate::reflect::{FRAME_GROUP, MATERIAL_GROUP, TargetNames, TargetSlot};
+use crate::reflect::{Conventions, FRAME_GROUP, MATERIAL_GROUP, TargetNames, TargetSlot};
 use std::collections::BTreeMap;
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -67,10 +67,23 @@ impl Host for WebGl2 {
     fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
         Ok(vec![write_stages(material)?.1])
     }
+    fn conventions(&self) -> Vec<Conventions> {
+        vec![Conventions {
+            target: Target::GlslEs300.name().into(),
+            clip_space: "gl_Position = view_proj * world position, unadjusted: an OpenGL \
+                         view_proj (NDC y up, GL's bottom-left framebuffer origin) gives an \
+                         upright picture",
+            depth: "NDC z in [-1, 1]: an OpenGL projection (three.js, gl-matrix); a WebGPU one \
+                    ([0, 1]) also draws, with half the depth range",
+            front_face: "counter-clockwise (GL's default gl.frontFace(gl.CCW)); cull back faces",
+        }]
+    }
 }
 
 /// Both stages' GLSL with the host's names, and those names.
-fn write_stages(material: &CompiledMaterial) -> Result<(Vec<ShaderFile>, TargetNames), CompileError> {
+fn write_stages(
+    material: &CompiledMaterial,
+) -> Result<(Vec<ShaderFile>, TargetNames), CompileError> {
     use naga::back::glsl;
     let target = Target::GlslEs300;
     let error = |e: &dyn std::fmt::Display| crate::back::backend_error(target, e);
@@ -106,8 +119,16 @@ fn write_stages(material: &CompiledMaterial) -> Result<(Vec<ShaderFile>, TargetN
     }
     let mut files = Vec::new();
     for (stage, naga_stage, entry) in [
-        (ShaderStage::Vertex, naga::ShaderStage::Vertex, &r.vertex_entry),
-        (ShaderStage::Fragment, naga::ShaderStage::Fragment, &r.fragment_entry),
+        (
+            ShaderStage::Vertex,
+            naga::ShaderStage::Vertex,
+            &r.vertex_entry,
+        ),
+        (
+            ShaderStage::Fragment,
+            naga::ShaderStage::Fragment,
+            &r.fragment_entry,
+        ),
     ] {
         let pipeline = glsl::PipelineOptions {
             shader_stage: naga_stage,
@@ -143,13 +164,19 @@ fn write_stages(material: &CompiledMaterial) -> Result<(Vec<ShaderFile>, TargetN
             // The block's one member, a global in GLSL: blocks of one name must declare the
             // same members in both stages, and naga names it per stage.
             map.insert(
-                format!("_group_{}_binding_{}_{short}", binding.group, binding.binding),
+                format!(
+                    "_group_{}_binding_{}_{short}",
+                    binding.group, binding.binding
+                ),
                 member.into(),
             );
         }
         for (combined, mapping) in &info.texture_mapping {
             let texture = &material.module.global_variables[mapping.texture];
-            let ours = texture.name.clone().ok_or_else(|| error(&"an unnamed texture"))?;
+            let ours = texture
+                .name
+                .clone()
+                .ok_or_else(|| error(&"an unnamed texture"))?;
             map.insert(combined.clone(), ours);
         }
         let (inputs, outputs) = match stage {
@@ -167,7 +194,11 @@ fn write_stages(material: &CompiledMaterial) -> Result<(Vec<ShaderFile>, TargetN
         for v in &r.varyings {
             let naga_name = format!(
                 "_{}_location{}",
-                if stage == ShaderStage::Vertex { outputs } else { inputs },
+                if stage == ShaderStage::Vertex {
+                    outputs
+                } else {
+                    inputs
+                },
                 v.location
             );
             map.insert(naga_name, format!("v_{}", v.name));
@@ -178,9 +209,15 @@ fn write_stages(material: &CompiledMaterial) -> Result<(Vec<ShaderFile>, TargetN
         let renamed = rename_identifiers(&out, &map);
         // Every name looked for was there, and none of naga's interface names is left.
         let missing: Vec<&String> = map.keys().filter(|k| !out.contains(k.as_str())).collect();
-        let left = ["_p2vs_location", "_vs2fs_location", "_fs2p_location", "_block_", "_binding_"]
-            .into_iter()
-            .find(|p| renamed.contains(p));
+        let left = [
+            "_p2vs_location",
+            "_vs2fs_location",
+            "_fs2p_location",
+            "_block_",
+            "_binding_",
+        ]
+        .into_iter()
+        .find(|p| renamed.contains(p));
         if !missing.is_empty() || left.is_some() {
             return Err(error(&format!(
                 "naga's GLSL names changed: expected {missing:?}, left over {left:?}"
