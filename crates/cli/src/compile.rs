@@ -11,9 +11,15 @@ use std::path::{Path, PathBuf};
 pub struct CompileArgs {
     /// The RON material file.
     pub material: PathBuf,
-    /// wgsl, glsl-es300, glsl450, hlsl (SM 5.1), hlsl-sm6, msl or spirv.
-    #[arg(long, default_value = "wgsl", value_parser = parse_target)]
-    pub target: Target,
+    /// wgsl, glsl-es300, glsl450, hlsl (SM 5.1), hlsl-sm6, msl or spirv (the host's first
+    /// target when left out: wgsl, or glsl-es300 for webgl2).
+    #[arg(long, value_parser = parse_target)]
+    pub target: Option<Target>,
+    /// The host interface: standalone (vs_main/fs_main, frame block at group 0, material at
+    /// group 1), function (one function per output, no entry point, no binding) or webgl2
+    /// (GLSL ES 3.00 with the reflection's names, OpenGL clip space).
+    #[arg(long, default_value = "standalone", value_parser = parse_host)]
+    pub host: String,
     /// Output file. Targets with one file per stage write `<stem>.vert` and `<stem>.frag`.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -33,6 +39,15 @@ pub fn parse_target(s: &str) -> Result<Target, String> {
         let names: Vec<&str> = Target::ALL.iter().map(|t| t.name()).collect();
         format!("unknown target `{s}`; targets: {}", names.join(", "))
     })
+}
+
+pub fn parse_host(s: &str) -> Result<String, String> {
+    let hosts = shadeloom_core::Hosts::with_std();
+    if hosts.get(s).is_some() {
+        return Ok(s.to_string());
+    }
+    let names: Vec<&str> = hosts.names().collect();
+    Err(format!("unknown host `{s}`; hosts: {}", names.join(", ")))
 }
 
 pub fn parse_attributes(names: &[String]) -> Result<SceneInfo, String> {
@@ -116,13 +131,23 @@ pub fn try_load_and_compile_with(
     scene: &SceneInfo,
     limits: &shadeloom_core::Limits,
 ) -> Result<CompiledMaterial, MaterialFailure> {
+    try_load_and_compile_for(path, scene, limits, shadeloom_core::host::standalone())
+}
+
+/// [`try_load_and_compile_with`] for the host interface `host`.
+pub fn try_load_and_compile_for(
+    path: &Path,
+    scene: &SceneInfo,
+    limits: &shadeloom_core::Limits,
+    host: std::sync::Arc<dyn shadeloom_core::Host>,
+) -> Result<CompiledMaterial, MaterialFailure> {
     let registry = shadeloom_techniques::registry();
     let file = path.display().to_string();
     let text = material::read_text(path, limits)
         .map_err(|e| MaterialFailure::from_errors(&file, "", e))?;
     let graph = material::load_str_with(&text, &file, &registry, limits)
         .map_err(|e| MaterialFailure::from_errors(&file, &text, e))?;
-    shadeloom_core::compile(&graph, scene).map_err(|e| {
+    shadeloom_core::compile_for(&graph, scene, host).map_err(|e| {
         let at = e
             .node()
             .and_then(|n| n.location.as_ref())
@@ -142,15 +167,6 @@ pub fn load_and_compile(
     scene: &SceneInfo,
 ) -> Result<CompiledMaterial, MaterialFailure> {
     try_load_and_compile(path, scene)
-}
-
-/// [`load_and_compile`] under `limits`; every independent error of the file is kept.
-pub fn load_and_compile_with(
-    path: &Path,
-    scene: &SceneInfo,
-    limits: &shadeloom_core::Limits,
-) -> Result<CompiledMaterial, MaterialFailure> {
-    try_load_and_compile_with(path, scene, limits)
 }
 
 /// Loads a material file for commands that render it: every independent error shown, each
@@ -183,8 +199,15 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
         Some(names) => parse_attributes(names)?,
         None => SceneInfo::default(),
     };
-    let material = load_and_compile_with(&args.material, &scene, &args.input.limits())?;
-    let files = back::write(&material, args.target)?;
+    let host = shadeloom_core::Hosts::with_std()
+        .get(&args.host)
+        .ok_or_else(|| format!("unknown host `{}`", args.host))?;
+    let target = args
+        .target
+        .or_else(|| host.targets().first().copied())
+        .unwrap_or(Target::Wgsl);
+    let material = try_load_and_compile_for(&args.material, &scene, &args.input.limits(), host)?;
+    let files = back::write(&material, target)?;
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = files
         .iter()
         .zip(output_paths(&args.output, &files))

@@ -2,91 +2,12 @@
 //! Binding numbers for targets without bind groups come from the material's reflection
 //! ([`flat_binding`]): frame block 0, material block 1 (when present), then textures in order.
 
-use crate::compile::CompiledMaterial;
+use crate::compiled::CompiledMaterial;
 use crate::error::CompileError;
 use crate::reflect::{BindingKind, Conventions, Reflection, TargetNames, TargetSlot};
 use serde::Serialize;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum Target {
-    Wgsl,
-    /// GLSL ES 3.00: no `layout(binding)`; bind by name through the reflection.
-    GlslEs300,
-    /// GLSL 4.50 core with explicit bindings ([`flat_binding`]).
-    Glsl450,
-    HlslSm51,
-    HlslSm60,
-    /// Metal Shading Language 2.1.
-    Msl,
-    /// SPIR-V 1.0 for Vulkan.
-    SpirV,
-}
-
-impl Target {
-    pub const ALL: [Target; 7] = [
-        Target::Wgsl,
-        Target::GlslEs300,
-        Target::Glsl450,
-        Target::HlslSm51,
-        Target::HlslSm60,
-        Target::Msl,
-        Target::SpirV,
-    ];
-
-    /// The name the CLI uses.
-    pub fn name(self) -> &'static str {
-        match self {
-            Target::Wgsl => "wgsl",
-            Target::GlslEs300 => "glsl-es300",
-            Target::Glsl450 => "glsl450",
-            Target::HlslSm51 => "hlsl",
-            Target::HlslSm60 => "hlsl-sm6",
-            Target::Msl => "msl",
-            Target::SpirV => "spirv",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Target> {
-        Target::ALL.into_iter().find(|t| t.name() == name)
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum ShaderStage {
-    Vertex,
-    Fragment,
-}
-
-/// One output file of a target.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ShaderFile {
-    /// `None` when the file holds both entry points.
-    pub stage: Option<ShaderStage>,
-    /// File name suffix, e.g. `vert.glsl`, `hlsl`, `spv`.
-    pub extension: &'static str,
-    pub contents: ShaderContents,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum ShaderContents {
-    Text(String),
-    SpirV(Vec<u32>),
-}
-
-impl ShaderContents {
-    pub fn as_bytes(&self) -> Vec<u8> {
-        match self {
-            ShaderContents::Text(s) => s.clone().into_bytes(),
-            ShaderContents::SpirV(words) => words.iter().flat_map(|w| w.to_le_bytes()).collect(),
-        }
-    }
-    pub fn text(&self) -> Option<&str> {
-        match self {
-            ShaderContents::Text(s) => Some(s),
-            ShaderContents::SpirV(_) => None,
-        }
-    }
-}
+pub use crate::target::{ShaderContents, ShaderFile, ShaderStage, Target};
 
 /// The binding number a target without bind groups uses for a (group, binding) pair: the
 /// position of the binding in the reflection, samplers included.
@@ -460,24 +381,6 @@ pub fn conventions() -> Vec<Conventions> {
                 front_face: "counter-clockwise on screen",
             },
             _ => webgpu(target),
-        })
-        .collect()
-}
-
-/// Texture/sampler pairs as GLSL sees them (combined samplers), for binding ES 3.00 by name.
-pub fn texture_pairs(reflection: &Reflection) -> Vec<(String, String)> {
-    reflection
-        .bindings
-        .iter()
-        .filter_map(|b| match &b.kind {
-            BindingKind::Texture {
-                sampler_binding, ..
-            } => reflection
-                .bindings
-                .iter()
-                .find(|s| s.group == b.group && s.binding == *sampler_binding)
-                .map(|s| (b.name.clone(), s.name.clone())),
-            _ => None,
         })
         .collect()
 }

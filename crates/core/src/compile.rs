@@ -1,32 +1,31 @@
 //! The whole pipeline: link -> emit -> naga parse -> naga validate -> reflection.
 
+pub use crate::compiled::CompiledMaterial;
+use crate::compiled::Host;
 use crate::emit::{Emitted, SourceMap, emit};
 use crate::error::{CompileError, NagaError, NagaSource};
 use crate::graph::Graph;
-use crate::host::Host;
 use crate::link::{Linked, link};
-use crate::reflect::{BindingKind, Reflection};
+use crate::reflect::BindingKind;
 use crate::signature::SceneInfo;
 use std::sync::Arc;
-
-/// A validated material: WGSL, the naga module (for the other back ends) and its reflection.
-#[derive(Debug, Clone)]
-pub struct CompiledMaterial {
-    pub name: String,
-    pub wgsl: String,
-    pub source_map: SourceMap,
-    pub reflection: Reflection,
-    pub module: naga::Module,
-    pub info: naga::valid::ModuleInfo,
-    /// The host interface it was compiled for ([`crate::host`]); it writes the targets.
-    pub host: Arc<dyn Host>,
-}
 
 /// Links, emits and validates `graph` for `scene`, for the standalone host.
 pub fn compile(graph: &Graph, scene: &SceneInfo) -> Result<CompiledMaterial, CompileError> {
     let linked = link(graph, scene)?;
     let emitted = emit(&linked)?;
     validate(&linked, emitted)
+}
+
+/// Links, emits (in `host`'s shape) and validates `graph` for `scene`.
+pub fn compile_for(
+    graph: &Graph,
+    scene: &SceneInfo,
+    host: Arc<dyn Host>,
+) -> Result<CompiledMaterial, CompileError> {
+    let linked = crate::link::link(graph, scene)?;
+    let emitted = crate::emit::emit_shaped(&linked, host.shape())?;
+    validate_for(&linked, emitted, host)
 }
 
 /// [`validate_for`] the standalone host.

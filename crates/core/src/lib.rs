@@ -23,6 +23,7 @@
 
 pub mod back;
 pub mod compile;
+pub mod compiled;
 pub mod emit;
 pub mod error;
 pub mod graph;
@@ -40,14 +41,15 @@ pub mod registry;
 pub mod signature;
 pub mod std_nodes;
 pub mod suggest;
+pub mod target;
 pub mod types;
 
 pub use back::{ShaderFile, Target};
-pub use compile::{CompiledMaterial, compile};
+pub use compile::{CompiledMaterial, compile, compile_for};
 pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use error::{CompileError, GraphError, NagaError, NagaSource, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
-pub use host::{Host, Hosts, compile_for};
+pub use host::{Host, Hosts};
 pub use limits::{Limit, LimitError, Limits};
 pub use node::Node;
 pub use reflect::Reflection;

@@ -24,7 +24,7 @@
 
 use super::{Host, unsupported};
 use crate::back::{ShaderContents, ShaderFile, Target};
-use crate::compile::CompiledMaterial;
+use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
 use crate::reflect::{Conventions, TargetNames};

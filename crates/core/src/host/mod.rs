@@ -18,38 +18,14 @@ mod rename;
 pub mod standalone;
 pub mod webgl2;
 
-use crate::back::{ShaderFile, Target};
-use crate::compile::CompiledMaterial;
+use crate::back::Target;
+use crate::compiled::CompiledMaterial;
+pub use crate::compiled::Host;
 use crate::emit::Shape;
 use crate::error::CompileError;
-use crate::graph::Graph;
-use crate::reflect::{Conventions, OutputInfo, TargetNames};
-use crate::signature::SceneInfo;
+use crate::reflect::OutputInfo;
 use std::collections::BTreeMap;
 use std::sync::Arc;
-
-/// A host interface.
-pub trait Host: Send + Sync + std::fmt::Debug {
-    /// The name `--host` takes.
-    fn name(&self) -> &'static str;
-    /// One line for `--help` and the docs.
-    fn summary(&self) -> &'static str;
-    /// How core wraps the body.
-    fn shape(&self) -> Shape;
-    /// The targets it writes, the first being the default.
-    fn targets(&self) -> &'static [Target];
-    /// The files of `material` (compiled for this host) for `target`.
-    fn write(
-        &self,
-        material: &CompiledMaterial,
-        target: Target,
-    ) -> Result<Vec<ShaderFile>, CompileError>;
-    /// For each target it writes, the name or slot of every binding (the reflection's
-    /// `targets`).
-    fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError>;
-    /// Clip space, depth and winding of each target's output.
-    fn conventions(&self) -> Vec<Conventions>;
-}
 
 /// Completes `material`'s reflection with what the module and the host know: binding stages
 /// from naga's analysis, the frame block's layout, texture sampling, the output, conventions
@@ -131,17 +107,6 @@ impl Default for Hosts {
 /// The default host.
 pub fn standalone() -> Arc<dyn Host> {
     Arc::new(standalone::Standalone)
-}
-
-/// Links, emits (in `host`'s shape) and validates `graph` for `scene`.
-pub fn compile_for(
-    graph: &Graph,
-    scene: &SceneInfo,
-    host: Arc<dyn Host>,
-) -> Result<CompiledMaterial, CompileError> {
-    let linked = crate::link::link(graph, scene)?;
-    let emitted = crate::emit::emit_shaped(&linked, host.shape())?;
-    crate::compile::validate_for(&linked, emitted, host)
 }
 
 /// The error for a target a host does not write.

@@ -5,7 +5,7 @@
 
 use super::Host;
 use crate::back::{ShaderFile, Target};
-use crate::compile::CompiledMaterial;
+use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
 use crate::reflect::{Conventions, TargetNames};

@@ -27,7 +27,7 @@
 use super::Host;
 use super::rename::rename_identifiers;
 use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target};
-use crate::compile::CompiledMaterial;
+use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
 use crate::reflect::{Conventions, FRAME_GROUP, MATERIAL_GROUP, TargetNames, TargetSlot};
