@@ -11,6 +11,9 @@
 //! - `function`: one function per material output, no entry point and no binding
 //!   ([`function`]);
 //! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]).
+//!
+//! Compile for one with [`crate::compile_for`]; [`crate::back::write`] then writes what the
+//! material's host lays out.
 
 mod describe;
 pub mod function;
