@@ -2,91 +2,12 @@
 //! Binding numbers for targets without bind groups come from the material's reflection
 //! ([`flat_binding`]): frame block 0, material block 1 (when present), then textures in order.
 
-use crate::compile::CompiledMaterial;
+use crate::compiled::CompiledMaterial;
 use crate::error::CompileError;
-use crate::reflect::{BindingKind, Reflection};
+use crate::reflect::{BindingKind, Conventions, Reflection, TargetNames, TargetSlot};
 use serde::Serialize;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum Target {
-    Wgsl,
-    /// GLSL ES 3.00: no `layout(binding)`; bind by name through the reflection.
-    GlslEs300,
-    /// GLSL 4.50 core with explicit bindings ([`flat_binding`]).
-    Glsl450,
-    HlslSm51,
-    HlslSm60,
-    /// Metal Shading Language 2.1.
-    Msl,
-    /// SPIR-V 1.0 for Vulkan.
-    SpirV,
-}
-
-impl Target {
-    pub const ALL: [Target; 7] = [
-        Target::Wgsl,
-        Target::GlslEs300,
-        Target::Glsl450,
-        Target::HlslSm51,
-        Target::HlslSm60,
-        Target::Msl,
-        Target::SpirV,
-    ];
-
-    /// The name the CLI uses.
-    pub fn name(self) -> &'static str {
-        match self {
-            Target::Wgsl => "wgsl",
-            Target::GlslEs300 => "glsl-es300",
-            Target::Glsl450 => "glsl450",
-            Target::HlslSm51 => "hlsl",
-            Target::HlslSm60 => "hlsl-sm6",
-            Target::Msl => "msl",
-            Target::SpirV => "spirv",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Target> {
-        Target::ALL.into_iter().find(|t| t.name() == name)
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum ShaderStage {
-    Vertex,
-    Fragment,
-}
-
-/// One output file of a target.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ShaderFile {
-    /// `None` when the file holds both entry points.
-    pub stage: Option<ShaderStage>,
-    /// File name suffix, e.g. `vert.glsl`, `hlsl`, `spv`.
-    pub extension: &'static str,
-    pub contents: ShaderContents,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum ShaderContents {
-    Text(String),
-    SpirV(Vec<u32>),
-}
-
-impl ShaderContents {
-    pub fn as_bytes(&self) -> Vec<u8> {
-        match self {
-            ShaderContents::Text(s) => s.clone().into_bytes(),
-            ShaderContents::SpirV(words) => words.iter().flat_map(|w| w.to_le_bytes()).collect(),
-        }
-    }
-    pub fn text(&self) -> Option<&str> {
-        match self {
-            ShaderContents::Text(s) => Some(s),
-            ShaderContents::SpirV(_) => None,
-        }
-    }
-}
+pub use crate::target::{ShaderContents, ShaderFile, ShaderStage, Target};
 
 /// The binding number a target without bind groups uses for a (group, binding) pair: the
 /// position of the binding in the reflection, samplers included.
@@ -98,7 +19,7 @@ pub fn flat_binding(reflection: &Reflection, group: u32, binding: u32) -> Option
         .map(|i| i as u32)
 }
 
-fn backend_error(target: Target, e: impl std::fmt::Display) -> CompileError {
+pub(crate) fn backend_error(target: Target, e: impl std::fmt::Display) -> CompileError {
     CompileError::Backend {
         target: target.name().to_string(),
         message: e.to_string(),
@@ -127,9 +48,18 @@ fn check_limits(material: &CompiledMaterial, target: Target) -> Result<(), Compi
     Ok(())
 }
 
-/// Writes the material for `target`.
+/// Writes the material for `target`, as the host it was compiled for lays it out.
 pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFile>, CompileError> {
     check_limits(material, target)?;
+    material.host.write(material, target)
+}
+
+/// The standalone host's files: both entry points through naga's back end for `target` with
+/// its default naming.
+pub fn write_entry_points(
+    material: &CompiledMaterial,
+    target: Target,
+) -> Result<Vec<ShaderFile>, CompileError> {
     let module = &material.module;
     let info = &material.info;
     let stages = [
@@ -171,16 +101,8 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
                 }
             }
             let options = glsl::Options {
-                version: if target == Target::Glsl450 {
-                    glsl::Version::Desktop(450)
-                } else {
-                    glsl::Version::Embedded {
-                        version: 300,
-                        is_webgl: false,
-                    }
-                },
                 binding_map,
-                ..Default::default()
+                ..glsl_options(target)
             };
             let mut files = Vec::new();
             for (stage, naga_stage, entry) in stages {
@@ -214,14 +136,7 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
         }
         Target::HlslSm51 | Target::HlslSm60 => {
             use naga::back::hlsl;
-            let options = hlsl::Options {
-                shader_model: if target == Target::HlslSm51 {
-                    hlsl::ShaderModel::V5_1
-                } else {
-                    hlsl::ShaderModel::V6_0
-                },
-                ..Default::default()
-            };
+            let options = hlsl_options(target);
             let pipeline = hlsl::PipelineOptions::default();
             let mut out = String::new();
             hlsl::Writer::new(&mut out, &options, &pipeline)
@@ -235,10 +150,7 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
         }
         Target::Msl => {
             use naga::back::msl;
-            let options = msl::Options {
-                lang_version: (2, 1),
-                ..Default::default()
-            };
+            let options = msl_options();
             let (out, _) =
                 msl::write_string(module, info, &options, &msl::PipelineOptions::default())
                     .map_err(|e| backend_error(target, e))?;
@@ -269,20 +181,206 @@ pub fn write(material: &CompiledMaterial, target: Target) -> Result<Vec<ShaderFi
     }
 }
 
-/// Texture/sampler pairs as GLSL sees them (combined samplers), for binding ES 3.00 by name.
-pub fn texture_pairs(reflection: &Reflection) -> Vec<(String, String)> {
-    reflection
-        .bindings
-        .iter()
-        .filter_map(|b| match &b.kind {
-            BindingKind::Texture {
-                sampler_binding, ..
-            } => reflection
-                .bindings
-                .iter()
-                .find(|s| s.group == b.group && s.binding == *sampler_binding)
-                .map(|s| (b.name.clone(), s.name.clone())),
+/// naga's GLSL options for `target` (GLSL ES 3.00 or 4.50), no binding map: the one home of
+/// the version and flags every host starts from.
+pub(crate) fn glsl_options(target: Target) -> naga::back::glsl::Options {
+    naga::back::glsl::Options {
+        version: if target == Target::Glsl450 {
+            naga::back::glsl::Version::Desktop(450)
+        } else {
+            naga::back::glsl::Version::Embedded {
+                version: 300,
+                is_webgl: false,
+            }
+        },
+        ..Default::default()
+    }
+}
+
+/// naga's HLSL options for `target` (SM 5.1 or 6.0).
+pub(crate) fn hlsl_options(target: Target) -> naga::back::hlsl::Options {
+    naga::back::hlsl::Options {
+        shader_model: if target == Target::HlslSm51 {
+            naga::back::hlsl::ShaderModel::V5_1
+        } else {
+            naga::back::hlsl::ShaderModel::V6_0
+        },
+        ..Default::default()
+    }
+}
+
+/// naga's MSL options: Metal 2.1.
+pub(crate) fn msl_options() -> naga::back::msl::Options {
+    naga::back::msl::Options {
+        lang_version: (2, 1),
+        ..Default::default()
+    }
+}
+
+/// The standalone host's names and slots of every binding for every target: GLSL's from naga's
+/// `ReflectionInfo` (its writers run once per stage), the others by the binding rules of the
+/// options [`write_entry_points`] passes (naga's defaults: HLSL `register(<b|t|s><binding>,
+/// space<group>)` with samplers through naga's sampler heap; SPIR-V set/binding = group/binding).
+pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+    let r = &material.reflection;
+    let mut all = Vec::new();
+    for target in Target::ALL {
+        let mut names = TargetNames {
+            target: target.name().into(),
+            ..TargetNames::default()
+        };
+        let glsl = match target {
+            Target::GlslEs300 | Target::Glsl450 => Some(glsl_names(material, target)?),
             _ => None,
+        };
+        for b in &r.bindings {
+            let mut slot = TargetSlot {
+                group: b.group,
+                binding: b.binding,
+                ..TargetSlot::default()
+            };
+            let is_sampler = matches!(b.kind, BindingKind::Sampler { .. });
+            match target {
+                Target::Wgsl => {
+                    slot.name = Some(b.name.clone());
+                    slot.set = Some(b.group);
+                    slot.slot = Some(b.binding);
+                }
+                Target::SpirV => {
+                    slot.set = Some(b.group);
+                    slot.slot = Some(b.binding);
+                }
+                Target::GlslEs300 | Target::Glsl450 => {
+                    let per_stage = glsl.as_ref().and_then(|g| g.get(&(b.group, b.binding)));
+                    if let Some((vertex, fragment)) = per_stage {
+                        slot.vertex_name = vertex.clone();
+                        slot.fragment_name = fragment.clone();
+                    }
+                    if target == Target::Glsl450 && !is_sampler {
+                        slot.slot = flat_binding(r, b.group, b.binding);
+                    }
+                    if is_sampler {
+                        slot.note = Some(
+                            "GLSL has no separate samplers: set this state on the texture's combined sampler"
+                                .into(),
+                        );
+                    }
+                }
+                Target::HlslSm51 | Target::HlslSm60 => {
+                    slot.set = Some(b.group);
+                    match b.kind {
+                        BindingKind::UniformBuffer { .. } => {
+                            slot.register = Some(format!("b{}", b.binding));
+                        }
+                        BindingKind::Texture { .. } => {
+                            slot.register = Some(format!("t{}", b.binding));
+                        }
+                        BindingKind::Sampler { .. } => {
+                            slot.note = Some(format!(
+                                "naga's sampler heap: nagaSamplerHeap (s0, space0) indexed by nagaGroup{g}SamplerIndexArray[{binding}] (StructuredBuffer<uint> at t{g}, space255)",
+                                g = b.group,
+                                binding = b.binding
+                            ));
+                        }
+                    }
+                }
+                Target::Msl => {
+                    slot.note = Some(
+                        "naga's MSL without a resource map: arguments are [[user(fake0)]], bound by argument order"
+                            .into(),
+                    );
+                }
+            }
+            names.bindings.push(slot);
+        }
+        names.attributes = r
+            .vertex_attributes
+            .iter()
+            .map(|a| {
+                let name = match target {
+                    Target::GlslEs300 | Target::Glsl450 => format!("_p2vs_location{}", a.location),
+                    _ => format!("vertex_{}", a.attribute.ident()),
+                };
+                (a.location, name)
+            })
+            .collect();
+        all.push(names);
+    }
+    Ok(all)
+}
+
+/// Per (group, binding): the GLSL names naga gave it in the vertex and the fragment stage.
+type GlslStageNames = std::collections::BTreeMap<(u32, u32), (Option<String>, Option<String>)>;
+
+fn glsl_names(material: &CompiledMaterial, target: Target) -> Result<GlslStageNames, CompileError> {
+    use naga::back::glsl;
+    let r = &material.reflection;
+    let mut names = GlslStageNames::new();
+    for (fragment, stage, entry) in [
+        (false, naga::ShaderStage::Vertex, &r.vertex_entry),
+        (true, naga::ShaderStage::Fragment, &r.fragment_entry),
+    ] {
+        let pipeline = glsl::PipelineOptions {
+            shader_stage: stage,
+            entry_point: entry.clone(),
+            multiview: None,
+        };
+        let mut sink = String::new();
+        let info = glsl::Writer::new(
+            &mut sink,
+            &material.module,
+            &material.info,
+            &glsl_options(target),
+            &pipeline,
+            naga::proc::BoundsCheckPolicies::default(),
+        )
+        .map_err(|e| backend_error(target, e))?
+        .write()
+        .map_err(|e| backend_error(target, e))?;
+        let found = info.uniforms.iter().map(|(h, n)| (*h, n.clone())).chain(
+            info.texture_mapping
+                .iter()
+                .map(|(n, m)| (m.texture, n.clone())),
+        );
+        for (handle, name) in found {
+            if let Some(rb) = material.module.global_variables[handle].binding {
+                let entry = names.entry((rb.group, rb.binding)).or_default();
+                if fragment {
+                    entry.1 = Some(name);
+                } else {
+                    entry.0 = Some(name);
+                }
+            }
+        }
+    }
+    Ok(names)
+}
+
+/// The standalone host's conventions per target (naga's coordinate flags as
+/// [`write_entry_points`] sets them).
+pub fn conventions() -> Vec<Conventions> {
+    let webgpu = |target: Target| Conventions {
+        target: target.name().into(),
+        clip_space: "as WebGPU: NDC y up, x right; view_proj as wgpu builds it (framebuffer origin top-left)",
+        depth: "NDC z in [0, 1]",
+        front_face: "counter-clockwise on screen; back faces culled",
+    };
+    Target::ALL
+        .into_iter()
+        .map(|target| match target {
+            Target::GlslEs300 | Target::Glsl450 => Conventions {
+                target: target.name().into(),
+                clip_space: "y negated and z remapped to [-w, w] in the vertex stage (naga's ADJUST_COORDINATE_SPACE, for wgpu's GL back end, which renders flipped and flips on present): drawn by a plain GL host with the WebGPU view_proj the picture is upside down; use the webgl2 host",
+                depth: "NDC z in [-1, 1] (remapped from [0, 1])",
+                front_face: "clockwise in a plain GL framebuffer (the flip reverses it)",
+            },
+            Target::SpirV => Conventions {
+                target: target.name().into(),
+                clip_space: "y negated in the vertex stage (naga's ADJUST_COORDINATE_SPACE) for Vulkan's y-down clip space: with the WebGPU view_proj and a positive-height viewport the picture is upright",
+                depth: "NDC z in [0, 1]",
+                front_face: "counter-clockwise on screen",
+            },
+            _ => webgpu(target),
         })
         .collect()
 }

@@ -1,33 +1,45 @@
 //! The whole pipeline: link -> emit -> naga parse -> naga validate -> reflection.
 
+pub use crate::compiled::CompiledMaterial;
+use crate::compiled::Host;
 use crate::emit::{Emitted, SourceMap, emit};
 use crate::error::{CompileError, NagaError, NagaSource};
 use crate::graph::Graph;
 use crate::link::{Linked, link};
-use crate::reflect::{BindingKind, Reflection};
+use crate::reflect::BindingKind;
 use crate::signature::SceneInfo;
+use std::sync::Arc;
 
-/// A validated material: WGSL, the naga module (for the other back ends) and its reflection.
-#[derive(Debug, Clone)]
-pub struct CompiledMaterial {
-    pub name: String,
-    pub wgsl: String,
-    pub source_map: SourceMap,
-    pub reflection: Reflection,
-    pub module: naga::Module,
-    pub info: naga::valid::ModuleInfo,
-}
-
-/// Links, emits and validates `graph` for `scene`.
+/// Links, emits and validates `graph` for `scene`, for the standalone host.
 pub fn compile(graph: &Graph, scene: &SceneInfo) -> Result<CompiledMaterial, CompileError> {
     let linked = link(graph, scene)?;
     let emitted = emit(&linked)?;
     validate(&linked, emitted)
 }
 
+/// Links, emits (in `host`'s shape) and validates `graph` for `scene`.
+pub fn compile_for(
+    graph: &Graph,
+    scene: &SceneInfo,
+    host: Arc<dyn Host>,
+) -> Result<CompiledMaterial, CompileError> {
+    let linked = crate::link::link(graph, scene)?;
+    let emitted = crate::emit::emit_shaped(&linked, host.shape())?;
+    validate_for(&linked, emitted, host)
+}
+
+/// [`validate_for`] the standalone host.
+pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, CompileError> {
+    validate_for(linked, emitted, crate::host::standalone())
+}
+
 /// Parses and validates emitted WGSL with naga and completes the reflection with naga's layout
 /// of the uniform block (WGSL host-shareable rules).
-pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, CompileError> {
+pub fn validate_for(
+    linked: &Linked,
+    emitted: Emitted,
+    host: Arc<dyn Host>,
+) -> Result<CompiledMaterial, CompileError> {
     let Emitted {
         wgsl,
         source_map,
@@ -83,14 +95,17 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
         }
         reflection.uniforms = uniform_fields;
     }
-    Ok(CompiledMaterial {
+    let mut material = CompiledMaterial {
         name: linked.name.clone(),
         wgsl,
         source_map,
         reflection,
         module,
         info,
-    })
+        host,
+    };
+    crate::host::complete_reflection(&mut material)?;
+    Ok(material)
 }
 
 /// naga's WGSL front end, errors attributed to nodes.

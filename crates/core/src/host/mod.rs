@@ -1,0 +1,127 @@
+//! Host interfaces: what feeds a material's body. The body (core's emitted graph code) is a
+//! function of the surface values the live graph reads (world position, normal, tangent, uvs,
+//! colour, occlusion, view direction, camera position, lights), its parameters and its
+//! textures; a [`Host`] decides how those arrive (entry points and bindings, or function
+//! parameters), what every binding is called and which conventions hold (clip space,
+//! winding), and writes the files for each target. Hosts are plug-ins registered by name in
+//! [`Hosts`], as node kinds are in [`crate::Registry`]:
+//!
+//! - `standalone` (the default): `vs_main` / `fs_main`, the frame block at group 0, the
+//!   material block and texture/sampler pairs at group 1 ([`crate::reflect`]);
+//! - `function`: one function per material output, no entry point and no binding
+//!   ([`function`]);
+//! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]).
+//!
+//! Compile for one with [`crate::compile_for`]; [`crate::back::write`] then writes what the
+//! material's host lays out.
+
+mod describe;
+pub mod function;
+mod rename;
+pub mod standalone;
+pub mod webgl2;
+
+use crate::back::Target;
+use crate::compiled::CompiledMaterial;
+pub use crate::compiled::Host;
+use crate::emit::Shape;
+use crate::error::CompileError;
+use crate::reflect::OutputInfo;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+/// Completes `material`'s reflection with what the module and the host know: binding stages
+/// from naga's analysis, the frame block's layout, texture sampling, the output, conventions
+/// and every target's names.
+pub(crate) fn complete_reflection(material: &mut CompiledMaterial) -> Result<(), CompileError> {
+    let host = material.host.clone();
+    let r = &mut material.reflection;
+    describe::binding_stages(r, &material.module, &material.info);
+    r.host = host.name().into();
+    r.frame = describe::frame_layout(&material.module);
+    r.sampling = describe::sampling(r, &material.module);
+    r.output = OutputInfo {
+        color_space: "linear",
+        location: 0,
+        ty: match host.shape() {
+            Shape::EntryPoints => "vec4<f32>".into(),
+            Shape::Functions => r
+                .functions
+                .first()
+                .map(|f| f.ty.wgsl().to_string())
+                .unwrap_or_default(),
+        },
+    };
+    r.conventions = host.conventions();
+    let names = host.target_names(material)?;
+    material.reflection.targets = names;
+    Ok(())
+}
+
+/// Host interfaces by name.
+#[derive(Debug, Clone)]
+pub struct Hosts {
+    hosts: BTreeMap<&'static str, Arc<dyn Host>>,
+}
+
+impl Hosts {
+    /// No host.
+    pub fn empty() -> Self {
+        Hosts {
+            hosts: BTreeMap::new(),
+        }
+    }
+
+    /// The hosts core ships: `standalone`, `function`, `webgl2`.
+    pub fn with_std() -> Self {
+        let mut hosts = Hosts::empty();
+        hosts.register(Arc::new(standalone::Standalone));
+        hosts.register(Arc::new(function::Function));
+        hosts.register(Arc::new(webgl2::WebGl2));
+
+        hosts
+    }
+
+    /// Adds (or replaces) a host under its name.
+    pub fn register(&mut self, host: Arc<dyn Host>) {
+        self.hosts.insert(host.name(), host);
+    }
+
+    pub fn get(&self, name: &str) -> Option<Arc<dyn Host>> {
+        self.hosts.get(name).cloned()
+    }
+
+    /// Every registered host, by name.
+    pub fn iter(&self) -> impl Iterator<Item = &Arc<dyn Host>> {
+        self.hosts.values()
+    }
+
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.hosts.keys().copied()
+    }
+}
+
+impl Default for Hosts {
+    fn default() -> Self {
+        Hosts::with_std()
+    }
+}
+
+/// The default host.
+pub fn standalone() -> Arc<dyn Host> {
+    Arc::new(standalone::Standalone)
+}
+
+/// The error for a target a host does not write.
+pub(crate) fn unsupported(host: &dyn Host, target: Target) -> CompileError {
+    let targets: Vec<&str> = host.targets().iter().map(|t| t.name()).collect();
+    CompileError::Backend {
+        target: target.name().to_string(),
+        message: format!(
+            "the {} host writes {}, not {}",
+            host.name(),
+            targets.join(", "),
+            target.name()
+        ),
+    }
+}
