@@ -106,22 +106,8 @@ pub fn write_entry_points(
             };
             let mut files = Vec::new();
             for (stage, naga_stage, entry) in stages {
-                let pipeline = glsl::PipelineOptions {
-                    shader_stage: naga_stage,
-                    entry_point: entry.to_string(),
-                    multiview: None,
-                };
-                let mut out = String::new();
-                let mut writer = glsl::Writer::new(
-                    &mut out,
-                    module,
-                    info,
-                    &options,
-                    &pipeline,
-                    naga::proc::BoundsCheckPolicies::default(),
-                )
-                .map_err(|e| backend_error(target, e))?;
-                writer.write().map_err(|e| backend_error(target, e))?;
+                let (out, _) = write_glsl_stage(module, info, &options, naga_stage, entry)
+                    .map_err(|e| backend_error(target, e))?;
                 files.push(ShaderFile {
                     stage: Some(stage),
                     extension: if stage == ShaderStage::Vertex {
@@ -195,6 +181,35 @@ pub(crate) fn glsl_options(target: Target) -> naga::back::glsl::Options {
         },
         ..Default::default()
     }
+}
+
+/// One stage of `module` as GLSL under `options`: the text and the names naga chose. The one
+/// place naga's GLSL writer is driven (the standalone files and names, the webgl2 renaming,
+/// the function host's wrapper).
+pub(crate) fn write_glsl_stage(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    options: &naga::back::glsl::Options,
+    stage: naga::ShaderStage,
+    entry: &str,
+) -> Result<(String, naga::back::glsl::ReflectionInfo), naga::back::glsl::Error> {
+    use naga::back::glsl;
+    let pipeline = glsl::PipelineOptions {
+        shader_stage: stage,
+        entry_point: entry.to_string(),
+        multiview: None,
+    };
+    let mut out = String::new();
+    let reflection = glsl::Writer::new(
+        &mut out,
+        module,
+        info,
+        options,
+        &pipeline,
+        naga::proc::BoundsCheckPolicies::default(),
+    )?
+    .write()?;
+    Ok((out, reflection))
 }
 
 /// naga's HLSL options for `target` (SM 5.1 or 6.0).
@@ -313,29 +328,19 @@ pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, Com
 type GlslStageNames = std::collections::BTreeMap<(u32, u32), (Option<String>, Option<String>)>;
 
 fn glsl_names(material: &CompiledMaterial, target: Target) -> Result<GlslStageNames, CompileError> {
-    use naga::back::glsl;
     let r = &material.reflection;
     let mut names = GlslStageNames::new();
     for (fragment, stage, entry) in [
         (false, naga::ShaderStage::Vertex, &r.vertex_entry),
         (true, naga::ShaderStage::Fragment, &r.fragment_entry),
     ] {
-        let pipeline = glsl::PipelineOptions {
-            shader_stage: stage,
-            entry_point: entry.clone(),
-            multiview: None,
-        };
-        let mut sink = String::new();
-        let info = glsl::Writer::new(
-            &mut sink,
+        let (_, info) = write_glsl_stage(
             &material.module,
             &material.info,
             &glsl_options(target),
-            &pipeline,
-            naga::proc::BoundsCheckPolicies::default(),
+            stage,
+            entry,
         )
-        .map_err(|e| backend_error(target, e))?
-        .write()
         .map_err(|e| backend_error(target, e))?;
         let found = info.uniforms.iter().map(|(h, n)| (*h, n.clone())).chain(
             info.texture_mapping

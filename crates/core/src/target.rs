@@ -28,6 +28,8 @@ impl Target {
         Target::Msl,
         Target::SpirV,
     ];
+    /// Every target written as source text: all but SPIR-V (which is last in [`Self::ALL`]).
+    pub const SOURCE: &'static [Target] = Self::ALL.split_last().unwrap().1;
 
     /// The name the CLI uses.
     pub fn name(self) -> &'static str {

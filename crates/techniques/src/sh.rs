@@ -493,11 +493,10 @@ mod tests {
         v
     }
 
-    fn fib(i: usize, n: usize) -> Vec3 {
-        let y = 1.0 - 2.0 * (i as f32 + 0.5) / n as f32;
-        let r = (1.0 - y * y).sqrt();
-        let phi = i as f32 * 2.399_963;
-        Vec3::new(r * phi.cos(), y, r * phi.sin())
+    fn fib(n: usize) -> impl Iterator<Item = Vec3> {
+        crate::precompute::sampling::fibonacci_sphere(n)
+            .into_iter()
+            .map(|d| d.as_vec3())
     }
 
     fn pseudo_random_coeffs(count: usize) -> Vec<Vec3> {
@@ -541,8 +540,7 @@ mod tests {
         let sh = to_sh(2, &c);
         let node = ShEval::irradiance(2).unwrap();
         let arr: [Vec3; 9] = c.clone().try_into().unwrap();
-        for i in 0..500 {
-            let n = fib(i, 500);
+        for n in fib(500) {
             let got = node.reference(&c, n, 1.0).unwrap();
             let exact = sh.irradiance(n);
             let theirs = irradiance_from_sh9(&arr, n);
@@ -563,8 +561,7 @@ mod tests {
             let sh = to_sh(order, &c);
             let irr = ShEval::irradiance(order).unwrap();
             let rad = irr.with_quantity(ShQuantity::Radiance);
-            for i in 0..300 {
-                let n = fib(i, 300);
+            for n in fib(300) {
                 let e = irr.reference(&c, n, 1.0).unwrap();
                 let l = rad.reference(&c, n, 1.0).unwrap();
                 let (ee, le) = (sh.irradiance(n), sh.eval_radiance(n));
@@ -618,8 +615,7 @@ mod tests {
     fn constant_environment_gives_pi() {
         let c = project(|_| 1.0);
         let node = ShEval::irradiance(2).unwrap();
-        for i in 0..50 {
-            let n = fib(i, 50);
+        for n in fib(50) {
             let e = node.reference(&c, n, 1.0).unwrap();
             let truth = brute_force_irradiance(n.as_dvec3(), |_| 1.0);
             assert!((truth - PI).abs() < 1e-4, "{truth}");

@@ -201,6 +201,7 @@ mod tests {
     use super::*;
     use crate::precompute::env::EquirectImage;
     use crate::precompute::lights::LightOptions;
+    use crate::precompute::sampling::fibonacci_sphere;
     use shadeloom_core::back::{self, ShaderContents, Target};
     use shadeloom_core::probe::validate_node;
     use shadeloom_core::{Graph, SceneInfo, compile};
@@ -234,11 +235,7 @@ mod tests {
         let node = ShLights::new(2).unwrap();
         let lights = directional_lights(&lit);
         let coeffs = lit.sh.sh9();
-        for i in 0..400 {
-            let y = 1.0 - 2.0 * (i as f32 + 0.5) / 400.0;
-            let r = (1.0 - y * y).sqrt();
-            let phi = i as f32 * 2.399_963;
-            let n = Vec3::new(r * phi.cos(), y, r * phi.sin());
+        for n in fibonacci_sphere(400).into_iter().map(|d| d.as_vec3()) {
             let got = node.reference(&coeffs, &lights, n, 1.0);
             let want = lit.irradiance(n);
             for c in 0..3 {

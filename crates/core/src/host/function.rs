@@ -32,14 +32,8 @@ use crate::reflect::{Conventions, TargetNames};
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Function;
 
-const TARGETS: [Target; 6] = [
-    Target::Wgsl,
-    Target::GlslEs300,
-    Target::Glsl450,
-    Target::HlslSm51,
-    Target::HlslSm60,
-    Target::Msl,
-];
+/// A function needs a caller in the same language: every source target, no SPIR-V.
+const TARGETS: &[Target] = Target::SOURCE;
 
 impl Host for Function {
     fn name(&self) -> &'static str {
@@ -53,7 +47,7 @@ impl Host for Function {
         Shape::Functions
     }
     fn targets(&self) -> &'static [Target] {
-        &TARGETS
+        TARGETS
     }
     fn write(
         &self,
@@ -145,22 +139,13 @@ fn write_glsl(material: &CompiledMaterial, target: Target) -> Result<String, Com
     .map_err(|e| error(&e.into_inner()))?;
     let mut options = crate::back::glsl_options(target);
     options.writer_flags |= glsl::WriterFlags::INCLUDE_UNUSED_ITEMS;
-    let pipeline = glsl::PipelineOptions {
-        shader_stage: naga::ShaderStage::Fragment,
-        entry_point: GLSL_WRAPPER.into(),
-        multiview: None,
-    };
-    let mut out = String::new();
-    glsl::Writer::new(
-        &mut out,
+    let (out, _) = crate::back::write_glsl_stage(
         &module,
         &info,
         &options,
-        &pipeline,
-        naga::proc::BoundsCheckPolicies::default(),
+        naga::ShaderStage::Fragment,
+        GLSL_WRAPPER,
     )
-    .map_err(|e| error(&e))?
-    .write()
     .map_err(|e| error(&e))?;
     const MAIN: &str = "void main() {\n}\n\n";
     match out.strip_suffix(MAIN) {

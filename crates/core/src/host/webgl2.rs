@@ -130,22 +130,13 @@ fn write_stages(
             &r.fragment_entry,
         ),
     ] {
-        let pipeline = glsl::PipelineOptions {
-            shader_stage: naga_stage,
-            entry_point: entry.clone(),
-            multiview: None,
-        };
-        let mut out = String::new();
-        let info = glsl::Writer::new(
-            &mut out,
+        let (out, info) = crate::back::write_glsl_stage(
             &material.module,
             &material.info,
             &options,
-            &pipeline,
-            naga::proc::BoundsCheckPolicies::default(),
+            naga_stage,
+            entry,
         )
-        .map_err(|e| error(&e))?
-        .write()
         .map_err(|e| error(&e))?;
         let mut map: BTreeMap<String, String> = BTreeMap::new();
         let short = match stage {

@@ -367,26 +367,11 @@ impl EquirectImage {
 
     /// [`Self::sample_bilinear`] at equirect coordinates (u, v) (same wrapping rules).
     pub fn sample_bilinear_uv(&self, u: f32, v: f32) -> Rgb {
-        let x = u * self.width as f32 - 0.5;
-        let y = v * self.height as f32 - 0.5;
-        let x0 = x.floor();
-        let y0 = y.floor();
-        let fx = x - x0;
-        let fy = y - y0;
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let mut out = [0.0f32; 3];
-        for (dx, dy, w) in [
-            (0, 0, (1.0 - fx) * (1.0 - fy)),
-            (1, 0, fx * (1.0 - fy)),
-            (0, 1, (1.0 - fx) * fy),
-            (1, 1, fx * fy),
-        ] {
-            let t = self.fetch_wrapped(x0 + dx, y0 + dy);
-            for c in 0..3 {
-                out[c] += w * t[c];
-            }
-        }
-        out
+        bilinear(
+            u * self.width as f32 - 0.5,
+            v * self.height as f32 - 0.5,
+            |x, y| self.fetch_wrapped(x, y),
+        )
     }
 
     fn fetch_wrapped(&self, x: i64, y: i64) -> Rgb {
@@ -560,26 +545,9 @@ impl CubeImage {
     pub fn sample_bilinear(&self, d: Vec3) -> Rgb {
         let (face, s, t) = cube_dir_to_face_uv(d);
         let n = self.size as f32;
-        let x = s * n - 0.5;
-        let y = t * n - 0.5;
-        let x0 = x.floor();
-        let y0 = y.floor();
-        let fx = x - x0;
-        let fy = y - y0;
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let mut out = [0.0f32; 3];
-        for (dx, dy, w) in [
-            (0, 0, (1.0 - fx) * (1.0 - fy)),
-            (1, 0, fx * (1.0 - fy)),
-            (0, 1, (1.0 - fx) * fy),
-            (1, 1, fx * fy),
-        ] {
-            let t = self.fetch_extended(face, x0 + dx, y0 + dy);
-            for c in 0..3 {
-                out[c] += w * t[c];
-            }
-        }
-        out
+        bilinear(s * n - 0.5, t * n - 0.5, |i, j| {
+            self.fetch_extended(face, i, j)
+        })
     }
 
     fn fetch_extended(&self, face: CubeFace, i: i64, j: i64) -> Rgb {
@@ -983,6 +951,27 @@ pub fn write_cube_faces(
         names.push(file);
     }
     Ok(names)
+}
+
+/// Bilinear filtering at texel coordinates (x, y) (texel centres at integers): the four
+/// neighbours come from `fetch`, which owns the wrapping rule of the image it reads.
+fn bilinear(x: f32, y: f32, fetch: impl Fn(i64, i64) -> Rgb) -> Rgb {
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let (x0, y0) = (x0 as i64, y0 as i64);
+    let mut out = [0.0f32; 3];
+    for (dx, dy, w) in [
+        (0, 0, (1.0 - fx) * (1.0 - fy)),
+        (1, 0, fx * (1.0 - fy)),
+        (0, 1, (1.0 - fx) * fy),
+        (1, 1, fx * fy),
+    ] {
+        let t = fetch(x0 + dx, y0 + dy);
+        for c in 0..3 {
+            out[c] += w * t[c];
+        }
+    }
+    out
 }
 
 #[cfg(test)]
