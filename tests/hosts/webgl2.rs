@@ -1,21 +1,81 @@
 //! The `webgl2` host in a real browser: headless Chromium (ANGLE on SwiftShader) renders each
-//! example material without textures through `webgl2/harness.js`, which binds everything from
-//! the reflection JSON alone, and the picture must match the wgpu (lavapipe) render of the same
+//! example material through `webgl2/harness.js`, which binds everything from the reflection JSON
+//! alone (the texels, made once in `webgl2/textures.rs` for both renders, are data keyed by the
+//! reflection's texture names), and the picture must match the wgpu (lavapipe) render of the same
 //! scene: the GPU-vs-CPU harness's screen-filling quad, whose normals, occlusion and positions
 //! vary across the screen (so a flipped picture differs) and whose triangles are
 //! counter-clockwise on screen (so a reversed winding is culled and leaves the magenta clear
 //! colour). Tolerance: every channel within 3/255 (8-bit quantization plus two software
-//! rasterizers' float differences); the test prints the largest difference it saw.
+//! rasterizers' float differences); the test prints the largest difference it saw. Four textured
+//! materials cannot hold that for reasons of the drivers, not the host: [`EXCEPTIONS`] states
+//! each one's measured numbers, its bound and why. A negative control (brick_wall with every
+//! image handed to the page upside down) must fail the comparison.
+
+mod textures;
 
 use super::{compile_with, example_materials, run_ok, scratch, stem, tool};
 use glam::{Vec2, Vec3, Vec4};
 use shadeloom_core::back::{self, Target};
 use shadeloom_wgpu::frame::Light;
 use shadeloom_wgpu::harness::{Affine, Harness, HarnessScene};
-use shadeloom_wgpu::{GpuMaterial, TextureResources, test_renderer};
+use shadeloom_wgpu::{GpuMaterial, test_renderer};
+use std::path::PathBuf;
 
 const SIZE: u32 = 48;
 const TOLERANCE: f32 = 3.0 / 255.0;
+
+/// How closely one material must match where every channel within [`TOLERANCE`] cannot hold
+/// for a reason outside the host (measured on ANGLE/SwiftShader vs lavapipe, 48 x 48).
+struct Exception {
+    material: &'static str,
+    /// Both renders get level 0 only: the implicit level of detail differs between the drivers.
+    level_zero_only: bool,
+    /// Pixels allowed over [`TOLERANCE`], and the bound on those.
+    pixels_over: usize,
+    bound: f32,
+    reason: &'static str,
+}
+
+const EXCEPTIONS: [Exception; 4] = [
+    Exception {
+        material: "brick_wall",
+        level_zero_only: false,
+        // measured: 46 pixels over, largest 22.65/255
+        pixels_over: 60,
+        bound: 32.0 / 255.0,
+        reason: "parallax + normal map on the 256 px brick pattern shown at 48 px: at the bevels \
+                 the drivers' implicit mip choice differs (level 0 only: 4 pixels over, 71.8/255)",
+    },
+    Exception {
+        material: "gltf_ibl",
+        level_zero_only: false,
+        // measured: 62 pixels over, largest 14.41/255
+        pixels_over: 80,
+        bound: 24.0 / 255.0,
+        reason: "the brick normal map (stand-in for the glTF asset's) at 48 px turns the lookup \
+                 direction sharply at the bevels, where filter differences meet the HDR sun \
+                 (level 0 only it is worse: 102 pixels over, 37.9/255)",
+    },
+    Exception {
+        material: "mirror_cube",
+        level_zero_only: true,
+        // measured: with mips 431 pixels over, 104.3/255; level 0 only 0 over, 0.50/255
+        pixels_over: 0,
+        bound: TOLERANCE,
+        reason: "a mirror's reflection vector changes fast across the quad; the cube map's implicit \
+                 level of detail is an implementation's approximation (lavapipe and SwiftShader \
+                 differ by levels), so both get level 0 only",
+    },
+    Exception {
+        material: "mirror_equirect",
+        level_zero_only: true,
+        // measured: with mips 93 pixels over, 49.6/255; level 0 only 1 over, 3.42/255
+        pixels_over: 1,
+        bound: 4.0 / 255.0,
+        reason: "implicit level of detail across the equirect's atan2 seam differs between the \
+                 drivers, so both get level 0 only; one seam pixel stays at 3.42/255",
+    },
+];
 
 fn scene() -> HarnessScene {
     let mut scene = HarnessScene::new(SIZE, SIZE);
@@ -105,13 +165,42 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
         "indices": mesh.indices,
     });
     let harness = Harness::new(&renderer, scene.clone()).unwrap();
+    let env = textures::environment();
     let mut rendered = 0;
-    for path in example_materials() {
-        let name = stem(&path);
+    let mut textured = 0;
+    let mut failures = Vec::new();
+    // The example materials, then the negative control: brick_wall with every image handed to
+    // the page upside down, which must differ by more than the tolerance.
+    let mut cases: Vec<(PathBuf, bool)> = example_materials()
+        .into_iter()
+        .map(|p| (p, false))
+        .collect();
+    let control = cases
+        .iter()
+        .find(|(p, _)| stem(p) == "brick_wall")
+        .expect("brick_wall")
+        .0
+        .clone();
+    cases.push((control, true));
+    for (path, flip_rows) in cases {
+        let name = if flip_rows {
+            format!("{} (rows flipped)", stem(&path))
+        } else {
+            stem(&path)
+        };
         let m = compile_with(&path, "webgl2");
-        if m.reflection.textures().next().is_some() {
-            continue; // textures: not in this harness yet (see the report)
-        }
+        let exception = EXCEPTIONS
+            .iter()
+            .find(|e| e.material == stem(&path))
+            .filter(|_| !flip_rows);
+        let (mut resources, texture_json) = textures::textures(
+            &renderer,
+            &m,
+            &env,
+            path.parent().unwrap(),
+            flip_rows,
+            exception.is_some_and(|e| e.level_zero_only),
+        );
         let files = back::write(&m, Target::GlslEs300).unwrap();
         let case = serde_json::json!({
             "reflection": serde_json::from_str::<serde_json::Value>(&m.reflection.to_json()).unwrap(),
@@ -120,6 +209,7 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
             "width": SIZE,
             "height": SIZE,
             "mesh": mesh_json,
+            "textures": texture_json,
             "frame": {
                 "view_proj": frame.view_proj.to_cols_array(),
                 "view": frame.view.to_cols_array(),
@@ -129,7 +219,11 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
                 "lights": lights,
             },
         });
-        let html = dir.join(format!("{name}.html"));
+        let html = dir.join(format!(
+            "{}{}.html",
+            stem(&path),
+            if flip_rows { "_flipped" } else { "" }
+        ));
         std::fs::write(&html, page(&case)).unwrap();
         let out = chromium(&html);
         assert!(
@@ -140,35 +234,67 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
             .map(|i| u8::from_str_radix(&out[2 * i..2 * i + 2], 16).unwrap())
             .collect();
 
-        let material =
-            GpuMaterial::from_compiled(&renderer, &m, &mut TextureResources::new(".")).unwrap();
+        let material = GpuMaterial::from_compiled(&renderer, &m, &mut resources).unwrap();
         let image = harness.render(&material).unwrap();
         let mut worst = (0.0f32, 0, 0);
+        let mut over = 0;
         for (x, y, px) in image.enumerate_pixels() {
+            let mut pixel_worst = 0.0f32;
             for c in 0..4 {
                 let want = px.0[c].clamp(0.0, 1.0);
                 let got = f32::from(browser[((y * SIZE + x) * 4) as usize + c]) / 255.0;
                 let d = (want - got).abs();
+                pixel_worst = pixel_worst.max(d);
                 if d > worst.0 {
                     worst = (d, x, y);
                 }
             }
+            over += usize::from(pixel_worst > TOLERANCE);
         }
         println!(
-            "{name}: largest channel difference {:.4} ({:.2}/255) at {:?}",
+            "{name}: largest channel difference {:.4} ({:.2}/255) at {:?}; {over} of {} pixels over the tolerance",
             worst.0,
             worst.0 * 255.0,
-            (worst.1, worst.2)
-        );
-        assert!(
-            worst.0 <= TOLERANCE,
-            "{name}: WebGL 2 differs from wgpu by {} at pixel {:?} (tolerance {TOLERANCE}); page: {}",
-            worst.0,
             (worst.1, worst.2),
-            html.display()
+            SIZE * SIZE
         );
+        if flip_rows {
+            assert!(
+                worst.0 > TOLERANCE,
+                "{name}: upside-down textures still match ({}); the comparison cannot see textures",
+                worst.0
+            );
+            continue;
+        }
+        let (pixels_over, bound) = exception.map_or((0, TOLERANCE), |e| (e.pixels_over, e.bound));
+        if let Some(e) = exception {
+            println!(
+                "  {name}: checked with {pixels_over} pixels allowed over {:.0}/255 (bound {:.0}/255){}: {}",
+                TOLERANCE * 255.0,
+                bound * 255.0,
+                if e.level_zero_only {
+                    ", textures at level 0 only"
+                } else {
+                    ""
+                },
+                e.reason
+            );
+        }
+        if worst.0 > bound || over > pixels_over {
+            failures.push(format!(
+                "{name}: WebGL 2 differs from wgpu by {} at pixel {:?}, {over} pixels over {TOLERANCE} \
+                 (allowed: {pixels_over}, bound {bound}); page: {}",
+                worst.0,
+                (worst.1, worst.2),
+                html.display()
+            ));
+            continue;
+        }
         rendered += 1;
+        textured += usize::from(m.reflection.textures().next().is_some());
     }
-    assert!(rendered >= 4, "only {rendered} materials rendered");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(rendered >= 12, "only {rendered} materials rendered");
+    assert!(textured >= 8, "only {textured} textured materials rendered");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -2,7 +2,11 @@
 // attribute names and locations, uniform block names, the frame block's and the material
 // block's layouts, and the conventions (OpenGL clip space, counter-clockwise front faces).
 // Input: CASE = { reflection, vert, frag, width, height, mesh: { <Attribute>: [[...], ...],
-// indices }, frame: { <field>: [...], lights: [{ position, color }] } }.
+// indices }, frame: { <field>: [...], lights: [{ position, color }] }, textures: { <texture
+// binding name>: { source, dimension, width, height, format, images: [layer][level] } } }.
+// Texture images are base64 texels, rows in the order uploaded (row 0 is t = 0, as in WebGPU),
+// layers in GL's face order +X, -X, +Y, -Y, +Z, -Z; `format` is rgba8, srgb8_alpha8 (8-bit) or
+// rgba32f / rgba16f (little-endian f32 texels).
 // Output: the pixels, top row first, as hex RGBA8 in <pre id="out">, or "ERROR: ..." there.
 "use strict";
 function run(CASE) {
@@ -84,6 +88,56 @@ function run(CASE) {
     gl.bindBuffer(gl.UNIFORM_BUFFER, buffer);
     gl.bufferData(gl.UNIFORM_BUFFER, data, gl.STATIC_DRAW);
     gl.bindBufferBase(gl.UNIFORM_BUFFER, group, buffer);
+  }
+
+  // Textures: each texture binding of the reflection, its combined sampler by the reflection's
+  // GLSL name, its sampler state from the reflection's `sampling` entry. Every uploaded level is
+  // used (TEXTURE_MAX_LEVEL), so explicit-LOD lookups read the uploaded chain.
+  const wrap = { repeat: gl.REPEAT, clamp_to_edge: gl.CLAMP_TO_EDGE, mirror_repeat: gl.MIRRORED_REPEAT };
+  let unit = 0;
+  for (const b of r.bindings) {
+    if (b.kind.type !== "texture") continue;
+    const desc = b.kind.texture;
+    const sampling = r.sampling.find((s) => s.texture === b.name);
+    if (!sampling) throw new Error("no sampling entry for " + b.name);
+    const slot = names.bindings.find((n) => n.group === b.group && n.binding === b.binding);
+    const data = CASE.textures[b.name];
+    if (!data) throw new Error("no texels for " + b.name);
+    if (data.source !== desc.source || data.dimension !== desc.dimension) {
+      throw new Error(`${b.name}: texels of ${data.source} (${data.dimension}), reflection wants ${desc.source} (${desc.dimension})`);
+    }
+    const srgb = sampling.color_space === "srgb";
+    if ((data.format === "srgb8_alpha8") !== srgb) throw new Error(`${b.name}: ${data.format} texels, reflection says ${sampling.color_space}`);
+    const float = data.format === "rgba32f" || data.format === "rgba16f";
+    if (data.format === "rgba32f" && !gl.getExtension("OES_texture_float_linear")) throw new Error("RGBA32F cannot filter here");
+    const internal = { rgba8: gl.RGBA8, srgb8_alpha8: gl.SRGB8_ALPHA8, rgba32f: gl.RGBA32F, rgba16f: gl.RGBA16F }[data.format];
+    const cube = desc.dimension === "cube";
+    const target = cube ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D;
+    const texture = gl.createTexture();
+    gl.activeTexture(gl.TEXTURE0 + unit);
+    gl.bindTexture(target, texture);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    data.images.forEach((levels, layer) => {
+      levels.forEach((b64, level) => {
+        const raw = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+        const texels = float ? new Float32Array(raw.buffer) : raw;
+        const w = Math.max(data.width >> level, 1);
+        const h = Math.max(data.height >> level, 1);
+        const face = cube ? gl.TEXTURE_CUBE_MAP_POSITIVE_X + layer : gl.TEXTURE_2D;
+        gl.texImage2D(face, level, internal, w, h, 0, gl.RGBA, float ? gl.FLOAT : gl.UNSIGNED_BYTE, texels);
+      });
+    });
+    gl.texParameteri(target, gl.TEXTURE_MAX_LEVEL, data.images[0].length - 1);
+    if (sampling.filter !== "linear") throw new Error("unknown filter " + sampling.filter);
+    gl.texParameteri(target, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(target, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+    const mode = wrap[sampling.address_mode];
+    if (mode === undefined) throw new Error("unknown address mode " + sampling.address_mode);
+    for (const p of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R]) gl.texParameteri(target, p, mode);
+    const location = gl.getUniformLocation(program, slot.name);
+    if (location === null) throw new Error("no sampler uniform " + slot.name);
+    gl.uniform1i(location, unit);
+    unit += 1;
   }
 
   const indices = gl.createBuffer();
