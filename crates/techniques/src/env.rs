@@ -567,7 +567,6 @@ pub fn register(r: &mut Registry) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::precompute::sampling::fibonacci_sphere;
     use crate::precompute::{cube_face_uv_to_dir, dir_to_equirect_uv};
     use shadeloom_core::probe::validate_node;
 
@@ -670,7 +669,12 @@ mod tests {
     fn face_table_matches_spec_on_a_dense_sphere() {
         let mut seen = [0usize; 6];
         let n = 4000;
-        for d in fibonacci_sphere(n).into_iter().map(|d| d.as_vec3()) {
+        for i in 0..n {
+            // Fibonacci sphere.
+            let y = 1.0 - 2.0 * (i as f32 + 0.5) / n as f32;
+            let r = (1.0 - y * y).sqrt();
+            let phi = i as f32 * 2.399_963;
+            let d = Vec3::new(r * phi.cos(), y, r * phi.sin());
             let got = cube_face_st(d);
             let want = spec_face(d);
             assert_eq!(got.0, want.0, "{d}");
@@ -756,7 +760,11 @@ mod tests {
     #[test]
     fn sphere_round_trip_away_from_the_singularity() {
         let mut worst = 0.0f32;
-        for d in fibonacci_sphere(2000).into_iter().map(|d| d.as_vec3()) {
+        for i in 0..2000 {
+            let y = 1.0 - 2.0 * (i as f32 + 0.5) / 2000.0;
+            let r = (1.0 - y * y).sqrt();
+            let phi = i as f32 * 2.399_963;
+            let d = Vec3::new(r * phi.cos(), y, r * phi.sin());
             if d.z < -0.95 {
                 continue;
             }
@@ -801,10 +809,14 @@ mod tests {
     #[test]
     fn equirect_matches_precompute_and_round_trips() {
         let mut worst = 0.0f32;
-        for d in fibonacci_sphere(2000).into_iter().map(|d| d.as_vec3()) {
+        for i in 0..2000 {
+            let y = 1.0 - 2.0 * (i as f32 + 0.5) / 2000.0;
+            let r = (1.0 - y * y).sqrt();
+            let phi = i as f32 * 2.399_963;
+            let d = Vec3::new(r * phi.cos(), y, r * phi.sin());
             let uv = equirect_uv(d);
             assert!((uv - dir_to_equirect_uv(d)).abs().max_element() < 1e-6);
-            if d.y.abs() > 0.999 {
+            if y.abs() > 0.999 {
                 continue;
             }
             worst = worst.max(equirect_uv_to_direction(uv).angle_between(d));
