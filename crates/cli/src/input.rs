@@ -161,9 +161,13 @@ impl Staged {
             .extension()
             .map(|e| format!(".{}", e.to_string_lossy()))
             .unwrap_or_default();
+        // 0o666 less the umask, as a plain `File::create` would: tempfile's private 0o600
+        // would otherwise become the output's mode after the rename.
+        let mode = <std::fs::Permissions as std::os::unix::fs::PermissionsExt>::from_mode(0o666);
         let temp = tempfile::Builder::new()
             .prefix(".shadeloom-")
             .suffix(&suffix)
+            .permissions(mode)
             .tempfile_in(dir)
             .map_err(|e| format!("cannot write in {}: {e}", dir.display()))?;
         Ok(Staged {

@@ -124,3 +124,22 @@ fn a_huge_sky_is_an_error_not_inf_in_the_output() {
     shadeloom(&dir, &["bake-sh", "sky.exr", "-o", "sh.ron"], false).fails_with(&["overflow"]);
     assert!(!dir.join("sh.ron").exists());
 }
+
+#[test]
+fn outputs_get_the_mode_of_a_plain_new_file() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("mode");
+    write(&dir, "m.ron", PLAIN);
+    shadeloom(&dir, &["compile", "m.ron", "-o", "o.wgsl"], false).succeeds();
+    // Written through a temporary file and a rename, the output must still have the mode a
+    // plain `File::create` gives under this process's umask (not tempfile's private 0o600).
+    std::fs::write(dir.join("plain"), b"x").expect("write");
+    let mode = |name: &str| {
+        std::fs::metadata(dir.join(name))
+            .expect("metadata")
+            .permissions()
+            .mode()
+            & 0o777
+    };
+    assert_eq!(mode("o.wgsl"), mode("plain"));
+}
