@@ -13,17 +13,9 @@ mod function;
 mod reflection;
 mod webgl2;
 
-fn example_materials() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/materials");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "no example materials");
-    files
-}
+#[path = "../support/examples.rs"]
+mod examples;
+use examples::example_materials;
 
 fn stem(path: &Path) -> String {
     path.file_stem().unwrap().to_string_lossy().into_owned()

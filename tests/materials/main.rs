@@ -7,7 +7,7 @@
 use shadeloom_core::back::{self, ShaderContents, Target};
 use shadeloom_core::material::load_file;
 use shadeloom_core::{Attribute, CompiledMaterial, Options, SceneInfo, compile};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 mod error_snapshots;
@@ -16,21 +16,9 @@ mod random_graphs;
 mod shader_snapshots;
 mod snapshot_tree;
 
-fn example_materials() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/materials");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
-        .collect();
-    files.sort();
-    assert!(
-        !files.is_empty(),
-        "no example materials in {}",
-        dir.display()
-    );
-    files
-}
+#[path = "../support/examples.rs"]
+mod examples;
+use examples::example_materials;
 
 /// The scene a test material is compiled for: every attribute, unless a line
 /// `// scene: normal, uv0` lists the mesh's attributes (position is implied).

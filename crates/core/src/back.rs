@@ -108,15 +108,7 @@ pub fn write_entry_points(
             for (stage, naga_stage, entry) in stages {
                 let (out, _) = write_glsl_stage(module, info, &options, naga_stage, entry)
                     .map_err(|e| backend_error(target, e))?;
-                files.push(ShaderFile {
-                    stage: Some(stage),
-                    extension: if stage == ShaderStage::Vertex {
-                        "vert"
-                    } else {
-                        "frag"
-                    },
-                    contents: ShaderContents::Text(out),
-                });
+                files.push(ShaderFile::glsl_stage(stage, out));
             }
             Ok(files)
         }

@@ -65,6 +65,20 @@ pub struct ShaderFile {
     pub contents: ShaderContents,
 }
 
+impl ShaderFile {
+    /// One GLSL stage's text, named by the stage (`vert` / `frag`) as glslang expects.
+    pub fn glsl_stage(stage: ShaderStage, text: String) -> Self {
+        ShaderFile {
+            stage: Some(stage),
+            extension: match stage {
+                ShaderStage::Vertex => "vert",
+                ShaderStage::Fragment => "frag",
+            },
+            contents: ShaderContents::Text(text),
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum ShaderContents {
     Text(String),

@@ -26,7 +26,7 @@
 
 use super::Host;
 use super::rename::rename_identifiers;
-use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target};
+use crate::back::{ShaderFile, ShaderStage, Target};
 use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
@@ -214,15 +214,7 @@ fn write_stages(
                 "naga's GLSL names changed: expected {missing:?}, left over {left:?}"
             )));
         }
-        files.push(ShaderFile {
-            stage: Some(stage),
-            extension: if stage == ShaderStage::Vertex {
-                "vert"
-            } else {
-                "frag"
-            },
-            contents: ShaderContents::Text(renamed),
-        });
+        files.push(ShaderFile::glsl_stage(stage, renamed));
     }
     names.attributes = r
         .vertex_attributes
