@@ -60,6 +60,23 @@ fn every_targets_names_are_declared_and_stages_are_the_users() {
                         "{name}: {decl}"
                     );
                 }
+                // Metal: the argument the reflection names is the one the entry point declares
+                // (naga's `[[user(fake0)]]` placeholder would be bound by nothing).
+                if target == Target::Msl {
+                    let argument = slot
+                        .register
+                        .as_ref()
+                        .unwrap_or_else(|| panic!("{name}: {} has no MSL argument", b.name));
+                    let text = text_of(ShaderStage::Fragment);
+                    assert!(
+                        text.contains(&format!("[[{argument}]]")),
+                        "{name}: {argument}"
+                    );
+                    assert!(
+                        !text.contains("[[user(fake"),
+                        "{name}: unmapped MSL binding"
+                    );
+                }
                 // GLSL names a block in every stage that uses it, and only there.
                 if target == Target::GlslEs300
                     && !matches!(b.kind, shadeloom_core::reflect::BindingKind::Sampler { .. })

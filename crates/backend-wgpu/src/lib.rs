@@ -52,6 +52,7 @@ pub mod gltf_material;
 pub mod harness;
 pub mod material;
 pub mod mesh;
+mod readback;
 pub mod renderer;
 pub mod surface;
 pub mod texture;

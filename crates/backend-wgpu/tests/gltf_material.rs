@@ -10,6 +10,8 @@ use shadeloom_wgpu::gltf_material::{double_sided, uv_transform_rows};
 use shadeloom_wgpu::*;
 use std::path::{Path, PathBuf};
 
+mod support;
+
 /// Shows the world normal of `mesh_normal` (a perturb-normal of `@mesh.normal`).
 const NORMAL_MATERIAL: &str = r#"Material(
     name: "normal",
@@ -120,23 +122,36 @@ fn write_gltf(
     path
 }
 
+/// `graph` compiled for `mesh`'s attributes with the asset's own textures, samplers and
+/// factors bound (and `env`, where the material reads an environment).
+fn gltf_bound_material(
+    renderer: &Renderer,
+    graph: &shadeloom_core::Graph,
+    mesh: &MeshData,
+    gltf: &GltfMaterial,
+    env: Option<&Environment>,
+) -> GpuMaterial {
+    let scene = SceneInfo {
+        attributes: mesh.attributes(),
+    };
+    let compiled = shadeloom_core::compile(graph, &scene).unwrap();
+    let mut resources = TextureResources::new(".");
+    if let Some(env) = env {
+        resources.set_environment(env.clone());
+    }
+    gltf.register(renderer, &mut resources).unwrap();
+    let mut material = GpuMaterial::from_compiled(renderer, &compiled, &mut resources).unwrap();
+    gltf.apply(&mut material).unwrap();
+    material
+}
+
 /// Renders the material on the asset and returns the float pixels.
 fn render_normals(renderer: &Renderer, asset: &Path, eye: Vec3) -> image::Rgba32FImage {
     let (mesh, gltf) = load_mesh_with_material(asset.to_str().unwrap()).unwrap();
     let registry = shadeloom_techniques::registry();
     let graph =
         shadeloom_core::material::load_str(NORMAL_MATERIAL, "normal.ron", &registry).unwrap();
-    let compiled = shadeloom_core::compile(
-        &graph,
-        &SceneInfo {
-            attributes: mesh.attributes(),
-        },
-    )
-    .unwrap();
-    let mut resources = TextureResources::new(".");
-    gltf.register(renderer, &mut resources).unwrap();
-    let mut material = GpuMaterial::from_compiled(renderer, &compiled, &mut resources).unwrap();
-    gltf.apply(&mut material).unwrap();
+    let material = gltf_bound_material(renderer, &graph, &mesh, &gltf, None);
     let gpu_mesh = renderer.upload_mesh(&mesh).unwrap();
     let target = renderer
         .create_target(64, 64, TargetFormat::Rgba32Float)
@@ -415,23 +430,7 @@ fn starter_material_reads_the_assets_base_colour_through_its_texture_transform()
     };
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     // Small bakes: the test reads the base colour, not the lighting's accuracy.
-    let defaults = EnvironmentOptions::default().specular;
-    let opts = EnvironmentOptions {
-        cube_size: 32,
-        irradiance_size: 8,
-        irradiance_source_width: 64,
-        specular: shadeloom_techniques::precompute::prefilter::PrefilterOptions {
-            base_size: 32,
-            samples: 8,
-            ..defaults
-        },
-    };
-    let env = Environment::load(
-        &renderer,
-        &root.join("assets/hdri/courtyard_256x128.hdr"),
-        &opts,
-    )
-    .unwrap();
+    let env = support::small_courtyard(&renderer);
     let registry = shadeloom_techniques::registry();
     let graph = shadeloom_core::material::load_file(
         &root.join("examples/materials/gltf_ibl.ron"),
@@ -454,19 +453,7 @@ fn starter_material_reads_the_assets_base_colour_through_its_texture_transform()
         );
         let asset = write_gltf(&dir, &vertices, &indices, true, &material);
         let (mesh, gltf) = load_mesh_with_material(asset.to_str().unwrap()).unwrap();
-        let compiled = shadeloom_core::compile(
-            &graph,
-            &SceneInfo {
-                attributes: mesh.attributes(),
-            },
-        )
-        .unwrap();
-        let mut resources = TextureResources::new(".");
-        resources.set_environment(env.clone());
-        gltf.register(&renderer, &mut resources).unwrap();
-        let mut material =
-            GpuMaterial::from_compiled(&renderer, &compiled, &mut resources).unwrap();
-        gltf.apply(&mut material).unwrap();
+        let material = gltf_bound_material(&renderer, &graph, &mesh, &gltf, Some(&env));
         let target = renderer
             .create_target(64, 64, TargetFormat::Rgba32Float)
             .unwrap();

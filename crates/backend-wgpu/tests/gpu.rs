@@ -13,6 +13,8 @@ use shadeloom_wgpu::harness::{Affine, Harness, HarnessScene};
 use shadeloom_wgpu::texture::{self, Texels, TextureData};
 use shadeloom_wgpu::*;
 
+mod support;
+
 fn frame_binding() -> Binding {
     Binding {
         group: 0,
@@ -1040,23 +1042,8 @@ fn handwritten_bench_shaders_render_like_the_generated_materials() {
         return;
     };
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let defaults = EnvironmentOptions::default();
-    let opts = EnvironmentOptions {
-        cube_size: 64,
-        irradiance_source_width: 64,
-        specular: shadeloom_techniques::precompute::prefilter::PrefilterOptions {
-            base_size: 32,
-            samples: 16,
-            ..defaults.specular.clone()
-        },
-        ..defaults
-    };
-    let env = Environment::load(
-        &renderer,
-        &root.join("assets/hdri/courtyard_256x128.hdr"),
-        &opts,
-    )
-    .unwrap();
+    // Both sides sample the same environment, so small bakes suffice.
+    let env = support::small_courtyard(&renderer);
     let mut res = TextureResources::new(root.join("examples/materials"));
     res.set_environment(env);
     let sphere = MeshData::displaced_sphere(64);

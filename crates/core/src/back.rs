@@ -19,6 +19,90 @@ pub fn flat_binding(reflection: &Reflection, group: u32, binding: u32) -> Option
         .map(|i| i as u32)
 }
 
+/// The MSL argument a binding is passed as: `[[buffer(n)]]`, `[[texture(n)]]` or
+/// `[[sampler(n)]]`, numbered per kind in the reflection's binding order (the frame block is
+/// `buffer(0)`, the material block `buffer(1)` where the fragment reads both; textures and
+/// samplers from 0). A Metal host's vertex descriptor puts its vertex buffers at
+/// [`MSL_FIRST_VERTEX_BUFFER`] and above, clear of these.
+pub fn msl_argument(reflection: &Reflection, group: u32, binding: u32) -> Option<MslArgument> {
+    let (mut buffers, mut textures, mut samplers) = (0u8, 0u8, 0u8);
+    for b in &reflection.bindings {
+        let counter = match b.kind {
+            BindingKind::UniformBuffer { .. } => &mut buffers,
+            BindingKind::Texture { .. } => &mut textures,
+            BindingKind::Sampler { .. } => &mut samplers,
+        };
+        let index = *counter;
+        *counter += 1;
+        if b.group == group && b.binding == binding {
+            return Some(match b.kind {
+                BindingKind::UniformBuffer { .. } => MslArgument::Buffer(index),
+                BindingKind::Texture { .. } => MslArgument::Texture(index),
+                BindingKind::Sampler { .. } => MslArgument::Sampler(index),
+            });
+        }
+    }
+    None
+}
+
+/// The first `[[buffer(n)]]` index free for vertex buffers: uniform blocks use the ones below
+/// (the standalone interface has at most two).
+pub const MSL_FIRST_VERTEX_BUFFER: u8 = 8;
+
+/// An MSL argument table entry (see [`msl_argument`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MslArgument {
+    Buffer(u8),
+    Texture(u8),
+    Sampler(u8),
+}
+
+impl std::fmt::Display for MslArgument {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MslArgument::Buffer(n) => write!(f, "buffer({n})"),
+            MslArgument::Texture(n) => write!(f, "texture({n})"),
+            MslArgument::Sampler(n) => write!(f, "sampler({n})"),
+        }
+    }
+}
+
+/// naga's resource map for the standalone entry points: every binding at its
+/// [`msl_argument`], the same in both stages.
+fn msl_resource_map(material: &CompiledMaterial) -> naga::back::msl::EntryPointResourceMap {
+    use naga::back::msl::{BindSamplerTarget, BindTarget, EntryPointResources};
+    let r = &material.reflection;
+    let mut resources = EntryPointResources::default();
+    for b in &r.bindings {
+        let Some(argument) = msl_argument(r, b.group, b.binding) else {
+            continue;
+        };
+        let target = match argument {
+            MslArgument::Buffer(n) => BindTarget {
+                buffer: Some(n),
+                ..BindTarget::default()
+            },
+            MslArgument::Texture(n) => BindTarget {
+                texture: Some(n),
+                ..BindTarget::default()
+            },
+            MslArgument::Sampler(n) => BindTarget {
+                sampler: Some(BindSamplerTarget::Resource(n)),
+                ..BindTarget::default()
+            },
+        };
+        let binding = naga::ResourceBinding {
+            group: b.group,
+            binding: b.binding,
+        };
+        resources.resources.insert(binding, target);
+    }
+    [&r.vertex_entry, &r.fragment_entry]
+        .into_iter()
+        .map(|entry| (entry.clone(), resources.clone()))
+        .collect()
+}
+
 pub(crate) fn backend_error(target: Target, e: impl std::fmt::Display) -> CompileError {
     CompileError::Backend {
         target: target.name().to_string(),
@@ -128,7 +212,13 @@ pub fn write_entry_points(
         }
         Target::Msl => {
             use naga::back::msl;
-            let options = msl_options();
+            // Every binding mapped, and a missing one an error rather than naga's
+            // `[[user(fake0)]]` placeholder.
+            let options = msl::Options {
+                per_entry_point_map: msl_resource_map(material),
+                fake_missing_bindings: false,
+                ..msl_options()
+            };
             let (out, _) =
                 msl::write_string(module, info, &options, &msl::PipelineOptions::default())
                     .map_err(|e| backend_error(target, e))?;
@@ -292,10 +382,7 @@ pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, Com
                     }
                 }
                 Target::Msl => {
-                    slot.note = Some(
-                        "naga's MSL without a resource map: arguments are [[user(fake0)]], bound by argument order"
-                            .into(),
-                    );
+                    slot.register = msl_argument(r, b.group, b.binding).map(|a| a.to_string());
                 }
             }
             names.bindings.push(slot);

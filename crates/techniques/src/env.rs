@@ -757,14 +757,21 @@ mod tests {
         assert_eq!(cube_face_st(Vec3::ZERO), (CubeFace::PosX, 0.5, 0.5));
     }
 
+    /// `n` directions on a golden-angle spiral, in f32 as the shaders compute (the f64
+    /// Fibonacci set of the sweeps puts one exactly on the lat-long seam).
+    fn spiral_directions(n: usize) -> impl Iterator<Item = Vec3> {
+        (0..n).map(move |i| {
+            let y = 1.0 - 2.0 * (i as f32 + 0.5) / n as f32;
+            let r = (1.0 - y * y).sqrt();
+            let phi = i as f32 * 2.399_963;
+            Vec3::new(r * phi.cos(), y, r * phi.sin())
+        })
+    }
+
     #[test]
     fn sphere_round_trip_away_from_the_singularity() {
         let mut worst = 0.0f32;
-        for i in 0..2000 {
-            let y = 1.0 - 2.0 * (i as f32 + 0.5) / 2000.0;
-            let r = (1.0 - y * y).sqrt();
-            let phi = i as f32 * 2.399_963;
-            let d = Vec3::new(r * phi.cos(), y, r * phi.sin());
+        for d in spiral_directions(2000) {
             if d.z < -0.95 {
                 continue;
             }
@@ -809,14 +816,10 @@ mod tests {
     #[test]
     fn equirect_matches_precompute_and_round_trips() {
         let mut worst = 0.0f32;
-        for i in 0..2000 {
-            let y = 1.0 - 2.0 * (i as f32 + 0.5) / 2000.0;
-            let r = (1.0 - y * y).sqrt();
-            let phi = i as f32 * 2.399_963;
-            let d = Vec3::new(r * phi.cos(), y, r * phi.sin());
+        for d in spiral_directions(2000) {
             let uv = equirect_uv(d);
             assert!((uv - dir_to_equirect_uv(d)).abs().max_element() < 1e-6);
-            if y.abs() > 0.999 {
+            if d.y.abs() > 0.999 {
                 continue;
             }
             worst = worst.max(equirect_uv_to_direction(uv).angle_between(d));

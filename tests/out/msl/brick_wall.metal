@@ -50,7 +50,7 @@ struct vs_mainOutput {
 };
 vertex vs_mainOutput vs_main(
   vs_mainInput varyings [[stage_in]]
-, constant Frame& frame [[user(fake0)]]
+, constant Frame& frame [[buffer(0)]]
 ) {
     const auto vertex_position = varyings.vertex_position;
     const auto vertex_normal = varyings.vertex_normal;
@@ -101,14 +101,14 @@ struct fs_mainOutput {
 fragment fs_mainOutput fs_main(
   fs_mainInput varyings_1 [[stage_in]]
 , metal::float4 clip_position [[position]]
-, constant Frame& frame [[user(fake0)]]
-, constant Material& material [[user(fake0)]]
-, metal::texture2d<float, metal::access::sample> t0_ [[user(fake0)]]
-, metal::sampler t0_sampler [[user(fake0)]]
-, metal::texture2d<float, metal::access::sample> t1_ [[user(fake0)]]
-, metal::sampler t1_sampler [[user(fake0)]]
-, metal::texture2d<float, metal::access::sample> t2_ [[user(fake0)]]
-, metal::sampler t2_sampler [[user(fake0)]]
+, constant Frame& frame [[buffer(0)]]
+, constant Material& material [[buffer(1)]]
+, metal::texture2d<float, metal::access::sample> t0_ [[texture(0)]]
+, metal::sampler t0_sampler [[sampler(0)]]
+, metal::texture2d<float, metal::access::sample> t1_ [[texture(1)]]
+, metal::sampler t1_sampler [[sampler(1)]]
+, metal::texture2d<float, metal::access::sample> t2_ [[texture(2)]]
+, metal::sampler t2_sampler [[sampler(2)]]
 ) {
     const Varyings fragment_ = { clip_position, varyings_1.uv0_, {}, varyings_1.n2_view, varyings_1.n2_light0_ };
     float n3_z = {};

@@ -56,7 +56,7 @@ struct vs_mainOutput {
 };
 vertex vs_mainOutput vs_main(
   vs_mainInput varyings [[stage_in]]
-, constant Frame& frame [[user(fake0)]]
+, constant Frame& frame [[buffer(0)]]
 ) {
     const auto vertex_position = varyings.vertex_position;
     const auto vertex_normal = varyings.vertex_normal;
@@ -96,18 +96,18 @@ struct fs_mainOutput {
 fragment fs_mainOutput fs_main(
   fs_mainInput varyings_1 [[stage_in]]
 , metal::float4 clip_position [[position]]
-, constant Frame& frame [[user(fake0)]]
-, constant Material& material [[user(fake0)]]
-, metal::texture2d<float, metal::access::sample> t0_ [[user(fake0)]]
-, metal::sampler t0_sampler [[user(fake0)]]
-, metal::texturecube<float, metal::access::sample> t1_ [[user(fake0)]]
-, metal::sampler t1_sampler [[user(fake0)]]
-, metal::texture2d<float, metal::access::sample> t2_ [[user(fake0)]]
-, metal::sampler t2_sampler [[user(fake0)]]
-, metal::texturecube<float, metal::access::sample> t3_ [[user(fake0)]]
-, metal::sampler t3_sampler [[user(fake0)]]
-, metal::texture2d<float, metal::access::sample> t4_ [[user(fake0)]]
-, metal::sampler t4_sampler [[user(fake0)]]
+, constant Frame& frame [[buffer(0)]]
+, constant Material& material [[buffer(1)]]
+, metal::texture2d<float, metal::access::sample> t0_ [[texture(0)]]
+, metal::sampler t0_sampler [[sampler(0)]]
+, metal::texturecube<float, metal::access::sample> t1_ [[texture(1)]]
+, metal::sampler t1_sampler [[sampler(1)]]
+, metal::texture2d<float, metal::access::sample> t2_ [[texture(2)]]
+, metal::sampler t2_sampler [[sampler(2)]]
+, metal::texturecube<float, metal::access::sample> t3_ [[texture(3)]]
+, metal::sampler t3_sampler [[sampler(3)]]
+, metal::texture2d<float, metal::access::sample> t4_ [[texture(4)]]
+, metal::sampler t4_sampler [[sampler(4)]]
 ) {
     const Varyings fragment_ = { clip_position, varyings_1.world_position, varyings_1.world_normal, varyings_1.world_tangent, varyings_1.uv0_ };
     metal::float3 world_position_1 = fragment_.world_position;

@@ -40,7 +40,7 @@ struct vs_mainOutput {
 };
 vertex vs_mainOutput vs_main(
   vs_mainInput varyings [[stage_in]]
-, constant Frame& frame [[user(fake0)]]
+, constant Frame& frame [[buffer(0)]]
 ) {
     const auto vertex_position = varyings.vertex_position;
     const auto vertex_normal = varyings.vertex_normal;
@@ -67,7 +67,7 @@ struct fs_mainOutput {
 fragment fs_mainOutput fs_main(
   fs_mainInput varyings_1 [[stage_in]]
 , metal::float4 clip_position [[position]]
-, constant Material& material [[user(fake0)]]
+, constant Material& material [[buffer(1)]]
 ) {
     const Varyings fragment_ = { clip_position, varyings_1.world_normal };
     metal::float3 b_normal_raw = fragment_.world_normal;

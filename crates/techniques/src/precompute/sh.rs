@@ -837,25 +837,33 @@ mod tests {
         }
     }
 
-    #[test]
-    #[allow(clippy::needless_range_loop)] // parallel arrays read clearer indexed
-    fn basis_is_orthonormal_under_the_exact_quadrature() {
-        // Integrate Y_i Y_j with the texel solid angles of a fine equirect grid.
-        let (w, h) = (512usize, 256usize);
-        let mut gram = [[0.0f64; 16]; 16];
+    /// Calls `f(x, y, basis, solid_angle)` for every texel of a `w` x `h` equirect grid, with
+    /// the 16 real SH basis values (bands 0-3) at the texel's centre direction and its exact
+    /// solid angle: the quadrature the tests integrate against.
+    fn for_each_texel_basis(w: usize, h: usize, mut f: impl FnMut(usize, usize, &[f64], f64)) {
         for y in 0..h {
             let omega = super::super::env::equirect_texel_solid_angle(w, h, y);
             for x in 0..w {
                 let u = (x as f64 + 0.5) / w as f64;
                 let v = (y as f64 + 0.5) / h as f64;
                 let b = sh_basis_f64(3, super::super::env::equirect_uv_to_dir_f64(u, v));
-                for i in 0..16 {
-                    for j in 0..16 {
-                        gram[i][j] += b[i] * b[j] * omega;
-                    }
-                }
+                f(x, y, &b, omega);
             }
         }
+    }
+
+    #[test]
+    #[allow(clippy::needless_range_loop)] // parallel arrays read clearer indexed
+    fn basis_is_orthonormal_under_the_exact_quadrature() {
+        // Integrate Y_i Y_j with the texel solid angles of a fine equirect grid.
+        let mut gram = [[0.0f64; 16]; 16];
+        for_each_texel_basis(512, 256, |_, _, b, omega| {
+            for i in 0..16 {
+                for j in 0..16 {
+                    gram[i][j] += b[i] * b[j] * omega;
+                }
+            }
+        });
         for (i, row) in gram.iter().enumerate() {
             for (j, &g) in row.iter().enumerate() {
                 let expected = if i == j { 1.0 } else { 0.0 };
@@ -919,20 +927,14 @@ mod tests {
         let sub = 48usize;
         let (sw, sh_) = (40 * sub, 20 * sub);
         let mut slow = [[0.0f64; 3]; 16];
-        for y in 0..sh_ {
-            let omega = super::super::env::equirect_texel_solid_angle(sw, sh_, y);
-            for x in 0..sw {
-                let u = (x as f64 + 0.5) / sw as f64;
-                let v = (y as f64 + 0.5) / sh_ as f64;
-                let b = sh_basis_f64(3, super::super::env::equirect_uv_to_dir_f64(u, v));
-                let t = small.texel(x / sub, y / sub);
-                for i in 0..16 {
-                    for ch in 0..3 {
-                        slow[i][ch] += b[i] * t[ch] as f64 * omega;
-                    }
+        for_each_texel_basis(sw, sh_, |x, y, b, omega| {
+            let t = small.texel(x / sub, y / sub);
+            for i in 0..16 {
+                for ch in 0..3 {
+                    slow[i][ch] += b[i] * t[ch] as f64 * omega;
                 }
             }
-        }
+        });
         for i in 0..16 {
             for ch in 0..3 {
                 let (a, b) = (fast.coeffs()[i][ch], slow[i][ch]);
