@@ -44,6 +44,10 @@
 //! Errors are typed ([`RenderError`], [`TextureError`], [`MeshError`]) and name the binding and
 //! file at fault; wgpu validation errors are captured in error scopes and returned, not panicked.
 
+/// The wgpu this back end is built on, for callers that name its types (texture formats,
+/// features) without depending on a matching version themselves.
+pub use wgpu;
+
 pub mod env;
 pub mod error;
 pub mod frame;

@@ -7,7 +7,7 @@ use crate::error::{RenderError, TextureError};
 use crate::renderer::{DEPTH_FORMAT, Drawable, GpuMesh, GpuTexture, Renderer, TargetFormat};
 use crate::texture::{self, dimension_name};
 use shadeloom_core::reflect::{BindingKind, MATERIAL_GROUP, Reflection};
-use shadeloom_core::{Attribute, ColorSpace, Stage, TextureDesc, TextureDimension};
+use shadeloom_core::{Attribute, ColorSpace, SamplerState, Stage, TextureDesc, TextureDimension};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -83,11 +83,11 @@ impl TextureResources {
     }
 
     /// The sampler for a texture binding: the one inserted with its source, else the linear
-    /// sampler with the binding's address mode.
+    /// sampler core's [`SamplerState::for_texture`] gives the binding.
     pub fn sampler(&self, renderer: &Renderer, desc: &TextureDesc) -> wgpu::Sampler {
         match self.named_samplers.get(&desc.source) {
             Some(d) => renderer.device.create_sampler(d),
-            None => renderer.sampler(desc.address, desc.dimension),
+            None => renderer.sampler(SamplerState::for_texture(desc)),
         }
     }
 

@@ -4,7 +4,7 @@ use crate::error::{MeshError, RenderError};
 use crate::frame::FrameUniform;
 use crate::mesh::MeshData;
 use crate::texture::{Texels, TextureData, linear_to_srgb8};
-use shadeloom_core::{AddressMode, Attribute, TextureDimension};
+use shadeloom_core::{Attribute, FilterMode, SamplerState, TextureDimension, WrapMode};
 use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt;
 
@@ -453,22 +453,28 @@ impl Renderer {
         })
     }
 
-    /// A linear-filtering sampler (trilinear) with the binding's address mode. Cube maps always
-    /// clamp: the hardware filters across faces anyway.
-    pub fn sampler(&self, address: AddressMode, dimension: TextureDimension) -> wgpu::Sampler {
-        let mode = match (dimension, address) {
-            (TextureDimension::Cube, _) | (_, AddressMode::Clamp) => wgpu::AddressMode::ClampToEdge,
-            (_, AddressMode::Repeat) => wgpu::AddressMode::Repeat,
-            (_, AddressMode::Mirror) => wgpu::AddressMode::MirrorRepeat,
+    /// The sampler for `state` (core's [`SamplerState::for_texture`] decides it).
+    pub fn sampler(&self, state: SamplerState) -> wgpu::Sampler {
+        let wrap = match state.wrap {
+            WrapMode::Repeat => wgpu::AddressMode::Repeat,
+            WrapMode::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+            WrapMode::MirrorRepeat => wgpu::AddressMode::MirrorRepeat,
+        };
+        let filter = |f: FilterMode| match f {
+            FilterMode::Nearest => wgpu::FilterMode::Nearest,
+            FilterMode::Linear => wgpu::FilterMode::Linear,
         };
         self.device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("material sampler"),
-            address_mode_u: mode,
-            address_mode_v: mode,
-            address_mode_w: mode,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            address_mode_u: wrap,
+            address_mode_v: wrap,
+            address_mode_w: wrap,
+            mag_filter: filter(state.mag_filter),
+            min_filter: filter(state.min_filter),
+            mipmap_filter: match state.mipmap_filter {
+                FilterMode::Nearest => wgpu::MipmapFilterMode::Nearest,
+                FilterMode::Linear => wgpu::MipmapFilterMode::Linear,
+            },
             ..Default::default()
         })
     }

@@ -58,6 +58,7 @@ pub mod node;
 pub mod probe;
 pub mod reflect;
 pub mod registry;
+pub mod sampler;
 pub mod signature;
 pub mod std_nodes;
 pub mod suggest;
@@ -74,6 +75,7 @@ pub use limits::{Limit, LimitError, Limits};
 pub use node::Node;
 pub use reflect::Reflection;
 pub use registry::Registry;
+pub use sampler::{FilterMode, SamplerState, WrapMode};
 pub use signature::{
     AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, OptionError, OptionValue,
     Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,

@@ -84,9 +84,10 @@ pub fn textures(
 ) -> (TextureResources, serde_json::Value) {
     let mut resources = TextureResources::new(base_dir);
     let mut page = serde_json::Map::new();
-    // The wgpu upload's float format (this crate does not depend on wgpu itself): with 16-bit
-    // floats the page uploads the same f32 texels to RGBA16F and the driver rounds them.
-    let float32 = format!("{:?}", renderer.float_texture_format()) == "Rgba32Float";
+    // The wgpu upload's float format: with 16-bit floats the page uploads the same f32 texels
+    // to RGBA16F and the driver rounds them.
+    let float32 =
+        renderer.float_texture_format() == shadeloom_wgpu::wgpu::TextureFormat::Rgba32Float;
     for (binding, desc, _) in m.reflection.textures() {
         let data = texture_data(desc, env, base_dir);
         let data = if level_zero_only {

@@ -4,7 +4,8 @@
 use crate::reflect::{
     BlockLayout, FRAME_STRUCT, FieldLayout, LevelOfDetail, Reflection, TextureSampling,
 };
-use crate::signature::{AddressMode, Stage, TextureDimension};
+use crate::sampler::SamplerState;
+use crate::signature::Stage;
 use naga::{Expression, Handle, SampleLevel};
 
 /// Each binding's stages: the entry points whose analysis shows a use of its global (a stage
@@ -136,15 +137,12 @@ pub(crate) fn sampling(r: &Reflection, module: &naga::Module) -> Vec<TextureSamp
                 .bindings
                 .iter()
                 .find(|s| s.group == b.group && s.binding == sampler_binding)?;
+            let state = SamplerState::for_texture(desc);
             Some(TextureSampling {
                 texture: b.name.clone(),
                 sampler: sampler.name.clone(),
-                filter: "linear",
-                address_mode: match (desc.dimension, desc.address) {
-                    (TextureDimension::Cube, _) | (_, AddressMode::Clamp) => "clamp_to_edge",
-                    (_, AddressMode::Repeat) => "repeat",
-                    (_, AddressMode::Mirror) => "mirror_repeat",
-                },
+                filter: state.filter_name(),
+                address_mode: state.wrap.name(),
                 color_space: desc.color_space,
                 lookups: Vec::new(),
                 levels: Vec::new(),
