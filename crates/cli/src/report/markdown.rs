@@ -6,7 +6,7 @@ use shadeloom_techniques::sweeps::Unit;
 use std::fmt::Write;
 
 /// One value in its unit; `None` is a measure without a finite value.
-fn format_value(value: Option<f64>, unit: Unit) -> String {
+pub(super) fn format_value(value: Option<f64>, unit: Unit) -> String {
     let Some(x) = value else {
         return "unbounded".into();
     };
@@ -31,6 +31,15 @@ fn table_header(md: &mut String, columns: &[String]) {
 fn section(md: &mut String, s: &Section) {
     let sweep = &s.sweep;
     let _ = writeln!(md, "\n## {}\n\n{}\n", sweep.title, sweep.method);
+    let measure = &sweep.measures[sweep.primary];
+    let _ = writeln!(
+        md,
+        "![{title}: {measure} against cost]({path})\n\n[{path}]({path}): {measure} against \
+         SPIR-V instructions and GPU time, the Pareto front in red.\n",
+        title = sweep.title,
+        measure = measure.name,
+        path = super::charts::relative_path(sweep.id)
+    );
     let mut columns = vec!["variant".to_string()];
     columns.extend(sweep.measures.iter().map(|m| m.name.clone()));
     columns.extend(["GPU ms", "SPIR-V instr", "fs samples (loops)"].map(String::from));

@@ -1,8 +1,10 @@
 //! `shadeloom report`: measure, then present. The accuracy sweeps live beside the techniques
 //! ([`shadeloom_techniques::sweeps`], shared with their tests); [`cost`] adds what each
-//! variant costs on the GPU; [`markdown`] writes the measured rows as `report.md`, and
-//! `report.json` holds the same rows for tools (the error-budget selection reads them).
+//! variant costs on the GPU; [`markdown`] writes the measured rows as `report.md`, [`charts`]
+//! draws each sweep's error against cost as `charts/<sweep id>.png`, and `report.json` holds
+//! the same rows for tools (the error-budget selection reads them).
 
+pub mod charts;
 mod cost;
 mod markdown;
 
@@ -17,7 +19,7 @@ pub use cost::Cost;
 
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// Output folder: report.md and report.json are written there.
+    /// Output folder: report.md, report.json and charts/<sweep>.png are written there.
     #[arg(short, long, default_value = "out")]
     pub output: PathBuf,
     /// Frames timed per variant.
@@ -100,7 +102,14 @@ pub fn run(args: ReportArgs) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(&md_path, md)?;
     let json_path = args.output.join("report.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&report)? + "\n")?;
-    println!("wrote {} and {}", md_path.display(), json_path.display());
+    let charts = charts::write_all(&report.sections, &args.output)?;
+    println!(
+        "wrote {}, {} and {} charts in {}",
+        md_path.display(),
+        json_path.display(),
+        charts.len(),
+        args.output.join("charts").display()
+    );
     Ok(())
 }
 

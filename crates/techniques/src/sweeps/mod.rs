@@ -7,6 +7,7 @@
 use serde::Serialize;
 use shadeloom_core::{Node, OptionError, Options};
 
+pub mod ao;
 pub mod diffuse;
 pub mod env;
 pub mod hemisphere;
@@ -140,6 +141,8 @@ pub enum SweepError {
     Env(#[from] crate::precompute::EnvError),
     #[error(transparent)]
     Sh(#[from] crate::precompute::ShError),
+    #[error(transparent)]
+    Ao(#[from] crate::precompute::ao::AoError),
     #[error("no `*_256x128.hdr` in {0}")]
     NoHdri(std::path::PathBuf),
     #[error("reading {path}: {source}")]
@@ -157,6 +160,7 @@ pub fn all(hdri_dir: &std::path::Path) -> Result<Vec<Sweep>, SweepError> {
         normal::sweep()?,
         env::sweep()?,
         diffuse::sweep(hdri_dir)?,
+        ao::sweep()?,
     ])
 }
 

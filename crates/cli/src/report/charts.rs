@@ -1,0 +1,551 @@
+//! The report as pictures: one PNG per sweep, cost against error, each variant a labelled
+//! point and the Pareto front (the variants nothing else beats on both) drawn as a staircase.
+//!
+//! Two panels share the error axis: SPIR-V instructions of the timed material (left) and its
+//! GPU time (right); texture lookups stay in the table. Error is the sweep's primary measure,
+//! on a log axis where the values span more than a decade. Drawn with plotters' bitmap back
+//! end into memory and written through `image`; text uses the bundled DejaVu Sans
+//! (`assets/fonts/`, registered for ab_glyph), so the pictures look the same on every machine
+//! and nothing reads system fonts.
+
+use super::Section;
+use super::markdown::format_value;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use shadeloom_techniques::sweeps::Unit;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+/// Size of a chart image in pixels.
+pub const WIDTH: u32 = 1200;
+pub const HEIGHT: u32 = 540;
+
+/// The font every chart draws its text with (Bitstream Vera licence, see
+/// `assets/fonts/DejaVuSans-LICENSE.txt`).
+static FONT: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+pub const BACKGROUND: RGBColor = WHITE;
+const POINT: RGBColor = RGBColor(40, 90, 170);
+const FRONT: RGBColor = RGBColor(200, 40, 40);
+
+#[derive(Debug, thiserror::Error)]
+pub enum ChartError {
+    #[error("the bundled font assets/fonts/DejaVuSans.ttf does not parse")]
+    Font,
+    #[error("drawing chart `{chart}`: {message}")]
+    Draw { chart: String, message: String },
+    #[error("encoding chart `{chart}` as PNG: {source}")]
+    Png {
+        chart: String,
+        source: image::ImageError,
+    },
+    #[error("writing {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// Indices of the Pareto front of `(cost, error)` pairs (lower is better in both), ordered by
+/// cost: the points that no other point matches or beats in both measures while beating it in
+/// one. Of points equal in both, the first is kept. Pairs with a non-finite value are left out.
+pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].0.is_finite() && points[i].1.is_finite())
+        .collect();
+    order.sort_by(|&a, &b| {
+        let (pa, pb) = (points[a], points[b]);
+        pa.0.total_cmp(&pb.0)
+            .then(pa.1.total_cmp(&pb.1))
+            .then(a.cmp(&b))
+    });
+    let mut best = f64::INFINITY;
+    let mut front = Vec::new();
+    for i in order {
+        // Everything before i costs at most as much; i is on the front only if it is more
+        // accurate than all of them.
+        if points[i].1 < best {
+            best = points[i].1;
+            front.push(i);
+        }
+    }
+    front
+}
+
+/// One plotted variant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartPoint {
+    pub label: String,
+    pub error: Option<f64>,
+    pub instructions: Option<f64>,
+    pub gpu_ms: Option<f64>,
+}
+
+/// What one chart shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartData {
+    pub id: String,
+    pub title: String,
+    /// The error axis' title (the primary measure's name).
+    pub error_name: String,
+    pub unit: Unit,
+    pub points: Vec<ChartPoint>,
+}
+
+impl ChartData {
+    /// The chart of a measured section: its primary error against each variant's cost.
+    pub fn of(section: &Section) -> Self {
+        let sweep = &section.sweep;
+        let measure = &sweep.measures[sweep.primary];
+        let points = sweep
+            .variants
+            .iter()
+            .zip(&section.costs)
+            .map(|(row, cost)| ChartPoint {
+                label: row.variant.clone(),
+                error: row.primary(sweep),
+                instructions: cost.as_ref().map(|c| c.spirv_instructions as f64),
+                gpu_ms: cost.as_ref().map(|c| c.gpu_ms),
+            })
+            .collect();
+        ChartData {
+            id: sweep.id.to_string(),
+            title: sweep.title.clone(),
+            error_name: measure.name.clone(),
+            unit: measure.unit,
+            points,
+        }
+    }
+}
+
+/// A drawn chart: RGB pixels, and where each plotted point landed in each panel (for tests
+/// and for nothing else).
+pub struct ChartImage {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+    /// Pixel centres of the plotted points: (panel, index into `points`, x, y).
+    pub points: Vec<(usize, usize, i32, i32)>,
+    /// Pixel corners of the front's staircase per panel, in drawing order.
+    pub front: Vec<Vec<(i32, i32)>>,
+}
+
+fn register_font() -> Result<(), ChartError> {
+    static ONCE: Once = Once::new();
+    let mut result = Ok(());
+    ONCE.call_once(|| {
+        result = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT)
+            .map_err(|_| ChartError::Font);
+    });
+    result
+}
+
+/// How error values map onto the vertical axis: log10 where they span over a decade.
+#[derive(Clone, Copy)]
+enum ErrorAxis {
+    Linear { max: f64 },
+    /// Exponents from `lo` to `hi`; zero errors are drawn at `floor`.
+    Log { lo: f64, hi: f64, floor: f64 },
+}
+
+impl ErrorAxis {
+    fn for_values(values: &[f64]) -> Self {
+        let positive: Vec<f64> = values.iter().copied().filter(|v| *v > 0.0).collect();
+        let max = values.iter().copied().fold(0.0, f64::max);
+        let min_positive = positive.iter().copied().fold(f64::INFINITY, f64::min);
+        if positive.is_empty() || max / min_positive <= 10.0 {
+            return ErrorAxis::Linear {
+                max: if max > 0.0 { max * 1.15 } else { 1.0 },
+            };
+        }
+        let floor = if positive.len() < values.len() {
+            min_positive / 10.0
+        } else {
+            min_positive
+        };
+        ErrorAxis::Log {
+            lo: floor.log10().floor() - 0.1,
+            hi: max.log10().ceil() + 0.1,
+            floor,
+        }
+    }
+
+    fn range(self) -> std::ops::Range<f64> {
+        match self {
+            ErrorAxis::Linear { max } => 0.0..max,
+            ErrorAxis::Log { lo, hi, .. } => lo..hi,
+        }
+    }
+
+    fn to_axis(self, e: f64) -> f64 {
+        match self {
+            ErrorAxis::Linear { .. } => e,
+            ErrorAxis::Log { floor, .. } => e.max(floor).log10(),
+        }
+    }
+
+    fn label(self, y: f64, unit: Unit) -> String {
+        match self {
+            ErrorAxis::Linear { .. } => format_value(Some(y), unit),
+            ErrorAxis::Log { .. } => format_value(Some(10f64.powf(y)), unit),
+        }
+    }
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// Draws one panel: `cost` picks the horizontal measure of a point.
+#[allow(clippy::too_many_arguments)]
+fn panel(
+    area: &Area,
+    data: &ChartData,
+    axis: ErrorAxis,
+    cost_name: &str,
+    cost: fn(&ChartPoint) -> Option<f64>,
+    panel_index: usize,
+    image_points: &mut Vec<(usize, usize, i32, i32)>,
+    image_front: &mut Vec<Vec<(i32, i32)>>,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let plotted: Vec<(usize, f64, f64)> = data
+        .points
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            let (c, e) = (cost(p)?, p.error?);
+            (c.is_finite() && e.is_finite()).then_some((i, c, e))
+        })
+        .collect();
+    let cost_max = plotted.iter().map(|p| p.1).fold(0.0, f64::max);
+    // Room on the right for the labels of the costliest points.
+    let x_max = if cost_max > 0.0 { cost_max * 1.3 } else { 1.0 };
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(78)
+        .build_cartesian_2d(0.0..x_max, axis.range())
+        .map_err(|e| err(&e))?;
+    let y_label = |y: &f64| axis.label(*y, data.unit);
+    let scale = match axis {
+        ErrorAxis::Linear { .. } => "",
+        ErrorAxis::Log { .. } => " (log scale)",
+    };
+    chart
+        .configure_mesh()
+        .x_desc(cost_name)
+        .y_desc(format!("{}{scale}", data.error_name))
+        .y_label_formatter(&y_label)
+        .label_style((FAMILY, 14))
+        .axis_desc_style((FAMILY, 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let pairs: Vec<(f64, f64)> = plotted.iter().map(|p| (p.1, p.2)).collect();
+    let front: Vec<(f64, f64)> = pareto_front(&pairs)
+        .into_iter()
+        .map(|k| (pairs[k].0, axis.to_axis(pairs[k].1)))
+        .collect();
+    // The staircase: right at the current error to the next front point's cost, then down.
+    let mut steps = Vec::new();
+    for (k, p) in front.iter().enumerate() {
+        if k > 0 {
+            steps.push((p.0, front[k - 1].1));
+        }
+        steps.push(*p);
+    }
+    if let Some(last) = front.last() {
+        steps.push((x_max, last.1));
+    }
+    chart
+        .draw_series(LineSeries::new(
+            steps.iter().copied(),
+            FRONT.stroke_width(2),
+        ))
+        .map_err(|e| err(&e))?;
+    image_front.push(steps.iter().map(|p| chart.backend_coord(p)).collect());
+    let on_front: Vec<(f64, f64)> = front;
+    for &(i, c, e) in &plotted {
+        let y = axis.to_axis(e);
+        let front_point = on_front.iter().any(|p| p.0 == c && p.1 == y);
+        let color = if front_point { FRONT } else { POINT };
+        // The label above and right of its point, clear of the front's horizontal step.
+        let mark = EmptyElement::at((c, y))
+            + Circle::new((0, 0), if front_point { 6 } else { 5 }, color.filled())
+            + Text::new(
+                data.points[i].label.clone(),
+                (8, -17),
+                (FAMILY, 13).into_font().color(&BLACK),
+            );
+        chart
+            .draw_series(std::iter::once(mark))
+            .map_err(|e| err(&e))?;
+        let (px, py) = chart.backend_coord(&(c, y));
+        image_points.push((panel_index, i, px, py));
+    }
+    Ok(())
+}
+
+/// Draws the chart of `data`.
+pub fn render(data: &ChartData) -> Result<ChartImage, ChartError> {
+    register_font()?;
+    let draw_error = |message: String| ChartError::Draw {
+        chart: data.id.clone(),
+        message,
+    };
+    let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    let mut points = Vec::new();
+    let mut front = Vec::new();
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&BACKGROUND)
+            .map_err(|e| draw_error(e.to_string()))?;
+        let root = root
+            .titled(
+                &format!("{}: error against cost (red: Pareto front)", data.title),
+                (FAMILY, 20),
+            )
+            .map_err(|e| draw_error(e.to_string()))?;
+        let (left, right) = root.split_horizontally(WIDTH / 2);
+        let errors: Vec<f64> = data
+            .points
+            .iter()
+            .filter_map(|p| p.error)
+            .filter(|e| e.is_finite())
+            .collect();
+        let axis = ErrorAxis::for_values(&errors);
+        panel(
+            &left,
+            data,
+            axis,
+            "SPIR-V instructions (fragment + vertex module)",
+            |p| p.instructions,
+            0,
+            &mut points,
+            &mut front,
+        )
+        .map_err(draw_error)?;
+        panel(
+            &right,
+            data,
+            axis,
+            "GPU time, ms (timestamp queries)",
+            |p| p.gpu_ms,
+            1,
+            &mut points,
+            &mut front,
+        )
+        .map_err(draw_error)?;
+        root.present().map_err(|e| draw_error(e.to_string()))?;
+    }
+    Ok(ChartImage {
+        width: WIDTH,
+        height: HEIGHT,
+        rgb,
+        points,
+        front,
+    })
+}
+
+/// PNG bytes of a drawn chart.
+pub fn encode_png(chart: &ChartImage, id: &str) -> Result<Vec<u8>, ChartError> {
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(
+            &chart.rgb,
+            chart.width,
+            chart.height,
+            image::ExtendedColorType::Rgb8,
+        )
+        .map_err(|source| ChartError::Png {
+            chart: id.to_string(),
+            source,
+        })?;
+    Ok(png)
+}
+
+use image::ImageEncoder as _;
+
+/// The file a section's chart is written to, relative to the report folder.
+pub fn relative_path(id: &str) -> String {
+    format!("charts/{id}.png")
+}
+
+/// Writes `DIR/charts/<id>.png` for every section; returns the paths written.
+pub fn write_all(sections: &[Section], dir: &Path) -> Result<Vec<PathBuf>, ChartError> {
+    let charts = dir.join("charts");
+    std::fs::create_dir_all(&charts).map_err(|source| ChartError::Io {
+        path: charts.clone(),
+        source,
+    })?;
+    let mut written = Vec::new();
+    for section in sections {
+        let data = ChartData::of(section);
+        let png = encode_png(&render(&data)?, &data.id)?;
+        let path = dir.join(relative_path(&data.id));
+        std::fs::write(&path, png).map_err(|source| ChartError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_front_keeps_exactly_the_undominated_points_in_cost_order() {
+        let points = [
+            (10.0, 0.5), // 0: cheapest: on the front
+            (20.0, 0.6), // 1: dearer and worse than 0: off
+            (20.0, 0.1), // 2: on
+            (15.0, 0.3), // 3: on (between 0 and 2)
+            (30.0, 0.1), // 4: as good as 2 but dearer: off
+            (40.0, 0.01), // 5: on
+            (f64::NAN, 0.0), // 6: not finite: left out
+            (15.0, 0.3), // 7: equal to 3: the first is kept
+            (5.0, f64::INFINITY), // 8: unbounded error: left out
+        ];
+        assert_eq!(pareto_front(&points), vec![0, 3, 2, 5]);
+        // A front that only looked at error, or at cost, would be different.
+        assert_ne!(pareto_front(&points), vec![5]);
+        assert!(pareto_front(&[]).is_empty());
+        assert_eq!(pareto_front(&[(1.0, 1.0)]), vec![0]);
+        // Same cost: only the more accurate one.
+        assert_eq!(pareto_front(&[(3.0, 2.0), (3.0, 1.0)]), vec![1]);
+    }
+
+    /// No point of the front is dominated, and every point left out is dominated by one on it
+    /// (checked against the definition over generated point sets).
+    #[test]
+    fn the_front_matches_the_definition_of_dominance() {
+        let mut state = 0x1234_5678_u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 33) % 8) as f64
+        };
+        for _ in 0..200 {
+            let points: Vec<(f64, f64)> = (0..12).map(|_| (next(), next())).collect();
+            let front = pareto_front(&points);
+            let dominates = |a: (f64, f64), b: (f64, f64)| {
+                a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1)
+            };
+            for (i, p) in points.iter().enumerate() {
+                let dominated = points.iter().any(|q| dominates(*q, *p));
+                let duplicate_of_front = front
+                    .iter()
+                    .any(|&k| k != i && points[k] == *p);
+                assert_eq!(
+                    front.contains(&i),
+                    !dominated && !duplicate_of_front,
+                    "{points:?} -> {front:?} at {i}"
+                );
+            }
+            assert!(front.windows(2).all(|w| points[w[0]].0 < points[w[1]].0));
+        }
+    }
+
+    fn fixed() -> ChartData {
+        let point = |label: &str, error, instructions, gpu_ms| ChartPoint {
+            label: label.into(),
+            error: Some(error),
+            instructions: Some(instructions),
+            gpu_ms: Some(gpu_ms),
+        };
+        ChartData {
+            id: "fixed".into(),
+            title: "fixed rows".into(),
+            error_name: "mean rel err".into(),
+            unit: Unit::Relative,
+            points: vec![
+                point("cheap", 0.2, 300.0, 0.4),
+                point("middle", 0.02, 450.0, 0.7),
+                point("dominated", 0.3, 500.0, 0.9),
+                point("exact", 0.0005, 900.0, 2.0),
+                ChartPoint {
+                    label: "unbounded".into(),
+                    error: None,
+                    instructions: Some(200.0),
+                    gpu_ms: Some(0.2),
+                },
+            ],
+        }
+    }
+
+    fn pixel(chart: &ChartImage, x: i32, y: i32) -> [u8; 3] {
+        let i = 3 * (y as usize * chart.width as usize + x as usize);
+        [chart.rgb[i], chart.rgb[i + 1], chart.rgb[i + 2]]
+    }
+
+    /// A chart from fixed rows: the PNG decodes at the chart's size, every finite point is
+    /// drawn (in the front's colour exactly where it is on the front), the front's staircase
+    /// is drawn between its corners, and the error axis is logarithmic (three decades).
+    #[test]
+    fn a_chart_of_fixed_rows_draws_its_points_and_front() {
+        let data = fixed();
+        let chart = render(&data).expect("render");
+        let png = encode_png(&chart, "fixed").expect("png");
+        let decoded = image::load_from_memory(&png).expect("decode").to_rgb8();
+        assert_eq!(decoded.dimensions(), (WIDTH, HEIGHT));
+        assert_eq!(decoded.as_raw(), &chart.rgb, "the PNG holds the drawn pixels");
+        let bg = [BACKGROUND.0, BACKGROUND.1, BACKGROUND.2];
+        // Four finite points in each of the two panels; "unbounded" is not drawn.
+        assert_eq!(chart.points.len(), 8);
+        assert!(chart.points.iter().all(|p| p.1 != 4));
+        for &(panel, i, x, y) in &chart.points {
+            let on_front = data.points[i].label != "dominated";
+            let want = if on_front { FRONT } else { POINT };
+            assert_eq!(
+                pixel(&chart, x, y),
+                [want.0, want.1, want.2],
+                "panel {panel} point {}",
+                data.points[i].label
+            );
+        }
+        // Less error is higher up, and the axis is logarithmic: `middle` (0.02) sits where
+        // log10 puts it between `cheap` (0.2) and `exact` (5e-4), 1/2.6 of the way (a linear
+        // axis would put it 0.9 of the way).
+        let ys: Vec<i32> = chart.points.iter().filter(|p| p.0 == 0).map(|p| p.3).collect();
+        let (cheap, middle, exact) = (ys[0], ys[1], ys[3]);
+        assert!(exact - cheap > (HEIGHT as i32) / 3, "{ys:?}");
+        let at = f64::from(middle - cheap) / f64::from(exact - cheap);
+        assert!((at - 1.0 / 2.6).abs() < 0.03, "{ys:?}: {at}");
+        for corners in &chart.front {
+            // cheap, middle, exact: 3 points, 2 inner corners, 1 tail.
+            assert_eq!(corners.len(), 6, "{corners:?}");
+            for w in corners.windows(2) {
+                // A point half-way along each staircase segment is red.
+                let (mx, my) = ((w[0].0 + w[1].0) / 2, (w[0].1 + w[1].1) / 2);
+                assert_eq!(pixel(&chart, mx, my), [FRONT.0, FRONT.1, FRONT.2], "{w:?}");
+            }
+        }
+        // Text was drawn (the title and labels darken pixels outside the plotted marks).
+        let dark = chart
+            .rgb
+            .chunks(3)
+            .filter(|p| p[0] < 80 && p[1] < 80 && p[2] < 80)
+            .count();
+        assert!(dark > 2000, "{dark}");
+        assert_ne!(pixel(&chart, 1, 1), [0, 0, 0]);
+        assert_eq!(pixel(&chart, 1, 1), bg);
+    }
+
+    #[test]
+    fn a_linear_axis_where_errors_span_less_than_a_decade() {
+        assert!(matches!(
+            ErrorAxis::for_values(&[0.2, 0.5, 1.0]),
+            ErrorAxis::Linear { .. }
+        ));
+        match ErrorAxis::for_values(&[0.0, 1e-4, 0.1]) {
+            ErrorAxis::Log { floor, lo, hi } => {
+                assert!((floor - 1e-5).abs() < 1e-12);
+                assert!(lo < -5.0 && hi > -1.0);
+            }
+            _ => panic!("log axis expected"),
+        }
+    }
+}
