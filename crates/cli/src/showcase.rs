@@ -364,6 +364,10 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
         output: out.to_path_buf(),
         frames: 12,
     })?;
+    println!(
+        "charts: {} (one per technique, linked from report.md)",
+        out.join("charts").display()
+    );
     println!("done in {:.1} s", start.elapsed().as_secs_f32());
     Ok(())
 }

@@ -127,8 +127,10 @@ pub struct ChartImage {
     pub height: u32,
     pub rgb: Vec<u8>,
     /// Pixel centres of the plotted points: (panel, index into `points`, x, y).
+    #[allow(dead_code)] // only the tests look where the marks landed
     pub points: Vec<(usize, usize, i32, i32)>,
     /// Pixel corners of the front's staircase per panel, in drawing order.
+    #[allow(dead_code)] // only the tests look where the marks landed
     pub front: Vec<Vec<(i32, i32)>>,
 }
 

@@ -10,6 +10,7 @@ use shadeloom_core::{Node, OptionError, Options};
 pub mod ao;
 pub mod diffuse;
 pub mod env;
+pub mod env_memory;
 pub mod hemisphere;
 pub mod normal;
 pub mod parallax;
@@ -159,6 +160,7 @@ pub fn all(hdri_dir: &std::path::Path) -> Result<Vec<Sweep>, SweepError> {
         hemisphere::sweep(),
         normal::sweep()?,
         env::sweep()?,
+        env_memory::sweep()?,
         diffuse::sweep(hdri_dir)?,
         ao::sweep()?,
     ])

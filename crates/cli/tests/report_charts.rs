@@ -1,0 +1,69 @@
+//! `shadeloom report -o DIR` as a user runs it: one chart per sweep in `DIR/charts/<id>.png`
+//! (the ids from the `report.json` it wrote beside them), each a PNG of the chart size that is
+//! not blank, linked from `report.md`. Needs a wgpu adapter (lavapipe); without one the test
+//! is skipped, but with `CI=true` it fails.
+
+use std::process::Command;
+
+const WIDTH: u32 = 1200;
+const HEIGHT: u32 = 540;
+
+#[test]
+fn the_report_writes_a_chart_per_sweep_and_links_it() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = Command::new(env!("CARGO_BIN_EXE_shadeloom"))
+        .args(["report", "--frames", "1", "-o"])
+        .arg(dir.path())
+        .output()
+        .expect("run shadeloom");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() && stderr.contains("no GPU adapter found") {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but there is no wgpu adapter: {stderr}"
+        );
+        eprintln!("skipping: no wgpu adapter");
+        return;
+    }
+    assert!(out.status.success(), "{stderr}");
+    let json: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(dir.path().join("report.json")).expect("report.json"),
+    )
+    .expect("json");
+    let md = std::fs::read_to_string(dir.path().join("report.md")).expect("report.md");
+    let sections = json["sections"].as_array().expect("sections");
+    // The sweeps issue 10 asks for are all charted.
+    let ids: Vec<&str> = sections
+        .iter()
+        .map(|s| s["id"].as_str().expect("id"))
+        .collect();
+    for id in [
+        "parallax-offset",
+        "perturb-normal",
+        "env-lookup",
+        "env-memory",
+        "diffuse-ibl",
+        "ao-storage",
+    ] {
+        assert!(ids.contains(&id), "{id} missing from {ids:?}");
+    }
+    for id in ids {
+        let path = dir.path().join("charts").join(format!("{id}.png"));
+        let chart = image::open(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+            .to_rgb8();
+        assert_eq!(chart.dimensions(), (WIDTH, HEIGHT), "{id}");
+        // The front is drawn in its colour (red), and the chart is not empty.
+        let red = chart.pixels().filter(|p| p.0 == [200, 40, 40]).count();
+        let white = chart.pixels().filter(|p| p.0 == [255, 255, 255]).count();
+        assert!(red > 100, "{id}: {red} front pixels");
+        assert!(
+            white < (WIDTH * HEIGHT) as usize * 98 / 100,
+            "{id}: nearly blank"
+        );
+        assert!(
+            md.contains(&format!("](charts/{id}.png)")),
+            "report.md does not link {id}"
+        );
+    }
+}
