@@ -147,9 +147,15 @@ fn register_font() -> Result<(), ChartError> {
 /// How error values map onto the vertical axis: log10 where they span over a decade.
 #[derive(Clone, Copy)]
 enum ErrorAxis {
-    Linear { max: f64 },
+    Linear {
+        max: f64,
+    },
     /// Exponents from `lo` to `hi`; zero errors are drawn at `floor`.
-    Log { lo: f64, hi: f64, floor: f64 },
+    Log {
+        lo: f64,
+        hi: f64,
+        floor: f64,
+    },
 }
 
 impl ErrorAxis {
@@ -196,6 +202,39 @@ impl ErrorAxis {
     }
 }
 
+const LABEL_SIZE: u32 = 13;
+
+/// A label's pixel rectangle (x0, y0, x1, y1).
+type LabelBox = (i32, i32, i32, i32);
+
+/// Where a point's label goes, relative to the point: above and right of it (clear of the
+/// front's horizontal step) unless that overlaps a label already placed, then below, left,
+/// or further up or down, whichever is free first.
+fn place_label(at: (i32, i32), label: &str, placed: &mut Vec<LabelBox>) -> (i32, i32) {
+    // DejaVu Sans averages about 0.6 em a character.
+    let width = (label.chars().count() as f64 * f64::from(LABEL_SIZE) * 0.6).ceil() as i32;
+    let height = LABEL_SIZE as i32 + 2;
+    let candidates = [
+        (8, -17),
+        (8, 3),
+        (-8 - width, -17),
+        (-8 - width, 3),
+        (8, -33),
+        (8, 19),
+        (-8 - width, -33),
+        (-8 - width, 19),
+    ];
+    let rect = |(dx, dy): (i32, i32)| (at.0 + dx, at.1 + dy, at.0 + dx + width, at.1 + dy + height);
+    let overlaps = |a: LabelBox, b: &LabelBox| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+    let offset = candidates
+        .iter()
+        .copied()
+        .find(|&o| !placed.iter().any(|b| overlaps(rect(o), b)))
+        .unwrap_or(candidates[0]);
+    placed.push(rect(offset));
+    offset
+}
+
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 
 /// Draws one panel: `cost` picks the horizontal measure of a point.
@@ -229,7 +268,11 @@ fn panel(
         .y_label_area_size(78)
         .build_cartesian_2d(0.0..x_max, axis.range())
         .map_err(|e| err(&e))?;
-    let y_label = |y: &f64| axis.label(*y, data.unit);
+    let y_label = |y: &f64| match axis {
+        // Decades only: 10^0.5 steps would read 31.62%.
+        ErrorAxis::Log { .. } if (y - y.round()).abs() > 1e-6 => String::new(),
+        _ => axis.label(*y, data.unit),
+    };
     let scale = match axis {
         ErrorAxis::Linear { .. } => "",
         ErrorAxis::Log { .. } => " (log scale)",
@@ -268,17 +311,19 @@ fn panel(
         .map_err(|e| err(&e))?;
     image_front.push(steps.iter().map(|p| chart.backend_coord(p)).collect());
     let on_front: Vec<(f64, f64)> = front;
+    let mut placed: Vec<LabelBox> = Vec::new();
     for &(i, c, e) in &plotted {
         let y = axis.to_axis(e);
         let front_point = on_front.iter().any(|p| p.0 == c && p.1 == y);
         let color = if front_point { FRONT } else { POINT };
-        // The label above and right of its point, clear of the front's horizontal step.
+        let label = &data.points[i].label;
+        let offset = place_label(chart.backend_coord(&(c, y)), label, &mut placed);
         let mark = EmptyElement::at((c, y))
             + Circle::new((0, 0), if front_point { 6 } else { 5 }, color.filled())
             + Text::new(
-                data.points[i].label.clone(),
-                (8, -17),
-                (FAMILY, 13).into_font().color(&BLACK),
+                label.clone(),
+                offset,
+                (FAMILY, LABEL_SIZE).into_font().color(&BLACK),
             );
         chart
             .draw_series(std::iter::once(mark))
@@ -402,14 +447,14 @@ mod tests {
     #[test]
     fn the_front_keeps_exactly_the_undominated_points_in_cost_order() {
         let points = [
-            (10.0, 0.5), // 0: cheapest: on the front
-            (20.0, 0.6), // 1: dearer and worse than 0: off
-            (20.0, 0.1), // 2: on
-            (15.0, 0.3), // 3: on (between 0 and 2)
-            (30.0, 0.1), // 4: as good as 2 but dearer: off
-            (40.0, 0.01), // 5: on
-            (f64::NAN, 0.0), // 6: not finite: left out
-            (15.0, 0.3), // 7: equal to 3: the first is kept
+            (10.0, 0.5),          // 0: cheapest: on the front
+            (20.0, 0.6),          // 1: dearer and worse than 0: off
+            (20.0, 0.1),          // 2: on
+            (15.0, 0.3),          // 3: on (between 0 and 2)
+            (30.0, 0.1),          // 4: as good as 2 but dearer: off
+            (40.0, 0.01),         // 5: on
+            (f64::NAN, 0.0),      // 6: not finite: left out
+            (15.0, 0.3),          // 7: equal to 3: the first is kept
             (5.0, f64::INFINITY), // 8: unbounded error: left out
         ];
         assert_eq!(pareto_front(&points), vec![0, 3, 2, 5]);
@@ -427,20 +472,19 @@ mod tests {
     fn the_front_matches_the_definition_of_dominance() {
         let mut state = 0x1234_5678_u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((state >> 33) % 8) as f64
         };
         for _ in 0..200 {
             let points: Vec<(f64, f64)> = (0..12).map(|_| (next(), next())).collect();
             let front = pareto_front(&points);
-            let dominates = |a: (f64, f64), b: (f64, f64)| {
-                a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1)
-            };
+            let dominates =
+                |a: (f64, f64), b: (f64, f64)| a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1);
             for (i, p) in points.iter().enumerate() {
                 let dominated = points.iter().any(|q| dominates(*q, *p));
-                let duplicate_of_front = front
-                    .iter()
-                    .any(|&k| k != i && points[k] == *p);
+                let duplicate_of_front = front.iter().any(|&k| k != i && points[k] == *p);
                 assert_eq!(
                     front.contains(&i),
                     !dominated && !duplicate_of_front,
@@ -493,7 +537,11 @@ mod tests {
         let png = encode_png(&chart, "fixed").expect("png");
         let decoded = image::load_from_memory(&png).expect("decode").to_rgb8();
         assert_eq!(decoded.dimensions(), (WIDTH, HEIGHT));
-        assert_eq!(decoded.as_raw(), &chart.rgb, "the PNG holds the drawn pixels");
+        assert_eq!(
+            decoded.as_raw(),
+            &chart.rgb,
+            "the PNG holds the drawn pixels"
+        );
         let bg = [BACKGROUND.0, BACKGROUND.1, BACKGROUND.2];
         // Four finite points in each of the two panels; "unbounded" is not drawn.
         assert_eq!(chart.points.len(), 8);
@@ -511,7 +559,12 @@ mod tests {
         // Less error is higher up, and the axis is logarithmic: `middle` (0.02) sits where
         // log10 puts it between `cheap` (0.2) and `exact` (5e-4), 1/2.6 of the way (a linear
         // axis would put it 0.9 of the way).
-        let ys: Vec<i32> = chart.points.iter().filter(|p| p.0 == 0).map(|p| p.3).collect();
+        let ys: Vec<i32> = chart
+            .points
+            .iter()
+            .filter(|p| p.0 == 0)
+            .map(|p| p.3)
+            .collect();
         let (cheap, middle, exact) = (ys[0], ys[1], ys[3]);
         assert!(exact - cheap > (HEIGHT as i32) / 3, "{ys:?}");
         let at = f64::from(middle - cheap) / f64::from(exact - cheap);

@@ -110,7 +110,10 @@ pub enum Stored {
     /// Values of the floor vertices (row-major, `FLOOR_CELLS + 1` a side).
     Vertices(Vec<f32>),
     /// A `size x size` lightmap, row 0 at v = 0.
-    Texels { size: usize, values: Vec<f32> },
+    Texels {
+        size: usize,
+        values: Vec<f32>,
+    },
 }
 
 impl Stored {
@@ -140,7 +143,8 @@ impl Stored {
                 let (fx, fz) = (x * *size as f32 - 0.5, z * *size as f32 - 0.5);
                 let (x0, z0) = (fx.floor(), fz.floor());
                 let (s, t) = (fx - x0, fz - z0);
-                let at = |i: i64, j: i64| values[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
+                let at =
+                    |i: i64, j: i64| values[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
                 let (i, j) = (x0 as i64, z0 as i64);
                 let top = at(i, j) * (1.0 - s) + at(i + 1, j) * s;
                 let bottom = at(i, j + 1) * (1.0 - s) + at(i + 1, j + 1) * s;
@@ -222,8 +226,7 @@ pub fn sweep() -> Result<Sweep, AoError> {
     let variants = bake_variants()?
         .into_iter()
         .map(|(variant, node, stored)| {
-            let (mean, max) =
-                errors_against(&stored, |x| comb_accessibility(x, WALL_HEIGHT));
+            let (mean, max) = errors_against(&stored, |x| comb_accessibility(x, WALL_HEIGHT));
             VariantRow {
                 variant,
                 node: Some(node),
@@ -279,9 +282,8 @@ mod tests {
             worst_double =
                 worst_double.max((traced - comb_accessibility(x, 2.0 * WALL_HEIGHT)).abs());
             // Uniform (not cosine) weighting: a strip hides (pi/2 - atan(d/H)) / pi of it.
-            let uniform = |d: Option<f32>| {
-                d.map_or(0.5, |d| (d / WALL_HEIGHT).atan() / std::f32::consts::PI)
-            };
+            let uniform =
+                |d: Option<f32>| d.map_or(0.5, |d| (d / WALL_HEIGHT).atan() / std::f32::consts::PI);
             let left = (0..WALLS).map(wall_x).filter(|w| *w <= x).last();
             let right = (0..WALLS).map(wall_x).find(|w| *w > x);
             let wrong = uniform(left.map(|w| x - w)) + uniform(right.map(|w| w - x));
@@ -329,7 +331,8 @@ mod tests {
         assert!(mean[0] > 0.1, "{mean:?}");
         assert!(mean[5] < 0.01, "{mean:?}");
         let variants = bake_variants().expect("bake");
-        let (finest, _) = errors_against(&variants[5].2, |x| comb_accessibility(x, 2.0 * WALL_HEIGHT));
+        let (finest, _) =
+            errors_against(&variants[5].2, |x| comb_accessibility(x, 2.0 * WALL_HEIGHT));
         assert!(finest > 0.05, "{finest}");
     }
 

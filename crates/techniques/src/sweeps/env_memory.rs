@@ -45,7 +45,10 @@ pub enum Map {
     Cube(CubeImage),
     Equirect(EquirectImage),
     /// A sphere map: `size x size` values, row 0 at v = 0.
-    Sphere { size: usize, values: Vec<f32> },
+    Sphere {
+        size: usize,
+        values: Vec<f32>,
+    },
 }
 
 impl Map {
@@ -93,7 +96,8 @@ impl Map {
                 let (fx, fy) = (uv.x * *size as f32 - 0.5, uv.y * *size as f32 - 0.5);
                 let (x0, y0) = (fx.floor(), fy.floor());
                 let (s, t) = (fx - x0, fy - y0);
-                let at = |i: i64, j: i64| values[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
+                let at =
+                    |i: i64, j: i64| values[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
                 let (i, j) = (x0 as i64, y0 as i64);
                 let top = at(i, j) * (1.0 - s) + at(i + 1, j) * s;
                 let bottom = at(i, j + 1) * (1.0 - s) + at(i + 1, j + 1) * s;
@@ -104,7 +108,11 @@ impl Map {
 }
 
 /// (mean |L_map - L| / mean L, max |L_map - L| / SUN) of `map` against `reference`.
-pub fn map_error(map: &Map, directions: &[Vec3], reference: impl Fn(Vec3) -> f32 + Sync) -> (f64, f64) {
+pub fn map_error(
+    map: &Map,
+    directions: &[Vec3],
+    reference: impl Fn(Vec3) -> f32 + Sync,
+) -> (f64, f64) {
     let (abs_sum, ref_sum, max) = directions
         .par_iter()
         .map(|&d| {
@@ -223,11 +231,20 @@ mod tests {
                 .expect(mapping)
         };
         for level in 0..CUBE_SIDES.len() {
-            let (cube, equirect, sphere) =
-                (err("cube", level, 0), err("equirect", level, 0), err("sphere", level, 0));
-            assert!(sphere > 1.5 * cube.max(equirect), "{level}: {cube} {equirect} {sphere}");
+            let (cube, equirect, sphere) = (
+                err("cube", level, 0),
+                err("equirect", level, 0),
+                err("sphere", level, 0),
+            );
+            assert!(
+                sphere > 1.5 * cube.max(equirect),
+                "{level}: {cube} {equirect} {sphere}"
+            );
             assert!(err("sphere", level, 1) > err("cube", level, 1).max(err("equirect", level, 1)));
-            assert!((cube / equirect - 1.0).abs() < 0.25, "{level}: {cube} {equirect}");
+            assert!(
+                (cube / equirect - 1.0).abs() < 0.25,
+                "{level}: {cube} {equirect}"
+            );
             if level > 0 {
                 for mapping in MAPPINGS {
                     let (coarse, fine) = (err(mapping, level - 1, 0), err(mapping, level, 0));
