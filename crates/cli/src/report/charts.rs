@@ -10,6 +10,7 @@
 
 use super::Section;
 use super::markdown::format_value;
+use image::ImageEncoder as _;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -148,6 +149,7 @@ fn register_font() -> Result<(), ChartError> {
 #[derive(Clone, Copy)]
 enum ErrorAxis {
     Linear {
+        min: f64,
         max: f64,
     },
     /// Exponents from `lo` to `hi`; zero errors are drawn at `floor`.
@@ -164,8 +166,20 @@ impl ErrorAxis {
         let max = values.iter().copied().fold(0.0, f64::max);
         let min_positive = positive.iter().copied().fold(f64::INFINITY, f64::min);
         if positive.is_empty() || max / min_positive <= 10.0 {
+            // Zoomed onto the values (errors within a decade of each other would otherwise
+            // sit in a thin band at the top of an axis from 0).
+            let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+            if max <= 0.0 {
+                return ErrorAxis::Linear { min: 0.0, max: 1.0 };
+            }
+            let pad = if max - min > 1e-9 * max {
+                0.15 * (max - min)
+            } else {
+                0.1 * max
+            };
             return ErrorAxis::Linear {
-                max: if max > 0.0 { max * 1.15 } else { 1.0 },
+                min: (min - pad).max(0.0),
+                max: max + pad,
             };
         }
         let floor = if positive.len() < values.len() {
@@ -182,7 +196,7 @@ impl ErrorAxis {
 
     fn range(self) -> std::ops::Range<f64> {
         match self {
-            ErrorAxis::Linear { max } => 0.0..max,
+            ErrorAxis::Linear { min, max } => min..max,
             ErrorAxis::Log { lo, hi, .. } => lo..hi,
         }
     }
@@ -311,7 +325,14 @@ fn panel(
         .map_err(|e| err(&e))?;
     image_front.push(steps.iter().map(|p| chart.backend_coord(p)).collect());
     let on_front: Vec<(f64, f64)> = front;
-    let mut placed: Vec<LabelBox> = Vec::new();
+    // Labels keep clear of every marker as well as of each other.
+    let mut placed: Vec<LabelBox> = plotted
+        .iter()
+        .map(|&(_, c, e)| {
+            let (x, y) = chart.backend_coord(&(c, axis.to_axis(e)));
+            (x - 7, y - 7, x + 7, y + 7)
+        })
+        .collect();
     for &(i, c, e) in &plotted {
         let y = axis.to_axis(e);
         let front_point = on_front.iter().any(|p| p.0 == c && p.1 == y);
@@ -412,13 +433,6 @@ pub fn encode_png(chart: &ChartImage, id: &str) -> Result<Vec<u8>, ChartError> {
     Ok(png)
 }
 
-use image::ImageEncoder as _;
-
-/// The file a section's chart is written to, relative to the report folder.
-pub fn relative_path(id: &str) -> String {
-    format!("charts/{id}.png")
-}
-
 /// Writes `DIR/charts/<id>.png` for every section; returns the paths written.
 pub fn write_all(sections: &[Section], dir: &Path) -> Result<Vec<PathBuf>, ChartError> {
     let charts = dir.join("charts");
@@ -430,7 +444,7 @@ pub fn write_all(sections: &[Section], dir: &Path) -> Result<Vec<PathBuf>, Chart
     for section in sections {
         let data = ChartData::of(section);
         let png = encode_png(&render(&data)?, &data.id)?;
-        let path = dir.join(relative_path(&data.id));
+        let path = dir.join(super::chart_path(&data.id));
         std::fs::write(&path, png).map_err(|source| ChartError::Io {
             path: path.clone(),
             source,
@@ -591,10 +605,13 @@ mod tests {
 
     #[test]
     fn a_linear_axis_where_errors_span_less_than_a_decade() {
-        assert!(matches!(
-            ErrorAxis::for_values(&[0.2, 0.5, 1.0]),
-            ErrorAxis::Linear { .. }
-        ));
+        match ErrorAxis::for_values(&[0.2, 0.5, 1.0]) {
+            // Zoomed: 15% of the span either side, not below 0.
+            ErrorAxis::Linear { min, max } => {
+                assert!((min - 0.08).abs() < 1e-12 && (max - 1.12).abs() < 1e-12);
+            }
+            _ => panic!("linear axis expected"),
+        }
         match ErrorAxis::for_values(&[0.0, 1e-4, 0.1]) {
             ErrorAxis::Log { floor, lo, hi } => {
                 assert!((floor - 1e-5).abs() < 1e-12);

@@ -38,7 +38,7 @@ fn section(md: &mut String, s: &Section) {
          SPIR-V instructions and GPU time, the Pareto front in red.\n",
         title = sweep.title,
         measure = measure.name,
-        path = super::charts::relative_path(sweep.id)
+        path = super::chart_path(sweep.id)
     );
     let mut columns = vec!["variant".to_string()];
     columns.extend(sweep.measures.iter().map(|m| m.name.clone()));
@@ -114,7 +114,9 @@ pub fn write(report: &Report) -> String {
          150 ms) timed with **{4}**; the SPIR-V \
          instruction count of that material; texture lookups written in its fragment stage (a \
          lookup inside a loop counts once; the loops are in parentheses). The same rows are in \
-         `report.json`.",
+         `report.json`; each section's chart (`charts/<sweep>.png`) plots its primary error \
+         column (the one error budgets read) against the SPIR-V instructions and against the \
+         GPU time, the Pareto front (the variants no other beats on both) in red.",
         report.size, report.adapter, report.backend, report.frames, report.clock
     );
     for s in &report.sections {

@@ -51,6 +51,12 @@ pub struct Section {
     pub costs: Vec<Option<Cost>>,
 }
 
+/// The file a sweep's chart is written to, relative to the report folder (written by
+/// [`charts`], linked by [`markdown`]).
+pub fn chart_path(sweep_id: &str) -> String {
+    format!("charts/{sweep_id}.png")
+}
+
 /// Runs every sweep and times every variant.
 pub fn measure(frames: u32) -> Result<Report, Box<dyn std::error::Error>> {
     let timer = cost::Timer::new(frames)?;

@@ -50,7 +50,7 @@ pub fn wall_x(k: usize) -> f32 {
 /// The exact accessibility of the floor at `x` for walls of height `height` (module docs).
 pub fn comb_accessibility(x: f32, height: f32) -> f32 {
     let f = |d: Option<f32>| d.map_or(1.0, |d| d / (d * d + height * height).sqrt());
-    let left = (0..WALLS).map(wall_x).filter(|w| *w <= x).last();
+    let left = (0..WALLS).rev().map(wall_x).find(|w| *w <= x);
     let right = (0..WALLS).map(wall_x).find(|w| *w > x);
     (f(left.map(|w| x - w)) + f(right.map(|w| w - x))) / 2.0
 }
@@ -284,7 +284,7 @@ mod tests {
             // Uniform (not cosine) weighting: a strip hides (pi/2 - atan(d/H)) / pi of it.
             let uniform =
                 |d: Option<f32>| d.map_or(0.5, |d| (d / WALL_HEIGHT).atan() / std::f32::consts::PI);
-            let left = (0..WALLS).map(wall_x).filter(|w| *w <= x).last();
+            let left = (0..WALLS).rev().map(wall_x).find(|w| *w <= x);
             let right = (0..WALLS).map(wall_x).find(|w| *w > x);
             let wrong = uniform(left.map(|w| x - w)) + uniform(right.map(|w| w - x));
             worst_uniform = worst_uniform.max((traced - wrong).abs());
