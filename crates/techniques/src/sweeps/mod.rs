@@ -7,8 +7,10 @@
 use serde::Serialize;
 use shadeloom_core::{Node, OptionError, Options};
 
+pub mod ao;
 pub mod diffuse;
 pub mod env;
+pub mod env_memory;
 pub mod hemisphere;
 pub mod normal;
 pub mod parallax;
@@ -140,6 +142,8 @@ pub enum SweepError {
     Env(#[from] crate::precompute::EnvError),
     #[error(transparent)]
     Sh(#[from] crate::precompute::ShError),
+    #[error(transparent)]
+    Ao(#[from] crate::precompute::ao::AoError),
     #[error("no `*_256x128.hdr` in {0}")]
     NoHdri(std::path::PathBuf),
     #[error("reading {path}: {source}")]
@@ -156,7 +160,9 @@ pub fn all(hdri_dir: &std::path::Path) -> Result<Vec<Sweep>, SweepError> {
         hemisphere::sweep(),
         normal::sweep()?,
         env::sweep()?,
+        env_memory::sweep()?,
         diffuse::sweep(hdri_dir)?,
+        ao::sweep()?,
     ])
 }
 
