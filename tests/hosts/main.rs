@@ -1,7 +1,8 @@
 //! Host interfaces checked in the languages and engines they are for: the `function` host's
 //! output called from small hand-written mains (naga for WGSL, glslang for GLSL ES 3.00 / 4.50
 //! and, through its HLSL front end, HLSL; spirv-val after glslang for 4.50), and the `webgl2`
-//! host rendered in headless Chromium against the wgpu render of the same scene.
+//! host rendered in headless Chromium against the wgpu render of the same scene, and the
+//! `three` host's module rendered by three.js in the same browser.
 
 use shadeloom_core::host::Hosts;
 use shadeloom_core::material::load_str;
@@ -9,8 +10,10 @@ use shadeloom_core::{CompiledMaterial, SceneInfo, compile_for};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod browser;
 mod function;
 mod reflection;
+mod three;
 mod webgl2;
 
 #[path = "../support/examples.rs"]

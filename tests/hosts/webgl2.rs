@@ -11,30 +11,17 @@
 //! each one's measured numbers, its bound and why. A negative control (brick_wall with every
 //! image handed to the page upside down) must fail the comparison.
 
-mod textures;
+pub(crate) mod textures;
 
-use super::{compile_with, example_materials, run_ok, scratch, stem, tool};
-use glam::{Vec2, Vec3, Vec4};
+use super::browser::{
+    Difference, Exception, SIZE, TOLERANCE, chromium, harness_scene, have_chromium, mesh_json,
+    pixels,
+};
+use super::{compile_with, example_materials, scratch, stem};
 use shadeloom_core::back::{self, Target};
-use shadeloom_wgpu::frame::Light;
-use shadeloom_wgpu::harness::{Affine, Harness, HarnessScene};
+use shadeloom_wgpu::harness::Harness;
 use shadeloom_wgpu::{GpuMaterial, test_renderer};
 use std::path::PathBuf;
-
-const SIZE: u32 = 48;
-const TOLERANCE: f32 = 3.0 / 255.0;
-
-/// How closely one material must match where every channel within [`TOLERANCE`] cannot hold
-/// for a reason outside the host (measured on ANGLE/SwiftShader vs lavapipe, 48 x 48).
-struct Exception {
-    material: &'static str,
-    /// Both renders get level 0 only: the implicit level of detail differs between the drivers.
-    level_zero_only: bool,
-    /// Pixels allowed over [`TOLERANCE`], and the bound on those.
-    pixels_over: usize,
-    bound: f32,
-    reason: &'static str,
-}
 
 const EXCEPTIONS: [Exception; 4] = [
     Exception {
@@ -77,37 +64,6 @@ const EXCEPTIONS: [Exception; 4] = [
     },
 ];
 
-fn scene() -> HarnessScene {
-    let mut scene = HarnessScene::new(SIZE, SIZE);
-    scene.normal = Affine {
-        origin: Vec3::Z,
-        dx: Vec3::X * 0.9,
-        dy: Vec3::Y * 1.3,
-    };
-    scene.occlusion = Affine {
-        origin: 0.6,
-        dx: 0.3,
-        dy: -0.35,
-    };
-    scene.color = Affine {
-        origin: Vec4::new(0.5, 0.5, 0.5, 1.0),
-        dx: Vec4::new(0.4, 0.0, 0.0, 0.0),
-        dy: Vec4::new(0.0, 0.4, 0.0, 0.0),
-    };
-    scene.uv0 = Affine {
-        origin: Vec2::splat(0.5),
-        dx: Vec2::new(0.5, 0.0),
-        dy: Vec2::new(0.0, -0.5),
-    };
-    scene.lights = vec![Light::directional(Vec3::new(0.4, 0.6, 1.0), Vec3::ONE)];
-    scene
-}
-
-fn arrays<const N: usize>(v: &Option<Vec<[f32; N]>>) -> serde_json::Value {
-    let rows: Vec<Vec<f32>> = v.iter().flatten().map(|a| a.to_vec()).collect();
-    serde_json::json!(rows)
-}
-
 /// The page: the case as JSON, then the harness.
 fn page(case: &serde_json::Value) -> String {
     let harness = include_str!("webgl2/harness.js");
@@ -119,51 +75,23 @@ fn page(case: &serde_json::Value) -> String {
     )
 }
 
-fn chromium(page: &std::path::Path) -> String {
-    let mut cmd = tool("chromium", "chromium").expect("checked before");
-    cmd.args([
-        "--headless=new",
-        "--no-sandbox",
-        "--use-angle=swiftshader",
-        "--enable-unsafe-swiftshader",
-        "--disable-gpu-sandbox",
-        "--no-first-run",
-        "--dump-dom",
-    ])
-    .arg(format!("file://{}", page.display()));
-    let dom = run_ok(cmd, "chromium --dump-dom");
-    let start = dom.find("<pre id=\"out\">").expect("the page's output") + 14;
-    let end = dom[start..].find("</pre>").expect("the output's end") + start;
-    dom[start..end].to_string()
-}
-
 #[test]
 fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
-    if tool("chromium", "chromium").is_none() {
+    if !have_chromium() {
         return;
     }
     let Some(renderer) = test_renderer() else {
         return;
     };
     let dir = scratch("webgl2");
-    let scene = scene();
+    let scene = harness_scene();
     let frame = scene.frame().unwrap();
     let lights: Vec<serde_json::Value> = frame
         .lights
         .iter()
         .map(|l| serde_json::json!({ "position": l.position.to_array(), "color": l.color.to_array() }))
         .collect();
-    let mesh = scene.mesh();
-    let mesh_json = serde_json::json!({
-        "Position": mesh.positions,
-        "Normal": arrays(&mesh.normals),
-        "Tangent": arrays(&mesh.tangents),
-        "Uv0": arrays(&mesh.uv0),
-        "Uv1": arrays(&mesh.uv1),
-        "Color": arrays(&mesh.colors),
-        "Occlusion": mesh.occlusion.clone().unwrap_or_default().iter().map(|x| [*x]).collect::<Vec<_>>(),
-        "indices": mesh.indices,
-    });
+    let mesh_json = mesh_json(&scene.mesh());
     let harness = Harness::new(&renderer, scene.clone()).unwrap();
     let env = textures::environment();
     let mut rendered = 0;
@@ -225,69 +153,22 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
             if flip_rows { "_flipped" } else { "" }
         ));
         std::fs::write(&html, page(&case)).unwrap();
-        let out = chromium(&html);
-        assert!(
-            !out.starts_with("ERROR") && out.len() == (SIZE * SIZE * 8) as usize,
-            "{name}: {out}"
-        );
-        let browser: Vec<u8> = (0..out.len() / 2)
-            .map(|i| u8::from_str_radix(&out[2 * i..2 * i + 2], 16).unwrap())
-            .collect();
+        let browser = pixels(&name, &chromium(&html, &[]));
 
         let material = GpuMaterial::from_compiled(&renderer, &m, &mut resources).unwrap();
         let image = harness.render(&material).unwrap();
-        let mut worst = (0.0f32, 0, 0);
-        let mut over = 0;
-        for (x, y, px) in image.enumerate_pixels() {
-            let mut pixel_worst = 0.0f32;
-            for c in 0..4 {
-                let want = px.0[c].clamp(0.0, 1.0);
-                let got = f32::from(browser[((y * SIZE + x) * 4) as usize + c]) / 255.0;
-                let d = (want - got).abs();
-                pixel_worst = pixel_worst.max(d);
-                if d > worst.0 {
-                    worst = (d, x, y);
-                }
-            }
-            over += usize::from(pixel_worst > TOLERANCE);
-        }
-        println!(
-            "{name}: largest channel difference {:.4} ({:.2}/255) at {:?}; {over} of {} pixels over the tolerance",
-            worst.0,
-            worst.0 * 255.0,
-            (worst.1, worst.2),
-            SIZE * SIZE
-        );
+        let d = Difference::between(|x, y, c| image.get_pixel(x, y).0[c], &browser);
+        println!("{}", d.report(&name));
         if flip_rows {
             assert!(
-                worst.0 > TOLERANCE,
+                d.worst > TOLERANCE,
                 "{name}: upside-down textures still match ({}); the comparison cannot see textures",
-                worst.0
+                d.worst
             );
             continue;
         }
-        let (pixels_over, bound) = exception.map_or((0, TOLERANCE), |e| (e.pixels_over, e.bound));
-        if let Some(e) = exception {
-            println!(
-                "  {name}: checked with {pixels_over} pixels allowed over {:.0}/255 (bound {:.0}/255){}: {}",
-                TOLERANCE * 255.0,
-                bound * 255.0,
-                if e.level_zero_only {
-                    ", textures at level 0 only"
-                } else {
-                    ""
-                },
-                e.reason
-            );
-        }
-        if worst.0 > bound || over > pixels_over {
-            failures.push(format!(
-                "{name}: WebGL 2 differs from wgpu by {} at pixel {:?}, {over} pixels over {TOLERANCE} \
-                 (allowed: {pixels_over}, bound {bound}); page: {}",
-                worst.0,
-                (worst.1, worst.2),
-                html.display()
-            ));
+        if let Err(e) = d.check(&name, exception) {
+            failures.push(format!("WebGL 2: {e}; page: {}", html.display()));
             continue;
         }
         rendered += 1;

@@ -10,7 +10,9 @@
 //!   material block and texture/sampler pairs at group 1 ([`crate::reflect`]);
 //! - `function`: one function per material output, no entry point and no binding
 //!   ([`function`]);
-//! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]).
+//! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]);
+//! - `three`: an ES module exporting `createMaterial(THREE, textures)`, a three.js
+//!   `ShaderMaterial` on three's built-in matrices, attributes and lights ([`three`]).
 //!
 //! Compile for one with [`crate::compile_for`]; [`crate::back::write`] then writes what the
 //! material's host lays out.
@@ -19,6 +21,7 @@ mod describe;
 pub mod function;
 mod rename;
 pub mod standalone;
+pub mod three;
 pub mod webgl2;
 
 use crate::back::Target;
@@ -72,12 +75,13 @@ impl Hosts {
         }
     }
 
-    /// The hosts core ships: `standalone`, `function`, `webgl2`.
+    /// The hosts core ships: `standalone`, `function`, `webgl2`, `three`.
     pub fn with_std() -> Self {
         let mut hosts = Hosts::empty();
         hosts.register(Arc::new(standalone::Standalone));
         hosts.register(Arc::new(function::Function));
         hosts.register(Arc::new(webgl2::WebGl2));
+        hosts.register(Arc::new(three::Three));
 
         hosts
     }

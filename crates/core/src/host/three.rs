@@ -1,0 +1,605 @@
+//! The `three` host: an ES module for three.js (r187, `WebGLRenderer`) that exports
+//! `createMaterial(THREE, textures)`, returning a ready `THREE.ShaderMaterial`
+//! (`glslVersion: THREE.GLSL3`) whose GLSL ES 3.00 reads three's own built-ins:
+//!
+//! | shadeloom | three.js |
+//! |---|---|
+//! | `frame.model` | `modelMatrix` (the object's `matrixWorld`) |
+//! | `frame.view` | `viewMatrix` (the camera's `matrixWorldInverse`) |
+//! | `frame.view_proj` | `projectionMatrix * viewMatrix` (OpenGL clip space, as three's cameras make) |
+//! | `frame.normal_matrix` | `transpose(mat3(viewMatrix)) * normalMatrix` (world space; see below) |
+//! | `frame.camera_position` | `cameraPosition` |
+//! | `frame.lights[i]` | three's `directionalLights` then `pointLights` (`lights: true`), to world space |
+//! | attribute position, normal, tangent, uv0, uv1, color | `position`, `normal`, `tangent`, `uv`, `uv1`, `color` |
+//! | attribute occlusion | `occlusion` (a custom `BufferAttribute`, item size 1) |
+//! | material block | struct uniform `material` (`uniforms.material.value.<field>`, the reflection's `wgsl_name`) |
+//! | texture `tN` + its sampler | `uniforms.tN.value`: a `THREE.Texture` whose sampler state `createMaterial` sets |
+//! | fragment output | `frag_color`, then three's tone mapping and `linearToOutputTexel` |
+//!
+//! The GLSL is the `webgl2` host's (names already the reflection's, OpenGL clip space,
+//! counter-clockwise front faces, three's `FrontSide`) with its interface replaced: no
+//! `#version` or precision line (three prepends its own prelude, which declares `position`,
+//! `normal`, `uv`, the matrices and `cameraPosition`), no uniform blocks (three binds plain and
+//! struct uniforms by name), and `main` wrapped so the frame record is filled from three's
+//! built-ins first and the colour leaves like three's built-in materials' (tone mapping when
+//! the renderer has it, then the renderer's or render target's output colour space).
+//!
+//! Conversions, the one place they live:
+//! - three gives `directionalLights[i].direction` (towards the light, unit) and
+//!   `pointLights[i].position` in *view* space; shadeloom's lights are in world space, so the
+//!   direction is turned back with `transpose(mat3(viewMatrix))` and a point's position is
+//!   `transpose(mat3(viewMatrix)) * p + cameraPosition`. Both assume a rigid view matrix (no
+//!   scale on the camera), as three's own `inverseTransformDirection` does. Light colours are
+//!   three's `color * intensity`; a point light's `distance` and `decay` are not read (the
+//!   material's own falloff applies, as on every host).
+//! - Slot order: directional lights first, then point lights, each in three's order (shadow
+//!   casters first). The frame holds four slots; a scene with more directional + point lights
+//!   than that stops the shader from compiling with a `#error` naming the material (never a
+//!   silently dropped light). Spot, hemisphere, rect-area lights and light probes are not read.
+//! - `frame.normal_matrix` is world space: three's `normalMatrix` is the view-space inverse
+//!   transpose of `modelViewMatrix`, and `transpose(mat3(viewMatrix))` takes it back to world.
+//! - Textures: uv (0, 0) is the image's first row (WebGPU's and glTF's convention), so
+//!   `createMaterial` sets `flipY = false` (as three's `GLTFLoader` does); three's own
+//!   geometries (`PlaneGeometry`, ...) have v up and show such images upside down.
+//!
+//! Names naga or three might reuse are checked: an identifier of the generated code equal to
+//! one of three's prelude names or the names this host adds is an error, as is GLSL that no
+//! longer has the shape this host rewrites.
+
+use super::Host;
+use super::rename::rename_identifiers;
+use super::webgl2::{FRAGMENT_OUTPUT, MATERIAL_BLOCK, WebGl2};
+use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target};
+use crate::compiled::CompiledMaterial;
+use crate::emit::Shape;
+use crate::error::CompileError;
+use crate::reflect::{
+    BindingKind, Conventions, FRAME_GROUP, FRAME_VAR, MATERIAL_VAR, TargetNames, TargetSlot,
+};
+use crate::signature::{Attribute, ColorSpace, TextureDimension};
+use crate::types::{ParamType, ValueType};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Three;
+
+/// The frame slots three's lights fill (core's `MAX_LIGHTS`).
+const LIGHT_SLOTS: u8 = crate::signature::MAX_LIGHTS;
+/// `main` of the webgl2 GLSL, called by the wrapper `main`.
+const BODY_MAIN: &str = "shadeloom_main";
+const FRAME_FN: &str = "shadeloom_frame";
+
+/// Names three's prelude (vertex and fragment, r187) declares or defines, and those this host
+/// adds: the generated code must not use any of them for its own.
+const RESERVED: &[&str] = &[
+    "position",
+    "normal",
+    "uv",
+    "uv1",
+    "uv2",
+    "uv3",
+    "tangent",
+    "color",
+    "occlusion",
+    "modelMatrix",
+    "modelViewMatrix",
+    "projectionMatrix",
+    "viewMatrix",
+    "normalMatrix",
+    "cameraPosition",
+    "isOrthographic",
+    "directionalLights",
+    "pointLights",
+    "DirectionalLight",
+    "PointLight",
+    "attribute",
+    "varying",
+    "pc_fragColor",
+    "toneMapping",
+    "toneMappingExposure",
+    "linearToOutputTexel",
+    "LinearTransferOETF",
+    "sRGBTransferOETF",
+    "sRGBTransferEOTF",
+    "luminance",
+    "saturate",
+    BODY_MAIN,
+    FRAME_FN,
+];
+
+/// three's name for a mesh attribute.
+pub fn attribute_name(attribute: Attribute) -> &'static str {
+    match attribute {
+        Attribute::Uv0 => "uv",
+        other => other.ident(),
+    }
+}
+
+impl Host for Three {
+    fn name(&self) -> &'static str {
+        "three"
+    }
+    fn summary(&self) -> &'static str {
+        "an ES module for three.js: createMaterial(THREE, textures) returns a THREE.ShaderMaterial \
+         (GLSL3) on three's built-in matrices, attributes and lights"
+    }
+    fn shape(&self) -> Shape {
+        Shape::EntryPoints
+    }
+    fn targets(&self) -> &'static [Target] {
+        &[Target::GlslEs300]
+    }
+    fn write(
+        &self,
+        material: &CompiledMaterial,
+        target: Target,
+    ) -> Result<Vec<ShaderFile>, CompileError> {
+        if target != Target::GlslEs300 {
+            return Err(super::unsupported(self, target));
+        }
+        Ok(vec![ShaderFile {
+            stage: None,
+            extension: "js",
+            contents: ShaderContents::Text(module(material)?),
+        }])
+    }
+    fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+        let r = &material.reflection;
+        let mut names = TargetNames {
+            target: Target::GlslEs300.name().into(),
+            ..TargetNames::default()
+        };
+        for b in &r.bindings {
+            let (name, note) = match (b.group, &b.kind) {
+                (FRAME_GROUP, _) => (
+                    None,
+                    "three.js's built-ins, set by WebGLRenderer: modelMatrix, viewMatrix, \
+                     projectionMatrix, normalMatrix, cameraPosition, directionalLights, \
+                     pointLights",
+                ),
+                (_, BindingKind::UniformBuffer { .. }) => (
+                    Some(MATERIAL_VAR.to_string()),
+                    "struct uniform: material.uniforms.material.value[<uniform wgsl_name>]",
+                ),
+                (_, BindingKind::Texture { .. }) => (
+                    Some(b.name.clone()),
+                    "sampler uniform: material.uniforms[<name>].value is the THREE.Texture",
+                ),
+                (_, BindingKind::Sampler { .. }) => {
+                    (None, "the texture's own sampler state (wrap, filters, mipmaps)")
+                }
+            };
+            names.bindings.push(TargetSlot {
+                group: b.group,
+                binding: b.binding,
+                name,
+                note: Some(note.into()),
+                ..TargetSlot::default()
+            });
+        }
+        names.attributes = r
+            .vertex_attributes
+            .iter()
+            .map(|a| (a.location, attribute_name(a.attribute).to_string()))
+            .collect();
+        names.fragment_output = Some(FRAGMENT_OUTPUT.into());
+        Ok(vec![names])
+    }
+    fn conventions(&self) -> Vec<Conventions> {
+        vec![Conventions {
+            target: Target::GlslEs300.name().into(),
+            clip_space: "gl_Position = projectionMatrix * viewMatrix * modelMatrix * position: \
+                         three's cameras (OpenGL clip space) give an upright picture",
+            depth: "NDC z in [-1, 1] from three's projection matrices",
+            front_face: "counter-clockwise (three's FrontSide); back faces culled",
+        }]
+    }
+}
+
+fn error(message: impl std::fmt::Display) -> CompileError {
+    crate::back::backend_error(Target::GlslEs300, format!("three host: {message}"))
+}
+
+/// The ES module.
+fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
+    let files = WebGl2.write(material, Target::GlslEs300)?;
+    let [vert, frag] = files.as_slice() else {
+        return Err(error("the webgl2 GLSL is not one vertex and one fragment file"));
+    };
+    let (vert, frag) = match (vert.contents.text(), frag.contents.text()) {
+        (Some(v), Some(f)) => (v, f),
+        _ => return Err(error("the webgl2 GLSL is not text")),
+    };
+    let lights = [vert, frag].iter().any(|t| t.contains("frame.lights"));
+    let name = &material.name;
+    let vertex = stage(material, ShaderStage::Vertex, vert, lights)?;
+    let fragment = stage(material, ShaderStage::Fragment, frag, lights)?;
+    let mut js = String::new();
+    let _ = writeln!(
+        js,
+        "// shadeloom material `{name}` for three.js (the `three` host); generated, do not edit.\n\
+         // Usage: mesh.material = createMaterial(THREE, {{ {} }});\n\
+         // Conventions: OpenGL clip space from three's cameras, counter-clockwise front faces,\n\
+         // world-space lighting from three's directional and point lights (at most {LIGHT_SLOTS}),\n\
+         // texture v = 0 at the image's first row (flipY = false).\n",
+        material
+            .reflection
+            .textures()
+            .map(|(b, _, _)| format!("{}: texture", b.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(js, "export const name = {};", json_string(name));
+    let _ = writeln!(js, "export const vertexShader = {};", template(&vertex));
+    let _ = writeln!(js, "export const fragmentShader = {};", template(&fragment));
+    let _ = writeln!(
+        js,
+        "/** Textures by uniform name: what to load, and the sampler state createMaterial sets. */\n\
+         export const textures = {};",
+        textures_json(material)
+    );
+    let _ = writeln!(
+        js,
+        "/** Parameters by the material's `node.param` name: the field of the `material` uniform,\n \
+         * its type, default and domain (setParameter brings values into it). */\n\
+         export const parameters = {};",
+        parameters_json(material)
+    );
+    js.push_str(&create_material(material, lights));
+    js.push_str(SET_PARAMETER);
+    Ok(js)
+}
+
+/// One stage's GLSL for three: the webgl2 text with three's interface.
+fn stage(
+    material: &CompiledMaterial,
+    stage: ShaderStage,
+    text: &str,
+    lights: bool,
+) -> Result<String, CompileError> {
+    let r = &material.reflection;
+    check_reserved(text, stage)?;
+    let frame_block = format!("layout(std140) uniform {} {{ Frame {FRAME_VAR}; }};", super::webgl2::FRAME_BLOCK);
+    let material_block = format!("layout(std140) uniform {MATERIAL_BLOCK} {{ Material {MATERIAL_VAR}; }};");
+    let mut out = String::new();
+    let mut has_frame = false;
+    let mut attributes_at = None;
+    for line in text.lines() {
+        let trimmed = line.trim();
+        if trimmed.starts_with("#version") || trimmed.starts_with("precision ") {
+            continue;
+        }
+        if trimmed == frame_block {
+            has_frame = true;
+            out.push_str(&frame_interface(stage, lights));
+            continue;
+        }
+        if trimmed == material_block {
+            let _ = writeln!(out, "uniform Material {MATERIAL_VAR};");
+            continue;
+        }
+        if stage == ShaderStage::Vertex && trimmed.starts_with("layout(location = ") && trimmed.contains(") in ") {
+            attributes_at.get_or_insert(out.len());
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    if stage == ShaderStage::Vertex {
+        let at = attributes_at.ok_or_else(|| error("no vertex attribute in the webgl2 GLSL"))?;
+        out.insert_str(at, &attribute_declarations(material));
+    }
+    let mut map: BTreeMap<String, String> = BTreeMap::new();
+    map.insert("main".into(), BODY_MAIN.into());
+    if stage == ShaderStage::Vertex {
+        for a in &r.vertex_attributes {
+            map.insert(
+                format!("a_{}", a.attribute.ident()),
+                attribute_name(a.attribute).into(),
+            );
+        }
+    }
+    let missing: Vec<&String> = map.keys().filter(|k| !out.contains(k.as_str())).collect();
+    if !missing.is_empty() {
+        return Err(error(format!("the webgl2 GLSL lacks {missing:?}")));
+    }
+    let mut out = rename_identifiers(&out, &map);
+    out.push_str(&wrapper_main(stage, has_frame, &material.name));
+    Ok(out)
+}
+
+/// An identifier of the webgl2 GLSL (outside struct bodies, whose members have their own
+/// namespace) that three or this host declares.
+fn check_reserved(text: &str, stage: ShaderStage) -> Result<(), CompileError> {
+    let mut outside_structs = String::new();
+    let mut in_struct = false;
+    for line in text.lines() {
+        if line.starts_with("struct ") {
+            in_struct = true;
+        }
+        if !in_struct {
+            outside_structs.push_str(line);
+            outside_structs.push('\n');
+        }
+        if in_struct && line.starts_with("};") {
+            in_struct = false;
+        }
+    }
+    for name in RESERVED {
+        let probe: BTreeMap<String, String> =
+            [(name.to_string(), String::new())].into_iter().collect();
+        if rename_identifiers(&outside_structs, &probe) != outside_structs {
+            return Err(error(format!(
+                "the {stage:?} GLSL uses `{name}`, a name three.js's prelude or this host declares"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The vertex inputs three's prelude does not always declare.
+fn attribute_declarations(material: &CompiledMaterial) -> String {
+    let mut out = String::new();
+    for a in &material.reflection.vertex_attributes {
+        out.push_str(match a.attribute {
+            // Declared by three's prelude for every ShaderMaterial.
+            Attribute::Position | Attribute::Normal | Attribute::Uv0 => "",
+            Attribute::Uv1 => "#ifndef USE_UV1\nin vec2 uv1;\n#endif\n",
+            Attribute::Tangent => "#ifndef USE_TANGENT\nin vec4 tangent;\n#endif\n",
+            // three declares a vec3 `color` for vertexColors with a 3-component attribute.
+            Attribute::Color => {
+                "#if defined(USE_COLOR) && !defined(USE_COLOR_ALPHA)\n\
+                 #error \"shadeloom: the color attribute is a vec4 (RGBA); give the geometry a 4-component color or leave vertexColors off\"\n\
+                 #elif !defined(USE_COLOR_ALPHA)\nin vec4 color;\n#endif\n"
+            }
+            Attribute::Occlusion => "in float occlusion;\n",
+        });
+    }
+    out
+}
+
+/// The frame record built from three's built-ins, in place of the frame block.
+fn frame_interface(stage: ShaderStage, lights: bool) -> String {
+    let mut out = String::new();
+    if stage == ShaderStage::Fragment {
+        // three's fragment prelude declares only viewMatrix and cameraPosition.
+        out.push_str("uniform mat4 modelMatrix;\nuniform mat4 projectionMatrix;\nuniform mat3 normalMatrix;\n");
+    }
+    if lights {
+        let _ = write!(
+            out,
+            "#if NUM_DIR_LIGHTS + NUM_POINT_LIGHTS > {LIGHT_SLOTS}\n\
+             #error \"shadeloom: this material reads {LIGHT_SLOTS} light slots; the scene has more directional + point lights\"\n\
+             #endif\n\
+             #if NUM_DIR_LIGHTS > 0\n\
+             struct DirectionalLight {{ vec3 direction; vec3 color; }};\n\
+             uniform DirectionalLight directionalLights[NUM_DIR_LIGHTS];\n\
+             #endif\n\
+             #if NUM_POINT_LIGHTS > 0\n\
+             struct PointLight {{ vec3 position; vec3 color; float distance; float decay; }};\n\
+             uniform PointLight pointLights[NUM_POINT_LIGHTS];\n\
+             #endif\n"
+        );
+    }
+    let _ = write!(
+        out,
+        "Frame {FRAME_VAR};\n\
+         // shadeloom's frame record (world space) from three's built-ins.\n\
+         Frame {FRAME_FN}() {{\n\
+         \x20   // viewMatrix is rigid (the camera's matrixWorldInverse): its inverse rotation is its transpose.\n\
+         \x20   mat3 view_to_world = transpose(mat3(viewMatrix));\n\
+         \x20   Frame f;\n\
+         \x20   f.view_proj = projectionMatrix * viewMatrix;\n\
+         \x20   f.view = viewMatrix;\n\
+         \x20   f.model = modelMatrix;\n\
+         \x20   f.normal_matrix = mat4(view_to_world * normalMatrix);\n\
+         \x20   f.camera_position = vec4(cameraPosition, 1.0);\n\
+         \x20   for (int i = 0; i < {LIGHT_SLOTS}; i++) {{\n\
+         \x20       f.lights[i].position = vec4(0.0);\n\
+         \x20       f.lights[i].color = vec4(0.0);\n\
+         \x20   }}\n"
+    );
+    if lights {
+        out.push_str(
+            "    int slot = 0;\n\
+             #if NUM_DIR_LIGHTS > 0\n\
+             \x20   for (int i = 0; i < NUM_DIR_LIGHTS; i++) {\n\
+             \x20       // three: view space, towards the light.\n\
+             \x20       f.lights[slot].position = vec4(normalize(view_to_world * directionalLights[i].direction), 0.0);\n\
+             \x20       f.lights[slot].color = vec4(directionalLights[i].color, 1.0);\n\
+             \x20       slot++;\n\
+             \x20   }\n\
+             #endif\n\
+             #if NUM_POINT_LIGHTS > 0\n\
+             \x20   for (int i = 0; i < NUM_POINT_LIGHTS; i++) {\n\
+             \x20       f.lights[slot].position = vec4(view_to_world * pointLights[i].position + cameraPosition, 1.0);\n\
+             \x20       f.lights[slot].color = vec4(pointLights[i].color, 1.0);\n\
+             \x20       slot++;\n\
+             \x20   }\n\
+             #endif\n",
+        );
+    }
+    out.push_str("    return f;\n}\n");
+    out
+}
+
+fn wrapper_main(stage: ShaderStage, has_frame: bool, name: &str) -> String {
+    let frame = if has_frame {
+        format!("    {FRAME_VAR} = {FRAME_FN}();\n")
+    } else {
+        String::new()
+    };
+    let colour = match stage {
+        ShaderStage::Vertex => String::new(),
+        // As three's built-in materials end (tonemapping_fragment, colorspace_fragment).
+        ShaderStage::Fragment => format!(
+            "#ifdef TONE_MAPPING\n\
+             \x20   {FRAGMENT_OUTPUT}.rgb = toneMapping({FRAGMENT_OUTPUT}.rgb);\n\
+             #endif\n\
+             \x20   {FRAGMENT_OUTPUT} = linearToOutputTexel({FRAGMENT_OUTPUT});\n"
+        ),
+    };
+    format!(
+        "\n// three.js entry point of `{name}`: frame from three's built-ins, body, colour out.\n\
+         void main() {{\n{frame}    {BODY_MAIN}();\n{colour}}}\n"
+    )
+}
+
+/// The `textures` export.
+fn textures_json(material: &CompiledMaterial) -> String {
+    let r = &material.reflection;
+    let mut map = serde_json::Map::new();
+    for (binding, desc, _) in r.textures() {
+        let sampling = r.sampling.iter().find(|s| s.texture == binding.name);
+        map.insert(
+            binding.name.clone(),
+            serde_json::json!({
+                "source": desc.source,
+                "dimension": match desc.dimension {
+                    TextureDimension::D2 => "2d",
+                    TextureDimension::Cube => "cube",
+                },
+                "colorSpace": match desc.color_space {
+                    ColorSpace::Srgb => "srgb",
+                    ColorSpace::Linear => "linear",
+                },
+                "wrap": sampling.map_or("clamp_to_edge", |s| s.address_mode),
+                "mipmaps": sampling.is_some_and(|s| s.needs_mips),
+                "nodes": binding.nodes,
+            }),
+        );
+    }
+    serde_json::to_string_pretty(&serde_json::Value::Object(map)).unwrap_or_default()
+}
+
+/// The `parameters` export.
+fn parameters_json(material: &CompiledMaterial) -> String {
+    let mut map = serde_json::Map::new();
+    for u in &material.reflection.uniforms {
+        map.insert(
+            u.name.clone(),
+            serde_json::json!({
+                "field": u.wgsl_name,
+                "type": match u.ty {
+                    ParamType::Value(v) => v.name().to_string(),
+                    ParamType::Vec4Array(n) => format!("vec4[{n}]"),
+                },
+                "default": u.domain.apply(&u.default.0),
+                "domain": u.domain,
+            }),
+        );
+    }
+    serde_json::to_string_pretty(&serde_json::Value::Object(map)).unwrap_or_default()
+}
+
+/// A JS expression for `value` of type `ty` (`THREE` in scope).
+fn js_value(ty: ParamType, value: &[f32]) -> String {
+    let list = value.iter().map(|x| js_number(*x)).collect::<Vec<_>>().join(", ");
+    match ty {
+        ParamType::Value(ValueType::Vec2) => format!("new THREE.Vector2({list})"),
+        ParamType::Value(ValueType::Vec3) => format!("new THREE.Vector3({list})"),
+        ParamType::Value(ValueType::Vec4) => format!("new THREE.Vector4({list})"),
+        // Column by column, as three's Matrix3.fromArray reads it.
+        ParamType::Value(ValueType::Mat3) => format!("new THREE.Matrix3().fromArray([{list}])"),
+        ParamType::Vec4Array(_) => format!("new Float32Array([{list}])"),
+        ParamType::Value(_) => value.first().map_or("0".into(), |x| js_number(*x)),
+    }
+}
+
+fn js_number(x: f32) -> String {
+    if x.is_finite() {
+        format!("{x:?}")
+    } else if x.is_nan() {
+        "NaN".into()
+    } else if x > 0.0 {
+        "Infinity".into()
+    } else {
+        "-Infinity".into()
+    }
+}
+
+fn json_string(s: &str) -> String {
+    serde_json::to_string(s).unwrap_or_default()
+}
+
+/// `text` as a JS template literal.
+fn template(text: &str) -> String {
+    let escaped = text
+        .replace('\\', "\\\\")
+        .replace('`', "\\`")
+        .replace("${", "\\${");
+    format!("`{escaped}`")
+}
+
+fn create_material(material: &CompiledMaterial, lights: bool) -> String {
+    let r = &material.reflection;
+    let mut fields = String::new();
+    for u in &r.uniforms {
+        let _ = writeln!(
+            fields,
+            "    {}: {},",
+            u.wgsl_name,
+            js_value(u.ty, &u.domain.apply(&u.default.0))
+        );
+    }
+    let uniforms = if lights {
+        "THREE.UniformsUtils.clone(THREE.UniformsLib.lights)"
+    } else {
+        "{}"
+    };
+    let material_uniform = if r.uniforms.is_empty() {
+        String::new()
+    } else {
+        format!("  uniforms.{MATERIAL_VAR} = {{ value: {{\n{fields}  }} }};\n")
+    };
+    format!(
+        "\n/** A THREE.ShaderMaterial of this material; `maps` holds a THREE.Texture (a\n \
+         * THREE.CubeTexture for a cube binding) per entry of `textures`, whose sampler state it\n \
+         * sets: wrap, trilinear filtering, mipmaps, colour space, flipY = false. */\n\
+         export function createMaterial(THREE, maps = {{}}) {{\n\
+         \x20 const uniforms = {uniforms};\n\
+         {material_uniform}\
+         \x20 const wrap = {{ repeat: THREE.RepeatWrapping, clamp_to_edge: THREE.ClampToEdgeWrapping, mirror_repeat: THREE.MirroredRepeatWrapping }};\n\
+         \x20 for (const [uniform, t] of Object.entries(textures)) {{\n\
+         \x20   const texture = maps[uniform];\n\
+         \x20   if (!texture || !texture.isTexture) throw new Error(`${{name}}: createMaterial needs textures.${{uniform}}, a THREE.Texture (${{t.source}})`);\n\
+         \x20   if ((t.dimension === \"cube\") !== Boolean(texture.isCubeTexture)) throw new Error(`${{name}}: textures.${{uniform}} must be a ${{t.dimension === \"cube\" ? \"THREE.CubeTexture\" : \"2D THREE.Texture\"}}`);\n\
+         \x20   texture.wrapS = texture.wrapT = wrap[t.wrap];\n\
+         \x20   texture.magFilter = THREE.LinearFilter;\n\
+         \x20   texture.minFilter = THREE.LinearMipmapLinearFilter;\n\
+         \x20   if (t.mipmaps && texture.mipmaps.length === 0) texture.generateMipmaps = true;\n\
+         \x20   texture.colorSpace = t.colorSpace === \"srgb\" ? THREE.SRGBColorSpace : THREE.NoColorSpace;\n\
+         \x20   texture.flipY = false;\n\
+         \x20   if (texture.image) texture.needsUpdate = true;\n\
+         \x20   uniforms[uniform] = {{ value: texture }};\n\
+         \x20 }}\n\
+         \x20 return new THREE.ShaderMaterial({{\n\
+         \x20   name, glslVersion: THREE.GLSL3, vertexShader, fragmentShader, uniforms,\n\
+         \x20   lights: {lights}, side: THREE.FrontSide,\n\
+         \x20 }});\n\
+         }}\n"
+    )
+}
+
+const SET_PARAMETER: &str = r#"
+/** Sets parameter `key` (`node.param`, see `parameters`) of a material from createMaterial,
+ * brought into its domain first as the shader expects; `value` is a number or an array. */
+export function setParameter(material, key, value) {
+  const p = parameters[key];
+  if (!p) throw new Error(`${name}: no parameter ${key}; parameters: ${Object.keys(parameters).join(", ")}`);
+  let v = typeof value === "number" ? [value] : Array.from(value);
+  if (v.length !== p.default.length) throw new Error(`${name}: ${key} takes ${p.default.length} numbers, got ${v.length}`);
+  if (p.domain.unit_vector) {
+    const len = Math.hypot(...v);
+    v = len > 0 && isFinite(len) ? v.map((x) => x / len) : p.domain.unit_vector.fallback.slice();
+  } else if (p.domain.range) {
+    v = v.map((x) => (isNaN(x) ? p.domain.range.min : Math.min(Math.max(x, p.domain.range.min), p.domain.range.max)));
+  }
+  const fields = material.uniforms.material.value;
+  const current = fields[p.field];
+  if (typeof current === "number") fields[p.field] = v[0];
+  else if (current.fromArray) current.fromArray(v);
+  else current.set(v);
+}
+"#;

@@ -1,0 +1,302 @@
+//! The `three` host in three.js (npm `three` 0.187.0, `tests/hosts/three/package.json`,
+//! installed by `.ci/run` with `npm ci`) in headless Chromium: each example material's
+//! generated module is imported by a page that renders it as a three.js user would
+//! (`three/harness.js`: a `BufferGeometry` from the harness quad's mesh data under three's
+//! attribute names, three's `PerspectiveCamera`, `DirectionalLight` and `PointLight`,
+//! `mesh.material = createMaterial(THREE, textures)`), and the picture must match the wgpu
+//! (lavapipe) render of the same scene: the same camera (a 40 degree perspective look-at from
+//! off the axis), the same model matrix (turned, moved and scaled unevenly, so a wrong normal
+//! matrix shows) and the same lights, upright, with the quad counter-clockwise on screen.
+//! Textures are the webgl2 test's texels (`webgl2/textures.rs`), handed to three as
+//! `DataTexture` / `CubeTexture` with no sampler state: the module sets it.
+//!
+//! Tolerance: every channel within 3/255, as for WebGL 2; the materials whose implicit level
+//! of detail or bevel filtering differs between SwiftShader and lavapipe have measured
+//! allowances in [`EXCEPTIONS`]. Besides the examples, a point-light scene (a lit material with
+//! only a point light in slot 0) and sRGB output (three's `linearToOutputTexel` against the wgpu
+//! image encoded to sRGB) must match, and four controls must not: the module's view-to-world
+//! light conversion undone, the back faces drawn, textures uploaded with `flipY`, and the
+//! read-back left bottom row first.
+
+use super::browser::{
+    Difference, Exception, SIZE, TOLERANCE, chromium, harness_scene, have_chromium, mesh_json,
+    pixels,
+};
+use super::webgl2::textures;
+use super::{compile_with, example_materials, scratch, stem};
+use glam::{Mat4, Vec3};
+use shadeloom_core::back::{self, Target};
+use shadeloom_wgpu::frame::{Camera, Light, Projection};
+use shadeloom_wgpu::{FrameUniform, GpuMaterial, Scene, TargetFormat, test_renderer};
+use std::path::{Path, PathBuf};
+
+/// Measured on ANGLE/SwiftShader (three.js) vs lavapipe, 48 x 48, this scene.
+const EXCEPTIONS: [Exception; 0] = [];
+
+/// One way to break a convention; the picture must then differ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Control {
+    LightInViewSpace,
+    BackSide,
+    FlipY,
+    RowsBottomFirst,
+}
+
+impl Control {
+    fn name(self) -> &'static str {
+        match self {
+            Control::LightInViewSpace => "light_in_view_space",
+            Control::BackSide => "back_side",
+            Control::FlipY => "flip_y",
+            Control::RowsBottomFirst => "rows_bottom_first",
+        }
+    }
+}
+
+struct Case {
+    material: PathBuf,
+    lights: Vec<Light>,
+    output_srgb: bool,
+    control: Option<Control>,
+}
+
+impl Case {
+    fn name(&self) -> String {
+        let mut name = stem(&self.material);
+        if self.lights.iter().all(|l| matches!(l, Light::Point { .. })) {
+            name.push_str(" (point light)");
+        }
+        if self.output_srgb {
+            name.push_str(" (sRGB output)");
+        }
+        if let Some(c) = self.control {
+            name.push_str(&format!(" (control: {})", c.name()));
+        }
+        name
+    }
+}
+
+fn scene(lights: Vec<Light>) -> Scene {
+    Scene {
+        camera: Camera {
+            eye: Vec3::new(0.35, 0.25, 1.9),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            projection: Projection::Perspective {
+                fovy: 40f32.to_radians(),
+                near: 0.05,
+                far: 100.0,
+            },
+        },
+        model: Mat4::from_translation(Vec3::new(0.05, -0.04, 0.0))
+            * Mat4::from_rotation_y(0.3)
+            * Mat4::from_scale(Vec3::new(1.3, 1.0, 1.0)),
+        lights,
+    }
+}
+
+fn lights_json(lights: &[Light]) -> serde_json::Value {
+    lights
+        .iter()
+        .map(|l| match *l {
+            Light::Directional { towards, color } => serde_json::json!({
+                "type": "directional", "towards": towards.to_array(), "color": color.to_array(),
+            }),
+            Light::Point { position, color } => serde_json::json!({
+                "type": "point", "position": position.to_array(), "color": color.to_array(),
+            }),
+        })
+        .collect()
+}
+
+/// The directory of the npm install, or `None` (a failure with CI=true) when three is missing.
+fn three_module() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three");
+    let module = dir.join("node_modules/three/build/three.module.js");
+    if module.is_file() {
+        return Some(module);
+    }
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!(
+            "{} is missing; CI must run `npm ci --prefix {}`",
+            module.display(),
+            dir.display()
+        );
+    }
+    eprintln!("skipping: three.js is not installed (npm ci --prefix tests/hosts/three)");
+    None
+}
+
+/// The page: the case, then a module importing three, the generated module and the harness.
+fn page(case: &serde_json::Value, three: &Path, generated: &Path) -> String {
+    let harness = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three/harness.js");
+    let json = case.to_string().replace("</", "<\\/");
+    format!(
+        "<!doctype html><html><body><pre id=\"out\">NOT RUN</pre>\
+         <script>window.CASE = {json};</script>\
+         <script type=\"module\">\
+         import * as THREE from \"file://{}\";\
+         import * as M from \"file://{}\";\
+         import {{ report }} from \"file://{}\";\
+         report(THREE, M, window.CASE);\
+         </script></body></html>",
+        three.display(),
+        generated.display(),
+        harness.display()
+    )
+}
+
+#[test]
+fn three_host_renders_like_wgpu_in_three_js() {
+    if !have_chromium() {
+        return;
+    }
+    let Some(three) = three_module() else {
+        return;
+    };
+    let Some(renderer) = test_renderer() else {
+        return;
+    };
+    let dir = scratch("three");
+    let quad = harness_scene().mesh();
+    let mesh_json = mesh_json(&quad);
+    let gpu_mesh = renderer.upload_mesh(&quad).unwrap();
+    let target = renderer
+        .create_target(SIZE, SIZE, TargetFormat::Rgba32Float)
+        .unwrap();
+    let env = textures::environment();
+    let lights = vec![
+        Light::directional(Vec3::new(0.4, 0.6, 1.0), Vec3::new(1.0, 0.9, 0.8)),
+        Light::point(Vec3::new(-0.6, 0.8, 1.2), Vec3::new(0.5, 0.6, 0.9)),
+    ];
+    let example = |name: &str| {
+        example_materials()
+            .into_iter()
+            .find(|p| stem(p) == name)
+            .unwrap_or_else(|| panic!("no example {name}"))
+    };
+    let mut cases: Vec<Case> = example_materials()
+        .into_iter()
+        .map(|material| Case {
+            material,
+            lights: lights.clone(),
+            output_srgb: false,
+            control: None,
+        })
+        .collect();
+    let point_only = vec![Light::point(
+        Vec3::new(-0.6, 0.8, 1.2),
+        Vec3::new(0.5, 0.6, 0.9),
+    )];
+    cases.push(Case {
+        material: example("ao_off"),
+        lights: point_only,
+        output_srgb: false,
+        control: None,
+    });
+    cases.push(Case {
+        material: example("ao_ambient"),
+        lights: lights.clone(),
+        output_srgb: true,
+        control: None,
+    });
+    for (material, control) in [
+        ("ao_off", Control::LightInViewSpace),
+        ("ao_off", Control::BackSide),
+        ("brick_wall_bump_only", Control::FlipY),
+        ("ao_ambient", Control::RowsBottomFirst),
+    ] {
+        cases.push(Case {
+            material: example(material),
+            lights: lights.clone(),
+            output_srgb: false,
+            control: Some(control),
+        });
+    }
+
+    let mut rendered = 0;
+    let mut textured = 0;
+    let mut controls = 0;
+    let mut failures = Vec::new();
+    for (i, case) in cases.iter().enumerate() {
+        let name = case.name();
+        let m = compile_with(&case.material, "three");
+        let exception = EXCEPTIONS
+            .iter()
+            .find(|e| e.material == stem(&case.material))
+            .filter(|_| case.control.is_none());
+        let level_zero_only = exception.is_some_and(|e| e.level_zero_only);
+        let (mut resources, texture_json) = textures::textures(
+            &renderer,
+            &m,
+            &env,
+            case.material.parent().unwrap(),
+            false,
+            level_zero_only,
+        );
+        let files = back::write(&m, Target::GlslEs300).unwrap();
+        let generated = dir.join(format!("case{i}_{}.js", stem(&case.material)));
+        std::fs::write(&generated, files[0].contents.as_bytes()).unwrap();
+        let scene = scene(case.lights.clone());
+        let c = scene.camera;
+        let Projection::Perspective { fovy, near, far } = c.projection else {
+            unreachable!("a perspective camera")
+        };
+        let json = serde_json::json!({
+            "size": SIZE,
+            "mesh": mesh_json,
+            "model": scene.model.to_cols_array(),
+            "camera": {
+                "eye": c.eye.to_array(), "target": c.target.to_array(), "up": c.up.to_array(),
+                "fovy_degrees": fovy.to_degrees(), "near": near, "far": far,
+            },
+            "lights": lights_json(&case.lights),
+            "textures": texture_json,
+            "output_srgb": case.output_srgb,
+            "level_zero_only": level_zero_only,
+            "control": case.control.map(Control::name),
+        });
+        let html = dir.join(format!("case{i}_{}.html", stem(&case.material)));
+        std::fs::write(&html, page(&json, &three, &generated)).unwrap();
+        let browser = pixels(
+            &name,
+            &chromium(&html, &["--allow-file-access-from-files"]),
+        );
+
+        let material = GpuMaterial::from_compiled(&renderer, &m, &mut resources).unwrap();
+        let frame = FrameUniform::new(&scene, 1.0).unwrap();
+        renderer
+            .render(&material, &gpu_mesh, &frame, &target, [1.0, 0.0, 1.0, 1.0])
+            .unwrap();
+        let readback = renderer.read_target(&target).unwrap();
+        let d = if case.output_srgb {
+            let image = readback.to_srgb8();
+            Difference::between(|x, y, c| f32::from(image.get_pixel(x, y).0[c]) / 255.0, &browser)
+        } else {
+            let image = readback.to_linear_f32();
+            Difference::between(|x, y, c| image.get_pixel(x, y).0[c], &browser)
+        };
+        println!("{}", d.report(&name));
+        if case.control.is_some() {
+            if d.worst <= TOLERANCE {
+                failures.push(format!(
+                    "{name}: the broken convention still matches ({}); the comparison cannot see it",
+                    d.worst
+                ));
+            }
+            controls += 1;
+            continue;
+        }
+        if let Err(e) = d.check(&name, exception) {
+            failures.push(format!("three.js: {e}; page: {}", html.display()));
+            continue;
+        }
+        rendered += 1;
+        textured += usize::from(m.reflection.textures().next().is_some());
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(rendered >= 15, "only {rendered} cases rendered");
+    assert!(textured >= 8, "only {textured} textured materials rendered");
+    assert_eq!(controls, 4);
+    std::fs::remove_dir_all(&dir).ok();
+}

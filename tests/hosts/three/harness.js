@@ -1,0 +1,145 @@
+// three.js harness for the `three` host, as a three.js user writes it: a BufferGeometry with
+// three's standard attribute names (position, normal, uv, uv1, tangent, color; occlusion as the
+// module documents), three's PerspectiveCamera, DirectionalLight and PointLight, a Mesh whose
+// material is the generated module's createMaterial(THREE, textures), and WebGLRenderer. It
+// reads nothing of the reflection: every name it uses is three's or the module's.
+// Input: CASE = { size, mesh: { <Attribute>: [[...], ...], indices }, model: [16, column
+// major], camera: { eye, target, up, fovy_degrees, near, far }, lights: [{ type: "directional",
+// towards, color } | { type: "point", position, color }], textures: { <uniform>: { source,
+// dimension, width, height, format, images: [layer][level] (base64) } }, output_srgb,
+// level_zero_only, control }. `control` breaks one convention on purpose (the test expects the
+// picture to differ): "light_in_view_space" (the module's light conversion undone),
+// "back_side" (the other winding), "flip_y" (textures uploaded with three's default for
+// images), "rows_bottom_first" (the read-back not turned upright).
+// Output: the pixels, top row first, as hex RGBA8 in <pre id="out">, or "ERROR: ..." there.
+
+const ATTRIBUTES = {
+  Position: ["position", 3],
+  Normal: ["normal", 3],
+  Tangent: ["tangent", 4],
+  Uv0: ["uv", 2],
+  Uv1: ["uv1", 2],
+  Color: ["color", 4],
+  Occlusion: ["occlusion", 1],
+};
+
+function decode(b64, float) {
+  const raw = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+  return float ? new Float32Array(raw.buffer) : raw;
+}
+
+// A texture from the page's texels as a three.js user makes one from data: DataTexture (or a
+// CubeTexture of DataTextures), mip levels supplied. Sampler state and colour space are left to
+// createMaterial.
+function texture(THREE, t) {
+  const float = t.format === "rgba32f" || t.format === "rgba16f";
+  const type = float ? THREE.FloatType : THREE.UnsignedByteType;
+  const level = (b64, i) => {
+    const d = new THREE.DataTexture(decode(b64, float), Math.max(t.width >> i, 1), Math.max(t.height >> i, 1), THREE.RGBAFormat, type);
+    if (t.format === "rgba16f") d.internalFormat = "RGBA16F";
+    return d;
+  };
+  let tex;
+  if (t.dimension === "cube") {
+    // three's data cubes: level 0 per face in `images`, the rest per level in `mipmaps`.
+    tex = new THREE.CubeTexture(t.images.map((levels) => level(levels[0], 0)));
+    tex.mipmaps = t.images[0].slice(1).map((_, j) => ({ image: t.images.map((levels) => level(levels[j + 1], j + 1)) }));
+  } else {
+    const levels = t.images[0].map((b64, i) => level(b64, i).image);
+    tex = new THREE.DataTexture(levels[0].data, t.width, t.height, THREE.RGBAFormat, type);
+    tex.mipmaps = levels.length > 1 ? levels : [];
+  }
+  tex.format = THREE.RGBAFormat;
+  tex.type = type;
+  if (t.format === "rgba16f") tex.internalFormat = "RGBA16F";
+  tex.generateMipmaps = false;
+  tex.needsUpdate = true;
+  return tex;
+}
+
+export function run(THREE, M, CASE) {
+  const size = CASE.size;
+  const canvas = document.createElement("canvas");
+  canvas.width = size;
+  canvas.height = size;
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, alpha: true, premultipliedAlpha: false, preserveDrawingBuffer: true });
+  let shaderError = null;
+  renderer.debug.onShaderError = (gl, program, vs, fs) => {
+    shaderError = `${gl.getProgramInfoLog(program)} ${gl.getShaderInfoLog(vs)} ${gl.getShaderInfoLog(fs)}`;
+  };
+  renderer.setPixelRatio(1);
+  renderer.setSize(size, size, false);
+  renderer.outputColorSpace = CASE.output_srgb ? THREE.SRGBColorSpace : THREE.LinearSRGBColorSpace;
+  renderer.setClearColor(new THREE.Color(1, 0, 1), 1);
+
+  const geometry = new THREE.BufferGeometry();
+  for (const [attribute, [name, itemSize]] of Object.entries(ATTRIBUTES)) {
+    geometry.setAttribute(name, new THREE.Float32BufferAttribute(CASE.mesh[attribute].flat(), itemSize));
+  }
+  geometry.setIndex(CASE.mesh.indices);
+
+  const maps = {};
+  for (const [uniform, t] of Object.entries(CASE.textures)) maps[uniform] = texture(THREE, t);
+  const material = M.createMaterial(THREE, maps);
+  for (const t of Object.values(maps)) {
+    if (CASE.level_zero_only) t.generateMipmaps = false;
+    if (CASE.control === "flip_y") t.flipY = true;
+  }
+  if (CASE.control === "light_in_view_space") {
+    const undo = (s) => s.split("view_to_world * directionalLights[i].direction").join("directionalLights[i].direction");
+    if (undo(material.vertexShader) === material.vertexShader && undo(material.fragmentShader) === material.fragmentShader) {
+      throw new Error("control: no light conversion found in the module");
+    }
+    material.vertexShader = undo(material.vertexShader);
+    material.fragmentShader = undo(material.fragmentShader);
+  }
+  if (CASE.control === "back_side") material.side = THREE.BackSide;
+
+  const mesh = new THREE.Mesh(geometry, material);
+  mesh.matrixAutoUpdate = false;
+  mesh.matrix.fromArray(CASE.model);
+  const scene = new THREE.Scene();
+  scene.add(mesh);
+  for (const l of CASE.lights) {
+    if (l.type === "directional") {
+      // Shines from `position` towards its target (the origin).
+      const light = new THREE.DirectionalLight(new THREE.Color(...l.color), 1);
+      light.position.set(...l.towards);
+      scene.add(light);
+    } else {
+      // No distance cut-off and no decay: the material's own falloff applies.
+      const light = new THREE.PointLight(new THREE.Color(...l.color), 1, 0, 0);
+      light.position.set(...l.position);
+      scene.add(light);
+    }
+  }
+  const c = CASE.camera;
+  const camera = new THREE.PerspectiveCamera(c.fovy_degrees, 1, c.near, c.far);
+  camera.position.set(...c.eye);
+  camera.up.set(...c.up);
+  camera.lookAt(...c.target);
+
+  renderer.render(scene, camera);
+  if (shaderError !== null) throw new Error("shader: " + shaderError);
+  const gl = renderer.getContext();
+  const err = gl.getError();
+  if (err !== gl.NO_ERROR) throw new Error("GL error " + err);
+  const pixels = new Uint8Array(size * size * 4);
+  gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  // GL's rows start at the bottom; the report starts at the top like the wgpu image.
+  let hex = "";
+  for (let row = 0; row < size; row++) {
+    const y = CASE.control === "rows_bottom_first" ? row : size - 1 - row;
+    for (let i = y * size * 4; i < (y + 1) * size * 4; i++) hex += pixels[i].toString(16).padStart(2, "0");
+  }
+  return hex;
+}
+
+export function report(THREE, M, CASE) {
+  const out = document.getElementById("out");
+  try {
+    out.textContent = run(THREE, M, CASE);
+  } catch (e) {
+    out.textContent = "ERROR: " + e.message;
+  }
+}
