@@ -31,7 +31,55 @@ use shadeloom_wgpu::{FrameUniform, GpuMaterial, Scene, TargetFormat, test_render
 use std::path::{Path, PathBuf};
 
 /// Measured on ANGLE/SwiftShader (three.js) vs lavapipe, 48 x 48, this scene.
-const EXCEPTIONS: [Exception; 0] = [];
+const EXCEPTIONS: [Exception; 5] = [
+    Exception {
+        material: "brick_wall",
+        level_zero_only: false,
+        // measured: 53 pixels over, largest 49.5/255 (level 0 only: 74 over, 49.9/255)
+        pixels_over: 70,
+        bound: 64.0 / 255.0,
+        reason: "parallax + normal map on the 256 px bricks at 48 px, seen at a slant: at the \
+                 bevels the drivers' mip choice and gradient lookups differ; the pictures agree \
+                 by eye",
+    },
+    Exception {
+        material: "brick_wall_bump_only",
+        level_zero_only: false,
+        // measured: 28 pixels over, largest 5.9/255 (level 0 only: 54 over, 12.4/255)
+        pixels_over: 40,
+        bound: 10.0 / 255.0,
+        reason: "the normal map's bevels under a slanted view: the drivers' implicit mip \
+                 choice differs there",
+    },
+    Exception {
+        material: "gltf_ibl",
+        level_zero_only: false,
+        // measured: 319 pixels over, largest 35.7/255 (level 0 only: 189 over, 225/255)
+        pixels_over: 400,
+        bound: 48.0 / 255.0,
+        reason: "the brick normal map turns the lookup direction sharply at the bevels, where \
+                 the drivers' filtering of the HDR sun in the specular cube differs; the \
+                 pictures agree by eye",
+    },
+    Exception {
+        material: "mirror_cube",
+        level_zero_only: true,
+        // measured: level 0 only 110 pixels over, largest 56.2/255 (with mips 271, 185/255)
+        pixels_over: 140,
+        bound: 72.0 / 255.0,
+        reason: "a mirror magnifies the 32 px cube: at the HDR sky's edges a sub-texel \
+                 difference in the drivers' cube lookup (GL allows 8 bits of sub-texel \
+                 precision) is a large colour step; level of detail left out",
+    },
+    Exception {
+        material: "mirror_equirect",
+        level_zero_only: false,
+        // measured: 110 pixels over, largest 34.2/255 (level 0 only: 170 over, 102/255)
+        pixels_over: 140,
+        bound: 48.0 / 255.0,
+        reason: "as mirror_cube, on the equirect (and across its atan2 seam)",
+    },
+];
 
 /// One way to break a convention; the picture must then differ.
 #[derive(Debug, Clone, Copy, PartialEq)]
