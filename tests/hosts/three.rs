@@ -348,3 +348,46 @@ fn three_host_renders_like_wgpu_in_three_js() {
     assert_eq!(controls, 4);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The reflection's three.js names (uniforms, textures, attributes, output) are the ones the
+/// module's GLSL declares or three's prelude declares for it; no `#version`, GLSL3 selected.
+#[test]
+fn three_reflection_names_are_the_modules() {
+    let prelude = ["position", "normal", "uv"];
+    for path in example_materials() {
+        let name = stem(&path);
+        let m = compile_with(&path, "three");
+        let files = back::write(&m, Target::GlslEs300).unwrap();
+        assert_eq!(files.len(), 1, "{name}: one module");
+        assert_eq!(files[0].extension, "js");
+        let js = files[0].contents.text().unwrap();
+        assert!(!js.contains("#version"), "{name}: three adds #version");
+        assert!(js.contains("glslVersion: THREE.GLSL3"), "{name}");
+        assert!(js.contains("export function createMaterial(THREE"), "{name}");
+        let names = m
+            .reflection
+            .targets
+            .iter()
+            .find(|t| t.target == Target::GlslEs300.name())
+            .unwrap_or_else(|| panic!("{name}: no glsl-es300 names"));
+        assert_eq!(names.bindings.len(), m.reflection.bindings.len());
+        for slot in &names.bindings {
+            if let Some(n) = &slot.name {
+                assert!(
+                    js.contains(&format!("uniform Material {n};"))
+                        || js.contains(&format!("sampler2D {n};"))
+                        || js.contains(&format!("samplerCube {n};")),
+                    "{name}: uniform {n} not declared"
+                );
+            }
+        }
+        for (_, a) in &names.attributes {
+            assert!(
+                prelude.contains(&a.as_str()) || js.contains(&format!(" {a};")),
+                "{name}: attribute {a} not declared"
+            );
+        }
+        let output = names.fragment_output.as_deref().unwrap();
+        assert!(js.contains(&format!("out vec4 {output};")), "{name}");
+    }
+}

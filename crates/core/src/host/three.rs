@@ -603,3 +603,31 @@ export function setParameter(material, key, value) {
   else current.set(v);
 }
 "#;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_name_of_threes_prelude_in_the_generated_code_is_an_error() {
+        let text = "struct Light {\n    vec4 position;\n    vec4 color;\n};\nvoid main() {\n    vec3 normal = a_normal;\n}\n";
+        let e = check_reserved(text, ShaderStage::Vertex).unwrap_err();
+        assert!(e.to_string().contains("`normal`"), "{e}");
+        // Struct members and member accesses have their own namespace.
+        let ok = "struct Light {\n    vec4 position;\n};\nvoid main() {\n    vec4 p = frame.lights[0].position;\n}\n";
+        check_reserved(ok, ShaderStage::Vertex).unwrap();
+    }
+
+    #[test]
+    fn glsl_text_becomes_a_template_literal_that_cannot_end_early() {
+        assert_eq!(template("a`b${c}\\d"), "`a\\`b\\${c}\\\\d`");
+    }
+
+    #[test]
+    fn parameter_values_are_three_objects() {
+        let v3 = ParamType::Value(ValueType::Vec3);
+        assert_eq!(js_value(v3, &[1.0, 0.5, 0.0]), "new THREE.Vector3(1.0, 0.5, 0.0)");
+        assert_eq!(js_value(ParamType::Value(ValueType::F32), &[0.25]), "0.25");
+        assert_eq!(js_number(f32::INFINITY), "Infinity");
+    }
+}
