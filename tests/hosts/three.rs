@@ -306,10 +306,7 @@ fn three_host_renders_like_wgpu_in_three_js() {
         });
         let html = dir.join(format!("case{i}_{}.html", stem(&case.material)));
         std::fs::write(&html, page(&json, &three, &generated)).unwrap();
-        let browser = pixels(
-            &name,
-            &chromium(&html, &["--allow-file-access-from-files"]),
-        );
+        let browser = pixels(&name, &chromium(&html, &["--allow-file-access-from-files"]));
 
         let material = GpuMaterial::from_compiled(&renderer, &m, &mut resources).unwrap();
         let frame = FrameUniform::new(&scene, 1.0).unwrap();
@@ -319,7 +316,10 @@ fn three_host_renders_like_wgpu_in_three_js() {
         let readback = renderer.read_target(&target).unwrap();
         let d = if case.output_srgb {
             let image = readback.to_srgb8();
-            Difference::between(|x, y, c| f32::from(image.get_pixel(x, y).0[c]) / 255.0, &browser)
+            Difference::between(
+                |x, y, c| f32::from(image.get_pixel(x, y).0[c]) / 255.0,
+                &browser,
+            )
         } else {
             let image = readback.to_linear_f32();
             Difference::between(|x, y, c| image.get_pixel(x, y).0[c], &browser)
@@ -363,7 +363,10 @@ fn three_reflection_names_are_the_modules() {
         let js = files[0].contents.text().unwrap();
         assert!(!js.contains("#version"), "{name}: three adds #version");
         assert!(js.contains("glslVersion: THREE.GLSL3"), "{name}");
-        assert!(js.contains("export function createMaterial(THREE"), "{name}");
+        assert!(
+            js.contains("export function createMaterial(THREE"),
+            "{name}"
+        );
         let names = m
             .reflection
             .targets

@@ -166,9 +166,10 @@ impl Host for Three {
                     Some(b.name.clone()),
                     "sampler uniform: material.uniforms[<name>].value is the THREE.Texture",
                 ),
-                (_, BindingKind::Sampler { .. }) => {
-                    (None, "the texture's own sampler state (wrap, filters, mipmaps)")
-                }
+                (_, BindingKind::Sampler { .. }) => (
+                    None,
+                    "the texture's own sampler state (wrap, filters, mipmaps)",
+                ),
             };
             names.bindings.push(TargetSlot {
                 group: b.group,
@@ -205,7 +206,9 @@ fn error(message: impl std::fmt::Display) -> CompileError {
 fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
     let files = WebGl2.write(material, Target::GlslEs300)?;
     let [vert, frag] = files.as_slice() else {
-        return Err(error("the webgl2 GLSL is not one vertex and one fragment file"));
+        return Err(error(
+            "the webgl2 GLSL is not one vertex and one fragment file",
+        ));
     };
     let (vert, frag) = match (vert.contents.text(), frag.contents.text()) {
         (Some(v), Some(f)) => (v, f),
@@ -260,8 +263,12 @@ fn stage(
 ) -> Result<String, CompileError> {
     let r = &material.reflection;
     check_reserved(text, stage)?;
-    let frame_block = format!("layout(std140) uniform {} {{ Frame {FRAME_VAR}; }};", super::webgl2::FRAME_BLOCK);
-    let material_block = format!("layout(std140) uniform {MATERIAL_BLOCK} {{ Material {MATERIAL_VAR}; }};");
+    let frame_block = format!(
+        "layout(std140) uniform {} {{ Frame {FRAME_VAR}; }};",
+        super::webgl2::FRAME_BLOCK
+    );
+    let material_block =
+        format!("layout(std140) uniform {MATERIAL_BLOCK} {{ Material {MATERIAL_VAR}; }};");
     let mut out = String::new();
     let mut has_frame = false;
     let mut attributes_at = None;
@@ -279,7 +286,10 @@ fn stage(
             let _ = writeln!(out, "uniform Material {MATERIAL_VAR};");
             continue;
         }
-        if stage == ShaderStage::Vertex && trimmed.starts_with("layout(location = ") && trimmed.contains(") in ") {
+        if stage == ShaderStage::Vertex
+            && trimmed.starts_with("layout(location = ")
+            && trimmed.contains(") in ")
+        {
             attributes_at.get_or_insert(out.len());
             continue;
         }
@@ -495,7 +505,11 @@ fn parameters_json(material: &CompiledMaterial) -> String {
 
 /// A JS expression for `value` of type `ty` (`THREE` in scope).
 fn js_value(ty: ParamType, value: &[f32]) -> String {
-    let list = value.iter().map(|x| js_number(*x)).collect::<Vec<_>>().join(", ");
+    let list = value
+        .iter()
+        .map(|x| js_number(*x))
+        .collect::<Vec<_>>()
+        .join(", ");
     match ty {
         ParamType::Value(ValueType::Vec2) => format!("new THREE.Vector2({list})"),
         ParamType::Value(ValueType::Vec3) => format!("new THREE.Vector3({list})"),
@@ -626,7 +640,10 @@ mod tests {
     #[test]
     fn parameter_values_are_three_objects() {
         let v3 = ParamType::Value(ValueType::Vec3);
-        assert_eq!(js_value(v3, &[1.0, 0.5, 0.0]), "new THREE.Vector3(1.0, 0.5, 0.0)");
+        assert_eq!(
+            js_value(v3, &[1.0, 0.5, 0.0]),
+            "new THREE.Vector3(1.0, 0.5, 0.0)"
+        );
         assert_eq!(js_value(ParamType::Value(ValueType::F32), &[0.25]), "0.25");
         assert_eq!(js_number(f32::INFINITY), "Infinity");
     }
