@@ -12,21 +12,16 @@ use shadeloom_core::host::Hosts;
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
+    let args: Vec<String> = std::env::args().collect();
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let material = args
-        .next()
-        .map(PathBuf::from)
-        .unwrap_or(root.join("examples/materials/brick_wall.ron"));
-    let stem = material
-        .file_stem()
-        .unwrap_or_default()
-        .to_string_lossy()
-        .to_string();
+    let material = args.get(1).map_or_else(
+        || root.join("examples/materials/brick_wall.ron"),
+        PathBuf::from,
+    );
+    let stem = material.file_stem().unwrap_or_default().to_string_lossy();
     let out = args
-        .next()
-        .map(PathBuf::from)
-        .unwrap_or(root.join(format!("out/three/{stem}.js")));
+        .get(2)
+        .map_or_else(|| root.join(format!("out/three/{stem}.js")), PathBuf::from);
 
     let registry = shadeloom::registry();
     let graph = shadeloom_core::material::load_file(&material, &registry)?;

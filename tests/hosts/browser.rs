@@ -183,3 +183,54 @@ impl Difference {
         Ok(())
     }
 }
+
+/// The verdicts of one browser test: every case is checked before any failure is reported.
+#[derive(Default)]
+pub struct Tally {
+    rendered: usize,
+    textured: usize,
+    failures: Vec<String>,
+}
+
+impl Tally {
+    /// `d` checked as [`Difference::check`] does; a failure names `host` and the `page` to open.
+    pub fn check(
+        &mut self,
+        host: &str,
+        name: &str,
+        d: &Difference,
+        exception: Option<&Exception>,
+        textured: bool,
+        page: &std::path::Path,
+    ) {
+        match d.check(name, exception) {
+            Ok(()) => {
+                self.rendered += 1;
+                self.textured += usize::from(textured);
+            }
+            Err(e) => self
+                .failures
+                .push(format!("{host}: {e}; page: {}", page.display())),
+        }
+    }
+
+    pub fn fail(&mut self, message: String) {
+        self.failures.push(message);
+    }
+
+    /// Panics with every failure, or when fewer than `rendered` cases (`textured` of them with
+    /// textures) matched.
+    pub fn finish(self, rendered: usize, textured: usize) {
+        assert!(self.failures.is_empty(), "{}", self.failures.join("\n"));
+        assert!(
+            self.rendered >= rendered,
+            "only {} cases rendered",
+            self.rendered
+        );
+        assert!(
+            self.textured >= textured,
+            "only {} textured materials rendered",
+            self.textured
+        );
+    }
+}

@@ -18,10 +18,7 @@
 //! light conversion undone, the back faces drawn, textures uploaded with `flipY`, and the
 //! read-back left bottom row first.
 
-use super::browser::{
-    Difference, Exception, SIZE, TOLERANCE, chromium, harness_scene, have_chromium, mesh_json,
-    pixels,
-};
+use super::browser::{self, Difference, Exception, SIZE, TOLERANCE};
 use super::webgl2::textures;
 use super::{compile_with, example_materials, scratch, stem};
 use glam::{Mat4, Vec3};
@@ -196,7 +193,7 @@ fn page(case: &serde_json::Value, three: &Path, generated: &Path) -> String {
 
 #[test]
 fn three_host_renders_like_wgpu_in_three_js() {
-    if !have_chromium() {
+    if !browser::have_chromium() {
         return;
     }
     let Some(three) = three_module() else {
@@ -206,8 +203,8 @@ fn three_host_renders_like_wgpu_in_three_js() {
         return;
     };
     let dir = scratch("three");
-    let quad = harness_scene().mesh();
-    let mesh_json = mesh_json(&quad);
+    let quad = browser::harness_scene().mesh();
+    let mesh_json = browser::mesh_json(&quad);
     let gpu_mesh = renderer.upload_mesh(&quad).unwrap();
     let target = renderer
         .create_target(SIZE, SIZE, TargetFormat::Rgba32Float)
@@ -262,10 +259,8 @@ fn three_host_renders_like_wgpu_in_three_js() {
         });
     }
 
-    let mut rendered = 0;
-    let mut textured = 0;
+    let mut tally = browser::Tally::default();
     let mut controls = 0;
-    let mut failures = Vec::new();
     for (i, case) in cases.iter().enumerate() {
         let name = case.name();
         let m = compile_with(&case.material, "three");
@@ -306,7 +301,10 @@ fn three_host_renders_like_wgpu_in_three_js() {
         });
         let html = dir.join(format!("case{i}_{}.html", stem(&case.material)));
         std::fs::write(&html, page(&json, &three, &generated)).unwrap();
-        let browser = pixels(&name, &chromium(&html, &["--allow-file-access-from-files"]));
+        let pixels = browser::pixels(
+            &name,
+            &browser::chromium(&html, &["--allow-file-access-from-files"]),
+        );
 
         let material = GpuMaterial::from_compiled(&renderer, &m, &mut resources).unwrap();
         let frame = FrameUniform::new(&scene, 1.0).unwrap();
@@ -318,16 +316,16 @@ fn three_host_renders_like_wgpu_in_three_js() {
             let image = readback.to_srgb8();
             Difference::between(
                 |x, y, c| f32::from(image.get_pixel(x, y).0[c]) / 255.0,
-                &browser,
+                &pixels,
             )
         } else {
             let image = readback.to_linear_f32();
-            Difference::between(|x, y, c| image.get_pixel(x, y).0[c], &browser)
+            Difference::between(|x, y, c| image.get_pixel(x, y).0[c], &pixels)
         };
         println!("{}", d.report(&name));
         if case.control.is_some() {
             if d.worst <= TOLERANCE {
-                failures.push(format!(
+                tally.fail(format!(
                     "{name}: the broken convention still matches ({}); the comparison cannot see it",
                     d.worst
                 ));
@@ -335,17 +333,11 @@ fn three_host_renders_like_wgpu_in_three_js() {
             controls += 1;
             continue;
         }
-        if let Err(e) = d.check(&name, exception) {
-            failures.push(format!("three.js: {e}; page: {}", html.display()));
-            continue;
-        }
-        rendered += 1;
-        textured += usize::from(m.reflection.textures().next().is_some());
+        let textured = m.reflection.textures().next().is_some();
+        tally.check("three.js", &name, &d, exception, textured, &html);
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(rendered >= 15, "only {rendered} cases rendered");
-    assert!(textured >= 8, "only {textured} textured materials rendered");
-    assert_eq!(controls, 4);
+    assert_eq!(controls, 4, "every control ran");
+    tally.finish(15, 8);
     std::fs::remove_dir_all(&dir).ok();
 }
 

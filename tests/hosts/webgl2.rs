@@ -14,8 +14,8 @@
 pub(crate) mod textures;
 
 use super::browser::{
-    Difference, Exception, SIZE, TOLERANCE, chromium, harness_scene, have_chromium, mesh_json,
-    pixels,
+    Difference, Exception, SIZE, TOLERANCE, Tally, chromium, harness_scene, have_chromium,
+    mesh_json, pixels,
 };
 use super::{compile_with, example_materials, scratch, stem};
 use shadeloom_core::back::{self, Target};
@@ -94,9 +94,7 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
     let mesh_json = mesh_json(&scene.mesh());
     let harness = Harness::new(&renderer, scene.clone()).unwrap();
     let env = textures::environment();
-    let mut rendered = 0;
-    let mut textured = 0;
-    let mut failures = Vec::new();
+    let mut tally = Tally::default();
     // The example materials, then the negative control: brick_wall with every image handed to
     // the page upside down, which must differ by more than the tolerance.
     let mut cases: Vec<(PathBuf, bool)> = example_materials()
@@ -167,15 +165,9 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
             );
             continue;
         }
-        if let Err(e) = d.check(&name, exception) {
-            failures.push(format!("WebGL 2: {e}; page: {}", html.display()));
-            continue;
-        }
-        rendered += 1;
-        textured += usize::from(m.reflection.textures().next().is_some());
+        let textured = m.reflection.textures().next().is_some();
+        tally.check("WebGL 2", &name, &d, exception, textured, &html);
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(rendered >= 12, "only {rendered} materials rendered");
-    assert!(textured >= 8, "only {textured} textured materials rendered");
+    tally.finish(12, 8);
     std::fs::remove_dir_all(&dir).ok();
 }

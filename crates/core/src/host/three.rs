@@ -42,6 +42,10 @@
 //!   `createMaterial` sets `flipY = false` (as three's `GLTFLoader` does); three's own
 //!   geometries (`PlaneGeometry`, ...) have v up and show such images upside down.
 //!
+//! Not read (a three.js user's own work): instancing (`instanceMatrix`), skinning, morph
+//! targets, fog, shadows, clipping planes and the logarithmic depth buffer; `WebGPURenderer`
+//! (a `ShaderMaterial` is WebGL only).
+//!
 //! Names naga or three might reuse are checked: an identifier of the generated code equal to
 //! one of three's prelude names or the names this host adds is an error, as is GLSL that no
 //! longer has the shape this host rewrites.
@@ -124,25 +128,26 @@ impl Host for Three {
         "an ES module for three.js: createMaterial(THREE, textures) returns a THREE.ShaderMaterial \
          (GLSL3) on three's built-in matrices, attributes and lights"
     }
-    fn shape(&self) -> Shape {
-        Shape::EntryPoints
-    }
     fn targets(&self) -> &'static [Target] {
         &[Target::GlslEs300]
     }
+    fn shape(&self) -> Shape {
+        Shape::EntryPoints
+    }
+    /// One file: the module (`NAME.js`).
     fn write(
         &self,
         material: &CompiledMaterial,
         target: Target,
     ) -> Result<Vec<ShaderFile>, CompileError> {
-        if target != Target::GlslEs300 {
-            return Err(super::unsupported(self, target));
+        match target {
+            Target::GlslEs300 => Ok(vec![ShaderFile {
+                stage: None,
+                extension: "js",
+                contents: ShaderContents::Text(module(material)?),
+            }]),
+            other => Err(super::unsupported(self, other)),
         }
-        Ok(vec![ShaderFile {
-            stage: None,
-            extension: "js",
-            contents: ShaderContents::Text(module(material)?),
-        }])
     }
     fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
         let r = &material.reflection;
