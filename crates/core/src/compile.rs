@@ -7,6 +7,7 @@ use crate::error::{CompileError, NagaError, NagaSource};
 use crate::graph::Graph;
 use crate::link::{Linked, link};
 use crate::reflect::BindingKind;
+use crate::scene::Scene;
 use crate::signature::SceneInfo;
 use std::sync::Arc;
 
@@ -15,6 +16,18 @@ pub fn compile(graph: &Graph, scene: &SceneInfo) -> Result<CompiledMaterial, Com
     let linked = link(graph, scene)?;
     let emitted = emit(&linked)?;
     validate(&linked, emitted)
+}
+
+/// Links `graph` specialized to the whole `scene` (folds, fallbacks and constants come back
+/// as [`CompiledMaterial::diagnostics`]), emits it in `host`'s shape and validates it.
+pub fn compile_in(
+    graph: &Graph,
+    scene: &Scene,
+    host: Arc<dyn Host>,
+) -> Result<CompiledMaterial, CompileError> {
+    let linked = crate::link::link_in(graph, scene)?;
+    let emitted = crate::emit::emit_shaped(&linked, host.shape())?;
+    validate_for(&linked, emitted, host)
 }
 
 /// Links, emits (in `host`'s shape) and validates `graph` for `scene`.
@@ -103,6 +116,7 @@ pub fn validate_for(
         module,
         info,
         host,
+        diagnostics: linked.diagnostics.clone(),
     };
     crate::host::complete_reflection(&mut material)?;
     Ok(material)

@@ -18,6 +18,9 @@ pub struct CompiledMaterial {
     pub info: naga::valid::ModuleInfo,
     /// The host interface it was compiled for ([`crate::host`]); it writes the targets.
     pub host: Arc<dyn Host>,
+    /// What specialization to the scene did, node by node (folds, fallbacks, constants,
+    /// variant choices); empty for a scene that declares nothing.
+    pub diagnostics: Vec<crate::scene::Diagnostic>,
 }
 
 /// A host interface.

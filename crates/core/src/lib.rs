@@ -58,6 +58,7 @@ pub mod node;
 pub mod probe;
 pub mod reflect;
 pub mod registry;
+pub mod scene;
 pub mod signature;
 pub mod std_nodes;
 pub mod suggest;
@@ -65,13 +66,14 @@ pub mod target;
 pub mod types;
 
 pub use back::{ShaderFile, Target};
-pub use compile::{CompiledMaterial, compile, compile_for};
+pub use compile::{CompiledMaterial, compile, compile_for, compile_in};
 pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use error::{CompileError, GraphError, NagaError, NagaSource, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use host::{Host, Hosts};
 pub use limits::{Limit, LimitError, Limits};
-pub use node::Node;
+pub use node::{Node, Specialized};
+pub use scene::{Diagnostic, DiagnosticKind, Scene, SpecializeContext};
 pub use reflect::Reflection;
 pub use registry::Registry;
 pub use signature::{

@@ -7,6 +7,7 @@
 //! implement this trait the same way.
 
 use crate::emit::builder::NodeBuilder;
+use crate::scene::{DiagnosticKind, SpecializeContext};
 use crate::signature::{Options, SceneInfo, Signature, Stage};
 use std::fmt;
 
@@ -38,5 +39,45 @@ pub trait Node: fmt::Debug + Send + Sync {
     /// to keep it. Called before linking.
     fn specialize(&self, _scene: &SceneInfo) -> Option<Box<dyn Node>> {
         None
+    }
+
+    /// A variant of this node for the whole scene (lights, environment, textures, constant
+    /// parameters; [`SpecializeContext`]) with the reason, which becomes a diagnostic naming
+    /// the node. The specialized node may drop inputs and parameters (what feeds them dies
+    /// unless something else reads it) but keeps the outputs others read. The default
+    /// specializes to the mesh alone ([`Node::specialize`]).
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        self.specialize(cx.mesh()).map(|node| Specialized {
+            node,
+            kind: DiagnosticKind::Fallback,
+            reason: "specialized to the mesh's attributes".into(),
+        })
+    }
+}
+
+/// A node's specialization with the reason given for it.
+#[derive(Debug)]
+pub struct Specialized {
+    pub node: Box<dyn Node>,
+    /// [`DiagnosticKind::Fold`] (something was removed) or [`DiagnosticKind::Fallback`] (a
+    /// variant that works without something the scene lacks).
+    pub kind: DiagnosticKind,
+    pub reason: String,
+}
+
+impl Specialized {
+    pub fn fold(node: impl Node + 'static, reason: impl Into<String>) -> Option<Self> {
+        Some(Specialized {
+            node: Box::new(node),
+            kind: DiagnosticKind::Fold,
+            reason: reason.into(),
+        })
+    }
+    pub fn fallback(node: impl Node + 'static, reason: impl Into<String>) -> Option<Self> {
+        Some(Specialized {
+            node: Box::new(node),
+            kind: DiagnosticKind::Fallback,
+            reason: reason.into(),
+        })
     }
 }

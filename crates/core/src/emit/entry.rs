@@ -521,7 +521,15 @@ pub(crate) fn param_exprs(linked: &Linked, i: &Interface) -> Vec<Vec<Expr>> {
             n.signature
                 .params
                 .iter()
-                .map(|spec| {
+                .zip(&n.params)
+                .zip(&n.constant)
+                .map(|((spec, value), constant)| {
+                    if *constant
+                        && let ParamType::Value(t) = spec.ty
+                        && let Some(v) = crate::types::Value::from_floats(t, &value.0)
+                    {
+                        return Expr::constant(v);
+                    }
                     let f = fields.next().expect("one field per live parameter");
                     let ty = match spec.ty {
                         ParamType::Value(t) => Ty::from(t),

@@ -5,11 +5,13 @@
 use crate::error::{GraphError, NodeAt};
 use crate::graph::{COLOR_OUTPUT, Graph, Source};
 use crate::node::Node;
+use crate::scene::{Diagnostic, Scene};
 use crate::signature::{InputDefault, SceneInfo, Signature, Stage};
 use crate::types::{Conversion, ValueType, conversion};
 use std::sync::Arc;
 
 mod checks;
+mod scene_notes;
 pub(crate) use checks::{
     check_color_output, check_input, check_output, check_param, consumer_of, find_cycle, list,
     material_output,
@@ -38,6 +40,8 @@ pub(crate) struct LiveNode {
     pub feeds: Vec<Feed>,
     /// Parameter values (overrides or defaults), in signature order.
     pub params: Vec<crate::types::ParamValue>,
+    /// Per parameter: a compile-time constant of the scene (a literal, not a uniform field).
+    pub constant: Vec<bool>,
 }
 
 /// A checked graph holding only live nodes, dependencies before dependents.
@@ -49,6 +53,8 @@ pub struct Linked {
     pub(crate) outputs: Vec<(String, Feed, ValueType)>,
     pub(crate) ids: Vec<NodeAt>,
     pub(crate) scene: SceneInfo,
+    /// What specialization to the scene did, in emission order.
+    pub(crate) diagnostics: Vec<Diagnostic>,
 }
 
 impl Linked {
@@ -63,6 +69,10 @@ impl Linked {
     pub fn live_ids(&self) -> impl Iterator<Item = &str> {
         self.ids.iter().map(|n| n.id.as_str())
     }
+    /// Folds, fallbacks and constants of the specialization, node by node.
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
 }
 
 fn at(graph: &Graph, index: usize) -> NodeAt {
@@ -73,8 +83,14 @@ fn at(graph: &Graph, index: usize) -> NodeAt {
     }
 }
 
-/// Links `graph` for `scene`.
+/// Links `graph` for a scene known only by its mesh.
 pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
+    link_in(graph, &Scene::from(scene))
+}
+
+/// Links `graph` for `scene`: every node reached is first offered the scene
+/// ([`Node::specialize_in`]); what it folds or falls back to is a [`Diagnostic`].
+pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
     if let Some(id) = graph.duplicate_ids.first() {
         return Err(GraphError::DuplicateId { id: id.clone() });
     }
@@ -82,15 +98,20 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
     let count = graph.nodes.len();
     // Specialized instances and their signatures are made on first visit only: dead nodes
     // cost nothing.
-    let mut instance: Vec<Option<(Arc<dyn Node>, Signature)>> = vec![None; count];
+    let mut instance: Vec<Option<Instance>> = vec![None; count];
     let mut visit_state = vec![Visit::New; count];
     let mut topo_index = vec![usize::MAX; count];
     let mut order: Vec<usize> = Vec::new();
 
     // Children of a node in signature-input order; the source of an unknown input is an error.
-    let children = |index: usize, signature: &Signature| -> Result<Vec<usize>, GraphError> {
+    // Ports are known by the unspecialized signature: a specialization may drop inputs, whose
+    // sources are then not visited.
+    let children = |index: usize,
+                    base: &Signature,
+                    signature: &Signature|
+     -> Result<Vec<usize>, GraphError> {
         let gn = &graph.nodes[index];
-        let known: Vec<&str> = signature.inputs.iter().map(|i| i.name).collect();
+        let known = union_names(base.inputs.iter().map(|i| i.name), signature.inputs.iter().map(|i| i.name));
         for port in gn.inputs.keys() {
             check_input(&at(graph, index), gn.node.kind(), port, &known)?;
         }
@@ -167,11 +188,18 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
     }
 
     let mut live: Vec<LiveNode> = Vec::with_capacity(order.len());
+    let mut diagnostics = Vec::new();
     let ids: Vec<NodeAt> = order.iter().map(|&i| at(graph, i)).collect();
     for &index in &order {
-        let (node, signature) = instance[index]
+        let Instance {
+            node,
+            signature,
+            base,
+            note,
+        } = instance[index]
             .take()
             .expect("visited nodes are instantiated");
+        diagnostics.extend(note);
         let gn = &graph.nodes[index];
         let mut feeds = Vec::with_capacity(signature.inputs.len());
         for spec in &signature.inputs {
@@ -226,13 +254,22 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
             }
             feeds.push(feed);
         }
-        let known: Vec<&str> = signature.params.iter().map(|p| p.name).collect();
+        let known = union_names(
+            base.params.iter().map(|p| p.name),
+            signature.params.iter().map(|p| p.name),
+        );
         for name in gn.params.keys() {
             check_param(&at(graph, index), node.kind(), name, &known)?;
         }
         let mut params = Vec::with_capacity(signature.params.len());
+        let mut constant = Vec::with_capacity(signature.params.len());
         for spec in &signature.params {
-            let value = gn.params.get(spec.name).unwrap_or(&spec.default).clone();
+            let declared = scene.constant(&gn.id, spec.name, base.params.len() == 1);
+            let value = match declared {
+                Some(crate::scene::Constant::Value(v)) => crate::types::ParamValue(v.clone()),
+                _ => gn.params.get(spec.name).unwrap_or(&spec.default).clone(),
+            };
+            constant.push(declared.is_some() && scene_notes::foldable(spec.ty));
             let expected = spec.ty.float_count();
             if value.0.len() != expected {
                 return Err(GraphError::BadParamValue {
@@ -281,6 +318,7 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
             stage,
             feeds,
             params,
+            constant,
         });
     }
 
@@ -312,17 +350,42 @@ pub fn link(graph: &Graph, scene: &SceneInfo) -> Result<Linked, GraphError> {
         outputs.push((name.clone(), feed, ty));
     }
 
+    diagnostics.extend(scene_notes::notes(graph, scene, &live, &ids, &topo_index));
     Ok(Linked {
         name: graph.name.clone(),
         nodes: live,
         outputs,
         ids,
-        scene: scene.clone(),
+        scene: scene.mesh.clone(),
+        diagnostics,
     })
 }
 
-/// Lists a node's input sources in signature order.
-type ChildrenOf<'a> = dyn Fn(usize, &Signature) -> Result<Vec<usize>, GraphError> + 'a;
+/// Lists a node's input sources in signature order (unspecialized and specialized signature).
+type ChildrenOf<'a> = dyn Fn(usize, &Signature, &Signature) -> Result<Vec<usize>, GraphError> + 'a;
+
+/// A visited node: its specialized instance and signature, the unspecialized signature (which
+/// names the ports the graph may connect) and the specialization's diagnostic.
+#[derive(Debug, Clone)]
+struct Instance {
+    node: Arc<dyn Node>,
+    signature: Signature,
+    base: Signature,
+    note: Option<Diagnostic>,
+}
+
+fn union_names<'a>(
+    a: impl Iterator<Item = &'a str>,
+    b: impl Iterator<Item = &'a str>,
+) -> Vec<&'a str> {
+    let mut names: Vec<&str> = a.collect();
+    for n in b {
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    names
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Visit {
@@ -334,21 +397,33 @@ enum Visit {
 #[allow(clippy::too_many_arguments)]
 fn push(
     graph: &Graph,
-    scene: &SceneInfo,
+    scene: &Scene,
     index: usize,
-    instance: &mut [Option<(Arc<dyn Node>, Signature)>],
+    instance: &mut [Option<Instance>],
     state: &mut [Visit],
     stack: &mut Vec<(usize, Vec<usize>, usize)>,
     children: &ChildrenOf,
 ) -> Result<(), GraphError> {
-    let base = &graph.nodes[index].node;
-    let node: Arc<dyn Node> = match base.specialize(scene) {
-        Some(special) => Arc::from(special),
-        None => base.clone(),
+    let original = &graph.nodes[index].node;
+    let base = original.signature();
+    let cx = scene_notes::context(graph, scene, index, &base);
+    let (node, signature, note): (Arc<dyn Node>, Signature, _) = match original.specialize_in(&cx)
+    {
+        Some(special) => {
+            let node: Arc<dyn Node> = Arc::from(special.node);
+            let signature = node.signature();
+            let note = Diagnostic::new(Some(at(graph, index)), special.kind, special.reason);
+            (node, signature, Some(note))
+        }
+        None => (original.clone(), base.clone(), None),
     };
-    let signature = node.signature();
-    let kids = children(index, &signature)?;
-    instance[index] = Some((node, signature));
+    let kids = children(index, &base, &signature)?;
+    instance[index] = Some(Instance {
+        node,
+        signature,
+        base,
+        note,
+    });
     state[index] = Visit::OnStack;
     stack.push((index, kids, 0));
     Ok(())

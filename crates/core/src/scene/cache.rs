@@ -1,0 +1,140 @@
+//! The permutation cache: compiled materials filed under a stable hash of the normalized graph
+//! (node ids, insertion order, locations and dead nodes canonicalized away) plus the scene key
+//! and the host. Two materials that differ only in their node ids share an entry; the entry's
+//! reflection names the nodes by the ids of the first material compiled into it (the shader,
+//! bindings and offsets are the same for both).
+
+use super::Scene;
+use crate::compile::compile_in;
+use crate::compiled::{CompiledMaterial, Host};
+use crate::error::CompileError;
+use crate::graph::{Graph, Source};
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+/// 64-bit FNV-1a: fixed constants, so keys are equal across runs, builds and machines.
+pub(crate) fn stable_hash(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The normalized text of `graph`: nodes reachable from the outputs numbered in the order a
+/// depth-first walk from the sorted outputs meets them (inputs in port-name order), each as
+/// kind, options, parameter overrides and inputs by canonical number. Ids never appear.
+pub fn normalized(graph: &Graph) -> String {
+    let mut number: HashMap<usize, usize> = HashMap::new();
+    let mut order: Vec<usize> = Vec::new();
+    let mut stack: Vec<usize> = Vec::new();
+    let mut outputs = String::new();
+    let visit = |start: usize,
+                     number: &mut HashMap<usize, usize>,
+                     order: &mut Vec<usize>,
+                     stack: &mut Vec<usize>| {
+        stack.push(start);
+        while let Some(n) = stack.pop() {
+            if n >= graph.nodes.len() || number.contains_key(&n) {
+                continue;
+            }
+            number.insert(n, order.len());
+            order.push(n);
+            // Reverse so the first port is walked first.
+            for source in graph.nodes[n].inputs.values().rev() {
+                if let Source::Output { node, .. } = source {
+                    stack.push(node.index());
+                }
+            }
+        }
+    };
+    for (name, source) in &graph.outputs {
+        if let Source::Output { node, .. } = source {
+            visit(node.index(), &mut number, &mut order, &mut stack);
+        }
+        let _ = write!(outputs, "{name}=");
+        write_source(&mut outputs, source, &number);
+        outputs.push(';');
+    }
+    let mut text = String::new();
+    for (k, &n) in order.iter().enumerate() {
+        let gn = &graph.nodes[n];
+        let options = serde_json::to_string(&gn.node.options()).unwrap_or_default();
+        let _ = write!(text, "#{k} {} {options} params{{", gn.node.kind());
+        for (name, value) in &gn.params {
+            let _ = write!(text, "{name}={:?},", value.0);
+        }
+        text.push_str("} inputs{");
+        for (port, source) in &gn.inputs {
+            let _ = write!(text, "{port}=");
+            write_source(&mut text, source, &number);
+            text.push(',');
+        }
+        text.push_str("}\n");
+    }
+    text + &outputs
+}
+
+fn write_source(out: &mut String, source: &Source, number: &HashMap<usize, usize>) {
+    match source {
+        Source::Output { node, port } => {
+            let n = number.get(&node.index()).map_or(-1, |n| *n as i64);
+            let _ = write!(out, "#{n}.{}", port.as_deref().unwrap_or(""));
+        }
+        Source::Value(v) => {
+            let _ = write!(out, "{v:?}");
+        }
+        Source::Builtin(b) => {
+            let _ = write!(out, "@{}", b.name());
+        }
+    }
+}
+
+/// The stable hash of [`normalized`] `graph`.
+pub fn graph_key(graph: &Graph) -> u64 {
+    stable_hash(normalized(graph).as_bytes())
+}
+
+/// Compiled materials by (graph key, scene key, host).
+#[derive(Debug, Default)]
+pub struct PermutationCache {
+    entries: HashMap<(u64, u64, &'static str), Arc<CompiledMaterial>>,
+    hits: usize,
+}
+
+impl PermutationCache {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The entry for `graph` in `scene` on `host`, compiled on first use.
+    pub fn get_or_compile(
+        &mut self,
+        graph: &Graph,
+        scene: &Scene,
+        host: Arc<dyn Host>,
+    ) -> Result<Arc<CompiledMaterial>, CompileError> {
+        let key = (graph_key(graph), scene.key(), host.name());
+        if let Some(m) = self.entries.get(&key) {
+            self.hits += 1;
+            return Ok(m.clone());
+        }
+        let m = Arc::new(compile_in(graph, scene, host)?);
+        self.entries.insert(key, m.clone());
+        Ok(m)
+    }
+
+    /// Distinct entries compiled.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+    /// Requests answered from an existing entry.
+    pub fn hits(&self) -> usize {
+        self.hits
+    }
+}

@@ -1,0 +1,377 @@
+//! Error budgets: the cheapest measured variant whose error meets every budget of its sweep.
+//! The [`VariantTable`] is what `shadeloom report` measured (cost and error of each variant of
+//! each technique, written as JSON and checked in beside the techniques); core reads it without
+//! knowing any technique: a candidate is a node kind plus the options that make the variant.
+
+use super::{Diagnostic, DiagnosticKind, Scene, TargetClass};
+use crate::error::NodeAt;
+use crate::graph::Graph;
+use crate::registry::{Registry, RegistryError};
+use crate::signature::Options;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// "The `measure` of sweep `sweep` must be at most `max`" (the measure's unit: UV units,
+/// degrees, a relative error ...).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Budget {
+    pub sweep: String,
+    pub measure: String,
+    pub max: f64,
+}
+
+/// Measured variants of every technique, as `shadeloom report` writes them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantTable {
+    /// The command and adapter that measured it.
+    pub generated_by: String,
+    pub adapter: String,
+    pub rows: Vec<VariantRow>,
+}
+
+/// One measured variant: the node that runs it, its errors by measure and its cost.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantRow {
+    pub sweep: String,
+    pub variant: String,
+    pub kind: String,
+    pub options: Options,
+    /// `None`: no finite value was measured.
+    pub errors: BTreeMap<String, Option<f64>>,
+    pub cost: VariantCost,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantCost {
+    /// SPIR-V instructions of the module (both stages).
+    pub spirv_instructions: usize,
+    /// Texture lookups in the fragment stage's code (a loop's lookup counts once).
+    pub fragment_samples: usize,
+    pub fragment_loops: usize,
+    /// Median GPU time of the report's full-screen pass (machine-dependent; not compared).
+    pub gpu_ms: f64,
+}
+
+impl VariantCost {
+    /// What "cheaper" means on `target`: instructions first on desktop, lookups (and loops of
+    /// lookups) first where bandwidth is scarce.
+    fn order_key(&self, target: TargetClass) -> (usize, usize, usize) {
+        match target {
+            TargetClass::Desktop => (
+                self.spirv_instructions,
+                self.fragment_samples,
+                self.fragment_loops,
+            ),
+            TargetClass::Mobile | TargetClass::Web => (
+                self.fragment_loops,
+                self.fragment_samples,
+                self.spirv_instructions,
+            ),
+        }
+    }
+}
+
+/// Why a table could not be read or a budget not applied.
+#[derive(Debug, thiserror::Error)]
+pub enum SelectError {
+    #[error("the variant table is not valid JSON of its schema: {0}")]
+    Json(String),
+    #[error("budget for unknown sweep `{sweep}`{}; sweeps: {known}", crate::error::suggest(.suggestion))]
+    UnknownSweep {
+        sweep: String,
+        suggestion: Option<String>,
+        known: String,
+    },
+    #[error("budget for unknown measure `{measure}` of sweep `{sweep}`{}; measures: {known}", crate::error::suggest(.suggestion))]
+    UnknownMeasure {
+        sweep: String,
+        measure: String,
+        suggestion: Option<String>,
+        known: String,
+    },
+    #[error("variant `{variant}` of the table: {error}")]
+    BadRow {
+        variant: String,
+        error: RegistryError,
+    },
+    #[error("{node}: no measured variant meets the budget\n{explanation}")]
+    Unmet { node: NodeAt, explanation: String },
+}
+
+impl VariantTable {
+    pub fn from_json(text: &str) -> Result<Self, SelectError> {
+        serde_json::from_str(text).map_err(|e| SelectError::Json(e.to_string()))
+    }
+
+    /// Every row names a node kind of `registry` that accepts its options.
+    pub fn check(&self, registry: &Registry) -> Result<(), SelectError> {
+        for row in &self.rows {
+            registry
+                .create(&row.kind, &row.options)
+                .map_err(|error| SelectError::BadRow {
+                    variant: format!("{} / {}", row.sweep, row.variant),
+                    error,
+                })?;
+        }
+        Ok(())
+    }
+
+    fn sweeps(&self) -> Vec<&str> {
+        let mut s: Vec<&str> = self.rows.iter().map(|r| r.sweep.as_str()).collect();
+        s.sort();
+        s.dedup();
+        s
+    }
+}
+
+/// One shader the selection could pick: the rows with the same kind and options (variants
+/// that differ only in baked data share a shader; its error is the worst of them).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    pub variants: Vec<String>,
+    pub options: Options,
+    /// Per budget, in the order of [`Choice::budgets`].
+    pub errors: Vec<Option<f64>>,
+    pub cost: VariantCost,
+    pub meets: bool,
+}
+
+/// The selection for one node: its candidates cheapest first and which one it took.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    pub node: NodeAt,
+    pub sweep: String,
+    pub budgets: Vec<Budget>,
+    pub candidates: Vec<Candidate>,
+    /// Index into `candidates`.
+    pub chosen: usize,
+    pub target: TargetClass,
+}
+
+impl Choice {
+    /// The choice and why, one candidate per line (what `--explain` prints).
+    pub fn explain(&self) -> String {
+        let budgets: Vec<String> = self
+            .budgets
+            .iter()
+            .map(|b| format!("{} <= {}", b.measure, b.max))
+            .collect();
+        let mut out = format!(
+            "{}: sweep `{}`, budget {}, cheapest first on {:?} (SPIR-V instructions, fragment lookups, loops):\n",
+            self.node,
+            self.sweep,
+            budgets.join(" and "),
+            self.target
+        );
+        for (k, c) in self.candidates.iter().enumerate() {
+            let errors: Vec<String> = c
+                .errors
+                .iter()
+                .map(|e| e.map_or("unmeasured".into(), |e| format!("{e:.3e}")))
+                .collect();
+            let _ = writeln!(
+                out,
+                "  {} {:<28} error {:<24} cost {} instr, {} lookups, {} loops  {}",
+                if k == self.chosen { "->" } else { "  " },
+                c.variants.join(", "),
+                errors.join(" / "),
+                c.cost.spirv_instructions,
+                c.cost.fragment_samples,
+                c.cost.fragment_loops,
+                if c.meets { "meets" } else { "over budget" }
+            );
+        }
+        out
+    }
+}
+
+/// The graph with every node covered by a budget replaced by its chosen variant.
+#[derive(Debug, Clone)]
+pub struct Selection {
+    pub graph: Graph,
+    pub choices: Vec<Choice>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Applies `scene`'s budgets: every node whose kind has rows in a budgeted sweep takes the
+/// cheapest candidate meeting all that sweep's budgets. Options the candidates of a kind do
+/// not differ in (a texture channel) keep the node's own values.
+pub fn select_variants(
+    graph: &Graph,
+    registry: &Registry,
+    table: &VariantTable,
+    scene: &Scene,
+) -> Result<Selection, SelectError> {
+    let mut by_sweep: BTreeMap<&str, Vec<&super::Budget>> = BTreeMap::new();
+    for b in &scene.budgets {
+        by_sweep.entry(b.sweep.as_str()).or_default().push(b);
+    }
+    let mut out = graph.clone();
+    let mut choices = Vec::new();
+    let mut diagnostics = Vec::new();
+    for (sweep, budgets) in by_sweep {
+        let rows: Vec<&VariantRow> = table.rows.iter().filter(|r| r.sweep == sweep).collect();
+        if rows.is_empty() {
+            let known = table.sweeps();
+            return Err(SelectError::UnknownSweep {
+                sweep: sweep.to_string(),
+                suggestion: crate::suggest::closest(sweep, known.iter().copied())
+                    .map(str::to_string),
+                known: known.join(", "),
+            });
+        }
+        for b in &budgets {
+            if !rows.iter().any(|r| r.errors.contains_key(&b.measure)) {
+                let known: Vec<&str> = rows[0].errors.keys().map(String::as_str).collect();
+                return Err(SelectError::UnknownMeasure {
+                    sweep: sweep.to_string(),
+                    measure: b.measure.clone(),
+                    suggestion: crate::suggest::closest(&b.measure, known.iter().copied())
+                        .map(str::to_string),
+                    known: known.join(", "),
+                });
+            }
+        }
+        let mut used = false;
+        for index in 0..out.nodes.len() {
+            let kind = out.nodes[index].node.kind().to_string();
+            let of_kind: Vec<&VariantRow> =
+                rows.iter().copied().filter(|r| r.kind == kind).collect();
+            if of_kind.is_empty() {
+                continue;
+            }
+            used = true;
+            let node_at = NodeAt {
+                id: out.nodes[index].id.clone(),
+                location: out.nodes[index].location.clone(),
+            };
+            let candidates = candidates(&of_kind, &budgets, scene.target);
+            let choice = Choice {
+                node: node_at.clone(),
+                sweep: sweep.to_string(),
+                budgets: budgets.iter().map(|b| (*b).clone()).collect(),
+                chosen: candidates.iter().position(|c| c.meets).unwrap_or(0),
+                candidates,
+                target: scene.target,
+            };
+            if !choice.candidates.iter().any(|c| c.meets) {
+                return Err(SelectError::Unmet {
+                    node: node_at,
+                    explanation: choice.explain(),
+                });
+            }
+            let picked = &choice.candidates[choice.chosen];
+            let options = merged_options(&out.nodes[index].node.options(), picked, &of_kind);
+            let node = registry
+                .create(&kind, &options)
+                .map_err(|error| SelectError::BadRow {
+                    variant: picked.variants.join(", "),
+                    error,
+                })?;
+            out.nodes[index].node = node;
+            diagnostics.push(Diagnostic::new(
+                Some(node_at),
+                DiagnosticKind::Selection,
+                format!(
+                    "`{}` is the cheapest of {} measured variants meeting the budget ({} met)",
+                    picked.variants.join(", "),
+                    choice.candidates.len(),
+                    choice.candidates.iter().filter(|c| c.meets).count()
+                ),
+            ));
+            choices.push(choice);
+        }
+        if !used {
+            diagnostics.push(Diagnostic::new(
+                None,
+                DiagnosticKind::Unused,
+                format!("budget for sweep `{sweep}`: the material has no node it measures"),
+            ));
+        }
+    }
+    Ok(Selection {
+        graph: out,
+        choices,
+        diagnostics,
+    })
+}
+
+fn options_key(o: &Options) -> String {
+    serde_json::to_string(o).unwrap_or_default()
+}
+
+/// Rows grouped by their shader (kind + options), cheapest first, each with its worst error
+/// per budget (an unmeasured error never meets a budget).
+fn candidates(rows: &[&VariantRow], budgets: &[&Budget], target: TargetClass) -> Vec<Candidate> {
+    let mut groups: BTreeMap<String, Candidate> = BTreeMap::new();
+    for r in rows {
+        let errors: Vec<Option<f64>> = budgets
+            .iter()
+            .map(|b| r.errors.get(&b.measure).copied().flatten())
+            .collect();
+        let c = groups
+            .entry(options_key(&r.options))
+            .or_insert_with(|| Candidate {
+                variants: Vec::new(),
+                options: r.options.clone(),
+                errors: errors.clone(),
+                cost: r.cost,
+                meets: false,
+            });
+        c.variants.push(r.variant.clone());
+        for (worst, e) in c.errors.iter_mut().zip(errors) {
+            *worst = match (*worst, e) {
+                (Some(a), Some(b)) => Some(a.max(b)),
+                _ => None,
+            };
+        }
+    }
+    let mut list: Vec<Candidate> = groups
+        .into_values()
+        .map(|mut c| {
+            c.meets = c
+                .errors
+                .iter()
+                .zip(budgets)
+                .all(|(e, b)| e.is_some_and(|e| e <= b.max));
+            c
+        })
+        .collect();
+    list.sort_by(|a, b| {
+        a.cost
+            .order_key(target)
+            .cmp(&b.cost.order_key(target))
+            .then_with(|| a.variants.cmp(&b.variants))
+    });
+    list
+}
+
+/// The node's options with the keys that tell the kind's variants apart taken from `picked`.
+fn merged_options(own: &Options, picked: &Candidate, rows: &[&VariantRow]) -> Options {
+    let defining = |key: &str| {
+        let first = rows[0].options.0.get(key);
+        rows.iter().any(|r| r.options.0.get(key) != first)
+    };
+    let mut keys: Vec<&String> = rows.iter().flat_map(|r| r.options.0.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    let mut out = own.clone();
+    for key in keys {
+        if defining(key) {
+            match picked.options.0.get(key) {
+                Some(v) => {
+                    out.0.insert(key.clone(), v.clone());
+                }
+                None => {
+                    out.0.remove(key);
+                }
+            }
+        }
+    }
+    out
+}
