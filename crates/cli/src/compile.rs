@@ -4,7 +4,7 @@ use crate::{diagnostic, input};
 use clap::Args;
 use shadeloom_core::back::{self, ShaderFile, Target};
 use shadeloom_core::material::{self, MaterialErrors};
-use shadeloom_core::{Attribute, CompiledMaterial, SceneInfo};
+use shadeloom_core::{Attribute, CompiledMaterial, Scene, SceneInfo};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -31,7 +31,63 @@ pub struct CompileArgs {
     #[arg(long, value_delimiter = ',')]
     pub attributes: Option<Vec<String>>,
     #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
     pub input: crate::input::InputArgs,
+}
+
+/// The scene flags of `compile` and `render`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct SceneArgs {
+    /// A scene file (RON) to specialize the material to: mesh attributes, bound / constant /
+    /// missing textures, constant parameters, lights, environment, target class and error
+    /// budgets (see examples/scenes/). What it folds is printed, node by node.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Print each error-budget choice: the candidates cheapest first, their error and cost,
+    /// and which met the budget.
+    #[arg(long)]
+    pub explain: bool,
+}
+
+impl SceneArgs {
+    /// The scene of `--scene` (nothing declared without it).
+    pub fn load(&self, limits: &shadeloom_core::Limits) -> Result<Scene, Box<dyn std::error::Error>> {
+        match &self.scene {
+            Some(path) => Ok(shadeloom_core::scene::load_file(path, limits)?),
+            None => Ok(Scene::default()),
+        }
+    }
+}
+
+/// Applies `scene`'s error budgets to `graph` (the checked-in variant table) and compiles it
+/// specialized to `scene`; prints every diagnostic, and with `explain` every choice.
+pub fn specialize_and_compile(
+    graph: &shadeloom_core::Graph,
+    scene: &Scene,
+    registry: &shadeloom_core::Registry,
+    host: std::sync::Arc<dyn shadeloom_core::Host>,
+    explain: bool,
+) -> Result<CompiledMaterial, Box<dyn std::error::Error>> {
+    let (graph, choices, mut notes) = if scene.budgets.is_empty() {
+        (graph.clone(), Vec::new(), Vec::new())
+    } else {
+        let table = shadeloom_techniques::sweeps::table::checked_in()?;
+        let s = shadeloom_core::scene::select_variants(graph, registry, &table, scene)?;
+        (s.graph, s.choices, s.diagnostics)
+    };
+    if explain {
+        for c in &choices {
+            print!("{}", c.explain());
+        }
+    }
+    let mut material = shadeloom_core::compile_in(&graph, scene, host)?;
+    notes.append(&mut material.diagnostics);
+    for d in &notes {
+        eprintln!("note: {d}");
+    }
+    material.diagnostics = notes;
+    Ok(material)
 }
 
 pub fn parse_target(s: &str) -> Result<Target, String> {
@@ -195,10 +251,11 @@ pub fn output_paths(output: &Path, files: &[ShaderFile]) -> Vec<PathBuf> {
 }
 
 pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let scene = match &args.attributes {
-        Some(names) => parse_attributes(names)?,
-        None => SceneInfo::default(),
-    };
+    let limits = args.input.limits();
+    let mut scene = args.scene.load(&limits)?;
+    if let Some(names) = &args.attributes {
+        scene.mesh = parse_attributes(names)?;
+    }
     let host = shadeloom_core::Hosts::with_std()
         .get(&args.host)
         .ok_or_else(|| format!("unknown host `{}`", args.host))?;
@@ -206,7 +263,17 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
         .target
         .or_else(|| host.targets().first().copied())
         .unwrap_or(Target::Wgsl);
-    let material = try_load_and_compile_for(&args.material, &scene, &args.input.limits(), host)?;
+    let material = if args.scene.scene.is_some() {
+        let registry = shadeloom_techniques::registry();
+        let graph = load_material(&args.material, &registry, &limits)?;
+        specialize_and_compile(&graph, &scene, &registry, host, args.scene.explain)?
+    } else {
+        let material = try_load_and_compile_for(&args.material, &scene.mesh, &limits, host)?;
+        for d in &material.diagnostics {
+            eprintln!("note: {d}");
+        }
+        material
+    };
     let files = back::write(&material, target)?;
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = files
         .iter()

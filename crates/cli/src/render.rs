@@ -42,6 +42,8 @@ pub struct RenderArgs {
     #[arg(long, default_value = "0.02,0.02,0.025", value_parser = parse_rgb)]
     pub background: [f32; 3],
     #[command(flatten)]
+    pub scene: crate::compile::SceneArgs,
+    #[command(flatten)]
     pub input: crate::input::InputArgs,
 }
 
@@ -118,10 +120,17 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let graph = crate::compile::load_material(&args.material, &registry, &limits)?;
     let (mesh, gltf) =
         load_mesh_with_material_with(&args.mesh, &limits, &args.input.roots(mesh_path))?;
-    let scene_info = shadeloom_core::SceneInfo {
-        attributes: mesh.attributes(),
-    };
-    let compiled = shadeloom_core::compile(&graph, &scene_info)?;
+    // The scene may declare fewer attributes than the mesh has (to see a fallback), not more.
+    let mut scene = args.scene.load(&limits)?;
+    let provided = mesh.attributes();
+    scene.mesh.attributes.retain(|a| provided.contains(a));
+    let compiled = crate::compile::specialize_and_compile(
+        &graph,
+        &scene,
+        &registry,
+        shadeloom_core::host::standalone(),
+        args.scene.explain,
+    )?;
 
     let renderer = Renderer::new()?;
     let base_dir = args

@@ -21,8 +21,8 @@
 //!
 //! # Sources (`source`)
 //! * `"vertex"` (default): input `occlusion` (f32, default the `occlusion` vertex attribute).
-//!   When the scene's mesh has no occlusion attribute, the node specializes to `ao = 1` (no
-//!   AO baked: unoccluded) instead of failing to link.
+//!   When the scene's mesh has no occlusion attribute, the node folds to the identity (no AO
+//!   baked: unoccluded) instead of failing to link.
 //! * `"texture"`: input `ao_map` (texture_2d, required) read at input `uv` (default `uv1`, the
 //!   lightmap set; `uv0` when the mesh has no second set), channel `channel` (r|g|b|a, default
 //!   r: glTF `occlusionTexture` and ORM maps keep AO in red).
@@ -36,6 +36,12 @@
 //! # Cost
 //! Vertex: ~5 ALU; texture: one fetch; multibounce: ~12 ALU more.
 //!
+//! # Scene folds
+//! The node becomes the identity (`color = ambient + direct`, `visibility = 1`: no parameter,
+//! no texture, no attribute) when nothing can occlude: `strength` a scene constant 0, the
+//! vertex source unconnected on a mesh without occlusion (or fed the constant 1), or the AO map
+//! missing or a constant whose channel is 1.
+//!
 //! # Hard cases
 //! `ao` outside [0, 1] (interpolation overshoot, bad bakes) is clamped to [0, 1] first; zero and
 //! negative `strength` leaves the ambient untouched (clamped to [0, 1]).
@@ -45,8 +51,9 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, InputDefault, Node, NodeBuilder, OptionError, Options,
-    ParamDomain, Registry, SceneInfo, Signature, Ty, Value,
+    Attribute, Builtin, DiagnosticKind, Expr, Helper, InputDefault, Node, NodeBuilder,
+    OptionError, Options, ParamDomain, Registry, Signature, SpecializeContext, Specialized, Ty,
+    Value, scene::InputState,
 };
 
 /// Registry name.
@@ -66,8 +73,6 @@ pub enum AoSource {
 pub struct AoModulate {
     pub source: AoSource,
     pub multibounce: bool,
-    /// Set by specialization: the default of `occlusion` is the constant 1 (mesh without AO).
-    no_attribute: bool,
     /// Set by specialization: the default of `uv` is `uv0` (mesh without a second UV set).
     uv0_fallback: bool,
 }
@@ -79,7 +84,6 @@ impl AoModulate {
         AoModulate {
             source: AoSource::Vertex,
             multibounce: false,
-            no_attribute: false,
             uv0_fallback: false,
         }
     }
@@ -178,11 +182,8 @@ shadeloom_core::node_ports! {
         inputs {
             ambient: fluent::Vec3;
             direct: fluent::Vec3 = Value::Vec3([0.0; 3]);
-            occlusion: f32 = if ao.no_attribute {
-                InputDefault::Value(Value::F32(1.0))
-            } else {
-                InputDefault::Builtin(Builtin::Occlusion)
-            }, when ao.source == AoSource::Vertex;
+            occlusion: f32 = InputDefault::Builtin(Builtin::Occlusion),
+                when ao.source == AoSource::Vertex;
             ao_map: fluent::Texture2d, when matches!(ao.source, AoSource::Texture { .. });
             uv: fluent::Vec2 = if ao.uv0_fallback { Builtin::Uv0 } else { Builtin::Uv1 },
                 when matches!(ao.source, AoSource::Texture { .. });
@@ -243,13 +244,58 @@ impl Node for AoModulate {
         let (ambient, direct) = (b.input("ambient"), b.input("direct"));
         b.output("color", ambient * factor + direct);
     }
-    fn specialize(&self, scene: &SceneInfo) -> Option<Box<dyn Node>> {
-        let mut s = *self;
-        match self.source {
-            AoSource::Vertex => s.no_attribute = !scene.has(Attribute::Occlusion),
-            AoSource::Texture { .. } => s.uv0_fallback = !scene.has(Attribute::Uv1),
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        if let Some(why) = self.unoccluded_because(cx) {
+            let identity = crate::fold::Folded::of(self, &["ambient", "direct"], &[], |b| {
+                b.output("visibility", Expr::vec3(1.0, 1.0, 1.0));
+                let (ambient, direct) = (b.input("ambient"), b.input("direct"));
+                b.output("color", ambient + direct);
+            });
+            return Specialized::fold(identity, format!("identity (ambient + direct): {why}"));
         }
-        (s != *self).then(|| Box::new(s) as Box<dyn Node>)
+        let AoSource::Texture { .. } = self.source else {
+            return None;
+        };
+        (!cx.mesh().has(Attribute::Uv1)).then(|| Specialized {
+            node: Box::new(AoModulate {
+                uv0_fallback: true,
+                ..*self
+            }),
+            kind: DiagnosticKind::Fallback,
+            reason: "the mesh has no uv1: the AO map is read with uv0".into(),
+        })
+    }
+}
+
+impl AoModulate {
+    /// Why nothing can occlude in this scene (the node is then the identity), if so.
+    fn unoccluded_because(&self, cx: &SpecializeContext<'_>) -> Option<String> {
+        if cx.constant_f32("strength").is_some_and(|s| s <= 0.0) {
+            return Some("`strength` is the constant 0".into());
+        }
+        match (self.source, cx.input("occlusion"), cx.input("ao_map")) {
+            (AoSource::Vertex, InputState::Unconnected, _)
+                if !cx.mesh().has(Attribute::Occlusion) =>
+            {
+                Some("the mesh has no occlusion attribute (no AO baked)".into())
+            }
+            (AoSource::Vertex, InputState::Value(Value::F32(x)), _) if *x >= 1.0 => {
+                Some(format!("`occlusion` is the constant {x}"))
+            }
+            (AoSource::Texture { .. }, _, InputState::MissingTexture) => {
+                Some("no AO map is bound".into())
+            }
+            (AoSource::Texture { channel }, _, InputState::ConstantTexture(c))
+                if c[usize::from(channel.min(3))] >= 1.0 =>
+            {
+                Some(format!(
+                    "the AO map is a constant whose {} is {}",
+                    CHANNELS[usize::from(channel.min(3))],
+                    c[usize::from(channel.min(3))]
+                ))
+            }
+            _ => None,
+        }
     }
 }
 
@@ -265,7 +311,7 @@ pub fn register(r: &mut Registry) {
 mod tests {
     use super::*;
     use shadeloom_core::probe::validate_node;
-    use shadeloom_core::{Graph, compile};
+    use shadeloom_core::{Graph, SceneInfo, compile};
 
     fn variants() -> Vec<AoModulate> {
         let mut v = Vec::new();
@@ -278,7 +324,6 @@ mod tests {
                 v.push(AoModulate {
                     source,
                     multibounce,
-                    no_attribute: false,
                     uv0_fallback: false,
                 });
             }

@@ -46,6 +46,10 @@
 //! * outputs: `color` (vec3, the scaled texel rgb), `direction` (vec3, the unit world-space
 //!   lookup direction after `levo`).
 //!
+//! # Scene folds
+//! In a scene without an environment (`Environment::Absent`) `color` is black: the map input,
+//! its binding and the parameters go; `direction` is still computed for whoever reads it.
+//!
 //! # Cost
 //! One texture fetch (bilinear or trilinear); about 15 ALU for the direction, plus for sphere
 //! ~10 (one sqrt, one divide), for equirect ~20 (atan2, asin) and ~10 more for the seam-safe
@@ -64,9 +68,10 @@ use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
+use shadeloom_core::scene::Environment;
 use shadeloom_core::{
     Builtin, Expr, InputDefault, Node, NodeBuilder, OptionError, Options, Registry, Signature,
-    Texture, Ty, ValueType, select,
+    SpecializeContext, Specialized, Texture, Ty, ValueType, select,
 };
 
 use crate::precompute::{
@@ -459,6 +464,32 @@ impl<'m> fluent::Feed<'m, EnvMap> for fluent::Wire<'m, fluent::Texture2d> {
     }
 }
 
+impl EnvLookup {
+    /// The unit world-space lookup direction (after `levo`), the `direction` output.
+    fn direction_expr(&self, b: &mut NodeBuilder<'_>) -> Expr {
+        let y = Expr::vec3(0.0, 1.0, 0.0);
+        let normal = b.input("normal");
+        let mut d = match self.direction {
+            Direction::Reflect => {
+                let n = b.robust_normalize("n", normal, y.clone());
+                let view = b.input("view");
+                let v = b.robust_normalize("v", view, n.clone());
+                // reflect(-V, N) = 2 (N.V) N - V, V pointing from the surface to the camera.
+                b.let_("dir", (-&v).reflect(&n))
+            }
+            Direction::Normal => b.robust_normalize("dir", normal, y.clone()),
+        };
+        if self.space == Space::View {
+            let rotation = b.builtin(Builtin::ViewRotation);
+            d = b.robust_normalize("dir_world", rotation.transpose() * d, y);
+        }
+        if self.levo {
+            d = b.let_("dir_levo", d * Expr::vec3(1.0, 1.0, -1.0));
+        }
+        d
+    }
+}
+
 impl Node for EnvLookup {
     fn kind(&self) -> &str {
         KIND
@@ -503,25 +534,7 @@ impl Node for EnvLookup {
     }
 
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let y = Expr::vec3(0.0, 1.0, 0.0);
-        let normal = b.input("normal");
-        let mut d = match self.direction {
-            Direction::Reflect => {
-                let n = b.robust_normalize("n", normal, y.clone());
-                let view = b.input("view");
-                let v = b.robust_normalize("v", view, n.clone());
-                // reflect(-V, N) = 2 (N.V) N - V, V pointing from the surface to the camera.
-                b.let_("dir", (-&v).reflect(&n))
-            }
-            Direction::Normal => b.robust_normalize("dir", normal, y.clone()),
-        };
-        if self.space == Space::View {
-            let rotation = b.builtin(Builtin::ViewRotation);
-            d = b.robust_normalize("dir_world", rotation.transpose() * d, y);
-        }
-        if self.levo {
-            d = b.let_("dir_levo", d * Expr::vec3(1.0, 1.0, -1.0));
-        }
+        let d = self.direction_expr(b);
         let map = b.texture("map");
         let texel = match (self.mapping, self.lod) {
             (Mapping::Cube, Lod::Auto) => map.sample(&d),
@@ -553,6 +566,23 @@ impl Node for EnvLookup {
         let scale = b.param("scale");
         b.output("color", texel.rgb() * scale);
         b.output("direction", d);
+    }
+
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        if cx.scene.environment != Environment::Absent {
+            return None;
+        }
+        let env = *self;
+        let builtins = self.signature().builtins;
+        let black = crate::fold::Folded::of(self, &["normal", "view"], &builtins, move |b| {
+            let d = env.direction_expr(b);
+            b.output("color", Expr::vec3(0.0, 0.0, 0.0));
+            b.output("direction", d);
+        });
+        Specialized::fold(
+            black,
+            "the scene has no environment: the lookup reads black and its map is unbound",
+        )
     }
 }
 

@@ -9,6 +9,7 @@ use shadeloom_core::Registry;
 pub mod ao;
 pub mod env;
 pub mod fluent;
+pub mod fold;
 pub mod hemisphere;
 pub mod ibl;
 pub mod normal;

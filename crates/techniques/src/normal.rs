@@ -28,8 +28,8 @@
 
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, Registry, SceneInfo,
-    Signature, Stage, Ty, select,
+    Attribute, Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, Registry,
+    Signature, SpecializeContext, Specialized, Stage, Ty, select,
 };
 use std::sync::Arc;
 
@@ -339,11 +339,17 @@ impl Node for PerturbNormal {
         };
         b.output("normal", normal);
     }
-    fn specialize(&self, scene: &SceneInfo) -> Option<Box<dyn Node>> {
-        (self.space == Space::World
-            && self.frame == Frame::Vertex
-            && !scene.has(Attribute::Tangent))
-        .then(|| Box::new(self.frame(Frame::Cotangent)) as Box<dyn Node>)
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        if self.space != Space::World
+            || self.frame != Frame::Vertex
+            || cx.mesh().has(Attribute::Tangent)
+        {
+            return None;
+        }
+        Specialized::fallback(
+            self.frame(Frame::Cotangent),
+            "the mesh has no tangent attribute: cotangent frame from screen-space derivatives",
+        )
     }
 }
 

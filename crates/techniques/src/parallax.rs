@@ -32,6 +32,11 @@
 //! - `relief` (Policarpo et al. 2005): `linear_steps` of the steep search, then
 //!   `binary_steps` of bisection between the last two samples. Up to linear + 1 + binary fetches.
 //!
+//! With `scale` and `bias` both scene constants 0 the height field is the polygon itself and
+//! every variant returns `uv` unchanged: the node folds to `uv` (no height map, no view, no
+//! parameter). A zero scale with a non-zero bias is a flat plane below the polygon, which
+//! still shifts the UV, and is kept.
+//!
 //! The searches loop with a data-dependent exit, where WGSL forbids implicit-derivative
 //! sampling; every variant samples with `textureSampleGrad` and the derivatives of the input
 //! uv taken before any loop, so the footprint (mip level) is that of the surface, not of the
@@ -39,7 +44,8 @@
 
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Expr, Node, NodeBuilder, OptionError, Options, Registry, Signature, Texture, Ty, select,
+    Expr, Node, NodeBuilder, OptionError, Options, Registry, Signature, SpecializeContext,
+    Specialized, Texture, Ty, select,
 };
 use std::sync::Arc;
 
@@ -459,6 +465,19 @@ impl Node for ParallaxOffset {
         };
         let out = self.shifted_uv(b, &surface);
         b.output("uv", out);
+    }
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        if cx.constant_f32("scale")? != 0.0 || cx.constant_f32("bias")? != 0.0 {
+            return None;
+        }
+        let passthrough = crate::fold::Folded::of(self, &["uv"], &[], |b| {
+            let uv = b.input("uv");
+            b.output("uv", uv);
+        });
+        Specialized::fold(
+            passthrough,
+            "`scale` and `bias` are the constant 0 (a flat relief): the UV passes through",
+        )
     }
 }
 

@@ -39,7 +39,7 @@
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
     Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
-    Value, select,
+    SpecializeContext, Specialized, Value, select,
 };
 use std::sync::Arc;
 
@@ -252,6 +252,19 @@ impl Node for Lighting {
         let s = b.output("specular", specular_color * gloss * specular);
         let ambient = b.param("ambient");
         b.output("color", ambient * &base + d + s);
+    }
+    /// Lights the scene does not have leave the sum (with none, only the ambient term stays).
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        let count = cx.scene.light_count()?;
+        let lights = u8::try_from(count).unwrap_or(u8::MAX);
+        (lights < self.lights).then(|| Specialized {
+            node: Box::new(Lighting { lights, ..*self }),
+            kind: shadeloom_core::DiagnosticKind::Fold,
+            reason: format!(
+                "the scene has {count} light(s): the sum over {} lights keeps {lights}",
+                self.lights
+            ),
+        })
     }
 }
 

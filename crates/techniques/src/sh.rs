@@ -55,7 +55,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::{
     Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, ParamValue, Registry,
-    Signature, Ty,
+    Signature, SpecializeContext, Specialized, Ty,
 };
 
 use crate::env::safe_unit;
@@ -454,6 +454,9 @@ impl Node for ShEval {
         };
         let scale = b.param("scale");
         b.output("color", clamped * scale);
+    }
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        crate::fold::black_without_environment(self, cx)
     }
 }
 

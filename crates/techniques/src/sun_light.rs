@@ -33,6 +33,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::{
     Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamValue, Registry, Signature,
+    SpecializeContext, Specialized,
 };
 
 use crate::precompute::lights::LitSh;
@@ -185,6 +186,9 @@ impl Node for ShLights {
         let e = b.let_("value", e);
         let scale = b.param("scale");
         b.output("color", e * scale);
+    }
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        crate::fold::black_without_environment(self, cx)
     }
 }
 

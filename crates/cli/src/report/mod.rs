@@ -5,6 +5,7 @@
 
 mod cost;
 mod markdown;
+mod variant_table;
 
 use clap::Args;
 use serde::Serialize;
@@ -101,6 +102,8 @@ pub fn run(args: ReportArgs) -> Result<(), Box<dyn std::error::Error>> {
     let json_path = args.output.join("report.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&report)? + "\n")?;
     println!("wrote {} and {}", md_path.display(), json_path.display());
+    let table = variant_table::write(&report, &args.output)?;
+    println!("wrote {} (the error budgets' table)", table.display());
     Ok(())
 }
 

@@ -40,6 +40,9 @@ pub struct VariantRow {
     pub variant: String,
     pub kind: String,
     pub options: Options,
+    /// The option keys a budget may change (the algorithm); every other key (a texture
+    /// encoding, an SH order whose coefficients were baked) must equal the node's own.
+    pub selectable: Vec<String>,
     /// `None`: no finite value was measured.
     pub errors: BTreeMap<String, Option<f64>>,
     pub cost: VariantCost,
@@ -53,26 +56,23 @@ pub struct VariantCost {
     /// Texture lookups in the fragment stage's code (a loop's lookup counts once).
     pub fragment_samples: usize,
     pub fragment_loops: usize,
-    /// Median GPU time of the report's full-screen pass (machine-dependent; not compared).
+    /// Median GPU time of the report's full-screen pass on the table's adapter.
     pub gpu_ms: f64,
 }
 
 impl VariantCost {
-    /// What "cheaper" means on `target`: instructions first on desktop, lookups (and loops of
-    /// lookups) first where bandwidth is scarce.
-    fn order_key(&self, target: TargetClass) -> (usize, usize, usize) {
+    /// What "cheaper" means on `target`: the measured time first on desktop (it sees loop
+    /// trip counts, which static counts do not), loops of lookups and lookups first where
+    /// bandwidth is scarce; SPIR-V instructions break ties.
+    fn cmp_on(&self, other: &VariantCost, target: TargetClass) -> std::cmp::Ordering {
+        let statics = |c: &VariantCost| (c.fragment_loops, c.fragment_samples);
         match target {
-            TargetClass::Desktop => (
-                self.spirv_instructions,
-                self.fragment_samples,
-                self.fragment_loops,
-            ),
-            TargetClass::Mobile | TargetClass::Web => (
-                self.fragment_loops,
-                self.fragment_samples,
-                self.spirv_instructions,
-            ),
+            TargetClass::Desktop => self.gpu_ms.total_cmp(&other.gpu_ms),
+            TargetClass::Mobile | TargetClass::Web => statics(self)
+                .cmp(&statics(other))
+                .then(self.gpu_ms.total_cmp(&other.gpu_ms)),
         }
+        .then(self.spirv_instructions.cmp(&other.spirv_instructions))
     }
 }
 
@@ -162,7 +162,7 @@ impl Choice {
             .map(|b| format!("{} <= {}", b.measure, b.max))
             .collect();
         let mut out = format!(
-            "{}: sweep `{}`, budget {}, cheapest first on {:?} (SPIR-V instructions, fragment lookups, loops):\n",
+            "{}: sweep `{}`, budget {}, cheapest first on {:?}:\n",
             self.node,
             self.sweep,
             budgets.join(" and "),
@@ -176,10 +176,11 @@ impl Choice {
                 .collect();
             let _ = writeln!(
                 out,
-                "  {} {:<28} error {:<24} cost {} instr, {} lookups, {} loops  {}",
+                "  {} {:<28} error {:<24} cost {:.3} ms, {} instr, {} lookups, {} loops  {}",
                 if k == self.chosen { "->" } else { "  " },
                 c.variants.join(", "),
                 errors.join(" / "),
+                c.cost.gpu_ms,
                 c.cost.spirv_instructions,
                 c.cost.fragment_samples,
                 c.cost.fragment_loops,
@@ -240,8 +241,12 @@ pub fn select_variants(
         let mut used = false;
         for index in 0..out.nodes.len() {
             let kind = out.nodes[index].node.kind().to_string();
-            let of_kind: Vec<&VariantRow> =
-                rows.iter().copied().filter(|r| r.kind == kind).collect();
+            let own = out.nodes[index].node.options();
+            let of_kind: Vec<&VariantRow> = rows
+                .iter()
+                .copied()
+                .filter(|r| r.kind == kind && same_data(&own, r))
+                .collect();
             if of_kind.is_empty() {
                 continue;
             }
@@ -266,7 +271,7 @@ pub fn select_variants(
                 });
             }
             let picked = &choice.candidates[choice.chosen];
-            let options = merged_options(&out.nodes[index].node.options(), picked, &of_kind);
+            let options = merged_options(&own, picked, of_kind[0]);
             let node = registry
                 .create(&kind, &options)
                 .map_err(|error| SelectError::BadRow {
@@ -344,32 +349,28 @@ fn candidates(rows: &[&VariantRow], budgets: &[&Budget], target: TargetClass) ->
         .collect();
     list.sort_by(|a, b| {
         a.cost
-            .order_key(target)
-            .cmp(&b.cost.order_key(target))
+            .cmp_on(&b.cost, target)
             .then_with(|| a.variants.cmp(&b.variants))
     });
     list
 }
 
-/// The node's options with the keys that tell the kind's variants apart taken from `picked`.
-fn merged_options(own: &Options, picked: &Candidate, rows: &[&VariantRow]) -> Options {
-    let defining = |key: &str| {
-        let first = rows[0].options.0.get(key);
-        rows.iter().any(|r| r.options.0.get(key) != first)
-    };
-    let mut keys: Vec<&String> = rows.iter().flat_map(|r| r.options.0.keys()).collect();
-    keys.sort();
-    keys.dedup();
+/// The row measures a shader for the node's data: every option it may not change is equal.
+fn same_data(own: &Options, row: &VariantRow) -> bool {
+    let fixed = |k: &&String| !row.selectable.contains(k);
+    own.0.keys().chain(row.options.0.keys()).filter(fixed).all(|k| own.0.get(k) == row.options.0.get(k))
+}
+
+/// The node's options with the selectable keys taken from `picked`.
+fn merged_options(own: &Options, picked: &Candidate, row: &VariantRow) -> Options {
     let mut out = own.clone();
-    for key in keys {
-        if defining(key) {
-            match picked.options.0.get(key) {
-                Some(v) => {
-                    out.0.insert(key.clone(), v.clone());
-                }
-                None => {
-                    out.0.remove(key);
-                }
+    for key in &row.selectable {
+        match picked.options.0.get(key) {
+            Some(v) => {
+                out.0.insert(key.clone(), v.clone());
+            }
+            None => {
+                out.0.remove(key);
             }
         }
     }

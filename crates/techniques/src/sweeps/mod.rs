@@ -12,6 +12,7 @@ pub mod env;
 pub mod hemisphere;
 pub mod normal;
 pub mod parallax;
+pub mod table;
 
 /// One technique's variants against one ground truth.
 #[derive(Debug, Clone, Serialize)]
