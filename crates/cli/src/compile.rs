@@ -52,7 +52,10 @@ pub struct SceneArgs {
 
 impl SceneArgs {
     /// The scene of `--scene` (nothing declared without it).
-    pub fn load(&self, limits: &shadeloom_core::Limits) -> Result<Scene, Box<dyn std::error::Error>> {
+    pub fn load(
+        &self,
+        limits: &shadeloom_core::Limits,
+    ) -> Result<Scene, Box<dyn std::error::Error>> {
         match &self.scene {
             Some(path) => Ok(shadeloom_core::scene::load_file(path, limits)?),
             None => Ok(Scene::default()),

@@ -73,9 +73,9 @@ pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use host::{Host, Hosts};
 pub use limits::{Limit, LimitError, Limits};
 pub use node::{Node, Specialized};
-pub use scene::{Diagnostic, DiagnosticKind, Scene, SpecializeContext};
 pub use reflect::Reflection;
 pub use registry::Registry;
+pub use scene::{Diagnostic, DiagnosticKind, Scene, SpecializeContext};
 pub use signature::{
     AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, OptionError, OptionValue,
     Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,

@@ -51,9 +51,9 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Attribute, Builtin, DiagnosticKind, Expr, Helper, InputDefault, Node, NodeBuilder,
-    OptionError, Options, ParamDomain, Registry, Signature, SpecializeContext, Specialized, Ty,
-    Value, scene::InputState,
+    Attribute, Builtin, DiagnosticKind, Expr, Helper, InputDefault, Node, NodeBuilder, OptionError,
+    Options, ParamDomain, Registry, Signature, SpecializeContext, Specialized, Ty, Value,
+    scene::InputState,
 };
 
 /// Registry name.

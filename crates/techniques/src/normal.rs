@@ -28,8 +28,8 @@
 
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, Registry,
-    Signature, SpecializeContext, Specialized, Stage, Ty, select,
+    Attribute, Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, Registry, Signature,
+    SpecializeContext, Specialized, Stage, Ty, select,
 };
 use std::sync::Arc;
 

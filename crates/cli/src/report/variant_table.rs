@@ -45,7 +45,10 @@ pub fn table(report: &Report) -> VariantTable {
 }
 
 /// Writes `dir/variants.json`.
-pub fn write(report: &Report, dir: &std::path::Path) -> Result<std::path::PathBuf, Box<dyn std::error::Error>> {
+pub fn write(
+    report: &Report,
+    dir: &std::path::Path,
+) -> Result<std::path::PathBuf, Box<dyn std::error::Error>> {
     let path = dir.join("variants.json");
     std::fs::write(&path, serde_json::to_string_pretty(&table(report))? + "\n")?;
     Ok(path)

@@ -238,8 +238,7 @@ fn uniform_fields(linked: &Linked, bindings: &mut Vec<Binding>) -> Vec<UniformFi
     let mut stages: BTreeSet<Stage> = BTreeSet::new();
     let mut users: Vec<String> = Vec::new();
     for (k, n) in linked.nodes.iter().enumerate() {
-        for ((spec, value), constant) in n.signature.params.iter().zip(&n.params).zip(&n.constant)
-        {
+        for ((spec, value), constant) in n.signature.params.iter().zip(&n.params).zip(&n.constant) {
             // Scene constants are literals in the code, not fields.
             if *constant {
                 continue;

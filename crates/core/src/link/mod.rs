@@ -106,23 +106,24 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
     // Children of a node in signature-input order; the source of an unknown input is an error.
     // Ports are known by the unspecialized signature: a specialization may drop inputs, whose
     // sources are then not visited.
-    let children = |index: usize,
-                    base: &Signature,
-                    signature: &Signature|
-     -> Result<Vec<usize>, GraphError> {
-        let gn = &graph.nodes[index];
-        let known = union_names(base.inputs.iter().map(|i| i.name), signature.inputs.iter().map(|i| i.name));
-        for port in gn.inputs.keys() {
-            check_input(&at(graph, index), gn.node.kind(), port, &known)?;
-        }
-        let mut out = Vec::new();
-        for spec in &signature.inputs {
-            if let Some(Source::Output { node, .. }) = gn.inputs.get(spec.name) {
-                out.push(node.index());
+    let children =
+        |index: usize, base: &Signature, signature: &Signature| -> Result<Vec<usize>, GraphError> {
+            let gn = &graph.nodes[index];
+            let known = union_names(
+                base.inputs.iter().map(|i| i.name),
+                signature.inputs.iter().map(|i| i.name),
+            );
+            for port in gn.inputs.keys() {
+                check_input(&at(graph, index), gn.node.kind(), port, &known)?;
             }
-        }
-        Ok(out)
-    };
+            let mut out = Vec::new();
+            for spec in &signature.inputs {
+                if let Some(Source::Output { node, .. }) = gn.inputs.get(spec.name) {
+                    out.push(node.index());
+                }
+            }
+            Ok(out)
+        };
 
     let mut roots: Vec<usize> = Vec::new();
     for source in graph.outputs.values() {
@@ -407,8 +408,7 @@ fn push(
     let original = &graph.nodes[index].node;
     let base = original.signature();
     let cx = scene_notes::context(graph, scene, index, &base);
-    let (node, signature, note): (Arc<dyn Node>, Signature, _) = match original.specialize_in(&cx)
-    {
+    let (node, signature, note): (Arc<dyn Node>, Signature, _) = match original.specialize_in(&cx) {
         Some(special) => {
             let node: Arc<dyn Node> = Arc::from(special.node);
             let signature = node.signature();

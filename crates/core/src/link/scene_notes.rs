@@ -76,8 +76,7 @@ pub(super) fn notes(
             .filter(|t| *t != usize::MAX)
     };
     for (k, n) in live.iter().enumerate() {
-        for ((spec, value), constant) in n.signature.params.iter().zip(&n.params).zip(&n.constant)
-        {
+        for ((spec, value), constant) in n.signature.params.iter().zip(&n.params).zip(&n.constant) {
             if *constant {
                 out.push(Diagnostic::new(
                     Some(ids[k].clone()),
@@ -132,9 +131,9 @@ pub(super) fn notes(
                 .iter()
                 .enumerate()
                 .filter(|(_, n)| {
-                    n.feeds.iter().any(
-                        |f| matches!(f, super::Feed::Node { node, .. } if *node == t),
-                    )
+                    n.feeds
+                        .iter()
+                        .any(|f| matches!(f, super::Feed::Node { node, .. } if *node == t))
                 })
                 .map(|(k, _)| format!("`{}`", ids[k].id))
                 .collect();

@@ -32,9 +32,9 @@ pub fn normalized(graph: &Graph) -> String {
     let mut stack: Vec<usize> = Vec::new();
     let mut outputs = String::new();
     let visit = |start: usize,
-                     number: &mut HashMap<usize, usize>,
-                     order: &mut Vec<usize>,
-                     stack: &mut Vec<usize>| {
+                 number: &mut HashMap<usize, usize>,
+                 order: &mut Vec<usize>,
+                 stack: &mut Vec<usize>| {
         stack.push(start);
         while let Some(n) = stack.pop() {
             if n >= graph.nodes.len() || number.contains_key(&n) {

@@ -157,7 +157,9 @@ pub fn load_str(text: &str, file: &str, limits: &Limits) -> Result<Scene, SceneE
             },
         });
     }
+    // `lights: [Directional]` rather than `lights: Some([Directional])`, as in materials.
     let parsed: SceneFile = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .with_recursion_limit(limits.max_nesting.saturating_mul(4).saturating_add(32))
         .from_str(text)
         .map_err(|e| SceneError::Invalid {

@@ -15,7 +15,7 @@ mod diagnostic;
 mod load;
 mod select;
 
-pub use cache::{PermutationCache, graph_key};
+pub use cache::{PermutationCache, graph_key, normalized as normalized_graph};
 pub use context::{InputState, SpecializeContext};
 pub use diagnostic::{Diagnostic, DiagnosticKind};
 pub use load::{SceneError, SceneFile, load_file, load_str};
@@ -104,9 +104,9 @@ pub enum Environment {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EnvironmentInfo {
-    /// Power of SH bands 0, 1, 2 of its radiance (sum of squared coefficients per band,
-    /// luminance), from `bake-sh`.
-    pub sh_band_powers: Option<[f32; 3]>,
+    /// Power of each SH band (0, 1, 2, ...) of its radiance (sum of squared coefficients per
+    /// band, luminance), from `bake-sh`.
+    pub sh_band_powers: Option<Vec<f32>>,
     /// Whether one small bright light (a sun) dominates it.
     pub dominant_sun: Option<bool>,
 }

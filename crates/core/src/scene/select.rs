@@ -358,7 +358,11 @@ fn candidates(rows: &[&VariantRow], budgets: &[&Budget], target: TargetClass) ->
 /// The row measures a shader for the node's data: every option it may not change is equal.
 fn same_data(own: &Options, row: &VariantRow) -> bool {
     let fixed = |k: &&String| !row.selectable.contains(k);
-    own.0.keys().chain(row.options.0.keys()).filter(fixed).all(|k| own.0.get(k) == row.options.0.get(k))
+    own.0
+        .keys()
+        .chain(row.options.0.keys())
+        .filter(fixed)
+        .all(|k| own.0.get(k) == row.options.0.get(k))
 }
 
 /// The node's options with the selectable keys taken from `picked`.
