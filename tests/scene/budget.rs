@@ -147,7 +147,10 @@ fn variants_that_differ_in_data_are_never_swapped_in() {
     // SH: the coefficient count is baked, so an L2 node is only checked against L2's rows,
     // and the raw and Hann-windowed bakes share a shader: its error is the worse of the two.
     let mut g = Graph::new("sh");
-    let sh = g.add("sh", shadeloom_techniques::sh::ShEval::irradiance(2).expect("L2"));
+    let sh = g.add(
+        "sh",
+        shadeloom_techniques::sh::ShEval::irradiance(2).expect("L2"),
+    );
     g.output("color", sh.out("color"));
     let budget = |max: f64| {
         scene(&format!(
@@ -170,7 +173,11 @@ fn variants_that_differ_in_data_are_never_swapped_in() {
     let s = select_variants(&material("sh_uffizi.ron"), &registry, &table, &budget(0.1))
         .expect("nothing to choose");
     assert!(s.choices.is_empty());
-    assert!(s.diagnostics.iter().any(|d| d.kind == shadeloom_core::DiagnosticKind::Unused));
+    assert!(
+        s.diagnostics
+            .iter()
+            .any(|d| d.kind == shadeloom_core::DiagnosticKind::Unused)
+    );
     // A normal map's encoding is data: only the frame may change.
     let g = material("gltf_ibl.ron");
     let sc = scene(

@@ -545,6 +545,7 @@ mod tests {
     use super::reference::*;
     use super::*;
     use glam::{Vec2, Vec3, Vec4};
+    use shadeloom_core::SceneInfo;
     use shadeloom_core::probe::validate_node;
 
     // The height field and its frame measure are the report's (one home: the sweep).
