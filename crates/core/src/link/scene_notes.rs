@@ -102,7 +102,7 @@ pub(super) fn notes(
             }
         }
     }
-    for (name, _) in &scene.constants {
+    for name in scene.constants.keys() {
         let id = name.split_once('.').map_or(name.as_str(), |(id, _)| id);
         if graph.find(id).is_none() {
             out.push(Diagnostic::new(

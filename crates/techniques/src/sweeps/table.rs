@@ -8,7 +8,9 @@ use shadeloom_core::scene::{SelectError, VariantTable};
 /// The table's text as checked in.
 pub const VARIANTS_JSON: &str = include_str!("../../data/variants.json");
 
-/// The checked-in table.
+/// The checked-in table. (Core's errors carry node ids and positions for people and are built
+/// once per failure, so they are not boxed; see core's crate attributes.)
+#[allow(clippy::result_large_err)]
 pub fn checked_in() -> Result<VariantTable, SelectError> {
     VariantTable::from_json(VARIANTS_JSON)
 }
