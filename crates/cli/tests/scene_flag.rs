@@ -76,3 +76,27 @@ fn a_bad_scene_file_is_a_located_error() {
     assert!(!dir.join("wall.wgsl").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn render_takes_the_scene_too() {
+    let dir = out_dir("render");
+    let out = Command::new(env!("CARGO_BIN_EXE_shadeloom"))
+        .arg("render")
+        .arg(root().join("examples/materials/gltf_ibl.ron"))
+        .args(["--mesh", "sphere", "--size", "16x16", "--scene"])
+        .arg(root().join("examples/scenes/mobile_no_env.ron"))
+        .arg("-o")
+        .arg(dir.join("phone.png"))
+        .output()
+        .expect("run shadeloom");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    for node in ["mesh_normal", "diffuse", "specular", "mesh_occlusion"] {
+        assert!(
+            stderr.contains(&format!("node `{node}`")),
+            "{node}: {stderr}"
+        );
+    }
+    assert!(dir.join("phone.png").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
