@@ -357,3 +357,24 @@ fn permutation_cache_shares_entries_across_node_ids_not_scenes() {
     );
     assert_eq!(scene::graph_key(&with_dead), scene::graph_key(&original));
 }
+
+#[test]
+fn unreadable_scene_files_are_typed_errors() {
+    let dir = std::env::temp_dir().join(format!("shadeloom-scene-read-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let missing = scene::load_file(&dir.join("none.ron"), &Limits::default());
+    assert!(matches!(missing, Err(SceneError::Read(_))), "{missing:?}");
+    let binary = dir.join("binary.ron");
+    std::fs::write(&binary, [0x53, 0xff, 0xfe]).expect("write");
+    let e = scene::load_file(&binary, &Limits::default());
+    assert!(matches!(e, Err(SceneError::NotUtf8 { .. })), "{e:?}");
+    let big = dir.join("big.ron");
+    std::fs::write(&big, "Scene()").expect("write");
+    let tiny = Limits {
+        max_material_bytes: 3,
+        ..Limits::default()
+    };
+    let e = scene::load_file(&big, &tiny);
+    assert!(matches!(e, Err(SceneError::Limit { .. })), "{e:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -92,10 +92,13 @@ impl<'de> Deserialize<'de> for TextureEntry {
 }
 
 /// Why a scene file could not be read.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("{0}")]
-    Read(String),
+    /// The file could not be opened or read (not a regular file, I/O).
+    #[error(transparent)]
+    Read(InputError),
+    #[error("`{file}` is not UTF-8 text")]
+    NotUtf8 { file: String },
     #[error("{location}: {error}")]
     Limit {
         location: Location,
@@ -110,7 +113,7 @@ impl SceneError {
     /// Where in the file, when the error has a position.
     pub fn location(&self) -> Option<&Location> {
         match self {
-            SceneError::Read(_) => None,
+            SceneError::Read(_) | SceneError::NotUtf8 { .. } => None,
             SceneError::Limit { location, .. } | SceneError::Invalid { location, .. } => {
                 Some(location)
             }
@@ -131,10 +134,9 @@ pub fn load_file(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
                 },
                 error,
             },
-            other => SceneError::Read(other.to_string()),
+            other => SceneError::Read(other),
         })?;
-    let text = String::from_utf8(bytes)
-        .map_err(|_| SceneError::Read(format!("`{file}` is not UTF-8 text")))?;
+    let text = String::from_utf8(bytes).map_err(|_| SceneError::NotUtf8 { file: file.clone() })?;
     load_str(&text, &file, limits)
 }
 
