@@ -7,6 +7,7 @@
 pub mod charts;
 mod cost;
 mod markdown;
+mod variant_table;
 
 use clap::Args;
 use serde::Serialize;
@@ -116,6 +117,8 @@ pub fn run(args: ReportArgs) -> Result<(), Box<dyn std::error::Error>> {
         charts.len(),
         args.output.join("charts").display()
     );
+    let table = variant_table::write(&report, &args.output)?;
+    println!("wrote {} (the error budgets' table)", table.display());
     Ok(())
 }
 

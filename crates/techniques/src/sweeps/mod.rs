@@ -14,6 +14,7 @@ pub mod env_memory;
 pub mod hemisphere;
 pub mod normal;
 pub mod parallax;
+pub mod table;
 
 /// One technique's variants against one ground truth.
 #[derive(Debug, Clone, Serialize)]
