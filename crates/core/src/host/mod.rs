@@ -11,10 +11,12 @@
 //! - `function`: one function per material output, no entry point and no binding
 //!   ([`function`]);
 //! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]).
+//! - `bevy`: a WESL fragment shader for Bevy 0.20's `Material` and its `AsBindGroup` Rust struct ([`bevy`]).
 //!
 //! Compile for one with [`crate::compile_for`]; [`crate::back::write`] then writes what the
 //! material's host lays out.
 
+pub mod bevy;
 mod describe;
 pub mod function;
 mod rename;
@@ -78,6 +80,7 @@ impl Hosts {
         hosts.register(Arc::new(standalone::Standalone));
         hosts.register(Arc::new(function::Function));
         hosts.register(Arc::new(webgl2::WebGl2));
+        hosts.register(Arc::new(bevy::Bevy));
 
         hosts
     }

@@ -1,0 +1,736 @@
+//! The `bevy` host: a fragment shader for Bevy 0.20's `Material` and the Rust that binds it.
+//!
+//! Bevy draws a mesh with its own vertex shader and hands the fragment stage its
+//! `bevy_pbr::render::forward_io::VertexOutput`; the view and lights are bind group 0
+//! (`bevy_pbr::render::mesh_view_bindings`), a material's resources bind group 3
+//! (`constants::MATERIAL_BIND_GROUP`), laid out by the material's `AsBindGroup`. Bevy 0.20
+//! composes its shaders as WESL with the `wesl` crate. This host takes core's body in the
+//! function shape ([`super::function`]) and writes two files:
+//!
+//! - `<stem>.wesl`: imports `VertexOutput` and the view bindings, declares the material's
+//!   bindings at group 3 and an `@fragment fn fragment(mesh: VertexOutput)` that fills the
+//!   body's `Surface` record from Bevy's values ([`SURFACE_FEEDS`]) and returns the colour;
+//! - `<stem>.rs`: the matching `#[derive(Asset, TypePath, AsBindGroup, Clone)]` struct
+//!   (`#[uniform(0)]` for the material block as a `ShaderType` struct with the defaults,
+//!   `#[texture(N)]` / `#[sampler(N + 1)]` per texture) and its `impl Material`.
+//!
+//! The group-3 layout is the reflection's own numbering ([`layout`]): the material block at
+//! binding 0 when the material has parameters, then each texture and its sampler at the
+//! binding numbers the reflection gives them. The reflection's `targets` carries, for every
+//! binding, Bevy's group and binding, the shader name and the Rust field.
+//!
+//! Lights: the body's four lights are Bevy's first four directional lights
+//! (`lights.directional_lights`, `direction_to_light`, colour times illuminance times the
+//! view's exposure, which is how Bevy's own PBR scales them); Bevy's point and spot lights are
+//! clustered and do not reach the body. A per-vertex `occlusion` has no place in Bevy's
+//! `VertexOutput`: a graph that reads it is an error naming the node. The shader writes the
+//! scene-linear colour with no tone mapping: use `Tonemapping::None` (or an HDR camera's own
+//! post-processing) on the camera.
+
+use super::Host;
+use crate::back::{ShaderContents, ShaderFile, Target};
+use crate::compiled::CompiledMaterial;
+use crate::emit::Shape;
+use crate::error::{CompileError, GraphError, NodeAt};
+use crate::reflect::{
+    BindingKind, Conventions, MATERIAL_GROUP, MATERIAL_STRUCT, MATERIAL_VAR, Reflection,
+    TargetNames, TargetSlot,
+};
+use crate::signature::TextureDimension;
+use crate::types::{ParamType, ValueType};
+use std::fmt::Write as _;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Bevy;
+
+/// Bevy's material bind group (`bevy_pbr::MATERIAL_BIND_GROUP_INDEX`; the shader names it
+/// `constants::MATERIAL_BIND_GROUP`, which Bevy's shader cache defines).
+pub const MATERIAL_BIND_GROUP: u32 = 3;
+/// The fragment entry point's name.
+pub const FRAGMENT_ENTRY: &str = "fragment";
+/// The module Bevy's `VertexOutput` comes from, and the one with the view and the lights.
+pub const FORWARD_IO: &str = "bevy_pbr::render::forward_io";
+pub const VIEW_BINDINGS: &str = "bevy_pbr::render::mesh_view_bindings";
+/// The first binding numbers ([`layout`]): the material block.
+const UNIFORM_BINDING: u32 = 0;
+
+/// How the fragment fills each `Surface` field from Bevy's values, and what the mesh must
+/// carry for it: the `VertexOutput` field is there only under the shader def that Bevy's
+/// mesh pipeline sets when the mesh has that attribute.
+pub struct SurfaceFeed {
+    /// The body's `Surface` field (the reflection's `surface`).
+    pub field: &'static str,
+    /// WGSL over `mesh` (the `VertexOutput`) and the imported `view`.
+    pub value: &'static str,
+    /// `(VertexOutput location, shader def, Bevy mesh attribute)`, for interpolated fields
+    /// that not every mesh has.
+    pub needs: Option<(u32, &'static str, &'static str)>,
+}
+
+pub const SURFACE_FEEDS: &[SurfaceFeed] = &[
+    SurfaceFeed {
+        field: "world_position",
+        value: "mesh.world_position.xyz",
+        needs: None,
+    },
+    SurfaceFeed {
+        field: "world_normal",
+        value: "mesh.world_normal",
+        needs: None,
+    },
+    SurfaceFeed {
+        field: "world_tangent",
+        value: "mesh.world_tangent",
+        needs: Some((4, "VERTEX_TANGENTS", "Mesh::ATTRIBUTE_TANGENT")),
+    },
+    SurfaceFeed {
+        field: "uv",
+        value: "mesh.uv",
+        needs: Some((2, "VERTEX_UVS_A", "Mesh::ATTRIBUTE_UV_0")),
+    },
+    SurfaceFeed {
+        field: "second_uv",
+        value: "mesh.uv_b",
+        needs: Some((3, "VERTEX_UVS_B", "Mesh::ATTRIBUTE_UV_1")),
+    },
+    SurfaceFeed {
+        field: "color",
+        value: "mesh.color",
+        needs: Some((5, "VERTEX_COLORS", "Mesh::ATTRIBUTE_COLOR")),
+    },
+    SurfaceFeed {
+        field: "camera_position",
+        value: "vec4<f32>(view.world_position, 1.0)",
+        needs: None,
+    },
+    SurfaceFeed {
+        field: "view",
+        value: "view.view_from_world",
+        needs: None,
+    },
+];
+
+/// The surface field the lights arrive in (filled by a loop, see [`write_wesl`]).
+const LIGHTS_FIELD: &str = "lights";
+/// How many lights the body reads (the frame block's `array<Light, 4>`).
+const LIGHT_COUNT: u32 = 4;
+
+/// The feeds `r`'s surface record needs, in its field order; a field Bevy cannot feed is an
+/// error naming the node that reads it.
+pub fn surface_feeds(material: &CompiledMaterial) -> Result<Vec<&'static SurfaceFeed>, CompileError> {
+    let mut feeds = Vec::new();
+    for f in &material.reflection.surface {
+        if f.name == LIGHTS_FIELD {
+            continue;
+        }
+        match SURFACE_FEEDS.iter().find(|s| s.field == f.name) {
+            Some(feed) => feeds.push(feed),
+            None => {
+                return Err(GraphError::MissingAttribute {
+                    node: reader_of(material, &f.name),
+                    // Bevy's `VertexOutput` has no such field.
+                    attribute: f.name.clone(),
+                }
+                .into());
+            }
+        }
+    }
+    Ok(feeds)
+}
+
+/// The shader defs (Bevy's mesh pipeline sets them from the mesh's attributes) the fragment's
+/// `VertexOutput` reads need.
+pub fn shader_defs(material: &CompiledMaterial) -> Result<Vec<&'static str>, CompileError> {
+    Ok(surface_feeds(material)?
+        .iter()
+        .filter_map(|f| f.needs.map(|(_, def, _)| def))
+        .collect())
+}
+
+/// The node whose code first reads surface field `field` (through the prologue's `let`);
+/// the material itself when no node's code does.
+fn reader_of(material: &CompiledMaterial, field: &str) -> NodeAt {
+    let wgsl = &material.wgsl;
+    // The surface record is the functions' first parameter (the reflection's `parameters`).
+    let surface = material.reflection.parameters.first().map_or("", String::as_str);
+    let read = format!("= {surface}.{field};");
+    let local = wgsl.lines().find_map(|line| {
+        let line = line.trim();
+        line.strip_prefix("let ")
+            .and_then(|rest| rest.strip_suffix(&read))
+            .map(|name| name.trim().to_string())
+    });
+    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    local
+        .and_then(|local| {
+            wgsl.match_indices(local.as_str())
+                .filter(|(at, _)| {
+                    let before = wgsl[..*at].chars().next_back();
+                    let after = wgsl[at + local.len()..].chars().next();
+                    !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
+                })
+                .find_map(|(at, _)| material.source_map.node_at(at).cloned())
+        })
+        .unwrap_or_else(|| NodeAt::unlocated(&material.name))
+}
+
+/// One binding of the material's bind group (group 3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BevyBinding {
+    pub binding: u32,
+    /// The shader's variable.
+    pub wgsl_name: String,
+    /// The generated Rust struct's field.
+    pub field: String,
+    pub kind: BevyBindingKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum BevyBindingKind {
+    /// The material block (`var<uniform> material: Material`), `size` bytes.
+    Uniform { size: u64 },
+    /// A float texture; its sampler is the next binding.
+    Texture {
+        dimension: TextureDimension,
+        sampler_binding: u32,
+    },
+    /// A filtering sampler for the texture at `texture_binding`.
+    Sampler { texture_binding: u32 },
+}
+
+/// The material bind group's layout: the material block at binding 0 when there are
+/// parameters, each texture and its sampler at the reflection's binding numbers.
+pub fn layout(r: &Reflection) -> Vec<BevyBinding> {
+    let mut out = Vec::new();
+    if r.uniform_size > 0 {
+        out.push(BevyBinding {
+            binding: UNIFORM_BINDING,
+            wgsl_name: MATERIAL_VAR.into(),
+            field: "uniforms".into(),
+            kind: BevyBindingKind::Uniform {
+                size: r.uniform_size,
+            },
+        });
+    }
+    let mut fields = Vec::new();
+    for b in &r.bindings {
+        match &b.kind {
+            BindingKind::Texture {
+                texture,
+                sampler_binding,
+            } => {
+                let base = b.nodes.first().map_or(b.name.as_str(), String::as_str);
+                let field = unique(&mut fields, &rust_ident(base));
+                out.push(BevyBinding {
+                    binding: b.binding,
+                    wgsl_name: b.name.clone(),
+                    field,
+                    kind: BevyBindingKind::Texture {
+                        dimension: texture.dimension,
+                        sampler_binding: *sampler_binding,
+                    },
+                });
+            }
+            BindingKind::Sampler { texture_binding } => out.push(BevyBinding {
+                binding: b.binding,
+                wgsl_name: b.name.clone(),
+                field: String::new(),
+                kind: BevyBindingKind::Sampler {
+                    texture_binding: *texture_binding,
+                },
+            }),
+            BindingKind::UniformBuffer { .. } => {}
+        }
+    }
+    // A sampler is declared on its texture's field (`#[sampler(N)]` under `#[texture(M)]`).
+    let texture_fields: Vec<(u32, String)> = out
+        .iter()
+        .filter(|b| matches!(b.kind, BevyBindingKind::Texture { .. }))
+        .map(|b| (b.binding, b.field.clone()))
+        .collect();
+    for b in &mut out {
+        if let BevyBindingKind::Sampler { texture_binding } = b.kind {
+            if let Some((_, f)) = texture_fields.iter().find(|(t, _)| *t == texture_binding) {
+                b.field = f.clone();
+            }
+        }
+    }
+    out
+}
+
+impl Host for Bevy {
+    fn name(&self) -> &'static str {
+        "bevy"
+    }
+    fn summary(&self) -> &'static str {
+        "a WESL fragment shader for Bevy 0.20's Material (its VertexOutput, view and \
+         directional lights; material bind group 3) and the matching AsBindGroup Rust struct"
+    }
+    fn shape(&self) -> Shape {
+        Shape::Functions
+    }
+    fn targets(&self) -> &'static [Target] {
+        &[Target::Wgsl]
+    }
+    fn write(
+        &self,
+        material: &CompiledMaterial,
+        target: Target,
+    ) -> Result<Vec<ShaderFile>, CompileError> {
+        if target != Target::Wgsl {
+            return Err(super::unsupported(self, target));
+        }
+        Ok(vec![
+            ShaderFile {
+                stage: None,
+                extension: "wesl",
+                contents: ShaderContents::Text(write_wesl(material)?),
+            },
+            ShaderFile {
+                stage: None,
+                extension: "rs",
+                contents: ShaderContents::Text(write_rust(material)?),
+            },
+        ])
+    }
+    /// Bevy's group and binding of each binding (`set` and `slot`), the shader's name and the
+    /// Rust field; the attributes are the `VertexOutput` fields the fragment reads (by
+    /// location) with the mesh attribute and shader def each needs. Fails, naming the node,
+    /// when the graph reads what Bevy cannot feed.
+    fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+        let feeds = surface_feeds(material)?;
+        let r = &material.reflection;
+        let names = material_names(&material.name);
+        let bindings = layout(r)
+            .into_iter()
+            .map(|b| {
+                let (group, binding, note) = match &b.kind {
+                    BevyBindingKind::Uniform { size } => (
+                        MATERIAL_GROUP,
+                        UNIFORM_BINDING,
+                        format!(
+                            "#[uniform({})] {}: {} ({size} bytes, ShaderType)",
+                            b.binding, b.field, names.uniforms
+                        ),
+                    ),
+                    BevyBindingKind::Texture { dimension, .. } => (
+                        MATERIAL_GROUP,
+                        b.binding,
+                        format!(
+                            "#[texture({}{})] {}: Handle<Image>",
+                            b.binding,
+                            texture_dimension_arg(*dimension),
+                            b.field
+                        ),
+                    ),
+                    BevyBindingKind::Sampler { .. } => (
+                        MATERIAL_GROUP,
+                        b.binding,
+                        format!("#[sampler({})] on {}", b.binding, b.field),
+                    ),
+                };
+                TargetSlot {
+                    group,
+                    binding,
+                    name: Some(b.wgsl_name.clone()),
+                    set: Some(MATERIAL_BIND_GROUP),
+                    slot: Some(b.binding),
+                    note: Some(note),
+                    ..TargetSlot::default()
+                }
+            })
+            .collect();
+        let attributes = feeds
+            .iter()
+            .filter_map(|f| {
+                f.needs.map(|(location, def, attribute)| {
+                    (
+                        location,
+                        format!("VertexOutput.{} ({attribute}, shader def {def})", f.field),
+                    )
+                })
+            })
+            .collect();
+        Ok(vec![TargetNames {
+            target: Target::Wgsl.name().into(),
+            bindings,
+            attributes,
+            fragment_output: Some(format!("{FRAGMENT_ENTRY}: @location(0) vec4<f32>")),
+        }])
+    }
+    fn conventions(&self) -> Vec<Conventions> {
+        vec![Conventions {
+            target: Target::Wgsl.name().into(),
+            clip_space: "Bevy's mesh vertex shader writes the clip position (its View's \
+                         clip_from_world); the fragment reads VertexOutput",
+            depth: "Bevy's reverse Z: 1 at the near plane, 0 at infinity",
+            front_face: "counter-clockwise, back faces culled (Bevy's Material default)",
+        }]
+    }
+}
+
+/// `, dimension = "cube"` for a cube texture's `#[texture]`.
+fn texture_dimension_arg(d: TextureDimension) -> &'static str {
+    match d {
+        TextureDimension::D2 => "",
+        TextureDimension::Cube => ", dimension = \"cube\"",
+    }
+}
+
+/// The WESL fragment shader.
+fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
+    let feeds = surface_feeds(material)?;
+    let r = &material.reflection;
+    let reads_lights = r.surface.iter().any(|f| f.name == LIGHTS_FIELD);
+    let reads_view = reads_lights || feeds.iter().any(|f| f.value.contains("view."));
+    let function = r.functions.first().ok_or_else(|| CompileError::Backend {
+        target: Target::Wgsl.name().into(),
+        message: "the material has no output function".into(),
+    })?;
+    let mut w = String::with_capacity(material.wgsl.len() + 2048);
+    let _ = writeln!(
+        w,
+        "// Generated by shadeloom (`--host bevy`): the fragment shader of material `{}` for \
+         Bevy 0.20's Material.",
+        material.name
+    );
+    let defs: Vec<String> = feeds
+        .iter()
+        .filter_map(|f| f.needs.map(|(_, def, attr)| format!("{attr} ({def})")))
+        .collect();
+    if !defs.is_empty() {
+        let _ = writeln!(w, "// The mesh must have {}.", defs.join(", "));
+    }
+    w.push_str(
+        "// Bevy composes it (WESL); it writes scene-linear colour with no tone mapping.\n\n",
+    );
+    let _ = writeln!(w, "import {FORWARD_IO}::VertexOutput;");
+    match (reads_view, reads_lights) {
+        (true, true) => {
+            let _ = writeln!(w, "import {VIEW_BINDINGS}::{{view, lights}};");
+        }
+        (true, false) => {
+            let _ = writeln!(w, "import {VIEW_BINDINGS}::view;");
+        }
+        _ => {}
+    }
+    w.push('\n');
+    // The body: core's function-shape WGSL, less its own header line.
+    let body = material
+        .wgsl
+        .strip_prefix("// Generated by shadeloom.\n")
+        .unwrap_or(&material.wgsl);
+    w.push_str(body.trim_start());
+    w.push('\n');
+    for b in layout(r) {
+        let ty = match &b.kind {
+            BevyBindingKind::Uniform { .. } => {
+                let _ = writeln!(
+                    w,
+                    "@group(constants::MATERIAL_BIND_GROUP) @binding({}) var<uniform> {}: {MATERIAL_STRUCT};",
+                    b.binding, b.wgsl_name
+                );
+                continue;
+            }
+            BevyBindingKind::Texture { dimension, .. } => match dimension {
+                TextureDimension::D2 => ValueType::Texture2d.wgsl(),
+                TextureDimension::Cube => ValueType::TextureCube.wgsl(),
+            },
+            BevyBindingKind::Sampler { .. } => ValueType::Sampler.wgsl(),
+        };
+        let _ = writeln!(
+            w,
+            "@group(constants::MATERIAL_BIND_GROUP) @binding({}) var {}: {ty};",
+            b.binding, b.wgsl_name
+        );
+    }
+    let surface_local = "surface";
+    let _ = writeln!(
+        w,
+        "\n@fragment\nfn {FRAGMENT_ENTRY}(mesh: VertexOutput) -> @location(0) vec4<f32> {{"
+    );
+    if !r.surface.is_empty() {
+        let _ = writeln!(w, "    var {surface_local}: Surface;");
+    }
+    for f in &feeds {
+        let _ = writeln!(w, "    {surface_local}.{} = {};", f.field, f.value);
+    }
+    if reads_lights {
+        // Unused slots stay zero (`var` is zero-initialized), as the body expects.
+        let _ = writeln!(
+            w,
+            "    let light_count = min(lights.n_directional_lights, {LIGHT_COUNT}u);\n    \
+             for (var i = 0u; i < light_count; i = i + 1u) {{\n        \
+             {surface_local}.lights[i] = Light(\n            \
+             vec4<f32>(lights.directional_lights[i].direction_to_light, 0.0),\n            \
+             vec4<f32>(lights.directional_lights[i].color.rgb * view.exposure, 1.0),\n        \
+             );\n    }}"
+        );
+    }
+    let args: Vec<&str> = r
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            if k == 0 && !r.surface.is_empty() {
+                surface_local
+            } else {
+                p.as_str()
+            }
+        })
+        .collect();
+    let call = format!("{}({})", function.name, args.join(", "));
+    let color = match function.ty {
+        ValueType::Vec4 => call,
+        ValueType::Vec3 => format!("vec4<f32>({call}, 1.0)"),
+        _ => format!("vec4<f32>(vec3<f32>({call}), 1.0)"),
+    };
+    let _ = writeln!(w, "    return {color};\n}}");
+    Ok(w)
+}
+
+/// The Rust type names generated for a material.
+struct MaterialNames {
+    material: String,
+    uniforms: String,
+    /// `shaders/<snake_name>.wesl`, under Bevy's `assets/`.
+    shader_path: String,
+}
+
+fn material_names(name: &str) -> MaterialNames {
+    let words: Vec<String> = name
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .map(str::to_ascii_lowercase)
+        .collect();
+    let camel: String = words
+        .iter()
+        .map(|w| {
+            let mut c = w.chars();
+            c.next()
+                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+                .unwrap_or_default()
+        })
+        .collect();
+    let camel = match camel.chars().next() {
+        Some(c) if c.is_ascii_alphabetic() => camel,
+        _ => format!("Shadeloom{camel}"),
+    };
+    let snake = if words.is_empty() {
+        "material".to_string()
+    } else {
+        words.join("_")
+    };
+    MaterialNames {
+        material: format!("{camel}Material"),
+        uniforms: format!("{camel}Uniforms"),
+        shader_path: format!("shaders/{snake}.wesl"),
+    }
+}
+
+/// A Rust field identifier from a node id or name: lower case, `_` for anything else, never
+/// a keyword or a leading digit.
+fn rust_ident(s: &str) -> String {
+    let mut out: String = s
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, '_');
+    }
+    const KEYWORDS: &[&str] = &[
+        "as", "async", "await", "box", "break", "const", "continue", "crate", "dyn", "else",
+        "enum", "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop",
+        "match", "mod", "move", "mut", "pub", "ref", "return", "self", "static", "struct",
+        "super", "trait", "true", "try", "type", "unsafe", "use", "where", "while", "yield",
+        "_", "uniforms",
+    ];
+    if KEYWORDS.contains(&out.as_str()) {
+        out.push('_');
+    }
+    out
+}
+
+/// `base`, or `base_2`, `base_3`, ... when taken; records the result in `taken`.
+fn unique(taken: &mut Vec<String>, base: &str) -> String {
+    let mut name = base.to_string();
+    let mut k = 2;
+    while taken.contains(&name) {
+        name = format!("{base}_{k}");
+        k += 1;
+    }
+    taken.push(name.clone());
+    name
+}
+
+/// The Rust type of a material-block field (glam's types through `bevy::prelude`; encase's
+/// `ShaderType` lays them out as WGSL does).
+fn rust_type(ty: ParamType) -> String {
+    match ty {
+        ParamType::Value(ValueType::F32) => "f32".into(),
+        ParamType::Value(ValueType::Vec2) => "Vec2".into(),
+        ParamType::Value(ValueType::Vec3) => "Vec3".into(),
+        ParamType::Value(ValueType::Vec4) => "Vec4".into(),
+        ParamType::Value(ValueType::Mat3) => "Mat3".into(),
+        ParamType::Vec4Array(n) => format!("[Vec4; {n}]"),
+        // Uniforms hold only the numeric types above (see `ParamType`).
+        ParamType::Value(other) => other.wgsl().into(),
+    }
+}
+
+/// A Rust float literal (always with a point or exponent).
+fn rust_float(x: f32) -> String {
+    let s = format!("{x:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// The Rust value of `values` as type `ty`.
+fn rust_value(ty: ParamType, values: &[f32]) -> String {
+    let list = |xs: &[f32]| xs.iter().map(|x| rust_float(*x)).collect::<Vec<_>>().join(", ");
+    match ty {
+        ParamType::Value(ValueType::F32) => rust_float(values.first().copied().unwrap_or(0.0)),
+        ParamType::Value(ValueType::Vec2) => format!("Vec2::new({})", list(values)),
+        ParamType::Value(ValueType::Vec3) => format!("Vec3::new({})", list(values)),
+        ParamType::Value(ValueType::Vec4) => format!("Vec4::new({})", list(values)),
+        ParamType::Value(ValueType::Mat3) => format!("Mat3::from_cols_array(&[{}])", list(values)),
+        ParamType::Vec4Array(_) => {
+            let items: Vec<String> = values
+                .chunks(4)
+                .map(|c| format!("Vec4::new({})", list(c)))
+                .collect();
+            format!("[\n            {},\n        ]", items.join(",\n            "))
+        }
+        ParamType::Value(_) => list(values),
+    }
+}
+
+/// The generated Rust source: the `AsBindGroup` material, its uniform struct with the
+/// defaults, and `impl Material`.
+fn write_rust(material: &CompiledMaterial) -> Result<String, CompileError> {
+    surface_feeds(material)?;
+    let r = &material.reflection;
+    let names = material_names(&material.name);
+    let mut w = String::with_capacity(4096);
+    let _ = writeln!(
+        w,
+        "//! Generated by shadeloom (`--host bevy`) for Bevy 0.20: the `{}` material's bind group,\n\
+         //! matching the `.wesl` written with it (Bevy's material bind group, 3). Put the shader at\n\
+         //! `assets/{}` (or change `SHADER_PATH`) and add\n\
+         //! `MaterialPlugin::<{}>::default()` to the app.\n",
+        material.name, names.shader_path, names.material
+    );
+    w.push_str("use bevy::pbr::Material;\nuse bevy::prelude::*;\n");
+    if r.uniform_size > 0 {
+        w.push_str("use bevy::render::render_resource::{AsBindGroup, ShaderType};\n");
+    } else {
+        w.push_str("use bevy::render::render_resource::AsBindGroup;\n");
+    }
+    w.push_str("use bevy::shader::ShaderRef;\n\n");
+    let _ = writeln!(
+        w,
+        "/// Where Bevy's asset server finds the fragment shader.\npub const SHADER_PATH: &str = \"{}\";\n",
+        names.shader_path
+    );
+    let layout = layout(r);
+    let mut taken = Vec::new();
+    if r.uniform_size > 0 {
+        let _ = writeln!(
+            w,
+            "/// The material block (`{MATERIAL_STRUCT}` in the shader, {} bytes in WGSL layout).",
+            r.uniform_size
+        );
+        let _ = writeln!(
+            w,
+            "#[derive(Clone, Copy, Debug, PartialEq, ShaderType)]\npub struct {} {{",
+            names.uniforms
+        );
+        let mut fields = Vec::new();
+        for u in &r.uniforms {
+            let field = unique(&mut taken, &rust_ident(&u.name));
+            let _ = writeln!(
+                w,
+                "    /// `{}` (`{}` in the shader).\n    pub {field}: {},",
+                u.name,
+                u.wgsl_name,
+                rust_type(u.ty)
+            );
+            fields.push((field, u));
+        }
+        w.push_str("}\n\n");
+        let _ = writeln!(
+            w,
+            "impl Default for {} {{\n    /// The material's defaults.\n    fn default() -> Self {{\n        Self {{",
+            names.uniforms
+        );
+        for (field, u) in &fields {
+            let value = u.domain.apply(&u.default.0);
+            let _ = writeln!(w, "            {field}: {},", rust_value(u.ty, &value));
+        }
+        w.push_str("        }\n    }\n}\n\n");
+    }
+    let _ = writeln!(
+        w,
+        "/// The `{}` material for `MeshMaterial3d`.\n#[derive(Asset, TypePath, AsBindGroup, Clone, Debug, Default)]\npub struct {} {{",
+        material.name, names.material
+    );
+    for b in &layout {
+        match &b.kind {
+            BevyBindingKind::Uniform { .. } => {
+                let _ = writeln!(
+                    w,
+                    "    #[uniform({})]\n    pub {}: {},",
+                    b.binding, b.field, names.uniforms
+                );
+            }
+            BevyBindingKind::Texture {
+                dimension,
+                sampler_binding,
+            } => {
+                let sampling = r.sampling.iter().find(|s| s.texture == b.wgsl_name);
+                let about = match (r.bindings.iter().find(|x| x.name == b.wgsl_name), sampling) {
+                    (Some(x), Some(s)) => format!(
+                        "`{}` in the shader; {:?}; address mode {}, {} filtering{}; {} data.",
+                        b.wgsl_name,
+                        match &x.kind {
+                            BindingKind::Texture { texture, .. } => texture.source.clone(),
+                            _ => String::new(),
+                        },
+                        s.address_mode,
+                        s.filter,
+                        if s.needs_mips { ", with mip levels" } else { "" },
+                        match s.color_space {
+                            crate::ColorSpace::Srgb => "sRGB (an `*Srgb` format)",
+                            crate::ColorSpace::Linear => "linear",
+                        }
+                    ),
+                    _ => format!("`{}` in the shader.", b.wgsl_name),
+                };
+                let _ = writeln!(
+                    w,
+                    "    /// {about}\n    #[texture({}{})]\n    #[sampler({sampler_binding})]\n    pub {}: Handle<Image>,",
+                    b.binding,
+                    texture_dimension_arg(*dimension),
+                    b.field
+                );
+            }
+            BevyBindingKind::Sampler { .. } => {}
+        }
+    }
+    w.push_str("}\n\n");
+    let _ = writeln!(
+        w,
+        "impl Material for {} {{\n    fn fragment_shader() -> ShaderRef {{\n        SHADER_PATH.into()\n    }}\n}}",
+        names.material
+    );
+    Ok(w)
+}
