@@ -9,6 +9,7 @@ use shadeloom_core::{CompiledMaterial, SceneInfo, compile_for};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod bevy;
 mod function;
 mod reflection;
 mod webgl2;

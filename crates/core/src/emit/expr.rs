@@ -669,8 +669,8 @@ impl Writer<'_> {
         self.write_prec(e, 0, out);
     }
 
-    /// Writes `e`, in parentheses when its operator binds looser than `min` (or mixes `&`/`|`
-    /// or comparisons, which WGSL forbids without them).
+    /// Writes `e`, in parentheses when its operator binds looser than `min` (or is an operand
+    /// of `&`/`|` or of a comparison, which WGSL forbids without them).
     fn write_prec(&self, e: &Expr, min: u8, out: &mut String) {
         use std::fmt::Write;
         match &e.0.kind {
@@ -696,8 +696,14 @@ impl Writer<'_> {
             Kind::Const(v) => out.push_str(&v.wgsl()),
             Kind::Binary(op, a, b) => {
                 let p = op.precedence();
-                // Comparisons and `& |` do not chain in WGSL: parenthesize nested ones.
-                let tight = if p <= 3 { p + 1 } else { p };
+                // WGSL's grammar: comparisons do not chain, and `&` / `|` take unary operands
+                // (`a < b | c` is rejected by parsers that follow it, Tint and wesl; naga takes
+                // it): parenthesize every binary operand of those.
+                let tight = match p {
+                    2 => 6,
+                    3 => 4,
+                    _ => p,
+                };
                 let paren = p < min;
                 if paren {
                     out.push('(');
@@ -705,7 +711,7 @@ impl Writer<'_> {
                 self.write_prec(a, tight, out);
                 let _ = write!(out, " {} ", op.symbol());
                 // Left-associative: a right operand of equal precedence needs parentheses.
-                self.write_prec(b, p + 1, out);
+                self.write_prec(b, tight.max(p + 1), out);
                 if paren {
                     out.push(')');
                 }
