@@ -89,7 +89,7 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     var n3_h_prev = n3_h;
     var n3_i = 0;
     loop {
-        if (n3_h >= n3_z | n3_i >= n3_layers) {
+        if ((n3_h >= n3_z) | (n3_i >= n3_layers)) {
             break;
         }
         n3_z_prev = n3_z;
@@ -114,7 +114,7 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n4_s = material.n4_strength;
     let n4_m = n4_d * vec3<f32>(n4_s, n4_s, 1.0);
     let n4_m2 = dot(n4_m, n4_m);
-    let n4_tangent_normal = select(vec3<f32>(0.0, 0.0, 1.0), normalize(n4_m), dot(n4_d, n4_d) >= 0.0001 & n4_m2 > 1e-12);
+    let n4_tangent_normal = select(vec3<f32>(0.0, 0.0, 1.0), normalize(n4_m), (dot(n4_d, n4_d) >= 0.0001) & (n4_m2 > 1e-12));
     let n4_normal = n4_tangent_normal;
     let n6_rgba = textureSampleGrad(t2, t2_sampler, n3_uv, dpdx(b_uv0), dpdy(b_uv0));
     let n6_rgb = n6_rgba.rgb;
@@ -125,7 +125,7 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n7_l0 = n7_l0_raw * inverseSqrt(max(dot(n7_l0_raw, n7_l0_raw), 1e-30));
     let n7_ndl0 = dot(n4_normal, n7_l0);
     let n7_c0 = dot(reflect(-n7_l0, n4_normal), n7_v);
-    let n7_s0 = select(0.0, pow(max(n7_c0, 0.0), n7_e), n7_ndl0 > 0.0 & n7_c0 > 0.0);
+    let n7_s0 = select(0.0, pow(max(n7_c0, 0.0), n7_e), (n7_ndl0 > 0.0) & (n7_c0 > 0.0));
     let n7_diffuse = n6_rgb * (b_light_color0 * max(n7_ndl0, 0.0));
     let n7_specular = material.n7_specular_color * (b_light_color0 * n7_s0);
     let n7_color = material.n7_ambient * n6_rgb + n7_diffuse + n7_specular;

@@ -92,14 +92,14 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n1_s = material.n1_strength;
     let n1_m = n1_d * vec3<f32>(n1_s, n1_s, 1.0);
     let n1_m2 = dot(n1_m, n1_m);
-    let n1_tangent_normal = select(vec3<f32>(0.0, 0.0, 1.0), normalize(n1_m), dot(n1_d, n1_d) >= 0.0001 & n1_m2 > 1e-12);
+    let n1_tangent_normal = select(vec3<f32>(0.0, 0.0, 1.0), normalize(n1_m), (dot(n1_d, n1_d) >= 0.0001) & (n1_m2 > 1e-12));
     let n1_normal = sl_perturb_normal_cotangent(n1_tangent_normal, b_normal, dpdx(b_position), dpdy(b_position), dpdx(b_uv0), dpdy(b_uv0));
     let n3_rgba = textureSample(t1, t1_sampler, b_uv0);
     let n3_rgb = n3_rgba.rgb;
     let n4_e = material.n4_exponent;
     let n4_ndl0 = dot(n1_normal, b_light_dir0);
     let n4_c0 = dot(reflect(-b_light_dir0, n1_normal), b_view_dir);
-    let n4_s0 = select(0.0, pow(max(n4_c0, 0.0), n4_e), n4_ndl0 > 0.0 & n4_c0 > 0.0);
+    let n4_s0 = select(0.0, pow(max(n4_c0, 0.0), n4_e), (n4_ndl0 > 0.0) & (n4_c0 > 0.0));
     let n4_diffuse = n3_rgb * (b_light_color0 * max(n4_ndl0, 0.0));
     let n4_specular = material.n4_specular_color * (b_light_color0 * n4_s0);
     let n4_color = material.n4_ambient * n3_rgb + n4_diffuse + n4_specular;

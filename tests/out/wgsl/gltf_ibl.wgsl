@@ -96,7 +96,7 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n13_s = material.n13_strength;
     let n13_m = n13_d * vec3<f32>(n13_s, n13_s, 1.0);
     let n13_m2 = dot(n13_m, n13_m);
-    let n13_tangent_normal = select(vec3<f32>(0.0, 0.0, 1.0), normalize(n13_m), dot(n13_d, n13_d) >= 0.0001 & n13_m2 > 1e-12);
+    let n13_tangent_normal = select(vec3<f32>(0.0, 0.0, 1.0), normalize(n13_m), (dot(n13_d, n13_d) >= 0.0001) & (n13_m2 > 1e-12));
     let n13_frame_b = b_tangent.w * cross(b_normal, b_tangent.xyz);
     let n13_frame_p = b_tangent.xyz * n13_tangent_normal.x + n13_frame_b * n13_tangent_normal.y + b_normal * n13_tangent_normal.z;
     let n13_frame_p2 = dot(n13_frame_p, n13_frame_p);
