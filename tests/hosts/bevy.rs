@@ -47,8 +47,16 @@ fn unavailable<T>(what: &str) -> Option<T> {
 /// shadeloom-bevy's lock file that holds `.wesl` modules.
 fn bevy_packages() -> Option<BTreeMap<String, PathBuf>> {
     let manifest = root().join("crates/shadeloom-bevy/Cargo.toml");
+    // Only this platform's packages are downloaded.
+    let rustc = Command::new("rustc").arg("-vV").output().expect("rustc -vV");
+    let host = String::from_utf8_lossy(&rustc.stdout)
+        .lines()
+        .find_map(|l| l.strip_prefix("host: ").map(str::to_string))
+        .expect("rustc's host triple");
     let out = cargo()
-        .args(["metadata", "--format-version", "1", "--locked", "--manifest-path"])
+        .args(["metadata", "--format-version", "1", "--locked", "--filter-platform"])
+        .arg(&host)
+        .arg("--manifest-path")
         .arg(&manifest)
         .output();
     let out = match out {
@@ -407,4 +415,28 @@ fn bevy_shaders_compose_with_bevy_pbr() {
         }
     }
     assert!(composed >= 10, "only {composed} example materials composed");
+}
+
+/// crates/shadeloom-bevy/tests/generated/ holds the host's Rust for three materials (a 2D
+/// texture set, cube textures, a vec4 array), which that crate's tests compile against Bevy's
+/// derives; they must stay the host's current output. `SHADELOOM_BLESS=1` rewrites them.
+#[test]
+fn bevy_generated_rust_checked_by_shadeloom_bevy_is_current() {
+    let dir = root().join("crates/shadeloom-bevy/tests/generated");
+    for name in ["brick_wall", "ibl", "sh_uffizi"] {
+        let m = compile_with(&root().join(format!("examples/materials/{name}.ron")), "bevy");
+        let (_, rust) = texts(&m);
+        let path = dir.join(format!("{name}.rs"));
+        if std::env::var("SHADELOOM_BLESS").is_ok_and(|v| v == "1") {
+            std::fs::write(&path, &rust).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert_eq!(
+            committed,
+            rust,
+            "{} is not the bevy host's output (SHADELOOM_BLESS=1 rewrites it; then check it \
+             with `cargo test` in crates/shadeloom-bevy)",
+            path.display()
+        );
+    }
 }

@@ -497,6 +497,12 @@ struct MaterialNames {
     shader_path: String,
 }
 
+/// Where the generated Rust expects the shader under Bevy's `assets/` (its `SHADER_PATH`):
+/// `shaders/<material name in snake case>.wesl`.
+pub fn shader_path(material: &CompiledMaterial) -> String {
+    material_names(&material.name).shader_path
+}
+
 fn material_names(name: &str) -> MaterialNames {
     let words: Vec<String> = name
         .split(|c: char| !c.is_ascii_alphanumeric())

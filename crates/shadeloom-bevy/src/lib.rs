@@ -1,0 +1,132 @@
+//! shadeloom materials in Bevy 0.20: a `.ron` material file is a Bevy asset.
+//!
+//! ```ignore
+//! App::new()
+//!     .add_plugins((DefaultPlugins, shadeloom_bevy::ShadeloomPlugin))
+//!     .add_systems(Startup, |mut commands: Commands, assets: Res<AssetServer>, mut meshes: ResMut<Assets<Mesh>>| {
+//!         commands.spawn((
+//!             Mesh3d(meshes.add(Sphere::new(1.0).mesh().uv(64, 32).with_generated_tangents().unwrap())),
+//!             MeshMaterial3d::<ShadeloomMaterial>(assets.load("materials/brick_wall.ron")),
+//!         ));
+//!     });
+//! ```
+//!
+//! [`ShadeloomLoader`] compiles the RON file with core's `bevy` host
+//! (`shadeloom_core::host::bevy`): the WESL fragment shader becomes a labelled `Shader`
+//! sub-asset, the reflection lays out the material bind group, the parameters' defaults fill
+//! the material block, and each file texture is loaded with the sampler state the reflection
+//! asks for. Editing the `.ron` file reloads it when Bevy's `file_watcher` feature is on
+//! (this crate enables it), and the material is rebuilt with its new shader.
+//!
+//! One material type serves every graph although each has its own shader and bind group
+//! layout: [`ShadeloomMaterial`]'s `AsBindGroup` impl is written by hand from the reflection
+//! (the derive fixes a layout per Rust type), its bind-group data carries the shader and the
+//! layout, and `Material::specialize` puts both into the pipeline.
+
+mod bind_group;
+mod loader;
+
+pub use loader::{LoadError, ShadeloomLoader};
+
+use bevy::asset::Asset;
+use bevy::mesh::MeshVertexBufferLayoutRef;
+use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
+use bevy::prelude::*;
+use bevy::render::render_resource::{
+    BindGroupLayoutDescriptor, RenderPipelineDescriptor, SpecializedMeshPipelineError,
+};
+use bevy::shader::Shader;
+use shadeloom_core::host::bevy::{BevyBinding, MATERIAL_BIND_GROUP};
+use std::sync::Arc;
+
+/// Registers [`ShadeloomMaterial`] (a `MaterialPlugin`) and the `.ron` loader.
+pub struct ShadeloomPlugin;
+
+impl Plugin for ShadeloomPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_plugins(MaterialPlugin::<ShadeloomMaterial>::default())
+            .init_asset_loader::<ShadeloomLoader>();
+    }
+}
+
+/// A compiled shadeloom material.
+#[derive(Asset, TypePath, Clone, Debug)]
+pub struct ShadeloomMaterial {
+    /// The material's name (the RON `name`).
+    pub name: String,
+    /// The fragment shader the `bevy` host wrote (a labelled sub-asset, `#shader`).
+    pub shader: Handle<Shader>,
+    /// The material bind group (group 3), from the reflection.
+    pub layout: Arc<Vec<BevyBinding>>,
+    /// The material block's bytes in WGSL layout (the reflection's `uniforms`); write one
+    /// parameter with [`ShadeloomMaterial::set`].
+    pub uniforms: Vec<u8>,
+    /// Per texture binding (by the shader's name, `t0`, `t1`, ...) its image. File textures are
+    /// loaded by the loader; `@` sources (roles such as `@environment` and generated patterns)
+    /// are left for the app to set, and the material is not drawn until they are.
+    #[dependency]
+    pub textures: Vec<(String, Option<Handle<Image>>)>,
+    /// The reflection, for `set` and the app.
+    pub reflection: Arc<shadeloom_core::reflect::Reflection>,
+}
+
+impl ShadeloomMaterial {
+    /// Writes parameter `name` (`node.param`, as the RON file names it) into the material
+    /// block, as the reflection lays it out.
+    pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), String> {
+        self.reflection.write_uniform(&mut self.uniforms, name, value)
+    }
+
+    /// Sets the image of texture binding `name` (`t0`, ...).
+    pub fn set_texture(&mut self, name: &str, image: Handle<Image>) -> Result<(), String> {
+        let slot = self
+            .textures
+            .iter_mut()
+            .find(|(n, _)| n == name)
+            .ok_or_else(|| format!("the material has no texture `{name}`"))?;
+        slot.1 = Some(image);
+        Ok(())
+    }
+
+    fn layout_descriptor(&self) -> BindGroupLayoutDescriptor {
+        BindGroupLayoutDescriptor::new("shadeloom_material", &bind_group::layout_entries(&self.layout))
+    }
+}
+
+/// What a pipeline for one material depends on: its shader and its bind group layout.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct ShadeloomKey {
+    pub shader: Handle<Shader>,
+    pub layout: BindGroupLayoutDescriptorKey,
+}
+
+/// The layout's entries (the descriptor's `Hash` / `Eq`, without its label).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct BindGroupLayoutDescriptorKey(pub Vec<bevy::render::render_resource::BindGroupLayoutEntry>);
+
+impl Material for ShadeloomMaterial {
+    /// Core's body samples with implicit derivatives and knows nothing of Bevy's prepasses and
+    /// shadow passes: this material draws in the main pass only.
+    fn enable_prepass() -> bool {
+        false
+    }
+    fn enable_shadows() -> bool {
+        false
+    }
+    fn specialize(
+        _pipeline: &MaterialPipeline,
+        descriptor: &mut RenderPipelineDescriptor,
+        _layout: &MeshVertexBufferLayoutRef,
+        key: MaterialPipelineKey<Self>,
+    ) -> Result<(), SpecializedMeshPipelineError> {
+        if let Some(fragment) = descriptor.fragment.as_mut() {
+            fragment.shader = key.bind_group_data.shader.clone();
+        }
+        let group = MATERIAL_BIND_GROUP as usize;
+        if descriptor.layout.len() > group {
+            descriptor.layout[group] =
+                BindGroupLayoutDescriptor::new("shadeloom_material", &key.bind_group_data.layout.0);
+        }
+        Ok(())
+    }
+}
