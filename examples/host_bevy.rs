@@ -26,7 +26,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let graph = shadeloom_core::material::load_file(&material, &shadeloom::registry())?;
     let host = Hosts::with_std().get("bevy").ok_or("no bevy host")?;
-    let compiled = shadeloom_core::compile_for(&graph, &shadeloom_core::SceneInfo::default(), host)?;
+    let compiled =
+        shadeloom_core::compile_for(&graph, &shadeloom_core::SceneInfo::default(), host)?;
     // The Rust file's SHADER_PATH, under Bevy's `assets/`.
     let shader = PathBuf::from(shadeloom_core::host::bevy::shader_path(&compiled));
     let name = shader.file_stem().unwrap_or_default().to_string_lossy();

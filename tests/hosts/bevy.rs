@@ -48,13 +48,22 @@ fn unavailable<T>(what: &str) -> Option<T> {
 fn bevy_packages() -> Option<BTreeMap<String, PathBuf>> {
     let manifest = root().join("crates/shadeloom-bevy/Cargo.toml");
     // Only this platform's packages are downloaded.
-    let rustc = Command::new("rustc").arg("-vV").output().expect("rustc -vV");
+    let rustc = Command::new("rustc")
+        .arg("-vV")
+        .output()
+        .expect("rustc -vV");
     let host = String::from_utf8_lossy(&rustc.stdout)
         .lines()
         .find_map(|l| l.strip_prefix("host: ").map(str::to_string))
         .expect("rustc's host triple");
     let out = cargo()
-        .args(["metadata", "--format-version", "1", "--locked", "--filter-platform"])
+        .args([
+            "metadata",
+            "--format-version",
+            "1",
+            "--locked",
+            "--filter-platform",
+        ])
         .arg(&host)
         .arg("--manifest-path")
         .arg(&manifest)
@@ -108,14 +117,18 @@ fn compose_tool() -> Option<PathBuf> {
     TOOL.get_or_init(|| {
         let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bevy-compose");
         let out = cargo()
-            .args(["build", "--release", "--locked", "--ignore-rust-version", "--manifest-path"])
+            .args([
+                "build",
+                "--release",
+                "--locked",
+                "--ignore-rust-version",
+                "--manifest-path",
+            ])
             .arg(root().join("crates/shadeloom-bevy/compose/Cargo.toml"))
             .env("CARGO_TARGET_DIR", &target)
             .output();
         match out {
-            Ok(out) if out.status.success() => {
-                Some(target.join("release/shadeloom-bevy-compose"))
-            }
+            Ok(out) if out.status.success() => Some(target.join("release/shadeloom-bevy-compose")),
             Ok(out) => unavailable(&format!(
                 "building crates/shadeloom-bevy/compose failed:\n{}",
                 String::from_utf8_lossy(&out.stderr)
@@ -136,7 +149,13 @@ fn bevy_const(file: &Path, name: &str) -> u32 {
         .iter()
         .enumerate()
         .filter(|(k, _)| !(*k > 0 && lines[k - 1].contains("target_arch = \"wasm32\"")))
-        .find_map(|(_, l)| l.trim().strip_prefix(&prefix)?.strip_suffix(';')?.parse().ok())
+        .find_map(|(_, l)| {
+            l.trim()
+                .strip_prefix(&prefix)?
+                .strip_suffix(';')?
+                .parse()
+                .ok()
+        })
         .unwrap_or_else(|| panic!("{name} not found in {}", file.display()))
 }
 
@@ -168,7 +187,8 @@ fn bevy_defs(pbr: &Path, vertex_defs: &[&str]) -> Vec<String> {
         }
         flag(f);
     }
-    let mut constant = |n: &str, v: u32| args.extend(["--constant".to_string(), format!("{n}={v}")]);
+    let mut constant =
+        |n: &str, v: u32| args.extend(["--constant".to_string(), format!("{n}={v}")]);
     constant("AVAILABLE_STORAGE_BUFFER_BINDINGS", 8);
     // The material pipeline's (bevy_pbr material.rs).
     constant(
@@ -176,7 +196,11 @@ fn bevy_defs(pbr: &Path, vertex_defs: &[&str]) -> Vec<String> {
         bevy_const(&pbr.join("material.rs"), "MATERIAL_BIND_GROUP_INDEX"),
     );
     // mesh_view_types.wesl's own (bevy_pbr render/mesh.rs, `MeshRenderPlugin`).
-    for n in ["MAX_DIRECTIONAL_LIGHTS", "MAX_CASCADES_PER_LIGHT", "MAX_RECT_LIGHTS"] {
+    for n in [
+        "MAX_DIRECTIONAL_LIGHTS",
+        "MAX_CASCADES_PER_LIGHT",
+        "MAX_RECT_LIGHTS",
+    ] {
         constant(n, bevy_const(&light, n));
     }
     args
@@ -198,7 +222,9 @@ fn compose(
     for (pkg, src) in packages {
         cmd.arg("--package").arg(format!("{pkg}={}", src.display()));
     }
-    cmd.args(defs).arg(format!("shaders/{name}.wesl")).arg(&file);
+    cmd.args(defs)
+        .arg(format!("shaders/{name}.wesl"))
+        .arg(&file);
     let out = cmd.output().expect("run the composition tool");
     if out.status.success() {
         Ok(String::from_utf8(out.stdout).unwrap())
@@ -273,7 +299,10 @@ fn check_interface(
             _ => false,
         };
         if !ok {
-            return Err(format!("binding {} ({}) is {inner:?}", b.binding, b.wgsl_name));
+            return Err(format!(
+                "binding {} ({}) is {inner:?}",
+                b.binding, b.wgsl_name
+            ));
         }
     }
     if !reads_view {
@@ -301,7 +330,12 @@ fn rust_bindings(rust: &str) -> Vec<u32> {
                 .iter()
                 .find_map(|p| l.strip_prefix(p))
                 .map(|rest| {
-                    rest.split([',', ')']).next().unwrap().trim().parse().unwrap()
+                    rest.split([',', ')'])
+                        .next()
+                        .unwrap()
+                        .trim()
+                        .parse()
+                        .unwrap()
                 })
         })
         .collect();
@@ -348,9 +382,15 @@ fn bevy_host_names_the_node_it_cannot_feed() {
         assert_eq!(attribute, "occlusion", "{e}");
         assert!(node.location.is_some(), "{e}: the node's RON position");
         let text = std::fs::read_to_string(&path).unwrap();
-        assert!(text.contains(&format!("\"{}\"", node.id)), "{e}: a node of the file");
+        assert!(
+            text.contains(&format!("\"{}\"", node.id)),
+            "{e}: a node of the file"
+        );
     }
-    assert!(seen > 0, "no example material reads the per-vertex occlusion");
+    assert!(
+        seen > 0,
+        "no example material reads the per-vertex occlusion"
+    );
 }
 
 /// Every example material's Bevy shader composes with bevy_pbr 0.20.1 and validates, with the
@@ -358,7 +398,9 @@ fn bevy_host_names_the_node_it_cannot_feed() {
 /// wrong group and a mesh without an attribute the shader reads each fail.
 #[test]
 fn bevy_shaders_compose_with_bevy_pbr() {
-    let Some(packages) = bevy_packages() else { return };
+    let Some(packages) = bevy_packages() else {
+        return;
+    };
     let Some(tool) = compose_tool() else { return };
     let pbr = &packages["bevy_pbr"];
     let mut composed = 0;
@@ -384,7 +426,11 @@ fn bevy_shaders_compose_with_bevy_pbr() {
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut expected: Vec<u32> = layout.iter().map(|b| b.binding).collect();
         expected.sort();
-        assert_eq!(rust_bindings(&rust), expected, "{name}: the Rust struct's bindings");
+        assert_eq!(
+            rust_bindings(&rust),
+            expected,
+            "{name}: the Rust struct's bindings"
+        );
         composed += 1;
 
         if name == "brick_wall" {
@@ -399,18 +445,27 @@ fn bevy_shaders_compose_with_bevy_pbr() {
             assert!(e.contains("forward_io"), "{e}");
 
             let wrong_group = wesl.replace("@group(constants::MATERIAL_BIND_GROUP)", "@group(2)");
-            let module = validate(&compose(&tool, &packages, &name, &wrong_group, &defs).unwrap())
-                .unwrap();
+            let module =
+                validate(&compose(&tool, &packages, &name, &wrong_group, &defs).unwrap()).unwrap();
             let e = check_interface(&module, &layout, m.reflection.uniform_size, reads_view)
                 .expect_err("the material's bindings at the mesh's group");
             assert!(e.contains("group 3"), "{e}");
 
-            let no_tangents: Vec<&str> =
-                vertex_defs.iter().copied().filter(|d| *d != "VERTEX_TANGENTS").collect();
+            let no_tangents: Vec<&str> = vertex_defs
+                .iter()
+                .copied()
+                .filter(|d| *d != "VERTEX_TANGENTS")
+                .collect();
             assert_ne!(no_tangents, vertex_defs);
-            let e = compose(&tool, &packages, &name, &wesl, &bevy_defs(pbr, &no_tangents))
-                .and_then(|wgsl| validate(&wgsl).map(|_| ()).map_err(|e| e))
-                .expect_err("world_tangent read from a mesh without tangents");
+            let e = compose(
+                &tool,
+                &packages,
+                &name,
+                &wesl,
+                &bevy_defs(pbr, &no_tangents),
+            )
+            .and_then(|wgsl| validate(&wgsl).map(|_| ()))
+            .expect_err("world_tangent read from a mesh without tangents");
             assert!(e.contains("world_tangent"), "{e}");
         }
     }
@@ -424,7 +479,10 @@ fn bevy_shaders_compose_with_bevy_pbr() {
 fn bevy_generated_rust_checked_by_shadeloom_bevy_is_current() {
     let dir = root().join("crates/shadeloom-bevy/tests/generated");
     for name in ["brick_wall", "ibl", "sh_uffizi"] {
-        let m = compile_with(&root().join(format!("examples/materials/{name}.ron")), "bevy");
+        let m = compile_with(
+            &root().join(format!("examples/materials/{name}.ron")),
+            "bevy",
+        );
         let (_, rust) = texts(&m);
         let path = dir.join(format!("{name}.rs"));
         if std::env::var("SHADELOOM_BLESS").is_ok_and(|v| v == "1") {

@@ -8,7 +8,9 @@
 use crate::{BindGroupLayoutDescriptorKey, ShadeloomKey, ShadeloomMaterial};
 use bevy::ecs::system::SystemParamItem;
 use bevy::ecs::system::lifetimeless::SRes;
+use bevy::render::material_bind_groups::FallbackBuffer;
 use bevy::render::render_asset::RenderAssets;
+use bevy::render::render_resource::BindGroupBuilder;
 use bevy::render::render_resource::{
     AsBindGroup, AsBindGroupError, BindGroupEntry, BindGroupLayout, BindGroupLayoutDescriptor,
     BindGroupLayoutEntry, BindingResources, BindingType, BufferBindingType, BufferInitDescriptor,
@@ -18,8 +20,6 @@ use bevy::render::render_resource::{
 use bevy::render::renderer::RenderDevice;
 use bevy::render::storage::GpuShaderBuffer;
 use bevy::render::texture::GpuImage;
-use bevy::render::material_bind_groups::FallbackBuffer;
-use bevy::render::render_resource::BindGroupBuilder;
 use shadeloom_core::TextureDimension;
 use shadeloom_core::host::bevy::{BevyBinding, BevyBindingKind};
 
@@ -96,15 +96,13 @@ impl AsBindGroup for ShadeloomMaterial {
         let mut owned: Vec<(u32, OwnedBindingResource)> = Vec::new();
         for b in self.layout.iter() {
             let resource = match &b.kind {
-                BevyBindingKind::Uniform { .. } => {
-                    OwnedBindingResource::Buffer(render_device.create_buffer_with_data(
-                        &BufferInitDescriptor {
-                            label: Some("shadeloom_material_block"),
-                            contents: &self.uniforms,
-                            usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
-                        },
-                    ))
-                }
+                BevyBindingKind::Uniform { .. } => OwnedBindingResource::Buffer(
+                    render_device.create_buffer_with_data(&BufferInitDescriptor {
+                        label: Some("shadeloom_material_block"),
+                        contents: &self.uniforms,
+                        usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
+                    }),
+                ),
                 BevyBindingKind::Texture { dimension, .. } => {
                     let image = self.image(&b.wgsl_name, images)?;
                     OwnedBindingResource::TextureView(

@@ -74,7 +74,8 @@ impl ShadeloomMaterial {
     /// Writes parameter `name` (`node.param`, as the RON file names it) into the material
     /// block, as the reflection lays it out.
     pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), String> {
-        self.reflection.write_uniform(&mut self.uniforms, name, value)
+        self.reflection
+            .write_uniform(&mut self.uniforms, name, value)
     }
 
     /// Sets the image of texture binding `name` (`t0`, ...).
@@ -89,7 +90,10 @@ impl ShadeloomMaterial {
     }
 
     fn layout_descriptor(&self) -> BindGroupLayoutDescriptor {
-        BindGroupLayoutDescriptor::new("shadeloom_material", &bind_group::layout_entries(&self.layout))
+        BindGroupLayoutDescriptor::new(
+            "shadeloom_material",
+            &bind_group::layout_entries(&self.layout),
+        )
     }
 }
 
@@ -102,7 +106,9 @@ pub struct ShadeloomKey {
 
 /// The layout's entries (the descriptor's `Hash` / `Eq`, without its label).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct BindGroupLayoutDescriptorKey(pub Vec<bevy::render::render_resource::BindGroupLayoutEntry>);
+pub struct BindGroupLayoutDescriptorKey(
+    pub Vec<bevy::render::render_resource::BindGroupLayoutEntry>,
+);
 
 impl Material for ShadeloomMaterial {
     /// Core's body samples with implicit derivatives and knows nothing of Bevy's prepasses and

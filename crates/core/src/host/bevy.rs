@@ -117,7 +117,9 @@ const LIGHT_COUNT: u32 = 4;
 
 /// The feeds `r`'s surface record needs, in its field order; a field Bevy cannot feed is an
 /// error naming the node that reads it.
-pub fn surface_feeds(material: &CompiledMaterial) -> Result<Vec<&'static SurfaceFeed>, CompileError> {
+pub fn surface_feeds(
+    material: &CompiledMaterial,
+) -> Result<Vec<&'static SurfaceFeed>, CompileError> {
     let mut feeds = Vec::new();
     for f in &material.reflection.surface {
         if f.name == LIGHTS_FIELD {
@@ -152,7 +154,11 @@ pub fn shader_defs(material: &CompiledMaterial) -> Result<Vec<&'static str>, Com
 fn reader_of(material: &CompiledMaterial, field: &str) -> NodeAt {
     let wgsl = &material.wgsl;
     // The surface record is the functions' first parameter (the reflection's `parameters`).
-    let surface = material.reflection.parameters.first().map_or("", String::as_str);
+    let surface = material
+        .reflection
+        .parameters
+        .first()
+        .map_or("", String::as_str);
     let read = format!("= {surface}.{field};");
     let local = wgsl.lines().find_map(|line| {
         let line = line.trim();
@@ -249,10 +255,10 @@ pub fn layout(r: &Reflection) -> Vec<BevyBinding> {
         .map(|b| (b.binding, b.field.clone()))
         .collect();
     for b in &mut out {
-        if let BevyBindingKind::Sampler { texture_binding } = b.kind {
-            if let Some((_, f)) = texture_fields.iter().find(|(t, _)| *t == texture_binding) {
-                b.field = f.clone();
-            }
+        if let BevyBindingKind::Sampler { texture_binding } = b.kind
+            && let Some((_, f)) = texture_fields.iter().find(|(t, _)| *t == texture_binding)
+        {
+            b.field = f.clone();
         }
     }
     out
@@ -552,10 +558,9 @@ fn rust_ident(s: &str) -> String {
     }
     const KEYWORDS: &[&str] = &[
         "as", "async", "await", "box", "break", "const", "continue", "crate", "dyn", "else",
-        "enum", "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop",
-        "match", "mod", "move", "mut", "pub", "ref", "return", "self", "static", "struct",
-        "super", "trait", "true", "try", "type", "unsafe", "use", "where", "while", "yield",
-        "_", "uniforms",
+        "enum", "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match",
+        "mod", "move", "mut", "pub", "ref", "return", "self", "static", "struct", "super", "trait",
+        "true", "try", "type", "unsafe", "use", "where", "while", "yield", "_", "uniforms",
     ];
     if KEYWORDS.contains(&out.as_str()) {
         out.push('_');
@@ -602,7 +607,12 @@ fn rust_float(x: f32) -> String {
 
 /// The Rust value of `values` as type `ty`.
 fn rust_value(ty: ParamType, values: &[f32]) -> String {
-    let list = |xs: &[f32]| xs.iter().map(|x| rust_float(*x)).collect::<Vec<_>>().join(", ");
+    let list = |xs: &[f32]| {
+        xs.iter()
+            .map(|x| rust_float(*x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     match ty {
         ParamType::Value(ValueType::F32) => rust_float(values.first().copied().unwrap_or(0.0)),
         ParamType::Value(ValueType::Vec2) => format!("Vec2::new({})", list(values)),
@@ -614,7 +624,10 @@ fn rust_value(ty: ParamType, values: &[f32]) -> String {
                 .chunks(4)
                 .map(|c| format!("Vec4::new({})", list(c)))
                 .collect();
-            format!("[\n            {},\n        ]", items.join(",\n            "))
+            format!(
+                "[\n                {},\n            ]",
+                items.join(",\n                ")
+            )
         }
         ParamType::Value(_) => list(values),
     }
@@ -713,7 +726,11 @@ fn write_rust(material: &CompiledMaterial) -> Result<String, CompileError> {
                         },
                         s.address_mode,
                         s.filter,
-                        if s.needs_mips { ", with mip levels" } else { "" },
+                        if s.needs_mips {
+                            ", with mip levels"
+                        } else {
+                            ""
+                        },
                         match s.color_space {
                             crate::ColorSpace::Srgb => "sRGB (an `*Srgb` format)",
                             crate::ColorSpace::Linear => "linear",

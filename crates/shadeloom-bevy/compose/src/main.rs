@@ -116,19 +116,25 @@ fn run() -> Result<String, String> {
         match arg.as_str() {
             "--package" => {
                 let v = value("NAME=DIR")?;
-                let (name, dir) = v.split_once('=').ok_or(format!("--package {v}: NAME=DIR"))?;
+                let (name, dir) = v
+                    .split_once('=')
+                    .ok_or(format!("--package {v}: NAME=DIR"))?;
                 packages.insert(name.to_string(), PathBuf::from(dir));
             }
             "--flag" => {
                 let v = value("NAME or NAME=false")?;
                 match v.split_once('=') {
-                    Some((name, "false")) => options.features.flags.insert(name.into(), false.into()),
+                    Some((name, "false")) => {
+                        options.features.flags.insert(name.into(), false.into())
+                    }
                     _ => options.features.flags.insert(v, true.into()),
                 };
             }
             "--constant" => {
                 let v = value("NAME=VALUE")?;
-                let (name, n) = v.split_once('=').ok_or(format!("--constant {v}: NAME=VALUE"))?;
+                let (name, n) = v
+                    .split_once('=')
+                    .ok_or(format!("--constant {v}: NAME=VALUE"))?;
                 options.features.flags.insert(name.to_string(), true.into());
                 constants.insert(name.to_string(), n.to_string());
             }
