@@ -28,7 +28,6 @@ mod loader;
 
 pub use loader::{LoadError, ShadeloomLoader};
 
-use bevy::asset::Asset;
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
 use bevy::prelude::*;
@@ -64,7 +63,6 @@ pub struct ShadeloomMaterial {
     /// Per texture binding (by the shader's name, `t0`, `t1`, ...) its image. File textures are
     /// loaded by the loader; `@` sources (roles such as `@environment` and generated patterns)
     /// are left for the app to set, and the material is not drawn until they are.
-    #[dependency]
     pub textures: Vec<(String, Option<Handle<Image>>)>,
     /// The reflection, for `set` and the app.
     pub reflection: Arc<shadeloom_core::reflect::Reflection>,

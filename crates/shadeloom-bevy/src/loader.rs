@@ -27,7 +27,13 @@ pub enum LoadError {
     Material(String),
     /// The graph does not compile for Bevy (the node is named in the message).
     #[error(transparent)]
-    Compile(#[from] shadeloom_core::CompileError),
+    Compile(Box<shadeloom_core::CompileError>),
+}
+
+impl From<shadeloom_core::CompileError> for LoadError {
+    fn from(e: shadeloom_core::CompileError) -> Self {
+        LoadError::Compile(Box::new(e))
+    }
 }
 
 /// The mesh attributes Bevy's `VertexOutput` can carry (no per-vertex occlusion): nodes that
@@ -102,7 +108,7 @@ impl AssetLoader for ShadeloomLoader {
                         .resolve_embed_str(&texture.source)
                         .unwrap_or_else(|_| texture.source.clone().into());
                     load_context
-                        .loader()
+                        .load_builder()
                         .with_settings(move |s: &mut ImageLoaderSettings| {
                             s.is_srgb = srgb;
                             s.sampler = ImageSampler::Descriptor(ImageSamplerDescriptor {
