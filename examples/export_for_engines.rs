@@ -30,11 +30,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .to_string_lossy()
         .to_string();
     for host in Hosts::with_std().iter() {
-        let compiled = shadeloom_core::compile_for(
+        let compiled = match shadeloom_core::compile_for(
             &graph,
             &shadeloom_core::SceneInfo::default(),
             host.clone(),
-        )?;
+        ) {
+            Ok(compiled) => compiled,
+            // A host that cannot feed what the graph reads (bevy: a per-vertex occlusion).
+            Err(e) => {
+                eprintln!("{}: skipped: {e}", host.name());
+                continue;
+            }
+        };
         let dir = out.join(host.name());
         std::fs::create_dir_all(&dir)?;
         for &target in host.targets() {
