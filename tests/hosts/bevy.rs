@@ -1,9 +1,9 @@
 //! The `bevy` host's shaders composed with the real bevy_pbr 0.20.1 modules as Bevy composes
 //! them, and validated in naga 30 (what wgpu does with the composed WGSL).
 //!
-//! - Bevy's sources come from crates.io: `cargo metadata` on crates/shadeloom-bevy's manifest
-//!   (its Cargo.lock pins Bevy 0.20.1) downloads the packages and builds nothing; every
-//!   `bevy_*` package with `.wesl` modules becomes a WESL package (`bevy_pbr` = its `src`).
+//! - Bevy's sources come from crates.io: `cargo metadata` on a throwaway package depending on
+//!   `bevy_pbr = "=0.20.1"` downloads the packages and builds nothing; every `bevy_*` 0.20.1
+//!   package with `.wesl` modules becomes a WESL package (`bevy_pbr` = its `src`).
 //! - The composition is crates/shadeloom-bevy/compose, bevy_shader 0.20.1's steps over the
 //!   `wesl` crate 0.6 (see its docs). wesl 0.6 declares rust-version 1.97.1, so it cannot be a
 //!   dependency of this workspace; the tool is built here once with `--ignore-rust-version`
@@ -43,10 +43,21 @@ fn unavailable<T>(what: &str) -> Option<T> {
     None
 }
 
-/// Bevy's WESL packages: crate name -> its `src` directory, for every `bevy_*` package of
-/// shadeloom-bevy's lock file that holds `.wesl` modules.
+/// Bevy's WESL packages: crate name -> its `src` directory, for every `bevy_*` 0.20.1 package
+/// bevy_pbr 0.20.1 depends on (itself included) that holds `.wesl` modules.
 fn bevy_packages() -> Option<BTreeMap<String, PathBuf>> {
-    let manifest = root().join("crates/shadeloom-bevy/Cargo.toml");
+    // A throwaway package that depends on bevy_pbr alone, so that no change to this
+    // project's dependencies moves what it resolves (Bevy pins its own crates to 0.20.1).
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bevy-sources");
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    std::fs::write(dir.join("src/lib.rs"), "").unwrap();
+    let manifest = dir.join("Cargo.toml");
+    std::fs::write(
+        &manifest,
+        "[package]\nname = \"bevy-sources\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+         [workspace]\n\n[dependencies]\nbevy_pbr = \"=0.20.1\"\n",
+    )
+    .unwrap();
     // Only this platform's packages are downloaded.
     let rustc = Command::new("rustc")
         .arg("-vV")
@@ -57,13 +68,7 @@ fn bevy_packages() -> Option<BTreeMap<String, PathBuf>> {
         .find_map(|l| l.strip_prefix("host: ").map(str::to_string))
         .expect("rustc's host triple");
     let out = cargo()
-        .args([
-            "metadata",
-            "--format-version",
-            "1",
-            "--locked",
-            "--filter-platform",
-        ])
+        .args(["metadata", "--format-version", "1", "--filter-platform"])
         .arg(&host)
         .arg("--manifest-path")
         .arg(&manifest)
