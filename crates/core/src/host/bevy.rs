@@ -384,10 +384,16 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     let r = &material.reflection;
     let reads_lights = r.surface.iter().any(|f| f.name == LIGHTS_FIELD);
     let reads_view = reads_lights || feeds.iter().any(|f| f.value.contains("view."));
-    let function = r.functions.first().ok_or_else(|| CompileError::Backend {
-        target: Target::Wgsl.name().into(),
-        message: "the material has no output function".into(),
-    })?;
+    // The colour output's function (the fragment writes the colour); else the first output's.
+    let function = r
+        .functions
+        .iter()
+        .find(|f| f.output == crate::graph::COLOR_OUTPUT)
+        .or(r.functions.first())
+        .ok_or_else(|| CompileError::Backend {
+            target: Target::Wgsl.name().into(),
+            message: "the material has no output function".into(),
+        })?;
     let mut w = String::with_capacity(material.wgsl.len() + 2048);
     let _ = writeln!(
         w,
