@@ -10,6 +10,7 @@ use shadeloom_core::{CompiledMaterial, SceneInfo, compile_for};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod bevy;
 mod browser;
 mod function;
 mod reflection;

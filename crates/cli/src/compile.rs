@@ -12,12 +12,14 @@ pub struct CompileArgs {
     /// The RON material file.
     pub material: PathBuf,
     /// wgsl, glsl-es300, glsl450, hlsl (SM 5.1), hlsl-sm6, msl or spirv (the host's first
-    /// target when left out: wgsl, or glsl-es300 for webgl2).
+    /// target when left out: wgsl, or glsl-es300 for webgl2 and three).
     #[arg(long, value_parser = parse_target)]
     pub target: Option<Target>,
     /// The host interface: standalone (vs_main/fs_main, frame block at group 0, material at
-    /// group 1), function (one function per output, no entry point, no binding) or webgl2
-    /// (GLSL ES 3.00 with the reflection's names, OpenGL clip space).
+    /// group 1), function (one function per output, no entry point, no binding), webgl2
+    /// (GLSL ES 3.00 with the reflection's names, OpenGL clip space), three (an ES module
+    /// exporting a three.js ShaderMaterial) or bevy (a WESL shader for Bevy 0.20's Material and
+    /// its AsBindGroup Rust struct). A test checks this list against the registry.
     #[arg(long, default_value = "standalone", value_parser = parse_host)]
     pub host: String,
     /// Output file. Targets with one file per stage write `<stem>.vert` and `<stem>.frag`.
@@ -301,4 +303,23 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CompileArgs;
+    use clap::Args;
+
+    #[test]
+    fn the_host_flags_help_names_every_registered_host() {
+        let command = CompileArgs::augment_args(clap::Command::new("compile"));
+        let host = command
+            .get_arguments()
+            .find(|a| a.get_id() == "host")
+            .expect("--host");
+        let help = host.get_long_help().or(host.get_help()).expect("help").to_string();
+        for name in shadeloom_core::Hosts::with_std().names() {
+            assert!(help.contains(name), "--host help does not name `{name}`: {help}");
+        }
+    }
 }

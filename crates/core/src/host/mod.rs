@@ -12,11 +12,14 @@
 //!   ([`function`]);
 //! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]);
 //! - `three`: an ES module exporting `createMaterial(THREE, textures)`, a three.js
-//!   `ShaderMaterial` on three's built-in matrices, attributes and lights ([`three`]).
+//!   `ShaderMaterial` on three's built-in matrices, attributes and lights ([`three`]);
+//! - `bevy`: a WESL fragment shader for Bevy 0.20's `Material` and its `AsBindGroup` Rust
+//!   struct ([`bevy`]).
 //!
 //! Compile for one with [`crate::compile_for`]; [`crate::back::write`] then writes what the
 //! material's host lays out.
 
+pub mod bevy;
 mod describe;
 pub mod function;
 mod rename;
@@ -75,13 +78,14 @@ impl Hosts {
         }
     }
 
-    /// The hosts core ships: `standalone`, `function`, `webgl2`, `three`.
+    /// The hosts core ships: `standalone`, `function`, `webgl2`, `three`, `bevy`.
     pub fn with_std() -> Self {
         let mut hosts = Hosts::empty();
         hosts.register(Arc::new(standalone::Standalone));
         hosts.register(Arc::new(function::Function));
         hosts.register(Arc::new(webgl2::WebGl2));
         hosts.register(Arc::new(three::Three));
+        hosts.register(Arc::new(bevy::Bevy));
 
         hosts
     }
