@@ -317,9 +317,16 @@ mod tests {
             .get_arguments()
             .find(|a| a.get_id() == "host")
             .expect("--host");
-        let help = host.get_long_help().or(host.get_help()).expect("help").to_string();
+        let help = host
+            .get_long_help()
+            .or(host.get_help())
+            .expect("help")
+            .to_string();
         for name in shadeloom_core::Hosts::with_std().names() {
-            assert!(help.contains(name), "--host help does not name `{name}`: {help}");
+            assert!(
+                help.contains(name),
+                "--host help does not name `{name}`: {help}"
+            );
         }
     }
 }

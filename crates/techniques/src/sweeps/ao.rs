@@ -138,18 +138,7 @@ impl Stored {
                     d * (s + t - 1.0) + b * (1.0 - t) + c * (1.0 - s)
                 }
             }
-            Stored::Texels { size, values } => {
-                let n = *size as i64;
-                let (fx, fz) = (x * *size as f32 - 0.5, z * *size as f32 - 0.5);
-                let (x0, z0) = (fx.floor(), fz.floor());
-                let (s, t) = (fx - x0, fz - z0);
-                let at =
-                    |i: i64, j: i64| values[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
-                let (i, j) = (x0 as i64, z0 as i64);
-                let top = at(i, j) * (1.0 - s) + at(i + 1, j) * s;
-                let bottom = at(i, j + 1) * (1.0 - s) + at(i + 1, j + 1) * s;
-                top * (1.0 - t) + bottom * t
-            }
+            Stored::Texels { size, values } => super::bilinear_clamped(values, *size, x, z),
         }
     }
 

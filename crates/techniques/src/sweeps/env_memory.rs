@@ -91,17 +91,8 @@ impl Map {
             Map::Cube(c) => c.sample_bilinear(d)[0],
             Map::Equirect(e) => e.sample_bilinear(d)[0],
             Map::Sphere { size, values } => {
-                let n = *size as i64;
                 let uv = sphere_uv(d);
-                let (fx, fy) = (uv.x * *size as f32 - 0.5, uv.y * *size as f32 - 0.5);
-                let (x0, y0) = (fx.floor(), fy.floor());
-                let (s, t) = (fx - x0, fy - y0);
-                let at =
-                    |i: i64, j: i64| values[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
-                let (i, j) = (x0 as i64, y0 as i64);
-                let top = at(i, j) * (1.0 - s) + at(i + 1, j) * s;
-                let bottom = at(i, j + 1) * (1.0 - s) + at(i + 1, j + 1) * s;
-                top * (1.0 - t) + bottom * t
+                super::bilinear_clamped(values, *size, uv.x, uv.y)
             }
         }
     }

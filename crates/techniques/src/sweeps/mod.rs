@@ -167,6 +167,21 @@ pub fn all(hdri_dir: &std::path::Path) -> Result<Vec<Sweep>, SweepError> {
     ])
 }
 
+/// Bilinear lookup at (u, v) in [0, 1] of a `size` x `size` grid of texel-centred values (row
+/// major, v down the rows), clamped to the edge: what a GPU's linear filter with
+/// clamp-to-edge reads from mip level 0.
+pub fn bilinear_clamped(values: &[f32], size: usize, u: f32, v: f32) -> f32 {
+    let n = size as i64;
+    let (fx, fy) = (u * size as f32 - 0.5, v * size as f32 - 0.5);
+    let (x0, y0) = (fx.floor(), fy.floor());
+    let (s, t) = (fx - x0, fy - y0);
+    let at = |i: i64, j: i64| values[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
+    let (i, j) = (x0 as i64, y0 as i64);
+    let top = at(i, j) * (1.0 - s) + at(i + 1, j) * s;
+    let bottom = at(i, j + 1) * (1.0 - s) + at(i + 1, j + 1) * s;
+    top * (1.0 - t) + bottom * t
+}
+
 /// The angle between two directions in degrees, accurate for tiny angles too (acos of an f32
 /// dot product cannot resolve below ~0.03 degrees).
 pub fn angle_deg(a: glam::Vec3, b: glam::Vec3) -> f64 {
