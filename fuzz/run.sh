@@ -1,7 +1,8 @@
 #!/bin/sh
 # Runs one fuzz target for SECONDS with libFuzzer on the stable toolchain: coverage through
 # rustc's stable sancov flags, no sanitizer (cargo-fuzz needs nightly only for those).
-#   fuzz/run.sh ron_loader 1800      (targets: ron_loader graph_compile image_readers mesh_readers)
+#   fuzz/run.sh ron_loader 1800      (targets: ron_loader graph_compile image_readers mesh_readers
+#   scene_compile)
 # Findings land in fuzz/artifacts/TARGET/; each becomes a regression test in
 # crates/cli/tests/hostile/ or next to the reader it broke.
 set -eu
@@ -27,6 +28,10 @@ case $target in
     done
     cp "$here"/seeds/image_* "$seeds"/ 2>/dev/null || true ;;
   mesh_readers) cp "$here"/seeds/mesh_* "$seeds"/ ;;
+  scene_compile)
+    for f in "$root"/examples/scenes/*.ron; do
+      { printf '\003'; cat "$f"; } > "$seeds/$(basename "$f")"
+    done ;;
 esac
 exec "$here/target/$triple/release/$target" "$corpus" "$seeds" \
   -max_total_time="$seconds" -rss_limit_mb=4096 -malloc_limit_mb=2048 -timeout=10 \

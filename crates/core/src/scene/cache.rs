@@ -97,10 +97,13 @@ pub fn graph_key(graph: &Graph) -> u64 {
     stable_hash(normalized(graph).as_bytes())
 }
 
-/// Compiled materials by (graph key, scene key, host).
+/// Compiled materials by (normalized graph, canonical scene, host). The entries are keyed by
+/// the texts that [`graph_key`] and [`Scene::key`] hash, not by the 64-bit hashes themselves:
+/// a hash collision must not hand one material another's shader (the stable hashes are for
+/// caches kept across runs, which store the text beside them).
 #[derive(Debug, Default)]
 pub struct PermutationCache {
-    entries: HashMap<(u64, u64, &'static str), Arc<CompiledMaterial>>,
+    entries: HashMap<(String, String, &'static str), Arc<CompiledMaterial>>,
     hits: usize,
 }
 
@@ -116,7 +119,11 @@ impl PermutationCache {
         scene: &Scene,
         host: Arc<dyn Host>,
     ) -> Result<Arc<CompiledMaterial>, CompileError> {
-        let key = (graph_key(graph), scene.key(), host.name());
+        let key = (
+            normalized(graph),
+            super::load::to_string(scene),
+            host.name(),
+        );
         if let Some(m) = self.entries.get(&key) {
             self.hits += 1;
             return Ok(m.clone());
