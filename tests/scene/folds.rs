@@ -165,14 +165,19 @@ fn parallax_with_zero_relief_disappears() {
     every_target(&flat);
 
     // A zero scale with the material's bias is a flat plane below the polygon: it still
-    // shifts the UV, so the march stays; both parameters are literals now.
+    // shifts the UV (along the view, in closed form), but reads no height map and marches no
+    // layers.
     let shifted = compile(
         &g,
         &scene(r#"Scene(constants: { "pom.scale": Value([0.0]), "pom.bias": Material })"#),
     );
-    assert!(inspect::fragment(&shifted).loops >= 1);
-    assert!(notes(&shifted, "pom", DiagnosticKind::Fold).is_empty());
-    assert_eq!(notes(&shifted, "pom", DiagnosticKind::Constant).len(), 2);
+    let after = inspect::fragment(&shifted);
+    assert_eq!(after.loops, 0, "{after:?}");
+    assert!(after.grad_samples < before.grad_samples, "{after:?}");
+    assert_eq!(texture_bindings(&shifted), 2, "the height map is unbound");
+    let fold = notes(&shifted, "pom", DiagnosticKind::Fold);
+    assert_eq!(fold.len(), 1, "{fold:?}");
+    assert!(fold[0].message.contains("flat relief at depth"), "{fold:?}");
     assert!(
         !uniform_names(&shifted)
             .iter()

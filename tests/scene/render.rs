@@ -92,6 +92,18 @@ fn folded_ao_renders_as_the_unspecialized_material() {
 
 /// `color = (uv.x, uv.y, 0)` of a parallax-offset (occlusion) over an analytic height map.
 fn parallax(scale: f32, bias: f32) -> Graph {
+    parallax_variant(
+        &Options::new()
+            .with("variant", "occlusion")
+            .with("min_layers", 8u32)
+            .with("max_layers", 16u32),
+        scale,
+        bias,
+    )
+}
+
+/// [`parallax`] with the node's options `variant`.
+fn parallax_variant(variant: &Options, scale: f32, bias: f32) -> Graph {
     let mut g = Graph::new("parallax");
     let t = g.add(
         "height",
@@ -100,13 +112,7 @@ fn parallax(scale: f32, bias: f32) -> Graph {
     let p = g.add_arc(
         "pom",
         shadeloom_techniques::registry()
-            .create(
-                "parallax-offset",
-                &Options::new()
-                    .with("variant", "occlusion")
-                    .with("min_layers", 8u32)
-                    .with("max_layers", 16u32),
-            )
+            .create("parallax-offset", variant)
             .expect("parallax"),
     );
     g.connect(t, p, "map")
@@ -152,6 +158,43 @@ fn folded_parallax_renders_as_the_unspecialized_material() {
     )
     .check(1e-6, 1e-7)
     .expect("zero relief: the passthrough renders the same");
+    // Zero scale with a bias: a flat plane below the polygon; each variant's closed-form shift
+    // renders as its search over the height map does.
+    let fold = scene(r#"Scene(constants: { "pom.scale": Material, "pom.bias": Material })"#);
+    for variant in [
+        Options::new().with("variant", "offset-limiting"),
+        Options::new().with("variant", "kaneko"),
+        // Few steps: the (1 - v.z)^n left of the plane is then far above the tolerance.
+        Options::new()
+            .with("variant", "iterative")
+            .with("steps", 2u32),
+        Options::new()
+            .with("variant", "steep")
+            .with("layers", 12u32),
+        Options::new()
+            .with("variant", "occlusion")
+            .with("min_layers", 8u32)
+            .with("max_layers", 16u32),
+        Options::new()
+            .with("variant", "relief")
+            .with("linear_steps", 10u32)
+            .with("binary_steps", 4u32),
+    ] {
+        let g = parallax_variant(&variant, 0.0, 0.03);
+        let folded = compile(&g, &fold);
+        assert_eq!(texture_bindings(&folded), 0, "{variant:?}");
+        let unfolded = render(&h, &r, &mut res, &compile(&g, &Scene::default()));
+        let cmp = same(&h, &unfolded, &render(&h, &r, &mut res, &folded));
+        cmp.check(2e-6, 1e-6)
+            .unwrap_or_else(|e| panic!("{variant:?}: the flat shift differs: {e}"));
+        // Control: the shift left out (the passthrough of scale = bias = 0) is visible.
+        let none = compile(
+            &g,
+            &scene(r#"Scene(constants: { "pom.scale": Value([0.0]), "pom.bias": Value([0.0]) })"#),
+        );
+        let cmp = same(&h, &unfolded, &render(&h, &r, &mut res, &none));
+        assert!(cmp.max_abs > 0.01, "{variant:?}: {cmp:?}");
+    }
     // Control: a real relief folded away (constants forced to 0) moves the UV visibly.
     let relief = parallax(0.06, 0.03);
     let wrong = compile(

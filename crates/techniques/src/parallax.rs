@@ -447,12 +447,7 @@ impl Node for ParallaxOffset {
         let uv = b.let_("uv_in", uv);
         let ddx = b.let_("ddx", uv.dpdx());
         let ddy = b.let_("ddy", uv.dpdy());
-        let view = b.input("view");
-        let vn = b.safe_normalize("vn", view);
-        let v = b.let_(
-            "v",
-            Expr::construct(Ty::Vec3, &[vn.xy(), vn.z().max(&Expr::f32(MIN_VIEW_Z))]),
-        );
+        let v = view_dir(b);
         let surface = Surface {
             uv,
             ddx,
@@ -467,17 +462,61 @@ impl Node for ParallaxOffset {
         b.output("uv", out);
     }
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
-        if cx.constant_f32("scale")? != 0.0 || cx.constant_f32("bias")? != 0.0 {
+        if cx.constant_f32("scale")? != 0.0 {
             return None;
         }
-        let passthrough = crate::fold::Folded::of(self, &["uv"], &[], |b| {
+        let bias = cx.constant_f32("bias")?;
+        if bias == 0.0 {
+            let passthrough = crate::fold::Folded::of(self, &["uv"], &[], |b| {
+                let uv = b.input("uv");
+                b.output("uv", uv);
+            });
+            return Specialized::fold(
+                passthrough,
+                "`scale` and `bias` are the constant 0 (a flat relief): the UV passes through",
+            );
+        }
+        let variant = self.variant;
+        let flat = crate::fold::Folded::of(self, &["uv", "view"], &[], move |b| {
             let uv = b.input("uv");
-            b.output("uv", uv);
+            let v = view_dir(b);
+            b.output("uv", &uv + flat_shift(variant, &v, bias));
         });
         Specialized::fold(
-            passthrough,
-            "`scale` and `bias` are the constant 0 (a flat relief): the UV passes through",
+            flat,
+            "`scale` is the constant 0 (a flat relief at depth `bias`): the UV shifts along the \
+             view without reading the height map",
         )
+    }
+}
+
+/// The unit tangent-space view with z clamped to [`MIN_VIEW_Z`] (see [`Surface::v`]).
+fn view_dir(b: &mut NodeBuilder<'_>) -> Expr {
+    let view = b.input("view");
+    let vn = b.safe_normalize("vn", view);
+    b.let_(
+        "v",
+        Expr::construct(Ty::Vec3, &[vn.xy(), vn.z().max(&Expr::f32(MIN_VIEW_Z))]),
+    )
+}
+
+/// What `variant` adds to the UV over the flat surface z = -`bias` (scale 0), in closed form:
+/// one step of offset limiting `-bias v.xy`; the marches stop at their first layer, which is
+/// the plane, `-bias v.xy / v.z` (Kaneko's exact answer); the iteration converges
+/// geometrically, `z_n + bias = (z_(n-1) + bias)(1 - v.z)`, so after n steps
+/// `-bias (1 - (1 - v.z)^n) v.xy / v.z`.
+fn flat_shift(variant: Variant, v: &Expr, bias: f32) -> Expr {
+    let depth = Expr::f32(-bias);
+    match variant {
+        Variant::OffsetLimiting => depth * v.xy(),
+        Variant::Kaneko
+        | Variant::Steep { .. }
+        | Variant::Occlusion { .. }
+        | Variant::Relief { .. } => depth * (v.xy() / v.z()),
+        Variant::Iterative { steps } => {
+            let left = (Expr::f32(1.0) - v.z()).pow(&Expr::f32(steps as f32));
+            depth * (Expr::f32(1.0) - left) * (v.xy() / v.z())
+        }
     }
 }
 
