@@ -336,9 +336,36 @@ fn permutation_cache_shares_entries_across_node_ids_not_scenes() {
         .get_or_compile(&renamed, &Scene::default(), host::standalone())
         .expect("compile");
     assert_eq!((cache.len(), cache.hits()), (1, 1));
-    assert!(std::sync::Arc::ptr_eq(&a, &b));
-    // The shared entry is the shader both compile to on their own.
-    assert_eq!(compile(&renamed, &Scene::default()).wgsl, a.wgsl);
+    // The shared entry is the shader both compile to on their own, handed to each with its
+    // own ids: the reflection, diagnostics and source map are what compiling it alone gives.
+    let alone = compile(&renamed, &Scene::default());
+    assert_eq!(alone.wgsl, a.wgsl);
+    assert_eq!(b.wgsl, a.wgsl);
+    assert_eq!(b.name, alone.name);
+    assert_eq!(b.reflection, alone.reflection);
+    assert_ne!(
+        b.reflection, a.reflection,
+        "the ids differ, so must the reflections"
+    );
+    assert_eq!(b.diagnostics, alone.diagnostics);
+    assert!(
+        b.source_map.entries().eq(alone.source_map.entries()),
+        "source maps name the renamed nodes"
+    );
+    assert!(
+        b.reflection
+            .uniforms
+            .iter()
+            .any(|u| u.name.starts_with("renamed_sky.")),
+        "{:?}",
+        b.reflection.uniforms
+    );
+    // Asking again with the first graph gives the entry itself.
+    let again = cache
+        .get_or_compile(&original, &Scene::default(), host::standalone())
+        .expect("compile");
+    assert!(std::sync::Arc::ptr_eq(&a, &again));
+    assert_eq!((cache.len(), cache.hits()), (1, 2));
     // Another scene, another entry; so is another host and another parameter value.
     let fixed = scene(r#"Scene(constants: { "ao.strength": Value([0.0]) })"#);
     let c = cache
@@ -349,7 +376,7 @@ fn permutation_cache_shares_entries_across_node_ids_not_scenes() {
     cache
         .get_or_compile(&original, &Scene::default(), hosts.get("function").unwrap())
         .expect("function host");
-    assert_eq!((cache.len(), cache.hits()), (3, 1));
+    assert_eq!((cache.len(), cache.hits()), (3, 2));
     let mut brighter = original.clone();
     let albedo = brighter.find("albedo").unwrap();
     brighter.set_param(albedo, "value", [0.9f32, 0.9, 0.9]);

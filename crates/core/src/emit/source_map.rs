@@ -28,6 +28,12 @@ impl SourceMap {
             .min_by_key(|(r, _)| r.len())
             .map(|(_, n)| &self.nodes[*n])
     }
+    /// Every node replaced by `f` of it (a cached material handed to a graph with other ids).
+    pub(crate) fn relabel(&mut self, f: impl Fn(&NodeAt) -> NodeAt) {
+        for n in &mut self.nodes {
+            *n = f(n);
+        }
+    }
     /// Every (range, node id) pair, in output order.
     pub fn entries(&self) -> impl Iterator<Item = (Range<usize>, &str)> {
         self.ranges

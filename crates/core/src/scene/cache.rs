@@ -1,13 +1,15 @@
 //! The permutation cache: compiled materials filed under a stable hash of the normalized graph
 //! (node ids, insertion order, locations and dead nodes canonicalized away) plus the scene key
-//! and the host. Two materials that differ only in their node ids share an entry; the entry's
-//! reflection names the nodes by the ids of the first material compiled into it (the shader,
-//! bindings and offsets are the same for both).
+//! and the host. Two materials that differ only in their node ids (or their names) share an
+//! entry: the shader, bindings and offsets are the same for both, and a hit hands out the
+//! entry relabelled with the requesting graph's ids, name and RON positions, so that its
+//! reflection (`node.param` uniform names, binding users, sampling levels), diagnostics and
+//! source map are what compiling that graph alone gives.
 
 use super::Scene;
 use crate::compile::compile_in;
 use crate::compiled::{CompiledMaterial, Host};
-use crate::error::CompileError;
+use crate::error::{CompileError, NodeAt};
 use crate::graph::{Graph, Source};
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -27,6 +29,11 @@ pub(crate) fn stable_hash(bytes: &[u8]) -> u64 {
 /// depth-first walk from the sorted outputs meets them (inputs in port-name order), each as
 /// kind, options, parameter overrides and inputs by canonical number. Ids never appear.
 pub fn normalized(graph: &Graph) -> String {
+    canonical(graph).0
+}
+
+/// [`normalized`] and the node indices in canonical order.
+fn canonical(graph: &Graph) -> (String, Vec<usize>) {
     let mut number: HashMap<usize, usize> = HashMap::new();
     let mut order: Vec<usize> = Vec::new();
     let mut stack: Vec<usize> = Vec::new();
@@ -74,7 +81,7 @@ pub fn normalized(graph: &Graph) -> String {
         }
         text.push_str("}\n");
     }
-    text + &outputs
+    (text + &outputs, order)
 }
 
 fn write_source(out: &mut String, source: &Source, number: &HashMap<usize, usize>) {
@@ -103,8 +110,15 @@ pub fn graph_key(graph: &Graph) -> u64 {
 /// caches kept across runs, which store the text beside them).
 #[derive(Debug, Default)]
 pub struct PermutationCache {
-    entries: HashMap<(String, String, &'static str), Arc<CompiledMaterial>>,
+    entries: HashMap<(String, String, &'static str), Entry>,
     hits: usize,
+}
+
+/// A compiled material and the ids of the graph it was compiled from, in canonical order.
+#[derive(Debug)]
+struct Entry {
+    material: Arc<CompiledMaterial>,
+    ids: Vec<String>,
 }
 
 impl PermutationCache {
@@ -119,17 +133,29 @@ impl PermutationCache {
         scene: &Scene,
         host: Arc<dyn Host>,
     ) -> Result<Arc<CompiledMaterial>, CompileError> {
-        let key = (
-            normalized(graph),
-            super::load::to_string(scene),
-            host.name(),
-        );
-        if let Some(m) = self.entries.get(&key) {
+        let (text, order) = canonical(graph);
+        let ids: Vec<String> = order.iter().map(|&n| graph.nodes[n].id.clone()).collect();
+        let key = (text, super::load::to_string(scene), host.name());
+        if let Some(entry) = self.entries.get(&key) {
             self.hits += 1;
-            return Ok(m.clone());
+            if entry.ids == ids && entry.material.name == graph.name {
+                return Ok(entry.material.clone());
+            }
+            return Ok(Arc::new(relabelled(
+                &entry.material,
+                &entry.ids,
+                graph,
+                &order,
+            )));
         }
         let m = Arc::new(compile_in(graph, scene, host)?);
-        self.entries.insert(key, m.clone());
+        self.entries.insert(
+            key,
+            Entry {
+                material: m.clone(),
+                ids,
+            },
+        );
         Ok(m)
     }
 
@@ -144,4 +170,59 @@ impl PermutationCache {
     pub fn hits(&self) -> usize {
         self.hits
     }
+}
+
+/// `material` (compiled from a graph whose canonical node ids were `ids`) as `graph` (whose
+/// canonical nodes are `order`) compiles: every node id, `node.param` name and RON position
+/// taken from `graph`. Ids outside the canonical walk (none reach the reflection) stay.
+fn relabelled(
+    material: &CompiledMaterial,
+    ids: &[String],
+    graph: &Graph,
+    order: &[usize],
+) -> CompiledMaterial {
+    let by_old: HashMap<&str, &crate::graph::GraphNode> = ids
+        .iter()
+        .zip(order)
+        .map(|(id, &n)| (id.as_str(), &graph.nodes[n]))
+        .collect();
+    let id = |old: &str| by_old.get(old).map_or(old.to_string(), |n| n.id.clone());
+    // `node.param`, or a uniform node's id alone.
+    let uniform = |name: &str| match name.split_once('.') {
+        Some((node, param)) => format!("{}.{param}", id(node)),
+        None => id(name),
+    };
+    let at = |old: &NodeAt| match by_old.get(old.id.as_str()) {
+        Some(n) => NodeAt {
+            id: n.id.clone(),
+            location: n.location.clone(),
+        },
+        None => old.clone(),
+    };
+    let mut m = material.clone();
+    m.name = graph.name.clone();
+    let r = &mut m.reflection;
+    for b in &mut r.bindings {
+        for n in &mut b.nodes {
+            *n = id(n);
+        }
+    }
+    for u in &mut r.uniforms {
+        u.name = uniform(&u.name);
+        u.node = id(&u.node);
+    }
+    for s in &mut r.sampling {
+        for level in &mut s.levels {
+            if let Some(u) = &mut level.uniform {
+                *u = uniform(u);
+            }
+        }
+    }
+    for d in &mut m.diagnostics {
+        if let Some(node) = &mut d.node {
+            *node = at(node);
+        }
+    }
+    m.source_map.relabel(at);
+    m
 }
