@@ -253,4 +253,34 @@ fn lights_folded_out_render_as_the_unspecialized_material() {
         cmp.check(1e-6, 1e-7).is_err() && cmp.max_abs > 0.1,
         "{cmp:?}"
     );
+
+    // Light kinds: a light the scene calls directional or point keeps only that kind's term
+    // (no `position * w`), fewer instructions, the same picture for that kind of light.
+    let mut kinds = quad();
+    kinds.lights = vec![
+        Light::directional(Vec3::new(0.3, 0.5, 0.8), Vec3::ONE),
+        Light::point(Vec3::new(-0.4, 0.3, 0.9), Vec3::splat(0.7)),
+    ];
+    let h = Harness::new(&r, kinds).expect("harness");
+    let unknown = compile(&g, &Scene::default());
+    let right = compile(&g, &scene("Scene(lights: [Directional, Point])"));
+    let expressions = |m: &shadeloom_core::CompiledMaterial| -> usize {
+        (m.module.entry_points.iter())
+            .map(|e| e.function.expressions.len())
+            .sum()
+    };
+    assert!(
+        expressions(&right) < expressions(&unknown),
+        "{} vs {}",
+        expressions(&right),
+        expressions(&unknown)
+    );
+    let reference = render(&h, &r, &mut res, &unknown);
+    same(&h, &reference, &render(&h, &r, &mut res, &right))
+        .check(1e-6, 1e-7)
+        .expect("lights of the declared kinds render as the general form");
+    // Control: the kinds swapped, which the shader now believes.
+    let wrong = compile(&g, &scene("Scene(lights: [Point, Directional])"));
+    let cmp = same(&h, &reference, &render(&h, &r, &mut res, &wrong));
+    assert!(cmp.max_abs > 0.05, "{cmp:?}");
 }

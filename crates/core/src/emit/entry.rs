@@ -10,6 +10,7 @@ use super::render::Body;
 use crate::error::GraphError;
 use crate::link::{Feed, Linked};
 use crate::reflect::{MATERIAL_VAR, Varying};
+use crate::scene::LightKind;
 use crate::signature::{Attribute, Builtin, Stage};
 use crate::types::{Conversion, ParamType, ValueType};
 use std::collections::{BTreeMap, BTreeSet};
@@ -173,8 +174,9 @@ fn builtin_value(
     builtin: Builtin,
     stage: Stage,
     world: &VertexWorld,
-    shape: Shape,
+    shared: &Shared,
 ) -> Expr {
+    let shape = shared.shape;
     let hint = format!("b_{}", builtin.name());
     let frame = |field: &str, ty: Ty| frame(shape, field, ty);
     let attribute_expr = |a: Attribute, stage: Stage| attribute_expr(a, stage, shape);
@@ -226,13 +228,23 @@ fn builtin_value(
         }
         (Builtin::CameraPosition, _) => b.let_(&hint, frame("camera_position", Ty::Vec4).xyz()),
         // w = 0: directional (xyz points towards the light); w = 1: a point light at xyz.
-        // One load of the light's position for both of its uses.
+        // A scene that says which kind the light is keeps only that one's term.
         (Builtin::LightDir(i), _) => {
-            let light = b.let_(
-                &format!("{hint}_light"),
-                frame(&format!("lights[{i}].position"), Ty::Vec4),
-            );
-            b.safe_normalize(&hint, light.xyz() - position * light.w())
+            let light = frame(&format!("lights[{i}].position"), Ty::Vec4);
+            let kind = shared
+                .linked
+                .light_kinds
+                .as_ref()
+                .and_then(|k| k.get(usize::from(i)));
+            match kind {
+                Some(LightKind::Directional) => b.safe_normalize(&hint, light.xyz()),
+                Some(LightKind::Point) => b.safe_normalize(&hint, light.xyz() - position),
+                None => {
+                    // One load of the light's position for both of its uses.
+                    let light = b.let_(&format!("{hint}_light"), light);
+                    b.safe_normalize(&hint, light.xyz() - position * light.w())
+                }
+            }
         }
         (Builtin::LightColor(i), _) => {
             b.let_(&hint, frame(&format!("lights[{i}].color"), Ty::Vec4).rgb())
@@ -306,7 +318,7 @@ pub(crate) fn stage_body(
     };
     let mut builtins = BTreeMap::new();
     for b in &i.builtins[stage_slot(stage)] {
-        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world, shared.shape));
+        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world, shared));
     }
     let (stmts, misuse) = pro.into_statements();
     debug_assert!(misuse.is_empty(), "core's prologue: {misuse:?}");
@@ -358,7 +370,7 @@ pub(crate) fn function_body(
     let world = fragment_world(&mut pro, reads_position, SURFACE_VAR);
     let mut builtins = BTreeMap::new();
     for b in &all {
-        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world, shared.shape));
+        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world, shared));
     }
     let (stmts, misuse) = pro.into_statements();
     debug_assert!(misuse.is_empty(), "core's prologue: {misuse:?}");

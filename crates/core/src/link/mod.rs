@@ -5,7 +5,7 @@
 use crate::error::{GraphError, NodeAt};
 use crate::graph::{COLOR_OUTPUT, Graph, Source};
 use crate::node::Node;
-use crate::scene::{Diagnostic, Scene};
+use crate::scene::{Diagnostic, LightKind, Scene};
 use crate::signature::{InputDefault, SceneInfo, Signature, Stage};
 use crate::types::{Conversion, ValueType, conversion};
 use std::sync::Arc;
@@ -53,6 +53,9 @@ pub struct Linked {
     pub(crate) outputs: Vec<(String, Feed, ValueType)>,
     pub(crate) ids: Vec<NodeAt>,
     pub(crate) scene: SceneInfo,
+    /// The kind of each frame light, when the scene says (`None`: each light's `w` decides
+    /// at run time).
+    pub(crate) light_kinds: Option<Vec<LightKind>>,
     /// What specialization to the scene did, in emission order.
     pub(crate) diagnostics: Vec<Diagnostic>,
 }
@@ -358,6 +361,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
         outputs,
         ids,
         scene: scene.mesh.clone(),
+        light_kinds: scene.lights.clone(),
         diagnostics,
     })
 }
