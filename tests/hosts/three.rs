@@ -121,7 +121,8 @@ impl Case {
     }
 }
 
-fn scene(lights: Vec<Light>) -> Scene {
+/// The scene of the three.js check (the Bevy render check draws the same).
+pub(super) fn scene(lights: Vec<Light>) -> Scene {
     Scene {
         camera: Camera {
             eye: Vec3::new(0.35, 0.25, 1.9),

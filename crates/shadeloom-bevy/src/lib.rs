@@ -26,7 +26,7 @@
 mod bind_group;
 mod loader;
 
-pub use loader::{LoadError, ShadeloomLoader};
+pub use loader::{LoadError, ShadeloomLoader, sampler_descriptor};
 
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
@@ -74,6 +74,13 @@ impl ShadeloomMaterial {
     pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), String> {
         self.reflection
             .write_uniform(&mut self.uniforms, name, value)
+    }
+
+    /// The sampler state texture binding `name` (`t0`, ...) needs: give it to the image set
+    /// with [`ShadeloomMaterial::set_texture`] (`image.sampler =
+    /// ImageSampler::Descriptor(material.sampler("t0"))`), as the loader does for file textures.
+    pub fn sampler(&self, name: &str) -> bevy::image::ImageSamplerDescriptor {
+        sampler_descriptor(&self.reflection, name)
     }
 
     /// Sets the image of texture binding `name` (`t0`, ...).

@@ -96,12 +96,7 @@ impl AssetLoader for ShadeloomLoader {
             let image = (!texture.source.starts_with('@')
                 && texture.dimension == TextureDimension::D2)
                 .then(|| {
-                    let sampling = reflection.sampling.iter().find(|s| s.texture == b.name);
-                    let address = match sampling.map(|s| s.address_mode) {
-                        Some("repeat") => ImageAddressMode::Repeat,
-                        Some("mirror_repeat") => ImageAddressMode::MirrorRepeat,
-                        _ => ImageAddressMode::ClampToEdge,
-                    };
+                    let sampler = sampler_descriptor(&reflection, &b.name);
                     let srgb = texture.color_space == ColorSpace::Srgb;
                     let file = load_context
                         .path()
@@ -111,15 +106,7 @@ impl AssetLoader for ShadeloomLoader {
                         .load_builder()
                         .with_settings(move |s: &mut ImageLoaderSettings| {
                             s.is_srgb = srgb;
-                            s.sampler = ImageSampler::Descriptor(ImageSamplerDescriptor {
-                                address_mode_u: address,
-                                address_mode_v: address,
-                                address_mode_w: address,
-                                mag_filter: ImageFilterMode::Linear,
-                                min_filter: ImageFilterMode::Linear,
-                                mipmap_filter: ImageFilterMode::Linear,
-                                ..default()
-                            });
+                            s.sampler = ImageSampler::Descriptor(sampler.clone());
                         })
                         .load(file)
                 });
@@ -137,5 +124,28 @@ impl AssetLoader for ShadeloomLoader {
 
     fn extensions(&self) -> &[&str] {
         &["ron"]
+    }
+}
+
+/// The sampler state the reflection's `sampling` asks of texture binding `texture` (`t0`,
+/// ...): its address mode (cube maps clamp), linear filtering at every level.
+pub fn sampler_descriptor(
+    reflection: &shadeloom_core::reflect::Reflection,
+    texture: &str,
+) -> ImageSamplerDescriptor {
+    let sampling = reflection.sampling.iter().find(|s| s.texture == texture);
+    let address = match sampling.map(|s| s.address_mode) {
+        Some("repeat") => ImageAddressMode::Repeat,
+        Some("mirror_repeat") => ImageAddressMode::MirrorRepeat,
+        _ => ImageAddressMode::ClampToEdge,
+    };
+    ImageSamplerDescriptor {
+        address_mode_u: address,
+        address_mode_v: address,
+        address_mode_w: address,
+        mag_filter: ImageFilterMode::Linear,
+        min_filter: ImageFilterMode::Linear,
+        mipmap_filter: ImageFilterMode::Linear,
+        ..default()
     }
 }

@@ -11,7 +11,11 @@
 //! `color`, `occlusion`, `camera_position` (xyz), `lights` (as the frame block's) and `view`
 //! (the view matrix); `Material` is the material block's struct (the reflection's `uniforms`,
 //! same names and layout); each texture comes with its sampler. Parameters absent from the
-//! material are left out, the list in order is the reflection's `parameters`.
+//! material are left out, the list in order is the reflection's `parameters`. There is no
+//! vertex stage: vertex-stage nodes (`to-tangent-space`) run in the function, per fragment,
+//! which on a mesh whose normals vary across a triangle differs from the standalone host's
+//! per-vertex values interpolated (measured by the Bevy render check,
+//! crates/shadeloom-bevy/README.md).
 //!
 //! Per target: WGSL as emitted; HLSL and MSL from naga's writers over the module, which has no
 //! entry point (textures and samplers stay parameters); GLSL has no separate samplers, so each

@@ -1,0 +1,668 @@
+//! The plugin at run time: a headless Bevy 0.20 app (no window, lavapipe through Bevy's own
+//! wgpu 30) draws every example material through [`ShadeloomPlugin`] and each image must match
+//! the wgpu render of the same scene that the root package's `bevy_render_reference` test
+//! wrote (see `tests/hosts/bevy_render.rs` there for the directory it reads;
+//! `render-check.sh` runs both steps).
+//!
+//! One app renders every case at once: a camera per case, each on its own render layer and
+//! rendering into its own 8-bit sRGB image, read back every frame with Bevy's `Readback`. The
+//! materials are Bevy assets loaded from the `.ron` files by the plugin's loader (file
+//! textures included); `@` textures are made from the reference's texels with the sampler
+//! state [`ShadeloomMaterial::sampler`] gives. A case is done when its image has stopped
+//! changing for a few frames after its material was drawn.
+//!
+//! Tolerance: every channel within 3/255 (both sides are lavapipe; what differs is float
+//! rounding in Bevy's vertex shader, its quaternion-built light directions and its
+//! reverse-Z projection). Controls, which must fail it: the light pointing the other way, the
+//! model's transform left out, and a texture uploaded bottom row first.
+
+use bevy::app::PluginsState;
+use bevy::asset::RenderAssetUsages;
+use bevy::camera::visibility::RenderLayers;
+use bevy::camera::{ClearColorConfig, Exposure, RenderTarget};
+use bevy::image::{CompressedImageFormats, ImageSampler, ImageType, TextureFormatPixelInfo};
+use bevy::mesh::{Indices, PrimitiveTopology};
+use bevy::prelude::*;
+use bevy::render::RenderPlugin;
+use bevy::render::gpu_readback::{Readback, ReadbackComplete};
+use bevy::render::render_resource::{
+    Extent3d, TextureDimension, TextureFormat, TextureUsages, TextureViewDescriptor,
+    TextureViewDimension,
+};
+use bevy::render::view::{DebandDither, Msaa, Tonemapping};
+use serde::Deserialize;
+use shadeloom_bevy::{ShadeloomMaterial, ShadeloomPlugin};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+const TOLERANCE: u8 = 3;
+
+/// A case that cannot match within [`TOLERANCE`] for a reason outside the plugin, with its
+/// measured allowance (lavapipe on both sides, 48 x 48, this scene).
+struct Exception {
+    case: &'static str,
+    pixels_over: usize,
+    worst: u8,
+    reason: &'static str,
+}
+
+const EXCEPTIONS: [Exception; 1] = [Exception {
+    case: "brick_wall",
+    // measured: 1556 of 2304 pixels over, worst 121/255; `brick_wall_flat_normals`: 0 over.
+    pixels_over: 1700,
+    worst: 136,
+    reason: "its `to-tangent-space` node is vertex-stage: the standalone host interpolates its \
+             tangent-space view per vertex, a Bevy material (a fragment shader over Bevy's own \
+             vertex stage) computes it per fragment, and on this quad the normals vary across \
+             each triangle, so the parallax march starts from another view; on the same quad \
+             with one normal (`brick_wall_flat_normals`) the two are equal",
+}];
+/// Frames an image must stay the same before it counts.
+const STABLE_FRAMES: usize = 4;
+const MAX_FRAMES: usize = 3000;
+
+#[derive(Deserialize, Clone)]
+struct Check {
+    size: u32,
+    clear: [f32; 4],
+    camera: CameraSpec,
+    model: [f32; 16],
+    lights: Vec<LightSpec>,
+    mesh: MeshSpec,
+    flat_mesh: MeshSpec,
+    cases: Vec<CaseSpec>,
+}
+
+#[derive(Deserialize, Clone)]
+struct CameraSpec {
+    eye: [f32; 3],
+    target: [f32; 3],
+    up: [f32; 3],
+    fovy_degrees: f32,
+    near: f32,
+    far: f32,
+}
+
+#[derive(Deserialize, Clone)]
+struct LightSpec {
+    towards: [f32; 3],
+    color: [f32; 3],
+}
+
+#[derive(Deserialize, Clone)]
+#[serde(rename_all = "PascalCase")]
+struct MeshSpec {
+    position: Vec<[f32; 3]>,
+    normal: Vec<[f32; 3]>,
+    tangent: Vec<[f32; 4]>,
+    uv0: Vec<[f32; 2]>,
+    uv1: Vec<[f32; 2]>,
+    color: Vec<[f32; 4]>,
+    #[serde(rename = "indices")]
+    indices: Vec<u32>,
+}
+
+#[derive(Deserialize, Clone)]
+struct CaseSpec {
+    name: String,
+    material: String,
+    textures: Vec<TextureSpec>,
+    /// How many of the scene's lights (the first ones) this case gives Bevy: those its
+    /// picture depends on (Bevy's directional-light order is its own).
+    lights: usize,
+    /// Drawn on `flat_mesh`.
+    flat_normals: bool,
+    reference: String,
+}
+
+#[derive(Deserialize, Clone)]
+struct TextureSpec {
+    binding: String,
+    dimension: String,
+    width: u32,
+    height: u32,
+    layers: u32,
+    format: String,
+    file: String,
+}
+
+/// A convention broken on purpose: the picture must then differ from the reference.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Control {
+    LightReversed,
+    NoModelTransform,
+    TextureRowsFlipped,
+}
+
+#[derive(Clone)]
+struct Case {
+    spec: CaseSpec,
+    control: Option<Control>,
+}
+
+impl Case {
+    fn label(&self) -> String {
+        match self.control {
+            Some(c) => format!("{} (control: {c:?})", self.spec.name),
+            None => self.spec.name.clone(),
+        }
+    }
+}
+
+/// What the app learns per case: the last read-backs and whether the textures went in.
+#[derive(Default)]
+struct Progress {
+    frames: Vec<Vec<u8>>,
+    textures_set: bool,
+}
+
+#[derive(Resource, Clone)]
+struct Shared {
+    dir: PathBuf,
+    check: Check,
+    cases: Vec<Case>,
+    materials: Vec<Handle<ShadeloomMaterial>>,
+    /// The mesh entity of each case.
+    meshes: Vec<Entity>,
+    progress: Arc<Mutex<Vec<Progress>>>,
+}
+
+fn reference_dir() -> PathBuf {
+    std::env::var_os("SHADELOOM_BEVY_REFERENCE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/tmp/bevy-render-check")
+        })
+}
+
+fn bevy_mesh(spec: &MeshSpec) -> Mesh {
+    let mut mesh = Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    );
+    mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, spec.position.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, spec.normal.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_TANGENT, spec.tangent.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_UV_0, spec.uv0.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_UV_1, spec.uv1.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, spec.color.clone());
+    mesh.insert_indices(Indices::U32(spec.indices.clone()));
+    mesh
+}
+
+/// The reference's texels as a Bevy image (level 0; cube faces as six layers).
+fn texture_image(dir: &Path, t: &TextureSpec, flip_rows: bool) -> Image {
+    let format = match t.format.as_str() {
+        "srgb8_alpha8" => TextureFormat::Rgba8UnormSrgb,
+        "rgba8" => TextureFormat::Rgba8Unorm,
+        "rgba32f" => TextureFormat::Rgba32Float,
+        other => panic!(
+            "{}: texture format {other} is not used by this check",
+            t.file
+        ),
+    };
+    let mut data = std::fs::read(dir.join(&t.file)).unwrap_or_else(|e| panic!("{}: {e}", t.file));
+    let row = t.width as usize * format.pixel_size().unwrap();
+    assert_eq!(
+        data.len(),
+        row * t.height as usize * t.layers as usize,
+        "{}",
+        t.file
+    );
+    if flip_rows {
+        data = data
+            .chunks(row * t.height as usize)
+            .flat_map(|layer| {
+                layer
+                    .chunks(row)
+                    .rev()
+                    .flatten()
+                    .copied()
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+    }
+    let mut image = Image::new(
+        Extent3d {
+            width: t.width,
+            height: t.height,
+            depth_or_array_layers: t.layers,
+        },
+        TextureDimension::D2,
+        data,
+        format,
+        RenderAssetUsages::RENDER_WORLD,
+    );
+    if t.dimension == "cube" {
+        image.texture_view_descriptor = Some(TextureViewDescriptor {
+            dimension: Some(TextureViewDimension::Cube),
+            ..default()
+        });
+    }
+    image
+}
+
+fn setup(
+    mut commands: Commands,
+    mut shared: ResMut<Shared>,
+    assets: Res<AssetServer>,
+    mut images: ResMut<Assets<Image>>,
+    mut meshes: ResMut<Assets<Mesh>>,
+) {
+    let check = shared.check.clone();
+    let c = &check.camera;
+    let quad = meshes.add(bevy_mesh(&check.mesh));
+    let flat = meshes.add(bevy_mesh(&check.flat_mesh));
+    let model = Transform::from_matrix(Mat4::from_cols_array(&check.model));
+    let exposure = Exposure::default();
+    for (reversed, (index, light)) in [false, true]
+        .into_iter()
+        .flat_map(|r| check.lights.iter().enumerate().map(move |l| (r, l)))
+    {
+        let towards = Vec3::from_array(light.towards).normalize();
+        // Each camera sees the lights its case takes, reversed only for that control.
+        let light_layers: Vec<usize> = shared
+            .cases
+            .iter()
+            .enumerate()
+            .filter(|(_, case)| {
+                (case.control == Some(Control::LightReversed)) == reversed
+                    && index < case.spec.lights
+            })
+            .map(|(i, _)| i + 1)
+            .collect();
+        commands.spawn((
+            DirectionalLight {
+                color: Color::linear_rgb(light.color[0], light.color[1], light.color[2]),
+                // Bevy's body reads colour x illuminance x the camera's exposure.
+                illuminance: 1.0 / exposure.exposure(),
+                shadow_maps_enabled: false,
+                ..default()
+            },
+            Transform::IDENTITY.looking_to(if reversed { towards } else { -towards }, Vec3::Y),
+            RenderLayers::from_layers(&light_layers),
+        ));
+    }
+    let mut handles = Vec::new();
+    let mut meshes_spawned = Vec::new();
+    for (i, case) in shared.cases.iter().enumerate() {
+        let layer = RenderLayers::layer(i + 1);
+        let mut target =
+            Image::new_target_texture(check.size, check.size, TextureFormat::Rgba8UnormSrgb, None);
+        target.texture_descriptor.usage |= TextureUsages::COPY_SRC;
+        let target = images.add(target);
+        commands.spawn((
+            Camera3d::default(),
+            Camera {
+                order: i as isize,
+                clear_color: ClearColorConfig::Custom(Color::linear_rgba(
+                    check.clear[0],
+                    check.clear[1],
+                    check.clear[2],
+                    check.clear[3],
+                )),
+                ..default()
+            },
+            RenderTarget::Image(target.clone().into()),
+            Projection::Perspective(PerspectiveProjection {
+                fov: c.fovy_degrees.to_radians(),
+                aspect_ratio: 1.0,
+                near: c.near,
+                far: c.far,
+                ..default()
+            }),
+            Transform::from_translation(Vec3::from_array(c.eye))
+                .looking_at(Vec3::from_array(c.target), Vec3::from_array(c.up)),
+            // The shader writes linear colour; the view target encodes it to sRGB, as the
+            // reference's target does. No tone mapping, no dithering, no MSAA there either.
+            Tonemapping::None,
+            DebandDither::Disabled,
+            Msaa::Off,
+            exposure,
+            layer.clone(),
+        ));
+        let material: Handle<ShadeloomMaterial> = assets.load(case.spec.material.clone());
+        handles.push(material.clone());
+        let transform = if case.control == Some(Control::NoModelTransform) {
+            Transform::IDENTITY
+        } else {
+            model
+        };
+        let mesh = if case.spec.flat_normals { &flat } else { &quad };
+        let entity = commands
+            .spawn((
+                Mesh3d(mesh.clone()),
+                MeshMaterial3d(material),
+                transform,
+                layer,
+            ))
+            .id();
+        meshes_spawned.push(entity);
+        let progress = shared.progress.clone();
+        commands
+            .spawn(Readback::texture(target))
+            .observe(move |event: On<ReadbackComplete>| {
+                let mut progress = progress.lock().unwrap();
+                let frames = &mut progress[i].frames;
+                frames.push(event.data.clone());
+                if frames.len() > STABLE_FRAMES + 1 {
+                    frames.remove(0);
+                }
+            });
+    }
+    shared.materials = handles;
+    shared.meshes = meshes_spawned;
+}
+
+/// Once a material has loaded, gives it its `@` textures. A control draws its own copy: the
+/// asset server hands every load of one path the same asset.
+fn set_textures(
+    mut commands: Commands,
+    mut shared: ResMut<Shared>,
+    mut materials: ResMut<Assets<ShadeloomMaterial>>,
+    mut images: ResMut<Assets<Image>>,
+) {
+    let shared = &mut *shared;
+    let mut progress = shared.progress.lock().unwrap();
+    for (i, case) in shared.cases.iter().enumerate() {
+        if progress[i].textures_set {
+            continue;
+        }
+        let Some(loaded) = materials.get(&shared.materials[i]).cloned() else {
+            continue;
+        };
+        if case.control.is_some() {
+            let copy = materials.add(loaded);
+            commands
+                .entity(shared.meshes[i])
+                .insert(MeshMaterial3d(copy.clone()));
+            shared.materials[i] = copy;
+        }
+        let mut material = materials.get_mut(&shared.materials[i]).unwrap();
+        for t in &case.spec.textures {
+            let flip = case.control == Some(Control::TextureRowsFlipped);
+            let mut image = texture_image(&shared.dir, t, flip);
+            image.sampler = ImageSampler::Descriptor(material.sampler(&t.binding));
+            let handle = images.add(image);
+            material
+                .set_texture(&t.binding, handle)
+                .unwrap_or_else(|e| panic!("{}: {e}", case.label()));
+        }
+        progress[i].textures_set = true;
+    }
+}
+
+fn unpadded(data: &[u8], size: u32) -> Vec<u8> {
+    let row = size as usize * 4;
+    let pitch = data.len() / size as usize;
+    data.chunks(pitch).flat_map(|r| r[..row].to_vec()).collect()
+}
+
+fn reference_pixels(dir: &Path, file: &str) -> Vec<u8> {
+    let bytes = std::fs::read(dir.join(file)).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e}; run render-check.sh (it writes the reference first)",
+            dir.join(file).display()
+        )
+    });
+    let image = Image::from_buffer(
+        &bytes,
+        ImageType::Extension("png"),
+        CompressedImageFormats::NONE,
+        true,
+        ImageSampler::Default,
+        RenderAssetUsages::MAIN_WORLD,
+    )
+    .unwrap();
+    image.data.unwrap()
+}
+
+fn save_png(path: &Path, size: u32, rgba: Vec<u8>) {
+    let image = Image::new(
+        Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        rgba,
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::MAIN_WORLD,
+    );
+    image.try_into_dynamic().unwrap().save(path).unwrap();
+}
+
+#[test]
+fn bevy_renders_the_examples_like_wgpu() {
+    let dir = reference_dir();
+    let scene = dir.join("scene.json");
+    let text = std::fs::read_to_string(&scene).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e}; run render-check.sh (it writes the reference first)",
+            scene.display()
+        )
+    });
+    let check: Check = serde_json::from_str(&text).unwrap();
+    let mut cases: Vec<Case> = check
+        .cases
+        .iter()
+        .map(|spec| Case {
+            spec: spec.clone(),
+            control: None,
+        })
+        .collect();
+    let spec = |name: &str| {
+        check
+            .cases
+            .iter()
+            .find(|c| c.name == name)
+            .unwrap_or_else(|| panic!("no case {name}"))
+            .clone()
+    };
+    for (name, control) in [
+        ("ao_off", Control::LightReversed),
+        ("brick_wall_bump_only", Control::LightReversed),
+        ("brick_wall_bump_only", Control::NoModelTransform),
+        ("brick_wall_bump_only", Control::TextureRowsFlipped),
+    ] {
+        cases.push(Case {
+            spec: spec(name),
+            control: Some(control),
+        });
+    }
+    let shared = Shared {
+        dir: dir.clone(),
+        check: check.clone(),
+        progress: Arc::new(Mutex::new(
+            (0..cases.len()).map(|_| Progress::default()).collect(),
+        )),
+        cases: cases.clone(),
+        materials: Vec::new(),
+        meshes: Vec::new(),
+    };
+    let progress = shared.progress.clone();
+
+    // Hot reload: the app starts from `hot_reload_before.ron`'s text, and once every case is
+    // drawn the file gets `hot_reload_after.ron`'s.
+    let hot_file = dir.join("materials/hot_reload.ron");
+    let read = |name: &str| {
+        let path = dir.join("materials").join(name);
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    };
+    let (hot_before, hot_after) = (read("hot_reload_before.ron"), read("hot_reload_after.ron"));
+    std::fs::write(&hot_file, &hot_before).unwrap();
+    let hot = cases
+        .iter()
+        .position(|c| c.spec.name == "hot_reload" && c.control.is_none())
+        .expect("a hot_reload case");
+    let hot_reference = check
+        .cases
+        .iter()
+        .find(|c| c.name == "hot_reload_after")
+        .expect("a hot_reload_after case")
+        .reference
+        .clone();
+
+    let mut app = App::new();
+    app.add_plugins(
+        DefaultPlugins
+            .set(AssetPlugin {
+                file_path: dir.to_string_lossy().into_owned(),
+                // The hot-reload case edits its file while the app runs.
+                watch_for_changes_override: Some(true),
+                ..default()
+            })
+            .set(RenderPlugin {
+                synchronous_pipeline_compilation: true,
+                ..default()
+            }),
+    )
+    .add_plugins(ShadeloomPlugin)
+    .insert_resource(shared)
+    .add_systems(Startup, setup)
+    .add_systems(Update, set_textures);
+    while app.plugins_state() == PluginsState::Adding {
+        bevy::tasks::tick_global_task_pools_on_main_thread();
+    }
+    app.finish();
+    app.cleanup();
+
+    let clear = [255u8, 0, 255, 255];
+    let drawn = |frame: &[u8]| frame.chunks(4).filter(|p| *p != clear).count();
+    let mut frames = 0;
+    let started = std::time::Instant::now();
+    loop {
+        app.update();
+        frames += 1;
+        let progress = progress.lock().unwrap();
+        let settled = progress.iter().all(|p| {
+            p.textures_set
+                && p.frames.len() > STABLE_FRAMES
+                && p.frames.windows(2).all(|w| w[0] == w[1])
+                && drawn(p.frames.last().unwrap()) > 0
+        });
+        if settled || frames >= MAX_FRAMES {
+            break;
+        }
+    }
+    println!(
+        "{frames} frames in {:.1} s",
+        started.elapsed().as_secs_f32()
+    );
+    let first: Vec<Option<Vec<u8>>> = (progress.lock().unwrap().iter())
+        .map(|p| p.frames.last().cloned())
+        .collect();
+
+    // The edit reaches the app through Bevy's file watcher and asset server, which reload the
+    // `.ron`; the plugin's loader recompiles it and the material is drawn with its new shader.
+    std::fs::write(&hot_file, &hot_after).unwrap();
+    let edited = std::time::Instant::now();
+    let mut reloaded = None;
+    while edited.elapsed().as_secs() < 60 {
+        app.update();
+        let progress = progress.lock().unwrap();
+        let p = &progress[hot];
+        let last = p.frames.last();
+        if p.frames.len() > STABLE_FRAMES
+            && p.frames.windows(2).all(|w| w[0] == w[1])
+            && last != first[hot].as_ref()
+        {
+            reloaded = last.cloned();
+            break;
+        }
+    }
+    std::fs::write(&hot_file, &hot_before).unwrap();
+    println!(
+        "hot reload: {} after the edit",
+        match &reloaded {
+            Some(_) => format!("redrawn {:.1} s", edited.elapsed().as_secs_f32()),
+            None => "never redrawn in 60 s".into(),
+        }
+    );
+
+    let out = dir.join("bevy");
+    std::fs::create_dir_all(&out).unwrap();
+    let mut failures = Vec::new();
+    let mut compared = 0;
+    let hot_case = Case {
+        spec: CaseSpec {
+            name: "hot_reload (after the edit)".into(),
+            reference: hot_reference,
+            ..cases[hot].spec.clone()
+        },
+        control: None,
+    };
+    let results = cases
+        .iter()
+        .zip(first.iter())
+        .chain([(&hot_case, &reloaded)]);
+    for (case, last) in results {
+        let label = case.label();
+        let Some(last) = last else {
+            failures.push(format!("{label}: never read back"));
+            continue;
+        };
+        let bevy = unpadded(last, check.size);
+        let reference = reference_pixels(&dir, &case.spec.reference);
+        assert_eq!(bevy.len(), reference.len(), "{label}");
+        let file = match case.control {
+            Some(c) => format!("{}_control_{c:?}.png", case.spec.name),
+            None => format!("{}.png", case.spec.name.replace([' ', '(', ')'], "_")),
+        };
+        save_png(&out.join(file), check.size, bevy.clone());
+        let diffs: Vec<u8> = bevy
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| a.abs_diff(*b))
+            .collect();
+        let worst = diffs.iter().copied().max().unwrap_or(0);
+        let over = diffs
+            .chunks(4)
+            .filter(|p| p.iter().any(|d| *d > TOLERANCE))
+            .count();
+        let mean = diffs.iter().map(|d| f64::from(*d)).sum::<f64>() / diffs.len() as f64;
+        let pixels = drawn(&bevy);
+        let reference_pixels = drawn(&reference);
+        println!(
+            "{label}: {pixels} pixels drawn (reference {reference_pixels}), worst {worst}/255, \
+             mean {mean:.3}/255, {over} pixels over {TOLERANCE}/255"
+        );
+        if case.control.is_some() {
+            if over == 0 {
+                failures.push(format!(
+                    "{label}: the broken convention still matches; the comparison cannot see it"
+                ));
+            }
+            continue;
+        }
+        // Enough of the picture is the material: a blank or missing draw cannot pass.
+        if pixels < 200 || reference_pixels < 200 {
+            failures.push(format!(
+                "{label}: too little drawn ({pixels} pixels, reference {reference_pixels})"
+            ));
+        } else if let Some(e) = EXCEPTIONS.iter().find(|e| e.case == case.spec.name) {
+            if over > e.pixels_over || worst > e.worst {
+                failures.push(format!(
+                    "{label}: {over} pixels over {TOLERANCE}/255 (worst {worst}/255), more than \
+                     its allowance of {} (worst {}/255): {}",
+                    e.pixels_over, e.worst, e.reason
+                ));
+            }
+        } else if over > 0 {
+            failures.push(format!(
+                "{label}: {over} pixels differ by more than {TOLERANCE}/255 (worst {worst}/255)"
+            ));
+        }
+        compared += 1;
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_eq!(
+        compared,
+        check.cases.len() + 1,
+        "every case compared, and the reload"
+    );
+    assert!(compared >= 19, "{compared} cases compared");
+    // Bevy's file watcher thread panics when the app it reports to is gone: the app lives on
+    // until the test process ends.
+    std::mem::forget(app);
+}
