@@ -39,7 +39,7 @@ fn generated(n: usize, registry: &Registry) -> Graph {
         let mix = g.add_arc(&format!("mix{i}"), math("mix"));
         g.connect(prev.clone(), mul, "a").connect(tint, mul, "b");
         g.connect(mul, mix, "a")
-            .connect(Builtin::Normal, mix, "b")
+            .connect(Builtin::NORMAL, mix, "b")
             .connect(Value::F32(0.5), mix, "t");
         prev = mix.into();
         i += 3;

@@ -18,11 +18,11 @@ const WORDS: [&str; 16] = [
     "@checker", "tangent", "xyz", "vertex", "texture",
 ];
 const BUILTINS: [Builtin; 6] = [
-    Builtin::Position,
-    Builtin::Normal,
-    Builtin::Uv0,
+    Builtin::POSITION,
+    Builtin::NORMAL,
+    Builtin::UV0,
     Builtin::ViewDir,
-    Builtin::Color,
+    Builtin::COLOR,
     Builtin::LightDir(0),
 ];
 

@@ -114,7 +114,7 @@ fn brick_wall() -> Made {
         .named("base");
     let lit = phong(bump.normal)
         .view(tbn.view)
-        .light0(tbn.light0)
+        .light(0, tbn.light[0])
         .base_color(base.rgb)
         .specular_color([0.25, 0.25, 0.25])
         .exponent(24.0)

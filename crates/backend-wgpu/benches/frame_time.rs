@@ -124,7 +124,7 @@ fn lambert(registry: &Registry, scene: &SceneInfo) -> CompiledMaterial {
             Options::new().with("op", "dot").with("type", "vec3"),
         ),
     );
-    g.connect(Builtin::Normal, ndl, "a")
+    g.connect(Builtin::NORMAL, ndl, "a")
         .connect(Builtin::LightDir(0), ndl, "b");
     let clamp = g.add_arc(
         "clamp",

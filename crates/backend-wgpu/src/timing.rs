@@ -196,7 +196,7 @@ mod tests {
             );
         }
         let mut g = Graph::new("timed");
-        g.output("color", shadeloom_core::Builtin::Normal);
+        g.output("color", shadeloom_core::Builtin::NORMAL);
         let compiled = compile(&g, &SceneInfo::default()).expect("compiles");
         let material =
             GpuMaterial::from_compiled(&renderer, &compiled, &mut TextureResources::new("."))

@@ -563,13 +563,13 @@ fn harness_inputs_match_what_core_materials_see_per_pixel() {
     let mut res = default_resources();
     type Reference = fn(&harness::PixelInputs) -> Vec4;
     let cases: [(Builtin, Builtin, Reference); 3] = [
-        (Builtin::ViewDir, Builtin::Uv0, |p| {
+        (Builtin::ViewDir, Builtin::UV0, |p| {
             p.view_dir.extend(p.uv0.y)
         }),
-        (Builtin::Normal, Builtin::LightColor(0), |p| {
+        (Builtin::NORMAL, Builtin::LightColor(0), |p| {
             p.normal.extend(p.light_colors[0].x)
         }),
-        (Builtin::LightDir(0), Builtin::Position, |p| {
+        (Builtin::LightDir(0), Builtin::POSITION, |p| {
             p.light_dirs[0].extend(p.position.x)
         }),
     ];
@@ -585,7 +585,7 @@ fn harness_inputs_match_what_core_materials_see_per_pixel() {
     // normalization) is measurably off for these uneven normals.
     let mat = GpuMaterial::from_compiled(
         &renderer,
-        &build(Builtin::Normal, Builtin::LightColor(0)),
+        &build(Builtin::NORMAL, Builtin::LightColor(0)),
         &mut res,
     )
     .unwrap();
@@ -617,7 +617,7 @@ fn degenerate_normals_and_models_render_finite() {
     }
     let mesh = renderer.upload_mesh(&data).unwrap();
     let mut g = Graph::new("normal as color");
-    g.output("color", Builtin::Normal);
+    g.output("color", Builtin::NORMAL);
     let compiled = compile(
         &g,
         &SceneInfo {

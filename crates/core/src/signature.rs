@@ -18,26 +18,14 @@ pub enum Stage {
 /// Values the pipeline provides without a node: mesh attributes (in world space), the camera
 /// and the scene's lights. Every builtin is available in both stages; in the fragment stage the
 /// attribute builtins are the interpolated varyings (normals renormalized).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+///
+/// The derived order (attributes in [`Attribute::ALL`] order, then the rest as declared) is
+/// the order the emitter lays out builtin reads and varyings in, so it is part of the output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Builtin {
-    /// World-space position, `vec3`.
-    Position,
-    /// World-space geometric normal, unit length (zero only where interpolation across a
-    /// triangle cancels opposing vertex normals), `vec3`. The vertex stage normalizes
-    /// `normal_matrix * normal` without a zero guard: whoever fills the frame block must pass
-    /// non-zero vertex normals and a full-rank normal matrix (the wgpu back end replaces zero
-    /// normals on upload and falls back to the identity for singular models).
-    Normal,
-    /// World-space tangent in xyz, handedness (+1 or -1, as glTF `TANGENT.w`) in w, `vec4`.
-    Tangent,
-    /// First texture coordinate set, `vec2`.
-    Uv0,
-    /// Second texture coordinate set (e.g. for baked AO), `vec2`.
-    Uv1,
-    /// Vertex color, `vec4`.
-    Color,
-    /// Per-vertex baked ambient occlusion (accessibility), `f32`.
-    Occlusion,
+    /// The world-space value of a mesh attribute (each [`Attribute`] variant says what it
+    /// holds); named as the attribute (`@normal`, `@uv0`, ...).
+    Attribute(Attribute),
     /// Unit vector from the surface point to the camera, world space, `vec3`. In the fragment
     /// stage it assumes the camera's near plane is in front of the eye (`near > 0`, which the
     /// wgpu back end enforces): no rasterized point is then at the eye.
@@ -56,44 +44,40 @@ pub enum Builtin {
 pub const MAX_LIGHTS: u8 = 4;
 
 impl Builtin {
+    pub const POSITION: Builtin = Builtin::Attribute(Attribute::Position);
+    pub const NORMAL: Builtin = Builtin::Attribute(Attribute::Normal);
+    pub const TANGENT: Builtin = Builtin::Attribute(Attribute::Tangent);
+    pub const UV0: Builtin = Builtin::Attribute(Attribute::Uv0);
+    pub const UV1: Builtin = Builtin::Attribute(Attribute::Uv1);
+    pub const COLOR: Builtin = Builtin::Attribute(Attribute::Color);
+    pub const OCCLUSION: Builtin = Builtin::Attribute(Attribute::Occlusion);
+
     pub fn ty(self) -> ValueType {
         match self {
-            Builtin::Position
-            | Builtin::Normal
-            | Builtin::ViewDir
+            Builtin::Attribute(a) => a.ty(),
+            Builtin::ViewDir
             | Builtin::CameraPosition
             | Builtin::LightDir(_)
             | Builtin::LightColor(_) => ValueType::Vec3,
-            Builtin::Tangent | Builtin::Color => ValueType::Vec4,
-            Builtin::Uv0 | Builtin::Uv1 => ValueType::Vec2,
-            Builtin::Occlusion => ValueType::F32,
             Builtin::ViewRotation => ValueType::Mat3,
         }
     }
 
-    /// The mesh attribute this builtin reads, if any.
+    /// The mesh attribute this builtin carries to the fragment stage in a varying of its own,
+    /// if any. Not the position: its world-space value travels as the world position, which
+    /// the view and light directions share.
     pub fn attribute(self) -> Option<Attribute> {
         match self {
-            Builtin::Normal => Some(Attribute::Normal),
-            Builtin::Tangent => Some(Attribute::Tangent),
-            Builtin::Uv0 => Some(Attribute::Uv0),
-            Builtin::Uv1 => Some(Attribute::Uv1),
-            Builtin::Color => Some(Attribute::Color),
-            Builtin::Occlusion => Some(Attribute::Occlusion),
+            Builtin::Attribute(Attribute::Position) => None,
+            Builtin::Attribute(a) => Some(a),
             _ => None,
         }
     }
 
-    /// The name used in RON files (`geometry` node option `attribute`).
+    /// The name used in RON files (`@name` sources, `geometry` node option `attribute`).
     pub fn name(self) -> String {
         match self {
-            Builtin::Position => "position".into(),
-            Builtin::Normal => "normal".into(),
-            Builtin::Tangent => "tangent".into(),
-            Builtin::Uv0 => "uv0".into(),
-            Builtin::Uv1 => "uv1".into(),
-            Builtin::Color => "color".into(),
-            Builtin::Occlusion => "occlusion".into(),
+            Builtin::Attribute(a) => a.ident().into(),
             Builtin::ViewDir => "view_dir".into(),
             Builtin::CameraPosition => "camera_position".into(),
             Builtin::LightDir(i) => format!("light_dir{i}"),
@@ -102,44 +86,64 @@ impl Builtin {
         }
     }
 
+    /// The builtin [`Builtin::name`] names (`uv` also names `uv0`); lights up to
+    /// [`MAX_LIGHTS`].
     pub fn from_name(name: &str) -> Option<Builtin> {
-        let light = |prefix: &str| -> Option<u8> {
-            let i: u8 = name.strip_prefix(prefix)?.parse().ok()?;
-            (i < MAX_LIGHTS).then_some(i)
-        };
-        Some(match name {
-            "position" => Builtin::Position,
-            "normal" => Builtin::Normal,
-            "tangent" => Builtin::Tangent,
-            "uv0" | "uv" => Builtin::Uv0,
-            "uv1" => Builtin::Uv1,
-            "color" => Builtin::Color,
-            "occlusion" => Builtin::Occlusion,
-            "view_dir" => Builtin::ViewDir,
-            "camera_position" => Builtin::CameraPosition,
-            "view_rotation" => Builtin::ViewRotation,
-            _ => {
-                if let Some(i) = light("light_dir") {
-                    Builtin::LightDir(i)
-                } else if let Some(i) = light("light_color") {
-                    Builtin::LightColor(i)
-                } else {
-                    return None;
-                }
-            }
-        })
+        if name == "uv" {
+            return Some(Builtin::UV0);
+        }
+        Builtin::all().find(|b| b.name() == name)
+    }
+
+    /// Every builtin, in the order errors list them: the attributes, the camera and view
+    /// values, then each light's direction and color.
+    pub fn all() -> impl Iterator<Item = Builtin> {
+        let fixed = [
+            Builtin::ViewDir,
+            Builtin::CameraPosition,
+            Builtin::ViewRotation,
+        ];
+        let lights = (0..MAX_LIGHTS).flat_map(|i| [Builtin::LightDir(i), Builtin::LightColor(i)]);
+        Attribute::ALL
+            .into_iter()
+            .map(Builtin::Attribute)
+            .chain(fixed)
+            .chain(lights)
     }
 }
 
-/// A vertex attribute a mesh may provide. `Position` is always required.
+impl From<Attribute> for Builtin {
+    fn from(a: Attribute) -> Self {
+        Builtin::Attribute(a)
+    }
+}
+
+/// A vertex attribute a mesh may provide. `Position` is always required. Each is also a
+/// [`Builtin`] (`Builtin::Attribute`): its world-space value, interpolated in the fragment
+/// stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Attribute {
+    /// Vertex: object-space position, `vec3`. Builtin: world-space position, `vec3`.
     Position,
+    /// Vertex: object-space normal, `vec3`. Builtin: world-space geometric normal, unit length
+    /// (zero only where interpolation across a triangle cancels opposing vertex normals). The
+    /// vertex stage normalizes `normal_matrix * normal` without a zero guard: whoever fills
+    /// the frame block must pass non-zero vertex normals and a full-rank normal matrix (the
+    /// wgpu back end replaces zero normals on upload and falls back to the identity for
+    /// singular models).
     Normal,
+    /// Vertex: object-space tangent in xyz, handedness (+1 or -1, as glTF `TANGENT.w`) in w,
+    /// `vec4`. Builtin: the world-space tangent (unit xyz) with the same handedness, `vec4`.
     Tangent,
+    /// First texture coordinate set, `vec2` (the builtin is the same value).
     Uv0,
+    /// Second texture coordinate set (e.g. for baked AO), `vec2` (the builtin is the same
+    /// value).
     Uv1,
+    /// Vertex color, `vec4` (the builtin is the same value).
     Color,
+    /// Per-vertex baked ambient occlusion (accessibility), `f32` (the builtin is the same
+    /// value).
     Occlusion,
 }
 

@@ -182,10 +182,10 @@ shadeloom_core::node_ports! {
         inputs {
             ambient: fluent::Vec3;
             direct: fluent::Vec3 = Value::Vec3([0.0; 3]);
-            occlusion: f32 = InputDefault::Builtin(Builtin::Occlusion),
+            occlusion: f32 = InputDefault::Builtin(Builtin::OCCLUSION),
                 when ao.source == AoSource::Vertex;
             ao_map: fluent::Texture2d, when matches!(ao.source, AoSource::Texture { .. });
-            uv: fluent::Vec2 = if ao.uv0_fallback { Builtin::Uv0 } else { Builtin::Uv1 },
+            uv: fluent::Vec2 = if ao.uv0_fallback { Builtin::UV0 } else { Builtin::UV1 },
                 when matches!(ao.source, AoSource::Texture { .. });
             albedo: fluent::Vec3, when ao.multibounce;
         }

@@ -418,7 +418,7 @@ shadeloom_core::node_ports! {
             /// A cube map (`mapping` cube) or a 2D map (sphere, equirect).
             map: EnvMap, ty env.map_type();
             normal: fluent::Vec3 = if env.space == Space::World {
-                InputDefault::Builtin(Builtin::Normal)
+                InputDefault::Builtin(Builtin::NORMAL)
             } else {
                 InputDefault::Required
             };

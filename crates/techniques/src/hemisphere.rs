@@ -125,7 +125,7 @@ shadeloom_core::node_ports! {
     /// [`HemisphereAmbient`]'s typed handle.
     pub struct HemisphereAmbientNode for HemisphereAmbient as |_hemisphere| {
         inputs {
-            normal: fluent::Vec3 = Builtin::Normal;
+            normal: fluent::Vec3 = Builtin::NORMAL;
         }
         outputs {
             color: fluent::Vec3;

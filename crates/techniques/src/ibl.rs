@@ -16,7 +16,8 @@
 //!
 //! # Ports of `ibl-combine`
 //! * inputs: `base` (vec3, required), `diffuse` (vec3, required), `specular` (vec3, default 0).
-//! * params: `diffuse_percent` (f32, default 1), `specular_percent` (f32, default 0.5).
+//! * params: `diffuse_percent` (f32, default 1), `specular_percent` (f32, default 0.5), both
+//!   clamped into \[0, 1\] on upload ([`PERCENT_DOMAIN`]; NaN becomes 0).
 //! * outputs: `color` (vec3).
 //!
 //! Cost: no fetch, ~10 ALU.
@@ -35,8 +36,8 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::std_nodes::Texture;
 use shadeloom_core::{
-    ColorSpace, Node, NodeBuilder, OptionError, Options, Registry, Signature, Subgraph,
-    TextureDimension, Value,
+    ColorSpace, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
+    Subgraph, TextureDimension, Value,
 };
 
 use crate::env::EnvLookup;
@@ -60,7 +61,13 @@ impl IblCombine {
     }
 }
 
-/// CPU reference of `ibl-combine` (the WGSL `mix` is `x (1 - a) + y a`).
+/// The percents are mix weights, clamped into \[0, 1\] on upload: beyond them the blend
+/// extrapolates into negative radiance (`diffuse_percent` 2 with `diffuse` 0.2 gives
+/// -0.6 `base`; a negative `specular_percent` subtracts the reflection).
+pub const PERCENT_DOMAIN: ParamDomain = ParamDomain::Range { min: 0.0, max: 1.0 };
+
+/// CPU reference of `ibl-combine` (the WGSL `mix` is `x (1 - a) + y a`), percents brought
+/// into [`PERCENT_DOMAIN`] as the upload does.
 pub fn ibl_combine(
     base: Vec3,
     diffuse: Vec3,
@@ -68,6 +75,8 @@ pub fn ibl_combine(
     diffuse_percent: f32,
     specular_percent: f32,
 ) -> Vec3 {
+    let percent = |p: f32| PERCENT_DOMAIN.apply(&[p])[0];
+    let (diffuse_percent, specular_percent) = (percent(diffuse_percent), percent(specular_percent));
     let mix = |x: Vec3, y: Vec3, a: f32| x * (1.0 - a) + y * a;
     let c = mix(base, diffuse * base, diffuse_percent);
     mix(c, specular + c, specular_percent)
@@ -85,8 +94,8 @@ shadeloom_core::node_ports! {
             color: fluent::Vec3;
         }
         params {
-            diffuse_percent: f32 = 1.0;
-            specular_percent: f32 = 0.5;
+            diffuse_percent: f32 = 1.0, domain PERCENT_DOMAIN;
+            specular_percent: f32 = 0.5, domain PERCENT_DOMAIN;
         }
     }
 }
@@ -174,6 +183,25 @@ mod tests {
     }
 
     #[test]
+    fn percents_are_clamped_into_0_1_on_upload_so_the_blend_stays_non_negative() {
+        let (base, dark, bright) = (Vec3::splat(0.5), Vec3::splat(0.2), Vec3::ONE);
+        // Unclamped, 2 would give base * (1 - 2 + 2 * 0.2) = -0.3.
+        assert_eq!(ibl_combine(base, dark, Vec3::ZERO, 2.0, 0.0), dark * base);
+        // Unclamped, -1 would subtract the reflection.
+        assert_eq!(ibl_combine(base, dark, bright, 1.0, -1.0), dark * base);
+        assert_eq!(ibl_combine(base, dark, bright, f32::NAN, f32::NAN), base);
+        // The upload does the same, so the GPU reads what the reference computes with.
+        let m = crate::test_support::check_example("ibl.ron");
+        for param in ["diffuse_percent", "specular_percent"] {
+            let up = |v: f32| crate::test_support::uploaded_f32(&m, param, v);
+            assert_eq!(
+                [up(2.0), up(-3.0), up(f32::NAN), up(0.35)],
+                [1.0, 0.0, 0.0, 0.35]
+            );
+        }
+    }
+
+    #[test]
     fn combine_validates_and_rejects_options() {
         validate_node(Arc::new(IblCombine)).unwrap_or_else(|e| panic!("{e}"));
         assert!(IblCombine::from_options(&Options::new().with("percent", 1.0)).is_err());
@@ -188,7 +216,7 @@ mod tests {
                 &ibl_subgraph(),
                 &[
                     ("base", Value::Vec3([0.9, 0.6, 0.3]).into()),
-                    ("normal", Builtin::Normal.into()),
+                    ("normal", Builtin::NORMAL.into()),
                 ],
             )
             .unwrap();

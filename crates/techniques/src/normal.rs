@@ -273,13 +273,13 @@ shadeloom_core::node_ports! {
     pub struct PerturbNormalNode for PerturbNormal as |pn| {
         inputs {
             map: fluent::Texture2d;
-            uv: fluent::Vec2 = Builtin::Uv0;
-            normal: fluent::Vec3 = Builtin::Normal, when pn.space == Space::World;
-            tangent: fluent::Vec4 = Builtin::Tangent,
+            uv: fluent::Vec2 = Builtin::UV0;
+            normal: fluent::Vec3 = Builtin::NORMAL, when pn.space == Space::World;
+            tangent: fluent::Vec4 = Builtin::TANGENT,
                 when pn.space == Space::World && pn.frame == Frame::Vertex;
-            position: fluent::Vec3 = Builtin::Position,
+            position: fluent::Vec3 = Builtin::POSITION,
                 when pn.space == Space::World && pn.frame == Frame::Cotangent;
-            frame_uv: fluent::Vec2 = Builtin::Uv0,
+            frame_uv: fluent::Vec2 = Builtin::UV0,
                 when pn.space == Space::World && pn.frame == Frame::Cotangent;
         }
         outputs {
@@ -367,7 +367,7 @@ pub struct ToTangentSpace {
     lights: u8,
 }
 
-const LIGHT_NAMES: [&str; 4] = ["light0", "light1", "light2", "light3"];
+const LIGHT_NAMES: [&str; 4] = shadeloom_core::per_light_names!(light);
 
 impl ToTangentSpace {
     /// Moves V and `lights` light directions; `lights` must be 1..=4.
@@ -396,24 +396,22 @@ pub enum NormalError {
 }
 
 shadeloom_core::node_ports! {
-    /// [`ToTangentSpace`]'s typed handle; `light1`.. exist with as many lights.
+    /// [`ToTangentSpace`]'s typed handle: `.light(i, direction)` and `.light[i]` for light `i`.
     pub struct ToTangentSpaceNode for ToTangentSpace as |tts| {
         inputs {
-            normal: fluent::Vec3 = Builtin::Normal;
-            tangent: fluent::Vec4 = Builtin::Tangent;
-            position: fluent::Vec3 = Builtin::Position;
+            normal: fluent::Vec3 = Builtin::NORMAL;
+            tangent: fluent::Vec4 = Builtin::TANGENT;
+            position: fluent::Vec3 = Builtin::POSITION;
             camera: fluent::Vec3 = Builtin::CameraPosition;
-            light0: fluent::Vec3 = Builtin::LightDir(0), when tts.lights > 0;
-            light1: fluent::Vec3 = Builtin::LightDir(1), when tts.lights > 1;
-            light2: fluent::Vec3 = Builtin::LightDir(2), when tts.lights > 2;
-            light3: fluent::Vec3 = Builtin::LightDir(3), when tts.lights > 3;
+        }
+        per_light_inputs(i < tts.lights) {
+            light: fluent::Vec3 = Builtin::LightDir(i);
         }
         outputs {
             view: fluent::Vec3;
-            light0: fluent::Vec3, when tts.lights > 0;
-            light1: fluent::Vec3, when tts.lights > 1;
-            light2: fluent::Vec3, when tts.lights > 2;
-            light3: fluent::Vec3, when tts.lights > 3;
+        }
+        per_light_outputs(i < tts.lights) {
+            light: fluent::Vec3;
         }
     }
 }

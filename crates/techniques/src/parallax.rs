@@ -32,6 +32,11 @@
 //! - `relief` (Policarpo et al. 2005): `linear_steps` of the steep search, then
 //!   `binary_steps` of bisection between the last two samples. Up to linear + 1 + binary fetches.
 //!
+//! `scale` is clamped to `>= 0` on upload ([`SCALE_DOMAIN`]; NaN becomes 0): the searches march
+//! from the top of the relief `scale - bias` down to `-bias`, and a negative scale has its
+//! "top" below its bottom, where every march stops at the first sample (a fixed offset, no
+//! intersection). A relief stored inverted wants its channel inverted, not a negative scale.
+//!
 //! With `scale` and `bias` both scene constants 0 the height field is the polygon itself and
 //! every variant returns `uv` unchanged: the node folds to `uv` (no height map, no view, no
 //! parameter). A zero scale with a non-zero bias is a flat plane below the polygon, which
@@ -44,13 +49,19 @@
 
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Expr, Node, NodeBuilder, OptionError, Options, Registry, Signature, SpecializeContext,
-    Specialized, Texture, Ty, select,
+    Expr, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
+    SpecializeContext, Specialized, Texture, Ty, select,
 };
 use std::sync::Arc;
 
 /// The smallest tangent-space view z every variant uses (cos of 87.1 degrees).
 pub const MIN_VIEW_Z: f32 = 0.05;
+
+/// `scale` on upload: at least 0 (see the module docs), NaN becomes 0.
+pub const SCALE_DOMAIN: ParamDomain = ParamDomain::Range {
+    min: 0.0,
+    max: f32::MAX,
+};
 
 pub fn register(r: &mut Registry) {
     r.register(
@@ -400,14 +411,14 @@ shadeloom_core::node_ports! {
     pub struct ParallaxOffsetNode for ParallaxOffset as |_parallax| {
         inputs {
             map: fluent::Texture2d;
-            uv: fluent::Vec2 = shadeloom_core::Builtin::Uv0;
+            uv: fluent::Vec2 = shadeloom_core::Builtin::UV0;
             view: fluent::Vec3;
         }
         outputs {
             uv: fluent::Vec2;
         }
         params {
-            scale: f32 = 0.04;
+            scale: f32 = 0.04, domain SCALE_DOMAIN;
             bias: f32 = 0.02;
         }
     }
@@ -467,7 +478,8 @@ impl Node for ParallaxOffset {
         b.output("uv", out);
     }
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
-        if cx.constant_f32("scale")? != 0.0 || cx.constant_f32("bias")? != 0.0 {
+        let scale = SCALE_DOMAIN.apply(&[cx.constant_f32("scale")?])[0];
+        if scale != 0.0 || cx.constant_f32("bias")? != 0.0 {
             return None;
         }
         let passthrough = crate::fold::Folded::of(self, &["uv"], &[], |b| {
@@ -483,7 +495,7 @@ impl Node for ParallaxOffset {
 
 /// CPU references (f32, the same steps as the WGSL) and the f64 ground truth.
 pub mod reference {
-    use super::{MIN_VIEW_Z, ParallaxOffset, Variant};
+    use super::{MIN_VIEW_Z, ParallaxOffset, SCALE_DOMAIN, Variant};
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
     /// The WGSL's view direction: core's safe normalization (zero stays zero: no offset),
@@ -502,7 +514,8 @@ pub mod reference {
     }
 
     /// The shifted uv of `node` at `uv` for tangent-space `view`; `height(uv)` is the sampled
-    /// height channel h_t in \[0,1\] (the GPU samples it with `textureSampleGrad`).
+    /// height channel h_t in \[0,1\] (the GPU samples it with `textureSampleGrad`); `scale`
+    /// brought into [`SCALE_DOMAIN`] as the upload does.
     pub fn parallax_uv(
         node: &ParallaxOffset,
         uv: Vec2,
@@ -511,6 +524,7 @@ pub mod reference {
         bias: f32,
         height: &dyn Fn(Vec2) -> f32,
     ) -> Vec2 {
+        let scale = SCALE_DOMAIN.apply(&[scale])[0];
         let v = view_dir(view);
         let surface = |p: Vec2| scale * height(p) - bias;
         match node.variant {
@@ -862,6 +876,27 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A negative scale turns the marches into a fixed offset (their first sample is already
+    /// under the inverted relief) while the one-tap variants follow the inverted relief: the
+    /// variants would disagree about the same material. Clamped to 0, all agree (no relief).
+    #[test]
+    fn negative_or_nan_scale_is_uploaded_as_zero_and_every_variant_agrees() {
+        let uv = Vec2::new(0.3, 0.7);
+        let v = view_at(60.0, 0.7).as_vec3();
+        for node in all_configs() {
+            for bad in [-0.04, f32::NAN] {
+                assert_eq!(
+                    parallax_uv(&node, uv, v, bad, BIAS, &h32),
+                    parallax_uv(&node, uv, v, 0.0, BIAS, &h32),
+                    "{node:?} {bad}"
+                );
+            }
+        }
+        let m = crate::test_support::check_example("brick_wall.ron");
+        let up = |v: f32| crate::test_support::uploaded_f32(&m, "scale", v);
+        assert_eq!([up(-0.04), up(f32::NAN), up(0.04)], [0.0, 0.0, 0.04]);
     }
 
     #[test]

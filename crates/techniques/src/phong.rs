@@ -85,13 +85,8 @@ pub struct Lighting {
     pub normalized: bool,
 }
 
-const LIGHTS: [&str; 4] = ["light0", "light1", "light2", "light3"];
-const LIGHT_COLORS: [&str; 4] = [
-    "light_color0",
-    "light_color1",
-    "light_color2",
-    "light_color3",
-];
+const LIGHTS: [&str; 4] = shadeloom_core::per_light_names!(light);
+const LIGHT_COLORS: [&str; 4] = shadeloom_core::per_light_names!(light_color);
 
 /// Largest exponent: beyond it the lobe is narrower than f32 can resolve near c = 1.
 pub const MAX_EXPONENT: f32 = 10000.0;
@@ -148,21 +143,18 @@ impl Lighting {
 }
 
 shadeloom_core::node_ports! {
-    /// [`Lighting`]'s typed handle; `light1`.. exist with as many lights.
+    /// [`Lighting`]'s typed handle: `.light(i, direction)` and `.light_color(i, color)` for
+    /// light `i`.
     pub struct LightingNode for Lighting as |lit| {
         inputs {
-            normal: fluent::Vec3 = Builtin::Normal;
+            normal: fluent::Vec3 = Builtin::NORMAL;
             view: fluent::Vec3 = Builtin::ViewDir;
             base_color: fluent::Vec3 = Value::Vec3([1.0, 1.0, 1.0]);
             gloss: f32 = Value::F32(1.0);
-            light0: fluent::Vec3 = Builtin::LightDir(0), when lit.lights > 0;
-            light_color0: fluent::Vec3 = Builtin::LightColor(0), when lit.lights > 0;
-            light1: fluent::Vec3 = Builtin::LightDir(1), when lit.lights > 1;
-            light_color1: fluent::Vec3 = Builtin::LightColor(1), when lit.lights > 1;
-            light2: fluent::Vec3 = Builtin::LightDir(2), when lit.lights > 2;
-            light_color2: fluent::Vec3 = Builtin::LightColor(2), when lit.lights > 2;
-            light3: fluent::Vec3 = Builtin::LightDir(3), when lit.lights > 3;
-            light_color3: fluent::Vec3 = Builtin::LightColor(3), when lit.lights > 3;
+        }
+        per_light_inputs(i < lit.lights) {
+            light: fluent::Vec3 = Builtin::LightDir(i);
+            light_color: fluent::Vec3 = Builtin::LightColor(i);
         }
         outputs {
             color: fluent::Vec3;

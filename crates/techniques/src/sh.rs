@@ -370,7 +370,7 @@ shadeloom_core::node_ports! {
     /// [`ShEval`]'s typed handle (`m.node(ShEval::lecture()).coefficients(table).color`).
     pub struct ShEvalNode for ShEval as |sh| {
         inputs {
-            normal: fluent::Vec3 = Builtin::Normal;
+            normal: fluent::Vec3 = Builtin::NORMAL;
         }
         outputs {
             color: fluent::Vec3;

@@ -135,7 +135,7 @@ shadeloom_core::node_ports! {
     /// [`ShLights`]'s typed handle.
     pub struct ShLightsNode for ShLights as |sun| {
         inputs {
-            normal: fluent::Vec3 = Builtin::Normal;
+            normal: fluent::Vec3 = Builtin::NORMAL;
         }
         outputs {
             color: fluent::Vec3;

@@ -24,3 +24,25 @@ pub(crate) fn check_example_in(
     }
     material
 }
+
+/// What the uniform block holds for `f32` parameter `param` (of the one node that has it)
+/// after `value` is written through the reflection, which brings it into the domain.
+pub(crate) fn uploaded_f32(
+    material: &shadeloom_core::CompiledMaterial,
+    param: &str,
+    value: f32,
+) -> f32 {
+    let field = material
+        .reflection
+        .uniforms
+        .iter()
+        .find(|u| u.param == param)
+        .unwrap_or_else(|| panic!("no uniform for parameter `{param}`"));
+    let mut bytes = material.reflection.default_uniform_bytes();
+    material
+        .reflection
+        .write_uniform(&mut bytes, &field.name, &[value])
+        .unwrap_or_else(|e| panic!("{e}"));
+    let at = field.offset as usize;
+    f32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"))
+}

@@ -69,9 +69,9 @@ shadeloom_core::node_ports! {
     pub struct TextureSampleNode for TextureSample as |ts| {
         inputs {
             texture: fluent::Texture2d;
-            uv: fluent::Vec2 = Builtin::Uv0;
+            uv: fluent::Vec2 = Builtin::UV0;
             lod: f32 = Value::F32(0.0), when ts.lod == Lod::Explicit;
-            grad_uv: fluent::Vec2 = Builtin::Uv0, when ts.lod == Lod::Grad;
+            grad_uv: fluent::Vec2 = Builtin::UV0, when ts.lod == Lod::Grad;
         }
         outputs {
             rgba: fluent::Vec4;

@@ -20,7 +20,7 @@ fn ibl_combine_matches_reference_alone_and_fed_by_env_lookups() {
     let base = color_rgb(&mut g);
     let c = g.add("combine", IblCombine);
     g.connect(base, c, "base")
-        .connect(shadeloom_core::Builtin::Normal, c, "diffuse")
+        .connect(shadeloom_core::Builtin::NORMAL, c, "diffuse")
         .connect(shadeloom_core::Builtin::ViewDir, c, "specular")
         .set_param(c, "diffuse_percent", dp)
         .set_param(c, "specular_percent", sp);

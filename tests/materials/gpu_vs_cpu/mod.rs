@@ -215,7 +215,7 @@ fn color_rgb(g: &mut Graph) -> Source {
         "color_rgb",
         Swizzle::new(ValueType::Vec4, "xyz").expect("swizzle"),
     );
-    g.connect(shadeloom_core::Builtin::Color, s, "in");
+    g.connect(shadeloom_core::Builtin::COLOR, s, "in");
     s.out("out")
 }
 

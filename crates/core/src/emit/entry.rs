@@ -92,7 +92,7 @@ pub(crate) fn surface_fields(builtins: &BTreeSet<Builtin>) -> Vec<(&'static str,
     if any(&|b| {
         matches!(
             b,
-            Builtin::Position | Builtin::ViewDir | Builtin::LightDir(_)
+            Builtin::POSITION | Builtin::ViewDir | Builtin::LightDir(_)
         )
     }) {
         fields.push(("world_position", "vec3<f32>"));
@@ -136,11 +136,11 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
             ),
     );
     let position = b.let_("world_position", position4.xyz());
-    let reads_normal = i.builtins.iter().flatten().any(|x| *x == Builtin::Normal);
+    let reads_normal = i.builtins.iter().flatten().any(|x| *x == Builtin::NORMAL);
     let normal = (i.attributes.contains(&Attribute::Normal) && reads_normal).then(|| {
         // Unit per vertex, so every vertex weighs the same in the interpolation (as normal-map
         // bakers assume); the fragment stage normalizes again. No zero guard: back ends upload
-        // non-zero normals and a full-rank normal matrix (see Builtin::Normal).
+        // non-zero normals and a full-rank normal matrix (see Attribute::Normal).
         let n = frame(shape, "normal_matrix", Ty::Mat4)
             * Expr::construct(
                 Ty::Vec4,
@@ -180,25 +180,25 @@ fn builtin_value(
     let attribute_expr = |a: Attribute, stage: Stage| attribute_expr(a, stage, shape);
     let position = world.position.clone();
     match (builtin, stage) {
-        (Builtin::Position, _) => b.let_(&hint, position),
-        (Builtin::Normal, Stage::Vertex) => {
+        (Builtin::Attribute(Attribute::Position), _) => b.let_(&hint, position),
+        (Builtin::Attribute(Attribute::Normal), Stage::Vertex) => {
             let n = world
                 .normal
                 .clone()
                 .unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0));
             b.let_(&hint, n)
         }
-        (Builtin::Normal, Stage::Fragment) => {
+        (Builtin::Attribute(Attribute::Normal), Stage::Fragment) => {
             b.safe_normalize(&hint, attribute_expr(Attribute::Normal, stage))
         }
-        (Builtin::Tangent, Stage::Vertex) => {
+        (Builtin::Attribute(Attribute::Tangent), Stage::Vertex) => {
             let t = world
                 .tangent
                 .clone()
                 .unwrap_or_else(|| Expr::vec4(0.0, 0.0, 0.0, 1.0));
             b.let_(&hint, t)
         }
-        (Builtin::Tangent, Stage::Fragment) => {
+        (Builtin::Attribute(Attribute::Tangent), Stage::Fragment) => {
             // Interpolation can shrink w between mirrored vertices; only its sign matters.
             let t = attribute_expr(Attribute::Tangent, stage);
             let xyz = b.safe_normalize(&format!("{hint}_xyz"), t.xyz());
@@ -210,10 +210,13 @@ fn builtin_value(
             // "Unit" for a tangent: unit (or zero) xyz and w exactly +-1.
             b.let_(&hint, Expr::construct(Ty::Vec4, &[xyz, w]).with_unit(true))
         }
-        (Builtin::Uv0 | Builtin::Uv1 | Builtin::Color | Builtin::Occlusion, _) => {
-            let a = builtin.attribute().expect("attribute builtins");
-            b.let_(&hint, attribute_expr(a, stage))
-        }
+        // The other attributes are the same value in world space and need no frame.
+        (
+            Builtin::Attribute(
+                a @ (Attribute::Uv0 | Attribute::Uv1 | Attribute::Color | Attribute::Occlusion),
+            ),
+            _,
+        ) => b.let_(&hint, attribute_expr(a, stage)),
         // A vertex may sit at the camera; a rasterized fragment is at least the near-plane
         // distance away (back ends keep near > 0), so V is never zero there.
         (Builtin::ViewDir, Stage::Vertex) => {

@@ -45,7 +45,7 @@ pub(crate) fn stage_slot(s: Stage) -> usize {
 fn needs_world_position(b: Builtin) -> bool {
     matches!(
         b,
-        Builtin::Position | Builtin::ViewDir | Builtin::LightDir(_)
+        Builtin::POSITION | Builtin::ViewDir | Builtin::LightDir(_)
     )
 }
 

@@ -356,31 +356,31 @@ impl MaterialBuilder {
 
     /// World-space position.
     pub fn position(&self) -> Wire<'_, Vec3> {
-        self.builtin(Builtin::Position)
+        self.builtin(Builtin::POSITION)
     }
     /// World-space geometric normal, unit length.
     pub fn normal(&self) -> Wire<'_, Vec3> {
-        self.builtin(Builtin::Normal)
+        self.builtin(Builtin::NORMAL)
     }
     /// World-space tangent, handedness in w.
     pub fn tangent(&self) -> Wire<'_, Vec4> {
-        self.builtin(Builtin::Tangent)
+        self.builtin(Builtin::TANGENT)
     }
     /// First texture coordinate set.
     pub fn uv0(&self) -> Wire<'_, Vec2> {
-        self.builtin(Builtin::Uv0)
+        self.builtin(Builtin::UV0)
     }
     /// Second texture coordinate set.
     pub fn uv1(&self) -> Wire<'_, Vec2> {
-        self.builtin(Builtin::Uv1)
+        self.builtin(Builtin::UV1)
     }
     /// Vertex color.
     pub fn vertex_color(&self) -> Wire<'_, Vec4> {
-        self.builtin(Builtin::Color)
+        self.builtin(Builtin::COLOR)
     }
     /// Per-vertex baked ambient occlusion.
     pub fn occlusion(&self) -> Wire<'_, f32> {
-        self.builtin(Builtin::Occlusion)
+        self.builtin(Builtin::OCCLUSION)
     }
     /// Unit vector from the surface to the camera.
     pub fn view_dir(&self) -> Wire<'_, Vec3> {
@@ -548,7 +548,7 @@ impl<'m> Instance<'m> {
                         known.join(", ")
                     ),
                 });
-                Wire::new(self.m, Origin::Builtin(Builtin::Position))
+                Wire::new(self.m, Origin::Builtin(Builtin::POSITION))
             }
         }
     }

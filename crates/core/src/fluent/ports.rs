@@ -45,7 +45,7 @@ impl<'m, N: TypedNode> NodeSlot<'m, N> {
         &self.value
     }
     /// Connects `source` to input `port`.
-    pub fn connect<T>(&self, port: &'static str, source: impl Feed<'m, T>) {
+    pub fn connect<T>(&self, port: &str, source: impl Feed<'m, T>) {
         let source = source.feed(self.m);
         self.m.graph.borrow_mut().connect(source, self.node, port);
     }
@@ -242,6 +242,57 @@ impl ParamArg<Vec4Array> for Vec<[f32; 4]> {
 /// through the name given after `as |...|`. A port whose condition is false is not in the
 /// signature; its handle method remains and the linker reports its use with the node's id.
 /// Handle methods `named`, `with` and `slot` are reserved.
+///
+/// Ports per light: after `inputs`, `per_light_inputs(i < count) { name: Type [= default]
+/// [, key value]; ... }`, and after `outputs`, `per_light_outputs(i < count) { name: Type
+/// [, when condition]; ... }`. For each light index `i` (a `u8`, which defaults may read, e.g.
+/// `Builtin::LightDir(i)`) below `count` (at most [`MAX_LIGHTS`](crate::signature::MAX_LIGHTS))
+/// each entry in turn adds port `name{i}` ([`per_light_names!`](crate::per_light_names)):
+/// `light0, light_color0, light1, light_color1, ..`. The handle connects an input with
+/// `.name(i, source)` (an index past `count` names a port the linker reports) and holds an
+/// output in the field `name[i]`, one wire per index up to `MAX_LIGHTS`.
+///
+/// ```
+/// use shadeloom_core::fluent::{MaterialBuilder, TypedNode, Vec3};
+/// use shadeloom_core::{Builtin, Node, NodeBuilder, Signature};
+///
+/// /// Sums the first `lights` light colors.
+/// #[derive(Debug, Clone, Copy)]
+/// pub struct LightSum {
+///     pub lights: u8,
+/// }
+///
+/// shadeloom_core::node_ports! {
+///     pub struct LightSumNode for LightSum as |node| {
+///         per_light_inputs(i < node.lights) {
+///             light_color: Vec3 = Builtin::LightColor(i);
+///         }
+///         outputs {
+///             sum: Vec3;
+///         }
+///     }
+/// }
+///
+/// impl Node for LightSum {
+///     fn kind(&self) -> &str { "light-sum" }
+///     fn signature(&self) -> Signature { self.declared_signature() }
+///     fn emit(&self, b: &mut NodeBuilder<'_>) {
+///         const COLORS: [&str; 4] = shadeloom_core::per_light_names!(light_color);
+///         let mut sum = b.input(COLORS[0]);
+///         for name in &COLORS[1..usize::from(self.lights)] {
+///             sum = sum + b.input(name);
+///         }
+///         b.output("sum", sum);
+///     }
+/// }
+///
+/// let names: Vec<_> = LightSum { lights: 2 }.declared_signature().inputs.iter().map(|i| i.name).collect();
+/// assert_eq!(names, ["light_color0", "light_color1"]);
+/// let m = MaterialBuilder::new("sum");
+/// let sum = m.node(LightSum { lights: 2 }).light_color(1, m.uniform([0.5, 0.5, 0.5]));
+/// m.color(sum.sum);
+/// shadeloom_core::compile(&m.finish().unwrap(), &Default::default()).unwrap();
+/// ```
 #[macro_export]
 macro_rules! node_ports {
     (
@@ -250,8 +301,14 @@ macro_rules! node_ports {
             $(inputs {
                 $( $(#[$imeta:meta])* $iname:ident : $ity:ty $(= $idefault:expr)? $(, $ikey:ident $ival:expr)* ; )*
             })?
+            $(per_light_inputs($liindex:ident < $licount:expr) {
+                $( $(#[$limeta:meta])* $liname:ident : $lity:ty $(= $lidefault:expr)? $(, $likey:ident $lival:expr)* ; )*
+            })?
             $(outputs {
                 $( $(#[$ometa:meta])* $oname:ident : $oty:ty $(, $okey:ident $oval:expr)* ; )*
+            })?
+            $(per_light_outputs($loindex:ident < $locount:expr) {
+                $( $(#[$lometa:meta])* $loname:ident : $loty:ty $(, $lokey:ident $loval:expr)* ; )*
             })?
             $(params {
                 $( $(#[$pmeta:meta])* $pname:ident : $pty:ty = $pdefault:expr $(, $pkey:ident $pval:expr)* ; )*
@@ -268,6 +325,16 @@ macro_rules! node_ports {
                 $(#[$ometa])*
                 pub $oname: $crate::fluent::Wire<'m, <$oty as $crate::fluent::PortType>::Value>,
             )*)?
+            $($(
+                $(#[$lometa])*
+                #[doc = ::core::concat!(
+                    "Outputs `", ::core::stringify!($loname), "0`.. by light index."
+                )]
+                pub $loname: [
+                    $crate::fluent::Wire<'m, <$loty as $crate::fluent::PortType>::Value>;
+                    $crate::signature::MAX_LIGHTS as usize
+                ],
+            )*)?
         }
 
         impl $crate::fluent::TypedNode for $node {
@@ -276,46 +343,41 @@ macro_rules! node_ports {
             fn declared_signature(&self) -> $crate::Signature {
                 let $this = self;
                 let mut inputs = ::std::vec::Vec::new();
-                $($({
-                    let mut spec = $crate::InputSpec {
+                $($(
+                    $crate::__fluent_push!(inputs, $crate::InputSpec {
                         name: ::core::stringify!($iname),
                         ty: <$ity as $crate::fluent::PortType>::TYPE,
                         default: $crate::__fluent_default!($($idefault)?),
-                    };
-                    let mut include = true;
-                    $( $crate::__fluent_key!(spec, include, $ikey $ival); )*
-                    if include {
-                        inputs.push(spec);
-                    }
-                })*)?
+                    }, true $(, $ikey $ival)*);
+                )*)?
+                $($crate::__fluent_per_light!(inputs, $liindex < $licount, $([$crate::InputSpec {
+                    name: $crate::per_light_names!($liname)[usize::from($liindex)],
+                    ty: <$lity as $crate::fluent::PortType>::TYPE,
+                    default: $crate::__fluent_default!($($lidefault)?),
+                }] $($likey $lival),*;)*);)?
                 let mut outputs = ::std::vec::Vec::new();
-                $($({
-                    let mut spec = $crate::OutputSpec {
+                $($(
+                    $crate::__fluent_push!(outputs, $crate::OutputSpec {
                         name: ::core::stringify!($oname),
                         ty: <$oty as $crate::fluent::PortType>::TYPE,
                         unit: <$oty as $crate::fluent::PortType>::UNIT,
-                    };
-                    let mut include = true;
-                    $( $crate::__fluent_key!(spec, include, $okey $oval); )*
-                    if include {
-                        outputs.push(spec);
-                    }
-                })*)?
+                    }, true $(, $okey $oval)*);
+                )*)?
+                $($crate::__fluent_per_light!(outputs, $loindex < $locount, $([$crate::OutputSpec {
+                    name: $crate::per_light_names!($loname)[usize::from($loindex)],
+                    ty: <$loty as $crate::fluent::PortType>::TYPE,
+                    unit: <$loty as $crate::fluent::PortType>::UNIT,
+                }] $($lokey $loval),*;)*);)?
                 let mut params = ::std::vec::Vec::new();
-                $($({
+                $($(
                     let default = $crate::ParamValue::from($pdefault);
-                    let mut spec = $crate::ParamSpec {
+                    $crate::__fluent_push!(params, $crate::ParamSpec {
                         name: ::core::stringify!($pname),
                         ty: <$pty as $crate::fluent::ParamKind>::param_type(&default),
                         default,
                         domain: $crate::ParamDomain::Any,
-                    };
-                    let mut include = true;
-                    $( $crate::__fluent_key!(spec, include, $pkey $pval); )*
-                    if include {
-                        params.push(spec);
-                    }
-                })*)?
+                    }, true $(, $pkey $pval)*);
+                )*)?
                 $crate::Signature {
                     inputs,
                     outputs,
@@ -327,6 +389,12 @@ macro_rules! node_ports {
             fn handle(slot: $crate::fluent::NodeSlot<'_, Self>) -> $handle<'_> {
                 $handle {
                     $($( $oname: slot.output(::core::stringify!($oname)), )*)?
+                    $($(
+                        $loname: {
+                            let names = $crate::per_light_names!($loname);
+                            ::core::array::from_fn(|index| slot.output(names[index]))
+                        },
+                    )*)?
                     slot,
                 }
             }
@@ -342,6 +410,23 @@ macro_rules! node_ports {
                     source: impl $crate::fluent::Feed<'m, $ity>,
                 ) -> Self {
                     self.slot.connect(::core::stringify!($iname), source);
+                    self
+                }
+            )*)?
+            $($(
+                $(#[$limeta])*
+                #[doc = ::core::concat!(
+                    "Connects input `", ::core::stringify!($liname), "<index>` (`",
+                    ::core::stringify!($liname), "0`..)."
+                )]
+                pub fn $liname(
+                    self,
+                    index: u8,
+                    source: impl $crate::fluent::Feed<'m, $lity>,
+                ) -> Self {
+                    // An index past the node's lights names no port: the linker reports it.
+                    let port = ::std::format!("{}{index}", ::core::stringify!($liname));
+                    self.slot.connect(&port, source);
                     self
                 }
             )*)?
@@ -396,6 +481,32 @@ macro_rules! __fluent_or_empty {
     };
 }
 
+/// Pushes `spec` onto `list` unless `include` or a `when` key says otherwise, after the keys.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fluent_push {
+    ($list:ident, $spec:expr, $include:expr $(, $key:ident $val:expr)*) => {{
+        let mut spec = $spec;
+        let mut include = $include;
+        $( $crate::__fluent_key!(spec, include, $key $val); )*
+        if include {
+            $list.push(spec);
+        }
+    }};
+}
+
+/// For each light `index < count`, pushes each spec (which may read `index`) as
+/// [`__fluent_push!`] does.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fluent_per_light {
+    ($list:ident, $index:ident < $count:expr, $([$spec:expr] $($key:ident $val:expr),*;)*) => {
+        for $index in 0..u8::min($count, $crate::signature::MAX_LIGHTS) {
+            $( $crate::__fluent_push!($list, $spec, true $(, $key $val)*); )*
+        }
+    };
+}
+
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fluent_key {
@@ -408,4 +519,27 @@ macro_rules! __fluent_key {
     ($spec:ident, $include:ident, ty $e:expr) => {
         $spec.ty = $e;
     };
+}
+
+/// The port names `name0`, `name1`, .. of a per-light port `name`, one per light the frame
+/// block holds (`[&str; MAX_LIGHTS]`): the one home of those names, for
+/// [`node_ports!`](crate::node_ports)'s `per_light_*` sections and the nodes that read the
+/// ports back (`b.input(LIGHTS[i])`).
+///
+/// ```
+/// const LIGHTS: [&str; 4] = shadeloom_core::per_light_names!(light_color);
+/// assert_eq!(LIGHTS, ["light_color0", "light_color1", "light_color2", "light_color3"]);
+/// ```
+#[macro_export]
+macro_rules! per_light_names {
+    ($name:ident) => {{
+        // Sized by MAX_LIGHTS: a change of it fails to compile here until the list follows.
+        const NAMES: [&str; $crate::signature::MAX_LIGHTS as usize] = [
+            ::core::concat!(::core::stringify!($name), "0"),
+            ::core::concat!(::core::stringify!($name), "1"),
+            ::core::concat!(::core::stringify!($name), "2"),
+            ::core::concat!(::core::stringify!($name), "3"),
+        ];
+        NAMES
+    }};
 }

@@ -29,7 +29,7 @@ fn tint_by_strings() -> Graph {
     let tint = g.add_arc("tint", create("uniform", &[("type", "vec3")]));
     g.set_param(tint, "value", [1.0, 0.5, 0.25]);
     let dot = g.add_arc("dot", create("math", &[("op", "dot"), ("type", "vec3")]));
-    g.connect(Builtin::Normal, dot, "a")
+    g.connect(Builtin::NORMAL, dot, "a")
         .connect(Builtin::LightDir(0), dot, "b");
     let half = g.add_arc(
         "half",
@@ -190,7 +190,7 @@ fn a_third_party_node_gets_its_signature_and_typed_handle_from_one_declaration()
     assert_eq!(
         TypedNode::declared_signature(&Wave { vertex: true }),
         Signature {
-            inputs: vec![InputSpec::builtin("p", Builtin::Position)],
+            inputs: vec![InputSpec::builtin("p", Builtin::POSITION)],
             outputs: vec![OutputSpec::new("out", ValueType::F32)],
             params: vec![ParamSpec::f32("frequency", 3.0)],
             ..Default::default()
@@ -240,4 +240,106 @@ fn options_change_in_place_and_textures_keep_their_address() {
         .unwrap()
         .1;
     assert_eq!(n.node.options().get("vertex"), Some(&true.into()));
+}
+
+/// A node with ports per light, as phong and to-tangent-space declare them.
+#[derive(Debug, Clone, Copy)]
+struct PerLight {
+    lights: u8,
+}
+
+crate::node_ports! {
+    struct PerLightNode for PerLight as |node| {
+        inputs {
+            base: Vec3 = Value::Vec3([1.0; 3]);
+        }
+        per_light_inputs(i < node.lights) {
+            light: Vec3 = Builtin::LightDir(i);
+            light_color: Vec3 = Builtin::LightColor(i);
+        }
+        outputs {
+            color: Vec3;
+        }
+        per_light_outputs(i < node.lights) {
+            moved: Vec3;
+        }
+    }
+}
+
+impl crate::Node for PerLight {
+    fn kind(&self) -> &str {
+        "test-per-light"
+    }
+    fn signature(&self) -> Signature {
+        self.declared_signature()
+    }
+    fn emit(&self, b: &mut crate::NodeBuilder<'_>) {
+        const LIGHTS: [&str; 4] = crate::per_light_names!(light);
+        const COLORS: [&str; 4] = crate::per_light_names!(light_color);
+        const MOVED: [&str; 4] = crate::per_light_names!(moved);
+        let mut sum = b.input("base");
+        for i in 0..usize::from(self.lights) {
+            let (l, c) = (b.input(LIGHTS[i]), b.input(COLORS[i]));
+            sum = sum + l.clone() * c;
+            b.output(MOVED[i], l);
+        }
+        b.output("color", sum);
+    }
+}
+
+#[test]
+fn ports_per_light_are_named_by_index_interleaved_and_counted_by_the_node() {
+    let sig = PerLight { lights: 3 }.declared_signature();
+    let mut expected = vec![InputSpec::value("base", Value::Vec3([1.0; 3]))];
+    for i in 0..3 {
+        expected.push(InputSpec::builtin(
+            ["light0", "light1", "light2"][usize::from(i)],
+            Builtin::LightDir(i),
+        ));
+        expected.push(InputSpec::builtin(
+            ["light_color0", "light_color1", "light_color2"][usize::from(i)],
+            Builtin::LightColor(i),
+        ));
+    }
+    assert_eq!(sig.inputs, expected);
+    assert_eq!(
+        sig.outputs,
+        [
+            OutputSpec::new("color", ValueType::Vec3),
+            OutputSpec::new("moved0", ValueType::Vec3),
+            OutputSpec::new("moved1", ValueType::Vec3),
+            OutputSpec::new("moved2", ValueType::Vec3),
+        ]
+    );
+    assert_eq!(PerLight { lights: 0 }.declared_signature().inputs.len(), 1);
+    assert_eq!(PerLight { lights: 4 }.declared_signature().inputs.len(), 9);
+
+    // The handle connects `light_color1` by index and reads `moved1` by index.
+    let m = MaterialBuilder::new("per-light");
+    let n = m
+        .node(PerLight { lights: 2 })
+        .light_color(1, m.uniform([0.5, 0.25, 1.0]))
+        .named("n");
+    m.color(n.moved[1].clone() + n.color);
+    let g = m.finish().unwrap();
+    let node = g.node(g.find("n").unwrap());
+    assert_eq!(node.inputs.keys().collect::<Vec<_>>(), ["light_color1"]);
+    compile(&g, &SceneInfo::default()).unwrap();
+
+    // An index past the node's lights names a port it does not have: the linker says which.
+    let m = MaterialBuilder::new("per-light");
+    let n = m
+        .node(PerLight { lights: 2 })
+        .light(2, m.uniform([0.0, 0.0, 1.0]))
+        .named("n");
+    m.color(n.color);
+    let e = compile(&m.finish().unwrap(), &SceneInfo::default()).unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            crate::CompileError::Graph(GraphError::UnknownInput { node, port, .. })
+                if node.id == "n" && port == "light2"
+        ),
+        "{e}"
+    );
 }

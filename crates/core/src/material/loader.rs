@@ -56,20 +56,6 @@ pub(super) struct Loader<'a> {
 /// The consumer of the material's outputs, as errors name it.
 const MATERIAL_OUTPUTS: &str = "the material outputs";
 
-/// The kinds a material may name that are not its own subgraphs, for did-you-mean.
-const BUILTIN_NAMES: [&str; 10] = [
-    "position",
-    "normal",
-    "tangent",
-    "uv0",
-    "uv1",
-    "color",
-    "occlusion",
-    "view_dir",
-    "camera_position",
-    "view_rotation",
-];
-
 impl<'a> Loader<'a> {
     pub fn new(
         registry: &'a Registry,
@@ -594,15 +580,8 @@ impl<'a> Loader<'a> {
             return Builtin::from_name(name)
                 .map(Source::Builtin)
                 .ok_or_else(|| {
-                    let lights: Vec<String> = (0..8)
-                        .flat_map(|i| [format!("light_dir{i}"), format!("light_color{i}")])
-                        .filter(|n| Builtin::from_name(n).is_some())
-                        .collect();
-                    let names: Vec<&str> = BUILTIN_NAMES
-                        .iter()
-                        .copied()
-                        .chain(lights.iter().map(String::as_str))
-                        .collect();
+                    let owned: Vec<String> = Builtin::all().map(Builtin::name).collect();
+                    let names: Vec<&str> = owned.iter().map(String::as_str).collect();
                     self.fail(
                         pos,
                         MaterialErrorKind::UnknownBuiltin {

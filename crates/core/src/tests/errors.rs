@@ -121,9 +121,9 @@ fn scalar_splats_into_vectors() {
         let mut g = Graph::new("splat");
         let l = g.add_arc("len", std_node("math", &[("op", "length")]));
         let m = g.add_arc("m", std_node("math", &[("op", op)]));
-        g.connect(Builtin::Normal, l, "a")
+        g.connect(Builtin::NORMAL, l, "a")
             .connect(l, m, "a")
-            .connect(Builtin::Normal, m, "b");
+            .connect(Builtin::NORMAL, m, "b");
         g.output("color", m);
         compile_ok(&g)
     };
@@ -161,7 +161,7 @@ fn structural_errors() {
     // Unknown input / param / output port.
     let mut g = Graph::new("ports");
     let a = g.add_arc("a", std_node("math", &[("op", "add")]));
-    g.connect(Builtin::Normal, a, "c");
+    g.connect(Builtin::NORMAL, a, "c");
     g.output("color", a);
     let e = compile(&g, &scene).unwrap_err();
     assert!(

@@ -3,7 +3,7 @@ use crate::types::Value;
 
 fn chain(n: usize) -> Graph {
     let mut g = Graph::new("chain");
-    let mut prev: Source = Builtin::Uv0.into();
+    let mut prev: Source = Builtin::UV0.into();
     for i in 0..n {
         let m = g.add_arc(
             &format!("add{i}"),
@@ -409,7 +409,7 @@ impl Node for SampleAtUv {
         Signature {
             inputs: vec![
                 InputSpec::required("texture", ValueType::Texture2d),
-                InputSpec::builtin("uv", Builtin::Uv0),
+                InputSpec::builtin("uv", Builtin::UV0),
             ],
             outputs: vec![OutputSpec::new("rgba", ValueType::Vec4)],
             ..Default::default()
@@ -458,5 +458,68 @@ fn a_material_over_a_targets_texture_limit_is_refused_not_written() {
             err.contains("17 textures") && err.contains("guarantees 16"),
             "{err}"
         );
+    }
+}
+
+#[test]
+fn builtins_keep_their_names_and_the_order_varyings_are_laid_out_in() {
+    // The names RON files write (`@name`, the geometry node's `attribute`), in listing order.
+    let names: Vec<String> = Builtin::all().map(Builtin::name).collect();
+    assert_eq!(
+        names,
+        [
+            "position",
+            "normal",
+            "tangent",
+            "uv0",
+            "uv1",
+            "color",
+            "occlusion",
+            "view_dir",
+            "camera_position",
+            "view_rotation",
+            "light_dir0",
+            "light_color0",
+            "light_dir1",
+            "light_color1",
+            "light_dir2",
+            "light_color2",
+            "light_dir3",
+            "light_color3",
+        ]
+    );
+    for b in Builtin::all() {
+        assert_eq!(Builtin::from_name(&b.name()), Some(b));
+    }
+    assert_eq!(Builtin::from_name("uv"), Some(Builtin::UV0));
+    for bad in [
+        "light_dir4",
+        "light_color9",
+        "Normal",
+        "uv2",
+        "",
+        "light_dir",
+    ] {
+        assert_eq!(Builtin::from_name(bad), None, "{bad}");
+    }
+    // The derived order, which orders builtin reads and varyings in the emitted WGSL: the
+    // attributes in Attribute::ALL order, then the camera, the lights by index, the view.
+    let mut sorted: Vec<Builtin> = Builtin::all().collect();
+    sorted.sort();
+    let expected: Vec<Builtin> = crate::Attribute::ALL
+        .into_iter()
+        .map(Builtin::Attribute)
+        .chain([Builtin::ViewDir, Builtin::CameraPosition])
+        .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightDir))
+        .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightColor))
+        .chain([Builtin::ViewRotation])
+        .collect();
+    assert_eq!(sorted, expected);
+    // Each attribute builtin has its attribute's type; only the position has no varying of
+    // its own (it travels as the world position).
+    for a in crate::Attribute::ALL {
+        assert_eq!(Builtin::Attribute(a).ty(), a.ty());
+        let own = (a != crate::Attribute::Position).then_some(a);
+        assert_eq!(Builtin::Attribute(a).attribute(), own);
     }
 }

@@ -33,7 +33,7 @@ crate::node_ports! {
     /// [`Wave`]'s typed handle.
     pub(crate) struct WaveNode for Wave as |_wave| {
         inputs {
-            p: fluent::Vec3 = Builtin::Position;
+            p: fluent::Vec3 = Builtin::POSITION;
         }
         outputs {
             out: f32;

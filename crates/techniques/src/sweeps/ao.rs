@@ -19,7 +19,7 @@
 //! ([`AoBaker`], [`BAKE_SAMPLES`] rays per point), then reconstructed as the GPU would:
 //! barycentric between vertices, bilinear between texel centres (clamped at the edges).
 
-use super::{BenchTexture, Measure, NodeSpec, Sweep, Unit, VariantRow};
+use super::{BenchTexture, NodeSpec, Sweep, Unit, VariantRow};
 use crate::ao::AoModulate;
 use crate::precompute::ao::{AoBaker, AoError, AoOptions};
 use crate::precompute::mesh::TriMesh;
@@ -223,10 +223,10 @@ pub fn sweep() -> Result<Sweep, AoError> {
             }
         })
         .collect();
-    Ok(Sweep {
-        id: "ao-storage",
-        title: "ambient occlusion: none / per vertex / per texel".into(),
-        method: format!(
+    Ok(Sweep::new(
+        "ao-storage",
+        "ambient occlusion: none / per vertex / per texel",
+        format!(
             "AO of a comb (a unit floor with {WALLS} walls of height 1/{inverse_height} across \
              it) stored per vertex of its {side}x{side}-vertex floor or per texel of a lightmap, baked by the ray \
              tracer at {BAKE_SAMPLES} rays per point and reconstructed as the GPU does \
@@ -237,15 +237,13 @@ pub fn sweep() -> Result<Sweep, AoError> {
             inverse_height = (1.0 / WALL_HEIGHT).round(),
             points = EVAL_X * EVAL_Z.len()
         ),
-        measures: vec![
-            Measure::new("mean abs err", Unit::Absolute),
-            Measure::new("max abs err", Unit::Absolute),
-            Measure::new("stored values", Unit::Count),
+        [
+            ("mean abs err", Unit::Absolute),
+            ("max abs err", Unit::Absolute),
+            ("stored values", Unit::Count),
         ],
-        primary: 0,
         variants,
-        cases: Vec::new(),
-    })
+    ))
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! Env-lookup mappings: how exactly each maps direction -> uv -> direction, and how unevenly
 //! its texels cover the sphere.
 
-use super::{BenchTexture, Measure, NodeSpec, Sweep, SweepError, Unit, VariantRow, angle_deg};
+use super::{BenchTexture, NodeSpec, Sweep, SweepError, Unit, VariantRow, angle_deg};
 use crate::env::{EnvLookup, equirect_uv, equirect_uv_to_direction, sphere_uv, sphere_uv_to_dir};
 use crate::precompute::env::{
     cube_dir_to_face_uv, cube_face_uv_to_dir, cube_texel_solid_angle, equirect_texel_solid_angle,
@@ -63,21 +63,19 @@ pub fn sweep() -> Result<Sweep, SweepError> {
             errors: vec![Some(round_trip[k]), spread],
         });
     }
-    Ok(Sweep {
-        id: crate::env::KIND,
-        title: "env-lookup".into(),
-        method: format!(
+    Ok(Sweep::new(
+        crate::env::KIND,
+        "env-lookup",
+        format!(
             "Mapping error: max angle of direction -> uv -> direction over {DIRECTIONS} directions \
              (those within 1° of a singularity excluded). Texel spread: max/min texel solid angle \
              of a 256-texel-high map (the resolution a map wastes where it over-samples; none: \
              unbounded)."
         ),
-        measures: vec![
-            Measure::new("round trip max err", Unit::Degrees),
-            Measure::new("texel spread", Unit::Ratio),
+        [
+            ("round trip max err", Unit::Degrees),
+            ("texel spread", Unit::Ratio),
         ],
-        primary: 0,
         variants,
-        cases: Vec::new(),
-    })
+    ))
 }

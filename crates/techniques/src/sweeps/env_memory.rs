@@ -8,7 +8,7 @@
 //! (within 3% of the cube's count; the sphere map's corners outside its disc are stored and
 //! wasted, as on the GPU).
 
-use super::{BenchTexture, CaseRow, Measure, NodeSpec, Sweep, SweepError, Unit, VariantRow};
+use super::{BenchTexture, CaseRow, NodeSpec, Sweep, SweepError, Unit, VariantRow};
 use crate::env::{EnvLookup, sphere_uv, sphere_uv_to_dir};
 use crate::precompute::env::{CubeImage, EquirectImage};
 use crate::precompute::sampling::fibonacci_sphere;
@@ -167,10 +167,10 @@ pub fn sweep() -> Result<Sweep, SweepError> {
             }
         }
     }
-    Ok(Sweep {
-        id: "env-memory",
-        title: "environment mappings at equal memory".into(),
-        method: format!(
+    Ok(Sweep::new(
+        "env-memory",
+        "environment mappings at equal memory",
+        format!(
             "An analytic environment (sky 0.5 + 0.4 y + 0.1 xz and a sun {SUN} exp({KAPPA} \
              (d.s - 1)), about 3° wide) stored in a cube, an equirect and a sphere map of the \
              same texel count (cube sides {CUBE_SIDES:?}), read back bilinearly and compared \
@@ -178,15 +178,14 @@ pub fn sweep() -> Result<Sweep, SweepError> {
              directions: mean |L - L_ref| / mean L_ref, and max |L - L_ref| relative to the \
              sun's peak. The per-sun table gives both."
         ),
-        measures: vec![
-            Measure::new("mean abs err / mean L", Unit::Relative),
-            Measure::new("max err / sun peak", Unit::Relative),
-            Measure::new("texels", Unit::Count),
+        [
+            ("mean abs err / mean L", Unit::Relative),
+            ("max err / sun peak", Unit::Relative),
+            ("texels", Unit::Count),
         ],
-        primary: 0,
         variants,
-        cases,
-    })
+    )
+    .with_cases(cases))
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! Hemisphere ambient: the sky weight of each form against the exact sky view factor
 //! (1 + cos θ)/2 of a Lambertian surface.
 
-use super::{Measure, NodeSpec, Sweep, Unit, VariantRow};
+use super::{NodeSpec, Sweep, Unit, VariantRow};
 use crate::hemisphere::{HemisphereAmbient, HemisphereForm, sky_view_factor, sky_weight_from_cos};
 
 /// Max |weight - view factor| over θ in 0..=180° (0.1° steps), and the θ where it occurs.
@@ -41,20 +41,14 @@ pub fn sweep() -> Sweep {
         }
     })
     .collect();
-    Sweep {
-        id: crate::hemisphere::KIND,
-        title: "hemisphere-ambient".into(),
-        method: "Sky weight against the exact sky view factor (1 + cos θ)/2 of a Lambertian \
-                 surface, θ in 0..180° (0.1° steps)."
-            .into(),
-        measures: vec![
-            Measure::new("max err", Unit::Absolute),
-            Measure::new("at θ", Unit::Degrees),
-        ],
-        primary: 0,
+    Sweep::new(
+        crate::hemisphere::KIND,
+        "hemisphere-ambient",
+        "Sky weight against the exact sky view factor (1 + cos θ)/2 of a Lambertian surface, θ \
+         in 0..180° (0.1° steps).",
+        [("max err", Unit::Absolute), ("at θ", Unit::Degrees)],
         variants,
-        cases: Vec::new(),
-    }
+    )
 }
 
 #[cfg(test)]

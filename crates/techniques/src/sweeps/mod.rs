@@ -33,6 +33,39 @@ pub struct Sweep {
     pub cases: Vec<CaseRow>,
 }
 
+impl Sweep {
+    /// A sweep whose first measure is the primary one and that has no per-case rows (see
+    /// [`Sweep::with_primary`], [`Sweep::with_cases`]). Measures may be written as
+    /// `(name, unit)` pairs.
+    pub fn new<M: Into<Measure>>(
+        id: &'static str,
+        title: impl Into<String>,
+        method: impl Into<String>,
+        measures: impl IntoIterator<Item = M>,
+        variants: Vec<VariantRow>,
+    ) -> Self {
+        Sweep {
+            id,
+            title: title.into(),
+            method: method.into(),
+            measures: measures.into_iter().map(Into::into).collect(),
+            primary: 0,
+            variants,
+            cases: Vec::new(),
+        }
+    }
+    /// Charts and error budgets read measure `index` instead of the first.
+    pub fn with_primary(mut self, index: usize) -> Self {
+        self.primary = index;
+        self
+    }
+    /// The primary measure per case (e.g. per HDRI) besides the per-variant rows.
+    pub fn with_cases(mut self, cases: Vec<CaseRow>) -> Self {
+        self.cases = cases;
+        self
+    }
+}
+
 /// An error column.
 #[derive(Debug, Clone, Serialize)]
 pub struct Measure {
@@ -46,6 +79,12 @@ impl Measure {
             name: name.into(),
             unit,
         }
+    }
+}
+
+impl<S: Into<String>> From<(S, Unit)> for Measure {
+    fn from((name, unit): (S, Unit)) -> Self {
+        Measure::new(name, unit)
     }
 }
 

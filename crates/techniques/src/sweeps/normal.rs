@@ -2,7 +2,7 @@
 //! texel encoding against the analytic normal of a height field, the one test surface that
 //! `normal.rs`'s tests and the report share.
 
-use super::{BenchTexture, Measure, NodeSpec, Sweep, SweepError, Unit, VariantRow, angle_deg};
+use super::{BenchTexture, NodeSpec, Sweep, SweepError, Unit, VariantRow, angle_deg};
 use crate::normal::reference::{cotangent_frame, decode, encode_unorm8, vertex_frame};
 use crate::normal::{Encoding, PerturbNormal};
 use glam::{Mat3, Quat, Vec2, Vec3};
@@ -138,23 +138,21 @@ pub fn sweep() -> Result<Sweep, SweepError> {
             });
         }
     }
-    Ok(Sweep {
-        id: "perturb-normal",
-        title: "perturb-normal".into(),
-        method: format!(
+    Ok(Sweep::new(
+        "perturb-normal",
+        "perturb-normal",
+        format!(
             "Angle of the perturbed world normal from the analytic normal of the height field \
              h = {A} sin(6πu) sin(6πv) on a tilted plane (41x41 samples; the cotangent frame from \
              screen derivatives), with 8-bit or exact texels and a mirrored mesh; and the 8-bit \
              encode/decode round trip of 4096 normals within 87° of +Z."
         ),
-        measures: vec![
-            Measure::new("max err 8-bit", Unit::Degrees),
-            Measure::new("max err 8-bit, mirrored", Unit::Degrees),
-            Measure::new("max err exact texels", Unit::Degrees),
-            Measure::new("8-bit round trip max", Unit::Degrees),
+        [
+            ("max err 8-bit", Unit::Degrees),
+            ("max err 8-bit, mirrored", Unit::Degrees),
+            ("max err exact texels", Unit::Degrees),
+            ("8-bit round trip max", Unit::Degrees),
         ],
-        primary: 0,
         variants,
-        cases: Vec::new(),
-    })
+    ))
 }

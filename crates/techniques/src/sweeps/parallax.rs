@@ -112,7 +112,7 @@ pub fn sweep() -> Result<Sweep, SweepError> {
     let all_rays = all_rays();
     let angle = |deg: f64| ANGLES.iter().position(|a| *a == deg).unwrap_or(0);
     let picks = [(60.0, false), (75.0, false), (75.0, true), (85.0, true)];
-    let measures = picks
+    let measures: Vec<Measure> = picks
         .iter()
         .map(|&(deg, max)| {
             let what = if max { "max" } else { "mean" };
@@ -138,16 +138,15 @@ pub fn sweep() -> Result<Sweep, SweepError> {
             }
         })
         .collect();
-    Ok(Sweep {
-        id: "parallax-offset",
-        title: "parallax-offset".into(),
-        method: format!(
+    Ok(Sweep::new(
+        "parallax-offset",
+        "parallax-offset",
+        format!(
             "UV error against the exact ray / height-field intersection (scale {SCALE}, bias {BIAS}, \
              h = 0.5 + 0.25 sin(4πu + 0.3) + 0.25 sin(6πv), 512 rays per angle)."
         ),
         measures,
-        primary: 1,
         variants,
-        cases: Vec::new(),
-    })
+    )
+    .with_primary(1))
 }
