@@ -320,7 +320,7 @@ fn ports_per_light_are_named_by_index_interleaved_and_counted_by_the_node() {
         .node(PerLight { lights: 2 })
         .light_color(1, m.uniform([0.5, 0.25, 1.0]))
         .named("n");
-    m.color(n.moved[1].clone() + n.color);
+    m.color(n.moved[1] + n.color);
     let g = m.finish().unwrap();
     let node = g.node(g.find("n").unwrap());
     assert_eq!(node.inputs.keys().collect::<Vec<_>>(), ["light_color1"]);
