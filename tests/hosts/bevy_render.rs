@@ -33,22 +33,13 @@ use super::{example_materials, stem};
 use glam::Vec3;
 use shadeloom_core::host::Hosts;
 use shadeloom_core::material::load_str;
-use shadeloom_core::{Attribute, SceneInfo, compile_for};
+use shadeloom_core::compile_for;
+use shadeloom_core::host::bevy::mesh_attributes;
 use shadeloom_wgpu::frame::{Light, Projection};
 use shadeloom_wgpu::harness::Affine;
 use shadeloom_wgpu::texture;
 use shadeloom_wgpu::{FrameUniform, GpuMaterial, TargetFormat, test_renderer};
 use std::path::{Path, PathBuf};
-
-/// What Bevy's `VertexOutput` can carry (the plugin's loader compiles for the same).
-fn bevy_attributes() -> SceneInfo {
-    SceneInfo {
-        attributes: Attribute::ALL
-            .into_iter()
-            .filter(|a| *a != Attribute::Occlusion)
-            .collect(),
-    }
-}
 
 fn out_dir() -> PathBuf {
     std::env::var_os("SHADELOOM_BEVY_REFERENCE")
@@ -219,9 +210,9 @@ fn bevy_render_reference() {
         let graph = load_str(text, &file, &registry).unwrap_or_else(|e| panic!("{e}"));
         // The plugin's loader compiles for these attributes too: a material reading the
         // per-vertex occlusion folds its AO node (a diagnostic names it) on both sides.
-        compile_for(&graph, &bevy_attributes(), bevy.clone())
+        compile_for(&graph, &mesh_attributes(), bevy.clone())
             .unwrap_or_else(|e| panic!("{name}: the bevy host: {e}"));
-        let m = compile_for(&graph, &bevy_attributes(), standalone.clone())
+        let m = compile_for(&graph, &mesh_attributes(), standalone.clone())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         std::fs::write(dir.join(&file), text).unwrap();
         let (mut resources, page) =

@@ -11,7 +11,7 @@ use bevy::shader::Shader;
 use shadeloom_core::back::Target;
 use shadeloom_core::host::bevy as host;
 use shadeloom_core::reflect::BindingKind;
-use shadeloom_core::{Attribute, ColorSpace, SceneInfo, TextureDimension};
+use shadeloom_core::{ColorSpace, TextureDimension};
 use std::sync::Arc;
 
 /// Loads `.ron` shadeloom materials as [`ShadeloomMaterial`]s.
@@ -33,17 +33,6 @@ pub enum LoadError {
 impl From<shadeloom_core::CompileError> for LoadError {
     fn from(e: shadeloom_core::CompileError) -> Self {
         LoadError::Compile(Box::new(e))
-    }
-}
-
-/// The mesh attributes Bevy's `VertexOutput` can carry (no per-vertex occlusion): nodes that
-/// can do without one specialize, the others fail naming the node.
-fn bevy_scene() -> SceneInfo {
-    SceneInfo {
-        attributes: Attribute::ALL
-            .into_iter()
-            .filter(|a| *a != Attribute::Occlusion)
-            .collect(),
     }
 }
 
@@ -77,7 +66,7 @@ impl AssetLoader for ShadeloomLoader {
         let bevy_host = shadeloom_core::Hosts::with_std()
             .get("bevy")
             .expect("core registers the bevy host");
-        let compiled = shadeloom_core::compile_for(&graph, &bevy_scene(), bevy_host)?;
+        let compiled = shadeloom_core::compile_for(&graph, &host::mesh_attributes(), bevy_host)?;
         let wesl = shadeloom_core::back::write(&compiled, Target::Wgsl)?
             .into_iter()
             .find(|f| f.extension == "wesl")

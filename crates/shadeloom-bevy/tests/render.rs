@@ -17,23 +17,23 @@
 //! model's transform left out, and a texture uploaded bottom row first.
 
 use bevy::app::PluginsState;
-use bevy::asset::RenderAssetUsages;
 use bevy::camera::visibility::RenderLayers;
 use bevy::camera::{ClearColorConfig, Exposure, RenderTarget};
-use bevy::image::{CompressedImageFormats, ImageSampler, ImageType, TextureFormatPixelInfo};
-use bevy::mesh::{Indices, PrimitiveTopology};
+use bevy::image::ImageSampler;
 use bevy::prelude::*;
 use bevy::render::RenderPlugin;
 use bevy::render::gpu_readback::{Readback, ReadbackComplete};
-use bevy::render::render_resource::{
-    Extent3d, TextureDimension, TextureFormat, TextureUsages, TextureViewDescriptor,
-    TextureViewDimension,
-};
+use bevy::render::render_resource::{TextureFormat, TextureUsages};
 use bevy::render::view::{DebandDither, Msaa, Tonemapping};
-use serde::Deserialize;
 use shadeloom_bevy::{ShadeloomMaterial, ShadeloomPlugin};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
+
+#[path = "render/scene.rs"]
+mod scene;
+use scene::{
+    CaseSpec, Check, bevy_mesh, reference_dir, reference_pixels, save_png, texture_image, unpadded,
+};
 
 const TOLERANCE: u8 = 3;
 
@@ -61,72 +61,6 @@ const EXCEPTIONS: [Exception; 1] = [Exception {
 const STABLE_FRAMES: usize = 4;
 const MAX_FRAMES: usize = 3000;
 
-#[derive(Deserialize, Clone)]
-struct Check {
-    size: u32,
-    clear: [f32; 4],
-    camera: CameraSpec,
-    model: [f32; 16],
-    lights: Vec<LightSpec>,
-    mesh: MeshSpec,
-    flat_mesh: MeshSpec,
-    cases: Vec<CaseSpec>,
-}
-
-#[derive(Deserialize, Clone)]
-struct CameraSpec {
-    eye: [f32; 3],
-    target: [f32; 3],
-    up: [f32; 3],
-    fovy_degrees: f32,
-    near: f32,
-    far: f32,
-}
-
-#[derive(Deserialize, Clone)]
-struct LightSpec {
-    towards: [f32; 3],
-    color: [f32; 3],
-}
-
-#[derive(Deserialize, Clone)]
-#[serde(rename_all = "PascalCase")]
-struct MeshSpec {
-    position: Vec<[f32; 3]>,
-    normal: Vec<[f32; 3]>,
-    tangent: Vec<[f32; 4]>,
-    uv0: Vec<[f32; 2]>,
-    uv1: Vec<[f32; 2]>,
-    color: Vec<[f32; 4]>,
-    #[serde(rename = "indices")]
-    indices: Vec<u32>,
-}
-
-#[derive(Deserialize, Clone)]
-struct CaseSpec {
-    name: String,
-    material: String,
-    textures: Vec<TextureSpec>,
-    /// How many of the scene's lights (the first ones) this case gives Bevy: those its
-    /// picture depends on (Bevy's directional-light order is its own).
-    lights: usize,
-    /// Drawn on `flat_mesh`.
-    flat_normals: bool,
-    reference: String,
-}
-
-#[derive(Deserialize, Clone)]
-struct TextureSpec {
-    binding: String,
-    dimension: String,
-    width: u32,
-    height: u32,
-    layers: u32,
-    format: String,
-    file: String,
-}
-
-/// A convention broken on purpose: the picture must then differ from the reference.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Control {
     LightReversed,
@@ -165,81 +99,6 @@ struct Shared {
     /// The mesh entity of each case.
     meshes: Vec<Entity>,
     progress: Arc<Mutex<Vec<Progress>>>,
-}
-
-fn reference_dir() -> PathBuf {
-    std::env::var_os("SHADELOOM_BEVY_REFERENCE")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/tmp/bevy-render-check")
-        })
-}
-
-fn bevy_mesh(spec: &MeshSpec) -> Mesh {
-    let mut mesh = Mesh::new(
-        PrimitiveTopology::TriangleList,
-        RenderAssetUsages::default(),
-    );
-    mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, spec.position.clone());
-    mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, spec.normal.clone());
-    mesh.insert_attribute(Mesh::ATTRIBUTE_TANGENT, spec.tangent.clone());
-    mesh.insert_attribute(Mesh::ATTRIBUTE_UV_0, spec.uv0.clone());
-    mesh.insert_attribute(Mesh::ATTRIBUTE_UV_1, spec.uv1.clone());
-    mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, spec.color.clone());
-    mesh.insert_indices(Indices::U32(spec.indices.clone()));
-    mesh
-}
-
-/// The reference's texels as a Bevy image (level 0; cube faces as six layers).
-fn texture_image(dir: &Path, t: &TextureSpec, flip_rows: bool) -> Image {
-    let format = match t.format.as_str() {
-        "srgb8_alpha8" => TextureFormat::Rgba8UnormSrgb,
-        "rgba8" => TextureFormat::Rgba8Unorm,
-        "rgba32f" => TextureFormat::Rgba32Float,
-        other => panic!(
-            "{}: texture format {other} is not used by this check",
-            t.file
-        ),
-    };
-    let mut data = std::fs::read(dir.join(&t.file)).unwrap_or_else(|e| panic!("{}: {e}", t.file));
-    let row = t.width as usize * format.pixel_size().unwrap();
-    assert_eq!(
-        data.len(),
-        row * t.height as usize * t.layers as usize,
-        "{}",
-        t.file
-    );
-    if flip_rows {
-        data = data
-            .chunks(row * t.height as usize)
-            .flat_map(|layer| {
-                layer
-                    .chunks(row)
-                    .rev()
-                    .flatten()
-                    .copied()
-                    .collect::<Vec<_>>()
-            })
-            .collect();
-    }
-    let mut image = Image::new(
-        Extent3d {
-            width: t.width,
-            height: t.height,
-            depth_or_array_layers: t.layers,
-        },
-        TextureDimension::D2,
-        data,
-        format,
-        RenderAssetUsages::RENDER_WORLD,
-    );
-    if t.dimension == "cube" {
-        image.texture_view_descriptor = Some(TextureViewDescriptor {
-            dimension: Some(TextureViewDimension::Cube),
-            ..default()
-        });
-    }
-    image
 }
 
 fn setup(
@@ -390,46 +249,6 @@ fn set_textures(
         }
         progress[i].textures_set = true;
     }
-}
-
-fn unpadded(data: &[u8], size: u32) -> Vec<u8> {
-    let row = size as usize * 4;
-    let pitch = data.len() / size as usize;
-    data.chunks(pitch).flat_map(|r| r[..row].to_vec()).collect()
-}
-
-fn reference_pixels(dir: &Path, file: &str) -> Vec<u8> {
-    let bytes = std::fs::read(dir.join(file)).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e}; run render-check.sh (it writes the reference first)",
-            dir.join(file).display()
-        )
-    });
-    let image = Image::from_buffer(
-        &bytes,
-        ImageType::Extension("png"),
-        CompressedImageFormats::NONE,
-        true,
-        ImageSampler::Default,
-        RenderAssetUsages::MAIN_WORLD,
-    )
-    .unwrap();
-    image.data.unwrap()
-}
-
-fn save_png(path: &Path, size: u32, rgba: Vec<u8>) {
-    let image = Image::new(
-        Extent3d {
-            width: size,
-            height: size,
-            depth_or_array_layers: 1,
-        },
-        TextureDimension::D2,
-        rgba,
-        TextureFormat::Rgba8UnormSrgb,
-        RenderAssetUsages::MAIN_WORLD,
-    );
-    image.try_into_dynamic().unwrap().save(path).unwrap();
 }
 
 #[test]

@@ -113,6 +113,18 @@ pub const SURFACE_FEEDS: &[SurfaceFeed] = &[
     },
 ];
 
+/// The mesh attributes a Bevy material can read: all but the per-vertex occlusion, which
+/// `VertexOutput` has no field for. Compiled for these, a node that can do without the
+/// occlusion specializes (a diagnostic names it); the others fail naming the node.
+pub fn mesh_attributes() -> crate::SceneInfo {
+    crate::SceneInfo {
+        attributes: crate::Attribute::ALL
+            .into_iter()
+            .filter(|a| *a != crate::Attribute::Occlusion)
+            .collect(),
+    }
+}
+
 /// The surface field the lights arrive in (filled by a loop, see [`write_wesl`]).
 const LIGHTS_FIELD: &str = "lights";
 /// How many lights the body reads (the frame block's `array<Light, 4>`).

@@ -1,0 +1,194 @@
+//! What the render check reads and writes: the `scene.json` the root package's
+//! `bevy_render_reference` test wrote (serde types), the mesh and textures made from it as
+//! Bevy assets, and the images read back, decoded and saved.
+
+use bevy::asset::RenderAssetUsages;
+use bevy::image::{CompressedImageFormats, ImageSampler, ImageType, TextureFormatPixelInfo};
+use bevy::mesh::{Indices, PrimitiveTopology};
+use bevy::prelude::*;
+use bevy::render::render_resource::{
+    Extent3d, TextureDimension, TextureFormat, TextureViewDescriptor, TextureViewDimension,
+};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+#[derive(Deserialize, Clone)]
+pub struct Check {
+    pub size: u32,
+    pub clear: [f32; 4],
+    pub camera: CameraSpec,
+    pub model: [f32; 16],
+    pub lights: Vec<LightSpec>,
+    pub mesh: MeshSpec,
+    pub flat_mesh: MeshSpec,
+    pub cases: Vec<CaseSpec>,
+}
+
+#[derive(Deserialize, Clone)]
+pub struct CameraSpec {
+    pub eye: [f32; 3],
+    pub target: [f32; 3],
+    pub up: [f32; 3],
+    pub fovy_degrees: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+#[derive(Deserialize, Clone)]
+pub struct LightSpec {
+    pub towards: [f32; 3],
+    pub color: [f32; 3],
+}
+
+#[derive(Deserialize, Clone)]
+#[serde(rename_all = "PascalCase")]
+pub struct MeshSpec {
+    pub position: Vec<[f32; 3]>,
+    pub normal: Vec<[f32; 3]>,
+    pub tangent: Vec<[f32; 4]>,
+    pub uv0: Vec<[f32; 2]>,
+    pub uv1: Vec<[f32; 2]>,
+    pub color: Vec<[f32; 4]>,
+    #[serde(rename = "indices")]
+    pub indices: Vec<u32>,
+}
+
+#[derive(Deserialize, Clone)]
+pub struct CaseSpec {
+    pub name: String,
+    pub material: String,
+    pub textures: Vec<TextureSpec>,
+    /// How many of the scene's lights (the first ones) this case gives Bevy: those its
+    /// picture depends on (Bevy's directional-light order is its own).
+    pub lights: usize,
+    /// Drawn on `flat_mesh`.
+    pub flat_normals: bool,
+    pub reference: String,
+}
+
+#[derive(Deserialize, Clone)]
+pub struct TextureSpec {
+    pub binding: String,
+    pub dimension: String,
+    pub width: u32,
+    pub height: u32,
+    pub layers: u32,
+    pub format: String,
+    pub file: String,
+}
+
+/// A convention broken on purpose: the picture must then differ from the reference.
+pub fn reference_dir() -> PathBuf {
+    std::env::var_os("SHADELOOM_BEVY_REFERENCE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/tmp/bevy-render-check")
+        })
+}
+
+pub fn bevy_mesh(spec: &MeshSpec) -> Mesh {
+    let mut mesh = Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    );
+    mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, spec.position.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, spec.normal.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_TANGENT, spec.tangent.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_UV_0, spec.uv0.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_UV_1, spec.uv1.clone());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, spec.color.clone());
+    mesh.insert_indices(Indices::U32(spec.indices.clone()));
+    mesh
+}
+
+/// The reference's texels as a Bevy image (level 0; cube faces as six layers).
+pub fn texture_image(dir: &Path, t: &TextureSpec, flip_rows: bool) -> Image {
+    let format = match t.format.as_str() {
+        "srgb8_alpha8" => TextureFormat::Rgba8UnormSrgb,
+        "rgba8" => TextureFormat::Rgba8Unorm,
+        "rgba32f" => TextureFormat::Rgba32Float,
+        other => panic!(
+            "{}: texture format {other} is not used by this check",
+            t.file
+        ),
+    };
+    let mut data = std::fs::read(dir.join(&t.file)).unwrap_or_else(|e| panic!("{}: {e}", t.file));
+    let row = t.width as usize * format.pixel_size().unwrap();
+    assert_eq!(
+        data.len(),
+        row * t.height as usize * t.layers as usize,
+        "{}",
+        t.file
+    );
+    if flip_rows {
+        data = data
+            .chunks(row * t.height as usize)
+            .flat_map(|layer| {
+                layer
+                    .chunks(row)
+                    .rev()
+                    .flatten()
+                    .copied()
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+    }
+    let mut image = Image::new(
+        Extent3d {
+            width: t.width,
+            height: t.height,
+            depth_or_array_layers: t.layers,
+        },
+        TextureDimension::D2,
+        data,
+        format,
+        RenderAssetUsages::RENDER_WORLD,
+    );
+    if t.dimension == "cube" {
+        image.texture_view_descriptor = Some(TextureViewDescriptor {
+            dimension: Some(TextureViewDimension::Cube),
+            ..default()
+        });
+    }
+    image
+}
+
+pub fn unpadded(data: &[u8], size: u32) -> Vec<u8> {
+    let row = size as usize * 4;
+    let pitch = data.len() / size as usize;
+    data.chunks(pitch).flat_map(|r| r[..row].to_vec()).collect()
+}
+
+pub fn reference_pixels(dir: &Path, file: &str) -> Vec<u8> {
+    let bytes = std::fs::read(dir.join(file)).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e}; run render-check.sh (it writes the reference first)",
+            dir.join(file).display()
+        )
+    });
+    let image = Image::from_buffer(
+        &bytes,
+        ImageType::Extension("png"),
+        CompressedImageFormats::NONE,
+        true,
+        ImageSampler::Default,
+        RenderAssetUsages::MAIN_WORLD,
+    )
+    .unwrap();
+    image.data.unwrap()
+}
+
+pub fn save_png(path: &Path, size: u32, rgba: Vec<u8>) {
+    let image = Image::new(
+        Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        rgba,
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::MAIN_WORLD,
+    );
+    image.try_into_dynamic().unwrap().save(path).unwrap();
+}
