@@ -264,3 +264,58 @@ fn degenerate_environments_give_no_lights() {
     };
     assert!(extract_lights(&one, &none).lights.is_empty());
 }
+
+#[test]
+#[ignore]
+fn experiment_fit() {
+    use crate::precompute::lights_fit::{FitOptions, fit_lit_sh};
+    let dense = crate::precompute::sampling::fibonacci_sphere(20_000);
+    let configs: Vec<(&str, LightOptions, Option<FitOptions>)> = vec![
+        ("proj", LightOptions::default(), None),
+        ("fit-sh", LightOptions::default(), Some(FitOptions { refit_powers: false, irls_passes: 0, ..FitOptions::default() })),
+        ("fit-shp", LightOptions::default(), Some(FitOptions { irls_passes: 0, ..FitOptions::default() })),
+        ("fit-shp-irls", LightOptions::default(), Some(FitOptions::default())),
+        ("fit-sh-irls", LightOptions::default(), Some(FitOptions { refit_powers: false, ..FitOptions::default() })),
+        ("6l-irls", LightOptions { max_lights: 6, ..LightOptions::default() }, Some(FitOptions::default())),
+        ("sa1-irls", LightOptions { max_solid_angle: 1.0, ..LightOptions::default() }, Some(FitOptions::default())),
+        ("t20-irls", LightOptions { threshold: 20.0, ..LightOptions::default() }, Some(FitOptions::default())),
+        ("t10sa1-6l", LightOptions { threshold: 10.0, max_solid_angle: 1.0, max_lights: 6, ..LightOptions::default() }, Some(FitOptions::default())),
+    ];
+    let envs: Vec<(&str, EquirectImage, Vec<(Vec3, f64)>)> = HDRIS
+        .par_iter()
+        .map(|&n| {
+            let env = hdri(n);
+            let r = reference_irradiance(&env, 400);
+            (n, env, r)
+        })
+        .collect();
+    for (label, opts, fit) in &configs {
+        let mut line = format!("{label:<14}");
+        let mut worst: f64 = 0.0;
+        for (_, env, reference) in &envs {
+            let ex = extract_lights(env, opts);
+            let sh = project_equirect(&ex.residual, 2).unwrap();
+            let lit = match fit {
+                None => LitSh { sh, lights: ex.lights },
+                Some(f) => {
+                    let (sh, lights) = fit_lit_sh(env, &sh, &ex.lights, f).unwrap();
+                    LitSh { sh, lights }
+                }
+            };
+            let e = irradiance_error(reference, |n| lit.irradiance(n));
+            let min_dense = dense
+                .iter()
+                .map(|d| luminance(lit.irradiance(d.as_vec3())))
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(e.mean_rel);
+            line += &format!(
+                " {:>5.2}/{:>5.1}{}{}",
+                100.0 * e.mean_rel,
+                100.0 * e.max_rel,
+                if e.negative > 0 { "N" } else { "" },
+                if min_dense <= 0.0 { "n" } else { " " }
+            );
+        }
+        println!("{line} | worst {:.2}", 100.0 * worst);
+    }
+}

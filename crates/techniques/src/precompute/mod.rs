@@ -33,6 +33,7 @@ pub mod diffuse_error;
 pub mod env;
 pub mod irradiance;
 pub mod lights;
+pub mod lights_fit;
 pub mod mesh;
 mod obj_scan;
 pub mod occlusion;
