@@ -31,7 +31,7 @@ use shadeloom_techniques::precompute::env::{
     CubeFace, EquirectImage, LoadedEnv, load_equirect, write_cube_faces,
 };
 use shadeloom_techniques::precompute::irradiance::irradiance_cube;
-use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions, extract_lights};
+use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions, LitSh};
 use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj_with};
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use shadeloom_techniques::precompute::sh::{
@@ -83,9 +83,10 @@ pub struct BakeShArgs {
     /// Write the sh-eval node's parameters as RON.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Take up to N dominant lights (the sun) out before projecting; writes the residual SH
-    /// plus the lights (the sh-lights node's parameters), see `bake/lights.rs`.
-    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
+    /// Take up to N dominant lights (the sun) out, fit the residual SH and the lights to the
+    /// brute-force irradiance (free slots become fitted lobes); writes the residual SH plus the
+    /// lights (the sh-lights node's parameters), see `bake/lights.rs`.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=6))]
     pub extract_lights: Option<u8>,
     #[command(flatten)]
     pub input: InputArgs,
@@ -179,17 +180,18 @@ pub fn bake_sh(args: &BakeShArgs) -> Result<(ShCoefficients, Window), BoxError> 
 pub fn bake_sh_lit(
     args: &BakeShArgs,
 ) -> Result<(ShCoefficients, Window, Vec<ExtractedLight>), BoxError> {
-    let mut env = load_env(&args.env, &args.input)?;
-    let mut lights = Vec::new();
-    if let Some(n) = args.extract_lights {
-        let opts = LightOptions {
-            max_lights: n.into(),
-            ..LightOptions::default()
-        };
-        let ex = extract_lights(&env, &opts);
-        (env, lights) = (ex.residual, ex.lights);
-    }
-    let sh = project_equirect(&env, args.order as usize)?;
+    let env = load_env(&args.env, &args.input)?;
+    let (sh, lights) = match args.extract_lights {
+        Some(n) => {
+            let opts = LightOptions {
+                max_lights: n.into(),
+                ..LightOptions::default()
+            };
+            let lit = LitSh::bake_order(&env, &opts, args.order as usize)?;
+            (lit.sh, lit.lights)
+        }
+        None => (project_equirect(&env, args.order as usize)?, Vec::new()),
+    };
     let window = match (args.window, args.window_width) {
         (WindowArg::Hann, Some(w)) => Window::hann(w)?,
         (WindowArg::Lanczos, Some(w)) => Window::lanczos(w)?,

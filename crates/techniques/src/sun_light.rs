@@ -7,7 +7,7 @@
 //! the light directions `s_i` in the world frame (Y up, unit, towards the light).
 //!
 //! # Ports
-//! * options: `lights` (1..=4, the `N` of the bake).
+//! * options: `lights` (1..=6, the `N` of the bake).
 //! * inputs: `normal` (vec3, default the world normal).
 //! * params: `coefficients` (`array<vec4<f32>, 9>`, rgb in xyz, the residual's radiance SH,
 //!   default: constant radiance 1/pi, E = 1), `lights` (`array<vec4<f32>, 2N>`: light i is
@@ -23,9 +23,10 @@
 //! coefficients, which hold no sun, and the sun is not counted twice.
 //!
 //! # Cost
-//! `sh-eval` order 2 plus, per light, 2 uniform reads, a dot, a max and a multiply-add
-//! (unrolled). SPIR-V instructions of the whole module, measured in the tests: sh-eval 224,
-//! sh-lights 1..4 lights at most 1.3 x that.
+//! `sh-eval` order 2 plus, per light, 2 uniform reads, a dot (of `(n, 0)` with the whole
+//! direction vec4: no swizzle), a max and a multiply-add (unrolled). SPIR-V instructions of the
+//! whole module, measured in the tests: sh-eval 223, sh-lights 237 / 246 / 255 / 264 / 274 /
+//! 285 for 1..6 lights (6: 1.28 x).
 
 use shadeloom_core::fluent::{self, TypedNode};
 use std::sync::Arc;
@@ -33,7 +34,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use shadeloom_core::{
     Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamValue, Registry, Signature,
-    SpecializeContext, Specialized,
+    SpecializeContext, Specialized, Ty,
 };
 
 use crate::precompute::lights::LitSh;
@@ -46,7 +47,7 @@ use crate::sh::{
 pub const KIND: &str = "sh-lights";
 
 /// Most lights one node evaluates.
-pub const MAX_LIGHTS: usize = 4;
+pub const MAX_LIGHTS: usize = 6;
 
 /// The sh-lights node (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -176,12 +177,14 @@ impl Node for ShLights {
         } = sh_inputs(b, ShAxes::YUp, 9);
         let mut e = sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz);
         let lights = b.param("lights");
+        // (n, 0) . (s, radius) = n . s without a swizzle per light.
+        let n0 = b.let_("n0", Expr::construct(Ty::Vec4, &[u.clone(), Expr::f32(0.0)]));
         // Unrolled: a WGSL loop costs more SPIR-V (function variables, loads, stores, the loop
-        // blocks) than up to four copies of the body.
+        // blocks) than up to six copies of the body.
         for i in 0..self.lights as u32 {
-            let direction = lights.index(2 * i).xyz();
+            let direction = lights.index(2 * i);
             let power = lights.index(2 * i + 1).xyz();
-            e = e + power * u.dot(&direction).max(&Expr::f32(0.0));
+            e = e + power * n0.dot(&direction).max(&Expr::f32(0.0));
         }
         let e = b.let_("value", e);
         let scale = b.param("scale");
@@ -195,7 +198,7 @@ impl Node for ShLights {
 pub fn register(r: &mut Registry) {
     r.register(
         KIND,
-        "SH9 irradiance of a residual environment plus the directional lights extracted from it (`bake-sh --extract-lights N`): scale * (SH9(n) + sum Phi_i max(0, n . s_i)). Option `lights` 1..=4. Input `normal`; params `coefficients` (array<vec4<f32>, 9>, as sh-eval y-up), `lights` (array<vec4<f32>, 2N>: (s.xyz, angular radius), (Phi.rgb, 0) per light, world frame), `scale`; output `color`.",
+        "SH9 irradiance of a residual environment plus the directional lights extracted from it (`bake-sh --extract-lights N`): scale * (SH9(n) + sum Phi_i max(0, n . s_i)). Option `lights` 1..=6. Input `normal`; params `coefficients` (array<vec4<f32>, 9>, as sh-eval y-up), `lights` (array<vec4<f32>, 2N>: (s.xyz, angular radius), (Phi.rgb, 0) per light, world frame), `scale`; output `color`.",
         |o: &Options| Ok(Arc::new(ShLights::from_options(o)?) as Arc<dyn Node>),
     );
 }
@@ -217,7 +220,7 @@ mod tests {
             assert_eq!(ShLights::from_options(&node.options()).unwrap(), node);
             validate_node(Arc::new(node)).unwrap_or_else(|e| panic!("{n}: {e}"));
         }
-        for bad in [0u32, 5] {
+        for bad in [0, MAX_LIGHTS as u32 + 1] {
             assert!(ShLights::from_options(&Options::new().with("lights", bad)).is_err());
         }
         assert!(ShLights::from_options(&Options::new().with("suns", 1u32)).is_err());
@@ -234,7 +237,12 @@ mod tests {
                 sky
             }
         });
-        let lit = LitSh::bake(&env, &LightOptions::default()).unwrap();
+        // One light: the sun, no fitted lobe.
+        let one = LightOptions {
+            max_lights: 1,
+            ..LightOptions::default()
+        };
+        let lit = LitSh::bake(&env, &one).unwrap();
         assert_eq!(lit.lights.len(), 1);
         let node = ShLights::new(2).unwrap();
         let lights = directional_lights(&lit);

@@ -70,7 +70,7 @@ pub fn irradiance_error(
 /// One measured variant of diffuse IBL on one environment.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DiffuseVariantRow {
-    /// `sh-l1`, `sh-l2`, `sh-l2-hann`, `sh-l2-lights-N`, `irradiance-cube-K`.
+    /// `sh-l1`, `sh-l2`, `sh-l2-hann`, `sh-l2-lights-N` (N = 4, 6), `irradiance-cube-K`.
     pub variant: String,
     /// Floats the shader reads: uniform floats (rgb per coefficient or light) or cube texels
     /// x 3 channels.
@@ -80,12 +80,16 @@ pub struct DiffuseVariantRow {
     pub error: IrradianceError,
 }
 
+/// Light count of the cheaper `sh-l2-lights` row (next to `opts.max_lights`): 4 lights cost
+/// 1.18 x the SPIR-V of SH9, 6 lights 1.28 x.
+pub const LIGHTS_CHEAP: usize = 4;
+
 /// Cube sizes of the irradiance-map variants.
 pub const CUBE_SIZES: [usize; 3] = [8, 16, 32];
 
 /// The diffuse variants on `env` against its brute-force irradiance at `normals` Fibonacci
-/// normals: SH L1, SH L2, SH L2 Hann-windowed (width 3), SH L2 + up to `opts.max_lights`
-/// extracted lights, and brute-force irradiance cubes of [`CUBE_SIZES`] sampled bilinearly
+/// normals: SH L1, SH L2, SH L2 Hann-windowed (width 3), SH L2 + [`LIGHTS_CHEAP`] and
+/// `opts.max_lights` lights ([`LitSh::bake`]: extracted and fitted), and brute-force irradiance cubes of [`CUBE_SIZES`] sampled bilinearly
 /// (seamless across faces, as the GPU filters).
 pub fn diffuse_variant_rows(
     env: &EquirectImage,
@@ -96,7 +100,6 @@ pub fn diffuse_variant_rows(
     let sh = project_equirect(env, 2)?;
     let l1 = project_equirect(env, 1)?;
     let hann = sh.windowed(choose_window(&sh, WindowMode::Hann));
-    let lit = LitSh::bake(env, opts)?;
     let row = |variant: String, stored_floats: usize, fetches: u32, error| DiffuseVariantRow {
         variant,
         stored_floats,
@@ -122,13 +125,18 @@ pub fn diffuse_variant_rows(
             0,
             irradiance_error(&reference, |n| hann.irradiance(n)),
         ),
-        row(
-            format!("sh-l2-lights-{}", opts.max_lights),
+    ];
+    let mut light_counts = vec![LIGHTS_CHEAP, opts.max_lights];
+    light_counts.dedup();
+    for max_lights in light_counts {
+        let lit = LitSh::bake(env, &LightOptions { max_lights, ..*opts })?;
+        rows.push(row(
+            format!("sh-l2-lights-{max_lights}"),
             9 * 3 + 6 * lit.lights.len(),
             0,
             irradiance_error(&reference, |n| lit.irradiance(n)),
-        ),
-    ];
+        ));
+    }
     for size in CUBE_SIZES {
         let cube = irradiance_cube_brute_force(env, size, false);
         rows.push(row(
@@ -214,6 +222,9 @@ mod tests {
             );
             assert!(mean("irradiance-cube-32") < 0.01, "{name}");
             assert!(mean("sh-l2-lights-4") <= mean("sh-l2") + 1e-3, "{name}");
+            // The goal: 1% mean on every bundled HDRI, never negative.
+            assert!(mean("sh-l2-lights-6") <= 0.01, "{name}");
+            assert!(mean("sh-l2-lights-6") <= mean("sh-l2-lights-4"), "{name}");
             assert!(mean("sh-l2") < mean("sh-l1"), "{name}");
             assert!(
                 rows.iter()
@@ -234,6 +245,7 @@ mod tests {
                 "sh-l2",
                 "sh-l2-hann",
                 "sh-l2-lights-4",
+                "sh-l2-lights-6",
                 "irradiance-cube-8",
                 "irradiance-cube-16",
                 "irradiance-cube-32"
@@ -243,11 +255,12 @@ mod tests {
             // 64 x 32 texels against 50 normals: the discretization alone is ~2e-4.
             assert!(r.error.mean_rel < 1e-3 && r.error.negative == 0, "{r:?}");
         }
-        // No light in a constant sky: the lit variant stores only the SH.
-        assert_eq!(rows[3].stored_floats, 27);
+        // A constant sky: no light is found and SH9 alone fits it (RMS far below 0.1%), so no
+        // lobe is added: the lit variants store only the SH.
+        assert_eq!((rows[3].stored_floats, rows[4].stored_floats), (27, 27));
         let json = serde_json::to_value(&rows).expect("serialize");
-        assert_eq!(json[4]["variant"], "irradiance-cube-8");
-        assert_eq!(json[4]["stored_floats"], 8 * 8 * 6 * 3);
+        assert_eq!(json[5]["variant"], "irradiance-cube-8");
+        assert_eq!(json[5]["stored_floats"], 8 * 8 * 6 * 3);
         assert!(json[1]["error"]["mean_rel"].is_number());
         let reference = reference_irradiance(&env, 10);
         assert!(reference.iter().all(|(_, e)| (e - PI).abs() < 5e-3 * PI));

@@ -44,6 +44,7 @@ use glam::{DVec3, Vec3};
 use serde::Serialize;
 
 use super::env::EquirectImage;
+use super::lights_fit::{FitOptions, fit_lit_sh};
 use super::sh::{ShCoefficients, ShError, project_equirect};
 
 /// Rec. 709 luminance of linear RGB: what brightness is judged on here, and the scalar every
@@ -68,13 +69,15 @@ pub struct LightOptions {
 }
 
 impl Default for LightOptions {
-    /// The SPEC's 50 x median; 0.2 sr is a cap of 14.5 degrees radius (suns are 0.27 degrees
-    /// in the sky, a few texels at 256x128 once blurred by the camera).
+    /// The SPEC's 50 x median; 1 sr is a cap of 33 degrees radius (suns are 0.27 degrees in the
+    /// sky, a few texels at 256x128 once blurred by the camera; the bright sky patches of
+    /// courtyard and forest are lights too). 6 lights: what [`LitSh::bake`] needs for 1% on
+    /// every bundled HDRI, within 1.3 x the SPIR-V of SH9 (measured in `sun_light`'s tests).
     fn default() -> Self {
         Self {
-            max_lights: 4,
+            max_lights: 6,
             threshold: 50.0,
-            max_solid_angle: 0.2,
+            max_solid_angle: 1.0,
             max_texels: usize::MAX,
         }
     }
@@ -82,12 +85,15 @@ impl Default for LightOptions {
 
 impl LightOptions {
     /// For bakes that integrate the removed texels exactly at every output texel (prefiltered
-    /// specular, irradiance cubes): suns and small lamps only, 1024 texels in all (a sun of
-    /// 1024x512 HDRIs is ~100; courtyard's bright sky patches, thousands of texels, stay).
+    /// specular, irradiance cubes): suns and small lamps only (at most 4 regions of 0.2 sr),
+    /// 1024 texels in all (a sun of 1024x512 HDRIs is ~100; courtyard's bright sky patches,
+    /// thousands of texels, stay).
     pub fn compact() -> Self {
         Self {
+            max_lights: 4,
+            threshold: 50.0,
+            max_solid_angle: 0.2,
             max_texels: 1024,
-            ..Self::default()
         }
     }
 }
@@ -335,14 +341,46 @@ fn measure_light(
 /// reference of the `sh-lights` node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LitSh {
-    /// Radiance coefficients (order 2) of the residual environment.
+    /// Radiance coefficients (order 2, or the order asked of [`Self::bake_order`]) of the
+    /// residual environment, fitted (see the module docs, "Fit").
     pub sh: ShCoefficients,
+    /// The extracted lights (largest first), then the fitted lobes (`texels == 0`).
     pub lights: Vec<ExtractedLight>,
 }
 
 impl LitSh {
-    /// Extracts up to `opts.max_lights` lights and projects the residual.
+    /// Extracts up to `opts.max_lights` lights, fits the residual SH9 and the lights to the
+    /// brute-force irradiance and fills the remaining light slots with fitted lobes.
     pub fn bake(env: &EquirectImage, opts: &LightOptions) -> Result<Self, ShError> {
+        Self::bake_order(env, opts, 2)
+    }
+
+    /// [`Self::bake`] with the residual projected at `order` (band 3, which irradiance does
+    /// not see, stays the projection's; orders below 2 are projected only).
+    pub fn bake_order(
+        env: &EquirectImage,
+        opts: &LightOptions,
+        order: usize,
+    ) -> Result<Self, ShError> {
+        let ex = extract_lights(env, opts);
+        let projected = project_equirect(&ex.residual, order)?;
+        if order < 2 {
+            return Ok(Self {
+                sh: projected,
+                lights: ex.lights,
+            });
+        }
+        let fit = FitOptions {
+            max_lobes: opts.max_lights,
+            ..FitOptions::default()
+        };
+        let (sh, lights) = fit_lit_sh(env, &projected, &ex.lights, &fit)?;
+        Ok(Self { sh, lights })
+    }
+
+    /// The residual projected, the lights as extracted: what [`Self::bake`] did before the fit
+    /// (kept for comparison).
+    pub fn project(env: &EquirectImage, opts: &LightOptions) -> Result<Self, ShError> {
         let ex = extract_lights(env, opts);
         Ok(Self {
             sh: project_equirect(&ex.residual, 2)?,

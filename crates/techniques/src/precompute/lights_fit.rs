@@ -28,19 +28,41 @@ const A: [f64; 9] = [
 pub struct FitOptions {
     /// Fibonacci normals the fit is made on.
     pub normals: usize,
-    /// Re-fit the light powers (directions stay as extracted).
-    pub refit_powers: bool,
     /// Iteratively reweighted passes after the weighted least-squares one, towards the least
     /// mean |relative error| (L1) rather than its square.
     pub irls_passes: usize,
+    /// Move the light directions too (pattern search, the linear part solved at every step).
+    pub optimize_directions: bool,
+    /// Add fitted lobes (lights that are no region of the image) up to this many lights.
+    pub max_lobes: usize,
+    /// Rounds of (direction search, IRLS passes); from the second on the search runs on the
+    /// IRLS weights, i.e. towards the L1 optimum.
+    pub rounds: usize,
+    /// What of the first (largest) extracted light, the sun a scene light may take over, the
+    /// fit keeps.
+    pub pin_sun: SunPin,
+}
+
+/// See [`FitOptions::pin_sun`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SunPin {
+    /// Direction and power both fitted.
+    Nothing,
+    /// The extracted direction kept (a shadow cast from it is where the image's sun is).
+    Direction,
+    /// Direction and power kept.
+    Whole,
 }
 
 impl Default for FitOptions {
     fn default() -> Self {
         Self {
             normals: 2503,
-            refit_powers: true,
             irls_passes: 8,
+            optimize_directions: true,
+            max_lobes: 0,
+            rounds: 2,
+            pin_sun: SunPin::Direction,
         }
     }
 }
@@ -55,10 +77,10 @@ pub fn brute_force_irradiance(env: &EquirectImage, normals: &[DVec3]) -> Vec<[f6
 }
 
 /// Fits the 9 irradiance coefficients per channel (stored as radiance coefficients, so
-/// `sh-eval`'s evaluation is unchanged), and with `refit_powers` each light's power, to the
-/// brute-force irradiance of `env` at `fit.normals` Fibonacci normals, minimizing the mean
-/// squared (then, by IRLS, absolute) **relative** error of luminance. `initial` is the projected
-/// residual, the fallback where the fit has nothing to work on (a black environment).
+/// `sh-eval`'s evaluation is unchanged) and each light's power to the brute-force irradiance
+/// of `env` at `fit.normals` Fibonacci normals, minimizing the mean squared (then, by IRLS,
+/// absolute) **relative** error of luminance. `initial` is the projected residual, the
+/// fallback where the fit has nothing to work on (a black environment).
 pub fn fit_lit_sh(
     env: &EquirectImage,
     initial: &ShCoefficients,
@@ -68,6 +90,91 @@ pub fn fit_lit_sh(
     let normals = fibonacci_sphere(fit.normals.max(16));
     let reference = brute_force_irradiance(env, &normals);
     fit_to_reference(&normals, &reference, initial, lights, fit)
+}
+
+/// The data of one fit: rows of the SH columns, the reference and its luminance.
+struct Fitter<'a> {
+    normals: &'a [DVec3],
+    /// The reference less the pinned light.
+    target: Vec<[f64; 3]>,
+    /// Luminance of the whole reference (what errors are relative to).
+    truth: Vec<f64>,
+    /// The first direction stays.
+    fixed_first: bool,
+    sh_rows: Vec<[f64; 9]>,
+}
+
+impl Fitter<'_> {
+    fn row(&self, j: usize, dirs: &[DVec3]) -> Vec<f64> {
+        let mut row = self.sh_rows[j].to_vec();
+        row.extend(dirs.iter().map(|d| self.normals[j].dot(*d).max(0.0)));
+        row
+    }
+
+    fn solve(&self, dirs: &[DVec3], weights: &[f64]) -> Option<Vec<[f64; 3]>> {
+        let rows: Vec<Vec<f64>> = (0..self.normals.len()).map(|j| self.row(j, dirs)).collect();
+        weighted_least_squares(&rows, &self.target, weights, 9 + dirs.len())
+    }
+
+    /// Relative luminance error at normal `j`.
+    fn rel(&self, j: usize, dirs: &[DVec3], x: &[[f64; 3]]) -> f64 {
+        let row = self.row(j, dirs);
+        let got: [f64; 3] =
+            std::array::from_fn(|c| row.iter().zip(x).map(|(a, v)| a * v[c]).sum());
+        (luminance(got) - luminance(self.target[j])) / self.truth[j]
+    }
+
+    /// `sum w_j rel_j^2` of the best linear part for `dirs` (infinite when singular).
+    fn loss(&self, dirs: &[DVec3], weights: &[f64]) -> f64 {
+        let Some(x) = self.solve(dirs, weights) else {
+            return f64::INFINITY;
+        };
+        (0..self.normals.len())
+            .map(|j| weights[j] * self.truth[j] * self.truth[j] * self.rel(j, dirs, &x).powi(2))
+            .sum()
+    }
+
+    /// Pattern search on each direction in turn (two tangent axes, both signs), step halved
+    /// when nothing improves, from 4 degrees down to 0.02.
+    fn optimize_directions(&self, dirs: &mut [DVec3], weights: &[f64]) {
+        let mut best = self.loss(dirs, weights);
+        let mut step = 4.0f64.to_radians();
+        while step > 0.02f64.to_radians() {
+            let mut improved = false;
+            for i in usize::from(self.fixed_first)..dirs.len() {
+                let (t, b) = dirs[i].any_orthonormal_pair();
+                for delta in [t, -t, b, -b] {
+                    let old = dirs[i];
+                    dirs[i] = (old + delta * step.tan()).normalize();
+                    let l = self.loss(dirs, weights);
+                    if l < best {
+                        best = l;
+                        improved = true;
+                    } else {
+                        dirs[i] = old;
+                    }
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+    }
+
+    /// The direction, among a coarse Fibonacci set, whose lobe added to `dirs` lowers the loss
+    /// most.
+    fn best_new_lobe(&self, dirs: &[DVec3], weights: &[f64]) -> Option<DVec3> {
+        fibonacci_sphere(162)
+            .into_par_iter()
+            .map(|c| {
+                let mut d = dirs.to_vec();
+                d.push(c);
+                (self.loss(&d, weights), c)
+            })
+            .filter(|(l, _)| l.is_finite())
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, c)| c)
+    }
 }
 
 /// [`fit_lit_sh`] on given normals and reference irradiance.
@@ -83,51 +190,76 @@ pub fn fit_to_reference(
     if truth.iter().any(|&t| !(t > 0.0 && t.is_finite())) {
         return fallback();
     }
-    let free_lights = if fit.refit_powers { lights.len() } else { 0 };
-    let unknowns = 9 + free_lights;
-    let rows: Vec<Vec<f64>> = normals
-        .iter()
-        .map(|&n| {
-            let b = sh_basis_f64(2, n);
-            let mut row: Vec<f64> = (0..9).map(|k| A[k] * b[k]).collect();
-            row.extend(lights.iter().take(free_lights).map(|l| n.dot(l.dir()).max(0.0)));
-            row
-        })
-        .collect();
-    // What the fitted columns must reproduce: the reference less the fixed lights.
-    let target: Vec<[f64; 3]> = normals
-        .iter()
-        .zip(reference)
-        .map(|(&n, e)| {
-            let mut t = *e;
-            if free_lights == 0 {
-                for l in lights {
-                    let li = l.irradiance(n);
-                    for c in 0..3 {
-                        t[c] -= li[c];
-                    }
-                }
-            }
-            t
-        })
-        .collect();
+    let (pinned, free) = match (fit.pin_sun, lights.split_first()) {
+        (SunPin::Whole, Some((sun, rest))) => (Some(sun.clone()), rest),
+        _ => (None, lights),
+    };
+    let fitter = Fitter {
+        normals,
+        target: normals
+            .iter()
+            .zip(reference)
+            .map(|(&n, e)| {
+                let p = pinned.as_ref().map_or([0.0; 3], |l| l.irradiance(n));
+                std::array::from_fn(|c| e[c] - p[c])
+            })
+            .collect(),
+        sh_rows: normals
+            .iter()
+            .map(|&n| {
+                let b = sh_basis_f64(2, n);
+                std::array::from_fn(|k| A[k] * b[k])
+            })
+            .collect(),
+        truth,
+        fixed_first: fit.pin_sun == SunPin::Direction && !free.is_empty(),
+    };
+    let truth = &fitter.truth;
+    let mut dirs: Vec<DVec3> = free.iter().map(|l| l.dir()).collect();
+    let mut fitted = free.to_vec();
+    let max_lobes = fit.max_lobes.saturating_sub(usize::from(pinned.is_some()));
     let mut weights: Vec<f64> = truth.iter().map(|t| 1.0 / (t * t)).collect();
-    let mut solution = None;
-    for pass in 0..=fit.irls_passes {
-        let Some(x) = weighted_least_squares(&rows, &target, &weights, unknowns) else {
+    while dirs.len() < max_lobes {
+        // Lobes only where the fit is short of the goal: an RMS relative error of 0.1% is
+        // already a tenth of it (a constant sky gets none).
+        let rms = (fitter.loss(&dirs, &weights) / truth.len() as f64).sqrt();
+        if rms < 1e-3 {
+            break;
+        }
+        let Some(d) = fitter.best_new_lobe(&dirs, &weights) else {
             break;
         };
-        if pass < fit.irls_passes {
-            // L1 by IRLS: weight each normal by 1 / (E_ref^2 |rel|), |rel| floored so that
-            // normals fitted exactly do not take all the weight.
-            for (j, row) in rows.iter().enumerate() {
-                let got: [f64; 3] =
-                    std::array::from_fn(|c| row.iter().zip(&x).map(|(a, v)| a * v[c]).sum());
-                let rel = ((luminance(got) - luminance(target[j])) / truth[j]).abs();
-                weights[j] = 1.0 / (truth[j] * truth[j] * rel.max(1e-4));
-            }
+        dirs.push(d);
+        fitted.push(ExtractedLight {
+            direction: d.to_array(),
+            power: [0.0; 3],
+            solid_angle: 0.0,
+            angular_radius: 0.0,
+            texels: 0,
+        });
+        if fit.optimize_directions {
+            fitter.optimize_directions(&mut dirs, &weights);
         }
-        solution = Some(x);
+    }
+    let mut solution = None;
+    for _ in 0..fit.rounds.max(1) {
+        if fit.optimize_directions {
+            fitter.optimize_directions(&mut dirs, &weights);
+        }
+        for pass in 0..=fit.irls_passes {
+            let Some(x) = fitter.solve(&dirs, &weights) else {
+                break;
+            };
+            if pass < fit.irls_passes {
+                // L1 by IRLS: weight each normal by 1 / (E_ref^2 |rel|), |rel| floored so
+                // that normals fitted exactly do not take all the weight.
+                for (j, w) in weights.iter_mut().enumerate() {
+                    let rel = fitter.rel(j, &dirs, &x).abs();
+                    *w = 1.0 / (truth[j] * truth[j] * rel.max(1e-4));
+                }
+            }
+            solution = Some(x);
+        }
     }
     let Some(x) = solution else {
         return fallback();
@@ -137,10 +269,11 @@ pub fn fit_to_reference(
         coeffs[k] = *v;
     }
     let sh = ShCoefficients::new(initial.order(), coeffs)?;
-    let mut fitted = lights.to_vec();
-    for (l, v) in fitted.iter_mut().zip(&x[9..]) {
+    for ((l, v), d) in fitted.iter_mut().zip(&x[9..]).zip(&dirs) {
         l.power = *v;
+        l.direction = d.to_array();
     }
+    fitted.splice(0..0, pinned);
     Ok((sh, fitted))
 }
 

@@ -121,16 +121,17 @@ struct Row {
     name: &'static str,
     lights: usize,
     sh9: IrradianceError,
+    projected: IrradianceError,
     lit: IrradianceError,
     not_removed: IrradianceError,
     twice: IrradianceError,
     min_dense: f64,
 }
 
-/// The figures of `bake-sh --extract-lights 4` on the eight bundled HDRIs (run with
-/// `--nocapture` for the table).
+/// The figures of `bake-sh --extract-lights 6` on the eight bundled HDRIs (run with
+/// `--nocapture` for the table), next to the residual only projected (`LitSh::project`).
 #[test]
-fn extracted_lights_cut_the_sh9_error_on_the_bundled_hdris() {
+fn fitted_lights_reach_one_percent_on_every_bundled_hdri() {
     let opts = LightOptions::default();
     let dense = crate::precompute::sampling::fibonacci_sphere(20_000);
     let rows: Vec<Row> = HDRIS
@@ -139,8 +140,9 @@ fn extracted_lights_cut_the_sh9_error_on_the_bundled_hdris() {
             let env = hdri(name);
             let reference = reference_irradiance(&env, 400);
             let lit = LitSh::bake(&env, &opts).expect("bake");
+            let projected = LitSh::project(&env, &opts).expect("projection");
             let sh9 = project_equirect(&env, 2).expect("sh");
-            // Wrong extractions: the sun kept in the residual as well, or added twice.
+            // Wrong bakes: the lights kept in the image's SH as well, or added twice.
             let not_removed = LitSh {
                 sh: sh9.clone(),
                 lights: lit.lights.clone(),
@@ -159,6 +161,7 @@ fn extracted_lights_cut_the_sh9_error_on_the_bundled_hdris() {
                 name,
                 lights: lit.lights.len(),
                 sh9: irradiance_error(&reference, |n| sh9.irradiance(n)),
+                projected: irradiance_error(&reference, |n| projected.irradiance(n)),
                 lit: irradiance_error(&reference, |n| lit.irradiance(n)),
                 not_removed: irradiance_error(&reference, |n| not_removed.irradiance(n)),
                 twice: irradiance_error(&reference, |n| twice.irradiance(n)),
@@ -168,13 +171,15 @@ fn extracted_lights_cut_the_sh9_error_on_the_bundled_hdris() {
         .collect();
     let pct = |v: f64| format!("{:.2}%", 100.0 * v);
     println!(
-        "\nSH9 + extracted lights vs brute force (256x128, 400 normals, luminance)\n\
-         {:<10} {:>6} | {:>8} {:>8} | {:>8} {:>8} {:>8} {:>4} | {:>10} | {:>10} {:>10}",
+        "\nSH9 + 6 fitted lights vs brute force (256x128, 400 normals, luminance)\n\
+         {:<10} {:>6} | {:>8} {:>8} | {:>9} {:>8} | {:>8} {:>8} {:>8} {:>4} | {:>8} | {:>11} {:>8}",
         "hdri",
         "lights",
         "sh9 mean",
         "max",
-        "lit mean",
+        "proj mean",
+        "max",
+        "fit mean",
         "sMAPE",
         "max",
         "neg",
@@ -184,11 +189,13 @@ fn extracted_lights_cut_the_sh9_error_on_the_bundled_hdris() {
     );
     for r in &rows {
         println!(
-            "{:<10} {:>6} | {:>8} {:>8} | {:>8} {:>8} {:>8} {:>4} | {:>10.4} | {:>10} {:>10}",
+            "{:<10} {:>6} | {:>8} {:>8} | {:>9} {:>8} | {:>8} {:>8} {:>8} {:>4} | {:>8.4} | {:>11} {:>8}",
             r.name,
             r.lights,
             pct(r.sh9.mean_rel),
             pct(r.sh9.max_rel),
+            pct(r.projected.mean_rel),
+            pct(r.projected.max_rel),
             pct(r.lit.mean_rel),
             pct(r.lit.smape),
             pct(r.lit.max_rel),
@@ -198,42 +205,24 @@ fn extracted_lights_cut_the_sh9_error_on_the_bundled_hdris() {
             pct(r.twice.mean_rel)
         );
     }
-    // Measured mean errors (the table above) rounded up to the next 0.25 point. The issue's goal
-    // is 1% on every HDRI; what is left above it is the residual's own SH9 truncation (see
-    // ../README of the issue report: SH order 4 of the residual reaches ~1%).
-    let limits = [
-        ("city", 0.02),
-        ("courtyard", 0.0475),
-        ("forest", 0.0225),
-        ("interior", 0.015),
-        ("night", 0.0125),
-        ("studio", 0.005),
-        ("sunrise", 0.0325),
-        ("sunset", 0.0150),
-    ];
-    for (r, (name, limit)) in rows.iter().zip(limits) {
-        assert_eq!(r.name, name);
-        assert!(r.lit.mean_rel <= limit, "{name}: {:?}", r.lit);
-        assert!(
-            r.lit.mean_rel <= r.sh9.mean_rel + 1e-3,
-            "{name}: worse than SH9"
-        );
+    for r in &rows {
+        let name = r.name;
+        // The issue's goal, on normals the fit never saw.
+        assert!(r.lit.mean_rel <= 0.01, "{name}: {:?}", r.lit);
+        assert!(r.lit.mean_rel <= r.projected.mean_rel, "{name}: {:?}", r.lit);
         assert_eq!(r.lit.negative, 0, "{name}");
         assert!(r.min_dense > 0.0, "{name}: E = {} somewhere", r.min_dense);
-        if r.lights > 0 {
-            // A sun left in the residual, or added twice, must show.
-            assert!(r.twice.mean_rel > limit, "{name}: {:?}", r.twice);
-            assert!(
-                r.not_removed.mean_rel > limit,
-                "{name}: {:?}",
-                r.not_removed
-            );
-        }
+        // A light left in the SH as well, or added twice, must show.
+        assert!(r.twice.mean_rel > 0.02, "{name}: {:?}", r.twice);
+        assert!(r.not_removed.mean_rel > 0.02, "{name}: {:?}", r.not_removed);
     }
-    // The sun HDRIs: SH9 alone is far off; extraction brings it within a few percent.
+    // The projected residual misses the goal where the bright sky is no sun (courtyard 4.6%,
+    // forest 2.1%, with lights of at most 0.2 sr): the fit is what reaches it.
+    assert!(rows.iter().filter(|r| r.projected.mean_rel > 0.01).count() >= 3);
+    // The sun HDRIs: SH9 alone is far off.
     let sunrise = &rows[6];
     assert!(sunrise.sh9.mean_rel > 0.2 && sunrise.sh9.negative > 0);
-    assert!(sunrise.lit.mean_rel < sunrise.sh9.mean_rel / 5.0);
+    assert!(sunrise.lit.mean_rel < sunrise.sh9.mean_rel / 20.0);
 }
 
 #[test]
@@ -270,16 +259,14 @@ fn degenerate_environments_give_no_lights() {
 fn experiment_fit() {
     use crate::precompute::lights_fit::{FitOptions, fit_lit_sh};
     let dense = crate::precompute::sampling::fibonacci_sphere(20_000);
+    let sa = |max_solid_angle: f64, max_lights: usize| LightOptions { max_solid_angle, max_lights, ..LightOptions::default() };
+    use crate::precompute::lights_fit::SunPin;
+    let f = |max_lobes: usize, pin_sun: SunPin, rounds: usize| Some(FitOptions { max_lobes, pin_sun, rounds, ..FitOptions::default() });
     let configs: Vec<(&str, LightOptions, Option<FitOptions>)> = vec![
-        ("proj", LightOptions::default(), None),
-        ("fit-sh", LightOptions::default(), Some(FitOptions { refit_powers: false, irls_passes: 0, ..FitOptions::default() })),
-        ("fit-shp", LightOptions::default(), Some(FitOptions { irls_passes: 0, ..FitOptions::default() })),
-        ("fit-shp-irls", LightOptions::default(), Some(FitOptions::default())),
-        ("fit-sh-irls", LightOptions::default(), Some(FitOptions { refit_powers: false, ..FitOptions::default() })),
-        ("6l-irls", LightOptions { max_lights: 6, ..LightOptions::default() }, Some(FitOptions::default())),
-        ("sa1-irls", LightOptions { max_solid_angle: 1.0, ..LightOptions::default() }, Some(FitOptions::default())),
-        ("t20-irls", LightOptions { threshold: 20.0, ..LightOptions::default() }, Some(FitOptions::default())),
-        ("t10sa1-6l", LightOptions { threshold: 10.0, max_solid_angle: 1.0, max_lights: 6, ..LightOptions::default() }, Some(FitOptions::default())),
+        ("6-dir-r1", sa(1.0, 6), f(6, SunPin::Direction, 1)),
+        ("6-dir-r2", sa(1.0, 6), f(6, SunPin::Direction, 2)),
+        ("6-free-r1", sa(1.0, 6), f(6, SunPin::Nothing, 1)),
+        ("4-dir-r2", sa(1.0, 4), f(4, SunPin::Direction, 2)),
     ];
     let envs: Vec<(&str, EquirectImage, Vec<(Vec3, f64)>)> = HDRIS
         .par_iter()
@@ -292,30 +279,36 @@ fn experiment_fit() {
     for (label, opts, fit) in &configs {
         let mut line = format!("{label:<14}");
         let mut worst: f64 = 0.0;
+        let mut sun = String::new();
         for (_, env, reference) in &envs {
             let ex = extract_lights(env, opts);
             let sh = project_equirect(&ex.residual, 2).unwrap();
             let lit = match fit {
-                None => LitSh { sh, lights: ex.lights },
+                None => LitSh { sh, lights: ex.lights.clone() },
                 Some(f) => {
                     let (sh, lights) = fit_lit_sh(env, &sh, &ex.lights, f).unwrap();
                     LitSh { sh, lights }
                 }
             };
             let e = irradiance_error(reference, |n| lit.irradiance(n));
+            let neg_power = lit.lights.iter().any(|l| luminance(l.power) < 0.0);
+            if let (Some(a), Some(b)) = (ex.lights.first(), lit.lights.first()) {
+                sun += &format!(" {:.2}deg x{:.3}", a.dir().angle_between(b.dir()).to_degrees(), luminance(b.power) / luminance(a.power));
+            }
             let min_dense = dense
                 .iter()
                 .map(|d| luminance(lit.irradiance(d.as_vec3())))
                 .fold(f64::INFINITY, f64::min);
             worst = worst.max(e.mean_rel);
             line += &format!(
-                " {:>5.2}/{:>5.1}{}{}",
+                " {:>5.2}/{:>5.1}{}{}{}",
                 100.0 * e.mean_rel,
                 100.0 * e.max_rel,
                 if e.negative > 0 { "N" } else { "" },
-                if min_dense <= 0.0 { "n" } else { " " }
+                if min_dense <= 0.0 { "n" } else { " " },
+                if neg_power { "-" } else { " " }
             );
         }
-        println!("{line} | worst {:.2}", 100.0 * worst);
+        println!("{line} | worst {:.2}\n     sun moved: {sun}", 100.0 * worst);
     }
 }

@@ -37,11 +37,14 @@ pub fn hdris(dir: &Path) -> Result<Vec<PathBuf>, SweepError> {
 
 /// The node a variant runs on the GPU (the Hann window changes the baked coefficients, not
 /// the shader; every cube size runs the same lookup).
-fn node_of(variant: &str, lights: usize) -> Result<NodeSpec, SweepError> {
-    Ok(match variant {
-        "sh-l1" => NodeSpec::of(&ShEval::irradiance(1)?, &[]),
-        "sh-l2" | "sh-l2-hann" => NodeSpec::of(&ShEval::irradiance(2)?, &[]),
-        v if v.starts_with("sh-l2-lights") => NodeSpec::of(&ShLights::new(lights)?, &[]),
+fn node_of(variant: &str) -> Result<NodeSpec, SweepError> {
+    let lights = variant
+        .strip_prefix("sh-l2-lights-")
+        .and_then(|n| n.parse().ok());
+    Ok(match (variant, lights) {
+        ("sh-l1", _) => NodeSpec::of(&ShEval::irradiance(1)?, &[]),
+        ("sh-l2" | "sh-l2-hann", _) => NodeSpec::of(&ShEval::irradiance(2)?, &[]),
+        (_, Some(lights)) => NodeSpec::of(&ShLights::new(lights)?, &[]),
         _ => NodeSpec::of(
             &EnvLookup::irradiance_cube(),
             &[BenchTexture::new("map", "@checker", "cube")],
@@ -74,7 +77,7 @@ pub fn sweep(hdri_dir: &Path) -> Result<Sweep, SweepError> {
         let negative: usize = rows.iter().map(|r| r.error.negative).sum();
         variants.push(VariantRow {
             variant: first.variant.clone(),
-            node: Some(node_of(&first.variant, opts.max_lights)?),
+            node: Some(node_of(&first.variant)?),
             errors: vec![
                 Some(mean(|r| r.error.mean_rel)),
                 Some(mean(|r| r.error.smape)),
@@ -97,9 +100,11 @@ pub fn sweep(hdri_dir: &Path) -> Result<Sweep, SweepError> {
             "Irradiance (luminance) of each variant against brute-force cosine integration of the \
              same 256x128 image at {NORMALS} normals, averaged over the {} bundled HDRIs \
              (mean and max of |E - E_ref| / E_ref, sMAPE, normals with negative E). \
-             SH L2 + lights: up to {} suns extracted. The per-HDRI table gives mean / max.",
+             SH L2 + lights: up to N lights extracted (regions of up to 1 sr above 50 x \
+             the median), the residual SH9 and the lights' powers and directions fitted to the \
+             brute-force irradiance of 2503 other normals (relative L1), free slots filled with \
+             fitted lobes. The per-HDRI table gives mean / max.",
             tables.len(),
-            opts.max_lights
         ),
         measures: vec![
             Measure::new("mean rel err", Unit::Relative),
