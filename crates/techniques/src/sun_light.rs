@@ -178,7 +178,10 @@ impl Node for ShLights {
         let mut e = sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz);
         let lights = b.param("lights");
         // (n, 0) . (s, radius) = n . s without a swizzle per light.
-        let n0 = b.let_("n0", Expr::construct(Ty::Vec4, &[u.clone(), Expr::f32(0.0)]));
+        let n0 = b.let_(
+            "n0",
+            Expr::construct(Ty::Vec4, &[u.clone(), Expr::f32(0.0)]),
+        );
         // Unrolled: a WGSL loop costs more SPIR-V (function variables, loads, stores, the loop
         // blocks) than up to six copies of the body.
         for i in 0..self.lights as u32 {

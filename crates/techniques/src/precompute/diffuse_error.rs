@@ -129,7 +129,13 @@ pub fn diffuse_variant_rows(
     let mut light_counts = vec![LIGHTS_CHEAP, opts.max_lights];
     light_counts.dedup();
     for max_lights in light_counts {
-        let lit = LitSh::bake(env, &LightOptions { max_lights, ..*opts })?;
+        let lit = LitSh::bake(
+            env,
+            &LightOptions {
+                max_lights,
+                ..*opts
+            },
+        )?;
         rows.push(row(
             format!("sh-l2-lights-{max_lights}"),
             9 * 3 + 6 * lit.lights.len(),

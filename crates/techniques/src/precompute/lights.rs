@@ -1,13 +1,23 @@
 //! Dominant-light extraction for diffuse IBL: the sun (and other small bright sources) taken out
-//! of an equirect environment as directional lights, the rest projected to SH9.
+//! of an equirect environment as directional lights, the rest in SH9, both fitted to the
+//! brute-force irradiance.
 //!
 //! Three SH bands cannot represent a small source: a sun of 1e4 x the sky makes the
 //! reconstruction ring (26% mean irradiance error on the bundled sunrise, negative behind the
 //! sun). Taken out, the sun's irradiance `Phi max(0, n . s)` is exact except within the
-//! sun's angular radius of the terminator. What is left is the residual's own SH9 truncation:
-//! on the bundled HDRIs 0.4% (studio) to 4.6% (courtyard, whose bright sky is no sun) mean
-//! irradiance error (table in the tests); a prototype measured ~1% with the residual at SH
-//! order 4 (25 coefficients), and 64 extracted lights still leave 1.1% on courtyard / forest.
+//! sun's angular radius of the terminator. Projecting what is left to SH9 then leaves the
+//! residual's own truncation: 0.4% (studio) to 4.6% (courtyard, whose bright sky is no sun)
+//! mean irradiance error with 4 lights of at most 0.2 sr, still 2.4% (courtyard) with 1 sr.
+//! Projection minimizes the absolute L2 error of *radiance*; the goal is the relative error of
+//! *irradiance*, so [`LitSh::bake`] fits instead (`super::lights_fit`, "Fit" below).
+//!
+//! Measured (`fitted_lights_reach_one_percent_on_every_bundled_hdri`, 400 normals the fit
+//! never saw, mean relative error of luminance, projected -> fitted, 6 lights): city 1.72 ->
+//! 0.37%, courtyard 2.36 -> 0.98%, forest 2.14 -> 0.96%, interior 1.48 -> 0.95%, night 0.81 ->
+//! 0.40%, studio 0.42 -> 0.32%, sunrise 3.15 -> 0.37%, sunset 1.32 -> 0.38%; sMAPE the same to
+//! 0.01 point; max 2.3% (city) to 7.0% (courtyard); no negative irradiance on 20 000 normals.
+//! 4 lights (`sh-l2-lights-4`, 264 SPIR-V instructions against 285) reach 0.3% (studio) to
+//! 1.3% (courtyard).
 //!
 //! # Extraction ([`extract_lights`])
 //! 1. Luminance (Rec. 709) per texel; the **solid-angle weighted median** `m` (an equirect
@@ -28,13 +38,28 @@
 //!    (there `E(n) = n . V`, linear in n), whatever its shape; only normals within its angular
 //!    size of the terminator differ. The equal-area angular radius and solid angle are kept.
 //!
+//! # Fit ([`LitSh::bake`], `super::lights_fit`)
+//! The brute-force irradiance of the whole image at 2503 Fibonacci normals (not the 400 of
+//! [`super::diffuse_error`]) is the target. For fixed light directions the 9 SH coefficients
+//! per channel and the light powers are linear unknowns: weighted least squares with weights
+//! `1 / E_ref^2` (relative error), then 8 IRLS passes towards the least mean |relative error|.
+//! The directions of all lights but the first (the sun, kept where the image has it so a
+//! shadow cast from it is right) move by pattern search, the linear part re-solved at each
+//! step; 2 rounds (search, IRLS). Free light slots (fewer regions than `max_lights`) get
+//! fitted lobes (`texels == 0`, seeded from 162 directions) while the RMS relative error is
+//! above 0.1%. Fitted powers may be negative for secondary lobes (a correction, not a lamp);
+//! the irradiance stays positive on every bundled HDRI. Measured alternatives: the residual
+//! fitted with the extracted lights fixed, 4.5% on courtyard (the lights' powers and
+//! directions are what buys the accuracy); the sun's direction fitted too, 0.95% worst but the
+//! sun moves up to 9 degrees.
+//!
 //! # Evaluation ([`LitSh::irradiance`])
 //! `E(n) = SH9_residual(n) + sum_i Phi_i max(0, n . s_i)`; radiance 1 everywhere gives pi.
 //! A disc correction near the terminator (the exact irradiance of a uniform cap of the
 //! light's solid angle) was measured in a prototype of this extraction (4 regions at 50 x the
-//! median, no size limit) on the eight bundled HDRIs and does not help on average (courtyard
-//! 2.9% -> 1.8%, sunrise 3.0% -> 3.8%, night 1.2% -> 1.4%), so the lights stay deltas: one dot
-//! product each on the GPU.
+//! median, no size limit, projected) on the eight bundled HDRIs and does not help on average
+//! (courtyard 2.9% -> 1.8%, sunrise 3.0% -> 3.8%, night 1.2% -> 1.4%), so the lights stay
+//! deltas: one dot product each on the GPU.
 //!
 //! A light can instead be given to the renderer as a directional scene light (direction `s`,
 //! color `Phi`, Lambert `E = Phi max(0, n . s)`): the residual SH alone then holds the rest and

@@ -1,5 +1,5 @@
-//! The residual SH9 and the light powers of a [`LitSh`] **fitted** to the brute-force
-//! irradiance rather than projected (see [`super::lights`], "Fit").
+//! The residual SH9 and the lights of a [`super::lights::LitSh`] **fitted** to the brute-force
+//! irradiance rather than projected (method and measured numbers: [`super::lights`], "Fit").
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -119,8 +119,7 @@ impl Fitter<'_> {
     /// Relative luminance error at normal `j`.
     fn rel(&self, j: usize, dirs: &[DVec3], x: &[[f64; 3]]) -> f64 {
         let row = self.row(j, dirs);
-        let got: [f64; 3] =
-            std::array::from_fn(|c| row.iter().zip(x).map(|(a, v)| a * v[c]).sum());
+        let got: [f64; 3] = std::array::from_fn(|c| row.iter().zip(x).map(|(a, v)| a * v[c]).sum());
         (luminance(got) - luminance(self.target[j])) / self.truth[j]
     }
 
@@ -312,7 +311,7 @@ fn cholesky(m: &[f64], n: usize) -> Option<Vec<f64>> {
             let s: f64 = (0..k).map(|j| l[i * n + j] * l[k * n + j]).sum();
             if i == k {
                 let d = m[i * n + i] - s;
-                if !(d > 1e-13 * scale) {
+                if d.is_nan() || d <= 1e-13 * scale {
                     return None;
                 }
                 l[i * n + i] = d.sqrt();
@@ -340,4 +339,85 @@ fn cholesky_solve(l: &[f64], n: usize, b: &[[f64; 3]]) -> Vec<[f64; 3]> {
         }
     }
     x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::precompute::sh::ShCoefficients;
+
+    fn light(direction: DVec3, power: [f64; 3]) -> ExtractedLight {
+        ExtractedLight {
+            direction: direction.to_array(),
+            power,
+            solid_angle: 0.0,
+            angular_radius: 0.0,
+            texels: 0,
+        }
+    }
+
+    /// An irradiance that is exactly SH9 plus two lobes is recovered: the coefficients, the
+    /// powers, and the second light's direction from a start 10 degrees off.
+    #[test]
+    fn an_exact_sh9_plus_lights_irradiance_is_recovered() {
+        let coeffs: Vec<[f64; 3]> = (0..9)
+            .map(|k| [1.0, 0.8, 0.6].map(|c| c * if k == 0 { 1.0 } else { 0.05 * k as f64 }))
+            .collect();
+        let sh = ShCoefficients::new(2, coeffs).expect("sh");
+        let sun = light(DVec3::new(0.3, 0.8, 0.2).normalize(), [4.0, 3.5, 3.0]);
+        let lamp = light(DVec3::new(-0.6, 0.1, 0.7).normalize(), [0.5, 0.6, 0.7]);
+        let normals = fibonacci_sphere(1000);
+        let reference: Vec<[f64; 3]> = normals
+            .iter()
+            .map(|&n| {
+                let mut e = sh.irradiance_f64(n);
+                for l in [&sun, &lamp] {
+                    let li = l.irradiance(n);
+                    for c in 0..3 {
+                        e[c] += li[c];
+                    }
+                }
+                e
+            })
+            .collect();
+        let off = DVec3::from_array(lamp.direction)
+            .lerp(DVec3::Y, 0.2)
+            .normalize();
+        let start = [light(sun.dir(), [1.0; 3]), light(off, [1.0; 3])];
+        let zero = ShCoefficients::zero(2).expect("sh");
+        let (got, lights) =
+            fit_to_reference(&normals, &reference, &zero, &start, &FitOptions::default())
+                .expect("fit");
+        for (a, b) in got.coeffs().iter().zip(sh.coeffs()) {
+            for c in 0..3 {
+                assert!((a[c] - b[c]).abs() < 2e-3, "{a:?} {b:?}");
+            }
+        }
+        assert_eq!(
+            lights[0].direction, sun.direction,
+            "the sun's direction is kept"
+        );
+        let moved = lights[1].dir().angle_between(lamp.dir()).to_degrees();
+        assert!(moved < 0.1, "{moved}");
+        for (l, want) in lights.iter().zip([&sun, &lamp]) {
+            for c in 0..3 {
+                assert!(
+                    (l.power[c] - want.power[c]).abs() < 1e-2 * want.power[c],
+                    "{l:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cholesky_solves_a_known_system() {
+        // m = [[4, 2], [2, 3]], m x = b for x = (1, -2).
+        let l = cholesky(&[4.0, 2.0, 2.0, 3.0], 2).expect("positive definite");
+        let x = cholesky_solve(&l, 2, &[[0.0; 3], [-4.0; 3]]);
+        assert!(
+            (x[0][0] - 1.0).abs() < 1e-12 && (x[1][0] + 2.0).abs() < 1e-12,
+            "{x:?}"
+        );
+        assert!(cholesky(&[1.0, 2.0, 2.0, 1.0], 2).is_none(), "indefinite");
+    }
 }

@@ -209,7 +209,11 @@ fn fitted_lights_reach_one_percent_on_every_bundled_hdri() {
         let name = r.name;
         // The goal, on normals the fit never saw.
         assert!(r.lit.mean_rel <= 0.01, "{name}: {:?}", r.lit);
-        assert!(r.lit.mean_rel <= r.projected.mean_rel, "{name}: {:?}", r.lit);
+        assert!(
+            r.lit.mean_rel <= r.projected.mean_rel,
+            "{name}: {:?}",
+            r.lit
+        );
         assert_eq!(r.lit.negative, 0, "{name}");
         assert!(r.min_dense > 0.0, "{name}: E = {} somewhere", r.min_dense);
         // A light left in the SH as well, or added twice, must show.
@@ -252,63 +256,4 @@ fn degenerate_environments_give_no_lights() {
         ..LightOptions::default()
     };
     assert!(extract_lights(&one, &none).lights.is_empty());
-}
-
-#[test]
-#[ignore]
-fn experiment_fit() {
-    use crate::precompute::lights_fit::{FitOptions, fit_lit_sh};
-    let dense = crate::precompute::sampling::fibonacci_sphere(20_000);
-    let sa = |max_solid_angle: f64, max_lights: usize| LightOptions { max_solid_angle, max_lights, ..LightOptions::default() };
-    use crate::precompute::lights_fit::SunPin;
-    let f = |max_lobes: usize, pin_sun: SunPin, rounds: usize| Some(FitOptions { max_lobes, pin_sun, rounds, ..FitOptions::default() });
-    let configs: Vec<(&str, LightOptions, Option<FitOptions>)> = vec![
-        ("6-dir-r1", sa(1.0, 6), f(6, SunPin::Direction, 1)),
-        ("6-dir-r2", sa(1.0, 6), f(6, SunPin::Direction, 2)),
-        ("6-free-r1", sa(1.0, 6), f(6, SunPin::Nothing, 1)),
-        ("4-dir-r2", sa(1.0, 4), f(4, SunPin::Direction, 2)),
-    ];
-    let envs: Vec<(&str, EquirectImage, Vec<(Vec3, f64)>)> = HDRIS
-        .par_iter()
-        .map(|&n| {
-            let env = hdri(n);
-            let r = reference_irradiance(&env, 400);
-            (n, env, r)
-        })
-        .collect();
-    for (label, opts, fit) in &configs {
-        let mut line = format!("{label:<14}");
-        let mut worst: f64 = 0.0;
-        let mut sun = String::new();
-        for (_, env, reference) in &envs {
-            let ex = extract_lights(env, opts);
-            let sh = project_equirect(&ex.residual, 2).unwrap();
-            let lit = match fit {
-                None => LitSh { sh, lights: ex.lights.clone() },
-                Some(f) => {
-                    let (sh, lights) = fit_lit_sh(env, &sh, &ex.lights, f).unwrap();
-                    LitSh { sh, lights }
-                }
-            };
-            let e = irradiance_error(reference, |n| lit.irradiance(n));
-            let neg_power = lit.lights.iter().any(|l| luminance(l.power) < 0.0);
-            if let (Some(a), Some(b)) = (ex.lights.first(), lit.lights.first()) {
-                sun += &format!(" {:.2}deg x{:.3}", a.dir().angle_between(b.dir()).to_degrees(), luminance(b.power) / luminance(a.power));
-            }
-            let min_dense = dense
-                .iter()
-                .map(|d| luminance(lit.irradiance(d.as_vec3())))
-                .fold(f64::INFINITY, f64::min);
-            worst = worst.max(e.mean_rel);
-            line += &format!(
-                " {:>5.2}/{:>5.1}{}{}{}",
-                100.0 * e.mean_rel,
-                100.0 * e.max_rel,
-                if e.negative > 0 { "N" } else { "" },
-                if min_dense <= 0.0 { "n" } else { " " },
-                if neg_power { "-" } else { " " }
-            );
-        }
-        println!("{line} | worst {:.2}\n     sun moved: {sun}", 100.0 * worst);
-    }
 }
