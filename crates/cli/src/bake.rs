@@ -31,7 +31,8 @@ use shadeloom_techniques::precompute::env::{
     CubeFace, EquirectImage, LoadedEnv, load_equirect, write_cube_faces,
 };
 use shadeloom_techniques::precompute::irradiance::irradiance_cube;
-use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions, LitSh};
+use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions};
+use shadeloom_techniques::precompute::lights_fit::LitSh;
 use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj_with};
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use shadeloom_techniques::precompute::sh::{

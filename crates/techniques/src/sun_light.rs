@@ -37,7 +37,7 @@ use shadeloom_core::{
     SpecializeContext, Specialized, Ty,
 };
 
-use crate::precompute::lights::LitSh;
+use crate::precompute::lights_fit::LitSh;
 use crate::sh::{
     IRRADIANCE_ORDER2, ShAxes, ShEval, ShInputs, coefficients_param, irradiance9, sh_inputs,
     sh_snippet, to_paper,

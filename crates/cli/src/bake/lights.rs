@@ -62,7 +62,8 @@ mod tests {
     use super::super::*;
     use super::*;
     use shadeloom_techniques::precompute::env::load_equirect;
-    use shadeloom_techniques::precompute::lights::{LightOptions, LitSh};
+    use shadeloom_techniques::precompute::lights::LightOptions;
+    use shadeloom_techniques::precompute::lights_fit::LitSh;
     use shadeloom_techniques::sun_light::{ShLights, params_from_bake};
 
     fn args(output: Option<PathBuf>, json: bool) -> BakeShArgs {

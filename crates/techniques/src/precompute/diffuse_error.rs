@@ -12,7 +12,8 @@ use serde::Serialize;
 
 use super::env::EquirectImage;
 use super::irradiance::{RadianceSamples, irradiance_cube_brute_force};
-use super::lights::{LightOptions, LitSh, luminance};
+use super::lights::{LightOptions, luminance};
+use super::lights_fit::LitSh;
 use super::sampling::fibonacci_sphere;
 use super::sh::{ShError, WindowMode, choose_window, project_equirect};
 

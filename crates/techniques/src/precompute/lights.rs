@@ -9,7 +9,7 @@
 //! residual's own truncation: 0.4% (studio) to 4.6% (courtyard, whose bright sky is no sun)
 //! mean irradiance error with 4 lights of at most 0.2 sr, still 2.4% (courtyard) with 1 sr.
 //! Projection minimizes the absolute L2 error of *radiance*; the goal is the relative error of
-//! *irradiance*, so [`LitSh::bake`] fits instead (`super::lights_fit`, "Fit" below).
+//! *irradiance*, so [`LitSh::bake`](super::lights_fit::LitSh::bake) fits instead (`super::lights_fit`, "Fit" below).
 //!
 //! Measured (`fitted_lights_reach_one_percent_on_every_bundled_hdri`, 400 normals the fit
 //! never saw, mean relative error of luminance, projected -> fitted, 6 lights): city 1.72 ->
@@ -38,7 +38,7 @@
 //!    (there `E(n) = n . V`, linear in n), whatever its shape; only normals within its angular
 //!    size of the terminator differ. The equal-area angular radius and solid angle are kept.
 //!
-//! # Fit ([`LitSh::bake`], `super::lights_fit`)
+//! # Fit ([`LitSh::bake`](super::lights_fit::LitSh::bake), `super::lights_fit`)
 //! The brute-force irradiance of the whole image at 2503 Fibonacci normals (not the 400 of
 //! [`super::diffuse_error`]) is the target. For fixed light directions the 9 SH coefficients
 //! per channel and the light powers are linear unknowns: weighted least squares with weights
@@ -53,7 +53,7 @@
 //! directions are what buys the accuracy); the sun's direction fitted too, 0.95% worst but the
 //! sun moves up to 9 degrees.
 //!
-//! # Evaluation ([`LitSh::irradiance`])
+//! # Evaluation ([`LitSh::irradiance`](super::lights_fit::LitSh::irradiance))
 //! `E(n) = SH9_residual(n) + sum_i Phi_i max(0, n . s_i)`; radiance 1 everywhere gives pi.
 //! A disc correction near the terminator (the exact irradiance of a uniform cap of the
 //! light's solid angle) was measured in a prototype of this extraction (4 regions at 50 x the
@@ -65,12 +65,10 @@
 //! color `Phi`, Lambert `E = Phi max(0, n . s)`): the residual SH alone then holds the rest and
 //! the sun is not counted twice (see `crate::sun_light`).
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 use serde::Serialize;
 
 use super::env::EquirectImage;
-use super::lights_fit::{FitOptions, fit_lit_sh};
-use super::sh::{ShCoefficients, ShError, project_equirect};
 
 /// Rec. 709 luminance of linear RGB: what brightness is judged on here, and the scalar every
 /// irradiance error of [`super::diffuse_error`] is measured on.
@@ -96,7 +94,7 @@ pub struct LightOptions {
 impl Default for LightOptions {
     /// The SPEC's 50 x median; 1 sr is a cap of 33 degrees radius (suns are 0.27 degrees in the
     /// sky, a few texels at 256x128 once blurred by the camera; the bright sky patches of
-    /// courtyard and forest are lights too). 6 lights: what [`LitSh::bake`] needs for 1% on
+    /// courtyard and forest are lights too). 6 lights: what [`LitSh::bake`](super::lights_fit::LitSh::bake) needs for 1% on
     /// every bundled HDRI, within 1.3 x the SPIR-V of SH9 (measured in `sun_light`'s tests).
     fn default() -> Self {
         Self {
@@ -360,71 +358,6 @@ fn measure_light(
         angular_radius: cos_r.clamp(-1.0, 1.0).acos(),
         texels: region.len(),
     })
-}
-
-/// Residual SH9 plus extracted lights: the bake of `bake-sh --extract-lights N` and the CPU
-/// reference of the `sh-lights` node.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LitSh {
-    /// Radiance coefficients (order 2, or the order asked of [`Self::bake_order`]) of the
-    /// residual environment, fitted (see the module docs, "Fit").
-    pub sh: ShCoefficients,
-    /// The extracted lights (largest first), then the fitted lobes (`texels == 0`).
-    pub lights: Vec<ExtractedLight>,
-}
-
-impl LitSh {
-    /// Extracts up to `opts.max_lights` lights, fits the residual SH9 and the lights to the
-    /// brute-force irradiance and fills the remaining light slots with fitted lobes.
-    pub fn bake(env: &EquirectImage, opts: &LightOptions) -> Result<Self, ShError> {
-        Self::bake_order(env, opts, 2)
-    }
-
-    /// [`Self::bake`] with the residual projected at `order` (band 3, which irradiance does
-    /// not see, stays the projection's; orders below 2 are projected only).
-    pub fn bake_order(
-        env: &EquirectImage,
-        opts: &LightOptions,
-        order: usize,
-    ) -> Result<Self, ShError> {
-        let ex = extract_lights(env, opts);
-        let projected = project_equirect(&ex.residual, order)?;
-        if order < 2 {
-            return Ok(Self {
-                sh: projected,
-                lights: ex.lights,
-            });
-        }
-        let fit = FitOptions {
-            max_lobes: opts.max_lights,
-            ..FitOptions::default()
-        };
-        let (sh, lights) = fit_lit_sh(env, &projected, &ex.lights, &fit)?;
-        Ok(Self { sh, lights })
-    }
-
-    /// The residual projected, the lights as extracted: what [`Self::bake`] did before the fit
-    /// (kept for comparison).
-    pub fn project(env: &EquirectImage, opts: &LightOptions) -> Result<Self, ShError> {
-        let ex = extract_lights(env, opts);
-        Ok(Self {
-            sh: project_equirect(&ex.residual, 2)?,
-            lights: ex.lights,
-        })
-    }
-
-    /// `E(n) = SH9(n) + sum Phi_i max(0, n . s_i)` at world normal `n` (normalized here).
-    pub fn irradiance(&self, n: Vec3) -> [f64; 3] {
-        let n = n.as_dvec3().normalize_or(DVec3::Y);
-        let mut e = self.sh.irradiance_f64(n);
-        for l in &self.lights {
-            let li = l.irradiance(n);
-            for c in 0..3 {
-                e[c] += li[c];
-            }
-        }
-        e
-    }
 }
 
 #[cfg(test)]

@@ -1,14 +1,80 @@
-//! The residual SH9 and the lights of a [`super::lights::LitSh`] **fitted** to the brute-force
-//! irradiance rather than projected (method and measured numbers: [`super::lights`], "Fit").
+//! [`LitSh`]: the residual SH9 and the lights of [`super::lights::extract_lights`] **fitted**
+//! to the brute-force irradiance rather than projected (method and measured numbers:
+//! [`super::lights`], "Fit").
 
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 use super::env::EquirectImage;
 use super::irradiance::RadianceSamples;
-use super::lights::{ExtractedLight, luminance};
+use super::lights::{ExtractedLight, LightOptions, extract_lights, luminance};
 use super::sampling::fibonacci_sphere;
-use super::sh::{ShCoefficients, ShError, sh_basis_f64};
+use super::sh::{ShCoefficients, ShError, project_equirect, sh_basis_f64};
+
+/// Residual SH9 plus extracted lights: the bake of `bake-sh --extract-lights N` and the CPU
+/// reference of the `sh-lights` node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LitSh {
+    /// Radiance coefficients (order 2, or the order asked of [`Self::bake_order`]) of the
+    /// residual environment, fitted (see the module docs, "Fit").
+    pub sh: ShCoefficients,
+    /// The extracted lights (largest first), then the fitted lobes (`texels == 0`).
+    pub lights: Vec<ExtractedLight>,
+}
+
+impl LitSh {
+    /// Extracts up to `opts.max_lights` lights, fits the residual SH9 and the lights to the
+    /// brute-force irradiance and fills the remaining light slots with fitted lobes.
+    pub fn bake(env: &EquirectImage, opts: &LightOptions) -> Result<Self, ShError> {
+        Self::bake_order(env, opts, 2)
+    }
+
+    /// [`Self::bake`] with the residual projected at `order` (band 3, which irradiance does
+    /// not see, stays the projection's; orders below 2 are projected only).
+    pub fn bake_order(
+        env: &EquirectImage,
+        opts: &LightOptions,
+        order: usize,
+    ) -> Result<Self, ShError> {
+        let ex = extract_lights(env, opts);
+        let projected = project_equirect(&ex.residual, order)?;
+        if order < 2 {
+            return Ok(Self {
+                sh: projected,
+                lights: ex.lights,
+            });
+        }
+        let fit = FitOptions {
+            max_lobes: opts.max_lights,
+            ..FitOptions::default()
+        };
+        let (sh, lights) = fit_lit_sh(env, &projected, &ex.lights, &fit)?;
+        Ok(Self { sh, lights })
+    }
+
+    /// The residual projected, the lights as extracted: what [`Self::bake`] did before the fit
+    /// (kept for comparison).
+    pub fn project(env: &EquirectImage, opts: &LightOptions) -> Result<Self, ShError> {
+        let ex = extract_lights(env, opts);
+        Ok(Self {
+            sh: project_equirect(&ex.residual, 2)?,
+            lights: ex.lights,
+        })
+    }
+
+    /// `E(n) = SH9(n) + sum Phi_i max(0, n . s_i)` at world normal `n` (normalized here).
+    pub fn irradiance(&self, n: Vec3) -> [f64; 3] {
+        let n = n.as_dvec3().normalize_or(DVec3::Y);
+        let mut e = self.sh.irradiance_f64(n);
+        for l in &self.lights {
+            let li = l.irradiance(n);
+            for c in 0..3 {
+                e[c] += li[c];
+            }
+        }
+        e
+    }
+}
 
 /// Cosine-lobe convolution factors of bands 0..2 (`E = sum A_l L_lm Y_lm`).
 const A: [f64; 9] = [

@@ -2,6 +2,9 @@ use super::*;
 use crate::precompute::bundled::{HDRIS, hdri};
 use crate::precompute::diffuse_error::{IrradianceError, irradiance_error, reference_irradiance};
 use crate::precompute::irradiance::RadianceSamples;
+use crate::precompute::lights_fit::LitSh;
+use crate::precompute::sh::project_equirect;
+use glam::Vec3;
 use rayon::prelude::*;
 
 /// Sky gradient over a dark ground plus a sun disc of `radius_deg` at `sun` (1e4 x the sky).

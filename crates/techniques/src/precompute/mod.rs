@@ -5,6 +5,8 @@
 //! * [`sh`]: spherical-harmonic projection (orders 1..=3), irradiance evaluation, windowing.
 //! * [`irradiance`]: small irradiance cube maps, brute force (the reference) and from SH.
 //! * [`lights`]: dominant-light (sun) extraction: residual SH9 plus directional lights.
+//! * [`lights_fit`]: `LitSh`, the residual SH9 and those lights fitted to the brute-force
+//!   irradiance (relative error), the bake of `bake-sh --extract-lights N`.
 //! * [`diffuse_error`]: irradiance error measures (mean relative, sMAPE, max, negatives) and the
 //!   diffuse variants compared on them.
 //! * [`prefilter`]: Phong-lobe prefiltered specular cube mip chains (importance sampled).
