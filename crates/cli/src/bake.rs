@@ -266,7 +266,9 @@ pub fn run_bake_sh(args: BakeShArgs) -> Result<(), BoxError> {
         eprintln!("window: {}", window.describe());
     }
     let (min, at) = sh.min_irradiance();
-    if min < 0.0 {
+    // With lights the SH alone is no irradiance (a fitted residual may dip below 0 where the
+    // lights make up for it), and a window would undo the fit.
+    if min < 0.0 && lights.is_empty() {
         eprintln!(
             "note: the irradiance of these coefficients goes negative ({min:.4} at normal {at:.3}); \
              --window auto removes that"
