@@ -1,13 +1,23 @@
 //! Dominant-light extraction for diffuse IBL: the sun (and other small bright sources) taken out
-//! of an equirect environment as directional lights, the rest projected to SH9.
+//! of an equirect environment as directional lights, the rest in SH9, both fitted to the
+//! brute-force irradiance.
 //!
 //! Three SH bands cannot represent a small source: a sun of 1e4 x the sky makes the
 //! reconstruction ring (26% mean irradiance error on the bundled sunrise, negative behind the
 //! sun). Taken out, the sun's irradiance `Phi max(0, n . s)` is exact except within the
-//! sun's angular radius of the terminator. What is left is the residual's own SH9 truncation:
-//! on the bundled HDRIs 0.4% (studio) to 4.6% (courtyard, whose bright sky is no sun) mean
-//! irradiance error (table in the tests); a prototype measured ~1% with the residual at SH
-//! order 4 (25 coefficients), and 64 extracted lights still leave 1.1% on courtyard / forest.
+//! sun's angular radius of the terminator. Projecting what is left to SH9 then leaves the
+//! residual's own truncation: 0.4% (studio) to 4.6% (courtyard, whose bright sky is no sun)
+//! mean irradiance error with 4 lights of at most 0.2 sr, still 2.4% (courtyard) with 1 sr.
+//! Projection minimizes the absolute L2 error of *radiance*; the goal is the relative error of
+//! *irradiance*, so [`LitSh::bake`](super::lights_fit::LitSh::bake) fits instead (`super::lights_fit`, "Fit" below).
+//!
+//! Measured (`fitted_lights_reach_one_percent_on_every_bundled_hdri`, 400 normals the fit
+//! never saw, mean relative error of luminance, projected -> fitted, 6 lights): city 1.72 ->
+//! 0.37%, courtyard 2.36 -> 0.98%, forest 2.14 -> 0.96%, interior 1.48 -> 0.95%, night 0.81 ->
+//! 0.40%, studio 0.42 -> 0.32%, sunrise 3.15 -> 0.37%, sunset 1.32 -> 0.38%; sMAPE the same to
+//! 0.01 point; max 2.3% (city) to 7.0% (courtyard); no negative irradiance on 20 000 normals.
+//! 4 lights (`sh-l2-lights-4`, 264 SPIR-V instructions against 285) reach 0.3% (studio) to
+//! 1.3% (courtyard).
 //!
 //! # Extraction ([`extract_lights`])
 //! 1. Luminance (Rec. 709) per texel; the **solid-angle weighted median** `m` (an equirect
@@ -28,23 +38,37 @@
 //!    (there `E(n) = n . V`, linear in n), whatever its shape; only normals within its angular
 //!    size of the terminator differ. The equal-area angular radius and solid angle are kept.
 //!
-//! # Evaluation ([`LitSh::irradiance`])
+//! # Fit ([`LitSh::bake`](super::lights_fit::LitSh::bake), `super::lights_fit`)
+//! The brute-force irradiance of the whole image at 2503 Fibonacci normals (not the 400 of
+//! [`super::diffuse_error`]) is the target. For fixed light directions the 9 SH coefficients
+//! per channel and the light powers are linear unknowns: weighted least squares with weights
+//! `1 / E_ref^2` (relative error), then 8 IRLS passes towards the least mean |relative error|.
+//! The directions of all lights but the first (the sun, kept where the image has it so a
+//! shadow cast from it is right) move by pattern search, the linear part re-solved at each
+//! step; 2 rounds (search, IRLS). Free light slots (fewer regions than `max_lights`) get
+//! fitted lobes (`texels == 0`, seeded from 162 directions) while the RMS relative error is
+//! above 0.1%. Fitted powers may be negative for secondary lobes (a correction, not a lamp);
+//! the irradiance stays positive on every bundled HDRI. Measured alternatives: the residual
+//! fitted with the extracted lights fixed, 4.5% on courtyard (the lights' powers and
+//! directions are what buys the accuracy); the sun's direction fitted too, 0.95% worst but the
+//! sun moves up to 9 degrees.
+//!
+//! # Evaluation ([`LitSh::irradiance`](super::lights_fit::LitSh::irradiance))
 //! `E(n) = SH9_residual(n) + sum_i Phi_i max(0, n . s_i)`; radiance 1 everywhere gives pi.
 //! A disc correction near the terminator (the exact irradiance of a uniform cap of the
 //! light's solid angle) was measured in a prototype of this extraction (4 regions at 50 x the
-//! median, no size limit) on the eight bundled HDRIs and does not help on average (courtyard
-//! 2.9% -> 1.8%, sunrise 3.0% -> 3.8%, night 1.2% -> 1.4%), so the lights stay deltas: one dot
-//! product each on the GPU.
+//! median, no size limit, projected) on the eight bundled HDRIs and does not help on average
+//! (courtyard 2.9% -> 1.8%, sunrise 3.0% -> 3.8%, night 1.2% -> 1.4%), so the lights stay
+//! deltas: one dot product each on the GPU.
 //!
 //! A light can instead be given to the renderer as a directional scene light (direction `s`,
 //! color `Phi`, Lambert `E = Phi max(0, n . s)`): the residual SH alone then holds the rest and
 //! the sun is not counted twice (see `crate::sun_light`).
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 use serde::Serialize;
 
 use super::env::EquirectImage;
-use super::sh::{ShCoefficients, ShError, project_equirect};
 
 /// Rec. 709 luminance of linear RGB: what brightness is judged on here, and the scalar every
 /// irradiance error of [`super::diffuse_error`] is measured on.
@@ -68,13 +92,15 @@ pub struct LightOptions {
 }
 
 impl Default for LightOptions {
-    /// The SPEC's 50 x median; 0.2 sr is a cap of 14.5 degrees radius (suns are 0.27 degrees
-    /// in the sky, a few texels at 256x128 once blurred by the camera).
+    /// The SPEC's 50 x median; 1 sr is a cap of 33 degrees radius (suns are 0.27 degrees in the
+    /// sky, a few texels at 256x128 once blurred by the camera; the bright sky patches of
+    /// courtyard and forest are lights too). 6 lights: what [`LitSh::bake`](super::lights_fit::LitSh::bake) needs for 1% on
+    /// every bundled HDRI, within 1.3 x the SPIR-V of SH9 (measured in `sun_light`'s tests).
     fn default() -> Self {
         Self {
-            max_lights: 4,
+            max_lights: 6,
             threshold: 50.0,
-            max_solid_angle: 0.2,
+            max_solid_angle: 1.0,
             max_texels: usize::MAX,
         }
     }
@@ -82,12 +108,15 @@ impl Default for LightOptions {
 
 impl LightOptions {
     /// For bakes that integrate the removed texels exactly at every output texel (prefiltered
-    /// specular, irradiance cubes): suns and small lamps only, 1024 texels in all (a sun of
-    /// 1024x512 HDRIs is ~100; courtyard's bright sky patches, thousands of texels, stay).
+    /// specular, irradiance cubes): suns and small lamps only (at most 4 regions of 0.2 sr),
+    /// 1024 texels in all (a sun of 1024x512 HDRIs is ~100; courtyard's bright sky patches,
+    /// thousands of texels, stay).
     pub fn compact() -> Self {
         Self {
+            max_lights: 4,
+            threshold: 50.0,
+            max_solid_angle: 0.2,
             max_texels: 1024,
-            ..Self::default()
         }
     }
 }
@@ -329,39 +358,6 @@ fn measure_light(
         angular_radius: cos_r.clamp(-1.0, 1.0).acos(),
         texels: region.len(),
     })
-}
-
-/// Residual SH9 plus extracted lights: the bake of `bake-sh --extract-lights N` and the CPU
-/// reference of the `sh-lights` node.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LitSh {
-    /// Radiance coefficients (order 2) of the residual environment.
-    pub sh: ShCoefficients,
-    pub lights: Vec<ExtractedLight>,
-}
-
-impl LitSh {
-    /// Extracts up to `opts.max_lights` lights and projects the residual.
-    pub fn bake(env: &EquirectImage, opts: &LightOptions) -> Result<Self, ShError> {
-        let ex = extract_lights(env, opts);
-        Ok(Self {
-            sh: project_equirect(&ex.residual, 2)?,
-            lights: ex.lights,
-        })
-    }
-
-    /// `E(n) = SH9(n) + sum Phi_i max(0, n . s_i)` at world normal `n` (normalized here).
-    pub fn irradiance(&self, n: Vec3) -> [f64; 3] {
-        let n = n.as_dvec3().normalize_or(DVec3::Y);
-        let mut e = self.sh.irradiance_f64(n);
-        for l in &self.lights {
-            let li = l.irradiance(n);
-            for c in 0..3 {
-                e[c] += li[c];
-            }
-        }
-        e
-    }
 }
 
 #[cfg(test)]
