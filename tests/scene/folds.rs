@@ -360,6 +360,33 @@ fn permutation_cache_shares_entries_across_node_ids_not_scenes() {
         "{:?}",
         b.reflection.uniforms
     );
+    // The same ids read from another file: a hit, with that file's positions in what the
+    // scene's folds say (ao_ambient without per-vertex occlusion folds its AO node).
+    let no_occlusion = scene(r#"Scene(attributes: ["normal", "uv0"])"#);
+    let text = std::fs::read_to_string(root().join("examples/materials/ao_ambient.ron")).unwrap();
+    let elsewhere = shadeloom_core::material::load_str(
+        &text,
+        "elsewhere.ron",
+        &shadeloom_techniques::registry(),
+    )
+    .expect("load");
+    let mut files = PermutationCache::new();
+    let first = files
+        .get_or_compile(&original, &no_occlusion, host::standalone())
+        .expect("compile");
+    let moved = files
+        .get_or_compile(&elsewhere, &no_occlusion, host::standalone())
+        .expect("compile");
+    assert_eq!((files.len(), files.hits()), (1, 1));
+    assert!(!moved.diagnostics.is_empty(), "the AO fold is noted");
+    assert_eq!(
+        moved.diagnostics,
+        compile(&elsewhere, &no_occlusion).diagnostics
+    );
+    assert_ne!(
+        moved.diagnostics, first.diagnostics,
+        "the positions name another file"
+    );
     // Asking again with the first graph gives the entry itself.
     let again = cache
         .get_or_compile(&original, &Scene::default(), host::standalone())

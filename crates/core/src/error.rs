@@ -1,7 +1,7 @@
 //! Errors of building, linking, emitting and validating a material. Every error about a node
 //! names it (its id, and where it was written when it came from a RON file).
 
-use crate::graph::Location;
+use crate::graph::{GraphNode, Location};
 use crate::types::{ParamType, ValueType};
 use std::fmt;
 
@@ -13,6 +13,13 @@ pub struct NodeAt {
 }
 
 impl NodeAt {
+    /// `node` of a graph, with its RON position when it has one.
+    pub fn of(node: &GraphNode) -> NodeAt {
+        NodeAt {
+            id: node.id.clone(),
+            location: node.location.clone(),
+        }
+    }
     /// A place without a RON position (core's own outputs, graphs built in Rust).
     pub fn unlocated(id: &str) -> NodeAt {
         NodeAt {

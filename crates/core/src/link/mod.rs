@@ -79,11 +79,7 @@ impl Linked {
 }
 
 fn at(graph: &Graph, index: usize) -> NodeAt {
-    let n = &graph.nodes[index];
-    NodeAt {
-        id: n.id.clone(),
-        location: n.location.clone(),
-    }
+    NodeAt::of(&graph.nodes[index])
 }
 
 /// Links `graph` for a scene known only by its mesh.

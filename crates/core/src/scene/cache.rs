@@ -2,9 +2,10 @@
 //! (node ids, insertion order, locations and dead nodes canonicalized away) plus the scene key
 //! and the host. Two materials that differ only in their node ids (or their names) share an
 //! entry: the shader, bindings and offsets are the same for both, and a hit hands out the
-//! entry relabelled with the requesting graph's ids, name and RON positions, so that its
-//! reflection (`node.param` uniform names, binding users, sampling levels), diagnostics and
-//! source map are what compiling that graph alone gives.
+//! entry relabelled with the requesting graph's ids, name and RON positions (the same ids read
+//! from another file are relabelled too), so that its reflection (`node.param` uniform names,
+//! binding users, sampling levels), diagnostics and source map are what compiling that graph
+//! alone gives.
 
 use super::Scene;
 use crate::compile::compile_in;
@@ -114,11 +115,12 @@ pub struct PermutationCache {
     hits: usize,
 }
 
-/// A compiled material and the ids of the graph it was compiled from, in canonical order.
+/// A compiled material and the nodes (ids and RON positions) of the graph it was compiled
+/// from, in canonical order.
 #[derive(Debug)]
 struct Entry {
     material: Arc<CompiledMaterial>,
-    ids: Vec<String>,
+    nodes: Vec<NodeAt>,
 }
 
 impl PermutationCache {
@@ -134,16 +136,16 @@ impl PermutationCache {
         host: Arc<dyn Host>,
     ) -> Result<Arc<CompiledMaterial>, CompileError> {
         let (text, order) = canonical(graph);
-        let ids: Vec<String> = order.iter().map(|&n| graph.nodes[n].id.clone()).collect();
+        let nodes: Vec<NodeAt> = order.iter().map(|&n| NodeAt::of(&graph.nodes[n])).collect();
         let key = (text, super::load::to_string(scene), host.name());
         if let Some(entry) = self.entries.get(&key) {
             self.hits += 1;
-            if entry.ids == ids && entry.material.name == graph.name {
+            if entry.nodes == nodes && entry.material.name == graph.name {
                 return Ok(entry.material.clone());
             }
             return Ok(Arc::new(relabelled(
                 &entry.material,
-                &entry.ids,
+                &entry.nodes,
                 graph,
                 &order,
             )));
@@ -153,7 +155,7 @@ impl PermutationCache {
             key,
             Entry {
                 material: m.clone(),
-                ids,
+                nodes,
             },
         );
         Ok(m)
@@ -172,33 +174,27 @@ impl PermutationCache {
     }
 }
 
-/// `material` (compiled from a graph whose canonical node ids were `ids`) as `graph` (whose
+/// `material` (compiled from a graph whose canonical nodes were `nodes`) as `graph` (whose
 /// canonical nodes are `order`) compiles: every node id, `node.param` name and RON position
 /// taken from `graph`. Ids outside the canonical walk (none reach the reflection) stay.
 fn relabelled(
     material: &CompiledMaterial,
-    ids: &[String],
+    nodes: &[NodeAt],
     graph: &Graph,
     order: &[usize],
 ) -> CompiledMaterial {
-    let by_old: HashMap<&str, &crate::graph::GraphNode> = ids
+    let by_old: HashMap<&str, NodeAt> = nodes
         .iter()
         .zip(order)
-        .map(|(id, &n)| (id.as_str(), &graph.nodes[n]))
+        .map(|(old, &n)| (old.id.as_str(), NodeAt::of(&graph.nodes[n])))
         .collect();
+    let at = |old: &NodeAt| {
+        by_old
+            .get(old.id.as_str())
+            .cloned()
+            .unwrap_or_else(|| old.clone())
+    };
     let id = |old: &str| by_old.get(old).map_or(old.to_string(), |n| n.id.clone());
-    // `node.param`, or a uniform node's id alone.
-    let uniform = |name: &str| match name.split_once('.') {
-        Some((node, param)) => format!("{}.{param}", id(node)),
-        None => id(name),
-    };
-    let at = |old: &NodeAt| match by_old.get(old.id.as_str()) {
-        Some(n) => NodeAt {
-            id: n.id.clone(),
-            location: n.location.clone(),
-        },
-        None => old.clone(),
-    };
     let mut m = material.clone();
     m.name = graph.name.clone();
     let r = &mut m.reflection;
@@ -207,15 +203,24 @@ fn relabelled(
             *n = id(n);
         }
     }
+    // A uniform is named `node.param`, or by its `uniform` node's id alone.
+    let mut renamed: HashMap<String, String> = HashMap::new();
     for u in &mut r.uniforms {
-        u.name = uniform(&u.name);
-        u.node = id(&u.node);
+        let node = id(&u.node);
+        let name = if u.name == u.node {
+            node.clone()
+        } else {
+            format!("{node}.{}", u.param)
+        };
+        renamed.insert(std::mem::replace(&mut u.name, name.clone()), name);
+        u.node = node;
     }
-    for s in &mut r.sampling {
-        for level in &mut s.levels {
-            if let Some(u) = &mut level.uniform {
-                *u = uniform(u);
-            }
+    for level in r.sampling.iter_mut().flat_map(|s| &mut s.levels) {
+        if let Some(u) = &mut level.uniform {
+            *u = renamed
+                .get(u.as_str())
+                .cloned()
+                .unwrap_or_else(|| u.clone());
         }
     }
     for d in &mut m.diagnostics {

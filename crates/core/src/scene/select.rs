@@ -251,10 +251,7 @@ pub fn select_variants(
                 continue;
             }
             used = true;
-            let node_at = NodeAt {
-                id: out.nodes[index].id.clone(),
-                location: out.nodes[index].location.clone(),
-            };
+            let node_at = NodeAt::of(&out.nodes[index]);
             let candidates = candidates(&of_kind, &budgets, scene.target);
             let choice = Choice {
                 node: node_at.clone(),

@@ -9,7 +9,7 @@ use super::env::EquirectImage;
 use super::irradiance::RadianceSamples;
 use super::lights::{ExtractedLight, LightOptions, extract_lights, luminance};
 use super::sampling::fibonacci_sphere;
-use super::sh::{ShCoefficients, ShError, project_equirect, sh_basis_f64};
+use super::sh::{ShCoefficients, ShError, cosine_factor, project_equirect, sh_basis_f64};
 
 /// Residual SH9 plus extracted lights: the bake of `bake-sh --extract-lights N` and the CPU
 /// reference of the `sh-lights` node.
@@ -75,19 +75,6 @@ impl LitSh {
         e
     }
 }
-
-/// Cosine-lobe convolution factors of bands 0..2 (`E = sum A_l L_lm Y_lm`).
-const A: [f64; 9] = [
-    std::f64::consts::PI,
-    2.0 * std::f64::consts::PI / 3.0,
-    2.0 * std::f64::consts::PI / 3.0,
-    2.0 * std::f64::consts::PI / 3.0,
-    std::f64::consts::PI / 4.0,
-    std::f64::consts::PI / 4.0,
-    std::f64::consts::PI / 4.0,
-    std::f64::consts::PI / 4.0,
-    std::f64::consts::PI / 4.0,
-];
 
 /// How [`fit_lit_sh`] fits.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -273,7 +260,7 @@ pub fn fit_to_reference(
             .iter()
             .map(|&n| {
                 let b = sh_basis_f64(2, n);
-                std::array::from_fn(|k| A[k] * b[k])
+                std::array::from_fn(|k| cosine_factor(k) * b[k])
             })
             .collect(),
         truth,

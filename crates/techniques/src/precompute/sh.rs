@@ -135,6 +135,12 @@ fn band_of(i: usize) -> usize {
 /// Per-band cosine-lobe convolution factors A_l (A_3 = 0: odd bands above 1 vanish).
 const A_HAT: [f64; 4] = [PI, 2.0 * PI / 3.0, PI / 4.0, 0.0];
 
+/// The cosine-lobe factor of coefficient `i` (its band's A_l): radiance coefficient times this
+/// is the irradiance coefficient.
+pub(crate) fn cosine_factor(i: usize) -> f64 {
+    A_HAT[band_of(i)]
+}
+
 /// RGB radiance coefficients of one order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShCoefficients {
@@ -216,7 +222,7 @@ impl ShCoefficients {
         let b = sh_basis_f64(self.order, n);
         let mut out = [0.0; 3];
         for (i, c) in self.coeffs.iter().enumerate() {
-            let w = A_HAT[band_of(i)] * b[i];
+            let w = cosine_factor(i) * b[i];
             for ch in 0..3 {
                 out[ch] += c[ch] * w;
             }
