@@ -190,10 +190,31 @@ fn summary() {
     }
 }
 
+/// Compile time of the generated graph at 10k, 40k and 100k nodes (median of 3 whole
+/// compiles): time per node stays flat when compiling is linear in the graph (long bodies are
+/// split into functions, so naga's per-function costs stay small).
+fn growth() {
+    let registry = shadeloom_techniques::registry();
+    let scene = SceneInfo::default();
+    println!("\ngrowth (median of 3 compiles):");
+    println!("{:>8} {:>10} {:>12}", "nodes", "ms", "us per node");
+    for n in [10_000, 40_000, 100_000] {
+        let graph = generated(n, &registry);
+        let t = median(|| drop(compile(&graph, &scene).unwrap()), 3);
+        println!(
+            "{:>8} {:>10.1} {:>12.2}",
+            graph.len(),
+            t.as_secs_f64() * 1e3,
+            t.as_secs_f64() * 1e6 / graph.len() as f64
+        );
+    }
+}
+
 criterion_group!(benches, bench_stages);
 
 fn main() {
     benches();
     summary();
+    growth();
     Criterion::default().configure_from_args().final_summary();
 }

@@ -12,6 +12,7 @@ use std::process::Command;
 
 mod error_snapshots;
 mod gpu_vs_cpu;
+mod node_stats;
 mod random_graphs;
 mod shader_snapshots;
 mod snapshot_tree;

@@ -1,7 +1,7 @@
 //! Error budgets over the checked-in variant table.
 
 use super::*;
-use shadeloom_core::scene::{SelectError, VariantTable, select_variants};
+use shadeloom_core::link::{SelectError, VariantTable, select_variants};
 use shadeloom_techniques::sweeps;
 
 fn table() -> VariantTable {

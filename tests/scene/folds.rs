@@ -1,8 +1,9 @@
 //! Scene files, folds, constants, fallbacks, targets and the permutation cache (no GPU).
 
 use super::*;
+use shadeloom_core::cache::{self, PermutationCache};
 use shadeloom_core::inspect;
-use shadeloom_core::scene::{Environment, LightKind, PermutationCache, SceneError, TextureState};
+use shadeloom_core::scene::{Environment, LightKind, SceneError, TextureState};
 use shadeloom_core::{Attribute, DiagnosticKind, Options, SceneInfo};
 
 #[test]
@@ -72,7 +73,7 @@ fn every_example_scene_parses_and_compiles_its_material() {
     let table = shadeloom_techniques::sweeps::table::checked_in().expect("table");
     for (s, m) in pairs {
         let sc = scene_file(s);
-        let selection = scene::select_variants(&material(m), &registry, &table, &sc)
+        let selection = shadeloom_core::link::select_variants(&material(m), &registry, &table, &sc)
             .unwrap_or_else(|e| panic!("{s}: {e}"));
         let compiled = compile(&selection.graph, &sc);
         assert!(
@@ -322,11 +323,11 @@ fn permutation_cache_shares_entries_across_node_ids_not_scenes() {
     let renamed = renamed_ao_ambient();
     assert!(renamed.find("renamed_lambert").is_some() && renamed.find("lambert").is_none());
     assert_eq!(
-        scene::graph_key(&original),
-        scene::graph_key(&renamed),
+        cache::graph_key(&original),
+        cache::graph_key(&renamed),
         "{}\n---\n{}",
-        scene::normalized_graph(&original),
-        scene::normalized_graph(&renamed)
+        cache::normalized_graph(&original),
+        cache::normalized_graph(&renamed)
     );
     let mut cache = PermutationCache::new();
     let a = cache
@@ -407,14 +408,14 @@ fn permutation_cache_shares_entries_across_node_ids_not_scenes() {
     let mut brighter = original.clone();
     let albedo = brighter.find("albedo").unwrap();
     brighter.set_param(albedo, "value", [0.9f32, 0.9, 0.9]);
-    assert_ne!(scene::graph_key(&brighter), scene::graph_key(&original));
+    assert_ne!(cache::graph_key(&brighter), cache::graph_key(&original));
     // Dead nodes do not change the key.
     let mut with_dead = original.clone();
     with_dead.add(
         "unused",
         shadeloom_core::std_nodes::Uniform::new(shadeloom_core::ValueType::F32, vec![1.0]),
     );
-    assert_eq!(scene::graph_key(&with_dead), scene::graph_key(&original));
+    assert_eq!(cache::graph_key(&with_dead), cache::graph_key(&original));
 }
 
 #[test]

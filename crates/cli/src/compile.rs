@@ -4,6 +4,8 @@ use crate::{diagnostic, input};
 use clap::Args;
 use shadeloom_core::back::{self, ShaderFile, Target};
 use shadeloom_core::material::{self, MaterialErrors};
+use shadeloom_core::probe::PortRef;
+use shadeloom_core::visualize::View;
 use shadeloom_core::{Attribute, CompiledMaterial, Scene, SceneInfo};
 use std::path::{Path, PathBuf};
 
@@ -28,6 +30,13 @@ pub struct CompileArgs {
     /// Also write the binding reflection as JSON.
     #[arg(long)]
     pub reflect: Option<PathBuf>,
+    /// Print each live node's share of the material (SPIR-V instructions, ALU ops, texture
+    /// samples by kind, derivatives, loops with their bounds, varyings, uniforms) as a table.
+    #[arg(long)]
+    pub stats: bool,
+    /// Write the same statistics as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub stats_json: Option<PathBuf>,
     /// Mesh attributes the scene provides (comma separated: normal,tangent,uv0,uv1,color,occlusion);
     /// nodes specialize to them (e.g. no tangent -> cotangent frame). Default: all.
     #[arg(long, value_delimiter = ',')]
@@ -50,6 +59,23 @@ pub struct SceneArgs {
     /// and which met the budget.
     #[arg(long)]
     pub explain: bool,
+    /// Show one node's output instead of the material's colour: NODE (its first output) or
+    /// NODE.PORT. Directions (unit or normal-like vec3) as 0.5 + 0.5 n, UVs as red/green with
+    /// a checker, scalars through a colour map over --probe-range, colours as they are; what
+    /// no longer feeds the probed port is pruned. Works for every host and target.
+    #[arg(long, value_name = "NODE[.PORT]")]
+    pub probe: Option<String>,
+    /// How to show the probed value: direction, color, uv or scalar (default: by its type).
+    #[arg(long, value_parser = parse_view, requires = "probe")]
+    pub probe_view: Option<View>,
+    /// The range a probed scalar's colour map spans: LOW,HIGH.
+    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [0.0, 1.0], requires = "probe")]
+    pub probe_range: Vec<f32>,
+}
+
+pub fn parse_view(s: &str) -> Result<View, String> {
+    View::from_name(s)
+        .ok_or_else(|| format!("unknown view `{s}`; views: direction, color, uv, scalar"))
 }
 
 impl SceneArgs {
@@ -65,20 +91,44 @@ impl SceneArgs {
     }
 }
 
+/// What `--probe` asked for.
+#[derive(Debug, Clone)]
+pub struct Probe {
+    pub port: String,
+    pub view: Option<View>,
+    pub range: [f32; 2],
+}
+
+impl SceneArgs {
+    /// The probe of `--probe`, if any.
+    pub fn probe(&self) -> Option<Probe> {
+        self.probe.as_ref().map(|port| Probe {
+            port: port.clone(),
+            view: self.probe_view,
+            range: [
+                self.probe_range.first().copied().unwrap_or(0.0),
+                self.probe_range.get(1).copied().unwrap_or(1.0),
+            ],
+        })
+    }
+}
+
 /// Applies `scene`'s error budgets to `graph` (the checked-in variant table) and compiles it
-/// specialized to `scene`; prints every diagnostic, and with `explain` every choice.
+/// specialized to `scene` (the picture of one port instead of the colour with `probe`); prints
+/// every diagnostic, and with `explain` every choice.
 pub fn specialize_and_compile(
     graph: &shadeloom_core::Graph,
     scene: &Scene,
     registry: &shadeloom_core::Registry,
     host: std::sync::Arc<dyn shadeloom_core::Host>,
     explain: bool,
+    probe: Option<Probe>,
 ) -> Result<CompiledMaterial, Box<dyn std::error::Error>> {
     let (graph, choices, mut notes) = if scene.budgets.is_empty() {
         (graph.clone(), Vec::new(), Vec::new())
     } else {
         let table = shadeloom_techniques::sweeps::table::checked_in()?;
-        let s = shadeloom_core::scene::select_variants(graph, registry, &table, scene)?;
+        let s = shadeloom_core::link::select_variants(graph, registry, &table, scene)?;
         (s.graph, s.choices, s.diagnostics)
     };
     if explain {
@@ -86,6 +136,19 @@ pub fn specialize_and_compile(
             print!("{}", c.explain());
         }
     }
+    let graph = match &probe {
+        Some(p) => {
+            let probed = shadeloom_core::probe::probe_port(
+                &graph,
+                &PortRef::parse(&p.port, &graph),
+                p.view,
+                p.range,
+            )?;
+            eprintln!("note: {}", probed.legend());
+            probed.graph
+        }
+        None => graph,
+    };
     let mut material = shadeloom_core::compile_in(&graph, scene, host)?;
     notes.append(&mut material.diagnostics);
     for d in &notes {
@@ -268,10 +331,17 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
         .target
         .or_else(|| host.targets().first().copied())
         .unwrap_or(Target::Wgsl);
-    let material = if args.scene.scene.is_some() {
+    let material = if args.scene.scene.is_some() || args.scene.probe.is_some() {
         let registry = shadeloom_techniques::registry();
         let graph = load_material(&args.material, &registry, &limits)?;
-        specialize_and_compile(&graph, &scene, &registry, host, args.scene.explain)?
+        specialize_and_compile(
+            &graph,
+            &scene,
+            &registry,
+            host,
+            args.scene.explain,
+            args.scene.probe(),
+        )?
     } else {
         let material = try_load_and_compile_for(&args.material, &scene.mesh, &limits, host)?;
         for d in &material.diagnostics {
@@ -288,6 +358,15 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
     let json = args.reflect.as_ref().map(|_| material.reflection.to_json());
     if let (Some(reflect), Some(json)) = (&args.reflect, &json) {
         outputs.push((reflect.clone(), json.as_bytes().to_vec()));
+    }
+    if args.stats || args.stats_json.is_some() {
+        let stats = shadeloom_core::stats::material_stats(&material)?;
+        if args.stats {
+            print!("{}", stats.table());
+        }
+        if let Some(path) = &args.stats_json {
+            outputs.push((path.clone(), stats.to_json().into_bytes()));
+        }
     }
     let paths: Vec<&Path> = outputs.iter().map(|(p, _)| p.as_path()).collect();
     input::check_outputs(&[&args.material], &paths)?;

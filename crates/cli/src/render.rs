@@ -130,6 +130,7 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         &registry,
         shadeloom_core::host::standalone(),
         args.scene.explain,
+        args.scene.probe(),
     )?;
 
     let renderer = Renderer::new()?;

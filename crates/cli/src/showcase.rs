@@ -288,6 +288,16 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
             out.join("shaders").join(format!("{stem}.reflection.json")),
             compiled.reflection.to_json(),
         )?;
+        // Each node's share of the material (`compile --stats`), as JSON and as the table.
+        let stats = shadeloom_core::stats::material_stats(&compiled)?;
+        std::fs::write(
+            out.join("shaders").join(format!("{stem}.stats.json")),
+            stats.to_json(),
+        )?;
+        std::fs::write(
+            out.join("shaders").join(format!("{stem}.stats.txt")),
+            stats.table(),
+        )?;
     }
     println!(
         "wrote {written} shader files for {} materials to {}",

@@ -477,12 +477,43 @@ fn viewer_reloads_edits_shows_errors_and_keeps_the_last_good_material() {
         all_text(&seventh)
     );
 
+    // 7. P probes the first live node: its output's picture replaces the material, the legend
+    //    is in the status rows, and the value under the cursor is read back and printed.
+    type_key(&display, title, "p");
+    let eighth = viewer.screenshot(7, RELOAD, &dir);
+    assert!(
+        viewer.saw("reload 6 ok"),
+        "{:#?}\n{}",
+        viewer.seen,
+        viewer.stderr()
+    );
+    assert!(viewer.saw("probe: "), "{:#?}", viewer.seen);
+    let text = all_text(&eighth);
+    assert!(text.contains("[P] probe: "), "{text}");
+    assert!(
+        model_band(&seventh) != model_band(&eighth),
+        "the probe must show"
+    );
+    move_cursor(&display, title, SIZE.0 / 2, SIZE.1 / 2);
+    let deadline = Instant::now() + RELOAD;
+    while !viewer
+        .seen
+        .iter()
+        .any(|l| l.starts_with("probe ") && l.contains(" at ("))
+    {
+        let left = deadline.saturating_duration_since(Instant::now());
+        match viewer.stdout.recv_timeout(left) {
+            Ok(line) => viewer.seen.push(line),
+            Err(_) => panic!("no probe readout; stdout: {:#?}", viewer.seen),
+        }
+    }
+
     drop(children);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Focuses the window and types `key` with XTEST (as a keyboard would).
-fn type_key(display: &str, title: &str, key: &str) {
+/// The X window id of the window titled `title`.
+fn window_id(display: &str, title: &str) -> String {
     let found = Command::new("xdotool")
         .args(["search", "--name", title])
         .env("DISPLAY", display)
@@ -493,6 +524,24 @@ fn type_key(display: &str, title: &str, key: &str) {
         .next()
         .map(str::to_string)
         .unwrap_or_else(|| panic!("xdotool finds no window `{title}`"));
+    window
+}
+
+/// Moves the pointer to window pixel (`x`, `y`) with XTEST.
+fn move_cursor(display: &str, title: &str, x: u32, y: u32) {
+    let window = window_id(display, title);
+    let (x, y) = (x.to_string(), y.to_string());
+    let status = Command::new("xdotool")
+        .args(["mousemove", "--window", &window, &x, &y])
+        .env("DISPLAY", display)
+        .status()
+        .expect("running xdotool");
+    assert!(status.success(), "xdotool mousemove failed");
+}
+
+/// Focuses the window and types `key` with XTEST (as a keyboard would).
+fn type_key(display: &str, title: &str, key: &str) {
+    let window = window_id(display, title);
     let status = Command::new("xdotool")
         .args(["windowfocus", "--sync", &window, "key", key])
         .env("DISPLAY", display)

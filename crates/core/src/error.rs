@@ -1,49 +1,9 @@
 //! Errors of building, linking, emitting and validating a material. Every error about a node
 //! names it (its id, and where it was written when it came from a RON file).
 
-use crate::graph::{GraphNode, Location};
+pub use crate::location::NodeAt;
+use crate::suggest::did_you_mean as suggest;
 use crate::types::{ParamType, ValueType};
-use std::fmt;
-
-/// A node as errors name it: its id and, for RON materials, its file location.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct NodeAt {
-    pub id: String,
-    pub location: Option<Location>,
-}
-
-impl NodeAt {
-    /// `node` of a graph, with its RON position when it has one.
-    pub fn of(node: &GraphNode) -> NodeAt {
-        NodeAt {
-            id: node.id.clone(),
-            location: node.location.clone(),
-        }
-    }
-    /// A place without a RON position (core's own outputs, graphs built in Rust).
-    pub fn unlocated(id: &str) -> NodeAt {
-        NodeAt {
-            id: id.to_string(),
-            location: None,
-        }
-    }
-}
-
-impl fmt::Display for NodeAt {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.location {
-            Some(l) => write!(f, "node `{}` ({l})", self.id),
-            None => write!(f, "node `{}`", self.id),
-        }
-    }
-}
-
-/// ` (did you mean `x`?)` for a suggestion, nothing without one.
-pub(crate) fn suggest(s: &Option<String>) -> String {
-    s.as_ref()
-        .map(|s| format!(" (did you mean `{s}`?)"))
-        .unwrap_or_default()
-}
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GraphError {

@@ -67,20 +67,16 @@ impl From<[f32; 4]> for Source {
     }
 }
 
-/// Where a node was written in a RON file (1-based line and column; line 0 = the whole file).
-#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
-pub struct Location {
-    pub file: String,
-    pub line: usize,
-    pub column: usize,
-}
+/// Where a node was written (kept beside the node it locates).
+pub use crate::location::Location;
+use crate::location::NodeAt;
 
-impl std::fmt::Display for Location {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if self.line == 0 {
-            write!(f, "{}", self.file)
-        } else {
-            write!(f, "{}:{}:{}", self.file, self.line, self.column)
+impl NodeAt {
+    /// `node` of a graph, with its RON position when it has one.
+    pub fn of(node: &GraphNode) -> NodeAt {
+        NodeAt {
+            id: node.id.clone(),
+            location: node.location.clone(),
         }
     }
 }

@@ -41,6 +41,8 @@
 #![allow(clippy::result_large_err)]
 
 pub mod back;
+pub mod builder;
+pub mod cache;
 pub mod compile;
 pub mod compiled;
 pub mod emit;
@@ -53,6 +55,8 @@ pub mod input;
 pub mod inspect;
 pub mod limits;
 pub mod link;
+pub mod locate;
+pub mod location;
 pub mod material;
 pub mod node;
 pub mod probe;
@@ -61,14 +65,17 @@ pub mod registry;
 pub mod sampler;
 pub mod scene;
 pub mod signature;
+pub mod stats;
 pub mod std_nodes;
 pub mod suggest;
 pub mod target;
 pub mod types;
+pub mod visualize;
 
 pub use back::{ShaderFile, Target};
+pub use builder::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
+pub use cache::PermutationCache;
 pub use compile::{CompiledMaterial, compile, compile_for, compile_in};
-pub use emit::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use error::{CompileError, GraphError, NagaError, NagaSource, NodeAt};
 pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use host::{Host, Hosts};

@@ -6,7 +6,7 @@
 //! material's uniform block. Core knows no particular node: techniques, and third-party crates,
 //! implement this trait the same way.
 
-use crate::emit::builder::NodeBuilder;
+use crate::builder::NodeBuilder;
 use crate::scene::{DiagnosticKind, SpecializeContext};
 use crate::signature::{Options, SceneInfo, Signature, Stage};
 use std::fmt;

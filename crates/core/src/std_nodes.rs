@@ -3,7 +3,7 @@
 //! texture binding with its sampler), `math`, `swizzle`, `combine` and `split`. None of them
 //! knows any lighting technique.
 
-use crate::emit::{Expr, NodeBuilder, Ty};
+use crate::builder::{Expr, NodeBuilder, Ty};
 use crate::ident::is_safe_suffix;
 use crate::node::Node;
 use crate::registry::Registry;
@@ -52,6 +52,7 @@ pub fn register(r: &mut Registry) {
         "Splits a vector (`type`: vec2|vec3|vec4), input `in`, into f32 outputs `x`, `y`, `z`, `w`.",
         |o| Ok(Arc::new(Split::from_options(o)?) as Arc<dyn Node>),
     );
+    crate::visualize::register(r);
 }
 
 fn vector_type(

@@ -1,5 +1,12 @@
 //! Did-you-mean: the nearest known name to a misspelt one.
 
+/// ` (did you mean `x`?)` for a suggestion, nothing without one.
+pub(crate) fn did_you_mean(s: &Option<String>) -> String {
+    s.as_ref()
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default()
+}
+
 /// Names longer than this get no suggestion: typos are made in names people type, and the
 /// edit distance costs the product of the two lengths.
 const MAX_SUGGEST_CHARS: usize = 64;

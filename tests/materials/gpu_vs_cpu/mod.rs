@@ -28,16 +28,19 @@ mod ao_modulate;
 mod env_lookup;
 mod hemisphere;
 mod ibl_combine;
+mod long_bodies;
 mod parallax;
 mod perturb_normal;
 mod phong;
+mod probes;
 mod sh_eval;
 mod texture_sample;
 
 use glam::{Mat3, Vec2, Vec3, Vec4, Vec4Swizzles};
 use shadeloom_core::std_nodes::{Combine, Split, Swizzle, Texture, Uniform};
 use shadeloom_core::{
-    ColorSpace, Graph, NodeRef, SceneInfo, Source, TextureDimension, Value, ValueType, compile,
+    ColorSpace, CompiledMaterial, Graph, NodeRef, SceneInfo, Source, TextureDimension, Value,
+    ValueType, compile,
 };
 use shadeloom_techniques::env as envl;
 use shadeloom_techniques::precompute::{CubeImage, EquirectImage};

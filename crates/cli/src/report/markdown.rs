@@ -122,6 +122,7 @@ pub fn write(report: &Report) -> String {
     for s in &report.sections {
         section(&mut md, s);
     }
+    md.push_str(&super::compile_growth::markdown(&report.compile_growth));
     let _ = writeln!(
         md,
         "\nMeasured in {:.1} s (CPU sweeps {:.1} s, GPU costs {:.1} s).",

@@ -5,6 +5,7 @@
 //! the same rows for tools (the error-budget selection reads them).
 
 pub mod charts;
+pub mod compile_growth;
 mod cost;
 mod markdown;
 mod variant_table;
@@ -42,6 +43,8 @@ pub struct Report {
     pub sweep_seconds: f64,
     pub cost_seconds: f64,
     pub sections: Vec<Section>,
+    /// Compile time of growing chains ([`compile_growth`]).
+    pub compile_growth: compile_growth::Growth,
 }
 
 /// One sweep with the cost of each of its variants (`None`: the variant runs no node).
@@ -89,15 +92,18 @@ pub fn measure(frames: u32) -> Result<Report, Box<dyn std::error::Error>> {
         }
         sections.push(Section { sweep, costs });
     }
+    let cost_seconds = start.elapsed().as_secs_f64() - sweep_seconds;
+    let compile_growth = compile_growth::measure(&shadeloom_techniques::registry())?;
     Ok(Report {
         sweep_seconds,
-        cost_seconds: start.elapsed().as_secs_f64() - sweep_seconds,
+        cost_seconds,
         adapter: info.name,
         backend: format!("{:?}", info.backend),
         clock: timer.clock().label().to_string(),
         frames: timer.frames,
         size: cost::SIZE,
         sections,
+        compile_growth,
     })
 }
 

@@ -3,7 +3,7 @@
 //! copy is `crates/techniques/data/variants.json`).
 
 use super::Report;
-use shadeloom_core::scene::{VariantCost, VariantRow, VariantTable};
+use shadeloom_core::link::{VariantCost, VariantRow, VariantTable};
 
 pub fn table(report: &Report) -> VariantTable {
     let mut rows = Vec::new();

@@ -169,6 +169,11 @@ impl App {
                         self.reload()?;
                     }
                 }
+                "p" => {
+                    if self.session.next_probe() {
+                        self.reload()?;
+                    }
+                }
                 _ => return Ok(false),
             },
             _ => return Ok(false),
@@ -218,7 +223,14 @@ impl App {
                         *from = position;
                         true
                     }
-                    None => false,
+                    // With a probe on, the value under the cursor is read back and shown.
+                    None => match &mut self.window {
+                        Some((_, surface)) => {
+                            let (x, y) = (position.x.max(0.0) as u32, position.y.max(0.0) as u32);
+                            self.session.read_probe(surface, x, y)?
+                        }
+                        None => false,
+                    },
                 }
             }
             WindowEvent::MouseWheel { delta, .. } => {

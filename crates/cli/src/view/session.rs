@@ -7,7 +7,10 @@ use super::controls::{Orbit, ParamEditor};
 use super::overlay::{self, ERROR, HIGHLIGHT, Line, TEXT};
 use crate::compile::try_load_and_compile;
 use crate::render::studio_scene;
+use shadeloom_core::probe::{PortRef, Probed, probe_port};
+use shadeloom_core::visualize::View;
 use shadeloom_core::{Attribute, SceneInfo};
+use shadeloom_wgpu::texture::srgb8_to_linear;
 use shadeloom_wgpu::{
     Environment, EnvironmentOptions, FrameUniform, GltfMaterial, GpuMaterial, GpuMesh, Renderer,
     TextureResources, WindowSurface, load_mesh_with_material,
@@ -62,6 +65,13 @@ pub struct Session {
     error: Option<String>,
     last_reload: Option<Reload>,
     frame_time: Option<Duration>,
+    /// Live nodes of the material (what the probe key cycles through), and the probed one.
+    probe_nodes: Vec<String>,
+    probe: Option<String>,
+    /// The probed port's legend and the value read under the cursor.
+    probe_legend: Option<String>,
+    probe_readout: Option<String>,
+    probe_view: Option<(View, [f32; 2])>,
 }
 
 impl Session {
@@ -105,6 +115,11 @@ impl Session {
             error: None,
             last_reload: None,
             frame_time: None,
+            probe_nodes: Vec::new(),
+            probe: None,
+            probe_legend: None,
+            probe_readout: None,
+            probe_view: None,
         };
         session.ensure_mesh()?;
         session.ensure_env()?;
@@ -183,6 +198,27 @@ impl Session {
             eprintln!("{}", e.diagnostic());
             e.headline()
         })?;
+        let mut nodes: Vec<String> = Vec::new();
+        for (_, id) in compiled.source_map.entries() {
+            if !nodes.iter().any(|n| n == id) {
+                nodes.push(id.to_string());
+            }
+        }
+        self.probe_nodes = nodes;
+        let compiled = match &self.probe {
+            None => {
+                self.probe_legend = None;
+                self.probe_view = None;
+                compiled
+            }
+            Some(node) => {
+                let (compiled, probed) = probed(&self.material_path, node, &scene)?;
+                println!("{}", probed.legend());
+                self.probe_legend = Some(probed.legend());
+                self.probe_view = Some((probed.view, probed.range));
+                compiled
+            }
+        };
         let mut resources = TextureResources::new(&self.base_dir);
         if let Some(env) = self.environment() {
             resources.set_environment(env.clone());
@@ -208,6 +244,47 @@ impl Session {
             material,
             textures,
         })
+    }
+
+    /// Probes the next live node (after the last, none again); true when the material must be
+    /// recompiled.
+    pub fn next_probe(&mut self) -> bool {
+        let next = match &self.probe {
+            None => self.probe_nodes.first().cloned(),
+            Some(current) => {
+                let at = self.probe_nodes.iter().position(|n| n == current);
+                at.and_then(|k| self.probe_nodes.get(k + 1)).cloned()
+            }
+        };
+        self.probe = next;
+        self.probe_readout = None;
+        true
+    }
+
+    /// Reads the probed value under the cursor (window pixel `x`, `y`) back from what is on
+    /// screen and prints it; false (nothing read) without a probe.
+    pub fn read_probe(
+        &mut self,
+        surface: &mut WindowSurface,
+        x: u32,
+        y: u32,
+    ) -> Result<bool, ViewError> {
+        let (Some(node), Some((view, range))) = (self.probe.clone(), self.probe_view) else {
+            return Ok(false);
+        };
+        let image = self.capture(surface)?;
+        let Some(p) = image.get_pixel_checked(x, y) else {
+            return Ok(false);
+        };
+        // The window holds sRGB bytes of the linear picture.
+        let linear = [0, 1, 2].map(|c| srgb8_to_linear(p.0[c]));
+        let text = format!(
+            "probe {node} at ({x}, {y}): {}",
+            view.read_back(linear, range)
+        );
+        println!("{text}");
+        self.probe_readout = Some(text);
+        Ok(true)
     }
 
     fn environment(&self) -> Option<&Environment> {
@@ -345,6 +422,17 @@ impl Session {
                 TEXT,
             ),
         ];
+        top.push(Line::new(
+            match (&self.probe, &self.probe_legend) {
+                (Some(_), Some(legend)) => format!("[P] {legend}"),
+                (Some(node), None) => format!("[P] probe: {node}"),
+                _ => "[P] probe a node".to_string(),
+            },
+            TEXT,
+        ));
+        if let Some(r) = &self.probe_readout {
+            top.push(Line::new(r.clone(), HIGHLIGHT));
+        }
         if let Some(loaded) = &self.current
             && !loaded.editor.params.is_empty()
         {
@@ -364,4 +452,23 @@ impl Session {
             .collect();
         overlay::compose(width, height, &top, &bottom)
     }
+}
+
+/// The material at `path` with `node`'s first output as its picture.
+fn probed(
+    path: &Path,
+    node: &str,
+    scene: &SceneInfo,
+) -> Result<(shadeloom_core::CompiledMaterial, Probed), String> {
+    let registry = shadeloom_techniques::registry();
+    let limits = shadeloom_core::Limits::default();
+    let graph =
+        crate::compile::load_material(path, &registry, &limits).map_err(|e| e.to_string())?;
+    let target = PortRef {
+        node: node.to_string(),
+        port: None,
+    };
+    let probed = probe_port(&graph, &target, None, [0.0, 1.0]).map_err(|e| e.to_string())?;
+    let compiled = shadeloom_core::compile(&probed.graph, scene).map_err(|e| e.to_string())?;
+    Ok((compiled, probed))
 }

@@ -2,11 +2,11 @@
 //! prologue (world-space attributes, the builtins each stage reads), every live node of the
 //! stage in topological order, and the stores into the stage's outputs.
 
-use super::builder::{InputValue, NodeBuilder, OutputSlot, Texture};
-use super::expr::{Expr, Ty, ValueId, select};
 use super::interface::{Interface, stage_slot};
-use super::names::Names;
-use super::render::Body;
+use crate::builder::expr::{Expr, Ty, ValueId, select};
+use crate::builder::names::Names;
+use crate::builder::render::Body;
+use crate::builder::{InputValue, NodeBuilder, OutputSlot, Texture};
 use crate::error::GraphError;
 use crate::link::{Feed, Linked};
 use crate::reflect::{MATERIAL_VAR, Varying};
@@ -399,7 +399,7 @@ fn node_block(
     k: usize,
     stage: Stage,
     builtins: &BTreeMap<Builtin, Expr>,
-) -> Result<Vec<super::builder::Stmt>, GraphError> {
+) -> Result<Vec<crate::builder::Stmt>, GraphError> {
     let linked = shared.linked;
     let i = shared.interface;
     let n = &linked.nodes[k];

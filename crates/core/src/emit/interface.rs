@@ -2,7 +2,7 @@
 //! written: builtins per stage, vertex attributes, varyings, the material uniform block's
 //! fields, texture bindings and the reflection's binding list. Names come from [`Names`].
 
-use super::names::Names;
+use crate::builder::names::Names;
 use crate::error::{GraphError, NodeAt};
 use crate::link::{Feed, Linked};
 use crate::reflect::{

@@ -2,28 +2,25 @@
 //! only the bindings, attributes and varyings live nodes need, helpers once each, and a
 //! [`SourceMap`] from byte ranges to the node that wrote them.
 //!
-//! - [`names`]: every identifier, handed out by core;
-//! - [`expr`] and [`builder`]: the typed expressions and the [`NodeBuilder`] nodes write with;
+//! - [`crate::builder`] (the layer below): every identifier, the typed expressions, the
+//!   [`NodeBuilder`] nodes write with, liveness and the text of statements;
 //! - [`interface`]: bindings, attributes, varyings and the uniform block, decided first;
-//! - [`entry`]: the entry points' bodies (core's prologue, the nodes, the stores);
-//! - [`render`]: liveness and the text.
+//! - [`entry`]: the entry points' bodies (core's prologue, the nodes, the stores).
 
-pub mod builder;
 mod entry;
-pub mod expr;
+mod function;
 mod interface;
-mod names;
-mod render;
-pub mod snippet;
 mod source_map;
-mod ty;
 
-pub use builder::{NodeBuilder, Texture, Var};
+/// The builder nodes write with lives a layer below ([`crate::builder`]); re-exported here
+/// because emission is where its statements become a module.
+pub use crate::builder::{Expr, Helper, NodeBuilder, Snippet, Texture, Ty, Var, select};
 pub use entry::Shape;
-pub use expr::{Expr, Ty, select};
-pub use snippet::{Helper, Snippet};
 pub use source_map::SourceMap;
 
+use crate::builder::expr::ValueId;
+use crate::builder::names::Names;
+use crate::builder::render::{self, Body};
 use crate::error::GraphError;
 use crate::link::Linked;
 use crate::reflect::{
@@ -33,6 +30,7 @@ use crate::reflect::{
 use crate::signature::Stage;
 use crate::types::ValueType;
 use entry::{Shared, VaryingSource};
+use function::{Function, Parameter, render_bodies, write_function};
 use std::fmt::Write;
 
 /// Emitted WGSL plus what reflection needs before naga lays out the uniform block.
@@ -52,9 +50,9 @@ pub fn emit(linked: &Linked) -> Result<Emitted, GraphError> {
 /// Emits the module in `shape`: the body is the same graph code either way; the shape decides
 /// what feeds it (varyings and bindings, or a surface record and parameters).
 pub fn emit_shaped(linked: &Linked, shape: Shape) -> Result<Emitted, GraphError> {
-    let mut names = names::Names::new();
+    let mut names = Names::new();
     // Output ports first: `n<topological index>_<port>`, the names a reader of the WGSL sees.
-    let outputs: Vec<Vec<Option<expr::ValueId>>> = linked
+    let outputs: Vec<Vec<Option<ValueId>>> = linked
         .nodes
         .iter()
         .enumerate()
@@ -89,7 +87,7 @@ pub fn emit_shaped(linked: &Linked, shape: Shape) -> Result<Emitted, GraphError>
 
     // Bodies first (they decide which helpers are called), then the module in reading order.
     let mut map = SourceMap::new(linked.ids.clone());
-    let (mut bodies, helpers) = render_bodies(linked, &names, &[&vertex, &fragment])?;
+    let (bodies, helpers) = render_bodies(linked, &mut names, &[&vertex, &fragment])?;
 
     let mut w = String::with_capacity(4096 + linked.nodes.len() * 96);
     // No user text (material name, node ids) is written, not even in comments.
@@ -112,35 +110,53 @@ pub fn emit_shaped(linked: &Linked, shape: Shape) -> Result<Emitted, GraphError>
     }
     render::write_helpers(&helpers, &mut w, &mut ranges);
 
-    let arguments: Vec<String> = interface
-        .vertex_attributes
-        .iter()
-        .map(|a| {
-            format!(
-                "@location({}) vertex_{}: {}",
-                a.location,
-                a.attribute.ident(),
-                a.ty.wgsl()
-            )
-        })
-        .collect();
     // Vertex inputs are entry-point arguments: an input struct costs SPIR-V a composite and
     // its extracts.
-    let _ = write!(
-        w,
-        "\n@vertex\nfn {VERTEX_ENTRY}({}) -> Varyings {{\n    var out: Varyings;\n",
-        arguments.join(", ")
+    let arguments: Vec<Parameter> = interface
+        .vertex_attributes
+        .iter()
+        .map(|a| Parameter {
+            attribute: format!("@location({}) ", a.location),
+            name: format!("vertex_{}", a.attribute.ident()),
+            ty: a.ty.wgsl().to_string(),
+        })
+        .collect();
+    let [vertex_body, fragment_body]: [_; 2] = bodies.try_into().expect("two bodies");
+    w.push('\n');
+    write_function(
+        &mut w,
+        &mut ranges,
+        &Function {
+            attribute: "@vertex\n",
+            name: VERTEX_ENTRY,
+            parameters: &arguments,
+            returns: "Varyings",
+            part_returns: "Varyings",
+            output_var: Some(("out", "Varyings")),
+        },
+        vertex_body,
+        &mut names,
     );
-    let (fragment_text, fragment_ranges) = bodies.pop().unwrap_or_default();
-    let (vertex_text, vertex_ranges) = bodies.pop().unwrap_or_default();
-    append(&mut w, &vertex_text, vertex_ranges, &mut ranges);
-    w.push_str("}\n");
-    let _ = write!(
-        w,
-        "\n@fragment\nfn {FRAGMENT_ENTRY}(fragment: Varyings) -> @location(0) vec4<f32> {{\n"
+    w.push('\n');
+    let fragment_input = [Parameter {
+        attribute: String::new(),
+        name: "fragment".into(),
+        ty: "Varyings".into(),
+    }];
+    write_function(
+        &mut w,
+        &mut ranges,
+        &Function {
+            attribute: "@fragment\n",
+            name: FRAGMENT_ENTRY,
+            parameters: &fragment_input,
+            returns: "@location(0) vec4<f32>",
+            part_returns: "vec4<f32>",
+            output_var: None,
+        },
+        fragment_body,
+        &mut names,
     );
-    append(&mut w, &fragment_text, fragment_ranges, &mut ranges);
-    w.push_str("}\n");
     for (r, k) in ranges {
         map.push(r, k);
     }
@@ -163,46 +179,10 @@ pub fn emit_shaped(linked: &Linked, shape: Shape) -> Result<Emitted, GraphError>
     })
 }
 
-/// Bodies rendered in order (liveness per body), with the helpers they call, once each.
-type Rendered = (
-    Vec<(String, Vec<(std::ops::Range<usize>, usize)>)>,
-    std::collections::BTreeMap<&'static str, (&'static Helper, Option<usize>)>,
-);
-
-fn render_bodies(
-    linked: &Linked,
-    names: &names::Names,
-    bodies: &[&render::Body],
-) -> Result<Rendered, GraphError> {
-    let mut out = Vec::new();
-    let mut helpers = std::collections::BTreeMap::new();
-    for body in bodies {
-        let live = render::liveness(body, names.value_count());
-        let mut r = render::Render::new(names, &live);
-        r.helpers = std::mem::take(&mut helpers);
-        let mut text = String::new();
-        let ranges = r.body(body, 1, &mut text);
-        if let Some((name, first, second)) = r.conflict {
-            let kind = |k: Option<usize>| {
-                k.map(|k| linked.nodes[k].node.kind().to_string())
-                    .unwrap_or_else(|| "core".into())
-            };
-            return Err(GraphError::HelperConflict {
-                name: name.to_string(),
-                first: kind(first),
-                second: kind(second),
-            });
-        }
-        helpers = r.helpers;
-        out.push((text, ranges));
-    }
-    Ok((out, helpers))
-}
-
 /// The function shape: the surface record and material structs, the helpers, and one function
 /// per material output taking the surface, the material block's values and each texture with
 /// its sampler as parameters. No binding, no entry point.
-fn emit_functions(shared: &Shared, mut names: names::Names) -> Result<Emitted, GraphError> {
+fn emit_functions(shared: &Shared, mut names: Names) -> Result<Emitted, GraphError> {
     let linked = shared.linked;
     let interface = shared.interface;
     let surface_var = names.fresh("", entry::SURFACE_VAR);
@@ -222,8 +202,8 @@ fn emit_functions(shared: &Shared, mut names: names::Names) -> Result<Emitted, G
     for k in 0..linked.outputs.len() {
         bodies.push(names.scoped(|names| entry::function_body(shared, names, k))?);
     }
-    let refs: Vec<&render::Body> = bodies.iter().collect();
-    let (rendered, helpers) = render_bodies(linked, &names, &refs)?;
+    let refs: Vec<&Body> = bodies.iter().collect();
+    let (rendered, helpers) = render_bodies(linked, &mut names, &refs)?;
 
     let all_builtins = interface.builtins.iter().flatten().copied().collect();
     let surface: Vec<SurfaceField> = entry::surface_fields(&all_builtins)
@@ -273,17 +253,32 @@ fn emit_functions(shared: &Shared, mut names: names::Names) -> Result<Emitted, G
             parameters.push((b.name.clone(), b.wgsl_type.clone()));
         }
     }
-    let signature: Vec<String> = parameters
+    let signature: Vec<Parameter> = parameters
         .iter()
-        .map(|(name, ty)| format!("{name}: {ty}"))
+        .map(|(name, ty)| Parameter {
+            attribute: String::new(),
+            name: name.clone(),
+            ty: ty.clone(),
+        })
         .collect();
     let mut functions = Vec::new();
-    for (((output, _, ty), name), (text, body_ranges)) in
-        linked.outputs.iter().zip(&function_names).zip(rendered)
+    for (((output, _, ty), name), body) in linked.outputs.iter().zip(&function_names).zip(rendered)
     {
-        let _ = writeln!(w, "fn {name}({}) -> {} {{", signature.join(", "), ty.wgsl());
-        append(&mut w, &text, body_ranges, &mut ranges);
-        w.push_str("}\n");
+        let returns = ty.wgsl();
+        write_function(
+            &mut w,
+            &mut ranges,
+            &Function {
+                attribute: "",
+                name,
+                parameters: &signature,
+                returns,
+                part_returns: returns,
+                output_var: None,
+            },
+            body,
+            &mut names,
+        );
         functions.push(OutputFunction {
             output: output.clone(),
             name: name.clone(),
@@ -317,27 +312,12 @@ fn emit_functions(shared: &Shared, mut names: names::Names) -> Result<Emitted, G
     })
 }
 
-fn append(
-    w: &mut String,
-    text: &str,
-    body_ranges: Vec<(std::ops::Range<usize>, usize)>,
-    ranges: &mut Vec<(std::ops::Range<usize>, usize)>,
-) {
-    let offset = w.len();
-    w.push_str(text);
-    ranges.extend(
-        body_ranges
-            .into_iter()
-            .map(|(r, k)| (r.start + offset..r.end + offset, k)),
-    );
-}
-
 /// The varyings in location order: world position, attributes, then vertex-node outputs.
 fn varyings(
     linked: &Linked,
     i: &interface::Interface,
-    outputs: &[Vec<Option<expr::ValueId>>],
-    names: &names::Names,
+    outputs: &[Vec<Option<ValueId>>],
+    names: &Names,
 ) -> Vec<(Varying, VaryingSource)> {
     let mut list: Vec<(String, ValueType, VaryingSource)> = Vec::new();
     if i.world_position_varying {

@@ -34,6 +34,15 @@ impl SourceMap {
             *n = f(n);
         }
     }
+    /// The material's nodes in topological order (a node index of [`SourceMap::ranges`]; the
+    /// `k` of core's value names `n<k>_<port>`).
+    pub fn nodes(&self) -> &[NodeAt] {
+        &self.nodes
+    }
+    /// Every (range, node index) pair, in output order.
+    pub fn ranges(&self) -> impl Iterator<Item = (Range<usize>, usize)> + '_ {
+        self.ranges.iter().cloned()
+    }
     /// Every (range, node id) pair, in output order.
     pub fn entries(&self) -> impl Iterator<Item = (Range<usize>, &str)> {
         self.ranges

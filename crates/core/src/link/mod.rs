@@ -12,9 +12,15 @@ use std::sync::Arc;
 
 mod checks;
 mod scene_notes;
+mod select;
+
 pub(crate) use checks::{
     check_color_output, check_input, check_output, check_param, consumer_of, find_cycle, list,
     material_output,
+};
+pub use select::{
+    Candidate, Choice, SelectError, Selection, VariantCost, VariantRow, VariantTable,
+    select_variants,
 };
 
 /// Where a live node input gets its value.

@@ -3,10 +3,11 @@
 //! look-alikes (`аlbedo` with a Cyrillic `а`) never read as the name they imitate; messages of
 //! the `ron` and `serde` internals are translated.
 
-use crate::error::{GraphError, suggest};
+use crate::error::GraphError;
 use crate::graph::Location;
 use crate::limits::LimitError;
 use crate::suggest::closest;
+use crate::suggest::did_you_mean as suggest;
 
 /// A problem in a material file, with where it is.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

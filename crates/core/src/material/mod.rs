@@ -37,7 +37,8 @@
 mod checks;
 mod errors;
 mod loader;
-pub mod locate;
+/// The RON position scanner lives below both loaders (materials and scenes).
+pub use crate::locate;
 
 pub use errors::{MaterialError, MaterialErrorKind, MaterialErrors, shown};
 

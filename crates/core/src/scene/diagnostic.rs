@@ -1,7 +1,7 @@
 //! What the compiler did for the scene, node by node: every fold, fallback, constant and
 //! variant choice, returned with the compiled material (the CLI prints them).
 
-use crate::error::NodeAt;
+use crate::location::NodeAt;
 use std::fmt;
 
 /// One thing the compiler did (or could not do) for the scene.

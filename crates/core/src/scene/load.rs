@@ -2,9 +2,9 @@
 //! did-you-mean for attribute names) and written canonically (the scene key hashes that text).
 
 use super::{Budget, Constant, Environment, LightKind, Scene, TargetClass, TextureState};
-use crate::graph::Location;
 use crate::input::{self, InputError};
 use crate::limits::{Limit, LimitError, Limits};
+use crate::location::Location;
 use crate::signature::{Attribute, SceneInfo};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
@@ -55,7 +55,7 @@ impl<'de> Deserialize<'de> for AttributeName {
             Some(a) => Ok(AttributeName(a)),
             None => Err(serde::de::Error::custom(format!(
                 "unknown attribute `{name}`{}; attributes: {}",
-                crate::error::suggest(
+                crate::suggest::did_you_mean(
                     &crate::suggest::closest(&name, names.clone()).map(str::to_string)
                 ),
                 names.collect::<Vec<_>>().join(", ")
@@ -148,7 +148,7 @@ pub fn load_str(text: &str, file: &str, limits: &Limits) -> Result<Scene, SceneE
         line,
         column,
     };
-    if let Some(pos) = crate::material::locate::too_deep(text, limits.max_nesting) {
+    if let Some(pos) = crate::locate::too_deep(text, limits.max_nesting) {
         return Err(SceneError::Limit {
             location: at(pos.line, pos.column),
             error: LimitError {

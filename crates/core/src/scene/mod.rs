@@ -7,22 +7,15 @@
 //! [`Default`]) folds nothing: a scene only ever removes what it declares absent.
 //!
 //! Written in Rust or read from RON ([`load_str`]); [`Scene::key`] is the stable key the
-//! [`PermutationCache`] files compiled materials under.
+//! [`PermutationCache`](crate::cache::PermutationCache) files compiled materials under.
 
-mod cache;
 mod context;
 mod diagnostic;
 mod load;
-mod select;
 
-pub use cache::{PermutationCache, graph_key, normalized as normalized_graph};
 pub use context::{InputState, SpecializeContext};
 pub use diagnostic::{Diagnostic, DiagnosticKind};
 pub use load::{SceneError, SceneFile, load_file, load_str};
-pub use select::{
-    Budget, Candidate, Choice, SelectError, Selection, VariantCost, VariantRow, VariantTable,
-    select_variants,
-};
 
 use crate::signature::{Attribute, SceneInfo};
 use serde::{Deserialize, Serialize};
@@ -123,6 +116,16 @@ pub enum TargetClass {
     Web,
 }
 
+/// "The `measure` of sweep `sweep` must be at most `max`" (the measure's unit: UV units,
+/// degrees, a relative error ...).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Budget {
+    pub sweep: String,
+    pub measure: String,
+    pub max: f64,
+}
+
 impl Scene {
     /// The known number of lights, `None` when unknown.
     pub fn light_count(&self) -> Option<usize> {
@@ -145,11 +148,27 @@ impl Scene {
     /// A stable key of everything the compiler reads from the scene (the RON text of its
     /// canonical form, hashed): equal scenes, equal keys, across runs and machines.
     pub fn key(&self) -> u64 {
-        cache::stable_hash(load::to_string(self).as_bytes())
+        stable_hash(self.canonical_text().as_bytes())
+    }
+
+    /// The RON text of the scene's canonical form: what [`Scene::key`] hashes and the
+    /// permutation cache compares.
+    pub(crate) fn canonical_text(&self) -> String {
+        load::to_string(self)
     }
 
     /// The mesh has `attribute`.
     pub fn has(&self, attribute: Attribute) -> bool {
         self.mesh.has(attribute)
     }
+}
+
+/// 64-bit FNV-1a: fixed constants, so keys are equal across runs, builds and machines.
+pub(crate) fn stable_hash(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
 }

@@ -1,9 +1,9 @@
 //! The checked-in variant table (`crates/techniques/data/variants.json`): what `shadeloom
 //! report` measured for every variant, read by the error-budget selection
-//! ([`shadeloom_core::scene::select_variants`]). Regenerate with `shadeloom report -o DIR`,
+//! ([`shadeloom_core::link::select_variants`]). Regenerate with `shadeloom report -o DIR`,
 //! which writes `DIR/variants.json`, and copy it here.
 
-use shadeloom_core::scene::{SelectError, VariantTable};
+use shadeloom_core::link::{SelectError, VariantTable};
 
 /// The table's text as checked in.
 pub const VARIANTS_JSON: &str = include_str!("../../data/variants.json");

@@ -2,7 +2,7 @@
 //! from the stage's stores), and the WGSL of the live ones, indented by nesting. Dead code is
 //! dropped here, from the structure the builder made.
 
-use super::builder::Stmt;
+use super::Stmt;
 use super::expr::{Expr, Kind, ValueId, Writer, visit};
 use super::names::Names;
 use super::snippet::Helper;
@@ -125,7 +125,7 @@ fn mark_breaks(stmts: &[Stmt], live: &mut [bool], changed: &mut bool) {
 }
 
 /// Whether a statement is written out, given final liveness.
-fn kept(s: &Stmt, live: &[bool]) -> bool {
+pub(crate) fn kept(s: &Stmt, live: &[bool]) -> bool {
     match s {
         Stmt::Let { id, .. } | Stmt::Var { id, .. } | Stmt::Assign { id, .. } => {
             live[id.0 as usize]

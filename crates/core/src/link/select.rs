@@ -3,24 +3,14 @@
 //! each technique, written as JSON and checked in beside the techniques); core reads it without
 //! knowing any technique: a candidate is a node kind plus the options that make the variant.
 
-use super::{Diagnostic, DiagnosticKind, Scene, TargetClass};
 use crate::error::NodeAt;
 use crate::graph::Graph;
 use crate::registry::{Registry, RegistryError};
+use crate::scene::{Budget, Diagnostic, DiagnosticKind, Scene, TargetClass};
 use crate::signature::Options;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-
-/// "The `measure` of sweep `sweep` must be at most `max`" (the measure's unit: UV units,
-/// degrees, a relative error ...).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Budget {
-    pub sweep: String,
-    pub measure: String,
-    pub max: f64,
-}
 
 /// Measured variants of every technique, as `shadeloom report` writes them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -81,13 +71,13 @@ impl VariantCost {
 pub enum SelectError {
     #[error("the variant table is not valid JSON of its schema: {0}")]
     Json(String),
-    #[error("budget for unknown sweep `{sweep}`{}; sweeps: {known}", crate::error::suggest(.suggestion))]
+    #[error("budget for unknown sweep `{sweep}`{}; sweeps: {known}", crate::suggest::did_you_mean(.suggestion))]
     UnknownSweep {
         sweep: String,
         suggestion: Option<String>,
         known: String,
     },
-    #[error("budget for unknown measure `{measure}` of sweep `{sweep}`{}; measures: {known}", crate::error::suggest(.suggestion))]
+    #[error("budget for unknown measure `{measure}` of sweep `{sweep}`{}; measures: {known}", crate::suggest::did_you_mean(.suggestion))]
     UnknownMeasure {
         sweep: String,
         measure: String,
@@ -208,7 +198,7 @@ pub fn select_variants(
     table: &VariantTable,
     scene: &Scene,
 ) -> Result<Selection, SelectError> {
-    let mut by_sweep: BTreeMap<&str, Vec<&super::Budget>> = BTreeMap::new();
+    let mut by_sweep: BTreeMap<&str, Vec<&Budget>> = BTreeMap::new();
     for b in &scene.budgets {
         by_sweep.entry(b.sweep.as_str()).or_default().push(b);
     }

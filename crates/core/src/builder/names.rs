@@ -121,13 +121,21 @@ impl Names {
         &self.values[id.0 as usize]
     }
 
+    /// Gives value `id` a module-wide name of its own (a value carried between the parts of a
+    /// split body becomes a module-scope variable: its stage-local name could be taken by the
+    /// other stage).
+    pub fn rename_module_wide(&mut self, id: ValueId) {
+        let name = self.fresh("carried", &self.values[id.0 as usize].clone());
+        self.values[id.0 as usize] = name;
+    }
+
     pub fn value_count(&self) -> usize {
         self.values.len()
     }
 }
 
 /// WGSL builtin functions that node code may call (by [`super::expr::Expr`] methods or in a
-/// [`super::builder::Snippet`]).
+/// [`super::Snippet`]).
 pub(crate) const BUILTIN_FUNCTIONS: &[&str] = &[
     "abs",
     "acos",

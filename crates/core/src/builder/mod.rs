@@ -6,9 +6,19 @@
 //! dropped from the structure, not from text), folds constants, checks types, and reports every
 //! misuse with the node's id.
 
-use super::expr::{Expr, Kind, Ty, ValueId};
-use super::names::Names;
-use super::snippet::{Helper, Snippet};
+pub mod expr;
+pub(crate) mod names;
+pub(crate) mod render;
+pub mod snippet;
+pub(crate) mod split;
+mod ty;
+
+pub use expr::select;
+
+pub use self::expr::{Expr, Ty};
+use self::expr::{Kind, ValueId};
+use self::names::Names;
+pub use self::snippet::{Helper, Snippet};
 use crate::signature::{Builtin, Stage, TextureDimension};
 use std::rc::Rc;
 
@@ -265,7 +275,7 @@ impl<'a> NodeBuilder<'a> {
 
     fn checked(&mut self, e: &Expr) -> bool {
         let mut bad = None;
-        super::expr::visit(e, &mut |x| {
+        self::expr::visit(e, &mut |x| {
             if let Kind::Invalid(m) = &x.0.kind
                 && bad.is_none()
             {
@@ -497,13 +507,13 @@ impl<'a> NodeBuilder<'a> {
         );
         let w = self.let_(
             &format!("{hint}_w"),
-            &v / super::expr::select(&Expr::f32(1.0), &m, &ok),
+            &v / self::expr::select(&Expr::f32(1.0), &m, &ok),
         );
         let unit = &w * w.dot(&w).max(&Expr::f32(1.0)).inverse_sqrt();
         let fallback_unit = fallback.is_unit() || fallback.is_unit_constant();
         self.let_(
             hint,
-            super::expr::select(&fallback, &unit, &ok).with_unit(fallback_unit),
+            self::expr::select(&fallback, &unit, &ok).with_unit(fallback_unit),
         )
     }
 

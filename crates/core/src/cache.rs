@@ -7,33 +7,23 @@
 //! binding users, sampling levels), diagnostics and source map are what compiling that graph
 //! alone gives.
 
-use super::Scene;
 use crate::compile::compile_in;
 use crate::compiled::{CompiledMaterial, Host};
 use crate::error::{CompileError, NodeAt};
 use crate::graph::{Graph, Source};
+use crate::scene::{Scene, stable_hash};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::sync::Arc;
 
-/// 64-bit FNV-1a: fixed constants, so keys are equal across runs, builds and machines.
-pub(crate) fn stable_hash(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
 /// The normalized text of `graph`: nodes reachable from the outputs numbered in the order a
 /// depth-first walk from the sorted outputs meets them (inputs in port-name order), each as
 /// kind, options, parameter overrides and inputs by canonical number. Ids never appear.
-pub fn normalized(graph: &Graph) -> String {
+pub fn normalized_graph(graph: &Graph) -> String {
     canonical(graph).0
 }
 
-/// [`normalized`] and the node indices in canonical order.
+/// [`normalized_graph`] and the node indices in canonical order.
 fn canonical(graph: &Graph) -> (String, Vec<usize>) {
     let mut number: HashMap<usize, usize> = HashMap::new();
     let mut order: Vec<usize> = Vec::new();
@@ -100,9 +90,9 @@ fn write_source(out: &mut String, source: &Source, number: &HashMap<usize, usize
     }
 }
 
-/// The stable hash of [`normalized`] `graph`.
+/// The stable hash of [`normalized_graph`] `graph`.
 pub fn graph_key(graph: &Graph) -> u64 {
-    stable_hash(normalized(graph).as_bytes())
+    stable_hash(normalized_graph(graph).as_bytes())
 }
 
 /// Compiled materials by (normalized graph, canonical scene, host). The entries are keyed by
@@ -137,7 +127,7 @@ impl PermutationCache {
     ) -> Result<Arc<CompiledMaterial>, CompileError> {
         let (text, order) = canonical(graph);
         let nodes: Vec<NodeAt> = order.iter().map(|&n| NodeAt::of(&graph.nodes[n])).collect();
-        let key = (text, super::load::to_string(scene), host.name());
+        let key = (text, scene.canonical_text(), host.name());
         if let Some(entry) = self.entries.get(&key) {
             self.hits += 1;
             if entry.nodes == nodes && entry.material.name == graph.name {

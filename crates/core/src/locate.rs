@@ -1,4 +1,4 @@
-//! Source positions inside a RON material file. serde gives values without positions, so after
+//! Source positions inside a RON file (materials and scenes). serde gives values without positions, so after
 //! `ron` has accepted the file, this small scanner walks the same text and records where every
 //! struct field, map entry and list item starts; errors ask it for a path such as
 //! `nodes / "wall" / inputs / "uv"`.
