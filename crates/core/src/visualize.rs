@@ -250,7 +250,11 @@ mod tests {
             }
         }
         assert_eq!(colormap(-3.0), COLORMAP[0]);
-        assert_eq!(colormap(7.0), COLORMAP[4]);
+        let top = colormap(7.0);
+        assert!(
+            (0..3).all(|c| (top[c] - COLORMAP[4][c]).abs() < 1e-6),
+            "{top:?}"
+        );
         let mid = colormap(0.125);
         assert!((mid[1] - 0.5 * (COLORMAP[0][1] + COLORMAP[1][1])).abs() < 1e-6);
     }
@@ -263,9 +267,14 @@ mod tests {
         // Reading a scalar's colour back recovers the value.
         let [r, g, b, _] = View::Scalar.reference(&[3.0], [2.0, 6.0]);
         assert_eq!(View::Scalar.read_back([r, g, b], [2.0, 6.0]), "3.000");
+        // Cells (10, -4): an even sum, no checker; cells (1, 0): odd, the 0.25 checker.
         assert_eq!(
             View::Uv.reference(&[1.25, -0.5], [0.0, 1.0]),
-            [0.25, 0.5, 0.25, 1.0]
+            [0.25, 0.5, 0.0, 1.0]
+        );
+        assert_eq!(
+            View::Uv.reference(&[0.25, 0.125], [0.0, 1.0]),
+            [0.25, 0.125, 0.25, 1.0]
         );
     }
 }

@@ -64,7 +64,7 @@ fn a_probe_of_perturb_normal_shows_the_reference_normal() {
         "a unit normal is shown as a direction"
     );
     assert!(
-        !compiled.wgsl.contains("light"),
+        compiled.source_map.entries().all(|(_, id)| id != "lambert"),
         "the consumer was not pruned"
     );
     let normal = |p: &PixelInputs| {
@@ -108,16 +108,15 @@ fn a_probe_of_parallax_uv_shows_the_reference_uv() {
     let h = Harness::new(&r, scene).unwrap();
     let (m, view, compiled) = probe_material(&r, &g, "px.uv", &mut res);
     assert_eq!(view, View::Uv);
+    let sources: Vec<&str> = compiled
+        .reflection
+        .textures()
+        .map(|(_, desc, _)| desc.source.as_str())
+        .collect();
     assert_eq!(
-        compiled
-            .reflection
-            .bindings
-            .iter()
-            .filter(|b| b.name.starts_with('t'))
-            .count(),
-        1,
-        "only the height map stays bound: {:?}",
-        compiled.reflection.bindings
+        sources,
+        ["@probe_height"],
+        "only the height map stays bound"
     );
     let hfn = |p: Vec2| img.sample(p).x;
     let uv = |p: &PixelInputs| {

@@ -198,13 +198,7 @@ impl Session {
             eprintln!("{}", e.diagnostic());
             e.headline()
         })?;
-        let mut nodes: Vec<String> = Vec::new();
-        for (_, id) in compiled.source_map.entries() {
-            if !nodes.iter().any(|n| n == id) {
-                nodes.push(id.to_string());
-            }
-        }
-        self.probe_nodes = nodes;
+        self.probe_nodes = probe_candidates(&self.material_path, &compiled);
         let compiled = match &self.probe {
             None => {
                 self.probe_legend = None;
@@ -471,4 +465,29 @@ fn probed(
     let probed = probe_port(&graph, &target, None, [0.0, 1.0]).map_err(|e| e.to_string())?;
     let compiled = shadeloom_core::compile(&probed.graph, scene).map_err(|e| e.to_string())?;
     Ok((compiled, probed))
+}
+
+/// The live nodes (in the order their code is written) whose first output has a picture: what
+/// the probe key cycles through (texture nodes and matrices are skipped).
+fn probe_candidates(path: &Path, compiled: &shadeloom_core::CompiledMaterial) -> Vec<String> {
+    let registry = shadeloom_techniques::registry();
+    let Ok(graph) =
+        crate::compile::load_material(path, &registry, &shadeloom_core::Limits::default())
+    else {
+        return Vec::new();
+    };
+    let mut nodes: Vec<String> = Vec::new();
+    for (_, id) in compiled.source_map.entries() {
+        let picturable = graph.find(id).is_some_and(|r| {
+            let signature = graph.node(r).node.signature();
+            signature
+                .outputs
+                .first()
+                .is_some_and(|o| !View::for_type(o.ty).is_empty())
+        });
+        if picturable && !nodes.iter().any(|n| n == id) {
+            nodes.push(id.to_string());
+        }
+    }
+    nodes
 }
