@@ -39,7 +39,7 @@ impl Failure {
     fn location(&self) -> Option<&Location> {
         match self {
             Failure::Load(e) => Some(&e.location),
-            Failure::Compile(e) => e.node().and_then(|n| n.location.as_ref()),
+            Failure::Compile(e) => e.location(),
         }
     }
 

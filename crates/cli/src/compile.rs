@@ -152,6 +152,17 @@ impl MaterialFailure {
         }
     }
 
+    fn from_compile(file: &str, text: &str, e: &shadeloom_core::CompileError) -> Self {
+        MaterialFailure {
+            file: file.to_string(),
+            errors: vec![(
+                e.location().map(|l| (l.line, l.column)),
+                material::shown(&e.to_string()),
+            )],
+            text: text.to_string(),
+        }
+    }
+
     /// One line: `file:line:col: message` of the first error (`file: message` when unlocated).
     pub fn headline(&self) -> String {
         match self.errors.first() {
@@ -208,17 +219,29 @@ pub fn try_load_and_compile_for(
         .map_err(|e| MaterialFailure::from_errors(&file, "", e))?;
     let graph = material::load_str_with(&text, &file, &registry, limits)
         .map_err(|e| MaterialFailure::from_errors(&file, &text, e))?;
-    shadeloom_core::compile_for(&graph, scene, host).map_err(|e| {
-        let at = e
-            .node()
-            .and_then(|n| n.location.as_ref())
-            .map(|l| (l.line, l.column));
-        MaterialFailure {
-            file: file.clone(),
-            errors: vec![(at, material::shown(&e.to_string()))],
-            text: text.clone(),
+    shadeloom_core::compile_for(&graph, scene, host)
+        .map_err(|e| MaterialFailure::from_compile(&file, &text, &e))
+}
+
+/// `e` as a [`MaterialFailure`] of the material file `path` (read again for its source line)
+/// when it is a compile error that points into it, so that `render` and `compile --scene`
+/// print `file:line:col: ...` as `compile` does; any other error as it is.
+pub fn located(
+    path: &Path,
+    limits: &shadeloom_core::Limits,
+    e: Box<dyn std::error::Error>,
+) -> Box<dyn std::error::Error> {
+    match e.downcast_ref::<shadeloom_core::CompileError>() {
+        Some(c) if c.location().is_some() => {
+            let text = material::read_text(path, limits).unwrap_or_default();
+            Box::new(MaterialFailure::from_compile(
+                &path.display().to_string(),
+                &text,
+                c,
+            ))
         }
-    })
+        _ => e,
+    }
 }
 
 /// Loads and compiles a material file; `main` prints a failure's diagnostics with source
@@ -271,7 +294,8 @@ pub fn run(args: CompileArgs) -> Result<(), Box<dyn std::error::Error>> {
     let material = if args.scene.scene.is_some() {
         let registry = shadeloom_techniques::registry();
         let graph = load_material(&args.material, &registry, &limits)?;
-        specialize_and_compile(&graph, &scene, &registry, host, args.scene.explain)?
+        specialize_and_compile(&graph, &scene, &registry, host, args.scene.explain)
+            .map_err(|e| located(&args.material, &limits, e))?
     } else {
         let material = try_load_and_compile_for(&args.material, &scene.mesh, &limits, host)?;
         for d in &material.diagnostics {

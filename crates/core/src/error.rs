@@ -55,9 +55,15 @@ pub enum GraphError {
         suggestion: Option<String>,
     },
     #[error(
-        "material output `{output}` is {ty}: `color` must be vec4, vec3 or f32, other outputs any non-resource type"
+        "material output `{output}`{} is {ty}: `color` must be vec4, vec3 or f32, other outputs any non-resource type",
+        .location.as_ref().map(|l| format!(" ({l})")).unwrap_or_default()
     )]
-    BadOutputType { output: String, ty: ValueType },
+    BadOutputType {
+        output: String,
+        ty: ValueType,
+        /// Where the output is declared in its RON file ([`crate::Graph::output_location`]).
+        location: Option<Location>,
+    },
     #[error("{node} (kind `{kind}`) has no input `{port}`{}; inputs: {known}", suggest(.suggestion))]
     UnknownInput {
         node: NodeAt,
@@ -238,6 +244,14 @@ impl CompileError {
                 _ => None,
             },
             CompileError::Backend { .. } => None,
+        }
+    }
+
+    /// Where in its RON file the error points: the node's location, or a material output's.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            CompileError::Graph(GraphError::BadOutputType { location, .. }) => location.as_ref(),
+            _ => self.node().and_then(|n| n.location.as_ref()),
         }
     }
 }

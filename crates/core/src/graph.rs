@@ -100,6 +100,8 @@ pub struct Graph {
     pub name: String,
     pub(crate) nodes: Vec<GraphNode>,
     pub(crate) outputs: BTreeMap<String, Source>,
+    /// Where each material output was declared (RON files).
+    output_locations: BTreeMap<String, Location>,
     /// Ids added twice (reported by the linker; the RON loader reports them with a location).
     pub(crate) duplicate_ids: Vec<String>,
     by_id: HashMap<String, NodeRef>,
@@ -182,6 +184,17 @@ impl Graph {
         if let Some(n) = self.nodes.get_mut(node.index()) {
             n.location = Some(location);
         }
+    }
+
+    /// Records where material output `name` was declared (the RON loader does), so that
+    /// errors about the output name its place.
+    pub fn set_output_location(&mut self, name: &str, location: Location) {
+        self.output_locations.insert(name.to_string(), location);
+    }
+
+    /// Where material output `name` was declared, when the graph came from a RON file.
+    pub fn output_location(&self, name: &str) -> Option<&Location> {
+        self.output_locations.get(name)
     }
 
     pub fn find(&self, id: &str) -> Option<NodeRef> {

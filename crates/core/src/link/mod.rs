@@ -344,6 +344,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
             return Err(GraphError::BadOutputType {
                 output: name.clone(),
                 ty,
+                location: graph.output_location(name).cloned(),
             });
         }
         check_crossing(&live, &ids, &feed)?;

@@ -159,6 +159,25 @@ mod tests {
     }
 
     #[test]
+    fn a_material_output_of_the_wrong_type_is_located_at_its_entry() {
+        let text = "Material(\n    name: \"m\",\n    textures: { \"t\": (source: \"@white\") },\n    outputs: { \"color\": \"t\" },\n)";
+        let g = load_str_with(text, "m.ron", &Registry::with_std(), &Default::default())
+            .expect("loads: the type is the linker's check");
+        let e = crate::compile(&g, &crate::SceneInfo::default()).unwrap_err();
+        let at = e.location().expect("located");
+        assert_eq!(
+            (at.file.as_str(), at.line, at.column),
+            ("m.ron", 4, 16),
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .contains("material output `color` (m.ron:4:16)"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn a_cycle_through_a_subgraph_is_found_and_located() {
         let text = r#"Material(
     name: "c",

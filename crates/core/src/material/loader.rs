@@ -201,6 +201,7 @@ impl<'a> Loader<'a> {
             let pos = self.section_pos("outputs", i);
             if let Ok(source) = self.resolve(&graph, &declared, MATERIAL_OUTPUTS, name, r, pos) {
                 graph.output(name, source);
+                graph.set_output_location(name, self.at(pos));
             }
         }
         if !self.errors.borrow().is_empty() {
