@@ -190,6 +190,7 @@ impl Environment {
     ) -> Result<Self, RenderError> {
         let maps = EnvironmentMaps::load(path, opts).map_err(|error| RenderError::Texture {
             node: None,
+            location: None,
             binding: "environment".into(),
             source_name: path.display().to_string(),
             error: Box::new(error),

@@ -231,10 +231,16 @@ pub enum RenderError {
     NoAdapter,
     #[error("cannot open a device on `{adapter}`: {message}")]
     Device { adapter: String, message: String },
-    #[error("texture {}(binding `{binding}`, source `{source_name}`): {error}", node.as_ref().map(|n| format!("node `{n}` ")).unwrap_or_default())]
+    #[error(
+        "{}texture {}(binding `{binding}`, source `{source_name}`): {error}",
+        location.as_ref().map(|l| format!("{l}: ")).unwrap_or_default(),
+        node.as_ref().map(|n| format!("node `{n}` ")).unwrap_or_default()
+    )]
     Texture {
         /// The material's texture node (its id as written in the RON file), when known.
         node: Option<String>,
+        /// Where that node is written in its RON file, when known.
+        location: Option<shadeloom_core::Location>,
         binding: String,
         source_name: String,
         #[source]

@@ -100,6 +100,7 @@ impl TextureResources {
     ) -> Result<GpuTexture, RenderError> {
         let wrap = |error: TextureError| RenderError::Texture {
             node: None,
+            location: None,
             binding: binding.to_string(),
             source_name: desc.source.clone(),
             error: Box::new(error),
@@ -231,6 +232,26 @@ impl GpuMaterial {
             &material.reflection,
             resources,
         )
+        .map_err(|e| match e {
+            // The texture's node as the RON file has it: where it is written.
+            RenderError::Texture {
+                node: Some(node),
+                location: None,
+                binding,
+                source_name,
+                error,
+            } => RenderError::Texture {
+                location: material
+                    .source_map
+                    .node(&node)
+                    .and_then(|n| n.location.clone()),
+                node: Some(node),
+                binding,
+                source_name,
+                error,
+            },
+            other => other,
+        })
     }
 
     /// Any WGSL following core's fixed interface, described by `reflection`.
@@ -293,6 +314,7 @@ impl GpuMaterial {
                                 ..
                             } => RenderError::Texture {
                                 node: b.nodes.first().cloned(),
+                                location: None,
                                 binding,
                                 source_name,
                                 error,

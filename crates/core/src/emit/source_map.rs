@@ -28,6 +28,11 @@ impl SourceMap {
             .min_by_key(|(r, _)| r.len())
             .map(|(_, n)| &self.nodes[*n])
     }
+    /// The live node `id` (with its RON position when it has one): how a back end that knows
+    /// a node only by its id (a binding's `nodes`) names where it was written.
+    pub fn node(&self, id: &str) -> Option<&NodeAt> {
+        self.nodes.iter().find(|n| n.id == id)
+    }
     /// Every node replaced by `f` of it (a cached material handed to a graph with other ids).
     pub(crate) fn relabel(&mut self, f: impl Fn(&NodeAt) -> NodeAt) {
         for n in &mut self.nodes {
