@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 use shadeloom_core::Limits;
 use shadeloom_core::input;
 use shadeloom_core::limits::Limit;
@@ -110,19 +110,35 @@ impl TriMesh {
     /// Area-weighted vertex normals (the cross product's length is twice the area, so summing
     /// unnormalised face normals weights by area for free). Vertices touched only by degenerate
     /// triangles, or by none, get +Y. Requires a valid mesh.
+    ///
+    /// The same at every scale: the products are taken in f64, where the cross product of any
+    /// two f32 edges is finite and normal (in f32 it overflows for coordinates near 1e19 and
+    /// underflows to zero near 1e-20, and those vertices got +Y), and each sum is rescaled by
+    /// its largest component before normalising.
     pub fn compute_vertex_normals(&mut self) {
-        let mut acc = vec![Vec3::ZERO; self.positions.len()];
+        let mut acc = vec![DVec3::ZERO; self.positions.len()];
         for t in 0..self.triangle_count() {
             let [a, b, c] = self.triangle(t);
-            let n = (self.positions[b] - self.positions[a])
-                .cross(self.positions[c] - self.positions[a]);
+            let p = |i: usize| self.positions[i].as_dvec3();
+            // Differences of f32 values up to 3.4e38 stay finite in f64 (unlike in f32).
+            let n = (p(b) - p(a)).cross(p(c) - p(a));
             if n.is_finite() {
                 acc[a] += n;
                 acc[b] += n;
                 acc[c] += n;
             }
         }
-        self.normals = acc.into_iter().map(|n| n.normalize_or(Vec3::Y)).collect();
+        self.normals = acc
+            .into_iter()
+            .map(|n| {
+                let largest = n.abs().max_element();
+                if largest > 0.0 && largest.is_finite() {
+                    (n / largest).normalize().as_vec3()
+                } else {
+                    Vec3::Y
+                }
+            })
+            .collect();
     }
 
     /// Axis-aligned bounds (min, max); (0, 0) for an empty mesh.
@@ -281,6 +297,26 @@ pub fn benchmark_sphere() -> TriMesh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn computed_normals_do_not_depend_on_the_scale() {
+        // A floor corner shared with two walls: +Y floor, +X and +Z walls.
+        let base = TriMesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Z, Vec3::Y],
+            indices: vec![0, 2, 1, 0, 1, 3, 0, 3, 2],
+            ..TriMesh::default()
+        };
+        let mut reference = base.clone();
+        reference.compute_vertex_normals();
+        for scale in [1e-20f32, 1e-6, 1e10, 1e19, 1e38] {
+            let mut m = base.clone();
+            m.positions.iter_mut().for_each(|p| *p *= scale);
+            m.compute_vertex_normals();
+            for (a, b) in m.normals.iter().zip(&reference.normals) {
+                assert!((*a - *b).length() < 1e-6, "scale {scale:e}: {a} vs {b}");
+            }
+        }
+    }
 
     #[test]
     fn bunny_loads_with_computed_normals() {
