@@ -28,7 +28,7 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
 use shadeloom_techniques::precompute::env::{
-    CubeFace, EquirectImage, LoadedEnv, load_equirect, write_cube_faces,
+    CubeFace, EquirectImage, LoadedEnv, check_cube_faces, load_equirect, write_cube_faces,
 };
 use shadeloom_techniques::precompute::irradiance::irradiance_cube;
 use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions};
@@ -340,13 +340,13 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
     let planned: Vec<&Path> = planned.iter().map(PathBuf::as_path).collect();
     input::check_outputs(&[&args.env], &planned)?;
     let env = load_env(&args.env, &args.input)?;
-    std::fs::create_dir_all(&args.output)
-        .map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
     let start = std::time::Instant::now();
     // The suns are integrated exactly and the rest convolved from a source halved to at most
     // 8 x size wide: bounded time whatever the input's size.
     let irradiance = irradiance_cube(&env, args.irradiance_size.max(1), true);
-    let irradiance_files = write_cube_faces(&irradiance, &args.output, "irradiance", ext)?;
+    // A value the files cannot hold (a finite sky of 3e38 has irradiance pi x 3e38, beyond
+    // f32) fails the bake before anything is written.
+    check_cube_faces(&irradiance, &args.output, "irradiance", ext)?;
     let irradiance_seconds = start.elapsed().as_secs_f64();
 
     let start = std::time::Instant::now();
@@ -358,6 +358,13 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         progress: true,
     };
     let pre = prefilter_specular(&env, &opts)?;
+    for level in &pre.levels {
+        let stem = format!("specular_m{}", level.mip);
+        check_cube_faces(&level.cube, &args.output, &stem, ext)?;
+    }
+    std::fs::create_dir_all(&args.output)
+        .map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
+    let irradiance_files = write_cube_faces(&irradiance, &args.output, "irradiance", ext)?;
     let mut levels = Vec::new();
     for level in &pre.levels {
         let files = write_cube_faces(

@@ -87,6 +87,19 @@ pub enum EnvError {
     },
     #[error("cannot write {name}: {message}")]
     Encode { name: String, message: String },
+    /// A value the output format cannot hold (written as 0 before: a silent wrong answer).
+    #[error(
+        "cannot write {name}: texel ({x}, {y}) is {}, more than {format} holds (largest {max:e}); scale the environment down",
+        magnitude(*.value)
+    )]
+    Unrepresentable {
+        name: String,
+        x: usize,
+        y: usize,
+        value: f32,
+        format: &'static str,
+        max: f32,
+    },
 }
 
 /// What to do with NaN / infinite texels at load time (see the module docs).
@@ -856,8 +869,62 @@ fn decode_exr(bytes: &[u8], name: &str) -> Result<Decoded, EnvError> {
 // Writing
 // ---------------------------------------------------------------------------------------------
 
+/// A value for an error message: `inf` from an f32 sum means it overflowed.
+fn magnitude(value: f32) -> String {
+    if value.is_nan() {
+        "not a number (NaN)".into()
+    } else if value.is_infinite() {
+        format!("beyond f32's range (above {:e})", f32::MAX)
+    } else {
+        format!("{value:e}")
+    }
+}
+
+/// The largest value a Radiance `.hdr` texel holds: RGBE's exponent byte stores `e + 128` for
+/// a largest channel in `[2^(e-1), 2^e)`, so anything from 2^127 on has no encoding.
+pub const RGBE_MAX: f32 = 1.701_411_8e38;
+
+/// The first texel of `texels` (row-major, `width` wide) that `format` cannot hold: a non-finite
+/// channel, or (`.hdr`) one at or above [`RGBE_MAX`] once rounded to RGBE.
+fn unrepresentable(texels: &[Rgb], width: usize, hdr: bool) -> Option<(usize, usize, f32)> {
+    let bad = |t: &Rgb| -> Option<f32> {
+        if let Some(c) = t.iter().copied().find(|c| !c.is_finite()) {
+            return Some(c);
+        }
+        let rounded = nearest_rgbe(t.map(|c| c.max(0.0)));
+        (hdr && rounded.iter().any(|c| *c >= RGBE_MAX))
+            .then(|| t.iter().copied().fold(0.0, f32::max))
+    };
+    let width = width.max(1);
+    texels
+        .iter()
+        .enumerate()
+        .find_map(|(i, t)| bad(t).map(|v| (i % width, i / width, v)))
+}
+
+/// Whether [`write_rgb_image`] can store `texels` (`width` wide) in `path`'s format: no
+/// non-finite value, and for `.hdr` none at or above [`RGBE_MAX`].
+pub fn check_writable(path: &Path, width: usize, texels: &[Rgb]) -> Result<(), EnvError> {
+    let hdr = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("hdr"));
+    match unrepresentable(texels, width, hdr) {
+        None => Ok(()),
+        Some((x, y, value)) => Err(EnvError::Unrepresentable {
+            name: path.display().to_string(),
+            x,
+            y,
+            value,
+            format: if hdr { "Radiance RGBE (.hdr)" } else { "f32" },
+            max: if hdr { RGBE_MAX } else { f32::MAX },
+        }),
+    }
+}
+
 /// Writes an RGB float image as `.hdr` (Radiance RGBE) or `.exr` (ZIP, f32), chosen by the
-/// file extension. Non-finite values are written as 0.
+/// file extension. Negative channels are written as 0; a non-finite value, or one at or above
+/// [`RGBE_MAX`] for `.hdr`, is [`EnvError::Unrepresentable`] and nothing is written.
 pub fn write_rgb_image(
     path: impl AsRef<Path>,
     width: usize,
@@ -873,7 +940,8 @@ pub fn write_rgb_image(
             got: texels.len(),
         });
     }
-    let clean = |c: f32| if c.is_finite() { c.max(0.0) } else { 0.0 };
+    check_writable(path, width, texels)?;
+    let clean = |c: f32| c.max(0.0);
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -929,6 +997,21 @@ pub fn nearest_rgbe(c: Rgb) -> Rgb {
     }
     let step = 2f64.powi(e - 8);
     c.map(|v| ((f64::from(v) / step).round() * step) as f32)
+}
+
+/// [`check_writable`] for every face [`write_cube_faces`] would write, so that a bake can
+/// refuse before it writes anything.
+pub fn check_cube_faces(
+    cube: &CubeImage,
+    dir: impl AsRef<Path>,
+    stem: &str,
+    ext: &str,
+) -> Result<(), EnvError> {
+    for face in CubeFace::ALL {
+        let path = dir.as_ref().join(format!("{stem}_{}.{ext}", face.suffix()));
+        check_writable(&path, cube.size(), cube.face(face))?;
+    }
+    Ok(())
 }
 
 /// Writes the six faces of `cube` as `{stem}_{px,nx,py,ny,pz,nz}.{ext}` in `dir`; returns the

@@ -21,12 +21,35 @@ pub struct RadianceSamples {
     r: Vec<f32>,
     g: Vec<f32>,
     b: Vec<f32>,
+    /// The stored radiance x solid angle is divided by this power of two: 1, unless the
+    /// environment's whole power would overflow the f32 partial sums (a finite sky of 3e38
+    /// sums to 9.4e38), in which case it brings that power to at most 1 (exact: a power of
+    /// two) and [`Self::weighted_sum`] multiplies it back in f64.
+    scale: f64,
+}
+
+/// The power of two [`RadianceSamples`] divide by for radiance up to `peak`.
+fn scale_for(peak: f32) -> f64 {
+    let power = f64::from(peak) * 4.0 * std::f64::consts::PI;
+    if power.is_finite() && power > 2f64.powi(64) {
+        2f64.powi(power.log2().ceil() as i32)
+    } else {
+        1.0
+    }
+}
+
+/// The largest channel magnitude of `texels`.
+fn peak(texels: &[[f32; 3]]) -> f32 {
+    texels
+        .iter()
+        .flatten()
+        .fold(0.0f32, |m, &v| if v.abs() > m { v.abs() } else { m })
 }
 
 impl RadianceSamples {
     /// One sample per texel at its centre, weighted by its exact solid angle.
     pub fn from_equirect(env: &EquirectImage) -> Self {
-        let mut s = Self::with_capacity(env.width() * env.height());
+        let mut s = Self::with_capacity(env.width() * env.height(), peak(env.texels()));
         for y in 0..env.height() {
             let omega = env.texel_solid_angle(y) as f32;
             for x in 0..env.width() {
@@ -38,7 +61,9 @@ impl RadianceSamples {
 
     pub fn from_cube(env: &CubeImage) -> Self {
         let n = env.size();
-        let mut s = Self::with_capacity(6 * n * n);
+        let faces = env.faces();
+        let top = faces.iter().map(|f| peak(f)).fold(0.0, f32::max);
+        let mut s = Self::with_capacity(6 * n * n, top);
         for face in CubeFace::ALL {
             for y in 0..n {
                 for x in 0..n {
@@ -54,7 +79,9 @@ impl RadianceSamples {
     /// `(env - residual) x solid angle`: what light extraction took out, to be
     /// integrated exactly next to a filtered residual.
     pub fn from_difference(env: &EquirectImage, residual: &EquirectImage) -> Self {
-        let mut s = Self::with_capacity(0);
+        // A difference of two values up to `top` is at most 2 top.
+        let top = peak(env.texels()).max(peak(residual.texels())) * 2.0;
+        let mut s = Self::with_capacity(0, top);
         if (env.width(), env.height()) != (residual.width(), residual.height()) {
             return s;
         }
@@ -70,8 +97,9 @@ impl RadianceSamples {
         s
     }
 
-    fn with_capacity(n: usize) -> Self {
+    fn with_capacity(n: usize, peak: f32) -> Self {
         Self {
+            scale: scale_for(peak),
             x: Vec::with_capacity(n),
             y: Vec::with_capacity(n),
             z: Vec::with_capacity(n),
@@ -85,9 +113,15 @@ impl RadianceSamples {
         self.x.push(d.x);
         self.y.push(d.y);
         self.z.push(d.z);
-        self.r.push(c[0] * omega);
-        self.g.push(c[1] * omega);
-        self.b.push(c[2] * omega);
+        let c = if self.scale == 1.0 {
+            c.map(|v| v * omega)
+        } else {
+            let k = f64::from(omega) / self.scale;
+            c.map(|v| (f64::from(v) * k) as f32)
+        };
+        self.r.push(c[0]);
+        self.g.push(c[1]);
+        self.b.push(c[2]);
     }
 
     pub fn len(&self) -> usize {
@@ -144,7 +178,7 @@ impl RadianceSamples {
             }
             start = end;
         }
-        total
+        total.map(|t| t * self.scale)
     }
 
     /// Brute-force irradiance at unit normal `n` (the reference every SH result is judged by).
@@ -234,6 +268,23 @@ mod tests {
     use super::*;
     use crate::precompute::sh::project_equirect;
     use std::f64::consts::PI;
+
+    #[test]
+    fn a_finite_sky_too_bright_for_f32_sums_keeps_its_irradiance() {
+        // 8 x 4 texels of 3e38: each radiance x solid angle (up to 3e38 x 0.6) overflows f32,
+        // and the irradiance, about pi x 3e38, is beyond f32 but not f64. It must be the
+        // irradiance of the same sky of 1, times 3e38.
+        let huge = RadianceSamples::from_equirect(&EquirectImage::from_fn(8, 4, |_| [3e38; 3]));
+        let one = RadianceSamples::from_equirect(&EquirectImage::from_fn(8, 4, |_| [1.0; 3]));
+        for n in [Vec3::Y, Vec3::X, -Vec3::Z] {
+            let (e, unit) = (huge.irradiance(n), one.irradiance(n));
+            for c in 0..3 {
+                let rel = e[c] / (unit[c] * 3e38) - 1.0;
+                assert!(rel.abs() < 1e-6, "{n}: {:e} vs {:e} x 3e38", e[c], unit[c]);
+            }
+            assert!((e[0] / (PI * 3e38) - 1.0).abs() < 0.1, "{e:?}");
+        }
+    }
 
     #[test]
     fn constant_and_linear_environments_have_closed_form_irradiance() {
