@@ -23,6 +23,10 @@ pub struct EnvironmentOptions {
     /// The `@specular` chain: mip k has perceptual roughness k / (levels - 1), see
     /// `shadeloom_techniques::precompute::prefilter`.
     pub specular: PrefilterOptions,
+    /// Make the `@environment` 2D texture (the source at full size with its mips, by far the
+    /// largest map: 715 MB for 8192 x 4096). `render` turns it off for a material that does
+    /// not read it; a material that does then fails with [`TextureError::NotBaked`].
+    pub equirect: bool,
 }
 
 impl Default for EnvironmentOptions {
@@ -38,6 +42,7 @@ impl Default for EnvironmentOptions {
                 error_probes: 0,
                 progress: false,
             },
+            equirect: true,
         }
     }
 }
@@ -45,8 +50,9 @@ impl Default for EnvironmentOptions {
 /// The baked maps on the CPU (float, linear).
 #[derive(Debug, Clone)]
 pub struct EnvironmentMaps {
-    /// 2D equirect with a box-filtered mip chain.
-    pub equirect: TextureData,
+    /// 2D equirect with a box-filtered mip chain (`None` when [`EnvironmentOptions::equirect`]
+    /// is off).
+    pub equirect: Option<TextureData>,
     pub cube: TextureData,
     pub irradiance: TextureData,
     /// Mip k prefiltered for roughness `specular_roughness[k]`; sample with an explicit LOD.
@@ -100,18 +106,24 @@ impl EnvironmentMaps {
         opts: &EnvironmentOptions,
     ) -> Result<Self, TextureError> {
         let cube = cube_texture(&env.to_cube(opts.cube_size.max(1))).with_mips();
-        let mut small = env.clone();
-        while small.width() > opts.irradiance_source_width.max(2) {
-            match small.downsample2() {
-                Some(next) => small = next,
+        // Halved straight from `env`: no full-size copy of the source.
+        let mut small: Option<EquirectImage> = None;
+        loop {
+            let current = small.as_ref().unwrap_or(env);
+            if current.width() <= opts.irradiance_source_width.max(2) {
+                break;
+            }
+            match current.downsample2() {
+                Some(next) => small = Some(next),
                 None => break,
             }
         }
         let irradiance = cube_texture(&irradiance_cube_brute_force(
-            &small,
+            small.as_ref().unwrap_or(env),
             opts.irradiance_size.max(1),
             false,
         ));
+        drop(small);
         let pre = prefilter_specular(env, &opts.specular)
             .map_err(|e| TextureError::Other(e.to_string()))?;
         let size = pre
@@ -134,7 +146,7 @@ impl EnvironmentMaps {
             Texels::Float(out),
         )?;
         Ok(EnvironmentMaps {
-            equirect: equirect_texture(env).with_mips(),
+            equirect: opts.equirect.then(|| equirect_texture(env).with_mips()),
             cube,
             irradiance,
             specular,
@@ -161,7 +173,8 @@ impl EnvironmentMaps {
 /// The environment on the GPU.
 #[derive(Debug, Clone)]
 pub struct Environment {
-    pub equirect: GpuTexture,
+    /// `None` when the maps were baked without it ([`EnvironmentOptions::equirect`]).
+    pub equirect: Option<GpuTexture>,
     pub cube: GpuTexture,
     pub irradiance: GpuTexture,
     pub specular: GpuTexture,
@@ -173,7 +186,11 @@ pub struct Environment {
 impl Environment {
     pub fn upload(renderer: &Renderer, maps: &EnvironmentMaps) -> Result<Self, RenderError> {
         Ok(Environment {
-            equirect: renderer.upload_texture(&maps.equirect, "@environment (equirect)")?,
+            equirect: maps
+                .equirect
+                .as_ref()
+                .map(|e| renderer.upload_texture(e, "@environment (equirect)"))
+                .transpose()?,
             cube: renderer.upload_texture(&maps.cube, "@environment (cube)")?,
             irradiance: renderer.upload_texture(&maps.irradiance, "@irradiance")?,
             specular: renderer.upload_texture(&maps.specular, "@specular")?,

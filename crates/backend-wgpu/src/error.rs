@@ -32,6 +32,10 @@ pub enum TextureError {
     },
     #[error("`{role}` needs the scene environment, but the renderer was given none")]
     NoEnvironment { role: String },
+    #[error(
+        "`{role}` as a 2D texture was not baked for this environment (EnvironmentOptions::equirect is off)"
+    )]
+    NotBaked { role: String },
     #[error("{0}")]
     Other(String),
     /// Texel data that makes no texture, with the file it came from when there is one.

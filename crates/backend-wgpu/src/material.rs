@@ -126,7 +126,13 @@ impl TextureResources {
                 })
             })?;
             let t = match (desc.source.as_str(), desc.dimension) {
-                ("@environment", TextureDimension::D2) => env.equirect.clone(),
+                ("@environment", TextureDimension::D2) => {
+                    env.equirect.clone().ok_or_else(|| {
+                        wrap(TextureError::NotBaked {
+                            role: desc.source.clone(),
+                        })
+                    })?
+                }
                 ("@environment", TextureDimension::Cube) => env.cube.clone(),
                 ("@irradiance", _) => env.irradiance.clone(),
                 _ => env.specular.clone(),

@@ -391,23 +391,26 @@ impl Renderer {
                 ),
             ));
         }
-        let (format, bytes) = match &data.texels {
+        // Borrowed where the layout already is the texture's (a copy of an 8192 x 4096 float
+        // environment is 715 MB more at the peak, next to wgpu's staging copy).
+        let (format, bytes): (_, std::borrow::Cow<[u8]>) = match &data.texels {
             Texels::Unorm8(v) => (
                 if data.srgb {
                     wgpu::TextureFormat::Rgba8UnormSrgb
                 } else {
                     wgpu::TextureFormat::Rgba8Unorm
                 },
-                v.clone(),
+                v.as_slice().into(),
             ),
             Texels::Float(v) => {
                 let format = self.float_texture_format();
                 let bytes = if format == wgpu::TextureFormat::Rgba32Float {
-                    bytemuck::cast_slice::<f32, u8>(v).to_vec()
+                    bytemuck::cast_slice::<f32, u8>(v).into()
                 } else {
                     v.iter()
                         .flat_map(|x| half::f16::from_f32(*x).to_le_bytes())
-                        .collect()
+                        .collect::<Vec<u8>>()
+                        .into()
                 };
                 (format, bytes)
             }

@@ -288,6 +288,9 @@ impl TextureData {
     /// Replaces the mip chain by a full box-filtered chain generated from level 0.
     pub fn with_mips(self) -> Self {
         let levels = full_mip_count(self.width, self.height);
+        if self.layers == 1 && self.is_float() {
+            return self.float_2d_with_mips(levels);
+        }
         let mut out_u8 = Vec::new();
         let mut out_f32 = Vec::new();
         for layer in 0..self.layers {
@@ -339,6 +342,39 @@ impl TextureData {
         TextureData {
             mip_levels: levels,
             texels,
+            ..self
+        }
+    }
+
+    /// [`Self::with_mips`] of a float 2D texture, in place: level 0 stays where it is (the
+    /// vector grows once to the chain's size) and each level is filtered from the one before
+    /// it, so an 8192 x 4096 environment costs its chain and a quarter level, not three
+    /// full-size copies. Same values as the general path.
+    fn float_2d_with_mips(self, levels: u32) -> Self {
+        let Texels::Float(mut v) = self.texels else {
+            unreachable!("called for float texels only")
+        };
+        let base = self.width as usize * self.height as usize * 4;
+        v.truncate(base);
+        v.reserve_exact(Self::expected_len(self.width, self.height, 1, levels) - base);
+        let mut start = 0;
+        for level in 1..levels {
+            let (pw, ph) = (
+                mip_extent(self.width, level - 1),
+                mip_extent(self.height, level - 1),
+            );
+            let (w, h) = (
+                mip_extent(self.width, level),
+                mip_extent(self.height, level),
+            );
+            let len = pw as usize * ph as usize * 4;
+            let next = downsample_flat(&v[start..start + len], pw, ph, w, h);
+            start += len;
+            v.extend_from_slice(&next);
+        }
+        TextureData {
+            mip_levels: levels,
+            texels: Texels::Float(v),
             ..self
         }
     }
@@ -431,8 +467,9 @@ impl TextureData {
     }
 }
 
-fn downsample(src: &[[f32; 4]], sw: u32, sh: u32, dw: u32, dh: u32) -> Vec<[f32; 4]> {
-    let mut out = Vec::with_capacity((dw * dh) as usize);
+/// [`downsample`] of RGBA texels stored flat (the same sums in the same order).
+fn downsample_flat(src: &[f32], sw: u32, sh: u32, dw: u32, dh: u32) -> Vec<f32> {
+    let mut out = Vec::with_capacity((dw * dh * 4) as usize);
     for y in 0..dh {
         for x in 0..dw {
             let mut acc = [0.0f32; 4];
@@ -440,16 +477,23 @@ fn downsample(src: &[[f32; 4]], sw: u32, sh: u32, dw: u32, dh: u32) -> Vec<[f32;
             let ys = [(2 * y).min(sh - 1), (2 * y + 1).min(sh - 1)];
             for yy in ys {
                 for xx in xs {
-                    let p = src[(yy * sw + xx) as usize];
+                    let i = (yy * sw + xx) as usize * 4;
                     for k in 0..4 {
-                        acc[k] += p[k] * 0.25;
+                        acc[k] += src[i + k] * 0.25;
                     }
                 }
             }
-            out.push(acc);
+            out.extend(acc);
         }
     }
     out
+}
+
+fn downsample(src: &[[f32; 4]], sw: u32, sh: u32, dw: u32, dh: u32) -> Vec<[f32; 4]> {
+    downsample_flat(bytemuck::cast_slice(src), sw, sh, dw, dh)
+        .chunks_exact(4)
+        .map(|c| [c[0], c[1], c[2], c[3]])
+        .collect()
 }
 
 /// sRGB transfer function, byte to linear.

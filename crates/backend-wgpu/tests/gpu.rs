@@ -892,6 +892,7 @@ fn environment_roles_bind_baked_maps() {
             error_probes: 0,
             progress: false,
         },
+        equirect: true,
     };
     let maps = EnvironmentMaps::from_equirect(&eq, &opts).unwrap();
     assert_eq!((maps.specular.mip_levels, maps.specular.width), (4, 16));

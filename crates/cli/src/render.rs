@@ -85,6 +85,15 @@ fn parse_rgb(s: &str) -> Result<[f32; 3], String> {
     <[f32; 3]>::try_from(v).map_err(|_| format!("background `{s}` needs three numbers r,g,b"))
 }
 
+/// Whether the material samples `@environment` as a 2D (equirect) texture.
+fn reads_equirect(reflection: &shadeloom_core::Reflection) -> bool {
+    reflection.bindings.iter().any(|b| {
+        matches!(&b.kind, shadeloom_core::reflect::BindingKind::Texture { texture, .. }
+            if texture.source == "@environment"
+                && texture.dimension == shadeloom_core::TextureDimension::D2)
+    })
+}
+
 /// The command line's scene: an orbit camera around the origin (radians), a white key light
 /// from the upper right front and a dim fill from the back left.
 pub fn studio_scene(distance: f32, yaw: f32, pitch: f32) -> Scene {
@@ -130,7 +139,8 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         &registry,
         shadeloom_core::host::standalone(),
         args.scene.explain,
-    )?;
+    )
+    .map_err(|e| crate::compile::located(&args.material, &limits, e))?;
 
     let renderer = Renderer::new()?;
     let base_dir = args
@@ -141,7 +151,13 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let mut resources =
         TextureResources::new(base_dir).with_input(args.input.roots(&args.material), limits);
     if let Some(env) = &args.env {
-        let environment = Environment::load(&renderer, env, &EnvironmentOptions::default())?;
+        // The full-size equirect with its mips is most of an environment's memory (715 MB of
+        // the 8192 x 4096 maximum): made only for a material that reads it.
+        let opts = EnvironmentOptions {
+            equirect: reads_equirect(&compiled.reflection),
+            ..EnvironmentOptions::default()
+        };
+        let environment = Environment::load(&renderer, env, &opts)?;
         if !environment.sanitized.is_clean() {
             eprintln!("warning: {}: {}", env.display(), environment.sanitized);
         }

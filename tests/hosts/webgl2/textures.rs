@@ -25,6 +25,7 @@ pub fn environment() -> EnvironmentMaps {
             error_probes: 0,
             progress: false,
         },
+        equirect: true,
     };
     EnvironmentMaps::load(&path, &opts).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
@@ -44,7 +45,9 @@ fn mesh_stand_in(source: &str) -> Option<&'static str> {
 fn texture_data(desc: &TextureDesc, env: &EnvironmentMaps, base_dir: &Path) -> TextureData {
     let srgb = desc.color_space == ColorSpace::Srgb;
     match (desc.source.as_str(), desc.dimension) {
-        ("@environment", TextureDimension::D2) => return env.equirect.clone(),
+        ("@environment", TextureDimension::D2) => {
+            return env.equirect.clone().expect("baked with the equirect");
+        }
         ("@environment", TextureDimension::Cube) => return env.cube.clone(),
         ("@irradiance", _) => return env.irradiance.clone(),
         ("@specular", _) => return env.specular.clone(),

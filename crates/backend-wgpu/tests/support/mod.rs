@@ -22,6 +22,7 @@ pub fn small_courtyard(renderer: &Renderer) -> Environment {
             samples: 8,
             ..defaults
         },
+        equirect: true,
     };
     Environment::load(
         renderer,

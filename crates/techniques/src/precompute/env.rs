@@ -821,9 +821,19 @@ fn decode_hdr(bytes: &[u8], name: &str) -> Result<Decoded, EnvError> {
             message: format!("{} bytes cannot hold {w}x{h} texels", bytes.len()),
         });
     }
-    let img = image::DynamicImage::from_decoder(decoder).map_err(err)?;
-    let rgb = img.into_rgb32f();
-    let texels = rgb.pixels().map(|p| p.0).collect();
+    // Decoded scanline by scanline straight into the texels (native-endian RGB f32, the
+    // decoder's colour type): one full-size copy, not an image buffer plus a copy of it.
+    if decoder.color_type() != image::ColorType::Rgb32F {
+        return Err(EnvError::Decode {
+            name: name.to_string(),
+            format: "Radiance HDR",
+            message: format!("unexpected decoded colour type {:?}", decoder.color_type()),
+        });
+    }
+    let mut texels: Vec<Rgb> = vec![[0.0; 3]; w * h];
+    decoder
+        .read_image(bytemuck::cast_slice_mut(&mut texels))
+        .map_err(err)?;
     Ok((w, h, texels))
 }
 

@@ -141,12 +141,14 @@ struct EquirectPyramid {
 }
 
 impl EquirectPyramid {
-    fn new(env: &EquirectImage) -> Self {
-        let mut levels = vec![env.clone()];
+    /// The pyramid over `env`, which becomes its level 0 (taken, not copied: for an 8192 x 4096
+    /// source that copy was 400 MB at the bake's peak).
+    fn new(env: EquirectImage) -> Self {
+        let (w, h) = (env.width() as f32, env.height() as f32);
+        let mut levels = vec![env];
         while let Some(next) = levels.last().and_then(|l| l.downsample2()) {
             levels.push(next);
         }
-        let (w, h) = (env.width() as f32, env.height() as f32);
         Self {
             levels,
             log2_equator_texel: (std::f32::consts::TAU / w * (std::f32::consts::PI / h)).log2(),
@@ -245,10 +247,10 @@ fn prefilter_with(
     let (pyramid, lights) = if take_out_lights {
         let ex = extract_lights(env, &LightOptions::compact());
         let lights = RadianceSamples::from_difference(env, &ex.residual);
-        (EquirectPyramid::new(&ex.residual), lights)
+        (EquirectPyramid::new(ex.residual), lights)
     } else {
         (
-            EquirectPyramid::new(env),
+            EquirectPyramid::new(env.clone()),
             RadianceSamples::from_difference(env, env),
         )
     };
