@@ -7,6 +7,7 @@ mod data_loss;
 mod files;
 mod materials;
 mod meshes;
+mod residual;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
