@@ -32,6 +32,10 @@ pub enum TextureError {
     },
     #[error("`{role}` needs the scene environment, but the renderer was given none")]
     NoEnvironment { role: String },
+    #[error(
+        "`{role}` as a 2D texture was not baked for this environment (EnvironmentOptions::equirect is off)"
+    )]
+    NotBaked { role: String },
     #[error("{0}")]
     Other(String),
     /// Texel data that makes no texture, with the file it came from when there is one.
@@ -231,10 +235,16 @@ pub enum RenderError {
     NoAdapter,
     #[error("cannot open a device on `{adapter}`: {message}")]
     Device { adapter: String, message: String },
-    #[error("texture {}(binding `{binding}`, source `{source_name}`): {error}", node.as_ref().map(|n| format!("node `{n}` ")).unwrap_or_default())]
+    #[error(
+        "{}texture {}(binding `{binding}`, source `{source_name}`): {error}",
+        location.as_ref().map(|l| format!("{l}: ")).unwrap_or_default(),
+        node.as_ref().map(|n| format!("node `{n}` ")).unwrap_or_default()
+    )]
     Texture {
         /// The material's texture node (its id as written in the RON file), when known.
         node: Option<String>,
+        /// Where that node is written in its RON file, when known.
+        location: Option<shadeloom_core::Location>,
         binding: String,
         source_name: String,
         #[source]
