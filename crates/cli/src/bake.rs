@@ -39,6 +39,7 @@ use shadeloom_techniques::precompute::sh::{
     SH_CONVENTION, ShCoefficients, Window, WindowMode, choose_window, project_equirect,
 };
 
+pub mod ggx;
 mod lights;
 
 type BoxError = Box<dyn std::error::Error>;
@@ -132,6 +133,9 @@ pub struct BakeIblArgs {
     pub error_probes: usize,
     #[arg(long, value_enum, default_value_t = ImageFormat::Hdr)]
     pub format: ImageFormat,
+    /// `--lobe ggx` and its options (`bake/ggx.rs`).
+    #[command(flatten)]
+    pub lobe: ggx::LobeArgs,
     #[command(flatten)]
     pub input: InputArgs,
 }
@@ -313,6 +317,9 @@ fn nullable(v: f32) -> serde_json::Value {
 }
 
 pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
+    if args.lobe.lobe == ggx::Lobe::Ggx {
+        return ggx::run(args);
+    }
     if !(1..=1024).contains(&args.irradiance_size) {
         return Err(
             "--irradiance-size must be in 1..=1024 (small maps suffice: 32 is plenty)".into(),
@@ -688,6 +695,7 @@ mod tests {
             samples: 32,
             error_probes: 4,
             format: ImageFormat::Hdr,
+            lobe: Default::default(),
             input: InputArgs::default(),
         })
         .expect("bake");

@@ -38,6 +38,10 @@ pub enum Builtin {
     LightColor(u8),
     /// The world-to-view rotation (upper 3x3 of the view matrix), `mat3`.
     ViewRotation,
+    /// Light `i`'s `position` record as the frame block stores it, `vec4`: `w == 0`
+    /// directional (`xyz` points towards the light), `w == 1` a point light at `xyz` (world
+    /// space). For nodes that need the distance to the light (inverse-square falloff).
+    LightPosition(u8),
 }
 
 /// How many lights the frame uniform block holds.
@@ -60,6 +64,7 @@ impl Builtin {
             | Builtin::LightDir(_)
             | Builtin::LightColor(_) => ValueType::Vec3,
             Builtin::ViewRotation => ValueType::Mat3,
+            Builtin::LightPosition(_) => ValueType::Vec4,
         }
     }
 
@@ -83,6 +88,7 @@ impl Builtin {
             Builtin::LightDir(i) => format!("light_dir{i}"),
             Builtin::LightColor(i) => format!("light_color{i}"),
             Builtin::ViewRotation => "view_rotation".into(),
+            Builtin::LightPosition(i) => format!("light_position{i}"),
         }
     }
 
@@ -109,6 +115,7 @@ impl Builtin {
             .map(Builtin::Attribute)
             .chain(fixed)
             .chain(lights)
+            .chain((0..MAX_LIGHTS).map(Builtin::LightPosition))
     }
 }
 

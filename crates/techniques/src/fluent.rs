@@ -28,6 +28,7 @@ pub use crate::hemisphere::HemisphereAmbientNode;
 pub use crate::ibl::IblCombineNode;
 pub use crate::normal::{PerturbNormalNode, ToTangentSpaceNode};
 pub use crate::parallax::ParallaxOffsetNode;
+pub use crate::pbr::PbrNode;
 pub use crate::phong::LightingNode;
 pub use crate::sh::ShEvalNode;
 pub use crate::sun_light::ShLightsNode;
@@ -39,6 +40,7 @@ use crate::hemisphere::HemisphereAmbient;
 use crate::ibl::{IblCombine, ibl_subgraph};
 use crate::normal::{NormalError, PerturbNormal, ToTangentSpace};
 use crate::parallax::ParallaxOffset;
+use crate::pbr::Pbr;
 use crate::phong::Lighting;
 use crate::sh::ShEval;
 use crate::texture::TextureSample;
@@ -99,6 +101,12 @@ pub fn blinn_phong(normal: Wire<'_, Vec3>) -> LightingNode<'_> {
         .material()
         .node(Lighting::blinn_phong())
         .normal(normal)
+}
+
+/// glTF's metallic-roughness `pbr` around `normal`: one light, irradiance and specular cubes
+/// (`.specular_map(..)`, `.irradiance_map(..)`), the analytic DFG; `.with(..)` for other options.
+pub fn pbr(normal: Wire<'_, Vec3>) -> PbrNode<'_> {
+    normal.material().node(Pbr::new()).normal(normal)
 }
 
 /// Hemisphere ambient (the exact cosine form) around `normal`; `.sky_color(..)`,

@@ -14,6 +14,7 @@ pub mod hemisphere;
 pub mod ibl;
 pub mod normal;
 pub mod parallax;
+pub mod pbr;
 pub mod phong;
 pub mod precompute;
 pub mod sh;
@@ -35,6 +36,7 @@ pub fn register(r: &mut Registry) {
     sun_light::register(r);
     ao::register(r);
     ibl::register(r);
+    pbr::register(r);
 }
 
 /// Core's generic nodes plus every technique.

@@ -29,6 +29,7 @@ mod env_lookup;
 mod hemisphere;
 mod ibl_combine;
 mod parallax;
+mod pbr;
 mod perturb_normal;
 mod phong;
 mod sh_eval;

@@ -106,7 +106,12 @@ pub(crate) fn surface_fields(builtins: &BTreeSet<Builtin>) -> Vec<(&'static str,
     if any(&|b| matches!(b, Builtin::ViewDir | Builtin::CameraPosition)) {
         fields.push(("camera_position", "vec4<f32>"));
     }
-    if any(&|b| matches!(b, Builtin::LightDir(_) | Builtin::LightColor(_))) {
+    if any(&|b| {
+        matches!(
+            b,
+            Builtin::LightDir(_) | Builtin::LightColor(_) | Builtin::LightPosition(_)
+        )
+    }) {
         fields.push(("lights", "array<Light, 4>"));
     }
     if any(&|b| b == Builtin::ViewRotation) {
@@ -251,6 +256,9 @@ fn builtin_value(
         }
         (Builtin::LightColor(i), _) => {
             b.let_(&hint, frame(&format!("lights[{i}].color"), Ty::Vec4).rgb())
+        }
+        (Builtin::LightPosition(i), _) => {
+            b.let_(&hint, frame(&format!("lights[{i}].position"), Ty::Vec4))
         }
         (Builtin::ViewRotation, _) => {
             let col = |c: usize| frame(&format!("view[{c}]"), Ty::Vec4).xyz();

@@ -486,6 +486,10 @@ fn builtins_keep_their_names_and_the_order_varyings_are_laid_out_in() {
             "light_color2",
             "light_dir3",
             "light_color3",
+            "light_position0",
+            "light_position1",
+            "light_position2",
+            "light_position3",
         ]
     );
     for b in Builtin::all() {
@@ -513,6 +517,7 @@ fn builtins_keep_their_names_and_the_order_varyings_are_laid_out_in() {
         .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightDir))
         .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightColor))
         .chain([Builtin::ViewRotation])
+        .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightPosition))
         .collect();
     assert_eq!(sorted, expected);
     // Each attribute builtin has its attribute's type; only the position has no varying of

@@ -241,7 +241,7 @@ pub fn cube_dir_to_face_uv(d: Vec3) -> (CubeFace, f32, f32) {
 
 /// The point of the face plane at distance 1 for face coordinates (a, b) = (2s-1, 2t-1).
 /// Not normalised; (a, b) may lie outside [-1, 1] (the extended face plane).
-fn face_point(face: CubeFace, a: f32, b: f32) -> Vec3 {
+pub(crate) fn face_point(face: CubeFace, a: f32, b: f32) -> Vec3 {
     match face {
         CubeFace::PosX => Vec3::new(1.0, -b, -a),
         CubeFace::NegX => Vec3::new(-1.0, -b, a),

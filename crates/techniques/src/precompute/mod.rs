@@ -10,6 +10,7 @@
 //! * [`diffuse_error`]: irradiance error measures (mean relative, sMAPE, max, negatives) and the
 //!   diffuse variants compared on them.
 //! * [`prefilter`]: Phong-lobe prefiltered specular cube mip chains (importance sampled).
+//! * [`ggx`]: GGX-prefiltered specular chains and the split-sum DFG table (the `pbr` node's).
 //! * [`tangents`]: MikkTSpace tangents (through `bevy_mikktspace`).
 //! * [`ao`]: ambient-occlusion baking per vertex and per lightmap texel.
 //! * [`occlusion`]: the any-hit ray queries AO casts (hierarchy built by `obvhs`, laid out as a
@@ -33,6 +34,8 @@
 pub mod ao;
 pub mod diffuse_error;
 pub mod env;
+pub mod ggx;
+pub mod ggx_error;
 pub mod irradiance;
 pub mod lights;
 pub mod lights_fit;
@@ -72,5 +75,17 @@ pub(crate) mod bundled {
         ))
         .expect("bundled HDRI")
         .image
+    }
+
+    /// Every texel of `cube` is `want` (red and blue within 1e-4).
+    pub(crate) fn assert_constant(cube: &super::CubeImage, want: [f32; 3]) {
+        for face in super::CubeFace::ALL {
+            for t in cube.face(face) {
+                assert!(
+                    (t[0] - want[0]).abs() < 1e-4 && (t[2] - want[2]).abs() < 1e-4,
+                    "{t:?}"
+                );
+            }
+        }
     }
 }

@@ -379,14 +379,7 @@ mod tests {
             vec![16, 8, 4, 2]
         );
         for level in &pre.levels {
-            for face in CubeFace::ALL {
-                for t in level.cube.face(face) {
-                    assert!(
-                        (t[0] - 2.0).abs() < 1e-4 && (t[2] - 0.5).abs() < 1e-4,
-                        "{t:?}"
-                    );
-                }
-            }
+            crate::precompute::bundled::assert_constant(&level.cube, [2.0, 1.0, 0.5]);
         }
         assert!(prefilter_specular(&env, &PrefilterOptions { samples: 0, ..opts }).is_err());
     }

@@ -1,0 +1,460 @@
+//! `pbr`: glTF 2.0's metallic-roughness material (the specification's appendix B BRDF):
+//! Cook-Torrance with the GGX / Trowbridge-Reitz distribution, Smith height-correlated
+//! visibility and Schlick's Fresnel, lit by up to four punctual lights and by split-sum
+//! image-based lighting.
+//!
+//! # Formula
+//! With unit N, V (inputs normalized by the cheap guard of [`phong`](crate::phong), zero
+//! vectors contribute nothing), `base = saturate(base_color)`, `m = saturate(metallic)`,
+//! perceptual roughness `r = saturate(roughness)`:
+//! ```text
+//! c_diff = base (1 - m)                     F0 = mix(0.04, base, m)
+//! a = max(r, 0.045)^2 (punctual lights only: r = 0 is a delta the lights cannot hit)
+//! NoV = max(N.V, 1e-4)
+//! per light i, to_i = p_i.xyz - P p_i.w (frame block position: w 0 directional, 1 point),
+//!   L = normalize(to_i), H = normalize(L + V), d2 = to_i . to_i
+//!   D   = a^2 / (pi ((N.H)^2 (a^2 - 1) + 1)^2)
+//!   Vis = 0.5 / (N.L sqrt(NoV^2 (1 - a^2) + a^2) + NoV sqrt((N.L)^2 (1 - a^2) + a^2))
+//!   F   = F0 + (1 - F0) (1 - V.H)^5
+//!   f   = (1 - F) c_diff / pi + F D Vis
+//!   falloff = 1 (directional), window(d2) / max(d2, 1e-4) (point; KHR_lights_punctual's
+//!             inverse square, window = saturate(1 - (d/range)^4)^2, 1 when range <= 0)
+//!   direct += f * light_color_i * falloff * max(N.L, 0)
+//! indirect = occlusion * (c_diff E / pi + prefiltered(R, r * max_lod) (F0 A + B))
+//! color = direct + indirect + emissive
+//! ```
+//! `R = reflect(-V, N)`; `E` the irradiance (option `diffuse`: `cube` looks up the
+//! `irradiance_map` (which stores E, as [`crate::precompute::irradiance`] bakes it) along N,
+//! `sh9` evaluates Ramamoorthi-Hanrahan's nine coefficients as `sh-eval` does (y-up), `none`);
+//! `prefiltered` the `specular_map` cube (option `specular`: `cube` | `none`) at explicit LOD
+//! `r * max_lod`: the chain's mip k holds the GGX-prefiltered radiance at perceptual roughness
+//! `k / max_lod` (`bake-ibl --lobe ggx`, see [`crate::precompute::ggx`]; Bevy's mapping);
+//! `(A, B)` the split-sum DFG terms (option `dfg`: `analytic`, Karis 2014's fit for mobile, or
+//! `lut`, the `dfg_map` texture baked by [`crate::precompute::ggx::dfg_lut`], read at
+//! `(NoV, r)` mapped onto its texel centres so that bilinear filtering never wraps), floored
+//! at 0 (the fit's B dips to -0.002 near r = 1, its A to -0.04 at N.V = 0, r = 0).
+//!
+//! Ports: inputs `normal` (@normal), `view` (@view_dir), `position` (@position, with lights),
+//! `base_color` (vec3, white), `metallic` (f32, 1), `roughness` (f32, 1; glTF's factors'
+//! defaults), `occlusion` (f32, 1: scales the indirect term only), `emissive` (vec3, 0),
+//! `light_color0`.. (@light_colorN), `specular_map` (cube), `irradiance_map` (cube),
+//! `dfg_map` (2D, R = A, G = B); params `ranges` (vec4, range per light, 0: none),
+//! `max_lod` (f32, 5: the specular chain's last mip), `coefficients` (sh9: 9 vec4s).
+//! Outputs `color`, `direct`, `indirect` (vec3). Options `lights` 0-4 (1), `diffuse`
+//! none|cube|sh9 (cube), `specular` none|cube (cube), `dfg` analytic|lut (analytic).
+//!
+//! Cost: ~20 ALU for the surface, ~45 ALU per light (two `sqrt`, one `inverseSqrt`, one
+//! normalize), the IBL one level lookup (+ one LUT lookup) + one irradiance lookup or ~30 ALU
+//! of SH9. Spot lights are not read: the frame block carries no spot direction or cone.
+//!
+//! Hard cases (tested): roughness 0 (clamped for lights, a mirror lookup for IBL) and 1,
+//! N.V -> 0 and < 0 (clamped), metallic 0 / 1, a 1e5 sun (finite, bounded by its
+//! irradiance times the BRDF's peak), zero vectors, a point light at the surface (d2 floor).
+
+use shadeloom_core::fluent::{self, TypedNode};
+use shadeloom_core::scene::Environment;
+use shadeloom_core::{
+    Builtin, DiagnosticKind, Expr, Node, NodeBuilder, OptionError, Options, Registry, Signature,
+    SpecializeContext, Specialized, Ty, Value, select,
+};
+use std::f32::consts::FRAC_1_PI;
+use std::sync::Arc;
+
+pub mod reference;
+#[cfg(test)]
+mod tests;
+
+/// Registry name of the node.
+pub const KIND: &str = "pbr";
+/// The smallest perceptual roughness the punctual lights see (Filament's, fp16-safe).
+pub const MIN_ROUGHNESS: f32 = 0.045;
+/// Floor of the squared distance to a point light (1 cm at metre units).
+pub const MIN_DISTANCE2: f32 = 1e-4;
+/// Floor of N.V (grazing and back-facing views).
+pub const MIN_NOV: f32 = 1e-4;
+
+/// Where the diffuse image-based term comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DiffuseIbl {
+    None,
+    /// The `irradiance_map` cube (stores E).
+    Cube,
+    /// Nine SH coefficients of the radiance (`coefficients`, y-up as `bake-sh` writes them).
+    Sh9,
+}
+
+/// How the split-sum DFG terms are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Dfg {
+    /// Karis 2014's analytic fit.
+    Analytic,
+    /// The `dfg_map` texture.
+    Lut,
+}
+
+/// Invalid arguments to the constructors.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PbrError {
+    #[error("light count must be 0..=4, got {0}")]
+    LightCount(u8),
+}
+
+/// The `pbr` node (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Pbr {
+    lights: u8,
+    pub diffuse: DiffuseIbl,
+    pub specular: bool,
+    pub dfg: Dfg,
+}
+
+impl Default for Pbr {
+    fn default() -> Self {
+        Pbr {
+            lights: 1,
+            diffuse: DiffuseIbl::Cube,
+            specular: true,
+            dfg: Dfg::Analytic,
+        }
+    }
+}
+
+const LIGHT_COLORS: [&str; 4] = shadeloom_core::per_light_names!(light_color);
+const COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
+
+impl Pbr {
+    /// One light, irradiance cube, specular cube, analytic DFG.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Lights only (no image-based term).
+    pub fn lights_only(lights: u8) -> Result<Self, PbrError> {
+        Pbr {
+            diffuse: DiffuseIbl::None,
+            specular: false,
+            ..Self::default()
+        }
+        .lights(lights)
+    }
+    /// Sums `lights` (0..=4) lights.
+    pub fn lights(mut self, lights: u8) -> Result<Self, PbrError> {
+        if lights > 4 {
+            return Err(PbrError::LightCount(lights));
+        }
+        self.lights = lights;
+        Ok(self)
+    }
+    pub fn light_count(&self) -> u8 {
+        self.lights
+    }
+    pub fn with_diffuse(self, diffuse: DiffuseIbl) -> Self {
+        Pbr { diffuse, ..self }
+    }
+    pub fn with_specular(self, specular: bool) -> Self {
+        Pbr { specular, ..self }
+    }
+    pub fn with_dfg(self, dfg: Dfg) -> Self {
+        Pbr { dfg, ..self }
+    }
+    fn uses_lut(&self) -> bool {
+        self.specular && self.dfg == Dfg::Lut
+    }
+    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
+        o.expect_only(&["lights", "diffuse", "specular", "dfg"])?;
+        let lights = o.integer("lights", 1, 0..=4)? as u8;
+        let diffuse = match o.choice("diffuse", &["none", "cube", "sh9"], "cube")? {
+            "none" => DiffuseIbl::None,
+            "sh9" => DiffuseIbl::Sh9,
+            _ => DiffuseIbl::Cube,
+        };
+        let specular = o.choice("specular", &["none", "cube"], "cube")? == "cube";
+        let dfg = match o.choice("dfg", &["analytic", "lut"], "analytic")? {
+            "lut" => Dfg::Lut,
+            _ => Dfg::Analytic,
+        };
+        Pbr {
+            lights: 1,
+            diffuse,
+            specular,
+            dfg,
+        }
+        .lights(lights)
+        .map_err(OptionError::invalid)
+    }
+}
+
+shadeloom_core::node_ports! {
+    /// [`Pbr`]'s typed handle: `.light_color(i, color)` for light `i`.
+    pub struct PbrNode for Pbr as |pbr| {
+        inputs {
+            normal: fluent::Vec3 = Builtin::NORMAL;
+            view: fluent::Vec3 = Builtin::ViewDir;
+            position: fluent::Vec3 = Builtin::POSITION, when pbr.lights > 0;
+            base_color: fluent::Vec3 = Value::Vec3([1.0, 1.0, 1.0]);
+            metallic: f32 = Value::F32(1.0);
+            roughness: f32 = Value::F32(1.0);
+            occlusion: f32 = Value::F32(1.0);
+            emissive: fluent::Vec3 = Value::Vec3([0.0, 0.0, 0.0]);
+            specular_map: fluent::TextureCube, when pbr.specular;
+            irradiance_map: fluent::TextureCube, when pbr.diffuse == DiffuseIbl::Cube;
+            dfg_map: fluent::Texture2d, when pbr.uses_lut();
+        }
+        per_light_inputs(i < pbr.lights) {
+            light_color: fluent::Vec3 = Builtin::LightColor(i);
+        }
+        outputs {
+            color: fluent::Vec3;
+            direct: fluent::Vec3;
+            indirect: fluent::Vec3;
+        }
+        params {
+            ranges: [f32; 4] = [0.0; 4], when pbr.lights > 0;
+            max_lod: f32 = 5.0, when pbr.specular;
+            coefficients: fluent::Vec4Array = {
+                let mut default = vec![glam::Vec3::ZERO; 9];
+                default[0] = glam::Vec3::splat(2.0 / std::f32::consts::PI.sqrt());
+                crate::sh::coefficients_param(&default)
+            }, when pbr.diffuse == DiffuseIbl::Sh9;
+        }
+        builtins: (0..pbr.lights).map(Builtin::LightPosition).collect();
+    }
+}
+
+/// The surface terms every light and the IBL share.
+struct SurfaceExprs {
+    n: Expr,
+    v: Expr,
+    nov: Expr,
+    roughness: Expr,
+    c_diff: Expr,
+    f0: Expr,
+}
+
+impl Pbr {
+    fn surface(&self, b: &mut NodeBuilder<'_>) -> SurfaceExprs {
+        let normal = b.input("normal");
+        let n = b.safe_normalize("n", normal);
+        let view = b.input("view");
+        let v = b.safe_normalize("v", view);
+        let base = b.input("base_color");
+        let base = b.let_("base", base.saturate());
+        let metallic = b.input("metallic");
+        let metallic = b.let_("metallic", metallic.saturate());
+        let roughness = b.input("roughness");
+        let roughness = b.let_("roughness", roughness.saturate());
+        let nov = b.let_("nov", n.dot(&v).max(&Expr::f32(MIN_NOV)));
+        let c_diff = b.let_("c_diff", &base * (1.0 - &metallic));
+        let f0 = b.let_("f0", Expr::vec3(0.04, 0.04, 0.04).mix(&base, &metallic));
+        SurfaceExprs {
+            n,
+            v,
+            nov,
+            roughness,
+            c_diff,
+            f0,
+        }
+    }
+
+    /// The sum over the lights of f * light * falloff * N.L.
+    fn direct(&self, b: &mut NodeBuilder<'_>, s: &SurfaceExprs) -> Expr {
+        if self.lights == 0 {
+            return Expr::vec3(0.0, 0.0, 0.0);
+        }
+        let zero = Expr::f32(0.0);
+        let one = Expr::f32(1.0);
+        let r = s.roughness.max(&Expr::f32(MIN_ROUGHNESS));
+        let alpha = b.let_("alpha", &r * &r);
+        let a2 = b.let_("a2", &alpha * &alpha);
+        let one_minus_a2 = b.let_("one_minus_a2", 1.0 - &a2);
+        let vis_v = b.let_("vis_v", (&s.nov * &s.nov * &one_minus_a2 + &a2).sqrt());
+        let position = b.input("position");
+        let ranges = b.param("ranges");
+        let mut sum: Option<Expr> = None;
+        for i in 0..self.lights {
+            let k = usize::from(i);
+            let light = b.builtin(Builtin::LightPosition(i));
+            let to = b.let_(&format!("to{i}"), light.xyz() - &position * light.w());
+            let d2 = b.let_(&format!("d2_{i}"), to.dot(&to));
+            let l = b.let_(
+                &format!("l{i}"),
+                &to * d2.max(&Expr::f32(1e-30)).inverse_sqrt(),
+            );
+            // KHR_lights_punctual: inverse square with a smooth window at the range.
+            let range = ranges.swizzle(COMPONENTS[k]);
+            let q = &d2 / (&range * &range).max(&Expr::f32(1e-30));
+            let window = (1.0 - &q * &q).saturate();
+            let window = select(&one, &(&window * &window), &range.gt(&zero));
+            let falloff = b.let_(
+                &format!("falloff{i}"),
+                select(
+                    &one,
+                    &(window / d2.max(&Expr::f32(MIN_DISTANCE2))),
+                    &light.w().gt(&zero),
+                ),
+            );
+            let h = b.safe_normalize(&format!("h{i}"), &l + &s.v);
+            let nol = b.let_(&format!("nol{i}"), s.n.dot(&l).max(&zero));
+            let noh = b.let_(&format!("noh{i}"), s.n.dot(&h).saturate());
+            let voh = s.v.dot(&h).saturate();
+            let f = b.let_(&format!("dd{i}"), &noh * &noh * (&a2 - 1.0) + 1.0);
+            let d = &a2 / (std::f32::consts::PI * &f * &f);
+            let vis_l = (&nol * &nol * &one_minus_a2 + &a2).sqrt();
+            let vis = 0.5 / (&nol * &vis_v + &s.nov * vis_l).max(&Expr::f32(1e-30));
+            let spec = b.let_(&format!("spec{i}"), d * vis);
+            let fc = b.let_(&format!("fc{i}"), 1.0 - voh);
+            let fc2 = &fc * &fc;
+            let fc5 = b.let_(&format!("fc5_{i}"), &fc2 * &fc2 * &fc);
+            let fresnel = b.let_(
+                &format!("fresnel{i}"),
+                &s.f0 + (Expr::vec3(1.0, 1.0, 1.0) - &s.f0) * &fc5,
+            );
+            let lobe =
+                (Expr::vec3(1.0, 1.0, 1.0) - &fresnel) * &s.c_diff * FRAC_1_PI + &fresnel * &spec;
+            let color = b.input(LIGHT_COLORS[k]);
+            let term = lobe * color * (&falloff * &nol);
+            sum = Some(match sum {
+                Some(acc) => acc + term,
+                None => term,
+            });
+        }
+        sum.unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0))
+    }
+
+    /// occlusion * (diffuse + specular image-based terms).
+    fn indirect(&self, b: &mut NodeBuilder<'_>, s: &SurfaceExprs) -> Option<Expr> {
+        let diffuse = match self.diffuse {
+            DiffuseIbl::None => None,
+            DiffuseIbl::Cube => {
+                let map = b.texture("irradiance_map");
+                let e = b.let_("irradiance", map.sample(&s.n).rgb());
+                Some(&s.c_diff * e * FRAC_1_PI)
+            }
+            DiffuseIbl::Sh9 => {
+                let sh = crate::sh::sh_inputs(b, crate::sh::ShAxes::YUp, 9);
+                let e = crate::sh::sh_snippet(
+                    b,
+                    crate::sh::IRRADIANCE_ORDER2,
+                    &sh.coefficients,
+                    &sh.xyz,
+                );
+                let e = b.let_("irradiance", e.max(&Expr::vec3(0.0, 0.0, 0.0)));
+                Some(&s.c_diff * e * FRAC_1_PI)
+            }
+        };
+        let specular = self.specular.then(|| {
+            let map = b.texture("specular_map");
+            let r = b.let_("reflected", (-&s.v).reflect(&s.n));
+            let max_lod = b.param("max_lod");
+            let lod = b.let_("lod", &s.roughness * max_lod);
+            let pre = b.let_("prefiltered", map.sample_level(&r, &lod).rgb());
+            let ab = match self.dfg {
+                Dfg::Analytic => {
+                    // Karis 2014, "Physically Based Shading on Mobile".
+                    let rr = b.let_(
+                        "dfg_r",
+                        &s.roughness * Expr::vec4(-1.0, -0.0275, -0.572, 0.022)
+                            + Expr::vec4(1.0, 0.0425, 1.04, -0.04),
+                    );
+                    let rx = rr.x();
+                    let a004 = (&rx * &rx).min(&(-9.28 * &s.nov).exp2()) * &rx + rr.y();
+                    let a004 = b.let_("dfg_a004", a004);
+                    Expr::vec2(-1.04, 1.04) * a004 + rr.swizzle("zw")
+                }
+                Dfg::Lut => {
+                    let lut = b.texture("dfg_map");
+                    let size = b.let_("dfg_size", lut.dimensions(0).x().to_f32());
+                    let x = Expr::construct(Ty::Vec2, &[s.nov.clone(), s.roughness.clone()]);
+                    let uv = (x * (&size - 1.0) + 0.5) / &size;
+                    lut.sample_level(&uv, &Expr::f32(0.0)).xy()
+                }
+            };
+            // The fit's B dips below 0 near r = 1 (and its A near N.V = 0, r = 0).
+            let ab = b.let_("dfg", ab.max(&Expr::vec2(0.0, 0.0)));
+            pre * (&s.f0 * ab.x() + ab.y())
+        });
+        let sum = match (diffuse, specular) {
+            (None, None) => return None,
+            (Some(d), None) => d,
+            (None, Some(s)) => s,
+            (Some(d), Some(s)) => d + s,
+        };
+        let occlusion = b.input("occlusion");
+        Some(sum * occlusion.saturate())
+    }
+}
+
+impl Node for Pbr {
+    fn kind(&self) -> &str {
+        KIND
+    }
+    fn options(&self) -> Options {
+        Options::new()
+            .with("lights", u32::from(self.lights))
+            .with(
+                "diffuse",
+                match self.diffuse {
+                    DiffuseIbl::None => "none",
+                    DiffuseIbl::Cube => "cube",
+                    DiffuseIbl::Sh9 => "sh9",
+                },
+            )
+            .with("specular", if self.specular { "cube" } else { "none" })
+            .with(
+                "dfg",
+                match self.dfg {
+                    Dfg::Analytic => "analytic",
+                    Dfg::Lut => "lut",
+                },
+            )
+    }
+    fn signature(&self) -> Signature {
+        self.declared_signature()
+    }
+    fn emit(&self, b: &mut NodeBuilder<'_>) {
+        let s = self.surface(b);
+        let direct = self.direct(b, &s);
+        let direct = b.output("direct", direct);
+        let indirect = self
+            .indirect(b, &s)
+            .unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0));
+        let indirect = b.output("indirect", indirect);
+        let emissive = b.input("emissive");
+        b.output("color", direct + indirect + emissive);
+    }
+    /// Lights the scene does not have leave the sum; without an environment the image-based
+    /// terms (and their maps) go.
+    fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
+        let mut next = *self;
+        let mut reasons = Vec::new();
+        if let Some(count) = cx.scene.light_count() {
+            let lights = u8::try_from(count).unwrap_or(u8::MAX).min(4);
+            if lights < self.lights {
+                next.lights = lights;
+                reasons.push(format!(
+                    "the scene has {count} light(s): the sum over {} lights keeps {lights}",
+                    self.lights
+                ));
+            }
+        }
+        if cx.scene.environment == Environment::Absent
+            && (self.specular || self.diffuse != DiffuseIbl::None)
+        {
+            next.specular = false;
+            next.diffuse = DiffuseIbl::None;
+            reasons.push("the scene has no environment: the image-based terms go".to_string());
+        }
+        (next != *self).then(|| Specialized {
+            node: Box::new(next),
+            kind: DiagnosticKind::Fold,
+            reason: reasons.join("; "),
+        })
+    }
+}
+
+pub fn register(r: &mut Registry) {
+    r.register(
+        KIND,
+        "glTF 2.0 metallic-roughness (GGX, Smith height-correlated visibility, Schlick Fresnel) for 0-4 lights (`lights`; point lights with KHR_lights_punctual's inverse square and `ranges`) plus split-sum IBL: `specular` none|cube (`specular_map` at lod roughness * `max_lod`), `diffuse` none|cube|sh9 (`irradiance_map` storing E, or `coefficients`), `dfg` analytic|lut (`dfg_map`). Inputs `normal`, `view`, `position`, `base_color`, `metallic`, `roughness`, `occlusion` (indirect only), `emissive`, `light_color0`..; outputs `color`, `direct`, `indirect`.",
+        |o: &Options| Ok(Arc::new(Pbr::from_options(o)?) as Arc<dyn Node>),
+    );
+}
