@@ -22,6 +22,7 @@ pub const TWINS: &[(&str, Twin)] = &[
     ("brick_wall", brick_wall),
     ("brick_wall_bump_only", brick_wall_bump_only),
     ("gltf_ibl", gltf_ibl),
+    ("gltf_pbr", gltf_pbr),
     ("hemisphere", hemisphere_cosine),
     ("hemisphere_legacy", hemisphere_legacy),
     ("ibl", ibl),
@@ -195,6 +196,60 @@ fn gltf_ibl() -> Made {
         .uv(uv)
         .named("mesh_occlusion");
     m.color(occluded.color);
+    Ok(m.finish()?)
+}
+
+fn gltf_pbr() -> Made {
+    let m = MaterialBuilder::new("gltf pbr");
+    let map = |source: &str, space: ColorSpace, id: &str| m.texture_2d(source, space).named(id);
+    let base_color_map = map("@mesh.base_color", ColorSpace::Srgb, "base_color_map");
+    let mr_map = map(
+        "@mesh.metallic_roughness",
+        ColorSpace::Linear,
+        "metallic_roughness_map",
+    );
+    let normal_map = map("@mesh.normal", ColorSpace::Linear, "normal_map");
+    let occlusion_map = map("@mesh.occlusion", ColorSpace::Linear, "occlusion_map");
+    let emissive_map = map("@mesh.emissive", ColorSpace::Srgb, "emissive_map");
+    let irradiance_map = m
+        .texture_cube("@irradiance", ColorSpace::Linear)
+        .named("irradiance_map");
+    let specular_map = m
+        .texture_cube("@specular", ColorSpace::Linear)
+        .named("specular_map");
+    let factor = m.uniform([1.0, 1.0, 1.0]).named("mesh_base_color_factor");
+    let metallic_factor = m.uniform(1.0).named("mesh_metallic_factor");
+    let roughness_factor = m.uniform(1.0).named("mesh_roughness_factor");
+    let strength = m.uniform(1.0).named("mesh_occlusion_strength");
+    let emissive_factor = m.uniform([0.0, 0.0, 0.0]).named("mesh_emissive_factor");
+    let row0 = m.uniform([1.0, 0.0, 0.0]).named("mesh_base_color_uv_row0");
+    let row1 = m.uniform([0.0, 1.0, 0.0]).named("mesh_base_color_uv_row1");
+    let uv0 = m.uv0().split().named("uv_split");
+    let uvw = m.vec3(uv0.x, uv0.y, 1.0).named("uvw");
+    let uv = m
+        .vec2(row0.dot(uvw).named("u"), row1.dot(uvw).named("v"))
+        .named("uv");
+    let base = (base_color_map.sample(uv).named("base_texel").rgb * factor).named("base");
+    let mr = mr_map.sample(uv).named("mr_texel").rgba.split().named("mr");
+    let roughness = (mr.y * roughness_factor).named("roughness");
+    let metallic = (mr.z * metallic_factor).named("metallic");
+    let mesh_normal = perturb_normal(normal_map).uv(uv).named("mesh_normal");
+    let ao = occlusion_map.sample(uv).named("ao_texel");
+    let t = strength.one_minus().named("occlusion_t");
+    let occlusion = ao.r.mix(1.0, t).named("occlusion");
+    let emissive_texel = emissive_map.sample(uv).named("emissive_texel");
+    let emissive = (emissive_texel.rgb * emissive_factor).named("emissive");
+    let lit = pbr(mesh_normal.normal)
+        .base_color(base)
+        .metallic(metallic)
+        .roughness(roughness)
+        .occlusion(occlusion)
+        .emissive(emissive)
+        .specular_map(specular_map)
+        .irradiance_map(irradiance_map)
+        .max_lod(5.0)
+        .named("lit");
+    m.color(lit.color);
     Ok(m.finish()?)
 }
 

@@ -70,7 +70,8 @@ impl Rng {
     }
 }
 
-fn texture_for(g: &mut Graph, ty: ValueType, i: usize) -> Source {
+/// A texture node `tex{i}_{input}` (a node may have several texture inputs: `pbr`).
+fn texture_for(g: &mut Graph, ty: ValueType, i: usize, input: &str) -> Source {
     let registry = shadeloom_core::Registry::with_std();
     let dim = if ty == ValueType::TextureCube {
         "cube"
@@ -85,7 +86,7 @@ fn texture_for(g: &mut Graph, ty: ValueType, i: usize) -> Source {
                 .with("dimension", dim),
         )
         .unwrap();
-    g.add_arc(&format!("tex{i}"), t).into()
+    g.add_arc(&format!("tex{i}_{input}"), t).into()
 }
 
 fn random_graph(seed: u64, protos: &[Arc<dyn Node>], size: usize) -> Graph {
@@ -110,7 +111,7 @@ fn random_graph(seed: u64, protos: &[Arc<dyn Node>], size: usize) -> Graph {
             } else if input.default == InputDefault::Required {
                 let s = match input.ty {
                     ValueType::Texture2d | ValueType::TextureCube => {
-                        texture_for(&mut g, input.ty, i)
+                        texture_for(&mut g, input.ty, i, input.name)
                     }
                     ty => Value::zero(ty)
                         .map(Source::Value)

@@ -262,7 +262,7 @@ impl Pbr {
         }
         let zero = Expr::f32(0.0);
         let one = Expr::f32(1.0);
-        let r = s.roughness.max(&Expr::f32(MIN_ROUGHNESS));
+        let r = b.let_("r_lights", s.roughness.max(&Expr::f32(MIN_ROUGHNESS)));
         let alpha = b.let_("alpha", &r * &r);
         let a2 = b.let_("a2", &alpha * &alpha);
         let one_minus_a2 = b.let_("one_minus_a2", 1.0 - &a2);
@@ -281,8 +281,11 @@ impl Pbr {
             );
             // KHR_lights_punctual: inverse square with a smooth window at the range.
             let range = ranges.swizzle(COMPONENTS[k]);
-            let q = &d2 / (&range * &range).max(&Expr::f32(1e-30));
-            let window = (1.0 - &q * &q).saturate();
+            let q = b.let_(
+                &format!("q{i}"),
+                &d2 / (&range * &range).max(&Expr::f32(1e-30)),
+            );
+            let window = b.let_(&format!("window{i}"), (1.0 - &q * &q).saturate());
             let window = select(&one, &(&window * &window), &range.gt(&zero));
             let falloff = b.let_(
                 &format!("falloff{i}"),

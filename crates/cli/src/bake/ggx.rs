@@ -3,13 +3,17 @@
 //! perceptual roughness `--mapping` gives: `linear` r = k / (levels - 1), the `pbr` node's and
 //! Bevy's; `filament` cmgen's r (2 - r) = k / (levels - 1)); the split-sum DFG table `dfg.{ext}`
 //! (R = A, G = B; texel (i, j) at N.V = i / (size - 1), roughness j / (size - 1)), and
-//! `manifest.json`. Files: `irradiance_{face}`, `specular_m{k}_{face}`, `dfg`.
+//! `manifest.json`. Files: `irradiance_{face}`, `specular_m{k}_{face}`, `dfg`. With
+//! `--layout filament` the chain is written as cmgen's `--ibl-ld` files `m{k}_{face}`, in
+//! cmgen's axes and roughness mapping (a drop-in for a Filament user).
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use shadeloom_techniques::precompute::env::{CubeFace, write_cube_faces, write_rgb_image};
+use shadeloom_techniques::precompute::env::{
+    CubeFace, CubeImage, cube_dir_to_face_uv, write_cube_faces, write_rgb_image,
+};
 use shadeloom_techniques::precompute::ggx::{GgxOptions, RoughnessMapping, dfg_lut, prefilter_ggx};
 use shadeloom_techniques::precompute::irradiance::irradiance_cube;
 
@@ -44,6 +48,18 @@ impl From<MappingArg> for RoughnessMapping {
     }
 }
 
+/// Where and how the GGX files are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum LayoutArg {
+    /// `specular_m{k}_{face}`, `irradiance_{face}`, `dfg`, `manifest.json`, this project's axes.
+    #[default]
+    Shadeloom,
+    /// cmgen's `--ibl-ld` layout: `m{k}_{face}` in cmgen's axes (its equirect azimuth and
+    /// default mirroring) with its roughness mapping, so a Filament user swaps one for the
+    /// other; the rest as the default layout.
+    Filament,
+}
+
 /// The options `--lobe ggx` adds.
 #[derive(Debug, Clone, Default, Args)]
 pub struct LobeArgs {
@@ -59,6 +75,31 @@ pub struct LobeArgs {
     /// GGX: skip the irradiance cube (to time the specular chain alone).
     #[arg(long)]
     pub no_irradiance: bool,
+    /// GGX: file layout (filament: cmgen's `m{k}_{face}` in its axes, implies --mapping filament).
+    #[arg(long, value_enum, default_value_t = LayoutArg::Shadeloom)]
+    pub layout: LayoutArg,
+}
+
+/// The specular files' stem of mip `mip` in `layout`.
+fn stem(layout: LayoutArg, mip: usize) -> String {
+    match layout {
+        LayoutArg::Shadeloom => format!("specular_m{mip}"),
+        LayoutArg::Filament => format!("m{mip}"),
+    }
+}
+
+/// `cube` in cmgen's axes: its texel at face direction `s` holds our direction
+/// `(s.z, s.y, -s.x)` (see `precompute::ggx_error::cmgen_lookup`). A quarter turn about +Y maps
+/// texel centres onto texel centres, so this is a permutation of the texels.
+pub fn to_cmgen_axes(cube: &CubeImage) -> CubeImage {
+    let n = cube.size();
+    CubeImage::from_texel_fn(n, |face, x, y| {
+        let s = cube.texel_dir(face, x, y);
+        let (f, u, v) = cube_dir_to_face_uv(glam::Vec3::new(s.z, s.y, -s.x));
+        let i = ((u * n as f32) as usize).min(n - 1);
+        let j = ((v * n as f32) as usize).min(n - 1);
+        cube.texel(f, i, j)
+    })
 }
 
 pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
@@ -81,7 +122,8 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
             planned.push(out.join(format!("irradiance_{}.{ext}", face.suffix())));
         }
         for mip in 0..args.levels {
-            planned.push(out.join(format!("specular_m{mip}_{}.{ext}", face.suffix())));
+            let stem = stem(args.lobe.layout, mip);
+            planned.push(out.join(format!("{stem}_{}.{ext}", face.suffix())));
         }
     }
     let planned: Vec<&Path> = planned.iter().map(PathBuf::as_path).collect();
@@ -99,7 +141,11 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
     let irradiance_seconds = start.elapsed().as_secs_f64();
 
     let start = std::time::Instant::now();
-    let mapping = RoughnessMapping::from(args.lobe.mapping);
+    let layout = args.lobe.layout;
+    let mapping = match layout {
+        LayoutArg::Filament => RoughnessMapping::Filament,
+        LayoutArg::Shadeloom => RoughnessMapping::from(args.lobe.mapping),
+    };
     let opts = GgxOptions {
         base_size: args.specular_size,
         levels: args.levels,
@@ -110,7 +156,11 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
     let pre = prefilter_ggx(&env, &opts)?;
     let mut levels = Vec::new();
     for level in &pre.levels {
-        let files = write_cube_faces(&level.cube, out, &format!("specular_m{}", level.mip), ext)?;
+        let cube = match layout {
+            LayoutArg::Shadeloom => level.cube.clone(),
+            LayoutArg::Filament => to_cmgen_axes(&level.cube),
+        };
+        let files = write_cube_faces(&cube, out, &stem(layout, level.mip), ext)?;
         levels.push(json!({
             "mip": level.mip,
             "size": level.size,
@@ -173,4 +223,91 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
         dfg_seconds
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bake::ImageFormat;
+    use crate::input::InputArgs;
+
+    #[test]
+    fn bake_ibl_ggx_writes_the_chain_the_dfg_table_and_the_manifest() {
+        let out = std::env::temp_dir().join(format!("shadeloom-bake-ggx-{}", std::process::id()));
+        let args = |lobe: LobeArgs| BakeIblArgs {
+            env: PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../assets/hdri/courtyard_256x128.hdr"
+            )),
+            output: out.clone(),
+            irradiance_size: 4,
+            specular_size: 8,
+            levels: 4,
+            samples: 32,
+            error_probes: 0,
+            format: ImageFormat::Hdr,
+            lobe,
+            input: InputArgs::default(),
+        };
+        let lobe = LobeArgs {
+            lobe: Lobe::Ggx,
+            mapping: MappingArg::Filament,
+            dfg_size: 8,
+            no_irradiance: false,
+            layout: LayoutArg::Shadeloom,
+        };
+        crate::bake::run_bake_ibl(args(lobe.clone())).expect("bake");
+        let manifest: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap())
+                .unwrap();
+        let levels = manifest["specular"]["levels"].as_array().unwrap();
+        assert_eq!(levels.len(), 4);
+        let r1 = levels[1]["roughness"].as_f64().unwrap();
+        assert!((r1 * (2.0 - r1) - 1.0 / 3.0).abs() < 1e-5, "{r1}");
+        assert_eq!(manifest["dfg"]["size"], 8);
+        for face in ["px", "nx", "py", "ny", "pz", "nz"] {
+            assert!(out.join(format!("specular_m3_{face}.hdr")).exists());
+            assert!(out.join(format!("irradiance_{face}.hdr")).exists());
+        }
+        assert!(out.join("dfg.hdr").exists());
+        // cmgen's layout holds the same chain in cmgen's axes: read back through the lookup
+        // the comparison with cmgen uses, it is the default layout's chain texel for texel.
+        let filament = out.join("filament");
+        let mut f_args = args(LobeArgs {
+            layout: LayoutArg::Filament,
+            ..lobe.clone()
+        });
+        f_args.output = filament.clone();
+        crate::bake::run_bake_ibl(f_args).expect("bake");
+        let load = |dir: &Path, stem: &str| {
+            let paths =
+                ["px", "nx", "py", "ny", "pz", "nz"].map(|f| dir.join(format!("{stem}_{f}.hdr")));
+            shadeloom_techniques::precompute::env::load_cube_faces(
+                &paths,
+                shadeloom_techniques::precompute::env::NonFinitePolicy::Reject,
+            )
+            .unwrap()
+            .0
+        };
+        let (ours, theirs) = (load(&out, "specular_m2"), load(&filament, "m2"));
+        for face in CubeFace::ALL {
+            for y in 0..ours.size() {
+                for x in 0..ours.size() {
+                    let d = ours.texel_dir(face, x, y);
+                    let got = shadeloom_techniques::precompute::ggx_error::cmgen_lookup(&theirs, d);
+                    let want = ours.texel(face, x, y);
+                    for (g, w) in got.iter().zip(want) {
+                        assert!((g - w).abs() <= 1e-6 * w.max(1.0), "{got:?} {want:?}");
+                    }
+                }
+            }
+        }
+        // Bad sizes are refused before anything is written.
+        let bad = LobeArgs {
+            dfg_size: 1,
+            ..lobe
+        };
+        assert!(crate::bake::run_bake_ibl(args(bad)).is_err());
+        std::fs::remove_dir_all(&out).ok();
+    }
 }

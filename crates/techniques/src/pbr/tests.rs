@@ -1,6 +1,6 @@
 use super::reference::*;
 use super::*;
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Vec2, Vec3};
 use shadeloom_core::probe::validate_node;
 
 /// Directional albedo of the lights' BRDF, integral over the light hemisphere of f cos:
@@ -328,5 +328,4 @@ fn lod_follows_perceptual_roughness() {
     let s = surface(Vec3::Z, Vec3::Z, &m);
     assert!((lod(&s, 5.0) - 2.0).abs() < 1e-6);
     assert_eq!(reflected(&s), Vec3::Z);
-    let _ = Vec4::ZERO;
 }

@@ -256,8 +256,8 @@ fn downsample(cube: &CubeImage) -> Option<CubeImage> {
         let mut acc = [0.0f32; 3];
         for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
             let t = cube.texel(face, 2 * x + dx, 2 * y + dy);
-            for c in 0..3 {
-                acc[c] += 0.25 * t[c];
+            for (a, t) in acc.iter_mut().zip(t) {
+                *a += 0.25 * t;
             }
         }
         acc

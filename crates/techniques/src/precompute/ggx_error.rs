@@ -47,8 +47,8 @@ impl GgxReference {
             }
             let h = (*l + r).normalize();
             let w = distribution_f64(r.dot(h), a2) * nol * dw;
-            for k in 0..3 {
-                acc[k] += w * c[k];
+            for (a, c) in acc.iter_mut().zip(c) {
+                *a += w * c;
             }
             wsum += w;
         }
