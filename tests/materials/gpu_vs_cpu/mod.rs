@@ -30,6 +30,7 @@ mod hemisphere;
 mod ibl_combine;
 mod long_bodies;
 mod parallax;
+mod pbr;
 mod perturb_normal;
 mod phong;
 mod probes;
