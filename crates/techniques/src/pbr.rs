@@ -70,8 +70,8 @@ pub const KIND: &str = "pbr";
 pub const MIN_ROUGHNESS: f32 = 0.045;
 /// Floor of the squared distance to a point light (1 cm at metre units).
 pub const MIN_DISTANCE2: f32 = 1e-4;
-/// Floor of N.V (grazing and back-facing views).
-pub const MIN_NOV: f32 = 1e-4;
+/// Floor of N.V (grazing and back-facing views), shared with the DFG table's bake.
+pub use crate::precompute::ggx::MIN_NOV;
 
 /// Where the diffuse image-based term comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -138,6 +138,10 @@ pub fn distribution_f64(noh: f64, a2: f64) -> f64 {
     a2 / (std::f64::consts::PI * f * f)
 }
 
+/// Floor of N.V (grazing and back-facing views): the `pbr` node's shader and the DFG table it
+/// reads clamp alike.
+pub const MIN_NOV: f32 = 1e-4;
+
 fn visibility_f64(nol: f64, nov: f64, a2: f64) -> f64 {
     let gv = (nov * nov * (1.0 - a2) + a2).sqrt();
     let gl = (nol * nol * (1.0 - a2) + a2).sqrt();
@@ -146,7 +150,7 @@ fn visibility_f64(nol: f64, nov: f64, a2: f64) -> f64 {
 
 /// The split-sum `(A, B)` at `N.V = nov`, perceptual roughness `r` (module docs).
 pub fn dfg_texel(nov: f32, r: f32, samples: u32) -> Vec2 {
-    let nov = f64::from(nov.clamp(crate::pbr::MIN_NOV, 1.0));
+    let nov = f64::from(nov.clamp(MIN_NOV, 1.0));
     let alpha = f64::from(r.clamp(0.0, 1.0)).powi(2);
     let a2 = alpha * alpha;
     let v = DVec3::new((1.0 - nov * nov).max(0.0).sqrt(), 0.0, nov);
