@@ -37,6 +37,9 @@ fn mesh_stand_in(source: &str) -> Option<&'static str> {
         "@mesh.normal" => "@bricks_normal",
         // R = u: an occlusion that varies across the screen.
         "@mesh.occlusion" => "@uv",
+        // G = roughness and B = metallic that vary across the screen (glTF's channels).
+        "@mesh.metallic_roughness" => "@uv",
+        "@mesh.emissive" => "@bricks_albedo",
         _ => return None,
     })
 }
