@@ -37,8 +37,10 @@ fn mesh_stand_in(source: &str) -> Option<&'static str> {
         "@mesh.normal" => "@bricks_normal",
         // R = u: an occlusion that varies across the screen.
         "@mesh.occlusion" => "@uv",
-        // G = roughness and B = metallic that vary across the screen (glTF's channels).
-        "@mesh.metallic_roughness" => "@uv",
+        // G = roughness and B = metallic (glTF's channels) from the brick heights: both vary
+        // across the screen and stay away from roughness 0, whose mirror-sharp highlight is
+        // a few pixels wide and differs between GPUs' rounding by more than the bound.
+        "@mesh.metallic_roughness" => "@bricks_height",
         "@mesh.emissive" => "@bricks_albedo",
         _ => return None,
     })
