@@ -519,12 +519,11 @@ fn window_id(display: &str, title: &str) -> String {
         .env("DISPLAY", display)
         .output()
         .expect("running xdotool");
-    let window = String::from_utf8_lossy(&found.stdout)
+    String::from_utf8_lossy(&found.stdout)
         .lines()
         .next()
         .map(str::to_string)
-        .unwrap_or_else(|| panic!("xdotool finds no window `{title}`"));
-    window
+        .unwrap_or_else(|| panic!("xdotool finds no window `{title}`"))
 }
 
 /// Moves the pointer to window pixel (`x`, `y`) with XTEST.

@@ -127,7 +127,7 @@ fn a_probe_of_parallax_uv_shows_the_reference_uv() {
     // flips a whole step: those pixels are not compared.
     let near_edge = |x: f32| {
         let f = (x * CHECKER_CELLS).fract().abs();
-        f < 1e-3 || f > 1.0 - 1e-3
+        !(1e-3..=1.0 - 1e-3).contains(&f)
     };
     let bound = Bound::Abs {
         max: 2e-4,

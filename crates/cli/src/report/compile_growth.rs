@@ -62,7 +62,7 @@ pub fn add_chain(n: usize, registry: &Registry) -> Graph {
 }
 
 /// Compiles each chain of [`SIZES`] once (after one warm-up at the smallest size).
-pub fn measure(registry: &Registry) -> Result<Growth, shadeloom_core::CompileError> {
+pub fn measure(registry: &Registry) -> Result<Growth, Box<dyn std::error::Error>> {
     let scene = SceneInfo::default();
     let seconds = |t: Instant| t.elapsed().as_secs_f64();
     drop(shadeloom_core::compile(
