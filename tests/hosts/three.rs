@@ -28,7 +28,17 @@ use shadeloom_wgpu::{FrameUniform, GpuMaterial, Scene, TargetFormat, test_render
 use std::path::{Path, PathBuf};
 
 /// Measured on ANGLE/SwiftShader (three.js) vs lavapipe, 48 x 48, this scene.
-const EXCEPTIONS: [Exception; 5] = [
+const EXCEPTIONS: [Exception; 6] = [
+    Exception {
+        material: "gltf_pbr",
+        level_zero_only: false,
+        // measured: 118 pixels over, largest 39.8/255
+        pixels_over: 160,
+        bound: 48.0 / 255.0,
+        reason: "as gltf_ibl: the brick normal map (stand-in for the glTF asset's) turns the \
+                 lookup direction sharply at the bevels, where the drivers' filtering of the \
+                 HDR sun in the specular cube differs, here under GGX highlights as well",
+    },
     Exception {
         material: "brick_wall",
         level_zero_only: false,

@@ -23,7 +23,17 @@ use shadeloom_wgpu::harness::Harness;
 use shadeloom_wgpu::{GpuMaterial, test_renderer};
 use std::path::PathBuf;
 
-const EXCEPTIONS: [Exception; 4] = [
+const EXCEPTIONS: [Exception; 5] = [
+    Exception {
+        material: "gltf_pbr",
+        level_zero_only: false,
+        // measured: 27 pixels over, largest 20.4/255
+        pixels_over: 40,
+        bound: 28.0 / 255.0,
+        reason: "as gltf_ibl: the brick normal map (stand-in for the glTF asset's) turns the \
+                 lookup direction sharply at the bevels, where the drivers' filtering of the \
+                 HDR sun in the specular cube differs, here under GGX highlights as well",
+    },
     Exception {
         material: "brick_wall",
         level_zero_only: false,
