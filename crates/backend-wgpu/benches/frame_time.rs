@@ -209,7 +209,7 @@ fn without_guards(wgsl: &str) -> String {
 
 /// A hand-written shader with core's frame block in front (the files leave it out).
 fn with_frame(handwritten: &str) -> String {
-    format!("{}\n{handwritten}", shadeloom_core::reflect::FRAME_WGSL)
+    format!("{}\n{handwritten}", shadeloom_core::frame::frame_wgsl())
 }
 
 /// The hand-written shader bound with the generated material's reflection: the same bindings

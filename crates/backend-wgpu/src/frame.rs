@@ -1,24 +1,23 @@
-//! The frame uniform block (group 0, binding 0): camera, model transform and up to four lights,
-//! written through an `encase` struct that mirrors core's [`FRAME_WGSL`].
-//!
-//! [`FRAME_WGSL`]: shadeloom_core::reflect::FRAME_WGSL
+//! The frame uniform block (group 0, binding 0): camera, model transform and up to four lights.
+//! Its layout is core's description ([`shadeloom_core::frame`]); this module only computes the
+//! values from a [`Scene`] and hands them to [`FrameRecord::to_bytes`].
 
 use crate::error::RenderError;
-use encase::ShaderType;
 use glam::{Mat4, Vec3, Vec4};
+use shadeloom_core::frame::{FrameRecord, LightRecord};
 
 /// How many lights the frame block holds (core's `MAX_LIGHTS`).
 pub const MAX_LIGHTS: usize = shadeloom_core::signature::MAX_LIGHTS as usize;
 
 /// One light slot as the shader sees it.
-#[derive(Debug, Clone, Copy, PartialEq, ShaderType, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LightUniform {
     pub position: Vec4,
     pub color: Vec4,
 }
 
-/// Mirror of core's `Frame` WGSL struct; `encase` lays it out with the WGSL uniform rules.
-#[derive(Debug, Clone, Copy, PartialEq, ShaderType)]
+/// The frame record's values (core's [`FrameRecord`], in glam types).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameUniform {
     pub view_proj: Mat4,
     pub view: Mat4,
@@ -51,14 +50,24 @@ impl FrameUniform {
         })
     }
 
-    /// The bytes of the block as the GPU reads them.
+    /// The bytes of the block as the GPU reads them, laid out by core's description.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut buffer = encase::UniformBuffer::new(Vec::<u8>::new());
-        // Writing a fixed-size struct into a growable Vec cannot fail.
-        buffer
-            .write(self)
-            .expect("encase writes a sized struct into a Vec");
-        buffer.into_inner()
+        let mut lights = [LightRecord::default(); MAX_LIGHTS];
+        for (record, light) in lights.iter_mut().zip(&self.lights) {
+            *record = LightRecord {
+                position: light.position.to_array(),
+                color: light.color.to_array(),
+            };
+        }
+        FrameRecord {
+            view_proj: self.view_proj.to_cols_array_2d(),
+            view: self.view.to_cols_array_2d(),
+            model: self.model.to_cols_array_2d(),
+            normal_matrix: self.normal_matrix.to_cols_array_2d(),
+            camera_position: self.camera_position.to_array(),
+            lights,
+        }
+        .to_bytes()
     }
 }
 
@@ -290,15 +299,10 @@ impl Default for Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use encase::ShaderSize;
     use glam::Mat3;
 
     #[test]
     fn frame_block_matches_core_layout() {
-        assert_eq!(
-            <FrameUniform as ShaderSize>::SHADER_SIZE.get(),
-            shadeloom_core::reflect::FRAME_SIZE
-        );
         let frame = FrameUniform::new(&Scene::default(), 1.5).unwrap();
         let bytes = frame.to_bytes();
         assert_eq!(bytes.len() as u64, shadeloom_core::reflect::FRAME_SIZE);

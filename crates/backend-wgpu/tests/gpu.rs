@@ -3,7 +3,7 @@
 
 use glam::{Vec2, Vec3, Vec4};
 use shadeloom_core::reflect::{
-    Binding, BindingKind, FRAME_SIZE, FRAME_WGSL, Reflection, UniformField, VertexAttribute,
+    Binding, BindingKind, FRAME_SIZE, Reflection, UniformField, VertexAttribute,
 };
 use shadeloom_core::{
     AddressMode, Attribute, Builtin, ColorSpace, Graph, Options, ParamType, ParamValue, Registry,
@@ -107,7 +107,8 @@ fn material(
     refl: &Reflection,
     res: &mut TextureResources,
 ) -> Result<GpuMaterial, RenderError> {
-    let wgsl = format!("{FRAME_WGSL}\n{POSITION_VS}\n{fs}");
+    let frame_wgsl = shadeloom_core::frame::frame_wgsl();
+    let wgsl = format!("{frame_wgsl}\n{POSITION_VS}\n{fs}");
     GpuMaterial::new(renderer, name, &wgsl, refl, res)
 }
 
@@ -667,7 +668,8 @@ fn built_in_meshes_render_with_sane_normals() {
         Attribute::Uv0,
     ];
     let refl = reflection(&fs_attrs, vec![], vec![]);
-    let wgsl = format!("{FRAME_WGSL}
+    let frame_wgsl = shadeloom_core::frame::frame_wgsl();
+    let wgsl = format!("{frame_wgsl}
         struct VsOut {{ @builtin(position) clip: vec4<f32>, @location(0) n: vec3<f32>, @location(1) t: vec4<f32> }}
         @vertex fn vs_main(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @location(2) t: vec4<f32>, @location(3) uv: vec2<f32>) -> VsOut {{
             var o: VsOut;
@@ -721,7 +723,8 @@ fn bad_inputs_are_typed_errors_naming_what_failed() {
     };
     // A material reading tangents on a positions-only mesh.
     let refl = reflection(&[Attribute::Position, Attribute::Tangent], vec![], vec![]);
-    let wgsl = format!("{FRAME_WGSL}
+    let frame_wgsl = shadeloom_core::frame::frame_wgsl();
+    let wgsl = format!("{frame_wgsl}
         @vertex fn vs_main(@location(0) p: vec3<f32>, @location(1) t: vec4<f32>) -> @builtin(position) vec4<f32> {{
             return frame.view_proj * vec4<f32>(p + t.xyz * 0.0, 1.0);
         }}
@@ -1095,8 +1098,8 @@ fn handwritten_bench_shaders_render_like_the_generated_materials() {
         )
         .unwrap();
         let generated = GpuMaterial::from_compiled(&renderer, &compiled, &mut res).unwrap();
-        // The files leave out the frame block: it is core's FRAME_WGSL.
-        let wgsl = format!("{}\n{wgsl}", shadeloom_core::reflect::FRAME_WGSL);
+        // The files leave out the frame block: it is core's frame record.
+        let wgsl = format!("{}\n{wgsl}", shadeloom_core::frame::frame_wgsl());
         let hand = GpuMaterial::new(&renderer, name, &wgsl, &compiled.reflection, &mut res)
             .unwrap_or_else(|e| panic!("{name} (hand-written): {e}"));
         let image = |m: &GpuMaterial| {

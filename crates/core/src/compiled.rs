@@ -1,7 +1,7 @@
 //! A compiled material and the host interface it was compiled for: the two refer to each
 //! other, so they live together, below everything that writes or completes them.
 
-use crate::emit::{Shape, SourceMap};
+use crate::emit::{HostInterface, Shape, SourceMap};
 use crate::error::CompileError;
 use crate::reflect::{Conventions, Reflection, TargetNames};
 use crate::target::{ShaderFile, Target};
@@ -31,6 +31,11 @@ pub trait Host: Send + Sync + std::fmt::Debug {
     fn summary(&self) -> &'static str;
     /// How core wraps the body.
     fn shape(&self) -> Shape;
+    /// What core emits for this host: its shape, header and the surface values it feeds
+    /// (by default: the shape, core's header, every value).
+    fn interface(&self) -> HostInterface {
+        HostInterface::new(self.shape())
+    }
     /// The targets it writes, the first being the default.
     fn targets(&self) -> &'static [Target];
     /// The files of `material` (compiled for this host) for `target`.

@@ -48,6 +48,7 @@ pub mod compiled;
 pub mod emit;
 pub mod error;
 pub mod fluent;
+pub mod frame;
 pub mod graph;
 pub mod host;
 pub mod ident;

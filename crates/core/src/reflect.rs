@@ -2,7 +2,7 @@
 //! uniform field with its offset, the vertex attributes with their locations and the varyings.
 //!
 //! Fixed interface (all materials):
-//! - group 0, binding 0: the frame uniform block [`FRAME_WGSL`] (camera, model, lights);
+//! - group 0, binding 0: the frame uniform block ([`crate::frame`]: camera, model, lights);
 //! - group 1, binding 0: the material uniform block, present only when a live node has a
 //!   parameter; then for each live texture a texture binding followed by its sampler;
 //! - vertex attribute locations assigned in [`Attribute::ALL`] order over the used ones, one
@@ -16,51 +16,12 @@ use serde::Serialize;
 
 pub const VERTEX_ENTRY: &str = "vs_main";
 pub const FRAGMENT_ENTRY: &str = "fs_main";
-pub const FRAME_GROUP: u32 = 0;
-/// The frame block's WGSL struct and variable (declared in [`FRAME_WGSL`]).
-pub const FRAME_STRUCT: &str = "Frame";
-pub const FRAME_VAR: &str = "frame";
+/// The frame record's names, size and group live with its description ([`crate::frame`]).
+pub use crate::frame::{FRAME_GROUP, FRAME_SIZE, FRAME_STRUCT, FRAME_VAR};
 /// The material uniform block's WGSL struct and variable: the one place these names live.
 pub const MATERIAL_STRUCT: &str = "Material";
 pub const MATERIAL_VAR: &str = "material";
 pub const MATERIAL_GROUP: u32 = 1;
-
-/// The frame uniform block every material declares at group 0, binding 0. Lights with
-/// `position.w == 0` are directional (`xyz` points towards the light), `w == 1` are points.
-/// Unused light slots must hold zero color. `normal_matrix` is the inverse transpose of
-/// `model` (upper 3x3 used). Back ends write it with a matching `encase` struct.
-pub const FRAME_WGSL: &str = concat!(
-    light_wgsl!(),
-    "
-struct Frame {
-    view_proj: mat4x4<f32>,
-    view: mat4x4<f32>,
-    model: mat4x4<f32>,
-    normal_matrix: mat4x4<f32>,
-    camera_position: vec4<f32>,
-    lights: array<Light, 4>,
-}
-
-@group(0) @binding(0) var<uniform> frame: Frame;
-"
-);
-
-macro_rules! light_wgsl {
-    () => {
-        "struct Light {
-    position: vec4<f32>,
-    color: vec4<f32>,
-}
-"
-    };
-}
-use light_wgsl;
-
-/// The light record, shared by the frame block and the function shape's surface record.
-pub const LIGHT_WGSL: &str = light_wgsl!();
-
-/// Size in bytes of the frame block (4 mat4 + vec4 + 4 lights of 2 vec4).
-pub const FRAME_SIZE: u64 = 4 * 64 + 16 + 4 * 32;
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Reflection {
@@ -105,6 +66,45 @@ pub struct Reflection {
 pub struct BlockLayout {
     pub size: u64,
     pub fields: Vec<FieldLayout>,
+}
+
+impl BlockLayout {
+    /// The frame record's layout, from its description: every field with its offset, size and
+    /// meaning.
+    pub fn frame() -> BlockLayout {
+        use crate::frame::{FRAME_SIZE, FrameField, FrameValue, LIGHT_SIZE, LightField};
+        let light = LightField::ALL
+            .iter()
+            .map(|l| FieldLayout {
+                name: l.name().into(),
+                ty: "vec4<f32>".into(),
+                offset: l.offset(),
+                size: 16,
+                stride: None,
+                element: Vec::new(),
+                doc: l.doc(),
+            })
+            .collect::<Vec<_>>();
+        BlockLayout {
+            size: FRAME_SIZE,
+            fields: FrameField::ALL
+                .iter()
+                .map(|f| FieldLayout {
+                    name: f.name().into(),
+                    ty: f.value().wgsl(),
+                    offset: f.offset(),
+                    size: f.value().size(),
+                    stride: (f.value() == FrameValue::Lights).then_some(LIGHT_SIZE),
+                    element: if f.value() == FrameValue::Lights {
+                        light.clone()
+                    } else {
+                        Vec::new()
+                    },
+                    doc: f.doc(),
+                })
+                .collect(),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -228,6 +228,10 @@ pub struct TargetSlot {
 pub struct SurfaceField {
     pub name: String,
     pub wgsl_type: String,
+    /// Ids of the nodes that read it, in graph order (empty when only a material output
+    /// does).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub nodes: Vec<String>,
 }
 
 /// The function computing one material output.

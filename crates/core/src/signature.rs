@@ -44,8 +44,8 @@ pub enum Builtin {
     LightPosition(u8),
 }
 
-/// How many lights the frame uniform block holds.
-pub const MAX_LIGHTS: u8 = 4;
+/// How many lights the frame uniform block holds (its description's, [`crate::frame`]).
+pub use crate::frame::MAX_LIGHTS;
 
 impl Builtin {
     pub const POSITION: Builtin = Builtin::Attribute(Attribute::Position);

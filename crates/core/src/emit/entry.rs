@@ -8,6 +8,7 @@ use crate::builder::names::Names;
 use crate::builder::render::Body;
 use crate::builder::{InputValue, NodeBuilder, OutputSlot, Texture};
 use crate::error::GraphError;
+use crate::frame::{FrameField, FrameValue, LightField};
 use crate::link::{Feed, Linked};
 use crate::reflect::{MATERIAL_VAR, Varying};
 use crate::scene::LightKind;
@@ -74,13 +75,42 @@ fn surface_name(a: Attribute) -> &'static str {
 
 /// A frame-block field; in the function shape the surface record carries it under the same
 /// name (see [`surface_fields`]).
-fn frame(shape: Shape, field: &str, ty: Ty) -> Expr {
-    let var = match shape {
-        Shape::EntryPoints => crate::reflect::FRAME_VAR,
-        Shape::Functions => SURFACE_VAR,
+fn frame(shape: Shape, field: FrameField) -> Expr {
+    let var = frame_var(shape);
+    let ty = match field.value() {
+        FrameValue::Mat4 => Ty::Mat4,
+        FrameValue::Vec4 => Ty::Vec4,
+        // Read through `light`, one slot's field at a time.
+        FrameValue::Lights => Ty::Vec4,
     };
-    Expr::ident(&format!("{var}.{field}"), ty)
+    Expr::ident(&format!("{var}.{}", field.name()), ty)
 }
+
+/// What holds the frame values: the frame block, or in the function shape the surface record.
+fn frame_var(shape: Shape) -> &'static str {
+    match shape {
+        Shape::EntryPoints => crate::frame::FRAME_VAR,
+        Shape::Functions => SURFACE_VAR,
+    }
+}
+
+/// Field `field` of light slot `slot` of the frame block (or the surface record).
+fn light(shape: Shape, slot: u8, field: LightField) -> Expr {
+    let var = frame_var(shape);
+    Expr::ident(
+        &format!(
+            "{var}.{}[{slot}].{}",
+            FrameField::Lights.name(),
+            field.name()
+        ),
+        Ty::Vec4,
+    )
+}
+
+/// The surface record's field holding the lights, and its type (the frame block's).
+pub(crate) const LIGHTS_FIELD: &str = FrameField::Lights.name();
+static LIGHTS_TYPE: std::sync::LazyLock<String> =
+    std::sync::LazyLock::new(crate::frame::lights_wgsl_type);
 
 /// The surface record of the function shape: the fields the prologue reads for `builtins`, in
 /// a fixed order, with their WGSL types. One home with [`builtin_value`]'s reads: the world
@@ -104,7 +134,7 @@ pub(crate) fn surface_fields(builtins: &BTreeSet<Builtin>) -> Vec<(&'static str,
         }
     }
     if any(&|b| matches!(b, Builtin::ViewDir | Builtin::CameraPosition)) {
-        fields.push(("camera_position", "vec4<f32>"));
+        fields.push((FrameField::CameraPosition.name(), "vec4<f32>"));
     }
     if any(&|b| {
         matches!(
@@ -112,10 +142,10 @@ pub(crate) fn surface_fields(builtins: &BTreeSet<Builtin>) -> Vec<(&'static str,
             Builtin::LightDir(_) | Builtin::LightColor(_) | Builtin::LightPosition(_)
         )
     }) {
-        fields.push(("lights", "array<Light, 4>"));
+        fields.push((LIGHTS_FIELD, LIGHTS_TYPE.as_str()));
     }
     if any(&|b| b == Builtin::ViewRotation) {
-        fields.push(("view", "mat4x4<f32>"));
+        fields.push((FrameField::View.name(), "mat4x4<f32>"));
     }
     fields
 }
@@ -132,7 +162,7 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
     let shape = Shape::EntryPoints;
     let position4 = b.let_(
         "world_position4",
-        frame(shape, "model", Ty::Mat4)
+        frame(shape, FrameField::Model)
             * Expr::construct(
                 Ty::Vec4,
                 &[
@@ -147,7 +177,7 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
         // Unit per vertex, so every vertex weighs the same in the interpolation (as normal-map
         // bakers assume); the fragment stage normalizes again. No zero guard: back ends upload
         // non-zero normals and a full-rank normal matrix (see Attribute::Normal).
-        let n = frame(shape, "normal_matrix", Ty::Mat4)
+        let n = frame(shape, FrameField::NormalMatrix)
             * Expr::construct(
                 Ty::Vec4,
                 &[
@@ -160,7 +190,7 @@ fn vertex_world(b: &mut NodeBuilder, i: &Interface) -> VertexWorld {
     let tangent = i.attributes.contains(&Attribute::Tangent).then(|| {
         let t = attribute_expr(Attribute::Tangent, Stage::Vertex, shape);
         let xyz =
-            frame(shape, "model", Ty::Mat4) * Expr::construct(Ty::Vec4, &[t.xyz(), Expr::f32(0.0)]);
+            frame(shape, FrameField::Model) * Expr::construct(Ty::Vec4, &[t.xyz(), Expr::f32(0.0)]);
         let xyz = b.safe_normalize("world_tangent_xyz", xyz.xyz());
         b.let_("world_tangent", Expr::construct(Ty::Vec4, &[xyz, t.w()]))
     });
@@ -183,7 +213,7 @@ fn builtin_value(
 ) -> Expr {
     let shape = shared.shape;
     let hint = format!("b_{}", builtin.name());
-    let frame = |field: &str, ty: Ty| frame(shape, field, ty);
+    let frame = |field: FrameField| frame(shape, field);
     let attribute_expr = |a: Attribute, stage: Stage| attribute_expr(a, stage, shape);
     let position = world.position.clone();
     match (builtin, stage) {
@@ -227,18 +257,18 @@ fn builtin_value(
         // A vertex may sit at the camera; a rasterized fragment is at least the near-plane
         // distance away (back ends keep near > 0), so V is never zero there.
         (Builtin::ViewDir, Stage::Vertex) => {
-            let v = frame("camera_position", Ty::Vec4).xyz() - position;
+            let v = frame(FrameField::CameraPosition).xyz() - position;
             b.safe_normalize(&hint, v)
         }
         (Builtin::ViewDir, Stage::Fragment) => {
-            let v = (frame("camera_position", Ty::Vec4).xyz() - position).normalize();
+            let v = (frame(FrameField::CameraPosition).xyz() - position).normalize();
             b.let_(&hint, v.with_unit(true))
         }
-        (Builtin::CameraPosition, _) => b.let_(&hint, frame("camera_position", Ty::Vec4).xyz()),
+        (Builtin::CameraPosition, _) => b.let_(&hint, frame(FrameField::CameraPosition).xyz()),
         // w = 0: directional (xyz points towards the light); w = 1: a point light at xyz.
         // A scene that says which kind the light is keeps only that one's term.
         (Builtin::LightDir(i), _) => {
-            let light = frame(&format!("lights[{i}].position"), Ty::Vec4);
+            let light = light(shape, i, LightField::Position);
             let kind = shared
                 .linked
                 .light_kinds
@@ -254,14 +284,13 @@ fn builtin_value(
                 }
             }
         }
-        (Builtin::LightColor(i), _) => {
-            b.let_(&hint, frame(&format!("lights[{i}].color"), Ty::Vec4).rgb())
-        }
-        (Builtin::LightPosition(i), _) => {
-            b.let_(&hint, frame(&format!("lights[{i}].position"), Ty::Vec4))
-        }
+        (Builtin::LightColor(i), _) => b.let_(&hint, light(shape, i, LightField::Color).rgb()),
+        (Builtin::LightPosition(i), _) => b.let_(&hint, light(shape, i, LightField::Position)),
         (Builtin::ViewRotation, _) => {
-            let col = |c: usize| frame(&format!("view[{c}]"), Ty::Vec4).xyz();
+            let view = FrameField::View.name();
+            let col = |c: usize| {
+                Expr::ident(&format!("{}.{view}[{c}]", frame_var(shape)), Ty::Vec4).xyz()
+            };
             b.let_(&hint, Expr::construct(Ty::Mat3, &[col(0), col(1), col(2)]))
         }
     }
@@ -321,7 +350,7 @@ pub(crate) fn stage_body(
             let w = vertex_world(&mut pro, i);
             pro.effect(
                 "out.clip_position = ",
-                frame(shared.shape, "view_proj", Ty::Mat4) * w.position4.clone(),
+                frame(shared.shape, FrameField::ViewProj) * w.position4.clone(),
             );
             w
         }
@@ -534,31 +563,30 @@ pub(crate) enum VaryingSource {
     Node(ValueId),
 }
 
-/// The parameter expressions of node `k` (`material.<field>`).
+/// The parameter expressions of every node (`material.<field>`, or the scene constant).
 pub(crate) fn param_exprs(linked: &Linked, i: &Interface) -> Vec<Vec<Expr>> {
-    let mut fields = i.uniform_fields.iter();
     linked
         .nodes
         .iter()
-        .map(|n| {
-            n.signature
-                .params
-                .iter()
-                .zip(&n.params)
-                .zip(&n.constant)
-                .map(|((spec, value), constant)| {
-                    if *constant
-                        && let ParamType::Value(t) = spec.ty
-                        && let Some(v) = crate::types::Value::from_floats(t, &value.0)
-                    {
-                        return Expr::constant(v);
-                    }
-                    let f = fields.next().expect("one field per live parameter");
+        .enumerate()
+        .map(|(k, n)| {
+            let params = n.signature.params.iter().zip(&n.params).zip(&n.constant);
+            params
+                .enumerate()
+                .map(|(p, ((spec, value), constant))| {
                     let ty = match spec.ty {
                         ParamType::Value(t) => Ty::from(t),
                         ParamType::Vec4Array(n) => Ty::Vec4Array(n),
                     };
-                    Expr::ident(&format!("{MATERIAL_VAR}.{}", f.wgsl_name), ty)
+                    if let Some(v) = super::interface::literal(spec.ty, value, *constant) {
+                        return Expr::constant(v);
+                    }
+                    let field = i
+                        .field_of
+                        .get(&(k, p))
+                        .map(|&f| &i.uniform_fields[f])
+                        .expect("the interface plans a field for every non-literal parameter");
+                    Expr::ident(&format!("{MATERIAL_VAR}.{}", field.wgsl_name), ty)
                 })
                 .collect()
         })

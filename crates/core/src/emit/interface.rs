@@ -7,10 +7,10 @@ use crate::error::{GraphError, NodeAt};
 use crate::link::{Feed, Linked};
 use crate::reflect::{
     Binding, BindingKind, FRAME_GROUP, FRAME_SIZE, FRAME_STRUCT, FRAME_VAR, MATERIAL_GROUP,
-    MATERIAL_STRUCT, MATERIAL_VAR, UniformField, VertexAttribute,
+    MATERIAL_STRUCT, MATERIAL_VAR, VertexAttribute,
 };
-use crate::signature::{Attribute, Builtin, MAX_LIGHTS, Stage, TextureDimension};
-use crate::types::ValueType;
+use crate::signature::{Attribute, Builtin, MAX_LIGHTS, ParamDomain, Stage, TextureDimension};
+use crate::types::{ParamType, ParamValue, ValueType};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// The texture and sampler binding names of one resource.
@@ -30,9 +30,18 @@ pub(crate) struct Interface {
     pub world_position_varying: bool,
     /// Vertex-stage outputs (node, port) the fragment stage reads.
     pub node_varyings: BTreeSet<(usize, usize)>,
-    pub uniform_fields: Vec<UniformField>,
+    /// The material block's fields in declaration order; naga lays them out
+    /// ([`crate::compile`]'s reflection).
+    pub uniform_fields: Vec<PlannedField>,
+    /// (node index, parameter index) -> index in `uniform_fields`, for every parameter that is
+    /// a field (scene constants are literals instead).
+    pub field_of: BTreeMap<(usize, usize), usize>,
+    /// Who reads the material block, when it exists (binding 0 of the material group).
+    pub material_block: Option<MaterialBlock>,
     /// Per node, its resources' binding names in signature order.
     pub textures: Vec<Vec<TextureNames>>,
+    /// The frame block and every texture and sampler; the material block's binding joins them
+    /// once naga has sized it.
     pub bindings: Vec<Binding>,
     pub vertex_attributes: Vec<VertexAttribute>,
 }
@@ -79,8 +88,8 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
         nodes: vec![],
         stages: vec![Stage::Vertex, Stage::Fragment],
     }];
-    let uniform_fields = uniform_fields(linked, &mut bindings);
-    let mut next_binding = u32::from(!uniform_fields.is_empty());
+    let (uniform_fields, field_of, material_block) = uniform_fields(linked);
+    let mut next_binding = u32::from(material_block.is_some());
 
     let mut textures = Vec::with_capacity(nodes.len());
     let mut count = 0usize;
@@ -144,6 +153,8 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
         world_position_varying,
         node_varyings,
         uniform_fields,
+        field_of,
+        material_block,
         textures,
         bindings,
         vertex_attributes,
@@ -229,29 +240,85 @@ fn attributes_of(
     Ok((attributes, varyings, world_position))
 }
 
-/// Fields of live parameters (offsets filled after naga lays the block out), and the material
-/// block's binding when there is one.
-fn uniform_fields(linked: &Linked, bindings: &mut Vec<Binding>) -> Vec<UniformField> {
+/// One field of the material block as the emitter declares it: what it is and where its value
+/// comes from; its offset and size are naga's, read when the reflection is built.
+#[derive(Debug, Clone)]
+pub(crate) struct PlannedField {
+    /// `node_id.param` as a person wrote it.
+    pub name: String,
+    pub node: String,
+    pub param: String,
+    pub wgsl_name: String,
+    pub ty: ParamType,
+    pub default: ParamValue,
+    pub domain: ParamDomain,
+}
+
+/// The material block's readers: node ids and stages.
+#[derive(Debug, Clone)]
+pub(crate) struct MaterialBlock {
+    pub nodes: Vec<String>,
+    pub stages: Vec<Stage>,
+}
+
+impl MaterialBlock {
+    /// Its binding, of `size` bytes.
+    pub fn binding(&self, size: u64) -> Binding {
+        Binding {
+            group: MATERIAL_GROUP,
+            binding: 0,
+            kind: BindingKind::UniformBuffer { size },
+            wgsl_type: MATERIAL_STRUCT.into(),
+            name: MATERIAL_VAR.into(),
+            nodes: self.nodes.clone(),
+            stages: self.stages.clone(),
+        }
+    }
+}
+
+/// The literal a parameter is written as: a scene constant of a value type. Every other
+/// parameter is a field of the material block.
+pub(crate) fn literal(
+    ty: ParamType,
+    value: &ParamValue,
+    constant: bool,
+) -> Option<crate::types::Value> {
+    match ty {
+        ParamType::Value(t) if constant => crate::types::Value::from_floats(t, &value.0),
+        _ => None,
+    }
+}
+
+type UniformPlan = (
+    Vec<PlannedField>,
+    BTreeMap<(usize, usize), usize>,
+    Option<MaterialBlock>,
+);
+
+/// The fields of live parameters, which parameter each is, and the block's readers when there
+/// is a block.
+fn uniform_fields(linked: &Linked) -> UniformPlan {
     // Fields live in the struct's own namespace.
     let mut field_names = Names::new();
     let mut fields = Vec::new();
+    let mut field_of = BTreeMap::new();
     let mut stages: BTreeSet<Stage> = BTreeSet::new();
     let mut users: Vec<String> = Vec::new();
     for (k, n) in linked.nodes.iter().enumerate() {
-        for ((spec, value), constant) in n.signature.params.iter().zip(&n.params).zip(&n.constant) {
+        let params = n.signature.params.iter().zip(&n.params).zip(&n.constant);
+        for (p, ((spec, value), constant)) in params.enumerate() {
             // Scene constants are literals in the code, not fields.
-            if *constant {
+            if literal(spec.ty, value, *constant).is_some() {
                 continue;
             }
             let id = &linked.ids[k].id;
-            fields.push(UniformField {
+            field_of.insert((k, p), fields.len());
+            fields.push(PlannedField {
                 name: format!("{id}.{}", spec.name),
                 node: id.clone(),
                 param: spec.name.to_string(),
                 wgsl_name: field_names.fresh(&format!("n{k}"), spec.name),
                 ty: spec.ty,
-                offset: 0,
-                size: 0,
                 default: value.clone(),
                 domain: spec.domain,
             });
@@ -261,18 +328,11 @@ fn uniform_fields(linked: &Linked, bindings: &mut Vec<Binding>) -> Vec<UniformFi
             }
         }
     }
-    if !fields.is_empty() {
-        bindings.push(Binding {
-            group: MATERIAL_GROUP,
-            binding: 0,
-            kind: BindingKind::UniformBuffer { size: 0 },
-            wgsl_type: MATERIAL_STRUCT.into(),
-            name: MATERIAL_VAR.into(),
-            nodes: users,
-            stages: stages.into_iter().collect(),
-        });
-    }
-    fields
+    let block = (!fields.is_empty()).then(|| MaterialBlock {
+        nodes: users,
+        stages: stages.into_iter().collect(),
+    });
+    (fields, field_of, block)
 }
 
 /// Ids of the nodes reading the texture owned by node `owner` (the owner itself first).
@@ -297,7 +357,7 @@ pub(crate) fn write_declarations(
     ranges: &mut Vec<(std::ops::Range<usize>, usize)>,
 ) {
     use std::fmt::Write;
-    out.push_str(crate::reflect::FRAME_WGSL);
+    out.push_str(crate::frame::frame_wgsl());
     if !i.uniform_fields.is_empty() {
         let _ = writeln!(out, "\nstruct {MATERIAL_STRUCT} {{");
         for f in &i.uniform_fields {

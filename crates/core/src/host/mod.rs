@@ -20,7 +20,6 @@
 //! material's host lays out.
 
 pub mod bevy;
-mod describe;
 pub mod function;
 mod rename;
 pub mod standalone;
@@ -28,41 +27,10 @@ pub mod three;
 pub mod webgl2;
 
 use crate::back::Target;
-use crate::compiled::CompiledMaterial;
 pub use crate::compiled::Host;
-use crate::emit::Shape;
 use crate::error::CompileError;
-use crate::reflect::OutputInfo;
 use std::collections::BTreeMap;
 use std::sync::Arc;
-
-/// Completes `material`'s reflection with what the module and the host know: binding stages
-/// from naga's analysis, the frame block's layout, texture sampling, the output, conventions
-/// and every target's names.
-pub(crate) fn complete_reflection(material: &mut CompiledMaterial) -> Result<(), CompileError> {
-    let host = material.host.clone();
-    let r = &mut material.reflection;
-    describe::binding_stages(r, &material.module, &material.info);
-    r.host = host.name().into();
-    r.frame = describe::frame_layout(&material.module);
-    r.sampling = describe::sampling(r, &material.module);
-    r.output = OutputInfo {
-        color_space: "linear",
-        location: 0,
-        ty: match host.shape() {
-            Shape::EntryPoints => "vec4<f32>".into(),
-            Shape::Functions => r
-                .functions
-                .first()
-                .map(|f| f.ty.wgsl().to_string())
-                .unwrap_or_default(),
-        },
-    };
-    r.conventions = host.conventions();
-    let names = host.target_names(material)?;
-    material.reflection.targets = names;
-    Ok(())
-}
 
 /// Host interfaces by name.
 #[derive(Debug, Clone)]

@@ -57,6 +57,7 @@ use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target};
 use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
+use crate::frame::{FrameField, LightField};
 use crate::reflect::{
     BindingKind, Conventions, FRAME_GROUP, FRAME_VAR, MATERIAL_VAR, TargetNames, TargetSlot,
 };
@@ -407,36 +408,63 @@ fn frame_interface(stage: ShaderStage, lights: bool) -> String {
          Frame {FRAME_FN}() {{\n\
          \x20   // viewMatrix is rigid (the camera's matrixWorldInverse): its inverse rotation is its transpose.\n\
          \x20   mat3 view_to_world = transpose(mat3(viewMatrix));\n\
-         \x20   Frame f;\n\
-         \x20   f.view_proj = projectionMatrix * viewMatrix;\n\
-         \x20   f.view = viewMatrix;\n\
-         \x20   f.model = modelMatrix;\n\
-         \x20   f.normal_matrix = mat4(view_to_world * normalMatrix);\n\
-         \x20   f.camera_position = vec4(cameraPosition, 1.0);\n\
-         \x20   for (int i = 0; i < {LIGHT_SLOTS}; i++) {{\n\
-         \x20       f.lights[i].position = vec4(0.0);\n\
-         \x20       f.lights[i].color = vec4(0.0);\n\
-         \x20   }}\n"
+         \x20   Frame f;\n"
     );
+    // Every field of the frame record, from three's built-ins.
+    for field in FrameField::ALL {
+        let name = field.name();
+        let value = match field {
+            FrameField::ViewProj => "projectionMatrix * viewMatrix",
+            FrameField::View => "viewMatrix",
+            FrameField::Model => "modelMatrix",
+            FrameField::NormalMatrix => "mat4(view_to_world * normalMatrix)",
+            FrameField::CameraPosition => "vec4(cameraPosition, 1.0)",
+            FrameField::Lights => {
+                let _ = writeln!(out, "    for (int i = 0; i < {LIGHT_SLOTS}; i++) {{");
+                for l in LightField::ALL {
+                    let _ = writeln!(out, "        f.{name}[i].{} = vec4(0.0);", l.name());
+                }
+                out.push_str("    }\n");
+                continue;
+            }
+        };
+        let _ = writeln!(out, "    f.{name} = {value};");
+    }
     if lights {
-        out.push_str(
-            "    int slot = 0;\n\
-             #if NUM_DIR_LIGHTS > 0\n\
-             \x20   for (int i = 0; i < NUM_DIR_LIGHTS; i++) {\n\
-             \x20       // three: view space, towards the light.\n\
-             \x20       f.lights[slot].position = vec4(normalize(view_to_world * directionalLights[i].direction), 0.0);\n\
-             \x20       f.lights[slot].color = vec4(directionalLights[i].color, 1.0);\n\
-             \x20       slot++;\n\
-             \x20   }\n\
-             #endif\n\
-             #if NUM_POINT_LIGHTS > 0\n\
-             \x20   for (int i = 0; i < NUM_POINT_LIGHTS; i++) {\n\
-             \x20       f.lights[slot].position = vec4(view_to_world * pointLights[i].position + cameraPosition, 1.0);\n\
-             \x20       f.lights[slot].color = vec4(pointLights[i].color, 1.0);\n\
-             \x20       slot++;\n\
-             \x20   }\n\
-             #endif\n",
-        );
+        let lights = FrameField::Lights.name();
+        // three's light records, field by field of the frame's.
+        let slot = |source: &str, value: &dyn Fn(LightField) -> &'static str| {
+            let mut text = format!(
+                "#if NUM_{source}_LIGHTS > 0\n\
+                 \x20   for (int i = 0; i < NUM_{source}_LIGHTS; i++) {{\n"
+            );
+            if source == "DIR" {
+                text.push_str("        // three: view space, towards the light.\n");
+            }
+            for l in LightField::ALL {
+                let _ = writeln!(
+                    text,
+                    "        f.{lights}[slot].{} = {};",
+                    l.name(),
+                    value(l)
+                );
+            }
+            text.push_str("        slot++;\n    }\n#endif\n");
+            text
+        };
+        out.push_str("    int slot = 0;\n");
+        out.push_str(&slot("DIR", &|l| match l {
+            LightField::Position => {
+                "vec4(normalize(view_to_world * directionalLights[i].direction), 0.0)"
+            }
+            LightField::Color => "vec4(directionalLights[i].color, 1.0)",
+        }));
+        out.push_str(&slot("POINT", &|l| match l {
+            LightField::Position => {
+                "vec4(view_to_world * pointLights[i].position + cameraPosition, 1.0)"
+            }
+            LightField::Color => "vec4(pointLights[i].color, 1.0)",
+        }));
     }
     out.push_str("    return f;\n}\n");
     out

@@ -19,6 +19,16 @@
 //! which renders upside down and flips on present): in a plain GL host that picture is upside
 //! down with the winding reversed, which is what this host exists to avoid.
 //!
+//! Why this host renames text when the others choose their names before emission
+//! ([`crate::emit::HostInterface`]): naga 30's GLSL writer ignores the module's names for
+//! every interface item. A bound global is always `_group_<G>_binding_<B>_<stage>`
+//! (`back/glsl/writer.rs`, `get_global_name`), a uniform block `<Struct>_block_<id><Stage>`,
+//! a varying `_vs2fs_location<N>` (`VaryingName`), and the writer has no option to change
+//! them. WebGL binds blocks, samplers and varyings by name, the same in both stages, so the
+//! names have to change after the writer. Removing this pass needs core to write the GLSL
+//! interface itself (the declarations and `main`) around naga's functions, or a naga with
+//! such an option.
+//!
 //! Names naga chooses are taken from its `ReflectionInfo` (uniform blocks, combined samplers);
 //! its inter-stage names follow its documented scheme (`_p2vs_location<N>`,
 //! `_vs2fs_location<N>`, `_fs2p_location<N>`), and a rename that finds one of them missing is

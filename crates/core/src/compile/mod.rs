@@ -1,4 +1,11 @@
 //! The whole pipeline: link -> emit -> naga parse -> naga validate -> reflection.
+//!
+//! - `reflection.rs`: the reflection, built once from the emitter's interface record and the
+//!   validated module;
+//! - `describe.rs`: what the module itself says (binding stages, texture sampling).
+
+mod describe;
+mod reflection;
 
 pub use crate::compiled::CompiledMaterial;
 use crate::compiled::Host;
@@ -6,7 +13,6 @@ use crate::emit::{Emitted, SourceMap, emit};
 use crate::error::{CompileError, NagaError, NagaSource};
 use crate::graph::Graph;
 use crate::link::{Linked, link};
-use crate::reflect::BindingKind;
 use crate::scene::Scene;
 use crate::signature::SceneInfo;
 use std::sync::Arc;
@@ -26,7 +32,7 @@ pub fn compile_in(
     host: Arc<dyn Host>,
 ) -> Result<CompiledMaterial, CompileError> {
     let linked = crate::link::link_in(graph, scene)?;
-    let emitted = crate::emit::emit_shaped(&linked, host.shape())?;
+    let emitted = crate::emit::emit_for(&linked, &host.interface())?;
     validate_for(&linked, emitted, host)
 }
 
@@ -37,7 +43,7 @@ pub fn compile_for(
     host: Arc<dyn Host>,
 ) -> Result<CompiledMaterial, CompileError> {
     let linked = crate::link::link(graph, scene)?;
-    let emitted = crate::emit::emit_shaped(&linked, host.shape())?;
+    let emitted = crate::emit::emit_for(&linked, &host.interface())?;
     validate_for(&linked, emitted, host)
 }
 
@@ -46,8 +52,7 @@ pub fn validate(linked: &Linked, emitted: Emitted) -> Result<CompiledMaterial, C
     validate_for(linked, emitted, crate::host::standalone())
 }
 
-/// Parses and validates emitted WGSL with naga and completes the reflection with naga's layout
-/// of the uniform block (WGSL host-shareable rules).
+/// Parses and validates emitted WGSL with naga, then builds the reflection once (`reflection.rs`).
 pub fn validate_for(
     linked: &Linked,
     emitted: Emitted,
@@ -56,58 +61,11 @@ pub fn validate_for(
     let Emitted {
         wgsl,
         source_map,
-        mut reflection,
-        mut uniform_fields,
+        interface,
     } = emitted;
     let module = parse(&wgsl, &source_map)?;
     let info = validate_module(&module, &wgsl, &source_map)?;
-    if !uniform_fields.is_empty() {
-        let layout = module
-            .types
-            .iter()
-            .find_map(|(_, ty)| match (&ty.name, &ty.inner) {
-                (Some(name), naga::TypeInner::Struct { members, span })
-                    if name == crate::reflect::MATERIAL_STRUCT =>
-                {
-                    Some((members.clone(), *span))
-                }
-                _ => None,
-            });
-        let (members, span) = layout.ok_or_else(|| {
-            let message = format!(
-                "the {} struct is missing from the parsed module",
-                crate::reflect::MATERIAL_STRUCT
-            );
-            NagaError {
-                stage: "reflection",
-                node: None,
-                message: message.clone(),
-                span: None,
-                source: NagaSource::Reflection(message),
-            }
-        })?;
-        let mut layouter = naga::proc::Layouter::default();
-        layouter.update(module.to_ctx()).map_err(|e| NagaError {
-            stage: "layout",
-            node: None,
-            message: e.to_string(),
-            span: None,
-            source: NagaSource::Layout(e),
-        })?;
-        for (field, member) in uniform_fields.iter_mut().zip(&members) {
-            field.offset = u64::from(member.offset);
-            field.size = u64::from(layouter[member.ty].size);
-        }
-        reflection.uniform_size = u64::from(span);
-        for b in &mut reflection.bindings {
-            if b.name == crate::reflect::MATERIAL_VAR {
-                b.kind = BindingKind::UniformBuffer {
-                    size: u64::from(span),
-                };
-            }
-        }
-        reflection.uniforms = uniform_fields;
-    }
+    let reflection = reflection::build(interface, &module, &info, host.as_ref())?;
     let mut material = CompiledMaterial {
         name: linked.name.clone(),
         wgsl,
@@ -118,7 +76,8 @@ pub fn validate_for(
         host,
         diagnostics: linked.diagnostics.clone(),
     };
-    crate::host::complete_reflection(&mut material)?;
+    // The one part a host computes from the whole compiled material: each target's names.
+    material.reflection.targets = material.host.target_names(&material)?;
     Ok(material)
 }
 

@@ -1,9 +1,7 @@
 //! The parts of the reflection read from the validated naga module, the same for every host:
-//! which stages use each binding, the frame block's layout, and how each texture is sampled.
+//! which stages use each binding and how each texture is sampled.
 
-use crate::reflect::{
-    BlockLayout, FRAME_STRUCT, FieldLayout, LevelOfDetail, Reflection, TextureSampling,
-};
+use crate::reflect::{LevelOfDetail, Reflection, TextureSampling};
 use crate::sampler::SamplerState;
 use crate::signature::Stage;
 use naga::{Expression, Handle, SampleLevel};
@@ -35,96 +33,6 @@ pub(crate) fn binding_stages(
                 _ => None,
             })
             .collect();
-    }
-}
-
-const FRAME_DOCS: &[(&str, &str)] = &[
-    (
-        "view_proj",
-        "projection * view; column-major (see conventions for its clip space)",
-    ),
-    ("view", "world to view; its upper 3x3 is the view rotation"),
-    ("model", "object to world"),
-    (
-        "normal_matrix",
-        "inverse transpose of model (upper 3x3 used)",
-    ),
-    ("camera_position", "world-space camera position, w = 1"),
-    ("lights", "four lights; unused ones hold zero colour"),
-    (
-        "position",
-        "w = 0: direction towards the light (xyz); w = 1: point light at xyz",
-    ),
-    ("color", "linear radiance (rgb), w unused"),
-];
-
-/// The frame block's fields with naga's offsets and sizes.
-pub(crate) fn frame_layout(module: &naga::Module) -> Option<BlockLayout> {
-    let mut layouter = naga::proc::Layouter::default();
-    layouter.update(module.to_ctx()).ok()?;
-    let (handle, span) = module.types.iter().find_map(|(h, t)| match &t.inner {
-        naga::TypeInner::Struct { span, .. } if t.name.as_deref() == Some(FRAME_STRUCT) => {
-            Some((h, *span))
-        }
-        _ => None,
-    })?;
-    Some(BlockLayout {
-        size: u64::from(span),
-        fields: struct_fields(module, &layouter, handle),
-    })
-}
-
-fn struct_fields(
-    module: &naga::Module,
-    layouter: &naga::proc::Layouter,
-    ty: Handle<naga::Type>,
-) -> Vec<FieldLayout> {
-    let naga::TypeInner::Struct { members, .. } = &module.types[ty].inner else {
-        return Vec::new();
-    };
-    members
-        .iter()
-        .map(|m| {
-            let name = m.name.clone().unwrap_or_default();
-            let (stride, element, ty_name) = match module.types[m.ty].inner {
-                naga::TypeInner::Array { base, stride, size } => {
-                    let count = match size {
-                        naga::ArraySize::Constant(n) => n.get().to_string(),
-                        _ => "?".into(),
-                    };
-                    let base_name = module.types[base].name.clone().unwrap_or_default();
-                    (
-                        Some(u64::from(stride)),
-                        struct_fields(module, layouter, base),
-                        format!("array<{base_name}, {count}>"),
-                    )
-                }
-                ref other => (None, Vec::new(), wgsl_type_name(other)),
-            };
-            FieldLayout {
-                doc: FRAME_DOCS
-                    .iter()
-                    .find(|(n, _)| *n == name)
-                    .map_or("", |(_, d)| d),
-                name,
-                ty: ty_name,
-                offset: u64::from(m.offset),
-                size: u64::from(layouter[m.ty].size),
-                stride,
-                element,
-            }
-        })
-        .collect()
-}
-
-fn wgsl_type_name(t: &naga::TypeInner) -> String {
-    match t {
-        naga::TypeInner::Matrix { columns, rows, .. } => {
-            format!("mat{}x{}<f32>", *columns as u8, *rows as u8)
-        }
-        naga::TypeInner::Vector { size, .. } => format!("vec{}<f32>", *size as u8),
-        naga::TypeInner::Scalar(_) => "f32".into(),
-        _ => "?".into(),
     }
 }
 
