@@ -45,7 +45,7 @@ fn unavailable<T>(what: &str) -> Option<T> {
 
 /// Bevy's WESL packages: crate name -> its `src` directory, for every `bevy_*` 0.20.1 package
 /// bevy_pbr 0.20.1 depends on (itself included) that holds `.wesl` modules.
-fn bevy_packages() -> Option<BTreeMap<String, PathBuf>> {
+pub(super) fn bevy_packages() -> Option<BTreeMap<String, PathBuf>> {
     // A throwaway package that depends on bevy_pbr alone, so that no change to this
     // project's dependencies moves what it resolves (Bevy pins its own crates to 0.20.1).
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bevy-sources");
@@ -117,7 +117,7 @@ fn has_wesl(dir: &Path) -> bool {
 }
 
 /// The composition tool, built once.
-fn compose_tool() -> Option<PathBuf> {
+pub(super) fn compose_tool() -> Option<PathBuf> {
     static TOOL: OnceLock<Option<PathBuf>> = OnceLock::new();
     TOOL.get_or_init(|| {
         let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bevy-compose");
@@ -166,7 +166,7 @@ fn bevy_const(file: &Path, name: &str) -> u32 {
 
 /// The shader defs Bevy 0.20.1 sets when it draws a material on a mesh with positions,
 /// normals and the attributes behind `vertex_defs`: `--flag` / `--constant` arguments.
-fn bevy_defs(pbr: &Path, vertex_defs: &[&str]) -> Vec<String> {
+pub(super) fn bevy_defs(pbr: &Path, vertex_defs: &[&str]) -> Vec<String> {
     let light = pbr.join("render/light.rs");
     let mut args = Vec::new();
     let mut flag = |f: &str| args.extend(["--flag".to_string(), f.to_string()]);
@@ -213,7 +213,7 @@ fn bevy_defs(pbr: &Path, vertex_defs: &[&str]) -> Vec<String> {
 
 /// Composes `wesl` (loaded at `assets/shaders/<name>.wesl`) with Bevy's modules: the WGSL,
 /// or wesl's diagnostic.
-fn compose(
+pub(super) fn compose(
     tool: &Path,
     packages: &BTreeMap<String, PathBuf>,
     name: &str,
@@ -239,7 +239,7 @@ fn compose(
 }
 
 /// naga's module of the composed WGSL, validated as wgpu validates it.
-fn validate(wgsl: &str) -> Result<naga::Module, String> {
+pub(super) fn validate(wgsl: &str) -> Result<naga::Module, String> {
     let module = naga::front::wgsl::parse_str(wgsl).map_err(|e| e.emit_to_string(wgsl))?;
     naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
@@ -287,28 +287,7 @@ fn check_interface(
             .iter()
             .find(|(_, n, _)| *n == b.binding)
             .ok_or(format!("nothing at group {group} binding {}", b.binding))?;
-        let inner = &module.types[var.ty].inner;
-        let ok = match (&b.kind, inner) {
-            (BevyBindingKind::Uniform { .. }, naga::TypeInner::Struct { span, .. }) => {
-                var.space == naga::AddressSpace::Uniform && u64::from(*span) == uniform_size
-            }
-            (BevyBindingKind::Texture { dimension, .. }, naga::TypeInner::Image { dim, .. }) => {
-                *dim == match dimension {
-                    TextureDimension::D2 => naga::ImageDimension::D2,
-                    TextureDimension::Cube => naga::ImageDimension::Cube,
-                }
-            }
-            (BevyBindingKind::Sampler { .. }, naga::TypeInner::Sampler { comparison }) => {
-                !comparison
-            }
-            _ => false,
-        };
-        if !ok {
-            return Err(format!(
-                "binding {} ({}) is {inner:?}",
-                b.binding, b.wgsl_name
-            ));
-        }
+        check_binding(module, var, b, uniform_size)?;
     }
     if !reads_view {
         return Ok(());
@@ -322,6 +301,38 @@ fn check_interface(
         return Err(format!("group 0 binding 0 is `{view_ty}`, not Bevy's View"));
     }
     Ok(())
+}
+
+/// `var` is what layout binding `b` says: the material block of `uniform_size` bytes, a
+/// texture of its dimension, or a filtering sampler.
+pub(super) fn check_binding(
+    module: &naga::Module,
+    var: &naga::GlobalVariable,
+    b: &bevy_host::BevyBinding,
+    uniform_size: u64,
+) -> Result<(), String> {
+    let inner = &module.types[var.ty].inner;
+    let ok = match (&b.kind, inner) {
+        (BevyBindingKind::Uniform { .. }, naga::TypeInner::Struct { span, .. }) => {
+            var.space == naga::AddressSpace::Uniform && u64::from(*span) == uniform_size
+        }
+        (BevyBindingKind::Texture { dimension, .. }, naga::TypeInner::Image { dim, .. }) => {
+            *dim == match dimension {
+                TextureDimension::D2 => naga::ImageDimension::D2,
+                TextureDimension::Cube => naga::ImageDimension::Cube,
+            }
+        }
+        (BevyBindingKind::Sampler { .. }, naga::TypeInner::Sampler { comparison }) => !comparison,
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "binding {} ({}) is {inner:?}",
+            b.binding, b.wgsl_name
+        ))
+    }
 }
 
 /// The binding numbers of the generated Rust struct's `#[uniform(N)]`, `#[texture(N, ..)]`
@@ -348,7 +359,7 @@ fn rust_bindings(rust: &str) -> Vec<u32> {
     out
 }
 
-fn texts(m: &shadeloom_core::CompiledMaterial) -> (String, String) {
+pub(super) fn texts(m: &shadeloom_core::CompiledMaterial) -> (String, String) {
     let files = shadeloom_core::back::write(m, shadeloom_core::back::Target::Wgsl).unwrap();
     let by = |ext: &str| {
         files

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod bevy;
+mod bevy_lit;
 mod bevy_render;
 mod browser;
 mod function;

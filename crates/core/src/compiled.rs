@@ -36,6 +36,11 @@ pub trait Host: Send + Sync + std::fmt::Debug {
     fn interface(&self) -> HostInterface {
         HostInterface::new(self.shape())
     }
+    /// Which engine input each material output feeds (`("normal", "PbrInput.N")`), for hosts
+    /// whose outputs are slots of the engine's own lit material; the reflection's `slots`.
+    fn output_slots(&self) -> Vec<(&'static str, &'static str)> {
+        Vec::new()
+    }
     /// The targets it writes, the first being the default.
     fn targets(&self) -> &'static [Target];
     /// The files of `material` (compiled for this host) for `target`.

@@ -14,6 +14,8 @@ pub enum GraphError {
     MissingColorOutput {
         known: String,
         suggestion: Option<String>,
+        /// Where the outputs were written (the first one), when known.
+        location: Option<Location>,
     },
     #[error(
         "material output `{output}`{} is {ty}: `color` must be vec4, vec3 or f32, other outputs any non-resource type",
@@ -211,7 +213,10 @@ impl CompileError {
     /// Where in its RON file the error points: the node's location, or a material output's.
     pub fn location(&self) -> Option<&Location> {
         match self {
-            CompileError::Graph(GraphError::BadOutputType { location, .. }) => location.as_ref(),
+            CompileError::Graph(
+                GraphError::BadOutputType { location, .. }
+                | GraphError::MissingColorOutput { location, .. },
+            ) => location.as_ref(),
             _ => self.node().and_then(|n| n.location.as_ref()),
         }
     }

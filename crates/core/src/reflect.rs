@@ -46,6 +46,9 @@ pub struct Reflection {
     pub parameters: Vec<String>,
     /// The host interface it was compiled for.
     pub host: String,
+    /// Hosts that feed an engine's lit material: the engine input each output feeds.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub slots: Vec<OutputSlot>,
     /// The frame block's layout, field by field (absent in the function shape).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frame: Option<BlockLayout>,
@@ -232,6 +235,13 @@ pub struct SurfaceField {
     /// does).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub nodes: Vec<String>,
+}
+
+/// A material output and the engine input it feeds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputSlot {
+    pub output: String,
+    pub feeds: &'static str,
 }
 
 /// The function computing one material output.

@@ -8,7 +8,9 @@ use super::describe;
 use crate::compiled::Host;
 use crate::emit::{InterfaceRecord, Shape};
 use crate::error::{CompileError, NagaError, NagaSource};
-use crate::reflect::{BlockLayout, MATERIAL_STRUCT, OutputInfo, Reflection, UniformField};
+use crate::reflect::{
+    BlockLayout, MATERIAL_STRUCT, OutputInfo, OutputSlot, Reflection, UniformField,
+};
 
 /// The reflection of the validated `module` emitted with `interface`, for `host`. Each target's
 /// names (which need the whole compiled material) are the host's, added by the caller.
@@ -61,6 +63,18 @@ pub(crate) fn build(
         conventions: host.conventions(),
         ..Reflection::default()
     };
+    let slots = host.output_slots();
+    r.slots = r
+        .functions
+        .iter()
+        .filter_map(|f| {
+            let (_, feeds) = slots.iter().find(|(o, _)| *o == f.output)?;
+            Some(OutputSlot {
+                output: f.output.clone(),
+                feeds,
+            })
+        })
+        .collect();
     describe::binding_stages(&mut r, module, info);
     r.sampling = describe::sampling(&r, module);
     r.output = OutputInfo {

@@ -4,6 +4,7 @@
 //! an error naming the node that reads it, raised while emitting.
 
 use super::Shape;
+use crate::types::ValueType;
 
 /// A host's choices for the module core emits.
 #[derive(Debug, Clone, Copy)]
@@ -16,6 +17,9 @@ pub struct HostInterface {
     /// `surface`). A live node that reads a field the host cannot fill fails to emit, naming
     /// the node.
     pub feeds_surface: fn(&str) -> bool,
+    /// Whether the host has a place for material output `name` of type `ty`: `Err` says
+    /// why not, and emission fails naming the node that feeds the output.
+    pub check_output: fn(&str, ValueType) -> Result<(), String>,
 }
 
 /// The header of a module whose host adds none of its own.
@@ -28,6 +32,7 @@ impl HostInterface {
             shape,
             header: Some(GENERATED_HEADER),
             feeds_surface: |_| true,
+            check_output: |_, _| Ok(()),
         }
     }
 }

@@ -77,6 +77,27 @@ pub fn emit_shaped(linked: &Linked, shape: Shape) -> Result<Emitted, GraphError>
 /// decides what feeds it (varyings and bindings, or a surface record and parameters).
 pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphError> {
     let shape = host.shape;
+    // The entry-point shape draws the material: its fragment writes `color`.
+    if shape == Shape::EntryPoints
+        && let Some(e) = crate::link::missing_color_output(
+            linked.outputs.iter().map(|(name, _, _)| name.as_str()),
+            linked.outputs_location.clone(),
+        )
+    {
+        return Err(e);
+    }
+    for (output, feed, ty) in &linked.outputs {
+        if let Err(message) = (host.check_output)(output, *ty) {
+            let node = match feed {
+                crate::link::Feed::Node { node, .. } => linked.ids[*node].clone(),
+                _ => crate::error::NodeAt::unlocated(&linked.name),
+            };
+            return Err(GraphError::BadNode {
+                node,
+                message: format!("material output `{output}`: {message}"),
+            });
+        }
+    }
     let mut names = Names::new();
     // Output ports first: `n<topological index>_<port>`, the names a reader of the WGSL sees.
     let outputs: Vec<Vec<Option<ValueId>>> = linked

@@ -127,7 +127,7 @@ pub fn mesh_attributes() -> crate::SceneInfo {
 }
 
 /// The surface field the lights arrive in (filled by a loop, see [`write_wesl`]).
-const LIGHTS_FIELD: &str = FrameField::Lights.name();
+pub(crate) const LIGHTS_FIELD: &str = FrameField::Lights.name();
 /// How many lights the body reads (the frame record's).
 const LIGHT_COUNT: u8 = crate::frame::MAX_LIGHTS;
 
@@ -431,13 +431,36 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     // The body: core's function-shape WGSL, emitted without a header of its own.
     w.push_str(&material.wgsl);
     w.push('\n');
+    write_bindings(&mut w, r, 0);
+    let surface_local = "surface";
+    let _ = writeln!(
+        w,
+        "\n@fragment\nfn {FRAGMENT_ENTRY}(mesh: VertexOutput) -> @location(0) vec4<f32> {{"
+    );
+    write_surface_fill(&mut w, r, &feeds, surface_local);
+    let args = call_arguments(r, surface_local);
+    let call = format!("{}({args})", function.name);
+    let color = match function.ty {
+        ValueType::Vec4 => call,
+        ValueType::Vec3 => format!("vec4<f32>({call}, 1.0)"),
+        _ => format!("vec4<f32>(vec3<f32>({call}), 1.0)"),
+    };
+    let _ = writeln!(w, "    return {color};\n}}");
+    Ok(w)
+}
+
+/// The material's bind group declarations (the material block, each texture and sampler) at
+/// the reflection's binding numbers plus `base` (0 for a `Material`, 100 for a
+/// `MaterialExtension`, whose base material owns the low numbers).
+pub(crate) fn write_bindings(w: &mut String, r: &Reflection, base: u32) {
     for b in layout(r) {
         let ty = match &b.kind {
             BevyBindingKind::Uniform { .. } => {
                 let _ = writeln!(
                     w,
                     "@group(constants::MATERIAL_BIND_GROUP) @binding({}) var<uniform> {}: {MATERIAL_STRUCT};",
-                    b.binding, b.wgsl_name
+                    base + b.binding,
+                    b.wgsl_name
                 );
                 continue;
             }
@@ -450,18 +473,25 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
         let _ = writeln!(
             w,
             "@group(constants::MATERIAL_BIND_GROUP) @binding({}) var {}: {ty};",
-            b.binding, b.wgsl_name
+            base + b.binding,
+            b.wgsl_name
         );
     }
-    let surface_local = "surface";
-    let _ = writeln!(
-        w,
-        "\n@fragment\nfn {FRAGMENT_ENTRY}(mesh: VertexOutput) -> @location(0) vec4<f32> {{"
-    );
+}
+
+/// Declares the body's `Surface` record as `surface_local` and fills it from Bevy's
+/// `VertexOutput` (named `mesh`), view and directional lights.
+pub(crate) fn write_surface_fill(
+    w: &mut String,
+    r: &Reflection,
+    feeds: &[&SurfaceFeed],
+    surface_local: &str,
+) {
+    let reads_lights = r.surface.iter().any(|f| f.name == LIGHTS_FIELD);
     if !r.surface.is_empty() {
         let _ = writeln!(w, "    var {surface_local}: Surface;");
     }
-    for f in &feeds {
+    for f in feeds {
         let _ = writeln!(w, "    {surface_local}.{} = {};", f.field, f.value);
     }
     if reads_lights {
@@ -486,6 +516,11 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
              {surface_local}.{LIGHTS_FIELD}[i] = {LIGHT_STRUCT}({fields}\n        );\n    }}"
         );
     }
+}
+
+/// The arguments of a call to one of the body's functions: the surface record, then the
+/// reflection's parameters (the material block and each texture with its sampler).
+pub(crate) fn call_arguments(r: &Reflection, surface_local: &str) -> String {
     let args: Vec<&str> = r
         .parameters
         .iter()
@@ -498,14 +533,7 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
             }
         })
         .collect();
-    let call = format!("{}({})", function.name, args.join(", "));
-    let color = match function.ty {
-        ValueType::Vec4 => call,
-        ValueType::Vec3 => format!("vec4<f32>({call}, 1.0)"),
-        _ => format!("vec4<f32>(vec3<f32>({call}), 1.0)"),
-    };
-    let _ = writeln!(w, "    return {color};\n}}");
-    Ok(w)
+    args.join(", ")
 }
 
 /// Where the generated Rust expects the shader under Bevy's `assets/` (its `SHADER_PATH`):

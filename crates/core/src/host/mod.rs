@@ -14,12 +14,15 @@
 //! - `three`: an ES module exporting `createMaterial(THREE, textures)`, a three.js
 //!   `ShaderMaterial` on three's built-in matrices, attributes and lights ([`three`]);
 //! - `bevy`: a WESL fragment shader for Bevy 0.20's `Material` and its `AsBindGroup` Rust
-//!   struct ([`bevy`]).
+//!   struct ([`bevy`]);
+//! - `bevy-lit`: a WESL `MaterialExtension` of Bevy's `StandardMaterial` whose outputs feed
+//!   Bevy's `PbrInput`, so Bevy lights it ([`bevy_lit`]).
 //!
 //! Compile for one with [`crate::compile_for`]; [`crate::back::write`] then writes what the
 //! material's host lays out.
 
 pub mod bevy;
+pub mod bevy_lit;
 pub mod function;
 mod rename;
 pub mod standalone;
@@ -46,7 +49,7 @@ impl Hosts {
         }
     }
 
-    /// The hosts core ships: `standalone`, `function`, `webgl2`, `three`, `bevy`.
+    /// The hosts core ships: `standalone`, `function`, `webgl2`, `three`, `bevy`, `bevy-lit`.
     pub fn with_std() -> Self {
         let mut hosts = Hosts::empty();
         hosts.register(Arc::new(standalone::Standalone));
@@ -54,6 +57,7 @@ impl Hosts {
         hosts.register(Arc::new(webgl2::WebGl2));
         hosts.register(Arc::new(three::Three));
         hosts.register(Arc::new(bevy::Bevy));
+        hosts.register(Arc::new(bevy_lit::BevyLit));
 
         hosts
     }

@@ -84,17 +84,40 @@ pub(crate) fn check_output(
     })
 }
 
-/// The material outputs `outputs` include `color`.
+/// The material has outputs, and either one is `color` or none is a misspelling of it.
+/// Whether `color` itself is needed is the host's to say: hosts that draw the material need
+/// it ([`missing_color_output`], checked while emitting); hosts whose outputs are slots of an
+/// engine's lit material (normal, uv, occlusion) do not.
 pub(crate) fn check_color_output<'a>(
-    mut outputs: impl Iterator<Item = &'a str> + Clone,
+    outputs: impl Iterator<Item = &'a str> + Clone,
 ) -> Result<(), GraphError> {
-    if outputs.clone().any(|o| o == COLOR_OUTPUT) {
-        return Ok(());
+    let none = outputs.clone().next().is_none();
+    match missing_color_output(outputs, None) {
+        Some(e)
+            if none
+                || matches!(&e, GraphError::MissingColorOutput { suggestion, .. }
+                    if suggestion.is_some()) =>
+        {
+            Err(e)
+        }
+        _ => Ok(()),
     }
-    let names: Vec<&str> = outputs.by_ref().collect();
-    Err(GraphError::MissingColorOutput {
+}
+
+/// The error for material outputs `outputs` (written at `location`) without `color`, or
+/// `None` when they have it.
+pub(crate) fn missing_color_output<'a>(
+    outputs: impl Iterator<Item = &'a str> + Clone,
+    location: Option<crate::location::Location>,
+) -> Option<GraphError> {
+    if outputs.clone().any(|o| o == COLOR_OUTPUT) {
+        return None;
+    }
+    let names: Vec<&str> = outputs.collect();
+    Some(GraphError::MissingColorOutput {
         known: list(&names),
         suggestion: closest(COLOR_OUTPUT, names.iter().copied()).map(str::to_string),
+        location,
     })
 }
 

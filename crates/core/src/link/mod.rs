@@ -16,7 +16,7 @@ mod select;
 
 pub(crate) use checks::{
     check_color_output, check_input, check_output, check_param, consumer_of, find_cycle, list,
-    material_output,
+    material_output, missing_color_output,
 };
 pub use select::{
     Candidate, Choice, SelectError, Selection, VariantCost, VariantRow, VariantTable,
@@ -64,6 +64,8 @@ pub struct Linked {
     pub(crate) light_kinds: Option<Vec<LightKind>>,
     /// What specialization to the scene did, in emission order.
     pub(crate) diagnostics: Vec<Diagnostic>,
+    /// Where the first output was written, for errors about the outputs as a whole.
+    pub(crate) outputs_location: Option<crate::location::Location>,
 }
 
 impl Linked {
@@ -366,6 +368,11 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
         scene: scene.mesh.clone(),
         light_kinds: scene.lights.clone(),
         diagnostics,
+        outputs_location: graph
+            .outputs
+            .keys()
+            .find_map(|name| graph.output_location(name))
+            .cloned(),
     })
 }
 

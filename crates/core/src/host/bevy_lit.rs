@@ -1,0 +1,309 @@
+//! The `bevy-lit` host: a shadeloom material as a `MaterialExtension` of Bevy 0.20's
+//! `StandardMaterial` (`ExtendedMaterial<StandardMaterial, _>`). Its outputs are *slots* of
+//! Bevy's own PBR input, so Bevy lights the result: its directional, point and spot lights
+//! with shadows, fog, `EnvironmentMapLight`, SSAO and tone mapping.
+//!
+//! The fragment is Bevy's own (`bevy_pbr::render::pbr`'s `fragment`, step for step) with the
+//! material's outputs written in between:
+//!
+//! | output | type | feeds |
+//! |---|---|---|
+//! | `uv` | vec2 | `VertexOutput.uv` before `pbr_input_from_standard_material`: every StandardMaterial texture reads the shifted UV (parallax) |
+//! | `normal` | vec3 | `PbrInput.N` (world space, normalized); `world_normal` (shadow bias) stays the mesh's |
+//! | `base_color` | vec3 / vec4 | `PbrInput.material.base_color` (a vec3 keeps the StandardMaterial's alpha) |
+//! | `occlusion` | f32 | multiplies `PbrInput.diffuse_occlusion` and `specular_occlusion` (after the occlusion texture and SSAO) |
+//! | `emissive` | vec3 | `PbrInput.material.emissive` (rgb; its alpha stays) |
+//! | `metallic` | f32 | `PbrInput.material.metallic` |
+//! | `roughness` | f32 | `PbrInput.material.perceptual_roughness` |
+//!
+//! Any other output (a `color` of a material that brings its own lighting) is an error naming
+//! the node that feeds it: such a material is for the `bevy` host's standalone-lit
+//! `Material`. The reflection's `slots` lists what each output feeds.
+//!
+//! The body is core's function shape, as for the `bevy` host, and reads the same `Surface`
+//! values from Bevy's `VertexOutput` and view ([`super::bevy::SURFACE_FEEDS`]). The material's
+//! own bindings take the material bind group's numbers from 100 up, where a
+//! `MaterialExtension`'s bindings go (the StandardMaterial's own sit below).
+//!
+//! Only the forward pass is written: Bevy's prepass (depth, normals for SSAO) and deferred
+//! passes run the StandardMaterial's own shaders, so SSAO and deferred lighting see the
+//! mesh's normal, not the `normal` slot. The `AsBindGroup` Rust for the extension is not
+//! written yet; the WESL is checked by composing it with the real bevy_pbr 0.20.1
+//! (tests/hosts/bevy.rs).
+
+use super::Host;
+use super::bevy::{
+    FORWARD_IO, LIGHTS_FIELD, MATERIAL_BIND_GROUP, VIEW_BINDINGS, call_arguments, surface_feeds,
+    write_bindings, write_surface_fill,
+};
+use crate::back::{ShaderContents, ShaderFile, Target};
+use crate::compiled::CompiledMaterial;
+use crate::emit::{HostInterface, Shape};
+use crate::error::CompileError;
+use crate::reflect::{Conventions, TargetNames, TargetSlot};
+use crate::types::ValueType;
+use std::fmt::Write as _;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BevyLit;
+
+/// Where a `MaterialExtension`'s bindings start in the material bind group.
+pub const EXTENSION_BINDING_BASE: u32 = 100;
+
+/// Bevy's PBR modules the fragment calls.
+const PBR_FRAGMENT: &str = "bevy_pbr::render::pbr_fragment";
+const PBR_FUNCTIONS: &str = "bevy_pbr::render::pbr_functions";
+
+/// One slot: the output's name, the types it takes and what it feeds.
+struct Slot {
+    output: &'static str,
+    types: &'static [ValueType],
+    feeds: &'static str,
+}
+
+const SLOTS: &[Slot] = &[
+    Slot {
+        output: "uv",
+        types: &[ValueType::Vec2],
+        feeds: "VertexOutput.uv (every StandardMaterial texture)",
+    },
+    Slot {
+        output: "normal",
+        types: &[ValueType::Vec3],
+        feeds: "PbrInput.N",
+    },
+    Slot {
+        output: "base_color",
+        types: &[ValueType::Vec3, ValueType::Vec4],
+        feeds: "PbrInput.material.base_color",
+    },
+    Slot {
+        output: "occlusion",
+        types: &[ValueType::F32],
+        feeds: "PbrInput.diffuse_occlusion, PbrInput.specular_occlusion",
+    },
+    Slot {
+        output: "emissive",
+        types: &[ValueType::Vec3],
+        feeds: "PbrInput.material.emissive",
+    },
+    Slot {
+        output: "metallic",
+        types: &[ValueType::F32],
+        feeds: "PbrInput.material.metallic",
+    },
+    Slot {
+        output: "roughness",
+        types: &[ValueType::F32],
+        feeds: "PbrInput.material.perceptual_roughness",
+    },
+];
+
+fn check_output(output: &str, ty: ValueType) -> Result<(), String> {
+    let names = || {
+        SLOTS
+            .iter()
+            .map(|s| s.output)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match SLOTS.iter().find(|s| s.output == output) {
+        Some(slot) if slot.types.contains(&ty) => Ok(()),
+        Some(slot) => Err(format!(
+            "Bevy's {} takes {}, the output is {ty}",
+            slot.feeds,
+            slot.types
+                .iter()
+                .map(|t| t.to_string())
+                .collect::<Vec<_>>()
+                .join(" or ")
+        )),
+        None => Err(format!(
+            "Bevy's PbrInput has no slot for it (slots: {}); a material that brings its own \
+             lighting is for the `bevy` host",
+            names()
+        )),
+    }
+}
+
+impl Host for BevyLit {
+    fn name(&self) -> &'static str {
+        "bevy-lit"
+    }
+    fn summary(&self) -> &'static str {
+        "a WESL MaterialExtension of Bevy 0.20's StandardMaterial: the outputs (normal, uv, \
+         occlusion, base_color, emissive, ...) feed Bevy's PbrInput and Bevy lights it"
+    }
+    fn shape(&self) -> Shape {
+        Shape::Functions
+    }
+    fn interface(&self) -> HostInterface {
+        HostInterface {
+            check_output,
+            ..super::bevy::Bevy.interface()
+        }
+    }
+    fn output_slots(&self) -> Vec<(&'static str, &'static str)> {
+        SLOTS.iter().map(|s| (s.output, s.feeds)).collect()
+    }
+    fn targets(&self) -> &'static [Target] {
+        &[Target::Wgsl]
+    }
+    fn write(
+        &self,
+        material: &CompiledMaterial,
+        target: Target,
+    ) -> Result<Vec<ShaderFile>, CompileError> {
+        if target != Target::Wgsl {
+            return Err(super::unsupported(self, target));
+        }
+        Ok(vec![ShaderFile {
+            stage: None,
+            extension: "wesl",
+            contents: ShaderContents::Text(write_wesl(material)?),
+        }])
+    }
+    /// Bevy's group and binding of each of the material's own bindings (from 100 up).
+    fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
+        let bindings = super::bevy::layout(&material.reflection)
+            .into_iter()
+            .map(|b| TargetSlot {
+                group: crate::reflect::MATERIAL_GROUP,
+                binding: b.binding,
+                name: Some(b.wgsl_name.clone()),
+                set: Some(MATERIAL_BIND_GROUP),
+                slot: Some(EXTENSION_BINDING_BASE + b.binding),
+                note: Some(format!(
+                    "the extension's binding {} (field {})",
+                    EXTENSION_BINDING_BASE + b.binding,
+                    b.field
+                )),
+                ..TargetSlot::default()
+            })
+            .collect();
+        Ok(vec![TargetNames {
+            target: Target::Wgsl.name().into(),
+            bindings,
+            attributes: Vec::new(),
+            fragment_output: Some("fragment: FragmentOutput (Bevy's lit colour)".into()),
+        }])
+    }
+    fn conventions(&self) -> Vec<Conventions> {
+        super::bevy::Bevy.conventions()
+    }
+}
+
+/// The WESL fragment shader: Bevy's PBR fragment with the slots written in.
+fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
+    let feeds = surface_feeds(material)?;
+    let r = &material.reflection;
+    let reads_lights = r.surface.iter().any(|f| f.name == LIGHTS_FIELD);
+    let reads_view = reads_lights || feeds.iter().any(|f| f.value.contains("view."));
+    let mut w = String::with_capacity(material.wgsl.len() + 2048);
+    let _ = writeln!(
+        w,
+        "// Generated by shadeloom (`--host bevy-lit`): material `{}` as a MaterialExtension \
+         of Bevy 0.20's StandardMaterial.\n// Its outputs feed Bevy's PbrInput ({}); Bevy \
+         lights the result.",
+        material.name,
+        r.slots
+            .iter()
+            .map(|s| format!("{} -> {}", s.output, s.feeds))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
+    let defs: Vec<String> = feeds
+        .iter()
+        .filter_map(|f| f.needs.map(|(_, def, attr)| format!("{attr} ({def})")))
+        .collect();
+    if !defs.is_empty() {
+        let _ = writeln!(w, "// The mesh must have {}.", defs.join(", "));
+    }
+    w.push('\n');
+    let _ = writeln!(w, "import {FORWARD_IO}::{{VertexOutput, FragmentOutput}};");
+    let _ = writeln!(
+        w,
+        "import {PBR_FRAGMENT}::pbr_input_from_standard_material;"
+    );
+    let _ = writeln!(
+        w,
+        "import {PBR_FUNCTIONS}::{{alpha_discard, apply_pbr_lighting, main_pass_post_lighting_processing}};"
+    );
+    let _ = writeln!(
+        w,
+        "import bevy_pbr::render::pbr_types::STANDARD_MATERIAL_FLAGS_UNLIT_BIT;"
+    );
+    match (reads_view, reads_lights) {
+        (true, true) => {
+            let _ = writeln!(w, "import {VIEW_BINDINGS}::{{view, lights}};");
+        }
+        (true, false) => {
+            let _ = writeln!(w, "import {VIEW_BINDINGS}::view;");
+        }
+        _ => {}
+    }
+    w.push('\n');
+    w.push_str(&material.wgsl);
+    w.push('\n');
+    write_bindings(&mut w, r, EXTENSION_BINDING_BASE);
+    let surface_local = "surface";
+    w.push_str(
+        "\n@fragment\nfn fragment(mesh: VertexOutput, @builtin(front_facing) is_front: bool) \
+         -> FragmentOutput {\n",
+    );
+    write_surface_fill(&mut w, r, &feeds, surface_local);
+    let args = call_arguments(r, surface_local);
+    let call = |output: &str| {
+        r.functions
+            .iter()
+            .find(|f| f.output == output)
+            .map(|f| (format!("{}({args})", f.name), f.ty))
+    };
+    w.push_str("    var standard = mesh;\n");
+    if let Some((uv, _)) = call("uv") {
+        let _ = writeln!(w, "    standard.uv = {uv};");
+    }
+    w.push_str("    var pbr_input = pbr_input_from_standard_material(standard, is_front);\n");
+    if let Some((n, _)) = call("normal") {
+        let _ = writeln!(w, "    pbr_input.N = normalize({n});");
+    }
+    if let Some((c, ty)) = call("base_color") {
+        let value = match ty {
+            ValueType::Vec3 => format!("vec4<f32>({c}, pbr_input.material.base_color.a)"),
+            _ => c,
+        };
+        let _ = writeln!(w, "    pbr_input.material.base_color = {value};");
+    }
+    if let Some((o, _)) = call("occlusion") {
+        let _ = writeln!(
+            w,
+            "    let occlusion = {o};\n    pbr_input.diffuse_occlusion *= occlusion;\n    \
+             pbr_input.specular_occlusion *= occlusion;"
+        );
+    }
+    if let Some((e, _)) = call("emissive") {
+        let _ = writeln!(
+            w,
+            "    pbr_input.material.emissive = vec4<f32>({e}, pbr_input.material.emissive.a);"
+        );
+    }
+    if let Some((m, _)) = call("metallic") {
+        let _ = writeln!(w, "    pbr_input.material.metallic = {m};");
+    }
+    if let Some((g, _)) = call("roughness") {
+        let _ = writeln!(w, "    pbr_input.material.perceptual_roughness = {g};");
+    }
+    // As bevy_pbr's own `fragment` goes on (render/pbr.wesl, forward path).
+    w.push_str(
+        "    pbr_input.material.base_color = alpha_discard(\n        \
+         pbr_input.material.flags,\n        pbr_input.material.alpha_cutoff,\n        \
+         pbr_input.material.base_color,\n    );\n    \
+         var out: FragmentOutput;\n    \
+         if (pbr_input.material.flags & STANDARD_MATERIAL_FLAGS_UNLIT_BIT) == 0u {\n        \
+         out.color = apply_pbr_lighting(pbr_input);\n    } else {\n        \
+         out.color = pbr_input.material.base_color;\n    }\n    \
+         out.color = main_pass_post_lighting_processing(pbr_input, out.color);\n    \
+         return out;\n}\n",
+    );
+    Ok(w)
+}
