@@ -4,8 +4,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use shadeloom_assets::env::{NonFinitePolicy, decode_rgb};
 use shadeloom_core::ColorSpace;
-use shadeloom_techniques::precompute::env::{NonFinitePolicy, decode_rgb};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, bytes)) = data.split_first() else {
@@ -16,7 +16,7 @@ fuzz_target!(|data: &[u8]| {
     let path = std::env::temp_dir().join(format!("shadeloom-fuzz-{}.{ext}", std::process::id()));
     if std::fs::write(&path, bytes).is_ok() {
         let space = if selector & 0x80 != 0 { ColorSpace::Linear } else { ColorSpace::Srgb };
-        let _ = shadeloom_wgpu::texture::load_2d(&path, space);
-        let _ = shadeloom_wgpu::texture::load_cube(&path, space);
+        let _ = shadeloom_assets::texture::load_2d(&path, space);
+        let _ = shadeloom_assets::texture::load_cube(&path, space);
     }
 });

@@ -16,8 +16,8 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     if ext == "obj" {
-        let _ = shadeloom_techniques::precompute::mesh::load_obj(&path);
+        let _ = shadeloom_assets::MeshData::load_obj(&path);
     }
     // Loading generates missing normals and tangents.
-    let _ = shadeloom_wgpu::MeshData::load(&path);
+    let _ = shadeloom_assets::MeshData::load(&path);
 });

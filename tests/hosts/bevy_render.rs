@@ -31,13 +31,13 @@ use super::three::scene as three_scene;
 use super::webgl2::textures;
 use super::{example_materials, stem};
 use glam::Vec3;
+use shadeloom_assets::texture;
 use shadeloom_core::compile_for;
 use shadeloom_core::host::Hosts;
 use shadeloom_core::host::bevy::mesh_attributes;
 use shadeloom_core::material::load_str;
 use shadeloom_wgpu::frame::{Light, Projection};
 use shadeloom_wgpu::harness::Affine;
-use shadeloom_wgpu::texture;
 use shadeloom_wgpu::{FrameUniform, GpuMaterial, TargetFormat, test_renderer};
 use std::path::{Path, PathBuf};
 

@@ -4,7 +4,7 @@
 
 use super::{run_ok, tool};
 use glam::{Vec2, Vec3, Vec4};
-use shadeloom_wgpu::MeshData;
+use shadeloom_assets::MeshData;
 use shadeloom_wgpu::frame::Light;
 use shadeloom_wgpu::harness::{Affine, HarnessScene};
 

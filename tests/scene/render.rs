@@ -4,10 +4,10 @@
 
 use super::*;
 use glam::{Vec2, Vec3, Vec4};
+use shadeloom_assets::texture::TextureData;
 use shadeloom_core::std_nodes::{Combine, Split, Texture};
 use shadeloom_core::{ColorSpace, Options, TextureDimension, ValueType};
 use shadeloom_wgpu::harness::{Affine, Comparison, Harness, HarnessScene, compare_image};
-use shadeloom_wgpu::texture::TextureData;
 use shadeloom_wgpu::{GpuMaterial, Light, Renderer, TextureResources, test_renderer};
 
 const SIZE: u32 = 48;

@@ -11,6 +11,7 @@
 //! fragment work dominates).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use shadeloom_assets::MeshData;
 use shadeloom_core::reflect::Reflection;
 use shadeloom_core::{Builtin, CompiledMaterial, Graph, Options, Registry, SceneInfo, compile};
 use shadeloom_wgpu::*;

@@ -1,11 +1,11 @@
 //! The scene environment behind the `@environment`, `@irradiance` and `@specular` roles, baked
-//! from an equirect HDR image with the techniques crate's precomputation (its conventions:
-//! see `shadeloom_techniques::precompute`).
+//! from an equirect HDR image (read by `shadeloom_assets::env`) with the techniques crate's
+//! precomputation (its conventions: see `shadeloom_techniques::precompute`), then uploaded.
 
-use crate::error::{RenderError, TextureError};
+use crate::error::RenderError;
 use crate::renderer::{GpuTexture, Renderer};
-use crate::texture::{Texels, TextureData};
-use shadeloom_techniques::precompute::env::{CubeImage, EquirectImage, SanitizeReport};
+use shadeloom_assets::env::{CubeImage, EquirectImage, SanitizeReport};
+use shadeloom_assets::{Texels, TextureData, TextureError};
 use shadeloom_techniques::precompute::irradiance::irradiance_cube_brute_force;
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use std::path::Path;
@@ -25,7 +25,8 @@ pub struct EnvironmentOptions {
     pub specular: PrefilterOptions,
     /// Make the `@environment` 2D texture (the source at full size with its mips, by far the
     /// largest map: 715 MB for 8192 x 4096). `render` turns it off for a material that does
-    /// not read it; a material that does then fails with [`TextureError::NotBaked`].
+    /// not read it; a material that does then fails with
+    /// [`TextureSourceError::NotBaked`](crate::error::TextureSourceError::NotBaked).
     pub equirect: bool,
 }
 
@@ -155,15 +156,14 @@ impl EnvironmentMaps {
         })
     }
 
-    /// Loads an equirect `.hdr` / `.exr` (non-finite texels become black, see the techniques
-    /// crate) and bakes it.
+    /// Loads an equirect `.hdr` / `.exr` (non-finite texels become black, see
+    /// `shadeloom_assets::env`) and bakes it.
     pub fn load(path: &Path, opts: &EnvironmentOptions) -> Result<Self, TextureError> {
-        let loaded = shadeloom_techniques::precompute::env::load_equirect(path).map_err(|e| {
-            TextureError::Decode {
+        let loaded =
+            shadeloom_assets::env::load_equirect(path).map_err(|e| TextureError::Decode {
                 path: path.to_path_buf(),
                 message: e.to_string(),
-            }
-        })?;
+            })?;
         let mut maps = Self::from_equirect(&loaded.image, opts)?;
         maps.sanitized = loaded.report;
         Ok(maps)
@@ -210,7 +210,7 @@ impl Environment {
             location: None,
             binding: "environment".into(),
             source_name: path.display().to_string(),
-            error: Box::new(error),
+            error: Box::new(error.into()),
         })?;
         Self::upload(renderer, &maps)
     }

@@ -30,11 +30,12 @@
 //! flips as well): the back-face-culled pipeline then draws each side once, the back side
 //! with the normal facing the viewer, as glTF asks (no culling, normal flipped on back faces).
 
-use crate::error::{GltfImageError, MeshError, RenderError};
+use crate::error::RenderError;
 use crate::material::{GpuMaterial, TextureResources};
-use crate::mesh::MeshData;
 use crate::renderer::Renderer;
-use crate::texture::TextureData;
+use shadeloom_assets::MeshData;
+use shadeloom_assets::TextureData;
+use shadeloom_assets::{GltfImageError, MeshError};
 use shadeloom_core::Limits;
 use shadeloom_core::input::AssetRoots;
 use std::path::Path;
@@ -191,7 +192,7 @@ impl DecodedImages<'_> {
                     .to_vec()
             }
             gltf::image::Source::Uri { uri, .. } => {
-                crate::gltf_input::read_uri(uri, self.limits, self.roots)?
+                shadeloom_assets::mesh::gltf::read_uri(uri, self.limits, self.roots)?
             }
         };
         let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
@@ -248,14 +249,14 @@ impl GltfMaterial {
     }
 
     /// [`GltfMaterial::load`] with the file, its buffers and its images read through the
-    /// bounded input of [`crate::gltf_input`] (URIs inside `roots`), images decoded only after
+    /// bounded input of [`shadeloom_assets::mesh::gltf`] (URIs inside `roots`), images decoded only after
     /// their header passed `limits`.
     pub fn load_with(path: &Path, limits: &Limits, roots: &AssetRoots) -> Result<Self, MeshError> {
         let err = |message: String| MeshError::Load {
             path: path.to_path_buf(),
             message,
         };
-        let (doc, buffers) = crate::gltf_input::import(path, limits, roots)?;
+        let (doc, buffers) = shadeloom_assets::mesh::gltf::import(path, limits, roots)?;
         let dir = path
             .parent()
             .filter(|p| !p.as_os_str().is_empty())

@@ -37,9 +37,9 @@
 use crate::error::{ComparisonError, RenderError};
 use crate::frame::{FrameUniform, Light, LightUniform, MAX_LIGHTS};
 use crate::material::GpuMaterial;
-use crate::mesh::MeshData;
 use crate::renderer::{GpuMesh, Readback, RenderTarget, Renderer, TargetFormat};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use shadeloom_assets::MeshData;
 use std::ops::{Add, Mul};
 
 /// `origin + dx * x + dy * y` over normalized device coordinates.

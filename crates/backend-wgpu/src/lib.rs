@@ -10,7 +10,7 @@
 //! use shadeloom_wgpu::*;
 //! # fn demo(compiled: &shadeloom_core::CompiledMaterial) -> Result<(), RenderError> {
 //! let renderer = Renderer::new()?;
-//! let mesh = renderer.upload_mesh(&MeshData::builtin("sphere")?)?;
+//! let mesh = renderer.upload_mesh(&shadeloom_assets::MeshData::builtin("sphere")?)?;
 //! let mut resources = TextureResources::new("."); // textures relative to the material file
 //! let mut material = GpuMaterial::from_compiled(&renderer, compiled, &mut resources)?;
 //! material.set_param("tint.value", &[1.0, 0.2, 0.2])?; // no recompilation
@@ -27,11 +27,8 @@
 //!   readback (256-byte row padding removed), PNG / EXR writing; [`test_renderer`] for tests.
 //! * [`material`]: pipelines and bind groups from the reflection; [`TextureResources`] resolves
 //!   texture sources (files, `@` roles and patterns).
-//! * [`texture`]: image / HDR / EXR / DDS / KTX2 / cube-face loading, equirect -> cube, mips,
-//!   generated patterns, DDS / KTX2 writing.
 //! * [`gltf_material`]: a glTF asset's own material (`@mesh.*` textures with their samplers,
 //!   factors and texture parameters as uniform values, `doubleSided`).
-//! * [`mesh`]: built-in plane / sphere / cube / torus, OBJ and glTF, normals and tangents.
 //! * [`env`](mod@env): the scene environment (`@environment`, `@irradiance`, `@specular`).
 //! * [`frame`]: camera, lights and the frame block.
 //! * [`surface`]: presenting to a window (a swap chain, the scene target, a text overlay
@@ -41,8 +38,12 @@
 //! * [`harness`]: renders a material with analytically known per-pixel inputs and compares it
 //!   with a CPU reference, pixel by pixel — the GPU-vs-CPU test harness for techniques.
 //!
-//! Errors are typed ([`RenderError`], [`TextureError`], [`MeshError`]) and name the binding and
-//! file at fault; wgpu validation errors are captured in error scopes and returned, not panicked.
+//! Texture data and meshes come from `shadeloom_assets` (files, patterns, mips, cube resampling,
+//! the one mesh type); this crate only uploads and draws them.
+//!
+//! Errors are typed ([`RenderError`], [`TextureSourceError`], and the assets crate's
+//! `TextureError` and `MeshError` they wrap) and name the binding and file at fault; wgpu
+//! validation errors are captured in error scopes and returned, not panicked.
 
 /// The wgpu this back end is built on, for callers that name its types (texture formats,
 /// features) without depending on a matching version themselves.
@@ -51,30 +52,22 @@ pub use wgpu;
 pub mod env;
 pub mod error;
 pub mod frame;
-pub mod gltf_input;
 pub mod gltf_material;
 pub mod harness;
 pub mod material;
-pub mod mesh;
 mod readback;
 pub mod renderer;
 pub mod surface;
-pub mod texture;
 pub mod timing;
 
 pub use env::{Environment, EnvironmentMaps, EnvironmentOptions};
-pub use error::{
-    ComparisonError, GltfImageError, MeshError, RenderError, TextureDataError, TextureError,
-    UriError,
-};
+pub use error::{ComparisonError, RenderError, TextureSourceError};
 pub use frame::{Camera, FrameUniform, Light, LightUniform, Projection, Scene};
 pub use gltf_material::{GltfMaterial, load_mesh_with_material, load_mesh_with_material_with};
 pub use material::{GpuMaterial, TextureResources};
-pub use mesh::MeshData;
 pub use renderer::{
     Draw, Drawable, GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat,
     test_renderer,
 };
 pub use surface::WindowSurface;
-pub use texture::TextureData;
 pub use timing::{Clock, DrawTiming};

@@ -3,9 +3,10 @@
 //! and the textures its bindings name, resolved through [`TextureResources`].
 
 use crate::env::Environment;
-use crate::error::{RenderError, TextureError};
+use crate::error::{RenderError, TextureSourceError};
 use crate::renderer::{DEPTH_FORMAT, Drawable, GpuMesh, GpuTexture, Renderer, TargetFormat};
-use crate::texture::{self, dimension_name};
+use shadeloom_assets::TextureError;
+use shadeloom_assets::texture::{self, dimension_name};
 use shadeloom_core::reflect::{BindingKind, MATERIAL_GROUP, Reflection};
 use shadeloom_core::{Attribute, ColorSpace, SamplerState, Stage, TextureDesc, TextureDimension};
 use std::collections::HashMap;
@@ -98,7 +99,7 @@ impl TextureResources {
         binding: &str,
         desc: &TextureDesc,
     ) -> Result<GpuTexture, RenderError> {
-        let wrap = |error: TextureError| RenderError::Texture {
+        let wrap = |error: TextureSourceError| RenderError::Texture {
             node: None,
             location: None,
             binding: binding.to_string(),
@@ -109,11 +110,14 @@ impl TextureResources {
             if t.dimension == desc.dimension {
                 Ok(t)
             } else {
-                Err(wrap(TextureError::Dimension {
-                    source_name: desc.source.clone(),
-                    found: dimension_name(t.dimension),
-                    wanted: dimension_name(desc.dimension),
-                }))
+                Err(wrap(
+                    TextureError::Dimension {
+                        source_name: desc.source.clone(),
+                        found: dimension_name(t.dimension),
+                        wanted: dimension_name(desc.dimension),
+                    }
+                    .into(),
+                ))
             }
         };
         if let Some(t) = self.named.get(&desc.source) {
@@ -121,14 +125,14 @@ impl TextureResources {
         }
         if ENVIRONMENT_ROLES.contains(&desc.source.as_str()) {
             let env = self.environment.as_ref().ok_or_else(|| {
-                wrap(TextureError::NoEnvironment {
+                wrap(TextureSourceError::NoEnvironment {
                     role: desc.source.clone(),
                 })
             })?;
             let t = match (desc.source.as_str(), desc.dimension) {
                 ("@environment", TextureDimension::D2) => {
                     env.equirect.clone().ok_or_else(|| {
-                        wrap(TextureError::NotBaked {
+                        wrap(TextureSourceError::NotBaked {
                             role: desc.source.clone(),
                         })
                     })?
@@ -149,7 +153,7 @@ impl TextureResources {
                     let mut known: Vec<&str> = ENVIRONMENT_ROLES.to_vec();
                     known.extend(texture::PATTERNS);
                     known.extend(self.named.keys().map(String::as_str));
-                    wrap(TextureError::UnknownRole {
+                    wrap(TextureSourceError::UnknownRole {
                         role: desc.source.clone(),
                         known: known.join(", "),
                     })
@@ -160,7 +164,7 @@ impl TextureResources {
                 TextureDimension::Cube => {
                     let face = base.base_level();
                     texture::TextureData::cube_from_faces(std::array::from_fn(|_| face.clone()))
-                        .map_err(|e| wrap(TextureError::from(e)))?
+                        .map_err(|e| wrap(TextureError::from(e).into()))?
                         .with_mips()
                 }
             }
@@ -169,9 +173,9 @@ impl TextureResources {
                 let roots = shadeloom_core::input::AssetRoots::new(&self.base_dir);
                 (roots, shadeloom_core::Limits::default())
             });
-            let path = texture::resolve_source(&roots, &desc.source).map_err(wrap)?;
+            let path = texture::resolve_source(&roots, &desc.source).map_err(|e| wrap(e.into()))?;
             let data = texture::load_file_with(&path, desc.dimension, desc.color_space, &limits)
-                .map_err(wrap)?;
+                .map_err(|e| wrap(e.into()))?;
             if data.mip_levels == 1 {
                 data.with_mips()
             } else {

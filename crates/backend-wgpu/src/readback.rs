@@ -4,7 +4,7 @@
 
 use crate::error::RenderError;
 use crate::renderer::{GpuTexture, Readback, RenderTarget, Renderer, TargetFormat};
-use crate::texture::mip_extent;
+use shadeloom_assets::texture::mip_extent;
 
 /// Which part of a texture to copy.
 struct CopyRegion<'t> {

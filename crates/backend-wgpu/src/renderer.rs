@@ -1,9 +1,10 @@
 //! The device, uploads (textures, meshes), offscreen targets, drawing and readback.
 
-use crate::error::{MeshError, RenderError};
+use crate::error::RenderError;
 use crate::frame::FrameUniform;
-use crate::mesh::MeshData;
-use crate::texture::{Texels, TextureData, linear_to_srgb8};
+use shadeloom_assets::MeshData;
+use shadeloom_assets::texture::{Texels, TextureData, linear_to_srgb8, srgb8_to_linear};
+use shadeloom_assets::{MeshError, MeshProblem};
 use shadeloom_core::{Attribute, FilterMode, SamplerState, TextureDimension, WrapMode};
 use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt;
@@ -133,9 +134,9 @@ impl Readback {
             Readback::Srgb8(i) => image::Rgba32FImage::from_fn(i.width(), i.height(), |x, y| {
                 let p = i.get_pixel(x, y).0;
                 image::Rgba([
-                    crate::texture::srgb8_to_linear(p[0]),
-                    crate::texture::srgb8_to_linear(p[1]),
-                    crate::texture::srgb8_to_linear(p[2]),
+                    srgb8_to_linear(p[0]),
+                    srgb8_to_linear(p[1]),
+                    srgb8_to_linear(p[2]),
                     f32::from(p[3]) / 255.0,
                 ])
             }),
@@ -484,11 +485,11 @@ impl Renderer {
 
     /// Uploads a mesh after validating it.
     pub fn upload_mesh(&self, mesh: &MeshData) -> Result<GpuMesh, RenderError> {
-        mesh.validate()?;
+        mesh.validate_drawable()?;
         if mesh.indices.len() > u32::MAX as usize {
             return Err(MeshError::Invalid {
                 mesh: mesh.name.clone(),
-                message: "too many indices".into(),
+                problem: MeshProblem::TooManyIndices(mesh.indices.len()),
             }
             .into());
         }

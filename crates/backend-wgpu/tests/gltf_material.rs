@@ -5,6 +5,7 @@
 //! target, so the pixels are the normals.
 
 use glam::Vec3;
+use shadeloom_assets::MeshData;
 use shadeloom_core::SceneInfo;
 use shadeloom_wgpu::gltf_material::{double_sided, uv_transform_rows};
 use shadeloom_wgpu::*;

@@ -2,6 +2,8 @@
 //! where `test_renderer` fails the test.
 
 use glam::{Vec2, Vec3, Vec4};
+use shadeloom_assets::MeshData;
+use shadeloom_assets::texture::{self, Texels, TextureData};
 use shadeloom_core::reflect::{
     Binding, BindingKind, FRAME_SIZE, FRAME_WGSL, Reflection, UniformField, VertexAttribute,
 };
@@ -10,7 +12,6 @@ use shadeloom_core::{
     SceneInfo, Stage, TextureDesc, TextureDimension, ValueType, compile,
 };
 use shadeloom_wgpu::harness::{Affine, Harness, HarnessScene};
-use shadeloom_wgpu::texture::{self, Texels, TextureData};
 use shadeloom_wgpu::*;
 
 mod support;
@@ -872,7 +873,7 @@ fn bad_inputs_are_typed_errors_naming_what_failed() {
 
 #[test]
 fn environment_roles_bind_baked_maps() {
-    use shadeloom_techniques::precompute::env::EquirectImage;
+    use shadeloom_assets::env::EquirectImage;
     use shadeloom_techniques::precompute::prefilter::PrefilterOptions;
     let Some(renderer) = test_renderer() else {
         return;

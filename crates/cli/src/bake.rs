@@ -26,14 +26,14 @@ use std::path::{Path, PathBuf};
 use crate::input::{self, InputArgs};
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
-use shadeloom_techniques::precompute::env::{
+use shadeloom_assets::MeshData;
+use shadeloom_assets::env::{
     CubeFace, EquirectImage, LoadedEnv, check_cube_faces, load_equirect, write_cube_faces,
 };
+use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
 use shadeloom_techniques::precompute::irradiance::irradiance_cube;
 use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions};
 use shadeloom_techniques::precompute::lights_fit::LitSh;
-use shadeloom_techniques::precompute::mesh::{TriMesh, load_obj_with};
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use shadeloom_techniques::precompute::sh::{
     SH_CONVENTION, ShCoefficients, Window, WindowMode, choose_window, project_equirect,
@@ -430,7 +430,7 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
     Ok(())
 }
 
-fn write_ao(path: &Path, mesh: &TriMesh, ao: &[f32], samples: u32) -> Result<(), BoxError> {
+fn write_ao(path: &Path, mesh: &MeshData, ao: &[f32], samples: u32) -> Result<(), BoxError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -443,10 +443,10 @@ fn write_ao(path: &Path, mesh: &TriMesh, ao: &[f32], samples: u32) -> Result<(),
                 "# shadeloom bake-ao: cosine-weighted accessibility (1 = open) as vertex colour, {samples} rays/vertex"
             );
             for (p, a) in mesh.positions.iter().zip(ao) {
-                let _ = writeln!(out, "v {} {} {} {a} {a} {a}", p.x, p.y, p.z);
+                let _ = writeln!(out, "v {} {} {} {a} {a} {a}", p[0], p[1], p[2]);
             }
-            for n in &mesh.normals {
-                let _ = writeln!(out, "vn {} {} {}", n.x, n.y, n.z);
+            for n in mesh.normals.iter().flatten() {
+                let _ = writeln!(out, "vn {} {} {}", n[0], n[1], n[2]);
             }
             for t in mesh.indices.chunks_exact(3) {
                 let (a, b, c) = (t[0] + 1, t[1] + 1, t[2] + 1);
@@ -454,7 +454,7 @@ fn write_ao(path: &Path, mesh: &TriMesh, ao: &[f32], samples: u32) -> Result<(),
             }
         }
         Some("json") => {
-            let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
+            let positions = &mesh.positions;
             out = serde_json::to_string(&json!({
                 "vertex_count": mesh.positions.len(),
                 "samples": samples,
@@ -468,28 +468,12 @@ fn write_ao(path: &Path, mesh: &TriMesh, ao: &[f32], samples: u32) -> Result<(),
         Some("csv") => {
             out.push_str("index,x,y,z,ao\n");
             for (i, (p, a)) in mesh.positions.iter().zip(ao).enumerate() {
-                let _ = writeln!(out, "{i},{},{},{},{a}", p.x, p.y, p.z);
+                let _ = writeln!(out, "{i},{},{},{},{a}", p[0], p[1], p[2]);
             }
         }
         _ => return Err(format!("{}: use a .obj, .json or .csv output", path.display()).into()),
     }
     input::write_atomic(path, out.as_bytes())
-}
-
-/// The renderer's mesh as the baker's triangle mesh (positions, normals, first UV set).
-pub fn tri_mesh(mesh: &shadeloom_wgpu::MeshData) -> TriMesh {
-    use glam::{Vec2, Vec3};
-    TriMesh {
-        positions: mesh.positions.iter().map(|p| Vec3::from(*p)).collect(),
-        normals: mesh
-            .normals
-            .iter()
-            .flatten()
-            .map(|n| Vec3::from(*n))
-            .collect(),
-        uvs: mesh.uv0.iter().flatten().map(|u| Vec2::from(*u)).collect(),
-        indices: mesh.indices.clone(),
-    }
 }
 
 pub fn run_bake_ao(args: BakeAoArgs) -> Result<(), BoxError> {
@@ -507,11 +491,9 @@ pub fn run_bake_ao(args: BakeAoArgs) -> Result<(), BoxError> {
     let mesh = if matches!(ext.as_deref(), Some("gltf" | "glb")) {
         // The renderer's loader reads glTF (node transforms applied, normals generated).
         let roots = args.input.roots(&args.mesh);
-        tri_mesh(&shadeloom_wgpu::MeshData::load_with(
-            &args.mesh, &limits, &roots,
-        )?)
+        MeshData::load_with(&args.mesh, &limits, &roots)?
     } else {
-        load_obj_with(&args.mesh, &limits)?
+        MeshData::load_obj_with(&args.mesh, &limits)?
     };
     let opts = AoOptions {
         samples: args.samples,
@@ -726,10 +708,10 @@ mod tests {
 
     fn load_irradiance_face(path: &Path) -> (usize, f32) {
         let bytes = std::fs::read(path).expect("face");
-        let img = shadeloom_techniques::precompute::env::decode_rgb(
+        let img = shadeloom_assets::env::decode_rgb(
             &bytes,
             "face",
-            shadeloom_techniques::precompute::env::NonFinitePolicy::Reject,
+            shadeloom_assets::env::NonFinitePolicy::Reject,
         )
         .expect("decodes");
         (
@@ -819,8 +801,8 @@ mod tests {
     /// Reloads an OBJ written by bake-ao with the library loader; checks every `v` line carries a
     /// colour in [0, 1] and returns the vertex count.
     fn reload_coloured_obj(path: &Path) -> usize {
-        let mesh = load_obj_with(path, &Default::default()).expect("reload");
-        assert_eq!(mesh.normals.len(), mesh.positions.len());
+        let mesh = MeshData::load_obj(path).expect("reload");
+        assert!(mesh.vertex_normals().is_some());
         let text = std::fs::read_to_string(path).expect("obj");
         let mut coloured = 0;
         for line in text.lines().filter(|l| l.starts_with("v ")) {

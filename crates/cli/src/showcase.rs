@@ -6,12 +6,13 @@ use crate::bundled;
 use clap::Args;
 use glam::{Mat4, Vec3};
 use image::{Rgba, RgbaImage};
+use shadeloom_assets::MeshData;
 use shadeloom_core::back::{self, Target};
 use shadeloom_core::{CompiledMaterial, SceneInfo};
 use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
 use shadeloom_wgpu::{
-    Camera, Environment, EnvironmentOptions, FrameUniform, GpuMaterial, Light, MeshData, Renderer,
-    Scene, TargetFormat, TextureResources,
+    Camera, Environment, EnvironmentOptions, FrameUniform, GpuMaterial, Light, Renderer, Scene,
+    TargetFormat, TextureResources,
 };
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -226,9 +227,8 @@ fn with_ground(mut mesh: MeshData) -> MeshData {
 
 /// Bakes per-vertex AO (cosine-weighted accessibility) into the mesh's occlusion attribute.
 fn with_ao(mut mesh: MeshData, what: &str) -> Result<MeshData, Box<dyn std::error::Error>> {
-    let tri = crate::bake::tri_mesh(&mesh);
     let ao = bake_vertex_ao(
-        &tri,
+        &mesh,
         &AoOptions {
             samples: 256,
             progress: true,

@@ -8,12 +8,12 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use shadeloom_assets::MeshData;
+use shadeloom_assets::env::{EquirectImage, load_equirect};
 use shadeloom_techniques::precompute::ao::{AoBaker, AoOptions};
-use shadeloom_techniques::precompute::env::{EquirectImage, load_equirect};
 use shadeloom_techniques::precompute::irradiance::{
     irradiance_cube_brute_force, irradiance_cube_from_sh,
 };
-use shadeloom_techniques::precompute::mesh::benchmark_sphere;
 use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
 use shadeloom_techniques::precompute::sh::{auto_window, project_cube, project_equirect};
 
@@ -86,7 +86,7 @@ fn prefilter(c: &mut Criterion) {
 }
 
 fn ao(c: &mut Criterion) {
-    let mesh = benchmark_sphere();
+    let mesh = MeshData::baking_benchmark_sphere();
     let mut g = c.benchmark_group("ao_bake");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
     g.bench_function("bvh build 100k triangles", |b| {
@@ -123,7 +123,7 @@ fn process_cpu_seconds() -> Option<f64> {
 /// report rays per CPU-second of this process, which other load does not dilute, and that
 /// times the core count as what the same cores would give undisturbed.
 fn ao_cpu_time_summary(_c: &mut Criterion) {
-    let mesh = benchmark_sphere();
+    let mesh = MeshData::baking_benchmark_sphere();
     let baker = match AoBaker::new(&mesh) {
         Ok(b) => b,
         Err(e) => panic!("bvh: {e}"),

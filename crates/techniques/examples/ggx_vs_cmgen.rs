@@ -9,9 +9,7 @@
 //! `--mapping filament`). Prints a markdown table of mean / max relative luminance error at
 //! 384 probe directions. Run by `crates/cli/scripts/ggx_vs_cmgen.sh`.
 
-use shadeloom_techniques::precompute::env::{
-    CubeImage, NonFinitePolicy, load_cube_faces, load_equirect,
-};
+use shadeloom_assets::env::{CubeImage, NonFinitePolicy, load_cube_faces, load_equirect};
 use shadeloom_techniques::precompute::ggx::RoughnessMapping;
 use shadeloom_techniques::precompute::ggx_error::{
     GgxReference, chain_error, cmgen_lookup, fibonacci_directions, reference_values,

@@ -471,9 +471,9 @@ pub fn register(r: &mut Registry) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::precompute::env::EquirectImage;
     use crate::precompute::sh::{irradiance_from_sh9, project_equirect};
     use glam::DVec3;
+    use shadeloom_assets::env::EquirectImage;
     use shadeloom_core::probe::validate_node;
     use std::f64::consts::PI;
 

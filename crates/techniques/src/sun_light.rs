@@ -209,9 +209,9 @@ pub fn register(r: &mut Registry) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::precompute::env::EquirectImage;
     use crate::precompute::lights::LightOptions;
     use crate::precompute::sampling::fibonacci_sphere;
+    use shadeloom_assets::env::EquirectImage;
     use shadeloom_core::back::{self, ShaderContents, Target};
     use shadeloom_core::probe::validate_node;
     use shadeloom_core::{Graph, SceneInfo, compile};

@@ -5,9 +5,9 @@
 //! (`@environment` / `@irradiance` / `@specular`, small sizes so the page stays a few MB), and
 //! stand-ins for a glTF asset's `@mesh.*` maps (patterns of the same kind).
 
+use shadeloom_assets::texture::{self, Texels, TextureData};
 use shadeloom_core::{ColorSpace, CompiledMaterial, TextureDesc, TextureDimension};
 use shadeloom_techniques::precompute::prefilter::PrefilterOptions;
-use shadeloom_wgpu::texture::{self, Texels, TextureData};
 use shadeloom_wgpu::{EnvironmentMaps, EnvironmentOptions, Renderer, TextureResources};
 use std::path::Path;
 

@@ -38,6 +38,7 @@ mod sh_eval;
 mod texture_sample;
 
 use glam::{Mat3, Vec2, Vec3, Vec4, Vec4Swizzles};
+use shadeloom_assets::texture::{Texels, TextureData, srgb8_to_linear};
 use shadeloom_core::std_nodes::{Combine, Split, Swizzle, Texture, Uniform};
 use shadeloom_core::{
     ColorSpace, CompiledMaterial, Graph, NodeRef, SceneInfo, Source, TextureDimension, Value,
@@ -47,7 +48,6 @@ use shadeloom_techniques::env as envl;
 use shadeloom_techniques::precompute::{CubeImage, EquirectImage};
 use shadeloom_techniques::texture::reference::Image;
 use shadeloom_wgpu::harness::{Affine, Comparison, Harness, HarnessScene, PixelInputs};
-use shadeloom_wgpu::texture::{Texels, TextureData, srgb8_to_linear};
 use shadeloom_wgpu::{GpuMaterial, Light, Renderer, TextureResources, test_renderer};
 use std::f32::consts::{FRAC_1_PI, TAU};
 

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use shadeloom_techniques::precompute::env::{
+use shadeloom_assets::env::{
     CubeFace, CubeImage, cube_dir_to_face_uv, write_cube_faces, write_rgb_image,
 };
 use shadeloom_techniques::precompute::ggx::{GgxOptions, RoughnessMapping, dfg_lut, prefilter_ggx};
@@ -282,9 +282,9 @@ mod tests {
         let load = |dir: &Path, stem: &str| {
             let paths =
                 ["px", "nx", "py", "ny", "pz", "nz"].map(|f| dir.join(format!("{stem}_{f}.hdr")));
-            shadeloom_techniques::precompute::env::load_cube_faces(
+            shadeloom_assets::env::load_cube_faces(
                 &paths,
-                shadeloom_techniques::precompute::env::NonFinitePolicy::Reject,
+                shadeloom_assets::env::NonFinitePolicy::Reject,
             )
             .unwrap()
             .0

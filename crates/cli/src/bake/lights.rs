@@ -61,7 +61,7 @@ pub fn json_with_lights(
 mod tests {
     use super::super::*;
     use super::*;
-    use shadeloom_techniques::precompute::env::load_equirect;
+    use shadeloom_assets::env::load_equirect;
     use shadeloom_techniques::precompute::lights::LightOptions;
     use shadeloom_techniques::precompute::lights_fit::LitSh;
     use shadeloom_techniques::sun_light::{ShLights, params_from_bake};

@@ -47,7 +47,7 @@ pub enum ViewError {
     #[error(transparent)]
     Render(#[from] shadeloom_wgpu::RenderError),
     #[error(transparent)]
-    Mesh(#[from] shadeloom_wgpu::MeshError),
+    Mesh(#[from] shadeloom_assets::MeshError),
     #[error(transparent)]
     Watch(#[from] watch::WatchError),
     #[error("cannot open a window (is DISPLAY set to a running X server?): {0}")]

@@ -7,10 +7,10 @@ use super::controls::{Orbit, ParamEditor};
 use super::overlay::{self, ERROR, HIGHLIGHT, Line, TEXT};
 use crate::compile::try_load_and_compile;
 use crate::render::studio_scene;
+use shadeloom_assets::texture::srgb8_to_linear;
 use shadeloom_core::probe::{PortRef, Probed, probe_port};
 use shadeloom_core::visualize::View;
 use shadeloom_core::{Attribute, SceneInfo};
-use shadeloom_wgpu::texture::srgb8_to_linear;
 use shadeloom_wgpu::{
     Environment, EnvironmentOptions, FrameUniform, GltfMaterial, GpuMaterial, GpuMesh, Renderer,
     TextureResources, WindowSurface, load_mesh_with_material,

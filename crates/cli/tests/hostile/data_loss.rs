@@ -114,7 +114,7 @@ fn a_huge_sky_is_an_error_not_inf_in_the_output() {
     // 3e38 in every texel: the SH sums overflow f32.
     let dir = scratch("huge-sky");
     let sky = shadeloom_techniques::precompute::EquirectImage::from_fn(16, 8, |_| [3e38; 3]);
-    shadeloom_techniques::precompute::env::write_rgb_image(
+    shadeloom_assets::env::write_rgb_image(
         dir.join("sky.exr"),
         sky.width(),
         sky.height(),

@@ -57,10 +57,10 @@ fn image_headers_are_checked_before_decoding() {
         "--max-image-dimension",
     ]);
     // Texture files are checked by the same header rule (the library's loader, no GPU needed).
+    use shadeloom_assets::TextureError;
+    use shadeloom_assets::texture::load_2d;
     use shadeloom_core::ColorSpace;
     use shadeloom_core::limits::Limit;
-    use shadeloom_wgpu::error::TextureError;
-    use shadeloom_wgpu::texture::load_2d;
     let big = write(&dir, "big.png", lying_png(11000, 11000, false));
     assert!(matches!(
         load_2d(&big, ColorSpace::Srgb),
@@ -112,9 +112,9 @@ fn render_size_and_camera_are_range_checked_first() {
 
 #[test]
 fn texture_sources_stay_inside_the_asset_root() {
+    use shadeloom_assets::TextureError;
+    use shadeloom_assets::texture::resolve_source;
     use shadeloom_core::input::{AssetRoots, InputError};
-    use shadeloom_wgpu::error::TextureError;
-    use shadeloom_wgpu::texture::resolve_source;
     let dir = scratch("roots");
     let material_dir = dir.join("material");
     std::fs::create_dir_all(material_dir.join("tex")).expect("dirs");

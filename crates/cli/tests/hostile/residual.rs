@@ -145,7 +145,7 @@ fn bake_ibl_of_a_sky_whose_irradiance_overflows_f32_fails_and_writes_nothing() {
 
 /// Width, height and the red channel of an RGB float EXR (the bakes' own reader).
 fn read_exr(path: &Path) -> (usize, usize, Vec<f32>) {
-    use shadeloom_techniques::precompute::env::{NonFinitePolicy, decode_rgb};
+    use shadeloom_assets::env::{NonFinitePolicy, decode_rgb};
     let bytes = std::fs::read(path).expect("read exr");
     let image = decode_rgb(&bytes, "exr", NonFinitePolicy::Reject).expect("decode exr");
     let red = image.texels.iter().map(|t| t[0]).collect();

@@ -19,9 +19,9 @@ use obvhs::triangle::Triangle;
 use rayon::prelude::*;
 
 use super::irradiance::progress_bar;
-use super::mesh::{MeshError, TriMesh};
 use super::occlusion::{OcclusionBvh, OcclusionError, RaysFrom};
 use super::sampling::{SplitMix64, cosine_hemisphere, hammersley, orthonormal_basis};
+use shadeloom_assets::{MeshData, MeshError};
 
 #[derive(Debug, thiserror::Error)]
 pub enum AoError {
@@ -29,7 +29,7 @@ pub enum AoError {
     Mesh(#[from] MeshError),
     #[error(transparent)]
     Occlusion(#[from] OcclusionError),
-    #[error("AO needs per-vertex normals (call TriMesh::compute_vertex_normals)")]
+    #[error("AO needs per-vertex normals (call MeshData::generate_normals)")]
     MissingNormals,
     #[error("lightmap UVs: {got} entries for {expected} vertices")]
     LightmapUvCount { got: usize, expected: usize },
@@ -124,7 +124,7 @@ impl AoBaker {
     /// Builds the BVH over the triangles of a valid mesh that can occlude: zero-area triangles
     /// and exact duplicates are left out (they change no answer and, thousands on one spot,
     /// made the hierarchy degenerate).
-    pub fn new(mesh: &TriMesh) -> Result<Self, AoError> {
+    pub fn new(mesh: &MeshData) -> Result<Self, AoError> {
         mesh.validate()?;
         let (lo, hi) = mesh.bounds();
         let center = (lo + hi) * 0.5;
@@ -140,7 +140,7 @@ impl AoBaker {
         let mut seen = std::collections::HashSet::new();
         let tris: Vec<Triangle> = (0..mesh.triangle_count())
             .filter_map(|t| {
-                let [a, b, c] = mesh.triangle(t).map(|i| unit(mesh.positions[i]));
+                let [a, b, c] = mesh.triangle(t).map(|i| unit(mesh.position(i)));
                 let area2 = (b - a).cross(c - a).length_squared();
                 if area2.is_nan() || area2 <= 1e-24 {
                     return None;
@@ -216,12 +216,10 @@ impl AoBaker {
     }
 
     /// Accessibility at every vertex of `mesh` (its positions and normals), in parallel.
-    pub fn bake_vertices(&self, mesh: &TriMesh, opts: &AoOptions) -> Result<AoVertices, AoError> {
+    pub fn bake_vertices(&self, mesh: &MeshData, opts: &AoOptions) -> Result<AoVertices, AoError> {
         mesh.validate()?;
         check_options(opts)?;
-        if mesh.normals.len() != mesh.positions.len() {
-            return Err(AoError::MissingNormals);
-        }
+        let normals = mesh.vertex_normals().ok_or(AoError::MissingNormals)?;
         let start = Instant::now();
         let n = mesh.positions.len();
         let bar = progress_bar(opts.progress, n as u64, "AO per vertex");
@@ -233,8 +231,8 @@ impl AoBaker {
                 |rays, i| {
                     let v = self.accessibility_with(
                         rays,
-                        mesh.positions[i],
-                        mesh.normals[i],
+                        mesh.position(i),
+                        Vec3::from(normals[i]),
                         opts,
                         i as u64,
                     );
@@ -258,7 +256,7 @@ impl AoBaker {
     /// barycentrically inside each triangle.
     pub fn bake_texels(
         &self,
-        mesh: &TriMesh,
+        mesh: &MeshData,
         lightmap_uvs: &[Vec2],
         width: usize,
         height: usize,
@@ -266,9 +264,7 @@ impl AoBaker {
     ) -> Result<AoTexels, AoError> {
         mesh.validate()?;
         check_options(opts)?;
-        if mesh.normals.len() != mesh.positions.len() {
-            return Err(AoError::MissingNormals);
-        }
+        let normals = mesh.vertex_normals().ok_or(AoError::MissingNormals)?;
         if lightmap_uvs.len() != mesh.positions.len() {
             return Err(AoError::LightmapUvCount {
                 got: lightmap_uvs.len(),
@@ -332,11 +328,11 @@ impl AoBaker {
                     None => 1.0,
                     Some((t, w)) => {
                         let [a, b, c] = mesh.triangle(t);
-                        let p = mesh.positions[a] * w.x
-                            + mesh.positions[b] * w.y
-                            + mesh.positions[c] * w.z;
-                        let n =
-                            mesh.normals[a] * w.x + mesh.normals[b] * w.y + mesh.normals[c] * w.z;
+                        let p = mesh.position(a) * w.x
+                            + mesh.position(b) * w.y
+                            + mesh.position(c) * w.z;
+                        let n = |i: usize| Vec3::from(normals[i]);
+                        let n = n(a) * w.x + n(b) * w.y + n(c) * w.z;
                         bar.inc(1);
                         self.accessibility_with(rays, p, n, opts, i as u64)
                     }
@@ -356,13 +352,13 @@ impl AoBaker {
 }
 
 /// Convenience: per-vertex AO of a mesh (normals computed if missing).
-pub fn bake_vertex_ao(mesh: &TriMesh, opts: &AoOptions) -> Result<AoVertices, AoError> {
-    if mesh.normals.len() == mesh.positions.len() {
+pub fn bake_vertex_ao(mesh: &MeshData, opts: &AoOptions) -> Result<AoVertices, AoError> {
+    if mesh.vertex_normals().is_some() {
         AoBaker::new(mesh)?.bake_vertices(mesh, opts)
     } else {
         mesh.validate()?;
         let mut m = mesh.clone();
-        m.compute_vertex_normals();
+        m.generate_normals();
         AoBaker::new(&m)?.bake_vertices(&m, opts)
     }
 }
@@ -372,18 +368,20 @@ mod tests {
     use super::*;
 
     /// A square of side 2 * half in the plane y = 0, split into a k x k grid, normals +Y.
-    fn plane(half: f32, k: usize) -> TriMesh {
-        let mut m = TriMesh::default();
+    fn plane(half: f32, k: usize) -> MeshData {
+        let mut m = MeshData::default();
+        let (mut normals, mut uvs) = (Vec::new(), Vec::new());
         for j in 0..=k {
             for i in 0..=k {
                 let x = -half + 2.0 * half * i as f32 / k as f32;
                 let z = -half + 2.0 * half * j as f32 / k as f32;
-                m.positions.push(Vec3::new(x, 0.0, z));
-                m.normals.push(Vec3::Y);
-                m.uvs
-                    .push(Vec2::new(i as f32 / k as f32, j as f32 / k as f32));
+                m.positions.push([x, 0.0, z]);
+                normals.push([0.0, 1.0, 0.0]);
+                uvs.push([i as f32 / k as f32, j as f32 / k as f32]);
             }
         }
+        m.normals = Some(normals);
+        m.uv0 = Some(uvs);
         for j in 0..k {
             for i in 0..k {
                 let a = (j * (k + 1) + i) as u32;
@@ -396,11 +394,11 @@ mod tests {
 
     /// Floor (y = 0, z in [0, len]) and a wall hinged on the x axis at opening angle `alpha`
     /// from the floor, both spanning x in [-len, len].
-    fn dihedral(alpha: f32, len: f32) -> TriMesh {
+    fn dihedral(alpha: f32, len: f32) -> MeshData {
         let w = Vec3::new(0.0, alpha.sin(), alpha.cos());
         // Floor and wall do not share vertices, so each keeps its own crisp normal.
-        let mut m = TriMesh {
-            positions: vec![
+        let mut m = MeshData {
+            positions: [
                 Vec3::new(-len, 0.0, 0.0),
                 Vec3::new(len, 0.0, 0.0),
                 Vec3::new(len, 0.0, len),
@@ -409,12 +407,13 @@ mod tests {
                 Vec3::new(len, 0.0, 0.0),
                 Vec3::new(len, 0.0, 0.0) + w * len,
                 Vec3::new(-len, 0.0, 0.0) + w * len,
-            ],
-            normals: vec![],
-            uvs: vec![],
+            ]
+            .map(|v| v.to_array())
+            .to_vec(),
             indices: vec![0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7],
+            ..MeshData::default()
         };
-        m.compute_vertex_normals();
+        m.generate_normals();
         m
     }
 
@@ -438,7 +437,10 @@ mod tests {
         assert!(reference > 0.5 && reference < 1.0, "{reference}");
         for scale in [1e-20f32, 1e-6, 1e10, 1e19] {
             let mut scaled = base.clone();
-            scaled.positions.iter_mut().for_each(|p| *p *= scale);
+            scaled
+                .positions
+                .iter_mut()
+                .for_each(|p| *p = p.map(|c| c * scale));
             let got = AoBaker::new(&scaled).expect("baker").accessibility_at(
                 at * scale,
                 Vec3::Y,
@@ -527,12 +529,16 @@ mod tests {
             .positions
             .iter()
             .enumerate()
-            .map(|(i, p)| {
-                let v = if i >= 4 { -p.y } else { p.z };
-                Vec2::new((p.x + 1.0) / 2.0, v)
+            .map(|(i, &[x, y, z])| {
+                let v = if i >= 4 { -y } else { z };
+                Vec2::new((x + 1.0) / 2.0, v)
             })
             .collect();
-        assert!(mesh.normals[..4].iter().all(|&n| n == Vec3::Y));
+        assert!(
+            mesh.normals.as_ref().unwrap()[..4]
+                .iter()
+                .all(|&n| n == [0.0, 1.0, 0.0])
+        );
         let opts = AoOptions {
             samples: 2048,
             ray_offset: Some(1e-4),
@@ -552,14 +558,14 @@ mod tests {
 
     #[test]
     fn closed_sphere_interior_is_dark_and_bunny_bakes() {
-        let sphere = crate::precompute::mesh::displaced_sphere(24, 24);
+        let sphere = MeshData::closed_displaced_sphere(24, 24);
         let baker = AoBaker::new(&sphere).expect("bvh");
         let opts = AoOptions {
             samples: 64,
             ..Default::default()
         };
         assert_eq!(baker.accessibility_at(Vec3::ZERO, Vec3::Y, &opts, 0), 0.0);
-        let bunny = crate::precompute::mesh::load_obj(concat!(
+        let bunny = MeshData::load_obj(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../assets/meshes/bunny.obj"
         ))
@@ -571,13 +577,13 @@ mod tests {
         assert!(mean > 0.6 && mean < 0.98, "{mean}");
         assert!(ao.values.iter().any(|&v| v < 0.5));
         assert!(ao.values.iter().all(|&v| (0.0..=1.0).contains(&v)));
-        let empty = TriMesh::default();
+        let empty = MeshData::default();
         let none = AoBaker::new(&empty).expect("empty ok");
         assert!(none.unoccluded(Vec3::ZERO, Vec3::X, f32::INFINITY));
         assert!(matches!(
             AoBaker::new(&bunny).expect("bvh").bake_vertices(
-                &TriMesh {
-                    normals: vec![],
+                &MeshData {
+                    normals: None,
                     ..bunny.clone()
                 },
                 &opts

@@ -10,12 +10,12 @@ use glam::Vec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::env::EquirectImage;
 use super::irradiance::{RadianceSamples, irradiance_cube_brute_force};
 use super::lights::{LightOptions, luminance};
 use super::lights_fit::LitSh;
 use super::sampling::fibonacci_sphere;
 use super::sh::{ShError, WindowMode, choose_window, project_equirect};
+use shadeloom_assets::env::EquirectImage;
 
 /// Error of one variant over a set of normals.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

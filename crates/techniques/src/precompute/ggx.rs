@@ -38,10 +38,12 @@
 use glam::{DVec3, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::env::{CubeFace, CubeImage, EquirectImage, Rgb, cube_dir_to_face_uv, face_point};
 use super::prefilter::{MAX_BASE_SIZE, PrefilterError};
 use super::sampling::{hammersley, orthonormal_basis};
 use crate::texture::reference::Image;
+use shadeloom_assets::env::{
+    CubeFace, CubeImage, EquirectImage, Rgb, cube_dir_to_face_uv, face_point,
+};
 
 /// Which perceptual roughness each mip holds (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

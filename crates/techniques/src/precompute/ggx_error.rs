@@ -12,9 +12,9 @@
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
-use super::env::{CubeImage, EquirectImage};
 use super::ggx::distribution_f64;
 use super::lights::luminance;
+use shadeloom_assets::env::{CubeImage, EquirectImage};
 
 /// The source as texel directions, radiance and solid angles.
 pub struct GgxReference {

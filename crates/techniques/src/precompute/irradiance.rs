@@ -7,9 +7,9 @@
 use glam::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::env::{CubeFace, CubeImage, EquirectImage};
 use super::lights::{LightOptions, extract_lights};
 use super::sh::ShCoefficients;
+use shadeloom_assets::env::{CubeFace, CubeImage, EquirectImage};
 
 /// The environment as a flat list of texel directions and radiance x solid angle, laid out
 /// struct-of-arrays in f32 so the convolution loop vectorises.
@@ -313,7 +313,7 @@ mod tests {
     fn bake_irradiance_stays_close_to_the_full_resolution_brute_force() {
         // Full-resolution (1024x512) sources with a sun (city, ~34000) and without (courtyard).
         for (name, mean_limit, max_limit) in [("city", 0.002, 0.01), ("courtyard", 0.002, 0.01)] {
-            let env = crate::precompute::env::load_equirect(format!(
+            let env = shadeloom_assets::env::load_equirect(format!(
                 "{}/../../assets/hdri/{name}.hdr",
                 env!("CARGO_MANIFEST_DIR")
             ))

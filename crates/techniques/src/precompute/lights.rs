@@ -68,7 +68,7 @@
 use glam::DVec3;
 use serde::Serialize;
 
-use super::env::EquirectImage;
+use shadeloom_assets::env::EquirectImage;
 
 /// Rec. 709 luminance of linear RGB: what brightness is judged on here, and the scalar every
 /// irradiance error of [`super::diffuse_error`] is measured on.

@@ -5,11 +5,11 @@
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
-use super::env::EquirectImage;
 use super::irradiance::RadianceSamples;
 use super::lights::{ExtractedLight, LightOptions, extract_lights, luminance};
 use super::sampling::fibonacci_sphere;
 use super::sh::{ShCoefficients, ShError, cosine_factor, project_equirect, sh_basis_f64};
+use shadeloom_assets::env::EquirectImage;
 
 /// Residual SH9 plus extracted lights: the bake of `bake-sh --extract-lights N` and the CPU
 /// reference of the `sh-lights` node.

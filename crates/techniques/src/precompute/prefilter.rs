@@ -35,10 +35,10 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::env::{CubeFace, CubeImage, EquirectImage, Rgb};
 use super::irradiance::{RadianceSamples, progress_bar};
 use super::lights::{LightOptions, extract_lights, luminance};
 use super::sampling::{SplitMix64, hammersley, orthonormal_basis};
+use shadeloom_assets::env::{CubeFace, CubeImage, EquirectImage, Rgb};
 
 /// Exponent of the normalised Phong lobe for perceptual roughness `r` in [0, 1]
 /// (infinite at r = 0: the mirror).

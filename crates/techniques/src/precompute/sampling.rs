@@ -5,6 +5,10 @@
 
 use glam::{DVec3, Vec3};
 
+/// The basis the bakers sample around a normal: the assets crate's, which MikkTSpace fallbacks
+/// use too.
+pub(crate) use shadeloom_assets::env::orthonormal_basis;
+
 /// SplitMix64 (Steele et al. 2014): a tiny, statistically solid generator. Used to derive
 /// per-item Cranley-Patterson offsets, not as a long stream, so its period is irrelevant.
 #[derive(Clone, Debug)]
@@ -37,18 +41,6 @@ pub(crate) fn radical_inverse_base2(i: u32) -> f32 {
 /// Point `i` of the `n`-point Hammersley set in [0, 1)^2.
 pub(crate) fn hammersley(i: u32, n: u32) -> (f32, f32) {
     ((i as f32 + 0.5) / n as f32, radical_inverse_base2(i))
-}
-
-/// Orthonormal basis (t, b) completing the unit vector `n` (Duff et al. 2017, branchless, no
-/// singularity except the sign switch at n.z = 0 which is continuous enough for sampling).
-pub(crate) fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
-    let sign = 1.0f32.copysign(n.z);
-    let a = -1.0 / (sign + n.z);
-    let b = n.x * n.y * a;
-    (
-        Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
-        Vec3::new(b, sign + n.y * n.y * a, -n.y),
-    )
 }
 
 /// Cosine-weighted direction on the hemisphere around +Z (Malley's method), from (u1, u2) in

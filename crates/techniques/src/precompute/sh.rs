@@ -28,8 +28,8 @@ use std::f64::consts::PI;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
-use super::env::{CubeFace, CubeImage, EquirectImage, Rgb, cube_texel_solid_angle};
 use super::sampling::{fibonacci_sphere, orthonormal_basis};
+use shadeloom_assets::env::{CubeFace, CubeImage, EquirectImage, Rgb, cube_texel_solid_angle};
 
 /// The convention in one line, as written into `bake-sh` output.
 pub const SH_CONVENTION: &str = "real orthonormal SH without Condon-Shortley phase \
@@ -801,9 +801,9 @@ pub fn auto_window(coeffs: &ShCoefficients) -> Window {
 
 #[cfg(test)]
 mod tests {
-    use super::super::env::{EquirectImage, load_equirect};
     use super::super::irradiance::RadianceSamples;
     use super::*;
+    use shadeloom_assets::env::{EquirectImage, load_equirect};
 
     fn asset(name: &str) -> std::path::PathBuf {
         std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/hdri"))
@@ -848,11 +848,11 @@ mod tests {
     /// solid angle: the quadrature the tests integrate against.
     fn for_each_texel_basis(w: usize, h: usize, mut f: impl FnMut(usize, usize, &[f64], f64)) {
         for y in 0..h {
-            let omega = super::super::env::equirect_texel_solid_angle(w, h, y);
+            let omega = shadeloom_assets::env::equirect_texel_solid_angle(w, h, y);
             for x in 0..w {
                 let u = (x as f64 + 0.5) / w as f64;
                 let v = (y as f64 + 0.5) / h as f64;
-                let b = sh_basis_f64(3, super::super::env::equirect_uv_to_dir_f64(u, v));
+                let b = sh_basis_f64(3, shadeloom_assets::env::equirect_uv_to_dir_f64(u, v));
                 f(x, y, &b, omega);
             }
         }

@@ -22,8 +22,8 @@
 use super::{BenchTexture, NodeSpec, Sweep, Unit, VariantRow};
 use crate::ao::AoModulate;
 use crate::precompute::ao::{AoBaker, AoError, AoOptions};
-use crate::precompute::mesh::TriMesh;
-use glam::{Vec2, Vec3};
+use glam::Vec2;
+use shadeloom_assets::MeshData;
 use shadeloom_core::Options;
 
 /// Walls across the floor.
@@ -56,13 +56,13 @@ pub fn comb_accessibility(x: f32, height: f32) -> f32 {
 }
 
 /// The comb mesh: floor vertices first (row-major in z, then x), then 4 per wall.
-pub fn comb_mesh() -> TriMesh {
-    let mut m = TriMesh::default();
+pub fn comb_mesh() -> MeshData {
+    let mut m = MeshData::default();
     let n = FLOOR_CELLS;
     for j in 0..=n {
         for i in 0..=n {
             m.positions
-                .push(Vec3::new(i as f32 / n as f32, 0.0, j as f32 / n as f32));
+                .push([i as f32 / n as f32, 0.0, j as f32 / n as f32]);
         }
     }
     for j in 0..n {
@@ -76,27 +76,27 @@ pub fn comb_mesh() -> TriMesh {
         let x = wall_x(k);
         let base = m.positions.len() as u32;
         m.positions.extend([
-            Vec3::new(x, 0.0, 0.0),
-            Vec3::new(x, 0.0, 1.0),
-            Vec3::new(x, WALL_HEIGHT, 1.0),
-            Vec3::new(x, WALL_HEIGHT, 0.0),
+            [x, 0.0, 0.0],
+            [x, 0.0, 1.0],
+            [x, WALL_HEIGHT, 1.0],
+            [x, WALL_HEIGHT, 0.0],
         ]);
         m.indices
             .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     }
-    m.compute_vertex_normals();
+    m.generate_normals();
     m
 }
 
 /// Lightmap UVs: the floor maps onto the whole map (u = x, v = z); the walls fall outside it.
-fn lightmap_uvs(mesh: &TriMesh) -> Vec<Vec2> {
+fn lightmap_uvs(mesh: &MeshData) -> Vec<Vec2> {
     let floor = (FLOOR_CELLS + 1) * (FLOOR_CELLS + 1);
     mesh.positions
         .iter()
         .enumerate()
         .map(|(i, p)| {
             if i < floor {
-                Vec2::new(p.x, p.z)
+                Vec2::new(p[0], p[2])
             } else {
                 Vec2::new(-1.0, -1.0)
             }
@@ -264,7 +264,8 @@ mod tests {
         let (mut worst, mut worst_double, mut worst_uniform) = (0.0f32, 0.0f32, 0.0f32);
         for k in 0..40 {
             let x = (k as f32 + 0.37) / 40.0;
-            let traced = baker.accessibility_at(Vec3::new(x, 0.0, 0.5), Vec3::Y, &opts, k);
+            let traced =
+                baker.accessibility_at(glam::Vec3::new(x, 0.0, 0.5), glam::Vec3::Y, &opts, k);
             worst = worst.max((traced - comb_accessibility(x, WALL_HEIGHT)).abs());
             worst_double =
                 worst_double.max((traced - comb_accessibility(x, 2.0 * WALL_HEIGHT)).abs());

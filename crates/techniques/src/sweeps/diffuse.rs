@@ -5,11 +5,11 @@
 use super::{BenchTexture, CaseRow, Measure, NodeSpec, Sweep, SweepError, Unit, VariantRow};
 use crate::env::EnvLookup;
 use crate::precompute::diffuse_error::{DiffuseVariantRow, diffuse_variant_rows};
-use crate::precompute::env::load_equirect;
 use crate::precompute::lights::LightOptions;
 use crate::sh::ShEval;
 use crate::sun_light::ShLights;
 use rayon::prelude::*;
+use shadeloom_assets::env::load_equirect;
 use std::path::{Path, PathBuf};
 
 /// Normals per environment (the same count as the variant tests of `diffuse_error`).

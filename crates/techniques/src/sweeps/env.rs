@@ -3,11 +3,11 @@
 
 use super::{BenchTexture, NodeSpec, Sweep, SweepError, Unit, VariantRow, angle_deg};
 use crate::env::{EnvLookup, equirect_uv, equirect_uv_to_direction, sphere_uv, sphere_uv_to_dir};
-use crate::precompute::env::{
-    cube_dir_to_face_uv, cube_face_uv_to_dir, cube_texel_solid_angle, equirect_texel_solid_angle,
-};
 use crate::precompute::sampling::fibonacci_sphere;
 use glam::Vec3;
+use shadeloom_assets::env::{
+    cube_dir_to_face_uv, cube_face_uv_to_dir, cube_texel_solid_angle, equirect_texel_solid_angle,
+};
 use shadeloom_core::Options;
 
 /// Directions of the round trip.

@@ -10,10 +10,10 @@
 
 use super::{BenchTexture, CaseRow, NodeSpec, Sweep, SweepError, Unit, VariantRow};
 use crate::env::{EnvLookup, sphere_uv, sphere_uv_to_dir};
-use crate::precompute::env::{CubeImage, EquirectImage};
 use crate::precompute::sampling::fibonacci_sphere;
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
+use shadeloom_assets::env::{CubeImage, EquirectImage};
 use shadeloom_core::Options;
 
 /// Cube sides of the memory levels (the other mappings get the same texel count).

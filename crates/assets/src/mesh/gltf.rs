@@ -5,6 +5,7 @@
 //! that is its own descendant, or has two parents, is an error instead of an endless or
 //! exponential walk).
 
+use super::MeshData;
 use crate::error::{MeshError, UriError};
 use glam::Mat4;
 use shadeloom_core::Limits;
@@ -175,11 +176,7 @@ fn accessor_type(accessor: &gltf::json::Accessor) -> String {
 }
 
 /// The bytes a buffer URI names: a base64 `data:` URI, or a file inside `roots`.
-pub(crate) fn read_uri(
-    uri: &str,
-    limits: &Limits,
-    roots: &AssetRoots,
-) -> Result<Vec<u8>, UriError> {
+pub fn read_uri(uri: &str, limits: &Limits, roots: &AssetRoots) -> Result<Vec<u8>, UriError> {
     if let Some(rest) = uri.strip_prefix("data:") {
         let encoded = rest.split_once(";base64,").map_or(rest, |(_, b)| b);
         return Ok(base64::decode(encoded)?);
@@ -228,6 +225,129 @@ pub fn scene_nodes<'a>(
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         stack.extend(node.children().map(|c| (c, world)));
         out.push((node, world));
+    }
+    Ok(out)
+}
+
+/// The triangle primitives of the default scene of a `.gltf` / `.glb` file in one mesh, node
+/// transforms applied; an attribute is kept only when every primitive has it. Nothing is
+/// generated here ([`MeshData::load_with`] does that).
+pub fn load_gltf(path: &Path, limits: &Limits, roots: &AssetRoots) -> Result<MeshData, MeshError> {
+    let err = |message: String| MeshError::Load {
+        path: path.to_path_buf(),
+        message,
+    };
+    let (doc, buffers) = import(path, limits, roots)?;
+    let scene = doc
+        .default_scene()
+        .or_else(|| doc.scenes().next())
+        .ok_or_else(|| err("no scene".into()))?;
+    let mut parts = Vec::new();
+    // Instancing a shared mesh costs its size every time: count before reading.
+    let (mut vertices, mut triangles) = (0u64, 0u64);
+    let over = |which: Limit, what: &str, found: u64| {
+        limits
+            .check(which, what, found)
+            .map_err(|error| MeshError::Limit {
+                path: path.to_path_buf(),
+                line: 0,
+                error: Box::new(error),
+            })
+    };
+    for (node, world) in scene_nodes(path, &scene, doc.nodes().len())? {
+        if let Some(mesh) = node.mesh() {
+            for prim in mesh.primitives() {
+                if prim.mode() != gltf::mesh::Mode::Triangles {
+                    continue;
+                }
+                let Some(position_accessor) = prim.get(&gltf::Semantic::Positions) else {
+                    continue;
+                };
+                let count = position_accessor.count() as u64;
+                vertices += count;
+                triangles += prim.indices().map_or(count, |a| a.count() as u64) / 3;
+                over(
+                    Limit::Vertices,
+                    "the number of vertices (meshes instanced)",
+                    vertices,
+                )?;
+                over(
+                    Limit::Triangles,
+                    "the number of triangles (meshes instanced)",
+                    triangles,
+                )?;
+                let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+                let Some(positions) = reader.read_positions() else {
+                    return Err(err(format!(
+                        "mesh {} primitive {}: POSITION accessor {} lies outside its buffer",
+                        mesh.index(),
+                        prim.index(),
+                        position_accessor.index()
+                    )));
+                };
+                let positions: Vec<[f32; 3]> = positions.collect();
+                let n = positions.len() as u32;
+                let mut part = MeshData {
+                    positions,
+                    normals: reader.read_normals().map(|r| r.collect()),
+                    tangents: reader.read_tangents().map(|r| r.collect()),
+                    uv0: reader.read_tex_coords(0).map(|r| r.into_f32().collect()),
+                    uv1: reader.read_tex_coords(1).map(|r| r.into_f32().collect()),
+                    colors: reader.read_colors(0).map(|r| r.into_rgba_f32().collect()),
+                    occlusion: None,
+                    indices: reader
+                        .read_indices()
+                        .map(|r| r.into_u32().collect())
+                        .unwrap_or_else(|| (0..n).collect()),
+                    name: String::new(),
+                };
+                part.transform(world);
+                parts.push(part);
+            }
+        }
+    }
+    if parts.is_empty() {
+        return Err(err("no triangle primitives in the default scene".into()));
+    }
+    // Keep an attribute only when every primitive has it, so that vertex counts stay aligned.
+    let mut out = MeshData::default();
+    let all = |f: &dyn Fn(&MeshData) -> bool| parts.iter().all(f);
+    let (hn, ht, hu0, hu1, hc) = (
+        all(&|p| p.normals.is_some()),
+        all(&|p| p.tangents.is_some()),
+        all(&|p| p.uv0.is_some()),
+        all(&|p| p.uv1.is_some()),
+        all(&|p| p.colors.is_some()),
+    );
+    for part in parts {
+        let base = out.positions.len() as u32;
+        out.positions.extend(part.positions);
+        if hn {
+            out.normals
+                .get_or_insert_with(Vec::new)
+                .extend(part.normals.unwrap_or_default());
+        }
+        if ht {
+            out.tangents
+                .get_or_insert_with(Vec::new)
+                .extend(part.tangents.unwrap_or_default());
+        }
+        if hu0 {
+            out.uv0
+                .get_or_insert_with(Vec::new)
+                .extend(part.uv0.unwrap_or_default());
+        }
+        if hu1 {
+            out.uv1
+                .get_or_insert_with(Vec::new)
+                .extend(part.uv1.unwrap_or_default());
+        }
+        if hc {
+            out.colors
+                .get_or_insert_with(Vec::new)
+                .extend(part.colors.unwrap_or_default());
+        }
+        out.indices.extend(part.indices.iter().map(|i| i + base));
     }
     Ok(out)
 }
