@@ -27,8 +27,8 @@
 //!   readback (256-byte row padding removed), PNG / EXR writing; [`test_renderer`] for tests.
 //! * [`material`]: pipelines and bind groups from the reflection; [`TextureResources`] resolves
 //!   texture sources (files, `@` roles and patterns).
-//! * [`gltf_material`]: a glTF asset's own material (`@mesh.*` textures with their samplers,
-//!   factors and texture parameters as uniform values, `doubleSided`).
+//! * [`gltf_material`]: a glTF asset's own material (read by `shadeloom_assets`) uploaded:
+//!   `@mesh.*` textures with their samplers, factors and texture parameters as uniform values.
 //! * [`env`](mod@env): the scene environment (`@environment`, `@irradiance`, `@specular`).
 //! * [`frame`]: camera, lights and the frame block.
 //! * [`surface`]: presenting to a window (a swap chain, the scene target, a text overlay
@@ -63,7 +63,7 @@ pub mod timing;
 pub use env::{Environment, EnvironmentMaps, EnvironmentOptions};
 pub use error::{ComparisonError, RenderError, TextureSourceError};
 pub use frame::{Camera, FrameUniform, Light, LightUniform, Projection, Scene};
-pub use gltf_material::{GltfMaterial, load_mesh_with_material, load_mesh_with_material_with};
+pub use gltf_material::GltfMaterialUpload;
 pub use material::{GpuMaterial, TextureResources};
 pub use renderer::{
     Draw, Drawable, GpuMesh, GpuTexture, Readback, RenderTarget, Renderer, TargetFormat,

@@ -6,8 +6,11 @@
 
 use glam::Vec3;
 use shadeloom_assets::MeshData;
+use shadeloom_assets::mesh::gltf_material::{
+    GltfMaterial, double_sided, load_mesh_with_material, uv_transform_rows,
+};
 use shadeloom_core::SceneInfo;
-use shadeloom_wgpu::gltf_material::{double_sided, uv_transform_rows};
+use shadeloom_wgpu::gltf_material::sampler_descriptor;
 use shadeloom_wgpu::*;
 use std::path::{Path, PathBuf};
 
@@ -310,10 +313,11 @@ fn gltf_sampler_factors_and_texture_transform_reach_the_material() {
         "KHR_texture_transform's texCoord overrides"
     );
     // wrapS CLAMP_TO_EDGE, wrapT MIRRORED_REPEAT, magFilter NEAREST, no minFilter.
-    assert_eq!(base.sampler.address_mode_u, wgpu::AddressMode::ClampToEdge);
-    assert_eq!(base.sampler.address_mode_v, wgpu::AddressMode::MirrorRepeat);
-    assert_eq!(base.sampler.mag_filter, wgpu::FilterMode::Nearest);
-    assert_eq!(base.sampler.min_filter, wgpu::FilterMode::Linear);
+    let sampler = sampler_descriptor(&base.sampler);
+    assert_eq!(sampler.address_mode_u, wgpu::AddressMode::ClampToEdge);
+    assert_eq!(sampler.address_mode_v, wgpu::AddressMode::MirrorRepeat);
+    assert_eq!(sampler.mag_filter, wgpu::FilterMode::Nearest);
+    assert_eq!(sampler.min_filter, wgpu::FilterMode::Linear);
     // The extension's reference: translation * rotation * scale, GLSL column-major.
     let (s, c) = 1.5707964f32.sin_cos();
     let reference = glam::Mat3::from_cols(

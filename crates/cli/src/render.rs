@@ -3,9 +3,10 @@
 
 use crate::input;
 use clap::Args;
+use shadeloom_assets::mesh::gltf_material::load_mesh_with_material_with;
 use shadeloom_wgpu::{
-    Camera, Environment, EnvironmentOptions, FrameUniform, GpuMaterial, Light, Renderer, Scene,
-    TargetFormat, TextureResources, load_mesh_with_material_with,
+    Camera, Environment, EnvironmentOptions, FrameUniform, GltfMaterialUpload, GpuMaterial, Light,
+    Renderer, Scene, TargetFormat, TextureResources,
 };
 use std::path::{Path, PathBuf};
 use std::time::Instant;

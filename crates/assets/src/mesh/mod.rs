@@ -10,6 +10,7 @@
 //! convention.
 
 pub mod gltf;
+pub mod gltf_material;
 pub mod obj;
 mod obj_scan;
 pub mod shapes;

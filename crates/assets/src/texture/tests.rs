@@ -185,3 +185,46 @@ fn corrupt_and_unsupported_files_are_typed_errors() {
     assert!(e.to_string().contains("sky_nz.png"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Radiance HDR and OpenEXR are decoded once ([`crate::env::decode_float_image`]): a texture
+/// binding and the bakers see the same pixels, and they are the pixels of `image`'s own
+/// decoder, which texture loading used before the two decoders became one.
+#[test]
+fn texture_and_baker_paths_decode_the_bundled_hdr_and_exr_alike() {
+    let hdri = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/hdri");
+    for name in ["studio_256x128.hdr", "studio.exr"] {
+        let path = hdri.join(name);
+        let texture = load_2d(&path, ColorSpace::Linear).unwrap();
+        let baker = tech::load_equirect(&path).unwrap();
+        let former = image::open(&path).unwrap().into_rgba32f();
+        assert_eq!(
+            (texture.width, texture.height),
+            former.dimensions(),
+            "{name}"
+        );
+        assert_eq!(
+            (baker.image.width(), baker.image.height()),
+            (texture.width as usize, texture.height as usize),
+            "{name}"
+        );
+        let Texels::Float(texels) = &texture.texels else {
+            panic!("{name}: HDR data loads as float");
+        };
+        assert!(
+            texels
+                .iter()
+                .zip(former.as_raw())
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{name}: the texture's texels differ from image's decoder"
+        );
+        // The bundled skies are clean, so the bakers' sanitiser changes nothing.
+        assert!(baker.report.is_clean(), "{name}: {}", baker.report);
+        assert!(
+            texels
+                .chunks_exact(4)
+                .zip(baker.image.texels())
+                .all(|(t, b)| t[..3] == b[..] && t[3] == 1.0),
+            "{name}: the texture and the bakers see different pixels"
+        );
+    }
+}

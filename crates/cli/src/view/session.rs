@@ -7,13 +7,14 @@ use super::controls::{Orbit, ParamEditor};
 use super::overlay::{self, ERROR, HIGHLIGHT, Line, TEXT};
 use crate::compile::try_load_and_compile;
 use crate::render::studio_scene;
+use shadeloom_assets::mesh::gltf_material::{GltfMaterial, load_mesh_with_material};
 use shadeloom_assets::texture::srgb8_to_linear;
 use shadeloom_core::probe::{PortRef, Probed, probe_port};
 use shadeloom_core::visualize::View;
 use shadeloom_core::{Attribute, SceneInfo};
 use shadeloom_wgpu::{
-    Environment, EnvironmentOptions, FrameUniform, GltfMaterial, GpuMaterial, GpuMesh, Renderer,
-    TextureResources, WindowSurface, load_mesh_with_material,
+    Environment, EnvironmentOptions, FrameUniform, GltfMaterialUpload, GpuMaterial, GpuMesh,
+    Renderer, TextureResources, WindowSurface,
 };
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
