@@ -24,8 +24,8 @@
 //! * Layout: RGBA, rows top first, layer-major (`layer 0: mip 0, 1, ..; layer 1: ..`) as in DDS.
 //! * Cube faces in the order +X, -X, +Y, -Y, +Z, -Z with the SPEC sc/tc/ma table (Vulkan /
 //!   WebGPU); `t = 0` is the top row of each face.
-//! * Equirect: `u = 0.5 + atan2(d.z, d.x) / 2 pi`, `v = 0.5 - asin(d.y) / pi` (the techniques
-//!   crate's convention; `v = 0` is the top row and looks at +Y, the image centre looks at +X).
+//! * Equirect: `u = 0.5 + atan2(d.z, d.x) / 2 pi`, `v = 0.5 - asin(d.y) / pi` ([`crate::env`]'s
+//!   convention; `v = 0` is the top row and looks at +Y, the image centre looks at +X).
 //! * Mips are box filtered (2x2 average, clamped at odd edges), sRGB data averaged in linear
 //!   light.
 //!

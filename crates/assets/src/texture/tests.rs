@@ -217,14 +217,15 @@ fn texture_and_baker_paths_decode_the_bundled_hdr_and_exr_alike() {
                 .all(|(a, b)| a.to_bits() == b.to_bits()),
             "{name}: the texture's texels differ from image's decoder"
         );
-        // The bundled skies are clean, so the bakers' sanitiser changes nothing.
-        assert!(baker.report.is_clean(), "{name}: {}", baker.report);
-        assert!(
-            texels
-                .chunks_exact(4)
-                .zip(baker.image.texels())
-                .all(|(t, b)| t[..3] == b[..] && t[3] == 1.0),
-            "{name}: the texture and the bakers see different pixels"
-        );
+        // The bakers' sanitiser clamps negative channels to 0 (the EXR has a few, counted in
+        // its report); every other channel is the texture's.
+        let mut clamped = 0;
+        for (t, b) in texels.chunks_exact(4).zip(baker.image.texels()) {
+            let sanitized = [t[0].max(0.0), t[1].max(0.0), t[2].max(0.0)];
+            assert_eq!(&sanitized, b, "{name}: the texture and the bakers differ");
+            clamped += usize::from(t[..3].iter().any(|c| *c < 0.0));
+        }
+        assert_eq!(baker.report.non_finite, 0, "{name}");
+        assert_eq!(baker.report.negative, clamped, "{name}");
     }
 }
