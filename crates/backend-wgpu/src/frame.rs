@@ -71,37 +71,8 @@ impl FrameUniform {
     }
 }
 
-/// The matrix that takes normals to world space: the inverse transpose of `model`'s upper
-/// 3x3, scaled so that its largest entry is 1 (only directions matter, and the shader then
-/// normalizes values of order 1 even for tiny or huge models). Always full rank, which the
-/// vertex stage's unguarded `normalize` relies on: a singular or nearly singular model
-/// (flattened to a plane or less) gets the identity instead of a matrix that would send some
-/// normals to zero.
-pub fn normal_matrix(model: Mat4) -> Mat4 {
-    // Directions are invariant under a uniform scale of the model: bring its entries to at
-    // most 1 first, so the products below neither overflow nor flush to zero.
-    let m = glam::Mat3::from_mat4(model);
-    let biggest = m
-        .to_cols_array()
-        .iter()
-        .fold(0.0f32, |acc, x| acc.max(x.abs()));
-    if !m.is_finite() || biggest == 0.0 {
-        return Mat4::IDENTITY;
-    }
-    let m = m * (1.0 / biggest);
-    let (a, b, c) = (m.x_axis, m.y_axis, m.z_axis);
-    // Columns of det(M) * M^-T; finite for every finite model.
-    let cofactor = glam::Mat3::from_cols(b.cross(c), c.cross(a), a.cross(b));
-    let det = m.determinant();
-    if det.abs() <= 1e-6 * a.length() * b.length() * c.length() {
-        return Mat4::IDENTITY;
-    }
-    let largest = cofactor
-        .to_cols_array()
-        .iter()
-        .fold(0.0f32, |acc, x| acc.max(x.abs()));
-    Mat4::from_mat3(cofactor * (det.signum() / largest))
-}
+/// The matrix that takes normals to world space (the mesh data's rule, one home).
+pub use shadeloom_assets::mesh::normal_matrix;
 
 /// A light in world space.
 #[derive(Debug, Clone, Copy, PartialEq)]
