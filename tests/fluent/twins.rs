@@ -4,13 +4,13 @@
 
 use shadeloom_core::fluent::MaterialBuilder;
 use shadeloom_core::{AddressMode, ColorSpace, Graph};
-use shadeloom_techniques::ao::AoModulate;
-use shadeloom_techniques::env::Mapping;
+use shadeloom_techniques::ao_modulate::AoModulate;
+use shadeloom_techniques::env_lookup::Mapping;
 use shadeloom_techniques::fluent::*;
-use shadeloom_techniques::hemisphere::HemisphereAmbient;
-use shadeloom_techniques::normal::PerturbNormal;
-use shadeloom_techniques::parallax::ParallaxOffset;
-use shadeloom_techniques::texture::TextureSample;
+use shadeloom_techniques::hemisphere_ambient::HemisphereAmbient;
+use shadeloom_techniques::parallax_offset::ParallaxOffset;
+use shadeloom_techniques::perturb_normal::PerturbNormal;
+use shadeloom_techniques::texture_sample::TextureSample;
 
 pub type Twin = fn() -> Result<Graph, Box<dyn std::error::Error>>;
 
@@ -105,7 +105,7 @@ fn brick_wall() -> Made {
         .bias(0.04)
         .named("pom");
     let bump = perturb_normal(normal_map)
-        .with(|n| n.space(shadeloom_techniques::normal::Space::Tangent))
+        .with(|n| n.space(shadeloom_techniques::perturb_normal::Space::Tangent))
         .uv(pom.uv)
         .named("bump");
     let base = m

@@ -9,11 +9,11 @@
 use glam::{Vec2, Vec3, Vec4};
 use shadeloom_core::std_nodes::Texture;
 use shadeloom_core::{ColorSpace, Graph, SceneInfo, TextureDimension, compile};
-use shadeloom_techniques::env::{Direction, EnvLookup, Mapping, equirect_uv};
+use shadeloom_techniques::env_lookup::{Direction, EnvLookup, Mapping, equirect_uv};
 use shadeloom_techniques::precompute::env::load_equirect;
 use shadeloom_techniques::precompute::lights::LightOptions;
 use shadeloom_techniques::precompute::lights_fit::LitSh;
-use shadeloom_techniques::sun_light::{ShLights, directional_lights, params_from_bake};
+use shadeloom_techniques::sh_lights::{ShLights, directional_lights, params_from_bake};
 use shadeloom_wgpu::harness::{Affine, Harness, HarnessScene};
 use shadeloom_wgpu::texture::{Texels, TextureData, full_mip_count, mip_extent};
 use shadeloom_wgpu::{GpuMaterial, Renderer, TextureResources, test_renderer};

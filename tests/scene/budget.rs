@@ -149,7 +149,7 @@ fn variants_that_differ_in_data_are_never_swapped_in() {
     let mut g = Graph::new("sh");
     let sh = g.add(
         "sh",
-        shadeloom_techniques::sh::ShEval::irradiance(2).expect("L2"),
+        shadeloom_techniques::sh_eval::ShEval::irradiance(2).expect("L2"),
     );
     g.output("color", sh.out("color"));
     let budget = |max: f64| {

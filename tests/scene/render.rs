@@ -119,9 +119,19 @@ fn parallax_variant(variant: &Options, scale: f32, bias: f32) -> Graph {
         .connect([0.45f32, 0.3, 0.8], p, "view")
         .set_param(p, "scale", scale)
         .set_param(p, "bias", bias);
-    let s = g.add("split", Split(ValueType::Vec2));
+    let s = g.add(
+        "split",
+        Split {
+            ty: ValueType::Vec2,
+        },
+    );
     g.connect(p.out("uv"), s, "in");
-    let c = g.add("combine", Combine(ValueType::Vec3));
+    let c = g.add(
+        "combine",
+        Combine {
+            ty: ValueType::Vec3,
+        },
+    );
     g.connect(s.out("x"), c, "x")
         .connect(s.out("y"), c, "y")
         .connect(0.0f32, c, "z");

@@ -45,6 +45,7 @@ pub mod builder;
 pub mod cache;
 pub mod compile;
 pub mod compiled;
+pub mod declare;
 pub mod emit;
 pub mod error;
 pub mod fluent;

@@ -1,6 +1,7 @@
 //! Node kinds by name, as RON files spell them. Built-in kinds and those of other crates
 //! register the same way: [`Registry::register`] with a factory from [`Options`].
 
+use crate::declare::DeclaredNode;
 use crate::graph::Subgraph;
 use crate::node::Node;
 use crate::signature::{OptionError, Options};
@@ -13,7 +14,8 @@ pub type NodeFactory = Arc<dyn Fn(&Options) -> Result<Arc<dyn Node>, OptionError
 #[derive(Clone)]
 pub enum KindEntry {
     Node {
-        doc: &'static str,
+        /// What people read (`shadeloom nodes`, node editors).
+        doc: Arc<str>,
         factory: NodeFactory,
     },
     Subgraph(Arc<Subgraph>),
@@ -64,16 +66,24 @@ impl Registry {
     pub fn register(
         &mut self,
         kind: &str,
-        doc: &'static str,
+        doc: impl Into<Arc<str>>,
         factory: impl Fn(&Options) -> Result<Arc<dyn Node>, OptionError> + Send + Sync + 'static,
     ) {
         self.kinds.insert(
             kind.to_string(),
             KindEntry::Node {
-                doc,
+                doc: doc.into(),
                 factory: Arc::new(factory),
             },
         );
+    }
+
+    /// Registers a kind declared with [`node_ports!`](crate::node_ports): its name, its
+    /// description and its factory all come from the declaration.
+    pub fn register_declared<N: DeclaredNode>(&mut self) {
+        self.register(N::KIND, N::describe(), |o| {
+            Ok(Arc::new(N::from_options(o)?) as Arc<dyn Node>)
+        });
     }
 
     /// Registers a subgraph as a kind: instances are expanded in place.
@@ -112,12 +122,12 @@ impl Registry {
     }
 
     /// Registered kind names, sorted, with their docs (`None` for subgraphs).
-    pub fn kinds(&self) -> impl Iterator<Item = (&str, Option<&'static str>)> {
+    pub fn kinds(&self) -> impl Iterator<Item = (&str, Option<&str>)> {
         self.kinds.iter().map(|(k, e)| {
             (
                 k.as_str(),
                 match e {
-                    KindEntry::Node { doc, .. } => Some(*doc),
+                    KindEntry::Node { doc, .. } => Some(&**doc),
                     KindEntry::Subgraph(_) => None,
                 },
             )

@@ -3,7 +3,8 @@
 //! texture binding with its sampler), `math`, `swizzle`, `combine` and `split`. None of them
 //! knows any lighting technique.
 
-use crate::builder::{Expr, NodeBuilder, Ty};
+use crate::builder::{Dynamic, Expr, NodeBuilder, OutPort, Ty};
+use crate::declare::{DeclaredNode, port_docs_of};
 use crate::ident::is_safe_suffix;
 use crate::node::Node;
 use crate::registry::Registry;
@@ -11,8 +12,7 @@ use crate::signature::{
     AddressMode, Builtin, ColorSpace, InputSpec, OptionError, Options, OutputSpec, ParamSpec,
     ResourceSpec, Signature, TextureDesc, TextureDimension,
 };
-use crate::types::{ParamType, ParamValue, ValueType};
-use std::sync::Arc;
+use crate::types::{ParamType, ParamValue, Value, ValueType};
 
 impl Registry {
     /// A registry holding core's generic nodes (`geometry`, `uniform`, `texture`, `math`,
@@ -25,86 +25,104 @@ impl Registry {
 }
 
 pub fn register(r: &mut Registry) {
-    r.register("geometry", "A pipeline builtin (`attribute`: position, normal, tangent, uv0, uv1, color, occlusion, view_dir, camera_position, light_dirN, light_colorN, view_rotation) as output `out` (input `in`, fed by the builtin).", |o| {
-        Ok(Arc::new(Geometry::from_options(o)?) as Arc<dyn Node>)
-    });
-    r.register("uniform", "A named run-time value (`type`: f32, vec2, vec3, vec4, mat3) read from the material uniform block; output `value`, parameter `value`.", |o| {
-        Ok(Arc::new(Uniform::from_options(o)?) as Arc<dyn Node>)
-    });
-    r.register("texture", "A texture binding plus its sampler (`source` path or @role, `dimension` 2d|cube, `color_space` srgb|linear, `address` repeat|clamp|mirror); output `texture`.", |o| {
-        Ok(Arc::new(Texture::from_options(o)?) as Arc<dyn Node>)
-    });
-    r.register(
-        "math",
-        "Component-wise arithmetic (`op`, `type`); inputs `a`, `b`, `t`; output `out`.",
-        |o| Ok(Arc::new(Math::from_options(o)?) as Arc<dyn Node>),
-    );
-    r.register("swizzle", "Selects components (`from`: vec2|vec3|vec4, `components`: e.g. \"xyz\"); input `in`, output `out`. The only way to narrow a vector.", |o| {
-        Ok(Arc::new(Swizzle::from_options(o)?) as Arc<dyn Node>)
-    });
-    r.register(
-        "combine",
-        "Builds a vector (`type`: vec2|vec3|vec4) from f32 inputs `x`, `y`, `z`, `w`; output `out`.",
-        |o| Ok(Arc::new(Combine::from_options(o)?) as Arc<dyn Node>),
-    );
-    r.register(
-        "split",
-        "Splits a vector (`type`: vec2|vec3|vec4), input `in`, into f32 outputs `x`, `y`, `z`, `w`.",
-        |o| Ok(Arc::new(Split::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<Geometry>();
+    r.register_declared::<Uniform>();
+    r.register_declared::<Texture>();
+    r.register_declared::<Math>();
+    r.register_declared::<Swizzle>();
+    r.register_declared::<Combine>();
+    r.register_declared::<Split>();
     crate::visualize::register(r);
 }
 
-fn vector_type(
-    o: &Options,
-    key: &str,
-    default: &str,
-    allowed: &[&'static str],
-) -> Result<ValueType, OptionError> {
-    let name = o.choice(key, allowed, default)?;
-    ValueType::from_name(name)
-        .ok_or_else(|| OptionError::invalid(format!("`{name}` is not a type")))
+/// The typed names of the std nodes' ports (their types follow the options).
+mod port {
+    use crate::builder::{Dynamic, InPort, OutPort, ParamPort};
+    pub const IN: InPort<Dynamic> = InPort::new("in");
+    pub const OUT: OutPort<Dynamic> = OutPort::new("out");
+    pub const A: InPort<Dynamic> = InPort::new("a");
+    pub const B: InPort<Dynamic> = InPort::new("b");
+    pub const T: InPort<f32> = InPort::new("t");
+    pub const VALUE: OutPort<Dynamic> = OutPort::new("value");
+    pub const VALUE_PARAM: ParamPort<Dynamic> = ParamPort::new("value");
+    /// `combine`'s inputs and `split`'s outputs, by component.
+    pub const COMPONENT_INPUTS: [InPort<f32>; 4] = InPort::each(super::COMPONENTS);
+    pub const COMPONENT_OUTPUTS: [OutPort<f32>; 4] = OutPort::each(super::COMPONENTS);
 }
 
 /// A builtin as a node.
 #[derive(Debug, Clone)]
-pub struct Geometry(pub Builtin);
+pub struct Geometry {
+    pub attribute: Builtin,
+}
 
-impl Geometry {
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["attribute"])?;
-        let name = o.required_text("attribute", "a builtin's name")?;
-        Builtin::from_name(name)
-            .map(Geometry)
-            .ok_or_else(|| OptionError::invalid(format!("unknown attribute `{name}`")))
+crate::node_kind! {
+    Geometry {
+        kind: "geometry";
+        description: "A pipeline builtin as a node: output `out` is input `in`, which the builtin feeds.";
+        ports: port_docs_of(&Geometry { attribute: Builtin::NORMAL }.signature());
+        options {
+            /// position, normal, tangent, uv0, uv1, color, occlusion, view_dir,
+            /// camera_position, light_dirN, light_colorN, view_rotation.
+            attribute: Builtin, what "a builtin's name";
+        }
     }
 }
 
 impl Node for Geometry {
-    fn kind(&self) -> &str {
-        "geometry"
-    }
-    fn options(&self) -> Options {
-        Options::new().with("attribute", self.0.name())
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
         Signature {
-            inputs: vec![InputSpec::builtin("in", self.0)],
-            outputs: vec![OutputSpec::new("out", self.0.ty())],
+            inputs: vec![InputSpec::builtin(port::IN.name(), self.attribute)],
+            outputs: vec![OutputSpec::new(port::OUT.name(), self.attribute.ty())],
             ..Default::default()
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let v = b.input("in");
-        b.output("out", v);
+        let v = b.input(port::IN);
+        b.output(port::OUT, v);
     }
 }
+
+/// The value types a `uniform` may hold (a uniform block holds no bool).
+const UNIFORM_TYPES: &[ValueType] = &[
+    ValueType::F32,
+    ValueType::Vec2,
+    ValueType::Vec3,
+    ValueType::Vec4,
+    ValueType::Mat3,
+];
 
 /// A named material parameter.
 #[derive(Debug, Clone)]
 pub struct Uniform {
     pub ty: ValueType,
     pub default: ParamValue,
+}
+
+crate::node_kind! {
+    Uniform {
+        kind: "uniform";
+        description: "A named run-time value read from the material uniform block (output `value`, parameter `value`, zero by default).";
+        ports: port_docs_of(&Uniform::new(ValueType::F32, 0.0).signature());
+        options as UniformOptions {
+            ty: ValueType = ValueType::F32, key "type", allowed UNIFORM_TYPES;
+        }
+    }
+}
+
+impl TryFrom<UniformOptions> for Uniform {
+    type Error = OptionError;
+    fn try_from(o: UniformOptions) -> Result<Self, OptionError> {
+        let zero = Value::zero(o.ty).map(|v| v.to_floats()).unwrap_or_default();
+        Ok(Uniform::new(o.ty, zero))
+    }
+}
+
+impl From<&Uniform> for UniformOptions {
+    fn from(u: &Uniform) -> Self {
+        UniformOptions { ty: u.ty }
+    }
 }
 
 impl Uniform {
@@ -114,30 +132,15 @@ impl Uniform {
             default: default.into(),
         }
     }
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["type"])?;
-        let ty = vector_type(o, "type", "f32", &["f32", "vec2", "vec3", "vec4", "mat3"])?;
-        let default = ParamValue(
-            crate::types::Value::zero(ty)
-                .map(|v| v.to_floats())
-                .unwrap_or_default(),
-        );
-        Ok(Uniform { ty, default })
-    }
 }
 
 impl Node for Uniform {
-    fn kind(&self) -> &str {
-        "uniform"
-    }
-    fn options(&self) -> Options {
-        Options::new().with("type", self.ty.name())
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
         Signature {
-            outputs: vec![OutputSpec::new("value", self.ty)],
+            outputs: vec![OutputSpec::new(port::VALUE.name(), self.ty)],
             params: vec![ParamSpec::new(
-                "value",
+                port::VALUE_PARAM.name(),
                 ParamType::Value(self.ty),
                 self.default.clone(),
             )],
@@ -145,14 +148,53 @@ impl Node for Uniform {
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let v = b.param("value");
-        b.output("value", v);
+        let v = b.param(port::VALUE_PARAM);
+        b.output(port::VALUE, v);
     }
 }
 
 /// A texture binding and its sampler.
 #[derive(Debug, Clone)]
 pub struct Texture(pub TextureDesc);
+
+crate::node_kind! {
+    Texture {
+        kind: "texture";
+        description: "A texture binding plus its sampler; output `texture` (texture_2d or texture_cube, as `dimension` says).";
+        ports: port_docs_of(&Texture::new("", TextureDimension::D2, ColorSpace::Linear).signature());
+        options as TextureOptions {
+            /// The image file, or a generated image or scene texture by @role.
+            source: String, what "a path or @role";
+            dimension: TextureDimension = TextureDimension::D2;
+            color_space: ColorSpace = ColorSpace::Linear;
+            address: AddressMode = AddressMode::Repeat;
+        }
+    }
+}
+
+impl TryFrom<TextureOptions> for Texture {
+    type Error = OptionError;
+    fn try_from(o: TextureOptions) -> Result<Self, OptionError> {
+        Ok(Texture(TextureDesc {
+            dimension: o.dimension,
+            color_space: o.color_space,
+            source: o.source,
+            address: o.address,
+        }))
+    }
+}
+
+impl From<&Texture> for TextureOptions {
+    fn from(t: &Texture) -> Self {
+        let d = &t.0;
+        TextureOptions {
+            source: d.source.clone(),
+            dimension: d.dimension,
+            color_space: d.color_space,
+            address: d.address,
+        }
+    }
+}
 
 impl Texture {
     pub fn new(source: &str, dimension: TextureDimension, color_space: ColorSpace) -> Self {
@@ -163,73 +205,22 @@ impl Texture {
             address: AddressMode::Repeat,
         })
     }
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["source", "dimension", "color_space", "address"])?;
-        let source = o.required_text("source", "a path or @role")?;
-        let dimension = match o.choice("dimension", &["2d", "cube"], "2d")? {
-            "cube" => TextureDimension::Cube,
-            _ => TextureDimension::D2,
-        };
-        let color_space = match o.choice("color_space", &["srgb", "linear"], "linear")? {
-            "srgb" => ColorSpace::Srgb,
-            _ => ColorSpace::Linear,
-        };
-        let address = match o.choice("address", &["repeat", "clamp", "mirror"], "repeat")? {
-            "clamp" => AddressMode::Clamp,
-            "mirror" => AddressMode::Mirror,
-            _ => AddressMode::Repeat,
-        };
-        Ok(Texture(TextureDesc {
-            dimension,
-            color_space,
-            source: source.to_string(),
-            address,
-        }))
-    }
 }
 
+/// The one port of `texture`: the binding, an output and the resource it names.
+const TEXTURE: OutPort<Dynamic> = OutPort::new("texture");
+
 impl Node for Texture {
-    fn kind(&self) -> &str {
-        "texture"
-    }
-    fn options(&self) -> Options {
-        let d = &self.0;
-        Options::new()
-            .with("source", d.source.as_str())
-            .with(
-                "dimension",
-                if d.dimension == TextureDimension::Cube {
-                    "cube"
-                } else {
-                    "2d"
-                },
-            )
-            .with(
-                "color_space",
-                if d.color_space == ColorSpace::Srgb {
-                    "srgb"
-                } else {
-                    "linear"
-                },
-            )
-            .with(
-                "address",
-                match d.address {
-                    AddressMode::Repeat => "repeat",
-                    AddressMode::Clamp => "clamp",
-                    AddressMode::Mirror => "mirror",
-                },
-            )
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
         let ty = match self.0.dimension {
             TextureDimension::D2 => ValueType::Texture2d,
             TextureDimension::Cube => ValueType::TextureCube,
         };
         Signature {
-            outputs: vec![OutputSpec::new("texture", ty)],
+            outputs: vec![OutputSpec::new(TEXTURE.name(), ty)],
             resources: vec![ResourceSpec {
-                name: "texture",
+                name: TEXTURE.name(),
                 texture: self.0.clone(),
             }],
             ..Default::default()
@@ -240,30 +231,73 @@ impl Node for Texture {
     }
 }
 
-/// Arithmetic operators of the `math` node: (name, arity, result is scalar).
-const MATH_OPS: &[(&str, usize, bool)] = &[
-    ("add", 2, false),
-    ("subtract", 2, false),
-    ("multiply", 2, false),
-    ("divide", 2, false),
-    ("min", 2, false),
-    ("max", 2, false),
-    ("pow", 2, false),
-    ("mix", 3, false),
-    ("clamp01", 1, false),
-    ("one_minus", 1, false),
-    ("negate", 1, false),
-    ("abs", 1, false),
-    ("normalize", 1, false),
-    ("length", 1, true),
-    ("dot", 2, true),
-    ("cross", 2, false),
+crate::option_enum! {
+    /// Arithmetic operators of the `math` node.
+    pub enum MathOp {
+        Add = "add",
+        Subtract = "subtract",
+        Multiply = "multiply",
+        Divide = "divide",
+        Min = "min",
+        Max = "max",
+        Pow = "pow",
+        Mix = "mix",
+        Clamp01 = "clamp01",
+        OneMinus = "one_minus",
+        Negate = "negate",
+        Abs = "abs",
+        Normalize = "normalize",
+        Length = "length",
+        Dot = "dot",
+        Cross = "cross",
+    }
+}
+
+impl MathOp {
+    /// Number of operands: `a`, then `b`, then `t`.
+    pub fn arity(self) -> usize {
+        match self {
+            MathOp::Mix => 3,
+            MathOp::Clamp01
+            | MathOp::OneMinus
+            | MathOp::Negate
+            | MathOp::Abs
+            | MathOp::Normalize
+            | MathOp::Length => 1,
+            _ => 2,
+        }
+    }
+    /// Whether the result is an `f32` whatever the operands' type.
+    pub fn is_scalar(self) -> bool {
+        matches!(self, MathOp::Length | MathOp::Dot)
+    }
+}
+
+/// The operand types of `math`.
+const MATH_TYPES: &[ValueType] = &[
+    ValueType::F32,
+    ValueType::Vec2,
+    ValueType::Vec3,
+    ValueType::Vec4,
 ];
 
 #[derive(Debug, Clone)]
 pub struct Math {
-    pub op: &'static str,
+    pub op: MathOp,
     pub ty: ValueType,
+}
+
+crate::node_kind! {
+    Math {
+        kind: "math";
+        description: "Component-wise arithmetic on inputs `a`, `b` (binary ops) and `t` (mix); output `out` (f32 for length and dot). An unconnected `b` is the operation's identity.";
+        check: Math::check;
+        ports: port_docs_of(&Math { op: MathOp::Mix, ty: ValueType::Vec3 }.signature());
+        options {
+            op: MathOp = MathOp::Add;
+            ty: ValueType = ValueType::Vec3, key "type", allowed MATH_TYPES;
+        }
+    }
 }
 
 impl Math {
@@ -271,100 +305,106 @@ impl Math {
         let o = Options::new().with("op", op).with("type", ty.name());
         Self::from_options(&o)
     }
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["op", "type"])?;
-        let names: Vec<&'static str> = MATH_OPS.iter().map(|m| m.0).collect();
-        let op = o.choice("op", &names, "add")?;
-        let ty = vector_type(o, "type", "vec3", &["f32", "vec2", "vec3", "vec4"])?;
-        if op == "cross" && ty != ValueType::Vec3 {
-            return Err(OptionError::invalid("`cross` needs type vec3"));
+    /// The operator's constraints on the type.
+    fn check(&self) -> Result<(), OptionError> {
+        match self.op {
+            MathOp::Cross if self.ty != ValueType::Vec3 => {
+                Err(OptionError::invalid("`cross` needs type vec3"))
+            }
+            MathOp::Normalize if self.ty != ValueType::Vec3 => {
+                Err(OptionError::invalid("`normalize` needs type vec3"))
+            }
+            MathOp::Length | MathOp::Dot if self.ty == ValueType::F32 => Err(OptionError::invalid(
+                format!("`{}` needs a vector type", self.op.name()),
+            )),
+            _ => Ok(()),
         }
-        if op == "normalize" && ty != ValueType::Vec3 {
-            return Err(OptionError::invalid("`normalize` needs type vec3"));
-        }
-        if matches!(op, "length" | "dot") && ty == ValueType::F32 {
-            return Err(OptionError::invalid(format!("`{op}` needs a vector type")));
-        }
-        Ok(Math { op, ty })
-    }
-    fn entry(&self) -> (&'static str, usize, bool) {
-        *MATH_OPS
-            .iter()
-            .find(|m| m.0 == self.op)
-            .unwrap_or(&MATH_OPS[0])
     }
 }
 
 impl Node for Math {
-    fn kind(&self) -> &str {
-        "math"
-    }
-    fn options(&self) -> Options {
-        Options::new()
-            .with("op", self.op)
-            .with("type", self.ty.name())
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
-        let (_, arity, scalar) = self.entry();
-        let zero = crate::types::Value::zero(self.ty).unwrap_or(crate::types::Value::F32(0.0));
-        let mut inputs = vec![InputSpec::value("a", zero.clone())];
-        if arity >= 2 {
+        let zero = Value::zero(self.ty).unwrap_or(Value::F32(0.0));
+        let mut inputs = vec![InputSpec::value(port::A.name(), zero.clone())];
+        if self.op.arity() >= 2 {
             // The unconnected `b` is the operation's identity, so a half-connected node passes
             // `a` through (and a constant division never divides by zero).
-            let one = crate::types::Value::from_floats(
-                self.ty,
-                &vec![1.0; self.ty.components().unwrap_or(1)],
-            );
+            let one = Value::from_floats(self.ty, &vec![1.0; self.ty.components().unwrap_or(1)]);
             let identity = match self.op {
-                "multiply" | "divide" | "pow" => one.unwrap_or(zero),
+                MathOp::Multiply | MathOp::Divide | MathOp::Pow => one.unwrap_or(zero),
                 _ => zero,
             };
-            inputs.push(InputSpec::value("b", identity));
+            inputs.push(InputSpec::value(port::B.name(), identity));
         }
-        if arity == 3 {
-            inputs.push(InputSpec::value("t", crate::types::Value::F32(0.5)));
+        if self.op.arity() == 3 {
+            inputs.push(InputSpec::value(port::T.name(), Value::F32(0.5)));
         }
-        let out = if scalar { ValueType::F32 } else { self.ty };
+        let out = if self.op.is_scalar() {
+            ValueType::F32
+        } else {
+            self.ty
+        };
         Signature {
             inputs,
-            outputs: vec![OutputSpec::new("out", out)],
+            outputs: vec![OutputSpec::new(port::OUT.name(), out)],
             ..Default::default()
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let (op, arity, _) = self.entry();
-        let x = b.input("a");
+        let x = b.input(port::A);
         // Core's arithmetic keeps a splatted operand scalar and folds the identity defaults.
-        let y = if arity >= 2 { b.input("b") } else { x.clone() };
-        let out = match op {
-            "add" => &x + &y,
-            "subtract" => &x - &y,
-            "multiply" => &x * &y,
-            "divide" => &x / &y,
-            "min" => x.min(&y),
-            "max" => x.max(&y),
-            "pow" => x.pow(&y),
-            "mix" => {
-                let t = b.input("t");
+        let y = if self.op.arity() >= 2 {
+            b.input(port::B)
+        } else {
+            x.clone()
+        };
+        let out = match self.op {
+            MathOp::Add => &x + &y,
+            MathOp::Subtract => &x - &y,
+            MathOp::Multiply => &x * &y,
+            MathOp::Divide => &x / &y,
+            MathOp::Min => x.min(&y),
+            MathOp::Max => x.max(&y),
+            MathOp::Pow => x.pow(&y),
+            MathOp::Mix => {
+                let t = b.input(port::T);
                 x.mix(&y, &t)
             }
-            "clamp01" => x.clamp(&Expr::f32(0.0), &Expr::f32(1.0)),
-            "one_minus" => 1.0 - &x,
-            "negate" => -&x,
-            "abs" => x.abs(),
-            "normalize" => b.safe_normalize("normalized", x),
-            "length" => x.length(),
-            "dot" => x.dot(&y),
-            _ => x.cross(&y),
+            MathOp::Clamp01 => x.clamp(&Expr::f32(0.0), &Expr::f32(1.0)),
+            MathOp::OneMinus => 1.0 - &x,
+            MathOp::Negate => -&x,
+            MathOp::Abs => x.abs(),
+            MathOp::Normalize => b.safe_normalize("normalized", x),
+            MathOp::Length => x.length(),
+            MathOp::Dot => x.dot(&y),
+            MathOp::Cross => x.cross(&y),
         };
-        b.output("out", out);
+        b.output(port::OUT, out);
     }
 }
+
+/// The vector types `swizzle`, `combine` and `split` take.
+const VECTOR_TYPES: &[ValueType] = &[ValueType::Vec2, ValueType::Vec3, ValueType::Vec4];
 
 #[derive(Debug, Clone)]
 pub struct Swizzle {
     pub from: ValueType,
     pub components: String,
+}
+
+crate::node_kind! {
+    Swizzle {
+        kind: "swizzle";
+        description: "Selects components of input `in` into output `out`: the only way to narrow a vector.";
+        check: Swizzle::check;
+        ports: port_docs_of(&Swizzle { from: ValueType::Vec4, components: "xyz".into() }.signature());
+        options {
+            from: ValueType = ValueType::Vec4, allowed VECTOR_TYPES;
+            /// e.g. "xyz".
+            components: String, what "1-4 of xyzw/rgba";
+        }
+    }
 }
 
 impl Swizzle {
@@ -375,11 +415,9 @@ impl Swizzle {
                 .with("components", components),
         )
     }
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["from", "components"])?;
-        let from = vector_type(o, "from", "vec4", &["vec2", "vec3", "vec4"])?;
-        let components = o.required_text("components", "1-4 of xyzw/rgba")?;
-        let n = from.components().unwrap_or(0);
+    fn check(&self) -> Result<(), OptionError> {
+        let components = self.components.as_str();
+        let n = self.from.components().unwrap_or(0);
         let valid = |c: char| {
             let i = "xyzw".find(c).or_else(|| "rgba".find(c));
             i.is_some_and(|i| i < n)
@@ -390,120 +428,106 @@ impl Swizzle {
             || !is_safe_suffix(components)
         {
             return Err(OptionError::invalid(format!(
-                "`{components}` is not a swizzle of {from} (use 1-4 of xyzw/rgba)"
+                "`{components}` is not a swizzle of {} (use 1-4 of xyzw/rgba)",
+                self.from
             )));
         }
-        Ok(Swizzle {
-            from,
-            components: components.to_string(),
-        })
+        Ok(())
     }
 }
 
 impl Node for Swizzle {
-    fn kind(&self) -> &str {
-        "swizzle"
-    }
-    fn options(&self) -> Options {
-        Options::new()
-            .with("from", self.from.name())
-            .with("components", self.components.as_str())
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
         let out = ValueType::float_vector(self.components.len()).unwrap_or(ValueType::F32);
         Signature {
-            inputs: vec![InputSpec::required("in", self.from)],
-            outputs: vec![OutputSpec::new("out", out)],
+            inputs: vec![InputSpec::required(port::IN.name(), self.from)],
+            outputs: vec![OutputSpec::new(port::OUT.name(), out)],
             ..Default::default()
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let v = b.input("in");
-        b.output("out", v.swizzle(&self.components));
+        let v = b.input(port::IN);
+        b.output(port::OUT, v.swizzle(&self.components));
     }
 }
 
 const COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
 
 #[derive(Debug, Clone)]
-pub struct Combine(pub ValueType);
+pub struct Combine {
+    pub ty: ValueType,
+}
 
-impl Combine {
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["type"])?;
-        Ok(Combine(vector_type(
-            o,
-            "type",
-            "vec3",
-            &["vec2", "vec3", "vec4"],
-        )?))
+crate::node_kind! {
+    Combine {
+        kind: "combine";
+        description: "Builds a vector from f32 inputs `x`, `y`, `z`, `w` (as many as it has components); output `out`.";
+        ports: port_docs_of(&Combine { ty: ValueType::Vec3 }.signature());
+        options {
+            ty: ValueType = ValueType::Vec3, key "type", allowed VECTOR_TYPES;
+        }
     }
 }
 
 impl Node for Combine {
-    fn kind(&self) -> &str {
-        "combine"
-    }
-    fn options(&self) -> Options {
-        Options::new().with("type", self.0.name())
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
-        let n = self.0.components().unwrap_or(3);
+        let n = self.ty.components().unwrap_or(3);
         Signature {
-            inputs: COMPONENTS[..n]
+            inputs: port::COMPONENT_INPUTS[..n]
                 .iter()
-                .map(|c| InputSpec::value(c, crate::types::Value::F32(0.0)))
+                .map(|c| InputSpec::value(c.name(), Value::F32(0.0)))
                 .collect(),
-            outputs: vec![OutputSpec::new("out", self.0)],
+            outputs: vec![OutputSpec::new(port::OUT.name(), self.ty)],
             ..Default::default()
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let n = self.0.components().unwrap_or(3);
-        let args: Vec<Expr> = COMPONENTS[..n].iter().map(|c| b.input(c)).collect();
-        b.output("out", Expr::construct(Ty::from(self.0), &args));
+        let n = self.ty.components().unwrap_or(3);
+        let args: Vec<Expr> = port::COMPONENT_INPUTS[..n]
+            .iter()
+            .map(|c| b.input(*c))
+            .collect();
+        b.output(port::OUT, Expr::construct(Ty::from(self.ty), &args));
     }
 }
 
 #[derive(Debug, Clone)]
-pub struct Split(pub ValueType);
+pub struct Split {
+    pub ty: ValueType,
+}
 
-impl Split {
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["type"])?;
-        Ok(Split(vector_type(
-            o,
-            "type",
-            "vec3",
-            &["vec2", "vec3", "vec4"],
-        )?))
+crate::node_kind! {
+    Split {
+        kind: "split";
+        description: "Splits a vector, input `in`, into f32 outputs `x`, `y`, `z`, `w` (as many as it has components).";
+        ports: port_docs_of(&Split { ty: ValueType::Vec3 }.signature());
+        options {
+            ty: ValueType = ValueType::Vec3, key "type", allowed VECTOR_TYPES;
+        }
     }
 }
 
 impl Node for Split {
-    fn kind(&self) -> &str {
-        "split"
-    }
-    fn options(&self) -> Options {
-        Options::new().with("type", self.0.name())
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
-        let n = self.0.components().unwrap_or(3);
+        let n = self.ty.components().unwrap_or(3);
         Signature {
-            inputs: vec![InputSpec::required("in", self.0)],
-            outputs: COMPONENTS[..n]
+            inputs: vec![InputSpec::required(port::IN.name(), self.ty)],
+            outputs: port::COMPONENT_OUTPUTS[..n]
                 .iter()
-                .map(|c| OutputSpec::new(c, ValueType::F32))
+                .map(|c| OutputSpec::new(c.name(), ValueType::F32))
                 .collect(),
             ..Default::default()
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let n = self.0.components().unwrap_or(3);
-        let input = b.input("in");
+        let n = self.ty.components().unwrap_or(3);
+        let input = b.input(port::IN);
         let v = b.bind("in", input);
-        for c in &COMPONENTS[..n] {
-            b.output(c, v.swizzle(c));
+        for (c, name) in port::COMPONENT_OUTPUTS[..n].iter().zip(COMPONENTS) {
+            b.output(*c, v.swizzle(name));
         }
     }
 }

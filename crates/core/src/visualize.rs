@@ -14,28 +14,25 @@
 //! draw legends from ([`colormap`]). Cost: a few ALU ops; no texture, no loop.
 
 use crate::builder::{Expr, NodeBuilder, Ty};
+use crate::declare::port_docs_of;
 use crate::node::Node;
 use crate::registry::Registry;
-use crate::signature::{InputSpec, OptionError, Options, OutputSpec, ParamSpec, Signature};
+use crate::signature::{InputSpec, OptionError, OutputSpec, ParamSpec, Signature};
 use crate::types::{ParamType, ValueType};
-use std::sync::Arc;
 
-/// How a value is shown (module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum View {
-    Direction,
-    Color,
-    Uv,
-    Scalar,
+crate::option_enum! {
+    /// How a value is shown (module docs).
+    pub enum View {
+        /// 0.5 + 0.5 n.
+        Direction = "direction",
+        /// As is.
+        Color = "color",
+        /// fract(uv) in red/green with a checker in blue.
+        Uv = "uv",
+        /// A viridis-like map over parameter `range`.
+        Scalar = "scalar",
+    }
 }
-
-/// Option names, in [`View`] order.
-const VIEWS: [(&str, View); 4] = [
-    ("direction", View::Direction),
-    ("color", View::Color),
-    ("uv", View::Uv),
-    ("scalar", View::Scalar),
-];
 
 /// The colour map's stops, evenly spaced over `[0, 1]` (viridis at 0, 1/4, 1/2, 3/4, 1).
 pub const COLORMAP: [[f32; 3]; 5] = [
@@ -64,17 +61,6 @@ pub fn colormap(t: f32) -> [f32; 3] {
 }
 
 impl View {
-    pub fn name(self) -> &'static str {
-        VIEWS
-            .iter()
-            .find(|(_, v)| *v == self)
-            .map_or("color", |(n, _)| n)
-    }
-
-    pub fn from_name(name: &str) -> Option<View> {
-        VIEWS.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
-    }
-
     /// What a picture's linear colour says about the value (the inverse of
     /// [`View::reference`], as far as one 8-bit pixel tells): for people reading a probe.
     pub fn read_back(self, linear: [f32; 3], range: [f32; 2]) -> String {
@@ -158,43 +144,61 @@ impl Visualize {
         Ok(Visualize { view, ty })
     }
 
-    fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["view", "type"])?;
-        let names: Vec<&'static str> = VIEWS.iter().map(|(n, _)| *n).collect();
-        let view = View::from_name(o.choice("view", &names, "color")?).unwrap_or(View::Color);
-        let ty_name = o.choice("type", &["f32", "vec2", "vec3", "vec4"], "vec3")?;
-        let ty = ValueType::from_name(ty_name).unwrap_or(ValueType::Vec3);
-        Visualize::new(view, ty)
+    /// The view's constraint on the type.
+    fn check(&self) -> Result<(), OptionError> {
+        Visualize::new(self.view, self.ty).map(|_| ())
     }
 }
 
+/// The value types a view may show.
+const VISUALIZED_TYPES: &[ValueType] = &[
+    ValueType::F32,
+    ValueType::Vec2,
+    ValueType::Vec3,
+    ValueType::Vec4,
+];
+
+crate::node_kind! {
+    Visualize {
+        kind: "visualize";
+        description: "Shows a value as a colour: what `--probe` puts on screen.";
+        check: Visualize::check;
+        ports: port_docs_of(&Visualize { view: View::Scalar, ty: ValueType::F32 }.signature());
+        options {
+            view: View = View::Color;
+            ty: ValueType = ValueType::Vec3, key "type", allowed VISUALIZED_TYPES;
+        }
+    }
+}
+
+/// The ports of `visualize`: `value` (its type follows the view), `range`, `color`.
+mod port {
+    use crate::builder::{Dynamic, InPort, OutPort, ParamPort};
+    pub const VALUE: InPort<Dynamic> = InPort::new("value");
+    pub const RANGE: ParamPort<[f32; 2]> = ParamPort::new("range");
+    pub const COLOR: OutPort<Dynamic> = OutPort::new("color");
+}
+
 impl Node for Visualize {
-    fn kind(&self) -> &str {
-        "visualize"
-    }
-    fn options(&self) -> Options {
-        Options::new()
-            .with("view", self.view.name())
-            .with("type", self.ty.name())
-    }
+    crate::declared_node!();
     fn signature(&self) -> Signature {
         let mut params = Vec::new();
         if self.view == View::Scalar {
             params.push(ParamSpec::new(
-                "range",
+                port::RANGE.name(),
                 ParamType::Value(ValueType::Vec2),
                 vec![0.0, 1.0],
             ));
         }
         Signature {
-            inputs: vec![InputSpec::required("value", self.ty)],
-            outputs: vec![OutputSpec::new("color", ValueType::Vec4)],
+            inputs: vec![InputSpec::required(port::VALUE.name(), self.ty)],
+            outputs: vec![OutputSpec::new(port::COLOR.name(), ValueType::Vec4)],
             params,
             ..Default::default()
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let v = b.input("value");
+        let v = b.input(port::VALUE);
         let one = Expr::f32(1.0);
         let color = match self.view {
             View::Direction => {
@@ -210,7 +214,7 @@ impl Node for Visualize {
                 Expr::construct(Ty::Vec4, &[v.fract(), checker, one])
             }
             View::Scalar => {
-                let range = b.param("range");
+                let range = b.param(port::RANGE);
                 let t = ((&v - range.x()) / (range.y() - range.x())).saturate();
                 let s = b.let_("s", 4.0 * &t);
                 let stop = |k: usize| {
@@ -225,16 +229,12 @@ impl Node for Visualize {
                 Expr::construct(Ty::Vec4, &[c, one])
             }
         };
-        b.output("color", color);
+        b.output(port::COLOR, color);
     }
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        "visualize",
-        "Shows a value as a colour (`view`: direction = 0.5 + 0.5 n, color = as is, uv = fract(uv) in red/green with a checker in blue, scalar = a viridis-like map over parameter `range`; `type`: f32, vec2, vec3, vec4); input `value`, output `color`. What `--probe` puts on screen.",
-        |o| Ok(Arc::new(Visualize::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<Visualize>();
 }
 
 #[cfg(test)]

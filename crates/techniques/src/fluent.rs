@@ -22,28 +22,30 @@
 //! two-light [`Lighting`]) keeps its method; using it on a node without the port is reported by
 //! the linker with the node's id.
 
-pub use crate::ao::AoModulateNode;
-pub use crate::env::{EnvLookupNode, EnvMap};
-pub use crate::hemisphere::HemisphereAmbientNode;
-pub use crate::ibl::IblCombineNode;
-pub use crate::normal::{PerturbNormalNode, ToTangentSpaceNode};
-pub use crate::parallax::ParallaxOffsetNode;
+pub use crate::ao_modulate::AoModulateNode;
+pub use crate::env_lookup::{EnvLookupNode, EnvMap};
+pub use crate::hemisphere_ambient::HemisphereAmbientNode;
+pub use crate::ibl_combine::IblCombineNode;
+pub use crate::parallax_offset::ParallaxOffsetNode;
 pub use crate::pbr::PbrNode;
+pub use crate::perturb_normal::PerturbNormalNode;
 pub use crate::phong::LightingNode;
-pub use crate::sh::ShEvalNode;
-pub use crate::sun_light::ShLightsNode;
-pub use crate::texture::TextureSampleNode;
+pub use crate::sh_eval::ShEvalNode;
+pub use crate::sh_lights::ShLightsNode;
+pub use crate::texture_sample::TextureSampleNode;
+pub use crate::to_tangent_space::ToTangentSpaceNode;
 
-use crate::ao::AoModulate;
-use crate::env::{Direction, EnvLookup, Lod, Mapping};
-use crate::hemisphere::HemisphereAmbient;
-use crate::ibl::{IblCombine, ibl_subgraph};
-use crate::normal::{NormalError, PerturbNormal, ToTangentSpace};
-use crate::parallax::ParallaxOffset;
+use crate::ao_modulate::AoModulate;
+use crate::env_lookup::{Direction, EnvLookup, Lod, Mapping};
+use crate::hemisphere_ambient::HemisphereAmbient;
+use crate::ibl_combine::{IblCombine, ibl_subgraph};
+use crate::parallax_offset::ParallaxOffset;
 use crate::pbr::Pbr;
+use crate::perturb_normal::PerturbNormal;
 use crate::phong::Lighting;
-use crate::sh::ShEval;
-use crate::texture::TextureSample;
+use crate::sh_eval::ShEval;
+use crate::texture_sample::TextureSample;
+use crate::to_tangent_space::{NormalError, ToTangentSpace};
 use shadeloom_core::fluent::{
     Feed, MaterialBuilder, ParamArg, Texture2d, TextureCube, Vec2, Vec3, Vec4Array, Wire,
 };

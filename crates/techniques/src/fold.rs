@@ -3,6 +3,8 @@
 //! The techniques' [`Node::specialize_in`] implementations build these (each module decides
 //! what its fold computes); core prunes whatever fed the dropped inputs.
 
+use shadeloom_core::builder::{InPort, OutPort};
+use shadeloom_core::fluent;
 use shadeloom_core::{Builtin, Node, NodeBuilder, Options, Signature, Stage};
 use std::sync::Arc;
 
@@ -70,17 +72,18 @@ impl Node for Folded {
     }
 }
 
-/// `node` (an environment lighting term with a `color` output and a `normal` input) as black
-/// when the scene has no environment.
+/// `node` (an environment lighting term with a `color` output and a `normal` input, as the
+/// node's declaration names them) as black when the scene has no environment.
 pub(crate) fn black_without_environment(
     node: &dyn Node,
+    (normal, color): (InPort<fluent::Vec3>, OutPort<fluent::Vec3>),
     cx: &shadeloom_core::SpecializeContext<'_>,
 ) -> Option<shadeloom_core::Specialized> {
     if cx.scene.environment != shadeloom_core::scene::Environment::Absent {
         return None;
     }
-    let black = Folded::of(node, &["normal"], &[], |b| {
-        b.output("color", shadeloom_core::Expr::vec3(0.0, 0.0, 0.0));
+    let black = Folded::of(node, &[normal.name()], &[], move |b| {
+        b.output(color, shadeloom_core::Expr::vec3(0.0, 0.0, 0.0));
     });
     shadeloom_core::Specialized::fold(
         black,

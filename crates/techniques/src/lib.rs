@@ -6,36 +6,44 @@
 
 use shadeloom_core::Registry;
 
-pub mod ao;
-pub mod env;
+// One module per node kind, named after the kind (`-` as `_`); `phong` holds both Phong
+// models (`phong`, `blinn-phong`: one node type).
+pub mod ao_modulate;
+pub mod env_lookup;
 pub mod fluent;
 pub mod fold;
-pub mod hemisphere;
-pub mod ibl;
-pub mod normal;
-pub mod parallax;
+pub mod hemisphere_ambient;
+pub mod ibl_combine;
+pub mod parallax_offset;
 pub mod pbr;
+pub mod perturb_normal;
 pub mod phong;
 pub mod precompute;
-pub mod sh;
-pub mod sun_light;
+pub mod sh_eval;
+pub mod sh_lights;
 pub mod sweeps;
 #[cfg(test)]
 mod test_support;
-pub mod texture;
+pub mod texture_sample;
+pub mod to_tangent_space;
+
+// `precompute` (another engineer's area) still reads the CPU bilinear reference as
+// `crate::texture_sample::reference`.
+pub(crate) use texture_sample as texture;
 
 /// Registers every technique node kind (and core's generic nodes are expected already there).
 pub fn register(r: &mut Registry) {
-    normal::register(r);
-    parallax::register(r);
-    texture::register(r);
+    perturb_normal::register(r);
+    to_tangent_space::register(r);
+    parallax_offset::register(r);
+    texture_sample::register(r);
     phong::register(r);
-    hemisphere::register(r);
-    env::register(r);
-    sh::register(r);
-    sun_light::register(r);
-    ao::register(r);
-    ibl::register(r);
+    hemisphere_ambient::register(r);
+    env_lookup::register(r);
+    sh_eval::register(r);
+    sh_lights::register(r);
+    ao_modulate::register(r);
+    ibl_combine::register(r);
     pbr::register(r);
 }
 

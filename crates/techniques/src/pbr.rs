@@ -54,11 +54,10 @@
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::scene::Environment;
 use shadeloom_core::{
-    Builtin, DiagnosticKind, Expr, Node, NodeBuilder, OptionError, Options, Registry, Signature,
-    SpecializeContext, Specialized, Ty, Value, select,
+    Builtin, DiagnosticKind, Expr, Node, NodeBuilder, Registry, SpecializeContext, Specialized, Ty,
+    Value, select,
 };
 use std::f32::consts::FRAC_1_PI;
-use std::sync::Arc;
 
 pub mod reference;
 #[cfg(test)]
@@ -73,24 +72,29 @@ pub const MIN_DISTANCE2: f32 = 1e-4;
 /// Floor of N.V (grazing and back-facing views), shared with the DFG table's bake.
 pub use crate::precompute::ggx::MIN_NOV;
 
-/// Where the diffuse image-based term comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum DiffuseIbl {
-    None,
-    /// The `irradiance_map` cube (stores E).
-    Cube,
-    /// Nine SH coefficients of the radiance (`coefficients`, y-up as `bake-sh` writes them).
-    Sh9,
+shadeloom_core::option_enum! {
+    /// Where the diffuse image-based term comes from.
+    pub enum DiffuseIbl {
+        None = "none",
+        /// The `irradiance_map` cube (stores E).
+        Cube = "cube",
+        /// Nine SH coefficients of the radiance (`coefficients`, y-up as `bake-sh` writes them).
+        Sh9 = "sh9",
+    }
 }
 
-/// How the split-sum DFG terms are computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Dfg {
-    /// Karis 2014's analytic fit.
-    Analytic,
-    /// The `dfg_map` texture.
-    Lut,
+shadeloom_core::option_enum! {
+    /// How the split-sum DFG terms are computed.
+    pub enum Dfg {
+        /// Karis 2014's analytic fit.
+        Analytic = "analytic",
+        /// The `dfg_map` texture.
+        Lut = "lut",
+    }
 }
+
+/// `specular` as RON names it: no specular IBL, or the `specular_map` cube.
+const SPECULAR_NAMES: &[(bool, &str)] = &[(false, "none"), (true, "cube")];
 
 /// Invalid arguments to the constructors.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -119,7 +123,6 @@ impl Default for Pbr {
     }
 }
 
-const LIGHT_COLORS: [&str; 4] = shadeloom_core::per_light_names!(light_color);
 const COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
 
 impl Pbr {
@@ -159,33 +162,22 @@ impl Pbr {
     fn uses_lut(&self) -> bool {
         self.specular && self.dfg == Dfg::Lut
     }
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["lights", "diffuse", "specular", "dfg"])?;
-        let lights = o.integer("lights", 1, 0..=4)? as u8;
-        let diffuse = match o.choice("diffuse", &["none", "cube", "sh9"], "cube")? {
-            "none" => DiffuseIbl::None,
-            "sh9" => DiffuseIbl::Sh9,
-            _ => DiffuseIbl::Cube,
-        };
-        let specular = o.choice("specular", &["none", "cube"], "cube")? == "cube";
-        let dfg = match o.choice("dfg", &["analytic", "lut"], "analytic")? {
-            "lut" => Dfg::Lut,
-            _ => Dfg::Analytic,
-        };
-        Pbr {
-            lights: 1,
-            diffuse,
-            specular,
-            dfg,
-        }
-        .lights(lights)
-        .map_err(OptionError::invalid)
-    }
 }
 
 shadeloom_core::node_ports! {
     /// [`Pbr`]'s typed handle: `.light_color(i, color)` for light `i`.
     pub struct PbrNode for Pbr as |pbr| {
+        kind: KIND;
+        description: "glTF 2.0 metallic-roughness (GGX, Smith height-correlated visibility, Schlick Fresnel) for point lights with KHR_lights_punctual's inverse square and `ranges`, plus split-sum IBL.";
+        options {
+            lights: u8 = 1, range 0..=4;
+            /// irradiance_map storing E, or SH9 `coefficients`.
+            diffuse: DiffuseIbl = DiffuseIbl::Cube;
+            /// `specular_map` at lod roughness * `max_lod`.
+            specular: bool = true, names SPECULAR_NAMES;
+            /// The split-sum DFG terms: Karis' fit, or `dfg_map`.
+            dfg: Dfg = Dfg::Analytic;
+        }
         inputs {
             normal: fluent::Vec3 = Builtin::NORMAL;
             view: fluent::Vec3 = Builtin::ViewDir;
@@ -193,6 +185,7 @@ shadeloom_core::node_ports! {
             base_color: fluent::Vec3 = Value::Vec3([1.0, 1.0, 1.0]);
             metallic: f32 = Value::F32(1.0);
             roughness: f32 = Value::F32(1.0);
+            /// Occludes the indirect terms only.
             occlusion: f32 = Value::F32(1.0);
             emissive: fluent::Vec3 = Value::Vec3([0.0, 0.0, 0.0]);
             specular_map: fluent::TextureCube, when pbr.specular;
@@ -213,7 +206,7 @@ shadeloom_core::node_ports! {
             coefficients: fluent::Vec4Array = {
                 let mut default = vec![glam::Vec3::ZERO; 9];
                 default[0] = glam::Vec3::splat(2.0 / std::f32::consts::PI.sqrt());
-                crate::sh::coefficients_param(&default)
+                crate::sh_eval::coefficients_param(&default)
             }, when pbr.diffuse == DiffuseIbl::Sh9;
         }
         builtins: (0..pbr.lights).map(Builtin::LightPosition).collect();
@@ -232,15 +225,15 @@ struct SurfaceExprs {
 
 impl Pbr {
     fn surface(&self, b: &mut NodeBuilder<'_>) -> SurfaceExprs {
-        let normal = b.input("normal");
+        let normal = b.input(Self::INPUTS.normal);
         let n = b.safe_normalize("n", normal);
-        let view = b.input("view");
+        let view = b.input(Self::INPUTS.view);
         let v = b.safe_normalize("v", view);
-        let base = b.input("base_color");
+        let base = b.input(Self::INPUTS.base_color);
         let base = b.let_("base", base.saturate());
-        let metallic = b.input("metallic");
+        let metallic = b.input(Self::INPUTS.metallic);
         let metallic = b.let_("metallic", metallic.saturate());
-        let roughness = b.input("roughness");
+        let roughness = b.input(Self::INPUTS.roughness);
         let roughness = b.let_("roughness", roughness.saturate());
         let nov = b.let_("nov", n.dot(&v).max(&Expr::f32(MIN_NOV)));
         let c_diff = b.let_("c_diff", &base * (1.0 - &metallic));
@@ -267,8 +260,8 @@ impl Pbr {
         let a2 = b.let_("a2", &alpha * &alpha);
         let one_minus_a2 = b.let_("one_minus_a2", 1.0 - &a2);
         let vis_v = b.let_("vis_v", (&s.nov * &s.nov * &one_minus_a2 + &a2).sqrt());
-        let position = b.input("position");
-        let ranges = b.param("ranges");
+        let position = b.input(Self::INPUTS.position);
+        let ranges = b.param(Self::PARAMS.ranges);
         let mut sum: Option<Expr> = None;
         for i in 0..self.lights {
             let k = usize::from(i);
@@ -313,7 +306,7 @@ impl Pbr {
             );
             let lobe =
                 (Expr::vec3(1.0, 1.0, 1.0) - &fresnel) * &s.c_diff * FRAC_1_PI + &fresnel * &spec;
-            let color = b.input(LIGHT_COLORS[k]);
+            let color = b.input(Self::INPUTS.light_color[k]);
             let term = lobe * color * (&falloff * &nol);
             sum = Some(match sum {
                 Some(acc) => acc + term,
@@ -328,15 +321,20 @@ impl Pbr {
         let diffuse = match self.diffuse {
             DiffuseIbl::None => None,
             DiffuseIbl::Cube => {
-                let map = b.texture("irradiance_map");
+                let map = b.texture(Self::INPUTS.irradiance_map);
                 let e = b.let_("irradiance", map.sample(&s.n).rgb());
                 Some(&s.c_diff * e * FRAC_1_PI)
             }
             DiffuseIbl::Sh9 => {
-                let sh = crate::sh::sh_inputs(b, crate::sh::ShAxes::YUp, 9);
-                let e = crate::sh::sh_snippet(
+                let sh = crate::sh_eval::sh_inputs(
                     b,
-                    crate::sh::IRRADIANCE_ORDER2,
+                    (Self::INPUTS.normal, Self::PARAMS.coefficients),
+                    crate::sh_eval::ShAxes::YUp,
+                    9,
+                );
+                let e = crate::sh_eval::sh_snippet(
+                    b,
+                    crate::sh_eval::IRRADIANCE_ORDER2,
                     &sh.coefficients,
                     &sh.xyz,
                 );
@@ -345,9 +343,9 @@ impl Pbr {
             }
         };
         let specular = self.specular.then(|| {
-            let map = b.texture("specular_map");
+            let map = b.texture(Self::INPUTS.specular_map);
             let r = b.let_("reflected", (-&s.v).reflect(&s.n));
-            let max_lod = b.param("max_lod");
+            let max_lod = b.param(Self::PARAMS.max_lod);
             let lod = b.let_("lod", &s.roughness * max_lod);
             let pre = b.let_("prefiltered", map.sample_level(&r, &lod).rgb());
             let ab = match self.dfg {
@@ -364,7 +362,7 @@ impl Pbr {
                     Expr::vec2(-1.04, 1.04) * a004 + rr.swizzle("zw")
                 }
                 Dfg::Lut => {
-                    let lut = b.texture("dfg_map");
+                    let lut = b.texture(Self::INPUTS.dfg_map);
                     let size = b.let_("dfg_size", lut.dimensions(0).x().to_f32());
                     let x = Expr::construct(Ty::Vec2, &[s.nov.clone(), s.roughness.clone()]);
                     let uv = (x * (&size - 1.0) + 0.5) / &size;
@@ -381,48 +379,24 @@ impl Pbr {
             (None, Some(s)) => s,
             (Some(d), Some(s)) => d + s,
         };
-        let occlusion = b.input("occlusion");
+        let occlusion = b.input(Self::INPUTS.occlusion);
         Some(sum * occlusion.saturate())
     }
 }
 
 impl Node for Pbr {
-    fn kind(&self) -> &str {
-        KIND
-    }
-    fn options(&self) -> Options {
-        Options::new()
-            .with("lights", u32::from(self.lights))
-            .with(
-                "diffuse",
-                match self.diffuse {
-                    DiffuseIbl::None => "none",
-                    DiffuseIbl::Cube => "cube",
-                    DiffuseIbl::Sh9 => "sh9",
-                },
-            )
-            .with("specular", if self.specular { "cube" } else { "none" })
-            .with(
-                "dfg",
-                match self.dfg {
-                    Dfg::Analytic => "analytic",
-                    Dfg::Lut => "lut",
-                },
-            )
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let s = self.surface(b);
         let direct = self.direct(b, &s);
-        let direct = b.output("direct", direct);
+        let direct = b.output(Self::OUTPUTS.direct, direct);
         let indirect = self
             .indirect(b, &s)
             .unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0));
-        let indirect = b.output("indirect", indirect);
-        let emissive = b.input("emissive");
-        b.output("color", direct + indirect + emissive);
+        let indirect = b.output(Self::OUTPUTS.indirect, indirect);
+        let emissive = b.input(Self::INPUTS.emissive);
+        b.output(Self::OUTPUTS.color, direct + indirect + emissive);
     }
     /// Lights the scene does not have leave the sum; without an environment the image-based
     /// terms (and their maps) go.
@@ -455,9 +429,5 @@ impl Node for Pbr {
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        KIND,
-        "glTF 2.0 metallic-roughness (GGX, Smith height-correlated visibility, Schlick Fresnel) for 0-4 lights (`lights`; point lights with KHR_lights_punctual's inverse square and `ranges`) plus split-sum IBL: `specular` none|cube (`specular_map` at lod roughness * `max_lod`), `diffuse` none|cube|sh9 (`irradiance_map` storing E, or `coefficients`), `dfg` analytic|lut (`dfg_map`). Inputs `normal`, `view`, `position`, `base_color`, `metallic`, `roughness`, `occlusion` (indirect only), `emissive`, `light_color0`..; outputs `color`, `direct`, `indirect`.",
-        |o: &Options| Ok(Arc::new(Pbr::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<Pbr>();
 }

@@ -29,13 +29,11 @@
 //! would otherwise light when `N.H > 0`. Vectors can be world space (defaults: builtins) or
 //! all tangent space (from `to-tangent-space` with the tangent-space normal); they must agree.
 //!
-//! Inputs: `normal` (@normal), `view` (@view_dir), `base_color` (vec3, white), `gloss`
-//! (f32, 1: multiplies the specular, e.g. a gloss map's channel), `light0`.. (@light_dirN),
-//! `light_color0`.. (@light_colorN). Params: `specular_color` (vec3, 0.5), `exponent`
-//! (f32, 32), `ambient` (vec3, 0.03). Outputs: `color`, `diffuse`, `specular` (vec3).
-//! Cost: ~15 ALU for N and V, then per light ~30 ALU (one `pow`, Blinn-Phong one more
+//! The ports, their types and defaults are declared once, in [`LightingNode`]'s
+//! declaration (`shadeloom nodes` prints them). Cost: ~15 ALU for N and V, then per light ~30 ALU (one `pow`, Blinn-Phong one more
 //! normalize); no texture fetch.
 
+use shadeloom_core::declare::{OptionSet, describe};
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
     Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
@@ -43,22 +41,21 @@ use shadeloom_core::{
 };
 use std::sync::Arc;
 
+/// Registry name of the Phong model.
+pub const PHONG: &str = "phong";
+/// Registry name of the Blinn-Phong model.
+pub const BLINN_PHONG: &str = "blinn-phong";
+
 pub fn register(r: &mut Registry) {
-    r.register(
-        "phong",
-        "Phong lighting: base * N.L + specular_color * gloss * (R.V)^exponent per light (`lights` 1-4, `normalized` energy factor (n+2)/2), plus ambient * base. Inputs `normal` (@normal), `view` (@view_dir), `base_color`, `gloss` (multiplies the specular), `light0`.. (@light_dirN), `light_color0`.. (@light_colorN); params `specular_color`, `exponent`, `ambient`. Outputs `color`, `diffuse`, `specular`.",
-        |o: &Options| {
-            Ok(Arc::new(Lighting::from_options(Model::Phong, o)?) as Arc<dyn shadeloom_core::Node>)
-        },
-    );
-    r.register(
-        "blinn-phong",
-        "Blinn-Phong lighting: base * N.L + specular_color * gloss * (N.H)^exponent per light (`lights` 1-4, `normalized` exact energy factor (n+2)(n+4)/(8(2^(-n/2)+n))), plus ambient * base. Inputs `normal` (@normal), `view` (@view_dir), `base_color`, `gloss` (multiplies the specular), `light0`.. (@light_dirN), `light_color0`.. (@light_colorN); params `specular_color`, `exponent`, `ambient`. Outputs `color`, `diffuse`, `specular`.",
-        |o: &Options| {
-            Ok(Arc::new(Lighting::from_options(Model::BlinnPhong, o)?)
-                as Arc<dyn shadeloom_core::Node>)
-        },
-    );
+    for model in [Model::Phong, Model::BlinnPhong] {
+        r.register(
+            model.kind(),
+            Lighting::describe(model),
+            move |o: &Options| {
+                Ok(Arc::new(Lighting::from_options(model, o)?) as Arc<dyn shadeloom_core::Node>)
+            },
+        );
+    }
 }
 
 /// Which specular lobe.
@@ -68,6 +65,27 @@ pub enum Model {
     Phong,
     /// `(N.H)^n`.
     BlinnPhong,
+}
+
+impl Model {
+    /// The registry name of the model's node.
+    pub fn kind(self) -> &'static str {
+        match self {
+            Model::Phong => PHONG,
+            Model::BlinnPhong => BLINN_PHONG,
+        }
+    }
+    /// What the kind's description says first.
+    fn summary(self) -> &'static str {
+        match self {
+            Model::Phong => {
+                "Phong lighting: base * N.L + specular_color * gloss * (R.V)^exponent per light, plus ambient * base."
+            }
+            Model::BlinnPhong => {
+                "Blinn-Phong lighting: base * N.L + specular_color * gloss * (N.H)^exponent per light, plus ambient * base."
+            }
+        }
+    }
 }
 
 /// Invalid arguments to the constructors.
@@ -84,9 +102,6 @@ pub struct Lighting {
     lights: u8,
     pub normalized: bool,
 }
-
-const LIGHTS: [&str; 4] = shadeloom_core::per_light_names!(light);
-const LIGHT_COLORS: [&str; 4] = shadeloom_core::per_light_names!(light_color);
 
 /// Largest exponent: beyond it the lobe is narrower than f32 can resolve near c = 1.
 pub const MAX_EXPONENT: f32 = 10000.0;
@@ -128,17 +143,29 @@ impl Lighting {
     pub fn light_count(&self) -> u8 {
         self.lights
     }
+    /// The `model` node that options `o` describe.
     pub fn from_options(model: Model, o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["lights", "normalized"])?;
-        let lights = o.integer("lights", 1, 1..=4)? as u8;
-        let normalized = o.flag("normalized", false)?;
+        let options = LightingOptions::read_options(o)?;
         Lighting {
             model,
             lights: 1,
-            normalized,
+            normalized: options.normalized,
         }
-        .lights(lights)
+        .lights(options.lights)
         .map_err(OptionError::invalid)
+    }
+    /// The registry description of `model`'s kind.
+    pub fn describe(model: Model) -> String {
+        let typical = Lighting {
+            model,
+            ..Self::phong()
+        };
+        describe(
+            model.summary(),
+            &LightingOptions::option_specs(),
+            &Self::port_docs(),
+            Some(&typical.signature()),
+        )
     }
 }
 
@@ -146,10 +173,17 @@ shadeloom_core::node_ports! {
     /// [`Lighting`]'s typed handle: `.light(i, direction)` and `.light_color(i, color)` for
     /// light `i`.
     pub struct LightingNode for Lighting as |lit| {
+        options as LightingOptions {
+            lights: u8 = 1, range 1..=4;
+            /// The energy-normalized lobe: (n+2)/2 for Phong, the exact
+            /// (n+2)(n+4)/(8(2^(-n/2)+n)) for Blinn-Phong.
+            normalized: bool = false;
+        }
         inputs {
             normal: fluent::Vec3 = Builtin::NORMAL;
             view: fluent::Vec3 = Builtin::ViewDir;
             base_color: fluent::Vec3 = Value::Vec3([1.0, 1.0, 1.0]);
+            /// Multiplies the specular, e.g. a gloss map's channel.
             gloss: f32 = Value::F32(1.0);
         }
         per_light_inputs(i < lit.lights) {
@@ -169,17 +203,21 @@ shadeloom_core::node_ports! {
     }
 }
 
-impl Node for Lighting {
-    fn kind(&self) -> &str {
-        match self.model {
-            Model::Phong => "phong",
-            Model::BlinnPhong => "blinn-phong",
+impl From<&Lighting> for LightingOptions {
+    fn from(node: &Lighting) -> Self {
+        LightingOptions {
+            lights: node.lights,
+            normalized: node.normalized,
         }
     }
+}
+
+impl Node for Lighting {
+    fn kind(&self) -> &str {
+        self.model.kind()
+    }
     fn options(&self) -> Options {
-        Options::new()
-            .with("lights", u32::from(self.lights))
-            .with("normalized", self.normalized)
+        LightingOptions::from(self).write_options()
     }
     fn signature(&self) -> Signature {
         self.declared_signature()
@@ -188,13 +226,13 @@ impl Node for Lighting {
         // Written inline and specialized to the model and `normalized` (no helper taking the
         // options as arguments, whose dead branches every back end would keep). Inputs core
         // already made unit are used as they are.
-        let normal = b.input("normal");
+        let normal = b.input(Self::INPUTS.normal);
         let n = b.safe_normalize("n", normal);
-        let view = b.input("view");
+        let view = b.input(Self::INPUTS.view);
         let v = b.safe_normalize("v", view);
-        let base = b.input("base_color");
+        let base = b.input(Self::INPUTS.base_color);
         let base = b.bind("base", base);
-        let exponent = b.param("exponent");
+        let exponent = b.param(Self::PARAMS.exponent);
         let e = b.bind("e", exponent);
         // k: the energy normalization (the lecture's lobe: 1).
         let k = self.normalized.then(|| {
@@ -207,7 +245,7 @@ impl Node for Lighting {
         let (mut diffuse, mut specular): (Option<Expr>, Option<Expr>) = (None, None);
         let zero = Expr::f32(0.0);
         for i in 0..usize::from(self.lights) {
-            let light = b.input(LIGHTS[i]);
+            let light = b.input(Self::INPUTS.light[i]);
             let l = b.safe_normalize(&format!("l{i}"), light);
             let ndl = b.let_(&format!("ndl{i}"), n.dot(&l));
             let c = match self.model {
@@ -229,7 +267,7 @@ impl Node for Lighting {
                 &format!("s{i}"),
                 select(&zero, &lobe, &(ndl.gt(&zero) & c.gt(&zero))),
             );
-            let color = b.input(LIGHT_COLORS[i]);
+            let color = b.input(Self::INPUTS.light_color[i]);
             let d_term = &color * ndl.max(&zero);
             let s_term = color * s;
             diffuse = Some(diffuse.map_or(d_term.clone(), |d| d + &d_term));
@@ -239,11 +277,14 @@ impl Node for Lighting {
             diffuse.unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0)),
             specular.unwrap_or_else(|| Expr::vec3(0.0, 0.0, 0.0)),
         );
-        let d = b.output("diffuse", &base * diffuse);
-        let (specular_color, gloss) = (b.param("specular_color"), b.input("gloss"));
-        let s = b.output("specular", specular_color * gloss * specular);
-        let ambient = b.param("ambient");
-        b.output("color", ambient * &base + d + s);
+        let d = b.output(Self::OUTPUTS.diffuse, &base * diffuse);
+        let (specular_color, gloss) = (
+            b.param(Self::PARAMS.specular_color),
+            b.input(Self::INPUTS.gloss),
+        );
+        let s = b.output(Self::OUTPUTS.specular, specular_color * gloss * specular);
+        let ambient = b.param(Self::PARAMS.ambient);
+        b.output(Self::OUTPUTS.color, ambient * &base + d + s);
     }
     /// Lights the scene does not have leave the sum (with none, only the ambient term stays).
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
@@ -372,6 +413,7 @@ mod tests {
     use super::*;
     use glam::{Vec3, Vec4};
     use shadeloom_core::probe::validate_node;
+    use std::sync::Arc;
 
     /// Directional albedo (1/pi) * integral over the view hemisphere of out(V) cos(theta_V)
     /// for a unit white light from `l`: midpoint rule, 1200 x 1200 in (theta, phi).
@@ -590,7 +632,7 @@ mod tests {
     fn tangent_space_lighting_matches_world_space() {
         // The lecture's path (L, V moved by rows T, B, N; tangent-space normal) and the world
         // path (normal moved out) light the same when the frame is orthonormal.
-        use crate::normal::reference::{to_tangent_space, vertex_frame};
+        use crate::perturb_normal::reference::{to_tangent_space, vertex_frame};
         let t = Vec3::new(0.0, 0.6, 0.8);
         let nrm = Vec3::X;
         for w in [1.0f32, -1.0] {

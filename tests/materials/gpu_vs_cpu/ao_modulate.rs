@@ -2,7 +2,7 @@
 //! reference.
 
 use super::*;
-use shadeloom_techniques::ao::AoModulate;
+use shadeloom_techniques::ao_modulate::AoModulate;
 
 #[test]
 fn ao_modulate_matches_reference_for_vertex_and_texture_sources() {

@@ -2,7 +2,7 @@
 //! reference, the cube face table, and the hard cases.
 
 use super::*;
-use shadeloom_techniques::env::{Direction, EnvLookup, EnvSource, Mapping};
+use shadeloom_techniques::env_lookup::{Direction, EnvLookup, EnvSource, Mapping};
 use shadeloom_techniques::precompute::CubeFace;
 
 fn env_graph(node: EnvLookup, map: &str, dim: TextureDimension, scale: Vec3) -> Graph {

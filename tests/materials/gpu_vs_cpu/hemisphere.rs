@@ -2,7 +2,7 @@
 //! reference.
 
 use super::*;
-use shadeloom_techniques::hemisphere::{HemisphereAmbient, HemisphereForm, sky_weight};
+use shadeloom_techniques::hemisphere_ambient::{HemisphereAmbient, HemisphereForm, sky_weight};
 
 #[test]
 fn hemisphere_ambient_matches_reference_in_both_forms() {

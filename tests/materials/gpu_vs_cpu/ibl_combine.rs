@@ -2,8 +2,8 @@
 
 use super::env_lookup::reflect_scene;
 use super::*;
-use shadeloom_techniques::env::EnvLookup;
-use shadeloom_techniques::ibl::{IblCombine, ibl_combine};
+use shadeloom_techniques::env_lookup::EnvLookup;
+use shadeloom_techniques::ibl_combine::{IblCombine, ibl_combine};
 
 #[test]
 fn ibl_combine_matches_reference_alone_and_fed_by_env_lookups() {

@@ -14,7 +14,12 @@ const STEP: [f32; 3] = [1e-3, -2e-3, 5e-4];
 
 fn chain(length: usize) -> Graph {
     let mut g = Graph::new("long chain");
-    let mut prev = g.add("c0", Geometry(Builtin::NORMAL));
+    let mut prev = g.add(
+        "c0",
+        Geometry {
+            attribute: Builtin::NORMAL,
+        },
+    );
     for i in 1..length {
         let add = g.add(&format!("c{i}"), Math::new("add", ValueType::Vec3).unwrap());
         g.connect(prev, add, "a")

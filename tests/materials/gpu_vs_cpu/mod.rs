@@ -43,9 +43,9 @@ use shadeloom_core::{
     ColorSpace, CompiledMaterial, Graph, NodeRef, SceneInfo, Source, TextureDimension, Value,
     ValueType, compile,
 };
-use shadeloom_techniques::env as envl;
+use shadeloom_techniques::env_lookup as envl;
 use shadeloom_techniques::precompute::{CubeImage, EquirectImage};
-use shadeloom_techniques::texture::reference::Image;
+use shadeloom_techniques::texture_sample::reference::Image;
 use shadeloom_wgpu::harness::{Affine, Comparison, Harness, HarnessScene, PixelInputs};
 use shadeloom_wgpu::texture::{Texels, TextureData, srgb8_to_linear};
 use shadeloom_wgpu::{GpuMaterial, Light, Renderer, TextureResources, test_renderer};
@@ -204,9 +204,19 @@ fn uniform(g: &mut Graph, id: &str, ty: ValueType, default: Vec<f32>) -> NodeRef
 
 /// `color = (v.x, v.y, 0)` for a vec2 source.
 fn output_vec2(g: &mut Graph, source: Source) {
-    let s = g.add("out_split", Split(ValueType::Vec2));
+    let s = g.add(
+        "out_split",
+        Split {
+            ty: ValueType::Vec2,
+        },
+    );
     g.connect(source, s, "in");
-    let c = g.add("out_combine", Combine(ValueType::Vec3));
+    let c = g.add(
+        "out_combine",
+        Combine {
+            ty: ValueType::Vec3,
+        },
+    );
     g.connect(s.out("x"), c, "x")
         .connect(s.out("y"), c, "y")
         .connect(0.0f32, c, "z");

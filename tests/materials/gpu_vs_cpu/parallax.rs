@@ -2,9 +2,9 @@
 //! the hard cases and a wrong reference.
 
 use super::*;
-use shadeloom_techniques::normal::ToTangentSpace;
-use shadeloom_techniques::normal::reference as nref;
-use shadeloom_techniques::parallax::{self, ParallaxOffset};
+use shadeloom_techniques::parallax_offset::{self, ParallaxOffset};
+use shadeloom_techniques::perturb_normal::reference as nref;
+use shadeloom_techniques::to_tangent_space::ToTangentSpace;
 
 const PARALLAX_SCALE: f32 = 0.08;
 const PARALLAX_BIAS: f32 = 0.04;
@@ -76,7 +76,7 @@ fn parallax_offset_matches_reference_for_every_variant() {
             let reference = |p: &PixelInputs| {
                 let view =
                     nref::to_tangent_space(p.camera_position - p.position, p.normal, p.tangent);
-                let uv = parallax::reference::parallax_uv(
+                let uv = parallax_offset::reference::parallax_uv(
                     &node,
                     p.uv0,
                     view,
@@ -128,7 +128,7 @@ fn parallax_hard_cases_render_finite_and_match_the_reference() {
                 finite(&name, &h, &m);
                 let hfn = |p: Vec2| map.sample(p).x;
                 let cmp = measure(&h, &m, UV_BOUND, |p| {
-                    let uv = parallax::reference::parallax_uv(
+                    let uv = parallax_offset::reference::parallax_uv(
                         &node,
                         p.uv0,
                         view,
@@ -177,7 +177,7 @@ fn parallax_wrong_reference_exceeds_the_bound() {
     );
     let wrong = measure(&hp, &m, UV_BOUND, |p| {
         let view = nref::to_tangent_space(p.camera_position - p.position, p.normal, p.tangent);
-        let uv = parallax::reference::parallax_uv(
+        let uv = parallax_offset::reference::parallax_uv(
             &ParallaxOffset::kaneko(),
             p.uv0,
             view,

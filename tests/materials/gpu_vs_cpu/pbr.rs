@@ -6,7 +6,7 @@ use super::*;
 use shadeloom_techniques::pbr::reference::{self as pref, Ibl, Material};
 use shadeloom_techniques::pbr::{Dfg, DiffuseIbl, Pbr};
 use shadeloom_techniques::precompute::ggx::dfg_lut;
-use shadeloom_techniques::texture::TextureSample;
+use shadeloom_techniques::texture_sample::TextureSample;
 
 const IRR: usize = 8;
 const SPEC: usize = 16;
@@ -82,7 +82,12 @@ fn graph(node: Pbr, max_lod: f32, constants: Option<(f32, f32)>) -> Graph {
     let mr = texture_node(&mut g, "mr", "@gvc_pbr_mr", TextureDimension::D2);
     let sb = g.add("sb", TextureSample::new());
     let smr = g.add("smr", TextureSample::new());
-    let split = g.add("split", Split(ValueType::Vec4));
+    let split = g.add(
+        "split",
+        Split {
+            ty: ValueType::Vec4,
+        },
+    );
     let l = g.add("lit", node);
     g.connect(base, sb, "texture")
         .connect(mr, smr, "texture")
@@ -242,7 +247,12 @@ fn pbr_reads_the_specular_chain_at_roughness_times_max_lod() {
     res.insert("@gvc_pbr_chain", r.upload_texture(&data, "chain").unwrap());
     let mut g = Graph::new("pbr-chain");
     let t = texture_node(&mut g, "spec", "@gvc_pbr_chain", TextureDimension::Cube);
-    let uv = g.add("uv", Split(ValueType::Vec2));
+    let uv = g.add(
+        "uv",
+        Split {
+            ty: ValueType::Vec2,
+        },
+    );
     let node = Pbr::lights_only(0).unwrap().with_specular(true);
     let l = g.add("lit", node);
     g.connect(shadeloom_core::Builtin::UV0, uv, "in")

@@ -2,8 +2,8 @@
 //! against the mesh's tangent frame, the hard cases and the wrong references.
 
 use super::*;
-use shadeloom_techniques::normal::reference as nref;
-use shadeloom_techniques::normal::{Encoding, Frame, PerturbNormal};
+use shadeloom_techniques::perturb_normal::reference as nref;
+use shadeloom_techniques::perturb_normal::{Encoding, Frame, PerturbNormal};
 
 /// The texel a map of `encoding` stores for the tangent-space normal `n` (float maps).
 fn encode(n: Vec3, encoding: Encoding) -> Vec4 {

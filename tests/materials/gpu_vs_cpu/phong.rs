@@ -3,7 +3,7 @@
 
 use super::*;
 use shadeloom_techniques::phong::{self, Lighting, Model};
-use shadeloom_techniques::texture::TextureSample;
+use shadeloom_techniques::texture_sample::TextureSample;
 
 /// The `phong` / `blinn-phong` node with two lights.
 fn lighting(model: Model, normalized: bool) -> Lighting {

@@ -7,11 +7,12 @@ use super::*;
 use shadeloom_core::probe::{PortRef, probe_port};
 use shadeloom_core::std_nodes::Math;
 use shadeloom_core::visualize::{CHECKER_CELLS, View};
-use shadeloom_techniques::hemisphere::{HemisphereAmbient, HemisphereForm, sky_weight};
-use shadeloom_techniques::normal::reference as nref;
-use shadeloom_techniques::normal::{Encoding, Frame, PerturbNormal, ToTangentSpace};
-use shadeloom_techniques::parallax::{self, ParallaxOffset};
-use shadeloom_techniques::sh::{ShEval, UFFIZI, coefficients_param};
+use shadeloom_techniques::hemisphere_ambient::{HemisphereAmbient, HemisphereForm, sky_weight};
+use shadeloom_techniques::parallax_offset::{self, ParallaxOffset};
+use shadeloom_techniques::perturb_normal::reference as nref;
+use shadeloom_techniques::perturb_normal::{Encoding, Frame, PerturbNormal};
+use shadeloom_techniques::sh_eval::{ShEval, UFFIZI, coefficients_param};
+use shadeloom_techniques::to_tangent_space::ToTangentSpace;
 
 /// Compiles the probe of `port` in `g` (its default view) and checks what is left of `g`.
 fn probe_material(
@@ -98,7 +99,10 @@ fn a_probe_of_parallax_uv_shows_the_reference_uv() {
         .set_param(px, "scale", scale)
         .set_param(px, "bias", bias);
     let albedo_map = texture_node(&mut g, "albedo", "@probe_albedo", TextureDimension::D2);
-    let sample = g.add("wall", shadeloom_techniques::texture::TextureSample::new());
+    let sample = g.add(
+        "wall",
+        shadeloom_techniques::texture_sample::TextureSample::new(),
+    );
     g.connect(albedo_map, sample, "texture")
         .connect(px.out("uv"), sample, "uv");
     g.output("color", sample.out("rgba"));
@@ -121,7 +125,7 @@ fn a_probe_of_parallax_uv_shows_the_reference_uv() {
     let hfn = |p: Vec2| img.sample(p).x;
     let uv = |p: &PixelInputs| {
         let v = nref::to_tangent_space(p.camera_position - p.position, p.normal, p.tangent);
-        parallax::reference::parallax_uv(&node, p.uv0, v, scale, bias, &hfn)
+        parallax_offset::reference::parallax_uv(&node, p.uv0, v, scale, bias, &hfn)
     };
     // Where the picture jumps (a checker edge, fract wrapping) a rounding-level difference
     // flips a whole step: those pixels are not compared.

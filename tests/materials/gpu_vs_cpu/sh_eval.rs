@@ -3,7 +3,7 @@
 
 use super::*;
 use shadeloom_techniques::precompute::sh::ShCoefficients;
-use shadeloom_techniques::sh::{ShAxes, ShEval, UFFIZI, coefficients_param};
+use shadeloom_techniques::sh_eval::{ShAxes, ShEval, UFFIZI, coefficients_param};
 
 fn sh_graph(node: ShEval, coeffs: &[Vec3], scale: f32) -> Graph {
     let mut g = Graph::new("sh");

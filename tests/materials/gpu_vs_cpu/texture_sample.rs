@@ -2,7 +2,7 @@
 //! bilinear CPU reference.
 
 use super::*;
-use shadeloom_techniques::texture::TextureSample;
+use shadeloom_techniques::texture_sample::TextureSample;
 
 #[test]
 fn texture_sample_matches_the_bilinear_reference() {

@@ -6,7 +6,7 @@
 //!   `[sx, sy, sz, angular radius]`, `[Phi_r, Phi_g, Phi_b, 0.0]` (world frame, Y up, towards
 //!   the light; Phi = irradiance at normal incidence). The same direction, with color
 //!   `scale x Phi`, is a directional scene light for `phong` (then use `sh-eval` on the
-//!   residual: the sun is not counted twice; see `shadeloom_techniques::sun_light`).
+//!   residual: the sun is not counted twice; see `shadeloom_techniques::sh_lights`).
 //! * JSON (`--json`): a `"lights"` array of `{direction, power, solid_angle, angular_radius,
 //!   texels}`, after the coefficients.
 
@@ -64,7 +64,7 @@ mod tests {
     use shadeloom_techniques::precompute::env::load_equirect;
     use shadeloom_techniques::precompute::lights::LightOptions;
     use shadeloom_techniques::precompute::lights_fit::LitSh;
-    use shadeloom_techniques::sun_light::{ShLights, params_from_bake};
+    use shadeloom_techniques::sh_lights::{ShLights, params_from_bake};
 
     fn args(output: Option<PathBuf>, json: bool) -> BakeShArgs {
         BakeShArgs {

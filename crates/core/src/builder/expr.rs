@@ -270,7 +270,12 @@ impl Expr {
         let ty = match op {
             BinOp::And | BinOp::Or => (ta == Ty::Bool && tb == Ty::Bool).then_some(Ty::Bool),
             _ if op.is_comparison() => (ta == tb && ta.is_numeric_scalar()).then_some(Ty::Bool),
-            _ if ta == tb && !matches!(ta, Ty::Bool | Ty::Vec4Array(_) | Ty::Mat4) => Some(ta),
+            _ if ta == tb
+                && !matches!(ta, Ty::Bool | Ty::Vec4Array(_) | Ty::Mat4)
+                && !ta.is_resource() =>
+            {
+                Some(ta)
+            }
             _ if ta.is_float_vector() && tb == Ty::F32 => Some(ta),
             _ if ta == Ty::F32 && tb.is_float_vector() => Some(tb),
             BinOp::Mul if ta == Ty::Mat3 && tb == Ty::Vec3 => Some(Ty::Vec3),
@@ -646,7 +651,8 @@ impl std::ops::Neg for &Expr {
         if let Some(x) = self.literal() {
             return Expr::f32(-x);
         }
-        if self.ty() == Ty::Bool || matches!(self.ty(), Ty::Vec4Array(_)) {
+        if self.ty() == Ty::Bool || matches!(self.ty(), Ty::Vec4Array(_)) || self.ty().is_resource()
+        {
             return Expr::invalid(format!("`-` of {}", self.ty()), self.ty());
         }
         Expr::new(Kind::Neg(self.clone()), self.ty())

@@ -8,6 +8,7 @@
 
 pub mod expr;
 pub(crate) mod names;
+pub mod ports;
 pub(crate) mod render;
 pub mod snippet;
 pub(crate) mod split;
@@ -18,6 +19,9 @@ pub use expr::select;
 pub use self::expr::{Expr, Ty};
 use self::expr::{Kind, ValueId};
 use self::names::Names;
+pub use self::ports::{
+    Dynamic, InPort, InputName, OutPort, OutputName, ParamName, ParamPort, port_name,
+};
 pub use self::snippet::{Helper, Snippet};
 use crate::signature::{Builtin, Stage, TextureDimension};
 use std::rc::Rc;
@@ -83,6 +87,13 @@ pub struct Texture {
 }
 
 impl Texture {
+    /// The type of the texture binding.
+    pub fn ty(&self) -> Ty {
+        match self.dimension {
+            TextureDimension::D2 => Ty::Texture2d,
+            TextureDimension::Cube => Ty::TextureCube,
+        }
+    }
     fn coords_ty(&self) -> Ty {
         match self.dimension {
             TextureDimension::D2 => Ty::Vec2,
@@ -102,8 +113,8 @@ impl Texture {
             );
         }
         let mut args = vec![
-            Expr::ident(&self.texture, Ty::Vec4),
-            Expr::ident(&self.sampler, Ty::Vec4),
+            Expr::ident(&self.texture, self.ty()),
+            Expr::ident(&self.sampler, Ty::Sampler),
             coords.clone(),
         ];
         args.extend_from_slice(extra);
@@ -139,7 +150,7 @@ impl Texture {
     pub fn dimensions(&self, level: i32) -> Expr {
         Expr::call(
             "textureDimensions",
-            &[Expr::ident(&self.texture, Ty::Vec4), Expr::i32(level)],
+            &[Expr::ident(&self.texture, self.ty()), Expr::i32(level)],
             Ty::Vec2U,
         )
     }
@@ -205,7 +216,8 @@ impl<'a> NodeBuilder<'a> {
 
     /// An input's value, converted to the declared type (a splat stays visible as such, so
     /// arithmetic keeps the scalar). Unit when core knows it is (builtins, unit outputs).
-    pub fn input(&mut self, name: &str) -> Expr {
+    pub fn input(&mut self, name: impl InputName) -> Expr {
+        let name = name.input_name();
         match self.inputs.iter().find(|(n, _)| *n == name) {
             Some((_, InputValue::Value(e))) => e.clone(),
             Some((_, InputValue::Texture(_))) => {
@@ -222,7 +234,8 @@ impl<'a> NodeBuilder<'a> {
     }
 
     /// A parameter, read from the material's uniform block.
-    pub fn param(&mut self, name: &str) -> Expr {
+    pub fn param(&mut self, name: impl ParamName) -> Expr {
+        let name = name.param_name();
         match self.params.iter().find(|(n, _)| *n == name) {
             Some((_, e)) => e.clone(),
             None => {
@@ -233,7 +246,8 @@ impl<'a> NodeBuilder<'a> {
     }
 
     /// A texture-typed input or an owned resource, with its sampler.
-    pub fn texture(&mut self, name: &str) -> Texture {
+    pub fn texture(&mut self, name: impl InputName) -> Texture {
+        let name = name.input_name();
         let found = self
             .textures
             .iter()
@@ -405,7 +419,8 @@ impl<'a> NodeBuilder<'a> {
 
     /// Writes output `port` (once) and returns it for the node's further use. A port declared
     /// unit must get a value core knows is unit.
-    pub fn output(&mut self, port: &str, value: Expr) -> Expr {
+    pub fn output(&mut self, port: impl OutputName, value: Expr) -> Expr {
+        let port = port.output_name();
         let Some(slot) = self.outputs.iter().position(|o| o.name == port) else {
             self.misuse(format!("wrote unknown output `{port}`"));
             return Expr::invalid("", value.ty());

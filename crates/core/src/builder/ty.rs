@@ -1,4 +1,6 @@
-//! The types of shader expressions.
+//! The types of shader expressions. Every graph type ([`ValueType`]) is one of them, textures
+//! and samplers included, so `Ty::from` and [`Ty::value_type`] are exact inverses on graph
+//! types; which graph types connect is the rule of [`crate::types::conversion`].
 
 use crate::types::ValueType;
 use std::fmt;
@@ -20,6 +22,12 @@ pub enum Ty {
     Vec2U,
     /// `array<vec4<f32>, N>` (a uniform array parameter).
     Vec4Array(u32),
+    /// `texture_2d<f32>`: a binding, never a `let` value (only sampling calls take it).
+    Texture2d,
+    /// `texture_cube<f32>`.
+    TextureCube,
+    /// `sampler`.
+    Sampler,
 }
 
 impl Ty {
@@ -43,7 +51,10 @@ impl Ty {
             Ty::Vec4 => ValueType::Vec4,
             Ty::Mat3 => ValueType::Mat3,
             Ty::Bool => ValueType::Bool,
-            _ => return None,
+            Ty::Texture2d => ValueType::Texture2d,
+            Ty::TextureCube => ValueType::TextureCube,
+            Ty::Sampler => ValueType::Sampler,
+            Ty::Mat4 | Ty::I32 | Ty::U32 | Ty::Vec2U | Ty::Vec4Array(_) => return None,
         })
     }
 
@@ -58,6 +69,11 @@ impl Ty {
             Ty::Vec2U => Some(2),
             _ => self.value_type().and_then(ValueType::components),
         }
+    }
+
+    /// Textures and samplers: module-scope bindings that only builtin calls take.
+    pub fn is_resource(self) -> bool {
+        matches!(self, Ty::Texture2d | Ty::TextureCube | Ty::Sampler)
     }
 
     pub(crate) fn is_float_vector(self) -> bool {
@@ -77,8 +93,10 @@ impl From<ValueType> for Ty {
             ValueType::Vec3 => Ty::Vec3,
             ValueType::Vec4 => Ty::Vec4,
             ValueType::Mat3 => Ty::Mat3,
-            // Resources are never expressions; a misuse shows up as a type error later.
-            _ => Ty::Bool,
+            ValueType::Bool => Ty::Bool,
+            ValueType::Texture2d => Ty::Texture2d,
+            ValueType::TextureCube => Ty::TextureCube,
+            ValueType::Sampler => Ty::Sampler,
         }
     }
 }

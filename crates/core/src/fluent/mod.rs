@@ -40,6 +40,7 @@
 //! ([`FluentError`]); the ports of a node that exist only for some of its options are checked by
 //! the linker like any graph's.
 
+mod node_ports;
 mod ops;
 mod port_types;
 mod ports;
@@ -138,7 +139,9 @@ impl<'m, T: WgslType> Wire<'m, T> {
     pub fn as_node(self) -> Self {
         match self.origin {
             Origin::Builtin(b) => {
-                let r = self.m.add_node("geometry", Arc::new(Geometry(b)));
+                let r = self
+                    .m
+                    .add_node("geometry", Arc::new(Geometry { attribute: b }));
                 Wire::new(
                     self.m,
                     Origin::Output {
@@ -471,7 +474,7 @@ impl MaterialBuilder {
                     message: e.to_string(),
                 });
                 crate::std_nodes::Math {
-                    op: "add",
+                    op: crate::std_nodes::MathOp::Add,
                     ty: ValueType::Vec3,
                 }
             }

@@ -324,7 +324,7 @@ impl<'m, T: Vector> Wire<'m, T> {
     fn split_node(self) -> crate::graph::NodeRef {
         let source = self.m.own(self);
         self.m
-            .std_node("split", Arc::new(Split(T::TYPE)), &[("in", source)])
+            .std_node("split", Arc::new(Split { ty: T::TYPE }), &[("in", source)])
     }
 }
 
@@ -364,7 +364,7 @@ split_structs! {
 
 impl MaterialBuilder {
     fn combine<T: WgslType>(&self, parts: &[(&str, Source)]) -> Wire<'_, T> {
-        let r = self.std_node("combine", Arc::new(Combine(T::TYPE)), parts);
+        let r = self.std_node("combine", Arc::new(Combine { ty: T::TYPE }), parts);
         Wire::new(
             self,
             Origin::Output {

@@ -274,16 +274,14 @@ impl crate::Node for PerLight {
         self.declared_signature()
     }
     fn emit(&self, b: &mut crate::NodeBuilder<'_>) {
-        const LIGHTS: [&str; 4] = crate::per_light_names!(light);
-        const COLORS: [&str; 4] = crate::per_light_names!(light_color);
-        const MOVED: [&str; 4] = crate::per_light_names!(moved);
-        let mut sum = b.input("base");
+        let (inputs, outputs) = (Self::INPUTS, Self::OUTPUTS);
+        let mut sum = b.input(inputs.base);
         for i in 0..usize::from(self.lights) {
-            let (l, c) = (b.input(LIGHTS[i]), b.input(COLORS[i]));
+            let (l, c) = (b.input(inputs.light[i]), b.input(inputs.light_color[i]));
             sum = sum + l.clone() * c;
-            b.output(MOVED[i], l);
+            b.output(outputs.moved[i], l);
         }
-        b.output("color", sum);
+        b.output(outputs.color, sum);
     }
 }
 

@@ -5,6 +5,7 @@ mod errors;
 mod linker;
 mod ron_format;
 
+use crate::fluent::TypedNode;
 use crate::*;
 use std::sync::Arc;
 
@@ -62,10 +63,10 @@ impl Node for Wave {
         }
     }
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let p = b.input("p");
-        let f = b.param("frequency");
+        let p = b.input(Self::INPUTS.p);
+        let f = b.param(Self::PARAMS.frequency);
         let wave = b.call(&WAVE, &[p, f]);
-        b.output("out", wave);
+        b.output(Self::OUTPUTS.out, wave);
     }
 }
 

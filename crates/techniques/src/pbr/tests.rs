@@ -1,7 +1,9 @@
 use super::reference::*;
 use super::*;
 use glam::{Vec2, Vec3};
+use shadeloom_core::Options;
 use shadeloom_core::probe::validate_node;
+use std::sync::Arc;
 
 /// Directional albedo of the lights' BRDF, integral over the light hemisphere of f cos:
 /// half the samples from GGX's `D (N.h)`, half cosine-weighted, balance heuristic.

@@ -20,7 +20,7 @@
 //! barycentric between vertices, bilinear between texel centres (clamped at the edges).
 
 use super::{BenchTexture, NodeSpec, Sweep, Unit, VariantRow};
-use crate::ao::AoModulate;
+use crate::ao_modulate::AoModulate;
 use crate::precompute::ao::{AoBaker, AoError, AoOptions};
 use crate::precompute::mesh::TriMesh;
 use glam::{Vec2, Vec3};

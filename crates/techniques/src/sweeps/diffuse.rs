@@ -3,12 +3,12 @@
 //! brute-force irradiance, over every `*_256x128.hdr` of a folder.
 
 use super::{BenchTexture, CaseRow, Measure, NodeSpec, Sweep, SweepError, Unit, VariantRow};
-use crate::env::EnvLookup;
+use crate::env_lookup::EnvLookup;
 use crate::precompute::diffuse_error::{DiffuseVariantRow, diffuse_variant_rows};
 use crate::precompute::env::load_equirect;
 use crate::precompute::lights::LightOptions;
-use crate::sh::ShEval;
-use crate::sun_light::ShLights;
+use crate::sh_eval::ShEval;
+use crate::sh_lights::ShLights;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 

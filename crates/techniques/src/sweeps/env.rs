@@ -2,13 +2,16 @@
 //! its texels cover the sphere.
 
 use super::{BenchTexture, NodeSpec, Sweep, SweepError, Unit, VariantRow, angle_deg};
-use crate::env::{EnvLookup, equirect_uv, equirect_uv_to_direction, sphere_uv, sphere_uv_to_dir};
+use crate::env_lookup::{
+    EnvLookup, equirect_uv, equirect_uv_to_direction, sphere_uv, sphere_uv_to_dir,
+};
 use crate::precompute::env::{
     cube_dir_to_face_uv, cube_face_uv_to_dir, cube_texel_solid_angle, equirect_texel_solid_angle,
 };
 use crate::precompute::sampling::fibonacci_sphere;
 use glam::Vec3;
 use shadeloom_core::Options;
+use shadeloom_core::declare::DeclaredNode;
 
 /// Directions of the round trip.
 pub const DIRECTIONS: usize = 20_000;
@@ -64,7 +67,7 @@ pub fn sweep() -> Result<Sweep, SweepError> {
         });
     }
     Ok(Sweep::new(
-        crate::env::KIND,
+        crate::env_lookup::KIND,
         "env-lookup",
         format!(
             "Mapping error: max angle of direction -> uv -> direction over {DIRECTIONS} directions \

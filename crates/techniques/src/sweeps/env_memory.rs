@@ -9,12 +9,13 @@
 //! wasted, as on the GPU).
 
 use super::{BenchTexture, CaseRow, NodeSpec, Sweep, SweepError, Unit, VariantRow};
-use crate::env::{EnvLookup, sphere_uv, sphere_uv_to_dir};
+use crate::env_lookup::{EnvLookup, sphere_uv, sphere_uv_to_dir};
 use crate::precompute::env::{CubeImage, EquirectImage};
 use crate::precompute::sampling::fibonacci_sphere;
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use shadeloom_core::Options;
+use shadeloom_core::declare::DeclaredNode;
 
 /// Cube sides of the memory levels (the other mappings get the same texel count).
 pub const CUBE_SIDES: [usize; 3] = [16, 32, 64];

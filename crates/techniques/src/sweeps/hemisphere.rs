@@ -2,7 +2,9 @@
 //! (1 + cos θ)/2 of a Lambertian surface.
 
 use super::{NodeSpec, Sweep, Unit, VariantRow};
-use crate::hemisphere::{HemisphereAmbient, HemisphereForm, sky_view_factor, sky_weight_from_cos};
+use crate::hemisphere_ambient::{
+    HemisphereAmbient, HemisphereForm, sky_view_factor, sky_weight_from_cos,
+};
 
 /// Max |weight - view factor| over θ in 0..=180° (0.1° steps), and the θ where it occurs.
 pub fn max_error(form: HemisphereForm) -> (f64, f64) {
@@ -42,7 +44,7 @@ pub fn sweep() -> Sweep {
     })
     .collect();
     Sweep::new(
-        crate::hemisphere::KIND,
+        crate::hemisphere_ambient::KIND,
         "hemisphere-ambient",
         "Sky weight against the exact sky view factor (1 + cos θ)/2 of a Lambertian surface, θ \
          in 0..180° (0.1° steps).",
@@ -54,7 +56,7 @@ pub fn sweep() -> Sweep {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hemisphere::LEGACY_MAX_ERROR;
+    use crate::hemisphere_ambient::LEGACY_MAX_ERROR;
 
     #[test]
     fn cosine_is_exact_and_legacy_peaks_at_45_or_135_degrees() {

@@ -177,7 +177,7 @@ pub enum SweepError {
     #[error(transparent)]
     Option(#[from] OptionError),
     #[error(transparent)]
-    Parallax(#[from] crate::parallax::ParallaxError),
+    Parallax(#[from] crate::parallax_offset::ParallaxError),
     #[error(transparent)]
     Env(#[from] crate::precompute::EnvError),
     #[error(transparent)]

@@ -3,10 +3,11 @@
 //! `normal.rs`'s tests and the report share.
 
 use super::{BenchTexture, NodeSpec, Sweep, SweepError, Unit, VariantRow, angle_deg};
-use crate::normal::reference::{cotangent_frame, decode, encode_unorm8, vertex_frame};
-use crate::normal::{Encoding, PerturbNormal};
+use crate::perturb_normal::reference::{cotangent_frame, decode, encode_unorm8, vertex_frame};
+use crate::perturb_normal::{Encoding, PerturbNormal};
 use glam::{Mat3, Quat, Vec2, Vec3};
 use shadeloom_core::Options;
+use shadeloom_core::declare::DeclaredNode;
 
 /// The test height field, in UV units: h = A sin(k u) sin(k v).
 pub const A: f32 = 0.04;

@@ -2,8 +2,8 @@
 //! ray set and variant list that `parallax.rs`'s tests and the report both use.
 
 use super::{BenchTexture, Measure, NodeSpec, Sweep, SweepError, Unit, VariantRow};
-use crate::parallax::ParallaxOffset;
-use crate::parallax::reference::{ground_truth, parallax_uv};
+use crate::parallax_offset::ParallaxOffset;
+use crate::parallax_offset::reference::{ground_truth, parallax_uv};
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
 /// Height scale of the sweep (UV units per unit height).

@@ -1,4 +1,5 @@
-//! Normal (bump) mapping: `perturb-normal` (fragment) and `to-tangent-space` (vertex).
+//! `perturb-normal`: normal (bump) mapping in the fragment stage; its vertex-stage partner is
+//! [`to-tangent-space`](crate::to_tangent_space).
 //!
 //! # Conventions
 //! - Tangent space: +X = tangent T (direction of increasing u), +Y = bitangent B, +Z = the
@@ -22,58 +23,38 @@
 //!   mirrored UVs by construction. [`PerturbNormal`] switches to it on its own when the scene
 //!   has no tangents.
 //!
-//! The lecture's way is to move L and V into tangent space per vertex ([`ToTangentSpace`]) and
+//! The lecture's way is to move L and V into tangent space per vertex ([`ToTangentSpace`](crate::to_tangent_space::ToTangentSpace)) and
 //! light with the decoded tangent-space normal (`space: "tangent"`); the alternative brings the
 //! normal out to world space per fragment (`space: "world"`, the default).
 
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::{
-    Attribute, Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, Registry, Signature,
-    SpecializeContext, Specialized, Stage, Ty, select,
+    Attribute, Builtin, Expr, Helper, Node, NodeBuilder, Registry, SpecializeContext, Specialized,
+    Ty, select,
 };
-use std::sync::Arc;
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        "perturb-normal",
-        "Normal mapping: decodes a normal map (`encoding`: rgb | two-channel | directx | two-channel-directx) sampled at `uv` and outputs `normal` in world space through the vertex tangent frame or a per-pixel cotangent frame (`frame`: vertex | cotangent; vertex falls back to cotangent without tangents), or the decoded tangent-space normal (`space`: world | tangent). Inputs `map` (texture_2d), `uv`; vertex frame: `normal`, `tangent`; cotangent frame: `normal`, `position`, `frame_uv`. Param `strength` scales the xy tilt. Outputs `normal` (unit), `tangent_normal` (the decoded tangent-space normal).",
-        |o: &Options| Ok(Arc::new(PerturbNormal::from_options(o)?) as Arc<dyn Node>),
-    );
-    r.register(
-        "to-tangent-space",
-        "Vertex stage: moves the view vector (camera - position, unnormalized) and `lights` (1-4) light directions into tangent space with rows T, B, N. Inputs `normal`, `tangent`, `position`, `camera` (@camera_position), `light0`.. (@light_dirN); outputs `view`, `light0`..; normalize per fragment.",
-        |o: &Options| Ok(Arc::new(ToTangentSpace::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<PerturbNormal>();
 }
 
-/// How a normal-map texel encodes the tangent-space normal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Encoding {
-    /// `n = 2c - 1` on three channels, green = +v (OpenGL / glTF / Blender).
-    Rgb,
-    /// Only x and y stored (BC5, RG8); `z = sqrt(max(0, 1 - x^2 - y^2))`.
-    TwoChannel,
-    /// Three channels with green = -v (DirectX, Unreal, 3ds Max).
-    DirectX,
-    /// Two channels with green = -v.
-    TwoChannelDirectX,
+/// Registry name.
+pub const KIND: &str = "perturb-normal";
+
+shadeloom_core::option_enum! {
+    /// How a normal-map texel encodes the tangent-space normal.
+    pub enum Encoding {
+        /// `n = 2c - 1` on three channels, green = +v (OpenGL / glTF / Blender).
+        Rgb = "rgb",
+        /// Only x and y stored (BC5, RG8); `z = sqrt(max(0, 1 - x^2 - y^2))`.
+        TwoChannel = "two-channel",
+        /// Three channels with green = -v (DirectX, Unreal, 3ds Max).
+        DirectX = "directx",
+        /// Two channels with green = -v.
+        TwoChannelDirectX = "two-channel-directx",
+    }
 }
 
 impl Encoding {
-    pub const ALL: [Encoding; 4] = [
-        Encoding::Rgb,
-        Encoding::TwoChannel,
-        Encoding::DirectX,
-        Encoding::TwoChannelDirectX,
-    ];
-    pub fn name(self) -> &'static str {
-        match self {
-            Encoding::Rgb => "rgb",
-            Encoding::TwoChannel => "two-channel",
-            Encoding::DirectX => "directx",
-            Encoding::TwoChannelDirectX => "two-channel-directx",
-        }
-    }
     fn two_channel(self) -> bool {
         matches!(self, Encoding::TwoChannel | Encoding::TwoChannelDirectX)
     }
@@ -82,22 +63,24 @@ impl Encoding {
     }
 }
 
-/// Where the tangent frame comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Frame {
-    /// The interpolated tangent attribute (xyz, handedness in w).
-    Vertex,
-    /// Per pixel from `dpdx`/`dpdy` of world position and UV (Schüler 2013).
-    Cotangent,
+shadeloom_core::option_enum! {
+    /// Where the tangent frame comes from.
+    pub enum Frame {
+        /// The interpolated tangent attribute (xyz, handedness in w).
+        Vertex = "vertex",
+        /// Per pixel from `dpdx`/`dpdy` of world position and UV (Schüler 2013).
+        Cotangent = "cotangent",
+    }
 }
 
-/// The space of the `normal` output.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Space {
-    /// Brought out to world space per fragment.
-    World,
-    /// Left in tangent space; light with vectors from [`ToTangentSpace`].
-    Tangent,
+shadeloom_core::option_enum! {
+    /// The space of the `normal` output.
+    pub enum Space {
+        /// Brought out to world space per fragment.
+        World = "world",
+        /// Left in tangent space; light with vectors from [`ToTangentSpace`](crate::to_tangent_space::ToTangentSpace).
+        Tangent = "tangent",
+    }
 }
 
 /// `perturb-normal`: the normal of a normal map.
@@ -161,29 +144,6 @@ impl PerturbNormal {
     pub fn space(mut self, space: Space) -> Self {
         self.space = space;
         self
-    }
-
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["encoding", "frame", "space"])?;
-        let names: Vec<&str> = Encoding::ALL.iter().map(|e| e.name()).collect();
-        let encoding = o.choice("encoding", &names, "rgb")?;
-        let encoding = Encoding::ALL
-            .into_iter()
-            .find(|e| e.name() == encoding)
-            .unwrap_or(Encoding::Rgb);
-        let frame = match o.choice("frame", &["vertex", "cotangent"], "vertex")? {
-            "cotangent" => Frame::Cotangent,
-            _ => Frame::Vertex,
-        };
-        let space = match o.choice("space", &["world", "tangent"], "world")? {
-            "tangent" => Space::Tangent,
-            _ => Space::World,
-        };
-        Ok(PerturbNormal {
-            encoding,
-            frame,
-            space,
-        })
     }
 }
 
@@ -271,6 +231,15 @@ const COTANGENT: Helper = Helper::new(
 shadeloom_core::node_ports! {
     /// [`PerturbNormal`]'s typed handle (`m.node(PerturbNormal::new()).map(t).normal`).
     pub struct PerturbNormalNode for PerturbNormal as |pn| {
+        kind: KIND;
+        description: "Normal mapping: decodes a normal map sampled at `uv` and outputs `normal` in world space through the vertex tangent frame or a per-pixel cotangent frame, or the decoded tangent-space normal.";
+        options {
+            encoding: Encoding = Encoding::Rgb;
+            /// vertex falls back to cotangent without tangents.
+            frame: Frame = Frame::Vertex;
+            /// world: through the frame; tangent: the decoded tangent-space normal.
+            space: Space = Space::World;
+        }
         inputs {
             map: fluent::Texture2d;
             uv: fluent::Vec2 = Builtin::UV0;
@@ -279,57 +248,43 @@ shadeloom_core::node_ports! {
                 when pn.space == Space::World && pn.frame == Frame::Vertex;
             position: fluent::Vec3 = Builtin::POSITION,
                 when pn.space == Space::World && pn.frame == Frame::Cotangent;
+            /// The UV whose derivatives define the cotangent frame (the mesh UV even when `uv`
+            /// is parallax-shifted).
             frame_uv: fluent::Vec2 = Builtin::UV0,
                 when pn.space == Space::World && pn.frame == Frame::Cotangent;
         }
         outputs {
             normal: fluent::UnitVec3;
+            /// The decoded tangent-space normal.
             tangent_normal: fluent::UnitVec3;
         }
         params {
+            /// Scales the xy tilt.
             strength: f32 = 1.0;
         }
     }
 }
 
 impl Node for PerturbNormal {
-    fn kind(&self) -> &str {
-        "perturb-normal"
-    }
-    fn options(&self) -> Options {
-        Options::new()
-            .with("encoding", self.encoding.name())
-            .with(
-                "frame",
-                match self.frame {
-                    Frame::Vertex => "vertex",
-                    Frame::Cotangent => "cotangent",
-                },
-            )
-            .with(
-                "space",
-                match self.space {
-                    Space::World => "world",
-                    Space::Tangent => "tangent",
-                },
-            )
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let (map, uv) = (b.texture("map"), b.input("uv"));
-        let strength = b.param("strength");
+        let (map, uv) = (b.texture(Self::INPUTS.map), b.input(Self::INPUTS.uv));
+        let strength = b.param(Self::PARAMS.strength);
         let ts = decode_wgsl(b, self.encoding, map.sample(&uv).rgb(), strength);
-        let ts = b.output("tangent_normal", ts);
+        let ts = b.output(Self::OUTPUTS.tangent_normal, ts);
         let normal = match (self.space, self.frame) {
             (Space::Tangent, _) => ts,
             (Space::World, Frame::Vertex) => {
-                let (n, t) = (b.input("normal"), b.input("tangent"));
+                let (n, t) = (b.input(Self::INPUTS.normal), b.input(Self::INPUTS.tangent));
                 vertex_frame_wgsl(b, &ts, n, t)
             }
             (Space::World, Frame::Cotangent) => {
-                let (p, fuv, n) = (b.input("position"), b.input("frame_uv"), b.input("normal"));
+                let (p, fuv, n) = (
+                    b.input(Self::INPUTS.position),
+                    b.input(Self::INPUTS.frame_uv),
+                    b.input(Self::INPUTS.normal),
+                );
                 let p = b.bind("p", p);
                 let fuv = b.bind("frame_uv", fuv);
                 let args = [ts, n, p.dpdx(), p.dpdy(), fuv.dpdx(), fuv.dpdy()];
@@ -337,7 +292,7 @@ impl Node for PerturbNormal {
                 b.call(&COTANGENT, &args).assume_unit()
             }
         };
-        b.output("normal", normal);
+        b.output(Self::OUTPUTS.normal, normal);
     }
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
         if self.space != Space::World
@@ -350,107 +305,6 @@ impl Node for PerturbNormal {
             self.frame(Frame::Cotangent),
             "the mesh has no tangent attribute: cotangent frame from screen-space derivatives",
         )
-    }
-}
-
-/// `to-tangent-space` (vertex stage): `v_ts = (T·v, B·v, N·v)` for the view vector
-/// `v = camera_position - position` (unnormalized: interpolating it is exact for the world
-/// vector) and each light direction (`@light_dirN`, unit per vertex), `B = sign(w) (N x T)`.
-/// The outputs become varyings; the fragment consumer normalizes them (phong does).
-///
-/// Inputs: `normal` (@normal), `tangent` (vec4, @tangent), `position` (@position), `camera`
-/// (@camera_position), `light0`.. (@light_dirN). Outputs: `view`, `light0`.. (vec3).
-/// Needs the tangent attribute (the vertex stage has no derivatives for a cotangent frame).
-/// Cost per vertex: ~9 ALU per vector plus one cross product.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct ToTangentSpace {
-    lights: u8,
-}
-
-const LIGHT_NAMES: [&str; 4] = shadeloom_core::per_light_names!(light);
-
-impl ToTangentSpace {
-    /// Moves V and `lights` light directions; `lights` must be 1..=4.
-    pub fn new(lights: u8) -> Result<Self, NormalError> {
-        if (1..=4).contains(&lights) {
-            Ok(ToTangentSpace { lights })
-        } else {
-            Err(NormalError::LightCount(lights))
-        }
-    }
-    pub fn lights(&self) -> u8 {
-        self.lights
-    }
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["lights"])?;
-        let n = o.integer("lights", 1, 1..=4)?;
-        Self::new(n as u8).map_err(OptionError::invalid)
-    }
-}
-
-/// Invalid arguments to the Rust constructors of this module.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum NormalError {
-    #[error("light count must be 1..=4, got {0}")]
-    LightCount(u8),
-}
-
-shadeloom_core::node_ports! {
-    /// [`ToTangentSpace`]'s typed handle: `.light(i, direction)` and `.light[i]` for light `i`.
-    pub struct ToTangentSpaceNode for ToTangentSpace as |tts| {
-        inputs {
-            normal: fluent::Vec3 = Builtin::NORMAL;
-            tangent: fluent::Vec4 = Builtin::TANGENT;
-            position: fluent::Vec3 = Builtin::POSITION;
-            camera: fluent::Vec3 = Builtin::CameraPosition;
-        }
-        per_light_inputs(i < tts.lights) {
-            light: fluent::Vec3 = Builtin::LightDir(i);
-        }
-        outputs {
-            view: fluent::Vec3;
-        }
-        per_light_outputs(i < tts.lights) {
-            light: fluent::Vec3;
-        }
-    }
-}
-
-impl Node for ToTangentSpace {
-    fn kind(&self) -> &str {
-        "to-tangent-space"
-    }
-    fn options(&self) -> Options {
-        Options::new().with("lights", u32::from(self.lights))
-    }
-    fn stage(&self) -> Stage {
-        Stage::Vertex
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
-    fn emit(&self, b: &mut NodeBuilder<'_>) {
-        // One bitangent for the view and every light: rows T, B = sign(w) N x T, N.
-        let (n, t) = (b.input("normal"), b.input("tangent"));
-        let n = b.bind("n", n);
-        let t = b.bind("t", t);
-        let sign = select(
-            &Expr::f32(-1.0),
-            &Expr::f32(1.0),
-            &t.w().ge(&Expr::f32(0.0)),
-        );
-        let bt = b.let_("b", sign * n.cross(&t.xyz()));
-        let apply = |b: &mut NodeBuilder<'_>, out: &str, v: Expr| {
-            let v = b.let_(&format!("{out}_in"), v);
-            let ts = Expr::construct(Ty::Vec3, &[t.xyz().dot(&v), bt.dot(&v), n.dot(&v)]);
-            b.output(out, ts);
-        };
-        let (camera, position) = (b.input("camera"), b.input("position"));
-        apply(b, "view", camera - position);
-        for name in &LIGHT_NAMES[..usize::from(self.lights)] {
-            let light = b.input(name);
-            apply(b, name, light);
-        }
     }
 }
 
@@ -543,8 +397,10 @@ mod tests {
     use super::reference::*;
     use super::*;
     use glam::{Vec2, Vec3, Vec4};
+    use shadeloom_core::Options;
     use shadeloom_core::SceneInfo;
     use shadeloom_core::probe::validate_node;
+    use std::sync::Arc;
 
     // The height field and its frame measure are the report's (one home: the sweep).
     use crate::sweeps::angle_deg;
@@ -704,24 +560,6 @@ mod tests {
     }
 
     #[test]
-    fn tangent_space_rows_invert_the_vertex_frame() {
-        let r = orientation();
-        let (t, n) = (r * Vec3::X, r * Vec3::Z);
-        for w in [1.0, -1.0] {
-            let tangent = t.extend(w);
-            for v in [Vec3::new(0.3, 0.4, 0.5), Vec3::new(-1.0, 2.0, 0.1)] {
-                let ts = to_tangent_space(v, n, tangent);
-                let back = vertex_frame(ts.normalize(), n, tangent);
-                assert!(angle_deg(back, v) < 1e-3);
-                assert!(
-                    (ts.length() - v.length()).abs() < 1e-5,
-                    "not normalized: kept length"
-                );
-            }
-        }
-    }
-
-    #[test]
     fn every_variant_validates_standalone() {
         for e in Encoding::ALL {
             for f in [Frame::Vertex, Frame::Cotangent] {
@@ -731,12 +569,6 @@ mod tests {
                 }
             }
         }
-        for lights in 1..=4 {
-            validate_node(Arc::new(ToTangentSpace::new(lights).unwrap()))
-                .unwrap_or_else(|err| panic!("{lights}: {err}"));
-        }
-        assert_eq!(ToTangentSpace::new(0), Err(NormalError::LightCount(0)));
-        assert!(ToTangentSpace::new(5).is_err());
     }
 
     #[test]
@@ -770,14 +602,6 @@ mod tests {
         );
         assert!(
             r.create("perturb-normal", &Options::new().with("encoding", "bgr"))
-                .is_err()
-        );
-        let t = r
-            .create("to-tangent-space", &Options::new().with("lights", 3u32))
-            .unwrap();
-        assert_eq!(t.signature().outputs.len(), 4);
-        assert!(
-            r.create("to-tangent-space", &Options::new().with("lights", 5u32))
                 .is_err()
         );
     }

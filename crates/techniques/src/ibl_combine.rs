@@ -31,16 +31,14 @@
 //! time through the reflection (`<instance>/combine.diffuse_percent`, ...).
 
 use shadeloom_core::fluent::{self, TypedNode};
-use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::std_nodes::Texture;
 use shadeloom_core::{
-    ColorSpace, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
-    Subgraph, TextureDimension, Value,
+    ColorSpace, Node, NodeBuilder, ParamDomain, Registry, Subgraph, TextureDimension, Value,
 };
 
-use crate::env::EnvLookup;
+use crate::env_lookup::EnvLookup;
 
 /// Registry name of the node.
 pub const KIND: &str = "ibl-combine";
@@ -53,13 +51,6 @@ pub const SUBGRAPH_SPECULAR_LOD: f32 = 2.2;
 /// The ibl-combine node.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct IblCombine;
-
-impl IblCombine {
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&[])?;
-        Ok(IblCombine)
-    }
-}
 
 /// The percents are mix weights, clamped into \[0, 1\] on upload: beyond them the blend
 /// extrapolates into negative radiance (`diffuse_percent` 2 with `diffuse` 0.2 gives
@@ -85,6 +76,9 @@ pub fn ibl_combine(
 shadeloom_core::node_ports! {
     /// [`IblCombine`]'s typed handle.
     pub struct IblCombineNode for IblCombine as |_ibl| {
+        kind: KIND;
+        description: "The lecture's IBL combination: c = mix(base, diffuse*base, diffuse_percent); color = mix(c, specular + c, specular_percent).";
+        options {}
         inputs {
             base: fluent::Vec3;
             diffuse: fluent::Vec3;
@@ -101,22 +95,27 @@ shadeloom_core::node_ports! {
 }
 
 impl Node for IblCombine {
-    fn kind(&self) -> &str {
-        KIND
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let base = b.input("base");
+        let base = b.input(Self::INPUTS.base);
         let base = b.bind("base", base);
-        let (diffuse, diffuse_percent) = (b.input("diffuse"), b.param("diffuse_percent"));
+        let (diffuse, diffuse_percent) = (
+            b.input(Self::INPUTS.diffuse),
+            b.param(Self::PARAMS.diffuse_percent),
+        );
         let c = b.let_(
             "diffuse_mix",
             base.mix(&(diffuse * &base), &diffuse_percent),
         );
-        let (specular, specular_percent) = (b.input("specular"), b.param("specular_percent"));
-        b.output("color", c.mix(&(specular + &c), &specular_percent));
+        let (specular, specular_percent) = (
+            b.input(Self::INPUTS.specular),
+            b.param(Self::PARAMS.specular_percent),
+        );
+        b.output(
+            Self::OUTPUTS.color,
+            c.mix(&(specular + &c), &specular_percent),
+        );
     }
 }
 
@@ -152,19 +151,18 @@ pub fn ibl_subgraph() -> Subgraph {
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        KIND,
-        "The lecture's IBL combination: c = mix(base, diffuse*base, diffuse_percent); color = mix(c, specular + c, specular_percent). Inputs `base`, `diffuse`, `specular` (vec3); params `diffuse_percent`, `specular_percent`; output `color`.",
-        |o: &Options| Ok(Arc::new(IblCombine::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<IblCombine>();
     r.register_subgraph(ibl_subgraph());
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use shadeloom_core::Options;
+    use shadeloom_core::declare::DeclaredNode;
     use shadeloom_core::probe::validate_node;
     use shadeloom_core::{Builtin, Graph, SceneInfo, compile};
+    use std::sync::Arc;
 
     #[test]
     fn combine_matches_the_lecture_formula() {

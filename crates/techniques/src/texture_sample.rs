@@ -6,31 +6,60 @@
 //! binding's too.
 
 use shadeloom_core::fluent::{self, TypedNode};
-use shadeloom_core::{
-    Builtin, Node, NodeBuilder, OptionError, Options, Registry, Signature, Value,
-};
-use std::sync::Arc;
+use shadeloom_core::{Builtin, Node, NodeBuilder, Registry, Value};
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        "texture-sample",
-        "Samples a 2D texture (`texture` input) at `uv` (default uv0). `lod`: auto (implicit derivatives) | explicit (input `lod`, mip level) | grad (derivatives of input `grad_uv`, default uv0: use after parallax so the mip level follows the surface). Outputs `rgba`, `rgb`, `r`, `a` (linear).",
-        |o: &Options| Ok(Arc::new(TextureSample::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<TextureSample>();
 }
 
-/// How the mip level is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Lod {
-    /// `textureSample`: implicit derivatives of `uv` (needs uniform control flow).
-    #[default]
-    Auto,
-    /// `textureSampleLevel` with the `lod` input (0 = full resolution).
-    Explicit,
-    /// `textureSampleGrad` with `dpdx/dpdy(grad_uv)`: the footprint of another coordinate,
-    /// typically the unshifted mesh UV when `uv` comes from parallax (whose jumps between
-    /// layers would otherwise select blurry mips along steps).
-    Grad,
+shadeloom_core::option_enum! {
+    /// How the mip level is chosen.
+    #[derive(Default)]
+    pub enum Lod {
+        /// `textureSample`: implicit derivatives of `uv` (needs uniform control flow).
+        #[default]
+        Auto = "auto",
+        /// `textureSampleLevel` with the `lod` input (0 = full resolution).
+        Explicit = "explicit",
+        /// `textureSampleGrad` with `dpdx/dpdy(grad_uv)`: the footprint of another coordinate,
+        /// typically the unshifted mesh UV when `uv` comes from parallax (whose jumps between
+        /// layers would otherwise select blurry mips along steps).
+        Grad = "grad",
+    }
+}
+
+/// Registry name.
+pub const KIND: &str = "texture-sample";
+
+shadeloom_core::option_enum! {
+    /// One channel of a texel, for nodes that read a scalar map (AO, height).
+    #[derive(Default)]
+    pub enum Channel {
+        #[default]
+        R = "r",
+        G = "g",
+        B = "b",
+        A = "a",
+    }
+}
+
+impl Channel {
+    /// 0..=3 for r, g, b, a.
+    pub fn index(self) -> u8 {
+        match self {
+            Channel::R => 0,
+            Channel::G => 1,
+            Channel::B => 2,
+            Channel::A => 3,
+        }
+    }
+    /// The channel of index 0..=3; other indices read red.
+    pub fn from_index(index: u8) -> Channel {
+        Channel::ALL
+            .get(usize::from(index))
+            .copied()
+            .unwrap_or_default()
+    }
 }
 
 /// `texture-sample`: `rgba = texture(t, uv)`.
@@ -53,24 +82,26 @@ impl TextureSample {
     pub fn grad() -> Self {
         TextureSample { lod: Lod::Grad }
     }
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["lod"])?;
-        let lod = match o.choice("lod", &["auto", "explicit", "grad"], "auto")? {
-            "explicit" => Lod::Explicit,
-            "grad" => Lod::Grad,
-            _ => Lod::Auto,
-        };
-        Ok(TextureSample { lod })
-    }
 }
 
 shadeloom_core::node_ports! {
     /// [`TextureSample`]'s typed handle (`m.node(TextureSample::new()).texture(t).rgb`).
     pub struct TextureSampleNode for TextureSample as |ts| {
+        kind: KIND;
+        description: "Samples a 2D texture; the outputs are linear (an sRGB binding is decoded by the sampler).";
+        options {
+            /// auto: implicit derivatives; explicit: input `lod`, a mip level; grad: the
+            /// derivatives of input `grad_uv` (use after parallax so the mip level follows the
+            /// surface).
+            lod: Lod = Lod::Auto;
+        }
         inputs {
             texture: fluent::Texture2d;
+            /// Default uv0.
             uv: fluent::Vec2 = Builtin::UV0;
+            /// The mip level (0 = full resolution).
             lod: f32 = Value::F32(0.0), when ts.lod == Lod::Explicit;
+            /// Default uv0.
             grad_uv: fluent::Vec2 = Builtin::UV0, when ts.lod == Lod::Grad;
         }
         outputs {
@@ -83,41 +114,27 @@ shadeloom_core::node_ports! {
 }
 
 impl Node for TextureSample {
-    fn kind(&self) -> &str {
-        "texture-sample"
-    }
-    fn options(&self) -> Options {
-        Options::new().with(
-            "lod",
-            match self.lod {
-                Lod::Auto => "auto",
-                Lod::Explicit => "explicit",
-                Lod::Grad => "grad",
-            },
-        )
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let t = b.texture("texture");
-        let uv = b.input("uv");
+        let t = b.texture(Self::INPUTS.texture);
+        let uv = b.input(Self::INPUTS.uv);
         let texel = match self.lod {
             Lod::Auto => t.sample(&uv),
             Lod::Explicit => {
-                let lod = b.input("lod");
+                let lod = b.input(Self::INPUTS.lod);
                 t.sample_level(&uv, &lod)
             }
             Lod::Grad => {
-                let g = b.input("grad_uv");
+                let g = b.input(Self::INPUTS.grad_uv);
                 let g = b.bind("grad_uv", g);
                 t.sample_grad(&uv, &g.dpdx(), &g.dpdy())
             }
         };
-        let rgba = b.output("rgba", texel);
-        b.output("rgb", rgba.rgb());
-        b.output("r", rgba.x());
-        b.output("a", rgba.w());
+        let rgba = b.output(Self::OUTPUTS.rgba, texel);
+        b.output(Self::OUTPUTS.rgb, rgba.rgb());
+        b.output(Self::OUTPUTS.r, rgba.x());
+        b.output(Self::OUTPUTS.a, rgba.w());
     }
 }
 
@@ -187,7 +204,9 @@ mod tests {
     use super::reference::Image;
     use super::*;
     use glam::{Vec2, Vec4};
+    use shadeloom_core::Options;
     use shadeloom_core::probe::validate_node;
+    use std::sync::Arc;
 
     #[test]
     fn every_variant_validates_standalone() {

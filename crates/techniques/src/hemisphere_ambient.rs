@@ -30,15 +30,11 @@
 //! huge and denormal vectors are rescaled before normalizing.
 
 use shadeloom_core::fluent::{self, TypedNode};
-use std::sync::Arc;
 
 use glam::Vec3;
-use shadeloom_core::{
-    Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
-    select,
-};
+use shadeloom_core::{Builtin, Expr, Node, NodeBuilder, ParamDomain, Registry, select};
 
-use crate::env::safe_unit;
+use crate::env_lookup::safe_unit;
 
 /// Registry name.
 pub const KIND: &str = "hemisphere-ambient";
@@ -47,12 +43,14 @@ pub const KIND: &str = "hemisphere-ambient";
 /// and 135 degrees.
 pub const LEGACY_MAX_ERROR: f64 = 0.207_106_781_186_547_5;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum HemisphereForm {
-    /// `a = (1 + cos theta) / 2`: exact for Lambertian surfaces.
-    Cosine,
-    /// Rost's `1 - sin/2` / `sin/2`: the lecture's form, up to 0.21 off.
-    LegacySin,
+shadeloom_core::option_enum! {
+    /// The sky weight's formula.
+    pub enum HemisphereForm {
+        /// `a = (1 + cos theta) / 2`: exact for Lambertian surfaces.
+        Cosine = "cosine",
+        /// Rost's `1 - sin/2` / `sin/2`: the lecture's form, up to 0.21 off.
+        LegacySin = "legacy-sin",
+    }
 }
 
 /// The hemisphere-ambient node (see the module docs).
@@ -70,15 +68,6 @@ impl HemisphereAmbient {
     }
     pub fn legacy_sin() -> Self {
         Self::new(HemisphereForm::LegacySin)
-    }
-
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["form"])?;
-        let form = match o.choice("form", &["cosine", "legacy-sin"], "cosine")? {
-            "legacy-sin" => HemisphereForm::LegacySin,
-            _ => HemisphereForm::Cosine,
-        };
-        Ok(Self { form })
     }
 
     /// CPU reference of the `color` output.
@@ -124,6 +113,13 @@ pub fn sky_view_factor(theta: f64) -> f64 {
 shadeloom_core::node_ports! {
     /// [`HemisphereAmbient`]'s typed handle.
     pub struct HemisphereAmbientNode for HemisphereAmbient as |_hemisphere| {
+        kind: KIND;
+        description: "Hemisphere lighting: color = mix(ground_color, sky_color, a), cos(theta) = N . sky_direction.";
+        options {
+            /// cosine: a = (1 + cos)/2, exact for Lambertian; legacy-sin: Rost's 1 - sin/2,
+            /// sin/2, up to 0.21 off.
+            form: HemisphereForm = HemisphereForm::Cosine;
+        }
         inputs {
             normal: fluent::Vec3 = Builtin::NORMAL;
         }
@@ -140,27 +136,14 @@ shadeloom_core::node_ports! {
 }
 
 impl Node for HemisphereAmbient {
-    fn kind(&self) -> &str {
-        KIND
-    }
-    fn options(&self) -> Options {
-        Options::new().with(
-            "form",
-            match self.form {
-                HemisphereForm::Cosine => "cosine",
-                HemisphereForm::LegacySin => "legacy-sin",
-            },
-        )
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         // A builtin normal is already unit (zero: cos 0, the neutral weight); the sky direction
         // arrives unit (SKY_DIRECTION_DOMAIN).
-        let normal = b.input("normal");
+        let normal = b.input(Self::INPUTS.normal);
         let n = b.robust_normalize("n", normal, Expr::vec3(0.0, 0.0, 0.0));
-        let sky_direction = b.param("sky_direction");
+        let sky_direction = b.param(Self::PARAMS.sky_direction);
         let c = b.let_("cos", n.dot(&sky_direction));
         let a = match self.form {
             HemisphereForm::Cosine => 0.5 + 0.5 * &c,
@@ -170,25 +153,27 @@ impl Node for HemisphereAmbient {
                 select(&(0.5 * &sn), &(1.0 - 0.5 * &sn), &c.ge(&Expr::f32(0.0)))
             }
         };
-        let w = b.output("sky_weight", a);
-        let (ground, sky) = (b.param("ground_color"), b.param("sky_color"));
-        b.output("color", ground.mix(&sky, &w));
+        let w = b.output(Self::OUTPUTS.sky_weight, a);
+        let (ground, sky) = (
+            b.param(Self::PARAMS.ground_color),
+            b.param(Self::PARAMS.sky_color),
+        );
+        b.output(Self::OUTPUTS.color, ground.mix(&sky, &w));
     }
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        KIND,
-        "Hemisphere lighting: color = mix(ground_color, sky_color, a), cos(theta) = N . sky_direction. Option `form`: cosine (a = (1 + cos)/2, exact for Lambertian) | legacy-sin (Rost's 1 - sin/2, sin/2; up to 0.21 off). Input `normal`; params `sky_color`, `ground_color`, `sky_direction`; outputs `color`, `sky_weight`.",
-        |o: &Options| Ok(Arc::new(HemisphereAmbient::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<HemisphereAmbient>();
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use shadeloom_core::Options;
+    use shadeloom_core::declare::DeclaredNode;
     use shadeloom_core::probe::validate_node;
     use std::f64::consts::PI;
+    use std::sync::Arc;
 
     /// SplitMix64: deterministic, so the Monte Carlo numbers are reproducible.
     struct Rng(u64);

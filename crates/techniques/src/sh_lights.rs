@@ -29,16 +29,15 @@
 //! 285 for 1..6 lights (6: 1.28 x).
 
 use shadeloom_core::fluent::{self, TypedNode};
-use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
-    Builtin, Expr, Node, NodeBuilder, OptionError, Options, ParamValue, Registry, Signature,
-    SpecializeContext, Specialized, Ty,
+    Builtin, Expr, Node, NodeBuilder, OptionError, ParamValue, Registry, SpecializeContext,
+    Specialized, Ty,
 };
 
 use crate::precompute::lights_fit::LitSh;
-use crate::sh::{
+use crate::sh_eval::{
     IRRADIANCE_ORDER2, ShAxes, ShEval, ShInputs, coefficients_param, irradiance9, sh_inputs,
     sh_snippet, to_paper,
 };
@@ -73,11 +72,6 @@ impl ShLights {
             )));
         }
         Ok(Self { lights })
-    }
-
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["lights"])?;
-        Self::new(o.integer("lights", 1, 1..=MAX_LIGHTS as u32)? as usize)
     }
 
     /// CPU reference of `color` (f32, the arithmetic of the WGSL). Lights past
@@ -135,6 +129,11 @@ pub fn params_from_bake(lit: &LitSh, n: usize) -> (ParamValue, ParamValue) {
 shadeloom_core::node_ports! {
     /// [`ShLights`]'s typed handle.
     pub struct ShLightsNode for ShLights as |sun| {
+        kind: KIND;
+        description: "SH9 irradiance of a residual environment plus the directional lights extracted from it (`bake-sh --extract-lights N`): scale * (SH9(n) + sum Phi_i max(0, n . s_i)).";
+        options {
+            lights: usize = 1, range 1..=MAX_LIGHTS as u32;
+        }
         inputs {
             normal: fluent::Vec3 = Builtin::NORMAL;
         }
@@ -142,7 +141,8 @@ shadeloom_core::node_ports! {
             color: fluent::Vec3;
         }
         params {
-            /// 9 vec4s; default sh-eval's: constant radiance 1/pi, whose irradiance is 1.
+            /// 9 vec4s as sh-eval y-up; default sh-eval's: constant radiance 1/pi, whose
+            /// irradiance is 1.
             coefficients: fluent::Vec4Array = ShEval::irradiance(2)
                 .ok()
                 .and_then(|n| {
@@ -151,7 +151,7 @@ shadeloom_core::node_ports! {
                         .map(|p| p.default.clone())
                 })
                 .unwrap_or_else(|| ParamValue(vec![0.0; 36]));
-            /// Two vec4s per light: direction, then power.
+            /// Two vec4s per light, world frame: (s.xyz, angular radius), then (Phi.rgb, 0).
             lights: fluent::Vec4Array = ParamValue(vec![0.0; 8 * sun.lights]);
             scale: f32 = 1.0;
         }
@@ -159,24 +159,22 @@ shadeloom_core::node_ports! {
 }
 
 impl Node for ShLights {
-    fn kind(&self) -> &str {
-        KIND
-    }
-    fn options(&self) -> Options {
-        Options::new().with("lights", self.lights as u32)
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let ShInputs {
             unit: u,
             xyz,
             coefficients: c,
             ..
-        } = sh_inputs(b, ShAxes::YUp, 9);
+        } = sh_inputs(
+            b,
+            (Self::INPUTS.normal, Self::PARAMS.coefficients),
+            ShAxes::YUp,
+            9,
+        );
         let mut e = sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz);
-        let lights = b.param("lights");
+        let lights = b.param(Self::PARAMS.lights);
         // (n, 0) . (s, radius) = n . s without a swizzle per light.
         let n0 = b.let_(
             "n0",
@@ -190,20 +188,16 @@ impl Node for ShLights {
             e = e + power * n0.dot(&direction).max(&Expr::f32(0.0));
         }
         let e = b.let_("value", e);
-        let scale = b.param("scale");
-        b.output("color", e * scale);
+        let scale = b.param(Self::PARAMS.scale);
+        b.output(Self::OUTPUTS.color, e * scale);
     }
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
-        crate::fold::black_without_environment(self, cx)
+        crate::fold::black_without_environment(self, (Self::INPUTS.normal, Self::OUTPUTS.color), cx)
     }
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        KIND,
-        "SH9 irradiance of a residual environment plus the directional lights extracted from it (`bake-sh --extract-lights N`): scale * (SH9(n) + sum Phi_i max(0, n . s_i)). Option `lights` 1..=6. Input `normal`; params `coefficients` (array<vec4<f32>, 9>, as sh-eval y-up), `lights` (array<vec4<f32>, 2N>: (s.xyz, angular radius), (Phi.rgb, 0) per light, world frame), `scale`; output `color`.",
-        |o: &Options| Ok(Arc::new(ShLights::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<ShLights>();
 }
 
 #[cfg(test)]
@@ -212,9 +206,12 @@ mod tests {
     use crate::precompute::env::EquirectImage;
     use crate::precompute::lights::LightOptions;
     use crate::precompute::sampling::fibonacci_sphere;
+    use shadeloom_core::Options;
     use shadeloom_core::back::{self, ShaderContents, Target};
+    use shadeloom_core::declare::DeclaredNode;
     use shadeloom_core::probe::validate_node;
     use shadeloom_core::{Graph, SceneInfo, compile};
+    use std::sync::Arc;
 
     #[test]
     fn every_light_count_validates_and_options_round_trip() {

@@ -47,14 +47,14 @@
 //! negative `strength` leaves the ambient untouched (clamped to [0, 1]).
 
 use shadeloom_core::fluent::{self, TypedNode};
-use std::sync::Arc;
 
 use glam::Vec3;
 use shadeloom_core::{
     Attribute, Builtin, DiagnosticKind, Expr, Helper, InputDefault, Node, NodeBuilder, OptionError,
-    Options, ParamDomain, Registry, Signature, SpecializeContext, Specialized, Ty, Value,
-    scene::InputState,
+    ParamDomain, Registry, SpecializeContext, Specialized, Ty, Value, scene::InputState,
 };
+
+use crate::texture_sample::Channel;
 
 /// Registry name.
 pub const KIND: &str = "ao-modulate";
@@ -77,7 +77,13 @@ pub struct AoModulate {
     uv0_fallback: bool,
 }
 
-const CHANNELS: [&str; 4] = ["r", "g", "b", "a"];
+shadeloom_core::option_enum! {
+    /// [`AoSource`] as RON names it (the channel is an option of its own).
+    pub enum AoSourceKind {
+        Vertex = "vertex",
+        Texture = "texture",
+    }
+}
 
 impl AoModulate {
     pub fn vertex() -> Self {
@@ -99,27 +105,6 @@ impl AoModulate {
     pub fn with_multibounce(mut self, multibounce: bool) -> Self {
         self.multibounce = multibounce;
         self
-    }
-
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["source", "channel", "multibounce"])?;
-        let source = o.choice("source", &["vertex", "texture"], "vertex")?;
-        let channel = o.choice("channel", &CHANNELS, "r")?;
-        let multibounce = o.flag("multibounce", false)?;
-        let node = match source {
-            "texture" => {
-                Self::texture(CHANNELS.iter().position(|c| *c == channel).unwrap_or(0) as u8)
-            }
-            _ => {
-                if o.get("channel").is_some() {
-                    return Err(OptionError::invalid(
-                        "option `channel` applies only to `source: \"texture\"`",
-                    ));
-                }
-                Self::vertex()
-            }
-        };
-        Ok(node.with_multibounce(multibounce))
     }
 
     /// CPU reference: (`color`, `visibility`).
@@ -179,6 +164,17 @@ const MULTIBOUNCE_HELPER: Helper = Helper::new(
 shadeloom_core::node_ports! {
     /// [`AoModulate`]'s typed handle (`m.node(AoModulate::vertex()).ambient(a).color`).
     pub struct AoModulateNode for AoModulate as |ao| {
+        kind: KIND;
+        description: "Baked ambient occlusion on the ambient term only: color = `ambient` * f + `direct` (inputs), f = mix(1, ao, strength), optionally Jimenez 2016 multi-bounce with `albedo`.";
+        options as AoModulateOptions {
+            /// vertex: input `occlusion`, default the occlusion attribute; texture: input
+            /// `ao_map` read at `uv` (default uv1).
+            source: AoSourceKind = AoSourceKind::Vertex;
+            /// The AO map's channel (texture only; default r).
+            channel: Option<Channel>;
+            /// Jimenez 2016 multi-bounce with input `albedo`.
+            multibounce: bool = false;
+        }
         inputs {
             ambient: fluent::Vec3;
             direct: fluent::Vec3 = Value::Vec3([0.0; 3]);
@@ -199,41 +195,60 @@ shadeloom_core::node_ports! {
     }
 }
 
-impl Node for AoModulate {
-    fn kind(&self) -> &str {
-        KIND
+impl TryFrom<AoModulateOptions> for AoModulate {
+    type Error = OptionError;
+    fn try_from(o: AoModulateOptions) -> Result<Self, OptionError> {
+        let node = match (o.source, o.channel) {
+            (AoSourceKind::Vertex, Some(_)) => {
+                return Err(OptionError::invalid(
+                    "option `channel` applies only to `source: \"texture\"`",
+                ));
+            }
+            (AoSourceKind::Vertex, None) => Self::vertex(),
+            (AoSourceKind::Texture, channel) => Self::texture(channel.unwrap_or_default().index()),
+        };
+        Ok(node.with_multibounce(o.multibounce))
     }
-    fn options(&self) -> Options {
-        let o = Options::new().with("multibounce", self.multibounce);
-        match self.source {
-            AoSource::Vertex => o.with("source", "vertex"),
-            AoSource::Texture { channel } => o
-                .with("source", "texture")
-                .with("channel", CHANNELS[usize::from(channel.min(3))]),
+}
+
+impl From<&AoModulate> for AoModulateOptions {
+    fn from(node: &AoModulate) -> Self {
+        let (source, channel) = match node.source {
+            AoSource::Vertex => (AoSourceKind::Vertex, None),
+            AoSource::Texture { channel } => {
+                (AoSourceKind::Texture, Some(Channel::from_index(channel)))
+            }
+        };
+        AoModulateOptions {
+            source,
+            channel,
+            multibounce: node.multibounce,
         }
     }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+}
+
+impl Node for AoModulate {
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let raw = match self.source {
-            AoSource::Vertex => b.input("occlusion"),
+            AoSource::Vertex => b.input(Self::INPUTS.occlusion),
             AoSource::Texture { channel } => {
-                let (t, uv) = (b.texture("ao_map"), b.input("uv"));
-                t.sample(&uv).swizzle(CHANNELS[usize::from(channel.min(3))])
+                let (t, uv) = (b.texture(Self::INPUTS.ao_map), b.input(Self::INPUTS.uv));
+                t.sample(&uv).swizzle(Channel::from_index(channel).name())
             }
         };
         // Written inline (a helper costs a call); the strength arrives in [0, 1]
         // (STRENGTH_DOMAIN).
         let ao = b.let_("ao", raw);
-        let strength = b.param("strength");
+        let strength = b.param(Self::PARAMS.strength);
         let v = b.let_("v", Expr::f32(1.0).mix(&ao.saturate(), &strength));
         // Without multibounce the scalar visibility multiplies the ambient directly (the vec3
         // output is a splat of it).
         let factor = if self.multibounce {
-            let albedo = b.input("albedo");
+            let albedo = b.input(Self::INPUTS.albedo);
             let f = b.call(&MULTIBOUNCE_HELPER, &[v, albedo]);
-            b.output("visibility", f)
+            b.output(Self::OUTPUTS.visibility, f)
         } else {
             b.output(
                 "visibility",
@@ -241,16 +256,22 @@ impl Node for AoModulate {
             );
             v
         };
-        let (ambient, direct) = (b.input("ambient"), b.input("direct"));
-        b.output("color", ambient * factor + direct);
+        let (ambient, direct) = (b.input(Self::INPUTS.ambient), b.input(Self::INPUTS.direct));
+        b.output(Self::OUTPUTS.color, ambient * factor + direct);
     }
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
         if let Some(why) = self.unoccluded_because(cx) {
-            let identity = crate::fold::Folded::of(self, &["ambient", "direct"], &[], |b| {
-                b.output("visibility", Expr::vec3(1.0, 1.0, 1.0));
-                let (ambient, direct) = (b.input("ambient"), b.input("direct"));
-                b.output("color", ambient + direct);
-            });
+            let identity = crate::fold::Folded::of(
+                self,
+                &[Self::INPUTS.ambient.name(), Self::INPUTS.direct.name()],
+                &[],
+                |b| {
+                    b.output(Self::OUTPUTS.visibility, Expr::vec3(1.0, 1.0, 1.0));
+                    let (ambient, direct) =
+                        (b.input(Self::INPUTS.ambient), b.input(Self::INPUTS.direct));
+                    b.output(Self::OUTPUTS.color, ambient + direct);
+                },
+            );
             return Specialized::fold(identity, format!("identity (ambient + direct): {why}"));
         }
         let AoSource::Texture { .. } = self.source else {
@@ -270,10 +291,17 @@ impl Node for AoModulate {
 impl AoModulate {
     /// Why nothing can occlude in this scene (the node is then the identity), if so.
     fn unoccluded_because(&self, cx: &SpecializeContext<'_>) -> Option<String> {
-        if cx.constant_f32("strength").is_some_and(|s| s <= 0.0) {
+        if cx
+            .constant_f32(Self::PARAMS.strength.name())
+            .is_some_and(|s| s <= 0.0)
+        {
             return Some("`strength` is the constant 0".into());
         }
-        match (self.source, cx.input("occlusion"), cx.input("ao_map")) {
+        match (
+            self.source,
+            cx.input(Self::INPUTS.occlusion.name()),
+            cx.input(Self::INPUTS.ao_map.name()),
+        ) {
             (AoSource::Vertex, InputState::Unconnected, _)
                 if !cx.mesh().has(Attribute::Occlusion) =>
             {
@@ -290,7 +318,7 @@ impl AoModulate {
             {
                 Some(format!(
                     "the AO map is a constant whose {} is {}",
-                    CHANNELS[usize::from(channel.min(3))],
+                    Channel::from_index(channel).name(),
                     c[usize::from(channel.min(3))]
                 ))
             }
@@ -300,18 +328,17 @@ impl AoModulate {
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        KIND,
-        "Baked ambient occlusion on the ambient term only: color = `ambient` * f + `direct` (inputs), f = mix(1, ao, strength), optionally Jimenez 2016 multi-bounce with `albedo`. Options: `source` vertex (input `occlusion`, default the occlusion attribute) | texture (input `ao_map`, `uv` default uv1, `channel` r|g|b|a), `multibounce`. Param `strength`; outputs `color`, `visibility`.",
-        |o: &Options| Ok(Arc::new(AoModulate::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<AoModulate>();
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use shadeloom_core::Options;
+    use shadeloom_core::declare::DeclaredNode;
     use shadeloom_core::probe::validate_node;
     use shadeloom_core::{Graph, SceneInfo, compile};
+    use std::sync::Arc;
 
     fn variants() -> Vec<AoModulate> {
         let mut v = Vec::new();

@@ -65,13 +65,12 @@
 //! `direction: "normal"`) instead of the fallback.
 
 use shadeloom_core::fluent::{self, TypedNode};
-use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 use shadeloom_core::scene::Environment;
 use shadeloom_core::{
-    Builtin, Expr, InputDefault, Node, NodeBuilder, OptionError, Options, Registry, Signature,
-    SpecializeContext, Specialized, Texture, Ty, ValueType, select,
+    Builtin, Expr, InputDefault, Node, NodeBuilder, Registry, SpecializeContext, Specialized,
+    Texture, Ty, ValueType, select,
 };
 
 use crate::precompute::{
@@ -81,39 +80,43 @@ use crate::precompute::{
 /// Registry name.
 pub const KIND: &str = "env-lookup";
 
-/// Texture parameterization of the environment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Mapping {
-    Cube,
-    Sphere,
-    Equirect,
+shadeloom_core::option_enum! {
+    /// Texture parameterization of the environment.
+    pub enum Mapping {
+        Cube = "cube",
+        Sphere = "sphere",
+        Equirect = "equirect",
+    }
 }
 
-/// Which vector looks up the map.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Direction {
-    /// `reflect(-V, N)`: mirror and glossy reflections.
-    Reflect,
-    /// `N`: irradiance maps.
-    Normal,
+shadeloom_core::option_enum! {
+    /// Which vector looks up the map.
+    pub enum Direction {
+        /// `reflect(-V, N)`: mirror and glossy reflections.
+        Reflect = "reflect",
+        /// `N`: irradiance maps.
+        Normal = "normal",
+    }
 }
 
-/// The space of the `normal` and `view` inputs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Space {
-    World,
-    /// View-space inputs; the direction is brought to world space with the transpose of the
-    /// view rotation (the lecture's form).
-    View,
+shadeloom_core::option_enum! {
+    /// The space of the `normal` and `view` inputs.
+    pub enum Space {
+        World = "world",
+        /// View-space inputs; the direction is brought to world space with the transpose of
+        /// the view rotation (the lecture's form).
+        View = "view",
+    }
 }
 
-/// Mip selection.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Lod {
-    /// Hardware derivatives (seam-safe gradients for equirect).
-    Auto,
-    /// `textureSampleLevel` at the `lod` parameter.
-    Explicit,
+shadeloom_core::option_enum! {
+    /// Mip selection.
+    pub enum Lod {
+        /// Hardware derivatives (seam-safe gradients for equirect).
+        Auto = "auto",
+        /// `textureSampleLevel` at the `lod` parameter.
+        Explicit = "explicit",
+    }
 }
 
 /// The env-lookup node (see the module docs).
@@ -160,35 +163,6 @@ impl EnvLookup {
     pub fn with_levo(mut self, levo: bool) -> Self {
         self.levo = levo;
         self
-    }
-
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["mapping", "direction", "space", "lod", "levo"])?;
-        let mapping = match o.choice("mapping", &["cube", "sphere", "equirect"], "cube")? {
-            "sphere" => Mapping::Sphere,
-            "equirect" => Mapping::Equirect,
-            _ => Mapping::Cube,
-        };
-        let direction = match o.choice("direction", &["reflect", "normal"], "reflect")? {
-            "normal" => Direction::Normal,
-            _ => Direction::Reflect,
-        };
-        let space = match o.choice("space", &["world", "view"], "world")? {
-            "view" => Space::View,
-            _ => Space::World,
-        };
-        let lod = match o.choice("lod", &["auto", "explicit"], "auto")? {
-            "explicit" => Lod::Explicit,
-            _ => Lod::Auto,
-        };
-        let levo = o.flag("levo", false)?;
-        Ok(EnvLookup {
-            mapping,
-            direction,
-            space,
-            lod,
-            levo,
-        })
     }
 
     fn map_type(&self) -> ValueType {
@@ -414,14 +388,31 @@ fn equirect_sample(b: &mut NodeBuilder<'_>, map: &Texture, uv: &Expr) -> Expr {
 shadeloom_core::node_ports! {
     /// [`EnvLookup`]'s typed handle (`m.node(EnvLookup::mirror_cube()).map(cube).color`).
     pub struct EnvLookupNode for EnvLookup as |env| {
+        kind: KIND;
+        description: "Environment-map lookup along the reflection vector or the normal.";
+        options {
+            /// The map's parameterization (`map` is a texture_cube for cube, else a texture_2d).
+            mapping: Mapping = Mapping::Cube;
+            /// reflect: R = reflect(-V, N); normal: N (irradiance maps).
+            direction: Direction = Direction::Reflect;
+            /// view: `normal` and `view` are view-space and R is brought to world with
+            /// transpose(view_rotation).
+            space: Space = Space::World;
+            /// explicit: textureSampleLevel at param `lod`; auto: hardware derivatives.
+            lod: Lod = Lod::Auto;
+            /// Negate z, for left-handed RenderMan maps.
+            levo: bool = false;
+        }
         inputs {
             /// A cube map (`mapping` cube) or a 2D map (sphere, equirect).
             map: EnvMap, ty env.map_type();
+            /// Default the world normal (required in view space).
             normal: fluent::Vec3 = if env.space == Space::World {
                 InputDefault::Builtin(Builtin::NORMAL)
             } else {
                 InputDefault::Required
             };
+            /// Default the world view direction (required in view space).
             view: fluent::Vec3 = if env.space == Space::World {
                 InputDefault::Builtin(Builtin::ViewDir)
             } else {
@@ -429,11 +420,15 @@ shadeloom_core::node_ports! {
             }, when env.direction == Direction::Reflect;
         }
         outputs {
+            /// The scaled texel rgb.
             color: fluent::Vec3;
+            /// The unit world-space lookup direction after `levo`.
             direction: fluent::Vec3;
         }
         params {
+            /// Multiplies the texel (1/pi turns an @irradiance map into radiance per albedo).
             scale: [f32; 3] = [1.0, 1.0, 1.0];
+            /// The mip level.
             lod: f32 = 0.0, when env.lod == Lod::Explicit;
         }
         builtins: if env.space == Space::World {
@@ -468,11 +463,11 @@ impl EnvLookup {
     /// The unit world-space lookup direction (after `levo`), the `direction` output.
     fn direction_expr(&self, b: &mut NodeBuilder<'_>) -> Expr {
         let y = Expr::vec3(0.0, 1.0, 0.0);
-        let normal = b.input("normal");
+        let normal = b.input(Self::INPUTS.normal);
         let mut d = match self.direction {
             Direction::Reflect => {
                 let n = b.robust_normalize("n", normal, y.clone());
-                let view = b.input("view");
+                let view = b.input(Self::INPUTS.view);
                 let v = b.robust_normalize("v", view, n.clone());
                 // reflect(-V, N) = 2 (N.V) N - V, V pointing from the surface to the camera.
                 b.let_("dir", (-&v).reflect(&n))
@@ -491,55 +486,15 @@ impl EnvLookup {
 }
 
 impl Node for EnvLookup {
-    fn kind(&self) -> &str {
-        KIND
-    }
-
-    fn options(&self) -> Options {
-        Options::new()
-            .with(
-                "mapping",
-                match self.mapping {
-                    Mapping::Cube => "cube",
-                    Mapping::Sphere => "sphere",
-                    Mapping::Equirect => "equirect",
-                },
-            )
-            .with(
-                "direction",
-                match self.direction {
-                    Direction::Reflect => "reflect",
-                    Direction::Normal => "normal",
-                },
-            )
-            .with(
-                "space",
-                match self.space {
-                    Space::World => "world",
-                    Space::View => "view",
-                },
-            )
-            .with(
-                "lod",
-                match self.lod {
-                    Lod::Auto => "auto",
-                    Lod::Explicit => "explicit",
-                },
-            )
-            .with("levo", self.levo)
-    }
-
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
 
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let d = self.direction_expr(b);
-        let map = b.texture("map");
+        let map = b.texture(Self::INPUTS.map);
         let texel = match (self.mapping, self.lod) {
             (Mapping::Cube, Lod::Auto) => map.sample(&d),
             (Mapping::Cube, Lod::Explicit) => {
-                let lod = b.param("lod");
+                let lod = b.param(Self::PARAMS.lod);
                 map.sample_level(&d, &lod)
             }
             (Mapping::Sphere, lod) => {
@@ -547,7 +502,7 @@ impl Node for EnvLookup {
                 match lod {
                     Lod::Auto => map.sample(&uv),
                     Lod::Explicit => {
-                        let level = b.param("lod");
+                        let level = b.param(Self::PARAMS.lod);
                         map.sample_level(&uv, &level)
                     }
                 }
@@ -557,15 +512,15 @@ impl Node for EnvLookup {
                 match lod {
                     Lod::Auto => equirect_sample(b, &map, &uv),
                     Lod::Explicit => {
-                        let level = b.param("lod");
+                        let level = b.param(Self::PARAMS.lod);
                         map.sample_level(&uv, &level)
                     }
                 }
             }
         };
-        let scale = b.param("scale");
-        b.output("color", texel.rgb() * scale);
-        b.output("direction", d);
+        let scale = b.param(Self::PARAMS.scale);
+        b.output(Self::OUTPUTS.color, texel.rgb() * scale);
+        b.output(Self::OUTPUTS.direction, d);
     }
 
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
@@ -574,11 +529,16 @@ impl Node for EnvLookup {
         }
         let env = *self;
         let builtins = self.signature().builtins;
-        let black = crate::fold::Folded::of(self, &["normal", "view"], &builtins, move |b| {
-            let d = env.direction_expr(b);
-            b.output("color", Expr::vec3(0.0, 0.0, 0.0));
-            b.output("direction", d);
-        });
+        let black = crate::fold::Folded::of(
+            self,
+            &[Self::INPUTS.normal.name(), Self::INPUTS.view.name()],
+            &builtins,
+            move |b| {
+                let d = env.direction_expr(b);
+                b.output(Self::OUTPUTS.color, Expr::vec3(0.0, 0.0, 0.0));
+                b.output(Self::OUTPUTS.direction, d);
+            },
+        );
         Specialized::fold(
             black,
             "the scene has no environment: the lookup reads black and its map is unbound",
@@ -587,18 +547,17 @@ impl Node for EnvLookup {
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        KIND,
-        "Environment-map lookup. Options: `mapping` cube|sphere|equirect, `direction` reflect (R = reflect(-V, N)) | normal, `space` world|view (view: inputs are view-space, R is brought to world with transpose(view_rotation)), `lod` auto|explicit (textureSampleLevel at param `lod`), `levo` (negate z for left-handed RenderMan maps). Inputs `map` (texture_cube or texture_2d), `normal`, `view`; params `scale` (vec3), `lod`; outputs `color` (vec3), `direction` (world).",
-        |o: &Options| Ok(Arc::new(EnvLookup::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<EnvLookup>();
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::precompute::{cube_face_uv_to_dir, dir_to_equirect_uv};
+    use shadeloom_core::Options;
+    use shadeloom_core::declare::DeclaredNode;
     use shadeloom_core::probe::validate_node;
+    use std::sync::Arc;
 
     fn all_variants() -> Vec<EnvLookup> {
         let mut v = Vec::new();

@@ -50,15 +50,15 @@
 //! before normalizing. Large HDR coefficients (suns near 34000) stay finite in f32.
 
 use shadeloom_core::fluent::{self, TypedNode};
-use std::sync::Arc;
 
 use glam::Vec3;
+use shadeloom_core::builder::{InPort, ParamPort};
 use shadeloom_core::{
-    Builtin, Expr, Helper, Node, NodeBuilder, OptionError, Options, ParamValue, Registry,
-    Signature, SpecializeContext, Specialized, Ty,
+    Builtin, Expr, Helper, Node, NodeBuilder, ParamValue, Registry, SpecializeContext, Specialized,
+    Ty,
 };
 
-use crate::env::safe_unit;
+use crate::env_lookup::safe_unit;
 use crate::precompute::sh::{C1, C2, C3, C4, C5, ShCoefficients, ShError, sh_count};
 
 /// Registry name.
@@ -78,18 +78,22 @@ pub const UFFIZI: [[f32; 3]; 9] = [
     [-0.24, -0.24, -0.28],
 ];
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ShQuantity {
-    Irradiance,
-    Radiance,
+shadeloom_core::option_enum! {
+    /// What the coefficients are evaluated as.
+    pub enum ShQuantity {
+        Irradiance = "irradiance",
+        Radiance = "radiance",
+    }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ShAxes {
-    /// World (X, Y, Z) -> paper (X, Z, Y): the precompute convention.
-    YUp,
-    /// The normal's components as they are (the lecture's use of published tables).
-    Direct,
+shadeloom_core::option_enum! {
+    /// How the normal's components map to the paper's frame.
+    pub enum ShAxes {
+        /// World (X, Y, Z) -> paper (X, Z, Y): the precompute convention.
+        YUp = "y-up",
+        /// The normal's components as they are (the lecture's use of published tables).
+        Direct = "direct",
+    }
 }
 
 /// The sh-eval node (see the module docs).
@@ -135,26 +139,6 @@ impl ShEval {
     pub fn with_clamp(mut self, clamp: bool) -> Self {
         self.clamp = clamp;
         self
-    }
-
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        o.expect_only(&["order", "quantity", "axes", "clamp"])?;
-        let order = o.integer("order", 2, 1..=3)? as usize;
-        let quantity = match o.choice("quantity", &["irradiance", "radiance"], "irradiance")? {
-            "radiance" => ShQuantity::Radiance,
-            _ => ShQuantity::Irradiance,
-        };
-        let axes = match o.choice("axes", &["y-up", "direct"], "y-up")? {
-            "direct" => ShAxes::Direct,
-            _ => ShAxes::YUp,
-        };
-        let clamp = o.flag("clamp", false)?;
-        Ok(ShEval {
-            order,
-            quantity,
-            axes,
-            clamp,
-        })
     }
 
     /// Number of coefficients (`(order + 1)^2`).
@@ -322,8 +306,13 @@ pub(crate) struct ShInputs {
     pub coefficients: Vec<Expr>,
 }
 
-pub(crate) fn sh_inputs(b: &mut NodeBuilder<'_>, axes: ShAxes, count: u32) -> ShInputs {
-    let normal = b.input("normal");
+pub(crate) fn sh_inputs(
+    b: &mut NodeBuilder<'_>,
+    (normal, coefficients): (InPort<fluent::Vec3>, ParamPort<fluent::Vec4Array>),
+    axes: ShAxes,
+    count: u32,
+) -> ShInputs {
+    let normal = b.input(normal);
     let unit = b.robust_normalize("unit", normal, Expr::vec3(0.0, 1.0, 0.0));
     let swizzle = match axes {
         ShAxes::YUp => "xzy",
@@ -335,7 +324,7 @@ pub(crate) fn sh_inputs(b: &mut NodeBuilder<'_>, axes: ShAxes, count: u32) -> Sh
         b.let_("y", paper.y()),
         b.let_("z", paper.z()),
     ];
-    let c = b.param("coefficients");
+    let c = b.param(coefficients);
     let coefficients = (0..count).map(|i| c.index(i).xyz()).collect();
     ShInputs {
         unit,
@@ -369,6 +358,18 @@ pub(crate) fn sh_snippet(
 shadeloom_core::node_ports! {
     /// [`ShEval`]'s typed handle (`m.node(ShEval::lecture()).coefficients(table).color`).
     pub struct ShEvalNode for ShEval as |sh| {
+        kind: KIND;
+        description: "Spherical-harmonic lighting (Ramamoorthi-Hanrahan c1..c5).";
+        options {
+            /// 4, 9 or 16 coefficients.
+            order: usize = 2, range 1..=3;
+            quantity: ShQuantity = ShQuantity::Irradiance;
+            /// y-up: world (X,Y,Z) -> paper (X,Z,Y), as baked by precompute; direct: the
+            /// lecture's use of published tables.
+            axes: ShAxes = ShAxes::YUp;
+            /// max(E, 0).
+            clamp: bool = false;
+        }
         inputs {
             normal: fluent::Vec3 = Builtin::NORMAL;
         }
@@ -376,8 +377,9 @@ shadeloom_core::node_ports! {
             color: fluent::Vec3;
         }
         params {
-            /// `(order + 1)^2` vec4s (rgb, w unused). Default: constant radiance 1/pi
-            /// (L00 = sqrt(4 pi)/pi), whose irradiance is 1.
+            /// `(order + 1)^2` vec4s (rgb in xyz, w unused; order L00, L1-1, L10, L11, L2-2,
+            /// L2-1, L20, L21, L22, ...). Default: constant radiance 1/pi (L00 = sqrt(4 pi)/pi),
+            /// whose irradiance is 1.
             coefficients: fluent::Vec4Array = {
                 let mut default = vec![Vec3::ZERO; sh.count()];
                 default[0] = Vec3::splat(2.0 / std::f32::consts::PI.sqrt());
@@ -389,38 +391,20 @@ shadeloom_core::node_ports! {
 }
 
 impl Node for ShEval {
-    fn kind(&self) -> &str {
-        KIND
-    }
-    fn options(&self) -> Options {
-        Options::new()
-            .with("order", self.order as u32)
-            .with(
-                "quantity",
-                match self.quantity {
-                    ShQuantity::Irradiance => "irradiance",
-                    ShQuantity::Radiance => "radiance",
-                },
-            )
-            .with(
-                "axes",
-                match self.axes {
-                    ShAxes::YUp => "y-up",
-                    ShAxes::Direct => "direct",
-                },
-            )
-            .with("clamp", self.clamp)
-    }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
         let ShInputs {
             paper: n,
             xyz,
             coefficients: c,
             ..
-        } = sh_inputs(b, self.axes, self.count() as u32);
+        } = sh_inputs(
+            b,
+            (Self::INPUTS.normal, Self::PARAMS.coefficients),
+            self.axes,
+            self.count() as u32,
+        );
         let value = match (self.quantity, self.order) {
             (ShQuantity::Irradiance, 1) => sh_snippet(b, IRRADIANCE_ORDER1, &c, &xyz),
             (ShQuantity::Irradiance, _) => sh_snippet(b, IRRADIANCE_ORDER2, &c, &xyz),
@@ -452,20 +436,16 @@ impl Node for ShEval {
         } else {
             e
         };
-        let scale = b.param("scale");
-        b.output("color", clamped * scale);
+        let scale = b.param(Self::PARAMS.scale);
+        b.output(Self::OUTPUTS.color, clamped * scale);
     }
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
-        crate::fold::black_without_environment(self, cx)
+        crate::fold::black_without_environment(self, (Self::INPUTS.normal, Self::OUTPUTS.color), cx)
     }
 }
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        KIND,
-        "Spherical-harmonic lighting (Ramamoorthi-Hanrahan c1..c5). Options: `order` 1|2|3 (4, 9, 16 coefficients), `quantity` irradiance|radiance, `axes` y-up (world (X,Y,Z) -> paper (X,Z,Y), as baked by precompute) | direct (the lecture's use of published tables), `clamp` (max(E, 0)). Input `normal`; params `coefficients` (array<vec4<f32>, N>, rgb in xyz, order L00, L1-1, L10, L11, L2-2, L2-1, L20, L21, L22, ...), `scale`; output `color`.",
-        |o: &Options| Ok(Arc::new(ShEval::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<ShEval>();
 }
 
 #[cfg(test)]
@@ -474,8 +454,11 @@ mod tests {
     use crate::precompute::env::EquirectImage;
     use crate::precompute::sh::{irradiance_from_sh9, project_equirect};
     use glam::DVec3;
+    use shadeloom_core::Options;
+    use shadeloom_core::declare::DeclaredNode;
     use shadeloom_core::probe::validate_node;
     use std::f64::consts::PI;
+    use std::sync::Arc;
 
     fn variants() -> Vec<ShEval> {
         let mut v = Vec::new();

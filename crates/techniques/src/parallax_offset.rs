@@ -2,7 +2,7 @@
 //! height field, in six variants from the lecture's one-tap offset to relief mapping.
 //!
 //! # Geometry and conventions
-//! - Tangent space as in [`crate::normal`]: +X = +u, +Y = +v, +Z = the surface normal. `view`
+//! - Tangent space as in [`crate::perturb_normal`]: +X = +u, +Y = +v, +Z = the surface normal. `view`
 //!   is the tangent-space vector from the surface point to the eye (e.g. `to-tangent-space`'s
 //!   `view`); it need not be unit length.
 //! - Height `h_t` in \[0,1\] is read from one channel of the height map (1 = highest). The
@@ -47,12 +47,13 @@
 //! uv taken before any loop, so the footprint (mip level) is that of the surface, not of the
 //! shifted coordinate's jumps.
 
+use crate::texture_sample::Channel;
 use shadeloom_core::fluent::{self, TypedNode};
+use shadeloom_core::suggest::closest;
 use shadeloom_core::{
-    Expr, Node, NodeBuilder, OptionError, Options, ParamDomain, Registry, Signature,
-    SpecializeContext, Specialized, Texture, Ty, select,
+    Expr, Node, NodeBuilder, OptionError, ParamDomain, Registry, SpecializeContext, Specialized,
+    Texture, Ty, select,
 };
-use std::sync::Arc;
 
 /// The smallest tangent-space view z every variant uses (cos of 87.1 degrees).
 pub const MIN_VIEW_Z: f32 = 0.05;
@@ -64,11 +65,23 @@ pub const SCALE_DOMAIN: ParamDomain = ParamDomain::Range {
 };
 
 pub fn register(r: &mut Registry) {
-    r.register(
-        "parallax-offset",
-        "Parallax mapping: shifts `uv` by where the tangent-space `view` ray meets the height field H = h_t * `scale` - `bias` (params) read from `map` (`channel` r|g|b|a). `variant`: offset-limiting (lecture) | kaneko | iterative (`steps`) | steep (`layers`) | occlusion (`min_layers`, `max_layers`) | relief (`linear_steps`, `binary_steps`). Output `uv`.",
-        |o: &Options| Ok(Arc::new(ParallaxOffset::from_options(o)?) as Arc<dyn Node>),
-    );
+    r.register_declared::<ParallaxOffset>();
+}
+
+/// Registry name.
+pub const KIND: &str = "parallax-offset";
+
+shadeloom_core::option_enum! {
+    /// [`Variant`] as RON names it (its counts are options of their own).
+    pub enum VariantKind {
+        /// The lecture's `uv + H * V.xy`.
+        OffsetLimiting = "offset-limiting",
+        Kaneko = "kaneko",
+        Iterative = "iterative",
+        Steep = "steep",
+        Occlusion = "occlusion",
+        Relief = "relief",
+    }
 }
 
 /// The search a [`ParallaxOffset`] does.
@@ -93,15 +106,18 @@ pub enum Variant {
 }
 
 impl Variant {
-    pub fn name(self) -> &'static str {
+    pub fn kind(self) -> VariantKind {
         match self {
-            Variant::OffsetLimiting => "offset-limiting",
-            Variant::Kaneko => "kaneko",
-            Variant::Iterative { .. } => "iterative",
-            Variant::Steep { .. } => "steep",
-            Variant::Occlusion { .. } => "occlusion",
-            Variant::Relief { .. } => "relief",
+            Variant::OffsetLimiting => VariantKind::OffsetLimiting,
+            Variant::Kaneko => VariantKind::Kaneko,
+            Variant::Iterative { .. } => VariantKind::Iterative,
+            Variant::Steep { .. } => VariantKind::Steep,
+            Variant::Occlusion { .. } => VariantKind::Occlusion,
+            Variant::Relief { .. } => VariantKind::Relief,
         }
+    }
+    pub fn name(self) -> &'static str {
+        self.kind().name()
     }
 }
 
@@ -147,8 +163,6 @@ pub struct ParallaxOffset {
     /// Height channel: 0 = r, 1 = g, 2 = b, 3 = a.
     pub channel: u8,
 }
-
-const CHANNELS: [&str; 4] = ["r", "g", "b", "a"];
 
 impl ParallaxOffset {
     fn of(variant: Variant) -> Self {
@@ -196,46 +210,6 @@ impl ParallaxOffset {
     pub fn channel(mut self, channel: u8) -> Self {
         self.channel = channel.min(3);
         self
-    }
-
-    pub fn from_options(o: &Options) -> Result<Self, OptionError> {
-        let names = [
-            "offset-limiting",
-            "kaneko",
-            "iterative",
-            "steep",
-            "occlusion",
-            "relief",
-        ];
-        let variant = o.choice("variant", &names, "offset-limiting")?;
-        let counts: &[&str] = match variant {
-            "iterative" => &["steps"],
-            "steep" => &["layers"],
-            "occlusion" => &["min_layers", "max_layers"],
-            "relief" => &["linear_steps", "binary_steps"],
-            _ => &[],
-        };
-        let mut known = vec!["variant", "channel"];
-        known.extend_from_slice(counts);
-        o.expect_only(&known)?;
-        let channel = o.choice("channel", &CHANNELS, "r")?;
-        let channel = CHANNELS.iter().position(|c| *c == channel).unwrap_or(0) as u8;
-        let node = match variant {
-            "kaneko" => Ok(Self::kaneko()),
-            "iterative" => Self::iterative(o.integer("steps", 8, 1..=MAX_STEPS)?),
-            "steep" => Self::steep(o.integer("layers", 32, 1..=MAX_LAYERS)?),
-            "occlusion" => Self::occlusion(
-                o.integer("min_layers", 8, 1..=MAX_LAYERS)?,
-                o.integer("max_layers", 32, 1..=MAX_LAYERS)?,
-            ),
-            "relief" => Self::relief(
-                o.integer("linear_steps", 16, 1..=MAX_LAYERS)?,
-                o.integer("binary_steps", 6, 1..=MAX_BINARY)?,
-            ),
-            _ => Ok(Self::offset_limiting()),
-        };
-        node.map(|n| n.channel(channel))
-            .map_err(OptionError::invalid)
     }
 
     /// The mask that picks the height channel out of the sampled texel.
@@ -409,9 +383,30 @@ impl ParallaxOffset {
 shadeloom_core::node_ports! {
     /// [`ParallaxOffset`]'s typed handle (`m.node(ParallaxOffset::kaneko()).map(h).view(v).uv`).
     pub struct ParallaxOffsetNode for ParallaxOffset as |_parallax| {
+        kind: KIND;
+        description: "Parallax mapping: shifts `uv` by where the tangent-space `view` ray meets the height field H = h_t * `scale` - `bias` (params) read from `map`.";
+        options as ParallaxOptions {
+            /// offset-limiting is the lecture's; each search takes its own counts.
+            variant: VariantKind = VariantKind::OffsetLimiting;
+            /// The height channel.
+            channel: Channel = Channel::R;
+            /// iterative only (default 8).
+            steps: Option<u32>, range 1..=MAX_STEPS;
+            /// steep only (default 32).
+            layers: Option<u32>, range 1..=MAX_LAYERS;
+            /// occlusion only (default 8).
+            min_layers: Option<u32>, range 1..=MAX_LAYERS;
+            /// occlusion only (default 32).
+            max_layers: Option<u32>, range 1..=MAX_LAYERS;
+            /// relief only (default 16).
+            linear_steps: Option<u32>, range 1..=MAX_LAYERS;
+            /// relief only (default 6).
+            binary_steps: Option<u32>, range 1..=MAX_BINARY;
+        }
         inputs {
             map: fluent::Texture2d;
             uv: fluent::Vec2 = shadeloom_core::Builtin::UV0;
+            /// The tangent-space vector towards the eye.
             view: fluent::Vec3;
         }
         outputs {
@@ -424,37 +419,84 @@ shadeloom_core::node_ports! {
     }
 }
 
-impl Node for ParallaxOffset {
-    fn kind(&self) -> &str {
-        "parallax-offset"
+impl TryFrom<ParallaxOptions> for ParallaxOffset {
+    type Error = OptionError;
+    fn try_from(o: ParallaxOptions) -> Result<Self, OptionError> {
+        // Each count belongs to one variant: another variant's count is reported as a key
+        // this one does not know, as a typo would be.
+        let counts = [
+            ("steps", o.steps, VariantKind::Iterative),
+            ("layers", o.layers, VariantKind::Steep),
+            ("min_layers", o.min_layers, VariantKind::Occlusion),
+            ("max_layers", o.max_layers, VariantKind::Occlusion),
+            ("linear_steps", o.linear_steps, VariantKind::Relief),
+            ("binary_steps", o.binary_steps, VariantKind::Relief),
+        ];
+        if let Some((key, ..)) = counts
+            .iter()
+            .find(|(_, count, of)| count.is_some() && *of != o.variant)
+        {
+            let known: Vec<&str> = ["variant", "channel"]
+                .into_iter()
+                .chain(counts.iter().filter(|c| c.2 == o.variant).map(|c| c.0))
+                .collect();
+            return Err(OptionError::Unknown {
+                key: key.to_string(),
+                suggestion: closest(key, known.iter().copied()).map(str::to_string),
+                known: known.iter().map(|k| k.to_string()).collect(),
+            });
+        }
+        let node = match o.variant {
+            VariantKind::OffsetLimiting => Ok(Self::offset_limiting()),
+            VariantKind::Kaneko => Ok(Self::kaneko()),
+            VariantKind::Iterative => Self::iterative(o.steps.unwrap_or(8)),
+            VariantKind::Steep => Self::steep(o.layers.unwrap_or(32)),
+            VariantKind::Occlusion => {
+                Self::occlusion(o.min_layers.unwrap_or(8), o.max_layers.unwrap_or(32))
+            }
+            VariantKind::Relief => {
+                Self::relief(o.linear_steps.unwrap_or(16), o.binary_steps.unwrap_or(6))
+            }
+        };
+        node.map(|n| n.channel(o.channel.index()))
+            .map_err(OptionError::invalid)
     }
-    fn options(&self) -> Options {
-        let o = Options::new()
-            .with("variant", self.variant.name())
-            .with("channel", CHANNELS[usize::from(self.channel.min(3))]);
-        match self.variant {
-            Variant::OffsetLimiting | Variant::Kaneko => o,
-            Variant::Iterative { steps } => o.with("steps", steps),
-            Variant::Steep { layers } => o.with("layers", layers),
+}
+
+impl From<&ParallaxOffset> for ParallaxOptions {
+    fn from(node: &ParallaxOffset) -> Self {
+        let mut o = ParallaxOptions {
+            variant: node.variant.kind(),
+            channel: Channel::from_index(node.channel),
+            steps: None,
+            layers: None,
+            min_layers: None,
+            max_layers: None,
+            linear_steps: None,
+            binary_steps: None,
+        };
+        match node.variant {
+            Variant::OffsetLimiting | Variant::Kaneko => {}
+            Variant::Iterative { steps } => o.steps = Some(steps),
+            Variant::Steep { layers } => o.layers = Some(layers),
             Variant::Occlusion {
                 min_layers,
                 max_layers,
-            } => o
-                .with("min_layers", min_layers)
-                .with("max_layers", max_layers),
+            } => (o.min_layers, o.max_layers) = (Some(min_layers), Some(max_layers)),
             Variant::Relief {
                 linear_steps,
                 binary_steps,
-            } => o
-                .with("linear_steps", linear_steps)
-                .with("binary_steps", binary_steps),
+            } => (o.linear_steps, o.binary_steps) = (Some(linear_steps), Some(binary_steps)),
         }
+        o
     }
-    fn signature(&self) -> Signature {
-        self.declared_signature()
-    }
+}
+
+impl Node for ParallaxOffset {
+    shadeloom_core::declared_node!(signature);
+
     fn emit(&self, b: &mut NodeBuilder<'_>) {
-        let uv = b.input("uv");
+        let uv = b.input(Self::INPUTS.uv);
         let uv = b.let_("uv_in", uv);
         let ddx = b.let_("ddx", uv.dpdx());
         let ddy = b.let_("ddy", uv.dpdy());
@@ -464,25 +506,25 @@ impl Node for ParallaxOffset {
             ddx,
             ddy,
             v,
-            map: b.texture("map"),
+            map: b.texture(Self::INPUTS.map),
             mask: self.mask(),
-            scale: b.param("scale"),
-            bias: b.param("bias"),
+            scale: b.param(Self::PARAMS.scale),
+            bias: b.param(Self::PARAMS.bias),
         };
         let out = self.shifted_uv(b, &surface);
-        b.output("uv", out);
+        b.output(Self::OUTPUTS.uv, out);
     }
     fn specialize_in(&self, cx: &SpecializeContext<'_>) -> Option<Specialized> {
         // The value the shader would see: the upload clamps `scale` into its domain.
-        let scale = SCALE_DOMAIN.apply(&[cx.constant_f32("scale")?])[0];
+        let scale = SCALE_DOMAIN.apply(&[cx.constant_f32(Self::PARAMS.scale.name())?])[0];
         if scale != 0.0 {
             return None;
         }
-        let bias = cx.constant_f32("bias")?;
+        let bias = cx.constant_f32(Self::PARAMS.bias.name())?;
         if bias == 0.0 {
-            let passthrough = crate::fold::Folded::of(self, &["uv"], &[], |b| {
-                let uv = b.input("uv");
-                b.output("uv", uv);
+            let passthrough = crate::fold::Folded::of(self, &[Self::INPUTS.uv.name()], &[], |b| {
+                let uv = b.input(Self::INPUTS.uv);
+                b.output(Self::OUTPUTS.uv, uv);
             });
             return Specialized::fold(
                 passthrough,
@@ -490,11 +532,16 @@ impl Node for ParallaxOffset {
             );
         }
         let variant = self.variant;
-        let flat = crate::fold::Folded::of(self, &["uv", "view"], &[], move |b| {
-            let uv = b.input("uv");
-            let v = view_dir(b);
-            b.output("uv", &uv + flat_shift(variant, &v, bias));
-        });
+        let flat = crate::fold::Folded::of(
+            self,
+            &[Self::INPUTS.uv.name(), Self::INPUTS.view.name()],
+            &[],
+            move |b| {
+                let uv = b.input(Self::INPUTS.uv);
+                let v = view_dir(b);
+                b.output(Self::OUTPUTS.uv, &uv + flat_shift(variant, &v, bias));
+            },
+        );
         Specialized::fold(
             flat,
             "`scale` is the constant 0 (a flat relief at depth `bias`): the UV shifts along the \
@@ -505,7 +552,7 @@ impl Node for ParallaxOffset {
 
 /// The unit tangent-space view with z clamped to [`MIN_VIEW_Z`] (see [`Surface::v`]).
 fn view_dir(b: &mut NodeBuilder<'_>) -> Expr {
-    let view = b.input("view");
+    let view = b.input(<ParallaxOffset as TypedNode>::INPUTS.view);
     let vn = b.safe_normalize("vn", view);
     b.let_(
         "v",
@@ -701,7 +748,9 @@ mod tests {
     use super::reference::*;
     use super::*;
     use glam::{DVec2, Vec2, Vec3};
+    use shadeloom_core::Options;
     use shadeloom_core::probe::validate_node;
+    use std::sync::Arc;
 
     // The height field, rays and variant list are the report's (one home: the sweep).
     use crate::sweeps::parallax::{
