@@ -227,56 +227,20 @@ macro_rules! node_ports {
         // The typed port names live in an unnamed scope: they are reached only as
         // `<Node as TypedNode>::INPUTS` (`Self::INPUTS` in the node's code).
         const _: () = {
-            #[derive(Debug, Clone, Copy)]
-            #[doc(hidden)]
-            // A port the node's code reads by a run-time name leaves its field unread.
-            #[allow(dead_code)]
-            pub struct Inputs {
-                $($( pub $iname: $crate::builder::InPort<$ity>, )*)?
-                $($( pub $liname: [
-                    $crate::builder::InPort<$lity>;
-                    $crate::signature::MAX_LIGHTS as usize
-                ], )*)?
-            }
-            #[derive(Debug, Clone, Copy)]
-            #[doc(hidden)]
-            // A port the node's code reads by a run-time name leaves its field unread.
-            #[allow(dead_code)]
-            pub struct Outputs {
-                $($( pub $oname: $crate::builder::OutPort<$oty>, )*)?
-                $($( pub $loname: [
-                    $crate::builder::OutPort<$loty>;
-                    $crate::signature::MAX_LIGHTS as usize
-                ], )*)?
-            }
-            #[derive(Debug, Clone, Copy)]
-            #[doc(hidden)]
-            // A port the node's code reads by a run-time name leaves its field unread.
-            #[allow(dead_code)]
-            pub struct Params {
-                $($( pub $pname: $crate::builder::ParamPort<$pty>, )*)?
-            }
+            $crate::__port_view!(Inputs, InPort,
+                [$($( $iname: $ity ),*)?], [$($( $liname: $lity ),*)?]);
+            $crate::__port_view!(Outputs, OutPort,
+                [$($( $oname: $oty ),*)?], [$($( $loname: $loty ),*)?]);
+            $crate::__port_view!(Params, ParamPort, [$($( $pname: $pty ),*)?], []);
 
             impl $crate::fluent::TypedNode for $node {
                 type Handle<'m> = $handle<'m>;
                 type Inputs = Inputs;
                 type Outputs = Outputs;
                 type Params = Params;
-                const INPUTS: Inputs = Inputs {
-                    $($( $iname: $crate::builder::InPort::new($crate::builder::port_name(::core::stringify!($iname))), )*)?
-                    $($( $liname: $crate::builder::InPort::each(
-                        $crate::per_light_names!($liname)
-                    ), )*)?
-                };
-                const OUTPUTS: Outputs = Outputs {
-                    $($( $oname: $crate::builder::OutPort::new($crate::builder::port_name(::core::stringify!($oname))), )*)?
-                    $($( $loname: $crate::builder::OutPort::each(
-                        $crate::per_light_names!($loname)
-                    ), )*)?
-                };
-                const PARAMS: Params = Params {
-                    $($( $pname: $crate::builder::ParamPort::new($crate::builder::port_name(::core::stringify!($pname))), )*)?
-                };
+                const INPUTS: Inputs = Inputs::NAMES;
+                const OUTPUTS: Outputs = Outputs::NAMES;
+                const PARAMS: Params = Params::NAMES;
 
                 #[allow(unused_mut, unused_variables, clippy::vec_init_then_push)]
                 fn declared_signature(&self) -> $crate::Signature {
@@ -678,6 +642,34 @@ macro_rules! __option_rule_key {
     };
     ($rule:ident, names $v:expr) => {
         $rule.names = ::core::option::Option::Some($v);
+    };
+}
+
+/// A typed port view: struct `$view` with one `$token` field per port (an array per per-light
+/// port) and its value, `$view::NAMES`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __port_view {
+    ($view:ident, $token:ident, [$($name:ident : $ty:ty),*], [$($light:ident : $lty:ty),*]) => {
+        #[derive(Debug, Clone, Copy)]
+        #[doc(hidden)]
+        // A port the node's code reads by a run-time name leaves its field unread.
+        #[allow(dead_code)]
+        pub struct $view {
+            $( pub $name: $crate::builder::$token<$ty>, )*
+            $( pub $light: [
+                $crate::builder::$token<$lty>;
+                $crate::signature::MAX_LIGHTS as usize
+            ], )*
+        }
+        impl $view {
+            const NAMES: $view = $view {
+                $( $name: $crate::builder::$token::new(
+                    $crate::builder::port_name(::core::stringify!($name))
+                ), )*
+                $( $light: $crate::builder::$token::each($crate::per_light_names!($light)), )*
+            };
+        }
     };
 }
 
