@@ -40,6 +40,7 @@
 //! ([`FluentError`]); the ports of a node that exist only for some of its options are checked by
 //! the linker like any graph's.
 
+mod node_options;
 mod node_ports;
 mod ops;
 mod port_types;
