@@ -63,7 +63,7 @@
 //!
 //! A light can instead be given to the renderer as a directional scene light (direction `s`,
 //! color `Phi`, Lambert `E = Phi max(0, n . s)`): the residual SH alone then holds the rest and
-//! the sun is not counted twice (see `crate::sun_light`).
+//! the sun is not counted twice (see `crate::sh_lights`).
 
 use glam::DVec3;
 use serde::Serialize;
@@ -95,7 +95,7 @@ impl Default for LightOptions {
     /// The SPEC's 50 x median; 1 sr is a cap of 33 degrees radius (suns are 0.27 degrees in the
     /// sky, a few texels at 256x128 once blurred by the camera; the bright sky patches of
     /// courtyard and forest are lights too). 6 lights: what [`LitSh::bake`](super::lights_fit::LitSh::bake) needs for 1% on
-    /// every bundled HDRI, within 1.3 x the SPIR-V of SH9 (measured in `sun_light`'s tests).
+    /// every bundled HDRI, within 1.3 x the SPIR-V of SH9 (measured in `sh_lights`'s tests).
     fn default() -> Self {
         Self {
             max_lights: 6,
