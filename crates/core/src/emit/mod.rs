@@ -34,6 +34,7 @@ use crate::types::ValueType;
 use entry::{Shared, VaryingSource};
 use function::{Function, Parameter, render_bodies, write_function};
 pub(crate) use interface::{MaterialBlock, PlannedField};
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 
 /// Emitted WGSL, its source map and the interface the emitter decided.
@@ -257,12 +258,13 @@ fn emit_functions(
     let (rendered, helpers) = render_bodies(linked, &mut names, &refs)?;
 
     let all_builtins = interface.builtins.iter().flatten().copied().collect();
+    let mut readers = surface_readers(linked);
     let surface: Vec<SurfaceField> = entry::surface_fields(&all_builtins)
         .into_iter()
         .map(|(name, wgsl_type)| SurfaceField {
             name: name.into(),
             wgsl_type: wgsl_type.into(),
-            nodes: surface_readers(linked, name),
+            nodes: readers.remove(name).unwrap_or_default(),
         })
         .collect();
     if let Some(field) = surface.iter().find(|f| !(host.feeds_surface)(&f.name)) {
@@ -387,25 +389,27 @@ fn write_header(w: &mut String, host: &HostInterface) {
     }
 }
 
-/// Ids of the nodes whose builtins read surface field `field`, in graph order (a host that
-/// cannot fill the field names them).
-fn surface_readers(linked: &Linked, field: &str) -> Vec<String> {
-    linked
-        .nodes
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| {
-            let fed = n.feeds.iter().filter_map(|f| match f {
-                crate::link::Feed::Builtin(b, _) => Some(*b),
-                _ => None,
-            });
-            let builtins = fed.chain(n.signature.builtins.iter().copied()).collect();
-            entry::surface_fields(&builtins)
-                .iter()
-                .any(|(name, _)| *name == field)
-        })
-        .map(|(k, _)| linked.ids[k].id.clone())
-        .collect()
+/// For each surface field, the ids of the nodes whose builtins read it, in graph order (a
+/// host that cannot fill a field names them). One pass over the nodes; most read no builtin.
+fn surface_readers(linked: &Linked) -> BTreeMap<&'static str, Vec<String>> {
+    let mut readers: BTreeMap<&'static str, Vec<String>> = BTreeMap::new();
+    for (k, n) in linked.nodes.iter().enumerate() {
+        let fed = n.feeds.iter().filter_map(|f| match f {
+            crate::link::Feed::Builtin(b, _) => Some(*b),
+            _ => None,
+        });
+        let builtins: BTreeSet<_> = fed.chain(n.signature.builtins.iter().copied()).collect();
+        if builtins.is_empty() {
+            continue;
+        }
+        for (field, _) in entry::surface_fields(&builtins) {
+            readers
+                .entry(field)
+                .or_default()
+                .push(linked.ids[k].id.clone());
+        }
+    }
+    readers
 }
 
 /// The varyings in location order: world position, attributes, then vertex-node outputs.

@@ -388,8 +388,6 @@ impl Host for Bevy {
 fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     let feeds = surface_feeds(material)?;
     let r = &material.reflection;
-    let reads_lights = r.surface.iter().any(|f| f.name == LIGHTS_FIELD);
-    let reads_view = reads_lights || feeds.iter().any(|f| f.value.contains("view."));
     // The colour output's function (the fragment writes the colour); else the first output's.
     let function = r
         .functions
@@ -407,26 +405,12 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
          Bevy 0.20's Material.",
         material.name
     );
-    let defs: Vec<String> = feeds
-        .iter()
-        .filter_map(|f| f.needs.map(|(_, def, attr)| format!("{attr} ({def})")))
-        .collect();
-    if !defs.is_empty() {
-        let _ = writeln!(w, "// The mesh must have {}.", defs.join(", "));
-    }
+    write_mesh_needs(&mut w, &feeds);
     w.push_str(
         "// Bevy composes it (WESL); it writes scene-linear colour with no tone mapping.\n\n",
     );
     let _ = writeln!(w, "import {FORWARD_IO}::VertexOutput;");
-    match (reads_view, reads_lights) {
-        (true, true) => {
-            let _ = writeln!(w, "import {VIEW_BINDINGS}::{{view, lights}};");
-        }
-        (true, false) => {
-            let _ = writeln!(w, "import {VIEW_BINDINGS}::view;");
-        }
-        _ => {}
-    }
+    write_view_imports(&mut w, r, &feeds);
     w.push('\n');
     // The body: core's function-shape WGSL, emitted without a header of its own.
     w.push_str(&material.wgsl);
@@ -447,6 +431,32 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     };
     let _ = writeln!(w, "    return {color};\n}}");
     Ok(w)
+}
+
+/// The `// The mesh must have ...` line: the attributes (and shader defs) the surface needs.
+pub(crate) fn write_mesh_needs(w: &mut String, feeds: &[&SurfaceFeed]) {
+    let defs: Vec<String> = feeds
+        .iter()
+        .filter_map(|f| f.needs.map(|(_, def, attr)| format!("{attr} ({def})")))
+        .collect();
+    if !defs.is_empty() {
+        let _ = writeln!(w, "// The mesh must have {}.", defs.join(", "));
+    }
+}
+
+/// The import of Bevy's view (and its lights) when the surface reads them.
+pub(crate) fn write_view_imports(w: &mut String, r: &Reflection, feeds: &[&SurfaceFeed]) {
+    let reads_lights = r.surface.iter().any(|f| f.name == LIGHTS_FIELD);
+    let reads_view = reads_lights || feeds.iter().any(|f| f.value.contains("view."));
+    match (reads_view, reads_lights) {
+        (true, true) => {
+            let _ = writeln!(w, "import {VIEW_BINDINGS}::{{view, lights}};");
+        }
+        (true, false) => {
+            let _ = writeln!(w, "import {VIEW_BINDINGS}::view;");
+        }
+        _ => {}
+    }
 }
 
 /// The material's bind group declarations (the material block, each texture and sampler) at

@@ -33,8 +33,8 @@
 
 use super::Host;
 use super::bevy::{
-    FORWARD_IO, LIGHTS_FIELD, MATERIAL_BIND_GROUP, VIEW_BINDINGS, call_arguments, surface_feeds,
-    write_bindings, write_surface_fill,
+    FORWARD_IO, MATERIAL_BIND_GROUP, call_arguments, surface_feeds, write_bindings,
+    write_mesh_needs, write_surface_fill, write_view_imports,
 };
 use crate::back::{ShaderContents, ShaderFile, Target};
 use crate::compiled::CompiledMaterial;
@@ -197,8 +197,6 @@ impl Host for BevyLit {
 fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     let feeds = surface_feeds(material)?;
     let r = &material.reflection;
-    let reads_lights = r.surface.iter().any(|f| f.name == LIGHTS_FIELD);
-    let reads_view = reads_lights || feeds.iter().any(|f| f.value.contains("view."));
     let mut w = String::with_capacity(material.wgsl.len() + 2048);
     let _ = writeln!(
         w,
@@ -212,13 +210,7 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
             .collect::<Vec<_>>()
             .join("; ")
     );
-    let defs: Vec<String> = feeds
-        .iter()
-        .filter_map(|f| f.needs.map(|(_, def, attr)| format!("{attr} ({def})")))
-        .collect();
-    if !defs.is_empty() {
-        let _ = writeln!(w, "// The mesh must have {}.", defs.join(", "));
-    }
+    write_mesh_needs(&mut w, &feeds);
     w.push('\n');
     let _ = writeln!(w, "import {FORWARD_IO}::{{VertexOutput, FragmentOutput}};");
     let _ = writeln!(
@@ -233,15 +225,7 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
         w,
         "import bevy_pbr::render::pbr_types::STANDARD_MATERIAL_FLAGS_UNLIT_BIT;"
     );
-    match (reads_view, reads_lights) {
-        (true, true) => {
-            let _ = writeln!(w, "import {VIEW_BINDINGS}::{{view, lights}};");
-        }
-        (true, false) => {
-            let _ = writeln!(w, "import {VIEW_BINDINGS}::view;");
-        }
-        _ => {}
-    }
+    write_view_imports(&mut w, r, &feeds);
     w.push('\n');
     w.push_str(&material.wgsl);
     w.push('\n');
