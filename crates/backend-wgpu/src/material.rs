@@ -148,7 +148,7 @@ impl TextureResources {
             return Ok(t.clone());
         }
         let data = if desc.source.starts_with('@') {
-            let base = texture::pattern(&desc.source, desc.color_space == ColorSpace::Srgb)
+            texture::pattern_texture(&desc.source, desc.dimension, desc.color_space)
                 .ok_or_else(|| {
                     let mut known: Vec<&str> = ENVIRONMENT_ROLES.to_vec();
                     known.extend(texture::PATTERNS);
@@ -157,30 +157,21 @@ impl TextureResources {
                         role: desc.source.clone(),
                         known: known.join(", "),
                     })
-                })?;
-            match desc.dimension {
-                TextureDimension::D2 => base,
-                // A pattern on every face, so a cube binding can be fed a pattern too.
-                TextureDimension::Cube => {
-                    let face = base.base_level();
-                    texture::TextureData::cube_from_faces(std::array::from_fn(|_| face.clone()))
-                        .map_err(|e| wrap(TextureError::from(e).into()))?
-                        .with_mips()
-                }
-            }
+                })?
+                .map_err(|e| wrap(e.into()))?
         } else {
             let (roots, limits) = self.input.clone().unwrap_or_else(|| {
                 let roots = shadeloom_core::input::AssetRoots::new(&self.base_dir);
                 (roots, shadeloom_core::Limits::default())
             });
-            let path = texture::resolve_source(&roots, &desc.source).map_err(|e| wrap(e.into()))?;
-            let data = texture::load_file_with(&path, desc.dimension, desc.color_space, &limits)
-                .map_err(|e| wrap(e.into()))?;
-            if data.mip_levels == 1 {
-                data.with_mips()
-            } else {
-                data
-            }
+            texture::file_texture(
+                &roots,
+                &desc.source,
+                desc.dimension,
+                desc.color_space,
+                &limits,
+            )
+            .map_err(|e| wrap(e.into()))?
         };
         let t = renderer.upload_texture(&data, &desc.source)?;
         self.cache.insert(key, t.clone());

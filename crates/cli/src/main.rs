@@ -6,6 +6,7 @@ mod bake;
 mod bundled;
 mod compile;
 mod diagnostic;
+mod export_assets;
 mod input;
 mod render;
 mod report;
@@ -43,6 +44,9 @@ enum Command {
     Showcase(showcase::ShowcaseArgs),
     /// Show a material in a window and reload it when its file or textures change.
     View(view::ViewArgs),
+    /// Write a material's three.js module, every texture it names (PNG / KTX2) and a loader,
+    /// for a web page: `await loadMaterial(THREE, "MATERIAL.js")`.
+    ExportAssets(export_assets::ExportAssetsArgs),
 }
 
 /// Mesa's Vulkan driver prints an error for every device it opens when there is no runtime
@@ -77,6 +81,7 @@ fn main() {
         Command::Report(args) => report::run(args),
         Command::Showcase(args) => showcase::run(args),
         Command::View(args) => view::run(args),
+        Command::ExportAssets(args) => export_assets::run(args),
     };
     // `exit` below skips destructors: remove the runtime directory first.
     drop(runtime_dir);

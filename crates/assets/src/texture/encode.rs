@@ -85,15 +85,47 @@ fn ktx2_basic_dfd(bits: u32, float: bool, srgb: bool) -> Vec<u8> {
 /// `R8G8B8A8_SRGB` / `_UNORM` otherwise; every mip level, smallest stored first as the format
 /// asks.
 pub fn save_ktx2(path: &Path, data: &TextureData) -> Result<(), TextureError> {
+    write_ktx2(path, data, false)
+}
+
+/// [`save_ktx2`] with float data as `R16G16B16A16_SFLOAT` (half the size; what WebGL2 can
+/// filter everywhere, and what engines' environment maps use). 8-bit data is written as by
+/// [`save_ktx2`].
+pub fn save_ktx2_half(path: &Path, data: &TextureData) -> Result<(), TextureError> {
+    write_ktx2(path, data, true)
+}
+
+fn half_bytes(data: &TextureData) -> Vec<u8> {
+    match &data.texels {
+        Texels::Float(v) => v
+            .iter()
+            .flat_map(|x| half::f16::from_f32(*x).to_le_bytes())
+            .collect(),
+        Texels::Unorm8(v) => v.clone(),
+    }
+}
+
+fn write_ktx2(path: &Path, data: &TextureData, half: bool) -> Result<(), TextureError> {
     let float = data.is_float();
-    let (vk_format, texel_bytes, type_size): (u32, usize, u32) = match (float, data.srgb) {
-        (true, _) => (109, 16, 4),
-        (false, true) => (43, 4, 1),
-        (false, false) => (37, 4, 1),
+    let half = half && float;
+    let (vk_format, texel_bytes, type_size): (u32, usize, u32) = match (float, half, data.srgb) {
+        (true, true, _) => (97, 8, 2),
+        (true, false, _) => (109, 16, 4),
+        (false, _, true) => (43, 4, 1),
+        (false, _, false) => (37, 4, 1),
     };
-    let bytes = float_bytes(data);
+    let bytes = if half {
+        half_bytes(data)
+    } else {
+        float_bytes(data)
+    };
     let levels = data.mip_levels as usize;
-    let mut dfd = ktx2_basic_dfd(if float { 32 } else { 8 }, float, data.srgb);
+    let bits = match (float, half) {
+        (true, true) => 16,
+        (true, false) => 32,
+        (false, _) => 8,
+    };
+    let mut dfd = ktx2_basic_dfd(bits, float, data.srgb);
     let dfd_total = (dfd.len() + 4) as u32;
     dfd.splice(0..0, dfd_total.to_le_bytes());
     let dfd_offset = 80 + 24 * levels;

@@ -49,16 +49,18 @@ mod file_error;
 pub mod load;
 pub mod mips;
 pub mod patterns;
+pub mod source;
 #[cfg(test)]
 mod tests;
 
 pub use container::{load_dds, load_dds_with, load_ktx2, load_ktx2_with};
-pub use encode::{save_dds, save_ktx2};
+pub use encode::{save_dds, save_ktx2, save_ktx2_half};
 pub use load::{
     dimension_name, load_2d, load_2d_with, load_cube, load_cube_with, load_file, load_file_with,
     resolve_source,
 };
 pub use patterns::{PATTERNS, pattern};
+pub use source::{file_texture, pattern_texture};
 
 use crate::error::TextureDataError;
 use shadeloom_core::TextureDimension;

@@ -229,3 +229,42 @@ fn texture_and_baker_paths_decode_the_bundled_hdr_and_exr_alike() {
         assert_eq!(baker.report.negative, clamped, "{name}");
     }
 }
+
+#[test]
+fn half_float_ktx2_cubes_round_trip_to_half_precision_with_every_mip() {
+    // Values that half floats hold exactly, and one (0.1) that they round: each face and mip
+    // level distinct, so a face or level written in the wrong order fails.
+    let faces: [TextureData; 6] = std::array::from_fn(|f| {
+        let texels = (0..4 * 4)
+            .flat_map(|i| [f as f32, i as f32 * 0.25, 0.1, 1.0])
+            .collect();
+        TextureData::new(4, 4, 1, 1, false, Texels::Float(texels)).unwrap()
+    });
+    let cube = TextureData::cube_from_faces(faces).unwrap().with_mips();
+    assert_eq!(cube.mip_levels, 3);
+    let dir = std::env::temp_dir().join(format!("shadeloom-ktx2-half-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("cube.ktx2");
+    save_ktx2_half(&path, &cube).unwrap();
+    let back = load_ktx2(&path, ColorSpace::Linear).unwrap();
+    assert_eq!(
+        (back.width, back.layers, back.mip_levels),
+        (4, 6, 3),
+        "shape"
+    );
+    let (Texels::Float(a), Texels::Float(b)) = (&cube.texels, &back.texels) else {
+        panic!("float texels");
+    };
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(half::f16::from_f32(*x).to_f32(), *y);
+    }
+    // Half the bytes of the f32 file, give or take the header.
+    let f32_path = dir.join("cube32.ktx2");
+    save_ktx2(&f32_path, &cube).unwrap();
+    let (small, large) = (
+        std::fs::metadata(&path).unwrap().len(),
+        std::fs::metadata(&f32_path).unwrap().len(),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(small * 2 < large + 512, "{small} vs {large}");
+}
