@@ -39,6 +39,7 @@ use shadeloom_techniques::precompute::sh::{
     SH_CONVENTION, ShCoefficients, Window, WindowMode, choose_window, project_equirect,
 };
 
+mod bevy_layout;
 pub mod ggx;
 mod lights;
 

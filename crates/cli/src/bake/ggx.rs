@@ -5,7 +5,9 @@
 //! (R = A, G = B; texel (i, j) at N.V = i / (size - 1), roughness j / (size - 1)), and
 //! `manifest.json`. Files: `irradiance_{face}`, `specular_m{k}_{face}`, `dfg`. With
 //! `--layout filament` the chain is written as cmgen's `--ibl-ld` files `m{k}_{face}`, in
-//! cmgen's axes and roughness mapping (a drop-in for a Filament user).
+//! cmgen's axes and roughness mapping (a drop-in for a Filament user); with `--layout bevy` as
+//! the `diffuse.ktx2` and `specular.ktx2` Bevy's `EnvironmentMapLight` loads (see
+//! [`super::bevy_layout`]).
 
 use std::path::{Path, PathBuf};
 
@@ -17,7 +19,7 @@ use shadeloom_assets::env::{
 use shadeloom_techniques::precompute::ggx::{GgxOptions, RoughnessMapping, dfg_lut, prefilter_ggx};
 use shadeloom_techniques::precompute::irradiance::irradiance_cube;
 
-use super::{BakeIblArgs, BoxError, MAX_LEVELS, MAX_SAMPLES, load_env, sh_json};
+use super::{BakeIblArgs, BoxError, MAX_LEVELS, MAX_SAMPLES, bevy_layout, load_env, sh_json};
 use crate::input;
 use shadeloom_techniques::precompute::sh::project_equirect;
 
@@ -58,6 +60,10 @@ pub enum LayoutArg {
     /// default mirroring) with its roughness mapping, so a Filament user swaps one for the
     /// other; the rest as the default layout.
     Filament,
+    /// Bevy 0.20's `EnvironmentMapLight`: `diffuse.ktx2` (irradiance / pi) and `specular.ktx2`
+    /// (every level, linear mapping), RGBA16F cubes in Bevy's axes (z negated); the DFG table
+    /// and manifest as the default layout.
+    Bevy,
 }
 
 /// The options `--lobe ggx` adds.
@@ -75,7 +81,8 @@ pub struct LobeArgs {
     /// GGX: skip the irradiance cube (to time the specular chain alone).
     #[arg(long)]
     pub no_irradiance: bool,
-    /// GGX: file layout (filament: cmgen's `m{k}_{face}` in its axes, implies --mapping filament).
+    /// GGX: file layout (filament: cmgen's `m{k}_{face}` in its axes, implies --mapping
+    /// filament; bevy: the KTX2 cubes of Bevy's EnvironmentMapLight, implies --mapping linear).
     #[arg(long, value_enum, default_value_t = LayoutArg::Shadeloom)]
     pub layout: LayoutArg,
 }
@@ -83,19 +90,27 @@ pub struct LobeArgs {
 /// The specular files' stem of mip `mip` in `layout`.
 fn stem(layout: LayoutArg, mip: usize) -> String {
     match layout {
-        LayoutArg::Shadeloom => format!("specular_m{mip}"),
+        LayoutArg::Shadeloom | LayoutArg::Bevy => format!("specular_m{mip}"),
         LayoutArg::Filament => format!("m{mip}"),
     }
 }
 
 /// `cube` in cmgen's axes: its texel at face direction `s` holds our direction
-/// `(s.z, s.y, -s.x)` (see `precompute::ggx_error::cmgen_lookup`). A quarter turn about +Y maps
-/// texel centres onto texel centres, so this is a permutation of the texels.
+/// `(s.z, s.y, -s.x)` (see `precompute::ggx_error::cmgen_lookup`).
 pub fn to_cmgen_axes(cube: &CubeImage) -> CubeImage {
+    in_axes(cube, |s| glam::Vec3::new(s.z, s.y, -s.x))
+}
+
+/// `cube` seen through `ours`: the texel at face direction `s` holds this project's texel at
+/// direction `ours(s)`. For the quarter turns and mirrors used here, texel centres land on
+/// texel centres, so this is a permutation of the texels.
+pub(super) fn in_axes(
+    cube: &CubeImage,
+    ours: impl Fn(glam::Vec3) -> glam::Vec3 + Sync,
+) -> CubeImage {
     let n = cube.size();
     CubeImage::from_texel_fn(n, |face, x, y| {
-        let s = cube.texel_dir(face, x, y);
-        let (f, u, v) = cube_dir_to_face_uv(glam::Vec3::new(s.z, s.y, -s.x));
+        let (f, u, v) = cube_dir_to_face_uv(ours(cube.texel_dir(face, x, y)));
         let i = ((u * n as f32) as usize).min(n - 1);
         let j = ((v * n as f32) as usize).min(n - 1);
         cube.texel(f, i, j)
@@ -113,11 +128,22 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
     }
     let ext = args.format.ext();
     let out = &args.output;
+    let layout = args.lobe.layout;
+    let bevy = layout == LayoutArg::Bevy;
+    if bevy && args.lobe.mapping != MappingArg::Linear {
+        return Err("--layout bevy reads the chain with the linear mapping (Bevy's)".into());
+    }
     let mut planned: Vec<PathBuf> = vec![out.join("manifest.json")];
     if args.lobe.dfg_size > 0 {
         planned.push(out.join(format!("dfg.{ext}")));
     }
-    for face in CubeFace::ALL {
+    if bevy {
+        planned.push(out.join(bevy_layout::SPECULAR_FILE));
+        if !args.lobe.no_irradiance {
+            planned.push(out.join(bevy_layout::DIFFUSE_FILE));
+        }
+    }
+    for face in CubeFace::ALL.into_iter().filter(|_| !bevy) {
         if !args.lobe.no_irradiance {
             planned.push(out.join(format!("irradiance_{}.{ext}", face.suffix())));
         }
@@ -132,19 +158,18 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
 
     let start = std::time::Instant::now();
-    let irradiance = if args.lobe.no_irradiance {
-        None
-    } else {
-        let cube = irradiance_cube(&env, args.irradiance_size, true);
-        Some(write_cube_faces(&cube, out, "irradiance", ext)?)
+    let irradiance_cube =
+        (!args.lobe.no_irradiance).then(|| irradiance_cube(&env, args.irradiance_size, true));
+    let irradiance = match &irradiance_cube {
+        Some(cube) if !bevy => Some(write_cube_faces(cube, out, "irradiance", ext)?),
+        _ => None,
     };
     let irradiance_seconds = start.elapsed().as_secs_f64();
 
     let start = std::time::Instant::now();
-    let layout = args.lobe.layout;
     let mapping = match layout {
         LayoutArg::Filament => RoughnessMapping::Filament,
-        LayoutArg::Shadeloom => RoughnessMapping::from(args.lobe.mapping),
+        LayoutArg::Shadeloom | LayoutArg::Bevy => RoughnessMapping::from(args.lobe.mapping),
     };
     let opts = GgxOptions {
         base_size: args.specular_size,
@@ -155,12 +180,29 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
     };
     let pre = prefilter_ggx(&env, &opts)?;
     let mut levels = Vec::new();
+    let bevy_files = if bevy {
+        let chain: Vec<CubeImage> = pre.levels.iter().map(|l| l.cube.clone()).collect();
+        bevy_layout::write(out, irradiance_cube.as_ref(), &chain)?
+    } else {
+        Vec::new()
+    };
     for level in &pre.levels {
-        let cube = match layout {
-            LayoutArg::Shadeloom => level.cube.clone(),
-            LayoutArg::Filament => to_cmgen_axes(&level.cube),
+        let files = match layout {
+            LayoutArg::Shadeloom => {
+                write_cube_faces(&level.cube, out, &stem(layout, level.mip), ext)?
+            }
+            LayoutArg::Filament => write_cube_faces(
+                &to_cmgen_axes(&level.cube),
+                out,
+                &stem(layout, level.mip),
+                ext,
+            )?,
+            LayoutArg::Bevy => vec![format!(
+                "{} (level {})",
+                bevy_layout::SPECULAR_FILE,
+                level.mip
+            )],
         };
-        let files = write_cube_faces(&cube, out, &stem(layout, level.mip), ext)?;
         levels.push(json!({
             "mip": level.mip,
             "size": level.size,
@@ -188,6 +230,12 @@ pub fn run(args: BakeIblArgs) -> Result<(), BoxError> {
         "source": args.env.display().to_string(),
         "source_size": [env.width(), env.height()],
         "face_order": CubeFace::ALL.map(|f| f.name()),
+        "bevy": bevy.then(|| json!({
+            "files": bevy_files,
+            "axes": "Bevy's: a texel at direction d holds the radiance from (d.x, d.y, -d.z)",
+            "diffuse": "irradiance / pi (Bevy multiplies by the diffuse colour, no 1/pi)",
+            "use": "EnvironmentMapLight { diffuse_map, specular_map, intensity: 1.0, .. }",
+        })),
         "irradiance": irradiance.map(|files| json!({
             "size": args.irradiance_size,
             "method": "cosine convolution (as --lobe phong); E = pi for radiance 1",
@@ -230,6 +278,7 @@ mod tests {
     use super::*;
     use crate::bake::ImageFormat;
     use crate::input::InputArgs;
+    use shadeloom_assets::texture::Texels;
 
     #[test]
     fn bake_ibl_ggx_writes_the_chain_the_dfg_table_and_the_manifest() {
@@ -302,6 +351,63 @@ mod tests {
                 }
             }
         }
+        // Bevy's layout: the same chain in two KTX2 cubes, z negated, every level in one file.
+        let bevy = out.join("bevy");
+        let mut b_args = args(LobeArgs {
+            layout: LayoutArg::Bevy,
+            mapping: MappingArg::Linear,
+            ..lobe.clone()
+        });
+        b_args.output = bevy.clone();
+        crate::bake::run_bake_ibl(b_args).expect("bake");
+        let specular = shadeloom_assets::texture::load_ktx2(
+            &bevy.join(bevy_layout::SPECULAR_FILE),
+            shadeloom_core::ColorSpace::Linear,
+        )
+        .unwrap();
+        assert_eq!(
+            (specular.width, specular.layers, specular.mip_levels),
+            (8, 6, 4)
+        );
+        assert!(bevy.join(bevy_layout::DIFFUSE_FILE).exists());
+        assert!(!bevy.join("specular_m0_px.hdr").exists());
+        let Texels::Float(t) = &specular.texels else {
+            panic!("float texels");
+        };
+        let linear_chain = out.join("linear");
+        let mut l_args = args(LobeArgs {
+            mapping: MappingArg::Linear,
+            ..lobe.clone()
+        });
+        l_args.output = linear_chain.clone();
+        crate::bake::run_bake_ibl(l_args).expect("bake");
+        let m1 = load(&linear_chain, "specular_m1");
+        for face in CubeFace::ALL {
+            for y in 0..m1.size() {
+                for x in 0..m1.size() {
+                    let d = m1.texel_dir(face, x, y);
+                    let (f, u, v) = cube_dir_to_face_uv(glam::Vec3::new(d.x, d.y, -d.z));
+                    let (i, j) = ((u * 4.0) as usize, (v * 4.0) as usize);
+                    let at = specular.level_range(f as u32, 1).start + (j * 4 + i) * 4;
+                    // The default layout's .hdr holds 8 mantissa bits (1/128 of the largest
+                    // channel), the KTX2 half floats 11.
+                    let want = m1.texel(face, x, y);
+                    let step = want.iter().fold(0.0f32, |a, b| a.max(*b)) / 128.0;
+                    for (c, w) in want.iter().enumerate() {
+                        let got = t[at + c];
+                        assert!((got - w).abs() <= step + 1e-3 * w, "{got} vs {w}");
+                    }
+                }
+            }
+        }
+        let bad_mapping = args(LobeArgs {
+            layout: LayoutArg::Bevy,
+            ..lobe.clone()
+        });
+        assert!(
+            crate::bake::run_bake_ibl(bad_mapping).is_err(),
+            "bevy + filament mapping"
+        );
         // Bad sizes are refused before anything is written.
         let bad = LobeArgs {
             dfg_size: 1,
