@@ -17,6 +17,7 @@ mod browser;
 mod function;
 mod reflection;
 mod three;
+mod three_oracles;
 mod webgl2;
 
 #[path = "../support/examples.rs"]

@@ -166,7 +166,7 @@ fn lights_json(lights: &[Light]) -> serde_json::Value {
 }
 
 /// The directory of the npm install, or `None` (a failure with CI=true) when three is missing.
-fn three_module() -> Option<PathBuf> {
+pub(super) fn three_module() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three");
     let module = dir.join("node_modules/three/build/three.module.js");
     if module.is_file() {

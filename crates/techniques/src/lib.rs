@@ -19,6 +19,7 @@ pub mod pbr;
 pub mod perturb_normal;
 pub mod phong;
 pub mod precompute;
+pub mod punctual;
 pub mod sh_eval;
 pub mod sh_lights;
 pub mod sweeps;

@@ -51,11 +51,12 @@
 //! N.V -> 0 and < 0 (clamped), metallic 0 / 1, a 1e5 sun (finite, bounded by its
 //! irradiance times the BRDF's peak), zero vectors, a point light at the surface (d2 floor).
 
+use crate::punctual;
 use shadeloom_core::fluent::{self, TypedNode};
 use shadeloom_core::scene::Environment;
 use shadeloom_core::{
     Builtin, DiagnosticKind, Expr, Node, NodeBuilder, Registry, SpecializeContext, Specialized, Ty,
-    Value, select,
+    Value,
 };
 use std::f32::consts::FRAC_1_PI;
 
@@ -67,10 +68,10 @@ mod tests;
 pub const KIND: &str = "pbr";
 /// The smallest perceptual roughness the punctual lights see (Filament's, fp16-safe).
 pub const MIN_ROUGHNESS: f32 = 0.045;
-/// Floor of the squared distance to a point light (1 cm at metre units).
-pub const MIN_DISTANCE2: f32 = 1e-4;
 /// Floor of N.V (grazing and back-facing views), shared with the DFG table's bake.
 pub use crate::precompute::ggx::MIN_NOV;
+/// Floor of the squared distance to a point light (1 cm at metre units).
+pub use crate::punctual::MIN_DISTANCE2;
 
 shadeloom_core::option_enum! {
     /// Where the diffuse image-based term comes from.
@@ -254,7 +255,6 @@ impl Pbr {
             return Expr::vec3(0.0, 0.0, 0.0);
         }
         let zero = Expr::f32(0.0);
-        let one = Expr::f32(1.0);
         let r = b.let_("r_lights", s.roughness.max(&Expr::f32(MIN_ROUGHNESS)));
         let alpha = b.let_("alpha", &r * &r);
         let a2 = b.let_("a2", &alpha * &alpha);
@@ -266,28 +266,14 @@ impl Pbr {
         for i in 0..self.lights {
             let k = usize::from(i);
             let light = b.builtin(Builtin::LightPosition(i));
-            let to = b.let_(&format!("to{i}"), light.xyz() - &position * light.w());
-            let d2 = b.let_(&format!("d2_{i}"), to.dot(&to));
+            let (to, d2) = punctual::to_light(b, i, &light, &position);
             let l = b.let_(
                 &format!("l{i}"),
                 &to * d2.max(&Expr::f32(1e-30)).inverse_sqrt(),
             );
             // KHR_lights_punctual: inverse square with a smooth window at the range.
             let range = ranges.swizzle(COMPONENTS[k]);
-            let q = b.let_(
-                &format!("q{i}"),
-                &d2 / (&range * &range).max(&Expr::f32(1e-30)),
-            );
-            let window = b.let_(&format!("window{i}"), (1.0 - &q * &q).saturate());
-            let window = select(&one, &(&window * &window), &range.gt(&zero));
-            let falloff = b.let_(
-                &format!("falloff{i}"),
-                select(
-                    &one,
-                    &(window / d2.max(&Expr::f32(MIN_DISTANCE2))),
-                    &light.w().gt(&zero),
-                ),
-            );
+            let falloff = punctual::falloff(b, i, &light, &d2, &range);
             let h = b.safe_normalize(&format!("h{i}"), &l + &s.v);
             let nol = b.let_(&format!("nol{i}"), s.n.dot(&l).max(&zero));
             let noh = b.let_(&format!("noh{i}"), s.n.dot(&h).saturate());

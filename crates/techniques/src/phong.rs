@@ -43,6 +43,8 @@ use std::sync::Arc;
 
 /// Registry name of the Phong model.
 pub const PHONG: &str = "phong";
+
+pub mod physical;
 /// Registry name of the Blinn-Phong model.
 pub const BLINN_PHONG: &str = "blinn-phong";
 
@@ -101,6 +103,8 @@ pub struct Lighting {
     pub model: Model,
     lights: u8,
     pub normalized: bool,
+    /// The BRDF in physical light units, three.js's `MeshPhongMaterial` (see [`physical`]).
+    pub physical: bool,
 }
 
 /// Largest exponent: beyond it the lobe is narrower than f32 can resolve near c = 1.
@@ -120,6 +124,7 @@ impl Lighting {
             model: Model::Phong,
             lights: 1,
             normalized: false,
+            physical: false,
         }
     }
     pub fn blinn_phong() -> Self {
@@ -140,6 +145,11 @@ impl Lighting {
         self.normalized = normalized;
         self
     }
+    /// The BRDF in physical light units (see [`physical`]); `normalized` is then unused.
+    pub fn physical(mut self, physical: bool) -> Self {
+        self.physical = physical;
+        self
+    }
     pub fn light_count(&self) -> u8 {
         self.lights
     }
@@ -150,6 +160,7 @@ impl Lighting {
             model,
             lights: 1,
             normalized: options.normalized,
+            physical: options.physical,
         }
         .lights(options.lights)
         .map_err(OptionError::invalid)
@@ -178,10 +189,16 @@ shadeloom_core::node_ports! {
             /// The energy-normalized lobe: (n+2)/2 for Phong, the exact
             /// (n+2)(n+4)/(8(2^(-n/2)+n)) for Blinn-Phong.
             normalized: bool = false;
+            /// The BRDF in physical light units as three.js's MeshPhongMaterial: diffuse
+            /// base / pi, three's Blinn-Phong lobe (Schlick Fresnel of specular_color,
+            /// (n/2 + 1) / (4 pi) (N.H)^n) or the normalized Phong lobe / pi, point lights
+            /// with KHR_lights_punctual's inverse square and `ranges`, ambient an irradiance.
+            physical: bool = false;
         }
         inputs {
             normal: fluent::Vec3 = Builtin::NORMAL;
             view: fluent::Vec3 = Builtin::ViewDir;
+            position: fluent::Vec3 = Builtin::POSITION, when lit.physical;
             base_color: fluent::Vec3 = Value::Vec3([1.0, 1.0, 1.0]);
             /// Multiplies the specular, e.g. a gloss map's channel.
             gloss: f32 = Value::F32(1.0);
@@ -199,7 +216,14 @@ shadeloom_core::node_ports! {
             specular_color: [f32; 3] = [0.5, 0.5, 0.5];
             exponent: f32 = 32.0, domain EXPONENT_DOMAIN;
             ambient: [f32; 3] = [0.03, 0.03, 0.03];
+            /// Range per light (KHR_lights_punctual; 0: none), with `physical`.
+            ranges: [f32; 4] = [0.0; 4], when lit.physical;
         }
+        builtins: if lit.physical {
+            (0..lit.lights).map(Builtin::LightPosition).collect()
+        } else {
+            Vec::new()
+        };
     }
 }
 
@@ -208,6 +232,7 @@ impl From<&Lighting> for LightingOptions {
         LightingOptions {
             lights: node.lights,
             normalized: node.normalized,
+            physical: node.physical,
         }
     }
 }
@@ -234,6 +259,9 @@ impl Node for Lighting {
         let base = b.bind("base", base);
         let exponent = b.param(Self::PARAMS.exponent);
         let e = b.bind("e", exponent);
+        if self.physical {
+            return physical::emit(self, b, &n, &v, &base, &e);
+        }
         // k: the energy normalization (the lecture's lobe: 1).
         let k = self.normalized.then(|| {
             let k = match self.model {
@@ -678,12 +706,13 @@ mod tests {
     #[test]
     fn every_variant_validates_standalone() {
         for model in [Model::Phong, Model::BlinnPhong] {
-            for normalized in [false, true] {
+            for (normalized, physical) in [(false, false), (true, false), (false, true)] {
                 for lights in 1..=4 {
                     let node = Lighting {
                         model,
                         lights: 1,
                         normalized,
+                        physical,
                     }
                     .lights(lights)
                     .unwrap();
@@ -697,8 +726,16 @@ mod tests {
         );
         assert!(Lighting::phong().lights(5).is_err());
         let r = crate::registry();
-        let o = Options::new().with("lights", 2u32).with("normalized", true);
+        let o = Options::new()
+            .with("lights", 2u32)
+            .with("normalized", true)
+            .with("physical", false);
         assert_eq!(r.create("blinn-phong", &o).unwrap().options(), o);
+        let physical = Options::new()
+            .with("lights", 1u32)
+            .with("normalized", false)
+            .with("physical", true);
+        assert_eq!(r.create("phong", &physical).unwrap().options(), physical);
         assert!(
             r.create("phong", &Options::new().with("light", 2u32))
                 .is_err()

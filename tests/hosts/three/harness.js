@@ -59,18 +59,7 @@ function texture(THREE, t) {
 
 export function run(THREE, M, CASE) {
   const size = CASE.size;
-  const canvas = document.createElement("canvas");
-  canvas.width = size;
-  canvas.height = size;
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, alpha: true, premultipliedAlpha: false, preserveDrawingBuffer: true });
-  let shaderError = null;
-  renderer.debug.onShaderError = (gl, program, vs, fs) => {
-    shaderError = `${gl.getProgramInfoLog(program)} ${gl.getShaderInfoLog(vs)} ${gl.getShaderInfoLog(fs)}`;
-  };
-  renderer.setPixelRatio(1);
-  renderer.setSize(size, size, false);
-  renderer.outputColorSpace = CASE.output_srgb ? THREE.SRGBColorSpace : THREE.LinearSRGBColorSpace;
-  renderer.setClearColor(new THREE.Color(1, 0, 1), 1);
+  const { renderer, check } = makeRenderer(THREE, size, CASE.output_srgb);
 
   const geometry = new THREE.BufferGeometry();
   for (const [attribute, [name, itemSize]] of Object.entries(ATTRIBUTES)) {
@@ -120,16 +109,44 @@ export function run(THREE, M, CASE) {
   camera.lookAt(...c.target);
 
   renderer.render(scene, camera);
-  if (shaderError !== null) throw new Error("shader: " + shaderError);
+  check();
+  return readRows(renderer, size, CASE.control === "rows_bottom_first");
+}
+
+/** A WebGLRenderer on a `size` x `size` canvas, as both pages draw with: no antialiasing,
+ * pixel ratio 1, magenta clear, linear (or sRGB) output; `check()` throws on a shader or GL
+ * error since the last call. */
+export function makeRenderer(THREE, size, outputSrgb) {
+  const canvas = document.createElement("canvas");
+  canvas.width = size;
+  canvas.height = size;
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, alpha: true, premultipliedAlpha: false, preserveDrawingBuffer: true });
+  let shaderError = null;
+  renderer.debug.onShaderError = (gl, program, vs, fs) => {
+    shaderError = `${gl.getProgramInfoLog(program)} ${gl.getShaderInfoLog(vs)} ${gl.getShaderInfoLog(fs)}`;
+  };
+  renderer.setPixelRatio(1);
+  renderer.setSize(size, size, false);
+  renderer.outputColorSpace = outputSrgb ? THREE.SRGBColorSpace : THREE.LinearSRGBColorSpace;
+  renderer.setClearColor(new THREE.Color(1, 0, 1), 1);
+  const check = () => {
+    if (shaderError !== null) throw new Error("shader: " + shaderError);
+    const gl = renderer.getContext();
+    const err = gl.getError();
+    if (err !== gl.NO_ERROR) throw new Error("GL error " + err);
+  };
+  return { renderer, check };
+}
+
+/** The drawing buffer as hex RGBA8, top row first (GL's rows start at the bottom; the report
+ * starts at the top like the wgpu image), or bottom row first when `bottomFirst`. */
+export function readRows(renderer, size, bottomFirst = false) {
   const gl = renderer.getContext();
-  const err = gl.getError();
-  if (err !== gl.NO_ERROR) throw new Error("GL error " + err);
   const pixels = new Uint8Array(size * size * 4);
   gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
-  // GL's rows start at the bottom; the report starts at the top like the wgpu image.
   let hex = "";
   for (let row = 0; row < size; row++) {
-    const y = CASE.control === "rows_bottom_first" ? row : size - 1 - row;
+    const y = bottomFirst ? row : size - 1 - row;
     for (let i = y * size * 4; i < (y + 1) * size * 4; i++) hex += pixels[i].toString(16).padStart(2, "0");
   }
   return hex;

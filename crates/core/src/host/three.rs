@@ -30,17 +30,29 @@
 //!   direction is turned back with `transpose(mat3(viewMatrix))` and a point's position is
 //!   `transpose(mat3(viewMatrix)) * p + cameraPosition`. Both assume a rigid view matrix (no
 //!   scale on the camera), as three's own `inverseTransformDirection` does. Light colours are
-//!   three's `color * intensity`; a point light's `distance` and `decay` are not read (the
-//!   material's own falloff applies, as on every host).
+//!   three's `color * intensity` (lux for directional lights, candela for points: physical
+//!   units, which `phong` / `blinn-phong` with `physical: true` and `pbr` read as three's own
+//!   materials do); a point light's `distance` and `decay` are not in the frame record (the
+//!   material's own falloff applies: KHR_lights_punctual's inverse square, three's `decay` 2,
+//!   with the range from the node's `ranges`).
 //! - Slot order: directional lights first, then point lights, each in three's order (shadow
-//!   casters first). The frame holds four slots; a scene with more directional + point lights
-//!   than that stops the shader from compiling with a `#error` naming the material (never a
-//!   silently dropped light). Spot, hemisphere, rect-area lights and light probes are not read.
+//!   casters first). The host fills only the slots the material reads (one past the highest
+//!   `frame.lights[i]` in its GLSL); lights past them are left out in that order, and
+//!   `createMaterial`'s `onBeforeCompile` says so once per program with `console.warn`, as it
+//!   does for spot, hemisphere and rect-area lights, which are not read. Light probes and
+//!   `AmbientLight` are not read either.
 //! - `frame.normal_matrix` is world space: three's `normalMatrix` is the view-space inverse
 //!   transpose of `modelViewMatrix`, and `transpose(mat3(viewMatrix))` takes it back to world.
-//! - Textures: uv (0, 0) is the image's first row (WebGPU's and glTF's convention), so
-//!   `createMaterial` sets `flipY = false` (as three's `GLTFLoader` does); three's own
-//!   geometries (`PlaneGeometry`, ...) have v up and show such images upside down.
+//! - Textures are used as three configured them (`js::USE_TEXTURE`): `flipY` is never set, so
+//!   uv addresses the texture as three's own materials do (three's geometries with
+//!   `TextureLoader`'s `flipY = true`, glTF meshes with `GLTFLoader`'s `flipY = false`: both
+//!   upright); a render target's texture is neither re-uploaded nor given other sampler
+//!   state; a mip filter only where the texture has or generates mips; a PMREM texture is
+//!   refused with an error naming the binding.
+//! - Tangents: the `tangent` attribute as three's normal maps read it (`B = w * cross(N, T)`,
+//!   green along B), so a shadeloom normal map shows as `MeshPhongMaterial({ normalMap })` with
+//!   the same geometry: `computeTangents()` or `computeMikkTSpaceTangents`. A geometry without
+//!   one reads a zero tangent (`defaultAttributeValues`) and `console.error` says so once.
 //!
 //! Not read (a three.js user's own work): instancing (`instanceMatrix`), skinning, morph
 //! targets, fog, shadows, clipping planes and the logarithmic depth buffer; `WebGPURenderer`
@@ -223,24 +235,27 @@ fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
         (Some(v), Some(f)) => (v, f),
         _ => return Err(error("the webgl2 GLSL is not text")),
     };
-    let lights = [vert, frag].iter().any(|t| t.contains("frame.lights"));
+    let slots = light_slots(&[vert, frag]);
+    let tangents = material
+        .reflection
+        .vertex_attributes
+        .iter()
+        .any(|a| a.attribute == Attribute::Tangent);
     let name = &material.name;
-    let vertex = stage(material, ShaderStage::Vertex, vert, lights)?;
-    let fragment = stage(material, ShaderStage::Fragment, frag, lights)?;
+    let vertex = stage(material, ShaderStage::Vertex, vert, slots)?;
+    let fragment = stage(material, ShaderStage::Fragment, frag, slots)?;
     let mut js = String::new();
     let _ = writeln!(
         js,
         "// shadeloom material `{name}` for three.js (the `three` host); generated, do not edit.\n\
-         // Usage: mesh.material = createMaterial(THREE, {{ {} }});\n\
-         // Conventions: OpenGL clip space from three's cameras, counter-clockwise front faces,\n\
-         // world-space lighting from three's directional and point lights (at most {LIGHT_SLOTS}),\n\
-         // texture v = 0 at the image's first row (flipY = false).\n",
+         // Usage: mesh.material = createMaterial(THREE, {{ {} }});\n{}",
         material
             .reflection
             .textures()
             .map(|(b, _, _)| format!("{}: texture", b.name))
             .collect::<Vec<_>>()
-            .join(", ")
+            .join(", "),
+        header_conventions(slots, tangents)
     );
     let _ = writeln!(js, "export const name = {};", json_string(name));
     let _ = writeln!(js, "export const vertexShader = {};", template(&vertex));
@@ -258,7 +273,7 @@ fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
          export const parameters = {};",
         parameters_json(material)
     );
-    js.push_str(&create_material(material, lights));
+    js.push_str(&create_material(material, slots, tangents));
     js.push_str(SET_PARAMETER);
     Ok(js)
 }
@@ -268,7 +283,7 @@ fn stage(
     material: &CompiledMaterial,
     stage: ShaderStage,
     text: &str,
-    lights: bool,
+    slots: u8,
 ) -> Result<String, CompileError> {
     let r = &material.reflection;
     check_reserved(text, stage)?;
@@ -288,7 +303,7 @@ fn stage(
         }
         if trimmed == frame_block {
             has_frame = true;
-            out.push_str(&frame_interface(stage, lights));
+            out.push_str(&frame_interface(stage, slots));
             continue;
         }
         if trimmed == material_block {
@@ -378,8 +393,59 @@ fn attribute_declarations(material: &CompiledMaterial) -> String {
     out
 }
 
-/// The frame record built from three's built-ins, in place of the frame block.
-fn frame_interface(stage: ShaderStage, lights: bool) -> String {
+/// How many of the frame's light slots the GLSL reads: one past the highest
+/// `frame.lights[i]` (0: none).
+fn light_slots(texts: &[&str]) -> u8 {
+    let prefix = format!("{FRAME_VAR}.{}[", FrameField::Lights.name());
+    let mut slots = 0;
+    for text in texts {
+        for (at, _) in text.match_indices(&prefix) {
+            let digits: String = text[at + prefix.len()..]
+                .chars()
+                .take_while(char::is_ascii_digit)
+                .collect();
+            if let Ok(i) = digits.parse::<u8>() {
+                slots = slots.max(i.saturating_add(1).min(LIGHT_SLOTS));
+            }
+        }
+    }
+    slots
+}
+
+/// The module header's conventions, the rules a three.js page can rely on.
+fn header_conventions(slots: u8, tangents: bool) -> String {
+    let mut out = String::from(
+        "// Conventions: OpenGL clip space from three's cameras, counter-clockwise front faces.\n\
+         // Textures are used as three configured them (flipY, mapping, mips): uv as the geometry\n\
+         // has it, so TextureLoader's (flipY = true) on three's geometries and GLTFLoader's\n\
+         // (flipY = false) on glTF meshes are upright. Accepted: 2D textures (TextureLoader,\n\
+         // DataTexture, HDRLoader's float / half DataTexture, compressed), CubeTexture and a\n\
+         // WebGLCubeRenderTarget's texture for cube bindings (read along the direction as a cube\n\
+         // render target is, GL's face orientation); a PMREM texture is refused with an error.\n",
+    );
+    if tangents {
+        out.push_str(
+            "// Tangent frame: three's, from the geometry's `tangent` attribute as three's own\n\
+             // normal maps read it: B = tangent.w * cross(N, T), a normal map's green along B.\n\
+             // computeTangents() (B towards +v) suits three's geometries with TextureLoader maps,\n\
+             // computeMikkTSpaceTangents(g, MikkTSpace) (glTF's, B towards -v) glTF meshes with\n\
+             // GLTFLoader's. A geometry without `tangent` is reported once (console.error).\n",
+        );
+    }
+    if slots > 0 {
+        let _ = writeln!(
+            out,
+            "// Lights: three's directional and point lights in world space, {slots} slot(s) read;\n\
+             // more are left out in three's order (directional, then point), with one warning."
+        );
+    }
+    out
+}
+
+/// The frame record built from three's built-ins, in place of the frame block; `slots` of
+/// its lights filled from three's.
+fn frame_interface(stage: ShaderStage, slots: u8) -> String {
+    let lights = slots > 0;
     let mut out = String::new();
     if stage == ShaderStage::Fragment {
         // three's fragment prelude declares only viewMatrix and cameraPosition.
@@ -388,10 +454,7 @@ fn frame_interface(stage: ShaderStage, lights: bool) -> String {
     if lights {
         let _ = write!(
             out,
-            "#if NUM_DIR_LIGHTS + NUM_POINT_LIGHTS > {LIGHT_SLOTS}\n\
-             #error \"shadeloom: this material reads {LIGHT_SLOTS} light slots; the scene has more directional + point lights\"\n\
-             #endif\n\
-             #if NUM_DIR_LIGHTS > 0\n\
+            "#if NUM_DIR_LIGHTS > 0\n\
              struct DirectionalLight {{ vec3 direction; vec3 color; }};\n\
              uniform DirectionalLight directionalLights[NUM_DIR_LIGHTS];\n\
              #endif\n\
@@ -434,9 +497,10 @@ fn frame_interface(stage: ShaderStage, lights: bool) -> String {
         let lights = FrameField::Lights.name();
         // three's light records, field by field of the frame's.
         let slot = |source: &str, value: &dyn Fn(LightField) -> &'static str| {
+            // Past the slots the material reads, lights are left out (createMaterial warns).
             let mut text = format!(
                 "#if NUM_{source}_LIGHTS > 0\n\
-                 \x20   for (int i = 0; i < NUM_{source}_LIGHTS; i++) {{\n"
+                 \x20   for (int i = 0; i < NUM_{source}_LIGHTS && slot < {slots}; i++) {{\n"
             );
             if source == "DIR" {
                 text.push_str("        // three: view space, towards the light.\n");

@@ -2,7 +2,7 @@
 //! of [`super`]). The image-based inputs (prefiltered radiance, irradiance, LUT texel) are
 //! given by the caller, who samples its maps as the GPU does.
 
-use super::{MIN_DISTANCE2, MIN_NOV, MIN_ROUGHNESS};
+use super::{MIN_NOV, MIN_ROUGHNESS};
 use glam::{Vec2, Vec3, Vec4};
 use std::f32::consts::{FRAC_1_PI, PI};
 
@@ -152,18 +152,7 @@ pub fn light_at(light: &Light, p: Vec3) -> (Vec3, f32) {
     let to = light.position.truncate() - p * light.position.w;
     let d2 = to.dot(to);
     let l = to * (1.0 / d2.max(1e-30).sqrt());
-    let falloff = if light.position.w > 0.0 {
-        let window = if light.range > 0.0 {
-            let q = d2 / (light.range * light.range).max(1e-30);
-            let w = saturate(1.0 - q * q);
-            w * w
-        } else {
-            1.0
-        };
-        window / d2.max(MIN_DISTANCE2)
-    } else {
-        1.0
-    };
+    let falloff = crate::punctual::reference_falloff(light.position, p, light.range);
     (l, falloff)
 }
 

@@ -98,7 +98,9 @@ pub(super) fn template(text: &str) -> String {
     format!("`{escaped}`")
 }
 
-pub(super) fn create_material(material: &CompiledMaterial, lights: bool) -> String {
+/// `createMaterial`, with `slots` the frame's light slots the material reads (0: unlit) and
+/// `tangents` whether it reads the tangent attribute.
+pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: bool) -> String {
     let r = &material.reflection;
     let mut fields = String::new();
     for u in &r.uniforms {
@@ -109,6 +111,7 @@ pub(super) fn create_material(material: &CompiledMaterial, lights: bool) -> Stri
             js_value(u.ty, &u.domain.apply(&u.default.0))
         );
     }
+    let lights = slots > 0;
     let uniforms = if lights {
         "THREE.UniformsUtils.clone(THREE.UniformsLib.lights)"
     } else {
@@ -119,34 +122,103 @@ pub(super) fn create_material(material: &CompiledMaterial, lights: bool) -> Stri
     } else {
         format!("  uniforms.{MATERIAL_VAR} = {{ value: {{\n{fields}  }} }};\n")
     };
+    let light_check = if lights {
+        format!(
+            "\x20 // Lights past the slots are left out in three's order (directional, then point;\n\
+             \x20 // shadow casters first), said once per program.\n\
+             \x20 material.onBeforeCompile = (p) => {{\n\
+             \x20   const read = p.numDirLights + p.numPointLights;\n\
+             \x20   if (read > {slots}) console.warn(`${{name}}: the scene has ${{p.numDirLights}} directional + ${{p.numPointLights}} point lights; this material reads {slots} light slot(s) and uses the first {slots} (directional first, then point, in three's order)`);\n\
+             \x20   if (p.numSpotLights + p.numHemiLights + p.numRectAreaLights > 0) console.warn(`${{name}}: spot, hemisphere and rect-area lights are not read by this material`);\n\
+             \x20 }};\n"
+        )
+    } else {
+        String::new()
+    };
+    let tangent_check = if tangents {
+        "\x20 // A geometry without a tangent attribute would read a zero tangent (no relief).\n\
+         \x20 material.defaultAttributeValues.tangent = [0, 0, 0, 1];\n\
+         \x20 const warned = new WeakSet();\n\
+         \x20 material.onBeforeRender = (renderer, scene, camera, geometry) => {\n\
+         \x20   if (!geometry.attributes.tangent && !warned.has(geometry)) {\n\
+         \x20     warned.add(geometry);\n\
+         \x20     console.error(`${name}: geometry \"${geometry.name}\" has no tangent attribute, which this material's tangent frame reads: call geometry.computeTangents() (three's built-in geometries) or BufferGeometryUtils.computeMikkTSpaceTangents(geometry, MikkTSpace) (glTF meshes), or compile the material for a mesh without tangents (--attributes without tangent: perturb-normal then uses its per-pixel frame)`);\n\
+         \x20   }\n\
+         \x20 };\n"
+    } else {
+        ""
+    };
     format!(
-        "\n/** A THREE.ShaderMaterial of this material; `maps` holds a THREE.Texture (a\n \
-         * THREE.CubeTexture for a cube binding) per entry of `textures`, whose sampler state it\n \
-         * sets: wrap, trilinear filtering, mipmaps, colour space, flipY = false. */\n\
+        "{USE_TEXTURE}\n\
+         /** A THREE.ShaderMaterial of this material; `maps` holds a THREE.Texture per entry of\n \
+         * `textures` (see useTexture for the kinds and what is set on them). */\n\
          export function createMaterial(THREE, maps = {{}}) {{\n\
          \x20 const uniforms = {uniforms};\n\
          {material_uniform}\
-         \x20 const wrap = {{ repeat: THREE.RepeatWrapping, clamp_to_edge: THREE.ClampToEdgeWrapping, mirror_repeat: THREE.MirroredRepeatWrapping }};\n\
          \x20 for (const [uniform, t] of Object.entries(textures)) {{\n\
-         \x20   const texture = maps[uniform];\n\
-         \x20   if (!texture || !texture.isTexture) throw new Error(`${{name}}: createMaterial needs textures.${{uniform}}, a THREE.Texture (${{t.source}})`);\n\
-         \x20   if ((t.dimension === \"cube\") !== Boolean(texture.isCubeTexture)) throw new Error(`${{name}}: textures.${{uniform}} must be a ${{t.dimension === \"cube\" ? \"THREE.CubeTexture\" : \"2D THREE.Texture\"}}`);\n\
-         \x20   texture.wrapS = texture.wrapT = wrap[t.wrap];\n\
-         \x20   texture.magFilter = THREE.LinearFilter;\n\
-         \x20   texture.minFilter = THREE.LinearMipmapLinearFilter;\n\
-         \x20   if (t.mipmaps && texture.mipmaps.length === 0) texture.generateMipmaps = true;\n\
-         \x20   texture.colorSpace = t.colorSpace === \"srgb\" ? THREE.SRGBColorSpace : THREE.NoColorSpace;\n\
-         \x20   texture.flipY = false;\n\
-         \x20   if (texture.image) texture.needsUpdate = true;\n\
-         \x20   uniforms[uniform] = {{ value: texture }};\n\
+         \x20   uniforms[uniform] = {{ value: useTexture(THREE, uniform, t, maps[uniform]) }};\n\
          \x20 }}\n\
-         \x20 return new THREE.ShaderMaterial({{\n\
+         \x20 const material = new THREE.ShaderMaterial({{\n\
          \x20   name, glslVersion: THREE.GLSL3, vertexShader, fragmentShader, uniforms,\n\
          \x20   lights: {lights}, side: THREE.FrontSide,\n\
          \x20 }});\n\
+         {light_check}\
+         {tangent_check}\
+         \x20 return material;\n\
          }}\n"
     )
 }
+
+/// How the module takes a texture (see the module header's list of kinds).
+const USE_TEXTURE: &str = r#"
+const WRAP = { repeat: "RepeatWrapping", clamp_to_edge: "ClampToEdgeWrapping", mirror_repeat: "MirroredRepeatWrapping" };
+
+/** `texture` for the binding `uniform` (`t`, its entry of `textures`), used as three configured
+ * it: flipY, mapping and the mips it has are left alone. A render target's texture (a
+ * WebGLCubeRenderTarget's, from fromEquirectangularTexture or a CubeCamera) is used as it is:
+ * three set its sampler state when it made the target, and it is never re-uploaded. On other
+ * textures the wrap, the filters (a mip filter only where the texture has or generates mips)
+ * and the colour space are set from the reflection, and needsUpdate only when one of them
+ * changed on a texture that already holds its image. */
+function useTexture(THREE, uniform, t, texture) {
+  const fail = (why) => {
+    const message = `${name}: textures.${uniform} (${t.source}, ${t.dimension}) ${why}`;
+    console.error(message);
+    throw new Error(message);
+  };
+  if (!texture || !texture.isTexture) fail("is missing: createMaterial needs a THREE.Texture");
+  if (texture.mapping === THREE.CubeUVReflectionMapping) fail("is a PMREM texture (CubeUVReflectionMapping), which this material cannot sample: give it the cube the PMREM was made from (a CubeTexture, or a WebGLCubeRenderTarget's texture)");
+  if (t.dimension === "cube" && !texture.isCubeTexture) fail("must be a THREE.CubeTexture or a WebGLCubeRenderTarget's texture; an equirect (HDRLoader, TextureLoader) becomes one with new THREE.WebGLCubeRenderTarget(size).fromEquirectangularTexture(renderer, texture)");
+  if (t.dimension === "2d" && (texture.isCubeTexture || texture.isData3DTexture || texture.isDataArrayTexture)) fail("must be a 2D THREE.Texture");
+  if (texture.isRenderTargetTexture) {
+    const mips = texture.generateMipmaps && texture.minFilter !== THREE.LinearFilter && texture.minFilter !== THREE.NearestFilter;
+    if (t.mipmaps && !mips) console.warn(`${name}: textures.${uniform} is a render target without mips; lookups that want a level above 0 read level 0`);
+    return texture;
+  }
+  // three's mipmaps: a cube's hold levels 1 and up, a 2D texture's start at level 0.
+  const supplied = texture.mipmaps.length > (texture.isCubeTexture ? 0 : 1);
+  const hasMips = supplied || (texture.mipmaps.length === 0 && texture.generateMipmaps);
+  const state = {
+    wrapS: THREE[WRAP[t.wrap]],
+    wrapT: THREE[WRAP[t.wrap]],
+    magFilter: THREE.LinearFilter,
+    minFilter: hasMips || (t.mipmaps && texture.mipmaps.length === 0) ? THREE.LinearMipmapLinearFilter : THREE.LinearFilter,
+    // Only where the material's lookups want mips and the texture brings none.
+    generateMipmaps: t.mipmaps && texture.mipmaps.length === 0 ? true : texture.generateMipmaps,
+    colorSpace: t.colorSpace === "srgb" ? THREE.SRGBColorSpace : THREE.NoColorSpace,
+  };
+  let changed = false;
+  for (const [key, value] of Object.entries(state)) {
+    if (texture[key] !== value) {
+      texture[key] = value;
+      changed = true;
+    }
+  }
+  const hasImage = Array.isArray(texture.image) ? texture.image.length > 0 : Boolean(texture.image);
+  if (changed && hasImage) texture.needsUpdate = true;
+  return texture;
+}
+"#;
 
 pub(super) const SET_PARAMETER: &str = r#"
 /** Sets parameter `key` (`node.param`, see `parameters`) of a material from createMaterial,

@@ -1,0 +1,159 @@
+//! three.js's own materials as oracles for the `three` host (npm `three` 0.187.0, headless
+//! Chromium, `three/oracles.js`): the same three.js scene (three's `SphereGeometry`, lights,
+//! camera and textures, made with three's defaults) drawn with the generated module's
+//! `createMaterial` and with three's equivalent material must give the same picture:
+//!
+//! - physical Blinn-Phong (`tests/hosts/three/oracles/phong.ron`) against `MeshPhongMaterial`
+//!   with the same colour, specular and shininess under a `DirectionalLight` and under a
+//!   `PointLight` with `decay` 2 and a `distance` (as the node's `ranges`);
+//! - perturb-normal under it (`oracles/normal_map.ron`) against `MeshPhongMaterial({ normalMap
+//!   })`, the same map (a canvas texture: three's `flipY = true`, as `TextureLoader`'s) on the
+//!   sphere with `computeTangents()` and with `computeMikkTSpaceTangents(g, MikkTSpace)`;
+//! - `mirror_cube.ron` (env-lookup reflect) against `MeshBasicMaterial({ envMap })`, both on
+//!   the texture of a `WebGLCubeRenderTarget` made by `fromEquirectangularTexture` from a float
+//!   equirect configured as `HDRLoader`'s.
+//!
+//! Tolerance: [`ORACLE_TOLERANCE`] per channel on every pixel, for the reasons given there.
+//! Each oracle has a control that must differ by more: three's point light without decay, the
+//! tangents' sign flipped, the map (or the equirect) with `flipY` toggled on the shadeloom side.
+
+use super::browser::{self, Difference, SIZE};
+use super::{compile_with, scratch};
+use shadeloom_core::back::{self, Target};
+use std::path::{Path, PathBuf};
+
+/// Every channel within 4/255 on every pixel. Both pictures come from the same browser, driver
+/// and scene, so only the shaders' arithmetic differs: three lights in view space and
+/// interpolates its bitangent per vertex, shadeloom works in world space with a per-pixel
+/// bitangent, three floors the point light's d^2 at 0.01 and shadeloom at 1e-4 (the light is
+/// 1.5 or more away), and `MeshBasicMaterial` reflects per vertex (on 256 x 128 segments); then
+/// both round to 8 bits.
+const ORACLE_TOLERANCE: f32 = 4.0 / 255.0;
+
+/// A control must differ by more than this somewhere: far over the tolerance.
+const CONTROL_MIN: f32 = 12.0 / 255.0;
+
+struct Oracle {
+    kind: &'static str,
+    control: Option<&'static str>,
+}
+
+/// The page: an import map for three and its addons, the case, the three modules.
+fn page(case: &serde_json::Value, three: &Path, modules: &[(&str, PathBuf)]) -> String {
+    let json = case.to_string().replace("</", "<\\/");
+    let imports: String = modules
+        .iter()
+        .map(|(name, path)| format!("import * as {name} from \"file://{}\";", path.display()))
+        .collect();
+    let names: Vec<&str> = modules.iter().map(|(n, _)| *n).collect();
+    format!(
+        "<!doctype html><html><body><pre id=\"out\">NOT RUN</pre>\
+         <script type=\"importmap\">{{\"imports\": {{\
+         \"three\": \"file://{three}/node_modules/three/build/three.module.js\", \
+         \"three/addons/\": \"file://{three}/node_modules/three/examples/jsm/\"}}}}</script>\
+         <script>window.CASE = {json};</script>\
+         <script type=\"module\">\
+         import * as THREE from \"three\";\
+         {imports}\
+         import {{ report }} from \"file://{three}/oracles.js\";\
+         report(THREE, {{ {names} }}, window.CASE);\
+         </script></body></html>",
+        three = three.display(),
+        names = names.join(", "),
+    )
+}
+
+#[test]
+fn three_host_matches_threes_own_materials() {
+    if !browser::have_chromium() {
+        return;
+    }
+    if super::three::three_module().is_none() {
+        return;
+    }
+    let three = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three");
+    let dir = scratch("three-oracles");
+    let oracles = three.join("oracles");
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/materials");
+    let mut modules = Vec::new();
+    for (name, path) in [
+        ("phong", oracles.join("phong.ron")),
+        ("normal_map", oracles.join("normal_map.ron")),
+        ("mirror", examples.join("mirror_cube.ron")),
+    ] {
+        let m = compile_with(&path, "three");
+        let files = back::write(&m, Target::GlslEs300).unwrap();
+        let js = dir.join(format!("{name}.js"));
+        std::fs::write(&js, files[0].contents.as_bytes()).unwrap();
+        modules.push((name, js));
+    }
+    let case = |kind, control| Oracle { kind, control };
+    let cases = [
+        case("phong_directional", None),
+        case("phong_point", None),
+        case("phong_point", Some("missing_decay")),
+        case("normal_map_tangents", None),
+        case("normal_map_tangents", Some("wrong_tangent_sign")),
+        case("normal_map_tangents", Some("flipped_texture")),
+        case("normal_map_mikktspace", None),
+        case("normal_map_mikktspace", Some("wrong_tangent_sign")),
+        case("env_reflect", None),
+        case("env_reflect", Some("flipped_texture")),
+    ];
+    let mut failures = Vec::new();
+    for (i, c) in cases.iter().enumerate() {
+        let name = match c.control {
+            Some(control) => format!("{} (control: {control})", c.kind),
+            None => c.kind.to_string(),
+        };
+        let json = serde_json::json!({ "size": SIZE, "kind": c.kind, "control": c.control });
+        let html = dir.join(format!("case{i}_{}.html", c.kind));
+        std::fs::write(&html, page(&json, &three, &modules)).unwrap();
+        let out = browser::chromium(
+            &html,
+            &[
+                "--allow-file-access-from-files",
+                "--virtual-time-budget=20000",
+            ],
+        );
+        let (ours, theirs) = out
+            .split_once(',')
+            .unwrap_or_else(|| panic!("{name}: {out}"));
+        let ours = browser::pixels(&name, ours);
+        let theirs = browser::pixels(&name, theirs);
+        let d = Difference::between(
+            |x, y, c| f32::from(theirs[((y * SIZE + x) * 4) as usize + c]) / 255.0,
+            &ours,
+        );
+        // Not blank: the sphere covers a good part of the picture in both.
+        let covered = (0..(SIZE * SIZE) as usize)
+            .filter(|p| theirs[p * 4..p * 4 + 3] != [255, 0, 255])
+            .count();
+        println!(
+            "{} (tolerance {:.0}/255); sphere on {covered} pixels",
+            d.report(&name),
+            ORACLE_TOLERANCE * 255.0
+        );
+        assert!(
+            covered > (SIZE * SIZE / 4) as usize,
+            "{name}: the sphere is missing"
+        );
+        match c.control {
+            None if d.worst > ORACLE_TOLERANCE => failures.push(format!(
+                "{name}: differs from three's own material by {:.2}/255 at {:?} ({} pixels over \
+                 3/255); page {}",
+                d.worst * 255.0,
+                d.at,
+                d.over,
+                html.display()
+            )),
+            Some(_) if d.worst <= CONTROL_MIN => failures.push(format!(
+                "{name}: the broken convention still matches ({:.2}/255): the oracle cannot see it",
+                d.worst * 255.0
+            )),
+            _ => {}
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    std::fs::remove_dir_all(&dir).ok();
+}
