@@ -6,8 +6,9 @@
 //! must match the wgpu (lavapipe) render of the same material with the texels the renderer
 //! makes itself (patterns, and the environment baked from the same HDR), within the three
 //! host test's tolerances: the files and the loader must carry every texel, mip, colour space
-//! and cube face unchanged. A control exports the same material with its normal map's rows
-//! turned upside down in the file, which the picture must show.
+//! and cube face unchanged. Two controls must differ: the same material with its normal map's
+//! rows turned upside down in the file, and the PNGs loaded with three's default
+//! `flipY = true` (three's geometries' convention) on the glTF-convention harness quad.
 
 #[path = "../../../tests/hosts/browser.rs"]
 #[allow(dead_code)]
@@ -124,6 +125,8 @@ struct Case {
     material: &'static str,
     /// The module the page loads: the material's own, or the control's copy.
     module: &'static str,
+    /// The loader's `flipY` for PNGs (false: glTF's convention, the harness quad's).
+    flip_y: bool,
     allowance: Option<(usize, f32)>,
 }
 
@@ -175,16 +178,19 @@ fn exported_assets_load_in_three_js_and_render_like_wgpu() {
         Case {
             material: "brick_wall_bump_only",
             module: "brick_wall_bump_only",
+            flip_y: false,
             allowance: Some((40, 10.0 / 255.0)),
         },
         Case {
             material: "brick_wall",
             module: "brick_wall",
+            flip_y: false,
             allowance: Some((70, 64.0 / 255.0)),
         },
         Case {
             material: "ibl",
             module: "ibl",
+            flip_y: false,
             // measured: 3 pixels over, largest 4.5/255. The page samples the KTX2 files' half
             // floats, wgpu the baked f32 texels, between two levels of the specular cube.
             allowance: Some((8, 8.0 / 255.0)),
@@ -192,6 +198,7 @@ fn exported_assets_load_in_three_js_and_render_like_wgpu() {
         Case {
             material: "mirror_equirect",
             module: "mirror_equirect",
+            flip_y: false,
             allowance: Some((140, 48.0 / 255.0)),
         },
     ];
@@ -206,12 +213,21 @@ fn exported_assets_load_in_three_js_and_render_like_wgpu() {
             .arg(&hdr);
         run_ok(cmd, "shadeloom export-assets");
     }
-    let control = Case {
-        material: "brick_wall_bump_only",
-        module: "control_flipped_rows",
-        allowance: None,
-    };
-    flipped_copy(&out, control.material, control.module);
+    let controls = [
+        Case {
+            material: "brick_wall_bump_only",
+            module: "control_flipped_rows",
+            flip_y: false,
+            allowance: None,
+        },
+        Case {
+            material: "brick_wall_bump_only",
+            module: "brick_wall_bump_only",
+            flip_y: true,
+            allowance: None,
+        },
+    ];
+    flipped_copy(&out, controls[0].material, controls[0].module);
     let base = serve(vec![
         ("/three/", three.clone()),
         ("/harness/", root().join("tests/hosts/three")),
@@ -236,9 +252,14 @@ fn exported_assets_load_in_three_js_and_render_like_wgpu() {
     let light = [0.4, 0.6, 1.0];
     let mut failures = Vec::new();
     let mut checked = 0;
-    for case in cases.iter().chain([&control]) {
-        let is_control = case.module != case.material;
-        let name = case.module;
+    for case in cases.iter().chain(&controls) {
+        let is_control = case.module != case.material || case.flip_y;
+        let name = format!(
+            "{}{}",
+            case.module,
+            if case.flip_y { " (control: flipY)" } else { "" }
+        );
+        let name = name.as_str();
         let json = serde_json::json!({
             "size": SIZE,
             "mesh": browser::mesh_json(&quad),
@@ -253,7 +274,7 @@ fn exported_assets_load_in_three_js_and_render_like_wgpu() {
             "level_zero_only": false,
             "control": null,
         });
-        let page = out.join(format!("{name}.html"));
+        let page = out.join(format!("{}-{}.html", case.module, case.flip_y));
         std::fs::write(
             &page,
             format!(
@@ -266,11 +287,11 @@ fn exported_assets_load_in_three_js_and_render_like_wgpu() {
                  import {{ loadMaterial }} from \"{base}/export/shadeloom-loader.js\";\
                  import {{ report }} from \"{base}/harness/harness.js\";\
                  try {{\
-                   const material = await loadMaterial(THREE, \"{base}/export/{}.js\", {{ flipY: false }});\
+                   const material = await loadMaterial(THREE, \"{base}/export/{}.js\", {{ flipY: {} }});\
                    report(THREE, {{ createMaterial: () => material }}, window.CASE);\
                  }} catch (e) {{ document.getElementById(\"out\").textContent = \"ERROR: \" + e.message; }}\
                  </script></body></html>",
-                case.module
+                case.module, case.flip_y
             ),
         )
         .unwrap();
