@@ -2,7 +2,8 @@
 //! output called from small hand-written mains (naga for WGSL, glslang for GLSL ES 3.00 / 4.50
 //! and, through its HLSL front end, HLSL; spirv-val after glslang for 4.50), and the `webgl2`
 //! host rendered in headless Chromium against the wgpu render of the same scene, and the
-//! `three` host's module rendered by three.js in the same browser.
+//! `three` host's module rendered by three.js in the same browser, and the `three-tsl` host's
+//! TSL module on three.js's WebGPURenderer (both backends).
 
 use shadeloom_core::host::Hosts;
 use shadeloom_core::material::load_str;
@@ -17,6 +18,7 @@ mod browser;
 mod function;
 mod reflection;
 mod three;
+mod three_tsl;
 mod webgl2;
 
 #[path = "../support/examples.rs"]

@@ -20,7 +20,9 @@ pub struct CompileArgs {
     /// The host interface: standalone (vs_main/fs_main, frame block at group 0, material at
     /// group 1), function (one function per output, no entry point, no binding), webgl2
     /// (GLSL ES 3.00 with the reflection's names, OpenGL clip space), three (an ES module
-    /// exporting a three.js ShaderMaterial), bevy (a WESL shader for Bevy 0.20's Material and
+    /// exporting a three.js ShaderMaterial), three-tsl (an ES module whose body is TSL for
+    /// three.js's WebGPURenderer: createNodeMaterial and slots for three's lit node materials),
+    /// bevy (a WESL shader for Bevy 0.20's Material and
     /// its AsBindGroup Rust struct) or bevy-lit (a WESL MaterialExtension of Bevy's
     /// StandardMaterial: the outputs normal, uv, occlusion, base_color, ... feed Bevy's
     /// PbrInput). A test checks this list against the registry.

@@ -13,6 +13,9 @@
 //! - `webgl2`: GLSL ES 3.00 whose every name is the reflection's ([`webgl2`]);
 //! - `three`: an ES module exporting `createMaterial(THREE, textures)`, a three.js
 //!   `ShaderMaterial` on three's built-in matrices, attributes and lights ([`three`]);
+//! - `three-tsl`: an ES module whose body is TSL for three.js's `WebGPURenderer` (both
+//!   backends): `createNodeMaterial(THREE, TSL, textures)` and slots for three's lit node
+//!   materials ([`three_tsl`]);
 //! - `bevy`: a WESL fragment shader for Bevy 0.20's `Material` and its `AsBindGroup` Rust
 //!   struct ([`bevy`]);
 //! - `bevy-lit`: a WESL `MaterialExtension` of Bevy's `StandardMaterial` whose outputs feed
@@ -27,6 +30,7 @@ pub mod function;
 mod rename;
 pub mod standalone;
 pub mod three;
+pub mod three_tsl;
 pub mod webgl2;
 
 use crate::back::Target;
@@ -49,13 +53,15 @@ impl Hosts {
         }
     }
 
-    /// The hosts core ships: `standalone`, `function`, `webgl2`, `three`, `bevy`, `bevy-lit`.
+    /// The hosts core ships: `standalone`, `function`, `webgl2`, `three`, `three-tsl`, `bevy`,
+    /// `bevy-lit`.
     pub fn with_std() -> Self {
         let mut hosts = Hosts::empty();
         hosts.register(Arc::new(standalone::Standalone));
         hosts.register(Arc::new(function::Function));
         hosts.register(Arc::new(webgl2::WebGl2));
         hosts.register(Arc::new(three::Three));
+        hosts.register(Arc::new(three_tsl::ThreeTsl));
         hosts.register(Arc::new(bevy::Bevy));
         hosts.register(Arc::new(bevy_lit::BevyLit));
 

@@ -1,0 +1,659 @@
+//! The `three-tsl` host in three.js 0.187.0 (`tests/hosts/three`, as the `three` host's test)
+//! on `WebGPURenderer`, in headless Chromium with both of its backends: WebGL 2
+//! (`forceWebGL: true`, ANGLE on SwiftShader) and WebGPU (`--enable-unsafe-webgpu`: Dawn on
+//! SwiftShader). `three/tsl_harness.js` builds the scene as a three.js user does, renders into
+//! a `RenderTarget` and reads it back with `readRenderTargetPixelsAsync`; a page holds every
+//! case of one test, so Chromium starts once per test.
+//!
+//! - First, three's own `MeshStandardNodeMaterial` on a `SphereGeometry` must give the same
+//!   pixels on both backends (nothing of shadeloom involved): what a difference between the
+//!   backends would be, measured.
+//! - Every example material through `createNodeMaterial` on both backends against the wgpu
+//!   (lavapipe) render of the same scene as the `three` host's test (camera, model matrix,
+//!   directional + point light, the webgl2 test's texels), within [`TOLERANCE`] or a measured
+//!   [`EXCEPTIONS`] entry; controls that must differ: textures uploaded with `flipY`, the
+//!   read-back left in the wrong row order.
+//! - Slots: perturb-normal (`three/normal_slot.ron`) as `normalNode` of three's
+//!   `MeshStandardNodeMaterial` against three's own `normalMap` with the same map, sphere,
+//!   `computeTangents()` tangents and light, on both backends, within [`NORMAL_TOLERANCE`];
+//!   control: the slot side's tangent sign negated. The slot example
+//!   (`examples/slots/brick_wall_lit.ron`) renders through `createNodeMaterial` without error.
+
+use super::browser::{self, Difference, Exception, SIZE, TOLERANCE};
+use super::webgl2::textures;
+use super::{compile_with, example_materials, scratch, stem};
+use glam::{Mat4, Vec3};
+use shadeloom_core::back::{self, Target};
+use shadeloom_wgpu::frame::{Camera, Light, Projection};
+use shadeloom_wgpu::{FrameUniform, GpuMaterial, TargetFormat, test_renderer};
+use std::path::{Path, PathBuf};
+
+/// The backends of `WebGPURenderer`, by the harness's name.
+const BACKENDS: [&str; 2] = ["webgl", "webgpu"];
+
+/// Measured on three.js's WebGPURenderer (ANGLE or Dawn on SwiftShader) vs lavapipe, 48 x 48,
+/// the `three` host's scene; each holds on both backends.
+const EXCEPTIONS: [Exception; 8] = [
+    Exception {
+        material: "brick_wall",
+        level_zero_only: false,
+        // measured: 1658 pixels over, largest 89.6/255 (both backends)
+        pixels_over: 1750,
+        bound: 100.0 / 255.0,
+        reason: "its to-tangent-space node is vertex-stage: the wgpu render interpolates the \
+                 tangent-space view and light vectors across the quad's four vertices, the TSL \
+                 body (the function shape, as Bevy's) forms them per pixel from the interpolated \
+                 normal; on a quad with one normal the two agree (the flat-normals case)",
+    },
+    Exception {
+        material: "brick_wall_bump_only",
+        level_zero_only: false,
+        // measured: 28 pixels over, largest 5.9/255 (both backends), as the `three` host's
+        pixels_over: 40,
+        bound: 10.0 / 255.0,
+        reason: "the normal map's bevels under a slanted view: the drivers' implicit mip \
+                 choice differs there",
+    },
+    Exception {
+        material: "gltf_ibl",
+        level_zero_only: false,
+        // measured: webgpu 208 pixels over, largest 34.7/255; webgl (cube level 0 only, see
+        // `cube_mips_on`) 189 over, 225/255, as the `three` host's at level 0
+        pixels_over: 400,
+        bound: 232.0 / 255.0,
+        reason: "the brick normal map turns the lookup direction sharply at the bevels, where \
+                 the drivers' filtering of the HDR sun in the specular cube differs (as for the \
+                 `three` host); on the WebGL backend the sharp level 0 shows it most",
+    },
+    Exception {
+        material: "gltf_pbr",
+        level_zero_only: false,
+        // measured: webgpu 96 pixels over, largest 37.8/255; webgl (cube level 0 only) 147
+        // over, 78.4/255
+        pixels_over: 180,
+        bound: 96.0 / 255.0,
+        reason: "as gltf_ibl, under GGX highlights as well",
+    },
+    Exception {
+        material: "ibl",
+        level_zero_only: false,
+        // measured: webgpu 0 pixels over, largest 3.0/255; webgl (cube level 0 only) 24 over,
+        // 25.4/255
+        pixels_over: 40,
+        bound: 40.0 / 255.0,
+        reason: "WebGL backend only, where the cubes have level 0 alone (`cube_mips_on`): the \
+                 specular lookup at the HDR sun's edge, filtered by the drivers from the sharp \
+                 level",
+    },
+    Exception {
+        material: "ibl_subgraph",
+        level_zero_only: false,
+        // measured: webgpu 0 pixels over, largest 2.8/255; webgl (cube level 0 only) 29 over,
+        // 32.3/255
+        pixels_over: 40,
+        bound: 48.0 / 255.0,
+        reason: "as ibl",
+    },
+    Exception {
+        material: "mirror_cube",
+        level_zero_only: true,
+        // measured with mips: webgpu 272 pixels over, largest 185/255
+        pixels_over: 140,
+        bound: 72.0 / 255.0,
+        reason: "a mirror magnifies the 32 px cube: at the HDR sky's edges a sub-texel \
+                 difference in the drivers' cube lookup is a large colour step; level of detail \
+                 left out",
+    },
+    Exception {
+        material: "mirror_equirect",
+        level_zero_only: false,
+        // measured: 110 pixels over, largest 34.2/255 (both backends), as the `three` host's
+        pixels_over: 140,
+        bound: 48.0 / 255.0,
+        reason: "as mirror_cube, on the equirect (and across its atan2 seam)",
+    },
+];
+
+/// three r187's WebGL 2 backend draws a `CubeTexture` whose mip levels the page supplies
+/// differently from its WebGPU backend (measured on mirror_cube: 1922 pixels apart, while with
+/// level 0 only the two backends give identical pixels), so on that backend a material with a
+/// cube texture is drawn, on both sides, with level 0 only.
+fn cube_mips_on(backend: &str, m: &shadeloom_core::CompiledMaterial) -> bool {
+    backend != "webgl"
+        || m.reflection
+            .textures()
+            .all(|(_, t, _)| t.dimension == shadeloom_core::TextureDimension::D2)
+}
+
+/// The slot normal against three's normal map: every channel within 3/255 but for pixels where
+/// three's bitangent (a per-vertex cross product, interpolated) and shadeloom's (the cross
+/// product of the interpolated normal and tangent) part at the bevels of the bricks.
+const NORMAL_TOLERANCE: Exception = Exception {
+    material: "normal_slot",
+    level_zero_only: false,
+    pixels_over: 0,
+    bound: TOLERANCE,
+    reason: "three's bitangent is interpolated per vertex, shadeloom's formed per pixel",
+};
+
+/// The directory of the npm install, or `None` (a failure with CI=true) when three is missing.
+fn three_dir() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three");
+    if dir
+        .join("node_modules/three/build/three.webgpu.js")
+        .is_file()
+    {
+        return Some(dir);
+    }
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!(
+            "three.js is missing in {}; CI must run `npm ci --prefix {}`",
+            dir.display(),
+            dir.display()
+        );
+    }
+    eprintln!("skipping: three.js is not installed (npm ci --prefix tests/hosts/three)");
+    None
+}
+
+fn url(path: &Path) -> String {
+    format!("file://{}", path.display())
+}
+
+/// The page: the cases, an import map for `three/webgpu` and `three/tsl` (as a three.js user's
+/// page has), and the harness run over every case. A timer keeps Chromium's virtual clock
+/// ticking while the GPU works, so `--dump-dom` waits for the asynchronous read-backs.
+fn page(cases: &[serde_json::Value], three: &Path) -> String {
+    let build = three.join("node_modules/three/build");
+    let json = serde_json::Value::from(cases.to_vec())
+        .to_string()
+        .replace("</", "<\\/");
+    format!(
+        "<!doctype html><html><body><pre id=\"out\">NOT RUN</pre>\
+         <script type=\"importmap\">{{\"imports\": {{\"three/webgpu\": \"{}\", \"three/tsl\": \"{}\"}}}}</script>\
+         <script>window.CASES = {json};</script>\
+         <script type=\"module\">\
+         import * as THREE from \"three/webgpu\";\
+         import * as TSL from \"three/tsl\";\
+         import {{ report }} from \"{}\";\
+         const keepAlive = setInterval(() => {{}}, 1);\
+         await report(THREE, TSL, window.CASES);\
+         clearInterval(keepAlive);\
+         </script></body></html>",
+        url(&build.join("three.webgpu.js")),
+        url(&build.join("three.tsl.js")),
+        url(&three.join("tsl_harness.js")),
+    )
+}
+
+/// Every case's pixels (RGBA8, top row first), or the page's error for it, from one Chromium
+/// run of `cases`.
+fn render_in_browser(
+    dir: &Path,
+    name: &str,
+    cases: &[serde_json::Value],
+) -> Vec<Result<Vec<u8>, String>> {
+    let three = three_dir().expect("checked before");
+    let html = dir.join(format!("{name}.html"));
+    std::fs::write(&html, page(cases, &three)).unwrap();
+    let out = browser::chromium(
+        &html,
+        &[
+            "--enable-unsafe-webgpu",
+            "--allow-file-access-from-files",
+            "--virtual-time-budget=100000000",
+        ],
+    );
+    // --dump-dom escapes the text of <pre>.
+    let out = out
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&");
+    let results: Vec<String> = serde_json::from_str(&out).unwrap_or_else(|e| {
+        panic!(
+            "{name}: the page reported {out:.300} ({e}); page: {}",
+            html.display()
+        )
+    });
+    assert_eq!(results.len(), cases.len(), "{name}: one result per case");
+    results
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            if r.starts_with("ERROR") {
+                Err(format!("{name} case {i}: {r}; page: {}", html.display()))
+            } else {
+                Ok(browser::pixels(&format!("{name} case {i}"), &r))
+            }
+        })
+        .collect()
+}
+
+/// Every result, or a panic listing the errors.
+fn all_rendered(results: Vec<Result<Vec<u8>, String>>) -> Vec<Vec<u8>> {
+    let errors: Vec<&String> = results.iter().filter_map(|r| r.as_ref().err()).collect();
+    assert!(
+        errors.is_empty(),
+        "{}",
+        errors
+            .iter()
+            .map(|e| e.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    results.into_iter().filter_map(Result::ok).collect()
+}
+
+fn lights_json(lights: &[Light]) -> serde_json::Value {
+    lights
+        .iter()
+        .map(|l| match *l {
+            Light::Directional { towards, color } => serde_json::json!({
+                "type": "directional", "towards": towards.to_array(), "color": color.to_array(),
+            }),
+            Light::Point { position, color } => serde_json::json!({
+                "type": "point", "position": position.to_array(), "color": color.to_array(),
+            }),
+        })
+        .collect()
+}
+
+fn camera_json(c: &Camera) -> serde_json::Value {
+    let Projection::Perspective { fovy, near, far } = c.projection else {
+        unreachable!("a perspective camera")
+    };
+    serde_json::json!({
+        "eye": c.eye.to_array(), "target": c.target.to_array(), "up": c.up.to_array(),
+        "fovy_degrees": fovy.to_degrees(), "near": near, "far": far,
+    })
+}
+
+/// A browser picture against another, as [`Difference::between`] takes it.
+fn between_browsers(a: &[u8], b: &[u8]) -> Difference {
+    Difference::between(
+        |x, y, c| f32::from(a[((y * SIZE + x) * 4) as usize + c]) / 255.0,
+        b,
+    )
+}
+
+/// The sphere cases' scene: three's SphereGeometry seen from the `three` test's camera.
+fn sphere_case(
+    backend: &str,
+    scene: &str,
+    module: Option<&Path>,
+    textures: &serde_json::Value,
+    control: Option<&str>,
+) -> serde_json::Value {
+    let s = super::three::scene(vec![Light::directional(
+        Vec3::new(0.4, 0.6, 1.0),
+        Vec3::new(1.0, 0.9, 0.8),
+    )]);
+    serde_json::json!({
+        "size": SIZE,
+        "backend": backend,
+        "scene": scene,
+        "module": module.map(url),
+        "model": Mat4::IDENTITY.to_cols_array(),
+        "camera": camera_json(&s.camera),
+        "lights": lights_json(&s.lights),
+        "textures": textures,
+        "control": control,
+    })
+}
+
+#[test]
+fn three_tsl_backends_draw_threes_own_standard_sphere_alike() {
+    if !browser::have_chromium() || three_dir().is_none() {
+        return;
+    }
+    let dir = scratch("three-tsl-plain");
+    let none = serde_json::json!({});
+    let cases: Vec<serde_json::Value> = [None, None, Some("rows_bottom_first")]
+        .iter()
+        .zip(["webgl", "webgpu", "webgpu"])
+        .map(|(control, backend)| sphere_case(backend, "plain_sphere", None, &none, *control))
+        .collect();
+    let pixels = all_rendered(render_in_browser(&dir, "plain", &cases));
+    let d = between_browsers(&pixels[0], &pixels[1]);
+    println!(
+        "{}",
+        d.report("MeshStandardNodeMaterial sphere, WebGL 2 vs WebGPU backend")
+    );
+    d.check("plain sphere", None).unwrap();
+    let control = between_browsers(&pixels[0], &pixels[2]);
+    println!(
+        "{}",
+        control.report("control: WebGPU read-back rows bottom first")
+    );
+    assert!(
+        control.worst > TOLERANCE,
+        "the row-order control still matches: the comparison cannot see a flipped picture"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// One example case: its material, backend, mesh and control.
+struct Case {
+    material: PathBuf,
+    backend: &'static str,
+    /// The harness quad with one normal everywhere (so a vertex-stage tangent frame is the
+    /// same interpolated or formed per pixel).
+    flat_normals: bool,
+    /// `flip_y` (three's own flag, WebGL backend), `flipped_texture` (the texels handed over
+    /// upside down) or `rows_bottom_first`.
+    control: Option<&'static str>,
+}
+
+/// The flat-normals brick wall, where the tangent frame is the same per vertex and per pixel.
+const FLAT_BRICK_WALL: Exception = Exception {
+    material: "brick_wall",
+    level_zero_only: false,
+    // measured: 83 pixels over, largest 7.9/255 (both backends)
+    pixels_over: 110,
+    bound: 12.0 / 255.0,
+    reason: "with one normal the parallax march agrees; left: its bevels, where the drivers' \
+             gradient lookups of the 256 px height map at 48 px differ (as brick_wall_bump_only)",
+};
+
+/// The measured allowance of `case`.
+fn exception_for(case: &Case) -> Option<&'static Exception> {
+    if case.control.is_some() {
+        return None;
+    }
+    if case.flat_normals {
+        return Some(&FLAT_BRICK_WALL);
+    }
+    EXCEPTIONS
+        .iter()
+        .find(|e| e.material == stem(&case.material))
+}
+
+#[test]
+fn three_tsl_renders_like_wgpu_on_both_backends() {
+    if !browser::have_chromium() || three_dir().is_none() {
+        return;
+    }
+    let Some(renderer) = test_renderer() else {
+        return;
+    };
+    let dir = scratch("three-tsl");
+    let quad = browser::harness_scene().mesh();
+    let mut flat = browser::harness_scene();
+    flat.normal.dx = Vec3::ZERO;
+    flat.normal.dy = Vec3::ZERO;
+    let flat = flat.mesh();
+    let meshes = [
+        (
+            browser::mesh_json(&quad),
+            renderer.upload_mesh(&quad).unwrap(),
+        ),
+        (
+            browser::mesh_json(&flat),
+            renderer.upload_mesh(&flat).unwrap(),
+        ),
+    ];
+    let target = renderer
+        .create_target(SIZE, SIZE, TargetFormat::Rgba32Float)
+        .unwrap();
+    let env = textures::environment();
+    let lights = vec![
+        Light::directional(Vec3::new(0.4, 0.6, 1.0), Vec3::new(1.0, 0.9, 0.8)),
+        Light::point(Vec3::new(-0.6, 0.8, 1.2), Vec3::new(0.5, 0.6, 0.9)),
+    ];
+    let scene = super::three::scene(lights.clone());
+    let example = |name: &str| {
+        example_materials()
+            .into_iter()
+            .find(|p| stem(p) == name)
+            .unwrap_or_else(|| panic!("no example {name}"))
+    };
+    let mut cases = Vec::new();
+    for backend in BACKENDS {
+        for material in example_materials() {
+            cases.push(Case {
+                material,
+                backend,
+                flat_normals: false,
+                control: None,
+            });
+        }
+        cases.push(Case {
+            material: example("brick_wall"),
+            backend,
+            flat_normals: true,
+            control: None,
+        });
+        let flip = if backend == "webgl" {
+            "flip_y"
+        } else {
+            // WebGPU uploads a DataTexture as it is, whatever its flipY.
+            "flipped_texture"
+        };
+        for (material, control) in [
+            ("brick_wall_bump_only", flip),
+            ("ao_ambient", "rows_bottom_first"),
+        ] {
+            cases.push(Case {
+                material: example(material),
+                backend,
+                flat_normals: false,
+                control: Some(control),
+            });
+        }
+    }
+
+    // The wgpu side and the page's cases.
+    let mut expected = Vec::new();
+    let mut page_cases = Vec::new();
+    let mut textured = Vec::new();
+    for (i, case) in cases.iter().enumerate() {
+        let m = compile_with(&case.material, "three-tsl");
+        let exception = exception_for(case);
+        let level_zero_only =
+            exception.is_some_and(|e| e.level_zero_only) || !cube_mips_on(case.backend, &m);
+        let (mut resources, texture_json) = textures::textures(
+            &renderer,
+            &m,
+            &env,
+            case.material.parent().unwrap(),
+            case.control == Some("flipped_texture"),
+            level_zero_only,
+        );
+        let (mesh_json, gpu_mesh) = &meshes[usize::from(case.flat_normals)];
+        let files = back::write(&m, Target::Wgsl).unwrap();
+        let generated = dir.join(format!("case{i}_{}.js", stem(&case.material)));
+        std::fs::write(&generated, files[0].contents.as_bytes()).unwrap();
+        page_cases.push(serde_json::json!({
+            "size": SIZE,
+            "backend": case.backend,
+            "scene": "quad",
+            "module": url(&generated),
+            "mesh": mesh_json,
+            "model": scene.model.to_cols_array(),
+            "camera": camera_json(&scene.camera),
+            "lights": lights_json(&lights),
+            "textures": texture_json,
+            "control": case.control,
+        }));
+        // The same material on the standalone host, drawn by wgpu.
+        let standalone = compile_with(&case.material, "standalone");
+        let material = GpuMaterial::from_compiled(&renderer, &standalone, &mut resources).unwrap();
+        let frame = FrameUniform::new(&scene, 1.0).unwrap();
+        renderer
+            .render(&material, gpu_mesh, &frame, &target, [1.0, 0.0, 1.0, 1.0])
+            .unwrap();
+        expected.push(renderer.read_target(&target).unwrap().to_linear_f32());
+        textured.push(m.reflection.textures().next().is_some());
+    }
+    let pixels = render_in_browser(&dir, "examples", &page_cases);
+
+    let mut tally = browser::Tally::default();
+    let mut controls = 0;
+    for (i, case) in cases.iter().enumerate() {
+        let name = format!(
+            "{} ({}{})",
+            stem(&case.material),
+            case.backend,
+            case.control
+                .map(|c| format!(", control: {c}"))
+                .unwrap_or_default()
+        );
+        let image = &expected[i];
+        let browser_pixels = match &pixels[i] {
+            Ok(p) => p,
+            Err(e) => {
+                tally.fail(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        let d = Difference::between(|x, y, c| image.get_pixel(x, y).0[c], browser_pixels);
+        println!("{}", d.report(&name));
+        if case.control.is_some() {
+            if d.worst <= TOLERANCE {
+                tally.fail(format!(
+                    "{name}: the broken convention still matches ({}); the comparison cannot see it",
+                    d.worst
+                ));
+            }
+            controls += 1;
+            continue;
+        }
+        let exception = exception_for(case);
+        let html = dir.join("examples.html");
+        tally.check("three-tsl", &name, &d, exception, textured[i], &html);
+    }
+    if controls != 2 * BACKENDS.len() {
+        tally.fail(format!("only {controls} controls ran"));
+    }
+    let examples = example_materials().len() + 1;
+    tally.finish(examples * BACKENDS.len(), 8 * BACKENDS.len());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn three_tsl_normal_slot_matches_threes_normal_map() {
+    if !browser::have_chromium() || three_dir().is_none() {
+        return;
+    }
+    let Some(renderer) = test_renderer() else {
+        return;
+    };
+    let dir = scratch("three-tsl-slots");
+    let env = textures::environment();
+    let oracle = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three/normal_slot.ron");
+    let lit = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/slots/brick_wall_lit.ron");
+    let mut modules = Vec::new();
+    for (k, path) in [&oracle, &lit].into_iter().enumerate() {
+        let m = compile_with(path, "three-tsl");
+        assert!(!m.reflection.slots.is_empty(), "{}: slots", path.display());
+        let (_, texture_json) =
+            textures::textures(&renderer, &m, &env, path.parent().unwrap(), false, false);
+        let file = dir.join(format!("slots{k}_{}.js", stem(path)));
+        std::fs::write(
+            &file,
+            back::write(&m, Target::Wgsl).unwrap()[0]
+                .contents
+                .as_bytes(),
+        )
+        .unwrap();
+        modules.push((file, texture_json));
+    }
+    let (normal_module, normal_textures) = &modules[0];
+    let (lit_module, lit_textures) = &modules[1];
+    let mut cases = Vec::new();
+    for backend in BACKENDS {
+        cases.push(sphere_case(
+            backend,
+            "normal_oracle",
+            None,
+            normal_textures,
+            None,
+        ));
+        cases.push(sphere_case(
+            backend,
+            "normal_slot",
+            Some(normal_module),
+            normal_textures,
+            None,
+        ));
+        cases.push(sphere_case(
+            backend,
+            "normal_slot",
+            Some(normal_module),
+            normal_textures,
+            Some("tangent_sign"),
+        ));
+        cases.push(sphere_case(
+            backend,
+            "slots_only",
+            Some(lit_module),
+            lit_textures,
+            None,
+        ));
+    }
+    let pixels = all_rendered(render_in_browser(&dir, "slots", &cases));
+    let mut failures = Vec::new();
+    for (b, backend) in BACKENDS.iter().enumerate() {
+        let [three, slot, control, lit] = &pixels[4 * b..4 * b + 4] else {
+            unreachable!("four cases per backend")
+        };
+        let d = between_browsers(three, slot);
+        let name = format!("normalNode vs three's normalMap ({backend})");
+        println!("{}", d.report(&name));
+        if let Err(e) = d.check(&name, Some(&NORMAL_TOLERANCE)) {
+            failures.push(e);
+        }
+        let c = between_browsers(three, control);
+        println!(
+            "{}",
+            c.report(&format!("control: tangent sign negated ({backend})"))
+        );
+        if c.worst <= NORMAL_TOLERANCE.bound {
+            failures.push(format!("{backend}: the tangent-sign control still matches"));
+        }
+        // The slot example: lit by three, drawn (not the clear colour) without an error.
+        let drawn = lit.chunks(4).filter(|p| *p != [255, 0, 255, 255]).count();
+        println!("brick_wall_lit ({backend}): {drawn} pixels drawn");
+        if drawn < (SIZE * SIZE / 2) as usize {
+            failures.push(format!("{backend}: brick_wall_lit drew {drawn} pixels"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[path = "../materials/snapshot_tree.rs"]
+mod snapshot_tree;
+
+/// The modules under `tests/out/three-tsl/`: every example material, the slot example and the
+/// oracle's slot material, byte for byte (`SHADELOOM_BLESS=1` rewrites them). They are checked
+/// by running, not by reading: the tests above render the same bytes in three.js on both
+/// backends.
+#[test]
+fn three_tsl_modules_are_the_checked_in_snapshots() {
+    let dir = "three-tsl";
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut inputs = example_materials();
+    inputs.push(root.join("examples/slots/brick_wall_lit.ron"));
+    inputs.push(root.join("tests/hosts/three/normal_slot.ron"));
+    let mut tree = snapshot_tree::Tree::new();
+    for path in &inputs {
+        let m = compile_with(path, "three-tsl");
+        let files = back::write(&m, Target::Wgsl).unwrap();
+        assert_eq!(files.len(), 1, "{}: one module", path.display());
+        let js = files[0].contents.text().unwrap();
+        assert!(
+            js.contains("export function createNodeMaterial(THREE, TSL"),
+            "{js:.200}"
+        );
+        assert!(
+            js.contains("export function createSlots(THREE, TSL"),
+            "{js:.200}"
+        );
+        tree.insert(
+            Path::new(dir).join(format!("{}.js", stem(path))),
+            files[0].contents.as_bytes(),
+        );
+    }
+    snapshot_tree::check(&[dir], &tree);
+}

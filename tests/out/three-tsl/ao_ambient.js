@@ -1,0 +1,295 @@
+// shadeloom material `ao ambient` for three.js WebGPURenderer (the `three-tsl` host: TSL, both backends);
+// generated, do not edit.
+// Usage: import * as THREE from "three/webgpu"; import * as TSL from "three/tsl";
+//   mesh.material = createNodeMaterial(THREE, TSL, {  });
+//   or: applySlots(new THREE.MeshStandardNodeMaterial(), createSlots(THREE, TSL, { ... }), TSL);
+// Conventions: three's own (uv() as three's materials read it, textures as three configured
+// them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
+// Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
+// normalMap reads it.
+
+export const name = "ao ambient";
+/** Textures by name: what to load, its kind and colour space, the wrap the body expects. */
+export const textures = {};
+/** Parameters by the material's `node.param` name (setParameter brings values into the domain). */
+export const parameters = {
+  "albedo.value": {
+    "default": [
+      0.75,
+      0.7200000286102295,
+      0.6800000071525574
+    ],
+    "domain": "any",
+    "field": "n1_value",
+    "type": "vec3"
+  },
+  "ao.strength": {
+    "default": [
+      1.0
+    ],
+    "domain": {
+      "range": {
+        "max": 1.0,
+        "min": 0.0
+      }
+    },
+    "field": "n7_strength",
+    "type": "f32"
+  },
+  "sky.ground_color": {
+    "default": [
+      0.2199999988079071,
+      0.1899999976158142,
+      0.1599999964237213
+    ],
+    "domain": "any",
+    "field": "n0_ground_color",
+    "type": "vec3"
+  },
+  "sky.sky_color": {
+    "default": [
+      0.550000011920929,
+      0.6499999761581421,
+      0.8500000238418579
+    ],
+    "domain": "any",
+    "field": "n0_sky_color",
+    "type": "vec3"
+  },
+  "sky.sky_direction": {
+    "default": [
+      0.0,
+      1.0,
+      0.0
+    ],
+    "domain": {
+      "unit_vector": {
+        "fallback": [
+          0.0,
+          1.0,
+          0.0
+        ]
+      }
+    },
+    "field": "n0_sky_direction",
+    "type": "vec3"
+  }
+};
+/** The outputs that are slots of three's lit node materials, and what each feeds. */
+export const slots = {};
+
+/** The material's body, translated from its validated naga module: one function per
+ * WGSL function, building TSL nodes onto the stack of the Fn it is called in. */
+function program(TSL) {
+  const { dot, float, inverseSqrt, max, mix, saturate } = TSL;
+  function shadeloom_color(surface, material) {
+    const world_position = surface.world_position.toConst();
+    const b_normal_raw = surface.world_normal.toConst();
+    const b_normal = b_normal_raw.mul(inverseSqrt(max(dot(b_normal_raw, b_normal_raw), float(1e-30)))).toConst();
+    const n7_ao = surface.occlusion.toConst();
+    const b_light_dir0_light = surface.lights[0].position.toConst();
+    const b_light_dir0_raw = b_light_dir0_light.xyz.sub(world_position.mul(b_light_dir0_light.w)).toConst();
+    const b_light_dir0 = b_light_dir0_raw.mul(inverseSqrt(max(dot(b_light_dir0_raw, b_light_dir0_raw), float(1e-30)))).toConst();
+    const b_light_color0 = surface.lights[0].color.xyz.toConst();
+    const n0_cos = dot(b_normal, material.n0_sky_direction).toConst();
+    const n0_sky_weight = float(0.5).add(float(0.5).mul(n0_cos)).toConst();
+    const n0_color = mix(material.n0_ground_color, material.n0_sky_color, n0_sky_weight).toConst();
+    const n1_value = material.n1_value.toConst();
+    const n2_out = n0_color.mul(n1_value).toConst();
+    const n3_out = dot(b_normal, b_light_dir0).toConst();
+    const n4_out = max(n3_out, float(0.0)).toConst();
+    const n5_out = b_light_color0.mul(n4_out).toConst();
+    const n6_out = n5_out.mul(n1_value).toConst();
+    const n7_v = mix(float(1.0), saturate(n7_ao), material.n7_strength).toConst();
+    const n7_color = n2_out.mul(n7_v).add(n6_out).toConst();
+    return n7_color;
+  }
+  return {
+    "color": (...args) => {
+      return shadeloom_color(...args);
+    },
+  };
+}
+
+/** The surface record the body reads, from three's built-ins. */
+function surfaceNodes(THREE, TSL) {
+  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv, varying, vec4 } = TSL;
+  return {
+    world_position: positionWorld,
+    world_normal: varying(modelNormalMatrix.mul(normalLocal).normalize()),
+    occlusion: attribute("occlusion", "float"),
+    lights: lightUniforms(THREE, TSL),
+  };
+}
+
+const warnedScenes = new WeakSet();
+
+/** The four light slots the body reads, from three's lights: directional lights, then point
+ * lights, each in scene order with shadow casters first; lights past the fourth are left out
+ * (a console warning, once per scene). Position: a directional light's world direction towards
+ * the light (w = 0), a point light's world position (w = 1); colour: color * intensity. A point
+ * light's distance and decay, spot, hemisphere, ambient and rect-area lights are not read. */
+export function lightSlots(THREE, scene) {
+  const directional = [];
+  const point = [];
+  if (scene) {
+    scene.traverseVisible((o) => {
+      if (o.isDirectionalLight) directional.push(o);
+      else if (o.isPointLight) point.push(o);
+    });
+  }
+  const castersFirst = (list) => list.filter((l) => l.castShadow).concat(list.filter((l) => !l.castShadow));
+  const lights = castersFirst(directional).concat(castersFirst(point));
+  if (lights.length > 4 && !warnedScenes.has(scene)) {
+    warnedScenes.add(scene);
+    console.warn(`${name}: the material reads 4 lights; the scene has ${lights.length} directional + point lights, the last ${lights.length - 4} are left out`);
+  }
+  const slots = [];
+  for (let i = 0; i < 4; i++) {
+    const light = lights[i];
+    const position = new THREE.Vector4(0, 0, 0, 0);
+    const color = new THREE.Vector4(0, 0, 0, 0);
+    if (light) {
+      const at = new THREE.Vector3().setFromMatrixPosition(light.matrixWorld);
+      if (light.isDirectionalLight) {
+        const target = new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld);
+        const towards = at.sub(target).normalize();
+        position.set(towards.x, towards.y, towards.z, 0);
+      } else {
+        position.set(at.x, at.y, at.z, 1);
+      }
+      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, 1);
+    }
+    slots.push({ position, color });
+  }
+  return slots;
+}
+
+/** The light slots as uniforms, refreshed from the rendered scene once per render. */
+function lightUniforms(THREE, TSL) {
+  const { uniform } = TSL;
+  let cache = null;
+  const current = (frame) => {
+    if (cache === null || cache.scene !== frame.scene || cache.renderId !== frame.renderId) {
+      cache = { scene: frame.scene, renderId: frame.renderId, slots: lightSlots(THREE, frame.scene) };
+    }
+    return cache.slots;
+  };
+  return [0, 1, 2, 3].map((i) => ({
+    position: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].position),
+    color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
+  }));
+}
+
+/** The material block as uniform() nodes: by field (what the body reads) and by `node.param`. */
+function materialUniforms(THREE, TSL) {
+  const { uniform, uniformArray } = TSL;
+  const block = {};
+  const byName = {};
+  const n0_sky_color = uniform(new THREE.Vector3(0.55, 0.65, 0.85));
+  block["n0_sky_color"] = n0_sky_color;
+  byName["sky.sky_color"] = n0_sky_color;
+  const n0_ground_color = uniform(new THREE.Vector3(0.22, 0.19, 0.16));
+  block["n0_ground_color"] = n0_ground_color;
+  byName["sky.ground_color"] = n0_ground_color;
+  const n0_sky_direction = uniform(new THREE.Vector3(0.0, 1.0, 0.0));
+  block["n0_sky_direction"] = n0_sky_direction;
+  byName["sky.sky_direction"] = n0_sky_direction;
+  const n1_value = uniform(new THREE.Vector3(0.75, 0.72, 0.68));
+  block["n1_value"] = n1_value;
+  byName["albedo.value"] = n1_value;
+  const n7_strength = uniform(1.0);
+  block["n7_strength"] = n7_strength;
+  byName["ao.strength"] = n7_strength;
+  return { block, byName };
+}
+
+/** The texture nodes of `textureMaps` (a THREE.Texture per entry of `textures`, a CubeTexture
+ * for a cube). A texture is used as three configured it (filters, mipmaps, flipY, a render
+ * target's or PMREM's own state); only what the body relies on is set where it differs, on
+ * textures three uploads from an image: the wrap mode, and the colour space (sRGB decoded by
+ * the sampler, or data as is). */
+function textureNodes(THREE, TSL, textureMaps) {
+  const { texture, cubeTexture } = TSL;
+  const wraps = { repeat: THREE.RepeatWrapping, clamp_to_edge: THREE.ClampToEdgeWrapping, mirror_repeat: THREE.MirroredRepeatWrapping };
+  const nodes = {};
+  for (const [key, t] of Object.entries(textures)) {
+    const map = textureMaps[key];
+    if (!map || !map.isTexture) throw new Error(`${name}: needs textures.${key}, a THREE.Texture (${t.source})`);
+    const cube = t.dimension === "cube";
+    if (cube !== Boolean(map.isCubeTexture)) throw new Error(`${name}: textures.${key} must be a ${cube ? "THREE.CubeTexture" : "2D THREE.Texture"}`);
+    if (!map.isRenderTargetTexture && map.image) {
+      const wrap = wraps[t.wrap];
+      const colorSpace = t.colorSpace === "srgb" ? THREE.SRGBColorSpace : THREE.NoColorSpace;
+      const linear = colorSpace === THREE.NoColorSpace && map.colorSpace === THREE.LinearSRGBColorSpace;
+      if ((!cube && (map.wrapS !== wrap || map.wrapT !== wrap)) || (map.colorSpace !== colorSpace && !linear)) {
+        if (!cube) map.wrapS = map.wrapT = wrap;
+        if (!linear) map.colorSpace = colorSpace;
+        map.needsUpdate = true;
+      }
+    }
+    nodes[key] = cube ? cubeTexture(map) : texture(map);
+  }
+  return nodes;
+}
+
+/** The body's outputs as TSL nodes, over one surface record, one set of uniforms and textures. */
+function build(THREE, TSL, textureMaps) {
+  const maps = textureNodes(THREE, TSL, textureMaps);
+  const uniforms = materialUniforms(THREE, TSL);
+  const surface = surfaceNodes(THREE, TSL);
+  const body = program(TSL);
+  const args = [surface, uniforms.block];
+  return { output: (key) => body[key](...args), parameters: uniforms.byName };
+}
+
+/** The outputs that feed three's lit node materials, as the nodes they take: none (this material brings its own lighting: createNodeMaterial). */
+export function createSlots(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4, transformDirection, cameraViewMatrix } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const slots = { parameters: b.parameters };
+  return slots;
+}
+
+/** Gives three's lit node material (MeshStandardNodeMaterial, MeshPhongNodeMaterial, ...)
+ * the slots of createSlots; `uvNode` becomes the UV every texture of that material reads. */
+export function applySlots(material, slots, TSL) {
+  for (const key of ["normalNode", "colorNode", "aoNode", "emissiveNode", "metalnessNode", "roughnessNode"]) {
+    if (slots[key]) material[key] = slots[key];
+  }
+  if (slots.uvNode) material.contextNode = TSL.context({ getUV: () => slots.uvNode });
+  material.needsUpdate = true;
+  return material;
+}
+
+/** The whole material: a MeshBasicNodeMaterial whose colorNode is the material's colour (its own lighting). */
+export function createNodeMaterial(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4 } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const material = new THREE.MeshBasicNodeMaterial({ name });
+  material.colorNode = Fn(() => vec4(b.output("color"), 1))();
+  material.userData.shadeloom = { parameters: b.parameters };
+  return material;
+}
+
+/** Sets parameter `key` (`node.param`, see `parameters`) of a material from createNodeMaterial
+ * (or of the object createSlots returned), brought into its domain first as the body expects;
+ * `value` is a number or an array. */
+export function setParameter(target, key, value) {
+  const p = parameters[key];
+  if (!p) throw new Error(`${name}: no parameter ${key}; parameters: ${Object.keys(parameters).join(", ")}`);
+  const nodes = target.isMaterial ? target.userData.shadeloom.parameters : target.parameters;
+  let v = typeof value === "number" ? [value] : Array.from(value);
+  if (v.length !== p.default.length) throw new Error(`${name}: ${key} takes ${p.default.length} numbers, got ${v.length}`);
+  if (p.domain.unit_vector) {
+    const len = Math.hypot(...v);
+    v = len > 0 && isFinite(len) ? v.map((x) => x / len) : p.domain.unit_vector.fallback.slice();
+  } else if (p.domain.range) {
+    v = v.map((x) => (isNaN(x) ? p.domain.range.min : Math.min(Math.max(x, p.domain.range.min), p.domain.range.max)));
+  }
+  const node = nodes[key];
+  if (node.array) node.array.forEach((e, i) => e.fromArray(v, 4 * i));
+  else if (typeof node.value === "number") node.value = v[0];
+  else if (typeof node.value === "boolean") node.value = v[0] !== 0;
+  else node.value.fromArray(v);
+}

@@ -1,0 +1,404 @@
+// shadeloom material `brick wall` for three.js WebGPURenderer (the `three-tsl` host: TSL, both backends);
+// generated, do not edit.
+// Usage: import * as THREE from "three/webgpu"; import * as TSL from "three/tsl";
+//   mesh.material = createNodeMaterial(THREE, TSL, { t0: texture, t1: texture, t2: texture });
+//   or: applySlots(new THREE.MeshStandardNodeMaterial(), createSlots(THREE, TSL, { ... }), TSL);
+// Conventions: three's own (uv() as three's materials read it, textures as three configured
+// them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
+// Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
+// normalMap reads it.
+
+export const name = "brick wall";
+/** Textures by name: what to load, its kind and colour space, the wrap the body expects. */
+export const textures = {
+  "t0": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "normal_map",
+      "bump"
+    ],
+    "source": "@bricks_normal",
+    "wrap": "repeat"
+  },
+  "t1": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "height_map",
+      "pom"
+    ],
+    "source": "@bricks_height",
+    "wrap": "repeat"
+  },
+  "t2": {
+    "colorSpace": "srgb",
+    "dimension": "2d",
+    "nodes": [
+      "albedo",
+      "base"
+    ],
+    "source": "@bricks_albedo",
+    "wrap": "repeat"
+  }
+};
+/** Parameters by the material's `node.param` name (setParameter brings values into the domain). */
+export const parameters = {
+  "bump.strength": {
+    "default": [
+      1.0
+    ],
+    "domain": "any",
+    "field": "n4_strength",
+    "type": "f32"
+  },
+  "lit.ambient": {
+    "default": [
+      0.07999999821186066,
+      0.07999999821186066,
+      0.07999999821186066
+    ],
+    "domain": "any",
+    "field": "n7_ambient",
+    "type": "vec3"
+  },
+  "lit.exponent": {
+    "default": [
+      24.0
+    ],
+    "domain": {
+      "range": {
+        "max": 10000.0,
+        "min": 1.0
+      }
+    },
+    "field": "n7_exponent",
+    "type": "f32"
+  },
+  "lit.specular_color": {
+    "default": [
+      0.25,
+      0.25,
+      0.25
+    ],
+    "domain": "any",
+    "field": "n7_specular_color",
+    "type": "vec3"
+  },
+  "pom.bias": {
+    "default": [
+      0.03999999910593033
+    ],
+    "domain": "any",
+    "field": "n3_bias",
+    "type": "f32"
+  },
+  "pom.scale": {
+    "default": [
+      0.03999999910593033
+    ],
+    "domain": {
+      "range": {
+        "max": 3.4028234663852886e+38,
+        "min": 0.0
+      }
+    },
+    "field": "n3_scale",
+    "type": "f32"
+  }
+};
+/** The outputs that are slots of three's lit node materials, and what each feeds. */
+export const slots = {};
+
+/** The material's body, translated from its validated naga module: one function per
+ * WGSL function, building TSL nodes onto the stack of the Fn it is called in. */
+function program(TSL) {
+  const { Break, If, Loop, cross, dFdx, dFdy, dot, float, floor, int, inverseSqrt, max, min, mix, normalize, pow, reflect, select, vec2, vec3, vec4 } = TSL;
+  function shadeloom_color(surface, material, t0, t0_sampler, t1, t1_sampler, t2, t2_sampler) {
+    const n3_z = float(0).toVar();
+    const n3_h = float(0).toVar();
+    const n3_z_prev = float(0).toVar();
+    const n3_h_prev = float(0).toVar();
+    const n3_i = int(0).toVar();
+    const n3_marched_uv = vec2(0).toVar();
+    const b_position = surface.world_position.toConst();
+    const b_normal_raw = surface.world_normal.toConst();
+    const b_normal = b_normal_raw.mul(inverseSqrt(max(dot(b_normal_raw, b_normal_raw), float(1e-30)))).toConst();
+    const b_tangent_xyz_raw = surface.world_tangent.xyz.toConst();
+    const b_tangent_xyz = b_tangent_xyz_raw.mul(inverseSqrt(max(dot(b_tangent_xyz_raw, b_tangent_xyz_raw), float(1e-30)))).toConst();
+    const b_tangent = vec4(b_tangent_xyz, select(surface.world_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0))).toConst();
+    const n3_uv_in = surface.uv.toConst();
+    const b_camera_position = surface.camera_position.xyz.toConst();
+    const b_light_dir0_light = surface.lights[0].position.toConst();
+    const b_light_dir0_raw = b_light_dir0_light.xyz.sub(b_position.mul(b_light_dir0_light.w)).toConst();
+    const n2_light0_in = b_light_dir0_raw.mul(inverseSqrt(max(dot(b_light_dir0_raw, b_light_dir0_raw), float(1e-30)))).toConst();
+    const b_light_color0 = surface.lights[0].color.xyz.toConst();
+    const n2_b = select(b_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0)).mul(cross(b_normal, b_tangent.xyz)).toConst();
+    const n2_view_in = b_camera_position.sub(b_position).toConst();
+    const n2_view = vec3(dot(b_tangent.xyz, n2_view_in), dot(n2_b, n2_view_in), dot(b_normal, n2_view_in)).toConst();
+    const n2_light0 = vec3(dot(b_tangent.xyz, n2_light0_in), dot(n2_b, n2_light0_in), dot(b_normal, n2_light0_in)).toConst();
+    const n3_ddx = dFdx(n3_uv_in).toConst();
+    const n3_ddy = dFdy(n3_uv_in).toConst();
+    const n3_vn = n2_view.mul(inverseSqrt(max(dot(n2_view, n2_view), float(1e-30)))).toConst();
+    const n3_v = vec3(n3_vn.xy, max(n3_vn.z, float(0.05))).toConst();
+    const n3_layers = int(floor(mix(float(32.0), float(8.0), min(n3_v.z, float(1.0))).add(float(0.5)))).toConst();
+    const n3_slope = n3_v.xy.div(vec2(n3_v.z)).toConst();
+    const n3_top = material.n3_scale.sub(material.n3_bias).toConst();
+    const n3_dz = material.n3_scale.div(float(n3_layers)).toConst();
+    n3_z.assign(n3_top);
+    const _e105 = t1.sample(n3_uv_in.add(n3_slope.mul(n3_top))).grad(n3_ddx, n3_ddy).toConst();
+    n3_h.assign(material.n3_scale.mul(dot(_e105, vec4(float(1.0), float(0.0), float(0.0), float(0.0)))).sub(material.n3_bias));
+    const _e116 = n3_z.toConst();
+    n3_z_prev.assign(_e116);
+    const _e118 = n3_h.toConst();
+    n3_h_prev.assign(_e118);
+    Loop(() => {
+      const _e122 = n3_h.toConst();
+      const _e123 = n3_z.toConst();
+      const _e125 = n3_i.toConst();
+      If(_e122.greaterThanEqual(_e123).or(_e125.greaterThanEqual(n3_layers)), () => {
+        Break();
+      });
+      const _e128 = n3_z.toConst();
+      n3_z_prev.assign(_e128);
+      const _e129 = n3_h.toConst();
+      n3_h_prev.assign(_e129);
+      const _e130 = n3_i.toConst();
+      n3_i.assign(_e130.add(int(1)));
+      const _e133 = n3_i.toConst();
+      n3_z.assign(n3_top.sub(float(_e133).mul(n3_dz)));
+      const _e138 = n3_z.toConst();
+      const _e141 = t1.sample(n3_uv_in.add(n3_slope.mul(_e138))).grad(n3_ddx, n3_ddy).toConst();
+      n3_h.assign(material.n3_scale.mul(dot(_e141, vec4(float(1.0), float(0.0), float(0.0), float(0.0)))).sub(material.n3_bias));
+    });
+    const _e151 = n3_z.toConst();
+    n3_marched_uv.assign(n3_uv_in.add(n3_slope.mul(_e151)));
+    const _e155 = n3_i.toConst();
+    If(_e155.notEqual(int(0)), () => {
+      const _e158 = n3_z_prev.toConst();
+      const _e159 = n3_h_prev.toConst();
+      const n3_above = _e158.sub(_e159).toConst();
+      const _e161 = n3_h.toConst();
+      const _e162 = n3_z.toConst();
+      const n3_below = max(_e161.sub(_e162), float(0.0)).toConst();
+      const n3_f = select(n3_above.add(n3_below).greaterThan(float(1e-20)), n3_above.div(n3_above.add(n3_below)), float(1.0)).toConst();
+      const _e173 = n3_z_prev.toConst();
+      const _e174 = n3_z.toConst();
+      n3_marched_uv.assign(n3_uv_in.add(n3_slope.mul(mix(_e173, _e174, n3_f))));
+    });
+    const n3_uv = n3_marched_uv.toConst();
+    const _e179 = t0.sample(n3_uv).toConst();
+    const n4_d = _e179.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
+    const n4_s = material.n4_strength.toConst();
+    const n4_m = n4_d.mul(vec3(n4_s, n4_s, float(1.0))).toConst();
+    const n4_m2 = dot(n4_m, n4_m).toConst();
+    const n4_normal = select(dot(n4_d, n4_d).greaterThanEqual(float(0.0001)).and(n4_m2.greaterThan(float(1e-12))), normalize(n4_m), vec3(float(0.0), float(0.0), float(1.0))).toConst();
+    const _e205 = dFdx(n3_uv_in).toConst();
+    const _e206 = dFdy(n3_uv_in).toConst();
+    const n6_rgba = t2.sample(n3_uv).grad(_e205, _e206).toConst();
+    const n6_rgb = n6_rgba.xyz.toConst();
+    const n7_v = n2_view.mul(inverseSqrt(max(dot(n2_view, n2_view), float(1e-30)))).toConst();
+    const n7_e = material.n7_exponent.toConst();
+    const n7_l0 = n2_light0.mul(inverseSqrt(max(dot(n2_light0, n2_light0), float(1e-30)))).toConst();
+    const n7_ndl0 = dot(n4_normal, n7_l0).toConst();
+    const n7_c0 = dot(reflect(n7_l0.negate(), n4_normal), n7_v).toConst();
+    const n7_s0 = select(n7_ndl0.greaterThan(float(0.0)).and(n7_c0.greaterThan(float(0.0))), pow(max(n7_c0, float(0.0)), n7_e), float(0.0)).toConst();
+    const n7_diffuse = n6_rgb.mul(b_light_color0.mul(max(n7_ndl0, float(0.0)))).toConst();
+    const n7_specular = material.n7_specular_color.mul(b_light_color0.mul(n7_s0)).toConst();
+    const n7_color = material.n7_ambient.mul(n6_rgb).add(n7_diffuse).add(n7_specular).toConst();
+    return n7_color;
+  }
+  return {
+    "color": (...args) => {
+      return shadeloom_color(...args);
+    },
+  };
+}
+
+/** The surface record the body reads, from three's built-ins. */
+function surfaceNodes(THREE, TSL) {
+  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv, varying, vec4 } = TSL;
+  return {
+    world_position: positionWorld,
+    world_normal: varying(modelNormalMatrix.mul(normalLocal).normalize()),
+    world_tangent: varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w)),
+    uv: uv(),
+    camera_position: vec4(cameraPosition, 1),
+    lights: lightUniforms(THREE, TSL),
+  };
+}
+
+const warnedScenes = new WeakSet();
+
+/** The four light slots the body reads, from three's lights: directional lights, then point
+ * lights, each in scene order with shadow casters first; lights past the fourth are left out
+ * (a console warning, once per scene). Position: a directional light's world direction towards
+ * the light (w = 0), a point light's world position (w = 1); colour: color * intensity. A point
+ * light's distance and decay, spot, hemisphere, ambient and rect-area lights are not read. */
+export function lightSlots(THREE, scene) {
+  const directional = [];
+  const point = [];
+  if (scene) {
+    scene.traverseVisible((o) => {
+      if (o.isDirectionalLight) directional.push(o);
+      else if (o.isPointLight) point.push(o);
+    });
+  }
+  const castersFirst = (list) => list.filter((l) => l.castShadow).concat(list.filter((l) => !l.castShadow));
+  const lights = castersFirst(directional).concat(castersFirst(point));
+  if (lights.length > 4 && !warnedScenes.has(scene)) {
+    warnedScenes.add(scene);
+    console.warn(`${name}: the material reads 4 lights; the scene has ${lights.length} directional + point lights, the last ${lights.length - 4} are left out`);
+  }
+  const slots = [];
+  for (let i = 0; i < 4; i++) {
+    const light = lights[i];
+    const position = new THREE.Vector4(0, 0, 0, 0);
+    const color = new THREE.Vector4(0, 0, 0, 0);
+    if (light) {
+      const at = new THREE.Vector3().setFromMatrixPosition(light.matrixWorld);
+      if (light.isDirectionalLight) {
+        const target = new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld);
+        const towards = at.sub(target).normalize();
+        position.set(towards.x, towards.y, towards.z, 0);
+      } else {
+        position.set(at.x, at.y, at.z, 1);
+      }
+      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, 1);
+    }
+    slots.push({ position, color });
+  }
+  return slots;
+}
+
+/** The light slots as uniforms, refreshed from the rendered scene once per render. */
+function lightUniforms(THREE, TSL) {
+  const { uniform } = TSL;
+  let cache = null;
+  const current = (frame) => {
+    if (cache === null || cache.scene !== frame.scene || cache.renderId !== frame.renderId) {
+      cache = { scene: frame.scene, renderId: frame.renderId, slots: lightSlots(THREE, frame.scene) };
+    }
+    return cache.slots;
+  };
+  return [0, 1, 2, 3].map((i) => ({
+    position: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].position),
+    color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
+  }));
+}
+
+/** The material block as uniform() nodes: by field (what the body reads) and by `node.param`. */
+function materialUniforms(THREE, TSL) {
+  const { uniform, uniformArray } = TSL;
+  const block = {};
+  const byName = {};
+  const n3_scale = uniform(0.04);
+  block["n3_scale"] = n3_scale;
+  byName["pom.scale"] = n3_scale;
+  const n3_bias = uniform(0.04);
+  block["n3_bias"] = n3_bias;
+  byName["pom.bias"] = n3_bias;
+  const n4_strength = uniform(1.0);
+  block["n4_strength"] = n4_strength;
+  byName["bump.strength"] = n4_strength;
+  const n7_specular_color = uniform(new THREE.Vector3(0.25, 0.25, 0.25));
+  block["n7_specular_color"] = n7_specular_color;
+  byName["lit.specular_color"] = n7_specular_color;
+  const n7_exponent = uniform(24.0);
+  block["n7_exponent"] = n7_exponent;
+  byName["lit.exponent"] = n7_exponent;
+  const n7_ambient = uniform(new THREE.Vector3(0.08, 0.08, 0.08));
+  block["n7_ambient"] = n7_ambient;
+  byName["lit.ambient"] = n7_ambient;
+  return { block, byName };
+}
+
+/** The texture nodes of `textureMaps` (a THREE.Texture per entry of `textures`, a CubeTexture
+ * for a cube). A texture is used as three configured it (filters, mipmaps, flipY, a render
+ * target's or PMREM's own state); only what the body relies on is set where it differs, on
+ * textures three uploads from an image: the wrap mode, and the colour space (sRGB decoded by
+ * the sampler, or data as is). */
+function textureNodes(THREE, TSL, textureMaps) {
+  const { texture, cubeTexture } = TSL;
+  const wraps = { repeat: THREE.RepeatWrapping, clamp_to_edge: THREE.ClampToEdgeWrapping, mirror_repeat: THREE.MirroredRepeatWrapping };
+  const nodes = {};
+  for (const [key, t] of Object.entries(textures)) {
+    const map = textureMaps[key];
+    if (!map || !map.isTexture) throw new Error(`${name}: needs textures.${key}, a THREE.Texture (${t.source})`);
+    const cube = t.dimension === "cube";
+    if (cube !== Boolean(map.isCubeTexture)) throw new Error(`${name}: textures.${key} must be a ${cube ? "THREE.CubeTexture" : "2D THREE.Texture"}`);
+    if (!map.isRenderTargetTexture && map.image) {
+      const wrap = wraps[t.wrap];
+      const colorSpace = t.colorSpace === "srgb" ? THREE.SRGBColorSpace : THREE.NoColorSpace;
+      const linear = colorSpace === THREE.NoColorSpace && map.colorSpace === THREE.LinearSRGBColorSpace;
+      if ((!cube && (map.wrapS !== wrap || map.wrapT !== wrap)) || (map.colorSpace !== colorSpace && !linear)) {
+        if (!cube) map.wrapS = map.wrapT = wrap;
+        if (!linear) map.colorSpace = colorSpace;
+        map.needsUpdate = true;
+      }
+    }
+    nodes[key] = cube ? cubeTexture(map) : texture(map);
+  }
+  return nodes;
+}
+
+/** The body's outputs as TSL nodes, over one surface record, one set of uniforms and textures. */
+function build(THREE, TSL, textureMaps) {
+  const maps = textureNodes(THREE, TSL, textureMaps);
+  const uniforms = materialUniforms(THREE, TSL);
+  const surface = surfaceNodes(THREE, TSL);
+  const body = program(TSL);
+  const args = [surface, uniforms.block, maps["t0"], null, maps["t1"], null, maps["t2"], null];
+  return { output: (key) => body[key](...args), parameters: uniforms.byName };
+}
+
+/** The outputs that feed three's lit node materials, as the nodes they take: none (this material brings its own lighting: createNodeMaterial). */
+export function createSlots(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4, transformDirection, cameraViewMatrix } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const slots = { parameters: b.parameters };
+  return slots;
+}
+
+/** Gives three's lit node material (MeshStandardNodeMaterial, MeshPhongNodeMaterial, ...)
+ * the slots of createSlots; `uvNode` becomes the UV every texture of that material reads. */
+export function applySlots(material, slots, TSL) {
+  for (const key of ["normalNode", "colorNode", "aoNode", "emissiveNode", "metalnessNode", "roughnessNode"]) {
+    if (slots[key]) material[key] = slots[key];
+  }
+  if (slots.uvNode) material.contextNode = TSL.context({ getUV: () => slots.uvNode });
+  material.needsUpdate = true;
+  return material;
+}
+
+/** The whole material: a MeshBasicNodeMaterial whose colorNode is the material's colour (its own lighting). */
+export function createNodeMaterial(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4 } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const material = new THREE.MeshBasicNodeMaterial({ name });
+  material.colorNode = Fn(() => vec4(b.output("color"), 1))();
+  material.userData.shadeloom = { parameters: b.parameters };
+  return material;
+}
+
+/** Sets parameter `key` (`node.param`, see `parameters`) of a material from createNodeMaterial
+ * (or of the object createSlots returned), brought into its domain first as the body expects;
+ * `value` is a number or an array. */
+export function setParameter(target, key, value) {
+  const p = parameters[key];
+  if (!p) throw new Error(`${name}: no parameter ${key}; parameters: ${Object.keys(parameters).join(", ")}`);
+  const nodes = target.isMaterial ? target.userData.shadeloom.parameters : target.parameters;
+  let v = typeof value === "number" ? [value] : Array.from(value);
+  if (v.length !== p.default.length) throw new Error(`${name}: ${key} takes ${p.default.length} numbers, got ${v.length}`);
+  if (p.domain.unit_vector) {
+    const len = Math.hypot(...v);
+    v = len > 0 && isFinite(len) ? v.map((x) => x / len) : p.domain.unit_vector.fallback.slice();
+  } else if (p.domain.range) {
+    v = v.map((x) => (isNaN(x) ? p.domain.range.min : Math.min(Math.max(x, p.domain.range.min), p.domain.range.max)));
+  }
+  const node = nodes[key];
+  if (node.array) node.array.forEach((e, i) => e.fromArray(v, 4 * i));
+  else if (typeof node.value === "number") node.value = v[0];
+  else if (typeof node.value === "boolean") node.value = v[0] !== 0;
+  else node.value.fromArray(v);
+}

@@ -1,0 +1,415 @@
+// shadeloom material `brick wall (engine-lit)` for three.js WebGPURenderer (the `three-tsl` host: TSL, both backends);
+// generated, do not edit.
+// Usage: import * as THREE from "three/webgpu"; import * as TSL from "three/tsl";
+//   mesh.material = createNodeMaterial(THREE, TSL, { t0: texture, t1: texture });
+//   or: applySlots(new THREE.MeshStandardNodeMaterial(), createSlots(THREE, TSL, { ... }), TSL);
+// Conventions: three's own (uv() as three's materials read it, textures as three configured
+// them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
+// Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
+// normalMap reads it.
+
+export const name = "brick wall (engine-lit)";
+/** Textures by name: what to load, its kind and colour space, the wrap the body expects. */
+export const textures = {
+  "t0": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "normal_map",
+      "bump"
+    ],
+    "source": "@bricks_normal",
+    "wrap": "repeat"
+  },
+  "t1": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "height_map",
+      "pom"
+    ],
+    "source": "@bricks_height",
+    "wrap": "repeat"
+  }
+};
+/** Parameters by the material's `node.param` name (setParameter brings values into the domain). */
+export const parameters = {
+  "bump.strength": {
+    "default": [
+      1.0
+    ],
+    "domain": "any",
+    "field": "n4_strength",
+    "type": "f32"
+  },
+  "pom.bias": {
+    "default": [
+      0.03999999910593033
+    ],
+    "domain": "any",
+    "field": "n3_bias",
+    "type": "f32"
+  },
+  "pom.scale": {
+    "default": [
+      0.03999999910593033
+    ],
+    "domain": {
+      "range": {
+        "max": 3.4028234663852886e+38,
+        "min": 0.0
+      }
+    },
+    "field": "n3_scale",
+    "type": "f32"
+  }
+};
+/** The outputs that are slots of three's lit node materials, and what each feeds. */
+export const slots = {
+  "normal": "normalNode",
+  "uv": "uvNode (material.contextNode getUV: every texture of three's material)"
+};
+
+/** The material's body, translated from its validated naga module: one function per
+ * WGSL function, building TSL nodes onto the stack of the Fn it is called in. */
+function program(TSL) {
+  const { Break, If, Loop, cross, dFdx, dFdy, dot, float, floor, int, inverseSqrt, max, min, mix, normalize, select, vec2, vec3, vec4 } = TSL;
+  function shadeloom_output0(surface, material, t0, t0_sampler, t1, t1_sampler) {
+    const n3_z = float(0).toVar();
+    const n3_h = float(0).toVar();
+    const n3_z_prev = float(0).toVar();
+    const n3_h_prev = float(0).toVar();
+    const n3_i = int(0).toVar();
+    const n3_marched_uv = vec2(0).toVar();
+    const b_position = surface.world_position.toConst();
+    const b_normal_raw = surface.world_normal.toConst();
+    const b_normal = b_normal_raw.mul(inverseSqrt(max(dot(b_normal_raw, b_normal_raw), float(1e-30)))).toConst();
+    const b_tangent_xyz_raw = surface.world_tangent.xyz.toConst();
+    const b_tangent_xyz = b_tangent_xyz_raw.mul(inverseSqrt(max(dot(b_tangent_xyz_raw, b_tangent_xyz_raw), float(1e-30)))).toConst();
+    const b_tangent = vec4(b_tangent_xyz, select(surface.world_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0))).toConst();
+    const n3_uv_in = surface.uv.toConst();
+    const b_camera_position = surface.camera_position.xyz.toConst();
+    const n2_b = select(b_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0)).mul(cross(b_normal, b_tangent.xyz)).toConst();
+    const n2_view_in = b_camera_position.sub(b_position).toConst();
+    const n2_view = vec3(dot(b_tangent.xyz, n2_view_in), dot(n2_b, n2_view_in), dot(b_normal, n2_view_in)).toConst();
+    const n3_ddx = dFdx(n3_uv_in).toConst();
+    const n3_ddy = dFdy(n3_uv_in).toConst();
+    const n3_vn = n2_view.mul(inverseSqrt(max(dot(n2_view, n2_view), float(1e-30)))).toConst();
+    const n3_v = vec3(n3_vn.xy, max(n3_vn.z, float(0.05))).toConst();
+    const n3_layers = int(floor(mix(float(32.0), float(8.0), min(n3_v.z, float(1.0))).add(float(0.5)))).toConst();
+    const n3_slope = n3_v.xy.div(vec2(n3_v.z)).toConst();
+    const n3_top = material.n3_scale.sub(material.n3_bias).toConst();
+    const n3_dz = material.n3_scale.div(float(n3_layers)).toConst();
+    n3_z.assign(n3_top);
+    const _e82 = t1.sample(n3_uv_in.add(n3_slope.mul(n3_top))).grad(n3_ddx, n3_ddy).toConst();
+    n3_h.assign(material.n3_scale.mul(dot(_e82, vec4(float(1.0), float(0.0), float(0.0), float(0.0)))).sub(material.n3_bias));
+    const _e93 = n3_z.toConst();
+    n3_z_prev.assign(_e93);
+    const _e95 = n3_h.toConst();
+    n3_h_prev.assign(_e95);
+    Loop(() => {
+      const _e99 = n3_h.toConst();
+      const _e100 = n3_z.toConst();
+      const _e102 = n3_i.toConst();
+      If(_e99.greaterThanEqual(_e100).or(_e102.greaterThanEqual(n3_layers)), () => {
+        Break();
+      });
+      const _e105 = n3_z.toConst();
+      n3_z_prev.assign(_e105);
+      const _e106 = n3_h.toConst();
+      n3_h_prev.assign(_e106);
+      const _e107 = n3_i.toConst();
+      n3_i.assign(_e107.add(int(1)));
+      const _e110 = n3_i.toConst();
+      n3_z.assign(n3_top.sub(float(_e110).mul(n3_dz)));
+      const _e115 = n3_z.toConst();
+      const _e118 = t1.sample(n3_uv_in.add(n3_slope.mul(_e115))).grad(n3_ddx, n3_ddy).toConst();
+      n3_h.assign(material.n3_scale.mul(dot(_e118, vec4(float(1.0), float(0.0), float(0.0), float(0.0)))).sub(material.n3_bias));
+    });
+    const _e128 = n3_z.toConst();
+    n3_marched_uv.assign(n3_uv_in.add(n3_slope.mul(_e128)));
+    const _e132 = n3_i.toConst();
+    If(_e132.notEqual(int(0)), () => {
+      const _e135 = n3_z_prev.toConst();
+      const _e136 = n3_h_prev.toConst();
+      const n3_above = _e135.sub(_e136).toConst();
+      const _e138 = n3_h.toConst();
+      const _e139 = n3_z.toConst();
+      const n3_below = max(_e138.sub(_e139), float(0.0)).toConst();
+      const n3_f = select(n3_above.add(n3_below).greaterThan(float(1e-20)), n3_above.div(n3_above.add(n3_below)), float(1.0)).toConst();
+      const _e150 = n3_z_prev.toConst();
+      const _e151 = n3_z.toConst();
+      n3_marched_uv.assign(n3_uv_in.add(n3_slope.mul(mix(_e150, _e151, n3_f))));
+    });
+    const n3_uv = n3_marched_uv.toConst();
+    const _e156 = t0.sample(n3_uv).toConst();
+    const n4_d = _e156.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
+    const n4_s = material.n4_strength.toConst();
+    const n4_m = n4_d.mul(vec3(n4_s, n4_s, float(1.0))).toConst();
+    const n4_m2 = dot(n4_m, n4_m).toConst();
+    const n4_tangent_normal = select(dot(n4_d, n4_d).greaterThanEqual(float(0.0001)).and(n4_m2.greaterThan(float(1e-12))), normalize(n4_m), vec3(float(0.0), float(0.0), float(1.0))).toConst();
+    const n4_frame_b = b_tangent.w.mul(cross(b_normal, b_tangent.xyz)).toConst();
+    const n4_frame_p = b_tangent.xyz.mul(n4_tangent_normal.x).add(n4_frame_b.mul(n4_tangent_normal.y)).add(b_normal.mul(n4_tangent_normal.z)).toConst();
+    const n4_frame_p2 = dot(n4_frame_p, n4_frame_p).toConst();
+    const n4_normal = select(n4_frame_p2.greaterThan(float(1e-12)), normalize(n4_frame_p), b_normal).toConst();
+    return n4_normal;
+  }
+  function shadeloom_output1(surface, material, t0, t0_sampler, t1, t1_sampler) {
+    const n3_z = float(0).toVar();
+    const n3_h = float(0).toVar();
+    const n3_z_prev = float(0).toVar();
+    const n3_h_prev = float(0).toVar();
+    const n3_i = int(0).toVar();
+    const n3_marched_uv = vec2(0).toVar();
+    const b_position = surface.world_position.toConst();
+    const b_normal_raw = surface.world_normal.toConst();
+    const b_normal = b_normal_raw.mul(inverseSqrt(max(dot(b_normal_raw, b_normal_raw), float(1e-30)))).toConst();
+    const b_tangent_xyz_raw = surface.world_tangent.xyz.toConst();
+    const b_tangent_xyz = b_tangent_xyz_raw.mul(inverseSqrt(max(dot(b_tangent_xyz_raw, b_tangent_xyz_raw), float(1e-30)))).toConst();
+    const b_tangent = vec4(b_tangent_xyz, select(surface.world_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0))).toConst();
+    const n3_uv_in = surface.uv.toConst();
+    const b_camera_position = surface.camera_position.xyz.toConst();
+    const n2_b = select(b_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0)).mul(cross(b_normal, b_tangent.xyz)).toConst();
+    const n2_view_in = b_camera_position.sub(b_position).toConst();
+    const n2_view = vec3(dot(b_tangent.xyz, n2_view_in), dot(n2_b, n2_view_in), dot(b_normal, n2_view_in)).toConst();
+    const n3_ddx = dFdx(n3_uv_in).toConst();
+    const n3_ddy = dFdy(n3_uv_in).toConst();
+    const n3_vn = n2_view.mul(inverseSqrt(max(dot(n2_view, n2_view), float(1e-30)))).toConst();
+    const n3_v = vec3(n3_vn.xy, max(n3_vn.z, float(0.05))).toConst();
+    const n3_layers = int(floor(mix(float(32.0), float(8.0), min(n3_v.z, float(1.0))).add(float(0.5)))).toConst();
+    const n3_slope = n3_v.xy.div(vec2(n3_v.z)).toConst();
+    const n3_top = material.n3_scale.sub(material.n3_bias).toConst();
+    const n3_dz = material.n3_scale.div(float(n3_layers)).toConst();
+    n3_z.assign(n3_top);
+    const _e82 = t1.sample(n3_uv_in.add(n3_slope.mul(n3_top))).grad(n3_ddx, n3_ddy).toConst();
+    n3_h.assign(material.n3_scale.mul(dot(_e82, vec4(float(1.0), float(0.0), float(0.0), float(0.0)))).sub(material.n3_bias));
+    const _e93 = n3_z.toConst();
+    n3_z_prev.assign(_e93);
+    const _e95 = n3_h.toConst();
+    n3_h_prev.assign(_e95);
+    Loop(() => {
+      const _e99 = n3_h.toConst();
+      const _e100 = n3_z.toConst();
+      const _e102 = n3_i.toConst();
+      If(_e99.greaterThanEqual(_e100).or(_e102.greaterThanEqual(n3_layers)), () => {
+        Break();
+      });
+      const _e105 = n3_z.toConst();
+      n3_z_prev.assign(_e105);
+      const _e106 = n3_h.toConst();
+      n3_h_prev.assign(_e106);
+      const _e107 = n3_i.toConst();
+      n3_i.assign(_e107.add(int(1)));
+      const _e110 = n3_i.toConst();
+      n3_z.assign(n3_top.sub(float(_e110).mul(n3_dz)));
+      const _e115 = n3_z.toConst();
+      const _e118 = t1.sample(n3_uv_in.add(n3_slope.mul(_e115))).grad(n3_ddx, n3_ddy).toConst();
+      n3_h.assign(material.n3_scale.mul(dot(_e118, vec4(float(1.0), float(0.0), float(0.0), float(0.0)))).sub(material.n3_bias));
+    });
+    const _e128 = n3_z.toConst();
+    n3_marched_uv.assign(n3_uv_in.add(n3_slope.mul(_e128)));
+    const _e132 = n3_i.toConst();
+    If(_e132.notEqual(int(0)), () => {
+      const _e135 = n3_z_prev.toConst();
+      const _e136 = n3_h_prev.toConst();
+      const n3_above = _e135.sub(_e136).toConst();
+      const _e138 = n3_h.toConst();
+      const _e139 = n3_z.toConst();
+      const n3_below = max(_e138.sub(_e139), float(0.0)).toConst();
+      const n3_f = select(n3_above.add(n3_below).greaterThan(float(1e-20)), n3_above.div(n3_above.add(n3_below)), float(1.0)).toConst();
+      const _e150 = n3_z_prev.toConst();
+      const _e151 = n3_z.toConst();
+      n3_marched_uv.assign(n3_uv_in.add(n3_slope.mul(mix(_e150, _e151, n3_f))));
+    });
+    const n3_uv = n3_marched_uv.toConst();
+    return n3_uv;
+  }
+  return {
+    "normal": (...args) => {
+      return shadeloom_output0(...args);
+    },
+    "uv": (...args) => {
+      return shadeloom_output1(...args);
+    },
+  };
+}
+
+/** The surface record the body reads, from three's built-ins. */
+function surfaceNodes(THREE, TSL) {
+  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv, varying, vec4 } = TSL;
+  return {
+    world_position: positionWorld,
+    world_normal: varying(modelNormalMatrix.mul(normalLocal).normalize()),
+    world_tangent: varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w)),
+    uv: uv(),
+    camera_position: vec4(cameraPosition, 1),
+    lights: lightUniforms(THREE, TSL),
+  };
+}
+
+const warnedScenes = new WeakSet();
+
+/** The four light slots the body reads, from three's lights: directional lights, then point
+ * lights, each in scene order with shadow casters first; lights past the fourth are left out
+ * (a console warning, once per scene). Position: a directional light's world direction towards
+ * the light (w = 0), a point light's world position (w = 1); colour: color * intensity. A point
+ * light's distance and decay, spot, hemisphere, ambient and rect-area lights are not read. */
+export function lightSlots(THREE, scene) {
+  const directional = [];
+  const point = [];
+  if (scene) {
+    scene.traverseVisible((o) => {
+      if (o.isDirectionalLight) directional.push(o);
+      else if (o.isPointLight) point.push(o);
+    });
+  }
+  const castersFirst = (list) => list.filter((l) => l.castShadow).concat(list.filter((l) => !l.castShadow));
+  const lights = castersFirst(directional).concat(castersFirst(point));
+  if (lights.length > 4 && !warnedScenes.has(scene)) {
+    warnedScenes.add(scene);
+    console.warn(`${name}: the material reads 4 lights; the scene has ${lights.length} directional + point lights, the last ${lights.length - 4} are left out`);
+  }
+  const slots = [];
+  for (let i = 0; i < 4; i++) {
+    const light = lights[i];
+    const position = new THREE.Vector4(0, 0, 0, 0);
+    const color = new THREE.Vector4(0, 0, 0, 0);
+    if (light) {
+      const at = new THREE.Vector3().setFromMatrixPosition(light.matrixWorld);
+      if (light.isDirectionalLight) {
+        const target = new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld);
+        const towards = at.sub(target).normalize();
+        position.set(towards.x, towards.y, towards.z, 0);
+      } else {
+        position.set(at.x, at.y, at.z, 1);
+      }
+      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, 1);
+    }
+    slots.push({ position, color });
+  }
+  return slots;
+}
+
+/** The light slots as uniforms, refreshed from the rendered scene once per render. */
+function lightUniforms(THREE, TSL) {
+  const { uniform } = TSL;
+  let cache = null;
+  const current = (frame) => {
+    if (cache === null || cache.scene !== frame.scene || cache.renderId !== frame.renderId) {
+      cache = { scene: frame.scene, renderId: frame.renderId, slots: lightSlots(THREE, frame.scene) };
+    }
+    return cache.slots;
+  };
+  return [0, 1, 2, 3].map((i) => ({
+    position: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].position),
+    color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
+  }));
+}
+
+/** The material block as uniform() nodes: by field (what the body reads) and by `node.param`. */
+function materialUniforms(THREE, TSL) {
+  const { uniform, uniformArray } = TSL;
+  const block = {};
+  const byName = {};
+  const n3_scale = uniform(0.04);
+  block["n3_scale"] = n3_scale;
+  byName["pom.scale"] = n3_scale;
+  const n3_bias = uniform(0.04);
+  block["n3_bias"] = n3_bias;
+  byName["pom.bias"] = n3_bias;
+  const n4_strength = uniform(1.0);
+  block["n4_strength"] = n4_strength;
+  byName["bump.strength"] = n4_strength;
+  return { block, byName };
+}
+
+/** The texture nodes of `textureMaps` (a THREE.Texture per entry of `textures`, a CubeTexture
+ * for a cube). A texture is used as three configured it (filters, mipmaps, flipY, a render
+ * target's or PMREM's own state); only what the body relies on is set where it differs, on
+ * textures three uploads from an image: the wrap mode, and the colour space (sRGB decoded by
+ * the sampler, or data as is). */
+function textureNodes(THREE, TSL, textureMaps) {
+  const { texture, cubeTexture } = TSL;
+  const wraps = { repeat: THREE.RepeatWrapping, clamp_to_edge: THREE.ClampToEdgeWrapping, mirror_repeat: THREE.MirroredRepeatWrapping };
+  const nodes = {};
+  for (const [key, t] of Object.entries(textures)) {
+    const map = textureMaps[key];
+    if (!map || !map.isTexture) throw new Error(`${name}: needs textures.${key}, a THREE.Texture (${t.source})`);
+    const cube = t.dimension === "cube";
+    if (cube !== Boolean(map.isCubeTexture)) throw new Error(`${name}: textures.${key} must be a ${cube ? "THREE.CubeTexture" : "2D THREE.Texture"}`);
+    if (!map.isRenderTargetTexture && map.image) {
+      const wrap = wraps[t.wrap];
+      const colorSpace = t.colorSpace === "srgb" ? THREE.SRGBColorSpace : THREE.NoColorSpace;
+      const linear = colorSpace === THREE.NoColorSpace && map.colorSpace === THREE.LinearSRGBColorSpace;
+      if ((!cube && (map.wrapS !== wrap || map.wrapT !== wrap)) || (map.colorSpace !== colorSpace && !linear)) {
+        if (!cube) map.wrapS = map.wrapT = wrap;
+        if (!linear) map.colorSpace = colorSpace;
+        map.needsUpdate = true;
+      }
+    }
+    nodes[key] = cube ? cubeTexture(map) : texture(map);
+  }
+  return nodes;
+}
+
+/** The body's outputs as TSL nodes, over one surface record, one set of uniforms and textures. */
+function build(THREE, TSL, textureMaps) {
+  const maps = textureNodes(THREE, TSL, textureMaps);
+  const uniforms = materialUniforms(THREE, TSL);
+  const surface = surfaceNodes(THREE, TSL);
+  const body = program(TSL);
+  const args = [surface, uniforms.block, maps["t0"], null, maps["t1"], null];
+  return { output: (key) => body[key](...args), parameters: uniforms.byName };
+}
+
+/** The outputs that feed three's lit node materials, as the nodes they take: normal, uv. */
+export function createSlots(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4, transformDirection, cameraViewMatrix } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const slots = { parameters: b.parameters };
+  slots.normalNode = Fn(() => transformDirection(b.output("normal"), cameraViewMatrix))();
+  slots.uvNode = Fn(() => b.output("uv"))();
+  return slots;
+}
+
+/** Gives three's lit node material (MeshStandardNodeMaterial, MeshPhongNodeMaterial, ...)
+ * the slots of createSlots; `uvNode` becomes the UV every texture of that material reads. */
+export function applySlots(material, slots, TSL) {
+  for (const key of ["normalNode", "colorNode", "aoNode", "emissiveNode", "metalnessNode", "roughnessNode"]) {
+    if (slots[key]) material[key] = slots[key];
+  }
+  if (slots.uvNode) material.contextNode = TSL.context({ getUV: () => slots.uvNode });
+  material.needsUpdate = true;
+  return material;
+}
+
+/** The whole material: a MeshStandardNodeMaterial with the slots set, lit by three. */
+export function createNodeMaterial(THREE, TSL, textureMaps = {}) {
+  const slots = createSlots(THREE, TSL, textureMaps);
+  const material = new THREE.MeshStandardNodeMaterial({ name });
+  applySlots(material, slots, TSL);
+  material.userData.shadeloom = { parameters: slots.parameters };
+  return material;
+}
+
+/** Sets parameter `key` (`node.param`, see `parameters`) of a material from createNodeMaterial
+ * (or of the object createSlots returned), brought into its domain first as the body expects;
+ * `value` is a number or an array. */
+export function setParameter(target, key, value) {
+  const p = parameters[key];
+  if (!p) throw new Error(`${name}: no parameter ${key}; parameters: ${Object.keys(parameters).join(", ")}`);
+  const nodes = target.isMaterial ? target.userData.shadeloom.parameters : target.parameters;
+  let v = typeof value === "number" ? [value] : Array.from(value);
+  if (v.length !== p.default.length) throw new Error(`${name}: ${key} takes ${p.default.length} numbers, got ${v.length}`);
+  if (p.domain.unit_vector) {
+    const len = Math.hypot(...v);
+    v = len > 0 && isFinite(len) ? v.map((x) => x / len) : p.domain.unit_vector.fallback.slice();
+  } else if (p.domain.range) {
+    v = v.map((x) => (isNaN(x) ? p.domain.range.min : Math.min(Math.max(x, p.domain.range.min), p.domain.range.max)));
+  }
+  const node = nodes[key];
+  if (node.array) node.array.forEach((e, i) => e.fromArray(v, 4 * i));
+  else if (typeof node.value === "number") node.value = v[0];
+  else if (typeof node.value === "boolean") node.value = v[0] !== 0;
+  else node.value.fromArray(v);
+}

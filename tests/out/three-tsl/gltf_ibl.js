@@ -1,0 +1,428 @@
+// shadeloom material `gltf ibl` for three.js WebGPURenderer (the `three-tsl` host: TSL, both backends);
+// generated, do not edit.
+// Usage: import * as THREE from "three/webgpu"; import * as TSL from "three/tsl";
+//   mesh.material = createNodeMaterial(THREE, TSL, { t0: texture, t1: texture, t2: texture, t3: texture, t4: texture });
+//   or: applySlots(new THREE.MeshStandardNodeMaterial(), createSlots(THREE, TSL, { ... }), TSL);
+// Conventions: three's own (uv() as three's materials read it, textures as three configured
+// them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
+// Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
+// normalMap reads it.
+
+export const name = "gltf ibl";
+/** Textures by name: what to load, its kind and colour space, the wrap the body expects. */
+export const textures = {
+  "t0": {
+    "colorSpace": "srgb",
+    "dimension": "2d",
+    "nodes": [
+      "base_color_map",
+      "base_texel"
+    ],
+    "source": "@mesh.base_color",
+    "wrap": "repeat"
+  },
+  "t1": {
+    "colorSpace": "linear",
+    "dimension": "cube",
+    "nodes": [
+      "irradiance_map",
+      "diffuse"
+    ],
+    "source": "@irradiance",
+    "wrap": "clamp_to_edge"
+  },
+  "t2": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "normal_map",
+      "mesh_normal"
+    ],
+    "source": "@mesh.normal",
+    "wrap": "repeat"
+  },
+  "t3": {
+    "colorSpace": "linear",
+    "dimension": "cube",
+    "nodes": [
+      "specular_map",
+      "specular"
+    ],
+    "source": "@specular",
+    "wrap": "clamp_to_edge"
+  },
+  "t4": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "occlusion_map",
+      "mesh_occlusion"
+    ],
+    "source": "@mesh.occlusion",
+    "wrap": "repeat"
+  }
+};
+/** Parameters by the material's `node.param` name (setParameter brings values into the domain). */
+export const parameters = {
+  "diffuse.scale": {
+    "default": [
+      0.31830987334251404,
+      0.31830987334251404,
+      0.31830987334251404
+    ],
+    "domain": "any",
+    "field": "n14_scale",
+    "type": "vec3"
+  },
+  "ibl.diffuse_percent": {
+    "default": [
+      1.0
+    ],
+    "domain": {
+      "range": {
+        "max": 1.0,
+        "min": 0.0
+      }
+    },
+    "field": "n17_diffuse_percent",
+    "type": "f32"
+  },
+  "ibl.specular_percent": {
+    "default": [
+      0.25
+    ],
+    "domain": {
+      "range": {
+        "max": 1.0,
+        "min": 0.0
+      }
+    },
+    "field": "n17_specular_percent",
+    "type": "f32"
+  },
+  "mesh_base_color_factor.value": {
+    "default": [
+      1.0,
+      1.0,
+      1.0
+    ],
+    "domain": "any",
+    "field": "n9_value",
+    "type": "vec3"
+  },
+  "mesh_base_color_uv_row0.value": {
+    "default": [
+      1.0,
+      0.0,
+      0.0
+    ],
+    "domain": "any",
+    "field": "n1_value",
+    "type": "vec3"
+  },
+  "mesh_base_color_uv_row1.value": {
+    "default": [
+      0.0,
+      1.0,
+      0.0
+    ],
+    "domain": "any",
+    "field": "n5_value",
+    "type": "vec3"
+  },
+  "mesh_normal.strength": {
+    "default": [
+      1.0
+    ],
+    "domain": "any",
+    "field": "n13_strength",
+    "type": "f32"
+  },
+  "mesh_occlusion.strength": {
+    "default": [
+      1.0
+    ],
+    "domain": {
+      "range": {
+        "max": 1.0,
+        "min": 0.0
+      }
+    },
+    "field": "n19_strength",
+    "type": "f32"
+  },
+  "specular.lod": {
+    "default": [
+      2.200000047683716
+    ],
+    "domain": "any",
+    "field": "n16_lod",
+    "type": "f32"
+  },
+  "specular.scale": {
+    "default": [
+      1.0,
+      1.0,
+      1.0
+    ],
+    "domain": "any",
+    "field": "n16_scale",
+    "type": "vec3"
+  }
+};
+/** The outputs that are slots of three's lit node materials, and what each feeds. */
+export const slots = {};
+
+/** The material's body, translated from its validated naga module: one function per
+ * WGSL function, building TSL nodes onto the stack of the Fn it is called in. */
+function program(TSL) {
+  const { cross, dot, float, inverseSqrt, max, mix, normalize, reflect, saturate, select, vec2, vec3, vec4 } = TSL;
+  function shadeloom_color(surface, material, t0, t0_sampler, t1, t1_sampler, t2, t2_sampler, t3, t3_sampler, t4, t4_sampler) {
+    const world_position = surface.world_position.toConst();
+    const b_normal_raw = surface.world_normal.toConst();
+    const b_normal = b_normal_raw.mul(inverseSqrt(max(dot(b_normal_raw, b_normal_raw), float(1e-30)))).toConst();
+    const b_tangent_xyz_raw = surface.world_tangent.xyz.toConst();
+    const b_tangent_xyz = b_tangent_xyz_raw.mul(inverseSqrt(max(dot(b_tangent_xyz_raw, b_tangent_xyz_raw), float(1e-30)))).toConst();
+    const b_tangent = vec4(b_tangent_xyz, select(surface.world_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0))).toConst();
+    const b_uv0 = surface.uv.toConst();
+    const b_view_dir = normalize(surface.camera_position.xyz.sub(world_position)).toConst();
+    const n1_value = material.n1_value.toConst();
+    const n2_x = b_uv0.x.toConst();
+    const n2_y = b_uv0.y.toConst();
+    const n3_out = vec3(n2_x, n2_y, float(1.0)).toConst();
+    const n4_out = dot(n1_value, n3_out).toConst();
+    const n5_value = material.n5_value.toConst();
+    const n6_out = dot(n5_value, n3_out).toConst();
+    const n7_out = vec2(n4_out, n6_out).toConst();
+    const n8_rgba = t0.sample(n7_out).toConst();
+    const n8_rgb = n8_rgba.xyz.toConst();
+    const n9_value = material.n9_value.toConst();
+    const n10_out = n8_rgb.mul(n9_value).toConst();
+    const _e52 = t2.sample(n7_out).toConst();
+    const n13_d = _e52.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
+    const n13_s = material.n13_strength.toConst();
+    const n13_m = n13_d.mul(vec3(n13_s, n13_s, float(1.0))).toConst();
+    const n13_m2 = dot(n13_m, n13_m).toConst();
+    const n13_tangent_normal = select(dot(n13_d, n13_d).greaterThanEqual(float(0.0001)).and(n13_m2.greaterThan(float(1e-12))), normalize(n13_m), vec3(float(0.0), float(0.0), float(1.0))).toConst();
+    const n13_frame_b = b_tangent.w.mul(cross(b_normal, b_tangent.xyz)).toConst();
+    const n13_frame_p = b_tangent.xyz.mul(n13_tangent_normal.x).add(n13_frame_b.mul(n13_tangent_normal.y)).add(b_normal.mul(n13_tangent_normal.z)).toConst();
+    const n13_frame_p2 = dot(n13_frame_p, n13_frame_p).toConst();
+    const n13_normal = select(n13_frame_p2.greaterThan(float(1e-12)), normalize(n13_frame_p), b_normal).toConst();
+    const _e96 = t1.sample(n13_normal).toConst();
+    const n14_color = _e96.xyz.mul(material.n14_scale).toConst();
+    const n16_dir = reflect(b_view_dir.negate(), n13_normal).toConst();
+    const _e103 = t3.sample(n16_dir).level(material.n16_lod).toConst();
+    const n16_color = _e103.xyz.mul(material.n16_scale).toConst();
+    const n17_diffuse_mix = mix(n10_out, n14_color.mul(n10_out), material.n17_diffuse_percent).toConst();
+    const n17_color = mix(n17_diffuse_mix, n16_color.add(n17_diffuse_mix), material.n17_specular_percent).toConst();
+    const _e113 = t4.sample(n7_out).toConst();
+    const n19_ao = _e113.x.toConst();
+    const n19_v = mix(float(1.0), saturate(n19_ao), material.n19_strength).toConst();
+    const n19_color = n17_color.mul(n19_v).toConst();
+    return n19_color;
+  }
+  return {
+    "color": (...args) => {
+      return shadeloom_color(...args);
+    },
+  };
+}
+
+/** The surface record the body reads, from three's built-ins. */
+function surfaceNodes(THREE, TSL) {
+  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv, varying, vec4 } = TSL;
+  return {
+    world_position: positionWorld,
+    world_normal: varying(modelNormalMatrix.mul(normalLocal).normalize()),
+    world_tangent: varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w)),
+    uv: uv(),
+    camera_position: vec4(cameraPosition, 1),
+  };
+}
+
+const warnedScenes = new WeakSet();
+
+/** The four light slots the body reads, from three's lights: directional lights, then point
+ * lights, each in scene order with shadow casters first; lights past the fourth are left out
+ * (a console warning, once per scene). Position: a directional light's world direction towards
+ * the light (w = 0), a point light's world position (w = 1); colour: color * intensity. A point
+ * light's distance and decay, spot, hemisphere, ambient and rect-area lights are not read. */
+export function lightSlots(THREE, scene) {
+  const directional = [];
+  const point = [];
+  if (scene) {
+    scene.traverseVisible((o) => {
+      if (o.isDirectionalLight) directional.push(o);
+      else if (o.isPointLight) point.push(o);
+    });
+  }
+  const castersFirst = (list) => list.filter((l) => l.castShadow).concat(list.filter((l) => !l.castShadow));
+  const lights = castersFirst(directional).concat(castersFirst(point));
+  if (lights.length > 4 && !warnedScenes.has(scene)) {
+    warnedScenes.add(scene);
+    console.warn(`${name}: the material reads 4 lights; the scene has ${lights.length} directional + point lights, the last ${lights.length - 4} are left out`);
+  }
+  const slots = [];
+  for (let i = 0; i < 4; i++) {
+    const light = lights[i];
+    const position = new THREE.Vector4(0, 0, 0, 0);
+    const color = new THREE.Vector4(0, 0, 0, 0);
+    if (light) {
+      const at = new THREE.Vector3().setFromMatrixPosition(light.matrixWorld);
+      if (light.isDirectionalLight) {
+        const target = new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld);
+        const towards = at.sub(target).normalize();
+        position.set(towards.x, towards.y, towards.z, 0);
+      } else {
+        position.set(at.x, at.y, at.z, 1);
+      }
+      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, 1);
+    }
+    slots.push({ position, color });
+  }
+  return slots;
+}
+
+/** The light slots as uniforms, refreshed from the rendered scene once per render. */
+function lightUniforms(THREE, TSL) {
+  const { uniform } = TSL;
+  let cache = null;
+  const current = (frame) => {
+    if (cache === null || cache.scene !== frame.scene || cache.renderId !== frame.renderId) {
+      cache = { scene: frame.scene, renderId: frame.renderId, slots: lightSlots(THREE, frame.scene) };
+    }
+    return cache.slots;
+  };
+  return [0, 1, 2, 3].map((i) => ({
+    position: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].position),
+    color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
+  }));
+}
+
+/** The material block as uniform() nodes: by field (what the body reads) and by `node.param`. */
+function materialUniforms(THREE, TSL) {
+  const { uniform, uniformArray } = TSL;
+  const block = {};
+  const byName = {};
+  const n1_value = uniform(new THREE.Vector3(1.0, 0.0, 0.0));
+  block["n1_value"] = n1_value;
+  byName["mesh_base_color_uv_row0.value"] = n1_value;
+  const n5_value = uniform(new THREE.Vector3(0.0, 1.0, 0.0));
+  block["n5_value"] = n5_value;
+  byName["mesh_base_color_uv_row1.value"] = n5_value;
+  const n9_value = uniform(new THREE.Vector3(1.0, 1.0, 1.0));
+  block["n9_value"] = n9_value;
+  byName["mesh_base_color_factor.value"] = n9_value;
+  const n13_strength = uniform(1.0);
+  block["n13_strength"] = n13_strength;
+  byName["mesh_normal.strength"] = n13_strength;
+  const n14_scale = uniform(new THREE.Vector3(0.31830987, 0.31830987, 0.31830987));
+  block["n14_scale"] = n14_scale;
+  byName["diffuse.scale"] = n14_scale;
+  const n16_scale = uniform(new THREE.Vector3(1.0, 1.0, 1.0));
+  block["n16_scale"] = n16_scale;
+  byName["specular.scale"] = n16_scale;
+  const n16_lod = uniform(2.2);
+  block["n16_lod"] = n16_lod;
+  byName["specular.lod"] = n16_lod;
+  const n17_diffuse_percent = uniform(1.0);
+  block["n17_diffuse_percent"] = n17_diffuse_percent;
+  byName["ibl.diffuse_percent"] = n17_diffuse_percent;
+  const n17_specular_percent = uniform(0.25);
+  block["n17_specular_percent"] = n17_specular_percent;
+  byName["ibl.specular_percent"] = n17_specular_percent;
+  const n19_strength = uniform(1.0);
+  block["n19_strength"] = n19_strength;
+  byName["mesh_occlusion.strength"] = n19_strength;
+  return { block, byName };
+}
+
+/** The texture nodes of `textureMaps` (a THREE.Texture per entry of `textures`, a CubeTexture
+ * for a cube). A texture is used as three configured it (filters, mipmaps, flipY, a render
+ * target's or PMREM's own state); only what the body relies on is set where it differs, on
+ * textures three uploads from an image: the wrap mode, and the colour space (sRGB decoded by
+ * the sampler, or data as is). */
+function textureNodes(THREE, TSL, textureMaps) {
+  const { texture, cubeTexture } = TSL;
+  const wraps = { repeat: THREE.RepeatWrapping, clamp_to_edge: THREE.ClampToEdgeWrapping, mirror_repeat: THREE.MirroredRepeatWrapping };
+  const nodes = {};
+  for (const [key, t] of Object.entries(textures)) {
+    const map = textureMaps[key];
+    if (!map || !map.isTexture) throw new Error(`${name}: needs textures.${key}, a THREE.Texture (${t.source})`);
+    const cube = t.dimension === "cube";
+    if (cube !== Boolean(map.isCubeTexture)) throw new Error(`${name}: textures.${key} must be a ${cube ? "THREE.CubeTexture" : "2D THREE.Texture"}`);
+    if (!map.isRenderTargetTexture && map.image) {
+      const wrap = wraps[t.wrap];
+      const colorSpace = t.colorSpace === "srgb" ? THREE.SRGBColorSpace : THREE.NoColorSpace;
+      const linear = colorSpace === THREE.NoColorSpace && map.colorSpace === THREE.LinearSRGBColorSpace;
+      if ((!cube && (map.wrapS !== wrap || map.wrapT !== wrap)) || (map.colorSpace !== colorSpace && !linear)) {
+        if (!cube) map.wrapS = map.wrapT = wrap;
+        if (!linear) map.colorSpace = colorSpace;
+        map.needsUpdate = true;
+      }
+    }
+    nodes[key] = cube ? cubeTexture(map) : texture(map);
+  }
+  return nodes;
+}
+
+/** The body's outputs as TSL nodes, over one surface record, one set of uniforms and textures. */
+function build(THREE, TSL, textureMaps) {
+  const maps = textureNodes(THREE, TSL, textureMaps);
+  const uniforms = materialUniforms(THREE, TSL);
+  const surface = surfaceNodes(THREE, TSL);
+  const body = program(TSL);
+  const args = [surface, uniforms.block, maps["t0"], null, maps["t1"], null, maps["t2"], null, maps["t3"], null, maps["t4"], null];
+  return { output: (key) => body[key](...args), parameters: uniforms.byName };
+}
+
+/** The outputs that feed three's lit node materials, as the nodes they take: none (this material brings its own lighting: createNodeMaterial). */
+export function createSlots(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4, transformDirection, cameraViewMatrix } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const slots = { parameters: b.parameters };
+  return slots;
+}
+
+/** Gives three's lit node material (MeshStandardNodeMaterial, MeshPhongNodeMaterial, ...)
+ * the slots of createSlots; `uvNode` becomes the UV every texture of that material reads. */
+export function applySlots(material, slots, TSL) {
+  for (const key of ["normalNode", "colorNode", "aoNode", "emissiveNode", "metalnessNode", "roughnessNode"]) {
+    if (slots[key]) material[key] = slots[key];
+  }
+  if (slots.uvNode) material.contextNode = TSL.context({ getUV: () => slots.uvNode });
+  material.needsUpdate = true;
+  return material;
+}
+
+/** The whole material: a MeshBasicNodeMaterial whose colorNode is the material's colour (its own lighting). */
+export function createNodeMaterial(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4 } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const material = new THREE.MeshBasicNodeMaterial({ name });
+  material.colorNode = Fn(() => vec4(b.output("color"), 1))();
+  material.userData.shadeloom = { parameters: b.parameters };
+  return material;
+}
+
+/** Sets parameter `key` (`node.param`, see `parameters`) of a material from createNodeMaterial
+ * (or of the object createSlots returned), brought into its domain first as the body expects;
+ * `value` is a number or an array. */
+export function setParameter(target, key, value) {
+  const p = parameters[key];
+  if (!p) throw new Error(`${name}: no parameter ${key}; parameters: ${Object.keys(parameters).join(", ")}`);
+  const nodes = target.isMaterial ? target.userData.shadeloom.parameters : target.parameters;
+  let v = typeof value === "number" ? [value] : Array.from(value);
+  if (v.length !== p.default.length) throw new Error(`${name}: ${key} takes ${p.default.length} numbers, got ${v.length}`);
+  if (p.domain.unit_vector) {
+    const len = Math.hypot(...v);
+    v = len > 0 && isFinite(len) ? v.map((x) => x / len) : p.domain.unit_vector.fallback.slice();
+  } else if (p.domain.range) {
+    v = v.map((x) => (isNaN(x) ? p.domain.range.min : Math.min(Math.max(x, p.domain.range.min), p.domain.range.max)));
+  }
+  const node = nodes[key];
+  if (node.array) node.array.forEach((e, i) => e.fromArray(v, 4 * i));
+  else if (typeof node.value === "number") node.value = v[0];
+  else if (typeof node.value === "boolean") node.value = v[0] !== 0;
+  else node.value.fromArray(v);
+}

@@ -1,0 +1,480 @@
+// shadeloom material `gltf pbr` for three.js WebGPURenderer (the `three-tsl` host: TSL, both backends);
+// generated, do not edit.
+// Usage: import * as THREE from "three/webgpu"; import * as TSL from "three/tsl";
+//   mesh.material = createNodeMaterial(THREE, TSL, { t0: texture, t1: texture, t2: texture, t3: texture, t4: texture, t5: texture, t6: texture });
+//   or: applySlots(new THREE.MeshStandardNodeMaterial(), createSlots(THREE, TSL, { ... }), TSL);
+// Conventions: three's own (uv() as three's materials read it, textures as three configured
+// them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
+// Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
+// normalMap reads it.
+
+export const name = "gltf pbr";
+/** Textures by name: what to load, its kind and colour space, the wrap the body expects. */
+export const textures = {
+  "t0": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "normal_map",
+      "mesh_normal"
+    ],
+    "source": "@mesh.normal",
+    "wrap": "repeat"
+  },
+  "t1": {
+    "colorSpace": "srgb",
+    "dimension": "2d",
+    "nodes": [
+      "base_color_map",
+      "base_texel"
+    ],
+    "source": "@mesh.base_color",
+    "wrap": "repeat"
+  },
+  "t2": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "metallic_roughness_map",
+      "mr_texel"
+    ],
+    "source": "@mesh.metallic_roughness",
+    "wrap": "repeat"
+  },
+  "t3": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "nodes": [
+      "occlusion_map",
+      "ao_texel"
+    ],
+    "source": "@mesh.occlusion",
+    "wrap": "repeat"
+  },
+  "t4": {
+    "colorSpace": "srgb",
+    "dimension": "2d",
+    "nodes": [
+      "emissive_map",
+      "emissive_texel"
+    ],
+    "source": "@mesh.emissive",
+    "wrap": "repeat"
+  },
+  "t5": {
+    "colorSpace": "linear",
+    "dimension": "cube",
+    "nodes": [
+      "specular_map",
+      "lit"
+    ],
+    "source": "@specular",
+    "wrap": "clamp_to_edge"
+  },
+  "t6": {
+    "colorSpace": "linear",
+    "dimension": "cube",
+    "nodes": [
+      "irradiance_map",
+      "lit"
+    ],
+    "source": "@irradiance",
+    "wrap": "clamp_to_edge"
+  }
+};
+/** Parameters by the material's `node.param` name (setParameter brings values into the domain). */
+export const parameters = {
+  "lit.max_lod": {
+    "default": [
+      5.0
+    ],
+    "domain": "any",
+    "field": "n31_max_lod",
+    "type": "f32"
+  },
+  "lit.ranges": {
+    "default": [
+      0.0,
+      0.0,
+      0.0,
+      0.0
+    ],
+    "domain": "any",
+    "field": "n31_ranges",
+    "type": "vec4"
+  },
+  "mesh_base_color_factor.value": {
+    "default": [
+      1.0,
+      1.0,
+      1.0
+    ],
+    "domain": "any",
+    "field": "n11_value",
+    "type": "vec3"
+  },
+  "mesh_base_color_uv_row0.value": {
+    "default": [
+      1.0,
+      0.0,
+      0.0
+    ],
+    "domain": "any",
+    "field": "n1_value",
+    "type": "vec3"
+  },
+  "mesh_base_color_uv_row1.value": {
+    "default": [
+      0.0,
+      1.0,
+      0.0
+    ],
+    "domain": "any",
+    "field": "n5_value",
+    "type": "vec3"
+  },
+  "mesh_emissive_factor.value": {
+    "default": [
+      0.0,
+      0.0,
+      0.0
+    ],
+    "domain": "any",
+    "field": "n27_value",
+    "type": "vec3"
+  },
+  "mesh_metallic_factor.value": {
+    "default": [
+      1.0
+    ],
+    "domain": "any",
+    "field": "n16_value",
+    "type": "f32"
+  },
+  "mesh_normal.strength": {
+    "default": [
+      1.0
+    ],
+    "domain": "any",
+    "field": "n8_strength",
+    "type": "f32"
+  },
+  "mesh_occlusion_strength.value": {
+    "default": [
+      1.0
+    ],
+    "domain": "any",
+    "field": "n22_value",
+    "type": "f32"
+  },
+  "mesh_roughness_factor.value": {
+    "default": [
+      1.0
+    ],
+    "domain": "any",
+    "field": "n18_value",
+    "type": "f32"
+  }
+};
+/** The outputs that are slots of three's lit node materials, and what each feeds. */
+export const slots = {};
+
+/** The material's body, translated from its validated naga module: one function per
+ * WGSL function, building TSL nodes onto the stack of the Fn it is called in. */
+function program(TSL) {
+  const { cross, dot, exp2, float, inverseSqrt, max, min, mix, normalize, reflect, saturate, select, sqrt, vec2, vec3, vec4 } = TSL;
+  function shadeloom_color(surface, material, t0, t0_sampler, t1, t1_sampler, t2, t2_sampler, t3, t3_sampler, t4, t4_sampler, t5, t5_sampler, t6, t6_sampler) {
+    const b_position = surface.world_position.toConst();
+    const b_normal_raw = surface.world_normal.toConst();
+    const b_normal = b_normal_raw.mul(inverseSqrt(max(dot(b_normal_raw, b_normal_raw), float(1e-30)))).toConst();
+    const b_tangent_xyz_raw = surface.world_tangent.xyz.toConst();
+    const b_tangent_xyz = b_tangent_xyz_raw.mul(inverseSqrt(max(dot(b_tangent_xyz_raw, b_tangent_xyz_raw), float(1e-30)))).toConst();
+    const b_tangent = vec4(b_tangent_xyz, select(surface.world_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0))).toConst();
+    const b_uv0 = surface.uv.toConst();
+    const b_view_dir = normalize(surface.camera_position.xyz.sub(b_position)).toConst();
+    const b_light_color0 = surface.lights[0].color.xyz.toConst();
+    const b_light_position0 = surface.lights[0].position.toConst();
+    const n1_value = material.n1_value.toConst();
+    const n2_x = b_uv0.x.toConst();
+    const n2_y = b_uv0.y.toConst();
+    const n3_out = vec3(n2_x, n2_y, float(1.0)).toConst();
+    const n4_out = dot(n1_value, n3_out).toConst();
+    const n5_value = material.n5_value.toConst();
+    const n6_out = dot(n5_value, n3_out).toConst();
+    const n7_out = vec2(n4_out, n6_out).toConst();
+    const _e59 = t0.sample(n7_out).toConst();
+    const n8_d = _e59.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
+    const n8_s = material.n8_strength.toConst();
+    const n8_m = n8_d.mul(vec3(n8_s, n8_s, float(1.0))).toConst();
+    const n8_m2 = dot(n8_m, n8_m).toConst();
+    const n8_tangent_normal = select(dot(n8_d, n8_d).greaterThanEqual(float(0.0001)).and(n8_m2.greaterThan(float(1e-12))), normalize(n8_m), vec3(float(0.0), float(0.0), float(1.0))).toConst();
+    const n8_frame_b = b_tangent.w.mul(cross(b_normal, b_tangent.xyz)).toConst();
+    const n8_frame_p = b_tangent.xyz.mul(n8_tangent_normal.x).add(n8_frame_b.mul(n8_tangent_normal.y)).add(b_normal.mul(n8_tangent_normal.z)).toConst();
+    const n8_frame_p2 = dot(n8_frame_p, n8_frame_p).toConst();
+    const n8_normal = select(n8_frame_p2.greaterThan(float(1e-12)), normalize(n8_frame_p), b_normal).toConst();
+    const n10_rgba = t1.sample(n7_out).toConst();
+    const n10_rgb = n10_rgba.xyz.toConst();
+    const n11_value = material.n11_value.toConst();
+    const n12_out = n10_rgb.mul(n11_value).toConst();
+    const n14_rgba = t2.sample(n7_out).toConst();
+    const n15_y = n14_rgba.y.toConst();
+    const n15_z = n14_rgba.z.toConst();
+    const n16_value = material.n16_value.toConst();
+    const n17_out = n15_z.mul(n16_value).toConst();
+    const n18_value = material.n18_value.toConst();
+    const n19_out = n15_y.mul(n18_value).toConst();
+    const n21_rgba = t3.sample(n7_out).toConst();
+    const n21_r = n21_rgba.x.toConst();
+    const n22_value = material.n22_value.toConst();
+    const n23_out = float(1.0).sub(n22_value).toConst();
+    const n24_out = mix(n21_r, float(1.0), n23_out).toConst();
+    const n26_rgba = t4.sample(n7_out).toConst();
+    const n26_rgb = n26_rgba.xyz.toConst();
+    const n27_value = material.n27_value.toConst();
+    const n28_out = n26_rgb.mul(n27_value).toConst();
+    const n31_base = saturate(n12_out).toConst();
+    const n31_metallic = saturate(n17_out).toConst();
+    const n31_roughness = saturate(n19_out).toConst();
+    const n31_nov = max(dot(n8_normal, b_view_dir), float(0.0001)).toConst();
+    const n31_c_diff = n31_base.mul(float(1.0).sub(n31_metallic)).toConst();
+    const n31_f0 = mix(vec3(float(0.04), float(0.04), float(0.04)), n31_base, n31_metallic).toConst();
+    const n31_r_lights = max(n31_roughness, float(0.045)).toConst();
+    const n31_alpha = n31_r_lights.mul(n31_r_lights).toConst();
+    const n31_a2 = n31_alpha.mul(n31_alpha).toConst();
+    const n31_one_minus_a2 = float(1.0).sub(n31_a2).toConst();
+    const n31_vis_v = sqrt(n31_nov.mul(n31_nov).mul(n31_one_minus_a2).add(n31_a2)).toConst();
+    const n31_to0 = b_light_position0.xyz.sub(b_position.mul(b_light_position0.w)).toConst();
+    const n31_d2_0 = dot(n31_to0, n31_to0).toConst();
+    const n31_l0 = n31_to0.mul(inverseSqrt(max(n31_d2_0, float(1e-30)))).toConst();
+    const n31_q0 = n31_d2_0.div(max(material.n31_ranges.x.mul(material.n31_ranges.x), float(1e-30))).toConst();
+    const n31_window0 = saturate(float(1.0).sub(n31_q0.mul(n31_q0))).toConst();
+    const n31_falloff0 = select(b_light_position0.w.greaterThan(float(0.0)), select(material.n31_ranges.x.greaterThan(float(0.0)), n31_window0.mul(n31_window0), float(1.0)).div(max(n31_d2_0, float(0.0001))), float(1.0)).toConst();
+    const n31_h0_raw = n31_l0.add(b_view_dir).toConst();
+    const n31_h0 = n31_h0_raw.mul(inverseSqrt(max(dot(n31_h0_raw, n31_h0_raw), float(1e-30)))).toConst();
+    const n31_nol0 = max(dot(n8_normal, n31_l0), float(0.0)).toConst();
+    const n31_noh0 = saturate(dot(n8_normal, n31_h0)).toConst();
+    const n31_dd0 = n31_noh0.mul(n31_noh0).mul(n31_a2.sub(float(1.0))).add(float(1.0)).toConst();
+    const n31_spec0 = n31_a2.div(float(3.1415927).mul(n31_dd0).mul(n31_dd0)).mul(float(0.5).div(max(n31_nol0.mul(n31_vis_v).add(n31_nov.mul(sqrt(n31_nol0.mul(n31_nol0).mul(n31_one_minus_a2).add(n31_a2)))), float(1e-30)))).toConst();
+    const n31_fc0 = float(1.0).sub(saturate(dot(b_view_dir, n31_h0))).toConst();
+    const n31_fc5_0 = n31_fc0.mul(n31_fc0).mul(n31_fc0.mul(n31_fc0)).mul(n31_fc0).toConst();
+    const n31_fresnel0 = n31_f0.add(vec3(float(1.0), float(1.0), float(1.0)).sub(n31_f0).mul(n31_fc5_0)).toConst();
+    const n31_direct = vec3(float(1.0), float(1.0), float(1.0)).sub(n31_fresnel0).mul(n31_c_diff).mul(float(0.31830987)).add(n31_fresnel0.mul(n31_spec0)).mul(b_light_color0).mul(n31_falloff0.mul(n31_nol0)).toConst();
+    const _e246 = t6.sample(n8_normal).toConst();
+    const n31_irradiance = _e246.xyz.toConst();
+    const n31_reflected = reflect(b_view_dir.negate(), n8_normal).toConst();
+    const n31_lod = n31_roughness.mul(material.n31_max_lod).toConst();
+    const _e252 = t5.sample(n31_reflected).level(n31_lod).toConst();
+    const n31_prefiltered = _e252.xyz.toConst();
+    const n31_dfg_r = n31_roughness.mul(vec4(float(-1.0), float(-0.0275), float(-0.572), float(0.022))).add(vec4(float(1.0), float(0.0425), float(1.04), float(-0.04))).toConst();
+    const n31_dfg_a004 = min(n31_dfg_r.x.mul(n31_dfg_r.x), exp2(float(-9.28).mul(n31_nov))).mul(n31_dfg_r.x).add(n31_dfg_r.y).toConst();
+    const n31_dfg = max(vec2(float(-1.04), float(1.04)).mul(n31_dfg_a004).add(n31_dfg_r.zw), vec2(float(0.0), float(0.0))).toConst();
+    const n31_indirect = n31_c_diff.mul(n31_irradiance).mul(float(0.31830987)).add(n31_prefiltered.mul(n31_f0.mul(n31_dfg.x).add(vec3(n31_dfg.y)))).mul(saturate(n24_out)).toConst();
+    const n31_color = n31_direct.add(n31_indirect).add(n28_out).toConst();
+    return n31_color;
+  }
+  return {
+    "color": (...args) => {
+      return shadeloom_color(...args);
+    },
+  };
+}
+
+/** The surface record the body reads, from three's built-ins. */
+function surfaceNodes(THREE, TSL) {
+  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv, varying, vec4 } = TSL;
+  return {
+    world_position: positionWorld,
+    world_normal: varying(modelNormalMatrix.mul(normalLocal).normalize()),
+    world_tangent: varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w)),
+    uv: uv(),
+    camera_position: vec4(cameraPosition, 1),
+    lights: lightUniforms(THREE, TSL),
+  };
+}
+
+const warnedScenes = new WeakSet();
+
+/** The four light slots the body reads, from three's lights: directional lights, then point
+ * lights, each in scene order with shadow casters first; lights past the fourth are left out
+ * (a console warning, once per scene). Position: a directional light's world direction towards
+ * the light (w = 0), a point light's world position (w = 1); colour: color * intensity. A point
+ * light's distance and decay, spot, hemisphere, ambient and rect-area lights are not read. */
+export function lightSlots(THREE, scene) {
+  const directional = [];
+  const point = [];
+  if (scene) {
+    scene.traverseVisible((o) => {
+      if (o.isDirectionalLight) directional.push(o);
+      else if (o.isPointLight) point.push(o);
+    });
+  }
+  const castersFirst = (list) => list.filter((l) => l.castShadow).concat(list.filter((l) => !l.castShadow));
+  const lights = castersFirst(directional).concat(castersFirst(point));
+  if (lights.length > 4 && !warnedScenes.has(scene)) {
+    warnedScenes.add(scene);
+    console.warn(`${name}: the material reads 4 lights; the scene has ${lights.length} directional + point lights, the last ${lights.length - 4} are left out`);
+  }
+  const slots = [];
+  for (let i = 0; i < 4; i++) {
+    const light = lights[i];
+    const position = new THREE.Vector4(0, 0, 0, 0);
+    const color = new THREE.Vector4(0, 0, 0, 0);
+    if (light) {
+      const at = new THREE.Vector3().setFromMatrixPosition(light.matrixWorld);
+      if (light.isDirectionalLight) {
+        const target = new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld);
+        const towards = at.sub(target).normalize();
+        position.set(towards.x, towards.y, towards.z, 0);
+      } else {
+        position.set(at.x, at.y, at.z, 1);
+      }
+      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, 1);
+    }
+    slots.push({ position, color });
+  }
+  return slots;
+}
+
+/** The light slots as uniforms, refreshed from the rendered scene once per render. */
+function lightUniforms(THREE, TSL) {
+  const { uniform } = TSL;
+  let cache = null;
+  const current = (frame) => {
+    if (cache === null || cache.scene !== frame.scene || cache.renderId !== frame.renderId) {
+      cache = { scene: frame.scene, renderId: frame.renderId, slots: lightSlots(THREE, frame.scene) };
+    }
+    return cache.slots;
+  };
+  return [0, 1, 2, 3].map((i) => ({
+    position: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].position),
+    color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
+  }));
+}
+
+/** The material block as uniform() nodes: by field (what the body reads) and by `node.param`. */
+function materialUniforms(THREE, TSL) {
+  const { uniform, uniformArray } = TSL;
+  const block = {};
+  const byName = {};
+  const n1_value = uniform(new THREE.Vector3(1.0, 0.0, 0.0));
+  block["n1_value"] = n1_value;
+  byName["mesh_base_color_uv_row0.value"] = n1_value;
+  const n5_value = uniform(new THREE.Vector3(0.0, 1.0, 0.0));
+  block["n5_value"] = n5_value;
+  byName["mesh_base_color_uv_row1.value"] = n5_value;
+  const n8_strength = uniform(1.0);
+  block["n8_strength"] = n8_strength;
+  byName["mesh_normal.strength"] = n8_strength;
+  const n11_value = uniform(new THREE.Vector3(1.0, 1.0, 1.0));
+  block["n11_value"] = n11_value;
+  byName["mesh_base_color_factor.value"] = n11_value;
+  const n16_value = uniform(1.0);
+  block["n16_value"] = n16_value;
+  byName["mesh_metallic_factor.value"] = n16_value;
+  const n18_value = uniform(1.0);
+  block["n18_value"] = n18_value;
+  byName["mesh_roughness_factor.value"] = n18_value;
+  const n22_value = uniform(1.0);
+  block["n22_value"] = n22_value;
+  byName["mesh_occlusion_strength.value"] = n22_value;
+  const n27_value = uniform(new THREE.Vector3(0.0, 0.0, 0.0));
+  block["n27_value"] = n27_value;
+  byName["mesh_emissive_factor.value"] = n27_value;
+  const n31_ranges = uniform(new THREE.Vector4(0.0, 0.0, 0.0, 0.0));
+  block["n31_ranges"] = n31_ranges;
+  byName["lit.ranges"] = n31_ranges;
+  const n31_max_lod = uniform(5.0);
+  block["n31_max_lod"] = n31_max_lod;
+  byName["lit.max_lod"] = n31_max_lod;
+  return { block, byName };
+}
+
+/** The texture nodes of `textureMaps` (a THREE.Texture per entry of `textures`, a CubeTexture
+ * for a cube). A texture is used as three configured it (filters, mipmaps, flipY, a render
+ * target's or PMREM's own state); only what the body relies on is set where it differs, on
+ * textures three uploads from an image: the wrap mode, and the colour space (sRGB decoded by
+ * the sampler, or data as is). */
+function textureNodes(THREE, TSL, textureMaps) {
+  const { texture, cubeTexture } = TSL;
+  const wraps = { repeat: THREE.RepeatWrapping, clamp_to_edge: THREE.ClampToEdgeWrapping, mirror_repeat: THREE.MirroredRepeatWrapping };
+  const nodes = {};
+  for (const [key, t] of Object.entries(textures)) {
+    const map = textureMaps[key];
+    if (!map || !map.isTexture) throw new Error(`${name}: needs textures.${key}, a THREE.Texture (${t.source})`);
+    const cube = t.dimension === "cube";
+    if (cube !== Boolean(map.isCubeTexture)) throw new Error(`${name}: textures.${key} must be a ${cube ? "THREE.CubeTexture" : "2D THREE.Texture"}`);
+    if (!map.isRenderTargetTexture && map.image) {
+      const wrap = wraps[t.wrap];
+      const colorSpace = t.colorSpace === "srgb" ? THREE.SRGBColorSpace : THREE.NoColorSpace;
+      const linear = colorSpace === THREE.NoColorSpace && map.colorSpace === THREE.LinearSRGBColorSpace;
+      if ((!cube && (map.wrapS !== wrap || map.wrapT !== wrap)) || (map.colorSpace !== colorSpace && !linear)) {
+        if (!cube) map.wrapS = map.wrapT = wrap;
+        if (!linear) map.colorSpace = colorSpace;
+        map.needsUpdate = true;
+      }
+    }
+    nodes[key] = cube ? cubeTexture(map) : texture(map);
+  }
+  return nodes;
+}
+
+/** The body's outputs as TSL nodes, over one surface record, one set of uniforms and textures. */
+function build(THREE, TSL, textureMaps) {
+  const maps = textureNodes(THREE, TSL, textureMaps);
+  const uniforms = materialUniforms(THREE, TSL);
+  const surface = surfaceNodes(THREE, TSL);
+  const body = program(TSL);
+  const args = [surface, uniforms.block, maps["t0"], null, maps["t1"], null, maps["t2"], null, maps["t3"], null, maps["t4"], null, maps["t5"], null, maps["t6"], null];
+  return { output: (key) => body[key](...args), parameters: uniforms.byName };
+}
+
+/** The outputs that feed three's lit node materials, as the nodes they take: none (this material brings its own lighting: createNodeMaterial). */
+export function createSlots(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4, transformDirection, cameraViewMatrix } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const slots = { parameters: b.parameters };
+  return slots;
+}
+
+/** Gives three's lit node material (MeshStandardNodeMaterial, MeshPhongNodeMaterial, ...)
+ * the slots of createSlots; `uvNode` becomes the UV every texture of that material reads. */
+export function applySlots(material, slots, TSL) {
+  for (const key of ["normalNode", "colorNode", "aoNode", "emissiveNode", "metalnessNode", "roughnessNode"]) {
+    if (slots[key]) material[key] = slots[key];
+  }
+  if (slots.uvNode) material.contextNode = TSL.context({ getUV: () => slots.uvNode });
+  material.needsUpdate = true;
+  return material;
+}
+
+/** The whole material: a MeshBasicNodeMaterial whose colorNode is the material's colour (its own lighting). */
+export function createNodeMaterial(THREE, TSL, textureMaps = {}) {
+  const { Fn, vec4 } = TSL;
+  const b = build(THREE, TSL, textureMaps);
+  const material = new THREE.MeshBasicNodeMaterial({ name });
+  material.colorNode = Fn(() => vec4(b.output("color"), 1))();
+  material.userData.shadeloom = { parameters: b.parameters };
+  return material;
+}
+
+/** Sets parameter `key` (`node.param`, see `parameters`) of a material from createNodeMaterial
+ * (or of the object createSlots returned), brought into its domain first as the body expects;
+ * `value` is a number or an array. */
+export function setParameter(target, key, value) {
+  const p = parameters[key];
+  if (!p) throw new Error(`${name}: no parameter ${key}; parameters: ${Object.keys(parameters).join(", ")}`);
+  const nodes = target.isMaterial ? target.userData.shadeloom.parameters : target.parameters;
+  let v = typeof value === "number" ? [value] : Array.from(value);
+  if (v.length !== p.default.length) throw new Error(`${name}: ${key} takes ${p.default.length} numbers, got ${v.length}`);
+  if (p.domain.unit_vector) {
+    const len = Math.hypot(...v);
+    v = len > 0 && isFinite(len) ? v.map((x) => x / len) : p.domain.unit_vector.fallback.slice();
+  } else if (p.domain.range) {
+    v = v.map((x) => (isNaN(x) ? p.domain.range.min : Math.min(Math.max(x, p.domain.range.min), p.domain.range.max)));
+  }
+  const node = nodes[key];
+  if (node.array) node.array.forEach((e, i) => e.fromArray(v, 4 * i));
+  else if (typeof node.value === "number") node.value = v[0];
+  else if (typeof node.value === "boolean") node.value = v[0] !== 0;
+  else node.value.fromArray(v);
+}
