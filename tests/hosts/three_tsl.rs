@@ -657,3 +657,29 @@ fn three_tsl_modules_are_the_checked_in_snapshots() {
     }
     snapshot_tree::check(&[dir], &tree);
 }
+
+/// An output three's node materials have no slot for is an error naming the node that feeds
+/// it, at its RON position, raised while emitting.
+#[test]
+fn three_tsl_outputs_without_a_slot_are_located_errors() {
+    use shadeloom_core::error::{CompileError, GraphError};
+    let registry = shadeloom::registry();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/slots/brick_wall_lit.ron");
+    let text = std::fs::read_to_string(&path).unwrap().replace(
+        "outputs: { \"uv\": (\"pom\", \"uv\")",
+        "outputs: { \"parallax\": (\"pom\", \"uv\")",
+    );
+    let graph = shadeloom_core::material::load_str(&text, "parallax.ron", &registry).unwrap();
+    let host = shadeloom_core::Hosts::with_std().get("three-tsl").unwrap();
+    let e = shadeloom_core::compile_for(&graph, &shadeloom_core::SceneInfo::default(), host)
+        .expect_err("`parallax` has no slot");
+    let CompileError::Graph(GraphError::BadNode { node, message }) = &e else {
+        panic!("{e}")
+    };
+    assert_eq!(node.id, "pom", "{e}");
+    assert!(node.location.is_some(), "{e}: the node's RON position");
+    assert!(
+        message.contains("material output `parallax`") && message.contains("no slot"),
+        "{e}"
+    );
+}

@@ -36,6 +36,7 @@ use super::bevy::{
     FORWARD_IO, MATERIAL_BIND_GROUP, call_arguments, surface_feeds, write_bindings,
     write_mesh_needs, write_surface_fill, write_view_imports,
 };
+use super::slot::{Slot, check_slot, slot_names};
 use crate::back::{ShaderContents, ShaderFile, Target};
 use crate::compiled::CompiledMaterial;
 use crate::emit::{HostInterface, Shape};
@@ -53,13 +54,6 @@ pub const EXTENSION_BINDING_BASE: u32 = 100;
 /// Bevy's PBR modules the fragment calls.
 const PBR_FRAGMENT: &str = "bevy_pbr::render::pbr_fragment";
 const PBR_FUNCTIONS: &str = "bevy_pbr::render::pbr_functions";
-
-/// One slot: the output's name, the types it takes and what it feeds.
-struct Slot {
-    output: &'static str,
-    types: &'static [ValueType],
-    feeds: &'static str,
-}
 
 const SLOTS: &[Slot] = &[
     Slot {
@@ -100,30 +94,14 @@ const SLOTS: &[Slot] = &[
 ];
 
 fn check_output(output: &str, ty: ValueType) -> Result<(), String> {
-    let names = || {
-        SLOTS
-            .iter()
-            .map(|s| s.output)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    match SLOTS.iter().find(|s| s.output == output) {
-        Some(slot) if slot.types.contains(&ty) => Ok(()),
-        Some(slot) => Err(format!(
-            "Bevy's {} takes {}, the output is {ty}",
-            slot.feeds,
-            slot.types
-                .iter()
-                .map(|t| t.to_string())
-                .collect::<Vec<_>>()
-                .join(" or ")
-        )),
-        None => Err(format!(
-            "Bevy's PbrInput has no slot for it (slots: {}); a material that brings its own \
-             lighting is for the `bevy` host",
-            names()
-        )),
+    if check_slot(SLOTS, output, ty, "Bevy's")? {
+        return Ok(());
     }
+    Err(format!(
+        "Bevy's PbrInput has no slot for it (slots: {}); a material that brings its own \
+         lighting is for the `bevy` host",
+        slot_names(SLOTS)
+    ))
 }
 
 impl Host for BevyLit {

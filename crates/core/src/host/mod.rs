@@ -28,6 +28,7 @@ pub mod bevy;
 pub mod bevy_lit;
 pub mod function;
 mod rename;
+pub mod slot;
 pub mod standalone;
 pub mod three;
 pub mod three_tsl;

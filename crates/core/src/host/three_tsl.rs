@@ -32,6 +32,7 @@
 //! argument by the reflection's names.
 
 use super::Host;
+use super::slot::{Slot, check_slot, slot_names};
 use crate::back::{ShaderContents, ShaderFile, Target};
 use crate::compiled::CompiledMaterial;
 use crate::emit::{HostInterface, Shape};
@@ -41,6 +42,7 @@ use crate::types::ValueType;
 use std::collections::BTreeMap;
 
 mod js;
+mod names;
 pub mod writer;
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -116,14 +118,7 @@ const SURFACE_TSL: &[&str] = &[
     "vec4",
 ];
 
-/// One slot of three's lit materials.
-struct Slot {
-    output: &'static str,
-    types: &'static [ValueType],
-    /// The node material property (and what the reflection's `slots` says).
-    feeds: &'static str,
-}
-
+/// The slots of three's lit node materials (the property each output becomes).
 const SLOTS: &[Slot] = &[
     Slot {
         output: "uv",
@@ -174,26 +169,13 @@ fn check_output(output: &str, ty: ValueType) -> Result<(), String> {
             )),
         };
     }
-    match SLOTS.iter().find(|s| s.output == output) {
-        Some(slot) if slot.types.contains(&ty) => Ok(()),
-        Some(slot) => Err(format!(
-            "three's {} takes {}, the output is {ty}",
-            slot.feeds,
-            slot.types
-                .iter()
-                .map(|t| t.to_string())
-                .collect::<Vec<_>>()
-                .join(" or ")
-        )),
-        None => Err(format!(
-            "three's node materials have no slot for it (color, {})",
-            SLOTS
-                .iter()
-                .map(|s| s.output)
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
+    if check_slot(SLOTS, output, ty, "three's")? {
+        return Ok(());
     }
+    Err(format!(
+        "three's node materials have no slot for it ({COLOR}, {})",
+        slot_names(SLOTS)
+    ))
 }
 
 impl Host for ThreeTsl {

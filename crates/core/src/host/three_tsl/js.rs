@@ -3,7 +3,7 @@
 //! three's lights, the material's uniforms, and `createSlots` / `applySlots` /
 //! `createNodeMaterial` / `setParameter`.
 
-use super::writer::js_f32;
+use super::names::js_f32;
 use crate::compiled::CompiledMaterial;
 use crate::reflect::{BindingKind, MATERIAL_VAR};
 use crate::signature::{ColorSpace, TextureDimension};
