@@ -15,7 +15,8 @@
 //!   read-back left in the wrong row order.
 //! - Slots: perturb-normal (`three/normal_slot.ron`) as `normalNode` of three's
 //!   `MeshStandardNodeMaterial` against three's own `normalMap` with the same map, sphere,
-//!   `computeTangents()` tangents and light, on both backends, within [`NORMAL_TOLERANCE`];
+//!   `computeTangents()` tangents and light, on both backends, within [`TOLERANCE`] (measured:
+//!   1/255);
 //!   control: the slot side's tangent sign negated. The slot example
 //!   (`examples/slots/brick_wall_lit.ron`) renders through `createNodeMaterial` without error.
 
@@ -124,17 +125,6 @@ fn cube_mips_on(backend: &str, m: &shadeloom_core::CompiledMaterial) -> bool {
             .textures()
             .all(|(_, t, _)| t.dimension == shadeloom_core::TextureDimension::D2)
 }
-
-/// The slot normal against three's normal map: every channel within 3/255 but for pixels where
-/// three's bitangent (a per-vertex cross product, interpolated) and shadeloom's (the cross
-/// product of the interpolated normal and tangent) part at the bevels of the bricks.
-const NORMAL_TOLERANCE: Exception = Exception {
-    material: "normal_slot",
-    level_zero_only: false,
-    pixels_over: 0,
-    bound: TOLERANCE,
-    reason: "three's bitangent is interpolated per vertex, shadeloom's formed per pixel",
-};
 
 /// The directory of the npm install, or `None` (a failure with CI=true) when three is missing.
 fn three_dir() -> Option<PathBuf> {
@@ -600,7 +590,7 @@ fn three_tsl_normal_slot_matches_threes_normal_map() {
         let d = between_browsers(three, slot);
         let name = format!("normalNode vs three's normalMap ({backend})");
         println!("{}", d.report(&name));
-        if let Err(e) = d.check(&name, Some(&NORMAL_TOLERANCE)) {
+        if let Err(e) = d.check(&name, None) {
             failures.push(e);
         }
         let c = between_browsers(three, control);
@@ -608,7 +598,7 @@ fn three_tsl_normal_slot_matches_threes_normal_map() {
             "{}",
             c.report(&format!("control: tangent sign negated ({backend})"))
         );
-        if c.worst <= NORMAL_TOLERANCE.bound {
+        if c.worst <= TOLERANCE {
             failures.push(format!("{backend}: the tangent-sign control still matches"));
         }
         // The slot example: lit by three, drawn (not the clear colour) without an error.
