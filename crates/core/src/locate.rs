@@ -17,17 +17,35 @@ pub struct Pos {
 pub struct SpanTree {
     pub pos: Pos,
     pub children: Vec<(String, SpanTree)>,
-    /// First child of each key: lookups stay O(1) in maps of 100,000 nodes.
+    /// First child of each key, kept only once a value has more than [`INDEX_ABOVE`] children:
+    /// lookups stay O(1) in maps of 100,000 nodes, while the many small values (a node's
+    /// fields, its options, a constant's components) allocate no table.
     index: HashMap<String, usize>,
 }
 
+/// Values with up to this many children are searched in order instead of through an index.
+const INDEX_ABOVE: usize = 16;
+
 impl SpanTree {
     pub fn child(&self, key: &str) -> Option<&SpanTree> {
+        if self.children.len() <= INDEX_ABOVE {
+            return self.children.iter().find(|(k, _)| k == key).map(|(_, t)| t);
+        }
         self.index.get(key).map(|&i| &self.children[i].1)
     }
     fn push(&mut self, key: String, tree: SpanTree) {
-        self.index.entry(key.clone()).or_insert(self.children.len());
         self.children.push((key, tree));
+        let len = self.children.len();
+        if len == INDEX_ABOVE + 1 {
+            for (i, (k, _)) in self.children.iter().enumerate() {
+                self.index.entry(k.clone()).or_insert(i);
+            }
+        } else if len > INDEX_ABOVE + 1 {
+            let key = &self.children[len - 1].0;
+            if !self.index.contains_key(key) {
+                self.index.insert(key.clone(), len - 1);
+            }
+        }
     }
     /// The first map key or struct field (at any depth) longer than `max` characters.
     pub fn long_key(&self, max: usize) -> Option<(Pos, usize)> {
@@ -62,12 +80,12 @@ impl SpanTree {
     }
 }
 
+/// Walks the text by byte offset (always on a character boundary); columns count characters.
 struct Scanner<'a> {
-    chars: Vec<char>,
+    text: &'a str,
     at: usize,
     line: usize,
     column: usize,
-    _text: &'a str,
 }
 
 /// Scans `text`; on malformed input (which `ron` has already rejected) it returns what it saw.
@@ -143,22 +161,29 @@ pub fn string_spanning_lines(text: &str, before: Pos) -> Option<Pos> {
 impl<'a> Scanner<'a> {
     fn new(text: &'a str) -> Self {
         Scanner {
-            chars: text.chars().collect(),
+            text,
             at: 0,
             line: 1,
             column: 1,
-            _text: text,
         }
     }
     fn peek(&self) -> Option<char> {
-        self.chars.get(self.at).copied()
+        match self.text.as_bytes().get(self.at) {
+            Some(&b) if b.is_ascii() => Some(b as char),
+            Some(_) => self.text[self.at..].chars().next(),
+            None => None,
+        }
     }
     fn peek_at(&self, k: usize) -> Option<char> {
-        self.chars.get(self.at + k).copied()
+        let ahead = &self.text.as_bytes()[self.at..];
+        match ahead.get(..=k) {
+            Some(run) if run.is_ascii() => Some(run[k] as char),
+            _ => self.text[self.at..].chars().nth(k),
+        }
     }
     fn bump(&mut self) -> Option<char> {
         let c = self.peek()?;
-        self.at += 1;
+        self.at += c.len_utf8();
         if c == '\n' {
             self.line += 1;
             self.column = 1;
@@ -336,7 +361,7 @@ impl<'a> Scanner<'a> {
                         if self.at == before {
                             self.bump();
                         }
-                        self.chars[before..self.at].iter().collect()
+                        self.text[before..self.at].to_string()
                     };
                     self.skip_trivia();
                     if self.peek() == Some(':') {
@@ -433,6 +458,37 @@ mod tests {
             }
         );
         assert_eq!(t.find(&["name"]), Pos { line: 2, column: 3 });
+    }
+
+    #[test]
+    fn columns_count_characters_not_bytes() {
+        let text = "Material(\n  name: \"été\", nodes: { \"ж\": (kind: \"x\") },\n)";
+        let t = scan(text);
+        let at = |line, column| Pos { line, column };
+        assert_eq!(t.find(&["nodes"]), at(2, 16));
+        assert_eq!(t.find(&["nodes", "ж"]), at(2, 25));
+        assert_eq!(t.find(&["nodes", "ж", "kind"]), at(2, 31));
+        assert_eq!(too_deep("[\"é\", [[1]]]", 2), Some(at(1, 8)));
+    }
+
+    #[test]
+    fn small_and_indexed_values_find_the_first_of_a_repeated_key() {
+        for n in [3, INDEX_ABOVE, INDEX_ABOVE + 1, 40] {
+            let mut text = String::from("{\n");
+            for i in 0..n {
+                text.push_str(&format!("\"k{i}\": 1,\n"));
+            }
+            text.push_str("\"k0\": 2,\n}");
+            let t = scan(&text);
+            assert_eq!(t.children.len(), n + 1);
+            assert_eq!(t.child("k0").map(|c| c.pos.line), Some(2), "{n} keys");
+            assert_eq!(
+                t.child(&format!("k{}", n - 1)).map(|c| c.pos.line),
+                Some(n + 1)
+            );
+            assert_eq!(t.children_named("k0").count(), 2);
+            assert!(t.child("absent").is_none());
+        }
     }
 
     #[test]

@@ -399,13 +399,46 @@ impl Signature {
     }
 }
 
-/// A compile-time option value as written in RON.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A compile-time option value as written in RON (or JSON). Read by the shape the parser
+/// reports (serde's untagged derive buffered each value and formatted an error per variant it
+/// tried), written untagged.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum OptionValue {
     Bool(bool),
     Number(f64),
     Text(String),
+}
+
+impl<'de> Deserialize<'de> for OptionValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct ByShape;
+        impl serde::de::Visitor<'_> for ByShape {
+            type Value = OptionValue;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an option value: true or false, a number or a string")
+            }
+            fn visit_bool<E>(self, v: bool) -> Result<OptionValue, E> {
+                Ok(OptionValue::Bool(v))
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<OptionValue, E> {
+                Ok(OptionValue::Number(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<OptionValue, E> {
+                Ok(OptionValue::Number(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<OptionValue, E> {
+                Ok(OptionValue::Number(v as f64))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<OptionValue, E> {
+                Ok(OptionValue::Text(v.to_string()))
+            }
+            fn visit_string<E>(self, v: String) -> Result<OptionValue, E> {
+                Ok(OptionValue::Text(v))
+            }
+        }
+        d.deserialize_any(ByShape)
+    }
 }
 
 impl fmt::Display for OptionValue {

@@ -159,15 +159,8 @@ pub(crate) fn from_ron(code: &ron::Error, max_nesting: usize) -> MaterialErrorKi
         E::ExceededRecursionLimit => MaterialErrorKind::Syntax(format!(
             "values nest too deeply (more than the limit of {max_nesting})"
         )),
-        E::ExpectedDifferentStructName { expected, found } => MaterialErrorKind::Syntax(format!(
-            "expected `{expected}(...)`, found `{found}(...)`"
-        )),
-        E::Message(m) if m.contains("untagged enum InputRef") => MaterialErrorKind::Syntax(
-            "expected an input: \"node\", (\"node\", \"port\"), \"@builtin\", a number or a list of numbers"
-                .into(),
-        ),
-        E::Message(m) if m.contains("untagged enum Floats") => {
-            MaterialErrorKind::Syntax("expected a number or a list of numbers".into())
+        E::ExpectedDifferentStructName { expected, found } => {
+            MaterialErrorKind::Syntax(format!("expected `{expected}(...)`, found `{found}(...)`"))
         }
         E::ExpectedStringEnd => {
             MaterialErrorKind::Syntax("a string is not closed (missing `\"`)".into())

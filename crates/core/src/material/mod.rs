@@ -34,6 +34,7 @@
 //! Subgraphs are declared in `subgraphs: { "name": (nodes: {...}, inputs: { "x": [("node",
 //! "port"), ...] }, outputs: { "y": ("node", "port") }) }` and used as `kind: "name"`.
 
+mod by_shape;
 mod checks;
 mod errors;
 mod loader;
@@ -102,8 +103,9 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Entries<T> {
     }
 }
 
-/// One or more floats, nested lists flattened (`[[1, 0, 0], [0, 1, 0], [0, 0, 1]]`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One or more floats, nested lists flattened (`[[1, 0, 0], [0, 1, 0], [0, 0, 1]]`). Read by
+/// its shape ([`by_shape`]), written untagged.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Floats {
     One(f32),
@@ -126,8 +128,9 @@ impl Floats {
     }
 }
 
-/// What feeds an input: see the module docs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// What feeds an input: see the module docs. Read by its shape ([`by_shape`]), written
+/// untagged.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum InputRef {
     Port(String, String),
@@ -269,7 +272,7 @@ pub fn parse_with(text: &str, file: &str, limits: &Limits) -> Result<MaterialFil
         };
         return Err(at(pos, MaterialErrorKind::Limit(error)));
     }
-    // serde's untagged values recurse about twice per bracket; `too_deep` bounds the depth.
+    // Nested values recurse about twice per bracket; `too_deep` bounds the depth.
     let recursion = limits.max_nesting.saturating_mul(4).saturating_add(32);
     ron_options()
         .with_recursion_limit(recursion)
