@@ -320,6 +320,7 @@ pub(crate) fn msl_options() -> naga::back::msl::Options {
 /// space<group>)` with samplers through naga's sampler heap; SPIR-V set/binding = group/binding).
 pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
     let r = &material.reflection;
+    let bodiless = bodiless(&material.module);
     let mut all = Vec::new();
     for target in Target::ALL {
         let mut names = TargetNames {
@@ -327,7 +328,7 @@ pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, Com
             ..TargetNames::default()
         };
         let glsl = match target {
-            Target::GlslEs300 | Target::Glsl450 => Some(glsl_names(material, target)?),
+            Target::GlslEs300 | Target::Glsl450 => Some(glsl_names(material, &bodiless, target)?),
             _ => None,
         };
         for b in &r.bindings {
@@ -406,7 +407,55 @@ pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, Com
 /// Per (group, binding): the GLSL names naga gave it in the vertex and the fragment stage.
 type GlslStageNames = std::collections::BTreeMap<(u32, u32), (Option<String>, Option<String>)>;
 
-fn glsl_names(material: &CompiledMaterial, target: Target) -> Result<GlslStageNames, CompileError> {
+/// The module as naga's GLSL writer needs it to name the bindings: the same types, constants,
+/// globals and function signatures, every body (with its expressions and locals) empty. The
+/// writer names uniform blocks and textures while it writes the globals, from the types' names
+/// and what each entry point uses and samples, which the validation info (`material.info`, kept
+/// as it is) records; no body is read for it. Writing the real bodies, twice per GLSL version,
+/// only to learn these names was 6% of a 100,000-node compile.
+fn bodiless(module: &naga::Module) -> naga::Module {
+    let signature_only = |f: &naga::Function| naga::Function {
+        name: f.name.clone(),
+        arguments: f.arguments.clone(),
+        result: f.result.clone(),
+        ..naga::Function::default()
+    };
+    let mut functions = naga::Arena::new();
+    for (_, f) in module.functions.iter() {
+        functions.append(signature_only(f), naga::Span::UNDEFINED);
+    }
+    naga::Module {
+        types: module.types.clone(),
+        special_types: module.special_types.clone(),
+        constants: module.constants.clone(),
+        overrides: module.overrides.clone(),
+        global_variables: module.global_variables.clone(),
+        global_expressions: module.global_expressions.clone(),
+        functions,
+        entry_points: module
+            .entry_points
+            .iter()
+            .map(|ep| naga::EntryPoint {
+                name: ep.name.clone(),
+                stage: ep.stage,
+                early_depth_test: ep.early_depth_test,
+                workgroup_size: ep.workgroup_size,
+                workgroup_size_overrides: ep.workgroup_size_overrides,
+                function: signature_only(&ep.function),
+                mesh_info: ep.mesh_info.clone(),
+                task_payload: ep.task_payload,
+                incoming_ray_payload: ep.incoming_ray_payload,
+            })
+            .collect(),
+        ..naga::Module::default()
+    }
+}
+
+fn glsl_names(
+    material: &CompiledMaterial,
+    bodiless: &naga::Module,
+    target: Target,
+) -> Result<GlslStageNames, CompileError> {
     let r = &material.reflection;
     let mut names = GlslStageNames::new();
     for (fragment, stage, entry) in [
@@ -414,7 +463,7 @@ fn glsl_names(material: &CompiledMaterial, target: Target) -> Result<GlslStageNa
         (true, naga::ShaderStage::Fragment, &r.fragment_entry),
     ] {
         let (_, info) = write_glsl_stage(
-            &material.module,
+            bodiless,
             &material.info,
             &glsl_options(target),
             stage,
@@ -503,4 +552,42 @@ pub fn spirv_size_of(
         words: words.len(),
         instructions,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Registry, SceneInfo, material::load_str};
+
+    /// The bodiless module names every binding as the whole module does, in both GLSL versions
+    /// and both stages (uniform blocks are numbered by use within a stage, which only the
+    /// validation info knows).
+    #[test]
+    fn bodiless_module_gives_the_writers_names() {
+        let text = r#"Material(
+            name: "names",
+            uniforms: { "tint": (type: "vec3", default: [1.0, 0.5, 0.25]) },
+            nodes: {
+                "lit": (kind: "math", options: { "op": "multiply", "type": "vec3" },
+                        inputs: { "a": "tint", "b": "@normal" }),
+            },
+            outputs: { "color": "lit" },
+        )"#;
+        let graph = load_str(text, "names.ron", &Registry::with_std()).unwrap();
+        let material = crate::compile(&graph, &SceneInfo::default()).unwrap();
+        let stripped = bodiless(&material.module);
+        assert!(stripped.functions.iter().all(|(_, f)| f.body.is_empty()));
+        for target in [Target::GlslEs300, Target::Glsl450] {
+            let whole = glsl_names(&material, &material.module, target).unwrap();
+            let learned = glsl_names(&material, &stripped, target).unwrap();
+            assert_eq!(whole, learned, "{}", target.name());
+            // The fragment stage reads no frame field here: its first block is the material's.
+            let material_block = learned.get(&(1, 0)).and_then(|(_, f)| f.as_deref());
+            assert_eq!(
+                material_block,
+                Some("Material_block_0Fragment"),
+                "{learned:?}"
+            );
+        }
+    }
 }
