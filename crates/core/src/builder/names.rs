@@ -68,16 +68,19 @@ pub struct ValueId(pub(crate) u32);
 #[derive(Debug, Default)]
 pub(crate) struct Names {
     values: Vec<String>,
+    /// Names handed out. [`RESERVED`] is checked beside it rather than copied in, so that the
+    /// table (cloned for each function scope) holds only what this module took.
     taken: HashSet<String>,
 }
 
+/// [`RESERVED`] and [`BUILTIN_FUNCTIONS`]: the words no handed-out name may be, as one set
+/// built once per process.
+static UNAVAILABLE: std::sync::LazyLock<HashSet<&'static str>> =
+    std::sync::LazyLock::new(|| RESERVED.iter().chain(BUILTIN_FUNCTIONS).copied().collect());
+
 impl Names {
     pub fn new() -> Self {
-        let mut names = Names::default();
-        for r in RESERVED {
-            names.taken.insert((*r).to_string());
-        }
-        names
+        Names::default()
     }
 
     /// A fresh identifier `prefix_hint` (or `hint` without a prefix), suffixed `_2`, `_3` .. when
@@ -93,7 +96,7 @@ impl Names {
         let mut k = 2;
         // Builtin functions (`dot`, `select`...) never match: every node name has a prefix, and
         // core's own unprefixed names are checked against the few it uses.
-        while self.taken.contains(&name) || is_builtin_function(&name) {
+        while self.taken.contains(&name) || UNAVAILABLE.contains(name.as_str()) {
             name = format!("{base}_{k}");
             k += 1;
         }
@@ -184,6 +187,7 @@ pub(crate) const BUILTIN_FUNCTIONS: &[&str] = &[
     "textureDimensions",
 ];
 
+#[cfg(test)]
 fn is_builtin_function(name: &str) -> bool {
     BUILTIN_FUNCTIONS.contains(&name)
 }
