@@ -73,7 +73,7 @@ fn a_split_body_renders_what_the_whole_chain_computes() {
     case("long chain (split body)", &h, &m, LDR, |p| {
         Some(reference(p.normal, LENGTH - 1))
     });
-    // One part (about 256 adds) fewer: 0.26 off in x, far outside the bound.
+    // 256 adds fewer (a few parts): 0.26 off in x, far outside the bound.
     let missing_part = measure(&h, &m, LDR, |p| Some(reference(p.normal, LENGTH - 1 - 256)));
     rejected("long chain missing a part", &missing_part, LDR);
 }

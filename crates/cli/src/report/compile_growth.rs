@@ -108,7 +108,7 @@ pub fn markdown(g: &Growth) -> String {
     let mut md = String::from(
         "\n## Compile time against graph size\n\nA chain of `math` add nodes compiled for the \
          standalone host: link (order, check, prune), emit (WGSL), then naga's parse and \
-         validation (bodies over 1,024 statements are written as functions of about 256 so that \
+         validation (bodies over 1,024 statements are written as functions of about 64 so that \
          naga's per-function costs stay small). Milliseconds, one run each after a warm-up.\n\n\
          | nodes | link | emit | parse + validate | total | µs per node | functions |\n\
          |---|---|---|---|---|---|---|\n",

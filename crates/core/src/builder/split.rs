@@ -21,7 +21,7 @@ use super::render::{Body, kept};
 pub(crate) const SPLIT_ABOVE: usize = 1024;
 
 /// About this many kept statements (nested ones counted) per part.
-pub(crate) const PART_STATEMENTS: usize = 256;
+pub(crate) const PART_STATEMENTS: usize = 64;
 
 /// A body cut into parts: the parts in order and the values that cross from one to a later one
 /// (with their types), to be declared at module scope.
