@@ -220,7 +220,7 @@ shadeloom_core::node_ports! {
             ranges: [f32; 4] = [0.0; 4], when lit.physical;
         }
         builtins: if lit.physical {
-            crate::punctual::builtins(lit.lights)
+            (0..lit.lights).map(Builtin::LightPosition).collect()
         } else {
             Vec::new()
         };

@@ -1,7 +1,6 @@
 struct Light {
     float4 position;
     float4 color;
-    float4 spot;
 };
 
 struct Frame {
