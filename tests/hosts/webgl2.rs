@@ -1,5 +1,5 @@
-//! The `webgl2` host in a real browser: headless Chromium (ANGLE on SwiftShader) renders each
-//! example material through `webgl2/harness.js`, which binds everything from the reflection JSON
+//! The `webgl2` host in a real browser: headless Chromium (ANGLE on SwiftShader) renders every
+//! example material, in one page, through `webgl2/harness.js`, which binds everything from the reflection JSON
 //! alone (the texels, made once in `webgl2/textures.rs` for both renders, are data keyed by the
 //! reflection's texture names), and the picture must match the wgpu (lavapipe) render of the same
 //! scene: the GPU-vs-CPU harness's screen-filling quad, whose normals, occlusion and positions
@@ -74,14 +74,16 @@ const EXCEPTIONS: [Exception; 5] = [
     },
 ];
 
-/// The page: the case as JSON, then the harness.
-fn page(case: &serde_json::Value) -> String {
+/// The page: the cases as JSON, then the harness, which renders them one after another.
+fn page(cases: &[serde_json::Value]) -> String {
     let harness = include_str!("webgl2/harness.js");
     // `</` cannot end the script early: JSON escapes it.
-    let json = case.to_string().replace("</", "<\\/");
+    let json = serde_json::Value::from(cases.to_vec())
+        .to_string()
+        .replace("</", "<\\/");
     format!(
         "<!doctype html><html><body><pre id=\"out\">NOT RUN</pre>\
-         <script>const CASE = {json};</script><script>{harness}</script></body></html>"
+         <script>const CASES = {json};</script><script>{harness}</script></body></html>"
     )
 }
 
@@ -118,6 +120,11 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
         .0
         .clone();
     cases.push((control, true));
+    // Every case is compiled and rendered with wgpu first, then the browser renders them all
+    // in one page (one Chromium start); each case also gets a page of its own to open when it
+    // fails.
+    let mut pending = Vec::new();
+    let mut page_cases = Vec::new();
     for (path, flip_rows) in cases {
         let name = if flip_rows {
             format!("{} (rows flipped)", stem(&path))
@@ -160,11 +167,23 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
             stem(&path),
             if flip_rows { "_flipped" } else { "" }
         ));
-        std::fs::write(&html, page(&case)).unwrap();
-        let browser = pixels(&name, &chromium(&html, &[]));
+        std::fs::write(&html, page(std::slice::from_ref(&case))).unwrap();
+        page_cases.push(case);
 
         let material = GpuMaterial::from_compiled(&renderer, &m, &mut resources).unwrap();
         let image = harness.render(&material).unwrap();
+        let textured = m.reflection.textures().next().is_some();
+        pending.push((name, flip_rows, exception, textured, html, image));
+    }
+    let all = dir.join("all.html");
+    std::fs::write(&all, page(&page_cases)).unwrap();
+    let out = chromium(&all, &[]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), pending.len(), "one line per case: {out:.200}");
+    for ((name, flip_rows, exception, textured, html, image), line) in
+        pending.into_iter().zip(lines)
+    {
+        let browser = pixels(&name, line);
         let d = Difference::between(|x, y, c| image.get_pixel(x, y).0[c], &browser);
         println!("{}", d.report(&name));
         if flip_rows {
@@ -175,7 +194,6 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
             );
             continue;
         }
-        let textured = m.reflection.textures().next().is_some();
         tally.check("WebGL 2", &name, &d, exception, textured, &html);
     }
     tally.finish(12, 8);

@@ -1,13 +1,15 @@
 // WebGL 2 harness for the `webgl2` host. It knows nothing of shadeloom but the reflection JSON:
 // attribute names and locations, uniform block names, the frame block's and the material
 // block's layouts, and the conventions (OpenGL clip space, counter-clockwise front faces).
-// Input: CASE = { reflection, vert, frag, width, height, mesh: { <Attribute>: [[...], ...],
+// Input: CASES, a list of cases (one page renders them all: a Chromium start costs more than a
+// case), each { reflection, vert, frag, width, height, mesh: { <Attribute>: [[...], ...],
 // indices }, frame: { <field>: [...], lights: [{ position, color }] }, textures: { <texture
 // binding name>: { source, dimension, width, height, format, images: [layer][level] } } }.
 // Texture images are base64 texels, rows in the order uploaded (row 0 is t = 0, as in WebGPU),
 // layers in GL's face order +X, -X, +Y, -Y, +Z, -Z; `format` is rgba8, srgb8_alpha8 (8-bit) or
 // rgba32f / rgba16f (little-endian f32 texels).
-// Output: the pixels, top row first, as hex RGBA8 in <pre id="out">, or "ERROR: ..." there.
+// Output: in <pre id="out">, one line per case: its pixels, top row first, as hex RGBA8, or
+// "ERROR: ...".
 "use strict";
 function run(CASE) {
   const r = CASE.reflection;
@@ -155,6 +157,8 @@ function run(CASE) {
   if (err !== gl.NO_ERROR) throw new Error("GL error " + err);
   const pixels = new Uint8Array(CASE.width * CASE.height * 4);
   gl.readPixels(0, 0, CASE.width, CASE.height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  // Chromium keeps at most 16 live WebGL contexts; the next case gets a fresh one.
+  gl.getExtension("WEBGL_lose_context")?.loseContext();
   // GL's rows start at the bottom; the report starts at the top like the wgpu image.
   let hex = "";
   for (let y = CASE.height - 1; y >= 0; y--) {
@@ -164,9 +168,10 @@ function run(CASE) {
   }
   return hex;
 }
-const out = document.getElementById("out");
-try {
-  out.textContent = run(CASE);
-} catch (e) {
-  out.textContent = "ERROR: " + e.message;
-}
+document.getElementById("out").textContent = CASES.map((CASE) => {
+  try {
+    return run(CASE);
+  } catch (e) {
+    return "ERROR: " + e.message;
+  }
+}).join("\n");
