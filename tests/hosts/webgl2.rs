@@ -1,6 +1,6 @@
 //! The `webgl2` host in a real browser: headless Chromium (ANGLE on SwiftShader) renders every
-//! example material, in one page, through `webgl2/harness.js`, which binds everything from the reflection JSON
-//! alone (the texels, made once in `webgl2/textures.rs` for both renders, are data keyed by the
+//! example material, all in one page, through `webgl2/harness.js`, which binds everything from
+//! the reflection JSON alone (the texels, made once in `webgl2/textures.rs` for both renders, are data keyed by the
 //! reflection's texture names), and the picture must match the wgpu (lavapipe) render of the same
 //! scene: the GPU-vs-CPU harness's screen-filling quad, whose normals, occlusion and positions
 //! vary across the screen (so a flipped picture differs) and whose triangles are
