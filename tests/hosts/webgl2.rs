@@ -3,13 +3,13 @@
 //! reflection JSON alone (the texels, made once in `webgl2/textures.rs` for both renders, are data
 //! keyed by the reflection's texture names), and the picture must match the wgpu (lavapipe) render
 //! of the same scene: the GPU-vs-CPU harness's screen-filling quad, whose normals, occlusion and
-//! positions vary across the screen (so a flipped picture differs) and whose triangles are counter-
-//! clockwise on screen (so a reversed winding is culled and leaves the magenta clear colour).
-//! Tolerance: every channel within 3/255 (8-bit quantization plus two software rasterizers' float
-//! differences); the test prints the largest difference it saw. Four textured materials cannot hold
-//! that for reasons of the drivers, not the host: [`EXCEPTIONS`] states each one's measured
-//! numbers, its bound and why. A negative control (brick_wall with every image handed to the page
-//! upside down) must fail the comparison.
+//! positions vary across the screen (so a flipped picture differs) and whose triangles are
+//! counter-clockwise on screen (so a reversed winding is culled and leaves the magenta clear
+//! colour). Tolerance: every channel within 3/255 (8-bit quantization plus two software
+//! rasterizers' float differences); the test prints the largest difference it saw. Four textured
+//! materials cannot hold that for reasons of the drivers, not the host: [`EXCEPTIONS`] states each
+//! one's measured numbers, its bound and why. A negative control (brick_wall with every image
+//! handed to the page upside down) must fail the comparison.
 
 pub(crate) mod textures;
 
