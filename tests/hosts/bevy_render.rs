@@ -276,7 +276,9 @@ fn bevy_render_reference() {
             Light::Directional { towards, color } => serde_json::json!({
                 "towards": towards.to_array(), "color": color.to_array(),
             }),
-            Light::Point { .. } => unreachable!("Bevy's body reads directional lights only"),
+            Light::Point { .. } | Light::Spot { .. } => {
+                unreachable!("Bevy's body reads directional lights only")
+            }
         }).collect::<Vec<_>>(),
         "mesh": browser::mesh_json(&quad),
         "flat_mesh": browser::mesh_json(&flat),

@@ -158,9 +158,15 @@ fn lights_json(lights: &[Light]) -> serde_json::Value {
             Light::Directional { towards, color } => serde_json::json!({
                 "type": "directional", "towards": towards.to_array(), "color": color.to_array(),
             }),
-            Light::Point { position, color } => serde_json::json!({
+            Light::Point {
+                position,
+                color,
+                range,
+            } => serde_json::json!({
                 "type": "point", "position": position.to_array(), "color": color.to_array(),
+                "distance": range,
             }),
+            Light::Spot { .. } => unreachable!("the wgpu comparison has no spot light"),
         })
         .collect()
 }

@@ -5,7 +5,9 @@
 //!
 //! - physical Blinn-Phong (`tests/hosts/three/oracles/phong.ron`) against `MeshPhongMaterial`
 //!   with the same colour, specular and shininess under a `DirectionalLight` and under a
-//!   `PointLight` with `decay` 2 and a `distance` (as the node's `ranges`);
+//!   `PointLight` with `decay` 2 and a `distance` (the frame record's range) and under a
+//!   `SpotLight` (angle, penumbra 0: a hard cone; with a penumbra the difference of three's
+//!   smoothstep to the project's KHR_lights_punctual cone is measured and printed);
 //! - perturb-normal under it (`oracles/normal_map.ron`) against `MeshPhongMaterial({ normalMap
 //!   })`, the same map (a canvas texture: three's `flipY = true`, as `TextureLoader`'s) on the
 //!   sphere with `computeTangents()` and with `computeMikkTSpaceTangents(g, MikkTSpace)`;
@@ -30,12 +32,19 @@ use std::path::{Path, PathBuf};
 /// both round to 8 bits.
 const ORACLE_TOLERANCE: f32 = 4.0 / 255.0;
 
+/// Pixels a hard spot cone's edge may flip: three's `smoothstep(cos, cos, x)` is a step, the
+/// project's cone ramps over 1e-4 in cosine (KHR_lights_punctual's floor), so a pixel centre
+/// within that of the edge is lit in one and dark in the other (measured: 2).
+const SPOT_EDGE_PIXELS: usize = 6;
+
 /// A control must differ by more than this somewhere: far over the tolerance.
 const CONTROL_MIN: f32 = 12.0 / 255.0;
 
 struct Oracle {
     kind: &'static str,
     control: Option<&'static str>,
+    /// The spot light's penumbra (`phong_spot`).
+    penumbra: f32,
 }
 
 /// The page: an import map for three and its addons, the case, the three modules.
@@ -87,11 +96,23 @@ fn three_host_matches_threes_own_materials() {
         std::fs::write(&js, files[0].contents.as_bytes()).unwrap();
         modules.push((name, js));
     }
-    let case = |kind, control| Oracle { kind, control };
+    let case = |kind, control| Oracle {
+        kind,
+        control,
+        penumbra: 0.0,
+    };
     let cases = [
         case("phong_directional", None),
         case("phong_point", None),
         case("phong_point", Some("missing_decay")),
+        case("phong_spot", None),
+        case("phong_spot", Some("missing_decay")),
+        // Measured, not matched: inside the penumbra three's smoothstep and the project's
+        // KHR_lights_punctual square differ by up to 2 t^2 (1 - t) of the light (t = 2/3).
+        Oracle {
+            penumbra: 0.3,
+            ..case("phong_spot", Some("penumbra_measured"))
+        },
         case("normal_map_tangents", None),
         case("normal_map_tangents", Some("wrong_tangent_sign")),
         case("normal_map_tangents", Some("flipped_texture")),
@@ -106,7 +127,9 @@ fn three_host_matches_threes_own_materials() {
             Some(control) => format!("{} (control: {control})", c.kind),
             None => c.kind.to_string(),
         };
-        let json = serde_json::json!({ "size": SIZE, "kind": c.kind, "control": c.control });
+        let json = serde_json::json!({
+            "size": SIZE, "kind": c.kind, "control": c.control, "penumbra": c.penumbra,
+        });
         let html = dir.join(format!("case{i}_{}.html", c.kind));
         std::fs::write(&html, page(&json, &three, &modules)).unwrap();
         let out = browser::chromium(
@@ -138,15 +161,32 @@ fn three_host_matches_threes_own_materials() {
             covered > (SIZE * SIZE / 4) as usize,
             "{name}: the sphere is missing"
         );
+        let edge = if c.kind == "phong_spot" {
+            SPOT_EDGE_PIXELS
+        } else {
+            0
+        };
+        // Pixels with a channel over the oracle's tolerance (`d.over` counts over 3/255).
+        let over = ours
+            .chunks(4)
+            .zip(theirs.chunks(4))
+            .filter(|(a, b)| {
+                a.iter()
+                    .zip(b.iter())
+                    .any(|(x, y)| f32::from(x.abs_diff(*y)) / 255.0 > ORACLE_TOLERANCE)
+            })
+            .count();
         match c.control {
-            None if d.worst > ORACLE_TOLERANCE => failures.push(format!(
-                "{name}: differs from three's own material by {:.2}/255 at {:?} ({} pixels over \
-                 3/255); page {}",
+            None if over > edge => failures.push(format!(
+                "{name}: differs from three's own material by {:.2}/255 at {:?} ({over} pixels \
+                 over {:.0}/255, {edge} allowed); page {}",
                 d.worst * 255.0,
                 d.at,
-                d.over,
+                ORACLE_TOLERANCE * 255.0,
                 html.display()
             )),
+            // Three's own cone curve, reported above.
+            Some("penumbra_measured") => {}
             Some(_) if d.worst <= CONTROL_MIN => failures.push(format!(
                 "{name}: the broken convention still matches ({:.2}/255): the oracle cannot see it",
                 d.worst * 255.0

@@ -4,7 +4,7 @@
 
 use crate::error::RenderError;
 use glam::{Mat4, Vec3, Vec4};
-use shadeloom_core::frame::{FrameRecord, LightRecord};
+use shadeloom_core::frame::{FrameRecord, LightRecord, spot_cone};
 
 /// How many lights the frame block holds (core's `MAX_LIGHTS`).
 pub const MAX_LIGHTS: usize = shadeloom_core::signature::MAX_LIGHTS as usize;
@@ -13,7 +13,10 @@ pub const MAX_LIGHTS: usize = shadeloom_core::signature::MAX_LIGHTS as usize;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LightUniform {
     pub position: Vec4,
+    /// rgb colour times intensity, w the range (0: none).
     pub color: Vec4,
+    /// The spot cone record (`shadeloom_core::frame::LightField::Spot`; zero: none).
+    pub spot: Vec4,
 }
 
 /// The frame record's values (core's [`FrameRecord`], in glam types).
@@ -57,6 +60,7 @@ impl FrameUniform {
             *record = LightRecord {
                 position: light.position.to_array(),
                 color: light.color.to_array(),
+                spot: light.spot.to_array(),
             };
         }
         FrameRecord {
@@ -74,17 +78,24 @@ impl FrameUniform {
 /// The matrix that takes normals to world space (the mesh data's rule, one home).
 pub use shadeloom_assets::mesh::normal_matrix;
 
-/// A light in world space.
+/// A light in world space (KHR_lights_punctual's kinds; a range of 0 is none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Light {
     /// `towards` points from the scene towards the light (need not be unit length).
-    Directional {
-        towards: Vec3,
-        color: Vec3,
-    },
+    Directional { towards: Vec3, color: Vec3 },
     Point {
         position: Vec3,
         color: Vec3,
+        range: f32,
+    },
+    /// Shines along `direction`; full inside `inner`, none outside `outer` (half angles, radians).
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        color: Vec3,
+        range: f32,
+        inner: f32,
+        outer: f32,
     },
 }
 
@@ -93,21 +104,43 @@ impl Light {
         Light::Directional { towards, color }
     }
 
+    /// A point light with no range.
     pub fn point(position: Vec3, color: Vec3) -> Self {
-        Light::Point { position, color }
+        Light::Point {
+            position,
+            color,
+            range: 0.0,
+        }
     }
 
-    /// `color.w` is 1 so that a shader reading either `color.rgb` or `color.rgb * color.w` as the
-    /// light's intensity gets the same value.
+    /// The frame record's slot (`color.w` the range, `spot` the cone).
     pub fn uniform(&self) -> LightUniform {
         match *self {
             Light::Directional { towards, color } => LightUniform {
                 position: towards.normalize_or(Vec3::Y).extend(0.0),
-                color: color.extend(1.0),
+                color: color.extend(0.0),
+                spot: Vec4::ZERO,
             },
-            Light::Point { position, color } => LightUniform {
+            Light::Point {
+                position,
+                color,
+                range,
+            } => LightUniform {
                 position: position.extend(1.0),
-                color: color.extend(1.0),
+                color: color.extend(range),
+                spot: Vec4::ZERO,
+            },
+            Light::Spot {
+                position,
+                direction,
+                color,
+                range,
+                inner,
+                outer,
+            } => LightUniform {
+                position: position.extend(1.0),
+                color: color.extend(range),
+                spot: Vec4::from_array(spot_cone(direction.to_array(), inner, outer)),
             },
         }
     }
@@ -116,13 +149,17 @@ impl Light {
     pub fn direction_from(&self, p: Vec3) -> Vec3 {
         match *self {
             Light::Directional { towards, .. } => towards.normalize_or(Vec3::Y),
-            Light::Point { position, .. } => (position - p).normalize_or_zero(),
+            Light::Point { position, .. } | Light::Spot { position, .. } => {
+                (position - p).normalize_or_zero()
+            }
         }
     }
 
     pub fn color(&self) -> Vec3 {
         match *self {
-            Light::Directional { color, .. } | Light::Point { color, .. } => color,
+            Light::Directional { color, .. }
+            | Light::Point { color, .. }
+            | Light::Spot { color, .. } => color,
         }
     }
 }

@@ -9,8 +9,11 @@
 //! - each host's mapping (three.js's built-ins, Bevy's view and lights): hosts `match` on the
 //!   field enums, so a field added here is a compile error in every host that must fill it.
 //!
-//! Lights with `position.w == 0` are directional (`xyz` points towards the light), `w == 1`
-//! are points at `xyz`. Unused slots hold zero colour. All world space.
+//! Lights follow glTF's KHR_lights_punctual (the project's convention): `position.w == 0` is
+//! directional (`xyz` points towards the light), `w == 1` a point or spot light at `xyz`;
+//! `color.w` is the range (where the inverse-square falloff's window reaches zero; 0: none,
+//! today's unbounded light); `spot` holds a spot light's cone (zero: no cone). Unused slots
+//! hold zero colour. All world space.
 
 use std::fmt::Write as _;
 use std::sync::OnceLock;
@@ -134,24 +137,33 @@ impl FrameField {
 pub enum LightField {
     Position,
     Color,
+    Spot,
 }
 
 impl LightField {
-    pub const ALL: [LightField; 2] = [LightField::Position, LightField::Color];
+    pub const ALL: [LightField; 3] = [LightField::Position, LightField::Color, LightField::Spot];
 
     pub const fn name(self) -> &'static str {
         match self {
             LightField::Position => "position",
             LightField::Color => "color",
+            LightField::Spot => "spot",
         }
     }
 
     pub const fn doc(self) -> &'static str {
         match self {
             LightField::Position => {
-                "w = 0: direction towards the light (xyz); w = 1: point light at xyz"
+                "w = 0: direction towards the light (xyz); w = 1: point or spot light at xyz"
             }
-            LightField::Color => "linear radiance (rgb), w unused",
+            LightField::Color => {
+                "colour times intensity (rgb, linear); w: the range (KHR_lights_punctual; 0: none)"
+            }
+            LightField::Spot => {
+                "a spot light's cone: xyz = the unit direction it shines times \
+                 s = 1 / max(cos(inner) - cos(outer), 1e-4), w = -cos(outer) s - 1; the angular \
+                 attenuation is saturate(dot(-L, xyz) + w + 1)^2 (KHR_lights_punctual's). Zero: no cone"
+            }
         }
     }
 
@@ -160,7 +172,7 @@ impl LightField {
     }
 }
 
-/// Bytes of one light slot (two `vec4<f32>`), also the array's stride.
+/// Bytes of one light slot (its `vec4<f32>`s), also the array's stride.
 pub const LIGHT_SIZE: u64 = LightField::ALL.len() as u64 * 16;
 
 /// Bytes of the whole record.
@@ -210,6 +222,7 @@ pub fn frame_wgsl() -> &'static str {
 pub struct LightRecord {
     pub position: [f32; 4],
     pub color: [f32; 4],
+    pub spot: [f32; 4],
 }
 
 impl LightRecord {
@@ -217,8 +230,25 @@ impl LightRecord {
         match field {
             LightField::Position => self.position,
             LightField::Color => self.color,
+            LightField::Spot => self.spot,
         }
     }
+}
+
+/// A spot light's [`LightField::Spot`] record: `axis` the unit direction it shines, `inner` and
+/// `outer` the cone's half angles in radians (KHR_lights_punctual's `innerConeAngle`,
+/// `outerConeAngle`).
+pub fn spot_cone(axis: [f32; 3], inner: f32, outer: f32) -> [f32; 4] {
+    let (cos_inner, cos_outer) = (inner.cos(), outer.cos());
+    let scale = 1.0 / (cos_inner - cos_outer).max(1e-4);
+    let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    let k = if len > 0.0 { scale / len } else { 0.0 };
+    [
+        axis[0] * k,
+        axis[1] * k,
+        axis[2] * k,
+        -cos_outer * scale - 1.0,
+    ]
 }
 
 /// The record's values, as a back end fills them: matrices column-major (`[column][row]`).
@@ -319,6 +349,6 @@ mod tests {
             f(FrameField::Lights.offset() + 2 * LIGHT_SIZE + LightField::Color.offset() + 4),
             0.25
         );
-        assert_eq!(FRAME_SIZE, 4 * 64 + 16 + 4 * 32);
+        assert_eq!(FRAME_SIZE, 4 * 64 + 16 + 4 * 48);
     }
 }

@@ -42,6 +42,11 @@ pub enum Builtin {
     /// directional (`xyz` points towards the light), `w == 1` a point light at `xyz` (world
     /// space). For nodes that need the distance to the light (inverse-square falloff).
     LightPosition(u8),
+    /// Light `i`'s range (KHR_lights_punctual; 0: none), `f32`.
+    LightRange(u8),
+    /// Light `i`'s spot cone record as the frame block stores it (`frame::LightField::Spot`;
+    /// zero for lights without a cone), `vec4`.
+    LightSpot(u8),
 }
 
 /// How many lights the frame uniform block holds (its description's, [`crate::frame`]).
@@ -64,7 +69,8 @@ impl Builtin {
             | Builtin::LightDir(_)
             | Builtin::LightColor(_) => ValueType::Vec3,
             Builtin::ViewRotation => ValueType::Mat3,
-            Builtin::LightPosition(_) => ValueType::Vec4,
+            Builtin::LightPosition(_) | Builtin::LightSpot(_) => ValueType::Vec4,
+            Builtin::LightRange(_) => ValueType::F32,
         }
     }
 
@@ -89,6 +95,8 @@ impl Builtin {
             Builtin::LightColor(i) => format!("light_color{i}"),
             Builtin::ViewRotation => "view_rotation".into(),
             Builtin::LightPosition(i) => format!("light_position{i}"),
+            Builtin::LightRange(i) => format!("light_range{i}"),
+            Builtin::LightSpot(i) => format!("light_spot{i}"),
         }
     }
 
@@ -116,6 +124,8 @@ impl Builtin {
             .chain(fixed)
             .chain(lights)
             .chain((0..MAX_LIGHTS).map(Builtin::LightPosition))
+            .chain((0..MAX_LIGHTS).map(Builtin::LightRange))
+            .chain((0..MAX_LIGHTS).map(Builtin::LightSpot))
     }
 }
 

@@ -18,7 +18,9 @@
 //!   F   = F0 + (1 - F0) (1 - V.H)^5
 //!   f   = (1 - F) c_diff / pi + F D Vis
 //!   falloff = 1 (directional), window(d2) / max(d2, 1e-4) (point; KHR_lights_punctual's
-//!             inverse square, window = saturate(1 - (d/range)^4)^2, 1 when range <= 0)
+//!             inverse square, window = saturate(1 - (d/range)^4)^2, 1 when range <= 0;
+//!             range the frame record's where set, else `ranges`), times a spot light's
+//!             cone saturate(dot(-L, spot.xyz) + spot.w + 1)^2 (KHR's; see crate::punctual)
 //!   direct += f * light_color_i * falloff * max(N.L, 0)
 //! indirect = occlusion * (c_diff E / pi + prefiltered(R, r * max_lod) (F0 A + B))
 //! color = direct + indirect + emissive
@@ -45,7 +47,7 @@
 //!
 //! Cost: ~20 ALU for the surface, ~45 ALU per light (two `sqrt`, one `inverseSqrt`, one
 //! normalize), the IBL one level lookup (+ one LUT lookup) + one irradiance lookup or ~30 ALU
-//! of SH9. Spot lights are not read: the frame block carries no spot direction or cone.
+//! of SH9; a spot's cone ~5 ALU.
 //!
 //! Hard cases (tested): roughness 0 (clamped for lights, a mirror lookup for IBL) and 1,
 //! N.V -> 0 and < 0 (clamped), metallic 0 / 1, a 1e5 sun (finite, bounded by its
@@ -210,7 +212,7 @@ shadeloom_core::node_ports! {
                 crate::sh_eval::coefficients_param(&default)
             }, when pbr.diffuse == DiffuseIbl::Sh9;
         }
-        builtins: (0..pbr.lights).map(Builtin::LightPosition).collect();
+        builtins: crate::punctual::builtins(pbr.lights);
     }
 }
 
@@ -271,9 +273,14 @@ impl Pbr {
                 &format!("l{i}"),
                 &to * d2.max(&Expr::f32(1e-30)).inverse_sqrt(),
             );
-            // KHR_lights_punctual: inverse square with a smooth window at the range.
-            let range = ranges.swizzle(COMPONENTS[k]);
-            let falloff = punctual::falloff(b, i, &light, &d2, &range);
+            // KHR_lights_punctual: inverse square with a smooth window at the range, times
+            // a spot light's cone.
+            let frame_range = b.builtin(Builtin::LightRange(i));
+            let range = punctual::range(b, i, &frame_range, &ranges.swizzle(COMPONENTS[k]));
+            let distance = punctual::falloff(b, i, &light, &d2, &range);
+            let spot = b.builtin(Builtin::LightSpot(i));
+            let cone = punctual::cone(b, i, &spot, &l);
+            let falloff = b.let_(&format!("attenuation{i}"), distance * cone);
             let h = b.safe_normalize(&format!("h{i}"), &l + &s.v);
             let nol = b.let_(&format!("nol{i}"), s.n.dot(&l).max(&zero));
             let noh = b.let_(&format!("noh{i}"), s.n.dot(&h).saturate());

@@ -220,7 +220,7 @@ shadeloom_core::node_ports! {
             ranges: [f32; 4] = [0.0; 4], when lit.physical;
         }
         builtins: if lit.physical {
-            (0..lit.lights).map(Builtin::LightPosition).collect()
+            crate::punctual::builtins(lit.lights)
         } else {
             Vec::new()
         };

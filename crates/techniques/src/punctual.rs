@@ -6,7 +6,10 @@
 //! falloff = 1                                           (directional)
 //!         = window(d2) / max(d2, MIN_DISTANCE2)         (point: inverse square)
 //! window  = saturate(1 - (d2 / range^2)^2)^2, 1 when range <= 0 (no range)
+//! cone    = saturate(dot(-L, spot.xyz) + spot.w + 1)^2   (the frame's spot record: 1 for none)
 //! ```
+//! The range is the frame record's (`@light_range`, filled by the host from its light) where
+//! it is set, else the node's own `ranges` entry.
 //! three.js's `PointLight` with `decay` 2 falls off the same way (`getDistanceAttenuation`,
 //! `distance` as the range; its floor is `max(d^2, 0.01)`).
 
@@ -53,6 +56,44 @@ pub(crate) fn falloff(
             &light.w().gt(&zero),
         ),
     )
+}
+
+/// A spot light's angular attenuation for unit `l` (towards the light) from its frame record
+/// `spot` (`frame::LightField::Spot`; zero: no cone, 1).
+pub(crate) fn cone(b: &mut NodeBuilder<'_>, i: u8, spot: &Expr, l: &Expr) -> Expr {
+    let t = b.let_(
+        &format!("cone{i}"),
+        ((-l).dot(&spot.xyz()) + spot.w() + 1.0).saturate(),
+    );
+    &t * &t
+}
+
+/// The range light `i` falls off with: the frame record's where set (> 0), else `own`.
+pub(crate) fn range(b: &mut NodeBuilder<'_>, i: u8, frame: &Expr, own: &Expr) -> Expr {
+    b.let_(
+        &format!("range{i}"),
+        select(own, frame, &frame.gt(&Expr::f32(0.0))),
+    )
+}
+
+/// The CPU side of [`cone`].
+pub fn reference_cone(spot: glam::Vec4, l: glam::Vec3) -> f32 {
+    let t = ((-l).dot(spot.truncate()) + spot.w + 1.0).clamp(0.0, 1.0);
+    t * t
+}
+
+/// The builtins a node reading light `i`'s falloff needs.
+pub(crate) fn builtins(lights: u8) -> Vec<shadeloom_core::Builtin> {
+    use shadeloom_core::Builtin;
+    (0..lights)
+        .flat_map(|i| {
+            [
+                Builtin::LightPosition(i),
+                Builtin::LightRange(i),
+                Builtin::LightSpot(i),
+            ]
+        })
+        .collect()
 }
 
 /// The CPU side: the same f32 falloff for a light record `position` (w 0 or 1) seen from `p`.

@@ -96,8 +96,8 @@ export function run(THREE, M, CASE) {
       light.position.set(...l.towards);
       scene.add(light);
     } else {
-      // No distance cut-off and no decay: the material's own falloff applies.
-      const light = new THREE.PointLight(new THREE.Color(...l.color), 1, 0, 0);
+      // No decay: the material's own falloff applies; three's distance is the frame's range.
+      const light = new THREE.PointLight(new THREE.Color(...l.color), 1, l.distance, 0);
       light.position.set(...l.position);
       scene.add(light);
     }

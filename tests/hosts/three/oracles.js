@@ -7,7 +7,8 @@
 // BufferGeometryUtils.computeMikkTSpaceTangents(g, MikkTSpace), a float equirect DataTexture
 // configured as HDRLoader's (flipY = true, no mips) turned into a cube by
 // WebGLCubeRenderTarget.fromEquirectangularTexture.
-// Input: CASE = { size, kind, control }. kind: "phong_directional", "phong_point",
+// Input: CASE = { size, kind, control, penumbra }. kind: "phong_directional", "phong_point",
+// "phong_spot" (penumbra: the SpotLight's, 0 when left out),
 // "normal_map_tangents", "normal_map_mikktspace", "env_reflect". control breaks one
 // convention on the shadeloom side only (the test expects the pictures to differ):
 // "missing_decay" (three's point light with decay 0), "wrong_tangent_sign" (tangent.w
@@ -116,6 +117,14 @@ export function run(THREE, modules, CASE) {
       const point = new THREE.PointLight(new THREE.Color(0.9, 0.8, 1.0), 6.0, 4.0, control === "missing_decay" ? 0 : 2);
       point.position.set(1.2, 0.9, 1.4);
       scene.add(point);
+    } else if (CASE.kind === "phong_spot") {
+      // A hard-edged cone (penumbra 0): three's smoothstep and KHR_lights_punctual's square
+      // agree there; with a penumbra they differ inside it (see the test's report).
+      const spot = new THREE.SpotLight(new THREE.Color(1.0, 0.9, 0.8), 8.0, 6.0, 0.35, CASE.penumbra ?? 0, control === "missing_decay" ? 0 : 2);
+      spot.position.set(0.8, 1.4, 1.8);
+      spot.target.position.set(-0.1, 0.1, 0);
+      scene.add(spot);
+      scene.add(spot.target);
     } else {
       scene.add(sun);
     }
@@ -142,8 +151,6 @@ export function run(THREE, modules, CASE) {
       theirs = new THREE.MeshPhongMaterial(phong);
       material = modules.phong.createMaterial(THREE, {});
       modules.phong.setParameter(material, "albedo.value", ALBEDO);
-      // The point light's range: the node's `ranges`, written by hand from PointLight.distance.
-      if (CASE.kind === "phong_point") modules.phong.setParameter(material, "lit.ranges", [4.0, 0, 0, 0]);
     }
     ours = new THREE.Mesh(oursGeometry, material);
     theirs = new THREE.Mesh(geometry, theirs);

@@ -12,14 +12,19 @@ const IRR: usize = 8;
 const SPEC: usize = 16;
 const LUT: usize = 16;
 
-/// The harness lights as the reference's.
+/// The harness lights as the reference's: the frame record's slots the GPU reads.
 fn lights_of(h: &Harness) -> Vec<pref::Light> {
     h.scene()
         .lights
         .iter()
-        .map(|l| match *l {
-            Light::Directional { towards, color } => pref::Light::directional(towards, color),
-            Light::Point { position, color } => pref::Light::point(position, color, 0.0),
+        .map(|l| {
+            let u = l.uniform();
+            pref::Light {
+                position: u.position,
+                color: u.color.truncate(),
+                range: u.color.w,
+                spot: u.spot,
+            }
         })
         .collect()
 }
@@ -288,8 +293,8 @@ fn pbr_reads_the_specular_chain_at_roughness_times_max_lod() {
     rejected("pbr chain read with Filament's r (2 - r)", &wrong, HDR);
 }
 
-/// Roughness 0 and 1, metallic 0 and 1, a 1e5 sun and the camera in the surface plane: finite
-/// and equal to the reference.
+/// Roughness 0 and 1, metallic 0 and 1, a 1e5 sun, the camera in the surface plane and a spot
+/// light with a range: finite and equal to the reference.
 #[test]
 fn pbr_hard_cases_render_finite_and_match_the_reference() {
     let Some(r) = test_renderer() else { return };
@@ -302,7 +307,22 @@ fn pbr_hard_cases_render_finite_and_match_the_reference() {
     )];
     let mut grazing = tilted_scene(24);
     grazing.camera_position = grazing.position.origin + grazing.position.dx * 3.0;
-    for (label, scene) in [("1e5 sun", sun), ("camera in the plane", grazing)] {
+    // A spot light (KHR_lights_punctual cone and range) whose cone edge crosses the picture.
+    let mut spot = tilted_scene(24);
+    let at = Vec3::new(0.3, 0.2, 1.2);
+    spot.lights = vec![Light::Spot {
+        position: spot.position.origin + at,
+        direction: -at,
+        color: Vec3::splat(4.0),
+        range: 2.0,
+        inner: 0.2,
+        outer: 0.45,
+    }];
+    for (label, scene) in [
+        ("1e5 sun", sun),
+        ("camera in the plane", grazing),
+        ("spot", spot),
+    ] {
         let h = Harness::new(&r, scene).unwrap();
         let lights = lights_of(&h);
         for (rough, metal) in [(0.0f32, 0.0f32), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)] {

@@ -6,6 +6,7 @@ precision highp int;
 struct Light {
     vec4 position;
     vec4 color;
+    vec4 spot;
 };
 struct Frame {
     mat4x4 view_proj;
@@ -72,6 +73,8 @@ void main() {
     vec4 _e34 = _group_0_binding_0_fs.lights[0].color;
     vec3 b_light_color0_ = _e34.xyz;
     vec4 b_light_position0_ = _group_0_binding_0_fs.lights[0].position;
+    float b_light_range0_ = _group_0_binding_0_fs.lights[0].color.w;
+    vec4 b_light_spot0_ = _group_0_binding_0_fs.lights[0].spot;
     vec3 n1_value = _group_1_binding_0_fs.n1_value;
     float n2_x = b_uv0_.x;
     float n2_y = b_uv0_.y;
@@ -80,8 +83,8 @@ void main() {
     vec3 n5_value = _group_1_binding_0_fs.n5_value;
     float n6_out = dot(n5_value, n3_out);
     vec2 n7_out = vec2(n4_out, n6_out);
-    vec4 _e56 = texture(_group_1_binding_1_fs, vec2(n7_out));
-    vec3 n8_d = ((_e56.xyz * 2.0) - vec3(1.0, 1.0, 1.0));
+    vec4 _e67 = texture(_group_1_binding_1_fs, vec2(n7_out));
+    vec3 n8_d = ((_e67.xyz * 2.0) - vec3(1.0, 1.0, 1.0));
     float n8_s = _group_1_binding_0_fs.n8_strength;
     vec3 n8_m = (n8_d * vec3(n8_s, n8_s, 1.0));
     float n8_m2_ = dot(n8_m, n8_m);
@@ -124,12 +127,13 @@ void main() {
     vec3 n31_to0_ = (b_light_position0_.xyz - (b_position * b_light_position0_.w));
     float n31_d2_0_ = dot(n31_to0_, n31_to0_);
     vec3 n31_l0_ = (n31_to0_ * inversesqrt(max(n31_d2_0_, 1e-30)));
-    float _e178 = _group_1_binding_0_fs.n31_ranges.x;
-    float _e182 = _group_1_binding_0_fs.n31_ranges.x;
-    float n31_q0_ = (n31_d2_0_ / max((_e178 * _e182), 1e-30));
+    float _e189 = _group_1_binding_0_fs.n31_ranges.x;
+    float n31_range0_ = ((b_light_range0_ > 0.0) ? b_light_range0_ : _e189);
+    float n31_q0_ = (n31_d2_0_ / max((n31_range0_ * n31_range0_), 1e-30));
     float n31_window0_ = clamp((1.0 - (n31_q0_ * n31_q0_)), 0.0, 1.0);
-    float _e195 = _group_1_binding_0_fs.n31_ranges.x;
-    float n31_falloff0_ = ((b_light_position0_.w > 0.0) ? (((_e195 > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / max(n31_d2_0_, 0.0001)) : 1.0);
+    float n31_falloff0_ = ((b_light_position0_.w > 0.0) ? (((n31_range0_ > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / max(n31_d2_0_, 0.0001)) : 1.0);
+    float n31_cone0_ = clamp(((dot(-(n31_l0_), b_light_spot0_.xyz) + b_light_spot0_.w) + 1.0), 0.0, 1.0);
+    float n31_attenuation0_ = (n31_falloff0_ * (n31_cone0_ * n31_cone0_));
     vec3 n31_h0_raw = (n31_l0_ + b_view_dir);
     vec3 n31_h0_ = (n31_h0_raw * inversesqrt(max(dot(n31_h0_raw, n31_h0_raw), 1e-30)));
     float n31_nol0_ = max(dot(n8_normal, n31_l0_), 0.0);
@@ -139,14 +143,14 @@ void main() {
     float n31_fc0_ = (1.0 - clamp(dot(b_view_dir, n31_h0_), 0.0, 1.0));
     float n31_fc5_0_ = (((n31_fc0_ * n31_fc0_) * (n31_fc0_ * n31_fc0_)) * n31_fc0_);
     vec3 n31_fresnel0_ = (n31_f0_ + ((vec3(1.0, 1.0, 1.0) - n31_f0_) * n31_fc5_0_));
-    vec3 n31_direct = ((((((vec3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_falloff0_ * n31_nol0_));
-    vec4 _e271 = texture(_group_1_binding_13_fs, vec3(n8_normal));
-    vec3 n31_irradiance = _e271.xyz;
+    vec3 n31_direct = ((((((vec3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_attenuation0_ * n31_nol0_));
+    vec4 _e287 = texture(_group_1_binding_13_fs, vec3(n8_normal));
+    vec3 n31_irradiance = _e287.xyz;
     vec3 n31_reflected = reflect(-(b_view_dir), n8_normal);
-    float _e277 = _group_1_binding_0_fs.n31_max_lod;
-    float n31_lod = (n31_roughness * _e277);
-    vec4 _e281 = textureLod(_group_1_binding_11_fs, vec3(n31_reflected), n31_lod);
-    vec3 n31_prefiltered = _e281.xyz;
+    float _e293 = _group_1_binding_0_fs.n31_max_lod;
+    float n31_lod = (n31_roughness * _e293);
+    vec4 _e297 = textureLod(_group_1_binding_11_fs, vec3(n31_reflected), n31_lod);
+    vec3 n31_prefiltered = _e297.xyz;
     vec4 n31_dfg_r = ((n31_roughness * vec4(-1.0, -0.0275, -0.572, 0.022)) + vec4(1.0, 0.0425, 1.04, -0.04));
     float n31_dfg_a004_ = ((min((n31_dfg_r.x * n31_dfg_r.x), exp2((-9.28 * n31_nov))) * n31_dfg_r.x) + n31_dfg_r.y);
     vec2 n31_dfg = max(((vec2(-1.04, 1.04) * n31_dfg_a004_) + n31_dfg_r.zw), vec2(0.0, 0.0));

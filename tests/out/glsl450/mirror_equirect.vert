@@ -2,6 +2,7 @@
 struct Light {
     vec4 position;
     vec4 color;
+    vec4 spot;
 };
 struct Frame {
     mat4x4 view_proj;

@@ -1,6 +1,7 @@
 struct Light {
     float4 position;
     float4 color;
+    float4 spot;
 };
 
 struct Frame {

@@ -1,6 +1,7 @@
 struct Light {
     float4 position;
     float4 color;
+    float4 spot;
 };
 
 struct Frame {
@@ -116,6 +117,8 @@ float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
     float4 _e34 = frame.lights[0].color;
     float3 b_light_color0_ = _e34.xyz;
     float4 b_light_position0_ = frame.lights[0].position;
+    float b_light_range0_ = frame.lights[0].color.w;
+    float4 b_light_spot0_ = frame.lights[0].spot;
     float3 n1_value = material.n1_value;
     float n2_x = b_uv0_.x;
     float n2_y = b_uv0_.y;
@@ -124,8 +127,8 @@ float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
     float3 n5_value = material.n5_value;
     float n6_out = dot(n5_value, n3_out);
     float2 n7_out = float2(n4_out, n6_out);
-    float4 _e56 = t0_.Sample(t0_sampler, n7_out);
-    float3 n8_d = ((_e56.xyz * 2.0) - float3(1.0, 1.0, 1.0));
+    float4 _e67 = t0_.Sample(t0_sampler, n7_out);
+    float3 n8_d = ((_e67.xyz * 2.0) - float3(1.0, 1.0, 1.0));
     float n8_s = material.n8_strength;
     float3 n8_m = (n8_d * float3(n8_s, n8_s, 1.0));
     float n8_m2_ = dot(n8_m, n8_m);
@@ -168,12 +171,13 @@ float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
     float3 n31_to0_ = (b_light_position0_.xyz - (b_position * b_light_position0_.w));
     float n31_d2_0_ = dot(n31_to0_, n31_to0_);
     float3 n31_l0_ = (n31_to0_ * rsqrt(max(n31_d2_0_, 1e-30)));
-    float _e178 = material.n31_ranges.x;
-    float _e182 = material.n31_ranges.x;
-    float n31_q0_ = (n31_d2_0_ / max((_e178 * _e182), 1e-30));
+    float _e189 = material.n31_ranges.x;
+    float n31_range0_ = ((b_light_range0_ > 0.0) ? b_light_range0_ : _e189);
+    float n31_q0_ = (n31_d2_0_ / max((n31_range0_ * n31_range0_), 1e-30));
     float n31_window0_ = saturate((1.0 - (n31_q0_ * n31_q0_)));
-    float _e195 = material.n31_ranges.x;
-    float n31_falloff0_ = ((b_light_position0_.w > 0.0) ? (((_e195 > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / max(n31_d2_0_, 0.0001)) : 1.0);
+    float n31_falloff0_ = ((b_light_position0_.w > 0.0) ? (((n31_range0_ > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / max(n31_d2_0_, 0.0001)) : 1.0);
+    float n31_cone0_ = saturate(((dot(-(n31_l0_), b_light_spot0_.xyz) + b_light_spot0_.w) + 1.0));
+    float n31_attenuation0_ = (n31_falloff0_ * (n31_cone0_ * n31_cone0_));
     float3 n31_h0_raw = (n31_l0_ + b_view_dir);
     float3 n31_h0_ = (n31_h0_raw * rsqrt(max(dot(n31_h0_raw, n31_h0_raw), 1e-30)));
     float n31_nol0_ = max(dot(n8_normal, n31_l0_), 0.0);
@@ -183,14 +187,14 @@ float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
     float n31_fc0_ = (1.0 - saturate(dot(b_view_dir, n31_h0_)));
     float n31_fc5_0_ = (((n31_fc0_ * n31_fc0_) * (n31_fc0_ * n31_fc0_)) * n31_fc0_);
     float3 n31_fresnel0_ = (n31_f0_ + ((float3(1.0, 1.0, 1.0) - n31_f0_) * n31_fc5_0_));
-    float3 n31_direct = ((((((float3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_falloff0_ * n31_nol0_));
-    float4 _e271 = t6_.Sample(t6_sampler, n8_normal);
-    float3 n31_irradiance = _e271.xyz;
+    float3 n31_direct = ((((((float3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_attenuation0_ * n31_nol0_));
+    float4 _e287 = t6_.Sample(t6_sampler, n8_normal);
+    float3 n31_irradiance = _e287.xyz;
     float3 n31_reflected = reflect(-(b_view_dir), n8_normal);
-    float _e277 = material.n31_max_lod;
-    float n31_lod = (n31_roughness * _e277);
-    float4 _e281 = t5_.SampleLevel(t5_sampler, n31_reflected, n31_lod);
-    float3 n31_prefiltered = _e281.xyz;
+    float _e293 = material.n31_max_lod;
+    float n31_lod = (n31_roughness * _e293);
+    float4 _e297 = t5_.SampleLevel(t5_sampler, n31_reflected, n31_lod);
+    float3 n31_prefiltered = _e297.xyz;
     float4 n31_dfg_r = ((n31_roughness * float4(-1.0, -0.0275, -0.572, 0.022)) + float4(1.0, 0.0425, 1.04, -0.04));
     float n31_dfg_a004_ = ((min((n31_dfg_r.x * n31_dfg_r.x), exp2((-9.28 * n31_nov))) * n31_dfg_r.x) + n31_dfg_r.y);
     float2 n31_dfg = max(((float2(-1.04, 1.04) * n31_dfg_a004_) + n31_dfg_r.zw), float2(0.0, 0.0));

@@ -7,6 +7,7 @@ using metal::uint;
 struct Light {
     metal::float4 position;
     metal::float4 color;
+    metal::float4 spot;
 };
 struct type_3 {
     Light inner[4];

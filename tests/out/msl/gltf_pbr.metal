@@ -7,6 +7,7 @@ using metal::uint;
 struct Light {
     metal::float4 position;
     metal::float4 color;
+    metal::float4 spot;
 };
 struct type_3 {
     Light inner[4];
@@ -127,6 +128,8 @@ fragment fs_mainOutput fs_main(
     metal::float4 _e34 = frame.lights.inner[0].color;
     metal::float3 b_light_color0_ = _e34.xyz;
     metal::float4 b_light_position0_ = frame.lights.inner[0].position;
+    float b_light_range0_ = frame.lights.inner[0].color.w;
+    metal::float4 b_light_spot0_ = frame.lights.inner[0].spot;
     metal::float3 n1_value = material.n1_value;
     float n2_x = fragment_.uv0_.x;
     float n2_y = fragment_.uv0_.y;
@@ -135,8 +138,8 @@ fragment fs_mainOutput fs_main(
     metal::float3 n5_value = material.n5_value;
     float n6_out = metal::dot(n5_value, n3_out);
     metal::float2 n7_out = metal::float2(n4_out, n6_out);
-    metal::float4 _e56 = t0_.sample(t0_sampler, n7_out);
-    metal::float3 n8_d = (_e56.xyz * 2.0) - metal::float3(1.0, 1.0, 1.0);
+    metal::float4 _e67 = t0_.sample(t0_sampler, n7_out);
+    metal::float3 n8_d = (_e67.xyz * 2.0) - metal::float3(1.0, 1.0, 1.0);
     float n8_s = material.n8_strength;
     metal::float3 n8_m = n8_d * metal::float3(n8_s, n8_s, 1.0);
     float n8_m2_ = metal::dot(n8_m, n8_m);
@@ -179,12 +182,13 @@ fragment fs_mainOutput fs_main(
     metal::float3 n31_to0_ = b_light_position0_.xyz - (b_position * b_light_position0_.w);
     float n31_d2_0_ = metal::dot(n31_to0_, n31_to0_);
     metal::float3 n31_l0_ = n31_to0_ * metal::rsqrt(metal::max(n31_d2_0_, 0.000000000000000000000000000001));
-    float _e178 = material.n31_ranges.x;
-    float _e182 = material.n31_ranges.x;
-    float n31_q0_ = n31_d2_0_ / metal::max(_e178 * _e182, 0.000000000000000000000000000001);
+    float _e189 = material.n31_ranges.x;
+    float n31_range0_ = (b_light_range0_ > 0.0) ? b_light_range0_ : _e189;
+    float n31_q0_ = n31_d2_0_ / metal::max(n31_range0_ * n31_range0_, 0.000000000000000000000000000001);
     float n31_window0_ = metal::saturate(1.0 - (n31_q0_ * n31_q0_));
-    float _e195 = material.n31_ranges.x;
-    float n31_falloff0_ = (b_light_position0_.w > 0.0) ? (((_e195 > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / metal::max(n31_d2_0_, 0.0001)) : 1.0;
+    float n31_falloff0_ = (b_light_position0_.w > 0.0) ? (((n31_range0_ > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / metal::max(n31_d2_0_, 0.0001)) : 1.0;
+    float n31_cone0_ = metal::saturate((metal::dot(-(n31_l0_), b_light_spot0_.xyz) + b_light_spot0_.w) + 1.0);
+    float n31_attenuation0_ = n31_falloff0_ * (n31_cone0_ * n31_cone0_);
     metal::float3 n31_h0_raw = n31_l0_ + b_view_dir;
     metal::float3 n31_h0_ = n31_h0_raw * metal::rsqrt(metal::max(metal::dot(n31_h0_raw, n31_h0_raw), 0.000000000000000000000000000001));
     float n31_nol0_ = metal::max(metal::dot(n8_normal, n31_l0_), 0.0);
@@ -194,14 +198,14 @@ fragment fs_mainOutput fs_main(
     float n31_fc0_ = 1.0 - metal::saturate(metal::dot(b_view_dir, n31_h0_));
     float n31_fc5_0_ = ((n31_fc0_ * n31_fc0_) * (n31_fc0_ * n31_fc0_)) * n31_fc0_;
     metal::float3 n31_fresnel0_ = n31_f0_ + ((metal::float3(1.0, 1.0, 1.0) - n31_f0_) * n31_fc5_0_);
-    metal::float3 n31_direct = (((((metal::float3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_falloff0_ * n31_nol0_);
-    metal::float4 _e271 = t6_.sample(t6_sampler, n8_normal);
-    metal::float3 n31_irradiance = _e271.xyz;
+    metal::float3 n31_direct = (((((metal::float3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_attenuation0_ * n31_nol0_);
+    metal::float4 _e287 = t6_.sample(t6_sampler, n8_normal);
+    metal::float3 n31_irradiance = _e287.xyz;
     metal::float3 n31_reflected = metal::reflect(-(b_view_dir), n8_normal);
-    float _e277 = material.n31_max_lod;
-    float n31_lod = n31_roughness * _e277;
-    metal::float4 _e281 = t5_.sample(t5_sampler, n31_reflected, metal::level(n31_lod));
-    metal::float3 n31_prefiltered = _e281.xyz;
+    float _e293 = material.n31_max_lod;
+    float n31_lod = n31_roughness * _e293;
+    metal::float4 _e297 = t5_.sample(t5_sampler, n31_reflected, metal::level(n31_lod));
+    metal::float3 n31_prefiltered = _e297.xyz;
     metal::float4 n31_dfg_r = (n31_roughness * metal::float4(-1.0, -0.0275, -0.572, 0.022)) + metal::float4(1.0, 0.0425, 1.04, -0.04);
     float n31_dfg_a004_ = (metal::min(n31_dfg_r.x * n31_dfg_r.x, metal::exp2(-9.28 * n31_nov)) * n31_dfg_r.x) + n31_dfg_r.y;
     metal::float2 n31_dfg = metal::max((metal::float2(-1.04, 1.04) * n31_dfg_a004_) + n31_dfg_r.zw, metal::float2(0.0, 0.0));

@@ -3,6 +3,7 @@
 struct Light {
     position: vec4<f32>,
     color: vec4<f32>,
+    spot: vec4<f32>,
 }
 
 struct Frame {

@@ -3,6 +3,7 @@
 struct Light {
     position: vec4<f32>,
     color: vec4<f32>,
+    spot: vec4<f32>,
 }
 
 struct Frame {
@@ -84,6 +85,8 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let b_view_dir = normalize(frame.camera_position.xyz - world_position);
     let b_light_color0 = frame.lights[0].color.rgb;
     let b_light_position0 = frame.lights[0].position;
+    let b_light_range0 = frame.lights[0].color.w;
+    let b_light_spot0 = frame.lights[0].spot;
     let n1_value = material.n1_value;
     let n2_x = b_uv0.x;
     let n2_y = b_uv0.y;
@@ -138,9 +141,12 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n31_to0 = b_light_position0.xyz - b_position * b_light_position0.w;
     let n31_d2_0 = dot(n31_to0, n31_to0);
     let n31_l0 = n31_to0 * inverseSqrt(max(n31_d2_0, 1e-30));
-    let n31_q0 = n31_d2_0 / max(material.n31_ranges.x * material.n31_ranges.x, 1e-30);
+    let n31_range0 = select(material.n31_ranges.x, b_light_range0, b_light_range0 > 0.0);
+    let n31_q0 = n31_d2_0 / max(n31_range0 * n31_range0, 1e-30);
     let n31_window0 = saturate(1.0 - n31_q0 * n31_q0);
-    let n31_falloff0 = select(1.0, select(1.0, n31_window0 * n31_window0, material.n31_ranges.x > 0.0) / max(n31_d2_0, 0.0001), b_light_position0.w > 0.0);
+    let n31_falloff0 = select(1.0, select(1.0, n31_window0 * n31_window0, n31_range0 > 0.0) / max(n31_d2_0, 0.0001), b_light_position0.w > 0.0);
+    let n31_cone0 = saturate(dot(-n31_l0, b_light_spot0.xyz) + b_light_spot0.w + 1.0);
+    let n31_attenuation0 = n31_falloff0 * (n31_cone0 * n31_cone0);
     let n31_h0_raw = n31_l0 + b_view_dir;
     let n31_h0 = n31_h0_raw * inverseSqrt(max(dot(n31_h0_raw, n31_h0_raw), 1e-30));
     let n31_nol0 = max(dot(n8_normal, n31_l0), 0.0);
@@ -150,7 +156,7 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n31_fc0 = 1.0 - saturate(dot(b_view_dir, n31_h0));
     let n31_fc5_0 = n31_fc0 * n31_fc0 * (n31_fc0 * n31_fc0) * n31_fc0;
     let n31_fresnel0 = n31_f0 + (vec3<f32>(1.0, 1.0, 1.0) - n31_f0) * n31_fc5_0;
-    let n31_direct = ((vec3<f32>(1.0, 1.0, 1.0) - n31_fresnel0) * n31_c_diff * 0.31830987 + n31_fresnel0 * n31_spec0) * b_light_color0 * (n31_falloff0 * n31_nol0);
+    let n31_direct = ((vec3<f32>(1.0, 1.0, 1.0) - n31_fresnel0) * n31_c_diff * 0.31830987 + n31_fresnel0 * n31_spec0) * b_light_color0 * (n31_attenuation0 * n31_nol0);
     let n31_irradiance = textureSample(t6, t6_sampler, n8_normal).rgb;
     let n31_reflected = reflect(-b_view_dir, n8_normal);
     let n31_lod = n31_roughness * material.n31_max_lod;

@@ -139,7 +139,11 @@ pub(crate) fn surface_fields(builtins: &BTreeSet<Builtin>) -> Vec<(&'static str,
     if any(&|b| {
         matches!(
             b,
-            Builtin::LightDir(_) | Builtin::LightColor(_) | Builtin::LightPosition(_)
+            Builtin::LightDir(_)
+                | Builtin::LightColor(_)
+                | Builtin::LightPosition(_)
+                | Builtin::LightRange(_)
+                | Builtin::LightSpot(_)
         )
     }) {
         fields.push((LIGHTS_FIELD, LIGHTS_TYPE.as_str()));
@@ -286,6 +290,8 @@ fn builtin_value(
         }
         (Builtin::LightColor(i), _) => b.let_(&hint, light(shape, i, LightField::Color).rgb()),
         (Builtin::LightPosition(i), _) => b.let_(&hint, light(shape, i, LightField::Position)),
+        (Builtin::LightRange(i), _) => b.let_(&hint, light(shape, i, LightField::Color).w()),
+        (Builtin::LightSpot(i), _) => b.let_(&hint, light(shape, i, LightField::Spot)),
         (Builtin::ViewRotation, _) => {
             let view = FrameField::View.name();
             let col = |c: usize| {

@@ -184,7 +184,11 @@ fn builtins_by_stage(linked: &Linked) -> Result<BuiltinSets, GraphError> {
         }
     }
     for b in builtins.iter().flatten() {
-        if let Builtin::LightDir(i) | Builtin::LightColor(i) | Builtin::LightPosition(i) = b
+        if let Builtin::LightDir(i)
+        | Builtin::LightColor(i)
+        | Builtin::LightPosition(i)
+        | Builtin::LightRange(i)
+        | Builtin::LightSpot(i) = b
             && *i >= MAX_LIGHTS
         {
             return Err(GraphError::BadNode {

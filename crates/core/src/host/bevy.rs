@@ -513,9 +513,11 @@ pub(crate) fn write_surface_fill(
                 LightField::Position => {
                     "vec4<f32>(lights.directional_lights[i].direction_to_light, 0.0)"
                 }
+                // Directional: no range, no cone.
                 LightField::Color => {
-                    "vec4<f32>(lights.directional_lights[i].color.rgb * view.exposure, 1.0)"
+                    "vec4<f32>(lights.directional_lights[i].color.rgb * view.exposure, 0.0)"
                 }
+                LightField::Spot => "vec4<f32>(0.0)",
             };
             let _ = write!(fields, "\n            {value},");
         }

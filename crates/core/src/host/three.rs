@@ -9,7 +9,7 @@
 //! | `frame.view_proj` | `projectionMatrix * viewMatrix` (OpenGL clip space, as three's cameras make) |
 //! | `frame.normal_matrix` | `transpose(mat3(viewMatrix)) * normalMatrix` (world space; see below) |
 //! | `frame.camera_position` | `cameraPosition` |
-//! | `frame.lights[i]` | three's `directionalLights` then `pointLights` (`lights: true`), to world space |
+//! | `frame.lights[i]` | three's `directionalLights`, `pointLights` then `spotLights` (`lights: true`), to world space |
 //! | attribute position, normal, tangent, uv0, uv1, color | `position`, `normal`, `tangent`, `uv`, `uv1`, `color` |
 //! | attribute occlusion | `occlusion` (a custom `BufferAttribute`, item size 1) |
 //! | material block | struct uniform `material` (`uniforms.material.value.<field>`, the reflection's `wgsl_name`) |
@@ -30,16 +30,19 @@
 //!   direction is turned back with `transpose(mat3(viewMatrix))` and a point's position is
 //!   `transpose(mat3(viewMatrix)) * p + cameraPosition`. Both assume a rigid view matrix (no
 //!   scale on the camera), as three's own `inverseTransformDirection` does. Light colours are
-//!   three's `color * intensity` (lux for directional lights, candela for points: physical
-//!   units, which `phong` / `blinn-phong` with `physical: true` and `pbr` read as three's own
-//!   materials do); a point light's `distance` and `decay` are not in the frame record (the
-//!   material's own falloff applies: KHR_lights_punctual's inverse square, three's `decay` 2,
-//!   with the range from the node's `ranges`).
-//! - Slot order: directional lights first, then point lights, each in three's order (shadow
+//!   three's `color * intensity` (lux for directional lights, candela for points and spots:
+//!   physical units, which `phong` / `blinn-phong` with `physical: true` and `pbr` read as
+//!   three's own materials do). A point or spot light's `distance` is the frame's range
+//!   (KHR_lights_punctual's window, three's cut-off: the same curve); its `decay` is not in the
+//!   record: the falloff is the inverse square (three's `decay` 2), and `createMaterial` warns
+//!   once about a light with another. A spot light's `coneCos` / `penumbraCos` become the
+//!   frame's cone (outer / inner, KHR's scale and offset, `shadeloom_cone`): three's
+//!   `smoothstep` across the penumbra is KHR's square there, equal for a hard cone.
+//! - Slot order: directional, point, then spot lights, each in three's order (shadow
 //!   casters first). The host fills only the slots the material reads (one past the highest
 //!   `frame.lights[i]` in its GLSL); lights past them are left out in that order, and
 //!   `createMaterial`'s `onBeforeCompile` says so once per program with `console.warn`, as it
-//!   does for spot, hemisphere and rect-area lights, which are not read. Light probes and
+//!   does for hemisphere and rect-area lights, which are not read. Light probes and
 //!   `AmbientLight` are not read either.
 //! - `frame.normal_matrix` is world space: three's `normalMatrix` is the view-space inverse
 //!   transpose of `modelViewMatrix`, and `transpose(mat3(viewMatrix))` takes it back to world.
@@ -89,6 +92,8 @@ const LIGHT_SLOTS: u8 = crate::signature::MAX_LIGHTS;
 /// `main` of the webgl2 GLSL, called by the wrapper `main`.
 const BODY_MAIN: &str = "shadeloom_main";
 const FRAME_FN: &str = "shadeloom_frame";
+/// The frame's spot record from three's cone (GLSL helper).
+const CONE_FN: &str = "shadeloom_cone";
 
 /// Names three's prelude (vertex and fragment, r187) declares or defines, and those this host
 /// adds: the generated code must not use any of them for its own.
@@ -111,8 +116,10 @@ const RESERVED: &[&str] = &[
     "isOrthographic",
     "directionalLights",
     "pointLights",
+    "spotLights",
     "DirectionalLight",
     "PointLight",
+    "SpotLight",
     "attribute",
     "varying",
     "pc_fragColor",
@@ -126,6 +133,7 @@ const RESERVED: &[&str] = &[
     "saturate",
     BODY_MAIN,
     FRAME_FN,
+    CONE_FN,
 ];
 
 /// three's name for a mesh attribute.
@@ -435,8 +443,9 @@ fn header_conventions(slots: u8, tangents: bool) -> String {
     if slots > 0 {
         let _ = writeln!(
             out,
-            "// Lights: three's directional and point lights in world space, {slots} slot(s) read;\n\
-             // more are left out in three's order (directional, then point), with one warning."
+            "// Lights: three's directional, point and spot lights in world space (distance: the\n\
+             // range; falloff: inverse square, three's decay 2), {slots} slot(s) read; more are\n\
+             // left out in three's order (directional, point, spot), with one warning."
         );
     }
     out
@@ -461,6 +470,16 @@ fn frame_interface(stage: ShaderStage, slots: u8) -> String {
              #if NUM_POINT_LIGHTS > 0\n\
              struct PointLight {{ vec3 position; vec3 color; float distance; float decay; }};\n\
              uniform PointLight pointLights[NUM_POINT_LIGHTS];\n\
+             #endif\n\
+             #if NUM_SPOT_LIGHTS > 0\n\
+             struct SpotLight {{ vec3 position; vec3 direction; vec3 color; float distance; float decay; float coneCos; float penumbraCos; }};\n\
+             uniform SpotLight spotLights[NUM_SPOT_LIGHTS];\n\
+             // The frame's spot record (KHR_lights_punctual's scale and offset) from three's\n\
+             // cone: the outer cosine coneCos = cos(angle), the inner penumbraCos.\n\
+             vec4 {CONE_FN}(vec3 shines, float cos_outer, float cos_inner) {{\n\
+             \x20   float scale = 1.0 / max(cos_inner - cos_outer, 1e-4);\n\
+             \x20   return vec4(normalize(shines) * scale, -cos_outer * scale - 1.0);\n\
+             }}\n\
              #endif\n"
         );
     }
@@ -502,7 +521,7 @@ fn frame_interface(stage: ShaderStage, slots: u8) -> String {
                 "#if NUM_{source}_LIGHTS > 0\n\
                  \x20   for (int i = 0; i < NUM_{source}_LIGHTS && slot < {slots}; i++) {{\n"
             );
-            if source == "DIR" {
+            if source != "POINT" {
                 text.push_str("        // three: view space, towards the light.\n");
             }
             for l in LightField::ALL {
@@ -521,13 +540,25 @@ fn frame_interface(stage: ShaderStage, slots: u8) -> String {
             LightField::Position => {
                 "vec4(normalize(view_to_world * directionalLights[i].direction), 0.0)"
             }
-            LightField::Color => "vec4(directionalLights[i].color, 1.0)",
+            LightField::Color => "vec4(directionalLights[i].color, 0.0)",
+            LightField::Spot => "vec4(0.0)",
         }));
         out.push_str(&slot("POINT", &|l| match l {
             LightField::Position => {
                 "vec4(view_to_world * pointLights[i].position + cameraPosition, 1.0)"
             }
-            LightField::Color => "vec4(pointLights[i].color, 1.0)",
+            // distance: three's cut-off, KHR_lights_punctual's range (0: none).
+            LightField::Color => "vec4(pointLights[i].color, pointLights[i].distance)",
+            LightField::Spot => "vec4(0.0)",
+        }));
+        out.push_str(&slot("SPOT", &|l| match l {
+            LightField::Position => {
+                "vec4(view_to_world * spotLights[i].position + cameraPosition, 1.0)"
+            }
+            LightField::Color => "vec4(spotLights[i].color, spotLights[i].distance)",
+            LightField::Spot => {
+                "shadeloom_cone(view_to_world * -spotLights[i].direction, spotLights[i].coneCos, spotLights[i].penumbraCos)"
+            }
         }));
     }
     out.push_str("    return f;\n}\n");

@@ -36,6 +36,8 @@ pub struct Light {
     pub color: Vec3,
     /// KHR_lights_punctual range (<= 0: none).
     pub range: f32,
+    /// The frame record's spot cone (`shadeloom_core::frame::spot_cone`; zero: none).
+    pub spot: Vec4,
 }
 
 impl Light {
@@ -44,6 +46,7 @@ impl Light {
             position: towards.extend(0.0),
             color,
             range: 0.0,
+            spot: Vec4::ZERO,
         }
     }
     pub fn point(position: Vec3, color: Vec3, range: f32) -> Self {
@@ -51,6 +54,7 @@ impl Light {
             position: position.extend(1.0),
             color,
             range,
+            spot: Vec4::ZERO,
         }
     }
 }
@@ -152,7 +156,8 @@ pub fn light_at(light: &Light, p: Vec3) -> (Vec3, f32) {
     let to = light.position.truncate() - p * light.position.w;
     let d2 = to.dot(to);
     let l = to * (1.0 / d2.max(1e-30).sqrt());
-    let falloff = crate::punctual::reference_falloff(light.position, p, light.range);
+    let falloff = crate::punctual::reference_falloff(light.position, p, light.range)
+        * crate::punctual::reference_cone(light.spot, l);
     (l, falloff)
 }
 

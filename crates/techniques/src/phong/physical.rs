@@ -12,7 +12,8 @@
 //! specular = gloss * sum_i(E_i * s_i)
 //! color    = ambient * base / pi + diffuse + specular   (ambient: an irradiance, AmbientLight's)
 //! ```
-//! With `N.H`, `V.H` saturated as three does. The lecture form (`physical: false`) reads the
+//! `falloff_i`: [`crate::punctual`]'s, the range from the frame record (three's `distance`)
+//! where set, else `ranges`, times a spot light's cone. With `N.H`, `V.H` saturated as three does. The lecture form (`physical: false`) reads the
 //! light colour as `pi` times this (diffuse `base * L * N.L`) and stays the default, so the
 //! lecture's pictures do not change.
 
@@ -52,7 +53,11 @@ pub(super) fn emit(
         let ndl = b.let_(&format!("ndl{i}"), n.dot(&l).max(&zero));
         let record = b.builtin(Builtin::LightPosition(i));
         let (_, d2) = punctual::to_light(b, i, &record, &position);
-        let falloff = punctual::falloff(b, i, &record, &d2, &ranges.swizzle(COMPONENTS[k]));
+        let frame_range = b.builtin(Builtin::LightRange(i));
+        let range = punctual::range(b, i, &frame_range, &ranges.swizzle(COMPONENTS[k]));
+        let distance = punctual::falloff(b, i, &record, &d2, &range);
+        let spot = b.builtin(Builtin::LightSpot(i));
+        let falloff = distance * punctual::cone(b, i, &spot, &l);
         let color = b.input(Lighting::INPUTS.light_color[k]);
         let e_i = b.let_(&format!("irradiance{i}"), color * (falloff * &ndl));
         let lobe = match node.model {
@@ -103,6 +108,8 @@ pub mod reference {
         pub position: Vec4,
         pub color: Vec3,
         pub range: f32,
+        /// The frame record's spot cone (zero: none).
+        pub spot: Vec4,
     }
 
     /// The node's outputs at world position `p` (see the module docs).
@@ -120,7 +127,8 @@ pub mod reference {
         let (mut irradiance, mut specular) = (Vec3::ZERO, Vec3::ZERO);
         for light in lights {
             let l = safe_normalize(light.position.truncate() - p * light.position.w);
-            let falloff = crate::punctual::reference_falloff(light.position, p, light.range);
+            let falloff = crate::punctual::reference_falloff(light.position, p, light.range)
+                * crate::punctual::reference_cone(light.spot, l);
             let e_i = light.color * falloff * n.dot(l).max(0.0);
             let lobe = match model {
                 Model::BlinnPhong => {
@@ -178,6 +186,7 @@ mod tests {
             position: Vec4::new(0.0, 0.0, 1.0, 0.0),
             color: Vec3::ONE,
             range: 0.0,
+            spot: Vec4::ZERO,
         };
         assert!(
             (shade_with(sun).color - Vec3::splat(FRAC_1_PI))
@@ -189,6 +198,7 @@ mod tests {
             position: Vec4::new(0.0, 0.0, 2.0, 1.0),
             color: Vec3::ONE,
             range: 0.0,
+            spot: Vec4::ZERO,
         };
         assert!(
             (shade_with(point).color - Vec3::splat(0.25 * FRAC_1_PI))
@@ -229,6 +239,7 @@ mod tests {
             position: Vec4::new(0.0, 0.0, 1.0, 0.0),
             color: Vec3::ONE,
             range: 0.0,
+            spot: Vec4::ZERO,
         };
         let c = shade(Model::BlinnPhong, Vec3::Z, Vec3::Z, Vec3::ZERO, &[sun], &s).specular;
         let want = 0.5 * 16.0 * 0.25 * FRAC_1_PI;

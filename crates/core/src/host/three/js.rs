@@ -124,13 +124,22 @@ pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: 
     };
     let light_check = if lights {
         format!(
-            "\x20 // Lights past the slots are left out in three's order (directional, then point;\n\
+            "\x20 // Lights past the slots are left out in three's order (directional, point, spot;\n\
              \x20 // shadow casters first), said once per program.\n\
              \x20 material.onBeforeCompile = (p) => {{\n\
-             \x20   const read = p.numDirLights + p.numPointLights;\n\
-             \x20   if (read > {slots}) console.warn(`${{name}}: the scene has ${{p.numDirLights}} directional + ${{p.numPointLights}} point lights; this material reads {slots} light slot(s) and uses the first {slots} (directional first, then point, in three's order)`);\n\
-             \x20   if (p.numSpotLights + p.numHemiLights + p.numRectAreaLights > 0) console.warn(`${{name}}: spot, hemisphere and rect-area lights are not read by this material`);\n\
-             \x20 }};\n"
+             \x20   const read = p.numDirLights + p.numPointLights + p.numSpotLights;\n\
+             \x20   if (read > {slots}) console.warn(`${{name}}: the scene has ${{p.numDirLights}} directional + ${{p.numPointLights}} point + ${{p.numSpotLights}} spot lights; this material reads {slots} light slot(s) and uses the first {slots} (directional, then point, then spot, in three's order)`);\n\
+             \x20   if (p.numHemiLights + p.numRectAreaLights > 0) console.warn(`${{name}}: hemisphere and rect-area lights are not read by this material`);\n\
+             \x20 }};\n\
+             \x20 // The falloff is KHR_lights_punctual's inverse square: three's decay 2.\n\
+             \x20 let decayChecked = false;\n\
+             \x20 checks.push((scene) => {{\n\
+             \x20   if (decayChecked) return;\n\
+             \x20   decayChecked = true;\n\
+             \x20   scene.traverseVisible((light) => {{\n\
+             \x20     if ((light.isPointLight || light.isSpotLight) && light.decay !== 2) console.warn(`${{name}}: light \"${{light.name}}\" has decay ${{light.decay}}; this material's falloff is the inverse square (decay 2)`);\n\
+             \x20   }});\n\
+             \x20 }});\n"
         )
     } else {
         String::new()
@@ -139,12 +148,12 @@ pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: 
         "\x20 // A geometry without a tangent attribute would read a zero tangent (no relief).\n\
          \x20 material.defaultAttributeValues.tangent = [0, 0, 0, 1];\n\
          \x20 const warned = new WeakSet();\n\
-         \x20 material.onBeforeRender = (renderer, scene, camera, geometry) => {\n\
+         \x20 checks.push((scene, geometry) => {\n\
          \x20   if (!geometry.attributes.tangent && !warned.has(geometry)) {\n\
          \x20     warned.add(geometry);\n\
          \x20     console.error(`${name}: geometry \"${geometry.name}\" has no tangent attribute, which this material's tangent frame reads: call geometry.computeTangents() (three's built-in geometries) or BufferGeometryUtils.computeMikkTSpaceTangents(geometry, MikkTSpace) (glTF meshes), or compile the material for a mesh without tangents (--attributes without tangent: perturb-normal then uses its per-pixel frame)`);\n\
          \x20   }\n\
-         \x20 };\n"
+         \x20 });\n"
     } else {
         ""
     };
@@ -162,8 +171,11 @@ pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: 
          \x20   name, glslVersion: THREE.GLSL3, vertexShader, fragmentShader, uniforms,\n\
          \x20   lights: {lights}, side: THREE.FrontSide,\n\
          \x20 }});\n\
+         \x20 // What three's scene and geometry must bring, checked as they are drawn (said once).\n\
+         \x20 const checks = [];\n\
          {light_check}\
          {tangent_check}\
+         \x20 if (checks.length > 0) material.onBeforeRender = (renderer, scene, camera, geometry) => checks.forEach((check) => check(scene, geometry));\n\
          \x20 return material;\n\
          }}\n"
     )
