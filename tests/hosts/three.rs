@@ -27,6 +27,18 @@ use shadeloom_wgpu::frame::{Camera, Light, Projection};
 use shadeloom_wgpu::{FrameUniform, GpuMaterial, Scene, TargetFormat, test_renderer};
 use std::path::{Path, PathBuf};
 
+/// Shared with the three-tsl test, which measured the same on both of WebGPURenderer's backends.
+pub(super) const BRICK_WALL_BUMP_ONLY: Exception = Exception {
+    material: "brick_wall_bump_only",
+    level_zero_only: false,
+    // measured: 28 pixels over, largest 5.9/255 (level 0 only: 54 over, 12.4/255); three-tsl: 28
+    // over, 5.9/255 on both backends
+    pixels_over: 40,
+    bound: 10.0 / 255.0,
+    reason: "the normal map's bevels under a slanted view: the drivers' implicit mip choice \
+             differs there",
+};
+
 /// Measured on ANGLE/SwiftShader (three.js) vs lavapipe, 48 x 48, this scene.
 const EXCEPTIONS: [Exception; 6] = [
     Exception {
@@ -49,15 +61,7 @@ const EXCEPTIONS: [Exception; 6] = [
                  bevels the drivers' mip choice and gradient lookups differ; the pictures agree \
                  by eye",
     },
-    Exception {
-        material: "brick_wall_bump_only",
-        level_zero_only: false,
-        // measured: 28 pixels over, largest 5.9/255 (level 0 only: 54 over, 12.4/255)
-        pixels_over: 40,
-        bound: 10.0 / 255.0,
-        reason: "the normal map's bevels under a slanted view: the drivers' implicit mip \
-                 choice differs there",
-    },
+    BRICK_WALL_BUMP_ONLY,
     Exception {
         material: "gltf_ibl",
         level_zero_only: false,
@@ -151,7 +155,8 @@ pub(super) fn scene(lights: Vec<Light>) -> Scene {
     }
 }
 
-fn lights_json(lights: &[Light]) -> serde_json::Value {
+/// The case's lights as the harnesses' `lights` (harness.js `addLights`).
+pub(super) fn lights_json(lights: &[Light]) -> serde_json::Value {
     lights
         .iter()
         .map(|l| match *l {
@@ -166,7 +171,7 @@ fn lights_json(lights: &[Light]) -> serde_json::Value {
                 "type": "point", "position": position.to_array(), "color": color.to_array(),
                 "distance": range,
             }),
-            Light::Spot { .. } => unreachable!("the wgpu comparison has no spot light"),
+            Light::Spot { .. } => unreachable!("the wgpu comparisons have no spot light"),
         })
         .collect()
 }

@@ -46,15 +46,7 @@ const EXCEPTIONS: [Exception; 8] = [
                  body (the function shape, as Bevy's) forms them per pixel from the interpolated \
                  normal; on a quad with one normal the two agree (the flat-normals case)",
     },
-    Exception {
-        material: "brick_wall_bump_only",
-        level_zero_only: false,
-        // measured: 28 pixels over, largest 5.9/255 (both backends), as the `three` host's
-        pixels_over: 40,
-        bound: 10.0 / 255.0,
-        reason: "the normal map's bevels under a slanted view: the drivers' implicit mip \
-                 choice differs there",
-    },
+    super::three::BRICK_WALL_BUMP_ONLY,
     Exception {
         material: "gltf_ibl",
         level_zero_only: false,
@@ -234,20 +226,6 @@ fn all_rendered(results: Vec<Result<Vec<u8>, String>>) -> Vec<Vec<u8>> {
     results.into_iter().filter_map(Result::ok).collect()
 }
 
-fn lights_json(lights: &[Light]) -> serde_json::Value {
-    lights
-        .iter()
-        .map(|l| match *l {
-            Light::Directional { towards, color } => serde_json::json!({
-                "type": "directional", "towards": towards.to_array(), "color": color.to_array(),
-            }),
-            Light::Point { position, color } => serde_json::json!({
-                "type": "point", "position": position.to_array(), "color": color.to_array(),
-            }),
-        })
-        .collect()
-}
-
 fn camera_json(c: &Camera) -> serde_json::Value {
     let Projection::Perspective { fovy, near, far } = c.projection else {
         unreachable!("a perspective camera")
@@ -285,7 +263,7 @@ fn sphere_case(
         "module": module.map(url),
         "model": Mat4::IDENTITY.to_cols_array(),
         "camera": camera_json(&s.camera),
-        "lights": lights_json(&s.lights),
+        "lights": super::three::lights_json(&s.lights),
         "textures": textures,
         "control": control,
     })
@@ -461,7 +439,7 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
             "mesh": mesh_json,
             "model": scene.model.to_cols_array(),
             "camera": camera_json(&scene.camera),
-            "lights": lights_json(&lights),
+            "lights": super::three::lights_json(&lights),
             "textures": texture_json,
             "control": case.control,
         }));

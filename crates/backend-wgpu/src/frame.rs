@@ -319,9 +319,28 @@ mod tests {
         assert_eq!([f(256), f(260), f(264), f(268)], [0.0, 0.0, 3.5, 1.0]);
         let l = Vec3::new(0.5, 0.7, 0.6).normalize();
         assert_eq!([f(272), f(276), f(280), f(284)], [l.x, l.y, l.z, 0.0]);
-        assert_eq!([f(288), f(292), f(296), f(300)], [1.0, 1.0, 1.0, 1.0]);
-        // Unused light slots are zero.
+        // color.w is the range: the default light has none (0); its spot record is zero (no
+        // cone), as are the unused light slots after it.
+        assert_eq!([f(288), f(292), f(296), f(300)], [1.0, 1.0, 1.0, 0.0]);
         assert!(bytes[304..].iter().all(|b| *b == 0));
+        // A ranged spot light fills color.w and the cone record core describes.
+        let spot = Light::Spot {
+            position: Vec3::ZERO,
+            direction: Vec3::NEG_Y,
+            color: Vec3::ONE,
+            range: 7.0,
+            inner: 0.2,
+            outer: 0.4,
+        };
+        let scene = Scene {
+            lights: vec![spot],
+            ..Scene::default()
+        };
+        let bytes = FrameUniform::new(&scene, 1.5).unwrap().to_bytes();
+        let f = |at: usize| f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap());
+        assert_eq!(f(300), 7.0);
+        let cone = spot_cone(Vec3::NEG_Y.to_array(), 0.2, 0.4);
+        assert_eq!([f(304), f(308), f(312), f(316)], cone);
     }
 
     /// The vertex stage normalizes `normal_matrix * n` unguarded: the matrix must point like

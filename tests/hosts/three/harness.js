@@ -89,7 +89,21 @@ export function run(THREE, M, CASE) {
   mesh.matrix.fromArray(CASE.model);
   const scene = new THREE.Scene();
   scene.add(mesh);
-  for (const l of CASE.lights) {
+  addLights(THREE, scene, CASE.lights);
+  const c = CASE.camera;
+  const camera = new THREE.PerspectiveCamera(c.fovy_degrees, 1, c.near, c.far);
+  camera.position.set(...c.eye);
+  camera.up.set(...c.up);
+  camera.lookAt(...c.target);
+
+  renderer.render(scene, camera);
+  check();
+  return readRows(renderer, size, CASE.control === "rows_bottom_first");
+}
+
+/** Adds the case's `lights` to `scene` as three's lights (THREE of either renderer). */
+export function addLights(THREE, scene, lights) {
+  for (const l of lights) {
     if (l.type === "directional") {
       // Shines from `position` towards its target (the origin).
       const light = new THREE.DirectionalLight(new THREE.Color(...l.color), 1);
@@ -102,15 +116,6 @@ export function run(THREE, M, CASE) {
       scene.add(light);
     }
   }
-  const c = CASE.camera;
-  const camera = new THREE.PerspectiveCamera(c.fovy_degrees, 1, c.near, c.far);
-  camera.position.set(...c.eye);
-  camera.up.set(...c.up);
-  camera.lookAt(...c.target);
-
-  renderer.render(scene, camera);
-  check();
-  return readRows(renderer, size, CASE.control === "rows_bottom_first");
 }
 
 /** A WebGLRenderer on a `size` x `size` canvas, as both pages draw with: no antialiasing,

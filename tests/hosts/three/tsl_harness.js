@@ -14,6 +14,8 @@
 // Output: <pre id="out"> holds a JSON list, per case its pixels (top row first, hex RGBA8) or
 // "ERROR: ...".
 
+import { addLights } from "./harness.js";
+
 const ATTRIBUTES = {
   Position: ["position", 3],
   Normal: ["normal", 3],
@@ -155,19 +157,7 @@ export async function run(THREE, TSL, M, CASE) {
   mesh.matrix.fromArray(CASE.model);
   const scene = new THREE.Scene();
   scene.add(mesh);
-  for (const l of CASE.lights) {
-    if (l.type === "directional") {
-      // Shines from `position` towards its target (the origin).
-      const light = new THREE.DirectionalLight(new THREE.Color(...l.color), 1);
-      light.position.set(...l.towards);
-      scene.add(light);
-    } else {
-      // No distance cut-off and no decay: the material's own falloff applies.
-      const light = new THREE.PointLight(new THREE.Color(...l.color), 1, 0, 0);
-      light.position.set(...l.position);
-      scene.add(light);
-    }
-  }
+  addLights(THREE, scene, CASE.lights);
   const c = CASE.camera;
   const camera = new THREE.PerspectiveCamera(c.fovy_degrees, 1, c.near, c.far);
   camera.position.set(...c.eye);

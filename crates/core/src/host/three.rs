@@ -82,7 +82,9 @@ use std::fmt::Write as _;
 
 mod js;
 
-use js::{SET_PARAMETER, create_material, json_string, parameters_json, template, textures_json};
+use js::{SET_PARAMETER, create_material, json_string, template};
+/// The `textures` and `parameters` exports, shared with the three-tsl module.
+pub(super) use js::{parameters_json, textures_json};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Three;

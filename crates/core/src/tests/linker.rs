@@ -490,6 +490,14 @@ fn builtins_keep_their_names_and_the_order_varyings_are_laid_out_in() {
             "light_position1",
             "light_position2",
             "light_position3",
+            "light_range0",
+            "light_range1",
+            "light_range2",
+            "light_range3",
+            "light_spot0",
+            "light_spot1",
+            "light_spot2",
+            "light_spot3",
         ]
     );
     for b in Builtin::all() {
@@ -499,6 +507,8 @@ fn builtins_keep_their_names_and_the_order_varyings_are_laid_out_in() {
     for bad in [
         "light_dir4",
         "light_color9",
+        "light_range4",
+        "light_spot",
         "Normal",
         "uv2",
         "",
@@ -518,6 +528,8 @@ fn builtins_keep_their_names_and_the_order_varyings_are_laid_out_in() {
         .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightColor))
         .chain([Builtin::ViewRotation])
         .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightPosition))
+        .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightRange))
+        .chain((0..crate::signature::MAX_LIGHTS).map(Builtin::LightSpot))
         .collect();
     assert_eq!(sorted, expected);
     // Each attribute builtin has its attribute's type; only the position has no varying of

@@ -8,8 +8,8 @@ use crate::signature::{ColorSpace, TextureDimension};
 use crate::types::{ParamType, ValueType};
 use std::fmt::Write as _;
 
-/// The `textures` export.
-pub(super) fn textures_json(material: &CompiledMaterial) -> String {
+/// The `textures` export (the three-tsl module's too).
+pub(in crate::host) fn textures_json(material: &CompiledMaterial) -> String {
     let r = &material.reflection;
     let mut map = serde_json::Map::new();
     for (binding, desc, _) in r.textures() {
@@ -35,8 +35,8 @@ pub(super) fn textures_json(material: &CompiledMaterial) -> String {
     serde_json::to_string_pretty(&serde_json::Value::Object(map)).unwrap_or_default()
 }
 
-/// The `parameters` export.
-pub(super) fn parameters_json(material: &CompiledMaterial) -> String {
+/// The `parameters` export (the three-tsl module's too).
+pub(in crate::host) fn parameters_json(material: &CompiledMaterial) -> String {
     let mut map = serde_json::Map::new();
     for u in &material.reflection.uniforms {
         map.insert(
