@@ -5,6 +5,7 @@
 
 use super::{compile_with, example_materials, run_ok, scratch, stem, tool};
 use shadeloom_core::back::{self, Target};
+use shadeloom_core::frame::LightField;
 use shadeloom_core::reflect::{BindingKind, Reflection};
 use shadeloom_core::{CompiledMaterial, TextureDimension, ValueType};
 
@@ -122,9 +123,11 @@ fn glsl_main(r: &Reflection, vulkan: bool) -> String {
                 "vec4<f32>" => "v_in".into(),
                 "mat4x4<f32>" => "mat4(1.0)".into(),
                 "array<Light, 4>" => {
-                    s.push_str(
-                        "    for (int i = 0; i < 4; i++) { s.lights[i] = Light(v_in, v_in); }\n",
-                    );
+                    // One vec4 per member of the frame record's light.
+                    let members = vec!["v_in"; LightField::ALL.len()].join(", ");
+                    s.push_str(&format!(
+                        "    for (int i = 0; i < 4; i++) {{ s.lights[i] = Light({members}); }}\n"
+                    ));
                     continue;
                 }
                 other => panic!("surface field type {other}"),

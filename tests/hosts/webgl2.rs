@@ -19,6 +19,7 @@ use super::browser::{
 };
 use super::{compile_with, example_materials, scratch, stem};
 use shadeloom_core::back::{self, Target};
+use shadeloom_core::frame::LightField;
 use shadeloom_wgpu::harness::Harness;
 use shadeloom_wgpu::{GpuMaterial, test_renderer};
 use std::path::PathBuf;
@@ -99,7 +100,20 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
     let lights: Vec<serde_json::Value> = frame
         .lights
         .iter()
-        .map(|l| serde_json::json!({ "position": l.position.to_array(), "color": l.color.to_array() }))
+        .map(|l| {
+            // Each member of the frame record's light, by its name (the harness lays them out
+            // from the reflection).
+            let member = |f: LightField| match f {
+                LightField::Position => l.position,
+                LightField::Color => l.color,
+                LightField::Spot => l.spot,
+            };
+            LightField::ALL
+                .into_iter()
+                .map(|f| (f.name().to_string(), serde_json::json!(member(f).to_array())))
+                .collect::<serde_json::Map<_, _>>()
+                .into()
+        })
         .collect();
     let mesh_json = mesh_json(&scene.mesh());
     let harness = Harness::new(&renderer, scene.clone()).unwrap();

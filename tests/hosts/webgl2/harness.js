@@ -2,7 +2,7 @@
 // attribute names and locations, uniform block names, the frame block's and the material
 // block's layouts, and the conventions (OpenGL clip space, counter-clockwise front faces).
 // Input: CASE = { reflection, vert, frag, width, height, mesh: { <Attribute>: [[...], ...],
-// indices }, frame: { <field>: [...], lights: [{ position, color }] }, textures: { <texture
+// indices }, frame: { <field>: [...], lights: [{ position, color, spot }] }, textures: { <texture
 // binding name>: { source, dimension, width, height, format, images: [layer][level] } } }.
 // Texture images are base64 texels, rows in the order uploaded (row 0 is t = 0, as in WebGPU),
 // layers in GL's face order +X, -X, +Y, -Y, +Z, -Z; `format` is rgba8, srgb8_alpha8 (8-bit) or

@@ -124,43 +124,65 @@ function surfaceNodes(THREE, TSL) {
 
 const warnedScenes = new WeakSet();
 
-/** The four light slots the body reads, from three's lights: directional lights, then point
- * lights, each in scene order with shadow casters first; lights past the fourth are left out
- * (a console warning, once per scene). Position: a directional light's world direction towards
- * the light (w = 0), a point light's world position (w = 1); colour: color * intensity. A point
- * light's distance and decay, spot, hemisphere, ambient and rect-area lights are not read. */
+/** The four light slots the body reads, from three's lights, mapped as the `three` host's module
+ * maps them: directional, point, then spot lights, each in scene order with shadow casters
+ * first; lights past the fourth are left out. position: a directional light's world direction
+ * towards the light (w = 0), a point or spot light's world position (w = 1); color: color *
+ * intensity, w the range (three's `distance`, KHR_lights_punctual's window; 0: none); spot: a
+ * spot light's cone (KHR's scale and offset along the world direction it shines, from three's
+ * `angle` and `penumbra`; zero: no cone). The falloff is the inverse square (three's `decay`
+ * 2). Said once per scene with console.warn: lights left out, a light with another decay, and
+ * rect-area lights, which are not read. */
 export function lightSlots(THREE, scene) {
   const directional = [];
   const point = [];
+  const spot = [];
+  const unread = [];
   if (scene) {
     scene.traverseVisible((o) => {
       if (o.isDirectionalLight) directional.push(o);
       else if (o.isPointLight) point.push(o);
+      else if (o.isSpotLight) spot.push(o);
+      else if (o.isRectAreaLight) unread.push(o);
     });
   }
   const castersFirst = (list) => list.filter((l) => l.castShadow).concat(list.filter((l) => !l.castShadow));
-  const lights = castersFirst(directional).concat(castersFirst(point));
-  if (lights.length > 4 && !warnedScenes.has(scene)) {
+  const lights = castersFirst(directional).concat(castersFirst(point), castersFirst(spot));
+  if (scene && !warnedScenes.has(scene)) {
     warnedScenes.add(scene);
-    console.warn(`${name}: the material reads 4 lights; the scene has ${lights.length} directional + point lights, the last ${lights.length - 4} are left out`);
+    if (lights.length > 4) console.warn(`${name}: the material reads 4 lights; the scene has ${directional.length} directional + ${point.length} point + ${spot.length} spot lights, the last ${lights.length - 4} (directional, then point, then spot) are left out`);
+    for (const l of point.concat(spot)) {
+      if (l.decay !== 2) console.warn(`${name}: light "${l.name}" has decay ${l.decay}; this material's falloff is the inverse square (decay 2)`);
+    }
+    if (unread.length > 0) console.warn(`${name}: rect-area lights are not read by this material`);
   }
   const slots = [];
   for (let i = 0; i < 4; i++) {
     const light = lights[i];
     const position = new THREE.Vector4(0, 0, 0, 0);
     const color = new THREE.Vector4(0, 0, 0, 0);
+    const cone = new THREE.Vector4(0, 0, 0, 0);
     if (light) {
       const at = new THREE.Vector3().setFromMatrixPosition(light.matrixWorld);
+      const target = light.target ? new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld) : null;
+      const range = light.isDirectionalLight ? 0 : light.distance;
       if (light.isDirectionalLight) {
-        const target = new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld);
-        const towards = at.sub(target).normalize();
+        const towards = at.clone().sub(target).normalize();
         position.set(towards.x, towards.y, towards.z, 0);
       } else {
         position.set(at.x, at.y, at.z, 1);
       }
-      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, 1);
+      if (light.isSpotLight) {
+        // three's coneCos and penumbraCos (WebGLLights), the outer and inner cosines.
+        const cosOuter = Math.cos(light.angle);
+        const cosInner = Math.cos(light.angle * (1 - light.penumbra));
+        const scale = 1 / Math.max(cosInner - cosOuter, 1e-4);
+        const shines = target.sub(at).normalize().multiplyScalar(scale);
+        cone.set(shines.x, shines.y, shines.z, -cosOuter * scale - 1);
+      }
+      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, range);
     }
-    slots.push({ position, color });
+    slots.push({ position, color, spot: cone });
   }
   return slots;
 }
@@ -178,6 +200,7 @@ function lightUniforms(THREE, TSL) {
   return [0, 1, 2, 3].map((i) => ({
     position: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].position),
     color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
+    spot: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].spot),
   }));
 }
 

@@ -14,6 +14,7 @@ export const textures = {
   "t0": {
     "colorSpace": "linear",
     "dimension": "2d",
+    "mipmaps": true,
     "nodes": [
       "normal_map",
       "mesh_normal"
@@ -24,6 +25,7 @@ export const textures = {
   "t1": {
     "colorSpace": "srgb",
     "dimension": "2d",
+    "mipmaps": true,
     "nodes": [
       "base_color_map",
       "base_texel"
@@ -34,6 +36,7 @@ export const textures = {
   "t2": {
     "colorSpace": "linear",
     "dimension": "2d",
+    "mipmaps": true,
     "nodes": [
       "metallic_roughness_map",
       "mr_texel"
@@ -44,6 +47,7 @@ export const textures = {
   "t3": {
     "colorSpace": "linear",
     "dimension": "2d",
+    "mipmaps": true,
     "nodes": [
       "occlusion_map",
       "ao_texel"
@@ -54,6 +58,7 @@ export const textures = {
   "t4": {
     "colorSpace": "srgb",
     "dimension": "2d",
+    "mipmaps": true,
     "nodes": [
       "emissive_map",
       "emissive_texel"
@@ -64,6 +69,7 @@ export const textures = {
   "t5": {
     "colorSpace": "linear",
     "dimension": "cube",
+    "mipmaps": true,
     "nodes": [
       "specular_map",
       "lit"
@@ -74,6 +80,7 @@ export const textures = {
   "t6": {
     "colorSpace": "linear",
     "dimension": "cube",
+    "mipmaps": true,
     "nodes": [
       "irradiance_map",
       "lit"
@@ -194,6 +201,8 @@ function program(TSL) {
     const b_view_dir = normalize(surface.camera_position.xyz.sub(b_position)).toConst();
     const b_light_color0 = surface.lights[0].color.xyz.toConst();
     const b_light_position0 = surface.lights[0].position.toConst();
+    const b_light_range0 = surface.lights[0].color.w.toConst();
+    const b_light_spot0 = surface.lights[0].spot.toConst();
     const n1_value = material.n1_value.toConst();
     const n2_x = b_uv0.x.toConst();
     const n2_y = b_uv0.y.toConst();
@@ -202,8 +211,8 @@ function program(TSL) {
     const n5_value = material.n5_value.toConst();
     const n6_out = dot(n5_value, n3_out).toConst();
     const n7_out = vec2(n4_out, n6_out).toConst();
-    const _e59 = t0.sample(n7_out).toConst();
-    const n8_d = _e59.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
+    const _e66 = t0.sample(n7_out).toConst();
+    const n8_d = _e66.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
     const n8_s = material.n8_strength.toConst();
     const n8_m = n8_d.mul(vec3(n8_s, n8_s, float(1.0))).toConst();
     const n8_m2 = dot(n8_m, n8_m).toConst();
@@ -246,9 +255,12 @@ function program(TSL) {
     const n31_to0 = b_light_position0.xyz.sub(b_position.mul(b_light_position0.w)).toConst();
     const n31_d2_0 = dot(n31_to0, n31_to0).toConst();
     const n31_l0 = n31_to0.mul(inverseSqrt(max(n31_d2_0, float(1e-30)))).toConst();
-    const n31_q0 = n31_d2_0.div(max(material.n31_ranges.x.mul(material.n31_ranges.x), float(1e-30))).toConst();
+    const n31_range0 = select(b_light_range0.greaterThan(float(0.0)), b_light_range0, material.n31_ranges.x).toConst();
+    const n31_q0 = n31_d2_0.div(max(n31_range0.mul(n31_range0), float(1e-30))).toConst();
     const n31_window0 = saturate(float(1.0).sub(n31_q0.mul(n31_q0))).toConst();
-    const n31_falloff0 = select(b_light_position0.w.greaterThan(float(0.0)), select(material.n31_ranges.x.greaterThan(float(0.0)), n31_window0.mul(n31_window0), float(1.0)).div(max(n31_d2_0, float(0.0001))), float(1.0)).toConst();
+    const n31_falloff0 = select(b_light_position0.w.greaterThan(float(0.0)), select(n31_range0.greaterThan(float(0.0)), n31_window0.mul(n31_window0), float(1.0)).div(max(n31_d2_0, float(0.0001))), float(1.0)).toConst();
+    const n31_cone0 = saturate(dot(n31_l0.negate(), b_light_spot0.xyz).add(b_light_spot0.w).add(float(1.0))).toConst();
+    const n31_attenuation0 = n31_falloff0.mul(n31_cone0.mul(n31_cone0)).toConst();
     const n31_h0_raw = n31_l0.add(b_view_dir).toConst();
     const n31_h0 = n31_h0_raw.mul(inverseSqrt(max(dot(n31_h0_raw, n31_h0_raw), float(1e-30)))).toConst();
     const n31_nol0 = max(dot(n8_normal, n31_l0), float(0.0)).toConst();
@@ -258,13 +270,13 @@ function program(TSL) {
     const n31_fc0 = float(1.0).sub(saturate(dot(b_view_dir, n31_h0))).toConst();
     const n31_fc5_0 = n31_fc0.mul(n31_fc0).mul(n31_fc0.mul(n31_fc0)).mul(n31_fc0).toConst();
     const n31_fresnel0 = n31_f0.add(vec3(float(1.0), float(1.0), float(1.0)).sub(n31_f0).mul(n31_fc5_0)).toConst();
-    const n31_direct = vec3(float(1.0), float(1.0), float(1.0)).sub(n31_fresnel0).mul(n31_c_diff).mul(float(0.31830987)).add(n31_fresnel0.mul(n31_spec0)).mul(b_light_color0).mul(n31_falloff0.mul(n31_nol0)).toConst();
-    const _e246 = t6.sample(n8_normal).toConst();
-    const n31_irradiance = _e246.xyz.toConst();
+    const n31_direct = vec3(float(1.0), float(1.0), float(1.0)).sub(n31_fresnel0).mul(n31_c_diff).mul(float(0.31830987)).add(n31_fresnel0.mul(n31_spec0)).mul(b_light_color0).mul(n31_attenuation0.mul(n31_nol0)).toConst();
+    const _e262 = t6.sample(n8_normal).toConst();
+    const n31_irradiance = _e262.xyz.toConst();
     const n31_reflected = reflect(b_view_dir.negate(), n8_normal).toConst();
     const n31_lod = n31_roughness.mul(material.n31_max_lod).toConst();
-    const _e252 = t5.sample(n31_reflected).level(n31_lod).toConst();
-    const n31_prefiltered = _e252.xyz.toConst();
+    const _e268 = t5.sample(n31_reflected).level(n31_lod).toConst();
+    const n31_prefiltered = _e268.xyz.toConst();
     const n31_dfg_r = n31_roughness.mul(vec4(float(-1.0), float(-0.0275), float(-0.572), float(0.022))).add(vec4(float(1.0), float(0.0425), float(1.04), float(-0.04))).toConst();
     const n31_dfg_a004 = min(n31_dfg_r.x.mul(n31_dfg_r.x), exp2(float(-9.28).mul(n31_nov))).mul(n31_dfg_r.x).add(n31_dfg_r.y).toConst();
     const n31_dfg = max(vec2(float(-1.04), float(1.04)).mul(n31_dfg_a004).add(n31_dfg_r.zw), vec2(float(0.0), float(0.0))).toConst();
@@ -294,43 +306,65 @@ function surfaceNodes(THREE, TSL) {
 
 const warnedScenes = new WeakSet();
 
-/** The four light slots the body reads, from three's lights: directional lights, then point
- * lights, each in scene order with shadow casters first; lights past the fourth are left out
- * (a console warning, once per scene). Position: a directional light's world direction towards
- * the light (w = 0), a point light's world position (w = 1); colour: color * intensity. A point
- * light's distance and decay, spot, hemisphere, ambient and rect-area lights are not read. */
+/** The four light slots the body reads, from three's lights, mapped as the `three` host's module
+ * maps them: directional, point, then spot lights, each in scene order with shadow casters
+ * first; lights past the fourth are left out. position: a directional light's world direction
+ * towards the light (w = 0), a point or spot light's world position (w = 1); color: color *
+ * intensity, w the range (three's `distance`, KHR_lights_punctual's window; 0: none); spot: a
+ * spot light's cone (KHR's scale and offset along the world direction it shines, from three's
+ * `angle` and `penumbra`; zero: no cone). The falloff is the inverse square (three's `decay`
+ * 2). Said once per scene with console.warn: lights left out, a light with another decay, and
+ * rect-area lights, which are not read. */
 export function lightSlots(THREE, scene) {
   const directional = [];
   const point = [];
+  const spot = [];
+  const unread = [];
   if (scene) {
     scene.traverseVisible((o) => {
       if (o.isDirectionalLight) directional.push(o);
       else if (o.isPointLight) point.push(o);
+      else if (o.isSpotLight) spot.push(o);
+      else if (o.isRectAreaLight) unread.push(o);
     });
   }
   const castersFirst = (list) => list.filter((l) => l.castShadow).concat(list.filter((l) => !l.castShadow));
-  const lights = castersFirst(directional).concat(castersFirst(point));
-  if (lights.length > 4 && !warnedScenes.has(scene)) {
+  const lights = castersFirst(directional).concat(castersFirst(point), castersFirst(spot));
+  if (scene && !warnedScenes.has(scene)) {
     warnedScenes.add(scene);
-    console.warn(`${name}: the material reads 4 lights; the scene has ${lights.length} directional + point lights, the last ${lights.length - 4} are left out`);
+    if (lights.length > 4) console.warn(`${name}: the material reads 4 lights; the scene has ${directional.length} directional + ${point.length} point + ${spot.length} spot lights, the last ${lights.length - 4} (directional, then point, then spot) are left out`);
+    for (const l of point.concat(spot)) {
+      if (l.decay !== 2) console.warn(`${name}: light "${l.name}" has decay ${l.decay}; this material's falloff is the inverse square (decay 2)`);
+    }
+    if (unread.length > 0) console.warn(`${name}: rect-area lights are not read by this material`);
   }
   const slots = [];
   for (let i = 0; i < 4; i++) {
     const light = lights[i];
     const position = new THREE.Vector4(0, 0, 0, 0);
     const color = new THREE.Vector4(0, 0, 0, 0);
+    const cone = new THREE.Vector4(0, 0, 0, 0);
     if (light) {
       const at = new THREE.Vector3().setFromMatrixPosition(light.matrixWorld);
+      const target = light.target ? new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld) : null;
+      const range = light.isDirectionalLight ? 0 : light.distance;
       if (light.isDirectionalLight) {
-        const target = new THREE.Vector3().setFromMatrixPosition(light.target.matrixWorld);
-        const towards = at.sub(target).normalize();
+        const towards = at.clone().sub(target).normalize();
         position.set(towards.x, towards.y, towards.z, 0);
       } else {
         position.set(at.x, at.y, at.z, 1);
       }
-      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, 1);
+      if (light.isSpotLight) {
+        // three's coneCos and penumbraCos (WebGLLights), the outer and inner cosines.
+        const cosOuter = Math.cos(light.angle);
+        const cosInner = Math.cos(light.angle * (1 - light.penumbra));
+        const scale = 1 / Math.max(cosInner - cosOuter, 1e-4);
+        const shines = target.sub(at).normalize().multiplyScalar(scale);
+        cone.set(shines.x, shines.y, shines.z, -cosOuter * scale - 1);
+      }
+      color.set(light.color.r * light.intensity, light.color.g * light.intensity, light.color.b * light.intensity, range);
     }
-    slots.push({ position, color });
+    slots.push({ position, color, spot: cone });
   }
   return slots;
 }
@@ -348,6 +382,7 @@ function lightUniforms(THREE, TSL) {
   return [0, 1, 2, 3].map((i) => ({
     position: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].position),
     color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
+    spot: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].spot),
   }));
 }
 

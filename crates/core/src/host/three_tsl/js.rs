@@ -6,7 +6,6 @@
 use super::names::js_f32;
 use crate::compiled::CompiledMaterial;
 use crate::reflect::{BindingKind, MATERIAL_VAR};
-use crate::signature::{ColorSpace, TextureDimension};
 use crate::types::{ParamType, ValueType};
 use std::fmt::Write as _;
 
