@@ -13,11 +13,15 @@
 //!   sphere with `computeTangents()` and with `computeMikkTSpaceTangents(g, MikkTSpace)`;
 //! - `mirror_cube.ron` (env-lookup reflect) against `MeshBasicMaterial({ envMap })`, both on
 //!   the texture of a `WebGLCubeRenderTarget` made by `fromEquirectangularTexture` from a float
-//!   equirect configured as `HDRLoader`'s.
+//!   equirect configured as `HDRLoader`'s;
+//! - `hemisphere.ron` (the lecture's hemisphere ambient), its sky, ground and direction filled
+//!   by the module from a tilted `HemisphereLight` plus an `AmbientLight`, against
+//!   `MeshLambertMaterial` of the same albedo under them.
 //!
 //! Tolerance: [`ORACLE_TOLERANCE`] per channel on every pixel, for the reasons given there.
 //! Each oracle has a control that must differ by more: three's point light without decay, the
-//! tangents' sign flipped, the map (or the equirect) with `flipY` toggled on the shadeloom side.
+//! tangents' sign flipped, the map (or the equirect) with `flipY` toggled on the shadeloom side,
+//! the hemisphere light's sky and ground swapped while the shadeloom side is drawn.
 
 use super::browser::{self, Difference, SIZE};
 use super::{compile_with, scratch};
@@ -89,6 +93,7 @@ fn three_host_matches_threes_own_materials() {
         ("phong", oracles.join("phong.ron")),
         ("normal_map", oracles.join("normal_map.ron")),
         ("mirror", examples.join("mirror_cube.ron")),
+        ("hemisphere", examples.join("hemisphere.ron")),
     ] {
         let m = compile_with(&path, "three");
         let files = back::write(&m, Target::GlslEs300).unwrap();
@@ -120,6 +125,8 @@ fn three_host_matches_threes_own_materials() {
         case("normal_map_mikktspace", Some("wrong_tangent_sign")),
         case("env_reflect", None),
         case("env_reflect", Some("flipped_texture")),
+        case("hemisphere", None),
+        case("hemisphere", Some("swapped_hemisphere")),
     ];
     let mut failures = Vec::new();
     for (i, c) in cases.iter().enumerate() {

@@ -110,7 +110,12 @@ fn webgl2_host_renders_like_wgpu_in_headless_chromium() {
             };
             LightField::ALL
                 .into_iter()
-                .map(|f| (f.name().to_string(), serde_json::json!(member(f).to_array())))
+                .map(|f| {
+                    (
+                        f.name().to_string(),
+                        serde_json::json!(member(f).to_array()),
+                    )
+                })
                 .collect::<serde_json::Map<_, _>>()
                 .into()
         })

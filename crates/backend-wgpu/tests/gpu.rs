@@ -74,6 +74,7 @@ fn vec4_uniform(name: &str, offset: u64) -> UniformField {
         size: 16,
         default: ParamValue(vec![0.0; 4]),
         domain: shadeloom_core::ParamDomain::Any,
+        scene: None,
     }
 }
 

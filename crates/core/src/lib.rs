@@ -89,8 +89,8 @@ pub use sampler::{FilterMode, SamplerState, WrapMode};
 pub use scene::{Diagnostic, DiagnosticKind, Scene, SpecializeContext};
 pub use signature::{
     AddressMode, Attribute, Builtin, ColorSpace, InputDefault, InputSpec, OptionError, OptionValue,
-    Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneInfo, Signature, Stage,
-    TextureDesc, TextureDimension,
+    Options, OutputSpec, ParamDomain, ParamSpec, ResourceSpec, SceneFeed, SceneInfo, Signature,
+    Stage, TextureDesc, TextureDimension,
 };
 pub use types::{ParamType, ParamValue, Value, ValueType};
 

@@ -298,6 +298,9 @@ pub struct UniformField {
     pub default: ParamValue,
     /// Written values are brought into this first; the shader relies on it.
     pub domain: ParamDomain,
+    /// The scene quantity hosts fill it from where their scene has it (absent: none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scene: Option<crate::SceneFeed>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]

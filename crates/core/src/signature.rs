@@ -276,6 +276,27 @@ pub struct ParamSpec {
     pub ty: ParamType,
     pub default: ParamValue,
     pub domain: ParamDomain,
+    /// The scene quantity a host may fill this parameter from (its own lights), if any.
+    pub scene: Option<SceneFeed>,
+}
+
+/// A scene quantity a host fills a parameter from where its scene has it (three.js: the
+/// scene's first `HemisphereLight`, plus every `AmbientLight`); where the scene lacks it the
+/// parameter keeps the value set. Colours are radiance, as shadeloom's hemisphere lighting
+/// reads them (a Lambertian surface's outgoing radiance is `albedo * colour`): a host whose
+/// lights are irradiance (three's) divides by pi. One home of what each means, for the
+/// reflection and every host.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneFeed {
+    /// The sky's radiance, `vec3` (three: (`HemisphereLight.color` * intensity + the ambient
+    /// lights' colour * intensity) / pi).
+    HemisphereSky,
+    /// The ground's radiance, `vec3` (three: (`groundColor` * intensity + ambient) / pi).
+    HemisphereGround,
+    /// The unit world direction towards the sky, `vec3` (three: the `HemisphereLight`'s world
+    /// position, normalized, as three's own lighting reads it).
+    HemisphereUp,
 }
 
 /// What a parameter's value is brought into before the shader sees it. Core applies it on the
@@ -324,11 +345,17 @@ impl ParamSpec {
             ty,
             default: default.into(),
             domain: ParamDomain::Any,
+            scene: None,
         }
     }
     /// This parameter with values brought into `domain` before upload.
     pub fn with_domain(mut self, domain: ParamDomain) -> Self {
         self.domain = domain;
+        self
+    }
+    /// This parameter filled by hosts from `feed` where their scene has it.
+    pub fn with_scene(mut self, feed: SceneFeed) -> Self {
+        self.scene = Some(feed);
         self
     }
     pub fn f32(name: &'static str, default: f32) -> Self {

@@ -18,7 +18,8 @@
 //! # Ports
 //! * inputs: `normal` (vec3, default the world normal; need not be unit).
 //! * params: `sky_color` (vec3), `ground_color` (vec3), `sky_direction` (vec3, world, default
-//!   +Y; need not be unit).
+//!   +Y; need not be unit). Radiances and the sky's direction, which hosts fill from their
+//!   scene where it has them ([`SceneFeed`]: three.js's `HemisphereLight` and `AmbientLight`).
 //! * outputs: `color` (vec3), `sky_weight` (f32, `a`).
 //!
 //! # Cost
@@ -32,7 +33,7 @@
 use shadeloom_core::fluent::{self, TypedNode};
 
 use glam::Vec3;
-use shadeloom_core::{Builtin, Expr, Node, NodeBuilder, ParamDomain, Registry, select};
+use shadeloom_core::{Builtin, Expr, Node, NodeBuilder, ParamDomain, Registry, SceneFeed, select};
 
 use crate::env_lookup::safe_unit;
 
@@ -128,9 +129,10 @@ shadeloom_core::node_ports! {
             sky_weight: f32;
         }
         params {
-            sky_color: [f32; 3] = [0.60, 0.70, 0.90];
-            ground_color: [f32; 3] = [0.20, 0.17, 0.13];
-            sky_direction: [f32; 3] = [0.0, 1.0, 0.0], domain SKY_DIRECTION_DOMAIN;
+            sky_color: [f32; 3] = [0.60, 0.70, 0.90], scene SceneFeed::HemisphereSky;
+            ground_color: [f32; 3] = [0.20, 0.17, 0.13], scene SceneFeed::HemisphereGround;
+            sky_direction: [f32; 3] = [0.0, 1.0, 0.0], domain SKY_DIRECTION_DOMAIN,
+                scene SceneFeed::HemisphereUp;
         }
     }
 }

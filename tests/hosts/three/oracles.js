@@ -9,10 +9,11 @@
 // WebGLCubeRenderTarget.fromEquirectangularTexture.
 // Input: CASE = { size, kind, control, penumbra }. kind: "phong_directional", "phong_point",
 // "phong_spot" (penumbra: the SpotLight's, 0 when left out),
-// "normal_map_tangents", "normal_map_mikktspace", "env_reflect". control breaks one
-// convention on the shadeloom side only (the test expects the pictures to differ):
+// "normal_map_tangents", "normal_map_mikktspace", "env_reflect", "hemisphere". control breaks
+// one convention on the shadeloom side only (the test expects the pictures to differ):
 // "missing_decay" (three's point light with decay 0), "wrong_tangent_sign" (tangent.w
-// negated), "flipped_texture" (the map with flipY toggled).
+// negated), "flipped_texture" (the map with flipY toggled), "swapped_hemisphere" (the
+// HemisphereLight's sky and ground colours swapped while the shadeloom side is drawn).
 // Output: "<shadeloom hex>,<three hex>" (RGBA8, top row first) in <pre id="out">, or "ERROR: ...".
 
 import { computeMikkTSpaceTangents } from "three/addons/utils/BufferGeometryUtils.js";
@@ -154,6 +155,33 @@ export function run(THREE, modules, CASE) {
     }
     ours = new THREE.Mesh(oursGeometry, material);
     theirs = new THREE.Mesh(geometry, theirs);
+  } else if (CASE.kind === "hemisphere") {
+    // The lecture's hemisphere ambient (examples/materials/hemisphere.ron) against
+    // MeshLambertMaterial under a tilted HemisphereLight plus an AmbientLight: the module
+    // fills the node's sky, ground and direction from them (its sceneFeeds).
+    const geometry = new THREE.SphereGeometry(1, 96, 48);
+    const hemi = new THREE.HemisphereLight(new THREE.Color(0.6, 0.72, 0.95), new THREE.Color(0.25, 0.2, 0.15), 2.0);
+    hemi.position.set(0.4, 1.0, 0.3);
+    scene.add(hemi);
+    scene.add(new THREE.AmbientLight(new THREE.Color(0.1, 0.1, 0.12), 1.0));
+    const material = modules.hemisphere.createMaterial(THREE, {});
+    modules.hemisphere.setParameter(material, "albedo.value", ALBEDO);
+    ours = new THREE.Mesh(geometry, material);
+    theirs = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ color: new THREE.Color(...ALBEDO) }));
+    if (control === "swapped_hemisphere") {
+      // The shadeloom side drawn under the light with sky and ground swapped.
+      const swap = () => {
+        const sky = hemi.color.clone();
+        hemi.color.copy(hemi.groundColor);
+        hemi.groundColor.copy(sky);
+      };
+      swap();
+      const a = draw(renderer, scene, camera, ours, size);
+      swap();
+      const b = draw(renderer, scene, camera, theirs, size);
+      check();
+      return `${a},${b}`;
+    }
   } else if (CASE.kind === "env_reflect") {
     const geometry = new THREE.SphereGeometry(1, 256, 128);
     const sky = equirect(THREE);

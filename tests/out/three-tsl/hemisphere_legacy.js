@@ -7,6 +7,11 @@
 // them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
 // Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
 // normalMap reads it.
+// Hemisphere and ambient lights: the parameters marked `scene` in `parameters` (the hemisphere
+// node's sky_color, ground_color, sky_direction) follow, at each draw, the scene's first
+// HemisphereLight plus every AmbientLight: three's irradiance / pi (three's Lambert reflects
+// irradiance * albedo / pi, the node's surface albedo * colour); the sky's direction is the
+// light's world position, normalized. A scene with neither keeps the values set.
 
 export const name = "hemisphere legacy-sin";
 /** Textures by name: what to load, its kind and colour space, the wrap the body expects. */
@@ -31,6 +36,7 @@ export const parameters = {
     ],
     "domain": "any",
     "field": "n1_ground_color",
+    "scene": "hemisphere_ground",
     "type": "vec3"
   },
   "sky.sky_color": {
@@ -41,6 +47,7 @@ export const parameters = {
     ],
     "domain": "any",
     "field": "n1_sky_color",
+    "scene": "hemisphere_sky",
     "type": "vec3"
   },
   "sky.sky_direction": {
@@ -59,6 +66,7 @@ export const parameters = {
       }
     },
     "field": "n1_sky_direction",
+    "scene": "hemisphere_up",
     "type": "vec3"
   }
 };
@@ -230,10 +238,67 @@ function textureNodes(THREE, TSL, textureMaps) {
 function build(THREE, TSL, textureMaps) {
   const maps = textureNodes(THREE, TSL, textureMaps);
   const uniforms = materialUniforms(THREE, TSL);
+  feedFromScene(THREE, uniforms.byName);
   const surface = surfaceNodes(THREE, TSL);
   const body = program(TSL);
   const args = [surface, uniforms.block];
   return { output: (key) => body[key](...args), parameters: uniforms.byName };
+}
+
+const warnedFeeds = new WeakSet();
+
+/** The values of the parameters marked `scene` (see `parameters`) from three's `scene`, or null
+ * where it has neither a HemisphereLight nor an AmbientLight (they keep the values set). three
+ * adds every AmbientLight's color * intensity to the irradiance of each HemisphereLight,
+ * mix(groundColor, color, 0.5 * dot(N, up) + 0.5) * intensity, and a Lambertian surface
+ * reflects irradiance * albedo / pi (BRDF_Lambert); the hemisphere node's colours are radiance
+ * (its surface reflects albedo * colour), so each is three's irradiance / pi. Up is the light's
+ * world position, normalized, as three's own lighting reads it. One hemisphere is read, the
+ * first in scene order; more are said once per scene with console.warn (three sums them). */
+function sceneFeeds(THREE, scene) {
+  const hemispheres = [];
+  const ambient = [0, 0, 0];
+  let ambients = 0;
+  scene.traverseVisible((o) => {
+    if (o.isHemisphereLight) hemispheres.push(o);
+    else if (o.isAmbientLight) {
+      ambients++;
+      ambient[0] += o.color.r * o.intensity;
+      ambient[1] += o.color.g * o.intensity;
+      ambient[2] += o.color.b * o.intensity;
+    }
+  });
+  if (hemispheres.length === 0 && ambients === 0) return null;
+  if (hemispheres.length > 1 && !warnedFeeds.has(scene)) {
+    warnedFeeds.add(scene);
+    console.warn(`${name}: the scene has ${hemispheres.length} hemisphere lights; this material reads the first`);
+  }
+  const radiance = (color, intensity) => [0, 1, 2].map((k) => ((color ? color[k] * intensity : 0) + ambient[k]) / Math.PI);
+  const h = hemispheres[0];
+  const feeds = {
+    hemisphere_sky: radiance(h && [h.color.r, h.color.g, h.color.b], h ? h.intensity : 0),
+    hemisphere_ground: radiance(h && [h.groundColor.r, h.groundColor.g, h.groundColor.b], h ? h.intensity : 0),
+  };
+  if (h) feeds.hemisphere_up = new THREE.Vector3().setFromMatrixPosition(h.matrixWorld).normalize().toArray();
+  return feeds;
+}
+
+/** The parameters marked `scene` (see `parameters`) follow three's hemisphere and ambient
+ * lights (sceneFeeds), read once per render of a scene. */
+function feedFromScene(THREE, byName) {
+  let cache = null;
+  for (const [key, p] of Object.entries(parameters)) {
+    if (!p.scene || !byName[key]) continue;
+    byName[key].onRenderUpdate((frame) => {
+      if (!frame.scene) return undefined;
+      if (cache === null || cache.scene !== frame.scene || cache.renderId !== frame.renderId) {
+        cache = { scene: frame.scene, renderId: frame.renderId, feeds: sceneFeeds(THREE, frame.scene) };
+      }
+      const value = cache.feeds && cache.feeds[p.scene];
+      if (value) setParameter({ parameters: byName }, key, value);
+      return undefined;
+    });
+  }
 }
 
 /** The outputs that feed three's lit node materials, as the nodes they take: none (this material brings its own lighting: createNodeMaterial). */

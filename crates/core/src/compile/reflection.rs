@@ -143,6 +143,7 @@ fn material_layout(
             size: u64::from(layouter[member.ty].size),
             default: f.default,
             domain: f.domain,
+            scene: f.scene,
         });
     }
     Ok((fields, u64::from(span)))

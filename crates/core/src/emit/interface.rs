@@ -256,6 +256,7 @@ pub(crate) struct PlannedField {
     pub ty: ParamType,
     pub default: ParamValue,
     pub domain: ParamDomain,
+    pub scene: Option<crate::SceneFeed>,
 }
 
 /// The material block's readers: node ids and stages.
@@ -325,6 +326,7 @@ fn uniform_fields(linked: &Linked) -> UniformPlan {
                 ty: spec.ty,
                 default: value.clone(),
                 domain: spec.domain,
+                scene: spec.scene,
             });
             stages.insert(n.stage);
             if users.last() != Some(id) {

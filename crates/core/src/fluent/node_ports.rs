@@ -102,7 +102,7 @@
 /// [`InputDefault`](crate::InputDefault), see [`IntoDefault`](crate::fluent::IntoDefault); `ty` sets a [`ValueType`](crate::ValueType) that depends on the
 /// options, e.g. a cube or 2D map); `outputs { name: Type [, when condition]; ... }` (Type
 /// may be [`UnitVec3`](crate::fluent::UnitVec3)); `params { name: Kind = default [, domain expr] [,
-/// when condition]; ... }` (Kind: see [`ParamKind`](crate::fluent::ParamKind)); then `resources: expr;` and `builtins:
+/// scene feed] [, when condition]; ... }` (feed: a [`SceneFeed`](crate::SceneFeed)) (Kind: see [`ParamKind`](crate::fluent::ParamKind)); then `resources: expr;` and `builtins:
 /// expr;` (`Vec`s, as in [`Signature`](crate::Signature)). Conditions, defaults and types may read the node
 /// through the name given after `as |...|`. A port whose condition is false is not in the
 /// signature; its handle method and its typed name remain and the linker reports its use with
@@ -279,6 +279,7 @@ macro_rules! node_ports {
                             ty: <$pty as $crate::fluent::ParamKind>::param_type(&default),
                             default,
                             domain: $crate::ParamDomain::Any,
+                            scene: ::core::option::Option::None,
                         }, true $(, $pkey $pval)*);
                     )*)?
                     $crate::Signature {
@@ -510,6 +511,9 @@ macro_rules! __fluent_key {
     };
     ($spec:ident, $include:ident, domain $e:expr) => {
         $spec.domain = $e;
+    };
+    ($spec:ident, $include:ident, scene $e:expr) => {
+        $spec.scene = ::core::option::Option::Some($e);
     };
     ($spec:ident, $include:ident, ty $e:expr) => {
         $spec.ty = $e;

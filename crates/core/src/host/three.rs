@@ -42,8 +42,15 @@
 //!   casters first). The host fills only the slots the material reads (one past the highest
 //!   `frame.lights[i]` in its GLSL); lights past them are left out in that order, and
 //!   `createMaterial`'s `onBeforeCompile` says so once per program with `console.warn`, as it
-//!   does for hemisphere and rect-area lights, which are not read. Light probes and
-//!   `AmbientLight` are not read either.
+//!   does for rect-area lights, which are not read, and for hemisphere lights where the
+//!   material has no parameter they fill. Light probes are not read either.
+//! - Hemisphere and ambient lights: parameters the reflection marks with a `scene` feed (core's
+//!   `SceneFeed`: the `hemisphere-ambient` node's `sky_color`, `ground_color`,
+//!   `sky_direction`) are set before each draw from the scene's first `HemisphereLight` plus
+//!   every `AmbientLight` (`js::SCENE_FEEDS`, shared with the three-tsl host): three's
+//!   irradiance divided by pi, since three's Lambert reflects `irradiance * albedo / pi` where
+//!   the node's surface reflects `albedo * colour`; the sky's direction is the light's world
+//!   position, normalized. A scene with neither keeps the values set (`setParameter`).
 //! - `frame.normal_matrix` is world space: three's `normalMatrix` is the view-space inverse
 //!   transpose of `modelViewMatrix`, and `transpose(mat3(viewMatrix))` takes it back to world.
 //! - Textures are used as three configured them (`js::USE_TEXTURE`): `flipY` is never set, so
@@ -82,6 +89,8 @@ use std::fmt::Write as _;
 
 mod js;
 
+/// How three's hemisphere and ambient lights fill scene-fed parameters, shared likewise.
+pub(super) use js::{SCENE_FEEDS, SCENE_FEEDS_HEADER, has_scene_feeds};
 use js::{SET_PARAMETER, create_material, json_string, template};
 /// The `textures` and `parameters` exports, shared with the three-tsl module.
 pub(super) use js::{parameters_json, textures_json};
@@ -265,7 +274,7 @@ fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
             .map(|(b, _, _)| format!("{}: texture", b.name))
             .collect::<Vec<_>>()
             .join(", "),
-        header_conventions(slots, tangents)
+        header_conventions(slots, tangents, has_scene_feeds(material))
     );
     let _ = writeln!(js, "export const name = {};", json_string(name));
     let _ = writeln!(js, "export const vertexShader = {};", template(&vertex));
@@ -284,6 +293,9 @@ fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
         parameters_json(material)
     );
     js.push_str(&create_material(material, slots, tangents));
+    if has_scene_feeds(material) {
+        js.push_str(SCENE_FEEDS);
+    }
     js.push_str(SET_PARAMETER);
     Ok(js)
 }
@@ -423,7 +435,7 @@ fn light_slots(texts: &[&str]) -> u8 {
 }
 
 /// The module header's conventions, the rules a three.js page can rely on.
-fn header_conventions(slots: u8, tangents: bool) -> String {
+fn header_conventions(slots: u8, tangents: bool, scene_fed: bool) -> String {
     let mut out = String::from(
         "// Conventions: OpenGL clip space from three's cameras, counter-clockwise front faces.\n\
          // Textures are used as three configured them (flipY, mapping, mips): uv as the geometry\n\
@@ -449,6 +461,9 @@ fn header_conventions(slots: u8, tangents: bool) -> String {
              // range; falloff: inverse square, three's decay 2), {slots} slot(s) read; more are\n\
              // left out in three's order (directional, point, spot), with one warning."
         );
+    }
+    if scene_fed {
+        out.push_str(SCENE_FEEDS_HEADER);
     }
     out
 }

@@ -39,18 +39,20 @@ pub(in crate::host) fn textures_json(material: &CompiledMaterial) -> String {
 pub(in crate::host) fn parameters_json(material: &CompiledMaterial) -> String {
     let mut map = serde_json::Map::new();
     for u in &material.reflection.uniforms {
-        map.insert(
-            u.name.clone(),
-            serde_json::json!({
-                "field": u.wgsl_name,
-                "type": match u.ty {
-                    ParamType::Value(v) => v.name().to_string(),
-                    ParamType::Vec4Array(n) => format!("vec4[{n}]"),
-                },
-                "default": u.domain.apply(&u.default.0),
-                "domain": u.domain,
-            }),
-        );
+        let mut entry = serde_json::json!({
+            "field": u.wgsl_name,
+            "type": match u.ty {
+                ParamType::Value(v) => v.name().to_string(),
+                ParamType::Vec4Array(n) => format!("vec4[{n}]"),
+            },
+            "default": u.domain.apply(&u.default.0),
+            "domain": u.domain,
+        });
+        // Only where set: what `sceneFeeds` fills it from.
+        if let Some(feed) = u.scene {
+            entry["scene"] = serde_json::json!(feed);
+        }
+        map.insert(u.name.clone(), entry);
     }
     serde_json::to_string_pretty(&serde_json::Value::Object(map)).unwrap_or_default()
 }
@@ -102,6 +104,7 @@ pub(super) fn template(text: &str) -> String {
 /// `tangents` whether it reads the tangent attribute.
 pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: bool) -> String {
     let r = &material.reflection;
+    let scene_fed = has_scene_feeds(material);
     let mut fields = String::new();
     for u in &r.uniforms {
         let _ = writeln!(
@@ -122,6 +125,15 @@ pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: 
     } else {
         format!("  uniforms.{MATERIAL_VAR} = {{ value: {{\n{fields}  }} }};\n")
     };
+    // A material with scene-fed parameters reads the hemisphere lights through them.
+    let (unread, unread_what) = if scene_fed {
+        ("p.numRectAreaLights", "rect-area lights are")
+    } else {
+        (
+            "p.numHemiLights + p.numRectAreaLights",
+            "hemisphere and rect-area lights are",
+        )
+    };
     let light_check = if lights {
         format!(
             "\x20 // Lights past the slots are left out in three's order (directional, point, spot;\n\
@@ -129,7 +141,7 @@ pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: 
              \x20 material.onBeforeCompile = (p) => {{\n\
              \x20   const read = p.numDirLights + p.numPointLights + p.numSpotLights;\n\
              \x20   if (read > {slots}) console.warn(`${{name}}: the scene has ${{p.numDirLights}} directional + ${{p.numPointLights}} point + ${{p.numSpotLights}} spot lights; this material reads {slots} light slot(s) and uses the first {slots} (directional, then point, then spot, in three's order)`);\n\
-             \x20   if (p.numHemiLights + p.numRectAreaLights > 0) console.warn(`${{name}}: hemisphere and rect-area lights are not read by this material`);\n\
+             \x20   if ({unread} > 0) console.warn(`${{name}}: {unread_what} not read by this material`);\n\
              \x20 }};\n\
              \x20 // The falloff is KHR_lights_punctual's inverse square: three's decay 2.\n\
              \x20 let decayChecked = false;\n\
@@ -157,6 +169,19 @@ pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: 
     } else {
         ""
     };
+    let scene_check = if scene_fed {
+        "\x20 // The parameters marked `scene`, from three's hemisphere and ambient lights as drawn.\n\
+         \x20 checks.push((scene) => {\n\
+         \x20   const feeds = sceneFeeds(THREE, scene);\n\
+         \x20   if (!feeds) return;\n\
+         \x20   for (const [key, p] of Object.entries(parameters)) {\n\
+         \x20     if (p.scene && feeds[p.scene]) setParameter(material, key, feeds[p.scene]);\n\
+         \x20   }\n\
+         \x20   material.uniformsNeedUpdate = true;\n\
+         \x20 });\n"
+    } else {
+        ""
+    };
     format!(
         "{USE_TEXTURE}\n\
          /** A THREE.ShaderMaterial of this material; `maps` holds a THREE.Texture per entry of\n \
@@ -175,6 +200,7 @@ pub(super) fn create_material(material: &CompiledMaterial, slots: u8, tangents: 
          \x20 const checks = [];\n\
          {light_check}\
          {tangent_check}\
+         {scene_check}\
          \x20 if (checks.length > 0) material.onBeforeRender = (renderer, scene, camera, geometry) => checks.forEach((check) => check(scene, geometry));\n\
          \x20 return material;\n\
          }}\n"
@@ -229,6 +255,65 @@ function useTexture(THREE, uniform, t, texture) {
   const hasImage = Array.isArray(texture.image) ? texture.image.length > 0 : Boolean(texture.image);
   if (changed && hasImage) texture.needsUpdate = true;
   return texture;
+}
+"#;
+
+/// The module header's line about [`SCENE_FEEDS`], for a material that has scene-fed parameters.
+pub(in crate::host) const SCENE_FEEDS_HEADER: &str = "\
+// Hemisphere and ambient lights: the parameters marked `scene` in `parameters` (the hemisphere\n\
+// node's sky_color, ground_color, sky_direction) follow, at each draw, the scene's first\n\
+// HemisphereLight plus every AmbientLight: three's irradiance / pi (three's Lambert reflects\n\
+// irradiance * albedo / pi, the node's surface albedo * colour); the sky's direction is the\n\
+// light's world position, normalized. A scene with neither keeps the values set.\n";
+
+/// Whether any parameter is filled from three's scene (the module then holds [`SCENE_FEEDS`]).
+pub(in crate::host) fn has_scene_feeds(material: &CompiledMaterial) -> bool {
+    material
+        .reflection
+        .uniforms
+        .iter()
+        .any(|u| u.scene.is_some())
+}
+
+/// The one home of how three's hemisphere and ambient lights become the parameters the
+/// reflection marks with a `scene` feed (core's `SceneFeed`), for both three modules.
+pub(in crate::host) const SCENE_FEEDS: &str = r#"
+const warnedFeeds = new WeakSet();
+
+/** The values of the parameters marked `scene` (see `parameters`) from three's `scene`, or null
+ * where it has neither a HemisphereLight nor an AmbientLight (they keep the values set). three
+ * adds every AmbientLight's color * intensity to the irradiance of each HemisphereLight,
+ * mix(groundColor, color, 0.5 * dot(N, up) + 0.5) * intensity, and a Lambertian surface
+ * reflects irradiance * albedo / pi (BRDF_Lambert); the hemisphere node's colours are radiance
+ * (its surface reflects albedo * colour), so each is three's irradiance / pi. Up is the light's
+ * world position, normalized, as three's own lighting reads it. One hemisphere is read, the
+ * first in scene order; more are said once per scene with console.warn (three sums them). */
+function sceneFeeds(THREE, scene) {
+  const hemispheres = [];
+  const ambient = [0, 0, 0];
+  let ambients = 0;
+  scene.traverseVisible((o) => {
+    if (o.isHemisphereLight) hemispheres.push(o);
+    else if (o.isAmbientLight) {
+      ambients++;
+      ambient[0] += o.color.r * o.intensity;
+      ambient[1] += o.color.g * o.intensity;
+      ambient[2] += o.color.b * o.intensity;
+    }
+  });
+  if (hemispheres.length === 0 && ambients === 0) return null;
+  if (hemispheres.length > 1 && !warnedFeeds.has(scene)) {
+    warnedFeeds.add(scene);
+    console.warn(`${name}: the scene has ${hemispheres.length} hemisphere lights; this material reads the first`);
+  }
+  const radiance = (color, intensity) => [0, 1, 2].map((k) => ((color ? color[k] * intensity : 0) + ambient[k]) / Math.PI);
+  const h = hemispheres[0];
+  const feeds = {
+    hemisphere_sky: radiance(h && [h.color.r, h.color.g, h.color.b], h ? h.intensity : 0),
+    hemisphere_ground: radiance(h && [h.groundColor.r, h.groundColor.g, h.groundColor.b], h ? h.intensity : 0),
+  };
+  if (h) feeds.hemisphere_up = new THREE.Vector3().setFromMatrixPosition(h.matrixWorld).normalize().toArray();
+  return feeds;
 }
 "#;
 

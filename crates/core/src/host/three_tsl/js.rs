@@ -77,6 +77,7 @@ pub(super) fn module(
         .collect::<Vec<_>>()
         .join(", ");
     let color = r.functions.iter().find(|f| f.output == super::COLOR);
+    let scene_fed = crate::host::three::has_scene_feeds(material);
     let mut js = String::new();
     let _ = writeln!(
         js,
@@ -90,6 +91,9 @@ pub(super) fn module(
          // Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's\n\
          // normalMap reads it."
     );
+    if scene_fed {
+        js.push_str(crate::host::three::SCENE_FEEDS_HEADER);
+    }
     let _ = writeln!(
         js,
         "\nexport const name = {};",
@@ -181,18 +185,28 @@ pub(super) fn module(
             }
         })
         .collect();
+    let feed = if scene_fed {
+        "\x20 feedFromScene(THREE, uniforms.byName);\n"
+    } else {
+        ""
+    };
     let _ = write!(
         js,
         "\n/** The body's outputs as TSL nodes, over one surface record, one set of uniforms and textures. */\n\
          function build(THREE, TSL, textureMaps) {{\n\
          \x20 const maps = textureNodes(THREE, TSL, textureMaps);\n\
          \x20 const uniforms = materialUniforms(THREE, TSL);\n\
+         {feed}\
          \x20 const surface = surfaceNodes(THREE, TSL);\n\
          \x20 const body = program(TSL);\n\
          \x20 const args = [{}];\n\
          \x20 return {{ output: (key) => body[key](...args), parameters: uniforms.byName }};\n}}\n",
         args.join(", ")
     );
+    if scene_fed {
+        js.push_str(crate::host::three::SCENE_FEEDS);
+        js.push_str(FEED_FROM_SCENE);
+    }
     // Slots.
     let mut slot_lines = String::new();
     for f in &r.functions {
@@ -346,6 +360,27 @@ function lightUniforms(THREE, TSL) {
     color: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].color),
     spot: uniform(new THREE.Vector4()).onRenderUpdate((frame) => current(frame)[i].spot),
   }));
+}
+"#;
+
+/// Hooks the scene-fed parameters' uniforms to three's hemisphere and ambient lights.
+const FEED_FROM_SCENE: &str = r#"
+/** The parameters marked `scene` (see `parameters`) follow three's hemisphere and ambient
+ * lights (sceneFeeds), read once per render of a scene. */
+function feedFromScene(THREE, byName) {
+  let cache = null;
+  for (const [key, p] of Object.entries(parameters)) {
+    if (!p.scene || !byName[key]) continue;
+    byName[key].onRenderUpdate((frame) => {
+      if (!frame.scene) return undefined;
+      if (cache === null || cache.scene !== frame.scene || cache.renderId !== frame.renderId) {
+        cache = { scene: frame.scene, renderId: frame.renderId, feeds: sceneFeeds(THREE, frame.scene) };
+      }
+      const value = cache.feeds && cache.feeds[p.scene];
+      if (value) setParameter({ parameters: byName }, key, value);
+      return undefined;
+    });
+  }
 }
 "#;
 
