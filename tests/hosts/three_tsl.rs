@@ -13,6 +13,11 @@
 //!   directional + point light, the webgl2 test's texels), within [`TOLERANCE`] or a measured
 //!   [`EXCEPTIONS`] entry; controls that must differ: textures uploaded with `flipY`, the
 //!   read-back left in the wrong row order.
+//! - `hemisphere.ron` in a scene that also holds a `HemisphereLight` and an `AmbientLight`
+//!   ([`HEMISPHERE`]): the module fills the node's colours and direction from them, the wgpu
+//!   side is given the values three's definitions make (irradiance / pi); within [`TOLERANCE`]
+//!   (measured 0.55/255 on both backends); control: the page's light with sky and ground
+//!   swapped (measured 94.7/255).
 //! - Slots: perturb-normal (`three/normal_slot.ron`) as `normalNode` of three's
 //!   `MeshStandardNodeMaterial` against three's own `normalMap` with the same map, sphere,
 //!   `computeTangents()` tangents and light, on both backends, within [`TOLERANCE`] (measured:
@@ -308,8 +313,78 @@ struct Case {
     /// same interpolated or formed per pixel).
     flat_normals: bool,
     /// `flip_y` (three's own flag, WebGL backend), `flipped_texture` (the texels handed over
-    /// upside down) or `rows_bottom_first`.
+    /// upside down), `rows_bottom_first` or `swapped_hemisphere` (the page's HemisphereLight
+    /// with sky and ground swapped).
     control: Option<&'static str>,
+    /// The page's scene also holds [`HEMISPHERE`]'s lights, which the module's scene-fed
+    /// parameters read; the wgpu side gets the values they must become.
+    hemisphere_lights: bool,
+}
+
+/// A three `HemisphereLight` (sky, ground, intensity, position) and an `AmbientLight` (colour,
+/// intensity) for the scene-fed hemisphere case.
+struct HemisphereScene {
+    sky: [f32; 3],
+    ground: [f32; 3],
+    intensity: f32,
+    position: [f32; 3],
+    ambient: [f32; 3],
+    ambient_intensity: f32,
+}
+
+const HEMISPHERE: HemisphereScene = HemisphereScene {
+    sky: [0.6, 0.72, 0.95],
+    ground: [0.25, 0.2, 0.15],
+    intensity: 2.0,
+    position: [0.4, 1.0, 0.3],
+    ambient: [0.1, 0.1, 0.12],
+    ambient_intensity: 1.0,
+};
+
+impl HemisphereScene {
+    /// The page's lights (harness.js `addLights`), sky and ground swapped when `swapped`.
+    fn json(&self, swapped: bool) -> [serde_json::Value; 2] {
+        let (sky, ground) = if swapped {
+            (self.ground, self.sky)
+        } else {
+            (self.sky, self.ground)
+        };
+        [
+            serde_json::json!({
+                "type": "hemisphere", "sky": sky, "ground": ground,
+                "intensity": self.intensity, "position": self.position,
+            }),
+            serde_json::json!({
+                "type": "ambient", "color": self.ambient, "intensity": self.ambient_intensity,
+            }),
+        ]
+    }
+
+    /// The hemisphere node's parameters as three's lights must set them, worked out here from
+    /// three's definitions (not from the module): irradiance = ambient + mix(ground, sky, w) *
+    /// intensity, reflected as irradiance * albedo / pi, where the node reflects albedo *
+    /// colour; up = the light's position, normalized.
+    fn parameters(&self) -> [(&'static str, Vec<f32>); 3] {
+        let radiance = |c: [f32; 3]| -> Vec<f32> {
+            (0..3)
+                .map(|k| {
+                    (c[k] * self.intensity + self.ambient[k] * self.ambient_intensity)
+                        / std::f32::consts::PI
+                })
+                .collect()
+        };
+        [
+            ("sky.sky_color", radiance(self.sky)),
+            ("sky.ground_color", radiance(self.ground)),
+            (
+                "sky.sky_direction",
+                Vec3::from_array(self.position)
+                    .normalize()
+                    .to_array()
+                    .to_vec(),
+            ),
+        ]
+    }
 }
 
 /// The flat-normals brick wall, where the tangent frame is the same per vertex and per pixel.
@@ -383,6 +458,7 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
                 backend,
                 flat_normals: false,
                 control: None,
+                hemisphere_lights: false,
             });
         }
         cases.push(Case {
@@ -390,7 +466,19 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
             backend,
             flat_normals: true,
             control: None,
+            hemisphere_lights: false,
         });
+        // The hemisphere node's colours and direction from three's HemisphereLight and
+        // AmbientLight (the module's feedFromScene), and its control.
+        for control in [None, Some("swapped_hemisphere")] {
+            cases.push(Case {
+                material: example("hemisphere"),
+                backend,
+                flat_normals: false,
+                control,
+                hemisphere_lights: true,
+            });
+        }
         let flip = if backend == "webgl" {
             "flip_y"
         } else {
@@ -406,6 +494,7 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
                 backend,
                 flat_normals: false,
                 control: Some(control),
+                hemisphere_lights: false,
             });
         }
     }
@@ -431,6 +520,13 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
         let files = back::write(&m, Target::Wgsl).unwrap();
         let generated = dir.join(format!("case{i}_{}.js", stem(&case.material)));
         std::fs::write(&generated, files[0].contents.as_bytes()).unwrap();
+        let mut page_lights = super::three::lights_json(&lights);
+        if case.hemisphere_lights {
+            let swapped = case.control == Some("swapped_hemisphere");
+            if let serde_json::Value::Array(list) = &mut page_lights {
+                list.extend(HEMISPHERE.json(swapped));
+            }
+        }
         page_cases.push(serde_json::json!({
             "size": SIZE,
             "backend": case.backend,
@@ -439,13 +535,19 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
             "mesh": mesh_json,
             "model": scene.model.to_cols_array(),
             "camera": camera_json(&scene.camera),
-            "lights": super::three::lights_json(&lights),
+            "lights": page_lights,
             "textures": texture_json,
             "control": case.control,
         }));
         // The same material on the standalone host, drawn by wgpu.
         let standalone = compile_with(&case.material, "standalone");
-        let material = GpuMaterial::from_compiled(&renderer, &standalone, &mut resources).unwrap();
+        let mut material =
+            GpuMaterial::from_compiled(&renderer, &standalone, &mut resources).unwrap();
+        if case.hemisphere_lights {
+            for (name, value) in HEMISPHERE.parameters() {
+                material.set_param(name, &value).unwrap();
+            }
+        }
         let frame = FrameUniform::new(&scene, 1.0).unwrap();
         renderer
             .render(&material, gpu_mesh, &frame, &target, [1.0, 0.0, 1.0, 1.0])
@@ -459,8 +561,13 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
     let mut controls = 0;
     for (i, case) in cases.iter().enumerate() {
         let name = format!(
-            "{} ({}{})",
+            "{}{} ({}{})",
             stem(&case.material),
+            if case.hemisphere_lights {
+                " under three's HemisphereLight + AmbientLight"
+            } else {
+                ""
+            },
             case.backend,
             case.control
                 .map(|c| format!(", control: {c}"))
@@ -490,10 +597,11 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
         let html = dir.join("examples.html");
         tally.check("three-tsl", &name, &d, exception, textured[i], &html);
     }
-    if controls != 2 * BACKENDS.len() {
+    if controls != 3 * BACKENDS.len() {
         tally.fail(format!("only {controls} controls ran"));
     }
-    let examples = example_materials().len() + 1;
+    // The examples, the flat-normals brick wall and the scene-fed hemisphere.
+    let examples = example_materials().len() + 2;
     tally.finish(examples * BACKENDS.len(), 8 * BACKENDS.len());
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -5,7 +5,8 @@
 // reads nothing of the reflection: every name it uses is three's or the module's.
 // Input: CASE = { size, mesh: { <Attribute>: [[...], ...], indices }, model: [16, column
 // major], camera: { eye, target, up, fovy_degrees, near, far }, lights: [{ type: "directional",
-// towards, color } | { type: "point", position, color }], textures: { <uniform>: { source,
+// towards, color } | { type: "point", position, color, distance } | { type: "hemisphere", sky,
+// ground, intensity, position } | { type: "ambient", color, intensity }], textures: { <uniform>: { source,
 // dimension, width, height, format, images: [layer][level] (base64) } }, output_srgb,
 // level_zero_only, control }. `control` breaks one convention on purpose (the test expects the
 // picture to differ): "light_in_view_space" (the module's light conversion undone),
@@ -104,7 +105,13 @@ export function run(THREE, M, CASE) {
 /** Adds the case's `lights` to `scene` as three's lights (THREE of either renderer). */
 export function addLights(THREE, scene, lights) {
   for (const l of lights) {
-    if (l.type === "directional") {
+    if (l.type === "hemisphere") {
+      const light = new THREE.HemisphereLight(new THREE.Color(...l.sky), new THREE.Color(...l.ground), l.intensity);
+      light.position.set(...l.position);
+      scene.add(light);
+    } else if (l.type === "ambient") {
+      scene.add(new THREE.AmbientLight(new THREE.Color(...l.color), l.intensity));
+    } else if (l.type === "directional") {
       // Shines from `position` towards its target (the origin).
       const light = new THREE.DirectionalLight(new THREE.Color(...l.color), 1);
       light.position.set(...l.towards);
