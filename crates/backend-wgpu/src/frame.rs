@@ -4,7 +4,7 @@
 
 use crate::error::RenderError;
 use glam::{Mat4, Vec3, Vec4};
-use shadeloom_core::frame::{FrameRecord, LightRecord};
+use shadeloom_core::frame::{FrameRecord, LightRecord, spot_cone};
 
 /// How many lights the frame block holds (core's `MAX_LIGHTS`).
 pub const MAX_LIGHTS: usize = shadeloom_core::signature::MAX_LIGHTS as usize;
@@ -13,7 +13,10 @@ pub const MAX_LIGHTS: usize = shadeloom_core::signature::MAX_LIGHTS as usize;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LightUniform {
     pub position: Vec4,
+    /// rgb colour times intensity, w the range (0: none).
     pub color: Vec4,
+    /// The spot cone record (`shadeloom_core::frame::LightField::Spot`; zero: none).
+    pub spot: Vec4,
 }
 
 /// The frame record's values (core's [`FrameRecord`], in glam types).
@@ -57,6 +60,7 @@ impl FrameUniform {
             *record = LightRecord {
                 position: light.position.to_array(),
                 color: light.color.to_array(),
+                spot: light.spot.to_array(),
             };
         }
         FrameRecord {
@@ -74,17 +78,24 @@ impl FrameUniform {
 /// The matrix that takes normals to world space (the mesh data's rule, one home).
 pub use shadeloom_assets::mesh::normal_matrix;
 
-/// A light in world space.
+/// A light in world space (KHR_lights_punctual's kinds; a range of 0 is none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Light {
     /// `towards` points from the scene towards the light (need not be unit length).
-    Directional {
-        towards: Vec3,
-        color: Vec3,
-    },
+    Directional { towards: Vec3, color: Vec3 },
     Point {
         position: Vec3,
         color: Vec3,
+        range: f32,
+    },
+    /// Shines along `direction`; full inside `inner`, none outside `outer` (half angles, radians).
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        color: Vec3,
+        range: f32,
+        inner: f32,
+        outer: f32,
     },
 }
 
@@ -93,21 +104,43 @@ impl Light {
         Light::Directional { towards, color }
     }
 
+    /// A point light with no range.
     pub fn point(position: Vec3, color: Vec3) -> Self {
-        Light::Point { position, color }
+        Light::Point {
+            position,
+            color,
+            range: 0.0,
+        }
     }
 
-    /// `color.w` is 1 so that a shader reading either `color.rgb` or `color.rgb * color.w` as the
-    /// light's intensity gets the same value.
+    /// The frame record's slot (`color.w` the range, `spot` the cone).
     pub fn uniform(&self) -> LightUniform {
         match *self {
             Light::Directional { towards, color } => LightUniform {
                 position: towards.normalize_or(Vec3::Y).extend(0.0),
-                color: color.extend(1.0),
+                color: color.extend(0.0),
+                spot: Vec4::ZERO,
             },
-            Light::Point { position, color } => LightUniform {
+            Light::Point {
+                position,
+                color,
+                range,
+            } => LightUniform {
                 position: position.extend(1.0),
-                color: color.extend(1.0),
+                color: color.extend(range),
+                spot: Vec4::ZERO,
+            },
+            Light::Spot {
+                position,
+                direction,
+                color,
+                range,
+                inner,
+                outer,
+            } => LightUniform {
+                position: position.extend(1.0),
+                color: color.extend(range),
+                spot: Vec4::from_array(spot_cone(direction.to_array(), inner, outer)),
             },
         }
     }
@@ -116,13 +149,17 @@ impl Light {
     pub fn direction_from(&self, p: Vec3) -> Vec3 {
         match *self {
             Light::Directional { towards, .. } => towards.normalize_or(Vec3::Y),
-            Light::Point { position, .. } => (position - p).normalize_or_zero(),
+            Light::Point { position, .. } | Light::Spot { position, .. } => {
+                (position - p).normalize_or_zero()
+            }
         }
     }
 
     pub fn color(&self) -> Vec3 {
         match *self {
-            Light::Directional { color, .. } | Light::Point { color, .. } => color,
+            Light::Directional { color, .. }
+            | Light::Point { color, .. }
+            | Light::Spot { color, .. } => color,
         }
     }
 }
@@ -282,9 +319,28 @@ mod tests {
         assert_eq!([f(256), f(260), f(264), f(268)], [0.0, 0.0, 3.5, 1.0]);
         let l = Vec3::new(0.5, 0.7, 0.6).normalize();
         assert_eq!([f(272), f(276), f(280), f(284)], [l.x, l.y, l.z, 0.0]);
-        assert_eq!([f(288), f(292), f(296), f(300)], [1.0, 1.0, 1.0, 1.0]);
-        // Unused light slots are zero.
+        // color.w is the range: the default light has none (0); its spot record is zero (no
+        // cone), as are the unused light slots after it.
+        assert_eq!([f(288), f(292), f(296), f(300)], [1.0, 1.0, 1.0, 0.0]);
         assert!(bytes[304..].iter().all(|b| *b == 0));
+        // A ranged spot light fills color.w and the cone record core describes.
+        let spot = Light::Spot {
+            position: Vec3::ZERO,
+            direction: Vec3::NEG_Y,
+            color: Vec3::ONE,
+            range: 7.0,
+            inner: 0.2,
+            outer: 0.4,
+        };
+        let scene = Scene {
+            lights: vec![spot],
+            ..Scene::default()
+        };
+        let bytes = FrameUniform::new(&scene, 1.5).unwrap().to_bytes();
+        let f = |at: usize| f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap());
+        assert_eq!(f(300), 7.0);
+        let cone = spot_cone(Vec3::NEG_Y.to_array(), 0.2, 0.4);
+        assert_eq!([f(304), f(308), f(312), f(316)], cone);
     }
 
     /// The vertex stage normalizes `normal_matrix * n` unguarded: the matrix must point like

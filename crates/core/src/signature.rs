@@ -42,6 +42,11 @@ pub enum Builtin {
     /// directional (`xyz` points towards the light), `w == 1` a point light at `xyz` (world
     /// space). For nodes that need the distance to the light (inverse-square falloff).
     LightPosition(u8),
+    /// Light `i`'s range (KHR_lights_punctual; 0: none), `f32`.
+    LightRange(u8),
+    /// Light `i`'s spot cone record as the frame block stores it (`frame::LightField::Spot`;
+    /// zero for lights without a cone), `vec4`.
+    LightSpot(u8),
 }
 
 /// How many lights the frame uniform block holds (its description's, [`crate::frame`]).
@@ -64,7 +69,8 @@ impl Builtin {
             | Builtin::LightDir(_)
             | Builtin::LightColor(_) => ValueType::Vec3,
             Builtin::ViewRotation => ValueType::Mat3,
-            Builtin::LightPosition(_) => ValueType::Vec4,
+            Builtin::LightPosition(_) | Builtin::LightSpot(_) => ValueType::Vec4,
+            Builtin::LightRange(_) => ValueType::F32,
         }
     }
 
@@ -89,6 +95,8 @@ impl Builtin {
             Builtin::LightColor(i) => format!("light_color{i}"),
             Builtin::ViewRotation => "view_rotation".into(),
             Builtin::LightPosition(i) => format!("light_position{i}"),
+            Builtin::LightRange(i) => format!("light_range{i}"),
+            Builtin::LightSpot(i) => format!("light_spot{i}"),
         }
     }
 
@@ -116,6 +124,8 @@ impl Builtin {
             .chain(fixed)
             .chain(lights)
             .chain((0..MAX_LIGHTS).map(Builtin::LightPosition))
+            .chain((0..MAX_LIGHTS).map(Builtin::LightRange))
+            .chain((0..MAX_LIGHTS).map(Builtin::LightSpot))
     }
 }
 
@@ -266,6 +276,27 @@ pub struct ParamSpec {
     pub ty: ParamType,
     pub default: ParamValue,
     pub domain: ParamDomain,
+    /// The scene quantity a host may fill this parameter from (its own lights), if any.
+    pub scene: Option<SceneFeed>,
+}
+
+/// A scene quantity a host fills a parameter from where its scene has it (three.js: the
+/// scene's first `HemisphereLight`, plus every `AmbientLight`); where the scene lacks it the
+/// parameter keeps the value set. Colours are radiance, as shadeloom's hemisphere lighting
+/// reads them (a Lambertian surface's outgoing radiance is `albedo * colour`): a host whose
+/// lights are irradiance (three's) divides by pi. One home of what each means, for the
+/// reflection and every host.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneFeed {
+    /// The sky's radiance, `vec3` (three: (`HemisphereLight.color` * intensity + the ambient
+    /// lights' colour * intensity) / pi).
+    HemisphereSky,
+    /// The ground's radiance, `vec3` (three: (`groundColor` * intensity + ambient) / pi).
+    HemisphereGround,
+    /// The unit world direction towards the sky, `vec3` (three: the `HemisphereLight`'s world
+    /// position, normalized, as three's own lighting reads it).
+    HemisphereUp,
 }
 
 /// What a parameter's value is brought into before the shader sees it. Core applies it on the
@@ -314,11 +345,17 @@ impl ParamSpec {
             ty,
             default: default.into(),
             domain: ParamDomain::Any,
+            scene: None,
         }
     }
     /// This parameter with values brought into `domain` before upload.
     pub fn with_domain(mut self, domain: ParamDomain) -> Self {
         self.domain = domain;
+        self
+    }
+    /// This parameter filled by hosts from `feed` where their scene has it.
+    pub fn with_scene(mut self, feed: SceneFeed) -> Self {
+        self.scene = Some(feed);
         self
     }
     pub fn f32(name: &'static str, default: f32) -> Self {

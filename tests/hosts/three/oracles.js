@@ -7,11 +7,13 @@
 // BufferGeometryUtils.computeMikkTSpaceTangents(g, MikkTSpace), a float equirect DataTexture
 // configured as HDRLoader's (flipY = true, no mips) turned into a cube by
 // WebGLCubeRenderTarget.fromEquirectangularTexture.
-// Input: CASE = { size, kind, control }. kind: "phong_directional", "phong_point",
-// "normal_map_tangents", "normal_map_mikktspace", "env_reflect". control breaks one
-// convention on the shadeloom side only (the test expects the pictures to differ):
+// Input: CASE = { size, kind, control, penumbra }. kind: "phong_directional", "phong_point",
+// "phong_spot" (penumbra: the SpotLight's, 0 when left out),
+// "normal_map_tangents", "normal_map_mikktspace", "env_reflect", "hemisphere". control breaks
+// one convention on the shadeloom side only (the test expects the pictures to differ):
 // "missing_decay" (three's point light with decay 0), "wrong_tangent_sign" (tangent.w
-// negated), "flipped_texture" (the map with flipY toggled).
+// negated), "flipped_texture" (the map with flipY toggled), "swapped_hemisphere" (the
+// HemisphereLight's sky and ground colours swapped while the shadeloom side is drawn).
 // Output: "<shadeloom hex>,<three hex>" (RGBA8, top row first) in <pre id="out">, or "ERROR: ...".
 
 import { computeMikkTSpaceTangents } from "three/addons/utils/BufferGeometryUtils.js";
@@ -116,6 +118,14 @@ export function run(THREE, modules, CASE) {
       const point = new THREE.PointLight(new THREE.Color(0.9, 0.8, 1.0), 6.0, 4.0, control === "missing_decay" ? 0 : 2);
       point.position.set(1.2, 0.9, 1.4);
       scene.add(point);
+    } else if (CASE.kind === "phong_spot") {
+      // A hard-edged cone (penumbra 0): three's smoothstep and KHR_lights_punctual's square
+      // agree there; with a penumbra they differ inside it (see the test's report).
+      const spot = new THREE.SpotLight(new THREE.Color(1.0, 0.9, 0.8), 8.0, 6.0, 0.35, CASE.penumbra ?? 0, control === "missing_decay" ? 0 : 2);
+      spot.position.set(0.8, 1.4, 1.8);
+      spot.target.position.set(-0.1, 0.1, 0);
+      scene.add(spot);
+      scene.add(spot.target);
     } else {
       scene.add(sun);
     }
@@ -142,11 +152,36 @@ export function run(THREE, modules, CASE) {
       theirs = new THREE.MeshPhongMaterial(phong);
       material = modules.phong.createMaterial(THREE, {});
       modules.phong.setParameter(material, "albedo.value", ALBEDO);
-      // The point light's range: the node's `ranges`, written by hand from PointLight.distance.
-      if (CASE.kind === "phong_point") modules.phong.setParameter(material, "lit.ranges", [4.0, 0, 0, 0]);
     }
     ours = new THREE.Mesh(oursGeometry, material);
     theirs = new THREE.Mesh(geometry, theirs);
+  } else if (CASE.kind === "hemisphere") {
+    // The lecture's hemisphere ambient (examples/materials/hemisphere.ron) against
+    // MeshLambertMaterial under a tilted HemisphereLight plus an AmbientLight: the module
+    // fills the node's sky, ground and direction from them (its sceneFeeds).
+    const geometry = new THREE.SphereGeometry(1, 96, 48);
+    const hemi = new THREE.HemisphereLight(new THREE.Color(0.6, 0.72, 0.95), new THREE.Color(0.25, 0.2, 0.15), 2.0);
+    hemi.position.set(0.4, 1.0, 0.3);
+    scene.add(hemi);
+    scene.add(new THREE.AmbientLight(new THREE.Color(0.1, 0.1, 0.12), 1.0));
+    const material = modules.hemisphere.createMaterial(THREE, {});
+    modules.hemisphere.setParameter(material, "albedo.value", ALBEDO);
+    ours = new THREE.Mesh(geometry, material);
+    theirs = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ color: new THREE.Color(...ALBEDO) }));
+    if (control === "swapped_hemisphere") {
+      // The shadeloom side drawn under the light with sky and ground swapped.
+      const swap = () => {
+        const sky = hemi.color.clone();
+        hemi.color.copy(hemi.groundColor);
+        hemi.groundColor.copy(sky);
+      };
+      swap();
+      const a = draw(renderer, scene, camera, ours, size);
+      swap();
+      const b = draw(renderer, scene, camera, theirs, size);
+      check();
+      return `${a},${b}`;
+    }
   } else if (CASE.kind === "env_reflect") {
     const geometry = new THREE.SphereGeometry(1, 256, 128);
     const sky = equirect(THREE);

@@ -184,7 +184,11 @@ fn builtins_by_stage(linked: &Linked) -> Result<BuiltinSets, GraphError> {
         }
     }
     for b in builtins.iter().flatten() {
-        if let Builtin::LightDir(i) | Builtin::LightColor(i) | Builtin::LightPosition(i) = b
+        if let Builtin::LightDir(i)
+        | Builtin::LightColor(i)
+        | Builtin::LightPosition(i)
+        | Builtin::LightRange(i)
+        | Builtin::LightSpot(i) = b
             && *i >= MAX_LIGHTS
         {
             return Err(GraphError::BadNode {
@@ -252,6 +256,7 @@ pub(crate) struct PlannedField {
     pub ty: ParamType,
     pub default: ParamValue,
     pub domain: ParamDomain,
+    pub scene: Option<crate::SceneFeed>,
 }
 
 /// The material block's readers: node ids and stages.
@@ -321,6 +326,7 @@ fn uniform_fields(linked: &Linked) -> UniformPlan {
                 ty: spec.ty,
                 default: value.clone(),
                 domain: spec.domain,
+                scene: spec.scene,
             });
             stages.insert(n.stage);
             if users.last() != Some(id) {
