@@ -128,6 +128,23 @@ pub fn specialize_and_compile(
     explain: bool,
     probe: Option<Probe>,
 ) -> Result<CompiledMaterial, Box<dyn std::error::Error>> {
+    specialize_and_compile_with(graph, scene, registry, host, explain, probe, |g, _| Ok(g))
+}
+
+/// [`specialize_and_compile`] with `shown` turning the specialized graph (and the choices its
+/// budgets made) into the one compiled: a heatmap of it (`render --heatmap`).
+pub fn specialize_and_compile_with(
+    graph: &shadeloom_core::Graph,
+    scene: &Scene,
+    registry: &shadeloom_core::Registry,
+    host: std::sync::Arc<dyn shadeloom_core::Host>,
+    explain: bool,
+    probe: Option<Probe>,
+    shown: impl FnOnce(
+        shadeloom_core::Graph,
+        &[shadeloom_core::link::Choice],
+    ) -> Result<shadeloom_core::Graph, Box<dyn std::error::Error>>,
+) -> Result<CompiledMaterial, Box<dyn std::error::Error>> {
     let (graph, choices, mut notes) = if scene.budgets.is_empty() {
         (graph.clone(), Vec::new(), Vec::new())
     } else {
@@ -137,9 +154,10 @@ pub fn specialize_and_compile(
     };
     if explain {
         for c in &choices {
-            print!("{}", c.explain());
+            print!("{}", explain_with_node_cost(&graph, c, scene, registry));
         }
     }
+    let graph = shown(graph, &choices)?;
     let graph = match &probe {
         Some(p) => {
             let probed = shadeloom_core::probe::probe_port(
@@ -160,6 +178,52 @@ pub fn specialize_and_compile(
     }
     material.diagnostics = notes;
     Ok(material)
+}
+
+/// `choice` explained with each candidate's own cost in this material: the chosen node's row
+/// of [`shadeloom_core::stats`] with the candidate in its place (SPIR-V instructions, ALU ops,
+/// lookups implicit / level / grad, loops).
+fn explain_with_node_cost(
+    graph: &shadeloom_core::Graph,
+    choice: &shadeloom_core::link::Choice,
+    scene: &Scene,
+    registry: &shadeloom_core::Registry,
+) -> String {
+    let node_cost = |k: usize| -> Option<String> {
+        let node = choice.candidate_node(registry, k).ok()?;
+        let with = shadeloom_core::heatmap::with_nodes(graph, &[(choice.node.id.clone(), node)]);
+        let material =
+            shadeloom_core::compile_in(&with, scene, shadeloom_core::host::standalone()).ok()?;
+        let stats = shadeloom_core::stats::material_stats(&material).ok()?;
+        let row = stats.row(&choice.node.id)?;
+        Some(node_cost_line(row))
+    };
+    choice.explain_with(node_cost)
+}
+
+/// One node's stats row in a line.
+pub fn node_cost_line(row: &shadeloom_core::stats::NodeCost) -> String {
+    let (mut alu, mut i, mut l, mut g, mut loops) = (0, 0, 0, 0, Vec::new());
+    for s in row.stages.values() {
+        alu += s.alu;
+        i += s.implicit_samples;
+        l += s.level_samples;
+        g += s.grad_samples;
+        loops.extend(
+            s.loops
+                .iter()
+                .map(|b| b.map_or("dyn".to_string(), |n| n.to_string())),
+        );
+    }
+    let loops = if loops.is_empty() {
+        "no loop".to_string()
+    } else {
+        format!("loops {}", loops.join(","))
+    };
+    format!(
+        "{} SPIR-V, {alu} ALU, lookups {i}/{l}/{g}, {loops}",
+        row.spirv_instructions
+    )
 }
 
 pub fn parse_target(s: &str) -> Result<Target, String> {

@@ -7,6 +7,7 @@ mod bundled;
 mod compile;
 mod diagnostic;
 mod export_assets;
+mod heatmap;
 mod input;
 mod render;
 mod report;

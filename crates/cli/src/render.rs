@@ -42,6 +42,19 @@ pub struct RenderArgs {
     /// Background color, linear `r,g,b`.
     #[arg(long, default_value = "0.02,0.02,0.025", value_parser = parse_rgb)]
     pub background: [f32; 3],
+    /// Show per-pixel cost or error instead of the colour, in false colour with its legend
+    /// (PNG): samples (texture lookups), loop-trips (entries into loop bodies: a parallax
+    /// march's iterations), or error (against --error-against).
+    #[arg(long, value_parser = crate::heatmap::parse_heatmap)]
+    pub heatmap: Option<crate::heatmap::HeatmapKind>,
+    /// What `--heatmap error` compares with: reference (each technique's exact reference) or
+    /// most-accurate (the most accurate measured variant of each node the scene's budgets
+    /// chose).
+    #[arg(long, value_enum, default_value_t, requires = "heatmap")]
+    pub error_against: crate::heatmap::Against,
+    /// The range the heatmap's colours span, LOW,HIGH (default: 0 to the largest value).
+    #[arg(long, value_delimiter = ',', num_args = 2, requires = "heatmap")]
+    pub heatmap_range: Option<Vec<f32>>,
     #[command(flatten)]
     pub scene: crate::compile::SceneArgs,
     #[command(flatten)]
@@ -134,13 +147,32 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     let mut scene = args.scene.load(&limits)?;
     let provided = mesh.attributes();
     scene.mesh.attributes.retain(|a| provided.contains(a));
-    let compiled = crate::compile::specialize_and_compile(
+    let heatmap = args.heatmap;
+    let against = args.error_against;
+    let compiled = crate::compile::specialize_and_compile_with(
         &graph,
         &scene,
         &registry,
         shadeloom_core::host::standalone(),
         args.scene.explain,
         args.scene.probe(),
+        |g, choices| match heatmap {
+            None => Ok(g),
+            Some(kind) => {
+                let (g, notes) = crate::heatmap::heatmap_graph(
+                    &g,
+                    choices,
+                    &registry,
+                    kind,
+                    against,
+                    shadeloom_core::heatmap::Picture::Raw,
+                )?;
+                for n in notes {
+                    eprintln!("note: heatmap: {n}");
+                }
+                Ok(g)
+            }
+        },
     )
     .map_err(|e| crate::compile::located(&args.material, &limits, e))?;
 
@@ -196,6 +228,45 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         args.pitch.to_radians(),
     );
     let frame = FrameUniform::new(&scene, width as f32 / height as f32)?;
+    if let Some(kind) = heatmap {
+        if format != TargetFormat::Rgba8UnormSrgb {
+            return Err("--heatmap writes a .png (the legend is part of the picture)".into());
+        }
+        let values = crate::heatmap::render_values(
+            &renderer,
+            &material,
+            &gpu_mesh,
+            &frame,
+            (width, height),
+        )?;
+        let s = values.summary();
+        let range = match args.heatmap_range.as_deref() {
+            Some([low, high]) if high > low => [*low, *high],
+            Some(_) => return Err("--heatmap-range needs LOW,HIGH with LOW < HIGH".into()),
+            None => values.auto_range(kind),
+        };
+        let what = kind.describe(against);
+        println!(
+            "heatmap: {what} over {} pixels: min {}, max {}, mean {:.4}; colours span {} (violet) to {} (yellow)",
+            s.pixels,
+            crate::heatmap::format_value(s.min),
+            crate::heatmap::format_value(s.max),
+            s.mean,
+            crate::heatmap::format_value(range[0]),
+            crate::heatmap::format_value(range[1]),
+        );
+        let staged = input::Staged::new(&args.output)?;
+        values.picture(range, &what).save(staged.temp_path())?;
+        staged.commit()?;
+        println!(
+            "rendered the {} heatmap of `{}` at {width}x{height} -> {} ({:.2} s)",
+            kind.name(),
+            compiled.name,
+            args.output.display(),
+            start.elapsed().as_secs_f64()
+        );
+        return Ok(());
+    }
     let target = renderer.create_target(width, height, format)?;
     let [r, g, b] = args.background.map(f64::from);
     renderer.render(&material, &gpu_mesh, &frame, &target, [r, g, b, 1.0])?;

@@ -362,6 +362,17 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
         image.save(&file)?;
         images.push((tile.label, image));
     }
+    let t = Instant::now();
+    for (label, kind) in HEATMAP_TILES {
+        let image = heatmap_tile(&renderer, &materials_dir, kind, size)?;
+        image.save(out.join(format!("tile_{}.png", slug(label))))?;
+        images.push((label, image));
+    }
+    println!(
+        "rendered {} heatmap tiles in {:.2} s",
+        HEATMAP_TILES.len(),
+        t.elapsed().as_secs_f32()
+    );
     let sheet = contact_sheet(&images, size, 4);
     let sheet_path = out.join("showcase.png");
     sheet.save(&sheet_path)?;
@@ -371,6 +382,7 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
         images.len()
     );
     crate::report::run(crate::report::ReportArgs {
+        material: None,
         output: out.to_path_buf(),
         frames: 12,
     })?;
@@ -380,6 +392,70 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("done in {:.1} s", start.elapsed().as_secs_f32());
     Ok(())
+}
+
+/// The heatmap tiles: the brick wall's parallax (occlusion mapping, 8 to 32 layers) seen
+/// as the bump + parallax tile sees it, its error against the height-field intersection
+/// (relief 256+16), and its march's loop trips per pixel.
+const HEATMAP_TILES: [(&str, crate::heatmap::HeatmapKind); 2] = [
+    ("POM error", crate::heatmap::HeatmapKind::Error),
+    (
+        "POM loop trips",
+        crate::heatmap::HeatmapKind::Cost(shadeloom_core::builder::CostCounter::LoopTrips),
+    ),
+];
+
+/// One heatmap tile of `brick_wall.ron` (`render --heatmap`), its legend inside the tile.
+fn heatmap_tile(
+    renderer: &Renderer,
+    materials_dir: &Path,
+    kind: crate::heatmap::HeatmapKind,
+    size: u32,
+) -> Result<RgbaImage, Box<dyn std::error::Error>> {
+    use crate::heatmap::{Against, HeatValues, heatmap_graph, render_values};
+    let mesh = MeshData::builtin("plane")?;
+    let registry = shadeloom_techniques::registry();
+    let graph = crate::compile::load_material(
+        &materials_dir.join("brick_wall.ron"),
+        &registry,
+        &shadeloom_core::Limits::default(),
+    )?;
+    let against = Against::Reference;
+    let (heat, _) = heatmap_graph(
+        &graph,
+        &[],
+        &registry,
+        kind,
+        against,
+        shadeloom_core::heatmap::Picture::Raw,
+    )?;
+    let scene_info = SceneInfo {
+        attributes: mesh.attributes(),
+    };
+    let compiled = shadeloom_core::compile(&heat, &scene_info)?;
+    let mut resources = TextureResources::new(materials_dir.to_path_buf());
+    let material = GpuMaterial::from_compiled(renderer, &compiled, &mut resources)?;
+    let gpu_mesh = renderer.upload_mesh(&mesh)?;
+    let wall = &tiles()[1];
+    let scene = Scene {
+        camera: wall.camera,
+        model: Mat4::IDENTITY,
+        lights: wall.lights.clone(),
+    };
+    // The legend takes the bottom of the tile.
+    let height = size.saturating_sub(HeatValues::LEGEND_HEIGHT).max(1);
+    let frame = FrameUniform::new(&scene, size as f32 / height as f32)?;
+    let values = render_values(renderer, &material, &gpu_mesh, &frame, (size, height))?;
+    let s = values.summary();
+    println!(
+        "heatmap tile {}: {} over {} pixels, max {}, mean {:.4}",
+        kind.name(),
+        kind.describe(against),
+        s.pixels,
+        crate::heatmap::format_value(s.max),
+        s.mean
+    );
+    Ok(values.picture(values.auto_range(kind), &kind.describe(against)))
 }
 
 fn slug(label: &str) -> String {

@@ -508,6 +508,24 @@ fn viewer_reloads_edits_shows_errors_and_keeps_the_last_good_material() {
         }
     }
 
+    // 8. H replaces the probe with the first heatmap (texture lookups per pixel): its legend,
+    //    with the range found, is in the status rows and the picture changes.
+    type_key(&display, title, "h");
+    let ninth = viewer.screenshot(8, RELOAD, &dir);
+    assert!(
+        viewer.saw("reload 7 ok"),
+        "{:#?}\n{}",
+        viewer.seen,
+        viewer.stderr()
+    );
+    assert!(viewer.saw("heatmap samples: "), "{:#?}", viewer.seen);
+    let text = all_text(&ninth);
+    assert!(text.contains("[H] heatmap samples: "), "{text}");
+    assert!(
+        model_band(&eighth) != model_band(&ninth),
+        "the heatmap must show"
+    );
+
     drop(children);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -155,6 +155,24 @@ impl Graph {
         self
     }
 
+    /// Puts `with` in `node`'s place, its id, inputs and parameters kept (a variant of the
+    /// same kind; see [`Graph::clear_wiring`] for another kind).
+    pub fn replace_node(&mut self, node: NodeRef, with: Arc<dyn Node>) -> &mut Self {
+        if let Some(n) = self.nodes.get_mut(node.index()) {
+            n.node = with;
+        }
+        self
+    }
+
+    /// Removes `node`'s connections and parameter overrides (before it is wired anew).
+    pub fn clear_wiring(&mut self, node: NodeRef) -> &mut Self {
+        if let Some(n) = self.nodes.get_mut(node.index()) {
+            n.inputs.clear();
+            n.params.clear();
+        }
+        self
+    }
+
     /// Declares a material output (`"color"` is the one every material needs).
     pub fn output(&mut self, name: &str, source: impl Into<Source>) -> &mut Self {
         self.outputs.insert(name.to_string(), source.into());

@@ -51,6 +51,7 @@ pub mod error;
 pub mod fluent;
 pub mod frame;
 pub mod graph;
+pub mod heatmap;
 pub mod host;
 pub mod ident;
 pub mod input;

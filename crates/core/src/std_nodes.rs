@@ -33,6 +33,7 @@ pub fn register(r: &mut Registry) {
     r.register_declared::<Combine>();
     r.register_declared::<Split>();
     crate::visualize::register(r);
+    crate::heatmap::register(r);
 }
 
 /// The typed names of the std nodes' ports (their types follow the options).

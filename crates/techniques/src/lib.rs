@@ -20,6 +20,7 @@ pub mod perturb_normal;
 pub mod phong;
 pub mod precompute;
 pub mod punctual;
+pub mod reference;
 pub mod sh_eval;
 pub mod sh_lights;
 pub mod sweeps;

@@ -26,6 +26,7 @@
 
 mod ao_modulate;
 mod env_lookup;
+mod heatmaps;
 mod hemisphere;
 mod ibl_combine;
 mod long_bodies;

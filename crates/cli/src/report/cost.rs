@@ -59,17 +59,26 @@ impl Timer {
         let node = self.registry.create(&spec.kind, &spec.options)?;
         let g = self.material_for(node, spec)?;
         let compiled = compile(&g, &SceneInfo::default())?;
-        let spirv_instructions = match back::write(&compiled, Target::SpirV)?
+        self.cost_of(&compiled, &mut TextureResources::new("."))
+    }
+
+    /// Draws and times a compiled material on the full-screen quad (textures from
+    /// `resources`), with its SPIR-V and static fragment counts.
+    pub fn cost_of(
+        &self,
+        compiled: &shadeloom_core::CompiledMaterial,
+        resources: &mut TextureResources,
+    ) -> Result<Cost, Box<dyn std::error::Error>> {
+        let spirv_instructions = match back::write(compiled, Target::SpirV)?
             .first()
             .map(|f| &f.contents)
         {
             Some(ShaderContents::SpirV(words)) => spirv_instructions(words),
             _ => 0,
         };
-        let stats = shadeloom_core::inspect::fragment(&compiled);
+        let stats = shadeloom_core::inspect::fragment(compiled);
         let scene = HarnessScene::new(SIZE, SIZE);
-        let mut resources = TextureResources::new(".");
-        let material = GpuMaterial::from_compiled(&self.renderer, &compiled, &mut resources)?;
+        let material = GpuMaterial::from_compiled(&self.renderer, compiled, resources)?;
         let mesh = self.renderer.upload_mesh(&scene.mesh())?;
         let target = self
             .renderer

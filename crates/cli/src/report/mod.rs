@@ -8,6 +8,7 @@ pub mod charts;
 pub mod compile_growth;
 mod cost;
 mod markdown;
+mod material;
 mod variant_table;
 
 use clap::Args;
@@ -21,6 +22,9 @@ pub use cost::Cost;
 
 #[derive(Debug, Args)]
 pub struct ReportArgs {
+    /// A material (RON): chart its own nodes' measured variants (each tried in its place,
+    /// the whole material timed) instead of running the built-in sweeps.
+    pub material: Option<PathBuf>,
     /// Output folder: report.md, report.json and charts/<sweep>.png are written there.
     #[arg(short, long, default_value = "out")]
     pub output: PathBuf,
@@ -108,6 +112,12 @@ pub fn measure(frames: u32) -> Result<Report, Box<dyn std::error::Error>> {
 }
 
 pub fn run(args: ReportArgs) -> Result<(), Box<dyn std::error::Error>> {
+    if let Some(path) = &args.material {
+        for written in material::run(path, &args.output, args.frames)? {
+            println!("wrote {}", written.display());
+        }
+        return Ok(());
+    }
     let report = measure(args.frames)?;
     let md = markdown::write(&report);
     std::fs::create_dir_all(&args.output)?;

@@ -174,6 +174,11 @@ impl App {
                         self.reload()?;
                     }
                 }
+                "h" => {
+                    if self.session.next_heatmap() {
+                        self.reload()?;
+                    }
+                }
                 _ => return Ok(false),
             },
             _ => return Ok(false),

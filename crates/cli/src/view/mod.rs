@@ -12,7 +12,7 @@
 
 mod app;
 mod controls;
-mod overlay;
+pub(crate) mod overlay;
 mod session;
 mod watch;
 

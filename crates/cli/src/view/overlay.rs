@@ -101,7 +101,8 @@ fn rgba([r, g, b]: [u8; 3]) -> Rgba<u8> {
     Rgba([r, g, b, 255])
 }
 
-fn draw_text(image: &mut RgbaImage, text: &str, x: u32, y: u32, color: [u8; 3]) {
+/// Writes `text` at pixel (`x`, `y`), cut at the image's last grid column.
+pub fn draw_text(image: &mut RgbaImage, text: &str, x: u32, y: u32, color: [u8; 3]) {
     let max_chars = columns(image.width());
     for (i, c) in text.chars().take(max_chars).enumerate() {
         let glyph = font8x8::BASIC_FONTS.get(c).unwrap_or([0; 8]);

@@ -6,9 +6,11 @@ use super::ViewError;
 use super::controls::{Orbit, ParamEditor};
 use super::overlay::{self, ERROR, HIGHLIGHT, Line, TEXT};
 use crate::compile::try_load_and_compile;
+use crate::heatmap::{Against, HeatmapKind, format_value, heatmap_graph, render_values};
 use crate::render::studio_scene;
 use shadeloom_assets::mesh::gltf_material::{GltfMaterial, load_mesh_with_material};
 use shadeloom_assets::texture::srgb8_to_linear;
+use shadeloom_core::heatmap::Picture;
 use shadeloom_core::probe::{PortRef, Probed, probe_port};
 use shadeloom_core::visualize::View;
 use shadeloom_core::{Attribute, SceneInfo};
@@ -73,6 +75,9 @@ pub struct Session {
     probe_legend: Option<String>,
     probe_readout: Option<String>,
     probe_view: Option<(View, [f32; 2])>,
+    /// The heatmap shown instead of the colour (`H` cycles), and its legend.
+    heatmap: Option<HeatmapKind>,
+    heatmap_legend: Option<String>,
 }
 
 impl Session {
@@ -121,6 +126,8 @@ impl Session {
             probe_legend: None,
             probe_readout: None,
             probe_view: None,
+            heatmap: None,
+            heatmap_legend: None,
         };
         session.ensure_mesh()?;
         session.ensure_env()?;
@@ -188,7 +195,7 @@ impl Session {
     }
 
     fn build(&mut self) -> Result<Loaded, String> {
-        let (attributes, _, gltf) = self.meshes[self.mesh_index]
+        let (attributes, _, _) = self.meshes[self.mesh_index]
             .loaded
             .as_ref()
             .ok_or("no mesh is loaded")?;
@@ -214,20 +221,14 @@ impl Session {
                 compiled
             }
         };
-        let mut resources = TextureResources::new(&self.base_dir);
-        if let Some(env) = self.environment() {
-            resources.set_environment(env.clone());
-        }
-        let gpu_error = |e: shadeloom_wgpu::RenderError| {
-            let text = format!("{}: {e}", self.material_path.display());
-            eprintln!("error: {text}");
-            text
+        let compiled = match self.heatmap {
+            None => {
+                self.heatmap_legend = None;
+                compiled
+            }
+            Some(kind) => self.heatmap_material(kind, &scene)?,
         };
-        gltf.register(&self.renderer, &mut resources)
-            .map_err(gpu_error)?;
-        let mut material = GpuMaterial::from_compiled(&self.renderer, &compiled, &mut resources)
-            .map_err(gpu_error)?;
-        gltf.apply(&mut material).map_err(gpu_error)?;
+        let material = self.gpu_material(&compiled)?;
         let textures = compiled
             .reflection
             .textures()
@@ -239,6 +240,91 @@ impl Session {
             material,
             textures,
         })
+    }
+
+    /// The heatmap of the material: rendered raw once (a small image from the current
+    /// camera) for its range, then compiled in false colour over that range.
+    fn heatmap_material(
+        &mut self,
+        kind: HeatmapKind,
+        scene: &SceneInfo,
+    ) -> Result<shadeloom_core::CompiledMaterial, String> {
+        const RANGE_PROBE: (u32, u32) = (96, 96);
+        let registry = shadeloom_techniques::registry();
+        let limits = shadeloom_core::Limits::default();
+        let graph = crate::compile::load_material(&self.material_path, &registry, &limits)
+            .map_err(|e| e.to_string())?;
+        let against = Against::Reference;
+        let compile = |picture| -> Result<shadeloom_core::CompiledMaterial, String> {
+            let (g, _) = heatmap_graph(&graph, &[], &registry, kind, against, picture)
+                .map_err(|e| e.to_string())?;
+            shadeloom_core::compile(&g, scene).map_err(|e| e.to_string())
+        };
+        let raw = self.gpu_material(&compile(Picture::Raw)?)?;
+        let (_, mesh, _) = self.meshes[self.mesh_index]
+            .loaded
+            .as_ref()
+            .ok_or("no mesh is loaded")?;
+        let studio = studio_scene(self.orbit.distance, self.orbit.yaw, self.orbit.pitch);
+        let frame = FrameUniform::new(&studio, 1.0).map_err(|e| e.to_string())?;
+        let values = render_values(&self.renderer, &raw, mesh, &frame, RANGE_PROBE)
+            .map_err(|e| e.to_string())?;
+        let range = values.auto_range(kind);
+        let legend = format!(
+            "heatmap {}: {}, {} (violet) to {} (yellow)",
+            kind.name(),
+            kind.describe(against),
+            format_value(range[0]),
+            format_value(range[1])
+        );
+        println!("{legend}");
+        self.heatmap_legend = Some(legend);
+        compile(Picture::Scalar { range })
+    }
+
+    /// `compiled` on the GPU with the environment, the mesh's glTF material and the files.
+    fn gpu_material(
+        &self,
+        compiled: &shadeloom_core::CompiledMaterial,
+    ) -> Result<GpuMaterial, String> {
+        let (_, _, gltf) = self.meshes[self.mesh_index]
+            .loaded
+            .as_ref()
+            .ok_or("no mesh is loaded")?;
+        let mut resources = TextureResources::new(&self.base_dir);
+        if let Some(env) = self.environment() {
+            resources.set_environment(env.clone());
+        }
+        let gpu_error = |e: shadeloom_wgpu::RenderError| {
+            let text = format!("{}: {e}", self.material_path.display());
+            eprintln!("error: {text}");
+            text
+        };
+        gltf.register(&self.renderer, &mut resources)
+            .map_err(gpu_error)?;
+        let mut material = GpuMaterial::from_compiled(&self.renderer, compiled, &mut resources)
+            .map_err(gpu_error)?;
+        gltf.apply(&mut material).map_err(gpu_error)?;
+        Ok(material)
+    }
+
+    /// Shows the next heatmap (colour, then each of [`HeatmapKind::ALL`], then colour again);
+    /// true when the material must be recompiled. A heatmap replaces a probe.
+    pub fn next_heatmap(&mut self) -> bool {
+        let all = HeatmapKind::ALL;
+        self.heatmap = match self.heatmap {
+            None => all.first().copied(),
+            Some(k) => all
+                .iter()
+                .position(|x| *x == k)
+                .and_then(|i| all.get(i + 1))
+                .copied(),
+        };
+        if self.heatmap.is_some() {
+            self.probe = None;
+            self.probe_readout = None;
+        }
+        true
     }
 
     /// Probes the next live node (after the last, none again); true when the material must be
@@ -253,6 +339,9 @@ impl Session {
         };
         self.probe = next;
         self.probe_readout = None;
+        if self.probe.is_some() {
+            self.heatmap = None;
+        }
         true
     }
 
@@ -422,6 +511,14 @@ impl Session {
                 (Some(_), Some(legend)) => format!("[P] {legend}"),
                 (Some(node), None) => format!("[P] probe: {node}"),
                 _ => "[P] probe a node".to_string(),
+            },
+            TEXT,
+        ));
+        top.push(Line::new(
+            match (&self.heatmap, &self.heatmap_legend) {
+                (Some(_), Some(legend)) => format!("[H] {legend}"),
+                (Some(k), None) => format!("[H] heatmap {}", k.name()),
+                _ => "[H] heatmap: cost, error".to_string(),
             },
             TEXT,
         ));

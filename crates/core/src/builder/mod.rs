@@ -6,6 +6,7 @@
 //! dropped from the structure, not from text), folds constants, checks types, and reports every
 //! misuse with the node's id.
 
+pub mod cost;
 pub mod expr;
 pub(crate) mod names;
 pub mod ports;
@@ -14,6 +15,7 @@ pub mod snippet;
 pub(crate) mod split;
 mod ty;
 
+pub use cost::CostCounter;
 pub use expr::select;
 
 pub use self::expr::{Expr, Ty};

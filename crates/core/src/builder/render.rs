@@ -149,6 +149,8 @@ pub(crate) struct Render<'a> {
     pub helpers: BTreeMap<&'static str, (&'static Helper, Option<usize>)>,
     /// Two different helpers under one name: (name, first caller, second caller).
     pub conflict: Option<(&'static str, Option<usize>, Option<usize>)>,
+    /// Write the cost counters' increments ([`super::cost`]).
+    pub count_cost: bool,
 }
 
 impl<'a> Render<'a> {
@@ -158,6 +160,7 @@ impl<'a> Render<'a> {
             live,
             helpers: BTreeMap::new(),
             conflict: None,
+            count_cost: false,
         }
     }
 
@@ -225,6 +228,26 @@ impl<'a> Render<'a> {
             if !kept(s, self.live) {
                 continue;
             }
+            if self.count_cost {
+                let lookups = match s {
+                    Stmt::Let { value, .. }
+                    | Stmt::Var { init: value, .. }
+                    | Stmt::Assign { value, .. }
+                    | Stmt::Effect { value, .. }
+                    | Stmt::BreakIf(value)
+                    | Stmt::If { cond: value, .. }
+                    | Stmt::For { count: value, .. } => super::cost::samples_in(value),
+                    Stmt::Loop(_) | Stmt::Comment(_) => 0,
+                };
+                if lookups > 0 {
+                    Self::line(out, indent, &super::cost::samples_increment(lookups));
+                }
+            }
+            let trip = |r: &Self, out: &mut String| {
+                if r.count_cost {
+                    Self::line(out, indent + 1, &super::cost::trip_increment());
+                }
+            };
             match s {
                 Stmt::Let { id, value } => {
                     let v = self.expr(value, owner);
@@ -240,6 +263,7 @@ impl<'a> Render<'a> {
                 }
                 Stmt::Loop(body) => {
                     Self::line(out, indent, "loop {");
+                    trip(self, out);
                     self.block(body, indent + 1, owner, out);
                     Self::line(out, indent, "}");
                 }
@@ -255,6 +279,7 @@ impl<'a> Render<'a> {
                         indent,
                         &format!("for (var {i} = 0; {i} < {n}; {i} = {i} + 1) {{"),
                     );
+                    trip(self, out);
                     self.block(body, indent + 1, owner, out);
                     Self::line(out, indent, "}");
                 }

@@ -47,8 +47,10 @@ pub(super) fn render_bodies(
     }
     let mut out = Vec::with_capacity(bodies.len());
     let mut helpers = Helpers::new();
+    let count_cost = counts_cost(bodies);
     for (body, (live, parts)) in bodies.iter().zip(&planned) {
         let mut r = render::Render::new(names, live);
+        r.count_cost = count_cost;
         r.helpers = std::mem::take(&mut helpers);
         let mut rendered = Rendered::default();
         match parts {
@@ -78,6 +80,23 @@ pub(super) fn render_bodies(
         out.push(rendered);
     }
     Ok((out, helpers))
+}
+
+/// Whether the module counts per-pixel cost: some body reads a counter
+/// ([`crate::builder::cost`]); the module then declares them ([`cost_declarations`]).
+pub(super) fn counts_cost(bodies: &[&Body]) -> bool {
+    bodies
+        .iter()
+        .any(|b| crate::builder::cost::body_reads_counters(b))
+}
+
+/// The counters' module-scope declarations when `bodies` count, else nothing.
+pub(super) fn cost_declarations(bodies: &[&Body]) -> String {
+    if counts_cost(bodies) {
+        crate::builder::cost::declarations()
+    } else {
+        String::new()
+    }
 }
 
 fn render_one(r: &mut render::Render<'_>, body: &Body) -> Located {

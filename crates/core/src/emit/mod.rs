@@ -137,6 +137,7 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
     // Bodies first (they decide which helpers are called), then the module in reading order.
     let mut map = SourceMap::new(linked.ids.clone());
     let (bodies, helpers) = render_bodies(linked, &mut names, &[&vertex, &fragment])?;
+    let counters = function::cost_declarations(&[&vertex, &fragment]);
 
     let mut w = String::with_capacity(4096 + linked.nodes.len() * 96);
     // No user text (material name, node ids) is written, not even in comments.
@@ -154,6 +155,10 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
         );
     }
     w.push_str("}\n");
+    if !counters.is_empty() {
+        w.push('\n');
+        w.push_str(&counters);
+    }
     if !helpers.is_empty() {
         w.push('\n');
     }
@@ -256,6 +261,7 @@ fn emit_functions(
     }
     let refs: Vec<&Body> = bodies.iter().collect();
     let (rendered, helpers) = render_bodies(linked, &mut names, &refs)?;
+    let counters = function::cost_declarations(&refs);
 
     let all_builtins = interface.builtins.iter().flatten().copied().collect();
     let mut readers = surface_readers(linked);
@@ -301,8 +307,9 @@ fn emit_functions(
         }
         w.push_str("}\n\n");
     }
+    w.push_str(&counters);
     render::write_helpers(&helpers, &mut w, &mut ranges);
-    if !helpers.is_empty() {
+    if !helpers.is_empty() || !counters.is_empty() {
         w.push('\n');
     }
     let mut parameters: Vec<(String, String)> = Vec::new();

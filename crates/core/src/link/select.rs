@@ -141,11 +141,21 @@ pub struct Choice {
     /// Index into `candidates`.
     pub chosen: usize,
     pub target: TargetClass,
+    /// The node's kind and own options, and the keys a candidate changes in them.
+    pub kind: String,
+    pub own: Options,
+    pub selectable: Vec<String>,
 }
 
 impl Choice {
     /// The choice and why, one candidate per line (what `--explain` prints).
     pub fn explain(&self) -> String {
+        self.explain_with(|_| None)
+    }
+
+    /// [`Choice::explain`] with `node_cost(k)` (candidate `k`'s own cost in the material,
+    /// e.g. from `shadeloom_core::stats`) written at the end of its line.
+    pub fn explain_with(&self, node_cost: impl Fn(usize) -> Option<String>) -> String {
         let budgets: Vec<String> = self
             .budgets
             .iter()
@@ -164,9 +174,10 @@ impl Choice {
                 .iter()
                 .map(|e| e.map_or("unmeasured".into(), |e| format!("{e:.3e}")))
                 .collect();
+            let cost = node_cost(k).map_or(String::new(), |c| format!("  | node: {c}"));
             let _ = writeln!(
                 out,
-                "  {} {:<28} error {:<24} cost {:.3} ms, {} instr, {} lookups, {} loops  {}",
+                "  {} {:<28} error {:<24} cost {:.3} ms, {} instr, {} lookups, {} loops  {}{cost}",
                 if k == self.chosen { "->" } else { "  " },
                 c.variants.join(", "),
                 errors.join(" / "),
@@ -178,6 +189,45 @@ impl Choice {
             );
         }
         out
+    }
+
+    /// The candidate with the smallest errors (budgets in order, unmeasured last; the
+    /// cheaper of equals): the reference a chosen variant's error heatmap compares with.
+    pub fn most_accurate(&self) -> usize {
+        let key = |c: &Candidate| -> Vec<f64> {
+            c.errors
+                .iter()
+                .map(|e| e.unwrap_or(f64::INFINITY))
+                .collect()
+        };
+        (0..self.candidates.len())
+            .min_by(|a, b| {
+                let (ka, kb) = (key(&self.candidates[*a]), key(&self.candidates[*b]));
+                ka.iter()
+                    .zip(&kb)
+                    .map(|(x, y)| x.total_cmp(y))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+                    .then(a.cmp(b))
+            })
+            .unwrap_or(self.chosen)
+    }
+
+    /// The node running candidate `k`: the node's own options with the selectable keys
+    /// taken from the candidate.
+    pub fn candidate_node(
+        &self,
+        registry: &Registry,
+        k: usize,
+    ) -> Result<std::sync::Arc<dyn crate::node::Node>, SelectError> {
+        let picked = &self.candidates[k.min(self.candidates.len().saturating_sub(1))];
+        let options = merged_options(&self.own, picked, &self.selectable);
+        registry
+            .create(&self.kind, &options)
+            .map_err(|error| SelectError::BadRow {
+                variant: picked.variants.join(", "),
+                error,
+            })
     }
 }
 
@@ -250,6 +300,9 @@ pub fn select_variants(
                 chosen: candidates.iter().position(|c| c.meets).unwrap_or(0),
                 candidates,
                 target: scene.target,
+                kind: kind.clone(),
+                own: own.clone(),
+                selectable: of_kind[0].selectable.clone(),
             };
             if !choice.candidates.iter().any(|c| c.meets) {
                 return Err(SelectError::Unmet {
@@ -258,14 +311,7 @@ pub fn select_variants(
                 });
             }
             let picked = &choice.candidates[choice.chosen];
-            let options = merged_options(&own, picked, of_kind[0]);
-            let node = registry
-                .create(&kind, &options)
-                .map_err(|error| SelectError::BadRow {
-                    variant: picked.variants.join(", "),
-                    error,
-                })?;
-            out.nodes[index].node = node;
+            out.nodes[index].node = choice.candidate_node(registry, choice.chosen)?;
             diagnostics.push(Diagnostic::new(
                 Some(node_at),
                 DiagnosticKind::Selection,
@@ -353,9 +399,9 @@ fn same_data(own: &Options, row: &VariantRow) -> bool {
 }
 
 /// The node's options with the selectable keys taken from `picked`.
-fn merged_options(own: &Options, picked: &Candidate, row: &VariantRow) -> Options {
+fn merged_options(own: &Options, picked: &Candidate, selectable: &[String]) -> Options {
     let mut out = own.clone();
-    for key in &row.selectable {
+    for key in selectable {
         match picked.options.0.get(key) {
             Some(v) => {
                 out.0.insert(key.clone(), v.clone());
