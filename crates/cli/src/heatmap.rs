@@ -85,7 +85,13 @@ pub enum HeatmapFailure {
     )]
     NoBudgets,
     #[error("{0}")]
-    Select(#[from] shadeloom_core::link::SelectError),
+    Select(Box<shadeloom_core::link::SelectError>),
+}
+
+impl From<shadeloom_core::link::SelectError> for HeatmapFailure {
+    fn from(e: shadeloom_core::link::SelectError) -> Self {
+        HeatmapFailure::Select(Box::new(e))
+    }
 }
 
 /// `graph`'s heatmap material (`choices`: what the scene's budgets chose in it); the notes
@@ -224,10 +230,10 @@ impl HeatValues {
         }
         let low = format_value(range[0]);
         let high = format_value(range[1]);
-        crate::view::overlay::draw_text(&mut image, &low, margin, h + 14, [230, 230, 230]);
+        crate::glyphs::draw_text(&mut image, &low, margin, h + 14, [230, 230, 230]);
         let high_x = w.saturating_sub(margin + 8 * high.len() as u32);
-        crate::view::overlay::draw_text(&mut image, &high, high_x, h + 14, [230, 230, 230]);
-        crate::view::overlay::draw_text(&mut image, what, margin, h + 24, [230, 230, 230]);
+        crate::glyphs::draw_text(&mut image, &high, high_x, h + 14, [230, 230, 230]);
+        crate::glyphs::draw_text(&mut image, what, margin, h + 24, [230, 230, 230]);
         image
     }
 }

@@ -7,6 +7,7 @@ mod bundled;
 mod compile;
 mod diagnostic;
 mod export_assets;
+mod glyphs;
 mod heatmap;
 mod input;
 mod render;

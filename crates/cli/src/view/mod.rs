@@ -12,7 +12,7 @@
 
 mod app;
 mod controls;
-pub(crate) mod overlay;
+mod overlay;
 mod session;
 mod watch;
 

@@ -10,7 +10,7 @@ pub const MARGIN: u32 = 6;
 /// Pixels from one text row to the next (8 of glyph, 2 of spacing).
 pub const LINE_HEIGHT: u32 = 10;
 /// Glyph width and height.
-pub const CELL: u32 = 8;
+pub const CELL: u32 = crate::glyphs::CELL;
 
 pub const PANEL: [u8; 3] = [16, 16, 22];
 pub const TEXT: [u8; 3] = [230, 230, 230];
@@ -102,20 +102,9 @@ fn rgba([r, g, b]: [u8; 3]) -> Rgba<u8> {
 }
 
 /// Writes `text` at pixel (`x`, `y`), cut at the image's last grid column.
-pub fn draw_text(image: &mut RgbaImage, text: &str, x: u32, y: u32, color: [u8; 3]) {
-    let max_chars = columns(image.width());
-    for (i, c) in text.chars().take(max_chars).enumerate() {
-        let glyph = font8x8::BASIC_FONTS.get(c).unwrap_or([0; 8]);
-        let cx = x + i as u32 * CELL;
-        for (row, bits) in glyph.iter().enumerate() {
-            for col in 0..CELL {
-                let (px, py) = (cx + col, y + row as u32);
-                if bits & (1 << col) != 0 && px < image.width() && py < image.height() {
-                    image.put_pixel(px, py, rgba(color));
-                }
-            }
-        }
-    }
+fn draw_text(image: &mut RgbaImage, text: &str, x: u32, y: u32, color: [u8; 3]) {
+    let shown: String = text.chars().take(columns(image.width())).collect();
+    crate::glyphs::draw_text(image, &shown, x, y, color);
 }
 
 #[cfg(test)]

@@ -12,7 +12,6 @@
 //! samples today), and the vertex stage's lookups, which run in another invocation.
 
 use super::expr::{Expr, Kind, visit};
-use super::render::Body;
 use super::{NodeBuilder, Stmt, Ty};
 
 crate::option_enum! {
@@ -77,7 +76,8 @@ pub(crate) fn trip_increment() -> String {
     format!("{v} = {v} + 1u;")
 }
 
-fn reads_in(stmts: &[Stmt]) -> bool {
+/// Whether some statement of `stmts` reads a counter: then the module counts.
+pub(crate) fn reads_in(stmts: &[Stmt]) -> bool {
     let reads = |e: &Expr| {
         let mut found = false;
         visit(e, &mut |x| {
@@ -104,11 +104,6 @@ fn reads_in(stmts: &[Stmt]) -> bool {
         } => reads(cond) || reads_in(then) || reads_in(otherwise),
         Stmt::Comment(_) => false,
     })
-}
-
-/// Whether some statement of `body` reads a counter: then the module counts.
-pub(crate) fn body_reads_counters(body: &Body) -> bool {
-    body.blocks.iter().any(|(_, stmts)| reads_in(stmts))
 }
 
 impl NodeBuilder<'_> {

@@ -124,6 +124,14 @@ fn mark_breaks(stmts: &[Stmt], live: &mut [bool], changed: &mut bool) {
     }
 }
 
+/// Whether some statement of `body` reads a cost counter: then the module counts
+/// ([`super::cost`]).
+pub(crate) fn body_reads_counters(body: &Body) -> bool {
+    body.blocks
+        .iter()
+        .any(|(_, stmts)| super::cost::reads_in(stmts))
+}
+
 /// Whether a statement is written out, given final liveness.
 pub(crate) fn kept(s: &Stmt, live: &[bool]) -> bool {
     match s {

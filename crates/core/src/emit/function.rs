@@ -85,9 +85,7 @@ pub(super) fn render_bodies(
 /// Whether the module counts per-pixel cost: some body reads a counter
 /// ([`crate::builder::cost`]); the module then declares them ([`cost_declarations`]).
 pub(super) fn counts_cost(bodies: &[&Body]) -> bool {
-    bodies
-        .iter()
-        .any(|b| crate::builder::cost::body_reads_counters(b))
+    bodies.iter().any(|b| render::body_reads_counters(b))
 }
 
 /// The counters' module-scope declarations when `bodies` count, else nothing.
