@@ -6,7 +6,7 @@
 use super::bevy::{bevy_defs, bevy_packages, check_binding, compose, compose_tool, validate};
 use super::{compile_with, stem};
 use shadeloom_core::host::bevy as bevy_host;
-use shadeloom_core::host::bevy_lit::EXTENSION_BINDING_BASE;
+use shadeloom_core::host::bevy_lit::{EXTENSION_BINDING_BASE, extension_layout};
 use shadeloom_core::{CompileError, GraphError};
 use std::path::{Path, PathBuf};
 
@@ -14,11 +14,14 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The example slot materials and those the Bevy plugin's render check draws
+/// (crates/shadeloom-bevy/tests/lit/, but for `unlit_color.ron`, which must fail there).
 fn slot_materials() -> Vec<PathBuf> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(root().join("examples/slots"))
-        .unwrap()
+    let mut paths: Vec<PathBuf> = ["examples/slots", "crates/shadeloom-bevy/tests/lit"]
+        .iter()
+        .flat_map(|dir| std::fs::read_dir(root().join(dir)).unwrap())
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .filter(|p| p.extension().is_some_and(|e| e == "ron") && !p.ends_with("unlit_color.ron"))
         .collect();
     paths.sort();
     paths
@@ -53,13 +56,28 @@ fn bevy_lit_reflection_names_each_outputs_slot() {
             ("uv", "VertexOutput.uv (every StandardMaterial texture)")
         ]
     );
-    // The material's own bindings sit from 100 up in Bevy's material group.
+    // The material's own bindings sit from 100 up in Bevy's material group, in the
+    // extension's fixed layout: the block at 100, texture k and its sampler at 101 + 2k.
     let names = &m.reflection.targets[0];
-    assert!(!names.bindings.is_empty());
     for b in &names.bindings {
         assert_eq!(b.set, Some(bevy_host::MATERIAL_BIND_GROUP));
-        assert!(b.slot.unwrap() >= EXTENSION_BINDING_BASE, "{b:?}");
     }
+    let mut slots: Vec<(u32, &str)> = names
+        .bindings
+        .iter()
+        .map(|b| (b.slot.unwrap(), b.name.as_deref().unwrap()))
+        .collect();
+    slots.sort();
+    assert_eq!(
+        slots,
+        [
+            (100, "material"),
+            (101, "t0"),
+            (102, "t0_sampler"),
+            (103, "t1"),
+            (104, "t1_sampler")
+        ]
+    );
 }
 
 /// A material output Bevy's PbrInput has no slot for is an error naming the node that feeds
@@ -145,10 +163,10 @@ fn bevy_lit_shaders_compose_with_bevy_pbr() {
             below > 0,
             "{name}: no StandardMaterial binding in group {group}"
         );
-        let layout = bevy_host::layout(&m.reflection);
+        let layout = extension_layout(&m).unwrap();
         assert!(!layout.is_empty());
         for b in &layout {
-            let want = EXTENSION_BINDING_BASE + b.binding;
+            let want = b.binding;
             let (_, var) = module
                 .global_variables
                 .iter()
@@ -174,4 +192,39 @@ fn bevy_lit_shaders_compose_with_bevy_pbr() {
         assert!(e.contains("uv"), "{e}");
     }
     assert!(composed >= 1, "no slot material composed");
+}
+
+/// The extension's bind group has one fixed layout for every graph (2D texture slots from
+/// binding 101): a cube texture has no slot, and the error names the texture's node, at its
+/// RON position.
+#[test]
+fn a_texture_the_extension_has_no_slot_for_is_an_error_naming_it() {
+    let registry = shadeloom::registry();
+    let text = r#"Material(
+        name: "cube emissive",
+        textures: { "sky": (source: "@environment", dimension: "cube", color_space: "linear") },
+        nodes: {
+            "glow": (kind: "env-lookup", options: { "mapping": "cube", "direction": "normal" },
+                     inputs: { "map": "sky" }),
+        },
+        outputs: { "emissive": ("glow", "color") },
+    )"#;
+    let graph = shadeloom_core::material::load_str(text, "cube_emissive.ron", &registry).unwrap();
+    let hosts = shadeloom_core::Hosts::with_std();
+    // Compiling or writing the shader, whichever lays the bindings out first, fails.
+    let e = match shadeloom_core::compile_for(
+        &graph,
+        &bevy_host::mesh_attributes(),
+        hosts.get("bevy-lit").unwrap(),
+    ) {
+        Ok(m) => shadeloom_core::back::write(&m, shadeloom_core::back::Target::Wgsl)
+            .expect_err("a cube texture in the extension"),
+        Err(e) => e,
+    };
+    let CompileError::Graph(GraphError::BadNode { node, message }) = &e else {
+        panic!("{e}")
+    };
+    assert_eq!(node.id, "sky", "{e}");
+    assert!(node.location.is_some(), "{e}: the node's RON position");
+    assert!(message.contains("cube map"), "{e}");
 }

@@ -6,8 +6,10 @@
 //! `Material::specialize` puts into the pipeline, cached by descriptor in the pipeline cache).
 
 use crate::{BindGroupLayoutDescriptorKey, ShadeloomKey, ShadeloomMaterial};
+use bevy::asset::Handle;
 use bevy::ecs::system::SystemParamItem;
 use bevy::ecs::system::lifetimeless::SRes;
+use bevy::image::Image;
 use bevy::render::material_bind_groups::FallbackBuffer;
 use bevy::render::render_asset::RenderAssets;
 use bevy::render::render_resource::BindGroupBuilder;
@@ -50,7 +52,7 @@ pub(crate) fn layout_entries(layout: &[BevyBinding]) -> Vec<BindGroupLayoutEntry
         .collect()
 }
 
-fn view_dimension(d: TextureDimension) -> TextureViewDimension {
+pub(crate) fn view_dimension(d: TextureDimension) -> TextureViewDimension {
     match d {
         TextureDimension::D2 => TextureViewDimension::D2,
         TextureDimension::Cube => TextureViewDimension::Cube,
@@ -93,38 +95,13 @@ impl AsBindGroup for ShadeloomMaterial {
         images: &mut SystemParamItem<'_, '_, Self::Param>,
     ) -> Result<PreparedBindGroup, AsBindGroupError> {
         let layout = pipeline_cache.get_bind_group_layout(&self.layout_descriptor());
-        let mut owned: Vec<(u32, OwnedBindingResource)> = Vec::new();
-        for b in self.layout.iter() {
-            let resource = match &b.kind {
-                BevyBindingKind::Uniform { .. } => OwnedBindingResource::Buffer(
-                    render_device.create_buffer_with_data(&BufferInitDescriptor {
-                        label: Some("shadeloom_material_block"),
-                        contents: &self.uniforms,
-                        usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
-                    }),
-                ),
-                BevyBindingKind::Texture { dimension, .. } => {
-                    let image = self.image(&b.wgsl_name, images)?;
-                    OwnedBindingResource::TextureView(
-                        view_dimension(*dimension),
-                        image.texture_view.clone(),
-                    )
-                }
-                BevyBindingKind::Sampler { texture_binding } => {
-                    let texture = self
-                        .layout
-                        .iter()
-                        .find(|t| t.binding == *texture_binding)
-                        .ok_or(AsBindGroupError::RetryNextUpdate)?;
-                    let image = self.image(&texture.wgsl_name, images)?;
-                    OwnedBindingResource::Sampler(
-                        SamplerBindingType::Filtering,
-                        image.sampler.clone(),
-                    )
-                }
-            };
-            owned.push((b.binding, resource));
-        }
+        let owned = binding_resources(
+            &self.layout,
+            &self.uniforms,
+            &self.textures,
+            images,
+            render_device,
+        )?;
         let entries: Vec<BindGroupEntry> = owned
             .iter()
             .map(|(binding, resource)| BindGroupEntry {
@@ -158,18 +135,50 @@ impl AsBindGroup for ShadeloomMaterial {
     }
 }
 
-impl ShadeloomMaterial {
-    /// The GPU image of texture binding `name`; not yet there (or not set): retry next frame.
-    fn image<'a>(
-        &self,
-        name: &str,
-        images: &'a RenderAssets<GpuImage>,
-    ) -> Result<&'a GpuImage, AsBindGroupError> {
-        self.textures
+/// The resource of each binding of `layout` (the standalone material's or the extension's):
+/// the material block's bytes in a new uniform buffer, each texture's view and its image's
+/// sampler. A texture not yet set, or not yet on the GPU, asks Bevy to retry next frame.
+pub(crate) fn binding_resources(
+    layout: &[BevyBinding],
+    uniforms: &[u8],
+    textures: &[(String, Option<Handle<Image>>)],
+    images: &RenderAssets<GpuImage>,
+    render_device: &RenderDevice,
+) -> Result<Vec<(u32, OwnedBindingResource)>, AsBindGroupError> {
+    let image = |name: &str| {
+        textures
             .iter()
             .find(|(n, _)| n == name)
             .and_then(|(_, handle)| handle.as_ref())
             .and_then(|handle| images.get(handle))
             .ok_or(AsBindGroupError::RetryNextUpdate)
+    };
+    let mut owned = Vec::with_capacity(layout.len());
+    for b in layout {
+        let resource = match &b.kind {
+            BevyBindingKind::Uniform { .. } => OwnedBindingResource::Buffer(
+                render_device.create_buffer_with_data(&BufferInitDescriptor {
+                    label: Some("shadeloom_material_block"),
+                    contents: uniforms,
+                    usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
+                }),
+            ),
+            BevyBindingKind::Texture { dimension, .. } => OwnedBindingResource::TextureView(
+                view_dimension(*dimension),
+                image(&b.wgsl_name)?.texture_view.clone(),
+            ),
+            BevyBindingKind::Sampler { texture_binding } => {
+                let texture = layout
+                    .iter()
+                    .find(|t| t.binding == *texture_binding)
+                    .ok_or(AsBindGroupError::RetryNextUpdate)?;
+                OwnedBindingResource::Sampler(
+                    SamplerBindingType::Filtering,
+                    image(&texture.wgsl_name)?.sampler.clone(),
+                )
+            }
+        };
+        owned.push((b.binding, resource));
     }
+    Ok(owned)
 }

@@ -1,4 +1,26 @@
-//! shadeloom materials in Bevy 0.20: a `.ron` material file is a Bevy asset.
+//! shadeloom materials in Bevy 0.20: a `.ron` material file is a Bevy asset, in two ways.
+//!
+//! **Engine-lit** ([`ShadeloomExtension`], core's `bevy-lit` host): the material's outputs
+//! (normal, uv, occlusion, base colour, emissive, metallic, roughness) feed Bevy's own
+//! `PbrInput` and Bevy lights it, as a `MaterialExtension` of its `StandardMaterial`:
+//!
+//! ```ignore
+//! commands.spawn((
+//!     Mesh3d(meshes.add(Plane3d::default().mesh().build().with_generated_tangents().unwrap())),
+//!     ShadeloomLit {
+//!         base: StandardMaterial { base_color: Color::WHITE, ..default() },
+//!         extension: assets.load("materials/brick_wall_lit.ron"),
+//!     },
+//! ));
+//! ```
+//!
+//! The plugin adds `MeshMaterial3d<ShadeloomLitMaterial>` (`ExtendedMaterial<StandardMaterial,
+//! ShadeloomExtension>`) once the file has loaded. An app that wants the material itself takes
+//! the loaded extension from `Assets<ShadeloomExtension>` and adds `ExtendedMaterial { base,
+//! extension }` to `Assets<ShadeloomLitMaterial>`.
+//!
+//! **Standalone-lit** ([`ShadeloomMaterial`], core's `bevy` host), for materials that bring
+//! their own lighting model (Phong, the lecture's hemisphere, mirrors):
 //!
 //! ```ignore
 //! App::new()
@@ -24,8 +46,13 @@
 //! layout, and `Material::specialize` puts both into the pipeline.
 
 mod bind_group;
+mod extension;
 mod loader;
 
+pub use extension::{
+    ShadeloomExtension, ShadeloomExtensionKey, ShadeloomExtensionLoader, ShadeloomLit,
+    ShadeloomLitMaterial,
+};
 pub use loader::{LoadError, ShadeloomLoader, sampler_descriptor};
 
 use bevy::mesh::MeshVertexBufferLayoutRef;
@@ -38,13 +65,21 @@ use bevy::shader::Shader;
 use shadeloom_core::host::bevy::{BevyBinding, MATERIAL_BIND_GROUP};
 use std::sync::Arc;
 
-/// Registers [`ShadeloomMaterial`] (a `MaterialPlugin`) and the `.ron` loader.
+/// Registers both materials (`MaterialPlugin`s for [`ShadeloomMaterial`] and
+/// [`ShadeloomLitMaterial`]), their `.ron` loaders (the asset type picks which one runs) and
+/// the system that gives [`ShadeloomLit`] meshes their material.
 pub struct ShadeloomPlugin;
 
 impl Plugin for ShadeloomPlugin {
     fn build(&self, app: &mut App) {
-        app.add_plugins(MaterialPlugin::<ShadeloomMaterial>::default())
-            .init_asset_loader::<ShadeloomLoader>();
+        app.add_plugins((
+            MaterialPlugin::<ShadeloomMaterial>::default(),
+            MaterialPlugin::<ShadeloomLitMaterial>::default(),
+        ))
+        .init_asset::<ShadeloomExtension>()
+        .init_asset_loader::<ShadeloomLoader>()
+        .init_asset_loader::<ShadeloomExtensionLoader>()
+        .add_systems(Update, extension::attach_lit_materials);
     }
 }
 
@@ -85,13 +120,7 @@ impl ShadeloomMaterial {
 
     /// Sets the image of texture binding `name` (`t0`, ...).
     pub fn set_texture(&mut self, name: &str, image: Handle<Image>) -> Result<(), String> {
-        let slot = self
-            .textures
-            .iter_mut()
-            .find(|(n, _)| n == name)
-            .ok_or_else(|| format!("the material has no texture `{name}`"))?;
-        slot.1 = Some(image);
-        Ok(())
+        set_texture_slot(&mut self.textures, name, image)
     }
 
     fn layout_descriptor(&self) -> BindGroupLayoutDescriptor {
@@ -100,6 +129,20 @@ impl ShadeloomMaterial {
             &bind_group::layout_entries(&self.layout),
         )
     }
+}
+
+/// Puts `image` into texture binding `name` of either material's texture list.
+pub(crate) fn set_texture_slot(
+    textures: &mut [(String, Option<Handle<Image>>)],
+    name: &str,
+    image: Handle<Image>,
+) -> Result<(), String> {
+    let slot = textures
+        .iter_mut()
+        .find(|(n, _)| n == name)
+        .ok_or_else(|| format!("the material has no texture `{name}`"))?;
+    slot.1 = Some(image);
+    Ok(())
 }
 
 /// What a pipeline for one material depends on: its shader and its bind group layout.

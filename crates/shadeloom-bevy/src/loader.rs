@@ -25,7 +25,9 @@ pub enum LoadError {
     /// The RON file does not load (its position is in the message).
     #[error("{0}")]
     Material(String),
-    /// The graph does not compile for Bevy (the node is named in the message).
+    /// The graph does not compile for Bevy: for the engine-lit extension, an output Bevy's
+    /// `PbrInput` has no field for, or a texture the extension has no slot for (the node is
+    /// named in the message).
     #[error(transparent)]
     Compile(Box<shadeloom_core::CompileError>),
 }
@@ -47,66 +49,14 @@ impl AssetLoader for ShadeloomLoader {
         _settings: &(),
         load_context: &mut LoadContext<'_>,
     ) -> Result<ShadeloomMaterial, LoadError> {
-        let path = load_context.path().to_string();
-        let mut bytes = Vec::new();
-        reader
-            .read_to_end(&mut bytes)
-            .await
-            .map_err(|e| LoadError::Read {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-        let text = String::from_utf8(bytes).map_err(|e| LoadError::Read {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
-        let registry = shadeloom_techniques::registry();
-        let graph = shadeloom_core::material::load_str(&text, &path, &registry)
-            .map_err(|e| LoadError::Material(e.to_string()))?;
-        let bevy_host = shadeloom_core::Hosts::with_std()
-            .get("bevy")
-            .expect("core registers the bevy host");
-        let compiled = shadeloom_core::compile_for(&graph, &host::mesh_attributes(), bevy_host)?;
-        let wesl = shadeloom_core::back::write(&compiled, Target::Wgsl)?
-            .into_iter()
-            .find(|f| f.extension == "wesl")
-            .and_then(|f| f.contents.text().map(str::to_string))
-            .expect("the bevy host writes a .wesl file");
-        let shader_path = format!("{path}.wesl");
-        let shader = load_context.add_labeled_asset("shader", Shader::from_wesl(wesl, shader_path));
-
-        let reflection = compiled.reflection;
-        let mut textures = Vec::new();
-        for b in &reflection.bindings {
-            let BindingKind::Texture { texture, .. } = &b.kind else {
-                continue;
-            };
-            // Roles (`@environment`) and generated patterns are the app's to set.
-            let image = (!texture.source.starts_with('@')
-                && texture.dimension == TextureDimension::D2)
-                .then(|| {
-                    let sampler = sampler_descriptor(&reflection, &b.name);
-                    let srgb = texture.color_space == ColorSpace::Srgb;
-                    let file = load_context
-                        .path()
-                        .resolve_embed_str(&texture.source)
-                        .unwrap_or_else(|_| texture.source.clone().into());
-                    load_context
-                        .load_builder()
-                        .with_settings(move |s: &mut ImageLoaderSettings| {
-                            s.is_srgb = srgb;
-                            s.sampler = ImageSampler::Descriptor(sampler.clone());
-                        })
-                        .load(file)
-                });
-            textures.push((b.name.clone(), image));
-        }
+        let loaded = load_ron(reader, load_context, "bevy").await?;
+        let reflection = loaded.compiled.reflection;
         Ok(ShadeloomMaterial {
-            name: compiled.name,
-            shader,
+            name: loaded.compiled.name,
+            shader: loaded.shader,
             layout: Arc::new(host::layout(&reflection)),
             uniforms: reflection.default_uniform_bytes(),
-            textures,
+            textures: loaded.textures,
             reflection: Arc::new(reflection),
         })
     }
@@ -114,6 +64,85 @@ impl AssetLoader for ShadeloomLoader {
     fn extensions(&self) -> &[&str] {
         &["ron"]
     }
+}
+
+/// A `.ron` material compiled for one of core's Bevy hosts, with its shader and file textures
+/// handed to the asset server.
+pub(crate) struct LoadedRon {
+    pub compiled: shadeloom_core::CompiledMaterial,
+    /// The WESL fragment shader, the labelled sub-asset `#shader`.
+    pub shader: Handle<Shader>,
+    /// Per texture binding (`t0`, ...) its image: file textures loading, `@` sources `None`.
+    pub textures: Vec<(String, Option<Handle<Image>>)>,
+}
+
+/// Reads and compiles the `.ron` file with core's host `host_name` (`bevy` or `bevy-lit`, the code
+/// `shadeloom compile --host ...` runs); its WESL becomes the sub-asset `#shader` and each 2D
+/// file texture is loaded relative to the file with the reflection's colour space and sampler.
+pub(crate) async fn load_ron(
+    reader: &mut dyn Reader,
+    load_context: &mut LoadContext<'_>,
+    host_name: &str,
+) -> Result<LoadedRon, LoadError> {
+    let path = load_context.path().to_string();
+    let mut bytes = Vec::new();
+    reader
+        .read_to_end(&mut bytes)
+        .await
+        .map_err(|e| LoadError::Read {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+    let text = String::from_utf8(bytes).map_err(|e| LoadError::Read {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    let registry = shadeloom_techniques::registry();
+    let graph = shadeloom_core::material::load_str(&text, &path, &registry)
+        .map_err(|e| LoadError::Material(e.to_string()))?;
+    let hosts = shadeloom_core::Hosts::with_std();
+    let bevy_host = hosts
+        .get(host_name)
+        .expect("core registers both Bevy hosts");
+    let compiled = shadeloom_core::compile_for(&graph, &host::mesh_attributes(), bevy_host)?;
+    let wesl = shadeloom_core::back::write(&compiled, Target::Wgsl)?
+        .into_iter()
+        .find(|f| f.extension == "wesl")
+        .and_then(|f| f.contents.text().map(str::to_string))
+        .expect("core's Bevy hosts write a .wesl file");
+    let shader_path = format!("{path}.wesl");
+    let shader = load_context.add_labeled_asset("shader", Shader::from_wesl(wesl, shader_path));
+
+    let reflection = &compiled.reflection;
+    let mut textures = Vec::new();
+    for b in &reflection.bindings {
+        let BindingKind::Texture { texture, .. } = &b.kind else {
+            continue;
+        };
+        // Roles (`@environment`) and generated patterns are the app's to set.
+        let image = (!texture.source.starts_with('@') && texture.dimension == TextureDimension::D2)
+            .then(|| {
+                let sampler = sampler_descriptor(reflection, &b.name);
+                let srgb = texture.color_space == ColorSpace::Srgb;
+                let file = load_context
+                    .path()
+                    .resolve_embed_str(&texture.source)
+                    .unwrap_or_else(|_| texture.source.clone().into());
+                load_context
+                    .load_builder()
+                    .with_settings(move |s: &mut ImageLoaderSettings| {
+                        s.is_srgb = srgb;
+                        s.sampler = ImageSampler::Descriptor(sampler.clone());
+                    })
+                    .load(file)
+            });
+        textures.push((b.name.clone(), image));
+    }
+    Ok(LoadedRon {
+        compiled,
+        shader,
+        textures,
+    })
 }
 
 /// The sampler state the reflection's `sampling` asks of texture binding `texture` (`t0`,

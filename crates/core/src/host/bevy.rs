@@ -415,7 +415,7 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     // The body: core's function-shape WGSL, emitted without a header of its own.
     w.push_str(&material.wgsl);
     w.push('\n');
-    write_bindings(&mut w, r, 0);
+    write_bindings(&mut w, &layout(r));
     let surface_local = "surface";
     let _ = writeln!(
         w,
@@ -460,17 +460,16 @@ pub(crate) fn write_view_imports(w: &mut String, r: &Reflection, feeds: &[&Surfa
 }
 
 /// The material's bind group declarations (the material block, each texture and sampler) at
-/// the reflection's binding numbers plus `base` (0 for a `Material`, 100 for a
-/// `MaterialExtension`, whose base material owns the low numbers).
-pub(crate) fn write_bindings(w: &mut String, r: &Reflection, base: u32) {
-    for b in layout(r) {
+/// `layout`'s numbers: [`layout`] for a `Material`, `bevy_lit::extension_layout` (from 100
+/// up) for a `MaterialExtension`, whose base material owns the low numbers.
+pub(crate) fn write_bindings(w: &mut String, layout: &[BevyBinding]) {
+    for b in layout {
         let ty = match &b.kind {
             BevyBindingKind::Uniform { .. } => {
                 let _ = writeln!(
                     w,
                     "@group(constants::MATERIAL_BIND_GROUP) @binding({}) var<uniform> {}: {MATERIAL_STRUCT};",
-                    base + b.binding,
-                    b.wgsl_name
+                    b.binding, b.wgsl_name
                 );
                 continue;
             }
@@ -483,8 +482,7 @@ pub(crate) fn write_bindings(w: &mut String, r: &Reflection, base: u32) {
         let _ = writeln!(
             w,
             "@group(constants::MATERIAL_BIND_GROUP) @binding({}) var {}: {ty};",
-            base + b.binding,
-            b.wgsl_name
+            b.binding, b.wgsl_name
         );
     }
 }

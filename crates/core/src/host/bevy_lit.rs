@@ -11,7 +11,7 @@
 //! | `uv` | vec2 | `VertexOutput.uv` before `pbr_input_from_standard_material`: every StandardMaterial texture reads the shifted UV (parallax) |
 //! | `normal` | vec3 | `PbrInput.N` (world space, normalized); `world_normal` (shadow bias) stays the mesh's |
 //! | `base_color` | vec3 / vec4 | `PbrInput.material.base_color` (a vec3 keeps the StandardMaterial's alpha) |
-//! | `occlusion` | f32 | multiplies `PbrInput.diffuse_occlusion` and `specular_occlusion` (after the occlusion texture and SSAO) |
+//! | `occlusion` | f32 / vec3 | multiplies `PbrInput.diffuse_occlusion` and `specular_occlusion` (after the occlusion texture and SSAO; a vec3, ao-modulate's `visibility`, gives the specular term its mean) |
 //! | `emissive` | vec3 | `PbrInput.material.emissive` (rgb; its alpha stays) |
 //! | `metallic` | f32 | `PbrInput.material.metallic` |
 //! | `roughness` | f32 | `PbrInput.material.perceptual_roughness` |
@@ -23,33 +23,132 @@
 //! The body is core's function shape, as for the `bevy` host, and reads the same `Surface`
 //! values from Bevy's `VertexOutput` and view ([`super::bevy::SURFACE_FEEDS`]). The material's
 //! own bindings take the material bind group's numbers from 100 up, where a
-//! `MaterialExtension`'s bindings go (the StandardMaterial's own sit below).
+//! `MaterialExtension`'s bindings go (the StandardMaterial's own sit below), in a fixed layout
+//! ([`extension_layout`]): `ExtendedMaterial` lays its bind group out once per Rust type, so
+//! one extension type can serve every graph only if every graph fits one layout.
 //!
 //! Only the forward pass is written: Bevy's prepass (depth, normals for SSAO) and deferred
 //! passes run the StandardMaterial's own shaders, so SSAO and deferred lighting see the
-//! mesh's normal, not the `normal` slot. The `AsBindGroup` Rust for the extension is not
-//! written yet; the WESL is checked by composing it with the real bevy_pbr 0.20.1
-//! (tests/hosts/bevy.rs).
+//! mesh's normal, not the `normal` slot. The `AsBindGroup` for the extension is
+//! `shadeloom_bevy::ShadeloomExtension` (one Rust type for every graph, laid out by
+//! [`extension_layout`]); the WESL is checked by composing it with the real bevy_pbr 0.20.1
+//! (tests/hosts/bevy_lit.rs); that crate's `tests/lit.rs` draws it in a headless Bevy app
+//! against Bevy's own normal mapping, occlusion texture and shadows.
 
 use super::Host;
 use super::bevy::{
-    FORWARD_IO, MATERIAL_BIND_GROUP, call_arguments, surface_feeds, write_bindings,
-    write_mesh_needs, write_surface_fill, write_view_imports,
+    BevyBinding, BevyBindingKind, FORWARD_IO, MATERIAL_BIND_GROUP, call_arguments, layout,
+    surface_feeds, write_bindings, write_mesh_needs, write_surface_fill, write_view_imports,
 };
 use super::slot::{Slot, check_slot, slot_names};
 use crate::back::{ShaderContents, ShaderFile, Target};
 use crate::compiled::CompiledMaterial;
 use crate::emit::{HostInterface, Shape};
-use crate::error::CompileError;
+use crate::error::{CompileError, GraphError, NodeAt};
 use crate::reflect::{Conventions, TargetNames, TargetSlot};
+use crate::signature::TextureDimension;
 use crate::types::ValueType;
 use std::fmt::Write as _;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct BevyLit;
 
-/// Where a `MaterialExtension`'s bindings start in the material bind group.
+/// Where a `MaterialExtension`'s bindings start in the material bind group: the material
+/// block (`var<uniform>`, any size) sits here.
 pub const EXTENSION_BINDING_BASE: u32 = 100;
+
+/// The extension's 2D texture slots: the material's texture `k` (in the reflection's order) at
+/// binding `101 + 2k`, its filtering sampler at `102 + 2k`. Enough for a normal map, a height
+/// map, an occlusion map and one more; slots a material leaves empty get Bevy's fallback
+/// image, so every graph binds the same layout.
+pub const EXTENSION_TEXTURE_SLOTS: u32 = 4;
+
+/// Binding of the extension's texture slot `slot`; its sampler is the next one.
+pub fn extension_texture_binding(slot: u32) -> u32 {
+    EXTENSION_BINDING_BASE + 1 + 2 * slot
+}
+
+/// The material's bindings in the extension's fixed layout (see [`EXTENSION_TEXTURE_SLOTS`]):
+/// the material block at 100, texture `k` and its sampler at `101 + 2k`, `102 + 2k`. A cube
+/// texture, or more 2D textures than there are slots, is an error naming the texture's node
+/// (its entry in the RON `textures`).
+pub fn extension_layout(material: &CompiledMaterial) -> Result<Vec<BevyBinding>, CompileError> {
+    let standalone = layout(&material.reflection);
+    let node_of = |texture: &str| {
+        material
+            .reflection
+            .bindings
+            .iter()
+            .find(|b| b.name == texture)
+            .and_then(|b| b.nodes.first())
+            .and_then(|id| material.source_map.node(id).cloned())
+            .unwrap_or_else(|| NodeAt::unlocated(&material.name))
+    };
+    // The standalone layout's texture binding -> the extension's.
+    let mut moved = Vec::new();
+    let mut out = Vec::with_capacity(standalone.len());
+    for b in &standalone {
+        match b.kind {
+            BevyBindingKind::Uniform { .. } => out.push(BevyBinding {
+                binding: EXTENSION_BINDING_BASE,
+                ..b.clone()
+            }),
+            BevyBindingKind::Texture { dimension, .. } => {
+                let slot = moved.len() as u32;
+                let message = if dimension != TextureDimension::D2 {
+                    Some(format!(
+                        "texture `{}` is a cube map; the Bevy extension's texture slots are 2D",
+                        b.wgsl_name
+                    ))
+                } else if slot >= EXTENSION_TEXTURE_SLOTS {
+                    Some(format!(
+                        "texture `{}` is the material's texture {}; the Bevy extension has \
+                         {EXTENSION_TEXTURE_SLOTS} texture slots",
+                        b.wgsl_name,
+                        slot + 1
+                    ))
+                } else {
+                    None
+                };
+                if let Some(message) = message {
+                    return Err(GraphError::BadNode {
+                        node: node_of(&b.wgsl_name),
+                        message,
+                    }
+                    .into());
+                }
+                let binding = extension_texture_binding(slot);
+                moved.push((b.binding, binding));
+                out.push(BevyBinding {
+                    binding,
+                    kind: BevyBindingKind::Texture {
+                        dimension,
+                        sampler_binding: binding + 1,
+                    },
+                    ..b.clone()
+                });
+            }
+            BevyBindingKind::Sampler { .. } => {}
+        }
+    }
+    for b in &standalone {
+        if let BevyBindingKind::Sampler { texture_binding } = b.kind {
+            let Some(&(_, texture)) = moved.iter().find(|(from, _)| *from == texture_binding)
+            else {
+                continue;
+            };
+            out.push(BevyBinding {
+                binding: texture + 1,
+                kind: BevyBindingKind::Sampler {
+                    texture_binding: texture,
+                },
+                ..b.clone()
+            });
+        }
+    }
+    out.sort_by_key(|b| b.binding);
+    Ok(out)
+}
 
 /// Bevy's PBR modules the fragment calls.
 const PBR_FRAGMENT: &str = "bevy_pbr::render::pbr_fragment";
@@ -73,7 +172,7 @@ const SLOTS: &[Slot] = &[
     },
     Slot {
         output: "occlusion",
-        types: &[ValueType::F32],
+        types: &[ValueType::F32, ValueType::Vec3],
         feeds: "PbrInput.diffuse_occlusion, PbrInput.specular_occlusion",
     },
     Slot {
@@ -143,18 +242,22 @@ impl Host for BevyLit {
     }
     /// Bevy's group and binding of each of the material's own bindings (from 100 up).
     fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {
-        let bindings = super::bevy::layout(&material.reflection)
+        let standalone = layout(&material.reflection);
+        let bindings = extension_layout(material)?
             .into_iter()
             .map(|b| TargetSlot {
                 group: crate::reflect::MATERIAL_GROUP,
-                binding: b.binding,
+                // The reflection's own number for the binding (the shader's name is the same).
+                binding: standalone
+                    .iter()
+                    .find(|s| s.wgsl_name == b.wgsl_name)
+                    .map_or(b.binding, |s| s.binding),
                 name: Some(b.wgsl_name.clone()),
                 set: Some(MATERIAL_BIND_GROUP),
-                slot: Some(EXTENSION_BINDING_BASE + b.binding),
+                slot: Some(b.binding),
                 note: Some(format!(
                     "the extension's binding {} (field {})",
-                    EXTENSION_BINDING_BASE + b.binding,
-                    b.field
+                    b.binding, b.field
                 )),
                 ..TargetSlot::default()
             })
@@ -207,7 +310,7 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     w.push('\n');
     w.push_str(&material.wgsl);
     w.push('\n');
-    write_bindings(&mut w, r, EXTENSION_BINDING_BASE);
+    write_bindings(&mut w, &extension_layout(material)?);
     let surface_local = "surface";
     w.push_str(
         "\n@fragment\nfn fragment(mesh: VertexOutput, @builtin(front_facing) is_front: bool) \
@@ -236,11 +339,18 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
         };
         let _ = writeln!(w, "    pbr_input.material.base_color = {value};");
     }
-    if let Some((o, _)) = call("occlusion") {
+    if let Some((o, ty)) = call("occlusion") {
+        // Bevy's diffuse occlusion is a colour, its specular occlusion one number: a vec3
+        // (ao-modulate's `visibility`, coloured by its multi-bounce fit) gives the latter its
+        // mean.
+        let specular = match ty {
+            ValueType::Vec3 => "dot(occlusion, vec3<f32>(1.0 / 3.0))",
+            _ => "occlusion",
+        };
         let _ = writeln!(
             w,
             "    let occlusion = {o};\n    pbr_input.diffuse_occlusion *= occlusion;\n    \
-             pbr_input.specular_occlusion *= occlusion;"
+             pbr_input.specular_occlusion *= {specular};"
         );
     }
     if let Some((e, _)) = call("emissive") {

@@ -1,0 +1,631 @@
+//! The engine-lit extension against Bevy's own features: a headless Bevy 0.20 app (lavapipe
+//! through Bevy's wgpu) draws pairs of pictures, one with a shadeloom material as the
+//! `ShadeloomExtension` of a `StandardMaterial`, one with the StandardMaterial feature that
+//! does the same thing, and compares them.
+//!
+//! - `normal`: perturb-normal (tests/lit/bump.ron) against `normal_map_texture` over the same
+//!   map, on a UV sphere with generated tangents under one directional light;
+//! - `occlusion`: ao-modulate's visibility from an AO map (ao.ron) against
+//!   `occlusion_texture`, lit by ambient light only (what occlusion darkens);
+//! - `shadow`: a point light and a shadow-casting cube over a plane whose extension feeds only
+//!   the base colour (albedo.ron) against the same scene with a StandardMaterial plane
+//!   (`base_color_texture`): the shadow is Bevy's on both.
+//!
+//! Each comparison has a control that must fail it: the StandardMaterial's normal map read with
+//! `flip_normal_map_y`, no occlusion texture, the point light's shadows off. A comparison counts
+//! only when enough of the picture is drawn, and the shadow scene checks that its shadow is
+//! there. Also: a material with an output Bevy has no `PbrInput` field for fails to load,
+//! naming its node.
+//!
+//! Run with `render-check.sh` (or `cargo +nightly test --ignore-rust-version --test lit`); it
+//! writes the pictures to target/tmp/bevy-lit-check.
+
+use bevy::app::PluginsState;
+use bevy::asset::{LoadState, RenderAssetUsages};
+use bevy::camera::visibility::RenderLayers;
+use bevy::camera::{ClearColorConfig, Exposure, RenderTarget};
+use bevy::image::ImageSamplerDescriptor;
+use bevy::image::{ImageAddressMode, ImageFilterMode, ImageLoaderSettings, ImageSampler};
+use bevy::light::{GlobalAmbientLight, PointLightShadowMap};
+use bevy::prelude::*;
+use bevy::render::RenderPlugin;
+use bevy::render::gpu_readback::{Readback, ReadbackComplete};
+use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
+use bevy::render::view::{DebandDither, Msaa, Tonemapping};
+use shadeloom_bevy::{ShadeloomExtension, ShadeloomLit, ShadeloomPlugin};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+const SIZE: u32 = 64;
+const CLEAR: [u8; 4] = [0, 0, 0, 255];
+const STABLE_FRAMES: usize = 4;
+const MAX_FRAMES: usize = 2000;
+/// A comparison counts only with this many drawn pixels (of 4096) on both sides.
+const MIN_DRAWN: usize = 800;
+
+/// What a mesh draws with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Look {
+    /// The extension from `tests/lit/<file>` over the scene's StandardMaterial.
+    Extension(&'static str),
+    /// The scene's StandardMaterial with its own feature on.
+    Standard,
+    /// The control: the feature on with the wrong convention, or off.
+    Control,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Scene {
+    Normal,
+    Occlusion,
+    Shadow,
+}
+
+#[derive(Clone, Debug)]
+struct Case {
+    scene: Scene,
+    look: Look,
+}
+
+impl Case {
+    fn label(&self) -> String {
+        format!("{:?}/{:?}", self.scene, self.look)
+    }
+}
+
+fn cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for (scene, file) in [
+        (Scene::Normal, "bump.ron"),
+        (Scene::Occlusion, "ao.ron"),
+        (Scene::Shadow, "albedo.ron"),
+    ] {
+        for look in [Look::Extension(file), Look::Standard, Look::Control] {
+            out.push(Case { scene, look });
+        }
+    }
+    out
+}
+
+/// The asset folder: this file's materials and the textures written next to them.
+fn asset_dir() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = std::env::var_os("SHADELOOM_BEVY_LIT_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target/tmp/bevy-lit-check"));
+    std::fs::create_dir_all(&dir).unwrap();
+    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/lit")).unwrap()
+    {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, dir.join(path.file_name().unwrap())).unwrap();
+    }
+    dir
+}
+
+fn save_rgba8(path: &Path, size: u32, rgba: Vec<u8>, format: TextureFormat) {
+    Image::new(
+        Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        rgba,
+        format,
+        RenderAssetUsages::MAIN_WORLD,
+    )
+    .try_into_dynamic()
+    .unwrap()
+    .save(path)
+    .unwrap();
+}
+
+/// The input textures, 64 x 64, each written twice (`x.png` for the extension, `x_std.png` for
+/// the StandardMaterial, so each side loads its own image with its own settings):
+/// - `normal`: a grid of round bumps, OpenGL-style (green = +v);
+/// - `ao`: occlusion 0.15 in the creases between the bumps, 1 on top, red channel;
+/// - `albedo`: a checker of two colours.
+fn write_textures(dir: &Path) {
+    let n = 64usize;
+    let mut normal = Vec::with_capacity(n * n * 4);
+    let mut ao = Vec::with_capacity(n * n * 4);
+    let mut albedo = Vec::with_capacity(n * n * 4);
+    let tau = std::f32::consts::TAU;
+    for y in 0..n {
+        for x in 0..n {
+            let (u, v) = ((x as f32 + 0.5) / n as f32, (y as f32 + 0.5) / n as f32);
+            // h = sin(4 tau u) sin(4 tau v) / 4; the normal is (-dh/du, dh/dv, 1) scaled: v
+            // grows downwards in the image while green is up.
+            let k = 0.35;
+            let dhdu = k * (4.0 * tau * u).cos() * (4.0 * tau * v).sin();
+            let dhdv = k * (4.0 * tau * u).sin() * (4.0 * tau * v).cos();
+            let nn = Vec3::new(-dhdu, dhdv, 1.0).normalize();
+            let enc = |c: f32| ((c * 0.5 + 0.5) * 255.0).round() as u8;
+            normal.extend([enc(nn.x), enc(nn.y), enc(nn.z), 255]);
+            let h = (4.0 * tau * u).sin() * (4.0 * tau * v).sin();
+            let occ = (0.15 + 0.85 * (0.5 + 0.5 * h)).clamp(0.0, 1.0);
+            let o = (occ * 255.0).round() as u8;
+            ao.extend([o, o, o, 255]);
+            let checker = ((x / 8) + (y / 8)) % 2 == 0;
+            albedo.extend(if checker {
+                [230, 200, 150, 255]
+            } else {
+                [90, 140, 200, 255]
+            });
+        }
+    }
+    for (name, data, format) in [
+        ("normal", normal, TextureFormat::Rgba8Unorm),
+        ("ao", ao, TextureFormat::Rgba8Unorm),
+        ("albedo", albedo, TextureFormat::Rgba8UnormSrgb),
+    ] {
+        save_rgba8(&dir.join(format!("{name}.png")), 64, data.clone(), format);
+        save_rgba8(&dir.join(format!("{name}_std.png")), 64, data, format);
+    }
+}
+
+/// The sampler the extension's loader gives a `repeat` texture
+/// (`shadeloom_bevy::sampler_descriptor`): the StandardMaterial's copy gets the same.
+fn repeat_linear() -> ImageSamplerDescriptor {
+    ImageSamplerDescriptor {
+        address_mode_u: ImageAddressMode::Repeat,
+        address_mode_v: ImageAddressMode::Repeat,
+        address_mode_w: ImageAddressMode::Repeat,
+        mag_filter: ImageFilterMode::Linear,
+        min_filter: ImageFilterMode::Linear,
+        mipmap_filter: ImageFilterMode::Linear,
+        ..default()
+    }
+}
+
+#[derive(Default)]
+struct Progress {
+    frames: Vec<Vec<u8>>,
+}
+
+#[derive(Resource, Clone)]
+struct Shared {
+    cases: Vec<Case>,
+    progress: Arc<Mutex<Vec<Progress>>>,
+    failed_load: Arc<Mutex<Option<Handle<ShadeloomExtension>>>>,
+}
+
+fn load_std(assets: &AssetServer, file: &'static str, srgb: bool) -> Handle<Image> {
+    assets
+        .load_builder()
+        .with_settings(move |s: &mut ImageLoaderSettings| {
+            s.is_srgb = srgb;
+            s.sampler = ImageSampler::Descriptor(repeat_linear());
+        })
+        .load(file)
+}
+
+fn setup(
+    mut commands: Commands,
+    shared: Res<Shared>,
+    assets: Res<AssetServer>,
+    mut images: ResMut<Assets<Image>>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+) {
+    let exposure = Exposure::default();
+    let sphere = meshes.add(
+        Sphere::new(1.0)
+            .mesh()
+            .uv(48, 24)
+            .with_generated_tangents()
+            .unwrap(),
+    );
+    let plane = meshes.add(
+        Plane3d::new(Vec3::Y, Vec2::splat(2.0))
+            .mesh()
+            .build()
+            .with_generated_tangents()
+            .unwrap(),
+    );
+    let cube = meshes.add(Cuboid::new(0.8, 0.8, 0.8));
+    let cube_material = materials.add(StandardMaterial {
+        base_color: Color::srgb(0.8, 0.8, 0.8),
+        ..default()
+    });
+    *shared.failed_load.lock().unwrap() = Some(assets.load("unlit_color.ron"));
+    for (i, case) in shared.cases.iter().enumerate() {
+        let layer = RenderLayers::layer(i + 1);
+        // Every case has its own place as well as its own layer: a point light reaches 20 m.
+        let origin = Vec3::new(100.0 * i as f32, 0.0, 0.0);
+        let mut target = Image::new_target_texture(SIZE, SIZE, TextureFormat::Rgba8UnormSrgb, None);
+        target.texture_descriptor.usage |= TextureUsages::COPY_SRC;
+        let target = images.add(target);
+        let (eye, look_at) = match case.scene {
+            Scene::Normal | Scene::Occlusion => (Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO),
+            Scene::Shadow => (Vec3::new(0.0, 4.0, 4.0), Vec3::new(0.0, 0.0, 0.3)),
+        };
+        commands.spawn((
+            Camera3d::default(),
+            Camera {
+                order: i as isize,
+                clear_color: ClearColorConfig::Custom(Color::BLACK),
+                ..default()
+            },
+            RenderTarget::Image(target.clone().into()),
+            Projection::Perspective(PerspectiveProjection {
+                fov: 45f32.to_radians(),
+                aspect_ratio: 1.0,
+                ..default()
+            }),
+            Transform::from_translation(origin + eye).looking_at(origin + look_at, Vec3::Y),
+            Tonemapping::None,
+            DebandDither::Disabled,
+            Msaa::Off,
+            exposure,
+            layer.clone(),
+        ));
+        let progress = shared.progress.clone();
+        commands
+            .spawn(Readback::texture(target))
+            .observe(move |event: On<ReadbackComplete>| {
+                let mut progress = progress.lock().unwrap();
+                let frames = &mut progress[i].frames;
+                frames.push(event.data.clone());
+                if frames.len() > STABLE_FRAMES + 1 {
+                    frames.remove(0);
+                }
+            });
+
+        // The scene's StandardMaterial, and the feature the extension stands in for.
+        let (base, mesh) = match case.scene {
+            Scene::Normal => {
+                let base = StandardMaterial {
+                    base_color: Color::srgb(0.8, 0.75, 0.7),
+                    perceptual_roughness: 0.45,
+                    ..default()
+                };
+                let with_map = StandardMaterial {
+                    normal_map_texture: Some(load_std(&assets, "normal_std.png", false)),
+                    // The control reads the map DirectX-style.
+                    flip_normal_map_y: case.look == Look::Control,
+                    ..base.clone()
+                };
+                (
+                    if matches!(case.look, Look::Extension(_)) {
+                        base
+                    } else {
+                        with_map
+                    },
+                    &sphere,
+                )
+            }
+            Scene::Occlusion => {
+                let base = StandardMaterial {
+                    base_color: Color::srgb(0.8, 0.75, 0.7),
+                    perceptual_roughness: 0.6,
+                    ..default()
+                };
+                let with_map = StandardMaterial {
+                    occlusion_texture: Some(load_std(&assets, "ao_std.png", false)),
+                    ..base.clone()
+                };
+                (
+                    if case.look == Look::Standard {
+                        with_map
+                    } else {
+                        base
+                    },
+                    &sphere,
+                )
+            }
+            Scene::Shadow => {
+                let base = StandardMaterial {
+                    base_color: Color::WHITE,
+                    perceptual_roughness: 0.8,
+                    ..default()
+                };
+                let with_texture = StandardMaterial {
+                    base_color_texture: Some(load_std(&assets, "albedo_std.png", true)),
+                    ..base.clone()
+                };
+                (
+                    if matches!(case.look, Look::Extension(_)) {
+                        base
+                    } else {
+                        with_texture
+                    },
+                    &plane,
+                )
+            }
+        };
+        let mut entity = commands.spawn((
+            Mesh3d(mesh.clone()),
+            Transform::from_translation(origin),
+            layer.clone(),
+        ));
+        match case.look {
+            Look::Extension(file) => entity.insert(ShadeloomLit {
+                base,
+                extension: assets.load(file),
+            }),
+            _ => entity.insert(MeshMaterial3d(materials.add(base))),
+        };
+        match case.scene {
+            Scene::Normal => {
+                commands.spawn((
+                    DirectionalLight {
+                        illuminance: 1.0 / exposure.exposure(),
+                        shadow_maps_enabled: false,
+                        ..default()
+                    },
+                    Transform::IDENTITY.looking_to(Vec3::new(-0.6, -0.5, -0.8), Vec3::Y),
+                    layer.clone(),
+                ));
+            }
+            Scene::Occlusion => {}
+            Scene::Shadow => {
+                commands.spawn((
+                    Mesh3d(cube.clone()),
+                    MeshMaterial3d(cube_material.clone()),
+                    Transform::from_translation(origin + Vec3::new(0.0, 0.6, 0.0)),
+                    layer.clone(),
+                ));
+                commands.spawn((
+                    PointLight {
+                        intensity: 60_000.0,
+                        range: 20.0,
+                        shadow_maps_enabled: case.look != Look::Control,
+                        ..default()
+                    },
+                    Transform::from_translation(origin + Vec3::new(0.7, 2.6, -0.4)),
+                    layer.clone(),
+                ));
+            }
+        }
+    }
+}
+
+struct Compared {
+    over: usize,
+    worst: u8,
+    mean: f64,
+    drawn: usize,
+}
+
+fn compare(a: &[u8], b: &[u8], tolerance: u8) -> Compared {
+    let drawn = |p: &[u8]| p != CLEAR;
+    let mut over = 0;
+    let mut worst = 0;
+    let mut sum = 0u64;
+    let mut both_drawn = 0;
+    for (pa, pb) in a.chunks(4).zip(b.chunks(4)) {
+        if drawn(pa) && drawn(pb) {
+            both_drawn += 1;
+        }
+        let d = pa
+            .iter()
+            .zip(pb)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap();
+        sum += pa
+            .iter()
+            .zip(pb)
+            .map(|(x, y)| u64::from(x.abs_diff(*y)))
+            .sum::<u64>();
+        worst = worst.max(d);
+        if d > tolerance {
+            over += 1;
+        }
+    }
+    Compared {
+        over,
+        worst,
+        mean: sum as f64 / a.len() as f64,
+        drawn: both_drawn,
+    }
+}
+
+/// Per scene: the tolerance (per channel, out of 255) and how many pixels may exceed it.
+/// Chosen from the two shaders' differences, not yet measured: the first run prints each
+/// comparison's worst and mean difference (record them in the crate README and tighten or
+/// justify these).
+fn tolerance(scene: Scene) -> (u8, usize) {
+    match scene {
+        // shadeloom normalizes the interpolated normal and tangent before building the frame
+        // (perturb_normal.rs), Bevy's MikkTSpace path uses them as interpolated: a rounding-level
+        // difference on this 48 x 24 sphere.
+        Scene::Normal => (2, 0),
+        // The same texel read the same way, multiplied into the same term.
+        Scene::Occlusion => (1, 0),
+        // The same shader but the base colour source.
+        Scene::Shadow => (1, 0),
+    }
+}
+
+#[test]
+fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
+    let dir = asset_dir();
+    write_textures(&dir);
+    let cases = cases();
+    let shared = Shared {
+        progress: Arc::new(Mutex::new(
+            cases.iter().map(|_| Progress::default()).collect(),
+        )),
+        cases: cases.clone(),
+        failed_load: Arc::new(Mutex::new(None)),
+    };
+    let progress = shared.progress.clone();
+    let failed_load = shared.failed_load.clone();
+    let mut app = App::new();
+    app.add_plugins(
+        DefaultPlugins
+            .set(AssetPlugin {
+                file_path: dir.to_string_lossy().into_owned(),
+                watch_for_changes_override: Some(false),
+                ..default()
+            })
+            .set(RenderPlugin {
+                synchronous_pipeline_compilation: true,
+                ..default()
+            }),
+    )
+    .add_plugins(ShadeloomPlugin)
+    .insert_resource(GlobalAmbientLight {
+        color: Color::WHITE,
+        // Lights the occlusion scene alone (and the others a little, on both sides alike).
+        brightness: 0.5 / Exposure::default().exposure(),
+        ..default()
+    })
+    .insert_resource(PointLightShadowMap { size: 256 })
+    .insert_resource(shared)
+    .add_systems(Startup, setup);
+    while app.plugins_state() == PluginsState::Adding {
+        bevy::tasks::tick_global_task_pools_on_main_thread();
+    }
+    app.finish();
+    app.cleanup();
+
+    let started = std::time::Instant::now();
+    let mut frames = 0;
+    loop {
+        app.update();
+        frames += 1;
+        let progress = progress.lock().unwrap();
+        let settled = progress.iter().all(|p| {
+            p.frames.len() > STABLE_FRAMES
+                && p.frames.windows(2).all(|w| w[0] == w[1])
+                && p.frames.last().unwrap().chunks(4).any(|px| px != CLEAR)
+        });
+        if settled || frames >= MAX_FRAMES {
+            break;
+        }
+    }
+    println!(
+        "{frames} frames in {:.1} s",
+        started.elapsed().as_secs_f32()
+    );
+
+    let mut failures = Vec::new();
+
+    // An output Bevy's PbrInput has no field for: the load fails, naming the node.
+    let handle = failed_load.lock().unwrap().clone().unwrap();
+    match app.world().resource::<AssetServer>().load_state(&handle) {
+        LoadState::Failed(e) => {
+            let message = e.to_string();
+            println!("unlit_color.ron: {message}");
+            if !(message.contains("node `base`") && message.contains("no slot")) {
+                failures.push(format!(
+                    "unlit_color.ron failed without naming its node: {message}"
+                ));
+            }
+        }
+        other => failures.push(format!("unlit_color.ron loaded as an extension: {other:?}")),
+    }
+
+    let last: Vec<Option<Vec<u8>>> = progress
+        .lock()
+        .unwrap()
+        .iter()
+        .map(|p| p.frames.last().cloned())
+        .collect();
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let image = |case: &Case| {
+        let i = cases
+            .iter()
+            .position(|c| c.scene == case.scene && c.look == case.look)
+            .unwrap();
+        let pixels = last[i]
+            .clone()
+            .unwrap_or_else(|| panic!("{}: never read back", case.label()));
+        assert_eq!(
+            pixels.len(),
+            (SIZE * SIZE * 4) as usize,
+            "{}: 256-byte rows",
+            case.label()
+        );
+        save_rgba8(
+            &out.join(format!(
+                "{}.png",
+                format!("{:?}_{:?}", case.scene, case.look).replace(['(', ')', '"', '.'], "_")
+            )),
+            SIZE,
+            pixels.clone(),
+            TextureFormat::Rgba8UnormSrgb,
+        );
+        pixels
+    };
+    let mut compared = 0;
+    for scene in [Scene::Normal, Scene::Occlusion, Scene::Shadow] {
+        let of = |look: fn(&Look) -> bool| {
+            cases
+                .iter()
+                .find(|c| c.scene == scene && look(&c.look))
+                .unwrap()
+                .clone()
+        };
+        let extension = image(&of(|l| matches!(l, Look::Extension(_))));
+        let standard = image(&of(|l| *l == Look::Standard));
+        let control = image(&of(|l| *l == Look::Control));
+        let (tol, allowed) = tolerance(scene);
+        let same = compare(&extension, &standard, tol);
+        let broken = compare(&control, &standard, tol);
+        println!(
+            "{scene:?}: extension vs StandardMaterial: {} pixels both drawn, {} over {tol}/255, \
+             worst {}/255, mean {:.3}/255; control vs StandardMaterial: {} over, worst {}/255, \
+             mean {:.3}/255",
+            same.drawn, same.over, same.worst, same.mean, broken.over, broken.worst, broken.mean
+        );
+        if same.drawn < MIN_DRAWN {
+            failures.push(format!(
+                "{scene:?}: only {} pixels drawn on both sides",
+                same.drawn
+            ));
+            continue;
+        }
+        if same.over > allowed {
+            failures.push(format!(
+                "{scene:?}: {} pixels over {tol}/255 (worst {}/255)",
+                same.over, same.worst
+            ));
+        }
+        // The control must fail by more than a few rounding pixels.
+        if broken.over < 50 {
+            failures.push(format!(
+                "{scene:?}: the control differs in only {} pixels; the comparison cannot see it",
+                broken.over
+            ));
+        }
+        compared += 1;
+    }
+    // The shadow is there: the shadowed picture is darker than the control without shadows.
+    let luminance = |p: &[u8]| {
+        p.chunks(4)
+            .map(|c| u64::from(c[0]) + u64::from(c[1]) + u64::from(c[2]))
+            .sum::<u64>()
+    };
+    let shadowed = image(&Case {
+        scene: Scene::Shadow,
+        look: Look::Standard,
+    });
+    let unshadowed = image(&Case {
+        scene: Scene::Shadow,
+        look: Look::Control,
+    });
+    let darker = shadowed
+        .chunks(4)
+        .zip(unshadowed.chunks(4))
+        .filter(|(a, b)| {
+            u32::from(a[0]) + u32::from(a[1]) + u32::from(a[2]) + 30
+                < u32::from(b[0]) + u32::from(b[1]) + u32::from(b[2])
+        })
+        .count();
+    println!(
+        "Shadow: {darker} pixels darker by more than 30/765 with shadows on (sum {} vs {})",
+        luminance(&shadowed),
+        luminance(&unshadowed)
+    );
+    if darker < 100 {
+        failures.push(format!("Shadow: only {darker} pixels in shadow"));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_eq!(compared, 3, "every scene compared");
+    std::mem::forget(app);
+}
