@@ -1,6 +1,6 @@
 //! The `three` host in three.js (npm `three` 0.187.0, `tests/hosts/three/package.json`,
 //! installed by `.ci/run` with `npm ci`) in headless Chromium: each example material's
-//! generated module is imported by a page that renders it as a three.js user would
+//! generated module is imported, in turn, by one page that renders it as a three.js user would
 //! (`three/harness.js`: a `BufferGeometry` from the harness quad's mesh data under three's
 //! attribute names, three's `PerspectiveCamera`, `DirectionalLight` and `PointLight`,
 //! `mesh.material = createMaterial(THREE, textures)`), and the picture must match the wgpu
@@ -194,24 +194,36 @@ pub(super) fn three_module() -> Option<PathBuf> {
     None
 }
 
-/// The page: the case, then a module importing three, the generated module and the harness.
-fn page(case: &serde_json::Value, three: &Path, generated: &Path) -> String {
+/// The page: the cases (each naming its generated module), then a module importing three and
+/// the harness, which renders the cases one after another. A timer keeps Chromium's virtual
+/// clock ticking while the page works, so `--dump-dom` waits for every case.
+fn page(cases: &[serde_json::Value], three: &Path) -> String {
     let harness = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three/harness.js");
-    let json = case.to_string().replace("</", "<\\/");
+    let json = serde_json::Value::from(cases.to_vec())
+        .to_string()
+        .replace("</", "<\\/");
     format!(
         "<!doctype html><html><body><pre id=\"out\">NOT RUN</pre>\
-         <script>window.CASE = {json};</script>\
+         <script>window.CASES = {json};</script>\
          <script type=\"module\">\
          import * as THREE from \"file://{}\";\
-         import * as M from \"file://{}\";\
          import {{ report }} from \"file://{}\";\
-         report(THREE, M, window.CASE);\
+         const keepAlive = setInterval(() => {{}}, 1);\
+         await report(THREE, window.CASES);\
+         clearInterval(keepAlive);\
          </script></body></html>",
         three.display(),
-        generated.display(),
         harness.display()
     )
 }
+
+/// The Chromium flags of the three.js pages: file modules, and a virtual clock for
+/// `--dump-dom` to wait on: the page's timer ticks it (a millisecond a tick, while the page
+/// waits on a module import) until every case is done, far under this budget.
+pub(super) const PAGE_FLAGS: [&str; 2] = [
+    "--allow-file-access-from-files",
+    "--virtual-time-budget=1000000",
+];
 
 #[test]
 fn three_host_renders_like_wgpu_in_three_js() {
@@ -281,10 +293,11 @@ fn three_host_renders_like_wgpu_in_three_js() {
         });
     }
 
-    let mut tally = browser::Tally::default();
-    let mut controls = 0;
+    // Every case is rendered with wgpu first, then the browser renders them all in one page
+    // (one Chromium start); each case also gets a page of its own to open when it fails.
+    let mut pending = Vec::new();
+    let mut page_cases = Vec::new();
     for (i, case) in cases.iter().enumerate() {
-        let name = case.name();
         let m = compile_with(&case.material, "three");
         let exception = EXCEPTIONS
             .iter()
@@ -308,6 +321,7 @@ fn three_host_renders_like_wgpu_in_three_js() {
             unreachable!("a perspective camera")
         };
         let json = serde_json::json!({
+            "module": format!("file://{}", generated.display()),
             "size": SIZE,
             "mesh": mesh_json,
             "model": scene.model.to_cols_array(),
@@ -322,11 +336,8 @@ fn three_host_renders_like_wgpu_in_three_js() {
             "control": case.control.map(Control::name),
         });
         let html = dir.join(format!("case{i}_{}.html", stem(&case.material)));
-        std::fs::write(&html, page(&json, &three, &generated)).unwrap();
-        let pixels = browser::pixels(
-            &name,
-            &browser::chromium(&html, &["--allow-file-access-from-files"]),
-        );
+        std::fs::write(&html, page(std::slice::from_ref(&json), &three)).unwrap();
+        page_cases.push(json);
 
         let material = GpuMaterial::from_compiled(&renderer, &m, &mut resources).unwrap();
         let frame = FrameUniform::new(&scene, 1.0).unwrap();
@@ -334,6 +345,20 @@ fn three_host_renders_like_wgpu_in_three_js() {
             .render(&material, &gpu_mesh, &frame, &target, [1.0, 0.0, 1.0, 1.0])
             .unwrap();
         let readback = renderer.read_target(&target).unwrap();
+        let textured = m.reflection.textures().next().is_some();
+        pending.push((case, exception, textured, html, readback));
+    }
+    let all = dir.join("all.html");
+    std::fs::write(&all, page(&page_cases, &three)).unwrap();
+    let out = browser::chromium(&all, &PAGE_FLAGS);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), pending.len(), "one line per case: {out:.200}");
+
+    let mut tally = browser::Tally::default();
+    let mut controls = 0;
+    for ((case, exception, textured, html, readback), line) in pending.into_iter().zip(lines) {
+        let name = case.name();
+        let pixels = browser::pixels(&name, line);
         let d = if case.output_srgb {
             let image = readback.to_srgb8();
             Difference::between(
@@ -355,7 +380,6 @@ fn three_host_renders_like_wgpu_in_three_js() {
             controls += 1;
             continue;
         }
-        let textured = m.reflection.textures().next().is_some();
         tally.check("three.js", &name, &d, exception, textured, &html);
     }
     assert_eq!(controls, 4, "every control ran");

@@ -51,9 +51,12 @@ struct Oracle {
     penumbra: f32,
 }
 
-/// The page: an import map for three and its addons, the case, the three modules.
-fn page(case: &serde_json::Value, three: &Path, modules: &[(&str, PathBuf)]) -> String {
-    let json = case.to_string().replace("</", "<\\/");
+/// The page: an import map for three and its addons, the cases, the three modules; the cases
+/// are drawn one after another (one Chromium start), one line each.
+fn page(cases: &[serde_json::Value], three: &Path, modules: &[(&str, PathBuf)]) -> String {
+    let json = serde_json::Value::from(cases.to_vec())
+        .to_string()
+        .replace("</", "<\\/");
     let imports: String = modules
         .iter()
         .map(|(name, path)| format!("import * as {name} from \"file://{}\";", path.display()))
@@ -64,12 +67,14 @@ fn page(case: &serde_json::Value, three: &Path, modules: &[(&str, PathBuf)]) -> 
          <script type=\"importmap\">{{\"imports\": {{\
          \"three\": \"file://{three}/node_modules/three/build/three.module.js\", \
          \"three/addons/\": \"file://{three}/node_modules/three/examples/jsm/\"}}}}</script>\
-         <script>window.CASE = {json};</script>\
+         <script>window.CASES = {json};</script>\
          <script type=\"module\">\
          import * as THREE from \"three\";\
          {imports}\
          import {{ report }} from \"file://{three}/oracles.js\";\
-         report(THREE, {{ {names} }}, window.CASE);\
+         const keepAlive = setInterval(() => {{}}, 1);\
+         await report(THREE, {{ {names} }}, window.CASES);\
+         clearInterval(keepAlive);\
          </script></body></html>",
         three = three.display(),
         names = names.join(", "),
@@ -128,24 +133,30 @@ fn three_host_matches_threes_own_materials() {
         case("hemisphere", None),
         case("hemisphere", Some("swapped_hemisphere")),
     ];
-    let mut failures = Vec::new();
+    // One page draws every case (one Chromium start); each case also gets a page of its own to
+    // open when it fails.
+    let mut page_cases = Vec::new();
+    let mut pages = Vec::new();
     for (i, c) in cases.iter().enumerate() {
-        let name = match c.control {
-            Some(control) => format!("{} (control: {control})", c.kind),
-            None => c.kind.to_string(),
-        };
         let json = serde_json::json!({
             "size": SIZE, "kind": c.kind, "control": c.control, "penumbra": c.penumbra,
         });
         let html = dir.join(format!("case{i}_{}.html", c.kind));
-        std::fs::write(&html, page(&json, &three, &modules)).unwrap();
-        let out = browser::chromium(
-            &html,
-            &[
-                "--allow-file-access-from-files",
-                "--virtual-time-budget=20000",
-            ],
-        );
+        std::fs::write(&html, page(std::slice::from_ref(&json), &three, &modules)).unwrap();
+        page_cases.push(json);
+        pages.push(html);
+    }
+    let all = dir.join("all.html");
+    std::fs::write(&all, page(&page_cases, &three, &modules)).unwrap();
+    let out = browser::chromium(&all, &super::three::PAGE_FLAGS);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), cases.len(), "one line per case: {out:.200}");
+    let mut failures = Vec::new();
+    for ((c, html), out) in cases.iter().zip(pages).zip(lines) {
+        let name = match c.control {
+            Some(control) => format!("{} (control: {control})", c.kind),
+            None => c.kind.to_string(),
+        };
         let (ours, theirs) = out
             .split_once(',')
             .unwrap_or_else(|| panic!("{name}: {out}"));

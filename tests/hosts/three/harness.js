@@ -3,16 +3,18 @@
 // module documents), three's PerspectiveCamera, DirectionalLight and PointLight, a Mesh whose
 // material is the generated module's createMaterial(THREE, textures), and WebGLRenderer. It
 // reads nothing of the reflection: every name it uses is three's or the module's.
-// Input: CASE = { size, mesh: { <Attribute>: [[...], ...], indices }, model: [16, column
-// major], camera: { eye, target, up, fovy_degrees, near, far }, lights: [{ type: "directional",
-// towards, color } | { type: "point", position, color, distance } | { type: "hemisphere", sky,
-// ground, intensity, position } | { type: "ambient", color, intensity }], textures: { <uniform>: { source,
+// Input: CASES, a list of cases (one page renders them all: a Chromium start costs more than a
+// case), each { module (the URL of the case's generated module), size, mesh: { <Attribute>:
+// [[...], ...], indices }, model: [16, column major], camera: { eye, target, up, fovy_degrees,
+// near, far }, lights: [{ type: "directional", towards, color } | { type: "point", position,
+// color, distance } | { type: "hemisphere", sky, ground, intensity, position } | { type: "ambient", color, intensity }], textures: { <uniform>: { source,
 // dimension, width, height, format, images: [layer][level] (base64) } }, output_srgb,
 // level_zero_only, control }. `control` breaks one convention on purpose (the test expects the
 // picture to differ): "light_in_view_space" (the module's light conversion undone),
 // "back_side" (the other winding), "flip_y" (textures uploaded with three's default for
 // images), "rows_bottom_first" (the read-back not turned upright).
-// Output: the pixels, top row first, as hex RGBA8 in <pre id="out">, or "ERROR: ..." there.
+// Output: in <pre id="out">, one line per case: its pixels, top row first, as hex RGBA8, or
+// "ERROR: ..." (on one line).
 
 const ATTRIBUTES = {
   Position: ["position", 3],
@@ -59,8 +61,11 @@ function texture(THREE, t) {
 }
 
 export function run(THREE, M, CASE) {
+  return withRenderer(THREE, CASE.size, CASE.output_srgb, (renderer, check) => draw(THREE, M, CASE, renderer, check));
+}
+
+function draw(THREE, M, CASE, renderer, check) {
   const size = CASE.size;
-  const { renderer, check } = makeRenderer(THREE, size, CASE.output_srgb);
 
   const geometry = new THREE.BufferGeometry();
   for (const [attribute, [name, itemSize]] of Object.entries(ATTRIBUTES)) {
@@ -150,6 +155,19 @@ export function makeRenderer(THREE, size, outputSrgb) {
   return { renderer, check };
 }
 
+/** `draw(renderer, check)` on a renderer of makeRenderer's, which is then disposed of with its
+ * WebGL context, thrown or not (Chromium keeps at most 16 live contexts; the next case makes a
+ * fresh one). */
+export function withRenderer(THREE, size, outputSrgb, draw) {
+  const { renderer, check } = makeRenderer(THREE, size, outputSrgb);
+  try {
+    return draw(renderer, check);
+  } finally {
+    renderer.dispose();
+    renderer.forceContextLoss();
+  }
+}
+
 /** The drawing buffer as hex RGBA8, top row first (GL's rows start at the bottom; the report
  * starts at the top like the wgpu image), or bottom row first when `bottomFirst`. */
 export function readRows(renderer, size, bottomFirst = false) {
@@ -164,11 +182,22 @@ export function readRows(renderer, size, bottomFirst = false) {
   return hex;
 }
 
-export function report(THREE, M, CASE) {
-  const out = document.getElementById("out");
-  try {
-    out.textContent = run(THREE, M, CASE);
-  } catch (e) {
-    out.textContent = "ERROR: " + e.message;
+/** Each case's line from `render(CASE)` (awaited), or "ERROR: ..." when it throws, one after
+ * another; then all the lines in <pre id="out">, so the page reports only once every case is
+ * done. */
+export async function batch(CASES, render) {
+  const lines = [];
+  for (const CASE of CASES) {
+    try {
+      lines.push(await render(CASE));
+    } catch (e) {
+      lines.push(("ERROR: " + e.message + " " + (e.stack ?? "")).replace(/\s+/g, " "));
+    }
   }
+  document.getElementById("out").textContent = lines.join("\n");
+}
+
+/** Every case, its generated module imported when its turn comes. */
+export async function report(THREE, CASES) {
+  await batch(CASES, async (CASE) => run(THREE, await import(CASE.module), CASE));
 }

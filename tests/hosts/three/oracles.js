@@ -7,18 +7,20 @@
 // BufferGeometryUtils.computeMikkTSpaceTangents(g, MikkTSpace), a float equirect DataTexture
 // configured as HDRLoader's (flipY = true, no mips) turned into a cube by
 // WebGLCubeRenderTarget.fromEquirectangularTexture.
-// Input: CASE = { size, kind, control, penumbra }. kind: "phong_directional", "phong_point",
+// Input: CASES, a list of cases (one page renders them all: a Chromium start costs more than a
+// case), each { size, kind, control, penumbra }. kind: "phong_directional", "phong_point",
 // "phong_spot" (penumbra: the SpotLight's, 0 when left out),
 // "normal_map_tangents", "normal_map_mikktspace", "env_reflect", "hemisphere". control breaks
 // one convention on the shadeloom side only (the test expects the pictures to differ):
 // "missing_decay" (three's point light with decay 0), "wrong_tangent_sign" (tangent.w
 // negated), "flipped_texture" (the map with flipY toggled), "swapped_hemisphere" (the
 // HemisphereLight's sky and ground colours swapped while the shadeloom side is drawn).
-// Output: "<shadeloom hex>,<three hex>" (RGBA8, top row first) in <pre id="out">, or "ERROR: ...".
+// Output: in <pre id="out">, one line per case: "<shadeloom hex>,<three hex>" (RGBA8, top row
+// first), or "ERROR: ..." (on one line).
 
 import { computeMikkTSpaceTangents } from "three/addons/utils/BufferGeometryUtils.js";
 import * as MikkTSpace from "three/addons/libs/mikktspace.module.js";
-import { makeRenderer, readRows } from "./harness.js";
+import { batch, readRows, withRenderer } from "./harness.js";
 
 const ALBEDO = [0.8, 0.5, 0.3];
 const SPECULAR = [0.3, 0.3, 0.3];
@@ -98,9 +100,12 @@ function draw(renderer, scene, camera, mesh, size) {
 }
 
 export function run(THREE, modules, CASE) {
+  return withRenderer(THREE, CASE.size, false, (renderer, check) => drawBoth(THREE, modules, CASE, renderer, check));
+}
+
+function drawBoth(THREE, modules, CASE, renderer, check) {
   const size = CASE.size;
   const control = CASE.control;
-  const { renderer, check } = makeRenderer(THREE, size, false);
   const camera = new THREE.PerspectiveCamera(40, 1, 0.1, 100);
   camera.position.set(0.4, 0.5, 3.0);
   camera.lookAt(0, 0, 0);
@@ -204,11 +209,6 @@ export function run(THREE, modules, CASE) {
   return `${a},${b}`;
 }
 
-export function report(THREE, modules, CASE) {
-  const out = document.getElementById("out");
-  try {
-    out.textContent = run(THREE, modules, CASE);
-  } catch (e) {
-    out.textContent = "ERROR: " + e.message + " " + e.stack;
-  }
+export async function report(THREE, modules, CASES) {
+  await batch(CASES, (CASE) => run(THREE, modules, CASE));
 }
