@@ -285,11 +285,11 @@ fn exported_assets_load_in_three_js_and_render_like_wgpu() {
                  <script type=\"module\">\
                  import * as THREE from \"three\";\
                  import {{ loadMaterial }} from \"{base}/export/shadeloom-loader.js\";\
-                 import {{ report }} from \"{base}/harness/harness.js\";\
-                 try {{\
+                 import {{ batch, run }} from \"{base}/harness/harness.js\";\
+                 await batch([window.CASE], async (CASE) => {{\
                    const material = await loadMaterial(THREE, \"{base}/export/{}.js\", {{ flipY: {} }});\
-                   report(THREE, {{ createMaterial: () => material }}, window.CASE);\
-                 }} catch (e) {{ document.getElementById(\"out\").textContent = \"ERROR: \" + e.message; }}\
+                   return run(THREE, {{ createMaterial: () => material }}, CASE);\
+                 }});\
                  </script></body></html>",
                 case.module, case.flip_y
             ),

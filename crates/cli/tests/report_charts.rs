@@ -67,3 +67,76 @@ fn the_report_writes_a_chart_per_sweep_and_links_it() {
         );
     }
 }
+
+/// `shadeloom report MATERIAL.ron`: a chart per measured node of the user's material, each
+/// candidate compiled into the whole material, linked from `report.md`; a material with no
+/// measured node is refused by name.
+#[test]
+fn the_report_of_a_users_material_charts_each_measured_node() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let material = root.join("examples/materials/hemisphere.ron");
+    let out = Command::new(env!("CARGO_BIN_EXE_shadeloom"))
+        .args(["report", "--frames", "1", "-o"])
+        .arg(dir.path())
+        .arg(&material)
+        .output()
+        .expect("run shadeloom");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() && stderr.contains("no GPU adapter found") {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but there is no wgpu adapter: {stderr}"
+        );
+        eprintln!("skipping: no wgpu adapter");
+        return;
+    }
+    assert!(out.status.success(), "{stderr}");
+    let md = std::fs::read_to_string(dir.path().join("report.md")).expect("report.md");
+    // hemisphere.ron's one measured node is its hemisphere-ambient node, `sky`.
+    let sections: Vec<&str> = md.split("\n## ").skip(1).collect();
+    assert_eq!(sections.len(), 1, "one measured node: {md}");
+    let rows = sections[0]
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| variant"))
+        .count();
+    assert!(rows >= 2, "at least two candidates charted: {md}");
+    let charts: Vec<_> = std::fs::read_dir(dir.path().join("charts"))
+        .expect("charts")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    assert_eq!(charts.len(), 1, "{charts:?}");
+    let name = charts[0].file_name().unwrap().to_string_lossy().to_string();
+    assert_eq!(name, "hemisphere-sky.png");
+    assert!(
+        md.contains(&format!("](charts/{name})")),
+        "report.md does not link {name}"
+    );
+    let chart = image::open(&charts[0]).expect("chart").to_rgb8();
+    let red = chart.pixels().filter(|p| p.0 == [200, 40, 40]).count();
+    assert!(red > 100, "{name}: {red} front pixels");
+
+    // Control: no node of a bare colour material is measured.
+    let bare = dir.path().join("bare.ron");
+    std::fs::write(
+        &bare,
+        "Material(name: \"bare\", uniforms: { \"albedo\": (type: \"vec3\", default: [0.8, 0.2, 0.2]) }, \
+         nodes: {}, outputs: { \"color\": \"albedo\" })",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_shadeloom"))
+        .args(["report", "--frames", "1", "-o"])
+        .arg(dir.path().join("bare"))
+        .arg(&bare)
+        .output()
+        .expect("run shadeloom");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success(),
+        "a material with no measured node was charted"
+    );
+    assert!(
+        stderr.contains("no node of this material has measured variants"),
+        "{stderr}"
+    );
+}
