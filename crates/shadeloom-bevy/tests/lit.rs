@@ -102,7 +102,10 @@ fn asset_dir() -> PathBuf {
     dir
 }
 
-fn save_rgba8(path: &Path, size: u32, rgba: Vec<u8>, format: TextureFormat) {
+/// Writes 8-bit RGBA bytes as a PNG. The bytes are stored as they are: whether they are read
+/// as sRGB is the loader's `is_srgb` (Bevy's `try_into_dynamic` converts only the sRGB
+/// format of the two).
+fn save_rgba8(path: &Path, size: u32, rgba: Vec<u8>) {
     Image::new(
         Extent3d {
             width: size,
@@ -111,7 +114,7 @@ fn save_rgba8(path: &Path, size: u32, rgba: Vec<u8>, format: TextureFormat) {
         },
         TextureDimension::D2,
         rgba,
-        format,
+        TextureFormat::Rgba8UnormSrgb,
         RenderAssetUsages::MAIN_WORLD,
     )
     .try_into_dynamic()
@@ -154,13 +157,9 @@ fn write_textures(dir: &Path) {
             });
         }
     }
-    for (name, data, format) in [
-        ("normal", normal, TextureFormat::Rgba8Unorm),
-        ("ao", ao, TextureFormat::Rgba8Unorm),
-        ("albedo", albedo, TextureFormat::Rgba8UnormSrgb),
-    ] {
-        save_rgba8(&dir.join(format!("{name}.png")), 64, data.clone(), format);
-        save_rgba8(&dir.join(format!("{name}_std.png")), 64, data, format);
+    for (name, data) in [("normal", normal), ("ao", ao), ("albedo", albedo)] {
+        save_rgba8(&dir.join(format!("{name}.png")), 64, data.clone());
+        save_rgba8(&dir.join(format!("{name}_std.png")), 64, data);
     }
 }
 
@@ -548,7 +547,6 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
             )),
             SIZE,
             pixels.clone(),
-            TextureFormat::Rgba8UnormSrgb,
         );
         pixels
     };
