@@ -422,18 +422,19 @@ fn compare(a: &[u8], b: &[u8], tolerance: u8) -> Compared {
 }
 
 /// Per scene: the tolerance (per channel, out of 255) and how many pixels may exceed it.
-/// Chosen from the two shaders' differences, not yet measured: the first run prints each
-/// comparison's worst and mean difference (record them in the crate README and tighten or
-/// justify these).
+/// Measured on lavapipe (2026-12-24, crate README): in every scene the extension's picture is
+/// within 1/255 of the StandardMaterial's everywhere (worst 1/255, mean 0.000 to 0.004/255),
+/// so each tolerance is that measured worst with no pixel allowed over it; the controls
+/// differ in hundreds to thousands of pixels by 29 to 69/255.
 fn tolerance(scene: Scene) -> (u8, usize) {
     match scene {
         // shadeloom normalizes the interpolated normal and tangent before building the frame
-        // (perturb_normal.rs), Bevy's MikkTSpace path uses them as interpolated: a rounding-level
-        // difference on this 48 x 24 sphere.
-        Scene::Normal => (2, 0),
-        // The same texel read the same way, multiplied into the same term.
+        // (perturb_normal.rs), Bevy's MikkTSpace path uses them as interpolated: measured worst
+        // 1/255 on this 48 x 24 sphere.
+        Scene::Normal => (1, 0),
+        // The same texel read the same way, multiplied into the same term: measured worst 1/255.
         Scene::Occlusion => (1, 0),
-        // The same shader but the base colour source.
+        // The same shader but the base colour source: measured worst 1/255.
         Scene::Shadow => (1, 0),
     }
 }
@@ -565,10 +566,12 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
         let (tol, allowed) = tolerance(scene);
         let same = compare(&extension, &standard, tol);
         let broken = compare(&control, &standard, tol);
+        // How many pixels differ at all (for the README).
+        let differ = compare(&extension, &standard, 0).over;
         println!(
-            "{scene:?}: extension vs StandardMaterial: {} pixels both drawn, {} over {tol}/255, \
-             worst {}/255, mean {:.3}/255; control vs StandardMaterial: {} over, worst {}/255, \
-             mean {:.3}/255",
+            "{scene:?}: extension vs StandardMaterial: {} pixels both drawn, {differ} differ, {} \
+             over {tol}/255, worst {}/255, mean {:.3}/255; control vs StandardMaterial: {} over \
+             {tol}/255, worst {}/255, mean {:.3}/255",
             same.drawn, same.over, same.worst, same.mean, broken.over, broken.worst, broken.mean
         );
         if same.drawn < MIN_DRAWN {
