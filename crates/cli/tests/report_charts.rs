@@ -8,14 +8,15 @@ use std::process::Command;
 const WIDTH: u32 = 1200;
 const HEIGHT: u32 = 540;
 
-#[test]
-fn the_report_writes_a_chart_per_sweep_and_links_it() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let out = Command::new(env!("CARGO_BIN_EXE_shadeloom"))
-        .args(["report", "--frames", "1", "-o"])
-        .arg(dir.path())
-        .output()
-        .expect("run shadeloom");
+/// Runs `shadeloom report --frames 1 -o DIR [MATERIAL]`, which must succeed: false when there
+/// is no wgpu adapter (a failure with `CI=true`).
+fn report(dir: &std::path::Path, material: Option<&std::path::Path>) -> bool {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_shadeloom"));
+    cmd.args(["report", "--frames", "1", "-o"]).arg(dir);
+    if let Some(material) = material {
+        cmd.arg(material);
+    }
+    let out = cmd.output().expect("run shadeloom");
     let stderr = String::from_utf8_lossy(&out.stderr);
     if !out.status.success() && stderr.contains("no GPU adapter found") {
         assert!(
@@ -23,9 +24,18 @@ fn the_report_writes_a_chart_per_sweep_and_links_it() {
             "CI=true but there is no wgpu adapter: {stderr}"
         );
         eprintln!("skipping: no wgpu adapter");
-        return;
+        return false;
     }
     assert!(out.status.success(), "{stderr}");
+    true
+}
+
+#[test]
+fn the_report_writes_a_chart_per_sweep_and_links_it() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    if !report(dir.path(), None) {
+        return;
+    }
     let json: serde_json::Value = serde_json::from_slice(
         &std::fs::read(dir.path().join("report.json")).expect("report.json"),
     )
@@ -76,22 +86,9 @@ fn the_report_of_a_users_material_charts_each_measured_node() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let dir = tempfile::tempdir().expect("temp dir");
     let material = root.join("examples/materials/hemisphere.ron");
-    let out = Command::new(env!("CARGO_BIN_EXE_shadeloom"))
-        .args(["report", "--frames", "1", "-o"])
-        .arg(dir.path())
-        .arg(&material)
-        .output()
-        .expect("run shadeloom");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    if !out.status.success() && stderr.contains("no GPU adapter found") {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true but there is no wgpu adapter: {stderr}"
-        );
-        eprintln!("skipping: no wgpu adapter");
+    if !report(dir.path(), Some(&material)) {
         return;
     }
-    assert!(out.status.success(), "{stderr}");
     let md = std::fs::read_to_string(dir.path().join("report.md")).expect("report.md");
     // hemisphere.ron's one measured node is its hemisphere-ambient node, `sky`.
     let sections: Vec<&str> = md.split("\n## ").skip(1).collect();
