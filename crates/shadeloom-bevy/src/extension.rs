@@ -13,10 +13,9 @@
 //! `Copy` (`CombinedBindGroupData` is `repr(packed)`), so it carries the shader's `AssetId`,
 //! and `specialize` finds the handle in [`shader_handles`].
 
+use crate::LoadError;
 use crate::bind_group::binding_resources;
-use crate::loader::{LoadError, load_ron, sampler_descriptor};
-use bevy::asset::io::Reader;
-use bevy::asset::{AssetLoader, LoadContext};
+use crate::compiled::{CompiledAsset, ShadeloomCompiled, ShadeloomLoader};
 use bevy::ecs::system::SystemParamItem;
 use bevy::ecs::system::lifetimeless::SRes;
 use bevy::mesh::MeshVertexBufferLayoutRef;
@@ -39,49 +38,40 @@ use shadeloom_core::host::bevy_lit::{
     EXTENSION_BINDING_BASE, EXTENSION_TEXTURE_SLOTS, extension_layout, extension_texture_binding,
 };
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Mutex, OnceLock};
 
 /// Bevy's StandardMaterial with a shadeloom extension: what a mesh draws with
 /// (`MeshMaterial3d<ShadeloomLitMaterial>`).
 pub type ShadeloomLitMaterial = ExtendedMaterial<StandardMaterial, ShadeloomExtension>;
 
 /// A `.ron` shadeloom material compiled for Bevy's PBR lighting (core's `bevy-lit` host): the
-/// `extension` of an [`ExtendedMaterial`] over a `StandardMaterial`.
-#[derive(Asset, TypePath, Clone, Debug)]
+/// `extension` of an [`ExtendedMaterial`] over a `StandardMaterial`. It dereferences to its
+/// [`ShadeloomCompiled`] (`set`, `set_texture`, `sampler`; the reflection's `slots` say which
+/// output feeds which `PbrInput` field).
+#[derive(Asset, TypePath, Clone, Debug, Deref, DerefMut)]
 pub struct ShadeloomExtension {
-    /// The material's name (the RON `name`).
-    pub name: String,
-    /// The fragment shader the `bevy-lit` host wrote (a labelled sub-asset, `#shader`).
-    pub shader: Handle<Shader>,
-    /// The extension's bindings (from 100 up), from the reflection.
-    pub layout: Arc<Vec<BevyBinding>>,
-    /// The material block's bytes in WGSL layout; write one parameter with
-    /// [`ShadeloomExtension::set`].
-    pub uniforms: Vec<u8>,
-    /// Per texture binding (`t0`, ...) its image; file textures are loaded by the loader, `@`
-    /// sources are the app's to set with [`ShadeloomExtension::set_texture`].
-    pub textures: Vec<(String, Option<Handle<Image>>)>,
-    /// The reflection: its `slots` say which output feeds which `PbrInput` field.
-    pub reflection: Arc<shadeloom_core::reflect::Reflection>,
+    pub compiled: ShadeloomCompiled,
 }
 
-impl ShadeloomExtension {
-    /// Writes parameter `name` (`node.param`) into the material block.
-    pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), String> {
-        self.reflection
-            .write_uniform(&mut self.uniforms, name, value)
-    }
-
-    /// The sampler state texture binding `name` needs (see [`crate::ShadeloomMaterial::sampler`]).
-    pub fn sampler(&self, name: &str) -> bevy::image::ImageSamplerDescriptor {
-        sampler_descriptor(&self.reflection, name)
-    }
-
-    /// Sets the image of texture binding `name` (`t0`, ...).
-    pub fn set_texture(&mut self, name: &str, image: Handle<Image>) -> Result<(), String> {
-        crate::set_texture_slot(&mut self.textures, name, image)
+impl From<ShadeloomCompiled> for ShadeloomExtension {
+    fn from(compiled: ShadeloomCompiled) -> Self {
+        Self { compiled }
     }
 }
+
+impl CompiledAsset for ShadeloomExtension {
+    const HOST: &'static str = "bevy-lit";
+    /// The extension's fixed slots from binding 100 up; a cube texture or a fifth texture is an
+    /// error naming the node.
+    fn layout(compiled: &shadeloom_core::CompiledMaterial) -> Result<Vec<BevyBinding>, LoadError> {
+        Ok(extension_layout(compiled)?)
+    }
+}
+
+/// Loads `.ron` shadeloom materials as [`ShadeloomExtension`]s
+/// (`assets.load::<ShadeloomExtension>`; the same files load as standalone-lit
+/// [`crate::ShadeloomMaterial`]s with that type).
+pub type ShadeloomExtensionLoader = ShadeloomLoader<ShadeloomExtension>;
 
 /// The extension's pipeline key: its shader (see the module docs for why an id).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -249,40 +239,6 @@ impl MaterialExtension for ShadeloomExtension {
             fragment.shader = handle;
         }
         Ok(())
-    }
-}
-
-/// Loads `.ron` shadeloom materials as [`ShadeloomExtension`]s (`assets.load::<ShadeloomExtension>`;
-/// the same files load as standalone-lit [`crate::ShadeloomMaterial`]s with that type).
-#[derive(Default, TypePath)]
-pub struct ShadeloomExtensionLoader;
-
-impl AssetLoader for ShadeloomExtensionLoader {
-    type Asset = ShadeloomExtension;
-    type Settings = ();
-    type Error = LoadError;
-
-    async fn load(
-        &self,
-        reader: &mut dyn Reader,
-        _settings: &(),
-        load_context: &mut LoadContext<'_>,
-    ) -> Result<ShadeloomExtension, LoadError> {
-        let loaded = load_ron(reader, load_context, "bevy-lit").await?;
-        let layout = extension_layout(&loaded.compiled)?;
-        let reflection = loaded.compiled.reflection;
-        Ok(ShadeloomExtension {
-            name: loaded.compiled.name,
-            shader: loaded.shader,
-            layout: Arc::new(layout),
-            uniforms: reflection.default_uniform_bytes(),
-            textures: loaded.textures,
-            reflection: Arc::new(reflection),
-        })
-    }
-
-    fn extensions(&self) -> &[&str] {
-        &["ron"]
     }
 }
 

@@ -46,14 +46,17 @@
 //! layout, and `Material::specialize` puts both into the pipeline.
 
 mod bind_group;
+mod compiled;
 mod extension;
 mod loader;
+
+pub use compiled::{CompiledAsset, ShadeloomCompiled, ShadeloomLoader};
 
 pub use extension::{
     ShadeloomExtension, ShadeloomExtensionKey, ShadeloomExtensionLoader, ShadeloomLit,
     ShadeloomLitMaterial,
 };
-pub use loader::{LoadError, ShadeloomLoader, sampler_descriptor};
+pub use loader::{LoadError, sampler_descriptor};
 
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
@@ -62,8 +65,8 @@ use bevy::render::render_resource::{
     BindGroupLayoutDescriptor, RenderPipelineDescriptor, SpecializedMeshPipelineError,
 };
 use bevy::shader::Shader;
+use shadeloom_core::host;
 use shadeloom_core::host::bevy::{BevyBinding, MATERIAL_BIND_GROUP};
-use std::sync::Arc;
 
 /// Registers both materials (`MaterialPlugin`s for [`ShadeloomMaterial`] and
 /// [`ShadeloomLitMaterial`]), their `.ron` loaders (the asset type picks which one runs) and
@@ -83,66 +86,35 @@ impl Plugin for ShadeloomPlugin {
     }
 }
 
-/// A compiled shadeloom material.
-#[derive(Asset, TypePath, Clone, Debug)]
+/// A `.ron` material compiled with core's `bevy` host, drawn as a Bevy `Material` with its own
+/// lighting. It dereferences to its [`ShadeloomCompiled`] (`material.set(..)`,
+/// `material.set_texture(..)`, `material.sampler(..)`, `material.reflection`).
+#[derive(Asset, TypePath, Clone, Debug, Deref, DerefMut)]
 pub struct ShadeloomMaterial {
-    /// The material's name (the RON `name`).
-    pub name: String,
-    /// The fragment shader the `bevy` host wrote (a labelled sub-asset, `#shader`).
-    pub shader: Handle<Shader>,
-    /// The material bind group (group 3), from the reflection.
-    pub layout: Arc<Vec<BevyBinding>>,
-    /// The material block's bytes in WGSL layout (the reflection's `uniforms`); write one
-    /// parameter with [`ShadeloomMaterial::set`].
-    pub uniforms: Vec<u8>,
-    /// Per texture binding (by the shader's name, `t0`, `t1`, ...) its image. File textures are
-    /// loaded by the loader; `@` sources (roles such as `@environment` and generated patterns)
-    /// are left for the app to set, and the material is not drawn until they are.
-    pub textures: Vec<(String, Option<Handle<Image>>)>,
-    /// The reflection, for `set` and the app.
-    pub reflection: Arc<shadeloom_core::reflect::Reflection>,
+    pub compiled: ShadeloomCompiled,
+}
+
+impl From<ShadeloomCompiled> for ShadeloomMaterial {
+    fn from(compiled: ShadeloomCompiled) -> Self {
+        Self { compiled }
+    }
+}
+
+impl CompiledAsset for ShadeloomMaterial {
+    const HOST: &'static str = "bevy";
+    /// The reflection's own numbering at group 3 (`shadeloom_core::host::bevy::layout`).
+    fn layout(compiled: &shadeloom_core::CompiledMaterial) -> Result<Vec<BevyBinding>, LoadError> {
+        Ok(host::bevy::layout(&compiled.reflection))
+    }
 }
 
 impl ShadeloomMaterial {
-    /// Writes parameter `name` (`node.param`, as the RON file names it) into the material
-    /// block, as the reflection lays it out.
-    pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), String> {
-        self.reflection
-            .write_uniform(&mut self.uniforms, name, value)
-    }
-
-    /// The sampler state texture binding `name` (`t0`, ...) needs: give it to the image set
-    /// with [`ShadeloomMaterial::set_texture`] (`image.sampler =
-    /// ImageSampler::Descriptor(material.sampler("t0"))`), as the loader does for file textures.
-    pub fn sampler(&self, name: &str) -> bevy::image::ImageSamplerDescriptor {
-        sampler_descriptor(&self.reflection, name)
-    }
-
-    /// Sets the image of texture binding `name` (`t0`, ...).
-    pub fn set_texture(&mut self, name: &str, image: Handle<Image>) -> Result<(), String> {
-        set_texture_slot(&mut self.textures, name, image)
-    }
-
     fn layout_descriptor(&self) -> BindGroupLayoutDescriptor {
         BindGroupLayoutDescriptor::new(
             "shadeloom_material",
             &bind_group::layout_entries(&self.layout),
         )
     }
-}
-
-/// Puts `image` into texture binding `name` of either material's texture list.
-pub(crate) fn set_texture_slot(
-    textures: &mut [(String, Option<Handle<Image>>)],
-    name: &str,
-    image: Handle<Image>,
-) -> Result<(), String> {
-    let slot = textures
-        .iter_mut()
-        .find(|(n, _)| n == name)
-        .ok_or_else(|| format!("the material has no texture `{name}`"))?;
-    slot.1 = Some(image);
-    Ok(())
 }
 
 /// What a pipeline for one material depends on: its shader and its bind group layout.

@@ -1,8 +1,8 @@
-//! The `.ron` asset loader: compiles the material with core's `bevy` host.
+//! Reading and compiling a `.ron` file for one of core's Bevy hosts, and its textures' sampler
+//! state: the core of [`crate::ShadeloomLoader`].
 
-use crate::ShadeloomMaterial;
+use bevy::asset::LoadContext;
 use bevy::asset::io::Reader;
-use bevy::asset::{AssetLoader, LoadContext};
 use bevy::image::{
     ImageAddressMode, ImageFilterMode, ImageLoaderSettings, ImageSampler, ImageSamplerDescriptor,
 };
@@ -12,12 +12,8 @@ use shadeloom_core::back::Target;
 use shadeloom_core::host::bevy as host;
 use shadeloom_core::reflect::BindingKind;
 use shadeloom_core::{ColorSpace, TextureDimension};
-use std::sync::Arc;
 
-/// Loads `.ron` shadeloom materials as [`ShadeloomMaterial`]s.
-#[derive(Default, TypePath)]
-pub struct ShadeloomLoader;
-
+/// Why a `.ron` file does not load as a shadeloom material.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     #[error("reading {path}: {message}")]
@@ -35,34 +31,6 @@ pub enum LoadError {
 impl From<shadeloom_core::CompileError> for LoadError {
     fn from(e: shadeloom_core::CompileError) -> Self {
         LoadError::Compile(Box::new(e))
-    }
-}
-
-impl AssetLoader for ShadeloomLoader {
-    type Asset = ShadeloomMaterial;
-    type Settings = ();
-    type Error = LoadError;
-
-    async fn load(
-        &self,
-        reader: &mut dyn Reader,
-        _settings: &(),
-        load_context: &mut LoadContext<'_>,
-    ) -> Result<ShadeloomMaterial, LoadError> {
-        let loaded = load_ron(reader, load_context, "bevy").await?;
-        let reflection = loaded.compiled.reflection;
-        Ok(ShadeloomMaterial {
-            name: loaded.compiled.name,
-            shader: loaded.shader,
-            layout: Arc::new(host::layout(&reflection)),
-            uniforms: reflection.default_uniform_bytes(),
-            textures: loaded.textures,
-            reflection: Arc::new(reflection),
-        })
-    }
-
-    fn extensions(&self) -> &[&str] {
-        &["ron"]
     }
 }
 

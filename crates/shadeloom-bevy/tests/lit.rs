@@ -20,25 +20,23 @@
 //! Run with `render-check.sh` (or `cargo +nightly test --ignore-rust-version --test lit`); it
 //! writes the pictures to target/tmp/bevy-lit-check.
 
-use bevy::app::PluginsState;
-use bevy::asset::{LoadState, RenderAssetUsages};
+use bevy::asset::LoadState;
+use bevy::camera::Exposure;
 use bevy::camera::visibility::RenderLayers;
-use bevy::camera::{ClearColorConfig, Exposure, RenderTarget};
 use bevy::image::ImageSamplerDescriptor;
 use bevy::image::{ImageAddressMode, ImageFilterMode, ImageLoaderSettings, ImageSampler};
 use bevy::light::{GlobalAmbientLight, PointLightShadowMap};
 use bevy::prelude::*;
-use bevy::render::RenderPlugin;
-use bevy::render::gpu_readback::{Readback, ReadbackComplete};
-use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
-use bevy::render::view::{DebandDither, Msaa, Tonemapping};
-use shadeloom_bevy::{ShadeloomExtension, ShadeloomLit, ShadeloomPlugin};
+use shadeloom_bevy::{ShadeloomExtension, ShadeloomLit};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+#[path = "common/harness.rs"]
+mod harness;
+use harness::{Readbacks, View, save_png, settled, spawn_view, unpadded};
+
 const SIZE: u32 = 64;
 const CLEAR: [u8; 4] = [0, 0, 0, 255];
-const STABLE_FRAMES: usize = 4;
 const MAX_FRAMES: usize = 2000;
 /// A comparison counts only with this many drawn pixels (of 4096) on both sides.
 const MIN_DRAWN: usize = 800;
@@ -102,27 +100,6 @@ fn asset_dir() -> PathBuf {
     dir
 }
 
-/// Writes 8-bit RGBA bytes as a PNG. The bytes are stored as they are: whether they are read
-/// as sRGB is the loader's `is_srgb` (Bevy's `try_into_dynamic` converts only the sRGB
-/// format of the two).
-fn save_rgba8(path: &Path, size: u32, rgba: Vec<u8>) {
-    Image::new(
-        Extent3d {
-            width: size,
-            height: size,
-            depth_or_array_layers: 1,
-        },
-        TextureDimension::D2,
-        rgba,
-        TextureFormat::Rgba8UnormSrgb,
-        RenderAssetUsages::MAIN_WORLD,
-    )
-    .try_into_dynamic()
-    .unwrap()
-    .save(path)
-    .unwrap();
-}
-
 /// The input textures, 64 x 64, each written twice (`x.png` for the extension, `x_std.png` for
 /// the StandardMaterial, so each side loads its own image with its own settings):
 /// - `normal`: a grid of round bumps, OpenGL-style (green = +v);
@@ -158,8 +135,8 @@ fn write_textures(dir: &Path) {
         }
     }
     for (name, data) in [("normal", normal), ("ao", ao), ("albedo", albedo)] {
-        save_rgba8(&dir.join(format!("{name}.png")), 64, data.clone());
-        save_rgba8(&dir.join(format!("{name}_std.png")), 64, data);
+        save_png(&dir.join(format!("{name}.png")), 64, data.clone());
+        save_png(&dir.join(format!("{name}_std.png")), 64, data);
     }
 }
 
@@ -177,15 +154,10 @@ fn repeat_linear() -> ImageSamplerDescriptor {
     }
 }
 
-#[derive(Default)]
-struct Progress {
-    frames: Vec<Vec<u8>>,
-}
-
 #[derive(Resource, Clone)]
 struct Shared {
     cases: Vec<Case>,
-    progress: Arc<Mutex<Vec<Progress>>>,
+    readbacks: Readbacks,
     failed_load: Arc<Mutex<Option<Handle<ShadeloomExtension>>>>,
 }
 
@@ -232,44 +204,29 @@ fn setup(
         let layer = RenderLayers::layer(i + 1);
         // Every case has its own place as well as its own layer: a point light reaches 20 m.
         let origin = Vec3::new(100.0 * i as f32, 0.0, 0.0);
-        let mut target = Image::new_target_texture(SIZE, SIZE, TextureFormat::Rgba8UnormSrgb, None);
-        target.texture_descriptor.usage |= TextureUsages::COPY_SRC;
-        let target = images.add(target);
         let (eye, look_at) = match case.scene {
             Scene::Normal | Scene::Occlusion => (Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO),
             Scene::Shadow => (Vec3::new(0.0, 4.0, 4.0), Vec3::new(0.0, 0.0, 0.3)),
         };
-        commands.spawn((
-            Camera3d::default(),
-            Camera {
-                order: i as isize,
-                clear_color: ClearColorConfig::Custom(Color::BLACK),
-                ..default()
+        spawn_view(
+            &mut commands,
+            &mut images,
+            &shared.readbacks,
+            View {
+                index: i,
+                size: SIZE,
+                clear: Color::BLACK,
+                projection: PerspectiveProjection {
+                    fov: 45f32.to_radians(),
+                    aspect_ratio: 1.0,
+                    ..default()
+                },
+                transform: Transform::from_translation(origin + eye)
+                    .looking_at(origin + look_at, Vec3::Y),
+                exposure,
+                layer: layer.clone(),
             },
-            RenderTarget::Image(target.clone().into()),
-            Projection::Perspective(PerspectiveProjection {
-                fov: 45f32.to_radians(),
-                aspect_ratio: 1.0,
-                ..default()
-            }),
-            Transform::from_translation(origin + eye).looking_at(origin + look_at, Vec3::Y),
-            Tonemapping::None,
-            DebandDither::Disabled,
-            Msaa::Off,
-            exposure,
-            layer.clone(),
-        ));
-        let progress = shared.progress.clone();
-        commands
-            .spawn(Readback::texture(target))
-            .observe(move |event: On<ReadbackComplete>| {
-                let mut progress = progress.lock().unwrap();
-                let frames = &mut progress[i].frames;
-                frames.push(event.data.clone());
-                if frames.len() > STABLE_FRAMES + 1 {
-                    frames.remove(0);
-                }
-            });
+        );
 
         // The scene's StandardMaterial, and the feature the extension stands in for.
         let (base, mesh) = match case.scene {
@@ -445,29 +402,14 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
     write_textures(&dir);
     let cases = cases();
     let shared = Shared {
-        progress: Arc::new(Mutex::new(
-            cases.iter().map(|_| Progress::default()).collect(),
-        )),
+        readbacks: Readbacks::new(cases.len()),
         cases: cases.clone(),
         failed_load: Arc::new(Mutex::new(None)),
     };
-    let progress = shared.progress.clone();
+    let readbacks = shared.readbacks.clone();
     let failed_load = shared.failed_load.clone();
-    let mut app = App::new();
-    app.add_plugins(
-        DefaultPlugins
-            .set(AssetPlugin {
-                file_path: dir.to_string_lossy().into_owned(),
-                watch_for_changes_override: Some(false),
-                ..default()
-            })
-            .set(RenderPlugin {
-                synchronous_pipeline_compilation: true,
-                ..default()
-            }),
-    )
-    .add_plugins(ShadeloomPlugin)
-    .insert_resource(GlobalAmbientLight {
+    let mut app = harness::headless_app(&dir, false);
+    app.insert_resource(GlobalAmbientLight {
         color: Color::WHITE,
         // Lights the occlusion scene alone (and the others a little, on both sides alike).
         brightness: 0.5 / Exposure::default().exposure(),
@@ -476,31 +418,10 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
     .insert_resource(PointLightShadowMap { size: 256 })
     .insert_resource(shared)
     .add_systems(Startup, setup);
-    while app.plugins_state() == PluginsState::Adding {
-        bevy::tasks::tick_global_task_pools_on_main_thread();
-    }
-    app.finish();
-    app.cleanup();
-
-    let started = std::time::Instant::now();
-    let mut frames = 0;
-    loop {
-        app.update();
-        frames += 1;
-        let progress = progress.lock().unwrap();
-        let settled = progress.iter().all(|p| {
-            p.frames.len() > STABLE_FRAMES
-                && p.frames.windows(2).all(|w| w[0] == w[1])
-                && p.frames.last().unwrap().chunks(4).any(|px| px != CLEAR)
-        });
-        if settled || frames >= MAX_FRAMES {
-            break;
-        }
-    }
-    println!(
-        "{frames} frames in {:.1} s",
-        started.elapsed().as_secs_f32()
-    );
+    harness::start(&mut app);
+    harness::run_until(&mut app, MAX_FRAMES, || {
+        readbacks.lock().iter().all(|frames| settled(frames, CLEAR))
+    });
 
     let mut failures = Vec::new();
 
@@ -519,12 +440,7 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
         other => failures.push(format!("unlit_color.ron loaded as an extension: {other:?}")),
     }
 
-    let last: Vec<Option<Vec<u8>>> = progress
-        .lock()
-        .unwrap()
-        .iter()
-        .map(|p| p.frames.last().cloned())
-        .collect();
+    let last = readbacks.last();
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
     let image = |case: &Case| {
@@ -532,16 +448,13 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
             .iter()
             .position(|c| c.scene == case.scene && c.look == case.look)
             .unwrap();
-        let pixels = last[i]
-            .clone()
-            .unwrap_or_else(|| panic!("{}: never read back", case.label()));
-        assert_eq!(
-            pixels.len(),
-            (SIZE * SIZE * 4) as usize,
-            "{}: 256-byte rows",
-            case.label()
+        let pixels = unpadded(
+            last[i]
+                .as_ref()
+                .unwrap_or_else(|| panic!("{}: never read back", case.label())),
+            SIZE,
         );
-        save_rgba8(
+        save_png(
             &out.join(format!(
                 "{}.png",
                 format!("{:?}_{:?}", case.scene, case.look).replace(['(', ')', '"', '.'], "_")

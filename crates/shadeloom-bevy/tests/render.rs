@@ -16,24 +16,20 @@
 //! reverse-Z projection). Controls, which must fail it: the light pointing the other way, the
 //! model's transform left out, and a texture uploaded bottom row first.
 
-use bevy::app::PluginsState;
+use bevy::camera::Exposure;
 use bevy::camera::visibility::RenderLayers;
-use bevy::camera::{ClearColorConfig, Exposure, RenderTarget};
 use bevy::image::ImageSampler;
 use bevy::prelude::*;
-use bevy::render::RenderPlugin;
-use bevy::render::gpu_readback::{Readback, ReadbackComplete};
-use bevy::render::render_resource::{TextureFormat, TextureUsages};
-use bevy::render::view::{DebandDither, Msaa, Tonemapping};
-use shadeloom_bevy::{ShadeloomMaterial, ShadeloomPlugin};
+use shadeloom_bevy::ShadeloomMaterial;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
+#[path = "common/harness.rs"]
+mod harness;
 #[path = "render/scene.rs"]
 mod scene;
-use scene::{
-    CaseSpec, Check, bevy_mesh, reference_dir, reference_pixels, save_png, texture_image, unpadded,
-};
+use harness::{Readbacks, View, save_png, settled, spawn_view, unpadded};
+use scene::{CaseSpec, Check, bevy_mesh, reference_dir, reference_pixels, texture_image};
 
 const TOLERANCE: u8 = 3;
 
@@ -57,8 +53,6 @@ const EXCEPTIONS: [Exception; 1] = [Exception {
              each triangle, so the parallax march starts from another view; on the same quad \
              with one normal (`brick_wall_flat_normals`) the two are equal",
 }];
-/// Frames an image must stay the same before it counts.
-const STABLE_FRAMES: usize = 4;
 const MAX_FRAMES: usize = 3000;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,13 +77,6 @@ impl Case {
     }
 }
 
-/// What the app learns per case: the last read-backs and whether the textures went in.
-#[derive(Default)]
-struct Progress {
-    frames: Vec<Vec<u8>>,
-    textures_set: bool,
-}
-
 #[derive(Resource, Clone)]
 struct Shared {
     dir: PathBuf,
@@ -98,7 +85,9 @@ struct Shared {
     materials: Vec<Handle<ShadeloomMaterial>>,
     /// The mesh entity of each case.
     meshes: Vec<Entity>,
-    progress: Arc<Mutex<Vec<Progress>>>,
+    readbacks: Readbacks,
+    /// Per case: its `@` textures are set.
+    textures_set: Arc<Mutex<Vec<bool>>>,
 }
 
 fn setup(
@@ -146,40 +135,32 @@ fn setup(
     let mut meshes_spawned = Vec::new();
     for (i, case) in shared.cases.iter().enumerate() {
         let layer = RenderLayers::layer(i + 1);
-        let mut target =
-            Image::new_target_texture(check.size, check.size, TextureFormat::Rgba8UnormSrgb, None);
-        target.texture_descriptor.usage |= TextureUsages::COPY_SRC;
-        let target = images.add(target);
-        commands.spawn((
-            Camera3d::default(),
-            Camera {
-                order: i as isize,
-                clear_color: ClearColorConfig::Custom(Color::linear_rgba(
+        spawn_view(
+            &mut commands,
+            &mut images,
+            &shared.readbacks,
+            View {
+                index: i,
+                size: check.size,
+                clear: Color::linear_rgba(
                     check.clear[0],
                     check.clear[1],
                     check.clear[2],
                     check.clear[3],
-                )),
-                ..default()
+                ),
+                projection: PerspectiveProjection {
+                    fov: c.fovy_degrees.to_radians(),
+                    aspect_ratio: 1.0,
+                    near: c.near,
+                    far: c.far,
+                    ..default()
+                },
+                transform: Transform::from_translation(Vec3::from_array(c.eye))
+                    .looking_at(Vec3::from_array(c.target), Vec3::from_array(c.up)),
+                exposure,
+                layer: layer.clone(),
             },
-            RenderTarget::Image(target.clone().into()),
-            Projection::Perspective(PerspectiveProjection {
-                fov: c.fovy_degrees.to_radians(),
-                aspect_ratio: 1.0,
-                near: c.near,
-                far: c.far,
-                ..default()
-            }),
-            Transform::from_translation(Vec3::from_array(c.eye))
-                .looking_at(Vec3::from_array(c.target), Vec3::from_array(c.up)),
-            // The shader writes linear colour; the view target encodes it to sRGB, as the
-            // reference's target does. No tone mapping, no dithering, no MSAA there either.
-            Tonemapping::None,
-            DebandDither::Disabled,
-            Msaa::Off,
-            exposure,
-            layer.clone(),
-        ));
+        );
         let material: Handle<ShadeloomMaterial> = assets.load(case.spec.material.clone());
         handles.push(material.clone());
         let transform = if case.control == Some(Control::NoModelTransform) {
@@ -197,17 +178,6 @@ fn setup(
             ))
             .id();
         meshes_spawned.push(entity);
-        let progress = shared.progress.clone();
-        commands
-            .spawn(Readback::texture(target))
-            .observe(move |event: On<ReadbackComplete>| {
-                let mut progress = progress.lock().unwrap();
-                let frames = &mut progress[i].frames;
-                frames.push(event.data.clone());
-                if frames.len() > STABLE_FRAMES + 1 {
-                    frames.remove(0);
-                }
-            });
     }
     shared.materials = handles;
     shared.meshes = meshes_spawned;
@@ -222,9 +192,9 @@ fn set_textures(
     mut images: ResMut<Assets<Image>>,
 ) {
     let shared = &mut *shared;
-    let mut progress = shared.progress.lock().unwrap();
+    let mut textures_set = shared.textures_set.lock().unwrap();
     for (i, case) in shared.cases.iter().enumerate() {
-        if progress[i].textures_set {
+        if textures_set[i] {
             continue;
         }
         let Some(loaded) = materials.get(&shared.materials[i]).cloned() else {
@@ -247,7 +217,7 @@ fn set_textures(
                 .set_texture(&t.binding, handle)
                 .unwrap_or_else(|e| panic!("{}: {e}", case.label()));
         }
-        progress[i].textures_set = true;
+        textures_set[i] = true;
     }
 }
 
@@ -292,14 +262,13 @@ fn bevy_renders_the_examples_like_wgpu() {
     let shared = Shared {
         dir: dir.clone(),
         check: check.clone(),
-        progress: Arc::new(Mutex::new(
-            (0..cases.len()).map(|_| Progress::default()).collect(),
-        )),
+        readbacks: Readbacks::new(cases.len()),
+        textures_set: Arc::new(Mutex::new(vec![false; cases.len()])),
         cases: cases.clone(),
         materials: Vec::new(),
         meshes: Vec::new(),
     };
-    let progress = shared.progress.clone();
+    let (readbacks, textures_set) = (shared.readbacks.clone(), shared.textures_set.clone());
 
     // Hot reload: the app starts from `hot_reload_before.ron`'s text, and once every case is
     // drawn the file gets `hot_reload_after.ron`'s.
@@ -322,55 +291,23 @@ fn bevy_renders_the_examples_like_wgpu() {
         .reference
         .clone();
 
-    let mut app = App::new();
-    app.add_plugins(
-        DefaultPlugins
-            .set(AssetPlugin {
-                file_path: dir.to_string_lossy().into_owned(),
-                // The hot-reload case edits its file while the app runs.
-                watch_for_changes_override: Some(true),
-                ..default()
-            })
-            .set(RenderPlugin {
-                synchronous_pipeline_compilation: true,
-                ..default()
-            }),
-    )
-    .add_plugins(ShadeloomPlugin)
-    .insert_resource(shared)
-    .add_systems(Startup, setup)
-    .add_systems(Update, set_textures);
-    while app.plugins_state() == PluginsState::Adding {
-        bevy::tasks::tick_global_task_pools_on_main_thread();
-    }
-    app.finish();
-    app.cleanup();
+    let mut app = harness::headless_app(&dir, true); // the hot-reload case edits its file
+    app.insert_resource(shared)
+        .add_systems(Startup, setup)
+        .add_systems(Update, set_textures);
+    harness::start(&mut app);
 
     let clear = [255u8, 0, 255, 255];
     let drawn = |frame: &[u8]| frame.chunks(4).filter(|p| *p != clear).count();
-    let mut frames = 0;
-    let started = std::time::Instant::now();
-    loop {
-        app.update();
-        frames += 1;
-        let progress = progress.lock().unwrap();
-        let settled = progress.iter().all(|p| {
-            p.textures_set
-                && p.frames.len() > STABLE_FRAMES
-                && p.frames.windows(2).all(|w| w[0] == w[1])
-                && drawn(p.frames.last().unwrap()) > 0
-        });
-        if settled || frames >= MAX_FRAMES {
-            break;
-        }
-    }
-    println!(
-        "{frames} frames in {:.1} s",
-        started.elapsed().as_secs_f32()
-    );
-    let first: Vec<Option<Vec<u8>>> = (progress.lock().unwrap().iter())
-        .map(|p| p.frames.last().cloned())
-        .collect();
+    harness::run_until(&mut app, MAX_FRAMES, || {
+        let textures_set = textures_set.lock().unwrap();
+        readbacks
+            .lock()
+            .iter()
+            .zip(textures_set.iter())
+            .all(|(frames, set)| *set && settled(frames, clear))
+    });
+    let first = readbacks.last();
 
     // The edit reaches the app through Bevy's file watcher and asset server, which reload the
     // `.ron`; the plugin's loader recompiles it and the material is drawn with its new shader.
@@ -379,13 +316,10 @@ fn bevy_renders_the_examples_like_wgpu() {
     let mut reloaded = None;
     while edited.elapsed().as_secs() < 60 {
         app.update();
-        let progress = progress.lock().unwrap();
-        let p = &progress[hot];
-        let last = p.frames.last();
-        if p.frames.len() > STABLE_FRAMES
-            && p.frames.windows(2).all(|w| w[0] == w[1])
-            && last != first[hot].as_ref()
-        {
+        let all = readbacks.lock();
+        let frames = &all[hot];
+        let last = frames.last();
+        if settled(frames, clear) && last != first[hot].as_ref() {
             reloaded = last.cloned();
             break;
         }

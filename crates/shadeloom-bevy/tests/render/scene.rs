@@ -153,12 +153,6 @@ pub fn texture_image(dir: &Path, t: &TextureSpec, flip_rows: bool) -> Image {
     image
 }
 
-pub fn unpadded(data: &[u8], size: u32) -> Vec<u8> {
-    let row = size as usize * 4;
-    let pitch = data.len() / size as usize;
-    data.chunks(pitch).flat_map(|r| r[..row].to_vec()).collect()
-}
-
 pub fn reference_pixels(dir: &Path, file: &str) -> Vec<u8> {
     let bytes = std::fs::read(dir.join(file)).unwrap_or_else(|e| {
         panic!(
@@ -176,19 +170,4 @@ pub fn reference_pixels(dir: &Path, file: &str) -> Vec<u8> {
     )
     .unwrap();
     image.data.unwrap()
-}
-
-pub fn save_png(path: &Path, size: u32, rgba: Vec<u8>) {
-    let image = Image::new(
-        Extent3d {
-            width: size,
-            height: size,
-            depth_or_array_layers: 1,
-        },
-        TextureDimension::D2,
-        rgba,
-        TextureFormat::Rgba8UnormSrgb,
-        RenderAssetUsages::MAIN_WORLD,
-    );
-    image.try_into_dynamic().unwrap().save(path).unwrap();
 }
