@@ -6,25 +6,31 @@
 //! then the plugin's test reads it.
 //!
 //! The directory (`target/tmp/bevy-render-check`, or `$SHADELOOM_BEVY_REFERENCE`) holds
-//! - `scene.json`: the image size, the camera, the model matrix, the directional lights and
-//!   the mesh (the browser tests' harness quad, whose inputs vary across the screen; also with
-//!   one normal everywhere, `flat_mesh`), and one case per material: its file, its textures,
-//!   how many lights it reads, its mesh and its reference image;
+//! - `scene.json`: the image size, the camera, the model matrix, the directional lights, the
+//!   point and spot lights of the `punctual` case in Bevy's units (lumens, the camera's EV100)
+//!   and the mesh (the browser tests' harness quad, whose inputs vary across the screen; also
+//!   with one normal everywhere, `flat_mesh`), and one case per material: its file, its
+//!   textures, how many lights it reads, its mesh and its reference image;
 //! - `materials/*.ron`: every example material (those reading the per-vertex occlusion, which
 //!   Bevy's `VertexOutput` lacks, fold their AO node on both sides), and `file_textures.ron`,
 //!   the bump-only brick wall reading two PNG files, so that the plugin's own image loading is
-//!   checked, `two_lights.ron`, Blinn-Phong over both lights (every example reads one), and
+//!   checked, `two_lights.ron`, Blinn-Phong over both lights (every example reads one),
+//!   `punctual.ron`, Blinn-Phong in physical units over two slots under point and spot lights,
+//!   `patterns_mipmapped.ron`, brick_wall_bump_only again, its patterns with their mip chains
+//!   here and made by the plugin's loader there (no texels travel),
 //!   `hot_reload.ron` / `hot_reload_after.ron`, the hemisphere under two sky colours (the
 //!   plugin's test overwrites the first with the second while the app runs);
-//! - `textures/*.bin`: each `@` texture's texels as both renders upload them (level 0 only:
-//!   Bevy's image loader makes no mip chain, so neither side gets one), layer by layer, in the
-//!   GPU format the case names;
+//! - `textures/*.bin`: each `@` texture's texels as both renders upload them (level 0 only,
+//!   so that the hand-set images and the reference agree), layer by layer, in the GPU format
+//!   the case names;
 //! - `reference/*.png`: the wgpu (lavapipe) render, 8-bit sRGB as Bevy's view target stores it.
 //!
 //! Both sides compile the material for the same mesh attributes (all but the occlusion), so
 //! they specialize alike; Bevy's camera is the same look-at and vertical field of view (its
 //! reverse-Z depth changes nothing visible) and its lights are `DirectionalLight`s whose
-//! colour times illuminance times the camera's exposure is the light colour here.
+//! colour times illuminance times the camera's exposure is the light colour here; the
+//! `punctual` case's are Bevy's `PointLight`s and `SpotLight`s in lumens, which this side
+//! converts as Bevy does ([`BevyLight::frame_light`]).
 
 use super::browser::{self, SIZE};
 use super::three::scene as three_scene;
@@ -79,6 +85,98 @@ Material(
     outputs: { "color": ("lit", "color") },
 )
 "#;
+
+/// Blinn-Phong in physical units over two light slots: the point and spot light case.
+const PUNCTUAL: &str = r#"// Written by tests/hosts/bevy_render.rs: Blinn-Phong (physical units) over two light slots.
+Material(
+    name: "point and spot lights",
+    nodes: {
+        "lit": (kind: "blinn-phong", options: { "lights": 2, "physical": true },
+                params: { "specular_color": [0.25, 0.25, 0.25], "exponent": 24.0, "ambient": [0.0, 0.0, 0.0] },
+                inputs: { "base_color": [0.75, 0.7, 0.65] }),
+    },
+    outputs: { "color": ("lit", "color") },
+)
+"#;
+
+/// The `punctual` case's lights as a Bevy app writes them: `PointLight` / `SpotLight`
+/// intensity in lumens, linear colour, range, cone half angles, under a camera of `EV100`.
+/// A bright point light, a spot light and a point light 5000 times dimmer than the first: the
+/// material reads two slots, and Bevy's cluster lists both point lights before the spot, so
+/// only a choice by brightness at the fragment reads the spot (the dim light adds under
+/// 1/255 wherever it is chosen instead, outside the spot's cone).
+const EV100: f32 = 7.0;
+struct BevyLight {
+    position: Vec3,
+    /// Spot lights: where it shines and its inner and outer half angles.
+    spot: Option<(Vec3, f32, f32)>,
+    color: Vec3,
+    lumens: f32,
+    range: f32,
+}
+
+fn punctual_lights() -> [BevyLight; 3] {
+    [
+        BevyLight {
+            position: Vec3::new(-0.6, 0.5, 1.0),
+            spot: None,
+            color: Vec3::new(1.0, 0.85, 0.7),
+            lumens: 2500.0,
+            range: 6.0,
+        },
+        BevyLight {
+            position: Vec3::new(0.9, -0.6, 0.8),
+            spot: None,
+            color: Vec3::new(0.4, 0.6, 1.0),
+            lumens: 0.5,
+            range: 6.0,
+        },
+        BevyLight {
+            position: Vec3::new(0.2, 1.2, 1.3),
+            spot: Some((Vec3::new(-0.1, -1.4, -1.3), 0.25, 0.5)),
+            color: Vec3::new(0.7, 0.9, 1.0),
+            lumens: 6000.0,
+            range: 8.0,
+        },
+    ]
+}
+
+impl BevyLight {
+    /// The frame record's light, in Bevy's meaning of its units (bevy_pbr 0.20.1
+    /// `render/light.rs`: candela = lumens / 4 pi for point and spot lights alike; the shader
+    /// scales every light by the camera's exposure, `2^-EV100 / 1.2`).
+    fn frame_light(&self) -> Light {
+        let exposure = (-EV100).exp2() / 1.2;
+        let color = self.color * self.lumens / (4.0 * std::f32::consts::PI) * exposure;
+        match self.spot {
+            None => Light::Point {
+                position: self.position,
+                color,
+                range: self.range,
+            },
+            Some((direction, inner, outer)) => Light::Spot {
+                position: self.position,
+                direction,
+                color,
+                range: self.range,
+                inner,
+                outer,
+            },
+        }
+    }
+
+    fn json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "position": self.position.to_array(),
+            "spot": self.spot.map(|(d, inner, outer)| serde_json::json!({
+                "direction": d.to_array(), "inner": inner, "outer": outer,
+            })),
+            "color": self.color.to_array(),
+            "lumens": self.lumens,
+            "range": self.range,
+        })
+    }
+}
 
 fn write_pattern_png(name: &str, srgb: bool, path: &Path) {
     let data = texture::pattern(name, srgb).unwrap_or_else(|| panic!("no pattern {name}"));
@@ -168,6 +266,23 @@ fn bevy_render_reference() {
     );
     materials.push(("file_textures".into(), FILE_TEXTURES.into()));
     materials.push(("two_lights".into(), TWO_LIGHTS.into()));
+    materials.push(("punctual".into(), PUNCTUAL.into()));
+    // The plugin's loader makes the generated `@` patterns itself, with their mip chains
+    // where the reflection says `needs_mips`: this case's reference samples them with mips,
+    // and its Bevy side sets no texture.
+    let bump_only = materials
+        .iter()
+        .find(|(n, _)| n == "brick_wall_bump_only")
+        .expect("brick_wall_bump_only.ron reads two patterns")
+        .1
+        .clone();
+    materials.push(("patterns_mipmapped".into(), bump_only));
+    // The bright point light and the spot: the two the brightness choice keeps.
+    let punctual: Vec<Light> = punctual_lights()
+        .iter()
+        .filter(|l| l.lumens > 1.0)
+        .map(BevyLight::frame_light)
+        .collect();
     // Hot reload: the plugin's test loads `hot_reload.ron`, then overwrites it with
     // `hot_reload_after.ron` (another sky colour) and must draw that one's picture.
     let hemisphere = std::fs::read_to_string(
@@ -215,14 +330,22 @@ fn bevy_render_reference() {
         let m = compile_for(&graph, &mesh_attributes(), standalone.clone())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         std::fs::write(dir.join(&file), text).unwrap();
-        let (mut resources, page) =
-            textures::textures(&renderer, &m, &env, &dir.join("materials"), false, true);
-        // File textures are the plugin's to load; only `@` sources travel as texels.
+        let mipmapped = name == "patterns_mipmapped";
+        let (mut resources, page) = textures::textures(
+            &renderer,
+            &m,
+            &env,
+            &dir.join("materials"),
+            false,
+            !mipmapped,
+        );
+        // File textures are the plugin's to load; only `@` sources travel as texels, and for
+        // the mipmapped case none: the plugin makes the patterns.
         let page: serde_json::Map<String, serde_json::Value> = page
             .as_object()
             .unwrap()
             .iter()
-            .filter(|(_, t)| t["source"].as_str().is_some_and(|s| s.starts_with('@')))
+            .filter(|(_, t)| !mipmapped && t["source"].as_str().is_some_and(|s| s.starts_with('@')))
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
         let texture_files = write_textures(&dir, name, &serde_json::Value::Object(page));
@@ -235,11 +358,15 @@ fn bevy_render_reference() {
                 .unwrap();
             renderer.read_target(&target).unwrap().to_srgb8()
         };
-        let image = draw(&lights);
+        let is_punctual = name == "punctual";
+        let image = draw(if is_punctual { &punctual } else { &lights });
         // Bevy orders its directional lights by render-world entity, which an app does not
         // choose: a case gives Bevy only the lights its picture depends on (the first alone
-        // when the second changes nothing: the material reads one light, or none).
-        let lights_read = if draw(&lights[..1]) == image {
+        // when the second changes nothing: the material reads one light, or none). The
+        // punctual case has no directional light, only `punctual_lights`.
+        let lights_read = if is_punctual {
+            0
+        } else if draw(&lights[..1]) == image {
             1
         } else {
             lights.len()
@@ -257,6 +384,7 @@ fn bevy_render_reference() {
             "textures": texture_files,
             "lights": lights_read,
             "flat_normals": flat_normals,
+            "punctual": is_punctual,
             "reference": reference,
         }));
     }
@@ -280,6 +408,10 @@ fn bevy_render_reference() {
                 unreachable!("Bevy's body reads directional lights only")
             }
         }).collect::<Vec<_>>(),
+        "punctual": {
+            "ev100": EV100,
+            "lights": punctual_lights().iter().map(BevyLight::json).collect::<Vec<_>>(),
+        },
         "mesh": browser::mesh_json(&quad),
         "flat_mesh": browser::mesh_json(&flat),
         "cases": cases,

@@ -49,6 +49,7 @@ mod bind_group;
 mod compiled;
 mod extension;
 mod loader;
+mod patterns;
 
 pub use compiled::{CompiledAsset, ShadeloomCompiled, ShadeloomLoader};
 

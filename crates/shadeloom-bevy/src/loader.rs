@@ -8,6 +8,7 @@ use bevy::image::{
 };
 use bevy::prelude::*;
 use bevy::shader::Shader;
+use shadeloom_assets::texture::pattern_texture;
 use shadeloom_core::back::Target;
 use shadeloom_core::host::bevy as host;
 use shadeloom_core::reflect::BindingKind;
@@ -26,6 +27,13 @@ pub enum LoadError {
     /// named in the message).
     #[error(transparent)]
     Compile(Box<shadeloom_core::CompileError>),
+    /// A generated `@` pattern does not fit its binding.
+    #[error("texture `{binding}` ({name}): {message}")]
+    Texture {
+        binding: String,
+        name: String,
+        message: String,
+    },
 }
 
 impl From<shadeloom_core::CompileError> for LoadError {
@@ -40,13 +48,15 @@ pub(crate) struct LoadedRon {
     pub compiled: shadeloom_core::CompiledMaterial,
     /// The WESL fragment shader, the labelled sub-asset `#shader`.
     pub shader: Handle<Shader>,
-    /// Per texture binding (`t0`, ...) its image: file textures loading, `@` sources `None`.
+    /// Per texture binding (`t0`, ...) its image: 2D file textures loading, generated `@`
+    /// patterns made; roles and cube files `None`.
     pub textures: Vec<(String, Option<Handle<Image>>)>,
 }
 
 /// Reads and compiles the `.ron` file with core's host `host_name` (`bevy` or `bevy-lit`, the code
-/// `shadeloom compile --host ...` runs); its WESL becomes the sub-asset `#shader` and each 2D
-/// file texture is loaded relative to the file with the reflection's colour space and sampler.
+/// `shadeloom compile --host ...` runs); its WESL becomes the sub-asset `#shader`, each 2D
+/// file texture is loaded relative to the file with the reflection's colour space and sampler,
+/// and each generated `@` pattern becomes the sub-asset `#texture_<binding>`.
 pub(crate) async fn load_ron(
     reader: &mut dyn Reader,
     load_context: &mut LoadContext<'_>,
@@ -87,23 +97,46 @@ pub(crate) async fn load_ron(
         let BindingKind::Texture { texture, .. } = &b.kind else {
             continue;
         };
-        // Roles (`@environment`) and generated patterns are the app's to set.
-        let image = (!texture.source.starts_with('@') && texture.dimension == TextureDimension::D2)
-            .then(|| {
-                let sampler = sampler_descriptor(reflection, &b.name);
-                let srgb = texture.color_space == ColorSpace::Srgb;
-                let file = load_context
-                    .path()
-                    .resolve_embed_str(&texture.source)
-                    .unwrap_or_else(|_| texture.source.clone().into());
+        let sampler = sampler_descriptor(reflection, &b.name);
+        let image = if texture.source.starts_with('@') {
+            // Generated patterns are made here; roles (`@environment`, `@irradiance`,
+            // `@specular`) and the mesh's maps (`@mesh.*`) are the app's to set.
+            match pattern_texture(&texture.source, texture.dimension, texture.color_space) {
+                Some(Ok(data)) => {
+                    let mips = reflection
+                        .sampling
+                        .iter()
+                        .any(|s| s.texture == b.name && s.needs_mips);
+                    let image = crate::patterns::pattern_image(&data, mips, sampler);
+                    Some(load_context.add_labeled_asset(format!("texture_{}", b.name), image))
+                }
+                Some(Err(e)) => {
+                    return Err(LoadError::Texture {
+                        binding: b.name.clone(),
+                        name: texture.source.clone(),
+                        message: e.to_string(),
+                    });
+                }
+                None => None,
+            }
+        } else if texture.dimension == TextureDimension::D2 {
+            let srgb = texture.color_space == ColorSpace::Srgb;
+            let file = load_context
+                .path()
+                .resolve_embed_str(&texture.source)
+                .unwrap_or_else(|_| texture.source.clone().into());
+            Some(
                 load_context
                     .load_builder()
                     .with_settings(move |s: &mut ImageLoaderSettings| {
                         s.is_srgb = srgb;
                         s.sampler = ImageSampler::Descriptor(sampler.clone());
                     })
-                    .load(file)
-            });
+                    .load(file),
+            )
+        } else {
+            None
+        };
         textures.push((b.name.clone(), image));
     }
     Ok(LoadedRon {

@@ -15,6 +15,16 @@
 //! rounding in Bevy's vertex shader, its quaternion-built light directions and its
 //! reverse-Z projection). Controls, which must fail it: the light pointing the other way, the
 //! model's transform left out, and a texture uploaded bottom row first.
+//!
+//! The `punctual` case is lit by Bevy's `PointLight`s and a `SpotLight` in lumens under a
+//! camera at EV100 7 (no directional light), which the reference converts as Bevy does;
+//! three lights for two slots, so it also checks that the slots keep the brightest at each
+//! fragment. Its controls: the intensity given in candela where Bevy takes lumens, and the
+//! spot light left out.
+//!
+//! `patterns_mipmapped` sets no texture: the loader makes its generated `@` patterns with
+//! their mip chains, against a reference sampled with mips. Its control sets them by hand,
+//! level 0 only.
 
 use bevy::camera::Exposure;
 use bevy::camera::visibility::RenderLayers;
@@ -29,7 +39,9 @@ mod harness;
 #[path = "render/scene.rs"]
 mod scene;
 use harness::{Readbacks, View, save_png, settled, spawn_view, unpadded};
-use scene::{CaseSpec, Check, bevy_mesh, reference_dir, reference_pixels, texture_image};
+use scene::{
+    CaseSpec, Check, bevy_mesh, reference_dir, reference_pixels, spawn_punctual, texture_image,
+};
 
 const TOLERANCE: u8 = 3;
 
@@ -60,6 +72,15 @@ enum Control {
     LightReversed,
     NoModelTransform,
     TextureRowsFlipped,
+    /// The punctual lights' intensity given in candela (lumens / 4 pi) where Bevy takes
+    /// lumens: a unit conversion done twice.
+    CandelaAsLumens,
+    /// The punctual case without its spot light: the spot is in the picture (Bevy lists both
+    /// point lights before it, and the material reads two slots).
+    NoSpot,
+    /// The mipmapped-patterns case with its patterns set by hand at level 0 only: the mip
+    /// chains the loader made are in the picture.
+    LevelZeroPatterns,
 }
 
 #[derive(Clone)]
@@ -135,6 +156,14 @@ fn setup(
     let mut meshes_spawned = Vec::new();
     for (i, case) in shared.cases.iter().enumerate() {
         let layer = RenderLayers::layer(i + 1);
+        // Bevy 0.20.1's clustering hands every view the point and spot lights of every render
+        // layer (measured: the punctual cases saw each other's lights), so each punctual case
+        // has its own place too, 100 m from the others (its lights reach 8 m).
+        let offset = if case.spec.punctual {
+            Vec3::X * 100.0 * (i + 1) as f32
+        } else {
+            Vec3::ZERO
+        };
         spawn_view(
             &mut commands,
             &mut images,
@@ -155,18 +184,37 @@ fn setup(
                     far: c.far,
                     ..default()
                 },
-                transform: Transform::from_translation(Vec3::from_array(c.eye))
-                    .looking_at(Vec3::from_array(c.target), Vec3::from_array(c.up)),
-                exposure,
+                transform: Transform::from_translation(Vec3::from_array(c.eye) + offset)
+                    .looking_at(Vec3::from_array(c.target) + offset, Vec3::from_array(c.up)),
+                exposure: if case.spec.punctual {
+                    Exposure {
+                        ev100: check.punctual.ev100,
+                    }
+                } else {
+                    exposure
+                },
                 layer: layer.clone(),
             },
         );
+        if case.spec.punctual {
+            for light in &check.punctual.lights {
+                if case.control == Some(Control::NoSpot) && light.spot.is_some() {
+                    continue;
+                }
+                let lumens = if case.control == Some(Control::CandelaAsLumens) {
+                    light.lumens / (4.0 * std::f32::consts::PI)
+                } else {
+                    light.lumens
+                };
+                spawn_punctual(&mut commands, light, offset, lumens, layer.clone());
+            }
+        }
         let material: Handle<ShadeloomMaterial> = assets.load(case.spec.material.clone());
         handles.push(material.clone());
         let transform = if case.control == Some(Control::NoModelTransform) {
             Transform::IDENTITY
         } else {
-            model
+            Transform::from_translation(offset) * model
         };
         let mesh = if case.spec.flat_normals { &flat } else { &quad };
         let entity = commands
@@ -253,12 +301,23 @@ fn bevy_renders_the_examples_like_wgpu() {
         ("brick_wall_bump_only", Control::LightReversed),
         ("brick_wall_bump_only", Control::NoModelTransform),
         ("brick_wall_bump_only", Control::TextureRowsFlipped),
+        ("punctual", Control::CandelaAsLumens),
+        ("punctual", Control::NoSpot),
     ] {
         cases.push(Case {
             spec: spec(name),
             control: Some(control),
         });
     }
+    // The patterns the loader made, replaced by hand with the level-0 images of the same
+    // material's unmipmapped case.
+    cases.push(Case {
+        spec: CaseSpec {
+            textures: spec("brick_wall_bump_only").textures,
+            ..spec("patterns_mipmapped")
+        },
+        control: Some(Control::LevelZeroPatterns),
+    });
     let shared = Shared {
         dir: dir.clone(),
         check: check.clone(),
@@ -414,7 +473,13 @@ fn bevy_renders_the_examples_like_wgpu() {
         check.cases.len() + 1,
         "every case compared, and the reload"
     );
-    assert!(compared >= 19, "{compared} cases compared");
+    assert!(compared >= 21, "{compared} cases compared");
+    for name in ["punctual", "patterns_mipmapped"] {
+        assert!(
+            check.cases.iter().any(|c| c.name == name),
+            "the reference has the {name} case"
+        );
+    }
     // Bevy's file watcher thread panics when the app it reports to is gone: the app lives on
     // until the test process ends.
     std::mem::forget(app);

@@ -19,20 +19,19 @@
 //! binding numbers the reflection gives them. The reflection's `targets` carries, for every
 //! binding, Bevy's group and binding, the shader name and the Rust field.
 //!
-//! Lights: the body's four lights are Bevy's first four directional lights
-//! (`lights.directional_lights`, `direction_to_light`, colour times illuminance times the
-//! view's exposure, which is how Bevy's own PBR scales them); Bevy's point and spot lights are
-//! clustered and do not reach the body. A per-vertex `occlusion` has no place in Bevy's
-//! `VertexOutput`: a graph that reads it is an error naming the node. The shader writes the
-//! scene-linear colour with no tone mapping: use `Tonemapping::None` (or an HDR camera's own
-//! post-processing) on the camera.
+//! Lights: the body's four light slots hold, per fragment, the brightest of the lights Bevy
+//! gives it: its directional lights and its cluster's point and spot lights, in Bevy's units
+//! (lux, lumens, the camera's exposure) made the frame record's ([`lights`]). A per-vertex
+//! `occlusion` has no place in Bevy's `VertexOutput`: a graph that reads it is an error naming
+//! the node. The shader writes the scene-linear colour with no tone mapping: use
+//! `Tonemapping::None` (or an HDR camera's own post-processing) on the camera.
 
 use super::Host;
 use crate::back::{ShaderContents, ShaderFile, Target};
 use crate::compiled::CompiledMaterial;
 use crate::emit::{HostInterface, Shape};
 use crate::error::{CompileError, GraphError, NodeAt};
-use crate::frame::{FrameField, LIGHT_STRUCT, LightField};
+use crate::frame::FrameField;
 use crate::reflect::{
     BindingKind, Conventions, MATERIAL_GROUP, MATERIAL_STRUCT, MATERIAL_VAR, Reflection,
     TargetNames, TargetSlot,
@@ -41,7 +40,10 @@ use crate::signature::TextureDimension;
 use crate::types::ValueType;
 use std::fmt::Write as _;
 
+mod lights;
 mod rust;
+pub use lights::CLUSTERED_FORWARD;
+pub(crate) use lights::write_light_helpers;
 use rust::{material_names, rust_ident, texture_dimension_arg, unique, write_rust};
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -416,6 +418,7 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     w.push_str(&material.wgsl);
     w.push('\n');
     write_bindings(&mut w, &layout(r));
+    write_light_helpers(&mut w, r);
     let surface_local = "surface";
     let _ = writeln!(
         w,
@@ -450,7 +453,11 @@ pub(crate) fn write_view_imports(w: &mut String, r: &Reflection, feeds: &[&Surfa
     let reads_view = reads_lights || feeds.iter().any(|f| f.value.contains("view."));
     match (reads_view, reads_lights) {
         (true, true) => {
-            let _ = writeln!(w, "import {VIEW_BINDINGS}::{{view, lights}};");
+            let _ = writeln!(
+                w,
+                "import {VIEW_BINDINGS}::{{view, lights, clustered_lights}};
+                 import {CLUSTERED_FORWARD};"
+            );
         }
         (true, false) => {
             let _ = writeln!(w, "import {VIEW_BINDINGS}::view;");
@@ -488,7 +495,7 @@ pub(crate) fn write_bindings(w: &mut String, layout: &[BevyBinding]) {
 }
 
 /// Declares the body's `Surface` record as `surface_local` and fills it from Bevy's
-/// `VertexOutput` (named `mesh`), view and directional lights.
+/// `VertexOutput` (named `mesh`), view and lights ([`lights`]).
 pub(crate) fn write_surface_fill(
     w: &mut String,
     r: &Reflection,
@@ -503,28 +510,7 @@ pub(crate) fn write_surface_fill(
         let _ = writeln!(w, "    {surface_local}.{} = {};", f.field, f.value);
     }
     if reads_lights {
-        // Unused slots stay zero (`var` is zero-initialized), as the body expects. Each field
-        // of the frame's light record from Bevy's directional light.
-        let mut fields = String::new();
-        for field in LightField::ALL {
-            let value = match field {
-                LightField::Position => {
-                    "vec4<f32>(lights.directional_lights[i].direction_to_light, 0.0)"
-                }
-                // Directional: no range, no cone.
-                LightField::Color => {
-                    "vec4<f32>(lights.directional_lights[i].color.rgb * view.exposure, 0.0)"
-                }
-                LightField::Spot => "vec4<f32>(0.0)",
-            };
-            let _ = write!(fields, "\n            {value},");
-        }
-        let _ = writeln!(
-            w,
-            "    let light_count = min(lights.n_directional_lights, {LIGHT_COUNT}u);\n    \
-             for (var i = 0u; i < light_count; i = i + 1u) {{\n        \
-             {surface_local}.{LIGHTS_FIELD}[i] = {LIGHT_STRUCT}({fields}\n        );\n    }}"
-        );
+        lights::write_light_fill(w, surface_local);
     }
 }
 

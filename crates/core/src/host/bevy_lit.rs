@@ -38,7 +38,8 @@
 use super::Host;
 use super::bevy::{
     BevyBinding, BevyBindingKind, FORWARD_IO, MATERIAL_BIND_GROUP, call_arguments, layout,
-    surface_feeds, write_bindings, write_mesh_needs, write_surface_fill, write_view_imports,
+    surface_feeds, write_bindings, write_light_helpers, write_mesh_needs, write_surface_fill,
+    write_view_imports,
 };
 use super::slot::{Slot, check_slot, slot_names};
 use crate::back::{ShaderContents, ShaderFile, Target};
@@ -311,6 +312,7 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     w.push_str(&material.wgsl);
     w.push('\n');
     write_bindings(&mut w, &extension_layout(material)?);
+    write_light_helpers(&mut w, r);
     let surface_local = "surface";
     w.push_str(
         "\n@fragment\nfn fragment(mesh: VertexOutput, @builtin(front_facing) is_front: bool) \

@@ -19,6 +19,7 @@ pub struct Check {
     pub camera: CameraSpec,
     pub model: [f32; 16],
     pub lights: Vec<LightSpec>,
+    pub punctual: PunctualSpec,
     pub mesh: MeshSpec,
     pub flat_mesh: MeshSpec,
     pub cases: Vec<CaseSpec>,
@@ -38,6 +39,73 @@ pub struct CameraSpec {
 pub struct LightSpec {
     pub towards: [f32; 3],
     pub color: [f32; 3],
+}
+
+/// The `punctual` case's camera exposure and lights, in Bevy's units.
+#[derive(Deserialize, Clone)]
+pub struct PunctualSpec {
+    pub ev100: f32,
+    pub lights: Vec<PunctualLightSpec>,
+}
+
+#[derive(Deserialize, Clone)]
+pub struct PunctualLightSpec {
+    pub position: [f32; 3],
+    /// A spot light's direction and inner and outer half angles; none for a point light.
+    pub spot: Option<SpotSpec>,
+    /// Linear RGB.
+    pub color: [f32; 3],
+    pub lumens: f32,
+    pub range: f32,
+}
+
+#[derive(Deserialize, Clone)]
+pub struct SpotSpec {
+    pub direction: [f32; 3],
+    pub inner: f32,
+    pub outer: f32,
+}
+
+/// Spawns `light` moved by `offset` on `layer` as Bevy's `PointLight` or `SpotLight`, with
+/// `lumens` as its intensity (the spec's, or a control's wrong one). No shadows: the
+/// standalone material receives none.
+pub fn spawn_punctual(
+    commands: &mut Commands,
+    light: &PunctualLightSpec,
+    offset: Vec3,
+    lumens: f32,
+    layer: bevy::camera::visibility::RenderLayers,
+) {
+    let color = Color::linear_rgb(light.color[0], light.color[1], light.color[2]);
+    let at = Transform::from_translation(Vec3::from_array(light.position) + offset);
+    match &light.spot {
+        None => commands.spawn((
+            PointLight {
+                color,
+                intensity: lumens,
+                range: light.range,
+                radius: 0.0,
+                shadow_maps_enabled: false,
+                ..default()
+            },
+            at,
+            layer,
+        )),
+        Some(spot) => commands.spawn((
+            SpotLight {
+                color,
+                intensity: lumens,
+                range: light.range,
+                radius: 0.0,
+                inner_angle: spot.inner,
+                outer_angle: spot.outer,
+                shadow_maps_enabled: false,
+                ..default()
+            },
+            at.looking_to(Vec3::from_array(spot.direction), Vec3::Y),
+            layer,
+        )),
+    };
 }
 
 #[derive(Deserialize, Clone)]
@@ -63,6 +131,10 @@ pub struct CaseSpec {
     pub lights: usize,
     /// Drawn on `flat_mesh`.
     pub flat_normals: bool,
+    /// Lit by the scene's `punctual` lights (and no directional light), its camera at their
+    /// EV100.
+    #[serde(default)]
+    pub punctual: bool,
     pub reference: String,
 }
 
