@@ -36,8 +36,9 @@
 //! [`ShadeloomLoader`] compiles the RON file with core's `bevy` host
 //! (`shadeloom_core::host::bevy`): the WESL fragment shader becomes a labelled `Shader`
 //! sub-asset, the reflection lays out the material bind group, the parameters' defaults fill
-//! the material block, and each file texture is loaded with the sampler state the reflection
-//! asks for. Editing the `.ron` file reloads it when Bevy's `file_watcher` feature is on
+//! the material block, each 2D file texture is loaded with the sampler state the reflection
+//! asks for, and each generated `@` pattern is made (with mips where the reflection's
+//! sampling needs them); the `@` roles (`@environment` ...) are the app's to set. Editing the `.ron` file reloads it when Bevy's `file_watcher` feature is on
 //! (this crate enables it), and the material is rebuilt with its new shader.
 //!
 //! One material type serves every graph although each has its own shader and bind group
