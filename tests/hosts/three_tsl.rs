@@ -18,12 +18,9 @@
 //!   side is given the values three's definitions make (irradiance / pi); within [`TOLERANCE`]
 //!   (measured 0.55/255 on both backends); control: the page's light with sky and ground
 //!   swapped (measured 94.7/255).
-//! - Slots: perturb-normal (`three/normal_slot.ron`) as `normalNode` of three's
-//!   `MeshStandardNodeMaterial` against three's own `normalMap` with the same map, sphere,
-//!   `computeTangents()` tangents and light, on both backends, within [`TOLERANCE`] (measured:
-//!   1/255);
-//!   control: the slot side's tangent sign negated. The slot example
-//!   (`examples/slots/brick_wall_lit.ron`) renders through `createNodeMaterial` without error.
+//! - three's own node materials as oracles ([`oracles`]): the normal slot against three's
+//!   `normalMap` (with tangents, and with the derivative frame where the geometry has none),
+//!   physical Blinn-Phong against `MeshPhongNodeMaterial`.
 
 use super::browser::{self, Difference, Exception, SIZE, TOLERANCE};
 use super::webgl2::textures;
@@ -43,13 +40,14 @@ const EXCEPTIONS: [Exception; 8] = [
     Exception {
         material: "brick_wall",
         level_zero_only: false,
-        // measured: 1658 pixels over, largest 89.6/255 (both backends)
-        pixels_over: 1750,
-        bound: 100.0 / 255.0,
-        reason: "its to-tangent-space node is vertex-stage: the wgpu render interpolates the \
-                 tangent-space view and light vectors across the quad's four vertices, the TSL \
-                 body (the function shape, as Bevy's) forms them per pixel from the interpolated \
-                 normal; on a quad with one normal the two agree (the flat-normals case)",
+        // measured: webgl 53 pixels over, largest 49.5/255; webgpu 28 over, 46.9/255 (before
+        // its vertex-stage node ran per vertex: 1658 over, 89.6/255)
+        pixels_over: 80,
+        bound: 60.0 / 255.0,
+        reason: "its to-tangent-space node runs per vertex on both sides (TSL varying()); \
+                 left: the parallax march at the bevels, where the drivers' gradient lookups \
+                 of the 256 px height map at 48 px differ (as brick_wall_bump_only and the \
+                 flat-normals case), steeper under the quad's varying normals",
     },
     super::three::BRICK_WALL_BUMP_ONLY,
     Exception {
@@ -309,8 +307,8 @@ fn three_tsl_backends_draw_threes_own_standard_sphere_alike() {
 struct Case {
     material: PathBuf,
     backend: &'static str,
-    /// The harness quad with one normal everywhere (so a vertex-stage tangent frame is the
-    /// same interpolated or formed per pixel).
+    /// The harness quad with one normal everywhere (the vertex-stage tangent frame the same
+    /// at every vertex).
     flat_normals: bool,
     /// `flip_y` (three's own flag, WebGL backend), `flipped_texture` (the texels handed over
     /// upside down), `rows_bottom_first` or `swapped_hemisphere` (the page's HemisphereLight
@@ -606,156 +604,5 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-#[test]
-fn three_tsl_normal_slot_matches_threes_normal_map() {
-    if !browser::have_chromium() || three_dir().is_none() {
-        return;
-    }
-    let Some(renderer) = test_renderer() else {
-        return;
-    };
-    let dir = scratch("three-tsl-slots");
-    let env = textures::environment();
-    let oracle = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/hosts/three/normal_slot.ron");
-    let lit = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/slots/brick_wall_lit.ron");
-    let mut modules = Vec::new();
-    for (k, path) in [&oracle, &lit].into_iter().enumerate() {
-        let m = compile_with(path, "three-tsl");
-        assert!(!m.reflection.slots.is_empty(), "{}: slots", path.display());
-        let (_, texture_json) =
-            textures::textures(&renderer, &m, &env, path.parent().unwrap(), false, false);
-        let file = dir.join(format!("slots{k}_{}.js", stem(path)));
-        std::fs::write(
-            &file,
-            back::write(&m, Target::Wgsl).unwrap()[0]
-                .contents
-                .as_bytes(),
-        )
-        .unwrap();
-        modules.push((file, texture_json));
-    }
-    let (normal_module, normal_textures) = &modules[0];
-    let (lit_module, lit_textures) = &modules[1];
-    let mut cases = Vec::new();
-    for backend in BACKENDS {
-        cases.push(sphere_case(
-            backend,
-            "normal_oracle",
-            None,
-            normal_textures,
-            None,
-        ));
-        cases.push(sphere_case(
-            backend,
-            "normal_slot",
-            Some(normal_module),
-            normal_textures,
-            None,
-        ));
-        cases.push(sphere_case(
-            backend,
-            "normal_slot",
-            Some(normal_module),
-            normal_textures,
-            Some("tangent_sign"),
-        ));
-        cases.push(sphere_case(
-            backend,
-            "slots_only",
-            Some(lit_module),
-            lit_textures,
-            None,
-        ));
-    }
-    let pixels = all_rendered(render_in_browser(&dir, "slots", &cases));
-    let mut failures = Vec::new();
-    for (b, backend) in BACKENDS.iter().enumerate() {
-        let [three, slot, control, lit] = &pixels[4 * b..4 * b + 4] else {
-            unreachable!("four cases per backend")
-        };
-        let d = between_browsers(three, slot);
-        let name = format!("normalNode vs three's normalMap ({backend})");
-        println!("{}", d.report(&name));
-        if let Err(e) = d.check(&name, None) {
-            failures.push(e);
-        }
-        let c = between_browsers(three, control);
-        println!(
-            "{}",
-            c.report(&format!("control: tangent sign negated ({backend})"))
-        );
-        if c.worst <= TOLERANCE {
-            failures.push(format!("{backend}: the tangent-sign control still matches"));
-        }
-        // The slot example: lit by three, drawn (not the clear colour) without an error.
-        let drawn = lit.chunks(4).filter(|p| *p != [255, 0, 255, 255]).count();
-        println!("brick_wall_lit ({backend}): {drawn} pixels drawn");
-        if drawn < (SIZE * SIZE / 2) as usize {
-            failures.push(format!("{backend}: brick_wall_lit drew {drawn} pixels"));
-        }
-    }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
-    std::fs::remove_dir_all(&dir).ok();
-}
-
-#[path = "../materials/snapshot_tree.rs"]
-mod snapshot_tree;
-
-/// The modules under `tests/out/three-tsl/`: every example material, the slot example and the
-/// oracle's slot material, byte for byte (`SHADELOOM_BLESS=1` rewrites them). They are checked
-/// by running, not by reading: the tests above render the same bytes in three.js on both
-/// backends.
-#[test]
-fn three_tsl_modules_are_the_checked_in_snapshots() {
-    let dir = "three-tsl";
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut inputs = example_materials();
-    inputs.push(root.join("examples/slots/brick_wall_lit.ron"));
-    inputs.push(root.join("tests/hosts/three/normal_slot.ron"));
-    let mut tree = snapshot_tree::Tree::new();
-    for path in &inputs {
-        let m = compile_with(path, "three-tsl");
-        let files = back::write(&m, Target::Wgsl).unwrap();
-        assert_eq!(files.len(), 1, "{}: one module", path.display());
-        let js = files[0].contents.text().unwrap();
-        assert!(
-            js.contains("export function createNodeMaterial(THREE, TSL"),
-            "{js:.200}"
-        );
-        assert!(
-            js.contains("export function createSlots(THREE, TSL"),
-            "{js:.200}"
-        );
-        tree.insert(
-            Path::new(dir).join(format!("{}.js", stem(path))),
-            files[0].contents.as_bytes(),
-        );
-    }
-    snapshot_tree::check(&[dir], &tree);
-}
-
-/// An output three's node materials have no slot for is an error naming the node that feeds
-/// it, at its RON position, raised while emitting.
-#[test]
-fn three_tsl_outputs_without_a_slot_are_located_errors() {
-    use shadeloom_core::error::{CompileError, GraphError};
-    let registry = shadeloom::registry();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/slots/brick_wall_lit.ron");
-    let text = std::fs::read_to_string(&path).unwrap().replace(
-        "outputs: { \"uv\": (\"pom\", \"uv\")",
-        "outputs: { \"parallax\": (\"pom\", \"uv\")",
-    );
-    let graph = shadeloom_core::material::load_str(&text, "parallax.ron", &registry).unwrap();
-    let host = shadeloom_core::Hosts::with_std().get("three-tsl").unwrap();
-    let e = shadeloom_core::compile_for(&graph, &shadeloom_core::SceneInfo::default(), host)
-        .expect_err("`parallax` has no slot");
-    let CompileError::Graph(GraphError::BadNode { node, message }) = &e else {
-        panic!("{e}")
-    };
-    assert_eq!(node.id, "pom", "{e}");
-    assert!(node.location.is_some(), "{e}: the node's RON position");
-    assert!(
-        message.contains("material output `parallax`") && message.contains("no slot"),
-        "{e}"
-    );
-}
+mod modules;
+mod oracles;

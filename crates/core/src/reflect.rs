@@ -33,6 +33,9 @@ pub struct Reflection {
     /// Size of the material uniform block in bytes (0 when absent).
     pub uniform_size: u64,
     pub vertex_attributes: Vec<VertexAttribute>,
+    /// The interpolated values between the stages; in the function shape, the vertex-stage
+    /// node outputs the functions read, by their value names there (see
+    /// [`crate::emit::Shape::Functions`]).
     pub varyings: Vec<Varying>,
     /// Function shape ([`crate::emit::Shape::Functions`]): the surface record's fields.
     #[serde(skip_serializing_if = "Vec::is_empty")]

@@ -7,10 +7,16 @@
 // reflection: every name it uses is three's or the module's.
 // Input: CASES, a list of { size, backend: "webgl" | "webgpu", module (the generated module's
 // URL, or null), scene: "quad" | "plain_sphere" | "normal_oracle" | "normal_slot" |
-// "slots_only", mesh, model, camera, lights, textures (as the three harness; the sphere cases'
-// normal map is their only texture), control }. `control` breaks one thing on purpose (the test expects the picture to differ):
+// "slots_only" | "phong_oracle" | "phong", geometry (for the scenes other than "quad":
+// "sphere", SphereGeometry with computeTangents(), the default; "sphere_no_tangents", the same
+// without a tangent attribute; "plane_no_tangents", a square PlaneGeometry without one), mesh,
+// model, camera, lights, textures (as the three harness; the normal cases' map is their only
+// texture), control }. The phong scenes are lit by PHONG_LIGHTS, not `lights`: three's own
+// MeshPhongNodeMaterial ("phong_oracle") against the module's material ("phong").
+// `control` breaks one thing on purpose (the test expects the picture to differ):
 // "flip_y" (textures uploaded with flipY), "tangent_sign" (the tangents' w negated),
-// "rows_bottom_first" (the read-back not turned upright).
+// "rows_bottom_first" (the read-back not turned upright), "missing_decay" (the phong scenes'
+// point light with decay 0, which the module does not follow).
 // Output: <pre id="out"> holds a JSON list, per case its pixels (top row first, hex RGBA8) or
 // "ERROR: ...".
 
@@ -94,7 +100,10 @@ function quadGeometry(THREE, CASE) {
 }
 
 function sphereGeometry(THREE, CASE) {
+  const kind = CASE.geometry ?? "sphere";
+  if (kind === "plane_no_tangents") return new THREE.PlaneGeometry(1.2, 1.2);
   const geometry = new THREE.SphereGeometry(0.8, 48, 32);
+  if (kind === "sphere_no_tangents") return geometry;
   geometry.computeTangents();
   if (CASE.control === "tangent_sign") {
     const t = geometry.getAttribute("tangent");
@@ -112,7 +121,29 @@ function normalMap(THREE, CASE) {
   return map;
 }
 
+// The phong oracle's material and lights: the colour, specular and shininess of
+// tests/hosts/three/oracles/phong_lights.ron, a DirectionalLight and a PointLight with a
+// distance and three's decay 2 (0 for the "missing_decay" control).
+const PHONG = { color: [0.8, 0.5, 0.3], specular: [0.3, 0.3, 0.3], shininess: 30 };
+
+function addPhongLights(THREE, scene, CASE) {
+  const sun = new THREE.DirectionalLight(new THREE.Color(1.0, 0.95, 0.9), 1.8);
+  sun.position.set(-1.0, 1.2, 1.5);
+  scene.add(sun);
+  const point = new THREE.PointLight(new THREE.Color(0.9, 0.8, 1.0), 6.0, 4.0, CASE.control === "missing_decay" ? 0 : 2);
+  point.position.set(1.2, 0.9, 1.4);
+  scene.add(point);
+}
+
 function material(THREE, TSL, M, CASE) {
+  if (CASE.scene === "phong_oracle") {
+    return new THREE.MeshPhongNodeMaterial({ color: new THREE.Color(...PHONG.color), specular: new THREE.Color(...PHONG.specular), shininess: PHONG.shininess });
+  }
+  if (CASE.scene === "phong") {
+    const m = M.createNodeMaterial(THREE, TSL, {});
+    M.setParameter(m, "albedo.value", PHONG.color);
+    return m;
+  }
   if (CASE.scene === "plain_sphere") {
     // three's own lit material, the same on both backends (checked first).
     return new THREE.MeshStandardNodeMaterial({ color: 0xb09070, roughness: 0.45, metalness: 0.1 });
@@ -157,7 +188,8 @@ export async function run(THREE, TSL, M, CASE) {
   mesh.matrix.fromArray(CASE.model);
   const scene = new THREE.Scene();
   scene.add(mesh);
-  addLights(THREE, scene, CASE.lights);
+  if (CASE.scene.startsWith("phong")) addPhongLights(THREE, scene, CASE);
+  else addLights(THREE, scene, CASE.lights);
   const c = CASE.camera;
   const camera = new THREE.PerspectiveCamera(c.fovy_degrees, 1, c.near, c.far);
   camera.position.set(...c.eye);

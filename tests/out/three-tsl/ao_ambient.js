@@ -6,7 +6,9 @@
 // Conventions: three's own (uv() as three's materials read it, textures as three configured
 // them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
 // Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
-// normalMap reads it.
+// normalMap reads it; on a geometry without `tangent`, the screen-space derivative frame three's
+// normal map uses then (made orthonormal: see worldTangent). Vertex-stage nodes run in TSL's
+// vertex stage (varying()).
 // Hemisphere and ambient lights: the parameters marked `scene` in `parameters` (the hemisphere
 // node's sky_color, ground_color, sky_direction) follow, at each draw, the scene's first
 // HemisphereLight plus every AmbientLight: three's irradiance / pi (three's Lambert reflects
@@ -121,7 +123,7 @@ function program(TSL) {
 
 /** The surface record the body reads, from three's built-ins. */
 function surfaceNodes(THREE, TSL) {
-  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv, varying, vec4 } = TSL;
+  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, normalLocal, positionWorld, uv, varying, vec4 } = TSL;
   return {
     world_position: positionWorld,
     world_normal: varying(modelNormalMatrix.mul(normalLocal).normalize()),

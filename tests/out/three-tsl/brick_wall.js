@@ -6,7 +6,9 @@
 // Conventions: three's own (uv() as three's materials read it, textures as three configured
 // them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
 // Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's
-// normalMap reads it.
+// normalMap reads it; on a geometry without `tangent`, the screen-space derivative frame three's
+// normal map uses then (made orthonormal: see worldTangent). Vertex-stage nodes run in TSL's
+// vertex stage (varying()).
 
 export const name = "brick wall";
 /** Textures by name: what to load, its kind and colour space, the wrap the body expects. */
@@ -116,7 +118,7 @@ export const slots = {};
 /** The material's body, translated from its validated naga module: one function per
  * WGSL function, building TSL nodes onto the stack of the Fn it is called in. */
 function program(TSL) {
-  const { Break, If, Loop, cross, dFdx, dFdy, dot, float, floor, int, inverseSqrt, max, min, mix, normalize, pow, reflect, select, vec2, vec3, vec4 } = TSL;
+  const { Break, If, Loop, cross, dFdx, dFdy, dot, float, floor, int, inverseSqrt, max, min, mix, normalize, pow, reflect, select, varying, vec2, vec3, vec4 } = TSL;
   function shadeloom_color(surface, material, t0, t0_sampler, t1, t1_sampler, t2, t2_sampler) {
     const n3_z = float(0).toVar();
     const n3_h = float(0).toVar();
@@ -138,8 +140,8 @@ function program(TSL) {
     const b_light_color0 = surface.lights[0].color.xyz.toConst();
     const n2_b = select(b_tangent.w.greaterThanEqual(float(0.0)), float(1.0), float(-1.0)).mul(cross(b_normal, b_tangent.xyz)).toConst();
     const n2_view_in = b_camera_position.sub(b_position).toConst();
-    const n2_view = vec3(dot(b_tangent.xyz, n2_view_in), dot(n2_b, n2_view_in), dot(b_normal, n2_view_in)).toConst();
-    const n2_light0 = vec3(dot(b_tangent.xyz, n2_light0_in), dot(n2_b, n2_light0_in), dot(b_normal, n2_light0_in)).toConst();
+    const n2_view = varying(vec3(dot(b_tangent.xyz, n2_view_in), dot(n2_b, n2_view_in), dot(b_normal, n2_view_in)));
+    const n2_light0 = varying(vec3(dot(b_tangent.xyz, n2_light0_in), dot(n2_b, n2_light0_in), dot(b_normal, n2_light0_in)));
     const n3_ddx = dFdx(n3_uv_in).toConst();
     const n3_ddy = dFdy(n3_uv_in).toConst();
     const n3_vn = n2_view.mul(inverseSqrt(max(dot(n2_view, n2_view), float(1e-30)))).toConst();
@@ -220,15 +222,44 @@ function program(TSL) {
 
 /** The surface record the body reads, from three's built-ins. */
 function surfaceNodes(THREE, TSL) {
-  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv, varying, vec4 } = TSL;
+  const { attribute, cameraPosition, cameraViewMatrix, modelNormalMatrix, normalLocal, positionWorld, uv, varying, vec4 } = TSL;
   return {
     world_position: positionWorld,
     world_normal: varying(modelNormalMatrix.mul(normalLocal).normalize()),
-    world_tangent: varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w)),
+    world_tangent: worldTangent(TSL),
     uv: uv(),
     camera_position: vec4(cameraPosition, 1),
     lights: lightUniforms(THREE, TSL),
   };
+}
+
+/** The surface's world tangent, w the bitangent's sign (bitangent = w * cross(normal, tangent)).
+ * A geometry with a `tangent` attribute: that, as three's normalMap reads it. Without one: the
+ * screen-space derivative frame three's own normal map uses then (three's TangentUtils, after
+ * http://www.thetenthplanet.de/archives/1180), in world space: the tangent made unit, w the sign
+ * that turns cross(normal, tangent) towards its bitangent. three keeps that frame's two lengths
+ * (tangent-space x and y scaled apart where the UV map stretches one direction more than the
+ * other, as on a SphereGeometry); this frame is orthonormal, so the two agree where the UV map
+ * has equal scales (a square PlaneGeometry, BoxGeometry's faces). The vertex stage has no
+ * derivatives: a vertex-stage node reads the attribute, which the geometry must then have. */
+function worldTangent(TSL) {
+  const { Fn, varying, vec4, float, cross, dot, dFdx, dFdy, inverseSqrt, max, select, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv } = TSL;
+  const attributeTangent = varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w));
+  return Fn((builder) => {
+    const hasTangent = builder.geometry && builder.geometry.hasAttribute("tangent");
+    if (hasTangent || builder.shaderStage !== "fragment") return attributeTangent;
+    const n = varying(modelNormalMatrix.mul(normalLocal).normalize()).normalize();
+    const q0 = dFdx(positionWorld);
+    const q1 = dFdy(positionWorld);
+    const st0 = dFdx(uv());
+    const st1 = dFdy(uv());
+    const q1perp = cross(q1, n);
+    const q0perp = cross(n, q0);
+    const t = q1perp.mul(st0.x).add(q0perp.mul(st1.x));
+    const b = q1perp.mul(st0.y).add(q0perp.mul(st1.y));
+    const unit = t.mul(inverseSqrt(max(dot(t, t), float(1e-30))));
+    return vec4(unit, select(dot(cross(n, unit), b).greaterThanEqual(float(0)), float(1), float(-1)));
+  }, "vec4")();
 }
 
 const warnedScenes = new WeakSet();

@@ -26,7 +26,10 @@ pub enum Shape {
     EntryPoints,
     /// One function per material output, `fn(surface: Surface, material: Material, textures..)`,
     /// with no entry point and no binding: the caller's own `main` fills the surface record.
-    /// Vertex-stage nodes run inside the function (at the caller's rate).
+    /// Vertex-stage nodes run inside the function (at the caller's rate); the reflection's
+    /// `varyings` name their outputs the rest of the body reads (`n<k>_<port>`, the values the
+    /// functions bind), so a host with its own vertex stage can compute them there (three-tsl:
+    /// TSL `varying()`).
     Functions,
 }
 

@@ -366,7 +366,19 @@ fn emit_functions(
     for (r, k) in ranges {
         map.push(r, k);
     }
+    // The vertex-stage outputs the functions compute at the caller's rate, by their value
+    // names there: what a host with its own vertex stage computes per vertex.
+    let node_varyings = varyings(linked, interface, &shared.outputs, &names)
+        .into_iter()
+        .filter(|(_, source)| matches!(source, VaryingSource::Node(_)))
+        .enumerate()
+        .map(|(location, (v, _))| Varying {
+            location: location as u32,
+            ..v
+        })
+        .collect();
     let record = InterfaceRecord {
+        varyings: node_varyings,
         bindings: interface
             .bindings
             .iter()

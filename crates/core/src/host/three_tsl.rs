@@ -57,8 +57,10 @@ pub struct SurfaceFeed {
 /// The surface record from three: world-space values as shadeloom's vertex prologue makes
 /// them (the normal and tangent turned to world space and made unit per vertex, then
 /// interpolated), through three's `normalLocal` / `tangentLocal` / `positionWorld`, so
-/// skinning and morphing apply. The tangent's `w` is the attribute's: three's
-/// `computeTangents()` and `computeMikkTSpaceTangents` differ in its sign (SPEC §5).
+/// skinning and morphing apply. The tangent (the module's `worldTangent`) is the geometry's
+/// `tangent` attribute with its `w` (three's `computeTangents()` and
+/// `computeMikkTSpaceTangents` differ in its sign, SPEC §5), or on a geometry without one the
+/// screen-space derivative frame three's own normal map uses then.
 pub const SURFACE: &[SurfaceFeed] = &[
     SurfaceFeed {
         field: "world_position",
@@ -70,7 +72,7 @@ pub const SURFACE: &[SurfaceFeed] = &[
     },
     SurfaceFeed {
         field: "world_tangent",
-        value: "varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w))",
+        value: "worldTangent(TSL)",
     },
     SurfaceFeed {
         field: "uv",
@@ -108,11 +110,8 @@ const SURFACE_TSL: &[&str] = &[
     "cameraPosition",
     "cameraViewMatrix",
     "modelNormalMatrix",
-    "modelWorldMatrix",
     "normalLocal",
     "positionWorld",
-    "tangentGeometry",
-    "tangentLocal",
     "uv",
     "varying",
     "vec4",
@@ -280,7 +279,10 @@ fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
         .iter()
         .map(|f| (f.name.clone(), f.output.clone()))
         .collect();
-    let options = writer::Options { exports };
+    let options = writer::Options {
+        exports,
+        varyings: r.varyings.iter().map(|v| v.name.clone()).collect(),
+    };
     let written = writer::Writer::new(&material.module, &material.info, &options)
         .write()
         .map_err(|e| {

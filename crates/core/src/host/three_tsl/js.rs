@@ -89,7 +89,9 @@ pub(super) fn module(
          // Conventions: three's own (uv() as three's materials read it, textures as three configured\n\
          // them, cube lookups through cubeTexture()); world-space lighting from lightSlots().\n\
          // Tangents: the geometry's `tangent` attribute, bitangent = w * cross(normal, tangent) as three's\n\
-         // normalMap reads it."
+         // normalMap reads it; on a geometry without `tangent`, the screen-space derivative frame three's\n\
+         // normal map uses then (made orthonormal: see worldTangent). Vertex-stage nodes run in TSL's\n\
+         // vertex stage (varying())."
     );
     if scene_fed {
         js.push_str(crate::host::three::SCENE_FEEDS_HEADER);
@@ -141,6 +143,9 @@ pub(super) fn module(
          \x20 return {{\n{fields}  }};\n}}\n",
         surface_tsl.join(", ")
     );
+    if surface.iter().any(|(f, _)| *f == "world_tangent") {
+        js.push_str(WORLD_TANGENT);
+    }
     js.push_str(LIGHTS);
     // The material block.
     let mut uniforms = String::new();
@@ -277,6 +282,38 @@ pub(super) fn module(
     js.push_str(SET_PARAMETER);
     js
 }
+
+/// The surface's world tangent: the geometry's, or the derivative frame.
+const WORLD_TANGENT: &str = r#"
+/** The surface's world tangent, w the bitangent's sign (bitangent = w * cross(normal, tangent)).
+ * A geometry with a `tangent` attribute: that, as three's normalMap reads it. Without one: the
+ * screen-space derivative frame three's own normal map uses then (three's TangentUtils, after
+ * http://www.thetenthplanet.de/archives/1180), in world space: the tangent made unit, w the sign
+ * that turns cross(normal, tangent) towards its bitangent. three keeps that frame's two lengths
+ * (tangent-space x and y scaled apart where the UV map stretches one direction more than the
+ * other, as on a SphereGeometry); this frame is orthonormal, so the two agree where the UV map
+ * has equal scales (a square PlaneGeometry, BoxGeometry's faces). The vertex stage has no
+ * derivatives: a vertex-stage node reads the attribute, which the geometry must then have. */
+function worldTangent(TSL) {
+  const { Fn, varying, vec4, float, cross, dot, dFdx, dFdy, inverseSqrt, max, select, modelNormalMatrix, modelWorldMatrix, normalLocal, positionWorld, tangentGeometry, tangentLocal, uv } = TSL;
+  const attributeTangent = varying(vec4(modelWorldMatrix.mul(vec4(tangentLocal, 0)).xyz.normalize(), tangentGeometry.w));
+  return Fn((builder) => {
+    const hasTangent = builder.geometry && builder.geometry.hasAttribute("tangent");
+    if (hasTangent || builder.shaderStage !== "fragment") return attributeTangent;
+    const n = varying(modelNormalMatrix.mul(normalLocal).normalize()).normalize();
+    const q0 = dFdx(positionWorld);
+    const q1 = dFdy(positionWorld);
+    const st0 = dFdx(uv());
+    const st1 = dFdy(uv());
+    const q1perp = cross(q1, n);
+    const q0perp = cross(n, q0);
+    const t = q1perp.mul(st0.x).add(q0perp.mul(st1.x));
+    const b = q1perp.mul(st0.y).add(q0perp.mul(st1.y));
+    const unit = t.mul(inverseSqrt(max(dot(t, t), float(1e-30))));
+    return vec4(unit, select(dot(cross(n, unit), b).greaterThanEqual(float(0)), float(1), float(-1)));
+  }, "vec4")();
+}
+"#;
 
 /// The one home of the mapping from three's lights to the body's light slots.
 const LIGHTS: &str = r#"

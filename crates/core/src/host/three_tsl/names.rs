@@ -133,6 +133,7 @@ pub(super) const TSL_NAMES: &[&str] = &[
     "uvec2",
     "uvec3",
     "uvec4",
+    "varying",
     "vec2",
     "vec3",
     "vec4",

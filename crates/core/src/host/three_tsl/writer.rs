@@ -49,6 +49,10 @@ pub struct Options {
     /// For each function that the caller exports, the key it is exported under (the material
     /// output's name); the writer returns `{ key: function, ... }`.
     pub exports: BTreeMap<String, String>,
+    /// Named values (naga's named expressions) computed per vertex: each is written as
+    /// `varying(value)`, so TSL evaluates it in the vertex stage and interpolates it to the
+    /// fragment (a vertex-stage reader gets the per-vertex value itself).
+    pub varyings: BTreeSet<String>,
 }
 
 /// The TSL text of one module: the body of `function program(TSL)`, and which TSL names it
@@ -455,7 +459,12 @@ impl<'a> Writer<'a> {
                     let hint = named.cloned().unwrap_or_else(|| format!("_e{}", h.index()));
                     let n = js_name(&hint, &mut cx.taken);
                     let held = self.held(cx.info[h].ty.inner_with(&self.module.types));
+                    let per_vertex = named.is_some_and(|n| self.options.varyings.contains(n));
                     match held {
+                        Held::Node if per_vertex => {
+                            let varying = self.tsl("varying");
+                            let _ = writeln!(out, "{pad}const {n} = {varying}({value});");
+                        }
                         Held::Node => {
                             let _ = writeln!(out, "{pad}const {n} = {value}.toConst();");
                         }

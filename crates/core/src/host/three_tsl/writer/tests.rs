@@ -3,6 +3,10 @@
 use super::*;
 
 fn write_wgsl(wgsl: &str) -> Result<String, Error> {
+    write_with_varyings(wgsl, &[])
+}
+
+fn write_with_varyings(wgsl: &str, varyings: &[&str]) -> Result<String, Error> {
     let module = naga::front::wgsl::parse_str(wgsl).expect("parses");
     let info = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
@@ -12,6 +16,7 @@ fn write_wgsl(wgsl: &str) -> Result<String, Error> {
     .expect("validates");
     let options = Options {
         exports: [("f".to_string(), "color".to_string())].into(),
+        varyings: varyings.iter().map(|v| v.to_string()).collect(),
     };
     Writer::new(&module, &info, &options)
         .write()
@@ -67,4 +72,27 @@ fn identifiers_never_shadow_tsl_or_javascript() {
     .unwrap();
     assert!(text.contains("const float_ = "), "{text}");
     assert!(text.contains("const arguments_ = "), "{text}");
+}
+
+/// A value the reflection names as per vertex is a TSL `varying()` (evaluated in the vertex
+/// stage, interpolated to the fragment); the other values stay fragment-stage constants.
+#[test]
+fn per_vertex_values_are_varyings() {
+    let wgsl = "fn f(p: vec3<f32>) -> vec4<f32> {
+        let n0_view = normalize(p) * 2.0;
+        let n1_lit = n0_view * n0_view;
+        return vec4<f32>(n1_lit, 1.0);
+    }";
+    let text = write_with_varyings(wgsl, &["n0_view"]).unwrap();
+    assert!(
+        text.contains("const n0_view = varying(normalize(p)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("const n1_lit = n0_view.mul(n0_view).toConst();"),
+        "{text}"
+    );
+    assert!(text.contains("varying"), "destructured: {text}");
+    let fragment = write_wgsl(wgsl).unwrap();
+    assert!(!fragment.contains("varying("), "{fragment}");
 }
