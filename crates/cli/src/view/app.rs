@@ -46,8 +46,10 @@ struct App {
 pub fn run(args: ViewArgs) -> Result<(), ViewError> {
     // The window before the GPU: without a display, say so rather than fail at the surface.
     let event_loop = EventLoop::<UserEvent>::with_user_event().build()?;
+    let opening = args.opening()?;
     let renderer = Renderer::new()?;
-    let session = Session::new(renderer, &args.material, &args.meshes, &args.envs)?;
+    let session = Session::new(renderer, &opening.material, &opening.meshes, &opening.envs)
+        .map_err(|e| opening.explain(e))?;
     let proxy = event_loop.create_proxy();
     let watch = FileWatch::new(move || {
         // Fails only once the loop has ended, when nobody waits for reloads.

@@ -589,3 +589,7 @@ fn probe_candidates(path: &Path, compiled: &shadeloom_core::CompiledMaterial) ->
     }
     nodes
 }
+
+#[cfg(test)]
+#[path = "session_tests.rs"]
+mod tests;
