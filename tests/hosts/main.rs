@@ -19,6 +19,7 @@ mod function;
 mod reflection;
 mod three;
 mod three_oracles;
+mod three_pbr;
 mod three_tsl;
 mod webgl2;
 
