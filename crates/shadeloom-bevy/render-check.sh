@@ -12,7 +12,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 export SHADELOOM_BEVY_REFERENCE="${SHADELOOM_BEVY_REFERENCE:-$root/target/tmp/bevy-render-check}"
-(cd "$root" && cargo test --workspace --release --test hosts bevy_render_reference -- --ignored)
+(cd "$root" && cargo test --workspace --release --test integration bevy_render_reference -- --ignored)
 cd "$here"
 CARGO_TARGET_DIR="${BEVY_TARGET_DIR:-$root/target-bevy}" \
     cargo +nightly test --ignore-rust-version --test render --test lit -- --nocapture

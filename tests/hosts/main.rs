@@ -23,9 +23,7 @@ mod three_pbr;
 mod three_tsl;
 mod webgl2;
 
-#[path = "../support/examples.rs"]
-mod examples;
-use examples::example_materials;
+use crate::examples::example_materials;
 
 fn stem(path: &Path) -> String {
     path.file_stem().unwrap().to_string_lossy().into_owned()

@@ -15,11 +15,9 @@ mod gpu_vs_cpu;
 mod node_stats;
 mod random_graphs;
 mod shader_snapshots;
-mod snapshot_tree;
+pub(crate) mod snapshot_tree;
 
-#[path = "../support/examples.rs"]
-mod examples;
-use examples::example_materials;
+use crate::examples::example_materials;
 
 /// The scene a test material is compiled for: every attribute, unless a line
 /// `// scene: normal, uv0` lists the mesh's attributes (position is implied).

@@ -4,7 +4,7 @@
 //! (and deletes the extra files), for the change to be reviewed in `git diff`:
 //!
 //! ```text
-//! SHADELOOM_BLESS=1 cargo test --release --test materials snapshots
+//! SHADELOOM_BLESS=1 cargo test --workspace --release --test integration snapshots
 //! ```
 
 use std::collections::BTreeMap;

@@ -14,7 +14,7 @@ use shadeloom_wgpu::gltf_material::sampler_descriptor;
 use shadeloom_wgpu::*;
 use std::path::{Path, PathBuf};
 
-mod support;
+use crate::support;
 
 /// Shows the world normal of `mesh_normal` (a perturb-normal of `@mesh.normal`).
 const NORMAL_MATERIAL: &str = r#"Material(

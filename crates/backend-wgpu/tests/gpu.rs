@@ -14,7 +14,7 @@ use shadeloom_core::{
 use shadeloom_wgpu::harness::{Affine, Harness, HarnessScene};
 use shadeloom_wgpu::*;
 
-mod support;
+use crate::support;
 
 fn frame_binding() -> Binding {
     Binding {
@@ -1016,17 +1016,17 @@ fn ci_true_without_an_adapter_fails() {
     // A backend this platform does not have leaves no adapter; run in child processes because
     // the environment is process-wide.
     let missing = if cfg!(windows) { "metal" } else { "dx12" };
+    // The harness names a test by its module path without the crate's name.
+    let child = match module_path!().split_once("::") {
+        Some((_, module)) => format!("{module}::child_asks_for_a_test_renderer"),
+        None => "child_asks_for_a_test_renderer".to_string(),
+    };
     let run = |ci: bool| {
         let mut cmd = std::process::Command::new(std::env::current_exe().unwrap());
-        cmd.args([
-            "--ignored",
-            "--exact",
-            "child_asks_for_a_test_renderer",
-            "--test-threads=1",
-        ])
-        .env("WGPU_BACKEND", missing)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null());
+        cmd.args(["--ignored", "--exact", &child, "--test-threads=1"])
+            .env("WGPU_BACKEND", missing)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null());
         if ci {
             cmd.env("CI", "true");
         } else {

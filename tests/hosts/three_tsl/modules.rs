@@ -1,12 +1,11 @@
 //! The `three-tsl` modules as files: the checked-in snapshots, and the located error for an
 //! output three's node materials have no slot for.
 
-use crate::{compile_with, example_materials, stem};
+use crate::hosts::{compile_with, example_materials, stem};
 use shadeloom_core::back::{self, Target};
 use std::path::Path;
 
-#[path = "../../materials/snapshot_tree.rs"]
-mod snapshot_tree;
+use crate::materials::snapshot_tree;
 
 /// The modules under `tests/out/three-tsl/`: every example material, the slot example and the
 /// oracle's slot material, byte for byte (`SHADELOOM_BLESS=1` rewrites them). They are checked

@@ -17,9 +17,9 @@
 //!   (control: the point light's decay 0, which three follows and the module does not).
 
 use super::{BACKENDS, all_rendered, between_browsers, sphere_case};
-use crate::browser::{Difference, SIZE, TOLERANCE};
-use crate::webgl2::textures;
-use crate::{compile_with, scratch, stem};
+use crate::hosts::browser::{Difference, SIZE, TOLERANCE};
+use crate::hosts::webgl2::textures;
+use crate::hosts::{compile_with, scratch, stem};
 use glam::Mat4;
 use shadeloom_core::back::{self, Target};
 use shadeloom_wgpu::test_renderer;
@@ -88,7 +88,7 @@ fn plane_model() -> Mat4 {
 
 #[test]
 fn three_tsl_matches_threes_own_node_materials() {
-    if !crate::browser::have_chromium() || super::three_dir().is_none() {
+    if !crate::hosts::browser::have_chromium() || super::three_dir().is_none() {
         return;
     }
     let Some(renderer) = test_renderer() else {

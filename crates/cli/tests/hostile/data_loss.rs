@@ -1,7 +1,7 @@
 //! Outputs that would destroy inputs, and options out of range: refused before anything is
 //! written, the inputs byte-for-byte unchanged.
 
-use crate::{PLAIN, asset, scratch, shadeloom, write};
+use crate::hostile::{PLAIN, asset, scratch, shadeloom, write};
 use std::path::Path;
 
 fn unchanged(path: &Path, before: &[u8]) {

@@ -1,7 +1,7 @@
 //! Hostile files: endless streams, FIFOs, images whose headers declare huge sizes, paths that
 //! leave the asset root, and what a run leaves behind in the shared temporary directory.
 
-use crate::{PLAIN, mkfifo, scratch, shadeloom, write};
+use crate::hostile::{PLAIN, mkfifo, scratch, shadeloom, write};
 use std::os::unix::fs::symlink;
 
 #[test]

@@ -17,7 +17,6 @@ pub const MEMORY_CAP: u64 = 4 << 30;
 
 pub struct Run {
     pub code: Option<i32>,
-    pub stdout: String,
     pub stderr: String,
 }
 
@@ -59,7 +58,6 @@ pub fn shadeloom(dir: &Path, args: &[&str], cap: bool) -> Run {
     assert_ne!(out.status.code(), Some(124), "timed out: {args:?}");
     Run {
         code: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
         stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
     }
 }

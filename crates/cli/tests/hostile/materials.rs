@@ -1,8 +1,8 @@
 //! Hostile material files: bombs, long chains, long names, silent mistakes, unhelpful errors.
 
-use crate::{PLAIN, scratch, shadeloom, write};
+use crate::hostile::{PLAIN, scratch, shadeloom, write};
 
-fn compile(name: &str, text: &str, cap: bool) -> crate::Run {
+fn compile(name: &str, text: &str, cap: bool) -> crate::hostile::Run {
     let dir = scratch(name);
     write(&dir, "m.ron", text);
     shadeloom(&dir, &["compile", "m.ron", "-o", "out.wgsl"], cap)

@@ -1,7 +1,7 @@
 //! Hostile meshes: OBJ lines and counts, degenerate piles of triangles, glTF node cycles,
 //! shared meshes, and buffer URIs that leave the model's directory.
 
-use crate::{PLAIN, scratch, shadeloom, write};
+use crate::hostile::{PLAIN, scratch, shadeloom, write};
 use std::os::unix::fs::symlink;
 
 #[test]

@@ -2,7 +2,7 @@
 //! errors that lost their RON position, an overflow written as 0, an environment's memory
 //! peak, and AO that followed the mesh's scale.
 
-use crate::{Run, scratch, shadeloom, write};
+use crate::hostile::{Run, scratch, shadeloom, write};
 use std::path::Path;
 use std::process::Command;
 
@@ -176,7 +176,7 @@ const ENV_CAP: u64 = 1_400 << 20;
 fn rendering_a_large_environment_stays_within_a_memory_bound() {
     let dir = scratch("big-env");
     flat_hdr(&dir.join("big.hdr"), 4096, 2048);
-    let material = crate::asset("../examples/materials/ibl.ron");
+    let material = crate::hostile::asset("../examples/materials/ibl.ron");
     std::fs::copy(&material, dir.join("ibl.ron")).expect("copy material");
     let mut cmd = Command::new("timeout");
     cmd.args(["300", "prlimit", &format!("--as={ENV_CAP}"), "--"])
