@@ -5,7 +5,8 @@
 use crate::node::Node;
 use crate::signature::Builtin;
 use crate::types::{ParamValue, Value};
-use std::collections::{BTreeMap, HashMap};
+use rustc_hash::FxHashMap;
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// Handle of a node in one [`Graph`].
@@ -100,7 +101,7 @@ pub struct Graph {
     output_locations: BTreeMap<String, Location>,
     /// Ids added twice (reported by the linker; the RON loader reports them with a location).
     pub(crate) duplicate_ids: Vec<String>,
-    by_id: HashMap<String, NodeRef>,
+    by_id: FxHashMap<String, NodeRef>,
 }
 
 /// The output every material must have: the fragment color (`vec4`, or `vec3` with alpha 1).

@@ -3,7 +3,9 @@
 //! struct field, map entry and list item starts; errors ask it for a path such as
 //! `nodes / "wall" / inputs / "uv"`.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
+use std::borrow::Cow;
+use std::sync::OnceLock;
 
 /// A 1-based line and column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -12,28 +14,42 @@ pub struct Pos {
     pub column: usize,
 }
 
-/// Positions of a value and of its children (struct fields, map keys, list indices).
+/// Positions of a value and of its children (struct fields, map keys, list indices). Keys
+/// borrow the scanned text unless they hold an escape, so a 100,000-node file allocates no
+/// string per key.
 #[derive(Debug, Clone, Default)]
-pub struct SpanTree {
+pub struct SpanTree<'a> {
     pub pos: Pos,
-    pub children: Vec<(String, SpanTree)>,
+    pub children: Vec<(Cow<'a, str>, SpanTree<'a>)>,
     /// First child of each key, kept only once a value has more than [`INDEX_ABOVE`] children:
     /// lookups stay O(1) in maps of 100,000 nodes, while the many small values (a node's
     /// fields, its options, a constant's components) allocate no table.
-    index: HashMap<String, usize>,
+    index: FxHashMap<Cow<'a, str>, usize>,
 }
 
 /// Values with up to this many children are searched in order instead of through an index.
 const INDEX_ABOVE: usize = 16;
 
-impl SpanTree {
-    pub fn child(&self, key: &str) -> Option<&SpanTree> {
+/// List items are keyed by their index as text; the first [`NAMED_INDICES`] share one table.
+const NAMED_INDICES: usize = 64;
+
+fn index_key(i: usize) -> Cow<'static, str> {
+    static NAMES: OnceLock<Vec<String>> = OnceLock::new();
+    let names = NAMES.get_or_init(|| (0..NAMED_INDICES).map(|i| i.to_string()).collect());
+    match names.get(i) {
+        Some(name) => Cow::Borrowed(name.as_str()),
+        None => Cow::Owned(i.to_string()),
+    }
+}
+
+impl<'a> SpanTree<'a> {
+    pub fn child(&self, key: &str) -> Option<&SpanTree<'a>> {
         if self.children.len() <= INDEX_ABOVE {
             return self.children.iter().find(|(k, _)| k == key).map(|(_, t)| t);
         }
         self.index.get(key).map(|&i| &self.children[i].1)
     }
-    fn push(&mut self, key: String, tree: SpanTree) {
+    fn push(&mut self, key: Cow<'a, str>, tree: SpanTree<'a>) {
         self.children.push((key, tree));
         let len = self.children.len();
         if len == INDEX_ABOVE + 1 {
@@ -42,7 +58,7 @@ impl SpanTree {
             }
         } else if len > INDEX_ABOVE + 1 {
             let key = &self.children[len - 1].0;
-            if !self.index.contains_key(key) {
+            if !self.index.contains_key(key.as_ref()) {
                 self.index.insert(key.clone(), len - 1);
             }
         }
@@ -50,9 +66,12 @@ impl SpanTree {
     /// The first map key or struct field (at any depth) longer than `max` characters.
     pub fn long_key(&self, max: usize) -> Option<(Pos, usize)> {
         for (key, child) in &self.children {
-            let len = key.chars().count();
-            if len > max {
-                return Some((child.pos, len));
+            // A key has at most as many characters as bytes: most need no count.
+            if key.len() > max {
+                let len = key.chars().count();
+                if len > max {
+                    return Some((child.pos, len));
+                }
             }
             if let Some(found) = child.long_key(max) {
                 return Some(found);
@@ -61,14 +80,17 @@ impl SpanTree {
         None
     }
     /// All children under `key` (map keys may repeat: duplicates are what we report).
-    pub fn children_named<'a>(&'a self, key: &'a str) -> impl Iterator<Item = &'a SpanTree> + 'a {
+    pub fn children_named<'s>(
+        &'s self,
+        key: &'s str,
+    ) -> impl Iterator<Item = &'s SpanTree<'a>> + 's {
         self.children
             .iter()
             .filter(move |(k, _)| k == key)
             .map(|(_, t)| t)
     }
-    /// The position at the end of the longest existing prefix of `path`.
-    pub fn find(&self, path: &[&str]) -> Pos {
+    /// The value at the end of the longest existing prefix of `path`.
+    pub fn deepest(&self, path: &[&str]) -> &SpanTree<'a> {
         let mut here = self;
         for key in path {
             match here.child(key) {
@@ -76,7 +98,15 @@ impl SpanTree {
                 None => break,
             }
         }
-        here.pos
+        here
+    }
+    /// The value at `path` itself, if every key of it exists.
+    pub fn get(&self, path: &[&str]) -> Option<&SpanTree<'a>> {
+        path.iter().try_fold(self, |t, k| t.child(k))
+    }
+    /// The position at the end of the longest existing prefix of `path`.
+    pub fn find(&self, path: &[&str]) -> Pos {
+        self.deepest(path).pos
     }
 }
 
@@ -89,7 +119,7 @@ struct Scanner<'a> {
 }
 
 /// Scans `text`; on malformed input (which `ron` has already rejected) it returns what it saw.
-pub fn scan(text: &str) -> SpanTree {
+pub fn scan(text: &str) -> SpanTree<'_> {
     let mut s = Scanner::new(text);
     s.skip_trivia();
     s.value(0)
@@ -167,9 +197,12 @@ impl<'a> Scanner<'a> {
             column: 1,
         }
     }
+    fn byte(&self, k: usize) -> Option<u8> {
+        self.text.as_bytes().get(self.at + k).copied()
+    }
     fn peek(&self) -> Option<char> {
-        match self.text.as_bytes().get(self.at) {
-            Some(&b) if b.is_ascii() => Some(b as char),
+        match self.byte(0) {
+            Some(b) if b.is_ascii() => Some(b as char),
             Some(_) => self.text[self.at..].chars().next(),
             None => None,
         }
@@ -192,6 +225,13 @@ impl<'a> Scanner<'a> {
         }
         Some(c)
     }
+    /// Moves over `text[self.at..end]`, which holds no line break.
+    fn advance_on_line(&mut self, end: usize) {
+        let run = &self.text.as_bytes()[self.at..end];
+        // Characters, not bytes: UTF-8 continuation bytes start with 0b10.
+        self.column += run.iter().filter(|&&b| b & 0xC0 != 0x80).count();
+        self.at = end;
+    }
     fn pos(&self) -> Pos {
         Pos {
             line: self.line,
@@ -200,18 +240,26 @@ impl<'a> Scanner<'a> {
     }
     fn skip_trivia(&mut self) {
         loop {
-            match (self.peek(), self.peek_at(1)) {
-                (Some(c), _) if c.is_whitespace() => {
-                    self.bump();
+            match self.byte(0) {
+                // The ASCII characters `char::is_whitespace` accepts.
+                Some(b' ' | b'\t' | b'\r' | 0x0b | 0x0c) => {
+                    self.at += 1;
+                    self.column += 1;
                 }
-                (Some('/'), Some('/')) => {
-                    while let Some(c) = self.bump() {
-                        if c == '\n' {
-                            break;
-                        }
-                    }
+                Some(b'\n') => {
+                    self.at += 1;
+                    self.line += 1;
+                    self.column = 1;
                 }
-                (Some('/'), Some('*')) => {
+                Some(b'/') if self.byte(1) == Some(b'/') => {
+                    let rest = &self.text.as_bytes()[self.at..];
+                    let end = rest
+                        .iter()
+                        .position(|&b| b == b'\n')
+                        .map_or(self.text.len(), |i| self.at + i);
+                    self.advance_on_line(end);
+                }
+                Some(b'/') if self.byte(1) == Some(b'*') => {
                     self.bump();
                     self.bump();
                     let mut depth = 1;
@@ -230,11 +278,36 @@ impl<'a> Scanner<'a> {
                         }
                     }
                 }
+                Some(b) if !b.is_ascii() => match self.peek() {
+                    Some(c) if c.is_whitespace() => {
+                        self.bump();
+                    }
+                    _ => return,
+                },
                 _ => return,
             }
         }
     }
-    fn string(&mut self) -> String {
+    /// A string's contents: borrowed from the text when it holds no escape (the common case),
+    /// unescaped otherwise.
+    fn string(&mut self) -> Cow<'a, str> {
+        if self.peek() == Some('"') {
+            let body = self.at + 1;
+            let bytes = &self.text.as_bytes()[body..];
+            match bytes
+                .iter()
+                .position(|&b| matches!(b, b'"' | b'\\' | b'\n'))
+            {
+                Some(i) if bytes[i] == b'"' => {
+                    self.advance_on_line(body + i + 1);
+                    return Cow::Borrowed(&self.text[body..body + i]);
+                }
+                _ => {}
+            }
+        }
+        Cow::Owned(self.escaped_string())
+    }
+    fn escaped_string(&mut self) -> String {
         let mut out = String::new();
         if self.peek() == Some('r') {
             self.bump();
@@ -293,28 +366,24 @@ impl<'a> Scanner<'a> {
         self.peek() == Some('"')
             || (self.peek() == Some('r') && matches!(self.peek_at(1), Some('"') | Some('#')))
     }
-    fn ident(&mut self) -> String {
-        let mut out = String::new();
-        while let Some(c) = self.peek() {
-            if c.is_alphanumeric() || c == '_' || c == '#' {
-                out.push(c);
-                self.bump();
-            } else {
-                break;
-            }
-        }
-        out
+    /// Moves over the characters `accept` takes (none of them a line break).
+    fn take_while(&mut self, accept: impl Fn(char) -> bool) -> &'a str {
+        let start = self.at;
+        let rest = &self.text[start..];
+        let len = rest
+            .char_indices()
+            .find(|&(_, c)| !accept(c))
+            .map_or(rest.len(), |(i, _)| i);
+        self.advance_on_line(start + len);
+        &self.text[start..start + len]
     }
-    fn atom(&mut self) {
-        while let Some(c) = self.peek() {
-            if c.is_alphanumeric() || matches!(c, '_' | '.' | '-' | '+' | '#') {
-                self.bump();
-            } else {
-                break;
-            }
-        }
+    fn ident(&mut self) -> &'a str {
+        self.take_while(|c| c.is_alphanumeric() || c == '_' || c == '#')
     }
-    fn value(&mut self, depth: usize) -> SpanTree {
+    fn atom(&mut self) -> &'a str {
+        self.take_while(|c| c.is_alphanumeric() || matches!(c, '_' | '.' | '-' | '+' | '#'))
+    }
+    fn value(&mut self, depth: usize) -> SpanTree<'a> {
         let mut tree = SpanTree {
             pos: self.pos(),
             ..Default::default()
@@ -336,7 +405,7 @@ impl<'a> Scanner<'a> {
                         break;
                     }
                     let item = self.value(depth + 1);
-                    tree.push(i.to_string(), item);
+                    tree.push(index_key(i), item);
                     i += 1;
                     self.skip_trivia();
                     if self.peek() == Some(',') {
@@ -361,7 +430,7 @@ impl<'a> Scanner<'a> {
                         if self.at == before {
                             self.bump();
                         }
-                        self.text[before..self.at].to_string()
+                        Cow::Borrowed(&self.text[before..self.at])
                     };
                     self.skip_trivia();
                     if self.peek() == Some(':') {
@@ -397,7 +466,7 @@ impl<'a> Scanner<'a> {
         tree
     }
     /// `( field: value, ... )` or `( value, ... )`.
-    fn parenthesized(&mut self, tree: &mut SpanTree, depth: usize) {
+    fn parenthesized(&mut self, tree: &mut SpanTree<'a>, depth: usize) {
         self.bump();
         let mut i = 0;
         loop {
@@ -426,9 +495,9 @@ impl<'a> Scanner<'a> {
             let key = match name {
                 Some(n) => {
                     value.pos = start;
-                    n
+                    Cow::Borrowed(n)
                 }
-                None => i.to_string(),
+                None => index_key(i),
             };
             i += 1;
             tree.push(key, value);

@@ -5,7 +5,8 @@
 //! smallest's. Measured here, reported, never asserted on in a test.
 
 use serde::Serialize;
-use shadeloom_core::{Graph, Options, Registry, SceneInfo, Value};
+use shadeloom_core::material;
+use shadeloom_core::{Limits, Registry, SceneInfo};
 use std::time::Instant;
 
 /// Chain lengths measured (nodes).
@@ -20,6 +21,8 @@ pub const LINEAR_SLACK: f64 = 2.0;
 #[derive(Debug, Clone, Serialize)]
 pub struct GrowthRow {
     pub nodes: usize,
+    /// The RON file to a graph (`ron`, the position scanner beside it, the loader's checks).
+    pub load: f64,
     pub link: f64,
     pub emit: f64,
     /// naga's WGSL front end and validator (what `compile` runs after emitting).
@@ -38,43 +41,50 @@ pub struct Growth {
     pub linear: bool,
 }
 
-/// `n` nodes: a normal, then `n - 1` adds of a constant, each reading the one before.
-pub fn add_chain(n: usize, registry: &Registry) -> Graph {
-    let mut g = Graph::new("chain");
-    let add = registry
-        .create(
-            "math",
-            &Options::new().with("op", "add").with("type", "vec3"),
-        )
-        .expect("core's math node");
-    let normal = registry
-        .create("geometry", &Options::new().with("attribute", "normal"))
-        .expect("core's geometry node");
-    let mut prev = g.add_arc("c0", normal);
+/// `n` nodes as a material file, one node per line: a normal, then `n - 1` adds of a
+/// constant, each reading the one before (the file `shadeloom compile` is timed on).
+pub fn add_chain_ron(n: usize) -> String {
+    use std::fmt::Write;
+    let mut text = String::from(
+        "Material(\n    name: \"chain\",\n    nodes: {\n        \"c0\": (kind: \"geometry\", \
+         options: { \"attribute\": \"normal\" }),\n",
+    );
     for i in 1..n.max(1) {
-        let next = g.add_arc(&format!("c{i}"), add.clone());
-        g.connect(prev, next, "a")
-            .connect(Value::Vec3([0.001, 0.002, 0.003]), next, "b");
-        prev = next;
+        let _ = writeln!(
+            text,
+            "        \"c{i}\": (kind: \"math\", options: {{ \"op\": \"add\", \"type\": \"vec3\" }}, \
+             inputs: {{ \"a\": \"c{}\", \"b\": [0.001, 0.002, 0.003] }}),",
+            i - 1
+        );
     }
-    g.output("color", prev);
-    g
+    let _ = write!(
+        text,
+        "    }},\n    outputs: {{ \"color\": \"c{}\" }},\n)\n",
+        n.max(1) - 1
+    );
+    text
 }
 
-/// Compiles each chain of [`SIZES`] once (after one warm-up at the smallest size).
+/// Compiles each chain of [`SIZES`] from its RON text once (after one warm-up at the smallest
+/// size), as `shadeloom compile` does.
 pub fn measure(registry: &Registry) -> Result<Growth, Box<dyn std::error::Error>> {
     let scene = SceneInfo::default();
+    let limits = Limits::default();
     let seconds = |t: Instant| t.elapsed().as_secs_f64();
+    let load = |text: &str| material::load_str_with(text, "chain.ron", registry, &limits);
     drop(shadeloom_core::compile(
-        &add_chain(SIZES[0], registry),
+        &load(&add_chain_ron(SIZES[0]))?,
         &scene,
     )?);
     let mut rows = Vec::new();
     for n in SIZES {
-        let graph = add_chain(n, registry);
+        let text = add_chain_ron(n);
         let start = Instant::now();
+        let graph = load(&text)?;
+        let load = seconds(start);
+        let t = Instant::now();
         let linked = shadeloom_core::link::link(&graph, &scene)?;
-        let link = seconds(start);
+        let link = seconds(t);
         let t = Instant::now();
         let emitted = shadeloom_core::emit::emit(&linked)?;
         let emit = seconds(t);
@@ -83,7 +93,8 @@ pub fn measure(registry: &Registry) -> Result<Growth, Box<dyn std::error::Error>
         let parse_validate = seconds(t);
         let total = seconds(start);
         rows.push(GrowthRow {
-            nodes: n,
+            nodes: graph.len(),
+            load,
             link,
             emit,
             parse_validate,
@@ -106,18 +117,21 @@ pub fn markdown(g: &Growth) -> String {
     use std::fmt::Write;
     let ms = |s: f64| format!("{:.1}", s * 1e3);
     let mut md = String::from(
-        "\n## Compile time against graph size\n\nA chain of `math` add nodes compiled for the \
-         standalone host: link (order, check, prune), emit (WGSL), then naga's parse and \
+        "\n## Compile time against graph size\n\nA chain of `math` add nodes, one per line of a \
+         RON file, compiled for the standalone host as `shadeloom compile` does: load (`ron` and \
+         the position scanner side by side, the loader's checks), link (order, check, prune), \
+         emit (WGSL), then naga's parse and \
          validation (bodies over 1,024 statements are written as functions of about 64 so that \
          naga's per-function costs stay small). Milliseconds, one run each after a warm-up.\n\n\
-         | nodes | link | emit | parse + validate | total | µs per node | functions |\n\
-         |---|---|---|---|---|---|---|\n",
+         | nodes | load | link | emit | parse + validate | total | µs per node | functions |\n\
+         |---|---|---|---|---|---|---|---|\n",
     );
     for r in &g.rows {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {:.2} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.2} | {} |",
             r.nodes,
+            ms(r.load),
             ms(r.link),
             ms(r.emit),
             ms(r.parse_validate),
@@ -136,4 +150,21 @@ pub fn markdown(g: &Growth) -> String {
         LINEAR_SLACK
     );
     md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_timed_chain_file_loads_as_that_many_nodes() {
+        let registry = shadeloom_techniques::registry();
+        for n in [1, 2, 7] {
+            let text = add_chain_ron(n);
+            let graph = material::load_str(&text, "chain.ron", &registry)
+                .unwrap_or_else(|e| panic!("{e}\n{text}"));
+            assert_eq!(graph.len(), n, "{text}");
+            shadeloom_core::compile(&graph, &SceneInfo::default()).expect("compiles");
+        }
+    }
 }

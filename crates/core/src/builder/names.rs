@@ -4,6 +4,7 @@
 //! are impossible by construction, not by convention.
 
 use crate::ident::sanitize;
+use rustc_hash::FxHashSet;
 use std::collections::HashSet;
 
 /// Words WGSL reserves or that the module declares at module scope.
@@ -70,7 +71,7 @@ pub(crate) struct Names {
     values: Vec<String>,
     /// Names handed out. [`RESERVED`] is checked beside it rather than copied in, so that the
     /// table (cloned for each function scope) holds only what this module took.
-    taken: HashSet<String>,
+    taken: FxHashSet<String>,
 }
 
 /// [`RESERVED`] and [`BUILTIN_FUNCTIONS`]: the words no handed-out name may be, as one set
@@ -92,11 +93,17 @@ impl Names {
         } else {
             format!("{prefix}_{hint}")
         };
+        let free =
+            |names: &Names, name: &str| !names.taken.contains(name) && !UNAVAILABLE.contains(name);
+        if free(self, &base) {
+            self.taken.insert(base.clone());
+            return base;
+        }
         let mut name = base.clone();
         let mut k = 2;
         // Builtin functions (`dot`, `select`...) never match: every node name has a prefix, and
         // core's own unprefixed names are checked against the few it uses.
-        while self.taken.contains(&name) || UNAVAILABLE.contains(name.as_str()) {
+        while !free(self, &name) {
             name = format!("{base}_{k}");
             k += 1;
         }

@@ -15,41 +15,64 @@ use std::collections::HashMap;
 impl Loader<'_> {
     /// Every key of `entries` at `path` that repeats an earlier one.
     fn duplicates<T>(&self, entries: &Entries<T>, path: &[&str], section: &str) {
-        let mut first: HashMap<&str, usize> = HashMap::new();
-        let tree = path.iter().try_fold(self.spans, |t, k| t.child(k));
-        for (i, (key, _)) in entries.0.iter().enumerate() {
+        self.duplicates_in(entries, (path, None), || section.to_string());
+    }
+
+    /// [`Self::duplicates`] of the section at `path` (and then `last`), its name made only when
+    /// a key repeats.
+    fn duplicates_in<T>(
+        &self,
+        entries: &Entries<T>,
+        (path, last): (&[&str], Option<&str>),
+        section: impl Fn() -> String,
+    ) {
+        let keys = &entries.0;
+        if keys.len() < 2 {
+            return;
+        }
+        // Small sections (a node's few inputs) compare in place; large ones use a table.
+        let mut table: HashMap<&str, usize> = HashMap::new();
+        let mut first_of = |i: usize, key: &str| -> Option<usize> {
+            if keys.len() <= 8 {
+                return keys[..i].iter().position(|(k, _)| k == key);
+            }
+            match table.get(key) {
+                Some(&j) => Some(j),
+                None => {
+                    table.insert(keys[i].0.as_str(), i);
+                    None
+                }
+            }
+        };
+        for (i, (key, _)) in keys.iter().enumerate() {
+            let Some(j) = first_of(i, key) else {
+                continue;
+            };
+            let tree = self
+                .spans
+                .get(path)
+                .and_then(|t| last.map_or(Some(t), |l| t.child(l)));
             let pos_of = |i: usize| {
                 tree.and_then(|t| t.children.get(i))
                     .map(|(_, t)| t.pos)
                     .unwrap_or_default()
             };
-            match first.get(key.as_str()) {
-                Some(&j) => {
-                    self.fail(
-                        pos_of(i),
-                        MaterialErrorKind::DuplicateKey {
-                            section: section.to_string(),
-                            key: key.clone(),
-                            first_line: pos_of(j).line,
-                        },
-                    );
-                }
-                None => {
-                    first.insert(key, i);
-                }
-            }
+            self.fail(
+                pos_of(i),
+                MaterialErrorKind::DuplicateKey {
+                    section: section(),
+                    key: key.clone(),
+                    first_line: pos_of(j).line,
+                },
+            );
         }
     }
 
     fn node_duplicates(&self, n: &NodeDecl, path: &[&str], id: &str) {
-        let at = |s: &'static str| -> Vec<&str> { [path, &[s]].concat() };
-        self.duplicates(
-            &n.options,
-            &at("options"),
-            &format!("the options of `{id}`"),
-        );
-        self.duplicates(&n.params, &at("params"), &format!("the params of `{id}`"));
-        self.duplicates(&n.inputs, &at("inputs"), &format!("the inputs of `{id}`"));
+        let name = |section: &'static str| move || format!("the {section} of `{id}`");
+        self.duplicates_in(&n.options, (path, Some("options")), name("options"));
+        self.duplicates_in(&n.params, (path, Some("params")), name("params"));
+        self.duplicates_in(&n.inputs, (path, Some("inputs")), name("inputs"));
     }
 
     /// Duplicate keys everywhere except node ids (reported as duplicate ids), and subgraph names

@@ -14,8 +14,8 @@ use crate::link;
 use crate::registry::{KindEntry, Registry, RegistryError, closest};
 use crate::signature::{Builtin, Options};
 use crate::types::{ParamValue, Value, ValueType};
+use rustc_hash::FxHashMap as HashMap;
 use std::cell::{Cell, RefCell};
-use std::collections::HashMap;
 use std::rc::Rc;
 
 /// A reported error (the message is already in [`Loader::errors`]).
@@ -39,7 +39,7 @@ type Scope = HashMap<String, (Declared, Pos)>;
 pub(super) struct Loader<'a> {
     pub registry: &'a Registry,
     pub file: &'a str,
-    pub spans: &'a SpanTree,
+    pub spans: &'a SpanTree<'a>,
     pub subgraphs: &'a Entries<SubgraphDecl>,
     pub limits: &'a Limits,
     /// Nodes built so far, in the material and in subgraph declarations.
@@ -60,7 +60,7 @@ impl<'a> Loader<'a> {
     pub fn new(
         registry: &'a Registry,
         file: &'a str,
-        spans: &'a SpanTree,
+        spans: &'a SpanTree<'a>,
         subgraphs: &'a Entries<SubgraphDecl>,
         limits: &'a Limits,
     ) -> Self {
@@ -123,7 +123,7 @@ impl<'a> Loader<'a> {
     pub fn build(&self, decl: &MaterialFile) -> Option<Graph> {
         self.check_keys(decl);
         let mut graph = Graph::new(&decl.name);
-        let mut declared: Scope = HashMap::new();
+        let mut declared: Scope = HashMap::default();
         let declare = |id: &str, pos: Pos, d: Step<Declared>, declared: &mut Scope| {
             if id.starts_with('@') {
                 self.fail(pos, MaterialErrorKind::ReservedId { id: id.to_string() });
@@ -356,7 +356,7 @@ impl<'a> Loader<'a> {
 
     fn build_subgraph(&self, name: &str, decl: &SubgraphDecl) -> Step<Subgraph> {
         let mut sub = Subgraph::new(name);
-        let mut declared: Scope = HashMap::new();
+        let mut declared: Scope = HashMap::default();
         let mut failed = false;
         for (id, n) in &decl.nodes.0 {
             if self.stopped() {
@@ -469,24 +469,32 @@ impl<'a> Loader<'a> {
             return Err(Fail);
         }
         let mut result = Ok(());
+        // The node's own positions, looked up once (a path lookup per port would walk the
+        // file's node table again for every connection).
+        let node_spans = self.spans.get(path);
+        let pos_in = |rest: &[&str]| match node_spans {
+            Some(t) => t.find(rest),
+            None => self.spans.find(&[path, rest].concat()),
+        };
+        let signature = match d {
+            Declared::Node(target) => Some(graph.node(*target).node.signature()),
+            _ => None,
+        };
         for (port, r) in &n.inputs.0 {
-            let pos = self
-                .spans
-                .find(&[path, &["inputs", port.as_str()]].concat());
+            let pos = pos_in(&["inputs", port.as_str()]);
             let Ok(source) = self.resolve(graph, declared, id, port, r, pos) else {
                 result = Err(Fail);
                 continue;
             };
-            let known: Vec<String> = match d {
-                Declared::Node(target) => {
-                    let sig = graph.node(*target).node.signature();
+            let known: Vec<String> = match (d, &signature) {
+                (Declared::Node(target), Some(sig)) => {
                     if sig.input(port).is_some() {
                         graph.connect(source, *target, port);
                         continue;
                     }
                     sig.inputs.iter().map(|i| i.name.to_string()).collect()
                 }
-                Declared::Instance { inputs, .. } => {
+                (Declared::Instance { inputs, .. }, _) => {
                     if let Some((_, targets)) = inputs.iter().find(|(name, _)| name == port) {
                         for (target, p) in targets {
                             graph.connect(source.clone(), *target, p);
@@ -495,7 +503,7 @@ impl<'a> Loader<'a> {
                     }
                     inputs.iter().map(|(n, _)| n.clone()).collect()
                 }
-                Declared::Failed => return Err(Fail),
+                _ => return Err(Fail),
             };
             let known: Vec<&str> = known.iter().map(String::as_str).collect();
             if let Err(e) = link::check_input(&NodeAt::unlocated(id), &n.kind, port, &known) {
@@ -505,8 +513,8 @@ impl<'a> Loader<'a> {
         if n.params.is_empty() {
             return result;
         }
-        let Declared::Node(target) = d else {
-            let pos = self.spans.find(&[path, &["params"]].concat());
+        let (Declared::Node(target), Some(sig)) = (d, signature) else {
+            let pos = pos_in(&["params"]);
             return Err(self.fail(
                 pos,
                 MaterialErrorKind::BadOptions {
@@ -515,11 +523,8 @@ impl<'a> Loader<'a> {
                 },
             ));
         };
-        let sig = graph.node(*target).node.signature();
         for (param, value) in &n.params.0 {
-            let pos = self
-                .spans
-                .find(&[path, &["params", param.as_str()]].concat());
+            let pos = pos_in(&["params", param.as_str()]);
             let known: Vec<&str> = sig.params.iter().map(|p| p.name).collect();
             if let Err(e) = link::check_param(&NodeAt::unlocated(id), &n.kind, param, &known) {
                 result = Err(self.fail(pos, MaterialErrorKind::Graph(e)));

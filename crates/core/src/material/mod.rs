@@ -247,6 +247,12 @@ fn ron_options() -> ron::Options {
     ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 }
 
+/// `ron` with the nesting limit: nested values recurse about twice per bracket, and the bound
+/// keeps its descent short even before `too_deep` has answered.
+fn ron_under(limits: &Limits) -> ron::Options {
+    ron_options().with_recursion_limit(limits.max_nesting.saturating_mul(4).saturating_add(32))
+}
+
 /// Parses RON text into a material file (syntax and shape errors with line:col).
 pub fn parse(text: &str, file: &str) -> Result<MaterialFile, MaterialError> {
     parse_with(text, file, &Limits::default())
@@ -255,6 +261,18 @@ pub fn parse(text: &str, file: &str) -> Result<MaterialFile, MaterialError> {
 /// [`parse`] under `limits` (nesting depth). A UTF-8 byte-order mark is skipped.
 pub fn parse_with(text: &str, file: &str, limits: &Limits) -> Result<MaterialFile, MaterialError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let too_deep = locate::too_deep(text, limits.max_nesting);
+    parse_checked(text, file, limits, too_deep)
+}
+
+/// [`parse_with`] once the depth check's answer `too_deep` is known (it may be found on another
+/// thread while `ron` runs: `ron`'s own recursion limit keeps its descent bounded meanwhile).
+fn parse_checked(
+    text: &str,
+    file: &str,
+    limits: &Limits,
+    too_deep: Option<Pos>,
+) -> Result<MaterialFile, MaterialError> {
     let at = |pos: Pos, kind| MaterialError {
         location: Location {
             file: file.to_string(),
@@ -263,19 +281,19 @@ pub fn parse_with(text: &str, file: &str, limits: &Limits) -> Result<MaterialFil
         },
         kind,
     };
-    if let Some(pos) = locate::too_deep(text, limits.max_nesting) {
+    let too_deep_error = |pos| {
         let error = LimitError {
             which: Limit::Nesting,
             what: "the nesting depth of brackets".into(),
             found: limits.max_nesting as u64 + 1,
             limit: limits.max_nesting as u64,
         };
-        return Err(at(pos, MaterialErrorKind::Limit(error)));
+        at(pos, MaterialErrorKind::Limit(error))
+    };
+    if let Some(pos) = too_deep {
+        return Err(too_deep_error(pos));
     }
-    // Nested values recurse about twice per bracket; `too_deep` bounds the depth.
-    let recursion = limits.max_nesting.saturating_mul(4).saturating_add(32);
-    ron_options()
-        .with_recursion_limit(recursion)
+    ron_under(limits)
         .from_str::<MaterialFile>(text)
         .map_err(|e| {
             let pos = Pos {
@@ -299,6 +317,10 @@ pub fn load_str(text: &str, file: &str, registry: &Registry) -> Result<Graph, Ma
     load_str_with(text, file, registry, &Limits::default()).map_err(MaterialErrors::first)
 }
 
+/// Material files at least this long (bytes) are parsed and position-scanned on two threads:
+/// below it a thread costs more than it saves.
+const SCAN_BESIDE_ABOVE: usize = 256 * 1024;
+
 /// Loads RON text under `limits`, reporting every independent error in file order.
 pub fn load_str_with(
     text: &str,
@@ -306,9 +328,35 @@ pub fn load_str_with(
     registry: &Registry,
     limits: &Limits,
 ) -> Result<Graph, MaterialErrors> {
-    let decl = parse_with(text, file, limits).map_err(|e| MaterialErrors(vec![e]))?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let spans = locate::scan(text);
+    // `ron` and the position scanner read the same text independently; a large file has them
+    // run side by side (each is about a quarter of compiling a 100,000-node chain).
+    let failed = |e| MaterialErrors(vec![e]);
+    let (decl, spans) = if text.len() >= SCAN_BESIDE_ABOVE {
+        std::thread::scope(|scope| {
+            let scanned = scope.spawn(|| {
+                (
+                    locate::too_deep(text, limits.max_nesting),
+                    locate::scan(text),
+                )
+            });
+            let ron = ron_under(limits).from_str::<MaterialFile>(text);
+            // The scanner does not panic on any text (its tests feed it malformed files).
+            let (too_deep, spans) = scanned
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            // The depth check's answer comes first, as when it runs before `ron`; a failure
+            // is then reported as `parse_with` reports it.
+            let decl = match (too_deep, ron) {
+                (None, Ok(decl)) => decl,
+                (too_deep, _) => parse_checked(text, file, limits, too_deep).map_err(failed)?,
+            };
+            Ok((decl, spans))
+        })?
+    } else {
+        let decl = parse_with(text, file, limits).map_err(failed)?;
+        (decl, locate::scan(text))
+    };
     if let Some((pos, len)) = spans.long_key(limits.max_identifier_len) {
         let error = limits
             .check(Limit::IdentifierLen, "the length of a name", len as u64)

@@ -226,3 +226,50 @@ fn a_subgraph_input_naming_an_unknown_port_is_located() {
     );
     assert_eq!(e.location.line, 4, "{e}");
 }
+
+/// Files over the size at which `ron` and the position scanner run on two threads report what
+/// a small file reports, at the same line and column: the errors are those of a small file
+/// with a long comment of blank lines in front (so every position moves by the same lines).
+#[test]
+fn large_files_report_the_errors_of_small_ones_at_the_same_places() {
+    let padding = format!("//{}\n", " ".repeat(300 * 1024));
+    let cases = [
+        // An unknown kind (found by the loader through the scanner's positions).
+        "Material(name: \"x\",\n nodes: {\n  \"a\": (kind: \"test-wav\"),\n },\n outputs: { \"color\": \"a\" })",
+        // A syntax error (found by `ron`).
+        "Material(\n    name: \"x\",\n    nodes: { \"a\": (kind: \"math\" },\n    outputs: {},\n)",
+        // Too deep (found by the depth check, which must win over `ron`'s own limit).
+        &format!(
+            "Material(name: \"x\", nodes: {{}}, outputs: {{ \"color\": {}1{} }})",
+            "[".repeat(200),
+            "]".repeat(200)
+        ),
+        // A duplicate key inside a node (the loader's checks).
+        "Material(name: \"x\", nodes: {\n \"a\": (kind: \"math\", options: { \"op\": \"add\", \"op\": \"mul\" }),\n}, outputs: { \"color\": \"a\" })",
+    ];
+    for small in cases {
+        let large = format!("{padding}{small}");
+        assert!(large.len() > 256 * 1024);
+        let (s, l) = (load_err(small), load_err(&large));
+        assert_eq!(s.kind.to_string(), l.kind.to_string(), "{small}");
+        assert_eq!(
+            (s.location.line + 1, s.location.column),
+            (l.location.line, l.location.column),
+            "{small}: {s} / {l}"
+        );
+    }
+    // And a large file without errors loads as the small one does.
+    let ok = "Material(name: \"x\", nodes: {\n \"a\": (kind: \"math\", inputs: { \"a\": \"@normal\" }),\n}, outputs: { \"color\": \"a\" })";
+    let (s, l) = (
+        load_str(ok, "ok.ron", &registry_with_wave()).expect("small"),
+        load_str(&format!("{padding}{ok}"), "ok.ron", &registry_with_wave()).expect("large"),
+    );
+    assert_eq!(compile_ok(&s).wgsl, compile_ok(&l).wgsl);
+    let line = |g: &Graph| {
+        g.node(g.find("a").expect("a"))
+            .location
+            .as_ref()
+            .map(|p| p.line)
+    };
+    assert_eq!((line(&s), line(&l)), (Some(2), Some(3)));
+}
