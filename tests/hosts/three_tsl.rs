@@ -145,8 +145,8 @@ fn url(path: &Path) -> String {
     format!("file://{}", path.display())
 }
 
-/// The page: the cases, an import map for `three/webgpu` and `three/tsl` (as a three.js user's
-/// page has), and the harness run over every case. A timer keeps Chromium's virtual clock
+/// The page: the cases, an import map for `three/webgpu` (also as `three`, which three's
+/// addons import), `three/tsl` and `three/addons/` (as a three.js user's page has), and the harness run over every case. A timer keeps Chromium's virtual clock
 /// ticking while the GPU works, so `--dump-dom` waits for the asynchronous read-backs.
 fn page(cases: &[serde_json::Value], three: &Path) -> String {
     let build = three.join("node_modules/three/build");
@@ -155,7 +155,8 @@ fn page(cases: &[serde_json::Value], three: &Path) -> String {
         .replace("</", "<\\/");
     format!(
         "<!doctype html><html><body><pre id=\"out\">NOT RUN</pre>\
-         <script type=\"importmap\">{{\"imports\": {{\"three/webgpu\": \"{}\", \"three/tsl\": \"{}\"}}}}</script>\
+         <script type=\"importmap\">{{\"imports\": {{\"three/webgpu\": \"{webgpu}\", \"three\": \"{webgpu}\", \
+         \"three/tsl\": \"{}\", \"three/addons/\": \"{}/\"}}}}</script>\
          <script>window.CASES = {json};</script>\
          <script type=\"module\">\
          import * as THREE from \"three/webgpu\";\
@@ -165,9 +166,10 @@ fn page(cases: &[serde_json::Value], three: &Path) -> String {
          await report(THREE, TSL, window.CASES);\
          clearInterval(keepAlive);\
          </script></body></html>",
-        url(&build.join("three.webgpu.js")),
         url(&build.join("three.tsl.js")),
+        url(&three.join("node_modules/three/examples/jsm")),
         url(&three.join("tsl_harness.js")),
+        webgpu = url(&build.join("three.webgpu.js")),
     )
 }
 
@@ -604,5 +606,6 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+mod gltf;
 mod modules;
 mod oracles;

@@ -1,12 +1,17 @@
-//! `shadeloom export-assets MATERIAL.ron -o DIR [--env FILE.hdr]`: a material for a web page.
-//! Writes into DIR
-//! - `<stem>.js`, the material's three.js module (as `compile --host three` writes it);
+//! `shadeloom export-assets MATERIAL.ron -o DIR [--host three|three-tsl] [--env FILE.hdr]`: a
+//! material for a web page. Writes into DIR
+//! - `<stem>.js`, the material's three.js module (as `compile --host three` writes it: a
+//!   `ShaderMaterial` for `WebGLRenderer`; with `--host three-tsl`, as `compile --host
+//!   three-tsl` writes it: TSL for both backends of `WebGPURenderer`);
 //! - `<stem>.assets.json`, its manifest: per texture uniform, the source the material names,
 //!   the file that holds it, its format, dimension and colour space;
 //! - `<stem>.assets/`, one file per texture source: PNG for 8-bit 2D textures, KTX2 (RGBA16F
 //!   or RGBA8, every mip level) for float and cube textures;
-//! - `shadeloom-loader.js`, whose `loadMaterial(THREE, "<stem>.js")` fetches them with three's
-//!   loaders and returns the ready material.
+//! - `shadeloom-loader.js`, whose `loadMaterial(THREE, "<stem>.js")` (the `three` module) or
+//!   `loadNodeMaterial(THREE, TSL, "<stem>.js")` / `loadSlots(THREE, TSL, "<stem>.js")` (the
+//!   `three-tsl` module) fetches them with three's loaders and returns the ready material. The
+//!   files are the same for both hosts; the loader turns them into each renderer's convention
+//!   (cube faces, mip records), so the manifest names the host it was written for.
 //!
 //! The texels are the wgpu renderer's: patterns and files through
 //! `shadeloom_assets::texture::{pattern_texture, file_texture}`, the environment roles baked
@@ -29,6 +34,27 @@ use std::path::{Path, PathBuf};
 pub const LOADER: &str = include_str!("export_assets/loader.js");
 pub const LOADER_FILE: &str = "shadeloom-loader.js";
 
+/// The module `export-assets` writes, and the loader function that reads it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportHost {
+    /// `ShaderMaterial` for `WebGLRenderer`: `loadMaterial(THREE, url)`.
+    Three,
+    /// TSL for `WebGPURenderer` (WebGPU and WebGL 2 backends): `loadNodeMaterial(THREE, TSL,
+    /// url)` or `loadSlots(THREE, TSL, url)`.
+    #[value(name = "three-tsl")]
+    ThreeTsl,
+}
+
+impl ExportHost {
+    /// The host's registered name (`--host` of `compile`), also the manifest's `host`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ExportHost::Three => "three",
+            ExportHost::ThreeTsl => "three-tsl",
+        }
+    }
+}
+
 #[derive(Debug, clap::Args)]
 pub struct ExportAssetsArgs {
     /// The RON material file.
@@ -36,6 +62,10 @@ pub struct ExportAssetsArgs {
     /// The directory to write the module, its manifest, its textures and the loader into.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// The module to write: `three` (ShaderMaterial, WebGLRenderer) or `three-tsl` (TSL,
+    /// WebGPURenderer).
+    #[arg(long, value_enum, default_value = "three")]
+    pub host: ExportHost,
     /// The equirect HDR / EXR environment behind `@environment`, `@irradiance` and
     /// `@specular` (baked as `render --env` bakes it). Needed when the material reads one.
     #[arg(long)]
@@ -60,6 +90,8 @@ struct ManifestTexture {
 #[derive(Debug, serde::Serialize)]
 struct Manifest {
     material: String,
+    /// The host the module was written for: the loader refuses the other one's function.
+    host: &'static str,
     textures: BTreeMap<String, ManifestTexture>,
 }
 
@@ -78,13 +110,14 @@ pub fn run(args: ExportAssetsArgs) -> Result<(), Box<dyn std::error::Error>> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .ok_or_else(|| format!("{}: not a file name", args.material.display()))?;
+    let host_name = args.host.name();
     let host = shadeloom_core::Hosts::with_std()
-        .get("three")
-        .ok_or("the three host is not registered")?;
+        .get(host_name)
+        .ok_or_else(|| format!("the {host_name} host is not registered"))?;
     let target = *host
         .targets()
         .first()
-        .ok_or("the three host has no target")?;
+        .ok_or_else(|| format!("the {host_name} host has no target"))?;
     let material = try_load_and_compile_for(&args.material, &SceneInfo::default(), &limits, host)?;
     for d in &material.diagnostics {
         eprintln!("note: {d}");
@@ -96,7 +129,7 @@ pub fn run(args: ExportAssetsArgs) -> Result<(), Box<dyn std::error::Error>> {
     let module_text = module
         .first()
         .map(|f| f.contents.as_bytes())
-        .ok_or("the three host wrote no module")?;
+        .ok_or_else(|| format!("the {host_name} host wrote no module"))?;
 
     let roots = args.input.roots(&args.material);
     let assets_dir = format!("{stem}.assets");
@@ -106,6 +139,7 @@ pub fn run(args: ExportAssetsArgs) -> Result<(), Box<dyn std::error::Error>> {
     let mut names = BTreeSet::new();
     let mut manifest = Manifest {
         material: format!("{stem}.js"),
+        host: host_name,
         textures: BTreeMap::new(),
     };
     for (binding, desc, _) in material.reflection.textures() {
@@ -385,5 +419,20 @@ mod tests {
             assert!(LOADER.contains(&format!("t.{key}")), "loader reads t.{key}");
         }
         assert!(LOADER.contains(".assets.json"));
+        let manifest = serde_json::to_value(Manifest {
+            material: "m.js".into(),
+            host: ExportHost::ThreeTsl.name(),
+            textures: BTreeMap::new(),
+        })
+        .unwrap();
+        assert!(manifest.get("host").is_some() && LOADER.contains("manifest.host"));
+        // Each host's name as the loader compares it.
+        for host in [ExportHost::Three, ExportHost::ThreeTsl] {
+            assert!(
+                LOADER.contains(&format!("\"{}\"", host.name())),
+                "{}",
+                host.name()
+            );
+        }
     }
 }

@@ -7,16 +7,19 @@
 // reflection: every name it uses is three's or the module's.
 // Input: CASES, a list of { size, backend: "webgl" | "webgpu", module (the generated module's
 // URL, or null), scene: "quad" | "plain_sphere" | "normal_oracle" | "normal_slot" |
-// "slots_only" | "phong_oracle" | "phong", geometry (for the scenes other than "quad":
-// "sphere", SphereGeometry with computeTangents(), the default; "sphere_no_tangents", the same
-// without a tangent attribute; "plane_no_tangents", a square PlaneGeometry without one), mesh,
-// model, camera, lights, textures (as the three harness; the normal cases' map is their only
+// "slots_only" | "phong_oracle" | "phong" | "shadow_oracle" | "shadow_slots" | "gltf_oracle" |
+// "gltf_slot" (the shadow and glTF scenes build their own meshes: see addShadowScene and
+// addGltfScene, the glTF ones from CASE.gltf), geometry (for the sphere scenes: "sphere",
+// SphereGeometry with computeTangents(), the default; "sphere_no_tangents", the same without
+// a tangent attribute; "plane_no_tangents", a square PlaneGeometry without one), mesh, model,
+// camera, lights, textures (as the three harness; the normal cases' map is their only
 // texture), control }. The phong scenes are lit by PHONG_LIGHTS, not `lights`: three's own
 // MeshPhongNodeMaterial ("phong_oracle") against the module's material ("phong").
 // `control` breaks one thing on purpose (the test expects the picture to differ):
 // "flip_y" (textures uploaded with flipY), "tangent_sign" (the tangents' w negated),
 // "rows_bottom_first" (the read-back not turned upright), "missing_decay" (the phong scenes'
-// point light with decay 0, which the module does not follow).
+// point light with decay 0, which the module does not follow), "no_shadows" (the shadow
+// scenes' plane receives no shadow).
 // Output: <pre id="out"> holds a JSON list, per case its pixels (top row first, hex RGBA8) or
 // "ERROR: ...".
 
@@ -162,6 +165,76 @@ function material(THREE, TSL, M, CASE) {
   return M.createNodeMaterial(THREE, TSL, maps);
 }
 
+// The shadow scenes: three's PlaneGeometry (computeTangents()) lying in y = 0 under a box, lit
+// by a DirectionalLight that casts shadows (PCF, 256 px map) and an AmbientLight (which the
+// occlusion darkens); shadows on in the renderer, the box casting, the plane receiving (not
+// with the "no_shadows" control). The plane's material: "shadow_oracle", three's own
+// MeshStandardMaterial with the slot material's textures as map, normalMap and aoMap
+// (CASE.oracle_maps: three's property -> the module's texture key); "shadow_slots", a
+// MeshStandardNodeMaterial with the same factors given the module's slots.
+function addShadowScene(THREE, TSL, M, CASE, renderer, scene) {
+  renderer.shadowMap.enabled = true;
+  const maps = {};
+  for (const [key, t] of Object.entries(CASE.textures)) maps[key] = texture(THREE, t);
+  const factors = { color: 0xffffff, roughness: 0.6, metalness: 0.0 };
+  let material;
+  if (CASE.scene === "shadow_oracle") {
+    const own = {};
+    for (const [property, key] of Object.entries(CASE.oracle_maps)) {
+      const map = maps[key];
+      map.wrapS = map.wrapT = THREE.RepeatWrapping;
+      map.colorSpace = property === "map" ? THREE.SRGBColorSpace : THREE.NoColorSpace;
+      own[property] = map;
+    }
+    material = new THREE.MeshStandardMaterial({ ...factors, ...own });
+  } else {
+    material = M.applySlots(new THREE.MeshStandardNodeMaterial(factors), M.createSlots(THREE, TSL, maps), TSL);
+  }
+  const geometry = new THREE.PlaneGeometry(2, 2);
+  geometry.computeTangents();
+  const plane = new THREE.Mesh(geometry, material);
+  plane.rotation.x = -Math.PI / 2;
+  plane.receiveShadow = CASE.control !== "no_shadows";
+  const box = new THREE.Mesh(new THREE.BoxGeometry(0.5, 0.5, 0.5), new THREE.MeshStandardMaterial({ color: 0x8899aa, roughness: 0.8 }));
+  box.position.set(-0.1, 0.55, -0.1);
+  box.castShadow = true;
+  const sun = new THREE.DirectionalLight(0xffffff, 2.5);
+  sun.position.set(1.2, 2.0, 0.9);
+  sun.castShadow = true;
+  sun.shadow.mapSize.set(256, 256);
+  Object.assign(sun.shadow.camera, { left: -1.5, right: 1.5, top: 1.5, bottom: -1.5, near: 0.1, far: 8 });
+  scene.add(plane, box, sun, new THREE.AmbientLight(0xffffff, 0.8));
+}
+
+// The glTF scenes: CASE.gltf (a glTF 2.0 asset, buffers and normal map embedded) loaded with
+// three's GLTFLoader as a user loads one: "gltf_oracle" draws its mesh with GLTFLoader's own
+// MeshStandardMaterial (normalMap from the asset's normalTexture, flipY false, the file's
+// tangents); "gltf_slot" gives the same mesh a MeshStandardNodeMaterial with the same factors
+// and the module's slots, made from the asset's own normal texture. Lit by CASE.lights.
+// Control "tangent_sign": the slot mesh's tangents' w negated.
+async function addGltfScene(THREE, TSL, M, CASE, scene) {
+  const { GLTFLoader } = await import("three/addons/loaders/GLTFLoader.js");
+  const gltf = await new GLTFLoader().parseAsync(JSON.stringify(CASE.gltf), "");
+  const meshes = [];
+  gltf.scene.traverse((o) => o.isMesh && meshes.push(o));
+  if (meshes.length !== 1) throw new Error(`the glTF asset holds ${meshes.length} meshes, not 1`);
+  const [mesh] = meshes;
+  const own = mesh.material;
+  if (!own.normalMap || !mesh.geometry.getAttribute("tangent")) throw new Error("GLTFLoader gave no normalMap or tangents");
+  if (CASE.scene === "gltf_slot") {
+    if (CASE.control === "tangent_sign") {
+      const t = mesh.geometry.getAttribute("tangent");
+      for (let i = 0; i < t.count; i++) t.setW(i, -t.getW(i));
+    }
+    const keys = Object.keys(M.textures);
+    if (keys.length !== 1) throw new Error(`the normal slot reads ${keys.length} textures, not 1`);
+    const m = new THREE.MeshStandardNodeMaterial({ color: own.color, roughness: own.roughness, metalness: own.metalness });
+    mesh.material = M.applySlots(m, M.createSlots(THREE, TSL, { [keys[0]]: own.normalMap }), TSL);
+  }
+  scene.add(gltf.scene);
+  addLights(THREE, scene, CASE.lights);
+}
+
 export async function run(THREE, TSL, M, CASE) {
   const size = CASE.size;
   const errors = [];
@@ -181,15 +254,21 @@ export async function run(THREE, TSL, M, CASE) {
   renderer.setClearColor(new THREE.Color(1, 0, 1), 1);
   const target = new THREE.RenderTarget(size, size, { type: THREE.UnsignedByteType, depthBuffer: true });
 
-  const sphere = CASE.scene !== "quad";
-  const geometry = sphere ? sphereGeometry(THREE, CASE) : quadGeometry(THREE, CASE);
-  const mesh = new THREE.Mesh(geometry, material(THREE, TSL, M, CASE));
-  mesh.matrixAutoUpdate = false;
-  mesh.matrix.fromArray(CASE.model);
   const scene = new THREE.Scene();
-  scene.add(mesh);
-  if (CASE.scene.startsWith("phong")) addPhongLights(THREE, scene, CASE);
-  else addLights(THREE, scene, CASE.lights);
+  if (CASE.scene.startsWith("shadow")) {
+    addShadowScene(THREE, TSL, M, CASE, renderer, scene);
+  } else if (CASE.scene.startsWith("gltf")) {
+    await addGltfScene(THREE, TSL, M, CASE, scene);
+  } else {
+    const sphere = CASE.scene !== "quad";
+    const geometry = sphere ? sphereGeometry(THREE, CASE) : quadGeometry(THREE, CASE);
+    const mesh = new THREE.Mesh(geometry, material(THREE, TSL, M, CASE));
+    mesh.matrixAutoUpdate = false;
+    mesh.matrix.fromArray(CASE.model);
+    scene.add(mesh);
+    if (CASE.scene.startsWith("phong")) addPhongLights(THREE, scene, CASE);
+    else addLights(THREE, scene, CASE.lights);
+  }
   const c = CASE.camera;
   const camera = new THREE.PerspectiveCamera(c.fovy_degrees, 1, c.near, c.far);
   camera.position.set(...c.eye);
@@ -214,12 +293,14 @@ export async function run(THREE, TSL, M, CASE) {
   return hex;
 }
 
-export async function report(THREE, TSL, CASES) {
+// `load(CASE)` gives the case's module (by default CASE.module imported; the export test's
+// page hands over what shadeloom-loader.js loaded instead).
+export async function report(THREE, TSL, CASES, load = (CASE) => (CASE.module ? import(CASE.module) : {})) {
   const out = document.getElementById("out");
   const results = [];
   for (const CASE of CASES) {
     try {
-      const M = CASE.module ? await import(CASE.module) : {};
+      const M = await load(CASE);
       results.push(await run(THREE, TSL, M, CASE));
     } catch (e) {
       const where = e && e.stack ? ` (at ${e.stack.split("\n").slice(1, 3).map((l) => l.trim()).join(" < ")})` : "";

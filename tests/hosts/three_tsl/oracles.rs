@@ -15,6 +15,17 @@
 //!   `createNodeMaterial` against `MeshPhongNodeMaterial` with the same colour, specular and
 //!   shininess under a `DirectionalLight` and a `PointLight` with a distance and decay 2
 //!   (control: the point light's decay 0, which three follows and the module does not).
+//! - A glTF mesh: the project's own asset ([`gltf`]: a torus with MikkTSpace tangents and
+//!   the brick normal map as its `normalTexture`) loaded by three's `GLTFLoader`, its own
+//!   `MeshStandardMaterial` against the normal slot made from the asset's own texture on the
+//!   same mesh (control: the slot mesh's tangent sign negated).
+//! - Shadows where three lights the slots: `three/shadow_slots.ron` (base colour,
+//!   perturb-normal, occlusion) as `colorNode`, `normalNode`, `aoNode` of a
+//!   `MeshStandardNodeMaterial` plane under a box and a shadow-casting `DirectionalLight` (plus
+//!   an `AmbientLight` for the occlusion), against three's `MeshStandardMaterial` with the same
+//!   textures as `map`, `normalMap`, `aoMap`: within [`TOLERANCE`] (control: the slot plane
+//!   receiving no shadow, which must differ on at least [`SHADOW_PIXELS`] pixels, so the
+//!   shadow was there and compared).
 
 use super::{BACKENDS, all_rendered, between_browsers, sphere_case};
 use crate::hosts::browser::{Difference, SIZE, TOLERANCE};
@@ -31,6 +42,8 @@ struct Oracle {
     geometry: &'static str,
     /// The module the case draws with (an index into the test's modules), or three's own.
     module: Option<usize>,
+    /// The module whose textures the case gets (three's own material takes them too).
+    textures: usize,
     /// The case draws the control's texels (the map's rows upside down).
     flipped_rows: bool,
     /// The page's control (`tangent_sign`, `missing_decay`), or `None`.
@@ -42,18 +55,43 @@ const fn case(scene: &'static str, geometry: &'static str, module: Option<usize>
         scene,
         geometry,
         module,
+        // three's own materials take the normal slot's map.
+        textures: match module {
+            Some(k) => k,
+            None => NORMAL,
+        },
         flipped_rows: false,
         control: None,
     }
 }
 
-/// The modules, by index: the normal slot, the slot example, the two-light phong.
+/// The modules, by index: the normal slot, the slot example, the two-light phong, the shadow
+/// plane's slots.
 const NORMAL: usize = 0;
 const LIT: usize = 1;
 const PHONG: usize = 2;
+const SHADOW: usize = 3;
+
+/// A shadow scene's case (the shadow slot material's textures).
+const fn shadow(scene: &'static str, module: Option<usize>) -> Oracle {
+    Oracle {
+        textures: SHADOW,
+        ..case(scene, "plane", module)
+    }
+}
+
+/// A glTF scene's case (its textures come from the asset).
+const fn gltf(scene: &'static str, module: Option<usize>) -> Oracle {
+    case(scene, "gltf", module)
+}
+
+/// Pixels the box's shadow must cover on the plane, where the slot plane without shadows
+/// differs from three's with them (measured: 86 of the plane's 1825, 71/255 at most, on both
+/// backends).
+const SHADOW_PIXELS: usize = 60;
 
 /// The cases per backend, in page order; [`check`] reads them by these positions.
-const CASES: [Oracle; 13] = [
+const CASES: [Oracle; 19] = [
     case("normal_oracle", "sphere", None),
     case("normal_slot", "sphere", Some(NORMAL)),
     Oracle {
@@ -79,6 +117,18 @@ const CASES: [Oracle; 13] = [
         control: Some("missing_decay"),
         ..case("phong", "sphere", Some(PHONG))
     },
+    shadow("shadow_oracle", None),
+    shadow("shadow_slots", Some(SHADOW)),
+    Oracle {
+        control: Some("no_shadows"),
+        ..shadow("shadow_slots", Some(SHADOW))
+    },
+    gltf("gltf_oracle", None),
+    gltf("gltf_slot", Some(NORMAL)),
+    Oracle {
+        control: Some("tangent_sign"),
+        ..gltf("gltf_slot", Some(NORMAL))
+    },
 ];
 
 /// The plane's model matrix: tilted, so the frame is not the screen's.
@@ -101,11 +151,25 @@ fn three_tsl_matches_threes_own_node_materials() {
         root.join("tests/hosts/three/normal_slot.ron"),
         root.join("examples/slots/brick_wall_lit.ron"),
         root.join("tests/hosts/three/oracles/phong_lights.ron"),
+        root.join("tests/hosts/three/shadow_slots.ron"),
     ];
     // Per module: its file, its textures, and its textures with the rows upside down.
     let mut modules: Vec<(PathBuf, serde_json::Value, serde_json::Value)> = Vec::new();
+    // three's MeshStandardMaterial maps for the shadow slots' textures, by source.
+    let mut oracle_maps = serde_json::Map::new();
     for (k, path) in paths.iter().enumerate() {
         let m = compile_with(path, "three-tsl");
+        if k == SHADOW {
+            for (binding, desc, _) in m.reflection.textures() {
+                let property = match desc.source.as_str() {
+                    "@bricks_albedo" => "map",
+                    "@bricks_normal" => "normalMap",
+                    "@bricks_height" => "aoMap",
+                    other => panic!("shadow_slots.ron: no MeshStandardMaterial map for {other}"),
+                };
+                oracle_maps.insert(property.into(), binding.name.clone().into());
+            }
+        }
         let base = path.parent().unwrap();
         let (_, upright) = textures::textures(&renderer, &m, &env, base, false, false);
         let (_, flipped) = textures::textures(&renderer, &m, &env, base, true, false);
@@ -121,17 +185,25 @@ fn three_tsl_matches_threes_own_node_materials() {
             .is_empty(),
         "the slot example has slots"
     );
+    let asset = super::gltf::asset(&super::gltf::torus());
     let mut page = Vec::new();
     for backend in BACKENDS {
         for c in &CASES {
-            // three's own material takes the normal slot's map.
-            let (file, upright, flipped) = &modules[c.module.unwrap_or(NORMAL)];
+            let (_, upright, flipped) = &modules[c.textures];
             let texture_json = if c.flipped_rows { flipped } else { upright };
-            let module = c.module.map(|_| file.as_path());
+            let module = c.module.map(|k| modules[k].0.as_path());
             let mut json = sphere_case(backend, c.scene, module, texture_json, c.control);
             json["geometry"] = c.geometry.into();
             if c.geometry.starts_with("plane") {
                 json["model"] = plane_model().to_cols_array().to_vec().into();
+            }
+            if c.scene.starts_with("shadow") {
+                // Looking down at the plane, the box and its shadow.
+                json["camera"]["eye"] = serde_json::json!([0.3, 2.1, 1.8]);
+                json["oracle_maps"] = oracle_maps.clone().into();
+            }
+            if c.geometry == "gltf" {
+                json["gltf"] = asset.clone();
             }
             page.push(json);
         }
@@ -233,6 +305,35 @@ fn check(backend: &str, p: &[Vec<u8>], failures: &mut Vec<String>) {
         b,
         "point light decay 0",
         between_browsers(&p[11], &p[12]),
+        failures,
+    );
+    matched(
+        b,
+        "slots (colorNode, normalNode, aoNode) vs MeshStandardMaterial maps, shadowed plane",
+        &p[13],
+        &p[14],
+        failures,
+    );
+    let unshadowed = between_browsers(&p[13], &p[15]);
+    if unshadowed.over < SHADOW_PIXELS {
+        failures.push(format!(
+            "{backend}: the plane without shadows differs on {} pixels; the box's shadow \
+             must cover at least {SHADOW_PIXELS}",
+            unshadowed.over
+        ));
+    }
+    control(b, "slot plane receives no shadow", unshadowed, failures);
+    matched(
+        b,
+        "normalNode vs GLTFLoader's MeshStandardMaterial normalMap, glTF torus",
+        &p[16],
+        &p[17],
+        failures,
+    );
+    control(
+        b,
+        "glTF tangent sign negated",
+        between_browsers(&p[16], &p[18]),
         failures,
     );
 }
