@@ -36,7 +36,7 @@ const BACKENDS: [&str; 2] = ["webgl", "webgpu"];
 
 /// Measured on three.js's WebGPURenderer (ANGLE or Dawn on SwiftShader) vs lavapipe, 48 x 48,
 /// the `three` host's scene; each holds on both backends.
-const EXCEPTIONS: [Exception; 8] = [
+const EXCEPTIONS: [Exception; 6] = [
     Exception {
         material: "brick_wall",
         level_zero_only: false,
@@ -53,42 +53,22 @@ const EXCEPTIONS: [Exception; 8] = [
     Exception {
         material: "gltf_ibl",
         level_zero_only: false,
-        // measured: webgpu 208 pixels over, largest 34.7/255; webgl (cube level 0 only, see
-        // `cube_mips_on`) 189 over, 225/255, as the `three` host's at level 0
-        pixels_over: 400,
-        bound: 232.0 / 255.0,
+        // measured: 208 pixels over, largest 34.7/255 on both backends (every cube level on
+        // both: see the harness's cube faces; the WebGL one at level 0 only gave 189 over,
+        // 225/255)
+        pixels_over: 260,
+        bound: 48.0 / 255.0,
         reason: "the brick normal map turns the lookup direction sharply at the bevels, where \
                  the drivers' filtering of the HDR sun in the specular cube differs (as for the \
-                 `three` host); on the WebGL backend the sharp level 0 shows it most",
+                 `three` host)",
     },
     Exception {
         material: "gltf_pbr",
         level_zero_only: false,
-        // measured: webgpu 96 pixels over, largest 37.8/255; webgl (cube level 0 only) 147
-        // over, 78.4/255
-        pixels_over: 180,
-        bound: 96.0 / 255.0,
+        // measured: 96 pixels over, largest 37.8/255 on both backends
+        pixels_over: 130,
+        bound: 52.0 / 255.0,
         reason: "as gltf_ibl, under GGX highlights as well",
-    },
-    Exception {
-        material: "ibl",
-        level_zero_only: false,
-        // measured: webgpu 0 pixels over, largest 3.0/255; webgl (cube level 0 only) 24 over,
-        // 25.4/255
-        pixels_over: 40,
-        bound: 40.0 / 255.0,
-        reason: "WebGL backend only, where the cubes have level 0 alone (`cube_mips_on`): the \
-                 specular lookup at the HDR sun's edge, filtered by the drivers from the sharp \
-                 level",
-    },
-    Exception {
-        material: "ibl_subgraph",
-        level_zero_only: false,
-        // measured: webgpu 0 pixels over, largest 2.8/255; webgl (cube level 0 only) 29 over,
-        // 32.3/255
-        pixels_over: 40,
-        bound: 48.0 / 255.0,
-        reason: "as ibl",
     },
     Exception {
         material: "mirror_cube",
@@ -109,17 +89,6 @@ const EXCEPTIONS: [Exception; 8] = [
         reason: "as mirror_cube, on the equirect (and across its atan2 seam)",
     },
 ];
-
-/// three r187's WebGL 2 backend draws a `CubeTexture` whose mip levels the page supplies
-/// differently from its WebGPU backend (measured on mirror_cube: 1922 pixels apart, while with
-/// level 0 only the two backends give identical pixels), so on that backend a material with a
-/// cube texture is drawn, on both sides, with level 0 only.
-fn cube_mips_on(backend: &str, m: &shadeloom_core::CompiledMaterial) -> bool {
-    backend != "webgl"
-        || m.reflection
-            .textures()
-            .all(|(_, t, _)| t.dimension == shadeloom_core::TextureDimension::D2)
-}
 
 /// The directory of the npm install, or `None` (a failure with CI=true) when three is missing.
 fn three_dir() -> Option<PathBuf> {
@@ -506,8 +475,7 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
     for (i, case) in cases.iter().enumerate() {
         let m = compile_with(&case.material, "three-tsl");
         let exception = exception_for(case);
-        let level_zero_only =
-            exception.is_some_and(|e| e.level_zero_only) || !cube_mips_on(case.backend, &m);
+        let level_zero_only = exception.is_some_and(|e| e.level_zero_only);
         let (mut resources, texture_json) = textures::textures(
             &renderer,
             &m,

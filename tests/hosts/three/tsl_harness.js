@@ -72,7 +72,11 @@ function texture(THREE, t) {
   if (t.dimension === "cube") {
     const faces = threeCubeFaces(t.images.map((levels) => levels.map(texels)), t.width);
     const face = (data, i) => {
-      const d = new THREE.DataTexture(data, Math.max(t.width >> i, 1), Math.max(t.height >> i, 1), THREE.RGBAFormat, type);
+      // r187's WebGL 2 backend uploads a cube's mip level from the face's `image.data` alone,
+      // sized by that array's own width and height (without them: a size of 0, nothing).
+      data.width = Math.max(t.width >> i, 1);
+      data.height = Math.max(t.height >> i, 1);
+      const d = new THREE.DataTexture(data, data.width, data.height, THREE.RGBAFormat, type);
       d.needsUpdate = true;
       return d;
     };
