@@ -8,7 +8,9 @@
 //! materials (+X and -X swapped, each face mirrored). Controls that must differ: the ibl cubes'
 //! +X and -X faces swapped in the files (measured 161/255 on 355 pixels, both backends), the
 //! normal map's rows upside down in the file (115/255); and `loadNodeMaterial` must refuse a
-//! `--host three` export with its message.
+//! `--host three` export with its message. `loadSlots` on the slot example
+//! (`examples/slots/brick_wall_lit.ron`) is only checked to load and draw on three's
+//! `MeshStandardNodeMaterial` (three lights it: no wgpu picture to match).
 
 use super::{
     Difference, Environment, EnvironmentMaps, EnvironmentOptions, altered_copy, browser, case_json,
@@ -75,6 +77,13 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
     let materials: Vec<&str> = MATERIALS.iter().map(|m| m.0).collect();
     export("three-tsl", &materials, &tsl, &hdr);
     // A `--host three` export, which loadNodeMaterial must refuse.
+    // The slot example, for loadSlots.
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_shadeloom"));
+    cmd.arg("export-assets")
+        .arg(root().join("examples/slots/brick_wall_lit.ron"))
+        .args(["--host", "three-tsl", "-o"])
+        .arg(&tsl);
+    super::run_ok(cmd, "shadeloom export-assets (slots)");
     let webgl_only = out.join("three");
     export("three", &["brick_wall_bump_only"], &webgl_only, &hdr);
     altered_copy(&tsl, "ibl", "control_cube_x", "ktx2", swap_cube_x);
@@ -126,6 +135,15 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
             json
         })
         .collect();
+    // loadSlots on three's own MeshStandardNodeMaterial (the harness's "slots_only" scene,
+    // a SphereGeometry with computeTangents()): it must draw; three lights it, so there is no
+    // wgpu picture to match.
+    let mut slots = case_json(&quad);
+    slots["backend"] = "webgpu".into();
+    slots["scene"] = "slots_only".into();
+    slots["slots"] = true.into();
+    slots["module_url"] = format!("{base}/export/tsl/brick_wall_lit.js").into();
+    page_cases.push(slots);
     let mut refused = case_json(&quad);
     refused["backend"] = "webgpu".into();
     refused["scene"] = "quad".into();
@@ -147,10 +165,15 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
              <script type=\"module\">\
              import * as THREE from \"three/webgpu\";\
              import * as TSL from \"three/tsl\";\
-             import {{ loadNodeMaterial }} from \"{base}/export/tsl/shadeloom-loader.js\";\
+             import {{ loadNodeMaterial, loadSlots }} from \"{base}/export/tsl/shadeloom-loader.js\";\
              import {{ report }} from \"{base}/harness/tsl_harness.js\";\
              const keepAlive = setInterval(() => {{}}, 1);\
              await report(THREE, TSL, window.CASES, async (CASE) => {{\
+               if (CASE.slots) {{\
+                 const slots = await loadSlots(THREE, TSL, CASE.module_url);\
+                 const {{ applySlots }} = await import(CASE.module_url);\
+                 return {{ createSlots: () => slots, applySlots }};\
+               }}\
                const material = await loadNodeMaterial(THREE, TSL, CASE.module_url, {{ flipY: false }});\
                return {{ createNodeMaterial: () => material }};\
              }});\
@@ -177,6 +200,16 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
             "loadNodeMaterial took a --host three export: {:?}",
             other.map(|p| p.len())
         )),
+    }
+    match results.pop().expect("the slots' result") {
+        Ok(p) => {
+            let drawn = p.chunks(4).filter(|p| *p != [255, 0, 255, 255]).count();
+            println!("loadSlots(brick_wall_lit) on MeshStandardNodeMaterial: {drawn} pixels drawn");
+            if drawn < (browser::SIZE * browser::SIZE / 2) as usize {
+                failures.push(format!("loadSlots: brick_wall_lit drew {drawn} pixels"));
+            }
+        }
+        Err(e) => failures.push(format!("loadSlots: {e}; page {}", page.display())),
     }
     let environment = Environment::upload(
         &renderer,
