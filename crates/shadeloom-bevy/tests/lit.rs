@@ -26,17 +26,20 @@ use bevy::camera::visibility::RenderLayers;
 use bevy::image::ImageSamplerDescriptor;
 use bevy::image::{ImageAddressMode, ImageFilterMode, ImageLoaderSettings, ImageSampler};
 use bevy::light::{GlobalAmbientLight, PointLightShadowMap};
+use bevy::pbr::ParallaxMappingMethod;
 use bevy::prelude::*;
 use shadeloom_bevy::{ShadeloomExtension, ShadeloomLit};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+#[path = "common/compare.rs"]
+mod compare;
 #[path = "common/harness.rs"]
 mod harness;
+use compare::{CLEAR, compare};
 use harness::{Readbacks, View, save_png, settled, spawn_view, unpadded};
 
 const SIZE: u32 = 64;
-const CLEAR: [u8; 4] = [0, 0, 0, 255];
 const MAX_FRAMES: usize = 2000;
 /// A comparison counts only with this many drawn pixels (of 4096) on both sides.
 const MIN_DRAWN: usize = 800;
@@ -50,6 +53,9 @@ enum Look {
     Standard,
     /// The control: the feature on with the wrong convention, or off.
     Control,
+    /// Parallax only, a second control: the extension from `tests/lit/<file>` without the
+    /// v flip of the tangent-space view.
+    Unflipped(&'static str),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,7 +63,22 @@ enum Scene {
     Normal,
     Occlusion,
     Shadow,
+    ParallaxRelief,
+    ParallaxOcclusion,
 }
+
+const SCENES: [Scene; 5] = [
+    Scene::Normal,
+    Scene::Occlusion,
+    Scene::Shadow,
+    Scene::ParallaxRelief,
+    Scene::ParallaxOcclusion,
+];
+
+/// Parallax: Bevy's `parallax_depth_scale` and shadeloom's `scale` (= `bias`) in the
+/// parallax_*.ron files, and Bevy's `max_parallax_layer_count` (their `max_layers`).
+const DEPTH_SCALE: f32 = 0.08;
+const MAX_LAYERS: f32 = 32.0;
 
 #[derive(Clone, Debug)]
 struct Case {
@@ -77,11 +98,21 @@ fn cases() -> Vec<Case> {
         (Scene::Normal, "bump.ron"),
         (Scene::Occlusion, "ao.ron"),
         (Scene::Shadow, "albedo.ron"),
+        (Scene::ParallaxRelief, "parallax_relief.ron"),
+        (Scene::ParallaxOcclusion, "parallax_occlusion.ron"),
     ] {
         for look in [Look::Extension(file), Look::Standard, Look::Control] {
             out.push(Case { scene, look });
         }
     }
+    out.push(Case {
+        scene: Scene::ParallaxRelief,
+        look: Look::Unflipped("parallax_relief_unflipped.ron"),
+    });
+    out.push(Case {
+        scene: Scene::ParallaxOcclusion,
+        look: Look::Unflipped("parallax_occlusion_unflipped.ron"),
+    });
     out
 }
 
@@ -138,6 +169,23 @@ fn write_textures(dir: &Path) {
         save_png(&dir.join(format!("{name}.png")), 64, data.clone());
         save_png(&dir.join(format!("{name}_std.png")), 64, data);
     }
+    // The relief, 128 x 128: h = 0.5 + 0.5 sin(4 pi u) sin(4 pi v), 1 = top. `height.png` for
+    // shadeloom, `depth_std.png` (255 - h, exactly 1 - h in 8 bits) for Bevy, whose depth map
+    // is depth below the surface; `height_std.png` is the control's depth map, not inverted.
+    let n = 128usize;
+    let (mut height, mut depth) = (Vec::with_capacity(n * n * 4), Vec::with_capacity(n * n * 4));
+    for y in 0..n {
+        for x in 0..n {
+            let (u, v) = ((x as f32 + 0.5) / n as f32, (y as f32 + 0.5) / n as f32);
+            let h = 0.5 + 0.5 * (2.0 * tau * u).sin() * (2.0 * tau * v).sin();
+            let h = (h * 255.0).round() as u8;
+            height.extend([h, h, h, 255]);
+            depth.extend([255 - h, 255 - h, 255 - h, 255]);
+        }
+    }
+    save_png(&dir.join("height.png"), 128, height.clone());
+    save_png(&dir.join("height_std.png"), 128, height);
+    save_png(&dir.join("depth_std.png"), 128, depth);
 }
 
 /// The sampler the extension's loader gives a `repeat` texture
@@ -207,6 +255,11 @@ fn setup(
         let (eye, look_at) = match case.scene {
             Scene::Normal | Scene::Occlusion => (Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO),
             Scene::Shadow => (Vec3::new(0.0, 4.0, 4.0), Vec3::new(0.0, 0.0, 0.3)),
+            // About 50 degrees from the normal at the middle: the relief shifts the UV by
+            // about one checker square.
+            Scene::ParallaxRelief | Scene::ParallaxOcclusion => {
+                (Vec3::new(0.0, 1.9, 2.3), Vec3::ZERO)
+            }
         };
         spawn_view(
             &mut commands,
@@ -289,6 +342,33 @@ fn setup(
                     &plane,
                 )
             }
+            Scene::ParallaxRelief | Scene::ParallaxOcclusion => {
+                // Base colour and normal map: both must be read at the shifted UV.
+                let base = StandardMaterial {
+                    base_color_texture: Some(load_std(&assets, "albedo_std.png", true)),
+                    normal_map_texture: Some(load_std(&assets, "normal_std.png", false)),
+                    perceptual_roughness: 0.5,
+                    ..default()
+                };
+                let depth = match case.look {
+                    Look::Standard => "depth_std.png",
+                    // Bevy reads depth: the height map as it is is the wrong convention.
+                    Look::Control => "height_std.png",
+                    Look::Extension(_) | Look::Unflipped(_) => "",
+                };
+                let with_depth = StandardMaterial {
+                    depth_map: Some(load_std(&assets, depth, false)),
+                    parallax_depth_scale: DEPTH_SCALE,
+                    max_parallax_layer_count: MAX_LAYERS,
+                    parallax_mapping_method: if case.scene == Scene::ParallaxRelief {
+                        ParallaxMappingMethod::Relief { max_steps: 8 }
+                    } else {
+                        ParallaxMappingMethod::Occlusion
+                    },
+                    ..base.clone()
+                };
+                (if depth.is_empty() { base } else { with_depth }, &plane)
+            }
         };
         let mut entity = commands.spawn((
             Mesh3d(mesh.clone()),
@@ -296,14 +376,14 @@ fn setup(
             layer.clone(),
         ));
         match case.look {
-            Look::Extension(file) => entity.insert(ShadeloomLit {
+            Look::Extension(file) | Look::Unflipped(file) => entity.insert(ShadeloomLit {
                 base,
                 extension: assets.load(file),
             }),
             _ => entity.insert(MeshMaterial3d(materials.add(base))),
         };
         match case.scene {
-            Scene::Normal => {
+            Scene::Normal | Scene::ParallaxRelief | Scene::ParallaxOcclusion => {
                 commands.spawn((
                     DirectionalLight {
                         illuminance: 1.0 / exposure.exposure(),
@@ -337,47 +417,6 @@ fn setup(
     }
 }
 
-struct Compared {
-    over: usize,
-    worst: u8,
-    mean: f64,
-    drawn: usize,
-}
-
-fn compare(a: &[u8], b: &[u8], tolerance: u8) -> Compared {
-    let drawn = |p: &[u8]| p != CLEAR;
-    let mut over = 0;
-    let mut worst = 0;
-    let mut sum = 0u64;
-    let mut both_drawn = 0;
-    for (pa, pb) in a.chunks(4).zip(b.chunks(4)) {
-        if drawn(pa) && drawn(pb) {
-            both_drawn += 1;
-        }
-        let d = pa
-            .iter()
-            .zip(pb)
-            .map(|(x, y)| x.abs_diff(*y))
-            .max()
-            .unwrap();
-        sum += pa
-            .iter()
-            .zip(pb)
-            .map(|(x, y)| u64::from(x.abs_diff(*y)))
-            .sum::<u64>();
-        worst = worst.max(d);
-        if d > tolerance {
-            over += 1;
-        }
-    }
-    Compared {
-        over,
-        worst,
-        mean: sum as f64 / a.len() as f64,
-        drawn: both_drawn,
-    }
-}
-
 /// Per scene: the tolerance (per channel, out of 255) and how many pixels may exceed it.
 /// Measured on lavapipe (2026-12-24, crate README): in every scene the extension's picture is
 /// within 1/255 of the StandardMaterial's everywhere (worst 1/255, mean 0.000 to 0.004/255),
@@ -393,6 +432,14 @@ fn tolerance(scene: Scene) -> (u8, usize) {
         Scene::Occlusion => (1, 0),
         // The same shader but the base colour source: measured worst 1/255.
         Scene::Shadow => (1, 0),
+        // Two implementations of the same march, not one: Bevy's layer count is fractional,
+        // mix(32, 1, |Vt.z|), and its loop runs while `i <= i32(layer_count)`; shadeloom's
+        // occlusion rounds mix(max_layers, min_layers, V.z) and its relief marches 32 layers
+        // at every angle; Bevy's binary search ends on its last step where shadeloom's takes
+        // the middle of its last interval. Measured (lavapipe, 64 x 64, 3456 pixels drawn):
+        // relief worst 4/255 (3 pixels over 1/255, mean 0.012/255), occlusion worst 4/255 (15
+        // over 1/255, mean 0.035/255); the controls differ by up to 96/255 in 2855 pixels.
+        Scene::ParallaxRelief | Scene::ParallaxOcclusion => (4, 0),
     }
 }
 
@@ -465,28 +512,39 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
         pixels
     };
     let mut compared = 0;
-    for scene in [Scene::Normal, Scene::Occlusion, Scene::Shadow] {
-        let of = |look: fn(&Look) -> bool| {
-            cases
-                .iter()
-                .find(|c| c.scene == scene && look(&c.look))
-                .unwrap()
-                .clone()
-        };
-        let extension = image(&of(|l| matches!(l, Look::Extension(_))));
-        let standard = image(&of(|l| *l == Look::Standard));
-        let control = image(&of(|l| *l == Look::Control));
+    for scene in SCENES {
+        let of = |look: fn(&Look) -> bool| cases.iter().find(|c| c.scene == scene && look(&c.look));
+        let extension = image(of(|l| matches!(l, Look::Extension(_))).unwrap());
+        let standard = image(of(|l| *l == Look::Standard).unwrap());
         let (tol, allowed) = tolerance(scene);
         let same = compare(&extension, &standard, tol);
-        let broken = compare(&control, &standard, tol);
         // How many pixels differ at all (for the README).
         let differ = compare(&extension, &standard, 0).over;
         println!(
             "{scene:?}: extension vs StandardMaterial: {} pixels both drawn, {differ} differ, {} \
-             over {tol}/255, worst {}/255, mean {:.3}/255; control vs StandardMaterial: {} over \
-             {tol}/255, worst {}/255, mean {:.3}/255",
-            same.drawn, same.over, same.worst, same.mean, broken.over, broken.worst, broken.mean
+             over {tol}/255, worst {}/255, mean {:.3}/255",
+            same.drawn, same.over, same.worst, same.mean
         );
+        // Every control must fail by more than a few rounding pixels.
+        let controls = [
+            of(|l| *l == Look::Control),
+            of(|l| matches!(l, Look::Unflipped(_))),
+        ];
+        for control in controls.into_iter().flatten() {
+            let broken = compare(&image(control), &standard, tol);
+            println!(
+                "  control {:?} vs StandardMaterial: {} over {tol}/255, worst {}/255, mean \
+                 {:.3}/255",
+                control.look, broken.over, broken.worst, broken.mean
+            );
+            if broken.over < 50 {
+                failures.push(format!(
+                    "{}: the control differs in only {} pixels; the comparison cannot see it",
+                    control.label(),
+                    broken.over
+                ));
+            }
+        }
         if same.drawn < MIN_DRAWN {
             failures.push(format!(
                 "{scene:?}: only {} pixels drawn on both sides",
@@ -498,13 +556,6 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
             failures.push(format!(
                 "{scene:?}: {} pixels over {tol}/255 (worst {}/255)",
                 same.over, same.worst
-            ));
-        }
-        // The control must fail by more than a few rounding pixels.
-        if broken.over < 50 {
-            failures.push(format!(
-                "{scene:?}: the control differs in only {} pixels; the comparison cannot see it",
-                broken.over
             ));
         }
         compared += 1;
@@ -540,6 +591,6 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
         failures.push(format!("Shadow: only {darker} pixels in shadow"));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert_eq!(compared, 3, "every scene compared");
+    assert_eq!(compared, SCENES.len(), "every scene compared");
     std::mem::forget(app);
 }
