@@ -4,8 +4,10 @@
 # textures and images to $SHADELOOM_BEVY_REFERENCE (default target/tmp/bevy-render-check);
 # then tests/render.rs draws the same scene in a headless Bevy 0.20 app through the plugin and
 # compares, and tests/lit.rs checks the engine-lit extension against Bevy's own normal mapping,
-# occlusion texture and shadows (its pictures: target/tmp/bevy-lit-check/out). Needs a Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers) and the
-# toolchain Bevy asks for (rust 1.97.1: nightly here, with --ignore-rust-version).
+# occlusion texture, parallax mapping and shadows (its pictures: target/tmp/bevy-lit-check/out),
+# and tests/tonemap.rs draws both kinds of material under the camera's tone mapping. Needs a
+# Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers) and the toolchain Bevy asks
+# for (rust 1.97.1: nightly here, with --ignore-rust-version).
 # BEVY_TARGET_DIR: where Bevy is built (default target-bevy); the root build keeps its own.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
@@ -15,4 +17,4 @@ export SHADELOOM_BEVY_REFERENCE="${SHADELOOM_BEVY_REFERENCE:-$root/target/tmp/be
 (cd "$root" && cargo test --workspace --release --test integration bevy_render_reference -- --ignored)
 cd "$here"
 CARGO_TARGET_DIR="${BEVY_TARGET_DIR:-$root/target-bevy}" \
-    cargo +nightly test --ignore-rust-version --test render --test lit -- --nocapture
+    cargo +nightly test --ignore-rust-version --test render --test lit --test tonemap -- --nocapture

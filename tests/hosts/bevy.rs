@@ -148,15 +148,17 @@ pub(super) fn compose_tool() -> Option<PathBuf> {
 /// (`#[cfg(all(feature = "webgl", target_arch = "wasm32", ...))]` on the line before).
 fn bevy_const(file: &Path, name: &str) -> u32 {
     let text = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-    let prefix = format!("pub const {name}: usize = ");
+    let prefix = format!("pub const {name}: ");
     let lines: Vec<&str> = text.lines().collect();
     lines
         .iter()
         .enumerate()
         .filter(|(k, _)| !(*k > 0 && lines[k - 1].contains("target_arch = \"wasm32\"")))
         .find_map(|(_, l)| {
-            l.trim()
-                .strip_prefix(&prefix)?
+            let value = l.trim().strip_prefix(&prefix)?;
+            value
+                .strip_prefix("usize = ")
+                .or_else(|| value.strip_prefix("u32 = "))?
                 .strip_suffix(';')?
                 .parse()
                 .ok()
@@ -337,7 +339,7 @@ pub(super) fn check_binding(
 
 /// The binding numbers of the generated Rust struct's `#[uniform(N)]`, `#[texture(N, ..)]`
 /// and `#[sampler(N)]` attributes.
-fn rust_bindings(rust: &str) -> Vec<u32> {
+pub(super) fn rust_bindings(rust: &str) -> Vec<u32> {
     let mut out: Vec<u32> = rust
         .lines()
         .filter_map(|l| {
@@ -450,6 +452,36 @@ fn bevy_shaders_compose_with_bevy_pbr() {
         composed += 1;
 
         if name == "brick_wall" {
+            // A camera without `Hdr` that tone-maps: Bevy's defs for it (bevy_pbr render/mesh.rs
+            // `MeshPipeline::specialize`, the default TonyMcMapface and dither); the shader's
+            // tone-mapping branch composes with bevy_core_pipeline's and validates.
+            let mut tonemapped = defs.clone();
+            for f in [
+                "TONEMAP_IN_SHADER",
+                "TONEMAP_METHOD_TONY_MC_MAPFACE",
+                "DEBAND_DITHER",
+            ] {
+                tonemapped.extend(["--flag".to_string(), f.to_string()]);
+            }
+            let bindings = pbr.join("render/mesh_view_bindings.rs");
+            for n in [
+                "TONEMAPPING_LUT_TEXTURE_BINDING_INDEX",
+                "TONEMAPPING_LUT_SAMPLER_BINDING_INDEX",
+            ] {
+                tonemapped.extend([
+                    "--constant".to_string(),
+                    format!("{n}={}", bevy_const(&bindings, n)),
+                ]);
+            }
+            let composed_tonemapped = compose(&tool, &packages, &name, &wesl, &tonemapped)
+                .unwrap_or_else(|e| panic!("{name} with TONEMAP_IN_SHADER:\n{e}"));
+            assert!(
+                composed_tonemapped.contains("dt_lut_texture") && !wgsl.contains("dt_lut_texture"),
+                "{name}: the tone mapping (and its LUT) only with TONEMAP_IN_SHADER"
+            );
+            validate(&composed_tonemapped)
+                .unwrap_or_else(|e| panic!("{name} with TONEMAP_IN_SHADER: naga:\n{e}"));
+
             // Controls on a material with textures, tangents and lights.
             let wrong_import = wesl.replace(
                 "import bevy_pbr::render::forward_io::VertexOutput;",
@@ -500,17 +532,22 @@ fn bevy_generated_rust_checked_by_shadeloom_bevy_is_current() {
             "bevy",
         );
         let (_, rust) = texts(&m);
-        let path = dir.join(format!("{name}.rs"));
-        if std::env::var("SHADELOOM_BLESS").is_ok_and(|v| v == "1") {
-            std::fs::write(&path, &rust).unwrap();
-        }
-        let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert_eq!(
-            committed,
-            rust,
-            "{} is not the bevy host's output (SHADELOOM_BLESS=1 rewrites it; then check it \
-             with `cargo test` in crates/shadeloom-bevy)",
-            path.display()
-        );
+        check_generated(&dir.join(format!("{name}.rs")), &rust, "bevy");
     }
+}
+
+/// `path` (under crates/shadeloom-bevy/tests/generated) holds `rust`, the `host`'s current
+/// output; `SHADELOOM_BLESS=1` rewrites it.
+pub(super) fn check_generated(path: &Path, rust: &str, host: &str) {
+    if std::env::var("SHADELOOM_BLESS").is_ok_and(|v| v == "1") {
+        std::fs::write(path, rust).unwrap();
+    }
+    let committed = std::fs::read_to_string(path).unwrap_or_default();
+    assert_eq!(
+        committed,
+        rust,
+        "{} is not the {host} host's output (SHADELOOM_BLESS=1 rewrites it; then check it with \
+         `cargo test` in crates/shadeloom-bevy)",
+        path.display()
+    );
 }

@@ -3,7 +3,9 @@
 //! validated in naga; the reflection's slots; and the errors for outputs Bevy has no slot
 //! for, and for drawing a slot material without a `color`.
 
-use super::bevy::{bevy_defs, bevy_packages, check_binding, compose, compose_tool, validate};
+use super::bevy::{
+    bevy_defs, bevy_packages, check_binding, compose, compose_tool, rust_bindings, texts, validate,
+};
 use super::{compile_with, stem};
 use shadeloom_core::host::bevy as bevy_host;
 use shadeloom_core::host::bevy_lit::{EXTENSION_BINDING_BASE, extension_layout};
@@ -21,19 +23,25 @@ fn slot_materials() -> Vec<PathBuf> {
         .iter()
         .flat_map(|dir| std::fs::read_dir(root().join(dir)).unwrap())
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron") && !p.ends_with("unlit_color.ron"))
+        // Not slot materials: a `color` output each (the plugin's load error and tone-mapping
+        // tests).
+        .filter(|p| {
+            p.extension().is_some_and(|e| e == "ron")
+                && !p.ends_with("unlit_color.ron")
+                && !p.ends_with("hdr_color.ron")
+        })
         .collect();
     paths.sort();
     paths
 }
 
-fn wesl(m: &shadeloom_core::CompiledMaterial) -> String {
+/// The `.wesl` and the `.rs` (the graph's own `MaterialExtension`), the two files bevy-lit
+/// writes.
+fn wesl_and_rust(m: &shadeloom_core::CompiledMaterial) -> (String, String) {
     let files = shadeloom_core::back::write(m, shadeloom_core::back::Target::Wgsl).unwrap();
-    let [file] = files.as_slice() else {
-        panic!("bevy-lit writes one file, got {}", files.len())
-    };
-    assert_eq!(file.extension, "wesl");
-    file.contents.text().unwrap().to_string()
+    let exts: Vec<&str> = files.iter().map(|f| f.extension).collect();
+    assert_eq!(exts, ["wesl", "rs"], "bevy-lit's files");
+    texts(m)
 }
 
 /// The slot material's outputs and what each feeds, as the reflection says.
@@ -137,7 +145,7 @@ fn bevy_lit_shaders_compose_with_bevy_pbr() {
     for path in slot_materials() {
         let name = stem(&path);
         let m = compile_with(&path, "bevy-lit");
-        let wesl = wesl(&m);
+        let (wesl, rust) = wesl_and_rust(&m);
         let vertex_defs = bevy_host::shader_defs(&m).unwrap();
         let defs = bevy_defs(pbr, &vertex_defs);
         let wgsl = compose(&tool, &packages, &name, &wesl, &defs)
@@ -178,6 +186,18 @@ fn bevy_lit_shaders_compose_with_bevy_pbr() {
             check_binding(&module, var, b, m.reflection.uniform_size)
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
         }
+        // The generated extension type declares exactly the shader's bindings.
+        let mut expected: Vec<u32> = layout.iter().map(|b| b.binding).collect();
+        expected.sort();
+        assert_eq!(
+            rust_bindings(&rust),
+            expected,
+            "{name}: the Rust struct's bindings"
+        );
+        assert!(
+            rust.contains("impl MaterialExtension for "),
+            "{name}: {rust}"
+        );
         composed += 1;
 
         let no_uvs: Vec<&str> = vertex_defs
@@ -227,4 +247,21 @@ fn a_texture_the_extension_has_no_slot_for_is_an_error_naming_it() {
     assert_eq!(node.id, "sky", "{e}");
     assert!(node.location.is_some(), "{e}: the node's RON position");
     assert!(message.contains("cube map"), "{e}");
+}
+
+/// crates/shadeloom-bevy/tests/generated/brick_wall_lit.rs is the host's Rust for the slot
+/// brick wall, which that crate's tests compile against Bevy's derives and `ExtendedMaterial`;
+/// it must stay the host's current output. `SHADELOOM_BLESS=1` rewrites it.
+#[test]
+fn bevy_lit_generated_rust_checked_by_shadeloom_bevy_is_current() {
+    let m = compile_with(
+        &root().join("examples/slots/brick_wall_lit.ron"),
+        "bevy-lit",
+    );
+    let (_, rust) = wesl_and_rust(&m);
+    check_generated(
+        &root().join("crates/shadeloom-bevy/tests/generated/brick_wall_lit.rs"),
+        &rust,
+        "bevy-lit",
+    );
 }

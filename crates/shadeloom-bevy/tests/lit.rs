@@ -23,8 +23,6 @@
 use bevy::asset::LoadState;
 use bevy::camera::Exposure;
 use bevy::camera::visibility::RenderLayers;
-use bevy::image::ImageSamplerDescriptor;
-use bevy::image::{ImageAddressMode, ImageFilterMode, ImageLoaderSettings, ImageSampler};
 use bevy::light::{GlobalAmbientLight, PointLightShadowMap};
 use bevy::pbr::ParallaxMappingMethod;
 use bevy::prelude::*;
@@ -36,7 +34,7 @@ use std::sync::{Arc, Mutex};
 mod compare;
 #[path = "common/harness.rs"]
 mod harness;
-use compare::{CLEAR, compare};
+use compare::{CLEAR, checker, compare, load_std, sphere};
 use harness::{Readbacks, View, save_png, settled, spawn_view, unpadded};
 
 const SIZE: u32 = 64;
@@ -157,12 +155,7 @@ fn write_textures(dir: &Path) {
             let occ = (0.15 + 0.85 * (0.5 + 0.5 * h)).clamp(0.0, 1.0);
             let o = (occ * 255.0).round() as u8;
             ao.extend([o, o, o, 255]);
-            let checker = ((x / 8) + (y / 8)) % 2 == 0;
-            albedo.extend(if checker {
-                [230, 200, 150, 255]
-            } else {
-                [90, 140, 200, 255]
-            });
+            albedo.extend(checker(x, y));
         }
     }
     for (name, data) in [("normal", normal), ("ao", ao), ("albedo", albedo)] {
@@ -188,35 +181,11 @@ fn write_textures(dir: &Path) {
     save_png(&dir.join("depth_std.png"), 128, depth);
 }
 
-/// The sampler the extension's loader gives a `repeat` texture
-/// (`shadeloom_bevy::sampler_descriptor`): the StandardMaterial's copy gets the same.
-fn repeat_linear() -> ImageSamplerDescriptor {
-    ImageSamplerDescriptor {
-        address_mode_u: ImageAddressMode::Repeat,
-        address_mode_v: ImageAddressMode::Repeat,
-        address_mode_w: ImageAddressMode::Repeat,
-        mag_filter: ImageFilterMode::Linear,
-        min_filter: ImageFilterMode::Linear,
-        mipmap_filter: ImageFilterMode::Linear,
-        ..default()
-    }
-}
-
 #[derive(Resource, Clone)]
 struct Shared {
     cases: Vec<Case>,
     readbacks: Readbacks,
     failed_load: Arc<Mutex<Option<Handle<ShadeloomExtension>>>>,
-}
-
-fn load_std(assets: &AssetServer, file: &'static str, srgb: bool) -> Handle<Image> {
-    assets
-        .load_builder()
-        .with_settings(move |s: &mut ImageLoaderSettings| {
-            s.is_srgb = srgb;
-            s.sampler = ImageSampler::Descriptor(repeat_linear());
-        })
-        .load(file)
 }
 
 fn setup(
@@ -228,13 +197,7 @@ fn setup(
     mut materials: ResMut<Assets<StandardMaterial>>,
 ) {
     let exposure = Exposure::default();
-    let sphere = meshes.add(
-        Sphere::new(1.0)
-            .mesh()
-            .uv(48, 24)
-            .with_generated_tangents()
-            .unwrap(),
-    );
+    let sphere = meshes.add(sphere());
     let plane = meshes.add(
         Plane3d::new(Vec3::Y, Vec2::splat(2.0))
             .mesh()

@@ -23,8 +23,9 @@
 //! gives it: its directional lights and its cluster's point and spot lights, in Bevy's units
 //! (lux, lumens, the camera's exposure) made the frame record's ([`lights`]). A per-vertex
 //! `occlusion` has no place in Bevy's `VertexOutput`: a graph that reads it is an error naming
-//! the node. The shader writes the scene-linear colour with no tone mapping: use
-//! `Tonemapping::None` (or an HDR camera's own post-processing) on the camera.
+//! the node. The shader writes the scene-linear colour and, where Bevy tone-maps in the main
+//! pass (a camera without `Hdr`: `TONEMAP_IN_SHADER`), applies the camera's tone mapping and
+//! dither as bevy_pbr's own fragment does; an `Hdr` camera tone-maps in its own pass.
 
 use super::Host;
 use crate::back::{ShaderContents, ShaderFile, Target};
@@ -41,7 +42,7 @@ use crate::types::ValueType;
 use std::fmt::Write as _;
 
 mod lights;
-mod rust;
+pub(crate) mod rust;
 pub use lights::CLUSTERED_FORWARD;
 pub(crate) use lights::write_light_helpers;
 use rust::{material_names, rust_ident, texture_dimension_arg, unique, write_rust};
@@ -57,6 +58,8 @@ pub const FRAGMENT_ENTRY: &str = "fragment";
 /// The module Bevy's `VertexOutput` comes from, and the one with the view and the lights.
 pub const FORWARD_IO: &str = "bevy_pbr::render::forward_io";
 pub const VIEW_BINDINGS: &str = "bevy_pbr::render::mesh_view_bindings";
+/// Bevy's tone mapping functions (bevy_core_pipeline 0.20.1 `tonemapping.wesl`).
+pub const TONEMAPPING: &str = "bevy_core_pipeline::tonemapping";
 /// The first binding numbers ([`layout`]): the material block.
 const UNIFORM_BINDING: u32 = 0;
 
@@ -409,9 +412,15 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     );
     write_mesh_needs(&mut w, &feeds);
     w.push_str(
-        "// Bevy composes it (WESL); it writes scene-linear colour with no tone mapping.\n\n",
+        "// Bevy composes it (WESL); it writes scene-linear colour, tone-mapped as Bevy's own \
+         materials are\n// where the camera tone-maps in the main pass (TONEMAP_IN_SHADER).\n\n",
     );
     let _ = writeln!(w, "import {FORWARD_IO}::VertexOutput;");
+    // As bevy_pbr's pbr_functions.wesl imports them.
+    let _ = writeln!(
+        w,
+        "@if(TONEMAP_IN_SHADER) import {TONEMAPPING}::{{tone_mapping, screen_space_dither}};"
+    );
     write_view_imports(&mut w, r, &feeds);
     w.push('\n');
     // The body: core's function-shape WGSL, emitted without a header of its own.
@@ -432,7 +441,24 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
         ValueType::Vec3 => format!("vec4<f32>({call}, 1.0)"),
         _ => format!("vec4<f32>(vec3<f32>({call}), 1.0)"),
     };
-    let _ = writeln!(w, "    return {color};\n}}");
+    let _ = writeln!(w, "    var color = {color};");
+    // Bevy tone-maps a camera without `Hdr` in the material's own fragment (bevy_pbr 0.20.1
+    // pbr_functions.wesl `main_pass_post_lighting_processing`), an `Hdr` camera in a pass of
+    // its own: without this the material would skip the camera's tone mapping and dither.
+    let _ = writeln!(
+        w,
+        "    @if(TONEMAP_IN_SHADER) {{
+        color = tone_mapping(color, {VIEW_BINDINGS}::view.color_grading);
+        @if(DEBAND_DITHER) {{
+            // bevy_render's powsafe, both ways, as Bevy's own dither does.
+            var rgb = pow(abs(color.rgb), vec3<f32>(1.0 / 2.2)) * sign(color.rgb);
+            rgb += screen_space_dither(mesh.position.xy);
+            color = vec4<f32>(pow(abs(rgb), vec3<f32>(2.2)) * sign(rgb), color.a);
+        }}
+    }}
+    return color;
+}}"
+    );
     Ok(w)
 }
 

@@ -29,13 +29,16 @@
 //!
 //! Only the forward pass is written: Bevy's prepass (depth, normals for SSAO) and deferred
 //! passes run the StandardMaterial's own shaders, so SSAO and deferred lighting see the
-//! mesh's normal, not the `normal` slot. The `AsBindGroup` for the extension is
-//! `shadeloom_bevy::ShadeloomExtension` (one Rust type for every graph, laid out by
-//! [`extension_layout`]); the WESL is checked by composing it with the real bevy_pbr 0.20.1
+//! mesh's normal, not the `normal` slot. Two files: the `.wesl`, and a `.rs` with this graph's
+//! own `MaterialExtension` (`#[derive(AsBindGroup)]` at the [`extension_layout`] bindings, its
+//! material block with the defaults, and the `ExtendedMaterial` alias) for an app without the
+//! plugin; with it, `shadeloom_bevy::ShadeloomExtension` is one Rust type for every graph,
+//! laid out by [`extension_layout`]. The WESL is checked by composing it with the real bevy_pbr 0.20.1
 //! (tests/hosts/bevy_lit.rs); that crate's `tests/lit.rs` draws it in a headless Bevy app
 //! against Bevy's own normal mapping, occlusion texture and shadows.
 
 use super::Host;
+use super::bevy::rust::{RustKind, write_rust_for};
 use super::bevy::{
     BevyBinding, BevyBindingKind, FORWARD_IO, MATERIAL_BIND_GROUP, call_arguments, layout,
     surface_feeds, write_bindings, write_light_helpers, write_mesh_needs, write_surface_fill,
@@ -235,11 +238,24 @@ impl Host for BevyLit {
         if target != Target::Wgsl {
             return Err(super::unsupported(self, target));
         }
-        Ok(vec![ShaderFile {
-            stage: None,
-            extension: "wesl",
-            contents: ShaderContents::Text(write_wesl(material)?),
-        }])
+        Ok(vec![
+            ShaderFile {
+                stage: None,
+                extension: "wesl",
+                contents: ShaderContents::Text(write_wesl(material)?),
+            },
+            // For an app without the shadeloom-bevy plugin: this graph's own extension type
+            // (the plugin's `ShadeloomExtension` is one type for every graph instead).
+            ShaderFile {
+                stage: None,
+                extension: "rs",
+                contents: ShaderContents::Text(write_rust_for(
+                    material,
+                    &extension_layout(material)?,
+                    RustKind::Extension,
+                )?),
+            },
+        ])
     }
     /// Bevy's group and binding of each of the material's own bindings (from 100 up).
     fn target_names(&self, material: &CompiledMaterial) -> Result<Vec<TargetNames>, CompileError> {

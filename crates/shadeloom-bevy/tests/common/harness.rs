@@ -46,8 +46,9 @@ pub fn settled(frames: &[Vec<u8>], clear: [u8; 4]) -> bool {
 }
 
 /// One picture: a camera on `layer` rendering `size` x `size` pixels into its own image,
-/// read back into `readbacks[index]` every frame. No tone mapping (the standalone shader writes
-/// linear colour; the view target encodes it to sRGB), no dithering, no MSAA.
+/// read back into `readbacks[index]` every frame. No tone mapping (the pictures compare linear
+/// colour; the view target encodes it to sRGB), no dithering, no MSAA; returns the camera, for a
+/// test that wants other settings on it.
 pub struct View {
     pub index: usize,
     pub size: u32,
@@ -63,27 +64,29 @@ pub fn spawn_view(
     images: &mut Assets<Image>,
     readbacks: &Readbacks,
     view: View,
-) {
+) -> Entity {
     let mut target =
         Image::new_target_texture(view.size, view.size, TextureFormat::Rgba8UnormSrgb, None);
     target.texture_descriptor.usage |= TextureUsages::COPY_SRC;
     let target = images.add(target);
-    commands.spawn((
-        Camera3d::default(),
-        Camera {
-            order: view.index as isize,
-            clear_color: ClearColorConfig::Custom(view.clear),
-            ..default()
-        },
-        RenderTarget::Image(target.clone().into()),
-        Projection::Perspective(view.projection),
-        view.transform,
-        Tonemapping::None,
-        DebandDither::Disabled,
-        Msaa::Off,
-        view.exposure,
-        view.layer,
-    ));
+    let camera = commands
+        .spawn((
+            Camera3d::default(),
+            Camera {
+                order: view.index as isize,
+                clear_color: ClearColorConfig::Custom(view.clear),
+                ..default()
+            },
+            RenderTarget::Image(target.clone().into()),
+            Projection::Perspective(view.projection),
+            view.transform,
+            Tonemapping::None,
+            DebandDither::Disabled,
+            Msaa::Off,
+            view.exposure,
+            view.layer,
+        ))
+        .id();
     let (readbacks, i) = (readbacks.clone(), view.index);
     commands
         .spawn(Readback::texture(target))
@@ -95,6 +98,7 @@ pub fn spawn_view(
                 frames.remove(0);
             }
         });
+    camera
 }
 
 /// A headless app reading its assets from `dir`, with the plugin; `watch` turns on Bevy's
