@@ -4,7 +4,8 @@
 //! for, and for drawing a slot material without a `color`.
 
 use super::bevy::{
-    bevy_defs, bevy_packages, check_binding, compose, compose_tool, rust_bindings, texts, validate,
+    bevy_defs, bevy_packages, check_binding, check_generated, compose, compose_tool, rust_bindings,
+    texts, validate,
 };
 use super::{compile_with, stem};
 use shadeloom_core::host::bevy as bevy_host;
@@ -17,7 +18,8 @@ fn root() -> &'static Path {
 }
 
 /// The example slot materials and those the Bevy plugin's render check draws
-/// (crates/shadeloom-bevy/tests/lit/, but for `unlit_color.ron`, which must fail there).
+/// (crates/shadeloom-bevy/tests/lit/, but for `unlit_color.ron`, which must fail there, and
+/// `hdr_color.ron`, a standalone material).
 fn slot_materials() -> Vec<PathBuf> {
     let mut paths: Vec<PathBuf> = ["examples/slots", "crates/shadeloom-bevy/tests/lit"]
         .iter()
