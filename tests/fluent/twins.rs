@@ -215,8 +215,9 @@ fn gltf_pbr() -> Made {
         .texture_cube("@irradiance", ColorSpace::Linear)
         .named("irradiance_map");
     let specular_map = m
-        .texture_cube("@specular", ColorSpace::Linear)
+        .texture_cube("@specular_ggx", ColorSpace::Linear)
         .named("specular_map");
+    let dfg_map = m.texture_2d("@dfg", ColorSpace::Linear).named("dfg_map");
     let factor = m.uniform([1.0, 1.0, 1.0]).named("mesh_base_color_factor");
     let metallic_factor = m.uniform(1.0).named("mesh_metallic_factor");
     let roughness_factor = m.uniform(1.0).named("mesh_roughness_factor");
@@ -240,6 +241,7 @@ fn gltf_pbr() -> Made {
     let emissive_texel = emissive_map.sample(uv).named("emissive_texel");
     let emissive = (emissive_texel.rgb * emissive_factor).named("emissive");
     let lit = pbr(mesh_normal.normal)
+        .with(|n| n.with_dfg(shadeloom_techniques::pbr::Dfg::Lut))
         .base_color(base)
         .metallic(metallic)
         .roughness(roughness)
@@ -247,6 +249,7 @@ fn gltf_pbr() -> Made {
         .emissive(emissive)
         .specular_map(specular_map)
         .irradiance_map(irradiance_map)
+        .dfg_map(dfg_map)
         .max_lod(5.0)
         .named("lit");
     m.color(lit.color);

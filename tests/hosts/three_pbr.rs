@@ -20,19 +20,19 @@
 //! printed (its multi-scattering compensation lifts rough metals by up to 48%, its
 //! anti-aliasing widens the roughness-0.15 highlight).
 //!
-//! Then the environment alone, `gltf_pbr` with the DFG table (`dfg: lut`, the table
-//! `dfg_lut` bakes, bound as `@dfg`) within [`IBL`] ([`IBL_ROUGHEST`] at roughness 1), and as it
-//! ships (Karis' analytic fit) within the looser [`IBL_ANALYTIC`], for these measured reasons:
+//! Then the environment alone, `gltf_pbr` as it ships (the DFG table, `dfg: lut`, bound as
+//! `@dfg`) within [`IBL`] ([`IBL_ROUGHEST`] at roughness 1), and with Karis' analytic fit in
+//! its place within the looser [`IBL_ANALYTIC`], for these measured reasons:
 //! PMREM against the GGX cube chain (three's mip k at `1 - sqrt(1 - k/max)` read at `r (2 - r)`,
 //! on a cube-UV atlas, VNDF-sampled; shadeloom's at `k / 5`, 32 px); three's irradiance is its
 //! PMREM at roughness 1 times pi (a GGX lobe, not the cosine convolution of shadeloom's
 //! irradiance cube), and it scales the diffuse by `1 - (0.04 A + B)` (energy the specular lobe
 //! took: dielectrics 3-7% brighter here, 10% at the rim); Karis' fit gives metals an 8-16% lower
 //! split-sum factor than the table three reads (with the table, metals' summed energy agrees
-//! within 1% below roughness 1). `Environment::load` (`render --env`, the viewer) bakes the
-//! lecture's Phong chain for `@specular`, which `pbr` reads as GGX; this test binds the GGX
-//! chain `bake-ibl --lobe ggx` writes.
-//!
+//! within 1% below roughness 1). The environment is baked as `render --env` and the viewer
+//! bake it (`EnvironmentMaps::from_equirect`, smaller sizes): `@specular_ggx` the GGX chain,
+//! `@dfg` the table, `@irradiance` the cosine convolution.
+
 //! Controls that must fail the tolerance by far: roughness squared once more on the shadeloom
 //! side (alpha = r^4), metallic swapped, three's light at pi times the intensity (the units of
 //! three before r155), and the environment upside down (the IBL comparison).
@@ -44,17 +44,16 @@ use glam::{Mat4, Vec3};
 use shadeloom_assets::MeshData;
 use shadeloom_assets::env::{EquirectImage, load_equirect};
 use shadeloom_assets::mesh::gltf_material::GltfMaterial;
-use shadeloom_assets::{Texels, TextureData};
 use shadeloom_core::material::load_str;
 use shadeloom_core::scene::{Environment as SceneEnvironment, LightKind, Scene as CompileScene};
 use shadeloom_core::{CompiledMaterial, SceneInfo, compile_in};
-use shadeloom_techniques::precompute::ggx::{GgxOptions, dfg_lut, prefilter_ggx};
-use shadeloom_techniques::precompute::irradiance::irradiance_cube_brute_force;
-use shadeloom_wgpu::env::cube_texture;
+use shadeloom_techniques::precompute::ggx::GgxOptions;
+use shadeloom_wgpu::env::DfgOptions;
 use shadeloom_wgpu::frame::{Camera, Light, Projection};
 use shadeloom_wgpu::{
-    Environment, EnvironmentMaps, FrameUniform, GltfMaterialUpload, GpuMaterial, GpuMesh,
-    RenderTarget, Renderer, Scene, TargetFormat, TextureResources, test_renderer,
+    Environment, EnvironmentMaps, EnvironmentOptions, FrameUniform, GltfMaterialUpload,
+    GpuMaterial, GpuMesh, RenderTarget, Renderer, Scene, TargetFormat, TextureResources,
+    test_renderer,
 };
 use std::path::Path;
 
@@ -101,7 +100,7 @@ const IBL_ROUGHEST: Tolerance = Tolerance {
     mean: 0.25,
     max: 0.35,
 };
-/// `gltf_pbr` as it ships (Karis' analytic DFG fit): its split-sum factor is 8-16% low for
+/// `gltf_pbr` with Karis' analytic DFG fit in place of its table: the split-sum factor is 8-16% low for
 /// metals against the table three reads (measured, metals: mean 12.6-28.9%, max 19.0-60.0%;
 /// dielectrics as with the table). Held to this bound; the table's numbers are the comparison.
 const IBL_ANALYTIC: Tolerance = Tolerance {
@@ -210,22 +209,19 @@ fn camera_scene(lights: Vec<Light>) -> Scene {
 }
 
 /// `gltf_pbr.ron` compiled for the sphere, with the directional light and no environment, or
-/// with the environment and no light; `lut`: with the DFG table in place of Karis' fit.
-fn gltf_pbr(mesh: &MeshData, ibl: bool, lut: bool) -> CompiledMaterial {
+/// with the environment and no light; `analytic`: with Karis' fit in place of the DFG table.
+fn gltf_pbr(mesh: &MeshData, ibl: bool, analytic: bool) -> CompiledMaterial {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/materials/gltf_pbr.ron");
     let registry = shadeloom::registry();
     let mut text = std::fs::read_to_string(&path).unwrap();
-    if lut {
-        // The node's other DFG variant: the baked table, bound as `@dfg`.
+    if analytic {
+        // The node's other DFG variant: Karis' fit, with no table to bind.
         for (from, to) in [
-            ("\"dfg\": \"analytic\"", "\"dfg\": \"lut\""),
+            ("\"dfg\": \"lut\"", "\"dfg\": \"analytic\""),
+            ("\"dfg_map\": \"dfg_map\",", ""),
             (
-                "\"specular_map\": \"specular_map\",",
-                "\"specular_map\": \"specular_map\", \"dfg_map\": \"dfg_map\",",
-            ),
-            (
-                "textures: {",
-                "textures: { \"dfg_map\": (source: \"@dfg\", color_space: \"linear\"),",
+                "\"dfg_map\": (source: \"@dfg\", color_space: \"linear\"),",
+                "",
             ),
         ] {
             assert_eq!(text.matches(from).count(), 1, "gltf_pbr.ron: `{from}`");
@@ -254,35 +250,26 @@ fn gltf_pbr(mesh: &MeshData, ibl: bool, lut: bool) -> CompiledMaterial {
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The environment `gltf_pbr` reads: the irradiance cube and the GGX chain (mip k at
-/// perceptual roughness k/5), baked from `sky`. (`Environment::load` bakes the lecture's Phong
-/// chain for `@specular`, which `pbr` would read as GGX: see the module docs.)
+/// The environment `gltf_pbr` reads, baked by the renderer's own path: the irradiance cube,
+/// the GGX chain (mip k at perceptual roughness k/5, 32 px, 128 samples) and the DFG table.
 fn environment(renderer: &Renderer, sky: &EquirectImage) -> Environment {
-    let opts = GgxOptions {
-        base_size: 32,
-        levels: SPECULAR_LEVELS,
-        samples: 128,
-        ..GgxOptions::default()
+    let opts = EnvironmentOptions {
+        cube_size: 8,
+        irradiance_size: 16,
+        specular_ggx: Some(GgxOptions {
+            base_size: 32,
+            levels: SPECULAR_LEVELS,
+            samples: 128,
+            ..GgxOptions::default()
+        }),
+        dfg: Some(DfgOptions {
+            size: DFG_SIZE,
+            samples: 256,
+        }),
+        ..EnvironmentOptions::default()
     };
-    let chain = prefilter_ggx(sky, &opts).unwrap();
-    let mut texels = Vec::new();
-    for face in 0..6 {
-        for level in &chain.levels {
-            for t in &level.cube.faces()[face] {
-                texels.extend([t[0], t[1], t[2], 1.0]);
-            }
-        }
-    }
-    let levels = chain.levels.len() as u32;
-    let size = opts.base_size as u32;
-    let maps = EnvironmentMaps {
-        equirect: None,
-        cube: cube_texture(&sky.to_cube(8)),
-        irradiance: cube_texture(&irradiance_cube_brute_force(sky, 16, false)),
-        specular: TextureData::new(size, size, 6, levels, false, Texels::Float(texels)).unwrap(),
-        specular_roughness: chain.levels.iter().map(|l| l.roughness).collect(),
-        sanitized: Default::default(),
-    };
+    let maps = EnvironmentMaps::from_equirect(sky, &opts).unwrap();
+    assert_eq!(maps.specular_ggx_roughness.len(), SPECULAR_LEVELS);
     Environment::upload(renderer, &maps).unwrap()
 }
 
@@ -305,18 +292,6 @@ impl Shadeloom<'_> {
         GltfMaterial::default()
             .register(self.renderer, &mut resources)
             .unwrap();
-        if compiled
-            .reflection
-            .textures()
-            .any(|(_, d, _)| d.source == "@dfg")
-        {
-            let lut = dfg_lut(DFG_SIZE, 256);
-            let texels = lut.texels.iter().flat_map(|t| t.to_array()).collect();
-            let size = DFG_SIZE as u32;
-            let data = TextureData::new(size, size, 1, 1, false, Texels::Float(texels)).unwrap();
-            let gpu = self.renderer.upload_texture(&data, "@dfg").unwrap();
-            resources.insert("@dfg", gpu);
-        }
         GpuMaterial::from_compiled(self.renderer, compiled, &mut resources)
             .unwrap_or_else(|e| panic!("gltf_pbr: {e}"))
     }
@@ -494,8 +469,8 @@ fn pbr_matches_threes_mesh_standard_material() {
 
     let env = environment(&renderer, &sky);
     let mut direct = ours.material(&gltf_pbr(&mesh, false, false), None);
-    let mut lit = ours.material(&gltf_pbr(&mesh, true, false), Some(&env));
-    let mut lit_lut = ours.material(&gltf_pbr(&mesh, true, true), Some(&env));
+    let mut lit_lut = ours.material(&gltf_pbr(&mesh, true, false), Some(&env));
+    let mut lit = ours.material(&gltf_pbr(&mesh, true, true), Some(&env));
     let mut failures = Vec::new();
     let mut checked = 0;
     for ibl in [false, true] {
@@ -512,8 +487,8 @@ fn pbr_matches_threes_mesh_standard_material() {
             if ibl {
                 let lut = Stats::between(&ours.render(&mut lit_lut, ibl, r, m), theirs_gltf);
                 println!(
-                    "{name}: against three's glTF variant: with the DFG table {}; with Karis' fit \
-                     (gltf_pbr as it ships) {}",
+                    "{name}: against three's glTF variant: with the DFG table (gltf_pbr as it \
+                     ships) {}; with Karis' fit {}",
                     lut.line(),
                     fit.line()
                 );

@@ -17,10 +17,9 @@ pub enum TextureSourceError {
     UnknownRole { role: String, known: String },
     #[error("`{role}` needs the scene environment, but the renderer was given none")]
     NoEnvironment { role: String },
-    #[error(
-        "`{role}` as a 2D texture was not baked for this environment (EnvironmentOptions::equirect is off)"
-    )]
-    NotBaked { role: String },
+    /// A map baked only for materials that read it (`EnvironmentOptions::for_materials`).
+    #[error("`{role}` was not baked for this environment (EnvironmentOptions::{option} is off)")]
+    NotBaked { role: String, option: &'static str },
 }
 
 /// Which bound a GPU-vs-CPU comparison ([`crate::harness::Comparison::check`]) failed.

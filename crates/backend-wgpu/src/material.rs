@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 
 /// Where material textures come from: files relative to `base_dir` (the material file's
-/// folder), the scene [`Environment`] for `@environment` / `@irradiance` / `@specular`, the
+/// folder), the scene [`Environment`] for its roles ([`ENVIRONMENT_ROLES`]), the
 /// generated patterns of [`texture::PATTERNS`], and textures inserted by name (which take
 /// precedence, e.g. a test cube under `@faces`). Loaded textures are cached by source, dimension
 /// and color space.
@@ -30,8 +30,14 @@ pub struct TextureResources {
     cache: HashMap<(String, TextureDimension, ColorSpace), GpuTexture>,
 }
 
-/// Roles the environment fills.
-pub const ENVIRONMENT_ROLES: [&str; 3] = ["@environment", "@irradiance", "@specular"];
+/// Roles the environment fills ([`Environment::role`]).
+pub const ENVIRONMENT_ROLES: [&str; 5] = [
+    "@environment",
+    "@irradiance",
+    crate::env::SPECULAR,
+    crate::env::SPECULAR_GGX,
+    crate::env::DFG,
+];
 
 impl TextureResources {
     pub fn new(base_dir: impl Into<PathBuf>) -> Self {
@@ -129,19 +135,17 @@ impl TextureResources {
                     role: desc.source.clone(),
                 })
             })?;
-            let t = match (desc.source.as_str(), desc.dimension) {
-                ("@environment", TextureDimension::D2) => {
-                    env.equirect.clone().ok_or_else(|| {
-                        wrap(TextureSourceError::NotBaked {
-                            role: desc.source.clone(),
-                        })
-                    })?
+            match env.role(&desc.source, desc.dimension) {
+                Some(Ok(t)) => return check(t),
+                Some(Err(option)) => {
+                    return Err(wrap(TextureSourceError::NotBaked {
+                        role: desc.source.clone(),
+                        option,
+                    }));
                 }
-                ("@environment", TextureDimension::Cube) => env.cube.clone(),
-                ("@irradiance", _) => env.irradiance.clone(),
-                _ => env.specular.clone(),
-            };
-            return check(t);
+                // Not in the role table after all: reported as an unknown role below.
+                None => {}
+            }
         }
         let key = (desc.source.clone(), desc.dimension, desc.color_space);
         if let Some(t) = self.cache.get(&key) {

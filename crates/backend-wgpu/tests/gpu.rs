@@ -898,6 +898,7 @@ fn environment_roles_bind_baked_maps() {
             progress: false,
         },
         equirect: true,
+        ..EnvironmentOptions::default()
     };
     let maps = EnvironmentMaps::from_equirect(&eq, &opts).unwrap();
     assert_eq!((maps.specular.mip_levels, maps.specular.width), (4, 16));

@@ -101,6 +101,8 @@ pub fn run(args: ExportAssetsArgs) -> Result<(), Box<dyn std::error::Error>> {
     let roots = args.input.roots(&args.material);
     let assets_dir = format!("{stem}.assets");
     let mut environment: Option<EnvironmentMaps> = None;
+    // The maps only some materials read (the GGX chain, the DFG table) baked for this one.
+    let env_options = EnvironmentOptions::default().for_materials([&material.reflection]);
     let mut files: Vec<AssetFile> = Vec::new();
     let mut file_of: BTreeMap<(String, TextureDimension, ColorSpace), usize> = BTreeMap::new();
     let mut names = BTreeSet::new();
@@ -132,7 +134,7 @@ pub fn run(args: ExportAssetsArgs) -> Result<(), Box<dyn std::error::Error>> {
                         &args,
                         &roots,
                         &limits,
-                        &mut environment,
+                        (&env_options, &mut environment),
                     )?;
                     let format = if desc.dimension == TextureDimension::D2 && !data.is_float() {
                         "png"
@@ -237,7 +239,7 @@ fn texels(
     args: &ExportAssetsArgs,
     roots: &shadeloom_core::input::AssetRoots,
     limits: &shadeloom_core::Limits,
-    environment: &mut Option<EnvironmentMaps>,
+    (options, environment): (&EnvironmentOptions, &mut Option<EnvironmentMaps>),
 ) -> Result<TextureData, Box<dyn std::error::Error>> {
     let who = || {
         format!(
@@ -255,22 +257,22 @@ fn texels(
             )
         })?;
         if environment.is_none() {
-            let maps = EnvironmentMaps::load(env, &EnvironmentOptions::default())?;
+            let maps = EnvironmentMaps::load(env, options)?;
             if !maps.sanitized.is_clean() {
                 eprintln!("warning: {}: {}", env.display(), maps.sanitized);
             }
             *environment = Some(maps);
         }
         let maps = environment.as_ref().expect("baked above");
-        return Ok(match (desc.source.as_str(), desc.dimension) {
-            ("@environment", TextureDimension::D2) => maps
-                .equirect
-                .clone()
-                .ok_or("the environment was baked without its equirect")?,
-            ("@environment", TextureDimension::Cube) => maps.cube.clone(),
-            ("@irradiance", _) => maps.irradiance.clone(),
-            _ => maps.specular.clone(),
-        });
+        match maps.role(&desc.source, desc.dimension) {
+            Some(Ok(data)) => return Ok(data.clone()),
+            Some(Err(option)) => {
+                return Err(
+                    format!("{}: the environment was baked without its {option}", who()).into(),
+                );
+            }
+            None => {}
+        }
     }
     if desc.source.starts_with('@') {
         return match texture::pattern_texture(&desc.source, desc.dimension, desc.color_space) {

@@ -18,7 +18,8 @@ pub struct RenderArgs {
     /// A built-in mesh (plane, sphere, cube, torus) or a .obj / .gltf / .glb file.
     #[arg(long, default_value = "sphere")]
     pub mesh: String,
-    /// Equirect HDR environment (.hdr or .exr) for @environment, @irradiance and @specular.
+    /// Equirect HDR environment (.hdr or .exr) for @environment, @irradiance, @specular (Phong
+    /// chain), @specular_ggx (GGX chain) and @dfg (split-sum table).
     #[arg(long)]
     pub env: Option<PathBuf>,
     /// Image size, WIDTHxHEIGHT (each at most --max-image-dimension).
@@ -99,15 +100,6 @@ fn parse_rgb(s: &str) -> Result<[f32; 3], String> {
     <[f32; 3]>::try_from(v).map_err(|_| format!("background `{s}` needs three numbers r,g,b"))
 }
 
-/// Whether the material samples `@environment` as a 2D (equirect) texture.
-fn reads_equirect(reflection: &shadeloom_core::Reflection) -> bool {
-    reflection.bindings.iter().any(|b| {
-        matches!(&b.kind, shadeloom_core::reflect::BindingKind::Texture { texture, .. }
-            if texture.source == "@environment"
-                && texture.dimension == shadeloom_core::TextureDimension::D2)
-    })
-}
-
 /// The command line's scene: an orbit camera around the origin (radians), a white key light
 /// from the upper right front and a dim fill from the back left.
 pub fn studio_scene(distance: f32, yaw: f32, pitch: f32) -> Scene {
@@ -186,11 +178,9 @@ pub fn run_render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         TextureResources::new(base_dir).with_input(args.input.roots(&args.material), limits);
     if let Some(env) = &args.env {
         // The full-size equirect with its mips is most of an environment's memory (715 MB of
-        // the 8192 x 4096 maximum): made only for a material that reads it.
-        let opts = EnvironmentOptions {
-            equirect: reads_equirect(&compiled.reflection),
-            ..EnvironmentOptions::default()
-        };
+        // the 8192 x 4096 maximum), the GGX chain and the DFG table only `pbr` reads: each made
+        // only for a material that reads it.
+        let opts = EnvironmentOptions::default().for_materials([&compiled.reflection]);
         let environment = Environment::load(&renderer, env, &opts)?;
         if !environment.sanitized.is_clean() {
             eprintln!("warning: {}: {}", env.display(), environment.sanitized);

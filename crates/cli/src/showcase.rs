@@ -311,6 +311,7 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
     let bunny = with_ao(load_bunny()?, "the bunny")?;
     let bunny_on_ground = with_ao(with_ground(load_bunny()?), "the bunny on the ground")?;
     let mut environments: HashMap<&str, Environment> = HashMap::new();
+    let mut env_options: HashMap<&str, EnvironmentOptions> = HashMap::new();
     let tiles = tiles();
     let size = args.tile;
     let mut images = Vec::new();
@@ -326,13 +327,13 @@ pub fn run(args: ShowcaseArgs) -> Result<(), Box<dyn std::error::Error>> {
         let compiled = compile_for(&path, &mesh)?;
         let mut resources = TextureResources::new(materials_dir.clone());
         if !tile.env.is_empty() {
-            if !environments.contains_key(tile.env) {
+            // Baked with the lecture's maps, again with more where a tile's material reads
+            // more (`pbr`'s `@specular_ggx` and `@dfg`).
+            let options = env_options.entry(tile.env).or_default();
+            if options.widen_for(&compiled.reflection) || !environments.contains_key(tile.env) {
                 let hdr = bundled::root().join(format!("assets/hdri/{}.hdr", tile.env));
                 let t = Instant::now();
-                environments.insert(
-                    tile.env,
-                    Environment::load(&renderer, &hdr, &EnvironmentOptions::default())?,
-                );
+                environments.insert(tile.env, Environment::load(&renderer, &hdr, options)?);
                 println!(
                     "baked environment {} in {:.1} s",
                     hdr.display(),

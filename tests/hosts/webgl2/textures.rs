@@ -2,7 +2,8 @@
 //! renders: uploaded to wgpu as named textures of a [`TextureResources`] (so the wgpu render
 //! cannot fetch anything else), and written into the page as base64 for the WebGL 2 harness.
 //! Sources: the generated `@` patterns, the scene environment baked from a bundled HDR
-//! (`@environment` / `@irradiance` / `@specular`, small sizes so the page stays a few MB), and
+//! (its roles: `@environment` / `@irradiance` / `@specular` / `@specular_ggx` / `@dfg`, small
+//! sizes so the page stays a few MB), and
 //! stand-ins for a glTF asset's `@mesh.*` maps (patterns of the same kind).
 
 use shadeloom_assets::texture::{self, Texels, TextureData};
@@ -26,6 +27,17 @@ pub fn environment() -> EnvironmentMaps {
             progress: false,
         },
         equirect: true,
+        // `gltf_pbr`'s GGX chain and DFG table.
+        specular_ggx: Some(shadeloom_techniques::precompute::ggx::GgxOptions {
+            base_size: 32,
+            levels: 6,
+            samples: 64,
+            ..Default::default()
+        }),
+        dfg: Some(shadeloom_wgpu::env::DfgOptions {
+            size: 16,
+            samples: 128,
+        }),
     };
     EnvironmentMaps::load(&path, &opts).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
@@ -49,14 +61,10 @@ fn mesh_stand_in(source: &str) -> Option<&'static str> {
 /// The data TextureResources would resolve `desc` to, made here so the page gets the same.
 fn texture_data(desc: &TextureDesc, env: &EnvironmentMaps, base_dir: &Path) -> TextureData {
     let srgb = desc.color_space == ColorSpace::Srgb;
-    match (desc.source.as_str(), desc.dimension) {
-        ("@environment", TextureDimension::D2) => {
-            return env.equirect.clone().expect("baked with the equirect");
-        }
-        ("@environment", TextureDimension::Cube) => return env.cube.clone(),
-        ("@irradiance", _) => return env.irradiance.clone(),
-        ("@specular", _) => return env.specular.clone(),
-        _ => {}
+    if let Some(baked) = env.role(&desc.source, desc.dimension) {
+        return baked
+            .unwrap_or_else(|option| panic!("{}: baked without {option}", desc.source))
+            .clone();
     }
     let pattern = mesh_stand_in(&desc.source).unwrap_or(&desc.source);
     let data = if pattern.starts_with('@') {

@@ -32,6 +32,7 @@ mod ibl_combine;
 mod long_bodies;
 mod parallax;
 mod pbr;
+mod pbr_env;
 mod perturb_normal;
 mod phong;
 mod probes;

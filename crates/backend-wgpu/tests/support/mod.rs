@@ -23,6 +23,7 @@ pub fn small_courtyard(renderer: &Renderer) -> Environment {
             ..defaults
         },
         equirect: true,
+        ..EnvironmentOptions::default()
     };
     Environment::load(
         renderer,

@@ -62,6 +62,9 @@ pub struct Session {
     mesh_index: usize,
     envs: Vec<EnvSlot>,
     env_index: usize,
+    /// What the environments are baked with: the lecture's maps at first, widened by each
+    /// material shown that reads more (`pbr`'s `@specular_ggx` and `@dfg`).
+    env_options: EnvironmentOptions,
     pub orbit: Orbit,
     current: Option<Loaded>,
     /// The last reload's error, or a failed switch or parameter edit.
@@ -116,6 +119,7 @@ impl Session {
                 })
                 .collect(),
             env_index: 0,
+            env_options: EnvironmentOptions::default(),
             orbit: Orbit::default(),
             current: None,
             error: None,
@@ -161,8 +165,7 @@ impl Session {
         if let Some(slot) = self.envs.get_mut(self.env_index)
             && slot.loaded.is_none()
         {
-            let env =
-                Environment::load(&self.renderer, &slot.path, &EnvironmentOptions::default())?;
+            let env = Environment::load(&self.renderer, &slot.path, &self.env_options)?;
             if !env.sanitized.is_clean() {
                 eprintln!("warning: {}: {}", slot.path.display(), env.sanitized);
             }
@@ -284,9 +287,17 @@ impl Session {
 
     /// `compiled` on the GPU with the environment, the mesh's glTF material and the files.
     fn gpu_material(
-        &self,
+        &mut self,
         compiled: &shadeloom_core::CompiledMaterial,
     ) -> Result<GpuMaterial, String> {
+        // A material reading a map the environments were baked without: bake again (the
+        // current one now, the others when switched to).
+        if self.env_options.widen_for(&compiled.reflection) {
+            for slot in &mut self.envs {
+                slot.loaded = None;
+            }
+            self.ensure_env().map_err(|e| e.to_string())?;
+        }
         let (_, _, gltf) = self.meshes[self.mesh_index]
             .loaded
             .as_ref()
