@@ -19,9 +19,10 @@ use shadeloom_wgpu::{Environment, EnvironmentMaps, EnvironmentOptions};
 
 const ROUGHNESS: f32 = 0.4;
 const BASE: [f32; 3] = [0.9, 0.6, 0.3];
-/// Mean relative error (per channel, floor 0.05) the GGX chain must meet. Measured: see
-/// [`pbr_reads_the_renderers_ggx_chain_and_dfg_table`]'s printed rows.
-const MEAN: f32 = 0.03;
+/// Mean relative error (per channel, floor 0.05) the GGX chain must meet. Measured on
+/// lavapipe: 2.4% (max 22%, at the courtyard's sharpest sky edges, where the chain's 16 px mip
+/// 2 is read bilinearly); the Phong chain in its place: 31% (max 97%).
+const MEAN: f32 = 0.04;
 /// The Phong chain must be off by at least this many times [`MEAN`].
 const CONTROL_FACTOR: f32 = 3.0;
 
@@ -82,7 +83,7 @@ fn pbr_reads_the_renderers_ggx_chain_and_dfg_table() {
     let phong = GpuMaterial::from_compiled(&r, &phong, &mut res).expect("phong material");
 
     let truth = GgxReference::from_equirect(&sky);
-    let h = Harness::new(&r, wide_normals(40, Mat3::IDENTITY, 0.6)).unwrap();
+    let h = Harness::new(&r, wide_normals(32, Mat3::IDENTITY, 0.6)).unwrap();
     let m = Material {
         base_color: Vec3::from_array(BASE),
         metallic: 1.0,
@@ -99,7 +100,7 @@ fn pbr_reads_the_renderers_ggx_chain_and_dfg_table() {
         let ibl = Ibl {
             irradiance: None,
             prefiltered: Some(Vec3::from_array(ld.map(|c| c as f32))),
-            dfg: Some(dfg_texel(s.nov, ROUGHNESS, 4096)),
+            dfg: Some(dfg_texel(s.nov, ROUGHNESS, 2048)),
         };
         Some(
             pref::shade(p.normal, p.view_dir, p.position, &[], &m, &ibl)

@@ -25,8 +25,8 @@ struct Material {
     float n18_value;
     float n22_value;
     vec3 n27_value;
-    vec4 n31_ranges;
-    float n31_max_lod;
+    vec4 n32_ranges;
+    float n32_max_lod;
 };
 struct Varyings {
     vec4 clip_position;

@@ -26,8 +26,8 @@ struct Material {
     int _pad7_1;
     float3 n27_value;
     int _pad8_0;
-    float4 n31_ranges;
-    float n31_max_lod;
+    float4 n32_ranges;
+    float n32_max_lod;
     int _end_pad_0;
     int _end_pad_1;
     int _end_pad_2;
@@ -60,6 +60,8 @@ TextureCube<float4> t5_ : register(t11, space1);
 static const SamplerState t5_sampler = nagaSamplerHeap[nagaGroup1SamplerIndexArray[12]];
 TextureCube<float4> t6_ : register(t13, space1);
 static const SamplerState t6_sampler = nagaSamplerHeap[nagaGroup1SamplerIndexArray[14]];
+Texture2D<float4> t7_ : register(t15, space1);
+static const SamplerState t7_sampler = nagaSamplerHeap[nagaGroup1SamplerIndexArray[16]];
 
 struct VertexOutput_vs_main {
     float3 world_position : LOC0;
@@ -100,6 +102,13 @@ VertexOutput_vs_main vs_main(float3 vertex_position : LOC0, float3 vertex_normal
     const Varyings varyings = _e44;
     const VertexOutput_vs_main varyings_1 = { varyings.world_position, varyings.world_normal, varyings.world_tangent, varyings.uv0_, varyings.clip_position };
     return varyings_1;
+}
+
+uint2 NagaMipDimensions2D(Texture2D<float4> tex, uint mip_level)
+{
+    uint4 ret;
+    tex.GetDimensions(mip_level, ret.x, ret.y, ret.z);
+    return ret.xy;
 }
 
 float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
@@ -157,48 +166,48 @@ float4 fs_main(FragmentInput_fs_main fragmentinput_fs_main) : SV_Target0
     float3 n26_rgb = n26_rgba.xyz;
     float3 n27_value = material.n27_value;
     float3 n28_out = (n26_rgb * n27_value);
-    float3 n31_base = saturate(n12_out);
-    float n31_metallic = saturate(n17_out);
-    float n31_roughness = saturate(n19_out);
-    float n31_nov = max(dot(n8_normal, b_view_dir), 0.0001);
-    float3 n31_c_diff = (n31_base * (1.0 - n31_metallic));
-    float3 n31_f0_ = lerp(float3(0.04, 0.04, 0.04), n31_base, n31_metallic);
-    float n31_r_lights = max(n31_roughness, 0.045);
-    float n31_alpha = (n31_r_lights * n31_r_lights);
-    float n31_a2_ = (n31_alpha * n31_alpha);
-    float n31_one_minus_a2_ = (1.0 - n31_a2_);
-    float n31_vis_v = sqrt((((n31_nov * n31_nov) * n31_one_minus_a2_) + n31_a2_));
-    float3 n31_to0_ = (b_light_position0_.xyz - (b_position * b_light_position0_.w));
-    float n31_d2_0_ = dot(n31_to0_, n31_to0_);
-    float3 n31_l0_ = (n31_to0_ * rsqrt(max(n31_d2_0_, 1e-30)));
-    float _e189 = material.n31_ranges.x;
-    float n31_range0_ = ((b_light_range0_ > 0.0) ? b_light_range0_ : _e189);
-    float n31_q0_ = (n31_d2_0_ / max((n31_range0_ * n31_range0_), 1e-30));
-    float n31_window0_ = saturate((1.0 - (n31_q0_ * n31_q0_)));
-    float n31_falloff0_ = ((b_light_position0_.w > 0.0) ? (((n31_range0_ > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / max(n31_d2_0_, 0.0001)) : 1.0);
-    float n31_cone0_ = saturate(((dot(-(n31_l0_), b_light_spot0_.xyz) + b_light_spot0_.w) + 1.0));
-    float n31_attenuation0_ = (n31_falloff0_ * (n31_cone0_ * n31_cone0_));
-    float3 n31_h0_raw = (n31_l0_ + b_view_dir);
-    float3 n31_h0_ = (n31_h0_raw * rsqrt(max(dot(n31_h0_raw, n31_h0_raw), 1e-30)));
-    float n31_nol0_ = max(dot(n8_normal, n31_l0_), 0.0);
-    float n31_noh0_ = saturate(dot(n8_normal, n31_h0_));
-    float n31_dd0_ = (((n31_noh0_ * n31_noh0_) * (n31_a2_ - 1.0)) + 1.0);
-    float n31_spec0_ = ((n31_a2_ / ((3.1415927 * n31_dd0_) * n31_dd0_)) * (0.5 / max(((n31_nol0_ * n31_vis_v) + (n31_nov * sqrt((((n31_nol0_ * n31_nol0_) * n31_one_minus_a2_) + n31_a2_)))), 1e-30)));
-    float n31_fc0_ = (1.0 - saturate(dot(b_view_dir, n31_h0_)));
-    float n31_fc5_0_ = (((n31_fc0_ * n31_fc0_) * (n31_fc0_ * n31_fc0_)) * n31_fc0_);
-    float3 n31_fresnel0_ = (n31_f0_ + ((float3(1.0, 1.0, 1.0) - n31_f0_) * n31_fc5_0_));
-    float3 n31_direct = ((((((float3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_attenuation0_ * n31_nol0_));
+    float3 n32_base = saturate(n12_out);
+    float n32_metallic = saturate(n17_out);
+    float n32_roughness = saturate(n19_out);
+    float n32_nov = max(dot(n8_normal, b_view_dir), 0.0001);
+    float3 n32_c_diff = (n32_base * (1.0 - n32_metallic));
+    float3 n32_f0_ = lerp(float3(0.04, 0.04, 0.04), n32_base, n32_metallic);
+    float n32_r_lights = max(n32_roughness, 0.045);
+    float n32_alpha = (n32_r_lights * n32_r_lights);
+    float n32_a2_ = (n32_alpha * n32_alpha);
+    float n32_one_minus_a2_ = (1.0 - n32_a2_);
+    float n32_vis_v = sqrt((((n32_nov * n32_nov) * n32_one_minus_a2_) + n32_a2_));
+    float3 n32_to0_ = (b_light_position0_.xyz - (b_position * b_light_position0_.w));
+    float n32_d2_0_ = dot(n32_to0_, n32_to0_);
+    float3 n32_l0_ = (n32_to0_ * rsqrt(max(n32_d2_0_, 1e-30)));
+    float _e189 = material.n32_ranges.x;
+    float n32_range0_ = ((b_light_range0_ > 0.0) ? b_light_range0_ : _e189);
+    float n32_q0_ = (n32_d2_0_ / max((n32_range0_ * n32_range0_), 1e-30));
+    float n32_window0_ = saturate((1.0 - (n32_q0_ * n32_q0_)));
+    float n32_falloff0_ = ((b_light_position0_.w > 0.0) ? (((n32_range0_ > 0.0) ? (n32_window0_ * n32_window0_) : 1.0) / max(n32_d2_0_, 0.0001)) : 1.0);
+    float n32_cone0_ = saturate(((dot(-(n32_l0_), b_light_spot0_.xyz) + b_light_spot0_.w) + 1.0));
+    float n32_attenuation0_ = (n32_falloff0_ * (n32_cone0_ * n32_cone0_));
+    float3 n32_h0_raw = (n32_l0_ + b_view_dir);
+    float3 n32_h0_ = (n32_h0_raw * rsqrt(max(dot(n32_h0_raw, n32_h0_raw), 1e-30)));
+    float n32_nol0_ = max(dot(n8_normal, n32_l0_), 0.0);
+    float n32_noh0_ = saturate(dot(n8_normal, n32_h0_));
+    float n32_dd0_ = (((n32_noh0_ * n32_noh0_) * (n32_a2_ - 1.0)) + 1.0);
+    float n32_spec0_ = ((n32_a2_ / ((3.1415927 * n32_dd0_) * n32_dd0_)) * (0.5 / max(((n32_nol0_ * n32_vis_v) + (n32_nov * sqrt((((n32_nol0_ * n32_nol0_) * n32_one_minus_a2_) + n32_a2_)))), 1e-30)));
+    float n32_fc0_ = (1.0 - saturate(dot(b_view_dir, n32_h0_)));
+    float n32_fc5_0_ = (((n32_fc0_ * n32_fc0_) * (n32_fc0_ * n32_fc0_)) * n32_fc0_);
+    float3 n32_fresnel0_ = (n32_f0_ + ((float3(1.0, 1.0, 1.0) - n32_f0_) * n32_fc5_0_));
+    float3 n32_direct = ((((((float3(1.0, 1.0, 1.0) - n32_fresnel0_) * n32_c_diff) * 0.31830987) + (n32_fresnel0_ * n32_spec0_)) * b_light_color0_) * (n32_attenuation0_ * n32_nol0_));
     float4 _e287 = t6_.Sample(t6_sampler, n8_normal);
-    float3 n31_irradiance = _e287.xyz;
-    float3 n31_reflected = reflect(-(b_view_dir), n8_normal);
-    float _e293 = material.n31_max_lod;
-    float n31_lod = (n31_roughness * _e293);
-    float4 _e297 = t5_.SampleLevel(t5_sampler, n31_reflected, n31_lod);
-    float3 n31_prefiltered = _e297.xyz;
-    float4 n31_dfg_r = ((n31_roughness * float4(-1.0, -0.0275, -0.572, 0.022)) + float4(1.0, 0.0425, 1.04, -0.04));
-    float n31_dfg_a004_ = ((min((n31_dfg_r.x * n31_dfg_r.x), exp2((-9.28 * n31_nov))) * n31_dfg_r.x) + n31_dfg_r.y);
-    float2 n31_dfg = max(((float2(-1.04, 1.04) * n31_dfg_a004_) + n31_dfg_r.zw), float2(0.0, 0.0));
-    float3 n31_indirect = ((((n31_c_diff * n31_irradiance) * 0.31830987) + (n31_prefiltered * ((n31_f0_ * n31_dfg.x) + (n31_dfg.y).xxx))) * saturate(n24_out));
-    float3 n31_color = ((n31_direct + n31_indirect) + n28_out);
-    return float4(n31_color, 1.0);
+    float3 n32_irradiance = _e287.xyz;
+    float3 n32_reflected = reflect(-(b_view_dir), n8_normal);
+    float _e293 = material.n32_max_lod;
+    float n32_lod = (n32_roughness * _e293);
+    float4 _e297 = t5_.SampleLevel(t5_sampler, n32_reflected, n32_lod);
+    float3 n32_prefiltered = _e297.xyz;
+    float n32_dfg_size = float(NagaMipDimensions2D(t7_, int(0)).x);
+    float4 _e316 = t7_.SampleLevel(t7_sampler, (((float2(n32_nov, n32_roughness) * (n32_dfg_size - 1.0)) + (0.5).xx) / (n32_dfg_size).xx), 0.0);
+    float2 n32_dfg = max(_e316.xy, float2(0.0, 0.0));
+    float3 n32_indirect = ((((n32_c_diff * n32_irradiance) * 0.31830987) + (n32_prefiltered * ((n32_f0_ * n32_dfg.x) + (n32_dfg.y).xxx))) * saturate(n24_out));
+    float3 n32_color = ((n32_direct + n32_indirect) + n28_out);
+    return float4(n32_color, 1.0);
 }

@@ -30,8 +30,8 @@ struct Material {
     float n22_value;
     char _pad7[8];
     metal::float3 n27_value;
-    metal::float4 n31_ranges;
-    float n31_max_lod;
+    metal::float4 n32_ranges;
+    float n32_max_lod;
     char _pad10[12];
 };
 struct Varyings {
@@ -114,6 +114,8 @@ fragment fs_mainOutput fs_main(
 , metal::sampler t5_sampler [[sampler(5)]]
 , metal::texturecube<float, metal::access::sample> t6_ [[texture(6)]]
 , metal::sampler t6_sampler [[sampler(6)]]
+, metal::texture2d<float, metal::access::sample> t7_ [[texture(7)]]
+, metal::sampler t7_sampler [[sampler(7)]]
 ) {
     const Varyings fragment_ = { clip_position, varyings_1.world_position, varyings_1.world_normal, varyings_1.world_tangent, varyings_1.uv0_ };
     metal::float3 b_position = fragment_.world_position;
@@ -168,48 +170,48 @@ fragment fs_mainOutput fs_main(
     metal::float3 n26_rgb = n26_rgba.xyz;
     metal::float3 n27_value = material.n27_value;
     metal::float3 n28_out = n26_rgb * n27_value;
-    metal::float3 n31_base = metal::saturate(n12_out);
-    float n31_metallic = metal::saturate(n17_out);
-    float n31_roughness = metal::saturate(n19_out);
-    float n31_nov = metal::max(metal::dot(n8_normal, b_view_dir), 0.0001);
-    metal::float3 n31_c_diff = n31_base * (1.0 - n31_metallic);
-    metal::float3 n31_f0_ = metal::mix(metal::float3(0.04, 0.04, 0.04), n31_base, n31_metallic);
-    float n31_r_lights = metal::max(n31_roughness, 0.045);
-    float n31_alpha = n31_r_lights * n31_r_lights;
-    float n31_a2_ = n31_alpha * n31_alpha;
-    float n31_one_minus_a2_ = 1.0 - n31_a2_;
-    float n31_vis_v = metal::sqrt(((n31_nov * n31_nov) * n31_one_minus_a2_) + n31_a2_);
-    metal::float3 n31_to0_ = b_light_position0_.xyz - (b_position * b_light_position0_.w);
-    float n31_d2_0_ = metal::dot(n31_to0_, n31_to0_);
-    metal::float3 n31_l0_ = n31_to0_ * metal::rsqrt(metal::max(n31_d2_0_, 0.000000000000000000000000000001));
-    float _e189 = material.n31_ranges.x;
-    float n31_range0_ = (b_light_range0_ > 0.0) ? b_light_range0_ : _e189;
-    float n31_q0_ = n31_d2_0_ / metal::max(n31_range0_ * n31_range0_, 0.000000000000000000000000000001);
-    float n31_window0_ = metal::saturate(1.0 - (n31_q0_ * n31_q0_));
-    float n31_falloff0_ = (b_light_position0_.w > 0.0) ? (((n31_range0_ > 0.0) ? (n31_window0_ * n31_window0_) : 1.0) / metal::max(n31_d2_0_, 0.0001)) : 1.0;
-    float n31_cone0_ = metal::saturate((metal::dot(-(n31_l0_), b_light_spot0_.xyz) + b_light_spot0_.w) + 1.0);
-    float n31_attenuation0_ = n31_falloff0_ * (n31_cone0_ * n31_cone0_);
-    metal::float3 n31_h0_raw = n31_l0_ + b_view_dir;
-    metal::float3 n31_h0_ = n31_h0_raw * metal::rsqrt(metal::max(metal::dot(n31_h0_raw, n31_h0_raw), 0.000000000000000000000000000001));
-    float n31_nol0_ = metal::max(metal::dot(n8_normal, n31_l0_), 0.0);
-    float n31_noh0_ = metal::saturate(metal::dot(n8_normal, n31_h0_));
-    float n31_dd0_ = ((n31_noh0_ * n31_noh0_) * (n31_a2_ - 1.0)) + 1.0;
-    float n31_spec0_ = (n31_a2_ / ((3.1415927 * n31_dd0_) * n31_dd0_)) * (0.5 / metal::max((n31_nol0_ * n31_vis_v) + (n31_nov * metal::sqrt(((n31_nol0_ * n31_nol0_) * n31_one_minus_a2_) + n31_a2_)), 0.000000000000000000000000000001));
-    float n31_fc0_ = 1.0 - metal::saturate(metal::dot(b_view_dir, n31_h0_));
-    float n31_fc5_0_ = ((n31_fc0_ * n31_fc0_) * (n31_fc0_ * n31_fc0_)) * n31_fc0_;
-    metal::float3 n31_fresnel0_ = n31_f0_ + ((metal::float3(1.0, 1.0, 1.0) - n31_f0_) * n31_fc5_0_);
-    metal::float3 n31_direct = (((((metal::float3(1.0, 1.0, 1.0) - n31_fresnel0_) * n31_c_diff) * 0.31830987) + (n31_fresnel0_ * n31_spec0_)) * b_light_color0_) * (n31_attenuation0_ * n31_nol0_);
+    metal::float3 n32_base = metal::saturate(n12_out);
+    float n32_metallic = metal::saturate(n17_out);
+    float n32_roughness = metal::saturate(n19_out);
+    float n32_nov = metal::max(metal::dot(n8_normal, b_view_dir), 0.0001);
+    metal::float3 n32_c_diff = n32_base * (1.0 - n32_metallic);
+    metal::float3 n32_f0_ = metal::mix(metal::float3(0.04, 0.04, 0.04), n32_base, n32_metallic);
+    float n32_r_lights = metal::max(n32_roughness, 0.045);
+    float n32_alpha = n32_r_lights * n32_r_lights;
+    float n32_a2_ = n32_alpha * n32_alpha;
+    float n32_one_minus_a2_ = 1.0 - n32_a2_;
+    float n32_vis_v = metal::sqrt(((n32_nov * n32_nov) * n32_one_minus_a2_) + n32_a2_);
+    metal::float3 n32_to0_ = b_light_position0_.xyz - (b_position * b_light_position0_.w);
+    float n32_d2_0_ = metal::dot(n32_to0_, n32_to0_);
+    metal::float3 n32_l0_ = n32_to0_ * metal::rsqrt(metal::max(n32_d2_0_, 0.000000000000000000000000000001));
+    float _e189 = material.n32_ranges.x;
+    float n32_range0_ = (b_light_range0_ > 0.0) ? b_light_range0_ : _e189;
+    float n32_q0_ = n32_d2_0_ / metal::max(n32_range0_ * n32_range0_, 0.000000000000000000000000000001);
+    float n32_window0_ = metal::saturate(1.0 - (n32_q0_ * n32_q0_));
+    float n32_falloff0_ = (b_light_position0_.w > 0.0) ? (((n32_range0_ > 0.0) ? (n32_window0_ * n32_window0_) : 1.0) / metal::max(n32_d2_0_, 0.0001)) : 1.0;
+    float n32_cone0_ = metal::saturate((metal::dot(-(n32_l0_), b_light_spot0_.xyz) + b_light_spot0_.w) + 1.0);
+    float n32_attenuation0_ = n32_falloff0_ * (n32_cone0_ * n32_cone0_);
+    metal::float3 n32_h0_raw = n32_l0_ + b_view_dir;
+    metal::float3 n32_h0_ = n32_h0_raw * metal::rsqrt(metal::max(metal::dot(n32_h0_raw, n32_h0_raw), 0.000000000000000000000000000001));
+    float n32_nol0_ = metal::max(metal::dot(n8_normal, n32_l0_), 0.0);
+    float n32_noh0_ = metal::saturate(metal::dot(n8_normal, n32_h0_));
+    float n32_dd0_ = ((n32_noh0_ * n32_noh0_) * (n32_a2_ - 1.0)) + 1.0;
+    float n32_spec0_ = (n32_a2_ / ((3.1415927 * n32_dd0_) * n32_dd0_)) * (0.5 / metal::max((n32_nol0_ * n32_vis_v) + (n32_nov * metal::sqrt(((n32_nol0_ * n32_nol0_) * n32_one_minus_a2_) + n32_a2_)), 0.000000000000000000000000000001));
+    float n32_fc0_ = 1.0 - metal::saturate(metal::dot(b_view_dir, n32_h0_));
+    float n32_fc5_0_ = ((n32_fc0_ * n32_fc0_) * (n32_fc0_ * n32_fc0_)) * n32_fc0_;
+    metal::float3 n32_fresnel0_ = n32_f0_ + ((metal::float3(1.0, 1.0, 1.0) - n32_f0_) * n32_fc5_0_);
+    metal::float3 n32_direct = (((((metal::float3(1.0, 1.0, 1.0) - n32_fresnel0_) * n32_c_diff) * 0.31830987) + (n32_fresnel0_ * n32_spec0_)) * b_light_color0_) * (n32_attenuation0_ * n32_nol0_);
     metal::float4 _e287 = t6_.sample(t6_sampler, n8_normal);
-    metal::float3 n31_irradiance = _e287.xyz;
-    metal::float3 n31_reflected = metal::reflect(-(b_view_dir), n8_normal);
-    float _e293 = material.n31_max_lod;
-    float n31_lod = n31_roughness * _e293;
-    metal::float4 _e297 = t5_.sample(t5_sampler, n31_reflected, metal::level(n31_lod));
-    metal::float3 n31_prefiltered = _e297.xyz;
-    metal::float4 n31_dfg_r = (n31_roughness * metal::float4(-1.0, -0.0275, -0.572, 0.022)) + metal::float4(1.0, 0.0425, 1.04, -0.04);
-    float n31_dfg_a004_ = (metal::min(n31_dfg_r.x * n31_dfg_r.x, metal::exp2(-9.28 * n31_nov)) * n31_dfg_r.x) + n31_dfg_r.y;
-    metal::float2 n31_dfg = metal::max((metal::float2(-1.04, 1.04) * n31_dfg_a004_) + n31_dfg_r.zw, metal::float2(0.0, 0.0));
-    metal::float3 n31_indirect = (((n31_c_diff * n31_irradiance) * 0.31830987) + (n31_prefiltered * ((n31_f0_ * n31_dfg.x) + metal::float3(n31_dfg.y)))) * metal::saturate(n24_out);
-    metal::float3 n31_color = (n31_direct + n31_indirect) + n28_out;
-    return fs_mainOutput { metal::float4(n31_color, 1.0) };
+    metal::float3 n32_irradiance = _e287.xyz;
+    metal::float3 n32_reflected = metal::reflect(-(b_view_dir), n8_normal);
+    float _e293 = material.n32_max_lod;
+    float n32_lod = n32_roughness * _e293;
+    metal::float4 _e297 = t5_.sample(t5_sampler, n32_reflected, metal::level(n32_lod));
+    metal::float3 n32_prefiltered = _e297.xyz;
+    float n32_dfg_size = static_cast<float>(metal::uint2(t7_.get_width(0), t7_.get_height(0)).x);
+    metal::float4 _e316 = t7_.sample(t7_sampler, ((metal::float2(n32_nov, n32_roughness) * (n32_dfg_size - 1.0)) + metal::float2(0.5)) / metal::float2(n32_dfg_size), metal::level(0.0));
+    metal::float2 n32_dfg = metal::max(_e316.xy, metal::float2(0.0, 0.0));
+    metal::float3 n32_indirect = (((n32_c_diff * n32_irradiance) * 0.31830987) + (n32_prefiltered * ((n32_f0_ * n32_dfg.x) + metal::float3(n32_dfg.y)))) * metal::saturate(n24_out);
+    metal::float3 n32_color = (n32_direct + n32_indirect) + n28_out;
+    return fs_mainOutput { metal::float4(n32_color, 1.0) };
 }

@@ -1,7 +1,7 @@
 // shadeloom material `gltf pbr` for three.js WebGPURenderer (the `three-tsl` host: TSL, both backends);
 // generated, do not edit.
 // Usage: import * as THREE from "three/webgpu"; import * as TSL from "three/tsl";
-//   mesh.material = createNodeMaterial(THREE, TSL, { t0: texture, t1: texture, t2: texture, t3: texture, t4: texture, t5: texture, t6: texture });
+//   mesh.material = createNodeMaterial(THREE, TSL, { t0: texture, t1: texture, t2: texture, t3: texture, t4: texture, t5: texture, t6: texture, t7: texture });
 //   or: applySlots(new THREE.MeshStandardNodeMaterial(), createSlots(THREE, TSL, { ... }), TSL);
 // Conventions: three's own (uv() as three's materials read it, textures as three configured
 // them, cube lookups through cubeTexture()); world-space lighting from lightSlots().
@@ -76,7 +76,7 @@ export const textures = {
       "specular_map",
       "lit"
     ],
-    "source": "@specular",
+    "source": "@specular_ggx",
     "wrap": "clamp_to_edge"
   },
   "t6": {
@@ -89,6 +89,17 @@ export const textures = {
     ],
     "source": "@irradiance",
     "wrap": "clamp_to_edge"
+  },
+  "t7": {
+    "colorSpace": "linear",
+    "dimension": "2d",
+    "mipmaps": false,
+    "nodes": [
+      "dfg_map",
+      "lit"
+    ],
+    "source": "@dfg",
+    "wrap": "repeat"
   }
 };
 /** Parameters by the material's `node.param` name (setParameter brings values into the domain). */
@@ -98,7 +109,7 @@ export const parameters = {
       5.0
     ],
     "domain": "any",
-    "field": "n31_max_lod",
+    "field": "n32_max_lod",
     "type": "f32"
   },
   "lit.ranges": {
@@ -109,7 +120,7 @@ export const parameters = {
       0.0
     ],
     "domain": "any",
-    "field": "n31_ranges",
+    "field": "n32_ranges",
     "type": "vec4"
   },
   "mesh_base_color_factor.value": {
@@ -191,8 +202,8 @@ export const slots = {};
 /** The material's body, translated from its validated naga module: one function per
  * WGSL function, building TSL nodes onto the stack of the Fn it is called in. */
 function program(TSL) {
-  const { cross, dot, exp2, float, inverseSqrt, max, min, mix, normalize, reflect, saturate, select, sqrt, vec2, vec3, vec4 } = TSL;
-  function shadeloom_color(surface, material, t0, t0_sampler, t1, t1_sampler, t2, t2_sampler, t3, t3_sampler, t4, t4_sampler, t5, t5_sampler, t6, t6_sampler) {
+  const { cross, dot, float, int, inverseSqrt, max, mix, normalize, reflect, saturate, select, sqrt, textureSize, vec2, vec3, vec4 } = TSL;
+  function shadeloom_color(surface, material, t0, t0_sampler, t1, t1_sampler, t2, t2_sampler, t3, t3_sampler, t4, t4_sampler, t5, t5_sampler, t6, t6_sampler, t7, t7_sampler) {
     const b_position = surface.world_position.toConst();
     const b_normal_raw = surface.world_normal.toConst();
     const b_normal = b_normal_raw.mul(inverseSqrt(max(dot(b_normal_raw, b_normal_raw), float(1e-30)))).toConst();
@@ -213,8 +224,8 @@ function program(TSL) {
     const n5_value = material.n5_value.toConst();
     const n6_out = dot(n5_value, n3_out).toConst();
     const n7_out = vec2(n4_out, n6_out).toConst();
-    const _e66 = t0.sample(n7_out).toConst();
-    const n8_d = _e66.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
+    const _e68 = t0.sample(n7_out).toConst();
+    const n8_d = _e68.xyz.mul(float(2.0)).sub(vec3(float(1.0), float(1.0), float(1.0))).toConst();
     const n8_s = material.n8_strength.toConst();
     const n8_m = n8_d.mul(vec3(n8_s, n8_s, float(1.0))).toConst();
     const n8_m2 = dot(n8_m, n8_m).toConst();
@@ -243,48 +254,48 @@ function program(TSL) {
     const n26_rgb = n26_rgba.xyz.toConst();
     const n27_value = material.n27_value.toConst();
     const n28_out = n26_rgb.mul(n27_value).toConst();
-    const n31_base = saturate(n12_out).toConst();
-    const n31_metallic = saturate(n17_out).toConst();
-    const n31_roughness = saturate(n19_out).toConst();
-    const n31_nov = max(dot(n8_normal, b_view_dir), float(0.0001)).toConst();
-    const n31_c_diff = n31_base.mul(float(1.0).sub(n31_metallic)).toConst();
-    const n31_f0 = mix(vec3(float(0.04), float(0.04), float(0.04)), n31_base, n31_metallic).toConst();
-    const n31_r_lights = max(n31_roughness, float(0.045)).toConst();
-    const n31_alpha = n31_r_lights.mul(n31_r_lights).toConst();
-    const n31_a2 = n31_alpha.mul(n31_alpha).toConst();
-    const n31_one_minus_a2 = float(1.0).sub(n31_a2).toConst();
-    const n31_vis_v = sqrt(n31_nov.mul(n31_nov).mul(n31_one_minus_a2).add(n31_a2)).toConst();
-    const n31_to0 = b_light_position0.xyz.sub(b_position.mul(b_light_position0.w)).toConst();
-    const n31_d2_0 = dot(n31_to0, n31_to0).toConst();
-    const n31_l0 = n31_to0.mul(inverseSqrt(max(n31_d2_0, float(1e-30)))).toConst();
-    const n31_range0 = select(b_light_range0.greaterThan(float(0.0)), b_light_range0, material.n31_ranges.x).toConst();
-    const n31_q0 = n31_d2_0.div(max(n31_range0.mul(n31_range0), float(1e-30))).toConst();
-    const n31_window0 = saturate(float(1.0).sub(n31_q0.mul(n31_q0))).toConst();
-    const n31_falloff0 = select(b_light_position0.w.greaterThan(float(0.0)), select(n31_range0.greaterThan(float(0.0)), n31_window0.mul(n31_window0), float(1.0)).div(max(n31_d2_0, float(0.0001))), float(1.0)).toConst();
-    const n31_cone0 = saturate(dot(n31_l0.negate(), b_light_spot0.xyz).add(b_light_spot0.w).add(float(1.0))).toConst();
-    const n31_attenuation0 = n31_falloff0.mul(n31_cone0.mul(n31_cone0)).toConst();
-    const n31_h0_raw = n31_l0.add(b_view_dir).toConst();
-    const n31_h0 = n31_h0_raw.mul(inverseSqrt(max(dot(n31_h0_raw, n31_h0_raw), float(1e-30)))).toConst();
-    const n31_nol0 = max(dot(n8_normal, n31_l0), float(0.0)).toConst();
-    const n31_noh0 = saturate(dot(n8_normal, n31_h0)).toConst();
-    const n31_dd0 = n31_noh0.mul(n31_noh0).mul(n31_a2.sub(float(1.0))).add(float(1.0)).toConst();
-    const n31_spec0 = n31_a2.div(float(3.1415927).mul(n31_dd0).mul(n31_dd0)).mul(float(0.5).div(max(n31_nol0.mul(n31_vis_v).add(n31_nov.mul(sqrt(n31_nol0.mul(n31_nol0).mul(n31_one_minus_a2).add(n31_a2)))), float(1e-30)))).toConst();
-    const n31_fc0 = float(1.0).sub(saturate(dot(b_view_dir, n31_h0))).toConst();
-    const n31_fc5_0 = n31_fc0.mul(n31_fc0).mul(n31_fc0.mul(n31_fc0)).mul(n31_fc0).toConst();
-    const n31_fresnel0 = n31_f0.add(vec3(float(1.0), float(1.0), float(1.0)).sub(n31_f0).mul(n31_fc5_0)).toConst();
-    const n31_direct = vec3(float(1.0), float(1.0), float(1.0)).sub(n31_fresnel0).mul(n31_c_diff).mul(float(0.31830987)).add(n31_fresnel0.mul(n31_spec0)).mul(b_light_color0).mul(n31_attenuation0.mul(n31_nol0)).toConst();
-    const _e262 = t6.sample(n8_normal).toConst();
-    const n31_irradiance = _e262.xyz.toConst();
-    const n31_reflected = reflect(b_view_dir.negate(), n8_normal).toConst();
-    const n31_lod = n31_roughness.mul(material.n31_max_lod).toConst();
-    const _e268 = t5.sample(n31_reflected).level(n31_lod).toConst();
-    const n31_prefiltered = _e268.xyz.toConst();
-    const n31_dfg_r = n31_roughness.mul(vec4(float(-1.0), float(-0.0275), float(-0.572), float(0.022))).add(vec4(float(1.0), float(0.0425), float(1.04), float(-0.04))).toConst();
-    const n31_dfg_a004 = min(n31_dfg_r.x.mul(n31_dfg_r.x), exp2(float(-9.28).mul(n31_nov))).mul(n31_dfg_r.x).add(n31_dfg_r.y).toConst();
-    const n31_dfg = max(vec2(float(-1.04), float(1.04)).mul(n31_dfg_a004).add(n31_dfg_r.zw), vec2(float(0.0), float(0.0))).toConst();
-    const n31_indirect = n31_c_diff.mul(n31_irradiance).mul(float(0.31830987)).add(n31_prefiltered.mul(n31_f0.mul(n31_dfg.x).add(vec3(n31_dfg.y)))).mul(saturate(n24_out)).toConst();
-    const n31_color = n31_direct.add(n31_indirect).add(n28_out).toConst();
-    return n31_color;
+    const n32_base = saturate(n12_out).toConst();
+    const n32_metallic = saturate(n17_out).toConst();
+    const n32_roughness = saturate(n19_out).toConst();
+    const n32_nov = max(dot(n8_normal, b_view_dir), float(0.0001)).toConst();
+    const n32_c_diff = n32_base.mul(float(1.0).sub(n32_metallic)).toConst();
+    const n32_f0 = mix(vec3(float(0.04), float(0.04), float(0.04)), n32_base, n32_metallic).toConst();
+    const n32_r_lights = max(n32_roughness, float(0.045)).toConst();
+    const n32_alpha = n32_r_lights.mul(n32_r_lights).toConst();
+    const n32_a2 = n32_alpha.mul(n32_alpha).toConst();
+    const n32_one_minus_a2 = float(1.0).sub(n32_a2).toConst();
+    const n32_vis_v = sqrt(n32_nov.mul(n32_nov).mul(n32_one_minus_a2).add(n32_a2)).toConst();
+    const n32_to0 = b_light_position0.xyz.sub(b_position.mul(b_light_position0.w)).toConst();
+    const n32_d2_0 = dot(n32_to0, n32_to0).toConst();
+    const n32_l0 = n32_to0.mul(inverseSqrt(max(n32_d2_0, float(1e-30)))).toConst();
+    const n32_range0 = select(b_light_range0.greaterThan(float(0.0)), b_light_range0, material.n32_ranges.x).toConst();
+    const n32_q0 = n32_d2_0.div(max(n32_range0.mul(n32_range0), float(1e-30))).toConst();
+    const n32_window0 = saturate(float(1.0).sub(n32_q0.mul(n32_q0))).toConst();
+    const n32_falloff0 = select(b_light_position0.w.greaterThan(float(0.0)), select(n32_range0.greaterThan(float(0.0)), n32_window0.mul(n32_window0), float(1.0)).div(max(n32_d2_0, float(0.0001))), float(1.0)).toConst();
+    const n32_cone0 = saturate(dot(n32_l0.negate(), b_light_spot0.xyz).add(b_light_spot0.w).add(float(1.0))).toConst();
+    const n32_attenuation0 = n32_falloff0.mul(n32_cone0.mul(n32_cone0)).toConst();
+    const n32_h0_raw = n32_l0.add(b_view_dir).toConst();
+    const n32_h0 = n32_h0_raw.mul(inverseSqrt(max(dot(n32_h0_raw, n32_h0_raw), float(1e-30)))).toConst();
+    const n32_nol0 = max(dot(n8_normal, n32_l0), float(0.0)).toConst();
+    const n32_noh0 = saturate(dot(n8_normal, n32_h0)).toConst();
+    const n32_dd0 = n32_noh0.mul(n32_noh0).mul(n32_a2.sub(float(1.0))).add(float(1.0)).toConst();
+    const n32_spec0 = n32_a2.div(float(3.1415927).mul(n32_dd0).mul(n32_dd0)).mul(float(0.5).div(max(n32_nol0.mul(n32_vis_v).add(n32_nov.mul(sqrt(n32_nol0.mul(n32_nol0).mul(n32_one_minus_a2).add(n32_a2)))), float(1e-30)))).toConst();
+    const n32_fc0 = float(1.0).sub(saturate(dot(b_view_dir, n32_h0))).toConst();
+    const n32_fc5_0 = n32_fc0.mul(n32_fc0).mul(n32_fc0.mul(n32_fc0)).mul(n32_fc0).toConst();
+    const n32_fresnel0 = n32_f0.add(vec3(float(1.0), float(1.0), float(1.0)).sub(n32_f0).mul(n32_fc5_0)).toConst();
+    const n32_direct = vec3(float(1.0), float(1.0), float(1.0)).sub(n32_fresnel0).mul(n32_c_diff).mul(float(0.31830987)).add(n32_fresnel0.mul(n32_spec0)).mul(b_light_color0).mul(n32_attenuation0.mul(n32_nol0)).toConst();
+    const _e264 = t6.sample(n8_normal).toConst();
+    const n32_irradiance = _e264.xyz.toConst();
+    const n32_reflected = reflect(b_view_dir.negate(), n8_normal).toConst();
+    const n32_lod = n32_roughness.mul(material.n32_max_lod).toConst();
+    const _e270 = t5.sample(n32_reflected).level(n32_lod).toConst();
+    const n32_prefiltered = _e270.xyz.toConst();
+    const n32_dfg_size = float(textureSize(t7, int(0)).x).toConst();
+    const _e286 = t7.sample(vec2(n32_nov, n32_roughness).mul(n32_dfg_size.sub(float(1.0))).add(vec2(float(0.5))).div(vec2(n32_dfg_size))).level(float(0.0)).toConst();
+    const n32_dfg = max(_e286.xy, vec2(float(0.0), float(0.0))).toConst();
+    const n32_indirect = n32_c_diff.mul(n32_irradiance).mul(float(0.31830987)).add(n32_prefiltered.mul(n32_f0.mul(n32_dfg.x).add(vec3(n32_dfg.y)))).mul(saturate(n24_out)).toConst();
+    const n32_color = n32_direct.add(n32_indirect).add(n28_out).toConst();
+    return n32_color;
   }
   return {
     "color": (...args) => {
@@ -446,12 +457,12 @@ function materialUniforms(THREE, TSL) {
   const n27_value = uniform(new THREE.Vector3(0.0, 0.0, 0.0));
   block["n27_value"] = n27_value;
   byName["mesh_emissive_factor.value"] = n27_value;
-  const n31_ranges = uniform(new THREE.Vector4(0.0, 0.0, 0.0, 0.0));
-  block["n31_ranges"] = n31_ranges;
-  byName["lit.ranges"] = n31_ranges;
-  const n31_max_lod = uniform(5.0);
-  block["n31_max_lod"] = n31_max_lod;
-  byName["lit.max_lod"] = n31_max_lod;
+  const n32_ranges = uniform(new THREE.Vector4(0.0, 0.0, 0.0, 0.0));
+  block["n32_ranges"] = n32_ranges;
+  byName["lit.ranges"] = n32_ranges;
+  const n32_max_lod = uniform(5.0);
+  block["n32_max_lod"] = n32_max_lod;
+  byName["lit.max_lod"] = n32_max_lod;
   return { block, byName };
 }
 
@@ -490,7 +501,7 @@ function build(THREE, TSL, textureMaps) {
   const uniforms = materialUniforms(THREE, TSL);
   const surface = surfaceNodes(THREE, TSL);
   const body = program(TSL);
-  const args = [surface, uniforms.block, maps["t0"], null, maps["t1"], null, maps["t2"], null, maps["t3"], null, maps["t4"], null, maps["t5"], null, maps["t6"], null];
+  const args = [surface, uniforms.block, maps["t0"], null, maps["t1"], null, maps["t2"], null, maps["t3"], null, maps["t4"], null, maps["t5"], null, maps["t6"], null, maps["t7"], null];
   return { output: (key) => body[key](...args), parameters: uniforms.byName };
 }
 

@@ -26,8 +26,8 @@ struct Material {
     n18_value: f32,
     n22_value: f32,
     n27_value: vec3<f32>,
-    n31_ranges: vec4<f32>,
-    n31_max_lod: f32,
+    n32_ranges: vec4<f32>,
+    n32_max_lod: f32,
 }
 
 @group(1) @binding(0) var<uniform> material: Material;
@@ -46,6 +46,8 @@ struct Material {
 @group(1) @binding(12) var t5_sampler: sampler;
 @group(1) @binding(13) var t6: texture_cube<f32>;
 @group(1) @binding(14) var t6_sampler: sampler;
+@group(1) @binding(15) var t7: texture_2d<f32>;
+@group(1) @binding(16) var t7_sampler: sampler;
 
 struct Varyings {
     @builtin(position) clip_position: vec4<f32>,
@@ -127,44 +129,43 @@ fn fs_main(fragment: Varyings) -> @location(0) vec4<f32> {
     let n26_rgb = n26_rgba.rgb;
     let n27_value = material.n27_value;
     let n28_out = n26_rgb * n27_value;
-    let n31_base = saturate(n12_out);
-    let n31_metallic = saturate(n17_out);
-    let n31_roughness = saturate(n19_out);
-    let n31_nov = max(dot(n8_normal, b_view_dir), 0.0001);
-    let n31_c_diff = n31_base * (1.0 - n31_metallic);
-    let n31_f0 = mix(vec3<f32>(0.04, 0.04, 0.04), n31_base, n31_metallic);
-    let n31_r_lights = max(n31_roughness, 0.045);
-    let n31_alpha = n31_r_lights * n31_r_lights;
-    let n31_a2 = n31_alpha * n31_alpha;
-    let n31_one_minus_a2 = 1.0 - n31_a2;
-    let n31_vis_v = sqrt(n31_nov * n31_nov * n31_one_minus_a2 + n31_a2);
-    let n31_to0 = b_light_position0.xyz - b_position * b_light_position0.w;
-    let n31_d2_0 = dot(n31_to0, n31_to0);
-    let n31_l0 = n31_to0 * inverseSqrt(max(n31_d2_0, 1e-30));
-    let n31_range0 = select(material.n31_ranges.x, b_light_range0, b_light_range0 > 0.0);
-    let n31_q0 = n31_d2_0 / max(n31_range0 * n31_range0, 1e-30);
-    let n31_window0 = saturate(1.0 - n31_q0 * n31_q0);
-    let n31_falloff0 = select(1.0, select(1.0, n31_window0 * n31_window0, n31_range0 > 0.0) / max(n31_d2_0, 0.0001), b_light_position0.w > 0.0);
-    let n31_cone0 = saturate(dot(-n31_l0, b_light_spot0.xyz) + b_light_spot0.w + 1.0);
-    let n31_attenuation0 = n31_falloff0 * (n31_cone0 * n31_cone0);
-    let n31_h0_raw = n31_l0 + b_view_dir;
-    let n31_h0 = n31_h0_raw * inverseSqrt(max(dot(n31_h0_raw, n31_h0_raw), 1e-30));
-    let n31_nol0 = max(dot(n8_normal, n31_l0), 0.0);
-    let n31_noh0 = saturate(dot(n8_normal, n31_h0));
-    let n31_dd0 = n31_noh0 * n31_noh0 * (n31_a2 - 1.0) + 1.0;
-    let n31_spec0 = n31_a2 / (3.1415927 * n31_dd0 * n31_dd0) * (0.5 / max(n31_nol0 * n31_vis_v + n31_nov * sqrt(n31_nol0 * n31_nol0 * n31_one_minus_a2 + n31_a2), 1e-30));
-    let n31_fc0 = 1.0 - saturate(dot(b_view_dir, n31_h0));
-    let n31_fc5_0 = n31_fc0 * n31_fc0 * (n31_fc0 * n31_fc0) * n31_fc0;
-    let n31_fresnel0 = n31_f0 + (vec3<f32>(1.0, 1.0, 1.0) - n31_f0) * n31_fc5_0;
-    let n31_direct = ((vec3<f32>(1.0, 1.0, 1.0) - n31_fresnel0) * n31_c_diff * 0.31830987 + n31_fresnel0 * n31_spec0) * b_light_color0 * (n31_attenuation0 * n31_nol0);
-    let n31_irradiance = textureSample(t6, t6_sampler, n8_normal).rgb;
-    let n31_reflected = reflect(-b_view_dir, n8_normal);
-    let n31_lod = n31_roughness * material.n31_max_lod;
-    let n31_prefiltered = textureSampleLevel(t5, t5_sampler, n31_reflected, n31_lod).rgb;
-    let n31_dfg_r = n31_roughness * vec4<f32>(-1.0, -0.0275, -0.572, 0.022) + vec4<f32>(1.0, 0.0425, 1.04, -0.04);
-    let n31_dfg_a004 = min(n31_dfg_r.x * n31_dfg_r.x, exp2((-9.28) * n31_nov)) * n31_dfg_r.x + n31_dfg_r.y;
-    let n31_dfg = max(vec2<f32>(-1.04, 1.04) * n31_dfg_a004 + n31_dfg_r.zw, vec2<f32>(0.0, 0.0));
-    let n31_indirect = (n31_c_diff * n31_irradiance * 0.31830987 + n31_prefiltered * (n31_f0 * n31_dfg.x + n31_dfg.y)) * saturate(n24_out);
-    let n31_color = n31_direct + n31_indirect + n28_out;
-    return vec4<f32>(n31_color, 1.0);
+    let n32_base = saturate(n12_out);
+    let n32_metallic = saturate(n17_out);
+    let n32_roughness = saturate(n19_out);
+    let n32_nov = max(dot(n8_normal, b_view_dir), 0.0001);
+    let n32_c_diff = n32_base * (1.0 - n32_metallic);
+    let n32_f0 = mix(vec3<f32>(0.04, 0.04, 0.04), n32_base, n32_metallic);
+    let n32_r_lights = max(n32_roughness, 0.045);
+    let n32_alpha = n32_r_lights * n32_r_lights;
+    let n32_a2 = n32_alpha * n32_alpha;
+    let n32_one_minus_a2 = 1.0 - n32_a2;
+    let n32_vis_v = sqrt(n32_nov * n32_nov * n32_one_minus_a2 + n32_a2);
+    let n32_to0 = b_light_position0.xyz - b_position * b_light_position0.w;
+    let n32_d2_0 = dot(n32_to0, n32_to0);
+    let n32_l0 = n32_to0 * inverseSqrt(max(n32_d2_0, 1e-30));
+    let n32_range0 = select(material.n32_ranges.x, b_light_range0, b_light_range0 > 0.0);
+    let n32_q0 = n32_d2_0 / max(n32_range0 * n32_range0, 1e-30);
+    let n32_window0 = saturate(1.0 - n32_q0 * n32_q0);
+    let n32_falloff0 = select(1.0, select(1.0, n32_window0 * n32_window0, n32_range0 > 0.0) / max(n32_d2_0, 0.0001), b_light_position0.w > 0.0);
+    let n32_cone0 = saturate(dot(-n32_l0, b_light_spot0.xyz) + b_light_spot0.w + 1.0);
+    let n32_attenuation0 = n32_falloff0 * (n32_cone0 * n32_cone0);
+    let n32_h0_raw = n32_l0 + b_view_dir;
+    let n32_h0 = n32_h0_raw * inverseSqrt(max(dot(n32_h0_raw, n32_h0_raw), 1e-30));
+    let n32_nol0 = max(dot(n8_normal, n32_l0), 0.0);
+    let n32_noh0 = saturate(dot(n8_normal, n32_h0));
+    let n32_dd0 = n32_noh0 * n32_noh0 * (n32_a2 - 1.0) + 1.0;
+    let n32_spec0 = n32_a2 / (3.1415927 * n32_dd0 * n32_dd0) * (0.5 / max(n32_nol0 * n32_vis_v + n32_nov * sqrt(n32_nol0 * n32_nol0 * n32_one_minus_a2 + n32_a2), 1e-30));
+    let n32_fc0 = 1.0 - saturate(dot(b_view_dir, n32_h0));
+    let n32_fc5_0 = n32_fc0 * n32_fc0 * (n32_fc0 * n32_fc0) * n32_fc0;
+    let n32_fresnel0 = n32_f0 + (vec3<f32>(1.0, 1.0, 1.0) - n32_f0) * n32_fc5_0;
+    let n32_direct = ((vec3<f32>(1.0, 1.0, 1.0) - n32_fresnel0) * n32_c_diff * 0.31830987 + n32_fresnel0 * n32_spec0) * b_light_color0 * (n32_attenuation0 * n32_nol0);
+    let n32_irradiance = textureSample(t6, t6_sampler, n8_normal).rgb;
+    let n32_reflected = reflect(-b_view_dir, n8_normal);
+    let n32_lod = n32_roughness * material.n32_max_lod;
+    let n32_prefiltered = textureSampleLevel(t5, t5_sampler, n32_reflected, n32_lod).rgb;
+    let n32_dfg_size = f32(textureDimensions(t7, 0).x);
+    let n32_dfg = max(textureSampleLevel(t7, t7_sampler, (vec2<f32>(n32_nov, n32_roughness) * (n32_dfg_size - 1.0) + 0.5) / n32_dfg_size, 0.0).xy, vec2<f32>(0.0, 0.0));
+    let n32_indirect = (n32_c_diff * n32_irradiance * 0.31830987 + n32_prefiltered * (n32_f0 * n32_dfg.x + n32_dfg.y)) * saturate(n24_out);
+    let n32_color = n32_direct + n32_indirect + n28_out;
+    return vec4<f32>(n32_color, 1.0);
 }
