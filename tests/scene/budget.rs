@@ -190,3 +190,87 @@ fn variants_that_differ_in_data_are_never_swapped_in() {
     }
     assert_eq!(s.choices[0].candidates.len(), 2);
 }
+
+/// `pbr`'s sweep: a budget changes only the DFG term (the diffuse term is the bake's data).
+/// `gltf_pbr.ron` ships the table; a budget its fit meets picks the fit (cheaper: no table
+/// lookup) and lets the table's texture go; a budget only the table meets keeps it; one
+/// neither meets is an error. A material with the fit and no table bound is never given the
+/// table: that candidate needs an input the material does not wire.
+#[test]
+fn a_budget_picks_the_pbr_dfg_variant() {
+    let registry = shadeloom_techniques::registry();
+    let table = table();
+    let row = |variant: &str| {
+        table
+            .rows
+            .iter()
+            .find(|r| r.sweep == "pbr" && r.variant == variant)
+            .unwrap_or_else(|| panic!("no pbr row `{variant}` in the checked-in table"))
+    };
+    let (lut, fit) = (row("cube + DFG table"), row("cube + Karis fit"));
+    let error = |r: &shadeloom_core::link::VariantRow| r.errors["mean rel err"].unwrap();
+    assert!(error(lut) < error(fit), "{} vs {}", error(lut), error(fit));
+    assert!(fit.cost.fragment_samples < lut.cost.fragment_samples);
+    let budget = |max: f64| {
+        scene(&format!(
+            r#"Scene(target: Mobile, budgets: [(sweep: "pbr", measure: "mean rel err", max: {max})])"#
+        ))
+    };
+    let g = material("gltf_pbr.ron");
+    let dfg_of = |s: &shadeloom_core::link::Selection| {
+        let lit = s.graph.node(s.graph.find("lit").unwrap());
+        (
+            lit.node.options().0["dfg"].to_string(),
+            lit.inputs.contains_key("dfg_map"),
+        )
+    };
+    // Lax: the fit meets it and is cheaper on Mobile (one lookup fewer).
+    let lax = budget(error(fit) * 1.5);
+    let s = select_variants(&g, &registry, &table, &lax).expect("lax pbr budget");
+    assert_eq!(s.choices.len(), 1);
+    assert_eq!(
+        s.choices[0].candidates.len(),
+        2,
+        "{}",
+        s.choices[0].explain()
+    );
+    assert_eq!(dfg_of(&s), ("\"analytic\"".to_string(), false));
+    let compiled = compile(&s.graph, &lax);
+    assert!(
+        compiled
+            .reflection
+            .textures()
+            .all(|(_, d, _)| d.source != "@dfg"),
+        "the table's texture is no longer bound"
+    );
+    every_target(&compiled);
+    // Between the two: only the table meets it.
+    let tight = budget((error(lut) + error(fit)) / 2.0);
+    let s = select_variants(&g, &registry, &table, &tight).expect("tight pbr budget");
+    assert_eq!(dfg_of(&s), ("\"lut\"".to_string(), true));
+    every_target(&compile(&s.graph, &tight));
+    // Control: below both.
+    match select_variants(&g, &registry, &table, &budget(error(lut) / 2.0)) {
+        Err(SelectError::Unmet { node, .. }) => assert_eq!(node.id, "lit"),
+        other => panic!("{other:?}"),
+    }
+    // The fit without a table wired: the table's candidate is not offered.
+    let text = std::fs::read_to_string(root().join("examples/materials/gltf_pbr.ron")).unwrap();
+    let analytic = text
+        .replace("\"dfg\": \"lut\"", "\"dfg\": \"analytic\"")
+        .replace("\"dfg_map\": \"dfg_map\",", "")
+        .replace(
+            "\"dfg_map\": (source: \"@dfg\", color_space: \"linear\"),",
+            "",
+        );
+    let g = shadeloom_core::material::load_str(&analytic, "gltf_pbr analytic", &registry)
+        .expect("the fit variant loads");
+    let s = select_variants(&g, &registry, &table, &lax).expect("lax");
+    assert_eq!(
+        s.choices[0].candidates.len(),
+        1,
+        "{}",
+        s.choices[0].explain()
+    );
+    assert!(select_variants(&g, &registry, &table, &tight).is_err());
+}

@@ -221,7 +221,7 @@ impl Choice {
         k: usize,
     ) -> Result<std::sync::Arc<dyn crate::node::Node>, SelectError> {
         let picked = &self.candidates[k.min(self.candidates.len().saturating_sub(1))];
-        let options = merged_options(&self.own, picked, &self.selectable);
+        let options = merged_options(&self.own, &picked.options, &self.selectable);
         registry
             .create(&self.kind, &options)
             .map_err(|error| SelectError::BadRow {
@@ -282,10 +282,12 @@ pub fn select_variants(
         for index in 0..out.nodes.len() {
             let kind = out.nodes[index].node.kind().to_string();
             let own = out.nodes[index].node.options();
+            let wiring = &out.nodes[index].inputs;
             let of_kind: Vec<&VariantRow> = rows
                 .iter()
                 .copied()
                 .filter(|r| r.kind == kind && same_data(&own, r))
+                .filter(|r| wired(registry, &kind, &own, r, wiring))
                 .collect();
             if of_kind.is_empty() {
                 continue;
@@ -311,7 +313,14 @@ pub fn select_variants(
                 });
             }
             let picked = &choice.candidates[choice.chosen];
-            out.nodes[index].node = choice.candidate_node(registry, choice.chosen)?;
+            let node = choice.candidate_node(registry, choice.chosen)?;
+            // Inputs the picked variant does not declare (`pbr`'s DFG table under Karis'
+            // fit) are let go: what fed them dies, as after a fold.
+            let signature = node.signature();
+            out.nodes[index]
+                .inputs
+                .retain(|port, _| signature.input(port).is_some());
+            out.nodes[index].node = node;
             diagnostics.push(Diagnostic::new(
                 Some(node_at),
                 DiagnosticKind::Selection,
@@ -398,11 +407,30 @@ fn same_data(own: &Options, row: &VariantRow) -> bool {
         .all(|k| own.0.get(k) == row.options.0.get(k))
 }
 
+/// Whether the variant of `row` can run on the node's wiring: every input it requires (a
+/// texture: `pbr`'s DFG table) is connected. A row the registry cannot build is left to
+/// [`Choice::candidate_node`] to report.
+fn wired(
+    registry: &Registry,
+    kind: &str,
+    own: &Options,
+    row: &VariantRow,
+    inputs: &BTreeMap<String, crate::graph::Source>,
+) -> bool {
+    let options = merged_options(own, &row.options, &row.selectable);
+    registry.create(kind, &options).map_or(true, |node| {
+        node.signature().inputs.iter().all(|i| {
+            !matches!(i.default, crate::signature::InputDefault::Required)
+                || inputs.contains_key(i.name)
+        })
+    })
+}
+
 /// The node's options with the selectable keys taken from `picked`.
-fn merged_options(own: &Options, picked: &Candidate, selectable: &[String]) -> Options {
+fn merged_options(own: &Options, picked: &Options, selectable: &[String]) -> Options {
     let mut out = own.clone();
     for key in selectable {
-        match picked.options.0.get(key) {
+        match picked.0.get(key) {
             Some(v) => {
                 out.0.insert(key.clone(), v.clone());
             }

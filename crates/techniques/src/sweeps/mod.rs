@@ -14,6 +14,7 @@ pub mod env_memory;
 pub mod hemisphere;
 pub mod normal;
 pub mod parallax;
+pub mod pbr;
 pub mod table;
 
 /// One technique's variants against one ground truth.
@@ -202,6 +203,7 @@ pub fn all(hdri_dir: &std::path::Path) -> Result<Vec<Sweep>, SweepError> {
         env::sweep()?,
         env_memory::sweep()?,
         diffuse::sweep(hdri_dir)?,
+        pbr::sweep(hdri_dir)?,
         ao::sweep()?,
     ])
 }

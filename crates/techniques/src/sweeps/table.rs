@@ -32,6 +32,9 @@ pub fn selectable_options(sweep: &str) -> &'static [&'static str] {
         ],
         "perturb-normal" => &["frame"],
         "hemisphere-ambient" => &["form"],
+        // The DFG term is the shader's choice; the diffuse term is what the bake made (a
+        // cube or nine coefficients), so a budget keeps it.
+        "pbr" => &["dfg"],
         _ => &[],
     }
 }
