@@ -28,6 +28,12 @@
 //! per texel only a rotation into its frame and the trilinear tap remain (f32, all texels in
 //! parallel). Mip 0 (`r = 0`) is the resampled environment itself.
 //!
+//! The widest lobes (roughness near 1) are summed instead of sampled: where the pyramid level
+//! the samples would read at the lobe's peak has no more texels than the samples read (4 per
+//! bilinear tap), every texel of that level is weighted by `D(h) N.l` times its solid angle
+//! (exact quadrature of the box-filtered source: no sampling error, which at roughness 1 was
+//! the worst texel's: max 32.7% at 128 samples). Same cost or less; see [`direct_level`].
+//!
 //! # DFG
 //! [`dfg_texel`]: `(A, B)` with `integral f cos = F0 A + B` for the node's BRDF (Schlick
 //! Fresnel, height-correlated Smith), importance sampled from GGX:
@@ -42,7 +48,8 @@ use super::prefilter::{MAX_BASE_SIZE, PrefilterError};
 use super::sampling::{hammersley, orthonormal_basis};
 use crate::texture::reference::Image;
 use shadeloom_assets::env::{
-    CubeFace, CubeImage, EquirectImage, Rgb, cube_dir_to_face_uv, face_point,
+    CubeFace, CubeImage, EquirectImage, Rgb, cube_dir_to_face_uv, cube_texel_solid_angle,
+    face_point,
 };
 
 /// Which perceptual roughness each mip holds (module docs).
@@ -115,8 +122,11 @@ pub struct GgxLevel {
     pub mip: usize,
     pub size: usize,
     pub roughness: f32,
-    /// Samples kept per texel (0 for the mirror level).
+    /// Samples kept per texel (0 for the mirror level; for a level summed directly, the
+    /// source texels summed).
     pub samples: u32,
+    /// Summed over a pyramid level instead of sampled (module docs).
+    pub summed: bool,
     pub cube: CubeImage,
 }
 
@@ -388,27 +398,99 @@ pub fn prefilter_ggx_cube(base: &CubeImage, opts: &GgxOptions) -> Result<GgxCube
                 size,
                 roughness,
                 samples: 0,
+                summed: false,
                 cube,
             });
             continue;
         }
-        let samples = lobe(
-            roughness * roughness,
-            opts.samples,
-            base.size(),
-            max_level,
-            opts.lod_bias,
-        );
+        let alpha = roughness * roughness;
+        if let Some(p) = direct_level(alpha, opts.samples, base.size(), max_level) {
+            let source = source_texels(&pyramid.levels[p]);
+            let a2 = alpha * alpha;
+            let cube = CubeImage::from_fn(size, |d| direct_texel(&source, d.normalize(), a2));
+            levels.push(GgxLevel {
+                mip,
+                size,
+                roughness,
+                samples: source.len() as u32,
+                summed: true,
+                cube,
+            });
+            continue;
+        }
+        let samples = lobe(alpha, opts.samples, base.size(), max_level, opts.lod_bias);
         let cube = CubeImage::from_fn(size, |d| filter_texel(&pyramid, d, &samples));
         levels.push(GgxLevel {
             mip,
             size,
             roughness,
             samples: samples.len() as u32,
+            summed: false,
             cube,
         });
     }
     Ok(GgxCube { levels })
+}
+
+/// The pyramid level a lobe of `alpha` is summed over instead of sampled, if any: the level
+/// its filtered importance samples read at the lobe's peak (the finest they read, without the
+/// LOD bias, which is the sampled filter's own), when its `6 m^2` texels are no more than the
+/// `4 samples` texel reads of the sampled filter.
+fn direct_level(alpha: f32, samples: u32, base_size: usize, max_level: usize) -> Option<usize> {
+    let a2 = f64::from(alpha * alpha);
+    let peak_pdf = distribution_f64(1.0, a2) / 4.0;
+    let omega_p = 4.0 * std::f64::consts::PI / (6.0 * (base_size * base_size) as f64);
+    let omega_s = 1.0 / (f64::from(samples) * peak_pdf.max(1e-300));
+    let lod = (0.5 * (omega_s / omega_p).log2()) as f32;
+    let level = lod.clamp(0.0, max_level as f32).floor() as usize;
+    let m = (base_size >> level.min(63)).max(1);
+    (6 * m * m <= 4 * samples as usize).then_some(level)
+}
+
+/// A source texel: its centre direction (unit), radiance and solid angle.
+struct SourceTexel {
+    dir: Vec3,
+    radiance: Vec3,
+    omega: f32,
+}
+
+/// Every texel of a bordered level (its interior).
+fn source_texels(level: &BorderedLevel) -> Vec<SourceTexel> {
+    let n = level.size;
+    let stride = n + 2;
+    let mut out = Vec::with_capacity(6 * n * n);
+    for face in CubeFace::ALL {
+        let texels = &level.faces[face.index()];
+        for y in 0..n {
+            for x in 0..n {
+                let a = 2.0 * (x as f32 + 0.5) / n as f32 - 1.0;
+                let b = 2.0 * (y as f32 + 0.5) / n as f32 - 1.0;
+                out.push(SourceTexel {
+                    dir: face_point(face, a, b).normalize(),
+                    radiance: Vec3::from_array(texels[(y + 1) * stride + x + 1]),
+                    omega: cube_texel_solid_angle(n, x, y) as f32,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// `sum L D(h) N.l dw / sum D(h) N.l dw` over `source` for `N = V = r` (the module's LD).
+fn direct_texel(source: &[SourceTexel], r: Vec3, a2: f32) -> Rgb {
+    let (mut acc, mut total) = (Vec3::ZERO, 0.0f32);
+    for t in source {
+        let nol = r.dot(t.dir);
+        if nol <= 0.0 {
+            continue;
+        }
+        let noh = (r + t.dir).normalize().dot(r);
+        let f = noh * noh * (a2 - 1.0) + 1.0;
+        let w = a2 / (std::f32::consts::PI * f * f) * nol * t.omega;
+        acc += t.radiance * w;
+        total += w;
+    }
+    (acc / total.max(1e-30)).to_array()
 }
 
 /// A mirror level smaller than the base: the pyramid level of that size.

@@ -120,8 +120,9 @@ mod tests {
     #[test]
     fn ggx_chain_matches_the_brute_force_reference() {
         // courtyard 256x128, base 64, 5 levels, 256 samples. Measured (mean / max): bias 0
-        // 3.33/21.8%, 2.16/11.5%, 2.63/21.7%, 4.81/35.4% for mips 1-4; Filament's bias 1 blurs
-        // the source too much here: 10.2/54.8%, 6.6/36.4%, 6.8/44.5%, 9.6/64.9%.
+        // 3.33/21.8%, 2.16/11.5%, 2.63/21.7% for mips 1-3; Filament's bias 1 blurs the source
+        // too much here: 10.2/54.8%, 6.6/36.4%, 6.8/44.5%. Mip 4 (r = 1) is summed over the
+        // 8 px pyramid level: 3.19/28.8% (sampled, it was 4.81/35.4%, biased 9.6/64.9%).
         let env = hdri("courtyard");
         let reference = GgxReference::from_equirect(&env);
         let probes = fibonacci_directions(96);
@@ -154,7 +155,12 @@ mod tests {
                 "mip {}: {e:?}",
                 level.mip
             );
-            assert!(b.mean_rel > e.mean_rel, "mip {}: {b:?} vs {e:?}", level.mip);
+            // Levels summed directly (the widest lobes) do not sample, so the bias is moot.
+            if level.summed {
+                assert_eq!(e, b, "mip {}", level.mip);
+            } else {
+                assert!(b.mean_rel > e.mean_rel, "mip {}: {b:?} vs {e:?}", level.mip);
+            }
         }
     }
 
