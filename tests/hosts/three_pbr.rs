@@ -94,7 +94,8 @@ const IBL: Tolerance = Tolerance {
     max: 0.22,
 };
 /// The same at roughness 1, where three reads its PMREM's coarsest level (a GGX lobe on a cube-UV
-/// atlas 8 px a side) and shadeloom its 1 px mip 5. Measured: metallic 1 mean 21.1%, max 28.8%
+/// atlas 8 px a side) and shadeloom its 1 px mip 5 (summed over the 8 px source level, see
+/// `precompute::ggx`). Measured: metallic 1 mean 20.8%, max 25.7% (21.1% / 28.8% sampled)
 /// (brighter at the centre, darker at the rim); metallic 0 1.7%, 5.7%.
 const IBL_ROUGHEST: Tolerance = Tolerance {
     mean: 0.25,
