@@ -148,10 +148,10 @@ fn ggx_roles_not_baked_are_an_error() {
     let mut res = TextureResources::new(".")
         .with_environment(Environment::upload(&r, &maps).expect("upload"));
     let compiled = compile(&graph(SPECULAR_GGX), &SceneInfo::default()).expect("compiles");
-    let error = GpuMaterial::from_compiled(&r, &compiled, &mut res)
-        .err()
-        .expect("the GGX chain was not baked")
-        .to_string();
+    let Err(error) = GpuMaterial::from_compiled(&r, &compiled, &mut res) else {
+        panic!("the GGX chain was not baked, yet the material was made");
+    };
+    let error = error.to_string();
     assert!(
         error.contains("@specular_ggx") && error.contains("specular_ggx is off"),
         "{error}"
