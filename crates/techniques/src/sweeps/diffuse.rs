@@ -15,6 +15,17 @@ use std::path::{Path, PathBuf};
 /// Normals per environment (the same count as the variant tests of `diffuse_error`).
 pub const NORMALS: usize = 400;
 
+/// The suffix of the bundled environments [`hdris`] lists.
+const HDRI_SUFFIX: &str = "_256x128.hdr";
+
+/// The name a sweep gives one of [`hdris`]'s files: its file name without the suffix.
+pub fn hdri_name(path: &Path) -> String {
+    path.file_name()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .replace(HDRI_SUFFIX, "")
+}
+
 /// The bundled `*_256x128.hdr` files of `dir`, sorted by name.
 pub fn hdris(dir: &Path) -> Result<Vec<PathBuf>, SweepError> {
     let io = |source| SweepError::Io {
@@ -24,7 +35,7 @@ pub fn hdris(dir: &Path) -> Result<Vec<PathBuf>, SweepError> {
     let mut paths = Vec::new();
     for entry in std::fs::read_dir(dir).map_err(io)? {
         let path = entry.map_err(io)?.path();
-        if path.to_string_lossy().ends_with("_256x128.hdr") {
+        if path.to_string_lossy().ends_with(HDRI_SUFFIX) {
             paths.push(path);
         }
     }
@@ -58,11 +69,7 @@ pub fn sweep(hdri_dir: &Path) -> Result<Sweep, SweepError> {
         .par_iter()
         .map(|path| {
             let env = load_equirect(path)?.image;
-            let name = path
-                .file_name()
-                .unwrap_or_default()
-                .to_string_lossy()
-                .replace("_256x128.hdr", "");
+            let name = hdri_name(path);
             Ok((name, diffuse_variant_rows(&env, NORMALS, &opts)?))
         })
         .collect::<Result<_, SweepError>>()?;

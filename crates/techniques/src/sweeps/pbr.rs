@@ -15,7 +15,7 @@
 //! texel-centre mapping) or Karis' fit. `LD` is the reference's in every variant: the chain is
 //! the same for all of them (its own error is `bake-ibl`'s, measured against cmgen).
 
-use super::diffuse::hdris;
+use super::diffuse::{hdri_name, hdris};
 use super::{BenchTexture, CaseRow, Measure, NodeSpec, Sweep, SweepError, Unit, VariantRow};
 use crate::pbr::reference::{self as pref, Ibl, Material};
 use crate::pbr::{Dfg, DiffuseIbl, Pbr};
@@ -178,11 +178,7 @@ pub fn sweep(hdri_dir: &Path) -> Result<Sweep, SweepError> {
         .par_iter()
         .map(|path| {
             let env = load_equirect(path)?.image;
-            let name = path
-                .file_name()
-                .unwrap_or_default()
-                .to_string_lossy()
-                .replace("_256x128.hdr", "");
+            let name = hdri_name(path);
             let points = points(&env);
             let baked = bake(&env)?;
             let errors = variants()
