@@ -127,11 +127,16 @@ fn material_layout(
     layouter
         .update(module.to_ctx())
         .map_err(|e| error("layout", e.to_string(), NagaSource::Layout(e)))?;
+    // By name, once: a material with thousands of parameters (generated graphs) would make a
+    // search per field quadratic.
+    let by_name: rustc_hash::FxHashMap<&str, &naga::StructMember> = members
+        .iter()
+        .filter_map(|m| Some((m.name.as_deref()?, m)))
+        .collect();
     let mut fields = Vec::with_capacity(planned.len());
     for f in planned {
-        let member = members
-            .iter()
-            .find(|m| m.name.as_deref() == Some(f.wgsl_name.as_str()))
+        let member = by_name
+            .get(f.wgsl_name.as_str())
             .ok_or_else(|| missing(format!("field `{}` of {MATERIAL_STRUCT}", f.wgsl_name)))?;
         fields.push(UniformField {
             name: f.name,
