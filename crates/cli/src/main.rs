@@ -17,6 +17,12 @@ mod view;
 
 use clap::{Parser, Subcommand};
 
+/// mimalloc rather than glibc's malloc: loading and compiling a large material allocates
+/// millions of small strings and nodes, and glibc's malloc and free were a quarter of a
+/// 100,000-node compile (perf); mimalloc took that compile's CPU time from 3.4 to 2.4 s.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Debug, Parser)]
 #[command(
     name = "shadeloom",

@@ -165,12 +165,17 @@ fn flat_hdr(path: &Path, width: usize, height: usize) {
     std::fs::write(path, bytes).expect("write hdr");
 }
 
-/// Address-space cap of the environment render, measured here (lavapipe, 2 cores): the
-/// binary with a tiny environment needs 0.7-0.8 GB of address space, with this 4096 x 2048
-/// one 1.1-1.2 GB after the fix and 1.6-1.8 GB before it (the source decoded into an image and
-/// copied, cloned for the irradiance, cloned again for the specular pyramid, and an equirect
-/// texture the material never reads copied three times on its way to the GPU).
-const ENV_CAP: u64 = 1_400 << 20;
+/// Peak resident memory allowed to the environment render of this 4096 x 2048 source (one
+/// RGBA float copy of it is 128 MiB). Measured here with `/usr/bin/time -f %M` (lavapipe, 2
+/// cores): 411-442 MiB with the binary's mimalloc (361 MiB with glibc's malloc); with a 16 x 8
+/// source, 173 MiB (117 MiB). Before the copies were removed (the source decoded into an image
+/// and copied, cloned for the irradiance, cloned again for the specular pyramid, and an
+/// equirect texture the material never reads copied three times on its way to the GPU) the
+/// address space it needed grew by 0.5-0.6 GB over today's: one more full-size float copy
+/// goes over this bound. Resident memory, not address space: an allocator's reserved arenas
+/// (mimalloc reserves 1 GiB) are not memory used, and capping them made this test fail with
+/// "Not enough memory left" from the Vulkan driver instead of measuring the render.
+const ENV_PEAK_RSS: u64 = 560 << 20;
 
 #[test]
 fn rendering_a_large_environment_stays_within_a_memory_bound() {
@@ -179,19 +184,47 @@ fn rendering_a_large_environment_stays_within_a_memory_bound() {
     let material = crate::hostile::asset("../examples/materials/ibl.ron");
     std::fs::copy(&material, dir.join("ibl.ron")).expect("copy material");
     let mut cmd = Command::new("timeout");
-    cmd.args(["300", "prlimit", &format!("--as={ENV_CAP}"), "--"])
-        .arg(env!("CARGO_BIN_EXE_shadeloom"))
+    cmd.args(["300", env!("CARGO_BIN_EXE_shadeloom")])
         .args(["render", "ibl.ron", "--env", "big.hdr", "--size", "16x16"])
         .args(["-o", "o.png"])
-        .current_dir(&dir);
-    let out = cmd.output().expect("run shadeloom");
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "stderr:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped());
+    let (status, peak, stderr) = run_measuring_peak(cmd);
+    assert_eq!(status, Some(0), "stderr:\n{stderr}");
     assert!(dir.join("o.png").exists());
+    assert!(
+        peak <= ENV_PEAK_RSS,
+        "the render peaked at {} MiB resident, over the bound of {} MiB",
+        peak >> 20,
+        ENV_PEAK_RSS >> 20
+    );
+}
+
+/// Runs `cmd` and reaps it with `wait4`, which returns the peak resident set of the child and
+/// of the children it reaped (`timeout`'s one), not of the other tests' children as
+/// `getrusage(RUSAGE_CHILDREN)` would: exit code, peak bytes, standard error.
+fn run_measuring_peak(mut cmd: Command) -> (Option<i32>, u64, String) {
+    use std::io::Read;
+    let mut child = cmd.spawn().expect("run shadeloom");
+    let mut stderr = String::new();
+    if let Some(mut pipe) = child.stderr.take() {
+        pipe.read_to_string(&mut stderr).expect("read stderr");
+    }
+    let pid = libc::pid_t::try_from(child.id()).expect("pid");
+    let mut status = 0;
+    // SAFETY: a zeroed rusage is a valid value of the plain C struct wait4 fills in.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: pid is our unreaped child; status and usage are valid for writes.
+    let reaped = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(reaped, pid, "wait4: {}", std::io::Error::last_os_error());
+    let code = libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status));
+    // ru_maxrss is in KiB on Linux.
+    (
+        code,
+        u64::try_from(usage.ru_maxrss).unwrap_or(0) << 10,
+        stderr,
+    )
 }
 
 /// An open box: a floor of four triangles around a centre vertex and four walls, 9 vertices,
