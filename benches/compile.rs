@@ -193,6 +193,14 @@ fn summary() {
 /// Compile time of the generated graph at 10k, 40k and 100k nodes (median of 3 whole
 /// compiles): time per node stays flat when compiling is linear in the graph (long bodies are
 /// split into functions, so naga's per-function costs stay small).
+///
+/// This graph has a parameter (`uniform`) for every third node, and there the time per node
+/// still grows (measured at load ~8: 45, 65 and 192 us per node): naga 30's WGSL front end
+/// finds a struct member by a linear search over the members (`front/wgsl/lower/mod.rs`,
+/// `Member` access), so each of the k reads of `material.<field>` walks a struct of k fields.
+/// A chain with few parameters (the report's "Compile time against graph size") is linear.
+/// Splitting the material block into nested structs would remove it, at the cost of a
+/// layout every host's upload code would have to follow.
 fn growth() {
     let registry = shadeloom_techniques::registry();
     let scene = SceneInfo::default();

@@ -204,6 +204,8 @@ fn rendering_a_large_environment_stays_within_a_memory_bound() {
 /// Runs `cmd` and reaps it with `wait4`, which returns the peak resident set of the child and
 /// of the children it reaped (`timeout`'s one), not of the other tests' children as
 /// `getrusage(RUSAGE_CHILDREN)` would: exit code, peak bytes, standard error.
+// The child is reaped by `wait4` below, which clippy cannot see.
+#[allow(clippy::zombie_processes)]
 fn run_measuring_peak(mut cmd: Command) -> (Option<i32>, u64, String) {
     use std::io::Read;
     let mut child = cmd.spawn().expect("run shadeloom");
