@@ -73,7 +73,18 @@ pub(crate) fn check_output(
         None => (!known.is_empty()).then_some(0),
         Some(p) => known.iter().position(|k| *k == p),
     };
-    found.ok_or_else(|| GraphError::UnknownOutput {
+    found.ok_or_else(|| unknown_output(consumer, node, port, known))
+}
+
+/// The error of a reference to output `port` (the first when `None`) that `node`, whose
+/// outputs are `known`, does not have.
+pub(crate) fn unknown_output(
+    consumer: &str,
+    node: &NodeAt,
+    port: Option<&str>,
+    known: &[&str],
+) -> GraphError {
+    GraphError::UnknownOutput {
         consumer: consumer.to_string(),
         node: node.clone(),
         port: port.unwrap_or("(first)").to_string(),
@@ -81,7 +92,7 @@ pub(crate) fn check_output(
         suggestion: port
             .and_then(|p| closest(p, known.iter().copied()))
             .map(str::to_string),
-    })
+    }
 }
 
 /// The material has outputs, and either one is `color` or none is a misspelling of it.

@@ -16,7 +16,7 @@ mod select;
 
 pub(crate) use checks::{
     check_color_output, check_input, check_output, check_param, consumer_of, find_cycle, list,
-    material_output, missing_color_output,
+    material_output, missing_color_output, unknown_output,
 };
 pub use select::{
     Candidate, Choice, SelectError, Selection, VariantCost, VariantRow, VariantTable,
@@ -226,7 +226,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
                         to_type: spec.ty,
                     },
                     spec.ty,
-                    &consumer_of(&gn.id, spec.name),
+                    &|| consumer_of(&gn.id, spec.name),
                 )?,
                 None => match &spec.default {
                     InputDefault::Required => {
@@ -341,7 +341,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
 
     let mut outputs = Vec::new();
     for (name, source) in &graph.outputs {
-        let feed = resolve_any(graph, &live, &topo_index, source, &material_output(name))?;
+        let feed = resolve_any(graph, &live, &topo_index, source, &|| material_output(name))?;
         let ty = feed_type(&live, &feed);
         let allowed = if name == COLOR_OUTPUT {
             matches!(ty, ValueType::Vec4 | ValueType::Vec3 | ValueType::F32)
@@ -447,12 +447,12 @@ fn output_of<'a>(
     graph: &Graph,
     live: &'a [LiveNode],
     topo_index: &[usize],
-    consumer: &str,
+    consumer: &dyn Fn() -> String,
     source_graph_index: usize,
     port: &Option<String>,
 ) -> Result<(usize, usize, &'a crate::signature::OutputSpec), GraphError> {
     let unknown = || GraphError::UnknownOutput {
-        consumer: consumer.to_string(),
+        consumer: consumer(),
         node: NodeAt {
             id: format!("#{source_graph_index}"),
             location: None,
@@ -463,14 +463,26 @@ fn output_of<'a>(
     };
     let t = *topo_index.get(source_graph_index).ok_or_else(unknown)?;
     let source = live.get(t).ok_or_else(unknown)?;
-    let known: Vec<&str> = source.signature.outputs.iter().map(|o| o.name).collect();
-    let pi = check_output(
-        consumer,
-        &at(graph, source_graph_index),
-        port.as_deref(),
-        &known,
-    )?;
-    Ok((t, pi, &source.signature.outputs[pi]))
+    let outputs = &source.signature.outputs;
+    // The error's words (and the node's id and location) are built only when it fails: this
+    // runs for every connection of the graph.
+    let found = match port.as_deref() {
+        None => (!outputs.is_empty()).then_some(0),
+        Some(p) => outputs.iter().position(|o| o.name == p),
+    };
+    let pi = match found {
+        Some(pi) => pi,
+        None => {
+            let known: Vec<&str> = outputs.iter().map(|o| o.name).collect();
+            return Err(unknown_output(
+                &consumer(),
+                &at(graph, source_graph_index),
+                port.as_deref(),
+                &known,
+            ));
+        }
+    };
+    Ok((t, pi, &outputs[pi]))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -481,7 +493,7 @@ fn resolve(
     source: &Source,
     mismatch: impl Fn(NodeAt, String, ValueType) -> GraphError,
     want: ValueType,
-    consumer: &str,
+    consumer: &dyn Fn() -> String,
 ) -> Result<Feed, GraphError> {
     let constant = |ty: ValueType, what: String| -> Result<Conversion, GraphError> {
         conversion(ty, want).ok_or_else(|| {
@@ -523,7 +535,7 @@ fn resolve_any(
     live: &[LiveNode],
     topo_index: &[usize],
     source: &Source,
-    consumer: &str,
+    consumer: &dyn Fn() -> String,
 ) -> Result<Feed, GraphError> {
     match source {
         Source::Output { node, port } => {
