@@ -19,14 +19,20 @@ const EXCEPTIONS: [Exception; 6] = [
     Exception {
         material: "brick_wall",
         level_zero_only: false,
-        // measured: webgl 53 pixels over, largest 49.5/255; webgpu 28 over, 46.9/255 (before
-        // its vertex-stage node ran per vertex: 1658 over, 89.6/255)
-        pixels_over: 80,
-        bound: 60.0 / 255.0,
-        reason: "its to-tangent-space node runs per vertex on both sides (TSL varying()); \
-                 left: the parallax march at the bevels, where the drivers' gradient lookups \
-                 of the 256 px height map at 48 px differ (as brick_wall_bump_only and the \
-                 flat-normals case), steeper under the quad's varying normals",
+        // measured: webgl 53 pixels over, largest 49.5/255; webgpu 28 over, 46.9/255 (the
+        // `three` host's ShaderMaterial: the same 53 over, 49.5/255); with the layer count
+        // fixed at 32 the same (so not the floor() of the count), and the march alone
+        // (albedo at its uv, no lighting) 20 over, 66/255 at the same bevels
+        pixels_over: 60,
+        bound: 52.0 / 255.0,
+        reason: "not the host: the harness quad's corner normals (tilted 58 degrees, the \
+                 tangent not orthogonal to them) put the eye at or below the tangent plane at \
+                 every corner (normalized tangent-space view z 0.07, -0.03, -0.18, -0.12), so \
+                 the march runs at the 0.05 view-z clamp over the whole quad: offsets up to \
+                 0.8 UV, 32 layers of 6 texels, where the drivers' interpolation of the \
+                 shrinking view vector (which agrees to 1.85/255 drawn as a colour, the uv to \
+                 0.63/255) moves the intersection across a bevel; the flat-normals case, \
+                 well-conditioned, gives 7.9/255",
     },
     crate::hosts::three::BRICK_WALL_BUMP_ONLY,
     Exception {

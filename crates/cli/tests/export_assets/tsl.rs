@@ -39,8 +39,9 @@ const MATERIALS: [(&str, usize, f32); 4] = [
     // bevels under a slanted view, where the drivers' implicit mip choice differs.
     ("brick_wall_bump_only", 40, 10.0 / 255.0),
     // measured: webgl 53 over, 49.5/255; webgpu 28 over, 46.9/255 (as the host test's
-    // brick_wall: the parallax march at the bevels).
-    ("brick_wall", 80, 60.0 / 255.0),
+    // brick_wall: the harness quad's normals put the eye below the tangent plane, so the
+    // march runs at its view-z clamp and magnifies the drivers' interpolation differences).
+    ("brick_wall", 60, 52.0 / 255.0),
     // measured: 3 over, 4.5/255 on both backends (the WebGL one with every mip level of the
     // cubes: see the loader's note on r187's WebGL backend): the KTX2 files' half floats
     // against the baked f32 texels, between two levels of the specular cube.
