@@ -32,6 +32,10 @@ fn root() -> PathBuf {
 
 #[path = "export_assets/tsl.rs"]
 mod tsl;
+// The harness's texels (the renderer's own patterns), for the loadSlots oracle.
+#[path = "../../../tests/hosts/webgl2/textures.rs"]
+#[allow(dead_code)]
+mod textures;
 
 /// A command-line tool; with CI=true a missing one fails the test instead of skipping it.
 fn tool(name: &str, package: &str) -> Option<Command> {

@@ -9,8 +9,12 @@
 //! +X and -X faces swapped in the files (measured 161/255 on 355 pixels, both backends), the
 //! normal map's rows upside down in the file (115/255); and `loadNodeMaterial` must refuse a
 //! `--host three` export with its message. `loadSlots` on the slot example
-//! (`examples/slots/brick_wall_lit.ron`) is only checked to load and draw on three's
-//! `MeshStandardNodeMaterial` (three lights it: no wgpu picture to match).
+//! (`examples/slots/brick_wall_lit.ron`) on three's `MeshStandardNodeMaterial` (three lights
+//! it: no wgpu picture to match), on both backends, against the same module's `createSlots`
+//! given the harness's texels in the page (`tests/hosts/webgl2/textures.rs`, rows bottom
+//! first as `TextureLoader` uploads a PNG with three's default `flipY`), within
+//! [`SLOT_ALLOWANCE`]; controls: the export's PNGs upside down (measured 36/255 on 1307
+//! pixels), and the loaded slots on a sphere with its tangents' w negated (45/255 on 825).
 
 use super::{
     Difference, Environment, EnvironmentMaps, EnvironmentOptions, altered_copy, browser, case_json,
@@ -69,6 +73,153 @@ fn swap_cube_x(bytes: &[u8]) -> Vec<u8> {
     out
 }
 
+/// One `loadSlots` case: the slot example on three's `MeshStandardNodeMaterial`, its slots
+/// loaded from the export (`loaded`, from `module`'s files) or made in the page by the module's
+/// `createSlots` from the harness's texels (the oracle); `control` as the harness names it.
+struct SlotCase {
+    backend: &'static str,
+    module: &'static str,
+    loaded: bool,
+    control: Option<&'static str>,
+}
+
+/// Per backend the oracle, then the loaded slots; then the controls, which must differ from
+/// the WebGPU oracle: the export's PNGs with their rows upside down, and the loaded slots on
+/// a sphere whose tangents' w is negated.
+const SLOT_CASES: [SlotCase; 6] = [
+    slot_case("webgl", "brick_wall_lit", false, None),
+    slot_case("webgl", "brick_wall_lit", true, None),
+    slot_case("webgpu", "brick_wall_lit", false, None),
+    slot_case("webgpu", "brick_wall_lit", true, None),
+    slot_case("webgpu", "control_slots_flipped_rows", true, None),
+    slot_case("webgpu", "brick_wall_lit", true, Some("tangent_sign")),
+];
+const SLOT_CONTROLS: usize = 2;
+
+const fn slot_case(
+    backend: &'static str,
+    module: &'static str,
+    loaded: bool,
+    control: Option<&'static str>,
+) -> SlotCase {
+    SlotCase {
+        backend,
+        module,
+        loaded,
+        control,
+    }
+}
+
+/// How closely the loaded slots must match the page-made ones: pixels over
+/// [`browser::TOLERANCE`] and their bound. Measured: webgl 1 pixel over, 10/255; webgpu 2
+/// over, 4/255. The one thing the two cases do differently is where the texels come from,
+/// and so their mips: three makes the loaded PNGs' (TextureLoader), the page-made textures
+/// get the renderer's chain; the module, mesh and lights are the same.
+const SLOT_ALLOWANCE: (usize, f32) = (4, 14.0 / 255.0);
+
+/// The harness's texels of the slot example (`tests/hosts/webgl2/textures.rs`, the renderer's
+/// own patterns) as the page takes them, rows bottom first: what `TextureLoader` with three's
+/// default `flipY` makes of the exported PNGs, the convention of three's SphereGeometry.
+fn slot_textures(
+    renderer: &shadeloom_wgpu::renderer::Renderer,
+    env: &EnvironmentMaps,
+) -> serde_json::Value {
+    let path = root().join("examples/slots/brick_wall_lit.ron");
+    let registry = shadeloom_techniques::registry();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let graph = shadeloom_core::material::load_str(&text, "m.ron", &registry).unwrap();
+    let host = shadeloom_core::Hosts::with_std().get("three-tsl").unwrap();
+    let m = shadeloom_core::compile_for(&graph, &Default::default(), host).unwrap();
+    super::textures::textures(renderer, &m, env, path.parent().unwrap(), true, false).1
+}
+
+/// The `loadSlots` cases' pictures (in [`SLOT_CASES`] order) checked: per backend the loaded
+/// slots within [`SLOT_ALLOWANCE`] of the page-made ones, each control over
+/// [`browser::TOLERANCE`] from the WebGPU oracle. Returns the controls that ran.
+fn check_slots(
+    results: Vec<Result<Vec<u8>, String>>,
+    page: &std::path::Path,
+    failures: &mut Vec<String>,
+) -> usize {
+    let mut pictures = Vec::new();
+    for (case, result) in SLOT_CASES.iter().zip(results) {
+        match result {
+            Ok(p) => pictures.push(p),
+            Err(e) => {
+                failures.push(format!(
+                    "loadSlots ({}): {e}; page {}",
+                    case.module,
+                    page.display()
+                ));
+                return 0;
+            }
+        }
+    }
+    let between = |a: &[u8], b: &[u8]| {
+        Difference::between(
+            |x, y, c| f32::from(a[((y * browser::SIZE + x) * 4) as usize + c]) / 255.0,
+            b,
+        )
+    };
+    let mut controls = 0;
+    for (i, case) in SLOT_CASES.iter().enumerate() {
+        // The oracle of this backend (the controls: WebGPU's).
+        let oracle = SLOT_CASES
+            .iter()
+            .position(|c| c.backend == case.backend && !c.loaded)
+            .unwrap();
+        if i == oracle {
+            // Two blank pictures would match: the oracle must draw the sphere.
+            let drawn = pictures[i]
+                .chunks(4)
+                .filter(|p| *p != [255, 0, 255, 255])
+                .count();
+            println!(
+                "createSlots(brick_wall_lit) in the page ({}): {drawn} pixels drawn",
+                case.backend
+            );
+            if drawn < (browser::SIZE * browser::SIZE / 2) as usize {
+                failures.push(format!(
+                    "the slot oracle ({}) drew {drawn} pixels",
+                    case.backend
+                ));
+            }
+            continue;
+        }
+        let d = between(&pictures[oracle], &pictures[i]);
+        let name = format!(
+            "loadSlots({}) vs createSlots with the harness's texels ({}{})",
+            case.module,
+            case.backend,
+            case.control
+                .map(|c| format!(", control: {c}"))
+                .unwrap_or_default()
+        );
+        println!("{}", d.report(&name));
+        if case.module == "brick_wall_lit" && case.control.is_none() {
+            let (pixels_over, bound) = SLOT_ALLOWANCE;
+            if d.worst > bound || d.over > pixels_over {
+                failures.push(format!(
+                    "{name}: differs by {:.1}/255, {} pixels over (allowed {pixels_over} over, \
+                     bound {:.1}/255); page {}",
+                    d.worst * 255.0,
+                    d.over,
+                    bound * 255.0,
+                    page.display()
+                ));
+            }
+        } else {
+            if d.worst <= browser::TOLERANCE {
+                failures.push(format!(
+                    "{name}: the control still matches; the test is blind"
+                ));
+            }
+            controls += 1;
+        }
+    }
+    controls
+}
+
 #[test]
 fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
     let Some((three, renderer, hdr, out)) = super::prerequisites("tsl") else {
@@ -88,6 +239,13 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
     let webgl_only = out.join("three");
     export("three", &["brick_wall_bump_only"], &webgl_only, &hdr);
     altered_copy(&tsl, "ibl", "control_cube_x", "ktx2", swap_cube_x);
+    altered_copy(
+        &tsl,
+        "brick_wall_lit",
+        "control_slots_flipped_rows",
+        "png",
+        super::flipped_png,
+    );
     altered_copy(
         &tsl,
         "brick_wall_bump_only",
@@ -137,14 +295,23 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
         })
         .collect();
     // loadSlots on three's own MeshStandardNodeMaterial (the harness's "slots_only" scene,
-    // a SphereGeometry with computeTangents()): it must draw; three lights it, so there is no
-    // wgpu picture to match.
-    let mut slots = case_json(&quad);
-    slots["backend"] = "webgpu".into();
-    slots["scene"] = "slots_only".into();
-    slots["slots"] = true.into();
-    slots["module_url"] = format!("{base}/export/tsl/brick_wall_lit.js").into();
-    page_cases.push(slots);
+    // a SphereGeometry with computeTangents(), lit by three) against the same module's
+    // createSlots given the harness's texels built in the page (SLOT_CASES).
+    let maps = EnvironmentMaps::load(&hdr, &EnvironmentOptions::default()).unwrap();
+    let slot_textures = slot_textures(&renderer, &maps);
+    for slot in &SLOT_CASES {
+        let mut json = case_json(&quad);
+        json["backend"] = slot.backend.into();
+        json["scene"] = "slots_only".into();
+        json["control"] = slot.control.into();
+        json["module_url"] = format!("{base}/export/tsl/{}.js", slot.module).into();
+        if slot.loaded {
+            json["slots"] = true.into();
+        } else {
+            json["textures"] = slot_textures.clone();
+        }
+        page_cases.push(json);
+    }
     let mut refused = case_json(&quad);
     refused["backend"] = "webgpu".into();
     refused["scene"] = "quad".into();
@@ -170,6 +337,7 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
              import {{ report }} from \"{base}/harness/tsl_harness.js\";\
              const keepAlive = setInterval(() => {{}}, 1);\
              await report(THREE, TSL, window.CASES, async (CASE) => {{\
+               if (CASE.scene === \"slots_only\" && !CASE.slots) return import(CASE.module_url);\
                if (CASE.slots) {{\
                  const slots = await loadSlots(THREE, TSL, CASE.module_url);\
                  const {{ applySlots }} = await import(CASE.module_url);\
@@ -193,6 +361,7 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
     );
 
     let mut failures = Vec::new();
+    let mut controls = 0;
     match results.pop().expect("the refusal's result") {
         Err(e) if e.contains("was exported with --host three") => {
             println!("loadNodeMaterial on a --host three export: {e:.160}")
@@ -202,24 +371,11 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
             other.map(|p| p.len())
         )),
     }
-    match results.pop().expect("the slots' result") {
-        Ok(p) => {
-            let drawn = p.chunks(4).filter(|p| *p != [255, 0, 255, 255]).count();
-            println!("loadSlots(brick_wall_lit) on MeshStandardNodeMaterial: {drawn} pixels drawn");
-            if drawn < (browser::SIZE * browser::SIZE / 2) as usize {
-                failures.push(format!("loadSlots: brick_wall_lit drew {drawn} pixels"));
-            }
-        }
-        Err(e) => failures.push(format!("loadSlots: {e}; page {}", page.display())),
-    }
-    let environment = Environment::upload(
-        &renderer,
-        &EnvironmentMaps::load(&hdr, &EnvironmentOptions::default()).unwrap(),
-    )
-    .unwrap();
+    let slots: Vec<_> = results.split_off(results.len() - SLOT_CASES.len());
+    controls += check_slots(slots, &page, &mut failures);
+    let environment = Environment::upload(&renderer, &maps).unwrap();
     let gpu_mesh = renderer.upload_mesh(&quad).unwrap();
     let mut checked = 0;
-    let mut controls = 0;
     for (case, result) in cases.iter().zip(results) {
         let name = format!("{} ({})", case.module, case.backend);
         let pixels = match result {
@@ -252,6 +408,6 @@ fn exported_tsl_assets_load_in_webgpu_renderer_and_render_like_wgpu() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert_eq!(checked, MATERIALS.len() * BACKENDS.len());
-    assert_eq!(controls, BACKENDS.len() + 1);
+    assert_eq!(controls, BACKENDS.len() + 1 + SLOT_CONTROLS);
     std::fs::remove_dir_all(&out).ok();
 }
