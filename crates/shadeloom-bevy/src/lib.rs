@@ -38,7 +38,9 @@
 //! sub-asset, the reflection lays out the material bind group, the parameters' defaults fill
 //! the material block, each 2D file texture is loaded with the sampler state the reflection
 //! asks for, and each generated `@` pattern is made (with mips where the reflection's
-//! sampling needs them); the `@` roles (`@environment` ...) are the app's to set. Editing the `.ron` file reloads it when Bevy's `file_watcher` feature is on
+//! sampling needs them); the environment roles (`@irradiance`, `@specular_ggx`, `@dfg`,
+//! `@environment`) come from the scene's `EnvironmentMapLight`, and the other `@` roles are
+//! the app's to set. Editing the `.ron` file reloads it when Bevy's `file_watcher` feature is on
 //! (this crate enables it), and the material is rebuilt with its new shader.
 //!
 //! One material type serves every graph although each has its own shader and bind group
@@ -48,6 +50,7 @@
 
 mod bind_group;
 mod compiled;
+mod environment;
 mod extension;
 mod loader;
 mod patterns;
@@ -84,7 +87,13 @@ impl Plugin for ShadeloomPlugin {
         .init_asset::<ShadeloomExtension>()
         .init_asset_loader::<ShadeloomLoader>()
         .init_asset_loader::<ShadeloomExtensionLoader>()
-        .add_systems(Update, extension::attach_lit_materials);
+        .add_systems(
+            Update,
+            (
+                extension::attach_lit_materials,
+                environment::fill_environment_roles,
+            ),
+        );
     }
 }
 

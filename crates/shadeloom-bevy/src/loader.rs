@@ -99,8 +99,9 @@ pub(crate) async fn load_ron(
         };
         let sampler = sampler_descriptor(reflection, &b.name);
         let image = if texture.source.starts_with('@') {
-            // Generated patterns are made here; roles (`@environment`, `@irradiance`,
-            // `@specular`) and the mesh's maps (`@mesh.*`) are the app's to set.
+            // Generated patterns are made here; the environment roles later, by the plugin
+            // from the scene's `EnvironmentMapLight` (src/environment.rs: the scene, not the
+            // file, knows them); `@specular` and the mesh's maps (`@mesh.*`) are the app's.
             match pattern_texture(&texture.source, texture.dimension, texture.color_space) {
                 Some(Ok(data)) => {
                     let mips = reflection

@@ -1,0 +1,360 @@
+//! The standalone material's environment roles (`@environment`, `@irradiance`,
+//! `@specular_ggx`, `@dfg`) from the scene's `EnvironmentMapLight`, so that the app no longer
+//! sets them with `set_texture`.
+//!
+//! Bevy's two cubes (`shadeloom bake-ibl --lobe ggx --layout bevy` writes them; bevy_pbr
+//! 0.20.1's `light_probe/environment_map.wesl` reads them) hold the same bakes the roles hold,
+//! in Bevy's axes and units:
+//! - Bevy samples both at the direction with z negated (cube maps are left-handed to it), so
+//!   the role's texel at direction d is Bevy's at (d.x, d.y, -d.z): a texel permutation
+//!   ([`to_our_axes`]), exact at every level;
+//! - the diffuse cube holds E / pi (Bevy multiplies it by the diffuse colour with no 1 / pi);
+//!   `@irradiance` holds E (the `pbr` node divides by pi): times pi;
+//! - the specular cube's level k is perceptual roughness k / (levels - 1), Bevy's linear
+//!   mapping and `@specular_ggx`'s (the `pbr` node's `max_lod` = levels - 1): the chain as it
+//!   is; `@environment` (a cube) is its level 0, the unfiltered radiance at that size;
+//! - Bevy scales both by `EnvironmentMapLight::intensity` and the view's exposure: the roles
+//!   are written times both, the exposure of the camera the light is on (the shader reads the
+//!   roles as they are, while Bevy's lights already reach it times the exposure).
+//!
+//! `@dfg` (the split-sum table) is environment-independent: baked here by the techniques
+//! crate's `dfg_lut`, the table shadeloom's wgpu back end uploads. `@specular` (the lecture's
+//! Phong chain) is another lobe and cannot be made from a GGX chain: it stays the app's.
+
+use crate::ShadeloomMaterial;
+use bevy::asset::RenderAssetUsages;
+use bevy::camera::Exposure;
+use bevy::image::ImageSampler;
+use bevy::light::EnvironmentMapLight;
+use bevy::prelude::*;
+use bevy::render::render_resource::{
+    Extent3d, TextureDataOrder, TextureDimension, TextureFormat, TextureViewDescriptor,
+    TextureViewDimension,
+};
+use shadeloom_core::reflect::BindingKind;
+
+/// Side and samples per texel of the `@dfg` table (those of shadeloom's wgpu back end).
+const DFG_SIZE: usize = 32;
+const DFG_SAMPLES: u32 = 512;
+
+/// The roles made from one `EnvironmentMapLight`, and what they were made from.
+#[derive(Default)]
+pub(crate) struct Roles {
+    made_from: Option<(AssetId<Image>, AssetId<Image>, u32)>,
+    irradiance: Handle<Image>,
+    specular_ggx: Handle<Image>,
+    environment: Handle<Image>,
+    dfg: Handle<Image>,
+}
+
+impl Roles {
+    fn get(&self, source: &str) -> Option<&Handle<Image>> {
+        match source {
+            "@irradiance" => Some(&self.irradiance),
+            "@specular_ggx" => Some(&self.specular_ggx),
+            "@environment" => Some(&self.environment),
+            "@dfg" => Some(&self.dfg),
+            _ => None,
+        }
+    }
+}
+
+/// A cube's texels as f32 RGBA: per level (0 first) its six faces, each row-major.
+type CubeLevels = Vec<Vec<Vec<[f32; 4]>>>;
+
+/// A cube image's texels as f32 RGBA, per level per face (level-major), with its size and level
+/// count; `None` for a format this does not read (RGBA16F and RGBA32F, what the bakes and Bevy's
+/// KTX2 loader give) or an image without CPU data.
+fn cube_levels(image: &Image) -> Option<(u32, CubeLevels)> {
+    let size = image.texture_descriptor.size.width;
+    let levels = image.texture_descriptor.mip_level_count;
+    if image.texture_descriptor.size.depth_or_array_layers != 6 {
+        return None;
+    }
+    let texel_bytes = match image.texture_descriptor.format {
+        TextureFormat::Rgba16Float => 8,
+        TextureFormat::Rgba32Float => 16,
+        _ => return None,
+    };
+    let data = image.data.as_ref()?;
+    let decode = |b: &[u8]| -> [f32; 4] {
+        let mut t = [0.0; 4];
+        for (c, v) in t.iter_mut().enumerate() {
+            *v = if texel_bytes == 8 {
+                f16_to_f32(u16::from_le_bytes([b[2 * c], b[2 * c + 1]]))
+            } else {
+                f32::from_le_bytes(b[4 * c..4 * c + 4].try_into().unwrap())
+            };
+        }
+        t
+    };
+    let level_bytes = |l: u32| ((size >> l).max(1) as usize).pow(2) * texel_bytes;
+    let mut out = vec![vec![Vec::new(); 6]; levels as usize];
+    let mut at = 0;
+    // Bevy's KTX2 loader lays the data out level by level (`MipMajor`), an image made in code
+    // face by face (`LayerMajor`, the default).
+    let mut read = |level: u32, face: usize| -> Option<()> {
+        let n = level_bytes(level);
+        let bytes = data.get(at..at + n)?;
+        at += n;
+        out[level as usize][face] = bytes.chunks(texel_bytes).map(decode).collect();
+        Some(())
+    };
+    match image.data_order {
+        TextureDataOrder::MipMajor => {
+            for level in 0..levels {
+                for face in 0..6 {
+                    read(level, face)?;
+                }
+            }
+        }
+        _ => {
+            for face in 0..6 {
+                for level in 0..levels {
+                    read(level, face)?;
+                }
+            }
+        }
+    }
+    Some((size, out))
+}
+
+/// Texel (x, y) of face `face` (+X, -X, +Y, -Y, +Z, -Z) at direction d, in a cube of `n`, is
+/// where Bevy's sampling of (d.x, d.y, -d.z) lands. With wgpu's face coordinates (+X: s = -z,
+/// t = -y; -X: s = z; +Y: s = x, t = z; -Y: t = -z; +Z: s = x, t = -y; -Z: s = -x) negating z
+/// mirrors the X faces in s, the Y faces in t, and swaps +Z and -Z mirrored in s. An
+/// involution: the same map takes Bevy's texels to ours and ours to Bevy's.
+pub fn to_our_axes(face: usize, x: usize, y: usize, n: usize) -> (usize, usize, usize) {
+    match face {
+        0 | 1 => (face, n - 1 - x, y),
+        2 | 3 => (face, x, n - 1 - y),
+        4 => (5, n - 1 - x, y),
+        _ => (4, n - 1 - x, y),
+    }
+}
+
+/// A cube image of `levels` (level-major lists of six faces) in our axes, every channel times
+/// `scale` (alpha 1), RGBA16F as the bakes are, laid out face by face.
+fn cube_image(size: u32, levels: &[Vec<Vec<[f32; 4]>>], scale: f32) -> Image {
+    let mut bytes = Vec::new();
+    for face in 0..6 {
+        for (l, level) in levels.iter().enumerate() {
+            let n = (size >> l).max(1) as usize;
+            for y in 0..n {
+                for x in 0..n {
+                    let (f, sx, sy) = to_our_axes(face, x, y, n);
+                    let t = level[f][sy * n + sx];
+                    for v in [t[0] * scale, t[1] * scale, t[2] * scale, 1.0] {
+                        bytes.extend(f32_to_f16(v).to_le_bytes());
+                    }
+                }
+            }
+        }
+    }
+    let mut image = Image::new_uninit(
+        Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: 6,
+        },
+        TextureDimension::D2,
+        TextureFormat::Rgba16Float,
+        RenderAssetUsages::RENDER_WORLD,
+    );
+    image.data = Some(bytes);
+    image.data_order = TextureDataOrder::LayerMajor;
+    image.texture_descriptor.mip_level_count = levels.len() as u32;
+    image.texture_view_descriptor = Some(TextureViewDescriptor {
+        dimension: Some(TextureViewDimension::Cube),
+        ..default()
+    });
+    image
+}
+
+/// The split-sum table as an RGBA16F 2D image (R = A, G = B), row j at roughness j / (size - 1).
+fn dfg_image() -> Image {
+    let table = shadeloom_techniques::precompute::ggx::dfg_lut(DFG_SIZE, DFG_SAMPLES);
+    let bytes = table
+        .texels
+        .iter()
+        .flat_map(|t| [t.x, t.y, t.z, t.w])
+        .flat_map(|v| f32_to_f16(v).to_le_bytes())
+        .collect();
+    Image::new(
+        Extent3d {
+            width: table.width as u32,
+            height: table.height as u32,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        bytes,
+        TextureFormat::Rgba16Float,
+        RenderAssetUsages::RENDER_WORLD,
+    )
+}
+
+/// Fills every unset `@environment` (cube), `@irradiance`, `@specular_ggx` and `@dfg` texture
+/// of every [`ShadeloomMaterial`] from the scene's `EnvironmentMapLight`: that of the camera
+/// with the lowest `Camera::order` that has one (one environment for every material, whichever
+/// camera draws it; a texture the app set stays). The roles are made once per light (its two
+/// images and intensity) when both images have loaded, with their CPU data (an image loaded
+/// with `RenderAssetUsages::RENDER_WORLD` only has none, and is skipped with a warning).
+pub(crate) fn fill_environment_roles(
+    cameras: Query<(&Camera, &EnvironmentMapLight, Option<&Exposure>)>,
+    mut images: ResMut<Assets<Image>>,
+    mut materials: ResMut<Assets<ShadeloomMaterial>>,
+    mut roles: Local<Roles>,
+    mut warned: Local<bool>,
+) {
+    let Some((_, light, exposure)) = cameras.iter().min_by_key(|(c, _, _)| c.order) else {
+        return;
+    };
+    let scale = light.intensity * exposure.copied().unwrap_or_default().exposure();
+    let key = (
+        light.diffuse_map.id(),
+        light.specular_map.id(),
+        scale.to_bits(),
+    );
+    if roles.made_from != Some(key) {
+        let (Some(diffuse), Some(specular)) = (
+            images.get(&light.diffuse_map),
+            images.get(&light.specular_map),
+        ) else {
+            return;
+        };
+        let (Some((dsize, dlevels)), Some((ssize, slevels))) =
+            (cube_levels(diffuse), cube_levels(specular))
+        else {
+            if !*warned {
+                warn!(
+                    "shadeloom: the EnvironmentMapLight's images have no RGBA16F / RGBA32F CPU \
+                     data; the materials' environment roles stay unset"
+                );
+                *warned = true;
+            }
+            return;
+        };
+        let irradiance = cube_image(dsize, &dlevels[..1], scale * std::f32::consts::PI);
+        let specular_ggx = cube_image(ssize, &slevels, scale);
+        let environment = cube_image(ssize, &slevels[..1], scale);
+        *roles = Roles {
+            made_from: Some(key),
+            irradiance: images.add(irradiance),
+            specular_ggx: images.add(specular_ggx),
+            environment: images.add(environment),
+            dfg: images.add(dfg_image()),
+        };
+    }
+    // Only the materials with a role left unset are touched (`get_mut` re-prepares them).
+    // Per material, its unset (binding, role) pairs.
+    type Unset = Vec<(String, String)>;
+    let unset: Vec<(AssetId<ShadeloomMaterial>, Unset)> = materials
+        .iter()
+        .filter_map(|(id, m)| {
+            let missing: Vec<(String, String)> = m
+                .reflection
+                .bindings
+                .iter()
+                .filter_map(|b| {
+                    let BindingKind::Texture { texture, .. } = &b.kind else {
+                        return None;
+                    };
+                    let unset = m.textures.iter().any(|(n, h)| n == &b.name && h.is_none());
+                    let cube_or_2d = texture.source != "@environment"
+                        || texture.dimension == shadeloom_core::TextureDimension::Cube;
+                    (unset && cube_or_2d && roles.get(&texture.source).is_some())
+                        .then(|| (b.name.clone(), texture.source.clone()))
+                })
+                .collect();
+            (!missing.is_empty()).then_some((id, missing))
+        })
+        .collect();
+    for (id, missing) in unset {
+        let Some(mut material) = materials.get_mut(id) else {
+            continue;
+        };
+        for (binding, source) in missing {
+            let handle = roles.get(&source).expect("filtered above").clone();
+            if let Some(mut image) = images.get_mut(&handle) {
+                image.sampler = ImageSampler::Descriptor(material.sampler(&binding));
+            }
+            material
+                .set_texture(&binding, handle)
+                .expect("the binding is the material's");
+        }
+    }
+}
+
+/// IEEE half to single precision (exact).
+pub fn f16_to_f32(h: u16) -> f32 {
+    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exp = i32::from((h >> 10) & 0x1f);
+    let man = f32::from(h & 0x3ff);
+    match exp {
+        0 => sign * man * 2f32.powi(-24),
+        31 if man == 0.0 => sign * f32::INFINITY,
+        31 => f32::NAN,
+        _ => sign * (1.0 + man / 1024.0) * 2f32.powi(exp - 15),
+    }
+}
+
+/// Single to half precision, rounded to nearest even; beyond the half range to infinity.
+pub fn f32_to_f16(v: f32) -> u16 {
+    let bits = v.to_bits();
+    let sign = ((bits >> 16) & 0x8000) as u16;
+    let exp = ((bits >> 23) & 0xff) as i32;
+    let man = bits & 0x7f_ffff;
+    if exp == 0xff {
+        return sign | 0x7c00 | if man != 0 { 0x200 } else { 0 };
+    }
+    let e = exp - 127 + 15;
+    if e >= 31 {
+        return sign | 0x7c00;
+    }
+    if e <= 0 {
+        // Subnormal half (or zero): shift the implicit 1 in, round to nearest even.
+        if e < -10 {
+            return sign;
+        }
+        let m = man | 0x80_0000;
+        let shift = (14 - e) as u32;
+        let half = m >> shift;
+        let rest = m & ((1 << shift) - 1);
+        let mid = 1 << (shift - 1);
+        let round = u32::from(rest > mid || (rest == mid && half & 1 == 1));
+        return sign | (half + round) as u16;
+    }
+    let half = ((e as u32) << 10) | (man >> 13);
+    let rest = man & 0x1fff;
+    let round = u32::from(rest > 0x1000 || (rest == 0x1000 && half & 1 == 1));
+    // A carry out of the mantissa rounds up into the exponent, as it should.
+    sign | (half + round) as u16
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_round_trips() {
+        for v in [0.0f32, 1.0, -2.5, 0.333, 65504.0, 6.1e-5, 3.0e-7, 1234.5] {
+            let back = f16_to_f32(f32_to_f16(v));
+            assert!((back - v).abs() <= v.abs() / 1024.0 + 6e-8, "{v} -> {back}");
+        }
+        assert_eq!(f32_to_f16(1.0), 0x3c00);
+        assert_eq!(f32_to_f16(-2.0), 0xc000);
+        assert_eq!(f32_to_f16(1e6), 0x7c00);
+    }
+
+    #[test]
+    fn our_axes_are_an_involution() {
+        for face in 0..6 {
+            for y in 0..4 {
+                for x in 0..4 {
+                    let (f, sx, sy) = to_our_axes(face, x, y, 4);
+                    assert_eq!(to_our_axes(f, sx, sy, 4), (face, x, y));
+                }
+            }
+        }
+    }
+}
