@@ -28,7 +28,6 @@
 
 use bevy::camera::Exposure;
 use bevy::camera::Hdr;
-use bevy::camera::visibility::RenderLayers;
 use bevy::prelude::*;
 use bevy::render::view::{DebandDither, Tonemapping};
 use shadeloom_bevy::{ShadeloomLit, ShadeloomMaterial};
@@ -39,7 +38,7 @@ mod compare;
 #[path = "common/harness.rs"]
 mod harness;
 use compare::{CLEAR, checker, compare, load_std, sphere};
-use harness::{Readbacks, View, save_png, settled, spawn_view, unpadded};
+use harness::{Readbacks, save_png, settled, unpadded};
 
 const SIZE: u32 = 64;
 const MAX_FRAMES: usize = 2000;
@@ -147,26 +146,13 @@ fn setup(
     // sphere's seam reads across u = 0 / 1.
     let checker = load_std(&assets, "albedo_std.png", true);
     for (i, case) in shared.cases.iter().enumerate() {
-        let layer = RenderLayers::layer(i + 1);
-        let origin = Vec3::new(100.0 * i as f32, 0.0, 0.0);
-        let camera = spawn_view(
+        let (camera, layer, origin) = harness::sphere_view(
             &mut commands,
             &mut images,
             &shared.readbacks,
-            View {
-                index: i,
-                size: SIZE,
-                clear: Color::BLACK,
-                projection: PerspectiveProjection {
-                    fov: 45f32.to_radians(),
-                    aspect_ratio: 1.0,
-                    ..default()
-                },
-                transform: Transform::from_translation(origin + Vec3::new(0.0, 0.0, 3.2))
-                    .looking_at(origin, Vec3::Y),
-                exposure,
-                layer: layer.clone(),
-            },
+            i,
+            SIZE,
+            exposure,
         );
         let mut camera = commands.entity(camera);
         camera.insert(case.tonemapping);

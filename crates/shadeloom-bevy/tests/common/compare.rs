@@ -35,7 +35,7 @@ pub fn load_std(assets: &AssetServer, file: &'static str, srgb: bool) -> Handle<
 
 /// Texel (x, y) of the 64 x 64 checker of two colours, 8 texels a square.
 pub fn checker(x: usize, y: usize) -> [u8; 4] {
-    if ((x / 8) + (y / 8)) % 2 == 0 {
+    if ((x / 8) + (y / 8)).is_multiple_of(2) {
         [230, 200, 150, 255]
     } else {
         [90, 140, 200, 255]

@@ -101,6 +101,43 @@ pub fn spawn_view(
     camera
 }
 
+/// Picture `index` of a row of sphere scenes 100 m apart (tests/tonemap.rs, tests/pbr.rs):
+/// its layer (`index + 1`), its origin, and its camera ([`spawn_view`], black clear colour),
+/// 3.2 m in front of the origin looking at it through a square 45-degree frustum.
+// tests/lit.rs and tests/render.rs place their cameras themselves.
+#[allow(dead_code)]
+pub fn sphere_view(
+    commands: &mut Commands,
+    images: &mut Assets<Image>,
+    readbacks: &Readbacks,
+    index: usize,
+    size: u32,
+    exposure: Exposure,
+) -> (Entity, RenderLayers, Vec3) {
+    let layer = RenderLayers::layer(index + 1);
+    let origin = Vec3::new(100.0 * index as f32, 0.0, 0.0);
+    let camera = spawn_view(
+        commands,
+        images,
+        readbacks,
+        View {
+            index,
+            size,
+            clear: Color::BLACK,
+            projection: PerspectiveProjection {
+                fov: 45f32.to_radians(),
+                aspect_ratio: 1.0,
+                ..default()
+            },
+            transform: Transform::from_translation(origin + Vec3::new(0.0, 0.0, 3.2))
+                .looking_at(origin, Vec3::Y),
+            exposure,
+            layer: layer.clone(),
+        },
+    );
+    (camera, layer, origin)
+}
+
 /// A headless app reading its assets from `dir`, with the plugin; `watch` turns on Bevy's
 /// file watcher (hot reload). Add resources and systems, then [`start`].
 pub fn headless_app(dir: &Path, watch: bool) -> App {
