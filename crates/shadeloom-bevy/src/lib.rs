@@ -37,7 +37,8 @@
 //! (`shadeloom_core::host::bevy`): the WESL fragment shader becomes a labelled `Shader`
 //! sub-asset, the reflection lays out the material bind group, the parameters' defaults fill
 //! the material block, each 2D file texture is loaded with the sampler state the reflection
-//! asks for, and each generated `@` pattern is made (with mips where the reflection's
+//! asks for (and given its mip chain once loaded where the sampling needs one, `src/mips.rs`),
+//! and each generated `@` pattern is made (with mips where the reflection's
 //! sampling needs them); the environment roles (`@irradiance`, `@specular_ggx`, `@dfg`,
 //! `@environment`) come from the scene's `EnvironmentMapLight`, and the other `@` roles are
 //! the app's to set. Editing the `.ron` file reloads it when Bevy's `file_watcher` feature is on
@@ -53,6 +54,7 @@ mod compiled;
 mod environment;
 mod extension;
 mod loader;
+mod mips;
 mod patterns;
 
 pub use compiled::{CompiledAsset, ShadeloomCompiled, ShadeloomLoader};
@@ -62,6 +64,7 @@ pub use extension::{
     ShadeloomLitMaterial,
 };
 pub use loader::{LoadError, sampler_descriptor};
+pub use mips::MipFileTextures;
 
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
@@ -85,6 +88,7 @@ impl Plugin for ShadeloomPlugin {
             MaterialPlugin::<ShadeloomLitMaterial>::default(),
         ))
         .init_asset::<ShadeloomExtension>()
+        .init_resource::<MipFileTextures>()
         .init_asset_loader::<ShadeloomLoader>()
         .init_asset_loader::<ShadeloomExtensionLoader>()
         .add_systems(
@@ -92,6 +96,7 @@ impl Plugin for ShadeloomPlugin {
             (
                 extension::attach_lit_materials,
                 environment::fill_environment_roles,
+                mips::mip_file_textures,
             ),
         );
     }

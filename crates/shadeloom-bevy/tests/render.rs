@@ -351,7 +351,11 @@ fn bevy_renders_the_examples_like_wgpu() {
         .clone();
 
     let mut app = harness::headless_app(&dir, true); // the hot-reload case edits its file
-    app.insert_resource(shared)
+    // The `file_textures` reference (the root package's tests/hosts/bevy_render.rs) samples
+    // its PNG files at level 0, as Bevy's image loader leaves them; tests/mips.rs checks the
+    // plugin's chains.
+    app.insert_resource(shadeloom_bevy::MipFileTextures(false))
+        .insert_resource(shared)
         .add_systems(Startup, setup)
         .add_systems(Update, set_textures);
     harness::start(&mut app);

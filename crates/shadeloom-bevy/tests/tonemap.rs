@@ -224,7 +224,12 @@ fn materials_take_the_cameras_tone_mapping() {
     };
     let readbacks = shared.readbacks.clone();
     let mut app = harness::headless_app(&dir, false);
-    app.insert_resource(shared).add_systems(Startup, setup);
+    // The StandardMaterial side's checker has one level (Bevy's loader): the standalone
+    // material's must too, or the two sample different levels (tests/mips.rs checks the
+    // plugin's chains).
+    app.insert_resource(shadeloom_bevy::MipFileTextures(false))
+        .insert_resource(shared)
+        .add_systems(Startup, setup);
     harness::start(&mut app);
     harness::run_until(&mut app, MAX_FRAMES, || {
         readbacks.lock().iter().all(|frames| settled(frames, CLEAR))
