@@ -350,7 +350,7 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
     let env = load_env(&args.env, &args.input)?;
     let start = std::time::Instant::now();
     // The suns are integrated exactly and the rest convolved from a source halved to at most
-    // 8 x size wide: bounded time whatever the input's size.
+    // 4 x size wide: bounded time whatever the input's size.
     let irradiance = irradiance_cube(&env, args.irradiance_size.max(1), true);
     // A value the files cannot hold (a finite sky of 3e38 has irradiance pi x 3e38, beyond
     // f32) fails the bake before anything is written.
@@ -406,8 +406,8 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         "irradiance": {
             "size": irradiance.size(),
             "method": "cosine convolution: suns taken out and integrated texel by texel, the rest \
-                from the source halved to <= 8 x size wide (0.02% mean off the full brute force); \
-                E = pi for radiance 1",
+                from the source halved to <= 4 x size wide (a fraction of a percent off the full \
+                brute force); E = pi for radiance 1",
             "seconds": irradiance_seconds,
             "files": irradiance_files,
         },

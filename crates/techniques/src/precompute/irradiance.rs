@@ -197,6 +197,11 @@ impl RadianceSamples {
     }
 }
 
+/// The residual [`irradiance_cube`] convolves is never halved below this width (2.8 degree
+/// texels): the error is set by the residual's texel, not the cube's (at 64 wide, 5.6 degrees,
+/// courtyard's 16-texel cube measured 1.3% max, over the test's 1%, which it meets at 128).
+const MIN_RESIDUAL_WIDTH: usize = 128;
+
 /// Irradiance cube of `size x size` faces by brute-force convolution of every texel of `env`
 /// (cost: 6 size^2 x texels of env). Parallel; shows a progress bar when `progress` is set.
 pub fn irradiance_cube_brute_force(env: &EquirectImage, size: usize, progress: bool) -> CubeImage {
@@ -216,19 +221,22 @@ pub fn irradiance_cube_brute_force(env: &EquirectImage, size: usize, progress: b
     cube
 }
 
-/// Irradiance cube for bakes, ~16x faster than [`irradiance_cube_brute_force`] on a 1024x512
-/// source at 32 texels: the dominant lights are taken out at full resolution and integrated
-/// exactly (a few hundred texels), and the residual is halved (solid-angle weighted, so its
-/// integral is kept) while its texels stay below half a cube texel's angle (width <= 8 x
-/// size). Irradiance is a cosine convolution, its band `l` falls off like `l^-5/2`, so the
-/// coarser residual moves it by a fraction of a percent (measured in the tests against the
-/// brute force of the full image).
+/// Irradiance cube for bakes, with ~64x fewer multiply-adds than
+/// [`irradiance_cube_brute_force`] on a 1024x512 source at 32 texels: the dominant lights are
+/// taken out at full resolution and integrated exactly (a few hundred texels), and the
+/// residual is halved (solid-angle weighted, so its integral is kept) while it is wider than
+/// 4 x size and [`MIN_RESIDUAL_WIDTH`] (its texels then about a cube texel's angle, 2.8
+/// degrees at 32). Irradiance is a cosine convolution, its band `l` falls off like `l^-5/2`:
+/// a residual texel's error is second order in its size against a kernel 180 degrees wide, a
+/// small fraction of a percent (measured in the tests against the brute force of the full
+/// image: courtyard 0.04% mean, 0.27% max at 16 and 32 texels). Cost:
+/// `6 size^2 x (4 size)^2 / 2` multiply-adds, 50 M at 32 (it was 8 x size wide, 200 M).
 pub fn irradiance_cube(env: &EquirectImage, size: usize, progress: bool) -> CubeImage {
     let size = size.max(1);
     let ex = extract_lights(env, &LightOptions::compact());
     let lights = RadianceSamples::from_difference(env, &ex.residual);
     let mut source = ex.residual;
-    while source.width() > 8 * size {
+    while source.width() > (4 * size).max(MIN_RESIDUAL_WIDTH) {
         match source.downsample2() {
             Some(half) => source = half,
             None => break,
@@ -319,27 +327,40 @@ mod tests {
             ))
             .expect("asset")
             .image;
+            let check = |what: &str, errs: &[f64]| {
+                let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+                let max = errs.iter().copied().fold(0.0, f64::max);
+                println!(
+                    "{name}.hdr {what}, fast vs brute force: mean {:.3}% max {:.3}%",
+                    100.0 * mean,
+                    100.0 * max
+                );
+                assert!(
+                    mean <= mean_limit && max <= max_limit,
+                    "{name} {what}: {mean} {max}"
+                );
+            };
             let bf = irradiance_cube_brute_force(&env, 16, false);
             let fast = irradiance_cube(&env, 16, false);
-            let (mut sum, mut max, mut n) = (0.0f64, 0.0f64, 0usize);
-            for face in CubeFace::ALL {
-                for (a, b) in bf.face(face).iter().zip(fast.face(face)) {
-                    let rel = (b[1] - a[1]).abs() as f64 / a[1] as f64;
-                    sum += rel;
-                    max = max.max(rel);
-                    n += 1;
-                }
-            }
-            let mean = sum / n as f64;
-            println!(
-                "{name}.hdr 16-texel irradiance, fast vs brute force: mean {:.3}% max {:.3}%",
-                100.0 * mean,
-                100.0 * max
-            );
-            assert!(
-                mean <= mean_limit && max <= max_limit,
-                "{name}: {mean} {max}"
-            );
+            let errs: Vec<f64> = CubeFace::ALL
+                .iter()
+                .flat_map(|&face| bf.face(face).iter().zip(fast.face(face)))
+                .map(|(a, b)| (b[1] - a[1]).abs() as f64 / a[1] as f64)
+                .collect();
+            check("16-texel irradiance", &errs);
+            // At 32 texels (the residual 128 wide, a quarter of what it was at 8 x size),
+            // every 7th texel against the brute force, same limits.
+            let samples = RadianceSamples::from_equirect(&env);
+            let fast = irradiance_cube(&env, 32, false);
+            let errs: Vec<f64> = (0..6 * 32 * 32)
+                .step_by(7)
+                .map(|i| {
+                    let (face, x, y) = (CubeFace::ALL[i / 1024], i % 32, (i % 1024) / 32);
+                    let truth = samples.irradiance(fast.texel_dir(face, x, y))[1];
+                    (f64::from(fast.texel(face, x, y)[1]) - truth).abs() / truth
+                })
+                .collect();
+            check("32-texel irradiance (every 7th texel)", &errs);
         }
     }
 
