@@ -250,7 +250,9 @@ impl BorderedLevel {
         let n = self.size as f32;
         let stride = self.size + 2;
         let (px, py) = (s * n + 0.5, t * n + 0.5);
-        let (x0, y0) = (px.floor(), py.floor());
+        // px, py >= 0.5 (s, t in [0, 1]): truncation is the floor, without the libm call
+        // `floor` is on targets without SSE4.1 (once per tap).
+        let (x0, y0) = ((px as usize) as f32, (py as usize) as f32);
         let (fx, fy) = (px - x0, py - y0);
         let (x0, y0) = ((x0 as usize).min(self.size), (y0 as usize).min(self.size));
         let texels = &self.faces[face.index()];
