@@ -7,24 +7,29 @@
 //! A `LABEL` starting with `cmgen` reads cmgen's `m{k}_{px,nx,py,ny,pz,nz}.hdr` (its axes, see
 //! `ggx_error::cmgen_lookup`), any other bake-ibl's `specular_m{k}_{face}.hdr` (baked with
 //! `--mapping filament`). Prints a markdown table of mean / max relative luminance error at
-//! 384 probe directions. Run by `crates/cli/scripts/ggx_vs_cmgen.sh`.
+//! 384 probe directions; on stderr one `summary LABEL MEAN MAX` line per bake (the chart's
+//! points). Run by `crates/cli/scripts/ggx_vs_cmgen.sh`.
 //!
-//! The diffuse side, after the chains: `irr:LABEL=DIR` an irradiance cube (cmgen's
-//! `--ibl-irradiance` `i_{face}.hdr`, which holds E / pi like its SH; bake-ibl's
-//! `irradiance_{face}.hdr`, which holds E), `sh:LABEL=FILE` nine SH coefficients (cmgen's
-//! `--sh=3 --sh-irradiance --sh-output=FILE.txt`: Filament's basis with the Condon-Shortley
-//! phase in its cube axes, coefficients of E / pi; `bake-sh --json`: radiance coefficients,
-//! this project's convention), each against the brute-force f64 irradiance of every source
+//! `phong:LABEL=DIR` a Phong chain of `bake-ibl` (its default lobe and mapping), against the
+//! brute-force Phong convolution, in a table of its own. The diffuse side, after the chains: `irr:LABEL=DIR` an irradiance cube (cmgen's
+//! `--ibl-irradiance` `i_{face}.hdr`, which holds E / pi, `ggx_error::cmgen_irradiance_lookup`;
+//! bake-ibl's `irradiance_{face}.hdr`, which holds E), `sh:LABEL=FILE` nine SH coefficients
+//! (cmgen's `--sh=3 --sh-irradiance --sh-output=FILE.txt`: coefficients of E itself in
+//! Filament's basis with the Condon-Shortley phase, in its cube axes,
+//! `ggx_error::cmgen_sh_irradiance`; `bake-sh --json`: radiance coefficients, this project's
+//! convention), each against the brute-force f64 irradiance of every source
 //! texel (`RadianceSamples::irradiance`), as mean / max relative luminance error.
 
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use shadeloom_assets::env::{CubeImage, NonFinitePolicy, load_cube_faces, load_equirect};
 use shadeloom_techniques::precompute::ShCoefficients;
 use shadeloom_techniques::precompute::ggx::RoughnessMapping;
 use shadeloom_techniques::precompute::ggx_error::{
-    GgxReference, chain_error, cmgen_lookup, fibonacci_directions, reference_values,
+    ChainError, GgxReference, chain_error, cmgen_irradiance_lookup, cmgen_lookup,
+    cmgen_sh_irradiance, fibonacci_directions, parse_cmgen_sh, reference_values,
 };
 use shadeloom_techniques::precompute::irradiance::RadianceSamples;
+use shadeloom_techniques::precompute::prefilter::roughness_to_phong_exponent;
 use std::path::{Path, PathBuf};
 
 fn cube(dir: &Path, stem: &str) -> Result<CubeImage, Box<dyn std::error::Error>> {
@@ -42,6 +47,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (diffuse, chains): (Vec<&String>, Vec<&String>) = args[3..]
         .iter()
         .partition(|a| a.starts_with("irr:") || a.starts_with("sh:"));
+    let (phong, chains): (Vec<&String>, Vec<&String>) =
+        chains.into_iter().partition(|a| a.starts_with("phong:"));
     let bakes: Vec<(String, PathBuf)> = chains
         .into_iter()
         .map(|a| {
@@ -51,13 +58,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect::<Result<_, &str>>()?;
     let reference = GgxReference::from_equirect(&env);
     let dirs = fibonacci_directions(384);
-    let mut header = "| mip | size | roughness |".to_string();
-    let mut rule = "|---|---|---|".to_string();
-    for (label, _) in &bakes {
-        header += &format!(" {label} mean | {label} max |");
-        rule += "---|---|";
-    }
-    println!("{header}\n{rule}");
+    print_header(
+        "| mip | size | roughness |",
+        bakes.iter().map(|(l, _)| l.as_str()),
+    );
+    let mut summary = vec![(0.0f64, 0.0f64); bakes.len()];
     for mip in 0..levels {
         let r = RoughnessMapping::Filament.roughness(mip, levels);
         // Mip 0 is the mirror: compared with the source itself.
@@ -70,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         let mut row = String::new();
         let mut size = 0;
-        for (label, dir) in &bakes {
+        for ((label, dir), sum) in bakes.iter().zip(&mut summary) {
             let e = if label.starts_with("cmgen") {
                 let c = cube(dir, &format!("m{mip}"))?;
                 size = c.size();
@@ -80,9 +85,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 size = c.size();
                 chain_error(&dirs, &truth, |d| c.sample_bilinear(d))
             };
-            row += &format!(" {:.2}% | {:.2}% |", 100.0 * e.mean_rel, 100.0 * e.max_rel);
+            // Mip 0, the mirror, is not filtered: not in the summary.
+            add_cell(&mut row, (mip > 0).then_some(sum), &e, levels);
         }
         println!("| {mip} | {size} | {r:.3} |{row}");
+    }
+    for ((label, _), s) in bakes.iter().zip(&summary) {
+        summarise(label, *s);
+    }
+    if !phong.is_empty() {
+        phong_errors(&env, levels, &phong)?;
     }
     if !diffuse.is_empty() {
         diffuse_errors(&env, &diffuse)?;
@@ -90,56 +102,83 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// A cmgen direction `s` for our world direction `d` ([`cmgen_lookup`]'s axes).
-fn cmgen_axes(d: DVec3) -> DVec3 {
-    DVec3::new(-d.z, d.y, d.x)
+/// Phong chains (`bake-ibl`'s default lobe, its own mapping: mip k of L has r = k / (L - 1),
+/// n = 2 / r^4 - 2) against the brute-force Phong convolution of every source texel
+/// (`RadianceSamples::phong_lobe`), mips 1.. (mip 0, the mirror, is the GGX table's).
+fn phong_errors(
+    env: &shadeloom_assets::env::EquirectImage,
+    levels: usize,
+    specs: &[&String],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let samples = RadianceSamples::from_equirect(env);
+    let dirs = fibonacci_directions(384);
+    let bakes: Vec<(&str, &Path)> = specs
+        .iter()
+        .map(|s| {
+            let (label, dir) = s["phong:".len()..]
+                .split_once('=')
+                .ok_or("expected phong:LABEL=DIR")?;
+            Ok((label, Path::new(dir)))
+        })
+        .collect::<Result<_, &str>>()?;
+    println!();
+    print_header(
+        "| Phong mip | size | exponent |",
+        bakes.iter().map(|(l, _)| *l),
+    );
+    let mut summary = vec![(0.0f64, 0.0f64); bakes.len()];
+    for mip in 1..levels {
+        let r = mip as f32 / (levels - 1) as f32;
+        let n = roughness_to_phong_exponent(r);
+        let truth: Vec<[f64; 3]> = dirs
+            .iter()
+            .map(|d| samples.phong_lobe(d.as_vec3(), n))
+            .collect();
+        let (mut row, mut size) = (String::new(), 0);
+        for ((_, dir), sum) in bakes.iter().zip(&mut summary) {
+            let c = cube(dir, &format!("specular_m{mip}"))?;
+            size = c.size();
+            let e = chain_error(&dirs, &truth, |d| c.sample_bilinear(d));
+            add_cell(&mut row, Some(sum), &e, levels);
+        }
+        println!("| {mip} | {size} | {n:.1} |{row}");
+    }
+    for ((label, _), s) in bakes.iter().zip(&summary) {
+        summarise(label, *s);
+    }
+    Ok(())
 }
 
-/// Filament's three-band SH basis (`CubemapSH::TSH`, Condon-Shortley phase) at `s`.
-fn filament_basis(s: DVec3) -> [f64; 9] {
-    let k = 1.0 / (2.0 * std::f64::consts::PI.sqrt());
-    let (r3, r5, r15) = (3f64.sqrt(), 5f64.sqrt(), 15f64.sqrt());
-    [
-        k,
-        -r3 * s.y * k,
-        r3 * s.z * k,
-        -r3 * s.x * k,
-        r15 * s.y * s.x * k,
-        -r15 * s.y * s.z * k,
-        r5 * (3.0 * s.z * s.z - 1.0) * k / 2.0,
-        -r15 * s.z * s.x * k,
-        r15 * (s.x * s.x - s.y * s.y) * k / 2.0,
-    ]
+/// A table's header: `first` (three columns), then a mean and a max column per label.
+fn print_header<'a>(first: &str, labels: impl Iterator<Item = &'a str>) {
+    let (mut header, mut rule) = (first.to_string(), "|---|---|---|".to_string());
+    for label in labels {
+        header += &format!(" {label} mean | {label} max |");
+        rule += "---|---|";
+    }
+    println!("{header}\n{rule}");
 }
 
-/// cmgen's `--sh-output` text: one `(r, g, b); // name` line per coefficient.
-fn cmgen_sh(path: &Path) -> Result<Vec<[f64; 3]>, Box<dyn std::error::Error>> {
+/// A mip's mean and max cells of a bake, and its share of the bake's summary (the mean over
+/// the `levels - 1` filtered mips, the largest error).
+fn add_cell(row: &mut String, summary: Option<&mut (f64, f64)>, e: &ChainError, levels: usize) {
+    if let Some(sum) = summary {
+        sum.0 += e.mean_rel / (levels - 1) as f64;
+        sum.1 = sum.1.max(e.max_rel);
+    }
+    *row += &format!(" {:.2}% | {:.2}% |", 100.0 * e.mean_rel, 100.0 * e.max_rel);
+}
+
+/// One `summary LABEL MEAN MAX` line on stderr (the mean over the sampled mips of each mip's
+/// mean error, the largest error of any): what the script's chart plots.
+fn summarise(label: &str, (mean, max): (f64, f64)) {
+    eprintln!("summary {label} {mean:.6} {max:.6}");
+}
+
+/// cmgen's `--sh-output` text ([`parse_cmgen_sh`]).
+fn cmgen_sh(path: &Path) -> Result<[[f64; 3]; 9], Box<dyn std::error::Error>> {
     let text = std::fs::read_to_string(path)?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let inner = line
-            .split_once('(')
-            .and_then(|(_, r)| r.split_once(')'))
-            .map(|(inner, _)| inner)
-            .ok_or_else(|| format!("{}:{}: expected `(r, g, b)`", path.display(), i + 1))?;
-        let v: Vec<f64> = inner
-            .split(',')
-            .map(|t| t.trim().parse::<f64>())
-            .collect::<Result<_, _>>()?;
-        out.push(
-            <[f64; 3]>::try_from(v)
-                .map_err(|_| format!("{}:{}: three numbers", path.display(), i + 1))?,
-        );
-    }
-    if out.len() != 9 {
-        return Err(format!(
-            "{}: {} coefficients, expected 9 (--sh=3)",
-            path.display(),
-            out.len()
-        )
-        .into());
-    }
-    Ok(out)
+    Ok(parse_cmgen_sh(&text).map_err(|e| format!("{}: {e}", path.display()))?)
 }
 
 /// `bake-sh --json`'s radiance coefficients.
@@ -164,7 +203,6 @@ fn diffuse_errors(
     println!();
     println!("| diffuse bake | mean | max |");
     println!("|---|---|---|");
-    let pi = std::f64::consts::PI;
     for spec in specs {
         let (kind, rest) = spec
             .split_once(':')
@@ -175,9 +213,7 @@ fn diffuse_errors(
         let e = match (kind, cmgen) {
             ("irr", true) => {
                 let c = cube(path, "i")?;
-                chain_error(&dirs, &truth, |d| {
-                    cmgen_lookup(&c, d).map(|v| v * pi as f32)
-                })
+                chain_error(&dirs, &truth, |d| cmgen_irradiance_lookup(&c, d))
             }
             ("irr", false) => {
                 let c = cube(path, "irradiance")?;
@@ -186,14 +222,7 @@ fn diffuse_errors(
             (_, true) => {
                 let sh = cmgen_sh(path)?;
                 chain_error(&dirs, &truth, |d| {
-                    let b = filament_basis(cmgen_axes(d.as_dvec3()));
-                    let mut e = [0.0f64; 3];
-                    for (c, bi) in sh.iter().zip(b) {
-                        for k in 0..3 {
-                            e[k] += pi * c[k] * bi;
-                        }
-                    }
-                    e.map(|v| v as f32)
+                    cmgen_sh_irradiance(&sh, d.as_dvec3()).map(|v| v as f32)
                 })
             }
             (_, false) => {
@@ -208,6 +237,7 @@ fn diffuse_errors(
             100.0 * e.mean_rel,
             100.0 * e.max_rel
         );
+        summarise(&format!("{kind}-{label}"), (e.mean_rel, e.max_rel));
     }
     Ok(())
 }

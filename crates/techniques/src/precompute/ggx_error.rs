@@ -111,6 +111,72 @@ pub fn cmgen_lookup(cube: &CubeImage, d: Vec3) -> [f32; 3] {
     cube.sample_bilinear(Vec3::new(-d.z, d.y, d.x))
 }
 
+/// cmgen's `--ibl-irradiance` cube (`i_{face}`) read along our world direction `d`, as `E`:
+/// its texels hold `E / pi` (measured on the installed 1.9.25: a sky of radiance 1, stored as
+/// 1.0039 in RGBE, bakes to 1.004 on every face; a sky of `2 + x` to `2 + (2/3) n.x`, +X of
+/// ours on its +Z face as in [`cmgen_lookup`]), in [`cmgen_lookup`]'s axes.
+pub fn cmgen_irradiance_lookup(cube: &CubeImage, d: Vec3) -> [f32; 3] {
+    cmgen_lookup(cube, d).map(|v| v * std::f32::consts::PI)
+}
+
+/// The nine coefficients of cmgen's `--sh=3 --sh-irradiance` output (`--sh-output=FILE.txt`
+/// or its stdout): one `(r, g, b); // Llm, irradiance` line each, in the order L00, L1-1, L10,
+/// L11, L2-2 .. L22.
+pub fn parse_cmgen_sh(text: &str) -> Result<[[f64; 3]; 9], String> {
+    let mut out = Vec::new();
+    for (i, line) in text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
+        let inner = line
+            .split_once('(')
+            .and_then(|(_, r)| r.split_once(')'))
+            .map(|(inner, _)| inner)
+            .ok_or_else(|| format!("line {}: expected `(r, g, b)`", i + 1))?;
+        let v: Vec<f64> = inner
+            .split(',')
+            .map(|t| t.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("line {}: {e}", i + 1))?;
+        out.push(<[f64; 3]>::try_from(v).map_err(|_| format!("line {}: three numbers", i + 1))?);
+    }
+    let n = out.len();
+    <[[f64; 3]; 9]>::try_from(out).map_err(|_| format!("{n} coefficients, expected 9 (--sh=3)"))
+}
+
+/// The irradiance `E` (not `E / pi`) of cmgen's `--sh=3 --sh-irradiance` coefficients at our
+/// world direction `d`. cmgen 1.9 (`CubemapSH::computeSH(cm, 3, true)`) projects the radiance
+/// of its (mirrored) cube onto the orthonormal real SH with the Condon-Shortley phase
+/// (`CubemapSH::TSH`: `Y1-1 = -sqrt(3) y / (2 sqrt(pi))`, ...) and multiplies band `l` by the
+/// clamped cosine's `A_l = pi, 2 pi / 3, pi / 4`: the coefficients of `E`, evaluated with the
+/// same basis at cmgen's direction `s = (-d.z, d.y, d.x)` ([`cmgen_lookup`]'s axes). Measured
+/// on the installed 1.9.25: a sky of radiance 1 prints `L00 = 11.18 = pi sqrt(4 pi) x 1.0039`
+/// (the RGBE file's 1.0039), not `E / pi`'s 3.54 (later Filament scales by `1 / pi` there).
+pub fn cmgen_sh_irradiance(coeffs: &[[f64; 3]; 9], d: DVec3) -> [f64; 3] {
+    let s = DVec3::new(-d.z, d.y, d.x);
+    let k = 1.0 / (2.0 * std::f64::consts::PI.sqrt());
+    let (r3, r5, r15) = (3f64.sqrt(), 5f64.sqrt(), 15f64.sqrt());
+    let basis = [
+        k,
+        -r3 * s.y * k,
+        r3 * s.z * k,
+        -r3 * s.x * k,
+        r15 * s.y * s.x * k,
+        -r15 * s.y * s.z * k,
+        r5 * (3.0 * s.z * s.z - 1.0) * k / 2.0,
+        -r15 * s.z * s.x * k,
+        r15 * (s.x * s.x - s.y * s.y) * k / 2.0,
+    ];
+    let mut e = [0.0f64; 3];
+    for (c, b) in coeffs.iter().zip(basis) {
+        for (e, c) in e.iter_mut().zip(c) {
+            *e += c * b;
+        }
+    }
+    e
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,6 +228,51 @@ mod tests {
                 assert!(b.mean_rel > e.mean_rel, "mip {}: {b:?} vs {e:?}", level.mip);
             }
         }
+    }
+
+    #[test]
+    fn cmgen_sh_reads_as_the_irradiance_of_known_skies() {
+        // What cmgen 1.9.25 printed (`-q --sh=3 --sh-irradiance --sh-window=no`) for two
+        // 256x128 RGBE skies in our equirect convention: radiance 1 (stored as 1.0039), and
+        // (2 + x, 2 + y, 2 + z) per channel, whose irradiance is pi (2 + (2/3) n.axis).
+        const CONSTANT: &str = "\
+(11.180038452148438, 11.180038452148438, 11.180038452148438); // L00, irradiance
+(-0.000000022830323, -0.000000022830323, -0.000000022830323); // L1-1, irradiance
+( 0.000000000000000,  0.000000000000000,  0.000000000000000); // L10, irradiance
+(-0.000000249488068, -0.000000249488068, -0.000000249488068); // L11, irradiance
+( 0.000000000000000,  0.000000000000000,  0.000000000000000); // L2-2, irradiance
+(-0.000000099549361, -0.000000099549361, -0.000000099549361); // L2-1, irradiance
+( 0.000005079003586,  0.000005079003586,  0.000005079003586); // L20, irradiance
+(-0.000000000930266, -0.000000000930266, -0.000000000930266); // L21, irradiance
+(-0.000003216898676, -0.000003216898676, -0.000003216898676); // L22, irradiance
+";
+        const LINEAR: &str = "\
+(22.308412551879883, 22.400882720947266, 22.262590408325195); // L00, irradiance
+( 0.009860623627901, -4.254786491394043, -0.000303889653878); // L1-1, irradiance
+( 4.286489009857178,  0.001807892462239, -0.064216777682304); // L10, irradiance
+( 0.064481124281883,  0.000228418968618,  4.304526805877686); // L11, irradiance
+( 0.000225374125876, -0.000819199020043,  0.014129452407360); // L2-2, irradiance
+( 0.014093647710979,  0.000213312450796, -0.000166235928191); // L2-1, irradiance
+(-0.002565310103819,  0.005610645283014,  0.001536693889648); // L20, irradiance
+( 0.000038102887629, -0.000056193395721, -0.008493609726429); // L21, irradiance
+( 0.004364281427115,  0.009745229966938,  0.002772966166958); // L22, irradiance
+";
+        let pi = std::f64::consts::PI;
+        let constant = parse_cmgen_sh(CONSTANT).unwrap();
+        let linear = parse_cmgen_sh(LINEAR).unwrap();
+        for d in fibonacci_directions(50) {
+            // E / pi, or a pi too many, would be off by 68% / 214%.
+            let e = cmgen_sh_irradiance(&constant, d);
+            assert!((e[0] / (pi * 1.0039) - 1.0).abs() < 2e-3, "{d}: {e:?}");
+            // Each channel's gradient along its own world axis (a swapped or mirrored axis
+            // reads 2 - (2/3) n.axis or another axis: off by up to 50%).
+            let e = cmgen_sh_irradiance(&linear, d);
+            for (c, axis) in [d.x, d.y, d.z].into_iter().enumerate() {
+                let want = pi * (2.0 + 2.0 / 3.0 * axis);
+                assert!((e[c] / want - 1.0).abs() < 0.02, "{d} channel {c}: {e:?}");
+            }
+        }
+        assert!(parse_cmgen_sh("(1, 2, 3); // L00").is_err());
     }
 
     #[test]
