@@ -2,6 +2,10 @@
 //! split into our stages (build, link = check + prune, emit) and naga's (parse, validate, each
 //! back end). `cargo bench --bench compile` prints criterion's figures; the summary printed at
 //! the end gives our share relative to naga's parse + validate of the same output.
+//!
+//! It runs with the system allocator, as a program using the library does by default; the
+//! `shadeloom` binary uses mimalloc, so its compile times (the report's growth section) are
+//! lower than these for the same graph.
 
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use shadeloom_core::back::{self, Target};
