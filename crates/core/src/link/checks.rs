@@ -69,11 +69,20 @@ pub(crate) fn check_output(
     port: Option<&str>,
     known: &[&str],
 ) -> Result<usize, GraphError> {
-    let found = match port {
-        None => (!known.is_empty()).then_some(0),
-        Some(p) => known.iter().position(|k| *k == p),
-    };
-    found.ok_or_else(|| unknown_output(consumer, node, port, known))
+    output_index(port, known.iter().copied())
+        .ok_or_else(|| unknown_output(consumer, node, port, known))
+}
+
+/// Which of the outputs named `names` a reference to `port` means: the first when the
+/// reference names none.
+pub(crate) fn output_index<'a>(
+    port: Option<&str>,
+    mut names: impl Iterator<Item = &'a str>,
+) -> Option<usize> {
+    match port {
+        None => names.next().map(|_| 0),
+        Some(p) => names.position(|n| n == p),
+    }
 }
 
 /// The error of a reference to output `port` (the first when `None`) that `node`, whose

@@ -16,7 +16,7 @@ mod select;
 
 pub(crate) use checks::{
     check_color_output, check_input, check_output, check_param, consumer_of, find_cycle, list,
-    material_output, missing_color_output, unknown_output,
+    material_output, missing_color_output, output_index, unknown_output,
 };
 pub use select::{
     Candidate, Choice, SelectError, Selection, VariantCost, VariantRow, VariantTable,
@@ -466,11 +466,7 @@ fn output_of<'a>(
     let outputs = &source.signature.outputs;
     // The error's words (and the node's id and location) are built only when it fails: this
     // runs for every connection of the graph.
-    let found = match port.as_deref() {
-        None => (!outputs.is_empty()).then_some(0),
-        Some(p) => outputs.iter().position(|o| o.name == p),
-    };
-    let pi = match found {
+    let pi = match output_index(port.as_deref(), outputs.iter().map(|o| o.name)) {
         Some(pi) => pi,
         None => {
             let known: Vec<&str> = outputs.iter().map(|o| o.name).collect();
