@@ -189,6 +189,7 @@ impl Difference {
 pub struct Tally {
     rendered: usize,
     textured: usize,
+    controls: usize,
     failures: Vec<String>,
 }
 
@@ -212,6 +213,23 @@ impl Tally {
                 .failures
                 .push(format!("{host}: {e}; page: {}", page.display())),
         }
+    }
+
+    /// A control (a case with one convention deliberately broken): it must not match, or the
+    /// comparison cannot see that convention.
+    pub fn control(&mut self, name: &str, d: &Difference) {
+        self.controls += 1;
+        if d.worst <= TOLERANCE {
+            self.failures.push(format!(
+                "{name}: the broken convention still matches ({}); the comparison cannot see it",
+                d.worst
+            ));
+        }
+    }
+
+    /// How many controls were checked.
+    pub fn controls(&self) -> usize {
+        self.controls
     }
 
     pub fn fail(&mut self, message: String) {

@@ -18,7 +18,7 @@
 //! light conversion undone, the back faces drawn, textures uploaded with `flipY`, and the
 //! read-back left bottom row first.
 
-use super::browser::{self, Difference, Exception, SIZE, TOLERANCE};
+use super::browser::{self, Difference, Exception, SIZE};
 use super::webgl2::textures;
 use super::{compile_with, example_materials, scratch, stem};
 use glam::{Mat4, Vec3};
@@ -355,7 +355,6 @@ fn three_host_renders_like_wgpu_in_three_js() {
     assert_eq!(lines.len(), pending.len(), "one line per case: {out:.200}");
 
     let mut tally = browser::Tally::default();
-    let mut controls = 0;
     for ((case, exception, textured, html, readback), line) in pending.into_iter().zip(lines) {
         let name = case.name();
         let pixels = browser::pixels(&name, line);
@@ -371,18 +370,12 @@ fn three_host_renders_like_wgpu_in_three_js() {
         };
         println!("{}", d.report(&name));
         if case.control.is_some() {
-            if d.worst <= TOLERANCE {
-                tally.fail(format!(
-                    "{name}: the broken convention still matches ({}); the comparison cannot see it",
-                    d.worst
-                ));
-            }
-            controls += 1;
+            tally.control(&name, &d);
             continue;
         }
         tally.check("three.js", &name, &d, exception, textured, &html);
     }
-    assert_eq!(controls, 4, "every control ran");
+    assert_eq!(tally.controls(), 4, "every control ran");
     tally.finish(15, 8);
     std::fs::remove_dir_all(&dir).ok();
 }

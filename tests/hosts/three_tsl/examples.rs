@@ -4,7 +4,7 @@
 
 use super::page::{camera_json, render_in_browser, url};
 use super::{BACKENDS, three_dir};
-use crate::hosts::browser::{self, Difference, Exception, SIZE, TOLERANCE};
+use crate::hosts::browser::{self, Difference, Exception, SIZE};
 use crate::hosts::webgl2::textures;
 use crate::hosts::{compile_with, example_materials, scratch, stem};
 use glam::Vec3;
@@ -327,7 +327,6 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
     let pixels = render_in_browser(&dir, "examples", &page_cases);
 
     let mut tally = browser::Tally::default();
-    let mut controls = 0;
     for (i, case) in cases.iter().enumerate() {
         let name = format!(
             "{}{} ({}{})",
@@ -353,21 +352,15 @@ fn three_tsl_renders_like_wgpu_on_both_backends() {
         let d = Difference::between(|x, y, c| image.get_pixel(x, y).0[c], browser_pixels);
         println!("{}", d.report(&name));
         if case.control.is_some() {
-            if d.worst <= TOLERANCE {
-                tally.fail(format!(
-                    "{name}: the broken convention still matches ({}); the comparison cannot see it",
-                    d.worst
-                ));
-            }
-            controls += 1;
+            tally.control(&name, &d);
             continue;
         }
         let exception = exception_for(case);
         let html = dir.join("examples.html");
         tally.check("three-tsl", &name, &d, exception, textured[i], &html);
     }
-    if controls != 3 * BACKENDS.len() {
-        tally.fail(format!("only {controls} controls ran"));
+    if tally.controls() != 3 * BACKENDS.len() {
+        tally.fail(format!("only {} controls ran", tally.controls()));
     }
     // The examples, the flat-normals brick wall and the scene-fed hemisphere.
     let examples = example_materials().len() + 2;
