@@ -38,6 +38,7 @@ mod by_shape;
 mod checks;
 mod errors;
 mod loader;
+mod strict_ron;
 /// The RON position scanner lives below both loaders (materials and scenes).
 pub use crate::locate;
 
@@ -261,12 +262,18 @@ pub fn parse(text: &str, file: &str) -> Result<MaterialFile, MaterialError> {
 /// [`parse`] under `limits` (nesting depth). A UTF-8 byte-order mark is skipped.
 pub fn parse_with(text: &str, file: &str, limits: &Limits) -> Result<MaterialFile, MaterialError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    // Most files lie in the strict reader's subset of RON ([`strict_ron`]), which reads them
+    // in one pass. It counts the same brackets as the depth check and gives up past the same
+    // depth, so a file it reads needs no depth check; for any other file `ron` answers, and
+    // reports every error.
+    if let Some(decl) = strict_ron::from_str(text, limits.max_nesting) {
+        return Ok(decl);
+    }
     let too_deep = locate::too_deep(text, limits.max_nesting);
     parse_checked(text, file, limits, too_deep)
 }
 
-/// [`parse_with`] once the depth check's answer `too_deep` is known (it may be found on another
-/// thread while `ron` runs: `ron`'s own recursion limit keeps its descent bounded meanwhile).
+/// [`parse_with`] by `ron`, once the depth check's answer `too_deep` is known.
 fn parse_checked(
     text: &str,
     file: &str,
@@ -329,29 +336,18 @@ pub fn load_str_with(
     limits: &Limits,
 ) -> Result<Graph, MaterialErrors> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    // `ron` and the position scanner read the same text independently; a large file has them
-    // run side by side (each is about a quarter of compiling a 100,000-node chain).
+    // The reader and the position scanner read the same text independently; a large file has
+    // them run side by side.
     let failed = |e| MaterialErrors(vec![e]);
     let (decl, spans) = if text.len() >= SCAN_BESIDE_ABOVE {
         std::thread::scope(|scope| {
-            let scanned = scope.spawn(|| {
-                (
-                    locate::too_deep(text, limits.max_nesting),
-                    locate::scan(text),
-                )
-            });
-            let ron = ron_under(limits).from_str::<MaterialFile>(text);
+            let scanned = scope.spawn(|| locate::scan(text));
+            let decl = parse_with(text, file, limits);
             // The scanner does not panic on any text (its tests feed it malformed files).
-            let (too_deep, spans) = scanned
+            let spans = scanned
                 .join()
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            // The depth check's answer comes first, as when it runs before `ron`; a failure
-            // is then reported as `parse_with` reports it.
-            let decl = match (too_deep, ron) {
-                (None, Ok(decl)) => decl,
-                (too_deep, _) => parse_checked(text, file, limits, too_deep).map_err(failed)?,
-            };
-            Ok((decl, spans))
+            Ok((decl.map_err(failed)?, spans))
         })?
     } else {
         let decl = parse_with(text, file, limits).map_err(failed)?;
