@@ -387,6 +387,7 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
             "roughness": level.roughness,
             "phong_exponent": nullable(level.exponent),
             "samples": level.samples,
+            "summed": level.summed,
             "error": level.error.map(|e| json!({
                 "probes": e.probes,
                 "mean_rel": e.mean_rel,
@@ -414,7 +415,9 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         "specular": {
             "lobe": "normalised Phong (n+1)/(2 pi) max(0, R.w)^n; mip 0 is the mirror",
             "roughness_mapping": "roughness r = mip/(levels-1), alpha = r^2, n = 2/alpha^2 - 2",
-            "sampling": "importance sampled (Hammersley), filtered through a source mip pyramid",
+            "sampling": "importance sampled (Hammersley), filtered through a source mip pyramid \
+                (a cube's, or the equirect's for a lobe the cube cannot resolve); the widest \
+                lobes summed over a cube pyramid level (summed: true, samples = its texels)",
             "seconds": specular_seconds,
             "levels": levels,
         },

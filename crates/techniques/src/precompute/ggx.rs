@@ -44,13 +44,13 @@
 use glam::{DVec3, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::prefilter::{MAX_BASE_SIZE, PrefilterError};
-use super::sampling::{hammersley, orthonormal_basis};
-use crate::texture::reference::Image;
-use shadeloom_assets::env::{
-    CubeFace, CubeImage, EquirectImage, Rgb, cube_dir_to_face_uv, cube_texel_solid_angle,
-    face_point,
+use super::cube_pyramid::{
+    LobeSample, Pyramid, SourceTexel, direct_level, direct_sum, filter_texel, source_texels,
 };
+use super::prefilter::{MAX_BASE_SIZE, PrefilterError};
+use super::sampling::hammersley;
+use crate::texture::reference::Image;
+use shadeloom_assets::env::{CubeImage, EquirectImage, Rgb};
 
 /// Which perceptual roughness each mip holds (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -203,111 +203,6 @@ pub fn dfg_lut(size: usize, samples: u32) -> Image {
     }
 }
 
-/// One cube level with a one-texel border taken from the neighbouring faces.
-struct BorderedLevel {
-    size: usize,
-    /// Per face `(size + 2)^2` texels, row-major, texel (x, y) of the face at (x + 1, y + 1).
-    faces: Vec<Vec<[f32; 3]>>,
-}
-
-impl BorderedLevel {
-    fn new(cube: &CubeImage) -> Self {
-        let n = cube.size();
-        let stride = n + 2;
-        let faces = CubeFace::ALL
-            .iter()
-            .map(|&face| {
-                let mut out = vec![[0.0f32; 3]; stride * stride];
-                for j in 0..stride {
-                    for i in 0..stride {
-                        let (x, y) = (i as i64 - 1, j as i64 - 1);
-                        out[j * stride + i] =
-                            if (0..n as i64).contains(&x) && (0..n as i64).contains(&y) {
-                                cube.texel(face, x as usize, y as usize)
-                            } else {
-                                // The extended texel's centre, re-projected onto its face.
-                                let nf = n as f32;
-                                let a = 2.0 * (x as f32 + 0.5) / nf - 1.0;
-                                let b = 2.0 * (y as f32 + 0.5) / nf - 1.0;
-                                let d = face_point(face, a, b);
-                                let (f2, s2, t2) = cube_dir_to_face_uv(d);
-                                let i2 = ((s2 * nf) as usize).min(n - 1);
-                                let j2 = ((t2 * nf) as usize).min(n - 1);
-                                cube.texel(f2, i2, j2)
-                            };
-                    }
-                }
-                out
-            })
-            .collect();
-        BorderedLevel { size: n, faces }
-    }
-
-    /// Bilinear lookup along `d` (need not be unit).
-    #[inline]
-    fn sample(&self, d: Vec3) -> Vec3 {
-        let (face, s, t) = cube_dir_to_face_uv(d);
-        let n = self.size as f32;
-        let stride = self.size + 2;
-        let (px, py) = (s * n + 0.5, t * n + 0.5);
-        // px, py >= 0.5 (s, t in [0, 1]): truncation is the floor, without the libm call
-        // `floor` is on targets without SSE4.1 (once per tap).
-        let (x0, y0) = ((px as usize) as f32, (py as usize) as f32);
-        let (fx, fy) = (px - x0, py - y0);
-        let (x0, y0) = ((x0 as usize).min(self.size), (y0 as usize).min(self.size));
-        let texels = &self.faces[face.index()];
-        let at = |x: usize, y: usize| Vec3::from_array(texels[y * stride + x]);
-        let top = at(x0, y0).lerp(at(x0 + 1, y0), fx);
-        let bottom = at(x0, y0 + 1).lerp(at(x0 + 1, y0 + 1), fx);
-        top.lerp(bottom, fy)
-    }
-}
-
-/// 2x2 box average of a cube level (the pyramid's next level).
-fn downsample(cube: &CubeImage) -> Option<CubeImage> {
-    let n = cube.size();
-    if n < 2 {
-        return None;
-    }
-    let h = n / 2;
-    Some(CubeImage::from_texel_fn(h, |face, x, y| {
-        let mut acc = [0.0f32; 3];
-        for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-            let t = cube.texel(face, 2 * x + dx, 2 * y + dy);
-            for (a, t) in acc.iter_mut().zip(t) {
-                *a += 0.25 * t;
-            }
-        }
-        acc
-    }))
-}
-
-/// The source pyramid, bordered, read trilinearly.
-struct Pyramid {
-    levels: Vec<BorderedLevel>,
-}
-
-impl Pyramid {
-    fn new(base: &CubeImage) -> Self {
-        let mut cubes = vec![base.clone()];
-        while let Some(next) = cubes.last().and_then(downsample) {
-            cubes.push(next);
-        }
-        Pyramid {
-            levels: cubes.iter().map(BorderedLevel::new).collect(),
-        }
-    }
-}
-
-/// One sample of a level's lobe, shared by all its texels.
-struct LobeSample {
-    l: Vec3,
-    weight: f32,
-    l0: usize,
-    l1: usize,
-    frac: f32,
-}
-
 fn lobe(
     alpha: f32,
     samples: u32,
@@ -317,7 +212,6 @@ fn lobe(
 ) -> Vec<LobeSample> {
     let alpha = f64::from(alpha);
     let a2 = alpha * alpha;
-    let omega_p = 4.0 * std::f64::consts::PI / (6.0 * (base_size * base_size) as f64);
     let mut out = Vec::with_capacity(samples as usize);
     for i in 0..samples {
         let (u1, u2) = hammersley(i, samples);
@@ -329,38 +223,20 @@ fn lobe(
         let l = DVec3::new(2.0 * h.z * h.x, 2.0 * h.z * h.y, nol);
         let pdf = distribution_f64(h.z, a2) / 4.0;
         let omega_s = 1.0 / (f64::from(samples) * pdf.max(1e-300));
-        let lod = (0.5 * (omega_s / omega_p).log2()) as f32 + bias;
-        let lod = lod.clamp(0.0, max_level as f32);
-        let l0 = lod.floor() as usize;
-        out.push(LobeSample {
-            l: l.as_vec3(),
-            weight: nol as f32,
-            l0,
-            l1: (l0 + 1).min(max_level),
-            frac: lod - l0 as f32,
-        });
+        out.push(LobeSample::new(
+            l.as_vec3(),
+            nol as f32,
+            omega_s,
+            base_size,
+            max_level,
+            bias,
+        ));
     }
     let total: f32 = out.iter().map(|s| s.weight).sum();
     for s in &mut out {
         s.weight /= total.max(1e-30);
     }
     out
-}
-
-fn filter_texel(pyramid: &Pyramid, n: Vec3, lobe: &[LobeSample]) -> Rgb {
-    let (t, b) = orthonormal_basis(n);
-    let mut acc = Vec3::ZERO;
-    for s in lobe {
-        let d = t * s.l.x + b * s.l.y + n * s.l.z;
-        let c0 = pyramid.levels[s.l0].sample(d);
-        let c = if s.frac > 0.0 && s.l1 != s.l0 {
-            c0.lerp(pyramid.levels[s.l1].sample(d), s.frac)
-        } else {
-            c0
-        };
-        acc += c * s.weight;
-    }
-    acc.to_array()
 }
 
 fn check(opts: &GgxOptions) -> Result<(), PrefilterError> {
@@ -406,7 +282,8 @@ pub fn prefilter_ggx_cube(base: &CubeImage, opts: &GgxOptions) -> Result<GgxCube
             continue;
         }
         let alpha = roughness * roughness;
-        if let Some(p) = direct_level(alpha, opts.samples, base.size(), max_level) {
+        let peak_pdf = distribution_f64(1.0, f64::from(alpha * alpha)) / 4.0;
+        if let Some(p) = direct_level(peak_pdf, opts.samples, base.size(), max_level) {
             let source = source_texels(&pyramid.levels[p]);
             let a2 = alpha * alpha;
             let cube = CubeImage::from_fn(size, |d| direct_texel(&source, d.normalize(), a2));
@@ -434,65 +311,13 @@ pub fn prefilter_ggx_cube(base: &CubeImage, opts: &GgxOptions) -> Result<GgxCube
     Ok(GgxCube { levels })
 }
 
-/// The pyramid level a lobe of `alpha` is summed over instead of sampled, if any: the level
-/// its filtered importance samples read at the lobe's peak (the finest they read, without the
-/// LOD bias, which is the sampled filter's own), when its `6 m^2` texels are no more than the
-/// `4 samples` texel reads of the sampled filter.
-fn direct_level(alpha: f32, samples: u32, base_size: usize, max_level: usize) -> Option<usize> {
-    let a2 = f64::from(alpha * alpha);
-    let peak_pdf = distribution_f64(1.0, a2) / 4.0;
-    let omega_p = 4.0 * std::f64::consts::PI / (6.0 * (base_size * base_size) as f64);
-    let omega_s = 1.0 / (f64::from(samples) * peak_pdf.max(1e-300));
-    let lod = (0.5 * (omega_s / omega_p).log2()) as f32;
-    let level = lod.clamp(0.0, max_level as f32).floor() as usize;
-    let m = (base_size >> level.min(63)).max(1);
-    (6 * m * m <= 4 * samples as usize).then_some(level)
-}
-
-/// A source texel: its centre direction (unit), radiance and solid angle.
-struct SourceTexel {
-    dir: Vec3,
-    radiance: Vec3,
-    omega: f32,
-}
-
-/// Every texel of a bordered level (its interior).
-fn source_texels(level: &BorderedLevel) -> Vec<SourceTexel> {
-    let n = level.size;
-    let stride = n + 2;
-    let mut out = Vec::with_capacity(6 * n * n);
-    for face in CubeFace::ALL {
-        let texels = &level.faces[face.index()];
-        for y in 0..n {
-            for x in 0..n {
-                let a = 2.0 * (x as f32 + 0.5) / n as f32 - 1.0;
-                let b = 2.0 * (y as f32 + 0.5) / n as f32 - 1.0;
-                out.push(SourceTexel {
-                    dir: face_point(face, a, b).normalize(),
-                    radiance: Vec3::from_array(texels[(y + 1) * stride + x + 1]),
-                    omega: cube_texel_solid_angle(n, x, y) as f32,
-                });
-            }
-        }
-    }
-    out
-}
-
 /// `sum L D(h) N.l dw / sum D(h) N.l dw` over `source` for `N = V = r` (the module's LD).
 fn direct_texel(source: &[SourceTexel], r: Vec3, a2: f32) -> Rgb {
-    let (mut acc, mut total) = (Vec3::ZERO, 0.0f32);
-    for t in source {
-        let nol = r.dot(t.dir);
-        if nol <= 0.0 {
-            continue;
-        }
-        let noh = (r + t.dir).normalize().dot(r);
+    direct_sum(source, r, |nol, l| {
+        let noh = (r + l).normalize().dot(r);
         let f = noh * noh * (a2 - 1.0) + 1.0;
-        let w = a2 / (std::f32::consts::PI * f * f) * nol * t.omega;
-        acc += t.radiance * w;
-        total += w;
-    }
-    (acc / total.max(1e-30)).to_array()
+        a2 / (std::f32::consts::PI * f * f) * nol
+    })
 }
 
 /// A mirror level smaller than the base: the pyramid level of that size.
@@ -540,22 +365,6 @@ mod tests {
             crate::precompute::bundled::assert_constant(&level.cube, [2.0, 1.0, 0.5]);
         }
         assert!(prefilter_ggx_cube(&base, &GgxOptions { samples: 0, ..opts }).is_err());
-    }
-
-    #[test]
-    fn bordered_bilinear_matches_the_seamless_cpu_sampler() {
-        let cube = CubeImage::from_fn(8, |d| [d.x + 1.0, d.y * d.y, (d.z * 3.0).sin() + 1.0]);
-        let bordered = BorderedLevel::new(&cube);
-        let mut worst = 0.0f32;
-        for i in 0..500 {
-            let t = i as f32 * 0.37;
-            let d =
-                Vec3::new(t.sin() * (t * 0.7).cos(), (t * 1.3).cos(), t.cos() * 0.8).normalize();
-            let a = Vec3::from_array(cube.sample_bilinear(d));
-            let b = bordered.sample(d);
-            worst = worst.max((a - b).abs().max_element());
-        }
-        assert!(worst < 1e-5, "{worst}");
     }
 
     #[test]

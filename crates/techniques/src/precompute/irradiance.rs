@@ -188,13 +188,50 @@ impl RadianceSamples {
 
     /// Brute-force Phong-lobe prefilter at reflection direction `r`:
     /// `integral L(w) (e + 1) / (2 pi) max(0, r . w)^e dw` (the lobe integrates to 1).
+    /// Directions where `(r . w)^e < 2^-100` (8e-31 of the peak) count as 0, and `(r . w)^e`
+    /// is [`pow_unit`] (a few f32 ulp; `powf` was a library call per texel, and a slow one
+    /// where it underflowed: 2/3 of the lights' cost in the Phong bake).
     pub fn phong_lobe(&self, r: Vec3, exponent: f32) -> [f64; 3] {
         let norm = (exponent as f64 + 1.0) / (2.0 * std::f64::consts::PI);
-        let s = self.weighted_sum(r.normalize_or(Vec3::Y), |c| {
-            if c > 0.0 { c.powf(exponent) } else { 0.0 }
-        });
+        let r = r.normalize_or(Vec3::Y);
+        let s = if exponent > 0.0 {
+            let cut = (-100.0 / exponent).exp2();
+            self.weighted_sum(r, |c| if c > cut { pow_unit(c, exponent) } else { 0.0 })
+        } else {
+            self.weighted_sum(r, |c| if c > 0.0 { 1.0 } else { 0.0 })
+        };
         s.map(|v| v * norm)
     }
+}
+
+/// `c^e` for `c` in [2^-126, 1] and `e >= 0` with `c^e >= 2^-126`, as `exp2(e log2 c)` by series
+/// (log2: `2 atanh(s) / ln 2`, `s = (m - 1) / (m + 1)` over the mantissa `m` in
+/// [sqrt(1/2), sqrt(2)), to `s^9`, |s| <= 0.172, truncation 3e-10; exp2 of the fraction in
+/// [-1/2, 1/2] by Taylor to degree 7, truncation 5e-9): within a few f32 ulp of `powf` plus
+/// `e` times the rounding of `log2 c` (4e-6 relative at `c^e = 2^-100`). No branch and no
+/// library call, so the loops calling it vectorise. Inputs outside the range are clamped.
+#[inline(always)]
+pub(crate) fn pow_unit(c: f32, e: f32) -> f32 {
+    let bits = c.clamp(f32::MIN_POSITIVE, 1.0).to_bits();
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let high = m > std::f32::consts::SQRT_2;
+    let m = if high { 0.5 * m } else { m };
+    let k = ((bits >> 23) as i32 - 127 + i32::from(high)) as f32;
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    let series = 1.0 + s2 * (1.0 / 3.0 + s2 * (1.0 / 5.0 + s2 * (1.0 / 7.0 + s2 * (1.0 / 9.0))));
+    let log2 = k + 2.0 * std::f32::consts::LOG2_E * s * series;
+    let x = (e * log2).clamp(-126.0, 0.0);
+    // x <= 0: truncating x - 1/2 rounds to the nearest integer, the fraction is in [-1/2, 1/2].
+    let i = (x - 0.5) as i32;
+    let t = (x - i as f32) * std::f32::consts::LN_2;
+    let p = 1.0
+        + t * (1.0
+            + t * (0.5
+                + t * (1.0 / 6.0
+                    + t * (1.0 / 24.0
+                        + t * (1.0 / 120.0 + t * (1.0 / 720.0 + t * (1.0 / 5040.0)))))));
+    p * f32::from_bits(((i + 127) as u32) << 23)
 }
 
 /// The residual [`irradiance_cube`] convolves is never halved below this width (2.8 degree
@@ -375,5 +412,25 @@ mod tests {
                 assert!((a[0] - b[0]).abs() < 1e-3 * a[0], "{face:?} {a:?} {b:?}");
             }
         }
+    }
+
+    #[test]
+    fn pow_unit_matches_powf_over_the_range_phong_lobe_uses() {
+        // Every exponent the Phong chains use and a few more, cosines from the cut to 1.
+        let mut worst = 0.0f64;
+        for e in [
+            0.25f32, 1.0, 2.9, 8.125, 13.4, 76.125, 160.0, 510.0, 1248.0, 5000.0,
+        ] {
+            // (The cut underflows f32 below e = 0.8: there the cosines start at 1e-30.)
+            let lo = (-100.0 / e).exp2().max(1e-30);
+            for i in 0..=2000 {
+                let c = lo + (1.0 - lo) * i as f32 / 2000.0;
+                let want = f64::from(c).powf(f64::from(e));
+                let got = f64::from(pow_unit(c, e));
+                worst = worst.max((got - want).abs() / want);
+            }
+        }
+        assert!(worst < 2e-5, "{worst}");
+        assert_eq!(pow_unit(1.0, 160.0), 1.0);
     }
 }

@@ -226,14 +226,24 @@ pub fn extract_lights(env: &EquirectImage, opts: &LightOptions) -> Extraction {
 /// The luminance below which half the sphere's solid angle lies.
 fn weighted_median(env: &EquirectImage, lum: &[f64]) -> f64 {
     let w = env.width();
-    let mut order: Vec<usize> = (0..lum.len()).collect();
-    order.sort_by(|&a, &b| lum[a].total_cmp(&lum[b]));
+    // Per-row solid angles once; (luminance, row) pairs sorted in place (an index sort read
+    // `lum` out of order, and the solid angle took two `sin` per texel). Unstable: texels of
+    // equal luminance give the same answer in any order.
+    let rows: Vec<f64> = (0..env.height())
+        .map(|y| env.texel_solid_angle(y))
+        .collect();
+    let mut order: Vec<(f64, u32)> = lum
+        .iter()
+        .enumerate()
+        .map(|(i, &l)| (l, (i / w) as u32))
+        .collect();
+    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let half = 2.0 * std::f64::consts::PI;
     let mut acc = 0.0;
-    for i in order {
-        acc += env.texel_solid_angle(i / w);
+    for (l, y) in order {
+        acc += rows[y as usize];
         if acc >= half {
-            return lum[i];
+            return l;
         }
     }
     lum.iter().copied().fold(0.0, f64::max)

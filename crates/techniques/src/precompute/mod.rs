@@ -34,6 +34,7 @@
 //! * Radiance is linear, RGB, `f32` per channel in storage; sums are accumulated in `f64`.
 
 pub mod ao;
+pub(crate) mod cube_pyramid;
 pub mod diffuse_error;
 pub mod ggx;
 pub mod ggx_error;

@@ -16,11 +16,37 @@
 //! # Sampling
 //!
 //! Each texel takes `samples` directions from the lobe itself (pdf = D, so the estimator is a
-//! plain average), placed on a Hammersley set, and reads the source through a solid-angle
-//! weighted mip pyramid at the level whose texel matches the sample's share of the lobe
-//! ("filtered importance sampling", Krivanek & Colbert 2008: `lod = 0.5 log2(omega_s / omega_p)`,
-//! here without their +1 bias). This trades a little extra blur for far less noise. The error against the brute-force
-//! convolution of the full-resolution source is measured on probe texels and returned.
+//! plain average), placed on a Hammersley set, and reads the source through a mip pyramid at
+//! the level whose texel matches the sample's share of the lobe ("filtered importance
+//! sampling", Krivanek & Colbert 2008: `lod = 0.5 log2(omega_s / omega_p)`, here without their
+//! +1 bias). This trades a little extra blur for far less noise. The lobe is the same around
+//! every texel's direction, so its samples (direction in the lobe's frame, weight, mip pair)
+//! are computed once per level and only rotated per texel. The source, per level:
+//! * **the cube pyramid** ([`super::cube_pyramid`], GGX's): the source resampled once to a cube
+//!   (the smallest power of two a side whose texel resolves the sharpest lobe, but none finer
+//!   than the source's texel, a quarter of its width: 256 for a 1024 x 512 source at n = 160
+//!   and 512 samples), box-filtered into a bordered pyramid and read trilinearly (two bilinear
+//!   taps, a few divisions, no trigonometry) when that cube's texel is no larger than the share
+//!   of the lobe's peak sample (`omega_p <= 2 pi / (samples (n + 1))`): a coarser texel would
+//!   blur the lobe. (Reading only the level nearest each sample's lod cut the bake's CPU time
+//!   by a quarter on courtyard, but sunrise's n = 13.4 level then failed the sun test's 5% max
+//!   error: 5.31%.)
+//! * **the equirect pyramid** (solid-angle weighted, level 0 the source itself, `omega_p` the
+//!   texel at the sample's latitude) for a lobe sharper than that (n = 510 at 512 samples on a
+//!   256 x 128 source): full resolution, but two `atan2`/`asin` and eight taps per sample;
+//! * **a direct sum** for the widest lobes (n = 0 and near it): where the cube level the peak
+//!   sample reads has no more texels than the `4 samples` taps of the sampled filter, every
+//!   texel of that level is weighted by `max(0, R . w)^n` times its solid angle (exact
+//!   quadrature of the box-filtered source, no sampling noise; same cost or less).
+//!
+//! The error against the brute-force convolution of the full-resolution source is measured on
+//! probe texels and returned.
+//!
+//! # Cost
+//! `6 size_k^2 x samples` lobe samples per sampled mip (one bilinear tap each on the cube
+//! pyramid, eight and two inverse trigonometric calls on the equirect one), plus the lights
+//! below per texel. Courtyard 1024 x 512 at
+//! base 128, 4 levels, 512 samples: measured in `docs/ibl_vs_cmgen.md`.
 //!
 //! # Suns
 //!
@@ -35,6 +61,9 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
+use super::cube_pyramid::{
+    LobeSample, Pyramid, direct_level, direct_sum, filter_texel, source_texels,
+};
 use super::irradiance::{RadianceSamples, progress_bar};
 use super::lights::{LightOptions, extract_lights, luminance};
 use super::sampling::{SplitMix64, hammersley, orthonormal_basis};
@@ -120,8 +149,11 @@ pub struct PrefilterLevel {
     pub roughness: f32,
     /// Infinite for the mirror level.
     pub exponent: f32,
-    /// Lobe samples per texel (0 for the mirror level, which is resampled, not integrated).
+    /// Lobe samples per texel (0 for the mirror level, which is resampled, not integrated; for
+    /// a level summed directly, the source texels summed).
     pub samples: u32,
+    /// Summed over a cube pyramid level instead of sampled (module docs).
+    pub summed: bool,
     pub error: Option<LevelError>,
     pub cube: CubeImage,
 }
@@ -172,13 +204,13 @@ impl EquirectPyramid {
 
 /// One lobe sample around +Z, shared by every texel of a level (the Hammersley set is the same
 /// for all of them; only the frame rotates).
-struct LobeSample {
+struct EquirectSample {
     local: Vec3,
     /// `0.5 * log2(omega_s)` with `omega_s = 1 / (N pdf)`, the sample's share of the lobe.
     half_log2_omega: f32,
 }
 
-fn lobe_samples(exponent: f32, samples: u32) -> Vec<LobeSample> {
+fn lobe_samples(exponent: f32, samples: u32) -> Vec<EquirectSample> {
     let inv_e1 = 1.0 / (exponent + 1.0);
     let norm = (exponent + 1.0) / std::f32::consts::TAU;
     (0..samples)
@@ -189,7 +221,7 @@ fn lobe_samples(exponent: f32, samples: u32) -> Vec<LobeSample> {
             let (sp, cp) = (std::f32::consts::TAU * u2).sin_cos();
             let pdf = norm * cos_t.powf(exponent);
             let omega_s = 1.0 / (samples as f32 * pdf.max(1e-30));
-            LobeSample {
+            EquirectSample {
                 local: Vec3::new(sin_t * cp, sin_t * sp, cos_t),
                 half_log2_omega: 0.5 * omega_s.log2(),
             }
@@ -198,7 +230,7 @@ fn lobe_samples(exponent: f32, samples: u32) -> Vec<LobeSample> {
 }
 
 /// Importance-sampled Phong-lobe integral at direction `r`.
-fn filtered_lobe(pyramid: &EquirectPyramid, r: Vec3, lobe: &[LobeSample]) -> Rgb {
+fn filtered_lobe(pyramid: &EquirectPyramid, r: Vec3, lobe: &[EquirectSample]) -> Rgb {
     let (t, b) = orthonormal_basis(r);
     let mut acc = [0.0f64; 3];
     for s in lobe {
@@ -244,45 +276,60 @@ fn prefilter_with(
     // The sun filtered through the pyramid is where the sampling errs most (a 1/2^lod-texel
     // source smeared over a coarse texel, the lobe edge grazing it): it is integrated exactly
     // instead, texel by texel, and the pyramid holds the rest.
-    let (pyramid, lights) = if take_out_lights {
+    let (source, lights) = if take_out_lights {
         let ex = extract_lights(env, &LightOptions::compact());
         let lights = RadianceSamples::from_difference(env, &ex.residual);
-        (EquirectPyramid::new(ex.residual), lights)
+        (ex.residual, lights)
     } else {
-        (
-            EquirectPyramid::new(env.clone()),
-            RadianceSamples::from_difference(env, env),
-        )
+        (env.clone(), RadianceSamples::from_difference(env, env))
     };
     let reference = (opts.error_probes > 0).then(|| RadianceSamples::from_equirect(env));
     let sizes: Vec<usize> = (0..opts.levels)
         .map(|k| (opts.base_size >> k.min(63)).max(1))
         .collect();
+    let exponents: Vec<f32> = (0..opts.levels)
+        .map(|mip| match mip {
+            0 => f32::INFINITY,
+            _ => roughness_to_phong_exponent(mip as f32 / (opts.levels - 1) as f32),
+        })
+        .collect();
+    let sharpest = exponents
+        .iter()
+        .copied()
+        .filter(|n| n.is_finite())
+        .fold(0.0, f32::max);
+    let face = source_cube_size(source.width(), opts.base_size, opts.samples, sharpest);
+    let cube = Pyramid::new(&source.to_cube(face));
+    let max_level = cube.levels.len() - 1;
+    let sharp = |n: f32| n.is_finite() && !cube_resolves(n, opts.samples, face);
+    // The equirect pyramid only where a lobe is too sharp for the cube (it takes the source).
+    let equirect = exponents
+        .iter()
+        .any(|&n| sharp(n))
+        .then(|| EquirectPyramid::new(source));
     let total: usize = sizes.iter().skip(1).map(|s| 6 * s * s).sum();
     let bar = progress_bar(opts.progress, total as u64, "specular prefilter");
     let mut levels = Vec::with_capacity(opts.levels);
-    for (mip, &size) in sizes.iter().enumerate() {
+    for (mip, (&size, &exponent)) in sizes.iter().zip(&exponents).enumerate() {
         let roughness = if opts.levels > 1 {
             mip as f32 / (opts.levels - 1) as f32
         } else {
             0.0
         };
-        let exponent = roughness_to_phong_exponent(roughness);
-        if mip == 0 || exponent.is_infinite() {
+        if exponent.is_infinite() {
             levels.push(PrefilterLevel {
                 mip,
                 size,
                 roughness,
                 exponent: f32::INFINITY,
                 samples: 0,
+                summed: false,
                 error: None,
                 cube: env.to_cube(size),
             });
             continue;
         }
-        let lobe = lobe_samples(exponent, opts.samples);
-        let cube = CubeImage::from_fn(size, |r| {
-            let mut v = filtered_lobe(&pyramid, r, &lobe);
+        let with_lights = |r: Vec3, mut v: Rgb| {
             if !lights.is_empty() {
                 let exact = lights.phong_lobe(r, exponent);
                 for c in 0..3 {
@@ -291,7 +338,38 @@ fn prefilter_with(
             }
             bar.inc(1);
             v
-        });
+        };
+        let peak_pdf = f64::from(exponent + 1.0) / std::f64::consts::TAU;
+        let direct = direct_level(peak_pdf, opts.samples, face, max_level);
+        let (cube, samples, summed) = match (&equirect, direct) {
+            (_, Some(p)) => {
+                let texels = source_texels(&cube.levels[p]);
+                let lobe = |cos: f32, _| {
+                    if exponent > 0.0 {
+                        cos.powf(exponent)
+                    } else {
+                        1.0
+                    }
+                };
+                let out = CubeImage::from_fn(size, |r| {
+                    let r = r.normalize();
+                    with_lights(r, direct_sum(&texels, r, lobe))
+                });
+                (out, texels.len() as u32, true)
+            }
+            (Some(pyramid), None) if sharp(exponent) => {
+                let lobe = lobe_samples(exponent, opts.samples);
+                let out =
+                    CubeImage::from_fn(size, |r| with_lights(r, filtered_lobe(pyramid, r, &lobe)));
+                (out, opts.samples, false)
+            }
+            _ => {
+                let lobe = cube_lobe(exponent, opts.samples, face, max_level);
+                let out =
+                    CubeImage::from_fn(size, |r| with_lights(r, filter_texel(&cube, r, &lobe)));
+                (out, opts.samples, false)
+            }
+        };
         let error = reference
             .as_ref()
             .map(|refs| measure_error(&cube, refs, exponent, opts.error_probes, mip as u64));
@@ -300,13 +378,54 @@ fn prefilter_with(
             size,
             roughness,
             exponent,
-            samples: opts.samples,
+            samples,
+            summed,
             error,
             cube,
         });
     }
     bar.finish_and_clear();
     Ok(PrefilteredCube { levels })
+}
+
+/// Face size of the cube the lobes are sampled from (module docs): the smallest power of two
+/// whose texel resolves the sharpest lobe (exponent `sharpest`, `samples` samples), but no
+/// finer than the source's own texel (the power of two at least a quarter of its width, about
+/// an equator texel), and at least the chain's base size.
+fn source_cube_size(source_width: usize, base_size: usize, samples: u32, sharpest: f32) -> usize {
+    let share = std::f64::consts::TAU / (f64::from(samples) * f64::from(sharpest.max(0.0) + 1.0));
+    let need = (4.0 * std::f64::consts::PI / (6.0 * share)).sqrt().ceil() as usize;
+    let source = (source_width / 4).max(1).next_power_of_two();
+    need.max(1)
+        .next_power_of_two()
+        .min(source)
+        .min(MAX_BASE_SIZE)
+        .max(base_size)
+}
+
+/// Whether a cube of `face` texels a side resolves the Phong lobe of exponent `n` sampled
+/// `samples` times: its mean texel is no larger than the peak sample's share of the lobe.
+fn cube_resolves(n: f32, samples: u32, face: usize) -> bool {
+    let peak_share = std::f64::consts::TAU / (f64::from(samples) * f64::from(n + 1.0));
+    super::cube_pyramid::base_texel_solid_angle(face) <= peak_share
+}
+
+/// The level's lobe samples for the cube pyramid (pdf = D, weight 1 / samples).
+fn cube_lobe(exponent: f32, samples: u32, face: usize, max_level: usize) -> Vec<LobeSample> {
+    let e = f64::from(exponent);
+    let norm = (e + 1.0) / std::f64::consts::TAU;
+    (0..samples)
+        .map(|i| {
+            let (u1, u2) = hammersley(i, samples);
+            let cos_t = f64::from(u1).powf(1.0 / (e + 1.0));
+            let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+            let (sp, cp) = (std::f64::consts::TAU * f64::from(u2)).sin_cos();
+            let pdf = norm * cos_t.powf(e);
+            let omega_s = 1.0 / (f64::from(samples) * pdf.max(1e-300));
+            let local = Vec3::new((sin_t * cp) as f32, (sin_t * sp) as f32, cos_t as f32);
+            LobeSample::new(local, 1.0 / samples as f32, omega_s, face, max_level, 0.0)
+        })
+        .collect()
 }
 
 /// Compares `probes` deterministic texels of `cube` with the brute-force convolution.
@@ -344,146 +463,5 @@ fn measure_error(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::precompute::bundled::hdri;
-
-    #[test]
-    fn roughness_mapping_round_trips_and_hits_the_documented_values() {
-        assert!(roughness_to_phong_exponent(0.0).is_infinite());
-        assert_eq!(roughness_to_phong_exponent(1.0), 0.0);
-        assert!((roughness_to_phong_exponent(0.4) - 76.125).abs() < 0.01);
-        for r in [0.05f32, 0.2, 0.5, 0.9, 1.0] {
-            let back = phong_exponent_to_roughness(roughness_to_phong_exponent(r));
-            assert!((back - r).abs() < 1e-4, "{r} -> {back}");
-        }
-        // Exponents from the lecture: 50 and 100.
-        assert!((phong_exponent_to_roughness(50.0) - 0.44285).abs() < 1e-3);
-        assert!((phong_exponent_to_roughness(100.0) - 0.37420).abs() < 1e-3);
-        assert_eq!(phong_exponent_to_roughness(-1.0), 1.0);
-        assert_eq!(phong_exponent_to_roughness(f32::INFINITY), 0.0);
-    }
-
-    #[test]
-    fn constant_environment_stays_constant_at_every_level() {
-        let env = EquirectImage::from_fn(64, 32, |_| [2.0, 1.0, 0.5]);
-        let opts = PrefilterOptions {
-            base_size: 16,
-            levels: 4,
-            samples: 32,
-            error_probes: 0,
-            progress: false,
-        };
-        let pre = prefilter_specular(&env, &opts).expect("bake");
-        assert_eq!(pre.levels.len(), 4);
-        assert_eq!(
-            pre.levels.iter().map(|l| l.size).collect::<Vec<_>>(),
-            vec![16, 8, 4, 2]
-        );
-        for level in &pre.levels {
-            crate::precompute::bundled::assert_constant(&level.cube, [2.0, 1.0, 0.5]);
-        }
-        assert!(prefilter_specular(&env, &PrefilterOptions { samples: 0, ..opts }).is_err());
-    }
-
-    #[test]
-    fn suns_are_integrated_exactly_in_the_rough_mips() {
-        // The issue's case: sunrise (sun ~8300 x the median), 128-texel mip 0, 6 levels, 512
-        // samples; every texel of mips 3-5 against the brute-force lobe of the same image.
-        let env = hdri("sunrise");
-        let opts = PrefilterOptions {
-            base_size: 128,
-            levels: 6,
-            samples: 512,
-            error_probes: 0,
-            progress: false,
-        };
-        let reference = RadianceSamples::from_equirect(&env);
-        let errors = |pre: &PrefilteredCube, mip: usize| {
-            let level = &pre.levels[mip];
-            let size = level.cube.size();
-            let errs: Vec<f64> = CubeFace::ALL
-                .par_iter()
-                .flat_map_iter(|&face| {
-                    let reference = &reference;
-                    (0..size * size).map(move |i| {
-                        let (x, y) = (i % size, i / size);
-                        let r = level.cube.texel_dir(face, x, y);
-                        let truth = luminance(reference.phong_lobe(r, level.exponent));
-                        let got = luminance(level.cube.texel(face, x, y).map(f64::from));
-                        (got - truth).abs() / truth.max(1e-30)
-                    })
-                })
-                .collect();
-            let mean = errs.iter().sum::<f64>() / errs.len() as f64;
-            (mean, errs.iter().copied().fold(0.0, f64::max))
-        };
-        let plain = prefilter_with(&env, &opts, false).expect("bake");
-        let lit = prefilter_specular(&env, &opts).expect("bake");
-        // (mean, max) limits with the sun integrated exactly: measured, rounded up.
-        let limits = [(3, 0.0075, 0.05), (4, 0.0075, 0.06), (5, 0.005, 0.05)];
-        for (mip, mean, max) in limits {
-            let (pm, px) = errors(&plain, mip);
-            let (lm, lx) = errors(&lit, mip);
-            println!(
-                "sunrise mip {mip} (n = {:.1}): filtered IS mean {:.2}% max {:.2}%; sun exact mean {:.2}% max {:.2}%",
-                lit.levels[mip].exponent,
-                100.0 * pm,
-                100.0 * px,
-                100.0 * lm,
-                100.0 * lx
-            );
-            assert!(lm <= mean && lx <= max, "mip {mip}: {lm} {lx}");
-            // The plain sampling is what the issue measured; it fails these limits.
-            assert!(pm > mean || px > max, "mip {mip}: {pm} {px}");
-        }
-    }
-
-    #[test]
-    fn importance_sampled_levels_match_brute_force_on_real_hdris() {
-        // name, then (mean, max) limits for mips 1..=4 (n = 510, 30, 4.3, 0): the measured
-        // values printed below rounded up to the next 0.5 / 1 percentage point. Mip 1's lobe
-        // is only ~2 source texels wide at 256x128, so its reference is itself coarse.
-        let cases: [(&str, [(f64, f64); 4]); 2] = [
-            (
-                "courtyard",
-                [(0.015, 0.11), (0.02, 0.12), (0.03, 0.20), (0.01, 0.02)],
-            ),
-            (
-                "city",
-                [(0.005, 0.02), (0.01, 0.06), (0.025, 0.17), (0.055, 0.20)],
-            ),
-        ];
-        for (name, limits) in cases {
-            let env = hdri(name);
-            let opts = PrefilterOptions {
-                base_size: 32,
-                levels: 5,
-                samples: 512,
-                error_probes: 24,
-                progress: false,
-            };
-            let pre = prefilter_specular(&env, &opts).expect("bake");
-            assert!(pre.levels[0].error.is_none() && pre.levels[0].samples == 0);
-            for (level, (mean, max)) in pre.levels[1..].iter().zip(limits) {
-                let e = level.error.expect("probes requested");
-                println!(
-                    "{name}_256x128 mip {} r={:.2} n={:.1}: mean {:.2}% max {:.2}% ({} samples, {} probes)",
-                    level.mip,
-                    level.roughness,
-                    level.exponent,
-                    100.0 * e.mean_rel,
-                    100.0 * e.max_rel,
-                    level.samples,
-                    e.probes
-                );
-                assert_eq!((e.probes, level.samples), (24, 512));
-                assert!(
-                    e.mean_rel <= mean && e.max_rel <= max,
-                    "{name} mip {}: {e:?}",
-                    level.mip
-                );
-            }
-        }
-    }
-}
+#[path = "prefilter_tests.rs"]
+mod tests;
