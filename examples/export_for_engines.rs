@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             host.clone(),
         ) {
             Ok(compiled) => compiled,
-            // A host that cannot feed what the graph reads (bevy: a per-vertex occlusion).
+            // A host that cannot feed what the graph reads (bevy-lit: a per-vertex occlusion).
             Err(e) => {
                 eprintln!("{}: skipped: {e}", host.name());
                 continue;

@@ -16,7 +16,7 @@
 
 use super::{compile_with, example_materials, scratch, stem};
 use shadeloom_core::host::bevy::{self as bevy_host, BevyBindingKind};
-use shadeloom_core::{Attribute, CompileError, GraphError, TextureDimension};
+use shadeloom_core::{Attribute, TextureDimension};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -374,10 +374,12 @@ pub(super) fn texts(m: &shadeloom_core::CompiledMaterial) -> (String, String) {
     (by("wesl"), by("rs"))
 }
 
-/// What cannot reach a Bevy fragment (the per-vertex occlusion) is an error naming the node,
-/// at its RON position.
+/// The per-vertex occlusion reaches a Bevy material through the host's own vertex stage (the
+/// plugin's occlusion attribute at `OCCLUSION_LOCATION`) when the mesh carries it; for Bevy's
+/// plain meshes (`mesh_attributes`) the nodes specialize without it and Bevy's vertex shader
+/// stays (control).
 #[test]
-fn bevy_host_names_the_node_it_cannot_feed() {
+fn bevy_host_reads_the_occlusion_in_its_own_vertex_stage() {
     let mut seen = 0;
     for path in example_materials() {
         let standalone = compile_with(&path, "standalone");
@@ -392,18 +394,22 @@ fn bevy_host_names_the_node_it_cannot_feed() {
         )
         .unwrap();
         let host = shadeloom_core::Hosts::with_std().get("bevy").unwrap();
-        let e = shadeloom_core::compile_for(&graph, &shadeloom_core::SceneInfo::default(), host)
-            .expect_err("a material reading the per-vertex occlusion");
-        let CompileError::Graph(GraphError::MissingAttribute { node, attribute }) = &e else {
-            panic!("{}: {e}", path.display());
+        let locations = |scene: &shadeloom_core::SceneInfo| -> Vec<u32> {
+            let m = shadeloom_core::compile_for(&graph, scene, host)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            bevy_host::vertex::vertex_inputs(&m.reflection)
+                .iter()
+                .map(|i| i.location)
+                .collect()
         };
-        assert_eq!(attribute, "occlusion", "{e}");
-        assert!(node.location.is_some(), "{e}: the node's RON position");
-        let text = std::fs::read_to_string(&path).unwrap();
+        let with = locations(&bevy_host::mesh_attributes_with_occlusion());
         assert!(
-            text.contains(&format!("\"{}\"", node.id)),
-            "{e}: a node of the file"
+            with.contains(&bevy_host::vertex::OCCLUSION_LOCATION) && with.contains(&0),
+            "{}: {with:?}",
+            path.display()
         );
+        let without = locations(&bevy_host::mesh_attributes());
+        assert!(without.is_empty(), "{}: {without:?}", path.display());
     }
     assert!(
         seen > 0,
@@ -422,15 +428,13 @@ fn bevy_shaders_compose_with_bevy_pbr() {
     let Some(tool) = compose_tool() else { return };
     let pbr = &packages["bevy_pbr"];
     let mut composed = 0;
+    let mut own_vertices = 0;
     for path in example_materials() {
         let name = stem(&path);
-        if compile_with(&path, "standalone")
-            .reflection
-            .uses_attribute(Attribute::Occlusion)
-        {
-            continue; // bevy_host_names_the_node_it_cannot_feed
-        }
+        // Materials reading the occlusion have the host's own vertex stage (all attributes).
         let m = compile_with(&path, "bevy");
+        let own_vertex = !bevy_host::vertex::vertex_inputs(&m.reflection).is_empty();
+        own_vertices += usize::from(own_vertex);
         let (wesl, rust) = texts(&m);
         let vertex_defs = bevy_host::shader_defs(&m).unwrap();
         let defs = bevy_defs(pbr, &vertex_defs);
@@ -442,6 +446,14 @@ fn bevy_shaders_compose_with_bevy_pbr() {
         let reads_view = wesl.lines().any(|l| l.starts_with(&import_view));
         check_interface(&module, &layout, m.reflection.uniform_size, reads_view)
             .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let vertex_entry = module
+            .entry_points
+            .iter()
+            .any(|e| e.stage == naga::ShaderStage::Vertex && e.name == "vertex");
+        assert_eq!(
+            vertex_entry, own_vertex,
+            "{name}: the host's own vertex stage"
+        );
         let mut expected: Vec<u32> = layout.iter().map(|b| b.binding).collect();
         expected.sort();
         assert_eq!(
@@ -518,6 +530,10 @@ fn bevy_shaders_compose_with_bevy_pbr() {
         }
     }
     assert!(composed >= 10, "only {composed} example materials composed");
+    assert!(
+        own_vertices > 0,
+        "no material with the host's own vertex stage composed"
+    );
 }
 
 /// crates/shadeloom-bevy/tests/generated/ holds the host's Rust for three materials (a 2D

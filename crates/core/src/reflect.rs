@@ -47,6 +47,14 @@ pub struct Reflection {
     /// each texture followed by its sampler; absent ones left out).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub parameters: Vec<String>,
+    /// Function shape, for a host with a vertex stage of its own
+    /// ([`crate::emit::HostInterface::vertex_surface`]) and a graph with vertex-stage nodes:
+    /// the function (same parameters as the output functions) that computes the `varyings`
+    /// per vertex, returning `struct Varyings` (one field per varying, by its name). The host
+    /// interpolates them and fills the surface record's fields of the same names, which the
+    /// output functions read instead of running the vertex-stage nodes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vertex_function: Option<String>,
     /// The host interface it was compiled for.
     pub host: String,
     /// Hosts that feed an engine's lit material: the engine input each output feeds.

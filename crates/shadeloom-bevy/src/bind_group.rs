@@ -25,13 +25,14 @@ use bevy::render::texture::GpuImage;
 use shadeloom_core::TextureDimension;
 use shadeloom_core::host::bevy::{BevyBinding, BevyBindingKind};
 
-/// The layout entries of `layout`: every binding visible to the fragment stage.
+/// The layout entries of `layout`: every binding visible to both stages (a material with a
+/// vertex stage of its own passes them all to its vertex function, core's function shape).
 pub(crate) fn layout_entries(layout: &[BevyBinding]) -> Vec<BindGroupLayoutEntry> {
     layout
         .iter()
         .map(|b| BindGroupLayoutEntry {
             binding: b.binding,
-            visibility: ShaderStages::FRAGMENT,
+            visibility: ShaderStages::VERTEX_FRAGMENT,
             ty: match &b.kind {
                 BevyBindingKind::Uniform { size } => BindingType::Buffer {
                     ty: BufferBindingType::Uniform,
@@ -71,6 +72,10 @@ impl AsBindGroup for ShadeloomMaterial {
         ShadeloomKey {
             shader: self.shader.clone(),
             layout: BindGroupLayoutDescriptorKey(layout_entries(&self.layout)),
+            vertex_inputs: shadeloom_core::host::bevy::vertex::vertex_inputs(&self.reflection)
+                .iter()
+                .map(|i| i.location)
+                .collect(),
         }
     }
 

@@ -89,16 +89,16 @@ impl<A: CompiledAsset> Default for ShadeloomLoader<A> {
 
 impl<A: CompiledAsset> AssetLoader for ShadeloomLoader<A> {
     type Asset = A;
-    type Settings = ();
+    type Settings = crate::ShadeloomSettings;
     type Error = LoadError;
 
     async fn load(
         &self,
         reader: &mut dyn Reader,
-        _settings: &(),
+        settings: &crate::ShadeloomSettings,
         load_context: &mut LoadContext<'_>,
     ) -> Result<A, LoadError> {
-        let loaded = load_ron(reader, load_context, A::HOST).await?;
+        let loaded = load_ron(reader, load_context, A::HOST, settings).await?;
         let layout = A::layout(&loaded.compiled)?;
         let reflection = loaded.compiled.reflection;
         Ok(A::from(ShadeloomCompiled {

@@ -41,8 +41,10 @@
 //! and each generated `@` pattern is made (with mips where the reflection's
 //! sampling needs them); the environment roles (`@irradiance`, `@specular_ggx`, `@dfg`,
 //! `@environment`) come from the scene's `EnvironmentMapLight`, and the other `@` roles are
-//! the app's to set. Editing the `.ron` file reloads it when Bevy's `file_watcher` feature is on
-//! (this crate enables it), and the material is rebuilt with its new shader.
+//! the app's to set. A file loaded with [`ShadeloomSettings`]`{ occlusion_attribute: true }`
+//! reads the per-vertex occlusion from the mesh's [`ATTRIBUTE_OCCLUSION`] in a vertex stage of
+//! its own (`src/vertex.rs`). Editing the `.ron` file reloads it when Bevy's `file_watcher`
+//! feature is on (this crate enables it), and the material is rebuilt with its new shader.
 //!
 //! One material type serves every graph although each has its own shader and bind group
 //! layout: [`ShadeloomMaterial`]'s `AsBindGroup` impl is written by hand from the reflection
@@ -56,6 +58,7 @@ mod extension;
 mod loader;
 mod mips;
 mod patterns;
+mod vertex;
 
 pub use compiled::{CompiledAsset, ShadeloomCompiled, ShadeloomLoader};
 
@@ -65,6 +68,7 @@ pub use extension::{
 };
 pub use loader::{LoadError, sampler_descriptor};
 pub use mips::MipFileTextures;
+pub use vertex::{ATTRIBUTE_OCCLUSION, ShadeloomSettings};
 
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
@@ -133,11 +137,14 @@ impl ShadeloomMaterial {
     }
 }
 
-/// What a pipeline for one material depends on: its shader and its bind group layout.
+/// What a pipeline for one material depends on: its shader, its bind group layout and, where
+/// the shader has a vertex stage of its own, the shader locations of the mesh attributes it
+/// reads (empty: Bevy's mesh vertex shader).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct ShadeloomKey {
     pub shader: Handle<Shader>,
     pub layout: BindGroupLayoutDescriptorKey,
+    pub vertex_inputs: Vec<u32>,
 }
 
 /// The layout's entries (the descriptor's `Hash` / `Eq`, without its label).
@@ -158,9 +165,10 @@ impl Material for ShadeloomMaterial {
     fn specialize(
         _pipeline: &MaterialPipeline,
         descriptor: &mut RenderPipelineDescriptor,
-        _layout: &MeshVertexBufferLayoutRef,
+        layout: &MeshVertexBufferLayoutRef,
         key: MaterialPipelineKey<Self>,
     ) -> Result<(), SpecializedMeshPipelineError> {
+        vertex::specialize_vertex(descriptor, layout, &key.bind_group_data)?;
         if let Some(fragment) = descriptor.fragment.as_mut() {
             fragment.shader = key.bind_group_data.shader.clone();
         }

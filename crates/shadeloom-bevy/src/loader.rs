@@ -61,6 +61,7 @@ pub(crate) async fn load_ron(
     reader: &mut dyn Reader,
     load_context: &mut LoadContext<'_>,
     host_name: &str,
+    settings: &crate::ShadeloomSettings,
 ) -> Result<LoadedRon, LoadError> {
     let path = load_context.path().to_string();
     let mut bytes = Vec::new();
@@ -82,7 +83,13 @@ pub(crate) async fn load_ron(
     let bevy_host = hosts
         .get(host_name)
         .expect("core registers both Bevy hosts");
-    let compiled = shadeloom_core::compile_for(&graph, &host::mesh_attributes(), bevy_host)?;
+    // What the meshes carry: the occlusion attribute only where the app says so.
+    let mesh = if settings.occlusion_attribute {
+        host::mesh_attributes_with_occlusion()
+    } else {
+        host::mesh_attributes()
+    };
+    let compiled = shadeloom_core::compile_for(&graph, &mesh, bevy_host)?;
     let wesl = shadeloom_core::back::write(&compiled, Target::Wgsl)?
         .into_iter()
         .find(|f| f.extension == "wesl")

@@ -31,6 +31,7 @@ pub(crate) fn build(
         surface,
         functions,
         parameters,
+        vertex_function,
     } = interface;
     let (uniforms, uniform_size) = if uniform_fields.is_empty() {
         (Vec::new(), 0)
@@ -57,6 +58,7 @@ pub(crate) fn build(
         surface,
         functions,
         parameters,
+        vertex_function,
         host: host.name().into(),
         // Declared by every entry-point module, never by the function shape.
         frame: (shape == Shape::EntryPoints).then(BlockLayout::frame),

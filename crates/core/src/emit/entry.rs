@@ -45,6 +45,10 @@ pub(crate) struct Shared<'a> {
     /// Per node, the parameter expressions.
     pub params: Vec<Vec<Expr>>,
     pub shape: Shape,
+    /// Function shape: the host runs the vertex-stage nodes in a vertex stage of its own
+    /// ([`vertex_function_body`]), and the output functions read their outputs from the
+    /// surface record (fields named as the varyings) instead of computing them.
+    pub host_vertex: bool,
 }
 
 fn attribute_expr(a: Attribute, stage: Stage, shape: Shape) -> Expr {
@@ -328,6 +332,10 @@ fn feed_expr(
             let e = if crosses && shared.shape == Shape::EntryPoints {
                 // Interpolated: no longer unit.
                 Expr::ident(&format!("fragment.{}", names.get(id)), ty)
+            } else if crosses && shared.host_vertex {
+                // Computed per vertex by the host's vertex stage, interpolated, handed over
+                // in the surface record.
+                Expr::ident(&format!("{SURFACE_VAR}.{}", names.get(id)), ty)
             } else {
                 Expr::value(id, ty).with_unit(spec.unit)
             };
@@ -399,6 +407,35 @@ fn fragment_world(pro: &mut NodeBuilder, bind: bool, record: &str) -> VertexWorl
     }
 }
 
+/// The function shape's prologue: every builtin in its fragment form, read from the surface
+/// record, as a body's first block.
+fn surface_prologue(shared: &Shared, names: &mut Names) -> (Body, BTreeMap<Builtin, Expr>) {
+    let mut body = Body::default();
+    let mut pro = NodeBuilder::new(names, String::new(), Stage::Fragment);
+    let all: BTreeSet<Builtin> = shared
+        .interface
+        .builtins
+        .iter()
+        .flatten()
+        .copied()
+        .collect();
+    let reads_position = surface_fields(&all)
+        .iter()
+        .any(|(f, _)| *f == "world_position");
+    let world = fragment_world(&mut pro, reads_position, SURFACE_VAR);
+    let mut builtins = BTreeMap::new();
+    for b in &all {
+        builtins.insert(
+            *b,
+            builtin_value(&mut pro, *b, Stage::Fragment, &world, shared),
+        );
+    }
+    let (stmts, misuse) = pro.into_statements();
+    debug_assert!(misuse.is_empty(), "core's prologue: {misuse:?}");
+    body.blocks.push((None, stmts));
+    (body, builtins)
+}
+
 /// The body of the function shape's function for material output `output`: core's prologue
 /// over the surface record (every builtin in its fragment form), every live node in
 /// topological order (vertex-stage ones too), and the output returned in its own type.
@@ -408,23 +445,14 @@ pub(crate) fn function_body(
     names: &mut Names,
     output: usize,
 ) -> Result<Body, GraphError> {
-    let i = shared.interface;
     let stage = Stage::Fragment;
-    let mut body = Body::default();
-    let mut pro = NodeBuilder::new(names, String::new(), stage);
-    let all: BTreeSet<Builtin> = i.builtins.iter().flatten().copied().collect();
-    let reads_position = surface_fields(&all)
-        .iter()
-        .any(|(f, _)| *f == "world_position");
-    let world = fragment_world(&mut pro, reads_position, SURFACE_VAR);
-    let mut builtins = BTreeMap::new();
-    for b in &all {
-        builtins.insert(*b, builtin_value(&mut pro, *b, stage, &world, shared));
-    }
-    let (stmts, misuse) = pro.into_statements();
-    debug_assert!(misuse.is_empty(), "core's prologue: {misuse:?}");
-    body.blocks.push((None, stmts));
-    for k in 0..shared.linked.nodes.len() {
+    let (mut body, builtins) = surface_prologue(shared, names);
+    for (k, n) in shared.linked.nodes.iter().enumerate() {
+        // With a host vertex stage the vertex-stage nodes run there (their outputs arrive in
+        // the surface record).
+        if shared.host_vertex && n.stage == Stage::Vertex {
+            continue;
+        }
         body.blocks
             .push((Some(k), node_block(shared, names, k, stage, &builtins)?));
     }
@@ -432,6 +460,43 @@ pub(crate) fn function_body(
     let (_, feed, ty) = &shared.linked.outputs[output];
     let e = feed_expr(shared, feed, stage, &builtins, epi.names, *ty);
     epi.effect("return ", e);
+    let (stmts, misuse) = epi.into_statements();
+    debug_assert!(misuse.is_empty(), "core's epilogue: {misuse:?}");
+    body.blocks.push((None, stmts));
+    Ok(body)
+}
+
+/// The function shape's vertex function, for a host with a vertex stage of its own
+/// ([`Shared::host_vertex`]): core's prologue over the surface record (filled per vertex by
+/// the host), the vertex-stage nodes, and each of `varyings` stored into `out` (the
+/// `Varyings` record the host interpolates and hands the output functions back in the surface
+/// record).
+pub(crate) fn vertex_function_body(
+    shared: &Shared,
+    names: &mut Names,
+    varyings: &[(Varying, VaryingSource)],
+) -> Result<Body, GraphError> {
+    // The builtins in the surface record's (fragment) form: the host fills the record from
+    // its own vertex values, which are already world space.
+    let (mut body, builtins) = surface_prologue(shared, names);
+    for (k, n) in shared.linked.nodes.iter().enumerate() {
+        if n.stage == Stage::Vertex {
+            body.blocks.push((
+                Some(k),
+                node_block(shared, names, k, Stage::Vertex, &builtins)?,
+            ));
+        }
+    }
+    let mut epi = NodeBuilder::new(names, String::new(), Stage::Vertex);
+    for (v, source) in varyings {
+        if let VaryingSource::Node(id) = source {
+            epi.effect(
+                &format!("out.{} = ", v.name),
+                Expr::value(*id, Ty::from(v.ty)),
+            );
+        }
+    }
+    epi.effect("return ", Expr::ident("out", Ty::Vec4));
     let (stmts, misuse) = epi.into_statements();
     debug_assert!(misuse.is_empty(), "core's epilogue: {misuse:?}");
     body.blocks.push((None, stmts));

@@ -20,6 +20,13 @@ pub struct HostInterface {
     /// Whether the host has a place for material output `name` of type `ty`: `Err` says
     /// why not, and emission fails naming the node that feeds the output.
     pub check_output: fn(&str, ValueType) -> Result<(), String>,
+    /// Function shape: `None` runs the vertex-stage nodes inside the output functions (at the
+    /// caller's rate). `Some(fills)`: the host has a vertex stage of its own, which fills the
+    /// surface record fields `fills` accepts per vertex and calls the module's vertex
+    /// function (the reflection's `vertex_function`) for the varyings; the output functions
+    /// then read those from the surface record. Where a vertex-stage node reads a field the
+    /// host cannot fill per vertex, they all stay in the output functions (as with `None`).
+    pub vertex_surface: Option<fn(&str) -> bool>,
 }
 
 /// The header of a module whose host adds none of its own.
@@ -33,6 +40,7 @@ impl HostInterface {
             header: Some(GENERATED_HEADER),
             feeds_surface: |_| true,
             check_output: |_, _| Ok(()),
+            vertex_surface: None,
         }
     }
 }

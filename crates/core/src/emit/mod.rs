@@ -62,6 +62,8 @@ pub(crate) struct InterfaceRecord {
     pub surface: Vec<SurfaceField>,
     pub functions: Vec<OutputFunction>,
     pub parameters: Vec<String>,
+    /// Function shape with a host vertex stage: the function computing the varyings.
+    pub vertex_function: Option<String>,
 }
 
 /// Emits the module in the standalone shape ([`Shape::EntryPoints`]).
@@ -124,6 +126,10 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
         params: entry::param_exprs(linked, &interface),
         outputs,
         shape,
+        host_vertex: shape == Shape::Functions
+            && host
+                .vertex_surface
+                .is_some_and(|fills| vertex_nodes_fit(linked, fills)),
     };
     if shape == Shape::Functions {
         return emit_functions(&shared, names, host);
@@ -255,17 +261,40 @@ fn emit_functions(
             }
         })
         .collect();
+    // The vertex-stage outputs the functions read, by their value names: computed at the
+    // caller's rate, or per vertex by a host with a vertex stage of its own.
+    let node_varyings: Vec<(Varying, VaryingSource)> =
+        varyings(linked, interface, &shared.outputs, &names)
+            .into_iter()
+            .filter(|(_, source)| matches!(source, VaryingSource::Node(_)))
+            .enumerate()
+            .map(|(location, (v, source))| {
+                let v = Varying {
+                    location: location as u32,
+                    ..v
+                };
+                (v, source)
+            })
+            .collect();
+    let vertex_stage = shared.host_vertex && !node_varyings.is_empty();
+    let vertex_name = vertex_stage.then(|| names.fresh("", "shadeloom_vertex"));
     let mut bodies = Vec::new();
     for k in 0..linked.outputs.len() {
         bodies.push(names.scoped(|names| entry::function_body(shared, names, k))?);
     }
+    if vertex_stage {
+        bodies.push(
+            names.scoped(|names| entry::vertex_function_body(shared, names, &node_varyings))?,
+        );
+    }
     let refs: Vec<&Body> = bodies.iter().collect();
-    let (rendered, helpers) = render_bodies(linked, &mut names, &refs)?;
+    let (mut rendered, helpers) = render_bodies(linked, &mut names, &refs)?;
+    let vertex_rendered = if vertex_stage { rendered.pop() } else { None };
     let counters = function::cost_declarations(&refs);
 
     let all_builtins = interface.builtins.iter().flatten().copied().collect();
-    let mut readers = surface_readers(linked);
-    let surface: Vec<SurfaceField> = entry::surface_fields(&all_builtins)
+    let mut readers = surface_readers(linked, None);
+    let mut surface: Vec<SurfaceField> = entry::surface_fields(&all_builtins)
         .into_iter()
         .map(|(name, wgsl_type)| SurfaceField {
             name: name.into(),
@@ -273,7 +302,28 @@ fn emit_functions(
             nodes: readers.remove(name).unwrap_or_default(),
         })
         .collect();
-    if let Some(field) = surface.iter().find(|f| !(host.feeds_surface)(&f.name)) {
+    if vertex_stage {
+        // The host's interpolated varyings, read where a fragment-stage node (or an output)
+        // takes a vertex-stage node's output.
+        for (v, source) in &node_varyings {
+            let VaryingSource::Node(id) = source else {
+                continue;
+            };
+            let writer = (0..linked.nodes.len())
+                .find(|k| shared.outputs[*k].contains(&Some(*id)))
+                .map(|k| linked.ids[k].id.clone());
+            surface.push(SurfaceField {
+                name: v.name.clone(),
+                wgsl_type: v.ty.wgsl().into(),
+                nodes: writer.into_iter().collect(),
+            });
+        }
+    }
+    let host_fills = |f: &SurfaceField| {
+        (host.feeds_surface)(&f.name)
+            || (vertex_stage && node_varyings.iter().any(|(v, _)| v.name == f.name))
+    };
+    if let Some(field) = surface.iter().find(|f| !host_fills(f)) {
         let node = field
             .nodes
             .first()
@@ -335,10 +385,28 @@ fn emit_functions(
             ty: ty.clone(),
         })
         .collect();
+    // One function per output, then the vertex function a host vertex stage calls.
     let mut functions = Vec::new();
-    for (((output, _, ty), name), body) in linked.outputs.iter().zip(&function_names).zip(rendered)
-    {
-        let returns = ty.wgsl();
+    let mut written = Vec::new();
+    for ((output, _, ty), name) in linked.outputs.iter().zip(&function_names) {
+        functions.push(OutputFunction {
+            output: output.clone(),
+            name: name.clone(),
+            ty: *ty,
+        });
+        written.push((name.as_str(), ty.wgsl(), None));
+    }
+    if let Some(name) = &vertex_name {
+        w.push_str("struct Varyings {\n");
+        for (v, _) in &node_varyings {
+            let _ = writeln!(w, "    {}: {},", v.name, v.ty.wgsl());
+        }
+        w.push_str("}\n\n");
+        written.push((name.as_str(), "Varyings", Some(("out", "Varyings"))));
+    }
+    let count = written.len();
+    let bodies = rendered.into_iter().chain(vertex_rendered);
+    for (k, ((name, returns, output_var), body)) in written.into_iter().zip(bodies).enumerate() {
         write_function(
             &mut w,
             &mut ranges,
@@ -348,17 +416,12 @@ fn emit_functions(
                 parameters: &signature,
                 returns,
                 part_returns: returns,
-                output_var: None,
+                output_var,
             },
             body,
             &mut names,
         );
-        functions.push(OutputFunction {
-            output: output.clone(),
-            name: name.clone(),
-            ty: *ty,
-        });
-        if functions.len() < linked.outputs.len() {
+        if k + 1 < count {
             w.push('\n');
         }
     }
@@ -366,19 +429,9 @@ fn emit_functions(
     for (r, k) in ranges {
         map.push(r, k);
     }
-    // The vertex-stage outputs the functions compute at the caller's rate, by their value
-    // names there: what a host with its own vertex stage computes per vertex.
-    let node_varyings = varyings(linked, interface, &shared.outputs, &names)
-        .into_iter()
-        .filter(|(_, source)| matches!(source, VaryingSource::Node(_)))
-        .enumerate()
-        .map(|(location, (v, _))| Varying {
-            location: location as u32,
-            ..v
-        })
-        .collect();
     let record = InterfaceRecord {
-        varyings: node_varyings,
+        varyings: node_varyings.into_iter().map(|(v, _)| v).collect(),
+        vertex_function: vertex_name,
         bindings: interface
             .bindings
             .iter()
@@ -408,11 +461,25 @@ fn write_header(w: &mut String, host: &HostInterface) {
     }
 }
 
-/// For each surface field, the ids of the nodes whose builtins read it, in graph order (a
-/// host that cannot fill a field names them). One pass over the nodes; most read no builtin.
-fn surface_readers(linked: &Linked) -> BTreeMap<&'static str, Vec<String>> {
+/// Whether every surface field the vertex-stage nodes read is one the host's vertex stage
+/// fills. Where one is not (Bevy's lights: its light bindings are the fragment stage's), the
+/// vertex-stage nodes stay in the output functions, per fragment, as without a host vertex
+/// stage: the shader still draws, and the reflection's missing `vertex_function` says so.
+fn vertex_nodes_fit(linked: &Linked, fills: fn(&str) -> bool) -> bool {
+    surface_readers(linked, Some(Stage::Vertex))
+        .keys()
+        .all(|field| fills(field))
+}
+
+/// For each surface field, the ids of the nodes (of `stage` only, when given) whose builtins
+/// read it, in graph order (a host that cannot fill a field names them). One pass over the
+/// nodes; most read no builtin.
+fn surface_readers(linked: &Linked, stage: Option<Stage>) -> BTreeMap<&'static str, Vec<String>> {
     let mut readers: BTreeMap<&'static str, Vec<String>> = BTreeMap::new();
     for (k, n) in linked.nodes.iter().enumerate() {
+        if stage.is_some_and(|s| s != n.stage) {
+            continue;
+        }
         let fed = n.feeds.iter().filter_map(|f| match f {
             crate::link::Feed::Builtin(b, _) => Some(*b),
             _ => None,

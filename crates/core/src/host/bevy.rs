@@ -21,9 +21,10 @@
 //!
 //! Lights: the body's four light slots hold, per fragment, the brightest of the lights Bevy
 //! gives it: its directional lights and its cluster's point and spot lights, in Bevy's units
-//! (lux, lumens, the camera's exposure) made the frame record's ([`lights`]). A per-vertex
-//! `occlusion` has no place in Bevy's `VertexOutput`: a graph that reads it is an error naming
-//! the node. The shader writes the scene-linear colour and, where Bevy tone-maps in the main
+//! (lux, lumens, the camera's exposure) made the frame record's ([`lights`]). Vertex-stage
+//! nodes run per vertex and the per-vertex `occlusion` comes from a mesh attribute of the
+//! plugin's, in a vertex shader of the host's own ([`vertex`]) where the graph has either;
+//! otherwise Bevy's mesh vertex shader feeds the fragment. The shader writes the scene-linear colour and, where Bevy tone-maps in the main
 //! pass (a camera without `Hdr`: `TONEMAP_IN_SHADER`), applies the camera's tone mapping and
 //! dither as bevy_pbr's own fragment does; an `Hdr` camera tone-maps in its own pass.
 
@@ -41,8 +42,11 @@ use crate::signature::TextureDimension;
 use crate::types::ValueType;
 use std::fmt::Write as _;
 
+mod feeds;
 mod lights;
 pub(crate) mod rust;
+pub mod vertex;
+pub use feeds::{SURFACE_FEEDS, SurfaceFeed};
 pub use lights::CLUSTERED_FORWARD;
 pub(crate) use lights::write_light_helpers;
 use rust::{material_names, rust_ident, texture_dimension_arg, unique, write_rust};
@@ -63,71 +67,24 @@ pub const TONEMAPPING: &str = "bevy_core_pipeline::tonemapping";
 /// The first binding numbers ([`layout`]): the material block.
 const UNIFORM_BINDING: u32 = 0;
 
-/// How the fragment fills each `Surface` field from Bevy's values, and what the mesh must
-/// carry for it: the `VertexOutput` field is there only under the shader def that Bevy's
-/// mesh pipeline sets when the mesh has that attribute.
-pub struct SurfaceFeed {
-    /// The body's `Surface` field (the reflection's `surface`).
-    pub field: &'static str,
-    /// WGSL over `mesh` (the `VertexOutput`) and the imported `view`.
-    pub value: &'static str,
-    /// `(VertexOutput location, shader def, Bevy mesh attribute)`, for interpolated fields
-    /// that not every mesh has.
-    pub needs: Option<(u32, &'static str, &'static str)>,
-}
-
-pub const SURFACE_FEEDS: &[SurfaceFeed] = &[
-    SurfaceFeed {
-        field: "world_position",
-        value: "mesh.world_position.xyz",
-        needs: None,
-    },
-    SurfaceFeed {
-        field: "world_normal",
-        value: "mesh.world_normal",
-        needs: None,
-    },
-    SurfaceFeed {
-        field: "world_tangent",
-        value: "mesh.world_tangent",
-        needs: Some((4, "VERTEX_TANGENTS", "Mesh::ATTRIBUTE_TANGENT")),
-    },
-    SurfaceFeed {
-        field: "uv",
-        value: "mesh.uv",
-        needs: Some((2, "VERTEX_UVS_A", "Mesh::ATTRIBUTE_UV_0")),
-    },
-    SurfaceFeed {
-        field: "second_uv",
-        value: "mesh.uv_b",
-        needs: Some((3, "VERTEX_UVS_B", "Mesh::ATTRIBUTE_UV_1")),
-    },
-    SurfaceFeed {
-        field: "color",
-        value: "mesh.color",
-        needs: Some((5, "VERTEX_COLORS", "Mesh::ATTRIBUTE_COLOR")),
-    },
-    SurfaceFeed {
-        field: "camera_position",
-        value: "vec4<f32>(view.world_position, 1.0)",
-        needs: None,
-    },
-    SurfaceFeed {
-        field: "view",
-        value: "view.view_from_world",
-        needs: None,
-    },
-];
-
 /// The mesh attributes a Bevy material can read: all but the per-vertex occlusion, which
-/// `VertexOutput` has no field for. Compiled for these, a node that can do without the
-/// occlusion specializes (a diagnostic names it); the others fail naming the node.
+/// Bevy's meshes do not carry. Compiled for these, a node that can do without the occlusion
+/// specializes (a diagnostic names it); the others fail naming the node.
 pub fn mesh_attributes() -> crate::SceneInfo {
     crate::SceneInfo {
         attributes: crate::Attribute::ALL
             .into_iter()
             .filter(|a| *a != crate::Attribute::Occlusion)
             .collect(),
+    }
+}
+
+/// [`mesh_attributes`] and the per-vertex occlusion: for meshes that carry the plugin's
+/// occlusion attribute (at [`vertex::OCCLUSION_LOCATION`]), read in the host's own vertex
+/// stage. Only the standalone `bevy` host reads it; `bevy-lit` fails naming the node.
+pub fn mesh_attributes_with_occlusion() -> crate::SceneInfo {
+    crate::SceneInfo {
+        attributes: crate::Attribute::ALL.into_iter().collect(),
     }
 }
 
@@ -143,7 +100,11 @@ pub fn surface_feeds(
 ) -> Result<Vec<&'static SurfaceFeed>, CompileError> {
     let mut feeds = Vec::new();
     for f in &material.reflection.surface {
-        if f.name == LIGHTS_FIELD {
+        if f.name == LIGHTS_FIELD || vertex::is_varying(&material.reflection, &f.name) {
+            continue;
+        }
+        if f.name == vertex::OCCLUSION_FIELD {
+            feeds.push(&vertex::OCCLUSION_FEED);
             continue;
         }
         match SURFACE_FEEDS.iter().find(|s| s.field == f.name) {
@@ -279,13 +240,17 @@ impl Host for Bevy {
         Shape::Functions
     }
     /// The function shape without core's header (the WESL file has its own), feeding only
-    /// what Bevy's `VertexOutput` and view bindings carry ([`SURFACE_FEEDS`] and the lights).
+    /// what Bevy's `VertexOutput` and view bindings carry ([`SURFACE_FEEDS`] and the lights)
+    /// and the occlusion; vertex-stage nodes run in the host's vertex stage ([`vertex`]).
     fn interface(&self) -> HostInterface {
         HostInterface {
             header: None,
             feeds_surface: |field| {
-                field == LIGHTS_FIELD || SURFACE_FEEDS.iter().any(|s| s.field == field)
+                field == LIGHTS_FIELD
+                    || field == vertex::OCCLUSION_FIELD
+                    || SURFACE_FEEDS.iter().any(|s| s.field == field)
             },
+            vertex_surface: Some(vertex::fills_per_vertex),
             ..HostInterface::new(Shape::Functions)
         }
     }
@@ -360,17 +325,31 @@ impl Host for Bevy {
                 }
             })
             .collect();
-        let attributes = feeds
-            .iter()
-            .filter_map(|f| {
-                f.needs.map(|(location, def, attribute)| {
+        let own_vertex = vertex::vertex_inputs(r);
+        let attributes = if own_vertex.is_empty() {
+            feeds
+                .iter()
+                .filter_map(|f| {
+                    f.needs.map(|(location, def, attribute)| {
+                        (
+                            location,
+                            format!("VertexOutput.{} ({attribute}, shader def {def})", f.field),
+                        )
+                    })
+                })
+                .collect()
+        } else {
+            // The host's own vertex stage reads them (`ShadeloomVertex`).
+            own_vertex
+                .iter()
+                .map(|i| {
                     (
-                        location,
-                        format!("VertexOutput.{} ({attribute}, shader def {def})", f.field),
+                        i.location,
+                        format!("ShadeloomVertex.{} ({})", i.input, i.attribute),
                     )
                 })
-            })
-            .collect();
+                .collect()
+        };
         Ok(vec![TargetNames {
             target: Target::Wgsl.name().into(),
             bindings,
@@ -410,12 +389,27 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
          Bevy 0.20's Material.",
         material.name
     );
-    write_mesh_needs(&mut w, &feeds);
+    let own_vertex = vertex::has_vertex_stage(r);
+    if own_vertex {
+        let needs: Vec<&str> = vertex::vertex_inputs(r)
+            .iter()
+            .map(|i| i.attribute)
+            .collect();
+        let _ = writeln!(
+            w,
+            "// Its own vertex stage (vertex-stage nodes per vertex, the occlusion attribute) reads {}.",
+            needs.join(", ")
+        );
+    } else {
+        write_mesh_needs(&mut w, &feeds);
+    }
     w.push_str(
         "// Bevy composes it (WESL); it writes scene-linear colour, tone-mapped as Bevy's own \
          materials are\n// where the camera tone-maps in the main pass (TONEMAP_IN_SHADER).\n\n",
     );
-    let _ = writeln!(w, "import {FORWARD_IO}::VertexOutput;");
+    if !own_vertex {
+        let _ = writeln!(w, "import {FORWARD_IO}::VertexOutput;");
+    }
     // As bevy_pbr's pbr_functions.wesl imports them.
     let _ = writeln!(
         w,
@@ -429,9 +423,15 @@ fn write_wesl(material: &CompiledMaterial) -> Result<String, CompileError> {
     write_bindings(&mut w, &layout(r));
     write_light_helpers(&mut w, r);
     let surface_local = "surface";
+    let input = if own_vertex {
+        vertex::write_vertex_stage(&mut w, r, &feeds, &call_arguments(r, surface_local));
+        vertex::VERTEX_OUTPUT
+    } else {
+        "VertexOutput"
+    };
     let _ = writeln!(
         w,
-        "\n@fragment\nfn {FRAGMENT_ENTRY}(mesh: VertexOutput) -> @location(0) vec4<f32> {{"
+        "\n@fragment\nfn {FRAGMENT_ENTRY}(mesh: {input}) -> @location(0) vec4<f32> {{"
     );
     write_surface_fill(&mut w, r, &feeds, surface_local);
     let args = call_arguments(r, surface_local);
@@ -535,6 +535,7 @@ pub(crate) fn write_surface_fill(
     for f in feeds {
         let _ = writeln!(w, "    {surface_local}.{} = {};", f.field, f.value);
     }
+    vertex::write_varying_fill(w, r, surface_local);
     if reads_lights {
         lights::write_light_fill(w, surface_local);
     }

@@ -221,6 +221,13 @@ impl Host for BevyLit {
     fn interface(&self) -> HostInterface {
         HostInterface {
             check_output,
+            // Bevy's `VertexOutput` only (no occlusion), and the vertex-stage nodes in the
+            // functions: the extension keeps Bevy's mesh vertex shader.
+            feeds_surface: |field| {
+                field == super::bevy::LIGHTS_FIELD
+                    || super::bevy::SURFACE_FEEDS.iter().any(|s| s.field == field)
+            },
+            vertex_surface: None,
             ..super::bevy::Bevy.interface()
         }
     }

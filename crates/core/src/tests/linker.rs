@@ -180,8 +180,8 @@ fn hostile_ids_never_reach_the_source() {
     assert_eq!(m.reflection.uniforms[0].name, format!("{evil}.value"));
 }
 
-#[test]
-fn vertex_stage_outputs_become_varyings() {
+/// One vertex-stage wave node feeding the colour.
+fn vertex_wave() -> Graph {
     let r = registry_with_wave();
     let mut g = Graph::new("vertex wave");
     let w = g.add_arc(
@@ -190,7 +190,12 @@ fn vertex_stage_outputs_become_varyings() {
             .unwrap(),
     );
     g.output("color", w);
-    let m = compile_ok(&g);
+    g
+}
+
+#[test]
+fn vertex_stage_outputs_become_varyings() {
+    let m = compile_ok(&vertex_wave());
     assert_eq!(m.reflection.varyings.len(), 1);
     assert_eq!(m.reflection.varyings[0].ty, ValueType::F32);
     // The helper runs in the vertex stage only; the fragment stage reads its one varying.
@@ -211,6 +216,68 @@ fn vertex_stage_outputs_become_varyings() {
         .find(|b| b.name == "material")
         .unwrap();
     assert_eq!(block.stages, [Stage::Vertex]);
+}
+
+/// A host with a vertex stage of its own (`bevy`) gets the vertex-stage nodes in a vertex
+/// function of their own, and the output functions read their outputs from the surface record;
+/// control: the plain function shape runs them inside the output function.
+#[test]
+fn host_vertex_stage_runs_vertex_nodes_per_vertex() {
+    let g = vertex_wave();
+    let hosts = Hosts::with_std();
+    let compile = |host: &str| {
+        compile_for(&g, &SceneInfo::default(), hosts.get(host).unwrap())
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    // Which of the module's functions call the wave helper.
+    let callers = |m: &CompiledMaterial| -> Vec<String> {
+        let wave = m
+            .module
+            .functions
+            .iter()
+            .find(|(_, f)| f.name.as_deref() == Some("sl_test_wave"))
+            .map(|(h, _)| h)
+            .expect("the helper");
+        m.module
+            .functions
+            .iter()
+            .filter(|(_, f)| {
+                f.body.iter().any(
+                    |s| matches!(s, naga::Statement::Call { function, .. } if *function == wave),
+                )
+            })
+            .filter_map(|(_, f)| f.name.clone())
+            .collect()
+    };
+    let bevy = compile("bevy");
+    let vertex = bevy
+        .reflection
+        .vertex_function
+        .clone()
+        .expect("a vertex function");
+    assert_eq!(callers(&bevy), [vertex.clone()], "{}", bevy.wgsl);
+    assert_eq!(bevy.reflection.varyings.len(), 1);
+    let varying = &bevy.reflection.varyings[0].name;
+    assert!(
+        bevy.reflection.surface.iter().any(|f| &f.name == varying),
+        "the varying arrives in the surface record"
+    );
+    let wesl = crate::back::write(&bevy, crate::back::Target::Wgsl)
+        .unwrap()
+        .into_iter()
+        .find(|f| f.extension == "wesl")
+        .and_then(|f| f.contents.text().map(str::to_string))
+        .unwrap();
+    assert!(wesl.contains("@vertex\nfn vertex("), "{wesl}");
+    assert!(
+        wesl.contains(&format!("mesh.{varying} = varyings.{varying};"))
+            && wesl.contains(&format!("surface.{varying} = mesh.{varying};")),
+        "{wesl}"
+    );
+    let function = compile("function");
+    assert_eq!(function.reflection.vertex_function, None);
+    let color = &function.reflection.functions[0].name;
+    assert_eq!(callers(&function), [color.clone()], "{}", function.wgsl);
 }
 
 #[test]
