@@ -8,7 +8,8 @@
 # and tests/tonemap.rs draws both kinds of material under the camera's tone mapping;
 # tests/pbr.rs draws the project's `pbr` beside Bevy's StandardMaterial under the environment
 # `shadeloom bake-ibl --lobe ggx --layout bevy` bakes (the CLI's release binary); tests/mips.rs
-# checks that a file texture sampled with mips gets its chain. Needs a
+# checks that a file texture sampled with mips gets its chain (8-bit and 16-bit); tests/vertex.rs
+# that the per-vertex occlusion attribute reaches the material's own vertex stage. Needs a
 # Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers) and the toolchain Bevy asks
 # for (rust 1.97.1: nightly here, with --ignore-rust-version).
 # BEVY_TARGET_DIR: where Bevy is built (default target-bevy); the root build keeps its own.
@@ -23,4 +24,4 @@ export SHADELOOM_BEVY_REFERENCE="${SHADELOOM_BEVY_REFERENCE:-$root/target/tmp/be
 (cd "$root" && cargo test --workspace --release --no-run)
 cd "$here"
 CARGO_TARGET_DIR="${BEVY_TARGET_DIR:-$root/target-bevy}" \
-    cargo +nightly test --ignore-rust-version --test render --test lit --test tonemap --test pbr --test mips -- --nocapture
+    cargo +nightly test --ignore-rust-version --test render --test lit --test tonemap --test pbr --test mips --test vertex -- --nocapture

@@ -395,7 +395,7 @@ fn bevy_host_reads_the_occlusion_in_its_own_vertex_stage() {
         .unwrap();
         let host = shadeloom_core::Hosts::with_std().get("bevy").unwrap();
         let locations = |scene: &shadeloom_core::SceneInfo| -> Vec<u32> {
-            let m = shadeloom_core::compile_for(&graph, scene, host)
+            let m = shadeloom_core::compile_for(&graph, scene, host.clone())
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             bevy_host::vertex::vertex_inputs(&m.reflection)
                 .iter()

@@ -56,14 +56,15 @@ struct Exception {
 
 const EXCEPTIONS: [Exception; 1] = [Exception {
     case: "brick_wall",
-    // measured: 1556 of 2304 pixels over, worst 121/255; `brick_wall_flat_normals`: 0 over.
+    // measured: 1555-1556 of 2304 pixels over, worst 121/255; `brick_wall_flat_normals`: 0 over.
     pixels_over: 1700,
     worst: 136,
     reason: "its `to-tangent-space` node is vertex-stage: the standalone host interpolates its \
-             tangent-space view per vertex, a Bevy material (a fragment shader over Bevy's own \
-             vertex stage) computes it per fragment, and on this quad the normals vary across \
-             each triangle, so the parallax march starts from another view; on the same quad \
-             with one normal (`brick_wall_flat_normals`) the two are equal",
+             tangent-space view per vertex, the Bevy material computes it per fragment (it \
+             reads light 0, and Bevy binds its lights for the fragment stage only, so the \
+             `bevy` host cannot move it into its own vertex stage), and on this quad the \
+             normals vary across each triangle, so the parallax march starts from another view; \
+             on the same quad with one normal (`brick_wall_flat_normals`) the two are equal",
 }];
 const MAX_FRAMES: usize = 3000;
 
