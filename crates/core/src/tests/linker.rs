@@ -255,7 +255,7 @@ fn host_vertex_stage_runs_vertex_nodes_per_vertex() {
         .vertex_function
         .clone()
         .expect("a vertex function");
-    assert_eq!(callers(&bevy), [vertex.clone()], "{}", bevy.wgsl);
+    assert_eq!(callers(&bevy), [vertex], "{}", bevy.wgsl);
     assert_eq!(bevy.reflection.varyings.len(), 1);
     let varying = &bevy.reflection.varyings[0].name;
     assert!(
@@ -277,7 +277,12 @@ fn host_vertex_stage_runs_vertex_nodes_per_vertex() {
     let function = compile("function");
     assert_eq!(function.reflection.vertex_function, None);
     let color = &function.reflection.functions[0].name;
-    assert_eq!(callers(&function), [color.clone()], "{}", function.wgsl);
+    assert_eq!(
+        callers(&function),
+        std::slice::from_ref(color),
+        "{}",
+        function.wgsl
+    );
 }
 
 #[test]
