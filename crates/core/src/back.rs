@@ -7,6 +7,8 @@ use crate::error::CompileError;
 use crate::reflect::{BindingKind, Conventions, Reflection, TargetNames, TargetSlot};
 use serde::Serialize;
 
+pub mod glsl_es;
+
 pub use crate::target::{ShaderContents, ShaderFile, ShaderStage, Target};
 
 /// The binding number a target without bind groups uses for a (group, binding) pair: the

@@ -21,9 +21,9 @@
 //! entry point (textures and samplers stay parameters); GLSL has no separate samplers, so each
 //! texture parameter becomes one combined `sampler2D` / `samplerCube` parameter (its sampler
 //! parameter is dropped) and the caller passes the sampler uniform it declared under any name.
-//! naga's GLSL writer needs an entry point: the module gets an empty fragment one, items are
-//! written whether or not it uses them (`INCLUDE_UNUSED_ITEMS`), and its `main`, always the
-//! writer's last item, is cut off (checked, see [`write_glsl`]). No SPIR-V: a SPIR-V module of
+//! The GLSL comes from core's own writer over naga's IR ([`crate::back::glsl_es`]) told there
+//! is no entry point (naga's GLSL writer needs one and always writes its `main`), with `main`
+//! reserved so no item takes the caller's name. No SPIR-V: a SPIR-V module of
 //! loose functions needs the Linkage capability, which Vulkan does not take.
 
 use super::{Host, unsupported};
@@ -110,53 +110,20 @@ impl Host for Function {
     }
 }
 
-/// The name of the empty entry point the GLSL writer is given.
-const GLSL_WRAPPER: &str = "shadeloom_glsl_wrapper";
-
-/// GLSL of the module's functions: naga writes the module with an empty fragment entry point
-/// added and every item included; the entry point is the last item it writes, `void main()`
-/// with an empty body, which is cut. Anything else at the end is an error, not a guess.
+/// GLSL of the module's functions, with no entry point; `#version` first so a caller can
+/// append its own declarations and `main`.
 fn write_glsl(material: &CompiledMaterial, target: Target) -> Result<String, CompileError> {
-    use naga::back::glsl;
-    let error = |e: &dyn std::fmt::Display| crate::back::backend_error(target, e);
-    let mut module = material.module.clone();
-    module.entry_points.push(naga::EntryPoint {
-        name: GLSL_WRAPPER.into(),
-        stage: naga::ShaderStage::Fragment,
-        early_depth_test: None,
-        workgroup_size: [0; 3],
-        workgroup_size_overrides: None,
-        function: naga::Function::default(),
-        mesh_info: None,
-        task_payload: None,
-        incoming_ray_payload: None,
-    });
-    // The module passed every check when it was compiled; this pass only recomputes the
-    // analysis for the added entry point. Without flags naga leaves every function available
-    // to every stage, so the writer does not skip the ones that sample with implicit
-    // derivatives (fragment only) for an entry point that itself restricts nothing.
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::empty(),
-        naga::valid::Capabilities::default(),
-    )
-    .validate(&module)
-    .map_err(|e| error(&e.into_inner()))?;
-    let mut options = crate::back::glsl_options(target);
-    options.writer_flags |= glsl::WriterFlags::INCLUDE_UNUSED_ITEMS;
-    let (out, _) = crate::back::write_glsl_stage(
-        &module,
-        &info,
-        &options,
-        naga::ShaderStage::Fragment,
-        GLSL_WRAPPER,
-    )
-    .map_err(|e| error(&e))?;
-    const MAIN: &str = "void main() {\n}\n\n";
-    match out.strip_suffix(MAIN) {
-        Some(functions) => Ok(format!("{}\n", functions.trim_end())),
-        None => Err(error(&format!(
-            "naga's GLSL output does not end with the empty wrapper entry point: {:?}",
-            &out[out.len().saturating_sub(60)..]
-        ))),
-    }
+    use crate::back::glsl_es;
+    let options = glsl_es::Options {
+        version: match target {
+            Target::Glsl450 => glsl_es::Version::Core450,
+            _ => glsl_es::Version::Es300,
+        },
+        header: true,
+        reserved: vec!["main".into()],
+        ..glsl_es::Options::default()
+    };
+    glsl_es::write(&material.module, &material.info, &options)
+        .map(|w| w.text())
+        .map_err(|e| crate::back::backend_error(target, e))
 }

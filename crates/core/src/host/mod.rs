@@ -27,7 +27,6 @@
 pub mod bevy;
 pub mod bevy_lit;
 pub mod function;
-mod rename;
 pub mod slot;
 pub mod standalone;
 pub mod three;

@@ -16,13 +16,18 @@
 //! | texture `tN` + its sampler | `uniforms.tN.value`: a `THREE.Texture` whose sampler state `createMaterial` sets |
 //! | fragment output | `frag_color`, then three's tone mapping and `linearToOutputTexel` |
 //!
-//! The GLSL is the `webgl2` host's (names already the reflection's, OpenGL clip space,
-//! counter-clockwise front faces, three's `FrontSide`) with its interface replaced: no
-//! `#version` or precision line (three prepends its own prelude, which declares `position`,
-//! `normal`, `uv`, the matrices and `cameraPosition`), no uniform blocks (three binds plain and
-//! struct uniforms by name), and `main` wrapped so the frame record is filled from three's
-//! built-ins first and the colour leaves like three's built-in materials' (tone mapping when
-//! the renderer has it, then the renderer's or render target's output colour space).
+//! The GLSL is written by core's GLSL ES writer ([`crate::back::glsl_es`]) with the `webgl2`
+//! host's interface (the reflection's names, OpenGL clip space, counter-clockwise front faces,
+//! three's `FrontSide`) changed where three declares its own: no `#version` or precision line
+//! (three prepends its own prelude, which declares `position`, `normal`, `uv`, the matrices and
+//! `cameraPosition`), the attributes under three's names and declared by this host, no uniform
+//! blocks (three binds plain and struct uniforms by name: the material is `uniform Material
+//! material;`, the frame a global this host fills), and the entry point written as
+//! `shadeloom_main`, called by this host's `main` after the frame record is filled from
+//! three's built-ins, before the colour leaves like three's built-in materials' (tone mapping
+//! when the renderer has it, then the renderer's or render target's output colour space). The
+//! host places its own declarations between the writer's types and its interface; it edits no
+//! text the writer wrote.
 //!
 //! Conversions, the one place they live:
 //! - three gives `directionalLights[i].direction` (towards the light, unit) and
@@ -68,14 +73,12 @@
 //! targets, fog, shadows, clipping planes and the logarithmic depth buffer; `WebGPURenderer`
 //! (a `ShaderMaterial` is WebGL only).
 //!
-//! Names naga or three might reuse are checked: an identifier of the generated code equal to
-//! one of three's prelude names or the names this host adds is an error, as is GLSL that no
-//! longer has the shape this host rewrites.
+//! Names three's prelude declares and the names this host adds are reserved in the writer:
+//! it never hands one out for the material's own items (a WGSL `normal` becomes `normal_1`).
 
 use super::Host;
-use super::rename::rename_identifiers;
-use super::webgl2::{FRAGMENT_OUTPUT, MATERIAL_BLOCK, WebGl2};
-use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target};
+use super::webgl2::FRAGMENT_OUTPUT;
+use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target, glsl_es};
 use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
@@ -84,7 +87,6 @@ use crate::reflect::{
     BindingKind, Conventions, FRAME_GROUP, FRAME_VAR, MATERIAL_VAR, TargetNames, TargetSlot,
 };
 use crate::signature::Attribute;
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 mod js;
@@ -244,25 +246,17 @@ fn error(message: impl std::fmt::Display) -> CompileError {
 
 /// The ES module.
 fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
-    let files = WebGl2.write(material, Target::GlslEs300)?;
-    let [vert, frag] = files.as_slice() else {
-        return Err(error(
-            "the webgl2 GLSL is not one vertex and one fragment file",
-        ));
-    };
-    let (vert, frag) = match (vert.contents.text(), frag.contents.text()) {
-        (Some(v), Some(f)) => (v, f),
-        _ => return Err(error("the webgl2 GLSL is not text")),
-    };
-    let slots = light_slots(&[vert, frag]);
+    let vert = write_stage(material, ShaderStage::Vertex)?;
+    let frag = write_stage(material, ShaderStage::Fragment)?;
+    let slots = light_slots(&[&vert.functions, &frag.functions]);
     let tangents = material
         .reflection
         .vertex_attributes
         .iter()
         .any(|a| a.attribute == Attribute::Tangent);
     let name = &material.name;
-    let vertex = stage(material, ShaderStage::Vertex, vert, slots)?;
-    let fragment = stage(material, ShaderStage::Fragment, frag, slots)?;
+    let vertex = stage(material, ShaderStage::Vertex, &vert, slots)?;
+    let fragment = stage(material, ShaderStage::Fragment, &frag, slots)?;
     let mut js = String::new();
     let _ = writeln!(
         js,
@@ -300,98 +294,67 @@ fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
     Ok(js)
 }
 
-/// One stage's GLSL for three: the webgl2 text with three's interface.
-fn stage(
+/// One stage's GLSL parts with three's interface: the webgl2 host's, with three's attribute
+/// names (declared by three or this host), the material a struct uniform, the frame a global
+/// this host declares and fills, no header, the entry point `shadeloom_main`.
+fn write_stage(
     material: &CompiledMaterial,
     stage: ShaderStage,
-    text: &str,
-    slots: u8,
-) -> Result<String, CompileError> {
-    let r = &material.reflection;
-    check_reserved(text, stage)?;
-    let frame_block = format!(
-        "layout(std140) uniform {} {{ Frame {FRAME_VAR}; }};",
-        super::webgl2::FRAME_BLOCK
-    );
-    let material_block =
-        format!("layout(std140) uniform {MATERIAL_BLOCK} {{ Material {MATERIAL_VAR}; }};");
-    let mut out = String::new();
-    let mut has_frame = false;
-    let mut attributes_at = None;
-    for line in text.lines() {
-        let trimmed = line.trim();
-        if trimmed.starts_with("#version") || trimmed.starts_with("precision ") {
-            continue;
-        }
-        if trimmed == frame_block {
-            has_frame = true;
-            out.push_str(&frame_interface(stage, slots));
-            continue;
-        }
-        if trimmed == material_block {
-            let _ = writeln!(out, "uniform Material {MATERIAL_VAR};");
-            continue;
-        }
-        if stage == ShaderStage::Vertex
-            && trimmed.starts_with("layout(location = ")
-            && trimmed.contains(") in ")
-        {
-            attributes_at.get_or_insert(out.len());
-            continue;
-        }
-        out.push_str(line);
-        out.push('\n');
+) -> Result<glsl_es::Written, CompileError> {
+    let mut options = super::webgl2::options(material, stage, BODY_MAIN);
+    options.header = false;
+    for uniform in options.uniforms.values_mut() {
+        *uniform = match uniform.name() {
+            FRAME_VAR => glsl_es::Uniform::Host(FRAME_VAR.into()),
+            _ => glsl_es::Uniform::Plain(MATERIAL_VAR.into()),
+        };
     }
-    if stage == ShaderStage::Vertex {
-        let at = attributes_at.ok_or_else(|| error("no vertex attribute in the webgl2 GLSL"))?;
-        out.insert_str(at, &attribute_declarations(material));
-    }
-    let mut map: BTreeMap<String, String> = BTreeMap::new();
-    map.insert("main".into(), BODY_MAIN.into());
-    if stage == ShaderStage::Vertex {
-        for a in &r.vertex_attributes {
-            map.insert(
-                format!("a_{}", a.attribute.ident()),
-                attribute_name(a.attribute).into(),
+    if let (ShaderStage::Vertex, Some(entry)) = (stage, &mut options.entry) {
+        for a in &material.reflection.vertex_attributes {
+            entry.inputs.insert(
+                a.location,
+                glsl_es::Io {
+                    name: attribute_name(a.attribute).into(),
+                    by_host: true,
+                },
             );
         }
     }
-    let missing: Vec<&String> = map.keys().filter(|k| !out.contains(k.as_str())).collect();
-    if !missing.is_empty() {
-        return Err(error(format!("the webgl2 GLSL lacks {missing:?}")));
-    }
-    let mut out = rename_identifiers(&out, &map);
-    out.push_str(&wrapper_main(stage, has_frame, &material.name));
-    Ok(out)
+    options.reserved = RESERVED.iter().map(|r| r.to_string()).collect();
+    glsl_es::write(&material.module, &material.info, &options)
+        .map_err(|e| error(format!("{stage:?} stage: {e}")))
 }
 
-/// An identifier of the webgl2 GLSL (outside struct bodies, whose members have their own
-/// namespace) that three or this host declares.
-fn check_reserved(text: &str, stage: ShaderStage) -> Result<(), CompileError> {
-    let mut outside_structs = String::new();
-    let mut in_struct = false;
-    for line in text.lines() {
-        if line.starts_with("struct ") {
-            in_struct = true;
-        }
-        if !in_struct {
-            outside_structs.push_str(line);
-            outside_structs.push('\n');
-        }
-        if in_struct && line.starts_with("};") {
-            in_struct = false;
-        }
+/// One stage's GLSL for three: the writer's types, this host's frame record and attributes,
+/// the writer's interface and functions, then this host's `main`.
+fn stage(
+    material: &CompiledMaterial,
+    stage: ShaderStage,
+    written: &glsl_es::Written,
+    slots: u8,
+) -> Result<String, CompileError> {
+    let mut out = written.declarations.clone();
+    let frame = material
+        .reflection
+        .bindings
+        .iter()
+        .find(|b| b.group == FRAME_GROUP)
+        .is_some_and(|b| written.reads.contains(&(b.group, b.binding)));
+    if frame {
+        let frame_type = written
+            .types
+            .get("Frame")
+            .ok_or_else(|| error("the frame record's struct `Frame` is not written"))?;
+        out.push_str(&frame_interface(stage, slots, frame_type));
+        out.push('\n');
     }
-    for name in RESERVED {
-        let probe: BTreeMap<String, String> =
-            [(name.to_string(), String::new())].into_iter().collect();
-        if rename_identifiers(&outside_structs, &probe) != outside_structs {
-            return Err(error(format!(
-                "the {stage:?} GLSL uses `{name}`, a name three.js's prelude or this host declares"
-            )));
-        }
+    if stage == ShaderStage::Vertex {
+        out.push_str(&attribute_declarations(material));
     }
-    Ok(())
+    out.push_str(&written.interface);
+    out.push_str(&written.functions);
+    out.push_str(&wrapper_main(stage, frame, &material.name));
+    Ok(out)
 }
 
 /// The vertex inputs three's prelude does not always declare.
@@ -470,7 +433,7 @@ fn header_conventions(slots: u8, tangents: bool, scene_fed: bool) -> String {
 
 /// The frame record built from three's built-ins, in place of the frame block; `slots` of
 /// its lights filled from three's.
-fn frame_interface(stage: ShaderStage, slots: u8) -> String {
+fn frame_interface(stage: ShaderStage, slots: u8, frame_type: &str) -> String {
     let lights = slots > 0;
     let mut out = String::new();
     if stage == ShaderStage::Fragment {
@@ -502,12 +465,12 @@ fn frame_interface(stage: ShaderStage, slots: u8) -> String {
     }
     let _ = write!(
         out,
-        "Frame {FRAME_VAR};\n\
+        "{frame_type} {FRAME_VAR};\n\
          // shadeloom's frame record (world space) from three's built-ins.\n\
-         Frame {FRAME_FN}() {{\n\
+         {frame_type} {FRAME_FN}() {{\n\
          \x20   // viewMatrix is rigid (the camera's matrixWorldInverse): its inverse rotation is its transpose.\n\
          \x20   mat3 view_to_world = transpose(mat3(viewMatrix));\n\
-         \x20   Frame f;\n"
+         \x20   {frame_type} f;\n"
     );
     // Every field of the frame record, from three's built-ins.
     for field in FrameField::ALL {
@@ -602,19 +565,4 @@ fn wrapper_main(stage: ShaderStage, has_frame: bool, name: &str) -> String {
         "\n// three.js entry point of `{name}`: frame from three's built-ins, body, colour out.\n\
          void main() {{\n{frame}    {BODY_MAIN}();\n{colour}}}\n"
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_name_of_threes_prelude_in_the_generated_code_is_an_error() {
-        let text = "struct Light {\n    vec4 position;\n    vec4 color;\n};\nvoid main() {\n    vec3 normal = a_normal;\n}\n";
-        let e = check_reserved(text, ShaderStage::Vertex).unwrap_err();
-        assert!(e.to_string().contains("`normal`"), "{e}");
-        // Struct members and member accesses have their own namespace.
-        let ok = "struct Light {\n    vec4 position;\n};\nvoid main() {\n    vec4 p = frame.lights[0].position;\n}\n";
-        check_reserved(ok, ShaderStage::Vertex).unwrap();
-    }
 }

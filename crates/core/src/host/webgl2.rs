@@ -19,28 +19,21 @@
 //! which renders upside down and flips on present): in a plain GL host that picture is upside
 //! down with the winding reversed, which is what this host exists to avoid.
 //!
-//! Why this host renames text when the others choose their names before emission
-//! ([`crate::emit::HostInterface`]): naga 30's GLSL writer ignores the module's names for
-//! every interface item. A bound global is always `_group_<G>_binding_<B>_<stage>`
-//! (`back/glsl/writer.rs`, `get_global_name`), a uniform block `<Struct>_block_<id><Stage>`,
-//! a varying `_vs2fs_location<N>` (`VaryingName`), and the writer has no option to change
-//! them. WebGL binds blocks, samplers and varyings by name, the same in both stages, so the
-//! names have to change after the writer. Removing this pass needs core to write the GLSL
-//! interface itself (the declarations and `main`) around naga's functions, or a naga with
-//! such an option.
-//!
-//! Names naga chooses are taken from its `ReflectionInfo` (uniform blocks, combined samplers);
-//! its inter-stage names follow its documented scheme (`_p2vs_location<N>`,
-//! `_vs2fs_location<N>`, `_fs2p_location<N>`), and a rename that finds one of them missing is
-//! an error, as is any naga name left over.
+//! The GLSL is core's own GLSL ES writer over naga's IR ([`crate::back::glsl_es`]) with this
+//! host's interface: naga 30's GLSL writer names every interface item itself
+//! (`_group_<G>_binding_<B>_<stage>`, `<Struct>_block_<id><Stage>`, `_vs2fs_location<N>`) and
+//! WebGL binds blocks, samplers and varyings by name, the same in both stages, so the names are
+//! chosen before the text is written and no text is edited afterwards.
 
 use super::Host;
-use super::rename::rename_identifiers;
-use crate::back::{ShaderFile, ShaderStage, Target};
+use crate::back::{ShaderFile, ShaderStage, Target, glsl_es};
 use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
 use crate::error::CompileError;
-use crate::reflect::{Conventions, FRAME_GROUP, MATERIAL_GROUP, TargetNames, TargetSlot};
+use crate::reflect::{
+    BindingKind, Conventions, FRAME_GROUP, FRAME_VAR, MATERIAL_GROUP, MATERIAL_VAR, TargetNames,
+    TargetSlot,
+};
 use std::collections::BTreeMap;
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -94,143 +87,119 @@ impl Host for WebGl2 {
 fn write_stages(
     material: &CompiledMaterial,
 ) -> Result<(Vec<ShaderFile>, TargetNames), CompileError> {
-    use naga::back::glsl;
     let target = Target::GlslEs300;
-    let error = |e: &dyn std::fmt::Display| crate::back::backend_error(target, e);
-    let r = &material.reflection;
-    let options = glsl::Options {
-        version: glsl::Version::Embedded {
-            version: 300,
-            is_webgl: true,
-        },
-        writer_flags: glsl::WriterFlags::empty(),
-        ..crate::back::glsl_options(target)
-    };
     let mut names = TargetNames {
         target: target.name().into(),
         ..TargetNames::default()
     };
-    for b in &r.bindings {
-        let name = match (b.group, &b.kind) {
-            (FRAME_GROUP, _) => Some(FRAME_BLOCK.to_string()),
-            (MATERIAL_GROUP, crate::reflect::BindingKind::UniformBuffer { .. }) => {
-                Some(MATERIAL_BLOCK.to_string())
-            }
-            (_, crate::reflect::BindingKind::Texture { .. }) => Some(b.name.clone()),
-            // GLSL has no separate samplers: the texture's combined sampler carries its state.
-            _ => None,
-        };
+    for b in &material.reflection.bindings {
         names.bindings.push(TargetSlot {
             group: b.group,
             binding: b.binding,
-            name,
+            name: binding_name(b),
             ..TargetSlot::default()
         });
     }
     let mut files = Vec::new();
-    for (stage, naga_stage, entry) in [
-        (
-            ShaderStage::Vertex,
-            naga::ShaderStage::Vertex,
-            &r.vertex_entry,
-        ),
-        (
-            ShaderStage::Fragment,
-            naga::ShaderStage::Fragment,
-            &r.fragment_entry,
-        ),
-    ] {
-        let (out, info) = crate::back::write_glsl_stage(
-            &material.module,
-            &material.info,
-            &options,
-            naga_stage,
-            entry,
-        )
-        .map_err(|e| error(&e))?;
-        let mut map: BTreeMap<String, String> = BTreeMap::new();
-        let short = match stage {
-            ShaderStage::Vertex => "vs",
-            ShaderStage::Fragment => "fs",
-        };
-        for (handle, block) in &info.uniforms {
-            let binding = material.module.global_variables[*handle]
-                .binding
-                .ok_or_else(|| error(&"a uniform block without a binding"))?;
-            let (ours, member) = match binding.group {
-                FRAME_GROUP => (FRAME_BLOCK, crate::reflect::FRAME_VAR),
-                _ => (MATERIAL_BLOCK, crate::reflect::MATERIAL_VAR),
-            };
-            map.insert(block.clone(), ours.into());
-            // The block's one member, a global in GLSL: blocks of one name must declare the
-            // same members in both stages, and naga names it per stage.
-            map.insert(
-                format!(
-                    "_group_{}_binding_{}_{short}",
-                    binding.group, binding.binding
-                ),
-                member.into(),
-            );
-        }
-        for (combined, mapping) in &info.texture_mapping {
-            let texture = &material.module.global_variables[mapping.texture];
-            let ours = texture
-                .name
-                .clone()
-                .ok_or_else(|| error(&"an unnamed texture"))?;
-            map.insert(combined.clone(), ours);
-        }
-        let (inputs, outputs) = match stage {
-            ShaderStage::Vertex => ("p2vs", "vs2fs"),
-            ShaderStage::Fragment => ("vs2fs", "fs2p"),
-        };
-        if stage == ShaderStage::Vertex {
-            for a in &r.vertex_attributes {
-                map.insert(
-                    format!("_{inputs}_location{}", a.location),
-                    format!("a_{}", a.attribute.ident()),
-                );
-            }
-        }
-        for v in &r.varyings {
-            let naga_name = format!(
-                "_{}_location{}",
-                if stage == ShaderStage::Vertex {
-                    outputs
-                } else {
-                    inputs
-                },
-                v.location
-            );
-            map.insert(naga_name, format!("v_{}", v.name));
-        }
-        if stage == ShaderStage::Fragment {
-            map.insert(format!("_{outputs}_location0"), FRAGMENT_OUTPUT.into());
-        }
-        let renamed = rename_identifiers(&out, &map);
-        // Every name looked for was there, and none of naga's interface names is left.
-        let missing: Vec<&String> = map.keys().filter(|k| !out.contains(k.as_str())).collect();
-        let left = [
-            "_p2vs_location",
-            "_vs2fs_location",
-            "_fs2p_location",
-            "_block_",
-            "_binding_",
-        ]
-        .into_iter()
-        .find(|p| renamed.contains(p));
-        if !missing.is_empty() || left.is_some() {
-            return Err(error(&format!(
-                "naga's GLSL names changed: expected {missing:?}, left over {left:?}"
-            )));
-        }
-        files.push(ShaderFile::glsl_stage(stage, renamed));
+    for stage in [ShaderStage::Vertex, ShaderStage::Fragment] {
+        let options = options(material, stage, "main");
+        let text = glsl_es::write(&material.module, &material.info, &options)
+            .map_err(|e| crate::back::backend_error(target, e))?
+            .text();
+        files.push(ShaderFile::glsl_stage(stage, text));
     }
-    names.attributes = r
+    names.attributes = material
+        .reflection
         .vertex_attributes
         .iter()
-        .map(|a| (a.location, format!("a_{}", a.attribute.ident())))
+        .map(|a| (a.location, attribute_name(a.attribute)))
         .collect();
     names.fragment_output = Some(FRAGMENT_OUTPUT.into());
     Ok((files, names))
+}
+
+/// The GLSL name of a binding: the blocks', or the texture's combined sampler (GLSL has no
+/// separate samplers: the texture's combined sampler carries its state).
+fn binding_name(b: &crate::reflect::Binding) -> Option<String> {
+    match (b.group, &b.kind) {
+        (FRAME_GROUP, _) => Some(FRAME_BLOCK.to_string()),
+        (MATERIAL_GROUP, BindingKind::UniformBuffer { .. }) => Some(MATERIAL_BLOCK.to_string()),
+        (_, BindingKind::Texture { .. }) => Some(b.name.clone()),
+        _ => None,
+    }
+}
+
+/// This host's name for a vertex attribute.
+fn attribute_name(a: crate::signature::Attribute) -> String {
+    format!("a_{}", a.ident())
+}
+
+/// The interface of one stage: the reflection's names, its entry point written as `function`.
+/// The three host starts from it.
+pub(super) fn options(
+    material: &CompiledMaterial,
+    stage: ShaderStage,
+    function: &str,
+) -> glsl_es::Options {
+    let r = &material.reflection;
+    let mut uniforms = BTreeMap::new();
+    let mut textures = BTreeMap::new();
+    for b in &r.bindings {
+        match (b.group, &b.kind) {
+            (FRAME_GROUP, _) => {
+                let block = glsl_es::Uniform::Block {
+                    block: FRAME_BLOCK.into(),
+                    instance: FRAME_VAR.into(),
+                };
+                uniforms.insert((b.group, b.binding), block);
+            }
+            (_, BindingKind::UniformBuffer { .. }) => {
+                let block = glsl_es::Uniform::Block {
+                    block: MATERIAL_BLOCK.into(),
+                    instance: MATERIAL_VAR.into(),
+                };
+                uniforms.insert((b.group, b.binding), block);
+            }
+            (_, BindingKind::Texture { .. }) => {
+                textures.insert((b.group, b.binding), b.name.clone());
+            }
+            (_, BindingKind::Sampler { .. }) => {}
+        }
+    }
+    let varyings: BTreeMap<u32, glsl_es::Io> = r
+        .varyings
+        .iter()
+        .map(|v| (v.location, glsl_es::Io::new(format!("v_{}", v.name))))
+        .collect();
+    let (entry_point, naga_stage, inputs, outputs) = match stage {
+        ShaderStage::Vertex => (
+            &r.vertex_entry,
+            naga::ShaderStage::Vertex,
+            r.vertex_attributes
+                .iter()
+                .map(|a| (a.location, glsl_es::Io::new(attribute_name(a.attribute))))
+                .collect(),
+            varyings,
+        ),
+        ShaderStage::Fragment => (
+            &r.fragment_entry,
+            naga::ShaderStage::Fragment,
+            varyings,
+            [(0, glsl_es::Io::new(FRAGMENT_OUTPUT))].into(),
+        ),
+    };
+    glsl_es::Options {
+        version: glsl_es::Version::Es300,
+        header: true,
+        entry: Some(glsl_es::Entry {
+            stage: naga_stage,
+            entry_point: entry_point.clone(),
+            function: function.into(),
+            inputs,
+            outputs,
+        }),
+        uniforms,
+        textures,
+        reserved: Vec::new(),
+    }
 }
