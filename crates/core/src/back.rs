@@ -268,8 +268,8 @@ pub(crate) fn glsl_options(target: Target) -> naga::back::glsl::Options {
 }
 
 /// One stage of `module` as GLSL under `options`: the text and the names naga chose. The one
-/// place naga's GLSL writer is driven (the standalone files and names, the webgl2 renaming,
-/// the function host's wrapper).
+/// place naga's GLSL writer is driven (the standalone host's files and names; the webgl2,
+/// three and function hosts write through [`glsl_es`], whose names are theirs).
 pub(crate) fn write_glsl_stage(
     module: &naga::Module,
     info: &naga::valid::ModuleInfo,
