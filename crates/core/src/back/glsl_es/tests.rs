@@ -120,7 +120,7 @@ fn the_hosts_names_are_the_declarations() {
         "{vs}"
     );
     assert!(
-        !vs.contains("FrameBlock") && !vs.contains(" a_position;"),
+        !vs.contains("FrameBlock") && !vs.contains("in vec3 a_position;"),
         "{vs}"
     );
     assert!(vs.contains("void body_main() {"), "{vs}");
@@ -212,7 +212,8 @@ fn color(t: texture_2d<f32>, s: sampler) -> vec4<f32> { return shade(t, s, vec2<
         text.contains("vec4 shade(highp sampler2D t, vec2 uv, float k) {"),
         "{text}"
     );
-    assert!(text.contains("= shade(t, vec2(0.5), 1.0);"), "{text}");
+    // Names are unique module-wide, as naga's: the second `t` parameter is `t_1`.
+    assert!(text.contains("= shade(t_1, vec2(0.5), 1.0);"), "{text}");
     assert!(text.contains("textureLod(t, vec2(uv), float("), "{text}");
     assert!(
         text.contains("(k * 2.0 + 1.0)"),
