@@ -39,8 +39,23 @@ pub(super) const BRICK_WALL_BUMP_ONLY: Exception = Exception {
              differs there",
 };
 
+/// Shared with the three-tsl test: the same pixel and value on all three of three's renderers
+/// (WebGLRenderer, and WebGPURenderer on both backends), so it is in the inputs they share.
+pub(super) const IBL_SUBGRAPH: Exception = Exception {
+    material: "ibl_subgraph",
+    level_zero_only: false,
+    // measured: 1 pixel over, 3.05/255 at (42, 24) on every renderer, since the Phong chain's
+    // sharp levels are sampled from the cube pyramid (before: 0 over, 2.75/255)
+    pixels_over: 3,
+    bound: 4.0 / 255.0,
+    reason: "the specular chain's sharpest levels come from the bake's cube pyramid: at one \
+             pixel of the sun's rim the drivers' trilinear filtering of it differs by just over \
+             3/255",
+};
+
 /// Measured on ANGLE/SwiftShader (three.js) vs lavapipe, 48 x 48, this scene.
-const EXCEPTIONS: [Exception; 6] = [
+const EXCEPTIONS: [Exception; 7] = [
+    IBL_SUBGRAPH,
     Exception {
         material: "gltf_pbr",
         level_zero_only: false,
