@@ -139,3 +139,22 @@ fn nesting_past_the_bound_is_left_to_ron() {
     assert!(from_str::<MaterialFile>(&deep, 16).is_none());
     assert!(from_str::<MaterialFile>(&deep, 64).is_some());
 }
+
+#[test]
+fn empty_and_spaced_brackets_read_as_ron_reads_them() {
+    // Whichever way each goes, `agreed` checks it goes `ron`'s way.
+    for value in [
+        "( )",
+        "()",
+        "[ ]",
+        "{ }",
+        "( \"n\" , \"p\" , )",
+        "[ [ ] ]",
+        "(1)",
+        "(1, 2)",
+    ] {
+        agreed(&format!(
+            "Material(name: \"a\", outputs: {{\"color\": {value}}})"
+        ));
+    }
+}
