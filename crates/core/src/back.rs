@@ -556,6 +556,17 @@ pub fn spirv_size_of(
     })
 }
 
+/// The variant of a naga IR item (`Expression`, `Statement`), as the writers over naga's IR
+/// name what they cannot translate.
+pub(crate) fn ir_variant_name(item: &impl std::fmt::Debug) -> String {
+    let debug = format!("{item:?}");
+    debug
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -643,10 +643,5 @@ fn literal(l: Literal) -> Result<String, String> {
 
 /// The variant of an expression, for errors.
 pub(super) fn kind_name(e: &Expression) -> String {
-    let debug = format!("{e:?}");
-    debug
-        .split(|c: char| !c.is_ascii_alphanumeric())
-        .next()
-        .unwrap_or_default()
-        .to_string()
+    crate::back::ir_variant_name(e)
 }

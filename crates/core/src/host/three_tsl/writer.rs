@@ -597,22 +597,12 @@ fn contains_continue(block: &naga::Block) -> bool {
     })
 }
 
-fn statement_name(s: &Statement) -> String {
-    let debug = format!("{s:?}");
-    debug
-        .split(|c: char| !c.is_ascii_alphanumeric())
-        .next()
-        .unwrap_or_default()
-        .to_string()
+fn statement_name(item: &Statement) -> String {
+    crate::back::ir_variant_name(item)
 }
 
-fn expression_name(e: &Expression) -> String {
-    let debug = format!("{e:?}");
-    debug
-        .split(|c: char| !c.is_ascii_alphanumeric())
-        .next()
-        .unwrap_or_default()
-        .to_string()
+fn expression_name(item: &Expression) -> String {
+    crate::back::ir_variant_name(item)
 }
 
 mod expression;
