@@ -460,7 +460,7 @@ fn heatmap_tile(
 }
 
 fn slug(label: &str) -> String {
-    shadeloom_core::ident::sanitize(label)
+    shadeloom_core::ident::sanitize(label).into_owned()
 }
 
 const LABEL_HEIGHT: u32 = 28;

@@ -16,7 +16,11 @@ pub fn is_safe_suffix(s: &str) -> bool {
 
 /// Maps any text onto the safe alphabet (used only for names declared by node code, as a
 /// second line of defence; user text never reaches WGSL at all).
-pub fn sanitize(s: &str) -> String {
+pub fn sanitize(s: &str) -> std::borrow::Cow<'_, str> {
+    // Port names and most hints are already safe: no new string for them.
+    if is_safe_suffix(s) && !s.ends_with('_') {
+        return std::borrow::Cow::Borrowed(s);
+    }
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         let c = c.to_ascii_lowercase();
@@ -28,9 +32,9 @@ pub fn sanitize(s: &str) -> String {
     }
     let trimmed = out.trim_matches('_');
     if trimmed.is_empty() || trimmed.as_bytes()[0].is_ascii_digit() {
-        format!("x{trimmed}")
+        format!("x{trimmed}").into()
     } else {
-        trimmed.to_string()
+        trimmed.to_string().into()
     }
 }
 
@@ -48,9 +52,12 @@ mod tests {
             "",
             "a__b",
             "naïve",
+            "trailing_",
+            "n12_out",
         ] {
             let id = sanitize(s);
             assert!(is_safe_suffix(&id), "{s:?} -> {id:?}");
+            assert!(!id.ends_with('_'), "{s:?} -> {id:?}");
         }
         assert!(!is_safe_suffix("a b"));
         assert!(!is_safe_suffix("_a"));

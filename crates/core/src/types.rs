@@ -217,14 +217,34 @@ impl Value {
     /// A WGSL expression for the constant. Non-finite floats cannot be written in WGSL, so
     /// they are rejected earlier, when the value enters the graph.
     pub fn wgsl(&self) -> String {
-        match self {
-            Value::Bool(b) => b.to_string(),
-            Value::F32(x) => float_literal(*x),
-            other => {
-                let parts: Vec<String> = other.to_floats().into_iter().map(float_literal).collect();
-                format!("{}({})", other.ty().wgsl(), parts.join(", "))
+        let mut out = String::new();
+        self.write_wgsl(&mut out);
+        out
+    }
+
+    /// [`Value::wgsl`], appended to `out` (emission writes every constant of a graph: no
+    /// string of its own per component).
+    pub fn write_wgsl(&self, out: &mut String) {
+        let components: &[f32] = match self {
+            Value::Bool(b) => {
+                out.push_str(if *b { "true" } else { "false" });
+                return;
             }
+            Value::F32(x) => return write_float_literal(out, *x),
+            Value::Vec2(v) => v,
+            Value::Vec3(v) => v,
+            Value::Vec4(v) => v,
+            Value::Mat3(m) => m.as_flattened(),
+        };
+        out.push_str(self.ty().wgsl());
+        out.push('(');
+        for (i, x) in components.iter().enumerate() {
+            if i > 0 {
+                out.push_str(", ");
+            }
+            write_float_literal(out, *x);
         }
+        out.push(')');
     }
 
     pub fn is_finite(&self) -> bool {
@@ -234,11 +254,23 @@ impl Value {
 
 /// A WGSL float literal that round-trips `x` exactly (Rust's shortest representation).
 pub fn float_literal(x: f32) -> String {
-    let s = format!("{x:?}");
-    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
-        s
-    } else {
-        format!("{s}.0")
+    let mut out = String::new();
+    write_float_literal(&mut out, x);
+    out
+}
+
+/// [`float_literal`], appended to `out`.
+pub fn write_float_literal(out: &mut String, x: f32) {
+    use std::fmt::Write;
+    let start = out.len();
+    let _ = write!(out, "{x:?}");
+    // `{:?}` writes `1.0`, `1e-20`, `inf`, `NaN`: only a bare integer lacks a float marker
+    // (never produced for f32 today; kept so that a change in Rust's formatting stays WGSL).
+    if !out[start..]
+        .bytes()
+        .any(|b| matches!(b, b'.' | b'e' | b'i' | b'N'))
+    {
+        out.push_str(".0");
     }
 }
 

@@ -61,7 +61,7 @@ pub fn run(
     let graph = crate::compile::load_material(material, &registry, &limits)?;
     let stem = material
         .file_stem()
-        .map(|s| shadeloom_core::ident::sanitize(&s.to_string_lossy()))
+        .map(|s| shadeloom_core::ident::sanitize(&s.to_string_lossy()).into_owned())
         .unwrap_or_else(|| "material".into());
     let choices = choices(&graph)?;
     if choices.is_empty() {

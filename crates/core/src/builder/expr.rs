@@ -7,7 +7,7 @@
 pub(crate) use super::names::ValueId;
 use super::snippet::{Helper, Piece, Snippet};
 pub use super::ty::Ty;
-use crate::types::{Value, ValueType, float_literal};
+use crate::types::{Value, ValueType, write_float_literal};
 use std::rc::Rc;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -683,11 +683,12 @@ impl Writer<'_> {
             Kind::Value(id) => out.push_str(self.names.get(*id)),
             Kind::Ident(s) => out.push_str(s),
             Kind::Float(x) => {
-                let s = float_literal(*x);
-                if min > 0 && s.starts_with('-') {
-                    let _ = write!(out, "({s})");
+                if min > 0 && x.is_sign_negative() && !x.is_nan() {
+                    out.push('(');
+                    write_float_literal(out, *x);
+                    out.push(')');
                 } else {
-                    out.push_str(&s);
+                    write_float_literal(out, *x);
                 }
             }
             Kind::Int(i) if *i < 0 && min > 0 => {
@@ -699,7 +700,7 @@ impl Writer<'_> {
             Kind::Bool(b) => {
                 let _ = write!(out, "{b}");
             }
-            Kind::Const(v) => out.push_str(&v.wgsl()),
+            Kind::Const(v) => v.write_wgsl(out),
             Kind::Binary(op, a, b) => {
                 let p = op.precedence();
                 // WGSL's grammar: comparisons do not chain, and `&` / `|` take unary operands
@@ -715,7 +716,9 @@ impl Writer<'_> {
                     out.push('(');
                 }
                 self.write_prec(a, tight, out);
-                let _ = write!(out, " {} ", op.symbol());
+                out.push(' ');
+                out.push_str(op.symbol());
+                out.push(' ');
                 // Left-associative: a right operand of equal precedence needs parentheses.
                 self.write_prec(b, tight.max(p + 1), out);
                 if paren {
@@ -732,7 +735,10 @@ impl Writer<'_> {
             }
             Kind::Call(name, args) => self.write_call(name, args, out),
             Kind::Helper(h, args) => self.write_call(h.name, args, out),
-            Kind::Construct(ty, args) => self.write_call(&ty.wgsl(), args, out),
+            Kind::Construct(ty, args) => {
+                ty.write_wgsl(out);
+                self.write_arguments(args, out);
+            }
             Kind::Swizzle(a, c) => {
                 self.write_prec(a, 7, out);
                 out.push('.');
@@ -764,6 +770,10 @@ impl Writer<'_> {
 
     fn write_call(&self, name: &str, args: &[Expr], out: &mut String) {
         out.push_str(name);
+        self.write_arguments(args, out);
+    }
+
+    fn write_arguments(&self, args: &[Expr], out: &mut String) {
         out.push('(');
         for (i, a) in args.iter().enumerate() {
             if i > 0 {

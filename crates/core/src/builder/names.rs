@@ -89,9 +89,14 @@ impl Names {
     pub fn fresh(&mut self, prefix: &str, hint: &str) -> String {
         let hint = sanitize(hint);
         let base = if prefix.is_empty() {
-            hint
+            hint.into_owned()
         } else {
-            format!("{prefix}_{hint}")
+            // Every node output is named here (`n<k>_<port>`): no formatting machinery.
+            let mut base = String::with_capacity(prefix.len() + 1 + hint.len());
+            base.push_str(prefix);
+            base.push('_');
+            base.push_str(&hint);
+            base
         };
         let free =
             |names: &Names, name: &str| !names.taken.contains(name) && !UNAVAILABLE.contains(name);

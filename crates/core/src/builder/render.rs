@@ -192,6 +192,14 @@ impl<'a> Render<'a> {
     }
 
     fn expr(&mut self, e: &Expr, owner: Option<usize>) -> String {
+        let mut s = String::new();
+        self.write_expr(e, owner, &mut s);
+        s
+    }
+
+    /// Records the helpers `e` calls (the first caller of each; two helpers under one name are
+    /// a conflict).
+    fn note_helpers(&mut self, e: &Expr, owner: Option<usize>) {
         visit(e, &mut |x| {
             if let Kind::Helper(h, _) = &x.0.kind {
                 match self.helpers.get(h.name) {
@@ -205,10 +213,44 @@ impl<'a> Render<'a> {
                 }
             }
         });
-        let w = Writer { names: self.names };
-        let mut s = String::new();
-        w.write(e, &mut s);
-        s
+    }
+
+    /// Writes the line `prefix` (its parts in order) `e` `suffix` at `indent`, as [`Render::line`] would write
+    /// their concatenation. Most statements are one line: they go straight into `out`, with
+    /// no string of their own (emission writes one per node).
+    fn expr_line(
+        &mut self,
+        out: &mut String,
+        indent: usize,
+        (prefix, e, suffix): (&[&str], &Expr, &str),
+        owner: Option<usize>,
+    ) {
+        let line_start = out.len();
+        for _ in 0..indent {
+            out.push_str("    ");
+        }
+        let text_start = out.len();
+        for p in prefix {
+            out.push_str(p);
+        }
+        let expr_start = out.len();
+        self.write_expr(e, owner, out);
+        let multi_line = out[expr_start..].contains('\n');
+        if multi_line || out[text_start..].starts_with(char::is_whitespace) {
+            // Continuation lines are indented by `line`: redo this one through it.
+            let text = out.split_off(text_start) + suffix;
+            out.truncate(line_start);
+            Self::line(out, indent, &text);
+        } else {
+            out.push_str(suffix);
+            out.push('\n');
+        }
+    }
+
+    /// Notes the helpers `e` calls and writes it to `out`.
+    fn write_expr(&mut self, e: &Expr, owner: Option<usize>, out: &mut String) {
+        self.note_helpers(e, owner);
+        Writer { names: self.names }.write(e, out);
     }
 
     fn line(out: &mut String, indent: usize, text: &str) {
@@ -258,16 +300,26 @@ impl<'a> Render<'a> {
             };
             match s {
                 Stmt::Let { id, value } => {
-                    let v = self.expr(value, owner);
-                    Self::line(out, indent, &format!("let {} = {v};", self.names.get(*id)));
+                    let names = self.names;
+                    self.expr_line(
+                        out,
+                        indent,
+                        (&["let ", names.get(*id), " = "], value, ";"),
+                        owner,
+                    );
                 }
                 Stmt::Var { id, init } => {
-                    let v = self.expr(init, owner);
-                    Self::line(out, indent, &format!("var {} = {v};", self.names.get(*id)));
+                    let names = self.names;
+                    self.expr_line(
+                        out,
+                        indent,
+                        (&["var ", names.get(*id), " = "], init, ";"),
+                        owner,
+                    );
                 }
                 Stmt::Assign { id, value } => {
-                    let v = self.expr(value, owner);
-                    Self::line(out, indent, &format!("{} = {v};", self.names.get(*id)));
+                    let names = self.names;
+                    self.expr_line(out, indent, (&[names.get(*id), " = "], value, ";"), owner);
                 }
                 Stmt::Loop(body) => {
                     Self::line(out, indent, "loop {");
@@ -312,8 +364,7 @@ impl<'a> Render<'a> {
                     Self::line(out, indent, "}");
                 }
                 Stmt::Effect { prefix, value } => {
-                    let v = self.expr(value, owner);
-                    Self::line(out, indent, &format!("{prefix}{v};"));
+                    self.expr_line(out, indent, (&[prefix], value, ";"), owner);
                 }
                 Stmt::Comment(_) => {}
             }

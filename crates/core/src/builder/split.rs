@@ -20,8 +20,12 @@ use super::render::{Body, kept};
 /// Bodies with more kept statements than this are split.
 pub(crate) const SPLIT_ABOVE: usize = 1024;
 
-/// About this many kept statements (nested ones counted) per part.
-pub(crate) const PART_STATEMENTS: usize = 64;
+/// About this many kept statements (nested ones counted) per part. naga's per-expression
+/// walk still runs within each part (so a part's cost grows with its square) while every
+/// part adds a function, a call and a carried value: on a 20,000-node `math` chain
+/// (`shadeloom compile`, callgrind) parts of 16, 32, 64 and 128 statements cost 2.40, 2.32,
+/// 2.35 and 2.47 G instructions in all.
+pub(crate) const PART_STATEMENTS: usize = 32;
 
 /// A body cut into parts: the parts in order and the values that cross from one to a later one
 /// (with their types), to be declared at module scope.

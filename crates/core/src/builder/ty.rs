@@ -32,13 +32,31 @@ pub enum Ty {
 
 impl Ty {
     pub fn wgsl(self) -> String {
+        let mut out = String::new();
+        self.write_wgsl(&mut out);
+        out
+    }
+
+    /// [`Ty::wgsl`], appended to `out`.
+    pub fn write_wgsl(self, out: &mut String) {
         match self {
-            Ty::I32 => "i32".into(),
-            Ty::U32 => "u32".into(),
-            Ty::Vec2U => "vec2<u32>".into(),
-            Ty::Mat4 => "mat4x4<f32>".into(),
-            Ty::Vec4Array(n) => format!("array<vec4<f32>, {n}>"),
-            other => other.value_type().map(|t| t.wgsl()).unwrap_or("?").into(),
+            Ty::Vec4Array(n) => {
+                use std::fmt::Write;
+                let _ = write!(out, "array<vec4<f32>, {n}>");
+            }
+            other => out.push_str(other.static_wgsl()),
+        }
+    }
+
+    /// The name of every type but `array<vec4<f32>, N>` (which has its length in it).
+    fn static_wgsl(self) -> &'static str {
+        match self {
+            Ty::I32 => "i32",
+            Ty::U32 => "u32",
+            Ty::Vec2U => "vec2<u32>",
+            Ty::Mat4 => "mat4x4<f32>",
+            Ty::Vec4Array(_) => "array",
+            other => other.value_type().map(|t| t.wgsl()).unwrap_or("?"),
         }
     }
 
