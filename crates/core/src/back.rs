@@ -8,6 +8,8 @@ use crate::reflect::{BindingKind, Conventions, Reflection, TargetNames, TargetSl
 use serde::Serialize;
 
 pub mod glsl_es;
+pub(crate) mod reach;
+pub(crate) mod walk;
 
 pub use crate::target::{ShaderContents, ShaderFile, ShaderStage, Target};
 
@@ -554,17 +556,6 @@ pub fn spirv_size_of(
         words: words.len(),
         instructions,
     })
-}
-
-/// The variant of a naga IR item (`Expression`, `Statement`), as the writers over naga's IR
-/// name what they cannot translate.
-pub(crate) fn ir_variant_name(item: &impl std::fmt::Debug) -> String {
-    let debug = format!("{item:?}");
-    debug
-        .split(|c: char| !c.is_ascii_alphanumeric())
-        .next()
-        .unwrap_or_default()
-        .to_string()
 }
 
 #[cfg(test)]

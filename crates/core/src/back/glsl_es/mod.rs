@@ -19,6 +19,7 @@ use std::ops::Range;
 
 mod expression;
 mod names;
+mod types;
 mod writer;
 
 #[cfg(test)]

@@ -3,16 +3,7 @@
 
 use super::*;
 
-fn module(wgsl: &str) -> (naga::Module, naga::valid::ModuleInfo) {
-    let module = naga::front::wgsl::parse_str(wgsl).expect("parses");
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .expect("validates");
-    (module, info)
-}
+use crate::back::walk::validated as module;
 
 const STAGES: &str = "
 struct Frame { view_proj: mat4x4<f32>, tint: vec4<f32> }

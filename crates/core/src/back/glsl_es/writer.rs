@@ -1,25 +1,20 @@
-//! The module: names, types and the interface the host chose. Functions and statements are
-//! in [`statement`], expressions in [`super::expression`].
+//! The module: names, types and the interface the host chose. Functions are in [`statement`],
+//! GLSL's spelling of statements and expressions for the shared walk in [`super::expression`].
 
 use super::names::{KEYWORDS, is_free_identifier};
 use super::{Entry, Error, Io, Options, Uniform, Version, Written};
+use crate::back::reach::reachable_functions;
+use naga::back::FunctionType;
 use naga::proc::{CaseInsensitiveKeywordSet, KeywordSet, NameKey, Namer};
-use naga::valid::{FunctionInfo, ModuleInfo};
+use naga::valid::ModuleInfo;
 use naga::{
-    AddressSpace, Binding, BuiltIn, EntryPoint, Expression, FastHashMap, Function, GlobalVariable,
-    Handle, Module, ShaderStage, Statement, Type, TypeInner,
+    AddressSpace, Binding, BuiltIn, EntryPoint, FastHashMap, Function, GlobalVariable, Handle,
+    Module, ShaderStage, Type, TypeInner,
 };
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt::Write as _;
 
 mod statement;
-
-/// Which function is being written.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Kind {
-    Function(Handle<Function>),
-    EntryPoint(u16),
-}
 
 pub(super) struct Writer<'a> {
     pub(super) module: &'a Module,
@@ -35,28 +30,6 @@ pub(super) struct Writer<'a> {
     pub(super) pairs: BTreeMap<Handle<GlobalVariable>, Handle<GlobalVariable>>,
 }
 
-/// The per-function state.
-pub(super) struct FunctionCx<'a> {
-    pub(super) kind: Kind,
-    pub(super) function: &'a Function,
-    pub(super) info: &'a FunctionInfo,
-    /// The WGSL name, for errors.
-    pub(super) name: String,
-    /// The GLSL name of each expression bound to a variable.
-    pub(super) baked: HashMap<Handle<Expression>, String>,
-    need_bake: HashSet<Handle<Expression>>,
-}
-
-impl FunctionCx<'_> {
-    pub(super) fn error(&self, what: impl Into<String>, span: Option<naga::Span>) -> Error {
-        Error::Unsupported {
-            function: self.name.clone(),
-            what: what.into(),
-            span: span.and_then(|s| s.to_range()),
-        }
-    }
-}
-
 pub(super) fn module_error(what: impl Into<String>) -> Error {
     Error::Unsupported {
         function: String::new(),
@@ -65,7 +38,7 @@ pub(super) fn module_error(what: impl Into<String>) -> Error {
     }
 }
 
-const INDENT: &str = "    ";
+pub(super) const INDENT: &str = naga::back::INDENT;
 
 impl<'a> Writer<'a> {
     pub(super) fn new(
@@ -281,13 +254,14 @@ impl<'a> Writer<'a> {
             if reachable.as_ref().is_some_and(|r| !r.contains(&h)) {
                 continue;
             }
-            let text = self.function(Kind::Function(h), f, &self.info[h])?;
+            let text = self.function(FunctionType::Function(h), f, &self.info[h])?;
             functions.push_str(&text);
             functions.push('\n');
         }
         if let Some((i, ep, _)) = self.entry {
             let info = self.info.get_entry_point(i as usize);
-            functions.push_str(&self.function(Kind::EntryPoint(i), &ep.function, info)?);
+            let kind = FunctionType::EntryPoint(i);
+            functions.push_str(&self.function(kind, &ep.function, info)?);
             functions.push('\n');
         } else if functions.ends_with("\n\n") {
             functions.pop();
@@ -298,38 +272,8 @@ impl<'a> Writer<'a> {
 
     /// The functions the entry point calls, directly or not (`None`: all, without an entry).
     fn reachable_functions(&self) -> Option<HashSet<Handle<Function>>> {
-        fn calls(block: &naga::Block, out: &mut Vec<Handle<Function>>) {
-            for s in block.iter() {
-                match s {
-                    Statement::Call { function, .. } => out.push(*function),
-                    Statement::Block(b) => calls(b, out),
-                    Statement::If { accept, reject, .. } => {
-                        calls(accept, out);
-                        calls(reject, out);
-                    }
-                    Statement::Loop {
-                        body, continuing, ..
-                    } => {
-                        calls(body, out);
-                        calls(continuing, out);
-                    }
-                    Statement::Switch { cases, .. } => {
-                        cases.iter().for_each(|c| calls(&c.body, out));
-                    }
-                    _ => {}
-                }
-            }
-        }
         let (_, ep, _) = self.entry?;
-        let mut seen = HashSet::new();
-        let mut todo = Vec::new();
-        calls(&ep.function.body, &mut todo);
-        while let Some(f) = todo.pop() {
-            if seen.insert(f) {
-                calls(&self.module.functions[f].body, &mut todo);
-            }
-        }
-        Some(seen)
+        Some(reachable_functions(self.module, [&ep.function]))
     }
 
     /// Uniforms, samplers and private globals the code reads, then the stage's inputs and

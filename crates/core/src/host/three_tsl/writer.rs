@@ -9,7 +9,8 @@
 //!   expression is bound to a JS `const` holding `.toConst()` (a shader constant declared at
 //!   that statement) under naga's own rule ([`naga::Expression::bake_ref_count`]: named, used
 //!   more than once, or a load / sample / derivative), so every value is evaluated where naga
-//!   evaluates it, never later when a variable it read has changed;
+//!   evaluates it, never later when a variable it read has changed (the walk over the IR is
+//!   core's, shared with the GLSL ES writer: [`crate::back::walk`]; this writer spells TSL);
 //! - a `LocalVariable` is a `.toVar()` declared at the function's start, `Store` is
 //!   `.assign()`, `If` is `If(c, () => {..}).Else(() => {..})`, `Loop` is `Loop(() => {..})`
 //!   (`while (true)`) with `Break()` / `Continue()`, `Kill` is `Discard()`;
@@ -23,7 +24,9 @@
 //! maps to the node through the source map.
 
 use super::names::{TSL_NAMES, js_f32, js_name};
-use naga::valid::{FunctionInfo, ModuleInfo};
+use crate::back::walk::{Scope, Spelling};
+use naga::back::FunctionType;
+use naga::valid::ModuleInfo;
 use naga::{
     Expression, Function, Handle, Literal, Module, ScalarKind, Statement, TypeInner, VectorSize,
 };
@@ -88,18 +91,8 @@ pub struct Writer<'a> {
     /// JS names of the module's functions and private globals.
     function_names: BTreeMap<Handle<Function>, String>,
     global_names: BTreeMap<Handle<naga::GlobalVariable>, String>,
-}
-
-/// The per-function state.
-struct FunctionCx<'a> {
-    function: &'a Function,
-    info: &'a FunctionInfo,
-    name: String,
-    /// The JS text of each expression already written or bound.
-    exprs: Vec<Option<String>>,
-    locals: BTreeMap<Handle<naga::LocalVariable>, String>,
+    /// The JS names visible in the function being written.
     taken: HashSet<String>,
-    indent: usize,
 }
 
 fn size_of(size: VectorSize) -> usize {
@@ -115,6 +108,7 @@ impl<'a> Writer<'a> {
             used: BTreeSet::new(),
             function_names: BTreeMap::new(),
             global_names: BTreeMap::new(),
+            taken: HashSet::new(),
         }
     }
 
@@ -140,7 +134,7 @@ impl<'a> Writer<'a> {
                     let name = js_name(g.name.as_deref().unwrap_or("global"), &mut taken);
                     let init = match g.init {
                         Some(e) => self.global_expression(e, "a private global")?,
-                        None => self.zero(g.ty, "a private global")?,
+                        None => self.zero_value(g.ty, "a private global")?,
                     };
                     let _ = writeln!(globals, "  let {name};");
                     let _ = writeln!(global_inits, "    {name} = {init}.toVar();");
@@ -186,7 +180,11 @@ impl<'a> Writer<'a> {
         Ok(Written { text })
     }
 
-    fn global_expression(&mut self, h: Handle<Expression>, what: &str) -> Result<String, Error> {
+    pub(super) fn global_expression(
+        &mut self,
+        h: Handle<Expression>,
+        what: &str,
+    ) -> Result<String, Error> {
         let unsupported = |e: &Expression| Error {
             function: String::new(),
             what: format!("{what}'s initializer {e:?}"),
@@ -194,11 +192,11 @@ impl<'a> Writer<'a> {
         };
         let e = &self.module.global_expressions[h];
         Ok(match *e {
-            Expression::Literal(l) => self.literal(l).map_err(|_| unsupported(e))?,
+            Expression::Literal(l) => self.literal_node(l).map_err(|_| unsupported(e))?,
             Expression::Constant(c) => {
                 self.global_expression(self.module.constants[c].init, what)?
             }
-            Expression::ZeroValue(ty) => self.zero(ty, what)?,
+            Expression::ZeroValue(ty) => self.zero_value(ty, what)?,
             Expression::Splat { size, value } => {
                 let v = self.global_expression(value, what)?;
                 let ty = self.vector_ctor(size, ScalarKind::Float);
@@ -209,13 +207,13 @@ impl<'a> Writer<'a> {
                     .iter()
                     .map(|c| self.global_expression(*c, what))
                     .collect::<Result<Vec<_>, _>>()?;
-                self.compose(ty, &parts, "")?
+                self.composite(ty, &parts)?
             }
             _ => return Err(unsupported(e)),
         })
     }
 
-    fn literal(&mut self, l: Literal) -> Result<String, String> {
+    pub(super) fn literal_node(&mut self, l: Literal) -> Result<String, String> {
         Ok(match l {
             Literal::F32(x) => format!("{}({})", self.tsl("float"), js_f32(x)),
             Literal::I32(x) => format!("{}({x})", self.tsl("int")),
@@ -225,7 +223,7 @@ impl<'a> Writer<'a> {
         })
     }
 
-    fn vector_ctor(&mut self, size: VectorSize, kind: ScalarKind) -> &'static str {
+    pub(super) fn vector_ctor(&mut self, size: VectorSize, kind: ScalarKind) -> &'static str {
         let name = match (kind, size) {
             (ScalarKind::Sint, VectorSize::Bi) => "ivec2",
             (ScalarKind::Sint, VectorSize::Tri) => "ivec3",
@@ -243,7 +241,7 @@ impl<'a> Writer<'a> {
         self.tsl(name)
     }
 
-    fn scalar_ctor(&mut self, kind: ScalarKind) -> &'static str {
+    pub(super) fn scalar_ctor(&mut self, kind: ScalarKind) -> &'static str {
         self.tsl(match kind {
             ScalarKind::Sint => "int",
             ScalarKind::Uint => "uint",
@@ -252,7 +250,11 @@ impl<'a> Writer<'a> {
         })
     }
 
-    fn matrix_ctor(&mut self, columns: VectorSize, rows: VectorSize) -> Option<&'static str> {
+    pub(super) fn matrix_ctor(
+        &mut self,
+        columns: VectorSize,
+        rows: VectorSize,
+    ) -> Option<&'static str> {
         match (columns, rows) {
             (VectorSize::Bi, VectorSize::Bi) => Some(self.tsl("mat2")),
             (VectorSize::Tri, VectorSize::Tri) => Some(self.tsl("mat3")),
@@ -262,7 +264,11 @@ impl<'a> Writer<'a> {
     }
 
     /// The zero value of `ty`.
-    fn zero(&mut self, ty: Handle<naga::Type>, what: &str) -> Result<String, Error> {
+    pub(super) fn zero_value(
+        &mut self,
+        ty: Handle<naga::Type>,
+        what: &str,
+    ) -> Result<String, Error> {
         let inner = &self.module.types[ty].inner;
         let zero_of = |k: ScalarKind| if k == ScalarKind::Bool { "false" } else { "0" };
         Ok(match *inner {
@@ -296,11 +302,10 @@ impl<'a> Writer<'a> {
     }
 
     /// A value of type `ty` from `parts`.
-    fn compose(
+    pub(super) fn composite(
         &mut self,
         ty: Handle<naga::Type>,
         parts: &[String],
-        function: &str,
     ) -> Result<String, Error> {
         let t = &self.module.types[ty];
         Ok(match t.inner {
@@ -314,7 +319,7 @@ impl<'a> Writer<'a> {
             TypeInner::Matrix { columns, rows, .. } => {
                 let Some(ctor) = self.matrix_ctor(columns, rows) else {
                     return Err(Error {
-                        function: function.into(),
+                        function: String::new(),
                         what: "a non-square matrix".into(),
                         span: None,
                     });
@@ -336,7 +341,7 @@ impl<'a> Writer<'a> {
             }
             ref other => {
                 return Err(Error {
-                    function: function.into(),
+                    function: String::new(),
                     what: format!("a composite of type {other:?}"),
                     span: None,
                 });
@@ -361,230 +366,57 @@ impl<'a> Writer<'a> {
     fn function(&mut self, handle: Handle<Function>, f: &'a Function) -> Result<String, Error> {
         let info = &self.info[handle];
         let name = self.function_names[&handle].clone();
-        let mut cx = FunctionCx {
-            function: f,
-            info,
-            name: f.name.clone().unwrap_or_default(),
-            exprs: vec![None; f.expressions.len()],
-            locals: BTreeMap::new(),
-            taken: HashSet::new(),
-            indent: 2,
-        };
+        let wgsl_name = f.name.clone().unwrap_or_default();
+        let mut scope = Scope::new(FunctionType::Function(handle), f, info, wgsl_name, 2);
         // Names visible in the function: the program's own and the arguments'.
-        cx.taken.extend(self.function_names.values().cloned());
-        cx.taken.extend(self.global_names.values().cloned());
-        let mut args = Vec::new();
+        self.taken = HashSet::new();
+        self.taken.extend(self.function_names.values().cloned());
+        self.taken.extend(self.global_names.values().cloned());
         for (i, a) in f.arguments.iter().enumerate() {
             let n = js_name(
                 a.name.as_deref().unwrap_or(&format!("arg{i}")),
-                &mut cx.taken,
+                &mut self.taken,
             );
-            args.push(n);
+            scope.arguments.push(n);
         }
-        let mut out = format!("  function {name}({}) {{\n", args.join(", "));
-        for (h, e) in f.expressions.iter() {
-            if let Expression::FunctionArgument(i) = *e {
-                cx.exprs[h.index()] = Some(args[i as usize].clone());
-            }
-        }
+        let mut out = format!("  function {name}({}) {{\n", scope.arguments.join(", "));
         for (h, local) in f.local_variables.iter() {
-            let n = js_name(local.name.as_deref().unwrap_or("local"), &mut cx.taken);
+            let n = js_name(local.name.as_deref().unwrap_or("local"), &mut self.taken);
             let init = match local.init {
-                Some(e) => self.expression(&mut cx, e)?,
+                Some(e) => self.expression(&mut scope, e)?,
                 None => self
-                    .zero(local.ty, "a local variable")
-                    .map_err(|e| cx.error(e.what, None))?,
+                    .zero_value(local.ty, "a local variable")
+                    .map_err(|e| self.unsupported(&scope.name, e.what, None))?,
             };
             let _ = writeln!(out, "    const {n} = {init}.toVar();");
-            cx.locals.insert(h, n);
+            scope.locals.insert(h, n);
         }
         let body = &f.body;
         let last = body.len().saturating_sub(1);
         for (i, (s, span)) in body.span_iter().enumerate() {
             if let Statement::Return { value } = *s {
                 if i != last {
-                    return Err(cx.error("a return before the function's end".into(), Some(*span)));
+                    let what = "a return before the function's end".into();
+                    return Err(self.unsupported(&scope.name, what, Some(*span)));
                 }
                 match value {
                     Some(v) => {
-                        let v = self.expression(&mut cx, v)?;
+                        let v = self.expression(&mut scope, v)?;
                         let _ = writeln!(out, "    return {v};");
                     }
                     None => out.push_str("    return;\n"),
                 }
                 continue;
             }
-            cx.indent = 2;
-            self.statement(&mut cx, s, *span, &mut out, false)?;
+            scope.level = 2;
+            self.statement(&mut scope, s, *span, &mut out)?;
         }
         out.push_str("  }\n");
         Ok(out)
     }
-
-    fn block(
-        &mut self,
-        cx: &mut FunctionCx<'a>,
-        block: &'a naga::Block,
-        out: &mut String,
-        in_loop: bool,
-    ) -> Result<(), Error> {
-        cx.indent += 1;
-        for (s, span) in block.span_iter() {
-            self.statement(cx, s, *span, out, in_loop)?;
-        }
-        cx.indent -= 1;
-        Ok(())
-    }
-
-    fn statement(
-        &mut self,
-        cx: &mut FunctionCx<'a>,
-        s: &'a Statement,
-        span: naga::Span,
-        out: &mut String,
-        in_loop: bool,
-    ) -> Result<(), Error> {
-        let pad = "  ".repeat(cx.indent);
-        match *s {
-            Statement::Emit(ref range) => {
-                for h in range.clone() {
-                    let e = &cx.function.expressions[h];
-                    let named = cx.function.named_expressions.get(&h);
-                    let refs = cx.info[h].ref_count;
-                    let bake = refs > 0 && (named.is_some() || refs >= e.bake_ref_count());
-                    let value = self.expression(cx, h)?;
-                    if !bake {
-                        continue;
-                    }
-                    let hint = named.cloned().unwrap_or_else(|| format!("_e{}", h.index()));
-                    let n = js_name(&hint, &mut cx.taken);
-                    let held = self.held(cx.info[h].ty.inner_with(&self.module.types));
-                    let per_vertex = named.is_some_and(|n| self.options.varyings.contains(n));
-                    match held {
-                        Held::Node if per_vertex => {
-                            let varying = self.tsl("varying");
-                            let _ = writeln!(out, "{pad}const {n} = {varying}({value});");
-                        }
-                        Held::Node => {
-                            let _ = writeln!(out, "{pad}const {n} = {value}.toConst();");
-                        }
-                        _ => {
-                            let _ = writeln!(out, "{pad}const {n} = {value};");
-                        }
-                    }
-                    cx.exprs[h.index()] = Some(n);
-                }
-            }
-            Statement::Block(ref b) => {
-                let _ = writeln!(out, "{pad}{{");
-                self.block(cx, b, out, in_loop)?;
-                let _ = writeln!(out, "{pad}}}");
-            }
-            Statement::If {
-                condition,
-                ref accept,
-                ref reject,
-            } => {
-                let c = self.expression(cx, condition)?;
-                let if_ = self.tsl("If");
-                let _ = writeln!(out, "{pad}{if_}({c}, () => {{");
-                self.block(cx, accept, out, in_loop)?;
-                if reject.is_empty() {
-                    let _ = writeln!(out, "{pad}}});");
-                } else {
-                    let _ = writeln!(out, "{pad}}}).Else(() => {{");
-                    self.block(cx, reject, out, in_loop)?;
-                    let _ = writeln!(out, "{pad}}});");
-                }
-            }
-            Statement::Loop {
-                ref body,
-                ref continuing,
-                break_if,
-            } => {
-                if !continuing.is_empty() && contains_continue(body) {
-                    return Err(cx.error(
-                        "a `continue` in a loop with a continuing block".into(),
-                        Some(span),
-                    ));
-                }
-                let loop_ = self.tsl("Loop");
-                let _ = writeln!(out, "{pad}{loop_}(() => {{");
-                self.block(cx, body, out, true)?;
-                self.block(cx, continuing, out, true)?;
-                if let Some(b) = break_if {
-                    let c = self.expression(cx, b)?;
-                    let (if_, brk) = (self.tsl("If"), self.tsl("Break"));
-                    let _ = writeln!(out, "{pad}  {if_}({c}, () => {{ {brk}(); }});");
-                }
-                let _ = writeln!(out, "{pad}}});");
-            }
-            Statement::Break if in_loop => {
-                let _ = writeln!(out, "{pad}{}();", self.tsl("Break"));
-            }
-            Statement::Continue if in_loop => {
-                let _ = writeln!(out, "{pad}{}();", self.tsl("Continue"));
-            }
-            Statement::Kill => {
-                let _ = writeln!(out, "{pad}{}();", self.tsl("Discard"));
-            }
-            Statement::Store { pointer, value } => {
-                let p = self.expression(cx, pointer)?;
-                let v = self.expression(cx, value)?;
-                let _ = writeln!(out, "{pad}{p}.assign({v});");
-            }
-            Statement::Call {
-                function,
-                ref arguments,
-                result,
-            } => {
-                let args = arguments
-                    .iter()
-                    .map(|a| self.expression(cx, *a))
-                    .collect::<Result<Vec<_>, _>>()?;
-                let f = self.function_names[&function].clone();
-                let call = format!("{f}({})", args.join(", "));
-                match result {
-                    Some(r) => {
-                        let n = js_name(&format!("_e{}", r.index()), &mut cx.taken);
-                        let held = self.held(cx.info[r].ty.inner_with(&self.module.types));
-                        if held == Held::Node {
-                            let _ = writeln!(out, "{pad}const {n} = {call}.toConst();");
-                        } else {
-                            let _ = writeln!(out, "{pad}const {n} = {call};");
-                        }
-                        cx.exprs[r.index()] = Some(n);
-                    }
-                    None => {
-                        let _ = writeln!(out, "{pad}{call};");
-                    }
-                }
-            }
-            Statement::Return { .. } => {
-                return Err(cx.error("a return inside control flow".into(), Some(span)));
-            }
-            ref other => {
-                return Err(cx.error(
-                    format!("the statement {}", statement_name(other)),
-                    Some(span),
-                ));
-            }
-        }
-        Ok(())
-    }
 }
 
-impl FunctionCx<'_> {
-    fn error(&self, what: String, span: Option<naga::Span>) -> Error {
-        Error {
-            function: self.name.clone(),
-            what,
-            span: span.and_then(|s| s.to_range()),
-        }
-    }
-}
-
-fn contains_continue(block: &naga::Block) -> bool {
+pub(super) fn contains_continue(block: &naga::Block) -> bool {
     block.iter().any(|s| match s {
         Statement::Continue => true,
         Statement::Block(b) => contains_continue(b),
@@ -595,14 +427,6 @@ fn contains_continue(block: &naga::Block) -> bool {
         // A nested loop's `continue` is its own.
         _ => false,
     })
-}
-
-fn statement_name(item: &Statement) -> String {
-    crate::back::ir_variant_name(item)
-}
-
-fn expression_name(item: &Expression) -> String {
-    crate::back::ir_variant_name(item)
 }
 
 mod expression;

@@ -1,46 +1,34 @@
-//! Functions and statements: each function's signature, its locals, and its body.
+//! Functions: each function's signature, its locals and its body through the shared walk
+//! ([`crate::back::walk`]), and the statements whose form is GLSL's own (loops, returns).
 
 use super::super::{Error, Version};
-use super::{FunctionCx, INDENT, Kind, Writer};
+use super::{INDENT, Writer};
+use crate::back::walk::{Scope, Spelling};
+use naga::back::FunctionType;
 use naga::proc::NameKey;
 use naga::valid::FunctionInfo;
-use naga::{Expression, Function, Handle, Statement, TypeInner};
-use std::collections::{HashMap, HashSet};
+use naga::{Block, Expression, Function, Handle, TypeInner};
 use std::fmt::Write as _;
 
 impl<'a> Writer<'a> {
     pub(super) fn function(
         &mut self,
-        kind: Kind,
+        kind: FunctionType,
         f: &'a Function,
         info: &'a FunctionInfo,
     ) -> Result<String, Error> {
-        let mut cx = FunctionCx {
-            kind,
-            function: f,
-            info,
-            name: f.name.clone().unwrap_or_default(),
-            baked: HashMap::new(),
-            need_bake: HashSet::new(),
-        };
-        if let Kind::EntryPoint(i) = kind {
-            cx.name = self.module.entry_points[i as usize].name.clone();
-        }
-        for (h, e) in f.expressions.iter() {
-            if info[h].ref_count >= e.bake_ref_count() {
-                cx.need_bake.insert(h);
-            }
-        }
+        let mut cx = self.scope(kind, f, info);
         let mut out = String::new();
         let (result, name) = match kind {
-            Kind::EntryPoint(_) => {
+            FunctionType::EntryPoint(_) => {
                 let entry = self.options.entry.as_ref().map(|e| e.function.clone());
                 ("void".to_string(), entry.unwrap_or_else(|| "main".into()))
             }
-            Kind::Function(h) => {
+            FunctionType::Function(h) => {
                 let result = match &f.result {
                     Some(r) if matches!(self.module.types[r.ty].inner, TypeInner::Array { .. }) => {
-                        return Err(cx.error("a function returning an array", None));
+                        let what = "a function returning an array".into();
+                        return Err(self.unsupported(&cx.name, what, None));
                     }
                     Some(r) => self.type_name(r.ty)?,
                     None => "void".into(),
@@ -49,7 +37,7 @@ impl<'a> Writer<'a> {
             }
         };
         let mut params = Vec::new();
-        if let Kind::Function(h) = kind {
+        if let FunctionType::Function(h) = kind {
             for (i, arg) in f.arguments.iter().enumerate() {
                 let arg_name = &self.names[&NameKey::FunctionArgument(h, i as u32)];
                 match self.module.types[arg.ty].inner {
@@ -67,7 +55,7 @@ impl<'a> Writer<'a> {
             }
         }
         let _ = writeln!(out, "{result} {name}({}) {{", params.join(", "));
-        if let Kind::EntryPoint(i) = kind {
+        if let FunctionType::EntryPoint(i) = kind {
             for (a, arg) in f.arguments.iter().enumerate() {
                 let arg_name = &self.names[&NameKey::EntryPointArgument(i, a as u32)];
                 let decl = self.declaration(arg.ty, arg_name)?;
@@ -76,11 +64,7 @@ impl<'a> Writer<'a> {
             }
         }
         for (h, local) in f.local_variables.iter() {
-            let key = match kind {
-                Kind::Function(f) => NameKey::FunctionLocal(f, h),
-                Kind::EntryPoint(i) => NameKey::EntryPointLocal(i, h),
-            };
-            let decl = self.declaration(local.ty, &self.names[&key])?;
+            let decl = self.declaration(local.ty, &cx.locals[&h])?;
             let init = match local.init {
                 Some(e) => self.expression(&mut cx, e)?,
                 None => self.zero_value(local.ty)?,
@@ -88,168 +72,71 @@ impl<'a> Writer<'a> {
             let _ = writeln!(out, "{INDENT}{decl} = {init};");
         }
         for (s, span) in f.body.span_iter() {
-            self.statement(&mut cx, s, *span, 1, &mut out)?;
+            self.statement(&mut cx, s, *span, &mut out)?;
         }
         out.push_str("}\n");
         Ok(out)
     }
 
-    pub(super) fn block(
+    /// A loop as naga writes it: the continuing block runs at the top of every iteration but
+    /// the first.
+    pub(in crate::back::glsl_es) fn loop_statement(
         &mut self,
-        cx: &mut FunctionCx<'a>,
-        block: &'a naga::Block,
-        level: usize,
+        cx: &mut Scope<'a>,
+        body: &'a Block,
+        continuing: &'a Block,
+        break_if: Option<Handle<Expression>>,
         out: &mut String,
     ) -> Result<(), Error> {
-        for (s, span) in block.span_iter() {
-            self.statement(cx, s, *span, level, out)?;
+        let pad = INDENT.repeat(cx.level);
+        if !continuing.is_empty() || break_if.is_some() {
+            let gate = self.namer.call("loop_init");
+            let _ = writeln!(out, "{pad}bool {gate} = true;");
+            let _ = writeln!(out, "{pad}while(true) {{");
+            let _ = writeln!(out, "{pad}{INDENT}if (!{gate}) {{");
+            cx.level += 1;
+            self.block(cx, continuing, out)?;
+            cx.level -= 1;
+            if let Some(b) = break_if {
+                let c = self.expression(cx, b)?;
+                let _ = writeln!(out, "{pad}{INDENT}{INDENT}if ({c}) {{");
+                let _ = writeln!(out, "{pad}{INDENT}{INDENT}{INDENT}break;");
+                let _ = writeln!(out, "{pad}{INDENT}{INDENT}}}");
+            }
+            let _ = writeln!(out, "{pad}{INDENT}}}");
+            let _ = writeln!(out, "{pad}{INDENT}{gate} = false;");
+        } else {
+            let _ = writeln!(out, "{pad}while(true) {{");
         }
+        self.block(cx, body, out)?;
+        let _ = writeln!(out, "{pad}}}");
         Ok(())
     }
 
-    pub(super) fn statement(
+    /// `return`; in the entry point, the result written to the stage's outputs first.
+    pub(in crate::back::glsl_es) fn return_statement(
         &mut self,
-        cx: &mut FunctionCx<'a>,
-        s: &'a Statement,
-        span: naga::Span,
-        level: usize,
+        cx: &mut Scope<'a>,
+        value: Option<Handle<Expression>>,
         out: &mut String,
     ) -> Result<(), Error> {
-        let pad = INDENT.repeat(level);
-        match *s {
-            Statement::Emit(ref range) => {
-                for h in range.clone() {
-                    let ty = &cx.info[h].ty;
-                    if ty.inner_with(&self.module.types).pointer_space().is_some() {
-                        continue;
-                    }
-                    let name = if let Some(name) = cx.function.named_expressions.get(&h) {
-                        self.namer.call(name)
-                    } else if cx.need_bake.contains(&h) {
-                        format!("_e{}", h.index())
-                    } else {
-                        continue;
-                    };
-                    let decl = self.resolved_declaration(ty, &name)?;
-                    let value = self.expression(cx, h)?;
-                    let _ = writeln!(out, "{pad}{decl} = {value};");
-                    cx.baked.insert(h, name);
+        let pad = INDENT.repeat(cx.level);
+        match cx.ctx.ty {
+            FunctionType::Function(_) => match value {
+                Some(v) => {
+                    let v = self.expression(cx, v)?;
+                    let _ = writeln!(out, "{pad}return {v};");
                 }
-            }
-            Statement::Block(ref b) => {
-                let _ = writeln!(out, "{pad}{{");
-                self.block(cx, b, level + 1, out)?;
-                let _ = writeln!(out, "{pad}}}");
-            }
-            Statement::If {
-                condition,
-                ref accept,
-                ref reject,
-            } => {
-                let c = self.expression(cx, condition)?;
-                let _ = writeln!(out, "{pad}if ({c}) {{");
-                self.block(cx, accept, level + 1, out)?;
-                if !reject.is_empty() {
-                    let _ = writeln!(out, "{pad}}} else {{");
-                    self.block(cx, reject, level + 1, out)?;
-                }
-                let _ = writeln!(out, "{pad}}}");
-            }
-            Statement::Loop {
-                ref body,
-                ref continuing,
-                break_if,
-            } => {
-                // As naga writes it: the continuing block runs at the top of every iteration
-                // but the first.
-                if !continuing.is_empty() || break_if.is_some() {
-                    let gate = self.namer.call("loop_init");
-                    let _ = writeln!(out, "{pad}bool {gate} = true;");
-                    let _ = writeln!(out, "{pad}while(true) {{");
-                    let _ = writeln!(out, "{pad}{INDENT}if (!{gate}) {{");
-                    self.block(cx, continuing, level + 2, out)?;
-                    if let Some(b) = break_if {
-                        let c = self.expression(cx, b)?;
-                        let _ = writeln!(out, "{pad}{INDENT}{INDENT}if ({c}) {{");
-                        let _ = writeln!(out, "{pad}{INDENT}{INDENT}{INDENT}break;");
-                        let _ = writeln!(out, "{pad}{INDENT}{INDENT}}}");
-                    }
-                    let _ = writeln!(out, "{pad}{INDENT}}}");
-                    let _ = writeln!(out, "{pad}{INDENT}{gate} = false;");
-                } else {
-                    let _ = writeln!(out, "{pad}while(true) {{");
-                }
-                self.block(cx, body, level + 1, out)?;
-                let _ = writeln!(out, "{pad}}}");
-            }
-            Statement::Break => {
-                let _ = writeln!(out, "{pad}break;");
-            }
-            Statement::Continue => {
-                let _ = writeln!(out, "{pad}continue;");
-            }
-            Statement::Kill => {
-                let _ = writeln!(out, "{pad}discard;");
-            }
-            Statement::Store { pointer, value } => {
-                let p = self.expression(cx, pointer)?;
-                let v = self.expression(cx, value)?;
-                let _ = writeln!(out, "{pad}{p} = {v};");
-            }
-            Statement::Call {
-                function,
-                ref arguments,
-                result,
-            } => {
-                let mut args = Vec::new();
-                for a in arguments {
-                    let inner = cx.info[*a].ty.inner_with(&self.module.types);
-                    if !matches!(inner, TypeInner::Sampler { .. }) {
-                        args.push(self.expression(cx, *a)?);
-                    }
-                }
-                let call = format!(
-                    "{}({})",
-                    self.names[&NameKey::Function(function)],
-                    args.join(", ")
-                );
-                match result {
-                    Some(r) => {
-                        let name = format!("_e{}", r.index());
-                        let decl = self.resolved_declaration(&cx.info[r].ty, &name)?;
-                        let _ = writeln!(out, "{pad}{decl} = {call};");
-                        cx.baked.insert(r, name);
-                    }
-                    None => {
-                        let _ = writeln!(out, "{pad}{call};");
-                    }
-                }
-            }
-            Statement::Return { value } => match cx.kind {
-                Kind::Function(_) => match value {
-                    Some(v) => {
-                        let v = self.expression(cx, v)?;
-                        let _ = writeln!(out, "{pad}return {v};");
-                    }
-                    None => {
-                        let _ = writeln!(out, "{pad}return;");
-                    }
-                },
-                Kind::EntryPoint(i) => {
-                    let ep = &self.module.entry_points[i as usize];
-                    if let (Some(result), Some(v)) = (&ep.function.result, value) {
-                        self.entry_return(cx, result, v, &pad, out)?;
-                    }
+                None => {
                     let _ = writeln!(out, "{pad}return;");
                 }
             },
-            ref other => {
-                let debug = format!("{other:?}");
-                let kind = debug
-                    .split(|c: char| !c.is_ascii_alphanumeric())
-                    .next()
-                    .unwrap_or_default();
-                return Err(cx.error(format!("the statement {kind}"), Some(span)));
+            FunctionType::EntryPoint(i) => {
+                let ep = &self.module.entry_points[i as usize];
+                if let (Some(result), Some(v)) = (&ep.function.result, value) {
+                    self.entry_return(cx, result, v, &pad, out)?;
+                }
+                let _ = writeln!(out, "{pad}return;");
             }
         }
         Ok(())
@@ -259,7 +146,7 @@ impl<'a> Writer<'a> {
     /// composed struct, so the value is computed once).
     pub(super) fn entry_return(
         &mut self,
-        cx: &mut FunctionCx<'a>,
+        cx: &mut Scope<'a>,
         result: &naga::FunctionResult,
         value: Handle<Expression>,
         pad: &str,

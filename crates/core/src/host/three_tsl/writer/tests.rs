@@ -7,13 +7,7 @@ fn write_wgsl(wgsl: &str) -> Result<String, Error> {
 }
 
 fn write_with_varyings(wgsl: &str, varyings: &[&str]) -> Result<String, Error> {
-    let module = naga::front::wgsl::parse_str(wgsl).expect("parses");
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .expect("validates");
+    let (module, info) = crate::back::walk::validated(wgsl);
     let options = Options {
         exports: [("f".to_string(), "color".to_string())].into(),
         varyings: varyings.iter().map(|v| v.to_string()).collect(),
