@@ -45,10 +45,11 @@
 //!   `smoothstep` across the penumbra is KHR's square there, equal for a hard cone.
 //! - Slot order: directional, point, then spot lights, each in three's order (shadow
 //!   casters first). The host fills only the slots the material reads (one past the highest
-//!   `frame.lights[i]` in its GLSL); lights past them are left out in that order, and
-//!   `createMaterial`'s `onBeforeCompile` says so once per program with `console.warn`, as it
-//!   does for rect-area lights, which are not read, and for hemisphere lights where the
-//!   material has no parameter they fill. Light probes are not read either.
+//!   `frame.lights[i]` in its module, all of them for a computed index); lights past them are
+//!   left out in that order, and `createMaterial`'s `onBeforeCompile` says so once per
+//!   program with `console.warn`, as it does for rect-area lights, which are not read, and for
+//!   hemisphere lights where the material has no parameter they fill. Light probes are not
+//!   read either.
 //! - Hemisphere and ambient lights: parameters the reflection marks with a `scene` feed (core's
 //!   `SceneFeed`: the `hemisphere-ambient` node's `sky_color`, `ground_color`,
 //!   `sky_direction`) are set before each draw from the scene's first `HemisphereLight` plus
@@ -78,6 +79,7 @@
 
 use super::Host;
 use super::webgl2::FRAGMENT_OUTPUT;
+use crate::back::reach::elements_read;
 use crate::back::{ShaderContents, ShaderFile, ShaderStage, Target, glsl_es};
 use crate::compiled::CompiledMaterial;
 use crate::emit::Shape;
@@ -248,7 +250,7 @@ fn error(message: impl std::fmt::Display) -> CompileError {
 fn module(material: &CompiledMaterial) -> Result<String, CompileError> {
     let vert = write_stage(material, ShaderStage::Vertex)?;
     let frag = write_stage(material, ShaderStage::Fragment)?;
-    let slots = light_slots(&[&vert.functions, &frag.functions]);
+    let slots = light_slots(material);
     let tangents = material
         .reflection
         .vertex_attributes
@@ -378,23 +380,26 @@ fn attribute_declarations(material: &CompiledMaterial) -> String {
     out
 }
 
-/// How many of the frame's light slots the GLSL reads: one past the highest
-/// `frame.lights[i]` (0: none).
-fn light_slots(texts: &[&str]) -> u8 {
-    let prefix = format!("{FRAME_VAR}.{}[", FrameField::Lights.name());
-    let mut slots = 0;
-    for text in texts {
-        for (at, _) in text.match_indices(&prefix) {
-            let digits: String = text[at + prefix.len()..]
-                .chars()
-                .take_while(char::is_ascii_digit)
-                .collect();
-            if let Ok(i) = digits.parse::<u8>() {
-                slots = slots.max(i.saturating_add(1).min(LIGHT_SLOTS));
-            }
-        }
+/// How many of the frame's light slots the two stages read, from the module: one past the
+/// highest constant index of `frame.lights` in what the entry points reach, every slot where an
+/// index is computed (0: none).
+fn light_slots(material: &CompiledMaterial) -> u8 {
+    let r = &material.reflection;
+    let read = elements_read(
+        &material.module,
+        &[r.vertex_entry.as_str(), r.fragment_entry.as_str()],
+        FRAME_VAR,
+        FrameField::Lights.name(),
+    );
+    if read.computed {
+        return LIGHT_SLOTS;
     }
-    slots
+    read.constant.last().map_or(0, |&i| {
+        u8::try_from(i)
+            .unwrap_or(u8::MAX)
+            .saturating_add(1)
+            .min(LIGHT_SLOTS)
+    })
 }
 
 /// The module header's conventions, the rules a three.js page can rely on.
