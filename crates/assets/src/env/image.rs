@@ -149,12 +149,28 @@ impl EquirectImage {
     /// Resamples to a cube of `size x size` faces. Each output texel averages a k x k grid of
     /// bilinear lookups weighted by their solid angle, with k chosen from the ratio of source to
     /// destination texel density, so downsizing filters (area average) instead of aliasing.
+    /// Where a cube texel would cover more than 4 x 4 source texels, the source is first
+    /// halved ([`Self::downsample2`], solid-angle weighted: its integral is kept) until it
+    /// covers at most that: the same area filter in at most 4 x 4 lookups (a 32-texel cube of a
+    /// 1024 x 512 source took 8 x 8, most of an irradiance bake's time).
     pub fn to_cube(&self, size: usize) -> CubeImage {
         let size = size.max(1);
-        let ratio = (self.width * self.height) as f64 / (6 * size * size) as f64;
-        let k = supersample_factor(ratio);
+        let ratio = |img: &Self| (img.width * img.height) as f64 / (6 * size * size) as f64;
+        let mut halved: Option<Self> = None;
+        while let Some(next) = {
+            let current = halved.as_ref().unwrap_or(self);
+            if ratio(current) > 16.0 {
+                current.downsample2()
+            } else {
+                None
+            }
+        } {
+            halved = Some(next);
+        }
+        let source = halved.as_ref().unwrap_or(self);
+        let k = supersample_factor(ratio(source));
         CubeImage::from_texel_fn(size, |face, x, y| {
-            area_filtered(face, size, x, y, k, |d| self.sample_bilinear(d))
+            area_filtered(face, size, x, y, k, |d| source.sample_bilinear(d))
         })
     }
 }
@@ -187,7 +203,10 @@ fn area_filtered(
             let s = (x as f32 + (i as f32 + 0.5) / k as f32) / n;
             let t = (y as f32 + (j as f32 + 0.5) / k as f32) / n;
             let p = face_point(face, 2.0 * s - 1.0, 2.0 * t - 1.0);
-            let w = (p.length_squared() as f64).powf(-1.5);
+            // (1 + a^2 + b^2)^(-3/2), without `powf` (a library call per tap, 13% of the
+            // Phong bake's time): the same f64 to an ulp.
+            let l2 = p.length_squared() as f64;
+            let w = 1.0 / (l2 * l2.sqrt());
             let v = f(p.normalize());
             for c in 0..3 {
                 acc[c] += w * v[c] as f64;
