@@ -226,23 +226,49 @@ pub fn extract_lights(env: &EquirectImage, opts: &LightOptions) -> Extraction {
 /// The luminance below which half the sphere's solid angle lies.
 fn weighted_median(env: &EquirectImage, lum: &[f64]) -> f64 {
     let w = env.width();
-    // Per-row solid angles once; (luminance, row) pairs sorted in place (an index sort read
-    // `lum` out of order, and the solid angle took two `sin` per texel). Unstable: texels of
-    // equal luminance give the same answer in any order.
     let rows: Vec<f64> = (0..env.height())
         .map(|y| env.texel_solid_angle(y))
         .collect();
-    let mut order: Vec<(f64, u32)> = lum
-        .iter()
-        .enumerate()
-        .map(|(i, &l)| (l, (i / w) as u32))
-        .collect();
-    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    // Solid angle binned by the top 16 bits of each luminance's total-order key (bins in
+    // luminance order), then an exact walk in sorted order through the one bin where half the
+    // sphere is reached: the same texel as sorting all of them (a tenth of the irradiance
+    // bake) up to the rounding of the partial sums.
+    const BIN_SHIFT: u32 = 48;
+    let bin = |l: f64| {
+        let bits = l.to_bits();
+        let key = if bits >> 63 == 1 {
+            !bits
+        } else {
+            bits | 1 << 63
+        };
+        (key >> BIN_SHIFT) as usize
+    };
+    let mut bins = vec![0.0f64; 1 << (64 - BIN_SHIFT)];
+    for (i, &l) in lum.iter().enumerate() {
+        bins[bin(l)] += rows[i / w];
+    }
     let half = 2.0 * std::f64::consts::PI;
     let mut acc = 0.0;
-    for (l, y) in order {
-        acc += rows[y as usize];
-        if acc >= half {
+    for (b, &weight) in bins.iter().enumerate() {
+        if acc + weight < half {
+            acc += weight;
+            continue;
+        }
+        let mut members: Vec<(f64, usize)> = lum
+            .iter()
+            .enumerate()
+            .filter(|&(_, &l)| bin(l) == b)
+            .map(|(i, &l)| (l, i / w))
+            .collect();
+        members.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for &(l, y) in &members {
+            acc += rows[y];
+            if acc >= half {
+                return l;
+            }
+        }
+        // The walk's sum rounded just below the bin's: half is reached at its last texel.
+        if let Some(&(l, _)) = members.last() {
             return l;
         }
     }
