@@ -31,10 +31,10 @@ use shadeloom_assets::env::{
     CubeFace, EquirectImage, LoadedEnv, check_cube_faces, load_equirect, write_cube_faces,
 };
 use shadeloom_techniques::precompute::ao::{AoOptions, bake_vertex_ao};
-use shadeloom_techniques::precompute::irradiance::irradiance_cube;
-use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions};
+use shadeloom_techniques::precompute::irradiance::irradiance_cube_extracted;
+use shadeloom_techniques::precompute::lights::{ExtractedLight, LightOptions, extract_lights};
 use shadeloom_techniques::precompute::lights_fit::LitSh;
-use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular};
+use shadeloom_techniques::precompute::prefilter::{PrefilterOptions, prefilter_specular_extracted};
 use shadeloom_techniques::precompute::sh::{
     SH_CONVENTION, ShCoefficients, Window, WindowMode, choose_window, project_equirect,
 };
@@ -349,9 +349,12 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
     input::check_outputs(&[&args.env], &planned)?;
     let env = load_env(&args.env, &args.input)?;
     let start = std::time::Instant::now();
-    // The suns are integrated exactly and the rest convolved from a source halved to at most
-    // 4 x size wide: bounded time whatever the input's size.
-    let irradiance = irradiance_cube(&env, args.irradiance_size.max(1), true);
+    // The suns are taken out once, for both bakes: integrated exactly, the rest convolved from
+    // a source halved to at most 4 x size wide (irradiance) or filtered through a cube
+    // pyramid (specular): bounded time whatever the input's size.
+    let extraction = extract_lights(&env, &LightOptions::compact());
+    let irradiance =
+        irradiance_cube_extracted(&env, &extraction, args.irradiance_size.max(1), true);
     // A value the files cannot hold (a finite sky of 3e38 has irradiance pi x 3e38, beyond
     // f32) fails the bake before anything is written.
     check_cube_faces(&irradiance, &args.output, "irradiance", ext)?;
@@ -365,7 +368,8 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         error_probes: args.error_probes,
         progress: true,
     };
-    let pre = prefilter_specular(&env, &opts)?;
+    let pre = prefilter_specular_extracted(&env, &extraction, &opts)?;
+    drop(extraction);
     for level in &pre.levels {
         let stem = format!("specular_m{}", level.mip);
         check_cube_faces(&level.cube, &args.output, &stem, ext)?;
@@ -415,9 +419,12 @@ pub fn run_bake_ibl(args: BakeIblArgs) -> Result<(), BoxError> {
         "specular": {
             "lobe": "normalised Phong (n+1)/(2 pi) max(0, R.w)^n; mip 0 is the mirror",
             "roughness_mapping": "roughness r = mip/(levels-1), alpha = r^2, n = 2/alpha^2 - 2",
-            "sampling": "importance sampled (Hammersley), filtered through a source mip pyramid \
-                (a cube's, or the equirect's for a lobe the cube cannot resolve); the widest \
-                lobes summed over a cube pyramid level (summed: true, samples = its texels)",
+            "sampling": "summed over the texels of a box-filtered cube level inside the lobe's \
+                cap (lobe above 2^-24 of its peak) where the sample budget (4 texels per sample) \
+                allows a level no coarser than the lobe's half-maximum angle (summed: true, \
+                samples = the texels in the cap); else importance sampled (Hammersley), \
+                filtered through a source mip pyramid (a cube's, or the equirect's for a lobe \
+                the cube cannot resolve); lights taken out and summed exactly",
             "seconds": specular_seconds,
             "levels": levels,
         },

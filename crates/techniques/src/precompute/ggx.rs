@@ -47,7 +47,7 @@ use rayon::prelude::*;
 use super::cube_pyramid::{
     LobeSample, Pyramid, SourceTexel, direct_level, direct_sum, filter_texel, source_texels,
 };
-use super::prefilter::{MAX_BASE_SIZE, PrefilterError};
+use super::prefilter::PrefilterError;
 use super::sampling::hammersley;
 use crate::texture::reference::Image;
 use shadeloom_assets::env::{CubeImage, EquirectImage, Rgb};
@@ -240,14 +240,7 @@ fn lobe(
 }
 
 fn check(opts: &GgxOptions) -> Result<(), PrefilterError> {
-    if opts.levels == 0 || !(1..=MAX_BASE_SIZE).contains(&opts.base_size) || opts.samples == 0 {
-        return Err(PrefilterError::BadOptions {
-            levels: opts.levels,
-            base_size: opts.base_size,
-            samples: opts.samples,
-        });
-    }
-    Ok(())
+    PrefilterError::check(opts.levels, opts.base_size, opts.samples)
 }
 
 /// Bakes the GGX chain of an equirect environment (module docs).

@@ -4,12 +4,16 @@
 //! `E(n) = integral over the sphere of L(w) max(0, n . w) dw`, so a constant radiance 1 gives
 //! `E = pi`. (Divide by pi for the Lambertian outgoing radiance per unit albedo.)
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::lights::{LightOptions, extract_lights};
+use super::lights::{Extraction, LightOptions, extract_lights};
+use super::lobe_sum::scale_for;
 use super::sh::ShCoefficients;
-use shadeloom_assets::env::{CubeFace, CubeImage, EquirectImage};
+use rayon::prelude::*;
+use shadeloom_assets::env::{
+    CubeFace, CubeImage, EquirectImage, cube_dir_to_face_uv, cube_face_uv_to_dir,
+};
 
 /// The environment as a flat list of texel directions and radiance x solid angle, laid out
 /// struct-of-arrays in f32 so the convolution loop vectorises.
@@ -26,16 +30,6 @@ pub struct RadianceSamples {
     /// sums to 9.4e38), in which case it brings that power to at most 1 (exact: a power of
     /// two) and [`Self::weighted_sum`] multiplies it back in f64.
     scale: f64,
-}
-
-/// The power of two [`RadianceSamples`] divide by for radiance up to `peak`.
-fn scale_for(peak: f32) -> f64 {
-    let power = f64::from(peak) * 4.0 * std::f64::consts::PI;
-    if power.is_finite() && power > 2f64.powi(64) {
-        2f64.powi(power.log2().ceil() as i32)
-    } else {
-        1.0
-    }
 }
 
 /// The largest channel magnitude of `texels`.
@@ -181,6 +175,19 @@ impl RadianceSamples {
         total.map(|t| t * self.scale)
     }
 
+    /// The vector irradiance `V = sum w L(w) omega(w)` per channel: `E(n) - E(-n) = n . V`
+    /// (as `max(0, c) - max(0, -c) = c`).
+    fn vector_irradiance(&self) -> [DVec3; 3] {
+        let mut v = [DVec3::ZERO; 3];
+        for i in 0..self.len() {
+            let d = DVec3::new(self.x[i].into(), self.y[i].into(), self.z[i].into());
+            v[0] += d * f64::from(self.r[i]);
+            v[1] += d * f64::from(self.g[i]);
+            v[2] += d * f64::from(self.b[i]);
+        }
+        v.map(|c| c * self.scale)
+    }
+
     /// Brute-force irradiance at unit normal `n` (the reference every SH result is judged by).
     pub fn irradiance(&self, n: Vec3) -> [f64; 3] {
         self.weighted_sum(n.normalize_or(Vec3::Y), |c| c.max(0.0))
@@ -208,30 +215,37 @@ impl RadianceSamples {
 /// (log2: `2 atanh(s) / ln 2`, `s = (m - 1) / (m + 1)` over the mantissa `m` in
 /// [sqrt(1/2), sqrt(2)), to `s^9`, |s| <= 0.172, truncation 3e-10; exp2 of the fraction in
 /// [-1/2, 1/2] by Taylor to degree 7, truncation 5e-9): within a few f32 ulp of `powf` plus
-/// `e` times the rounding of `log2 c` (4e-6 relative at `c^e = 2^-100`). No branch and no
-/// library call, so the loops calling it vectorise. Inputs outside the range are clamped.
+/// `e` times the rounding of `log2 c` (4e-6 relative at `c^e = 2^-100`). No branch, no library
+/// call and no float-to-int conversion (Rust's saturating `as` compiles to compares and
+/// conditional moves, which kept the loops calling it scalar), so those loops vectorise.
+/// Inputs outside the range are clamped.
 #[inline(always)]
 pub(crate) fn pow_unit(c: f32, e: f32) -> f32 {
     let bits = c.clamp(f32::MIN_POSITIVE, 1.0).to_bits();
     let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
     let high = m > std::f32::consts::SQRT_2;
     let m = if high { 0.5 * m } else { m };
-    let k = ((bits >> 23) as i32 - 127 + i32::from(high)) as f32;
+    let k = ((bits >> 23) as i32 - 127) as f32 + if high { 1.0 } else { 0.0 };
     let s = (m - 1.0) / (m + 1.0);
+    // Both series in Estrin's form (pairs, then powers): half the dependent steps of
+    // Horner's, which kept the summed Phong levels waiting on latency.
     let s2 = s * s;
-    let series = 1.0 + s2 * (1.0 / 3.0 + s2 * (1.0 / 5.0 + s2 * (1.0 / 7.0 + s2 * (1.0 / 9.0))));
+    let s4 = s2 * s2;
+    let series =
+        (1.0 + s2 * (1.0 / 3.0)) + s4 * ((1.0 / 5.0 + s2 * (1.0 / 7.0)) + s4 * (1.0 / 9.0));
     let log2 = k + 2.0 * std::f32::consts::LOG2_E * s * series;
     let x = (e * log2).clamp(-126.0, 0.0);
-    // x <= 0: truncating x - 1/2 rounds to the nearest integer, the fraction is in [-1/2, 1/2].
-    let i = (x - 0.5) as i32;
-    let t = (x - i as f32) * std::f32::consts::LN_2;
-    let p = 1.0
-        + t * (1.0
-            + t * (0.5
-                + t * (1.0 / 6.0
-                    + t * (1.0 / 24.0
-                        + t * (1.0 / 120.0 + t * (1.0 / 720.0 + t * (1.0 / 5040.0)))))));
-    p * f32::from_bits(((i + 127) as u32) << 23)
+    // Adding 1.5 x 2^23 rounds x to the nearest integer (the sum's ulp is 1 there), whose
+    // two's complement is then the difference of the sum's bits and 1.5 x 2^23's.
+    const ROUND: f32 = 12_582_912.0;
+    let shifted = x + ROUND;
+    let i = shifted.to_bits().wrapping_sub(ROUND.to_bits());
+    let t = (x - (shifted - ROUND)) * std::f32::consts::LN_2;
+    let (t2, t4) = (t * t, t * t * t * t);
+    let p = (1.0 + t)
+        + t2 * (0.5 + t * (1.0 / 6.0))
+        + t4 * ((1.0 / 24.0 + t * (1.0 / 120.0)) + t2 * (1.0 / 720.0 + t * (1.0 / 5040.0)));
+    p * f32::from_bits(i.wrapping_add(127) << 23)
 }
 
 /// The residual [`irradiance_cube`] convolves is never halved below this width (2.8 degree
@@ -269,22 +283,76 @@ pub fn irradiance_cube_brute_force(env: &EquirectImage, size: usize, progress: b
 /// image: courtyard 0.04% mean, 0.27% max at 16 and 32 texels). Cost:
 /// `6 size^2 x (4 size)^2 / 2` multiply-adds, 50 M at 32 (it was 8 x size wide, 200 M).
 pub fn irradiance_cube(env: &EquirectImage, size: usize, progress: bool) -> CubeImage {
+    let extraction = extract_lights(env, &LightOptions::compact());
+    irradiance_cube_extracted(env, &extraction, size, progress)
+}
+
+/// [`irradiance_cube`] with the lights already taken out of `env` by
+/// `extract_lights(env, &LightOptions::compact())` (which the Phong chain of the same
+/// environment takes too: `prefilter::prefilter_specular_extracted`).
+pub fn irradiance_cube_extracted(
+    env: &EquirectImage,
+    extraction: &Extraction,
+    size: usize,
+    progress: bool,
+) -> CubeImage {
     let size = size.max(1);
-    let ex = extract_lights(env, &LightOptions::compact());
-    let lights = RadianceSamples::from_difference(env, &ex.residual);
-    let mut source = ex.residual;
-    while source.width() > (4 * size).max(MIN_RESIDUAL_WIDTH) {
-        match source.downsample2() {
-            Some(half) => source = half,
+    let lights = RadianceSamples::from_difference(env, &extraction.residual);
+    // Halved from the borrowed residual: no full-size copy.
+    let mut halved: Option<EquirectImage> = None;
+    loop {
+        let current = halved.as_ref().unwrap_or(&extraction.residual);
+        if current.width() <= (4 * size).max(MIN_RESIDUAL_WIDTH) {
+            break;
+        }
+        match current.downsample2() {
+            Some(half) => halved = Some(half),
             None => break,
         }
     }
-    let samples = RadianceSamples::from_equirect(&source);
+    let samples = RadianceSamples::from_equirect(halved.as_ref().unwrap_or(&extraction.residual));
+    drop(halved);
     let bar = progress_bar(progress, (6 * size * size) as u64, "irradiance");
-    let cube = CubeImage::from_fn(size, |n| {
-        let (a, b) = (samples.irradiance(n), lights.irradiance(n));
-        bar.inc(1);
-        [0, 1, 2].map(|c| (a[c] + b[c]) as f32)
+    // The residual's convolution at the texels of the +X, +Y and +Z faces only: each texel
+    // of the other three is the antipode of one of those (texel centres are symmetric), and
+    // E(-n) = E(n) - n . V. Half the multiply-adds, the same sums to f32 rounding.
+    let texel_dir = |face, x: usize, y: usize| {
+        let (s, t) = (
+            (x as f32 + 0.5) / size as f32,
+            (y as f32 + 0.5) / size as f32,
+        );
+        cube_face_uv_to_dir(face, s, t)
+    };
+    let positive = [CubeFace::PosX, CubeFace::PosY, CubeFace::PosZ];
+    let face_texels = size * size;
+    let convolved: Vec<[f64; 3]> = (0..3 * face_texels)
+        .into_par_iter()
+        .map(|i| {
+            let j = i % face_texels;
+            let e = samples.irradiance(texel_dir(positive[i / face_texels], j % size, j / size));
+            bar.inc(2);
+            e
+        })
+        .collect();
+    let flux = samples.vector_irradiance();
+    let cube = CubeImage::from_texel_fn(size, |face, x, y| {
+        let n = texel_dir(face, x, y);
+        let residual = match positive.iter().position(|&f| f == face) {
+            Some(k) => convolved[k * face_texels + y * size + x],
+            None => {
+                let (twin, s, t) = cube_dir_to_face_uv(-n);
+                let k = positive.iter().position(|&f| f == twin).unwrap_or(0);
+                let (tx, ty) = (
+                    ((s * size as f32) as usize).min(size - 1),
+                    ((t * size as f32) as usize).min(size - 1),
+                );
+                let m = texel_dir(twin, tx, ty).as_dvec3();
+                let e = convolved[k * face_texels + ty * size + tx];
+                [0, 1, 2].map(|c| e[c] - m.dot(flux[c]))
+            }
+        };
+        let lit = lights.irradiance(n);
+        [0, 1, 2].map(|c| (residual[c] + lit[c]) as f32)
     });
     bar.finish_and_clear();
     cube

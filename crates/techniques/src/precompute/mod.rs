@@ -14,7 +14,9 @@
 //!   irradiance (relative error), the bake of `bake-sh --extract-lights N`.
 //! * [`diffuse_error`]: irradiance error measures (mean relative, sMAPE, max, negatives) and the
 //!   diffuse variants compared on them.
-//! * [`prefilter`]: Phong-lobe prefiltered specular cube mip chains (importance sampled).
+//! * [`prefilter`]: Phong-lobe prefiltered specular cube mip chains (summed over a cube level
+//!   where the sample budget allows, importance sampled where not); `lobe_sum` its culled
+//!   direct sums.
 //! * [`ggx`]: GGX-prefiltered specular chains and the split-sum DFG table (the `pbr` node's).
 //! * [`ao`]: ambient-occlusion baking per vertex and per lightmap texel.
 //! * [`occlusion`]: the any-hit ray queries AO casts (hierarchy built by `obvhs`, laid out as a
@@ -36,11 +38,13 @@
 pub mod ao;
 pub(crate) mod cube_pyramid;
 pub mod diffuse_error;
+pub(crate) mod equirect_pyramid;
 pub mod ggx;
 pub mod ggx_error;
 pub mod irradiance;
 pub mod lights;
 pub mod lights_fit;
+pub(crate) mod lobe_sum;
 pub mod occlusion;
 pub mod prefilter;
 pub(crate) mod sampling;

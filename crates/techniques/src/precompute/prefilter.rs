@@ -13,60 +13,69 @@
 //! `mip = phong_exponent_to_roughness(n) * (L - 1)` for a Phong exponent. Examples: r = 0.2 ->
 //! n = 1248, r = 0.4 -> 76, r = 0.6 -> 13.4, r = 0.8 -> 2.9, r = 1 -> 0 (uniform hemisphere).
 //!
-//! # Sampling
+//! # Quadrature
 //!
-//! Each texel takes `samples` directions from the lobe itself (pdf = D, so the estimator is a
-//! plain average), placed on a Hammersley set, and reads the source through a mip pyramid at
-//! the level whose texel matches the sample's share of the lobe ("filtered importance
-//! sampling", Krivanek & Colbert 2008: `lod = 0.5 log2(omega_s / omega_p)`, here without their
-//! +1 bias). This trades a little extra blur for far less noise. The lobe is the same around
-//! every texel's direction, so its samples (direction in the lobe's frame, weight, mip pair)
-//! are computed once per level and only rotated per texel. The source, per level:
-//! * **the cube pyramid** ([`super::cube_pyramid`], GGX's): the source resampled once to a cube
-//!   (the smallest power of two a side whose texel resolves the sharpest lobe, but none finer
-//!   than the source's texel, a quarter of its width: 256 for a 1024 x 512 source at n = 160
-//!   and 512 samples), box-filtered into a bordered pyramid and read trilinearly (two bilinear
-//!   taps, a few divisions, no trigonometry) when that cube's texel is no larger than the share
-//!   of the lobe's peak sample (`omega_p <= 2 pi / (samples (n + 1))`): a coarser texel would
-//!   blur the lobe. (Reading only the level nearest each sample's lod cut the bake's CPU time
-//!   by a quarter on courtyard, but sunrise's n = 13.4 level then failed the sun test's 5% max
-//!   error: 5.31%.)
-//! * **the equirect pyramid** (solid-angle weighted, level 0 the source itself, `omega_p` the
-//!   texel at the sample's latitude) for a lobe sharper than that (n = 510 at 512 samples on a
-//!   256 x 128 source): full resolution, but two `atan2`/`asin` and eight taps per sample;
-//! * **a direct sum** for the widest lobes (n = 0 and near it): where the cube level the peak
-//!   sample reads has no more texels than the `4 samples` taps of the sampled filter, every
-//!   texel of that level is weighted by `max(0, R . w)^n` times its solid angle (exact
-//!   quadrature of the box-filtered source, no sampling noise; same cost or less).
+//! Each filtered mip is either summed directly over a box-filtered cube level or importance
+//! sampled, whichever its sample budget allows (`samples` samples per texel: the sampled
+//! filter's one bilinear tap per sample reads `4 samples` source texels).
+//!
+//! * **Summed** ([`super::lobe_sum`]): the lobe, taken as 0 below `2^-24` of its peak (the cap
+//!   `R . w > 2^(-24/n)`), weighted by solid angle over every texel of the cube level inside
+//!   that cap: exact quadrature of the box-filtered source, no sampling noise. The level is the
+//!   finest power of two a side whose texels in the cap are no more than `4 samples` (but none
+//!   finer than the source's texel, a quarter of its width), provided its mean texel is no
+//!   wider than the lobe's half-maximum angle `acos(2^(-1/n))` (else the quadrature itself
+//!   would blur the lobe). Tiles of 8 x 8 texels outside the cap are skipped. Courtyard
+//!   1024 x 512 at 512 samples: n = 160 over the 64-texel level (about 1200 texels per output
+//!   texel in its cap), n = 8.1 and n = 0 over the 16-texel level. Against the sampled filter
+//!   this was 2-9x less error (mean and max, `docs/ibl_vs_cmgen.md`) at a fraction of the time.
+//! * **Sampled**, for a lobe too sharp for its budget (few samples): `samples` directions from
+//!   the lobe itself (pdf = D, so the estimator is a plain average), placed on a Hammersley
+//!   set, each reading the source through a mip pyramid at the level whose texel matches the
+//!   sample's share of the lobe ("filtered importance sampling", Krivanek & Colbert 2008:
+//!   `lod = 0.5 log2(omega_s / omega_p)`, here without their +1 bias). The lobe is the same
+//!   around every texel's direction, so its samples (direction in the lobe's frame, mip pair)
+//!   are computed once per level and only rotated per texel. The source: **the cube pyramid**
+//!   ([`super::cube_pyramid`], GGX's, read trilinearly: two bilinear taps, no trigonometry)
+//!   when its texel is no larger than the share of the lobe's peak sample
+//!   (`omega_p <= 2 pi / (samples (n + 1))`), the smallest power of two a side that resolves
+//!   the sharpest sampled lobe (none finer than the source's texel); else **the equirect
+//!   pyramid** (solid-angle weighted, level 0 the source itself, `omega_p` the texel at the
+//!   sample's latitude): full resolution, but two `atan2`/`asin` and eight taps per sample.
 //!
 //! The error against the brute-force convolution of the full-resolution source is measured on
 //! probe texels and returned.
 //!
 //! # Cost
-//! `6 size_k^2 x samples` lobe samples per sampled mip (one bilinear tap each on the cube
-//! pyramid, eight and two inverse trigonometric calls on the equirect one), plus the lights
-//! below per texel. Courtyard 1024 x 512 at
-//! base 128, 4 levels, 512 samples: measured in `docs/ibl_vs_cmgen.md`.
+//! Summed: per output texel one cone test per 8 x 8 tile of its level (384 on a 64-texel
+//! level) and, on 8 f32 lanes without a branch, one dot product, one `pow_unit` and four
+//! multiply-adds per texel of the tiles that reach the cap (up to `4 samples` texels, more
+//! where a tile straddles the cap's edge). Sampled: `6 size_k^2 x samples` lobe samples per mip
+//! (two bilinear taps each on the cube pyramid, eight and two inverse trigonometric calls on
+//! the equirect one). Both plus the lights below. Courtyard 1024 x 512 at base 128, 4 levels,
+//! 512 and 128 samples: measured in `docs/ibl_vs_cmgen.md`.
 //!
 //! # Suns
 //!
 //! A source far smaller than a sample's share of the lobe is where filtered importance
 //! sampling errs most: read through a coarse level it is smeared over that level's texel, and
 //! where the lobe's edge grazes it (the hemisphere of the roughest mip) half of that smear
-//! falls on the wrong side (sunrise at 512 samples: mips 4-5 off by 7.6-12%, up to 127%). So
-//! the dominant lights are taken out first ([`super::lights::extract_lights`]): the pyramid is
-//! built from the residual, and the removed texels are integrated exactly against the lobe at
-//! every output texel (a few hundred texels at most; the bake time barely changes).
+//! falls on the wrong side (sunrise at 512 samples: mips 4-5 off by 7.6-12%, up to 127%); a
+//! sum over a coarse level smears it alike. So the dominant lights are taken out first
+//! ([`super::lights::extract_lights`]; [`prefilter_specular_extracted`] takes an extraction
+//! the irradiance bake shares): the pyramid is built from the residual, and the removed texels
+//! are integrated exactly against the lobe (down to `2^-100` of its peak) at every output
+//! texel, in runs of 16 culled like the tiles (a few hundred texels at most).
 
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::cube_pyramid::{
-    LobeSample, Pyramid, direct_level, direct_sum, filter_texel, source_texels,
-};
-use super::irradiance::{RadianceSamples, progress_bar};
-use super::lights::{LightOptions, extract_lights, luminance};
-use super::sampling::{SplitMix64, hammersley, orthonormal_basis};
+use super::cube_pyramid::{LobeSample, Pyramid, filter_texel, source_texels};
+use super::equirect_pyramid::{EquirectPyramid, filtered_lobe, lobe_samples};
+use super::irradiance::{RadianceSamples, pow_unit, progress_bar};
+use super::lights::{Extraction, LightOptions, extract_lights, luminance};
+use super::lobe_sum::TiledTexels;
+use super::sampling::{SplitMix64, hammersley};
 use shadeloom_assets::env::{CubeFace, CubeImage, EquirectImage, Rgb};
 
 /// Exponent of the normalised Phong lobe for perceptual roughness `r` in [0, 1]
@@ -163,92 +172,90 @@ pub struct PrefilteredCube {
     pub levels: Vec<PrefilterLevel>,
 }
 
-/// A solid-angle-weighted mip pyramid of an equirect image, read trilinearly.
-struct EquirectPyramid {
-    levels: Vec<EquirectImage>,
-    /// `log2` of the base texel solid angle at the equator, `(2 pi / W)(pi / H)`.
-    log2_equator_texel: f32,
-    /// Smallest `cos(latitude)` used for the texel size (the pole row's centre).
-    min_cos_lat: f32,
-}
+/// A summed level drops the lobe below `2^SUM_CUT_LOG2` of its peak (f32's resolution of it).
+const SUM_CUT_LOG2: f32 = -24.0;
 
-impl EquirectPyramid {
-    /// The pyramid over `env`, which becomes its level 0 (taken, not copied: for an 8192 x 4096
-    /// source that copy was 400 MB at the bake's peak).
-    fn new(env: EquirectImage) -> Self {
-        let (w, h) = (env.width() as f32, env.height() as f32);
-        let mut levels = vec![env];
-        while let Some(next) = levels.last().and_then(|l| l.downsample2()) {
-            levels.push(next);
-        }
-        Self {
-            levels,
-            log2_equator_texel: (std::f32::consts::TAU / w * (std::f32::consts::PI / h)).log2(),
-            min_cos_lat: (std::f32::consts::PI / (2.0 * h)).sin(),
-        }
-    }
+/// The lights' texels may be 1e5 x the sky: their lobe is cut only below `2^-100` of its peak.
+const LIGHT_CUT_LOG2: f32 = -100.0;
 
-    fn sample_uv(&self, u: f32, v: f32, lod: f32) -> Rgb {
-        let max = (self.levels.len() - 1) as f32;
-        let lod = lod.clamp(0.0, max);
-        let l0 = lod.floor() as usize;
-        let f = lod - l0 as f32;
-        let a = self.levels[l0].sample_bilinear_uv(u, v);
-        if f <= 0.0 || l0 + 1 >= self.levels.len() {
-            return a;
-        }
-        let b = self.levels[l0 + 1].sample_bilinear_uv(u, v);
-        [0, 1, 2].map(|c| a[c] + f * (b[c] - a[c]))
+/// Source texels a summed level may read per output texel, per sample of the budget: what the
+/// sampled filter's one bilinear tap per sample reads.
+const READS_PER_SAMPLE: f64 = 4.0;
+
+/// The cosine below which the Phong lobe of exponent `n` is under `2^log2_fraction` of its
+/// peak (0 for the flat hemisphere, `n = 0`).
+fn lobe_cut(n: f32, log2_fraction: f32) -> f32 {
+    if n > 0.0 {
+        (log2_fraction / n).exp2()
+    } else {
+        0.0
     }
 }
 
-/// One lobe sample around +Z, shared by every texel of a level (the Hammersley set is the same
-/// for all of them; only the frame rotates).
-struct EquirectSample {
-    local: Vec3,
-    /// `0.5 * log2(omega_s)` with `omega_s = 1 / (N pdf)`, the sample's share of the lobe.
-    half_log2_omega: f32,
-}
-
-fn lobe_samples(exponent: f32, samples: u32) -> Vec<EquirectSample> {
-    let inv_e1 = 1.0 / (exponent + 1.0);
-    let norm = (exponent + 1.0) / std::f32::consts::TAU;
-    (0..samples)
-        .map(|i| {
-            let (u1, u2) = hammersley(i, samples);
-            let cos_t = u1.powf(inv_e1);
-            let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-            let (sp, cp) = (std::f32::consts::TAU * u2).sin_cos();
-            let pdf = norm * cos_t.powf(exponent);
-            let omega_s = 1.0 / (samples as f32 * pdf.max(1e-30));
-            EquirectSample {
-                local: Vec3::new(sin_t * cp, sin_t * sp, cos_t),
-                half_log2_omega: 0.5 * omega_s.log2(),
-            }
-        })
-        .collect()
-}
-
-/// Importance-sampled Phong-lobe integral at direction `r`.
-fn filtered_lobe(pyramid: &EquirectPyramid, r: Vec3, lobe: &[EquirectSample]) -> Rgb {
-    let (t, b) = orthonormal_basis(r);
-    let mut acc = [0.0f64; 3];
-    for s in lobe {
-        let w = t * s.local.x + b * s.local.y + r * s.local.z;
-        let y = w.y.clamp(-1.0, 1.0);
-        let u = 0.5 + w.z.atan2(w.x) * (0.5 * std::f32::consts::FRAC_1_PI);
-        let v = 0.5 - y.asin() * std::f32::consts::FRAC_1_PI;
-        let cos_lat = (1.0 - y * y).max(0.0).sqrt().max(pyramid.min_cos_lat);
-        // Level whose texel covers the sample's share of the lobe. Krivanek & Colbert add +1
-        // for smoothness; measured on courtyard at 512 samples that doubles the error (mean
-        // 2.9% -> 6.9% at n = 4.3), so no bias.
-        let lod = s.half_log2_omega - 0.5 * (pyramid.log2_equator_texel + cos_lat.log2());
-        let c = pyramid.sample_uv(u, v, lod);
-        for ch in 0..3 {
-            acc[ch] += c[ch] as f64;
-        }
+/// `(sum w L dw, sum w dw)` of the Phong lobe `w = max(0, r . l)^n` over `texels`, cut below
+/// `2^log2_cut` of its peak.
+fn phong_sums(texels: &TiledTexels, r: Vec3, n: f32, log2_cut: f32) -> ([f64; 3], f64) {
+    if n > 0.0 {
+        texels.lobe_sums(r, lobe_cut(n, log2_cut), |c| pow_unit(c, n))
+    } else {
+        texels.lobe_sums(r, 0.0, |_| 1.0)
     }
-    acc.map(|v| (v / lobe.len().max(1) as f64) as f32)
+}
+
+/// The largest cube face the source supports: the power of two at least a quarter of its
+/// width (about an equator texel).
+fn source_face_limit(source_width: usize) -> usize {
+    (source_width / 4)
+        .max(1)
+        .next_power_of_two()
+        .min(MAX_BASE_SIZE)
+}
+
+/// Face size of the cube level the Phong lobe of exponent `n` is summed over on a budget of
+/// `samples` samples (module docs), if one is fine enough for it: the finest power of two a
+/// side (at most `limit`) whose texels in the lobe's cap are no more than
+/// `READS_PER_SAMPLE x samples`, provided its mean texel is no wider than the lobe's
+/// half-maximum angle.
+fn summed_face(n: f32, samples: u32, limit: usize) -> Option<usize> {
+    let cap_share = (1.0 - f64::from(lobe_cut(n, SUM_CUT_LOG2))) / 2.0;
+    let widest = (READS_PER_SAMPLE * f64::from(samples) / (6.0 * cap_share)).sqrt();
+    if widest < 1.0 {
+        return None;
+    }
+    let m = (1usize << (widest as usize).ilog2()).min(limit);
+    let texel = (super::cube_pyramid::base_texel_solid_angle(m)).sqrt();
+    let half_max = if n > 0.0 {
+        0.5f64.powf(1.0 / f64::from(n)).acos()
+    } else {
+        std::f64::consts::FRAC_PI_2
+    };
+    (texel <= half_max).then_some(m)
+}
+
+/// Source texels in the cap of a level summed over a face of `m` texels (what the manifest
+/// reports as its samples).
+fn cap_texels(n: f32, m: usize) -> u32 {
+    let cap_share = (1.0 - f64::from(lobe_cut(n, SUM_CUT_LOG2))) / 2.0;
+    (cap_share * (6 * m * m) as f64).round() as u32
+}
+
+impl PrefilterError {
+    /// What both chains (this Phong one and `ggx`'s) accept: at least one level, a base size
+    /// in `1..=MAX_BASE_SIZE` and at least one sample.
+    pub(crate) fn check(levels: usize, base_size: usize, samples: u32) -> Result<(), Self> {
+        if levels == 0 || !(1..=MAX_BASE_SIZE).contains(&base_size) || samples == 0 {
+            return Err(PrefilterError::BadOptions {
+                levels,
+                base_size,
+                samples,
+            });
+        }
+        Ok(())
+    }
+}
+
+fn check(opts: &PrefilterOptions) -> Result<(), PrefilterError> {
+    PrefilterError::check(opts.levels, opts.base_size, opts.samples)
 }
 
 /// Bakes the mip chain from an equirect environment (see the module docs).
@@ -256,32 +263,44 @@ pub fn prefilter_specular(
     env: &EquirectImage,
     opts: &PrefilterOptions,
 ) -> Result<PrefilteredCube, PrefilterError> {
-    prefilter_with(env, opts, true)
+    check(opts)?;
+    let extraction = extract_lights(env, &LightOptions::compact());
+    prefilter_with(env, opts, Some(&extraction))
 }
 
-/// [`prefilter_specular`]; `take_out_lights: false` is the plain filtered importance sampling
-/// of the whole environment (kept to measure what extraction gains).
+/// [`prefilter_specular`] with the lights already taken out of `env` by
+/// `extract_lights(env, &LightOptions::compact())` (which the irradiance bake of the same
+/// environment takes too: `irradiance::irradiance_cube_extracted`).
+pub fn prefilter_specular_extracted(
+    env: &EquirectImage,
+    extraction: &Extraction,
+    opts: &PrefilterOptions,
+) -> Result<PrefilteredCube, PrefilterError> {
+    prefilter_with(env, opts, Some(extraction))
+}
+
+/// How a filtered mip is computed (module docs).
+#[derive(Clone, Copy, PartialEq)]
+enum Quadrature {
+    /// Summed over the cube level of this many texels a side.
+    Summed(usize),
+    Sampled,
+}
+
+/// [`prefilter_specular`]; `lights: None` filters the whole environment, lights included
+/// (kept to measure what extraction gains).
 fn prefilter_with(
     env: &EquirectImage,
     opts: &PrefilterOptions,
-    take_out_lights: bool,
+    lights: Option<&Extraction>,
 ) -> Result<PrefilteredCube, PrefilterError> {
-    if opts.levels == 0 || !(1..=MAX_BASE_SIZE).contains(&opts.base_size) || opts.samples == 0 {
-        return Err(PrefilterError::BadOptions {
-            levels: opts.levels,
-            base_size: opts.base_size,
-            samples: opts.samples,
-        });
-    }
+    check(opts)?;
     // The sun filtered through the pyramid is where the sampling errs most (a 1/2^lod-texel
     // source smeared over a coarse texel, the lobe edge grazing it): it is integrated exactly
     // instead, texel by texel, and the pyramid holds the rest.
-    let (source, lights) = if take_out_lights {
-        let ex = extract_lights(env, &LightOptions::compact());
-        let lights = RadianceSamples::from_difference(env, &ex.residual);
-        (ex.residual, lights)
-    } else {
-        (env.clone(), RadianceSamples::from_difference(env, env))
+    let (source, removed) = match lights {
+        Some(ex) => (&ex.residual, TiledTexels::removed(env, &ex.residual)),
+        None => (env, TiledTexels::removed(env, env)),
     };
     let reference = (opts.error_probes > 0).then(|| RadianceSamples::from_equirect(env));
     let sizes: Vec<usize> = (0..opts.levels)
@@ -293,30 +312,56 @@ fn prefilter_with(
             _ => roughness_to_phong_exponent(mip as f32 / (opts.levels - 1) as f32),
         })
         .collect();
-    let sharpest = exponents
+    let limit = source_face_limit(source.width());
+    let plans: Vec<Option<Quadrature>> = exponents
         .iter()
-        .copied()
-        .filter(|n| n.is_finite())
-        .fold(0.0, f32::max);
-    let face = source_cube_size(source.width(), opts.base_size, opts.samples, sharpest);
-    let cube = Pyramid::new(&source.to_cube(face));
-    let max_level = cube.levels.len() - 1;
-    let sharp = |n: f32| n.is_finite() && !cube_resolves(n, opts.samples, face);
-    // The equirect pyramid only where a lobe is too sharp for the cube (it takes the source).
-    let equirect = exponents
+        .map(|&n| {
+            n.is_finite()
+                .then(|| match summed_face(n, opts.samples, limit) {
+                    Some(m) => Quadrature::Summed(m),
+                    None => Quadrature::Sampled,
+                })
+        })
+        .collect();
+    let sampled_sharpest = exponents
         .iter()
-        .any(|&n| sharp(n))
+        .zip(&plans)
+        .filter(|(_, plan)| **plan == Some(Quadrature::Sampled))
+        .map(|(&n, _)| n)
+        .reduce(f32::max);
+    // The pyramid's base: what the sampled lobes need, and the finest summed level.
+    let face = plans
+        .iter()
+        .filter_map(|plan| match plan {
+            Some(Quadrature::Summed(m)) => Some(*m),
+            _ => None,
+        })
+        .chain(
+            sampled_sharpest
+                .map(|n| source_cube_size(source.width(), opts.base_size, opts.samples, n)),
+        )
+        .max()
+        .map(|f| f.next_power_of_two().min(MAX_BASE_SIZE));
+    let cube = face.map(|f| Pyramid::new(&source.to_cube(f)));
+    let sharp = |n: f32| match face {
+        Some(f) => n.is_finite() && !cube_resolves(n, opts.samples, f),
+        None => false,
+    };
+    // The equirect pyramid only where a sampled lobe is too sharp for the cube.
+    let equirect = sampled_sharpest
+        .is_some_and(sharp)
         .then(|| EquirectPyramid::new(source));
     let total: usize = sizes.iter().skip(1).map(|s| 6 * s * s).sum();
     let bar = progress_bar(opts.progress, total as u64, "specular prefilter");
+    let mut tiled_levels: Vec<(usize, TiledTexels)> = Vec::new();
     let mut levels = Vec::with_capacity(opts.levels);
-    for (mip, (&size, &exponent)) in sizes.iter().zip(&exponents).enumerate() {
+    for (mip, ((&size, &exponent), plan)) in sizes.iter().zip(&exponents).zip(&plans).enumerate() {
         let roughness = if opts.levels > 1 {
             mip as f32 / (opts.levels - 1) as f32
         } else {
             0.0
         };
-        if exponent.is_infinite() {
+        let (Some(plan), Some(cube), Some(face)) = (plan, &cube, face) else {
             levels.push(PrefilterLevel {
                 mip,
                 size,
@@ -328,51 +373,56 @@ fn prefilter_with(
                 cube: env.to_cube(size),
             });
             continue;
-        }
+        };
+        let norm = (f64::from(exponent) + 1.0) / std::f64::consts::TAU;
         let with_lights = |r: Vec3, mut v: Rgb| {
-            if !lights.is_empty() {
-                let exact = lights.phong_lobe(r, exponent);
+            if !removed.is_empty() {
+                let (exact, _) = phong_sums(&removed, r, exponent, LIGHT_CUT_LOG2);
                 for c in 0..3 {
-                    v[c] += exact[c] as f32;
+                    v[c] += (exact[c] * norm) as f32;
                 }
             }
             bar.inc(1);
             v
         };
-        let peak_pdf = f64::from(exponent + 1.0) / std::f64::consts::TAU;
-        let direct = direct_level(peak_pdf, opts.samples, face, max_level);
-        let (cube, samples, summed) = match (&equirect, direct) {
-            (_, Some(p)) => {
-                let texels = source_texels(&cube.levels[p]);
-                let lobe = |cos: f32, _| {
-                    if exponent > 0.0 {
-                        cos.powf(exponent)
-                    } else {
-                        1.0
-                    }
-                };
+        let max_level = cube.levels.len() - 1;
+        let (out, samples, summed) = match *plan {
+            Quadrature::Summed(m) => {
+                let level = (face / m).ilog2() as usize;
+                if !tiled_levels.iter().any(|(l, _)| *l == level) {
+                    let texels = source_texels(&cube.levels[level]);
+                    tiled_levels.push((level, TiledTexels::cube_level(&texels, m)));
+                }
+                let tiled = &tiled_levels
+                    .iter()
+                    .find(|(l, _)| *l == level)
+                    .expect("built")
+                    .1;
                 let out = CubeImage::from_fn(size, |r| {
-                    let r = r.normalize();
-                    with_lights(r, direct_sum(&texels, r, lobe))
+                    let (sum, weight) = phong_sums(tiled, r, exponent, SUM_CUT_LOG2);
+                    with_lights(r, sum.map(|s| (s / weight.max(1e-300)) as f32))
                 });
-                (out, texels.len() as u32, true)
+                (out, cap_texels(exponent, m), true)
             }
-            (Some(pyramid), None) if sharp(exponent) => {
-                let lobe = lobe_samples(exponent, opts.samples);
-                let out =
-                    CubeImage::from_fn(size, |r| with_lights(r, filtered_lobe(pyramid, r, &lobe)));
-                (out, opts.samples, false)
-            }
-            _ => {
-                let lobe = cube_lobe(exponent, opts.samples, face, max_level);
-                let out =
-                    CubeImage::from_fn(size, |r| with_lights(r, filter_texel(&cube, r, &lobe)));
-                (out, opts.samples, false)
-            }
+            Quadrature::Sampled => match &equirect {
+                Some(pyramid) if sharp(exponent) => {
+                    let lobe = lobe_samples(exponent, opts.samples);
+                    let out = CubeImage::from_fn(size, |r| {
+                        with_lights(r, filtered_lobe(pyramid, r, &lobe))
+                    });
+                    (out, opts.samples, false)
+                }
+                _ => {
+                    let lobe = cube_lobe(exponent, opts.samples, face, max_level);
+                    let out =
+                        CubeImage::from_fn(size, |r| with_lights(r, filter_texel(cube, r, &lobe)));
+                    (out, opts.samples, false)
+                }
+            },
         };
         let error = reference
             .as_ref()
-            .map(|refs| measure_error(&cube, refs, exponent, opts.error_probes, mip as u64));
+            .map(|refs| measure_error(&out, refs, exponent, opts.error_probes, mip as u64));
         levels.push(PrefilterLevel {
             mip,
             size,
@@ -381,7 +431,7 @@ fn prefilter_with(
             samples,
             summed,
             error,
-            cube,
+            cube: out,
         });
     }
     bar.finish_and_clear();
@@ -389,17 +439,14 @@ fn prefilter_with(
 }
 
 /// Face size of the cube the lobes are sampled from (module docs): the smallest power of two
-/// whose texel resolves the sharpest lobe (exponent `sharpest`, `samples` samples), but no
-/// finer than the source's own texel (the power of two at least a quarter of its width, about
-/// an equator texel), and at least the chain's base size.
+/// whose texel resolves the sharpest sampled lobe (exponent `sharpest`, `samples` samples), but
+/// no finer than the source's own texel, and at least the chain's base size.
 fn source_cube_size(source_width: usize, base_size: usize, samples: u32, sharpest: f32) -> usize {
     let share = std::f64::consts::TAU / (f64::from(samples) * f64::from(sharpest.max(0.0) + 1.0));
     let need = (4.0 * std::f64::consts::PI / (6.0 * share)).sqrt().ceil() as usize;
-    let source = (source_width / 4).max(1).next_power_of_two();
     need.max(1)
         .next_power_of_two()
-        .min(source)
-        .min(MAX_BASE_SIZE)
+        .min(source_face_limit(source_width))
         .max(base_size)
 }
 

@@ -71,7 +71,7 @@ fn suns_are_integrated_exactly_in_the_rough_mips() {
         let mean = errs.iter().sum::<f64>() / errs.len() as f64;
         (mean, errs.iter().copied().fold(0.0, f64::max))
     };
-    let plain = prefilter_with(&env, &opts, false).expect("bake");
+    let plain = prefilter_with(&env, &opts, None).expect("bake");
     let lit = prefilter_specular(&env, &opts).expect("bake");
     // (mean, max) limits with the sun integrated exactly: measured, rounded up.
     let limits = [(3, 0.0075, 0.05), (4, 0.0075, 0.06), (5, 0.005, 0.05)];
@@ -79,7 +79,7 @@ fn suns_are_integrated_exactly_in_the_rough_mips() {
         let (pm, px) = errors(&plain, mip);
         let (lm, lx) = errors(&lit, mip);
         println!(
-            "sunrise mip {mip} (n = {:.1}): filtered IS mean {:.2}% max {:.2}%; sun exact mean {:.2}% max {:.2}%",
+            "sunrise mip {mip} (n = {:.1}): sun filtered with the rest mean {:.2}% max {:.2}%; sun exact mean {:.2}% max {:.2}%",
             lit.levels[mip].exponent,
             100.0 * pm,
             100.0 * px,
@@ -87,55 +87,73 @@ fn suns_are_integrated_exactly_in_the_rough_mips() {
             100.0 * lx
         );
         assert!(lm <= mean && lx <= max, "mip {mip}: {lm} {lx}");
-        // The plain sampling is what the issue measured; it fails these limits.
+        // Filtered with the rest (what the issue measured, sampled then), the sun fails them.
         assert!(pm > mean || px > max, "mip {mip}: {pm} {px}");
     }
 }
 
-#[test]
-fn importance_sampled_levels_match_brute_force_on_real_hdris() {
-    // name, then (mean, max) limits for mips 1..=4 (n = 510, 30, 4.3, 0): the measured
-    // values printed below rounded up to the next 0.5 / 1 percentage point. Mip 1's lobe
-    // is only ~2 source texels wide at 256x128, so its reference is itself coarse.
-    let cases: [(&str, [(f64, f64); 4]); 2] = [
-        (
-            "courtyard",
-            [(0.015, 0.11), (0.02, 0.12), (0.03, 0.20), (0.01, 0.02)],
-        ),
-        (
-            "city",
-            [(0.005, 0.02), (0.01, 0.06), (0.025, 0.17), (0.055, 0.20)],
-        ),
-    ];
-    for (name, limits) in cases {
-        let env = hdri(name);
-        let opts = PrefilterOptions {
-            base_size: 32,
-            levels: 5,
-            samples: 512,
-            error_probes: 24,
-            progress: false,
-        };
-        let pre = prefilter_specular(&env, &opts).expect("bake");
-        assert!(pre.levels[0].error.is_none() && pre.levels[0].samples == 0);
-        for (level, (mean, max)) in pre.levels[1..].iter().zip(limits) {
+/// The error of each filtered level of `env` baked at base 32 with `levels` and `samples`
+/// against the brute-force lobe (24 probes), printed; with the level's quadrature.
+fn level_errors(name: &str, levels: usize, samples: u32) -> Vec<(PrefilterLevel, LevelError)> {
+    let opts = PrefilterOptions {
+        base_size: 32,
+        levels,
+        samples,
+        error_probes: 24,
+        progress: false,
+    };
+    let pre = prefilter_specular(&hdri(name), &opts).expect("bake");
+    assert!(pre.levels[0].error.is_none() && pre.levels[0].samples == 0);
+    pre.levels
+        .into_iter()
+        .skip(1)
+        .map(|level| {
             let e = level.error.expect("probes requested");
             println!(
-                "{name}_256x128 mip {} r={:.2} n={:.1}: mean {:.2}% max {:.2}% ({} samples, {} probes)",
+                "{name}_256x128 {samples} samples mip {} n={:.1}: mean {:.2}% max {:.2}% ({}, {} samples)",
                 level.mip,
-                level.roughness,
                 level.exponent,
                 100.0 * e.mean_rel,
                 100.0 * e.max_rel,
+                if level.summed { "summed" } else { "sampled" },
                 level.samples,
-                e.probes
             );
-            // Sampled levels take the 512 samples; the widest lobe (mip 4, n = 0) is summed
-            // over the 16-texel level of the 64-texel source cube instead (6 x 16^2 texels).
             assert_eq!(e.probes, 24);
-            assert_eq!(level.summed, level.mip == 4, "mip {}", level.mip);
-            let want = if level.summed { 6 * 16 * 16 } else { 512 };
-            assert_eq!(level.samples, want, "mip {}", level.mip);
+            (level, e)
+        })
+        .collect()
+}
+
+#[test]
+fn prefiltered_levels_match_brute_force_on_real_hdris() {
+    // name, then (mean, max) limits for mips 1..=4 (n = 510, 30, 4.3, 0) at 512 samples: the
+    // measured values printed below rounded up to the next 0.5 / 1 percentage point (the
+    // limits of the sampled filter these levels had before were 1.5-5.5% mean, 2-20% max).
+    // Mip 1's lobe is only ~2 source texels wide at 256x128, so its reference is itself coarse.
+    let cases: [(&str, [(f64, f64); 4]); 2] = [
+        (
+            "courtyard",
+            [(0.015, 0.09), (0.005, 0.02), (0.01, 0.03), (0.005, 0.01)],
+        ),
+        (
+            "city",
+            [(0.005, 0.02), (0.005, 0.01), (0.005, 0.005), (0.005, 0.005)],
+        ),
+    ];
+    for (name, limits) in cases {
+        // Every level summed: over the 64-texel level for n = 510 (the source's limit, a
+        // quarter of its width), 32 for n = 30, 16 for the rest; samples = texels in the cap.
+        for ((level, e), ((mean, max), face)) in level_errors(name, 5, 512)
+            .into_iter()
+            .zip(limits.into_iter().zip([64, 32, 16, 16]))
+        {
+            assert!(level.summed, "mip {}", level.mip);
+            assert_eq!(
+                level.samples,
+                cap_texels(level.exponent, face),
+                "mip {}",
+                level.mip
+            );
             assert!(
                 e.mean_rel <= mean && e.max_rel <= max,
                 "{name} mip {}: {e:?}",
@@ -143,4 +161,26 @@ fn importance_sampled_levels_match_brute_force_on_real_hdris() {
             );
         }
     }
+}
+
+#[test]
+fn sampled_levels_match_brute_force_where_the_budget_is_too_small_to_sum() {
+    // 16 samples: n = 510 and 30 are too sharp for the cube level their budget allows (its
+    // texel wider than the lobe's half-maximum angle) and are sampled from the cube pyramid;
+    // n = 4.3 and 0 are summed over the 4-texel level. (mean, max) limits: measured, rounded
+    // up as above.
+    let limits = [(0.085, 0.88), (0.34, 2.63), (0.095, 0.43), (0.04, 0.07)];
+    for ((level, e), (mean, max)) in level_errors("courtyard", 5, 16).into_iter().zip(limits) {
+        assert_eq!(level.summed, level.mip >= 3, "mip {}", level.mip);
+        assert!(
+            e.mean_rel <= mean && e.max_rel <= max,
+            "mip {}: {e:?}",
+            level.mip
+        );
+    }
+    // 9 levels: mip 1 (n = 8190) is too sharp for the 64-texel cube the source allows, and for
+    // the cube pyramid's texel at 512 samples: sampled from the equirect pyramid.
+    let (level, e) = &level_errors("courtyard", 9, 512)[0];
+    assert!(!level.summed && level.samples == 512);
+    assert!(e.mean_rel <= 0.08 && e.max_rel <= 0.43, "{e:?}");
 }
