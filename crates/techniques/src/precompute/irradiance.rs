@@ -281,7 +281,10 @@ pub fn irradiance_cube_brute_force(env: &EquirectImage, size: usize, progress: b
 /// a residual texel's error is second order in its size against a kernel 180 degrees wide, a
 /// small fraction of a percent (measured in the tests against the brute force of the full
 /// image: courtyard 0.04% mean, 0.27% max at 16 and 32 texels). Cost:
-/// `6 size^2 x (4 size)^2 / 2` multiply-adds, 50 M at 32 (it was 8 x size wide, 200 M).
+/// `3 size^2 x (4 size)^2 / 2` multiply-adds, 25 M at 32 (it was 8 x size wide and every
+/// texel convolved, 200 M): only the +X, +Y and +Z faces are convolved, each texel of the
+/// others being the antipode of one of those, where `E(-n) = E(n) - n . V` with `V` the
+/// residual's vector irradiance.
 pub fn irradiance_cube(env: &EquirectImage, size: usize, progress: bool) -> CubeImage {
     let extraction = extract_lights(env, &LightOptions::compact());
     irradiance_cube_extracted(env, &extraction, size, progress)

@@ -28,7 +28,8 @@
 //!   would blur the lobe). Tiles of 8 x 8 texels outside the cap are skipped. Courtyard
 //!   1024 x 512 at 512 samples: n = 160 over the 64-texel level (about 1200 texels per output
 //!   texel in its cap), n = 8.1 and n = 0 over the 16-texel level. Against the sampled filter
-//!   this was 2-9x less error (mean and max, `docs/ibl_vs_cmgen.md`) at a fraction of the time.
+//!   these levels had before (n = 160 and 8.1, 512 and 128 samples): 2.3-3.3x lower mean and
+//!   4-5.5x lower max error (`docs/ibl_vs_cmgen.md`), in a fraction of the time.
 //! * **Sampled**, for a lobe too sharp for its budget (few samples): `samples` directions from
 //!   the lobe itself (pdf = D, so the estimator is a plain average), placed on a Hammersley
 //!   set, each reading the source through a mip pyramid at the level whose texel matches the
@@ -159,7 +160,7 @@ pub struct PrefilterLevel {
     /// Infinite for the mirror level.
     pub exponent: f32,
     /// Lobe samples per texel (0 for the mirror level, which is resampled, not integrated; for
-    /// a level summed directly, the source texels summed).
+    /// a level summed directly, the source texels in the lobe's cap).
     pub samples: u32,
     /// Summed over a cube pyramid level instead of sampled (module docs).
     pub summed: bool,
