@@ -45,12 +45,24 @@ pub(super) const IBL_SUBGRAPH: Exception = Exception {
     material: "ibl_subgraph",
     level_zero_only: false,
     // measured: 1 pixel over, 3.05/255 at (42, 24) on every renderer, since the Phong chain's
-    // sharp levels are sampled from the cube pyramid (before: 0 over, 2.75/255)
+    // sharp levels are sampled from the cube pyramid (before: 0 over, 2.75/255); since its
+    // levels are summed over box-filtered cube levels (sharper than the sampled filter's blur
+    // at the sun's rim), three-tsl on both backends: 1 over, 3.37/255 at (27, 10)
     pixels_over: 3,
     bound: 4.0 / 255.0,
-    reason: "the specular chain's sharpest levels come from the bake's cube pyramid: at one \
-             pixel of the sun's rim the drivers' trilinear filtering of it differs by just over \
-             3/255",
+    reason: "the specular chain's sharpest levels: at one pixel of the sun's rim the drivers' \
+             trilinear filtering of them differs by just over 3/255",
+};
+
+/// The `ibl` example reads the same chain as `ibl_subgraph` (see there).
+pub(super) const IBL: Exception = Exception {
+    material: "ibl",
+    level_zero_only: false,
+    // measured on three-tsl, both backends: 1 pixel over, 3.10/255 at (27, 11), next to
+    // ibl_subgraph's, since the Phong chain's levels are summed (before: 0 over)
+    pixels_over: 3,
+    bound: 4.0 / 255.0,
+    reason: "as ibl_subgraph: one pixel of the sun's rim in the specular chain",
 };
 
 /// Measured on ANGLE/SwiftShader (three.js) vs lavapipe, 48 x 48, this scene.

@@ -15,7 +15,7 @@ use std::path::PathBuf;
 
 /// Measured on three.js's WebGPURenderer (ANGLE or Dawn on SwiftShader) vs lavapipe, 48 x 48,
 /// the `three` host's scene; each holds on both backends.
-const EXCEPTIONS: [Exception; 7] = [
+const EXCEPTIONS: [Exception; 8] = [
     Exception {
         material: "brick_wall",
         level_zero_only: false,
@@ -36,6 +36,7 @@ const EXCEPTIONS: [Exception; 7] = [
     },
     crate::hosts::three::BRICK_WALL_BUMP_ONLY,
     crate::hosts::three::IBL_SUBGRAPH,
+    crate::hosts::three::IBL,
     Exception {
         material: "gltf_ibl",
         level_zero_only: false,
