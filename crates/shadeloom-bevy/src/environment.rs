@@ -1,4 +1,4 @@
-//! The standalone material's environment roles (`@environment`, `@irradiance`,
+//! The standalone material's environment roles (`@environment`, `@irradiance`, `@specular`,
 //! `@specular_ggx`, `@dfg`) from the scene's `EnvironmentMapLight`, so that the app no longer
 //! sets them with `set_texture`.
 //!
@@ -19,18 +19,22 @@
 //!
 //! `@dfg` (the split-sum table) is environment-independent: baked here by the techniques
 //! crate's `dfg_lut`, the table shadeloom's wgpu back end uploads. `@specular` (the lecture's
-//! Phong chain) is another lobe and cannot be made from a GGX chain: it stays the app's.
+//! Phong chain, another lobe: it cannot be made from the GGX chain's filtered levels) and the
+//! 2D `@environment` (an equirect) are baked from the specular cube's level 0 (src/bake.rs) on
+//! Bevy's `AsyncComputeTaskPool`, once a material reads one of them; until the task is done
+//! those materials are not drawn.
 
 use crate::ShadeloomMaterial;
+use crate::bake::{self, BakeError, Baked};
+use crate::half::{f16_to_f32, f32_to_f16};
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::Exposure;
 use bevy::image::ImageSampler;
 use bevy::light::EnvironmentMapLight;
 use bevy::prelude::*;
-use bevy::render::render_resource::{
-    Extent3d, TextureDataOrder, TextureDimension, TextureFormat, TextureViewDescriptor,
-    TextureViewDimension,
-};
+use bevy::render::render_resource::{Extent3d, TextureDataOrder, TextureDimension, TextureFormat};
+use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
+use shadeloom_assets::env::CubeImage;
 use shadeloom_core::reflect::BindingKind;
 
 /// Side and samples per texel of the `@dfg` table (those of shadeloom's wgpu back end).
@@ -45,16 +49,74 @@ pub(crate) struct Roles {
     specular_ggx: Handle<Image>,
     environment: Handle<Image>,
     dfg: Handle<Image>,
+    /// The specular cube's level 0 in our axes, scaled, until the bake of `@specular` and the
+    /// 2D `@environment` takes it (the first frame a material reads one of them).
+    bake_source: Option<CubeImage>,
+    /// That bake, in flight (dropped, so cancelled, when the light changes).
+    bake: Option<Task<Result<Baked, BakeError>>>,
+    /// Its results, once it is done.
+    specular: Option<Handle<Image>>,
+    equirect: Option<Handle<Image>>,
+}
+
+/// Which role a binding's source is: the ones made as the light loads, and the two baked off
+/// the frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Role {
+    Irradiance,
+    SpecularGgx,
+    EnvironmentCube,
+    Dfg,
+    Specular,
+    Equirect,
+}
+
+impl Role {
+    fn of(source: &str, dimension: shadeloom_core::TextureDimension) -> Option<Role> {
+        Some(match source {
+            "@irradiance" => Role::Irradiance,
+            "@specular_ggx" => Role::SpecularGgx,
+            "@specular" => Role::Specular,
+            "@dfg" => Role::Dfg,
+            "@environment" if dimension == shadeloom_core::TextureDimension::D2 => Role::Equirect,
+            "@environment" => Role::EnvironmentCube,
+            _ => return None,
+        })
+    }
 }
 
 impl Roles {
-    fn get(&self, source: &str) -> Option<&Handle<Image>> {
-        match source {
-            "@irradiance" => Some(&self.irradiance),
-            "@specular_ggx" => Some(&self.specular_ggx),
-            "@environment" => Some(&self.environment),
-            "@dfg" => Some(&self.dfg),
-            _ => None,
+    /// The role's image, `None` while it is being baked.
+    fn get(&self, role: Role) -> Option<&Handle<Image>> {
+        match role {
+            Role::Irradiance => Some(&self.irradiance),
+            Role::SpecularGgx => Some(&self.specular_ggx),
+            Role::EnvironmentCube => Some(&self.environment),
+            Role::Dfg => Some(&self.dfg),
+            Role::Specular => self.specular.as_ref(),
+            Role::Equirect => self.equirect.as_ref(),
+        }
+    }
+
+    /// Starts the bake on the async compute pool, once per light.
+    fn start_bake(&mut self) {
+        if let Some(cube) = self.bake_source.take() {
+            self.bake = Some(AsyncComputeTaskPool::get().spawn(async move { bake::bake(&cube) }));
+        }
+    }
+
+    /// Takes the bake's images into `images` when it has finished (logging a failure).
+    fn poll_bake(&mut self, images: &mut Assets<Image>) {
+        let Some(result) = self.bake.as_mut().and_then(check_ready) else {
+            return;
+        };
+        self.bake = None;
+        match result {
+            Ok(baked) => {
+                self.specular = Some(images.add(baked.specular));
+                self.equirect = Some(images.add(baked.equirect));
+            }
+            Err(e) => error!("shadeloom: {e}; @specular and the 2D @environment stay unset"),
         }
     }
 }
@@ -151,24 +213,26 @@ fn cube_image(size: u32, levels: &[Vec<Vec<[f32; 4]>>], scale: f32) -> Image {
             }
         }
     }
-    let mut image = Image::new_uninit(
-        Extent3d {
-            width: size,
-            height: size,
-            depth_or_array_layers: 6,
-        },
-        TextureDimension::D2,
-        TextureFormat::Rgba16Float,
-        RenderAssetUsages::RENDER_WORLD,
-    );
-    image.data = Some(bytes);
-    image.data_order = TextureDataOrder::LayerMajor;
-    image.texture_descriptor.mip_level_count = levels.len() as u32;
-    image.texture_view_descriptor = Some(TextureViewDescriptor {
-        dimension: Some(TextureViewDimension::Cube),
-        ..default()
-    });
-    image
+    bake::rgba16f_cube(size, levels.len() as u32, bytes)
+}
+
+/// The bake's source: level 0 of Bevy's specular cube (`faces`, six of `size`^2 texels) in our
+/// axes, times `scale`.
+fn bake_source(size: u32, faces: &[Vec<[f32; 4]>], scale: f32) -> Result<CubeImage, BakeError> {
+    let n = size as usize;
+    let ours: Vec<Vec<[f32; 4]>> = (0..6)
+        .map(|face| {
+            (0..n * n)
+                .map(|i| {
+                    let (f, x, y) = to_our_axes(face, i % n, i / n, n);
+                    // `cube_levels` read six faces of n^2 texels.
+                    let t = faces[f][y * n + x];
+                    [t[0] * scale, t[1] * scale, t[2] * scale, 1.0]
+                })
+                .collect()
+        })
+        .collect();
+    bake::cube_from_faces(size, &ours)
 }
 
 /// The split-sum table as an RGBA16F 2D image (R = A, G = B), row j at roughness j / (size - 1).
@@ -193,12 +257,13 @@ fn dfg_image() -> Image {
     )
 }
 
-/// Fills every unset `@environment` (cube), `@irradiance`, `@specular_ggx` and `@dfg` texture
-/// of every [`ShadeloomMaterial`] from the scene's `EnvironmentMapLight`: that of the camera
-/// with the lowest `Camera::order` that has one (one environment for every material, whichever
-/// camera draws it; a texture the app set stays). The roles are made once per light (its two
-/// images and intensity) when both images have loaded, with their CPU data (an image loaded
-/// with `RenderAssetUsages::RENDER_WORLD` only has none, and is skipped with a warning).
+/// Fills every unset `@environment` (cube or 2D), `@irradiance`, `@specular`, `@specular_ggx`
+/// and `@dfg` texture of every [`ShadeloomMaterial`] from the scene's `EnvironmentMapLight`:
+/// that of the camera with the lowest `Camera::order` that has one (one environment for every
+/// material, whichever camera draws it; a texture the app set stays). The roles are made once
+/// per light (its two images and intensity) when both images have loaded, with their CPU data
+/// (an image loaded with `RenderAssetUsages::RENDER_WORLD` only has none, and is skipped with a
+/// warning); `@specular` and the 2D `@environment` a few frames later, when their bake is done.
 pub(crate) fn fill_environment_roles(
     cameras: Query<(&Camera, &EnvironmentMapLight, Option<&Exposure>)>,
     mut images: ResMut<Assets<Image>>,
@@ -237,21 +302,31 @@ pub(crate) fn fill_environment_roles(
         let irradiance = cube_image(dsize, &dlevels[..1], scale * std::f32::consts::PI);
         let specular_ggx = cube_image(ssize, &slevels, scale);
         let environment = cube_image(ssize, &slevels[..1], scale);
+        let bake_source = match bake_source(ssize, &slevels[0], scale) {
+            Ok(cube) => Some(cube),
+            Err(e) => {
+                error!("shadeloom: {e}; @specular and the 2D @environment stay unset");
+                None
+            }
+        };
         *roles = Roles {
             made_from: Some(key),
             irradiance: images.add(irradiance),
             specular_ggx: images.add(specular_ggx),
             environment: images.add(environment),
             dfg: images.add(dfg_image()),
+            bake_source,
+            ..default()
         };
     }
+    roles.poll_bake(&mut images);
     // Only the materials with a role left unset are touched (`get_mut` re-prepares them).
     // Per material, its unset (binding, role) pairs.
-    type Unset = Vec<(String, String)>;
+    type Unset = Vec<(String, Role)>;
     let unset: Vec<(AssetId<ShadeloomMaterial>, Unset)> = materials
         .iter()
         .filter_map(|(id, m)| {
-            let missing: Vec<(String, String)> = m
+            let missing: Vec<(String, Role)> = m
                 .reflection
                 .bindings
                 .iter()
@@ -260,21 +335,29 @@ pub(crate) fn fill_environment_roles(
                         return None;
                     };
                     let unset = m.textures.iter().any(|(n, h)| n == &b.name && h.is_none());
-                    let cube_or_2d = texture.source != "@environment"
-                        || texture.dimension == shadeloom_core::TextureDimension::Cube;
-                    (unset && cube_or_2d && roles.get(&texture.source).is_some())
-                        .then(|| (b.name.clone(), texture.source.clone()))
+                    let role = Role::of(&texture.source, texture.dimension)?;
+                    unset.then(|| (b.name.clone(), role))
                 })
                 .collect();
             (!missing.is_empty()).then_some((id, missing))
         })
         .collect();
+    let baked = |(_, role): &(String, Role)| matches!(role, Role::Specular | Role::Equirect);
+    if unset.iter().any(|(_, missing)| missing.iter().any(baked)) {
+        roles.start_bake();
+    }
     for (id, missing) in unset {
+        // A material waiting for the bake only is left alone until it is done.
+        if missing.iter().all(|(_, role)| roles.get(*role).is_none()) {
+            continue;
+        }
         let Some(mut material) = materials.get_mut(id) else {
             continue;
         };
-        for (binding, source) in missing {
-            let handle = roles.get(&source).expect("filtered above").clone();
+        for (binding, role) in missing {
+            let Some(handle) = roles.get(role).cloned() else {
+                continue;
+            };
             if let Some(mut image) = images.get_mut(&handle) {
                 image.sampler = ImageSampler::Descriptor(material.sampler(&binding));
             }
@@ -285,66 +368,9 @@ pub(crate) fn fill_environment_roles(
     }
 }
 
-/// IEEE half to single precision (exact).
-pub fn f16_to_f32(h: u16) -> f32 {
-    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
-    let exp = i32::from((h >> 10) & 0x1f);
-    let man = f32::from(h & 0x3ff);
-    match exp {
-        0 => sign * man * 2f32.powi(-24),
-        31 if man == 0.0 => sign * f32::INFINITY,
-        31 => f32::NAN,
-        _ => sign * (1.0 + man / 1024.0) * 2f32.powi(exp - 15),
-    }
-}
-
-/// Single to half precision, rounded to nearest even; beyond the half range to infinity.
-pub fn f32_to_f16(v: f32) -> u16 {
-    let bits = v.to_bits();
-    let sign = ((bits >> 16) & 0x8000) as u16;
-    let exp = ((bits >> 23) & 0xff) as i32;
-    let man = bits & 0x7f_ffff;
-    if exp == 0xff {
-        return sign | 0x7c00 | if man != 0 { 0x200 } else { 0 };
-    }
-    let e = exp - 127 + 15;
-    if e >= 31 {
-        return sign | 0x7c00;
-    }
-    if e <= 0 {
-        // Subnormal half (or zero): shift the implicit 1 in, round to nearest even.
-        if e < -10 {
-            return sign;
-        }
-        let m = man | 0x80_0000;
-        let shift = (14 - e) as u32;
-        let half = m >> shift;
-        let rest = m & ((1 << shift) - 1);
-        let mid = 1 << (shift - 1);
-        let round = u32::from(rest > mid || (rest == mid && half & 1 == 1));
-        return sign | (half + round) as u16;
-    }
-    let half = ((e as u32) << 10) | (man >> 13);
-    let rest = man & 0x1fff;
-    let round = u32::from(rest > 0x1000 || (rest == 0x1000 && half & 1 == 1));
-    // A carry out of the mantissa rounds up into the exponent, as it should.
-    sign | (half + round) as u16
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn half_round_trips() {
-        for v in [0.0f32, 1.0, -2.5, 0.333, 65504.0, 6.1e-5, 3.0e-7, 1234.5] {
-            let back = f16_to_f32(f32_to_f16(v));
-            assert!((back - v).abs() <= v.abs() / 1024.0 + 6e-8, "{v} -> {back}");
-        }
-        assert_eq!(f32_to_f16(1.0), 0x3c00);
-        assert_eq!(f32_to_f16(-2.0), 0xc000);
-        assert_eq!(f32_to_f16(1e6), 0x7c00);
-    }
 
     #[test]
     fn our_axes_are_an_involution() {

@@ -39,9 +39,10 @@
 //! the material block, each 2D file texture is loaded with the sampler state the reflection
 //! asks for (and given its mip chain once loaded where the sampling needs one, `src/mips.rs`),
 //! and each generated `@` pattern is made (with mips where the reflection's
-//! sampling needs them); the environment roles (`@irradiance`, `@specular_ggx`, `@dfg`,
-//! `@environment`) come from the scene's `EnvironmentMapLight`, and the other `@` roles are
-//! the app's to set. A file loaded with [`ShadeloomSettings`]`{ occlusion_attribute: true }`
+//! sampling needs them); the environment roles (`@irradiance`, `@specular`, `@specular_ggx`,
+//! `@dfg`, `@environment` as a cube or a 2D equirect) come from the scene's
+//! `EnvironmentMapLight` (`@specular` and the equirect baked off the frame, [`bake`]), and the
+//! other `@` roles are the app's to set. A file loaded with [`ShadeloomSettings`]`{ occlusion_attribute: true }`
 //! reads the per-vertex occlusion from the mesh's [`ATTRIBUTE_OCCLUSION`] in a vertex stage of
 //! its own (`src/vertex.rs`). Editing the `.ron` file reloads it when Bevy's `file_watcher`
 //! feature is on (this crate enables it), and the material is rebuilt with its new shader.
@@ -51,10 +52,12 @@
 //! (the derive fixes a layout per Rust type), its bind-group data carries the shader and the
 //! layout, and `Material::specialize` puts both into the pipeline.
 
+pub mod bake;
 mod bind_group;
 mod compiled;
 mod environment;
 mod extension;
+mod half;
 mod loader;
 mod mips;
 mod patterns;
