@@ -7,7 +7,8 @@
 # occlusion texture, parallax mapping and shadows (its pictures: target/tmp/bevy-lit-check/out),
 # and tests/tonemap.rs draws both kinds of material under the camera's tone mapping;
 # tests/pbr.rs draws the project's `pbr` beside Bevy's StandardMaterial under the environment
-# `shadeloom bake-ibl --lobe ggx --layout bevy` bakes (the CLI's release binary); tests/mips.rs
+# `shadeloom bake-ibl --lobe ggx --layout bevy` bakes (the CLI's release binary), and the
+# plugin's `@specular` / 2D `@environment` against `shadeloom render` (tests/pbr/phong.rs); tests/mips.rs
 # checks that a file texture sampled with mips gets its chain (8-bit and 16-bit); tests/vertex.rs
 # that the per-vertex occlusion attribute reaches the material's own vertex stage. Needs a
 # Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers) and the toolchain Bevy asks

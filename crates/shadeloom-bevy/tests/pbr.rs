@@ -35,6 +35,10 @@
 //! 2.5 where the chain has 6 levels: the roughness-to-mip map halved), and with Bevy's
 //! specular cube given as it is (its faces in Bevy's axes: +Z and -Z swapped and mirrored).
 //!
+//! The same app draws tests/pbr/phong.rs's pictures: the plugin's `@specular` (the lecture's
+//! Phong chain) and 2D `@environment`, baked from this light's specular cube, against
+//! shadeloom's wgpu render of the same HDRI.
+//!
 //! Run with `render-check.sh` (or `cargo +nightly test --ignore-rust-version --test pbr`);
 //! pictures in target/tmp/bevy-pbr-check/out.
 
@@ -58,6 +62,8 @@ use std::path::{Path, PathBuf};
 mod compare;
 #[path = "common/harness.rs"]
 mod harness;
+#[path = "pbr/phong.rs"]
+mod phong;
 use compare::{CLEAR, compare, sphere};
 use harness::{Readbacks, save_png, settled, unpadded};
 
@@ -184,15 +190,20 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// The root package's release binary (`SHADELOOM_BIN` overrides).
+fn shadeloom_bin() -> PathBuf {
+    std::env::var_os("SHADELOOM_BIN")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target/release/shadeloom"))
+}
+
 /// Bakes the environment with the root package's release binary (`shadeloom bake-ibl --lobe
 /// ggx --layout bevy`) and writes one material file per case.
 fn asset_dir(cases: &[Case]) -> PathBuf {
     let dir = root().join("target/tmp/bevy-pbr-check");
     let ibl = dir.join("ibl");
     std::fs::create_dir_all(&ibl).unwrap();
-    let bin = std::env::var_os("SHADELOOM_BIN")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join("target/release/shadeloom"));
+    let bin = shadeloom_bin();
     let status = std::process::Command::new(&bin)
         .args(["bake-ibl", "--lobe", "ggx", "--layout", "bevy"])
         .args(["--specular-size", "64", "--levels", "6", "--samples", "512"])
@@ -263,6 +274,7 @@ fn asset_dir(cases: &[Case]) -> PathBuf {
         };
         std::fs::write(dir.join(format!("case{i}.ron")), ron).unwrap();
     }
+    phong::write(&dir, &root(), &bin);
     dir
 }
 
@@ -391,6 +403,22 @@ fn setup(
             commands.entity(entity).insert(MeshMaterial3d(material));
         }
     }
+    let light = EnvironmentMapLight {
+        diffuse_map: diffuse,
+        specular_map: specular,
+        intensity: 1.0 / exposure.exposure(),
+        rotation: Quat::IDENTITY,
+        affects_lightmapped_mesh_diffuse: true,
+    };
+    phong::spawn(
+        &mut commands,
+        &mut images,
+        &mut meshes,
+        &assets,
+        &shared.readbacks,
+        shared.cases.len(),
+        &light,
+    );
 }
 
 /// The faces-swapped control: once its material has loaded, its `@specular_ggx` binding gets
@@ -432,7 +460,7 @@ fn pbr_matches_bevys_standard_material_under_the_same_environment() {
     let cases = cases();
     let dir = asset_dir(&cases);
     let shared = Shared {
-        readbacks: Readbacks::new(cases.len()),
+        readbacks: Readbacks::new(cases.len() + phong::CASES.len()),
         cases: cases.clone(),
         dir: dir.clone(),
     };
@@ -456,18 +484,14 @@ fn pbr_matches_bevys_standard_material_under_the_same_environment() {
         .into_iter()
         .enumerate()
         .map(|(i, data)| {
-            let c = &cases[i];
             let pixels = data
                 .map(|d| unpadded(&d, SIZE))
                 .unwrap_or_else(|| vec![0; (SIZE * SIZE * 4) as usize]);
-            save_png(
-                &out.join(format!(
-                    "{i}_{}_{:?}_{:?}.png",
-                    c.sphere.name, c.side, c.terms
-                )),
-                SIZE,
-                pixels.clone(),
-            );
+            let name = match cases.get(i) {
+                Some(c) => format!("{i}_{}_{:?}_{:?}.png", c.sphere.name, c.side, c.terms),
+                None => format!("{i}_phong_{}.png", phong::CASES[i - cases.len()].name),
+            };
+            save_png(&out.join(name), SIZE, pixels.clone());
             pixels
         })
         .collect();
@@ -542,6 +566,8 @@ fn pbr_matches_bevys_standard_material_under_the_same_environment() {
             ));
         }
     }
+    phong::check(&pictures[cases.len()..], &dir, &mut failures);
+    phong::report_equirect_resampling(&root());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     std::mem::forget(app);
 }

@@ -114,6 +114,21 @@ pub fn sphere_view(
     size: u32,
     exposure: Exposure,
 ) -> (Entity, RenderLayers, Vec3) {
+    sphere_view_through(commands, images, readbacks, index, size, exposure, 45.0)
+}
+
+/// [`sphere_view`] with a vertical field of view of `fovy_degrees` (tests/pbr/phong.rs: the
+/// CLI's 40 degrees).
+#[allow(dead_code)]
+pub fn sphere_view_through(
+    commands: &mut Commands,
+    images: &mut Assets<Image>,
+    readbacks: &Readbacks,
+    index: usize,
+    size: u32,
+    exposure: Exposure,
+    fovy_degrees: f32,
+) -> (Entity, RenderLayers, Vec3) {
     let layer = RenderLayers::layer(index + 1);
     let origin = Vec3::new(100.0 * index as f32, 0.0, 0.0);
     let camera = spawn_view(
@@ -125,7 +140,7 @@ pub fn sphere_view(
             size,
             clear: Color::BLACK,
             projection: PerspectiveProjection {
-                fov: 45f32.to_radians(),
+                fov: fovy_degrees.to_radians(),
                 aspect_ratio: 1.0,
                 ..default()
             },
