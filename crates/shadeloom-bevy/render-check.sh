@@ -14,6 +14,9 @@
 # Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers) and the toolchain Bevy asks
 # for (rust 1.97.1: nightly here, with --ignore-rust-version).
 # BEVY_TARGET_DIR: where Bevy is built (default target-bevy); the root build keeps its own.
+# Both steps must draw on the same wgpu back end: scene.json records the reference's adapter
+# and tests/render.rs fails on another (wgpu's GL back end on llvmpipe differs from Vulkan on
+# lavapipe in the cube-map cases); WGPU_BACKEND, if set, picks it for both.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)

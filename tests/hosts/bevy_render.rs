@@ -22,7 +22,15 @@
 //!   plugin's test overwrites the first with the second while the app runs);
 //! - `textures/*.bin`: each `@` texture's texels as both renders upload them (level 0 only,
 //!   so that the hand-set images and the reference agree), layer by layer, in the GPU format
-//!   the case names;
+//!   the case names: `rgba8` / `srgb8_alpha8` bytes, `rgba32f` little-endian f32, `rgba16f`
+//!   little-endian f16 (the wgpu renderer's float format where the adapter cannot filter
+//!   f32, e.g. wgpu's GL back end on llvmpipe; it rounds the f32 texels to f16 on upload);
+//! - `adapter` in `scene.json`: the wgpu back end and adapter that drew the references. The
+//!   plugin's test requires Bevy's to be the same: on the same texels, wgpu's GL back end
+//!   (llvmpipe) draws every cube-map case differently from its Vulkan back end (lavapipe) in
+//!   a few pixels on short lines (measured: 5 to 31 pixels over 3/255, worst 15 to 130/255;
+//!   every 2D case within 1/255, the f16 equirect included), so a reference drawn on another
+//!   back end than Bevy's fails for reasons outside the plugin;
 //! - `reference/*.png`: the wgpu (lavapipe) render, 8-bit sRGB as Bevy's view target stores it.
 //!
 //! Both sides compile the material for the same mesh attributes (all but the occlusion), so
@@ -196,11 +204,27 @@ fn write_textures(dir: &Path, case: &str, page: &serde_json::Value) -> Vec<serde
     let mut out = Vec::new();
     for (binding, t) in page.as_object().unwrap() {
         let images = t["images"].as_array().unwrap();
+        // The page's float texels are f32 whatever its `format` (WebGL's internal format,
+        // which the driver rounds to); this file holds the texels in the format it names, as
+        // the wgpu render uploaded them: for `rgba16f` the renderer's own f32 -> f16 rounding
+        // (`Renderer::upload_texture`), so the Bevy side samples the very same halves.
+        let half = match t["format"].as_str().unwrap() {
+            "rgba16f" => true,
+            "rgba32f" | "rgba8" | "srgb8_alpha8" => false,
+            other => panic!("{case} {binding}: no file layout for format {other}"),
+        };
         let mut bytes = Vec::new();
         for layer in images {
             let levels = layer.as_array().unwrap();
             assert_eq!(levels.len(), 1, "{case} {binding}: level 0 only");
-            bytes.extend(base64::decode(levels[0].as_str().unwrap()).unwrap());
+            let level = base64::decode(levels[0].as_str().unwrap()).unwrap();
+            if half {
+                bytes.extend(level.chunks_exact(4).flat_map(|b| {
+                    half::f16::from_f32(f32::from_le_bytes([b[0], b[1], b[2], b[3]])).to_le_bytes()
+                }));
+            } else {
+                bytes.extend(level);
+            }
         }
         let file = format!("textures/{case}_{binding}.bin");
         std::fs::write(dir.join(&file), bytes).unwrap();
@@ -392,7 +416,14 @@ fn bevy_render_reference() {
     let Projection::Perspective { fovy, near, far } = c.projection else {
         unreachable!("a perspective camera")
     };
+    let adapter = renderer.adapter_info();
     let json = serde_json::json!({
+        "adapter": {
+            "backend": format!("{:?}", adapter.backend),
+            "name": adapter.name,
+            "driver": adapter.driver,
+            "driver_info": adapter.driver_info,
+        },
         "size": SIZE,
         "clear": clear,
         "camera": {
@@ -425,5 +456,11 @@ fn bevy_render_reference() {
         serde_json::to_string_pretty(&json).unwrap(),
     )
     .unwrap();
-    println!("wrote {} cases to {}", cases.len(), dir.display());
+    println!(
+        "wrote {} cases to {} ({:?}, {})",
+        cases.len(),
+        dir.display(),
+        adapter.backend,
+        adapter.name
+    );
 }

@@ -40,7 +40,8 @@ mod harness;
 mod scene;
 use harness::{Readbacks, View, save_png, settled, spawn_view, unpadded};
 use scene::{
-    CaseSpec, Check, bevy_mesh, reference_dir, reference_pixels, spawn_punctual, texture_image,
+    CaseSpec, Check, bevy_mesh, check_adapter, reference_dir, reference_pixels, spawn_punctual,
+    texture_image,
 };
 
 const TOLERANCE: u8 = 3;
@@ -360,6 +361,14 @@ fn bevy_renders_the_examples_like_wgpu() {
         .add_systems(Startup, setup)
         .add_systems(Update, set_textures);
     harness::start(&mut app);
+    let adapter = app
+        .world()
+        .resource::<bevy::render::renderer::RenderAdapterInfo>();
+    check_adapter(&check, adapter);
+    println!(
+        "adapter: {:?}, {} ({})",
+        adapter.backend, adapter.name, adapter.driver_info
+    );
 
     let clear = [255u8, 0, 255, 255];
     let drawn = |frame: &[u8]| frame.chunks(4).filter(|p| *p != clear).count();

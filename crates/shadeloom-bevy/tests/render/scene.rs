@@ -14,6 +14,10 @@ use std::path::{Path, PathBuf};
 
 #[derive(Deserialize, Clone)]
 pub struct Check {
+    /// The wgpu back end and adapter that drew the references (none in a directory written
+    /// before it was recorded).
+    #[serde(default)]
+    pub adapter: Option<AdapterSpec>,
     pub size: u32,
     pub clear: [f32; 4],
     pub camera: CameraSpec,
@@ -23,6 +27,42 @@ pub struct Check {
     pub mesh: MeshSpec,
     pub flat_mesh: MeshSpec,
     pub cases: Vec<CaseSpec>,
+}
+
+/// wgpu's `AdapterInfo` as the reference writer saw it: `backend` is `Backend`'s `Debug`
+/// name (`Vulkan`, `Gl`).
+#[derive(Deserialize, Clone, Debug)]
+pub struct AdapterSpec {
+    pub backend: String,
+    pub name: String,
+    pub driver: String,
+    pub driver_info: String,
+}
+
+/// Bevy draws on the back end and adapter the references were drawn on. On the same texels,
+/// wgpu's GL back end on llvmpipe draws the cube-map cases differently from its Vulkan back
+/// end on lavapipe in a few pixels on short lines (measured, GL reference against Vulkan
+/// reference: gltf_ibl 6 pixels over 3/255, worst 28; gltf_pbr 5, 15; ibl 31, 35;
+/// ibl_subgraph 29, 48; mirror_cube 12, 130; every 2D case within 1/255), no difference of
+/// the plugin's: a reference from the other back end fails here, saying so.
+pub fn check_adapter(check: &Check, bevy: &bevy::render::renderer::RenderAdapterInfo) {
+    let Some(reference) = &check.adapter else {
+        panic!(
+            "scene.json names no adapter: written by an older bevy_render_reference; run \
+             render-check.sh (it writes the reference first)"
+        );
+    };
+    let backend = format!("{:?}", bevy.backend);
+    assert!(
+        reference.backend == backend && reference.name == bevy.name,
+        "the references were drawn on {} ({}, {}), Bevy draws on {backend} ({}, {}): write \
+         them on Bevy's back end (WGPU_BACKEND picks it for both)",
+        reference.backend,
+        reference.name,
+        reference.driver_info,
+        bevy.name,
+        bevy.driver_info
+    );
 }
 
 #[derive(Deserialize, Clone)]
@@ -179,6 +219,9 @@ pub fn texture_image(dir: &Path, t: &TextureSpec, flip_rows: bool) -> Image {
         "srgb8_alpha8" => TextureFormat::Rgba8UnormSrgb,
         "rgba8" => TextureFormat::Rgba8Unorm,
         "rgba32f" => TextureFormat::Rgba32Float,
+        // f16 bytes: the wgpu renderer's rounding of the f32 texels, where its adapter cannot
+        // filter f32 (the root package's tests/hosts/bevy_render.rs writes them).
+        "rgba16f" => TextureFormat::Rgba16Float,
         other => panic!(
             "{}: texture format {other} is not used by this check",
             t.file
