@@ -35,7 +35,6 @@ pub struct Check {
 pub struct AdapterSpec {
     pub backend: String,
     pub name: String,
-    pub driver: String,
     pub driver_info: String,
 }
 
