@@ -121,7 +121,7 @@ pub fn markdown(g: &Growth) -> String {
          RON file, compiled for the standalone host as `shadeloom compile` does: load (`ron` and \
          the position scanner side by side, the loader's checks), link (order, check, prune), \
          emit (WGSL), then naga's parse and \
-         validation (bodies over 1,024 statements are written as functions of about 64 so that \
+         validation (bodies over 1,024 statements are written as functions of about 32 so that \
          naga's per-function costs stay small). Milliseconds, one run each after a warm-up.\n\n\
          | nodes | load | link | emit | parse + validate | total | µs per node | functions |\n\
          |---|---|---|---|---|---|---|---|\n",
