@@ -398,7 +398,7 @@ pub fn target_names(material: &CompiledMaterial) -> Result<Vec<TargetNames>, Com
             .map(|a| {
                 let name = match target {
                     Target::GlslEs300 | Target::Glsl450 => format!("_p2vs_location{}", a.location),
-                    _ => format!("vertex_{}", a.attribute.ident()),
+                    _ => crate::emit::vertex_argument(a.attribute).to_string(),
                 };
                 (a.location, name)
             })

@@ -12,7 +12,7 @@
 //! samples today), and the vertex stage's lookups, which run in another invocation.
 
 use super::expr::{Expr, Kind, visit};
-use super::{NodeBuilder, Stmt, Ty};
+use super::{NodeBuilder, Stmt};
 
 crate::option_enum! {
     /// What a cost counter counts (module docs).
@@ -78,17 +78,7 @@ pub(crate) fn trip_increment() -> String {
 
 /// Whether some statement of `stmts` reads a counter: then the module counts.
 pub(crate) fn reads_in(stmts: &[Stmt]) -> bool {
-    let reads = |e: &Expr| {
-        let mut found = false;
-        visit(e, &mut |x| {
-            if let Kind::Ident(name) = &x.0.kind
-                && CostCounter::ALL.iter().any(|c| c.ident() == &**name)
-            {
-                found = true;
-            }
-        });
-        found
-    };
+    let reads = |e: &Expr| e.holds(super::expr::Node::READS_COUNTER);
     stmts.iter().any(|s| match s {
         Stmt::Let { value, .. }
         | Stmt::Var { init: value, .. }
@@ -111,7 +101,7 @@ impl NodeBuilder<'_> {
     /// node does by taking that code's value as an input. Reading one turns counting on for
     /// the whole module (module docs).
     pub fn cost_counter(&mut self, counter: CostCounter) -> Expr {
-        Expr::ident(counter.ident(), Ty::U32)
+        Expr::counter(counter.ident())
     }
 
     /// Keeps `value` (and everything it reads) live without using it: `_ = value;`. What a

@@ -5,10 +5,17 @@
 //! else between different types is a misuse that core reports with the node's id.
 
 pub(crate) use super::names::ValueId;
-use super::snippet::{Helper, Piece, Snippet};
+use super::snippet::{Helper, Snippet};
 pub use super::ty::Ty;
-use crate::types::{Value, ValueType, write_float_literal};
+
+mod ops;
+mod parts;
+mod write;
+
+use crate::types::{Value, ValueType};
+pub(crate) use parts::{Components, FieldName, Member};
 use std::rc::Rc;
+pub(crate) use write::Writer;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum BinOp {
@@ -65,6 +72,9 @@ pub(crate) enum Kind {
     Value(ValueId),
     /// A name core wrote itself (uniform fields, varyings, module bindings).
     Ident(Rc<str>),
+    /// A field of a record core declares (`frame.view_proj`, `fragment.uv0`,
+    /// `frame.lights[1].color`): written from its parts, so reading one allocates no name.
+    Member(Member),
     Float(f32),
     Int(i32),
     Bool(bool),
@@ -77,7 +87,7 @@ pub(crate) enum Kind {
     /// A module-scope helper function (written once per module when a live statement calls it).
     Helper(&'static Helper, Vec<Expr>),
     Construct(Ty, Vec<Expr>),
-    Swizzle(Expr, Rc<str>),
+    Swizzle(Expr, Components),
     Index(Expr, u32),
     /// Checked raw WGSL ([`Snippet`]) with its arguments.
     Snippet(Rc<Snippet>, Vec<Expr>),
@@ -91,6 +101,33 @@ pub(crate) struct Node {
     pub ty: Ty,
     /// Unit length or zero, never NaN (core's builtins, safe normalizations, declared outputs).
     pub unit: bool,
+    /// What the tree holds somewhere ([`Node::INVALID`], [`Node::READS_COUNTER`]), known when it
+    /// is built so that checking a statement does not walk its expression.
+    pub(crate) holds: u8,
+}
+
+impl Node {
+    /// A misuse ([`Kind::Invalid`]).
+    pub(crate) const INVALID: u8 = 1;
+    /// A read of a cost counter ([`super::cost`]).
+    pub(crate) const READS_COUNTER: u8 = 2;
+    /// A call of a module-scope [`Helper`].
+    pub(crate) const CALLS_HELPER: u8 = 4;
+}
+
+/// What `kind`'s tree holds: its own mark and its operands'.
+fn holds(kind: &Kind) -> u8 {
+    let of = |e: &Expr| e.0.holds;
+    match kind {
+        Kind::Invalid(_) => Node::INVALID,
+        Kind::Binary(_, a, b) => of(a) | of(b),
+        Kind::Neg(a) | Kind::Not(a) | Kind::Swizzle(a, _) | Kind::Index(a, _) => of(a),
+        Kind::Helper(_, args) => args.iter().fold(Node::CALLS_HELPER, |h, a| h | of(a)),
+        Kind::Call(_, args) | Kind::Construct(_, args) | Kind::Snippet(_, args) => {
+            args.iter().fold(0, |h, a| h | of(a))
+        }
+        _ => 0,
+    }
 }
 
 /// A typed WGSL expression (cheap to clone).
@@ -100,13 +137,33 @@ pub struct Expr(pub(crate) Rc<Node>);
 impl Expr {
     pub(crate) fn new(kind: Kind, ty: Ty) -> Expr {
         Expr(Rc::new(Node {
+            holds: holds(&kind),
             kind,
             ty,
             unit: false,
         }))
     }
-    pub(crate) fn with_unit(self, unit: bool) -> Expr {
+    /// Whether the tree holds what `mark` names ([`Node::INVALID`], [`Node::READS_COUNTER`],
+    /// [`Node::CALLS_HELPER`]).
+    pub(crate) fn holds(&self, mark: u8) -> bool {
+        self.0.holds & mark != 0
+    }
+    /// A name marked as reading a cost counter.
+    pub(crate) fn counter(name: &'static str) -> Expr {
+        Expr(Rc::new(Node {
+            kind: Kind::Ident(name.into()),
+            ty: Ty::U32,
+            unit: false,
+            holds: Node::READS_COUNTER,
+        }))
+    }
+    pub(crate) fn with_unit(mut self, unit: bool) -> Expr {
         if self.0.unit == unit {
+            return self;
+        }
+        // A tree nobody else holds yet (a value just bound) is marked in place.
+        if let Some(node) = Rc::get_mut(&mut self.0) {
+            node.unit = unit;
             return self;
         }
         let kind = self.0.kind.clone();
@@ -114,6 +171,7 @@ impl Expr {
             kind,
             ty: self.0.ty,
             unit,
+            holds: self.0.holds,
         }))
     }
     pub(crate) fn invalid(message: impl Into<String>, ty: Ty) -> Expr {
@@ -121,6 +179,48 @@ impl Expr {
     }
     pub(crate) fn ident(name: &str, ty: Ty) -> Expr {
         Expr::new(Kind::Ident(name.into()), ty)
+    }
+    /// `record.field` of a record core declares.
+    pub(crate) fn member(record: &'static str, field: &'static str, ty: Ty) -> Expr {
+        Expr::new(
+            Kind::Member(Member {
+                record,
+                field: FieldName::Static(field),
+                index: None,
+                member: None,
+            }),
+            ty,
+        )
+    }
+    /// `record.field` where the field's name was handed out for this module.
+    pub(crate) fn shared_member(record: &'static str, field: Rc<str>, ty: Ty) -> Expr {
+        Expr::new(
+            Kind::Member(Member {
+                record,
+                field: FieldName::Shared(field),
+                index: None,
+                member: None,
+            }),
+            ty,
+        )
+    }
+    /// `record.field[index].member`: one field of an array of structs.
+    pub(crate) fn element_member(
+        record: &'static str,
+        field: &'static str,
+        index: u8,
+        member: &'static str,
+        ty: Ty,
+    ) -> Expr {
+        Expr::new(
+            Kind::Member(Member {
+                record,
+                field: FieldName::Static(field),
+                index: Some(index),
+                member: Some(member),
+            }),
+            ty,
+        )
     }
     pub(crate) fn value(id: ValueId, ty: Ty) -> Expr {
         Expr::new(Kind::Value(id), ty)
@@ -252,6 +352,8 @@ impl Expr {
     pub(crate) fn is_trivial(&self) -> bool {
         match &self.0.kind {
             Kind::Ident(name) => !name.contains(['.', '[']),
+            // A field is a load per use.
+            Kind::Member(_) => false,
             kind => matches!(
                 kind,
                 Kind::Value(_) | Kind::Float(_) | Kind::Int(_) | Kind::Bool(_) | Kind::Const(_)
@@ -509,7 +611,11 @@ impl Expr {
             return self.clone();
         }
         match ty {
-            Some(ty) if n > 1 && !components.is_empty() && components.chars().all(valid) => {
+            Some(ty)
+                if n > 1
+                    && components.chars().all(valid)
+                    && let Some(letters) = Components::new(components) =>
+            {
                 if let Kind::Const(v) = &self.0.kind {
                     let f = v.to_floats();
                     let picked: Vec<f32> = components
@@ -520,7 +626,7 @@ impl Expr {
                         return Expr::constant(v);
                     }
                 }
-                Expr::new(Kind::Swizzle(self.clone(), components.into()), ty)
+                Expr::new(Kind::Swizzle(self.clone(), letters), ty)
             }
             _ => Expr::invalid(format!("`.{components}` of {}", self.ty()), Ty::F32),
         }
@@ -604,184 +710,6 @@ pub fn select(if_false: &Expr, if_true: &Expr, condition: &Expr) -> Expr {
             if_true.ty(),
         )
         .with_unit(unit),
-    }
-}
-
-macro_rules! binary_ops {
-    ($($trait:ident $method:ident $op:ident),*) => {$(
-        impl std::ops::$trait<&Expr> for &Expr {
-            type Output = Expr;
-            fn $method(self, rhs: &Expr) -> Expr { Expr::binary(BinOp::$op, self, rhs) }
-        }
-        impl std::ops::$trait<Expr> for Expr {
-            type Output = Expr;
-            fn $method(self, rhs: Expr) -> Expr { Expr::binary(BinOp::$op, &self, &rhs) }
-        }
-        impl std::ops::$trait<&Expr> for Expr {
-            type Output = Expr;
-            fn $method(self, rhs: &Expr) -> Expr { Expr::binary(BinOp::$op, &self, rhs) }
-        }
-        impl std::ops::$trait<Expr> for &Expr {
-            type Output = Expr;
-            fn $method(self, rhs: Expr) -> Expr { Expr::binary(BinOp::$op, self, &rhs) }
-        }
-        impl std::ops::$trait<f32> for &Expr {
-            type Output = Expr;
-            fn $method(self, rhs: f32) -> Expr { Expr::binary(BinOp::$op, self, &Expr::f32(rhs)) }
-        }
-        impl std::ops::$trait<f32> for Expr {
-            type Output = Expr;
-            fn $method(self, rhs: f32) -> Expr { Expr::binary(BinOp::$op, &self, &Expr::f32(rhs)) }
-        }
-        impl std::ops::$trait<&Expr> for f32 {
-            type Output = Expr;
-            fn $method(self, rhs: &Expr) -> Expr { Expr::binary(BinOp::$op, &Expr::f32(self), rhs) }
-        }
-        impl std::ops::$trait<Expr> for f32 {
-            type Output = Expr;
-            fn $method(self, rhs: Expr) -> Expr { Expr::binary(BinOp::$op, &Expr::f32(self), &rhs) }
-        }
-    )*};
-}
-binary_ops!(Add add Add, Sub sub Sub, Mul mul Mul, Div div Div, BitAnd bitand And, BitOr bitor Or);
-
-impl std::ops::Neg for &Expr {
-    type Output = Expr;
-    fn neg(self) -> Expr {
-        if let Some(x) = self.literal() {
-            return Expr::f32(-x);
-        }
-        if self.ty() == Ty::Bool || matches!(self.ty(), Ty::Vec4Array(_)) || self.ty().is_resource()
-        {
-            return Expr::invalid(format!("`-` of {}", self.ty()), self.ty());
-        }
-        Expr::new(Kind::Neg(self.clone()), self.ty())
-    }
-}
-impl std::ops::Neg for Expr {
-    type Output = Expr;
-    fn neg(self) -> Expr {
-        -&self
-    }
-}
-
-/// Writes expressions as WGSL text, given the names of statement-bound values.
-pub(crate) struct Writer<'a> {
-    pub names: &'a super::names::Names,
-}
-
-impl Writer<'_> {
-    pub fn write(&self, e: &Expr, out: &mut String) {
-        self.write_prec(e, 0, out);
-    }
-
-    /// Writes `e`, in parentheses when its operator binds looser than `min` (or is an operand
-    /// of `&`/`|` or of a comparison, which WGSL forbids without them).
-    fn write_prec(&self, e: &Expr, min: u8, out: &mut String) {
-        use std::fmt::Write;
-        match &e.0.kind {
-            Kind::Value(id) => out.push_str(self.names.get(*id)),
-            Kind::Ident(s) => out.push_str(s),
-            Kind::Float(x) => {
-                if min > 0 && x.is_sign_negative() && !x.is_nan() {
-                    out.push('(');
-                    write_float_literal(out, *x);
-                    out.push(')');
-                } else {
-                    write_float_literal(out, *x);
-                }
-            }
-            Kind::Int(i) if *i < 0 && min > 0 => {
-                let _ = write!(out, "({i})");
-            }
-            Kind::Int(i) => {
-                let _ = write!(out, "{i}");
-            }
-            Kind::Bool(b) => {
-                let _ = write!(out, "{b}");
-            }
-            Kind::Const(v) => v.write_wgsl(out),
-            Kind::Binary(op, a, b) => {
-                let p = op.precedence();
-                // WGSL's grammar: comparisons do not chain, and `&` / `|` take unary operands
-                // (`a < b | c` is rejected by parsers that follow it, Tint and wesl; naga takes
-                // it): parenthesize every binary operand of those.
-                let tight = match p {
-                    2 => 6,
-                    3 => 4,
-                    _ => p,
-                };
-                let paren = p < min;
-                if paren {
-                    out.push('(');
-                }
-                self.write_prec(a, tight, out);
-                out.push(' ');
-                out.push_str(op.symbol());
-                out.push(' ');
-                // Left-associative: a right operand of equal precedence needs parentheses.
-                self.write_prec(b, tight.max(p + 1), out);
-                if paren {
-                    out.push(')');
-                }
-            }
-            Kind::Neg(a) => {
-                out.push('-');
-                self.write_prec(a, 6, out);
-            }
-            Kind::Not(a) => {
-                out.push('!');
-                self.write_prec(a, 6, out);
-            }
-            Kind::Call(name, args) => self.write_call(name, args, out),
-            Kind::Helper(h, args) => self.write_call(h.name, args, out),
-            Kind::Construct(ty, args) => {
-                ty.write_wgsl(out);
-                self.write_arguments(args, out);
-            }
-            Kind::Swizzle(a, c) => {
-                self.write_prec(a, 7, out);
-                out.push('.');
-                out.push_str(c);
-            }
-            Kind::Index(a, i) => {
-                self.write_prec(a, 7, out);
-                let _ = write!(out, "[{i}]");
-            }
-            Kind::Snippet(s, args) => {
-                // One expression of unknown precedence: parenthesized inside others.
-                if min > 0 {
-                    out.push('(');
-                }
-                for p in s.pieces() {
-                    match p {
-                        Piece::Text(t) => out.push_str(t),
-                        // Arguments are atomic or parenthesized.
-                        Piece::Arg(i) => self.write_prec(&args[*i], 7, out),
-                    }
-                }
-                if min > 0 {
-                    out.push(')');
-                }
-            }
-            Kind::Invalid(_) => out.push_str("sl_invalid"),
-        }
-    }
-
-    fn write_call(&self, name: &str, args: &[Expr], out: &mut String) {
-        out.push_str(name);
-        self.write_arguments(args, out);
-    }
-
-    fn write_arguments(&self, args: &[Expr], out: &mut String) {
-        out.push('(');
-        for (i, a) in args.iter().enumerate() {
-            if i > 0 {
-                out.push_str(", ");
-            }
-            self.write_prec(a, 0, out);
-        }
-        out.push(')');
     }
 }
 

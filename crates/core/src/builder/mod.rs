@@ -9,6 +9,7 @@
 pub mod cost;
 pub mod expr;
 pub(crate) mod names;
+pub(crate) use names::push_decimal;
 pub mod ports;
 pub(crate) mod render;
 pub mod snippet;
@@ -177,7 +178,8 @@ pub(crate) struct OutputSlot {
 /// The code of one node (or of core's own entry-point prologue) under construction.
 pub struct NodeBuilder<'a> {
     pub(crate) names: &'a mut Names,
-    pub(crate) prefix: String,
+    /// What every name this builder hands out starts with (`n<k>`; empty for core's own code).
+    pub(crate) prefix: &'a str,
     pub(crate) stage: Stage,
     pub(crate) inputs: Vec<(&'static str, InputValue)>,
     pub(crate) outputs: Vec<OutputSlot>,
@@ -191,7 +193,7 @@ pub struct NodeBuilder<'a> {
 }
 
 impl<'a> NodeBuilder<'a> {
-    pub(crate) fn new(names: &'a mut Names, prefix: String, stage: Stage) -> Self {
+    pub(crate) fn new(names: &'a mut Names, prefix: &'a str, stage: Stage) -> Self {
         NodeBuilder {
             names,
             prefix,
@@ -290,6 +292,9 @@ impl<'a> NodeBuilder<'a> {
     }
 
     fn checked(&mut self, e: &Expr) -> bool {
+        if !e.holds(self::expr::Node::INVALID) {
+            return true;
+        }
         let mut bad = None;
         self::expr::visit(e, &mut |x| {
             if let Kind::Invalid(m) = &x.0.kind
@@ -311,7 +316,7 @@ impl<'a> NodeBuilder<'a> {
     /// Binds `value` to a fresh name (`hint` makes it readable) and returns that name.
     pub fn let_(&mut self, hint: &str, value: Expr) -> Expr {
         self.checked(&value);
-        let id = self.names.value(&self.prefix, hint);
+        let id = self.names.value(self.prefix, hint);
         let e = Expr::value(id, value.ty()).with_unit(value.is_unit());
         self.push(Stmt::Let { id, value });
         e
@@ -329,7 +334,7 @@ impl<'a> NodeBuilder<'a> {
     /// A mutable local initialized to `init`.
     pub fn var(&mut self, hint: &str, init: Expr) -> Var {
         self.checked(&init);
-        let id = self.names.value(&self.prefix, hint);
+        let id = self.names.value(self.prefix, hint);
         let ty = init.ty();
         self.push(Stmt::Var { id, init });
         Var { id, ty }
@@ -371,7 +376,7 @@ impl<'a> NodeBuilder<'a> {
 
     /// `for (var i = 0; i < count; i = i + 1)`, the counter (`i32`) handed to `body`.
     pub fn for_range(&mut self, hint: &str, count: u32, body: impl FnOnce(&mut Self, Expr)) {
-        let counter = self.names.value(&self.prefix, hint);
+        let counter = self.names.value(self.prefix, hint);
         let i = Expr::value(counter, Ty::I32);
         self.loop_depth += 1;
         let stmts = self.block(|b| body(b, i));

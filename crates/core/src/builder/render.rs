@@ -200,6 +200,9 @@ impl<'a> Render<'a> {
     /// Records the helpers `e` calls (the first caller of each; two helpers under one name are
     /// a conflict).
     fn note_helpers(&mut self, e: &Expr, owner: Option<usize>) {
+        if !e.holds(super::expr::Node::CALLS_HELPER) {
+            return;
+        }
         visit(e, &mut |x| {
             if let Kind::Helper(h, _) = &x.0.kind {
                 match self.helpers.get(h.name) {

@@ -322,7 +322,7 @@ fn uniform_fields(linked: &Linked) -> UniformPlan {
                 name: format!("{id}.{}", spec.name),
                 node: id.clone(),
                 param: spec.name.to_string(),
-                wgsl_name: field_names.fresh(&format!("n{k}"), spec.name),
+                wgsl_name: field_names.fresh(&super::node_prefix(k), spec.name),
                 ty: spec.ty,
                 default: value.clone(),
                 domain: spec.domain,

@@ -8,6 +8,9 @@
 //! - [`entry`]: the entry points' bodies (core's prologue, the nodes, the stores).
 
 mod entry;
+mod prologue;
+mod shared;
+pub(crate) use prologue::vertex_argument;
 mod function;
 mod host_interface;
 mod interface;
@@ -16,8 +19,8 @@ mod source_map;
 /// The builder nodes write with lives a layer below ([`crate::builder`]); re-exported here
 /// because emission is where its statements become a module.
 pub use crate::builder::{Expr, Helper, NodeBuilder, Snippet, Texture, Ty, Var, select};
-pub use entry::Shape;
 pub use host_interface::{GENERATED_HEADER, HostInterface};
+pub use shared::Shape;
 pub use source_map::SourceMap;
 
 use crate::builder::expr::ValueId;
@@ -31,9 +34,10 @@ use crate::reflect::{
 };
 use crate::signature::Stage;
 use crate::types::ValueType;
-use entry::{Shared, VaryingSource};
+use entry::VaryingSource;
 use function::{Function, Parameter, render_bodies, write_function};
 pub(crate) use interface::{MaterialBlock, PlannedField};
+use shared::Shared;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 
@@ -101,20 +105,21 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
             });
         }
     }
-    let mut names = Names::new();
+    let mut names = Names::with_capacity(linked.nodes.len() * 8);
+    let prefixes: Vec<String> = (0..linked.nodes.len()).map(node_prefix).collect();
     // Output ports first: `n<topological index>_<port>`, the names a reader of the WGSL sees.
     let outputs: Vec<Vec<Option<ValueId>>> = linked
         .nodes
         .iter()
-        .enumerate()
-        .map(|(k, n)| {
+        .zip(&prefixes)
+        .map(|(n, prefix)| {
             let sig = &n.signature;
             sig.outputs
                 .iter()
                 .map(|o| {
                     let resource =
                         o.ty.is_resource() && sig.resources.iter().any(|r| r.name == o.name);
-                    (!resource).then(|| names.value(&format!("n{k}"), o.name))
+                    (!resource).then(|| names.value(prefix, o.name))
                 })
                 .collect()
         })
@@ -125,6 +130,7 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
         interface: &interface,
         params: entry::param_exprs(linked, &interface),
         outputs,
+        prefixes,
         shape,
         host_vertex: shape == Shape::Functions
             && host
@@ -177,7 +183,7 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
         .iter()
         .map(|a| Parameter {
             attribute: format!("@location({}) ", a.location),
-            name: format!("vertex_{}", a.attribute.ident()),
+            name: prologue::vertex_argument(a.attribute).to_string(),
             ty: a.ty.wgsl().to_string(),
         })
         .collect();
@@ -248,7 +254,7 @@ fn emit_functions(
 ) -> Result<Emitted, GraphError> {
     let linked = shared.linked;
     let interface = shared.interface;
-    let surface_var = names.fresh("", entry::SURFACE_VAR);
+    let surface_var = names.fresh("", shared::SURFACE_VAR);
     let function_names: Vec<String> = linked
         .outputs
         .iter()
@@ -294,7 +300,7 @@ fn emit_functions(
 
     let all_builtins = interface.builtins.iter().flatten().copied().collect();
     let mut readers = surface_readers(linked, None);
-    let mut surface: Vec<SurfaceField> = entry::surface_fields(&all_builtins)
+    let mut surface: Vec<SurfaceField> = prologue::surface_fields(&all_builtins)
         .into_iter()
         .map(|(name, wgsl_type)| SurfaceField {
             name: name.into(),
@@ -454,6 +460,14 @@ fn emit_functions(
 }
 
 /// The host's header line and a blank line, when it wants one.
+/// `n<k>`: the prefix of node `k`'s names.
+fn node_prefix(k: usize) -> String {
+    let mut prefix = String::with_capacity(8);
+    prefix.push('n');
+    crate::builder::push_decimal(&mut prefix, k);
+    prefix
+}
+
 fn write_header(w: &mut String, host: &HostInterface) {
     if let Some(header) = host.header {
         w.push_str(header);
@@ -488,7 +502,7 @@ fn surface_readers(linked: &Linked, stage: Option<Stage>) -> BTreeMap<&'static s
         if builtins.is_empty() {
             continue;
         }
-        for (field, _) in entry::surface_fields(&builtins) {
+        for (field, _) in prologue::surface_fields(&builtins) {
             readers
                 .entry(field)
                 .or_default()
@@ -515,7 +529,7 @@ fn varyings(
     }
     for a in &i.attribute_varyings {
         list.push((
-            entry::varying_name(*a).into(),
+            prologue::varying_name(*a).into(),
             a.ty(),
             VaryingSource::Attribute(*a),
         ));

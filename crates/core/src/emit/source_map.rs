@@ -3,15 +3,16 @@
 
 use crate::error::NodeAt;
 use std::ops::Range;
+use std::sync::Arc;
 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SourceMap {
     ranges: Vec<(Range<usize>, usize)>,
-    nodes: Vec<NodeAt>,
+    nodes: Arc<[NodeAt]>,
 }
 
 impl SourceMap {
-    pub(crate) fn new(nodes: Vec<NodeAt>) -> Self {
+    pub(crate) fn new(nodes: Arc<[NodeAt]>) -> Self {
         SourceMap {
             ranges: Vec::new(),
             nodes,
@@ -35,9 +36,7 @@ impl SourceMap {
     }
     /// Every node replaced by `f` of it (a cached material handed to a graph with other ids).
     pub(crate) fn relabel(&mut self, f: impl Fn(&NodeAt) -> NodeAt) {
-        for n in &mut self.nodes {
-            *n = f(n);
-        }
+        self.nodes = self.nodes.iter().map(f).collect();
     }
     /// The material's nodes in topological order (a node index of [`SourceMap::ranges`]; the
     /// `k` of core's value names `n<k>_<port>`).

@@ -57,7 +57,8 @@ pub struct Linked {
     pub(crate) nodes: Vec<LiveNode>,
     /// Material outputs by name (sorted), with the feed and its type.
     pub(crate) outputs: Vec<(String, Feed, ValueType)>,
-    pub(crate) ids: Vec<NodeAt>,
+    /// Shared with every source map emitted from this link (a clone is a reference count).
+    pub(crate) ids: std::sync::Arc<[NodeAt]>,
     pub(crate) scene: SceneInfo,
     /// The kind of each frame light, when the scene says (`None`: each light's `w` decides
     /// at run time).
@@ -364,7 +365,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
         name: graph.name.clone(),
         nodes: live,
         outputs,
-        ids,
+        ids: ids.into(),
         scene: scene.mesh.clone(),
         light_kinds: scene.lights.clone(),
         diagnostics,
