@@ -28,11 +28,12 @@ pub struct ShadeloomCompiled {
     /// parameter with [`ShadeloomCompiled::set`].
     pub uniforms: Vec<u8>,
     /// Per texture binding (by the shader's name, `t0`, `t1`, ...) its image. File textures are
-    /// loaded and generated `@` patterns made by the loader; for a `ShadeloomMaterial` the
-    /// plugin fills the environment roles (`@irradiance`, `@specular_ggx`, `@dfg`, cube
-    /// `@environment`) from the scene's `EnvironmentMapLight`; the rest (`@specular`,
-    /// `@mesh.*`, cube files) are the app's to set with [`ShadeloomCompiled::set_texture`], and
-    /// the material is not drawn until they are.
+    /// loaded and generated `@` patterns made by the loader; the plugin fills the environment
+    /// roles (`@irradiance`, `@specular`, `@specular_ggx`, `@dfg`, `@environment`) of both
+    /// materials from the scene's `EnvironmentMapLight`, and an engine-lit material's
+    /// `@mesh.*` from its StandardMaterial; the rest (a `ShadeloomMaterial`'s `@mesh.*`, cube
+    /// files) are the app's to set with [`ShadeloomCompiled::set_texture`], and the material
+    /// is not drawn until they are.
     pub textures: Vec<(String, Option<Handle<Image>>)>,
     /// The reflection, for `set` and the app (the extension's `slots` say which output feeds
     /// which `PbrInput` field).

@@ -1,6 +1,7 @@
-//! The standalone material's environment roles (`@environment`, `@irradiance`, `@specular`,
-//! `@specular_ggx`, `@dfg`) from the scene's `EnvironmentMapLight`, so that the app no longer
-//! sets them with `set_texture`.
+//! Both materials' environment roles (`@environment`, `@irradiance`, `@specular`,
+//! `@specular_ggx`, `@dfg`; the engine-lit extension's slots are 2D, so for it the 2D
+//! `@environment` and `@dfg`) from the scene's `EnvironmentMapLight`, so that the app no
+//! longer sets them with `set_texture`.
 //!
 //! Bevy's two cubes (`shadeloom bake-ibl --lobe ggx --layout bevy` writes them; bevy_pbr
 //! 0.20.1's `light_probe/environment_map.wesl` reads them) hold the same bakes the roles hold,
@@ -24,9 +25,9 @@
 //! Bevy's `AsyncComputeTaskPool`, once a material reads one of them; until the task is done
 //! those materials are not drawn.
 
-use crate::ShadeloomMaterial;
 use crate::bake::{self, BakeError, Baked};
 use crate::half::{f16_to_f32, f32_to_f16};
+use crate::{ShadeloomCompiled, ShadeloomLitMaterial, ShadeloomMaterial};
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::Exposure;
 use bevy::image::ImageSampler;
@@ -257,17 +258,68 @@ fn dfg_image() -> Image {
     )
 }
 
+/// A material whose environment roles this fills: the standalone material or the engine-lit
+/// one (its extension's textures).
+#[derive(Clone, Copy)]
+enum Target {
+    Standalone(AssetId<ShadeloomMaterial>),
+    Lit(AssetId<ShadeloomLitMaterial>),
+}
+
+/// The (binding, role) pairs of `compiled`'s environment roles that are still unset.
+fn unset_roles(compiled: &ShadeloomCompiled) -> Vec<(String, Role)> {
+    compiled
+        .reflection
+        .bindings
+        .iter()
+        .filter_map(|b| {
+            let BindingKind::Texture { texture, .. } = &b.kind else {
+                return None;
+            };
+            let unset = compiled
+                .textures
+                .iter()
+                .any(|(n, h)| n == &b.name && h.is_none());
+            let role = Role::of(&texture.source, texture.dimension)?;
+            unset.then(|| (b.name.clone(), role))
+        })
+        .collect()
+}
+
+/// Sets each of `missing` that `roles` has, with the sampler its binding asks for.
+fn set_roles(
+    compiled: &mut ShadeloomCompiled,
+    missing: Vec<(String, Role)>,
+    roles: &Roles,
+    images: &mut Assets<Image>,
+) {
+    for (binding, role) in missing {
+        let Some(handle) = roles.get(role).cloned() else {
+            continue;
+        };
+        if let Some(mut image) = images.get_mut(&handle) {
+            image.sampler = ImageSampler::Descriptor(compiled.sampler(&binding));
+        }
+        compiled
+            .set_texture(&binding, handle)
+            .expect("the binding is the material's");
+    }
+}
+
 /// Fills every unset `@environment` (cube or 2D), `@irradiance`, `@specular`, `@specular_ggx`
-/// and `@dfg` texture of every [`ShadeloomMaterial`] from the scene's `EnvironmentMapLight`:
-/// that of the camera with the lowest `Camera::order` that has one (one environment for every
-/// material, whichever camera draws it; a texture the app set stays). The roles are made once
-/// per light (its two images and intensity) when both images have loaded, with their CPU data
-/// (an image loaded with `RenderAssetUsages::RENDER_WORLD` only has none, and is skipped with a
-/// warning); `@specular` and the 2D `@environment` a few frames later, when their bake is done.
+/// and `@dfg` texture of every [`ShadeloomMaterial`] and of every engine-lit
+/// [`ShadeloomLitMaterial`]'s extension (whose slots are 2D: its 2D `@environment` and `@dfg`)
+/// from the scene's `EnvironmentMapLight`: that of the camera with the lowest `Camera::order`
+/// that has one (one environment for every material, whichever camera draws it; a texture the
+/// app set stays). The roles are made once per light (its two images and intensity) when both
+/// images have loaded, with their CPU data (an image loaded with
+/// `RenderAssetUsages::RENDER_WORLD` only has none, and is skipped with a warning);
+/// `@specular` and the 2D `@environment` a few frames later, when their bake is done.
 pub(crate) fn fill_environment_roles(
     cameras: Query<(&Camera, &EnvironmentMapLight, Option<&Exposure>)>,
     mut images: ResMut<Assets<Image>>,
     mut materials: ResMut<Assets<ShadeloomMaterial>>,
+    mut lit: ResMut<Assets<ShadeloomLitMaterial>>,
     mut roles: Local<Roles>,
     mut warned: Local<bool>,
 ) {
@@ -321,49 +373,35 @@ pub(crate) fn fill_environment_roles(
     }
     roles.poll_bake(&mut images);
     // Only the materials with a role left unset are touched (`get_mut` re-prepares them).
-    // Per material, its unset (binding, role) pairs.
-    type Unset = Vec<(String, Role)>;
-    let unset: Vec<(AssetId<ShadeloomMaterial>, Unset)> = materials
+    let unset: Vec<(Target, Vec<(String, Role)>)> = materials
         .iter()
-        .filter_map(|(id, m)| {
-            let missing: Vec<(String, Role)> = m
-                .reflection
-                .bindings
-                .iter()
-                .filter_map(|b| {
-                    let BindingKind::Texture { texture, .. } = &b.kind else {
-                        return None;
-                    };
-                    let unset = m.textures.iter().any(|(n, h)| n == &b.name && h.is_none());
-                    let role = Role::of(&texture.source, texture.dimension)?;
-                    unset.then(|| (b.name.clone(), role))
-                })
-                .collect();
-            (!missing.is_empty()).then_some((id, missing))
-        })
+        .map(|(id, m)| (Target::Standalone(id), unset_roles(m)))
+        .chain(
+            lit.iter()
+                .map(|(id, m)| (Target::Lit(id), unset_roles(&m.extension))),
+        )
+        .filter(|(_, missing)| !missing.is_empty())
         .collect();
     let baked = |(_, role): &(String, Role)| matches!(role, Role::Specular | Role::Equirect);
     if unset.iter().any(|(_, missing)| missing.iter().any(baked)) {
         roles.start_bake();
     }
-    for (id, missing) in unset {
+    for (target, missing) in unset {
         // A material waiting for the bake only is left alone until it is done.
         if missing.iter().all(|(_, role)| roles.get(*role).is_none()) {
             continue;
         }
-        let Some(mut material) = materials.get_mut(id) else {
-            continue;
-        };
-        for (binding, role) in missing {
-            let Some(handle) = roles.get(role).cloned() else {
-                continue;
-            };
-            if let Some(mut image) = images.get_mut(&handle) {
-                image.sampler = ImageSampler::Descriptor(material.sampler(&binding));
+        match target {
+            Target::Standalone(id) => {
+                if let Some(mut material) = materials.get_mut(id) {
+                    set_roles(&mut material, missing, &roles, &mut images);
+                }
             }
-            material
-                .set_texture(&binding, handle)
-                .expect("the binding is the material's");
+            Target::Lit(id) => {
+                if let Some(mut material) = lit.get_mut(id) {
+                    set_roles(&mut material.extension, missing, &roles, &mut images);
+                }
+            }
         }
     }
 }

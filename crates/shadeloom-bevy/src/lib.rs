@@ -41,8 +41,10 @@
 //! and each generated `@` pattern is made (with mips where the reflection's
 //! sampling needs them); the environment roles (`@irradiance`, `@specular`, `@specular_ggx`,
 //! `@dfg`, `@environment` as a cube or a 2D equirect) come from the scene's
-//! `EnvironmentMapLight` (`@specular` and the equirect baked off the frame, [`bake`]), and the
-//! other `@` roles are the app's to set. A file loaded with [`ShadeloomSettings`]`{ occlusion_attribute: true }`
+//! `EnvironmentMapLight` (`@specular` and the equirect baked off the frame, [`bake`]), for the
+//! engine-lit extension too (its 2D `@environment` and `@dfg`), whose `@mesh.*` roles come from
+//! the StandardMaterial it extends (src/mesh_roles.rs); the standalone material's `@mesh.*`
+//! are the app's to set. A file loaded with [`ShadeloomSettings`]`{ occlusion_attribute: true }`
 //! reads the per-vertex occlusion from the mesh's [`ATTRIBUTE_OCCLUSION`] in a vertex stage of
 //! its own (`src/vertex.rs`). Editing the `.ron` file reloads it when Bevy's `file_watcher`
 //! feature is on (this crate enables it), and the material is rebuilt with its new shader.
@@ -59,6 +61,7 @@ mod environment;
 mod extension;
 mod half;
 mod loader;
+mod mesh_roles;
 mod mips;
 mod patterns;
 mod vertex;
@@ -103,6 +106,7 @@ impl Plugin for ShadeloomPlugin {
             (
                 extension::attach_lit_materials,
                 environment::fill_environment_roles,
+                mesh_roles::fill_mesh_roles,
                 mips::mip_file_textures,
             ),
         );

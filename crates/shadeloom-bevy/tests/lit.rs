@@ -54,6 +54,9 @@ enum Look {
     /// Parallax only, a second control: the extension from `tests/lit/<file>` without the
     /// v flip of the tangent-space view.
     Unflipped(&'static str),
+    /// The extension from `tests/lit/<file>` over the scene's StandardMaterial with its own
+    /// feature on, which the extension reads through a `@mesh.*` role the test does not set.
+    MeshRole(&'static str),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -110,6 +113,10 @@ fn cases() -> Vec<Case> {
     out.push(Case {
         scene: Scene::ParallaxOcclusion,
         look: Look::Unflipped("parallax_occlusion_unflipped.ron"),
+    });
+    out.push(Case {
+        scene: Scene::Shadow,
+        look: Look::MeshRole("mesh_albedo.ron"),
     });
     out
 }
@@ -317,7 +324,7 @@ fn setup(
                     Look::Standard => "depth_std.png",
                     // Bevy reads depth: the height map as it is is the wrong convention.
                     Look::Control => "height_std.png",
-                    Look::Extension(_) | Look::Unflipped(_) => "",
+                    Look::Extension(_) | Look::Unflipped(_) | Look::MeshRole(_) => "",
                 };
                 let with_depth = StandardMaterial {
                     depth_map: Some(load_std(&assets, depth, false)),
@@ -339,10 +346,12 @@ fn setup(
             layer.clone(),
         ));
         match case.look {
-            Look::Extension(file) | Look::Unflipped(file) => entity.insert(ShadeloomLit {
-                base,
-                extension: assets.load(file),
-            }),
+            Look::Extension(file) | Look::Unflipped(file) | Look::MeshRole(file) => {
+                entity.insert(ShadeloomLit {
+                    base,
+                    extension: assets.load(file),
+                })
+            }
             _ => entity.insert(MeshMaterial3d(materials.add(base))),
         };
         match case.scene {
@@ -505,6 +514,26 @@ fn extension_matches_bevys_own_normal_map_occlusion_and_shadows() {
                     "{}: the control differs in only {} pixels; the comparison cannot see it",
                     control.label(),
                     broken.over
+                ));
+            }
+        }
+        // A `@mesh.*` role left unbound is never drawn: the drawn-pixel check fails.
+        for role in cases.iter().filter(|c| c.scene == scene) {
+            let Look::MeshRole(file) = role.look else {
+                continue;
+            };
+            let r = compare(&image(role), &standard, tol);
+            println!(
+                "  {file} (@mesh role) vs StandardMaterial: {} pixels both drawn, {} over \
+                 {tol}/255, worst {}/255, mean {:.3}/255",
+                r.drawn, r.over, r.worst, r.mean
+            );
+            if r.drawn < MIN_DRAWN || r.over > allowed {
+                failures.push(format!(
+                    "{}: {} pixels drawn, {} over {tol}/255",
+                    role.label(),
+                    r.drawn,
+                    r.over
                 ));
             }
         }

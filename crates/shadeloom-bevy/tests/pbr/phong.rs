@@ -18,13 +18,21 @@
 //! - `ibl_ggx`: ibl.ron with `@specular_ggx` as its `@specular` (the GGX chain of Bevy's own
 //!   light, at the same lod: another lobe);
 //! - `mirror_equirect_levo`: the equirect read with z negated (`levo`), i.e. in Bevy's axes.
+//!
+//! The engine-lit extension's 2D `@environment` (issue 23: its `@` roles load on their own):
+//! `lit_mirror_equirect` is tests/pbr/lit_mirror_equirect.ron (the same mirror as the
+//! extension's `emissive` over a black StandardMaterial, on a camera without the light, so Bevy
+//! adds nothing), set no texture either; checked against the same wgpu reference and against
+//! the standalone `mirror_equirect` in the same app ([`LIT_OVER`] pixels over [`LIT_WORST`]). Without the
+//! plugin's filling it is never drawn (the drawn-pixel check fails); its control
+//! `lit_mirror_equirect_levo` reads it in Bevy's axes.
 
 use crate::compare::{compare, sphere};
 use crate::harness::{Readbacks, sphere_view_through};
 use bevy::camera::Exposure;
 use bevy::mesh::{MeshVertexAttribute, VertexAttributeValues};
 use bevy::prelude::*;
-use shadeloom_bevy::ShadeloomMaterial;
+use shadeloom_bevy::{ShadeloomLit, ShadeloomMaterial};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -36,32 +44,39 @@ pub struct Case {
     /// A text replacement in it (the controls).
     edit: Option<(&'static str, &'static str)>,
     control: bool,
+    /// Drawn as the engine-lit extension (tests/pbr/lit_NAME.ron over a black
+    /// StandardMaterial, its camera without the EnvironmentMapLight) instead of the example.
+    lit: bool,
 }
 
-pub const CASES: [Case; 5] = [
+pub const CASES: [Case; 7] = [
     Case {
         name: "ibl",
         example: "ibl",
         edit: None,
         control: false,
+        lit: false,
     },
     Case {
         name: "mirror_equirect",
         example: "mirror_equirect",
         edit: None,
         control: false,
+        lit: false,
     },
     Case {
         name: "ibl_level0",
         example: "ibl",
         edit: Some(("\"lod\": 2.2", "\"lod\": 0.0")),
         control: true,
+        lit: false,
     },
     Case {
         name: "ibl_ggx",
         example: "ibl",
         edit: Some(("source: \"@specular\"", "source: \"@specular_ggx\"")),
         control: true,
+        lit: false,
     },
     Case {
         name: "mirror_equirect_levo",
@@ -71,6 +86,24 @@ pub const CASES: [Case; 5] = [
             "\"direction\": \"reflect\", \"levo\": true }",
         )),
         control: true,
+        lit: false,
+    },
+    Case {
+        name: "lit_mirror_equirect",
+        example: "mirror_equirect",
+        edit: None,
+        control: false,
+        lit: true,
+    },
+    Case {
+        name: "lit_mirror_equirect_levo",
+        example: "mirror_equirect",
+        edit: Some((
+            "\"direction\": \"reflect\" }",
+            "\"direction\": \"reflect\", \"levo\": true }",
+        )),
+        control: true,
+        lit: true,
     },
 ];
 
@@ -93,9 +126,12 @@ const FOVY_DEGREES: f32 = 40.0;
 /// (`phong_ref_{example}.png`), rendered by the root package's release binary `bin`.
 pub fn write(dir: &Path, root: &Path, bin: &Path) {
     for c in CASES {
-        let text =
-            std::fs::read_to_string(root.join(format!("examples/materials/{}.ron", c.example)))
-                .unwrap();
+        let source = if c.lit {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/pbr/lit_{}.ron", c.example))
+        } else {
+            root.join(format!("examples/materials/{}.ron", c.example))
+        };
+        let text = std::fs::read_to_string(source).unwrap();
         let edited = match c.edit {
             Some((from, to)) => {
                 let edited = text.replace(from, to);
@@ -182,14 +218,24 @@ pub fn spawn(
             Exposure::default(),
             FOVY_DEGREES,
         );
-        commands.entity(camera).insert(light.clone());
-        let material: Handle<ShadeloomMaterial> = assets.load(format!("phong_{}.ron", c.name));
-        commands.spawn((
+        let file = format!("phong_{}.ron", c.name);
+        let mut sphere = commands.spawn((
             Mesh3d(mesh.clone()),
-            MeshMaterial3d(material),
             Transform::from_translation(origin),
             layer,
         ));
+        if c.lit {
+            sphere.insert(ShadeloomLit {
+                base: StandardMaterial {
+                    base_color: Color::BLACK,
+                    ..default()
+                },
+                extension: assets.load(file),
+            });
+        } else {
+            sphere.insert(MeshMaterial3d::<ShadeloomMaterial>(assets.load(file)));
+            commands.entity(camera).insert(light.clone());
+        }
     }
 }
 
@@ -241,6 +287,46 @@ pub fn check(pictures: &[Vec<u8>], dir: &Path, failures: &mut Vec<String>) {
             failures.push(format!(
                 "phong {}: worst {}/255 (allowed {worst}), mean {:.3}/255 (allowed {mean})",
                 c.name, r.worst, r.mean
+            ));
+        }
+    }
+    check_lit(pictures, failures);
+}
+
+/// The engine-lit mirror against the standalone one drawn in the same app (the same lookup of
+/// the same role image, through Bevy's emissive): at most [`LIT_OVER`] pixels over
+/// [`LIT_WORST`]/255 and a mean of at most [`LIT_MEAN`]/255. Measured (lavapipe, 2026-12-25):
+/// 9 of 2608 pixels over 2/255, all on the silhouette's last pixel or two, where the mirror
+/// direction turns fastest (the extension reflects about Bevy's `PbrInput` normal and view,
+/// the standalone host about its own; worst 69/255 at a pixel next to the sun), mean 0.049/255;
+/// the `levo` control: 2362 over, mean 24.99/255.
+const LIT_WORST: u8 = 2;
+const LIT_OVER: usize = 16;
+const LIT_MEAN: f64 = 0.1;
+
+/// The engine-lit cases against their standalone twins in the same app: the lookup must agree,
+/// its `levo` control must not.
+fn check_lit(pictures: &[Vec<u8>], failures: &mut Vec<String>) {
+    let at = |name: &str| CASES.iter().position(|c| c.name == name).unwrap();
+    let standalone = &pictures[at("mirror_equirect")];
+    for (name, control) in [
+        ("lit_mirror_equirect", false),
+        ("lit_mirror_equirect_levo", true),
+    ] {
+        let r = compare(&pictures[at(name)], standalone, LIT_WORST);
+        println!(
+            "phong {name} (engine-lit) vs the standalone mirror_equirect in Bevy: {} pixels \
+             drawn on both sides, {} over {LIT_WORST}/255, worst {}/255, mean {:.3}/255",
+            r.drawn, r.over, r.worst, r.mean
+        );
+        let within = r.over <= LIT_OVER && r.mean <= LIT_MEAN;
+        if r.drawn < super::MIN_DRAWN {
+            failures.push(format!("phong {name}: only {} pixels drawn", r.drawn));
+        } else if within == control {
+            failures.push(format!(
+                "phong {name}: {} pixels over {LIT_WORST}/255, mean {:.3}/255 against the \
+                 standalone material (bound {LIT_OVER} pixels, {LIT_MEAN}; control: {control})",
+                r.over, r.mean
             ));
         }
     }
