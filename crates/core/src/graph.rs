@@ -91,10 +91,25 @@ pub struct GraphNode {
     pub location: Option<Location>,
 }
 
+/// The environment image a material file names (RON `environment: "sky.hdr"`): an equirect
+/// Radiance HDR or OpenEXR file, its path relative to the material file, from which a host that
+/// has no scene environment of its own bakes the environment roles (`@environment`,
+/// `@irradiance`, `@specular`, `@specular_ggx`, `@dfg`). Nothing in the graph's shader depends
+/// on it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvironmentSource {
+    /// As written in the file.
+    pub path: String,
+    /// Where the file names it, for errors about the image.
+    pub location: Option<Location>,
+}
+
 /// A material graph.
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
     pub name: String,
+    /// The environment image the material names, if any ([`EnvironmentSource`]).
+    pub environment: Option<EnvironmentSource>,
     pub(crate) nodes: Vec<GraphNode>,
     pub(crate) outputs: BTreeMap<String, Source>,
     /// Where each material output was declared (RON files).

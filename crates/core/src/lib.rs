@@ -80,7 +80,7 @@ pub use builder::{Expr, Helper, NodeBuilder, Texture, Ty, Var, select};
 pub use cache::PermutationCache;
 pub use compile::{CompiledMaterial, compile, compile_for, compile_in};
 pub use error::{CompileError, GraphError, NagaError, NagaSource, NodeAt};
-pub use graph::{Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
+pub use graph::{EnvironmentSource, Graph, Location, NodeRef, Source, Subgraph, SubgraphInstance};
 pub use host::{Host, Hosts};
 pub use limits::{Limit, LimitError, Limits};
 pub use node::{Node, Specialized};

@@ -100,6 +100,10 @@ pub enum MaterialErrorKind {
     BadUniform { id: String, message: String },
     #[error("subgraph `{name}`: {message}")]
     BadSubgraph { name: String, message: String },
+    /// The `environment` image cannot be used: an empty path, or (when the file is read from
+    /// disk) a file that is missing or unreadable.
+    #[error("environment `{path}`: {message}")]
+    BadEnvironment { path: String, message: String },
     /// A check the linker owns (ports, the `color` output, cycles), located in the file.
     #[error("{0}")]
     Graph(GraphError),

@@ -28,6 +28,9 @@
 //!     },
 //!     // `color` is required: vec4, vec3 (alpha 1) or f32.
 //!     outputs: { "color": "base" },
+//!     // Optional: an equirect `.hdr` / `.exr` (relative to this file) that a host without a
+//!     // scene environment of its own bakes the environment roles from (the Bevy plugin).
+//!     environment: "../hdri/courtyard_256x128.hdr",
 //! )
 //! ```
 //!
@@ -195,6 +198,10 @@ pub struct MaterialFile {
     #[serde(default)]
     pub nodes: Entries<NodeDecl>,
     pub outputs: Entries<InputRef>,
+    /// An equirect HDR / EXR image, relative to the file, that the environment roles are baked
+    /// from where the host has no scene environment ([`crate::EnvironmentSource`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub environment: Option<String>,
 }
 
 /// Reads and loads a material file (limits: [`Limits::default`]).
@@ -211,7 +218,69 @@ pub fn load_file_with(
 ) -> Result<Graph, MaterialErrors> {
     let file = path.display().to_string();
     let text = read_text(path, limits)?;
-    load_str_with(&text, &file, registry, limits)
+    let graph = load_str_with(&text, &file, registry, limits)?;
+    check_environment_file(&graph, path)?;
+    Ok(graph)
+}
+
+/// The `environment` image a graph loaded from `path` names is a readable file (relative to
+/// the material file's folder); otherwise an error at the line that names it.
+fn check_environment_file(graph: &Graph, path: &Path) -> Result<(), MaterialErrors> {
+    let Some(env) = &graph.environment else {
+        return Ok(());
+    };
+    let image = path.parent().unwrap_or(Path::new("")).join(&env.path);
+    match std::fs::File::open(&image).and_then(|f| f.metadata()) {
+        Ok(m) if m.is_file() => Ok(()),
+        result => {
+            let message = match result {
+                Ok(_) => format!("{} is not a file", image.display()),
+                Err(e) => format!("cannot read {}: {e}", image.display()),
+            };
+            Err(MaterialErrors(vec![MaterialError {
+                location: env.location.clone().unwrap_or_else(|| Location {
+                    file: path.display().to_string(),
+                    line: 0,
+                    column: 0,
+                }),
+                kind: MaterialErrorKind::BadEnvironment {
+                    path: env.path.clone(),
+                    message,
+                },
+            }]))
+        }
+    }
+}
+
+/// The graph's [`crate::EnvironmentSource`] from the file's `environment`, located; an empty
+/// path is an error.
+fn environment_source(
+    decl: &MaterialFile,
+    file: &str,
+    spans: &locate::SpanTree<'_>,
+) -> Result<Option<crate::EnvironmentSource>, MaterialError> {
+    let Some(path) = &decl.environment else {
+        return Ok(None);
+    };
+    let pos = spans.find(&["environment"]);
+    let location = Location {
+        file: file.to_string(),
+        line: pos.line,
+        column: pos.column,
+    };
+    if path.trim().is_empty() {
+        return Err(MaterialError {
+            location,
+            kind: MaterialErrorKind::BadEnvironment {
+                path: path.clone(),
+                message: "the path is empty (name an equirect .hdr or .exr file)".into(),
+            },
+        });
+    }
+    Ok(Some(crate::EnvironmentSource {
+        path: path.clone(),
+        location: Some(location),
+    }))
 }
 
 /// The text of a material file: bounded, regular files only, UTF-8 (the first invalid byte
@@ -371,9 +440,13 @@ pub fn load_str_with(
         }]));
     }
     let root = spans.child("0").map(|_| &spans).unwrap_or(&spans);
+    let environment = environment_source(&decl, file, root).map_err(failed)?;
     let loader = loader::Loader::new(registry, file, root, &decl.subgraphs, limits);
     match loader.build(&decl) {
-        Some(graph) => Ok(graph),
+        Some(mut graph) => {
+            graph.environment = environment;
+            Ok(graph)
+        }
         None => {
             let mut errors = loader.errors.into_inner();
             errors.sort_by(|a, b| {
@@ -393,6 +466,7 @@ pub fn to_file(graph: &Graph) -> MaterialFile {
         subgraphs: Entries::default(),
         nodes: Entries::default(),
         outputs: Entries::default(),
+        environment: graph.environment.as_ref().map(|e| e.path.clone()),
     };
     let source_ref = |s: &Source| -> InputRef {
         match s {

@@ -273,3 +273,63 @@ fn large_files_report_the_errors_of_small_ones_at_the_same_places() {
     };
     assert_eq!((line(&s), line(&l)), (Some(2), Some(3)));
 }
+
+/// A material with `environment: PATH` before its outputs (line 4).
+fn with_environment(path: &str) -> String {
+    format!(
+        "Material(\n    name: \"env\",\n    nodes: {{ \"c\": (kind: \"math\", inputs: {{ \"a\": [1.0, 0.5, 0.25] }}) }},\n    environment: \"{path}\",\n    outputs: {{ \"color\": \"c\" }},\n)\n"
+    )
+}
+
+#[test]
+fn environment_is_read_located_and_saved() {
+    let r = registry_with_wave();
+    let g = load_str(&with_environment("sky/courtyard.hdr"), "env.ron", &r).unwrap();
+    let env = g
+        .environment
+        .clone()
+        .expect("the file names an environment");
+    assert_eq!(env.path, "sky/courtyard.hdr");
+    let at = env.location.unwrap();
+    assert_eq!((at.file.as_str(), at.line, at.column), ("env.ron", 4, 5));
+    // Saved and read back unchanged; a file without one saves without the field.
+    let saved = save_str(&g);
+    assert!(
+        saved.contains("environment: \"sky/courtyard.hdr\""),
+        "{saved}"
+    );
+    let again = load_str(&saved, "saved.ron", &r).unwrap();
+    assert_eq!(again.environment.map(|e| e.path), Some(env.path));
+    assert!(!save_str(&load_str(GOOD, "wave.ron", &r).unwrap()).contains("environment"));
+    // An empty path is an error at its line.
+    let e = load_err(&with_environment(" "));
+    assert!(
+        matches!(e.kind, MaterialErrorKind::BadEnvironment { .. }),
+        "{e}"
+    );
+    assert_eq!(e.location.line, 4, "{e}");
+}
+
+#[test]
+fn a_missing_environment_file_is_an_error_at_its_line() {
+    let dir = std::env::temp_dir().join(format!("shadeloom-env-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("sky")).unwrap();
+    let material = dir.join("env.ron");
+    let r = registry_with_wave();
+    let limits = crate::Limits::default();
+    std::fs::write(&material, with_environment("sky/missing.hdr")).unwrap();
+    let e = crate::material::load_file_with(&material, &r, &limits)
+        .expect_err("the image is missing")
+        .first();
+    assert!(
+        matches!(&e.kind, MaterialErrorKind::BadEnvironment { path, .. } if path == "sky/missing.hdr"),
+        "{e}"
+    );
+    assert_eq!((e.location.line, e.location.column), (4, 5), "{e}");
+    assert!(e.to_string().contains("env.ron:4:5"), "{e}");
+    // The control: the same file beside an existing image loads.
+    std::fs::write(dir.join("sky/missing.hdr"), b"#?RADIANCE\n").unwrap();
+    let g = crate::material::load_file_with(&material, &r, &limits).unwrap();
+    assert!(g.environment.is_some());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
