@@ -8,7 +8,8 @@
 # and tests/tonemap.rs draws both kinds of material under the camera's tone mapping;
 # tests/pbr.rs draws the project's `pbr` beside Bevy's StandardMaterial under the environment
 # `shadeloom bake-ibl --lobe ggx --layout bevy` bakes (the CLI's release binary), and the
-# plugin's `@specular` / 2D `@environment` against `shadeloom render` (tests/pbr/phong.rs); tests/mips.rs
+# plugin's `@specular` / 2D `@environment` against `shadeloom render` (tests/pbr/phong.rs); tests/hdri.rs
+# the roles baked from the HDRI a RON file names (`environment`) against `shadeloom render --env`; tests/mips.rs
 # checks that a file texture sampled with mips gets its chain (8-bit and 16-bit); tests/vertex.rs
 # that the per-vertex occlusion attribute reaches the material's own vertex stage. Needs a
 # Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers) and the toolchain Bevy asks
@@ -28,4 +29,4 @@ export SHADELOOM_BEVY_REFERENCE="${SHADELOOM_BEVY_REFERENCE:-$root/target/tmp/be
 (cd "$root" && cargo test --workspace --release --no-run)
 cd "$here"
 CARGO_TARGET_DIR="${BEVY_TARGET_DIR:-$root/target-bevy}" \
-    cargo +nightly test --ignore-rust-version --test render --test lit --test tonemap --test pbr --test mips --test vertex -- --nocapture
+    cargo +nightly test --ignore-rust-version --test render --test lit --test tonemap --test pbr --test hdri --test mips --test vertex -- --nocapture

@@ -116,7 +116,7 @@ pub fn bake(cube: &CubeImage) -> Result<Baked, BakeError> {
     .with_mips();
     let levels: Vec<&CubeImage> = chain.levels.iter().map(|l| &l.cube).collect();
     Ok(Baked {
-        equirect: image_2d(&equirect),
+        equirect: float_image(&equirect),
         specular: chain_image(&levels),
     })
 }
@@ -129,30 +129,45 @@ fn half_bytes(texels: impl IntoIterator<Item = f32>) -> Vec<u8> {
         .collect()
 }
 
-/// A float 2D texture with its mips as an RGBA16F image (one layer: the levels back to back,
-/// Bevy's default `LayerMajor` order).
-fn image_2d(data: &TextureData) -> Image {
+/// A float texture with its mips as an RGBA16F image: a 2D texture, or six layers viewed as a
+/// cube (layer by layer, each with its levels: Bevy's default `LayerMajor` order).
+pub(crate) fn float_image(data: &TextureData) -> Image {
     let Texels::Float(texels) = &data.texels else {
-        unreachable!("the equirect is float")
+        unreachable!("the bakes are float")
     };
+    let mut bytes = Vec::new();
+    for layer in 0..data.layers {
+        for level in 0..data.mip_levels {
+            bytes.extend(half_bytes(
+                texels[data.level_range(layer, level)].iter().copied(),
+            ));
+        }
+    }
     let mut image = Image::new_uninit(
         Extent3d {
             width: data.width,
             height: data.height,
-            depth_or_array_layers: 1,
+            depth_or_array_layers: data.layers,
         },
         TextureDimension::D2,
         TextureFormat::Rgba16Float,
         RenderAssetUsages::RENDER_WORLD,
     );
-    image.data = Some(half_bytes(texels.iter().copied()));
+    image.data = Some(bytes);
+    image.data_order = TextureDataOrder::LayerMajor;
     image.texture_descriptor.mip_level_count = data.mip_levels;
+    if data.layers == 6 {
+        image.texture_view_descriptor = Some(TextureViewDescriptor {
+            dimension: Some(TextureViewDimension::Cube),
+            ..default()
+        });
+    }
     image
 }
 
 /// Cube levels (base first, each a size half the last's) as one RGBA16F cube image with that
 /// mip chain.
-fn chain_image(levels: &[&CubeImage]) -> Image {
+pub(crate) fn chain_image(levels: &[&CubeImage]) -> Image {
     let size = levels.first().map_or(1, |l| l.size()) as u32;
     let mut texels = Vec::new();
     for face in CubeFace::ALL {

@@ -63,7 +63,7 @@ pub(crate) struct Roles {
 /// Which role a binding's source is: the ones made as the light loads, and the two baked off
 /// the frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Role {
+pub(crate) enum Role {
     Irradiance,
     SpecularGgx,
     EnvironmentCube,
@@ -73,7 +73,7 @@ enum Role {
 }
 
 impl Role {
-    fn of(source: &str, dimension: shadeloom_core::TextureDimension) -> Option<Role> {
+    pub(crate) fn of(source: &str, dimension: shadeloom_core::TextureDimension) -> Option<Role> {
         Some(match source {
             "@irradiance" => Role::Irradiance,
             "@specular_ggx" => Role::SpecularGgx,
@@ -237,7 +237,7 @@ fn bake_source(size: u32, faces: &[Vec<[f32; 4]>], scale: f32) -> Result<CubeIma
 }
 
 /// The split-sum table as an RGBA16F 2D image (R = A, G = B), row j at roughness j / (size - 1).
-fn dfg_image() -> Image {
+pub(crate) fn dfg_image() -> Image {
     let table = shadeloom_techniques::precompute::ggx::dfg_lut(DFG_SIZE, DFG_SAMPLES);
     let bytes = table
         .texels

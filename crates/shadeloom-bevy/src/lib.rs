@@ -60,6 +60,7 @@ mod compiled;
 mod environment;
 mod extension;
 mod half;
+mod hdri;
 mod loader;
 mod mesh_roles;
 mod mips;

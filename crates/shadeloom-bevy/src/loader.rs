@@ -27,6 +27,14 @@ pub enum LoadError {
     /// named in the message).
     #[error(transparent)]
     Compile(Box<shadeloom_core::CompileError>),
+    /// The environment image the file names (`environment: "sky.hdr"`) cannot be read,
+    /// decoded or baked; `at` is the RON position of the field.
+    #[error("{at}: environment `{path}`: {message}")]
+    Environment {
+        at: String,
+        path: String,
+        message: String,
+    },
     /// A generated `@` pattern does not fit its binding.
     #[error("texture `{binding}` ({name}): {message}")]
     Texture {
@@ -147,11 +155,67 @@ pub(crate) async fn load_ron(
         };
         textures.push((b.name.clone(), image));
     }
+    if let Some(env) = &graph.environment {
+        environment_roles(env, &compiled.reflection, &mut textures, load_context).await?;
+    }
     Ok(LoadedRon {
         compiled,
         shader,
         textures,
     })
+}
+
+/// Reads the HDRI `env` (relative to the `.ron`) and bakes every environment role
+/// `reflection`'s unset bindings read from it (src/hdri.rs), as labelled sub-assets
+/// `#environment_<binding>` with the bindings' sampler state.
+async fn environment_roles(
+    env: &shadeloom_core::EnvironmentSource,
+    reflection: &shadeloom_core::reflect::Reflection,
+    textures: &mut [(String, Option<Handle<Image>>)],
+    load_context: &mut LoadContext<'_>,
+) -> Result<(), LoadError> {
+    let at = env
+        .location
+        .as_ref()
+        .map_or_else(|| load_context.path().to_string(), |l| l.to_string());
+    let failed = |message: String| LoadError::Environment {
+        at: at.clone(),
+        path: env.path.clone(),
+        message,
+    };
+    let path = load_context
+        .path()
+        .resolve_embed_str(&env.path)
+        .map_err(|e| failed(e.to_string()))?;
+    let bytes = load_context
+        .read_asset_bytes(path.clone())
+        .await
+        .map_err(|e| failed(e.to_string()))?;
+    let image = shadeloom_assets::env::decode_equirect(
+        &bytes,
+        &path.to_string(),
+        shadeloom_assets::env::NonFinitePolicy::ReplaceWithZero,
+    )
+    .map_err(|e| failed(e.to_string()))?
+    .image;
+    for b in &reflection.bindings {
+        let BindingKind::Texture { texture, .. } = &b.kind else {
+            continue;
+        };
+        let Some(role) = crate::environment::Role::of(&texture.source, texture.dimension) else {
+            continue;
+        };
+        let Some(slot) = textures
+            .iter_mut()
+            .find(|(n, h)| n == &b.name && h.is_none())
+        else {
+            continue;
+        };
+        let mut baked = crate::hdri::bake_role(&image, role).map_err(|e| failed(e.to_string()))?;
+        baked.sampler = ImageSampler::Descriptor(sampler_descriptor(reflection, &b.name));
+        slot.1 = Some(load_context.add_labeled_asset(format!("environment_{}", b.name), baked));
+    }
+    Ok(())
 }
 
 /// The sampler state the reflection's `sampling` asks of texture binding `texture` (`t0`,

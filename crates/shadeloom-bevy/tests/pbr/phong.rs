@@ -240,7 +240,7 @@ pub fn spawn(
 }
 
 /// An 8-bit RGBA PNG's bytes.
-fn read_png(path: &Path) -> Vec<u8> {
+pub fn read_png(path: &Path) -> Vec<u8> {
     let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
     let mut reader = png::Decoder::new(file).read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
