@@ -306,7 +306,8 @@ fn check_interface(
 }
 
 /// `var` is what layout binding `b` says: the material block of `uniform_size` bytes, a
-/// texture of its dimension, or a filtering sampler.
+/// texture of its dimension, a filtering sampler, or the vertex stage's lights (a uniform of
+/// their size).
 pub(super) fn check_binding(
     module: &naga::Module,
     var: &naga::GlobalVariable,
@@ -325,6 +326,9 @@ pub(super) fn check_binding(
             }
         }
         (BevyBindingKind::Sampler { .. }, naga::TypeInner::Sampler { comparison }) => !comparison,
+        (BevyBindingKind::VertexLights { size }, naga::TypeInner::Struct { span, .. }) => {
+            var.space == naga::AddressSpace::Uniform && u64::from(*span) == *size
+        }
         _ => false,
     };
     if ok {
@@ -463,7 +467,9 @@ fn bevy_shaders_compose_with_bevy_pbr() {
         );
         composed += 1;
 
-        if name == "brick_wall" {
+        // brick_wall has the host's own vertex stage (its `to-tangent-space` reads a light, from
+        // the vertex lights uniform); the controls need Bevy's `VertexOutput`.
+        if name == "brick_wall_bump_only" {
             // A camera without `Hdr` that tone-maps: Bevy's defs for it (bevy_pbr render/mesh.rs
             // `MeshPipeline::specialize`, the default TonyMcMapface and dither); the shader's
             // tone-mapping branch composes with bevy_core_pipeline's and validates.

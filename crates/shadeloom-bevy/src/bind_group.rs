@@ -47,6 +47,11 @@ pub(crate) fn layout_entries(layout: &[BevyBinding]) -> Vec<BindGroupLayoutEntry
                 BevyBindingKind::Sampler { .. } => {
                     BindingType::Sampler(SamplerBindingType::Filtering)
                 }
+                BevyBindingKind::VertexLights { size } => BindingType::Buffer {
+                    ty: BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: BufferSize::new(*size),
+                },
             },
             count: None,
         })
@@ -103,6 +108,7 @@ impl AsBindGroup for ShadeloomMaterial {
         let owned = binding_resources(
             &self.layout,
             &self.uniforms,
+            &self.vertex_lights,
             &self.textures,
             images,
             render_device,
@@ -141,11 +147,13 @@ impl AsBindGroup for ShadeloomMaterial {
 }
 
 /// The resource of each binding of `layout` (the standalone material's or the extension's):
-/// the material block's bytes in a new uniform buffer, each texture's view and its image's
-/// sampler. A texture not yet set, or not yet on the GPU, asks Bevy to retry next frame.
+/// the material block's bytes in a new uniform buffer, the vertex stage's lights likewise,
+/// each texture's view and its image's sampler. A texture not yet set, or not yet on the GPU,
+/// asks Bevy to retry next frame.
 pub(crate) fn binding_resources(
     layout: &[BevyBinding],
     uniforms: &[u8],
+    vertex_lights: &[u8],
     textures: &[(String, Option<Handle<Image>>)],
     images: &RenderAssets<GpuImage>,
     render_device: &RenderDevice,
@@ -168,6 +176,17 @@ pub(crate) fn binding_resources(
                     usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
                 }),
             ),
+            BevyBindingKind::VertexLights { size } => {
+                let mut bytes = vertex_lights.to_vec();
+                bytes.resize(*size as usize, 0);
+                OwnedBindingResource::Buffer(render_device.create_buffer_with_data(
+                    &BufferInitDescriptor {
+                        label: Some("shadeloom_vertex_lights"),
+                        contents: &bytes,
+                        usage: BufferUsages::UNIFORM,
+                    },
+                ))
+            }
             BevyBindingKind::Texture { dimension, .. } => OwnedBindingResource::TextureView(
                 view_dimension(*dimension),
                 image(&b.wgsl_name)?.texture_view.clone(),

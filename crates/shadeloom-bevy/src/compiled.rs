@@ -27,6 +27,10 @@ pub struct ShadeloomCompiled {
     /// The material block's bytes in WGSL layout (the reflection's `uniforms`); write one
     /// parameter with [`ShadeloomCompiled::set`].
     pub uniforms: Vec<u8>,
+    /// The lights the standalone material's own vertex stage reads (core's
+    /// `BevyBindingKind::VertexLights`: four frame-record lights), filled each frame by the
+    /// plugin from Bevy's lights (src/vertex_lights.rs); empty when the vertex stage reads none.
+    pub vertex_lights: Vec<u8>,
     /// Per texture binding (by the shader's name, `t0`, `t1`, ...) its image. File textures are
     /// loaded and generated `@` patterns made by the loader; the plugin fills the environment
     /// roles (`@irradiance`, `@specular`, `@specular_ggx`, `@dfg`, `@environment`) of both
@@ -107,6 +111,7 @@ impl<A: CompiledAsset> AssetLoader for ShadeloomLoader<A> {
             shader: loaded.shader,
             layout: Arc::new(layout),
             uniforms: reflection.default_uniform_bytes(),
+            vertex_lights: Vec::new(),
             textures: loaded.textures,
             reflection: Arc::new(reflection),
         }))

@@ -154,6 +154,7 @@ impl AsBindGroup for ShadeloomExtension {
         let owned = binding_resources(
             &self.layout,
             &self.uniforms,
+            &[],
             &self.textures,
             images,
             render_device,

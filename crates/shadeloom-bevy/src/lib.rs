@@ -66,6 +66,7 @@ mod mesh_roles;
 mod mips;
 mod patterns;
 mod vertex;
+mod vertex_lights;
 
 pub use compiled::{CompiledAsset, ShadeloomCompiled, ShadeloomLoader};
 
@@ -109,6 +110,7 @@ impl Plugin for ShadeloomPlugin {
                 environment::fill_environment_roles,
                 mesh_roles::fill_mesh_roles,
                 mips::mip_file_textures,
+                vertex_lights::fill_vertex_lights,
             ),
         );
     }

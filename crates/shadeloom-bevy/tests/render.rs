@@ -46,27 +46,11 @@ use scene::{
 
 const TOLERANCE: u8 = 3;
 
-/// A case that cannot match within [`TOLERANCE`] for a reason outside the plugin, with its
-/// measured allowance (lavapipe on both sides, 48 x 48, this scene).
-struct Exception {
-    case: &'static str,
-    pixels_over: usize,
-    worst: u8,
-    reason: &'static str,
-}
-
-const EXCEPTIONS: [Exception; 1] = [Exception {
-    case: "brick_wall",
-    // measured: 1555-1556 of 2304 pixels over, worst 121/255; `brick_wall_flat_normals`: 0 over.
-    pixels_over: 1700,
-    worst: 136,
-    reason: "its `to-tangent-space` node is vertex-stage: the standalone host interpolates its \
-             tangent-space view per vertex, the Bevy material computes it per fragment (it \
-             reads light 0, and Bevy binds its lights for the fragment stage only, so the \
-             `bevy` host cannot move it into its own vertex stage), and on this quad the \
-             normals vary across each triangle, so the parallax march starts from another view; \
-             on the same quad with one normal (`brick_wall_flat_normals`) the two are equal",
-}];
+// Every case must match within [`TOLERANCE`]. brick_wall used to be allowed 1700 pixels
+// (measured 1555, mean 14.15/255): its vertex-stage `to-tangent-space` reads light 0, which
+// Bevy binds for the fragment stage only, so it ran per fragment. Core's `bevy` host now gives
+// the vertex stage the material's own lights uniform (src/vertex_lights.rs fills it), and the
+// node runs per vertex as in the standalone host: measured 0 pixels over, worst 0/255.
 const MAX_FRAMES: usize = 3000;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -466,14 +450,6 @@ fn bevy_renders_the_examples_like_wgpu() {
             failures.push(format!(
                 "{label}: too little drawn ({pixels} pixels, reference {reference_pixels})"
             ));
-        } else if let Some(e) = EXCEPTIONS.iter().find(|e| e.case == case.spec.name) {
-            if over > e.pixels_over || worst > e.worst {
-                failures.push(format!(
-                    "{label}: {over} pixels over {TOLERANCE}/255 (worst {worst}/255), more than \
-                     its allowance of {} (worst {}/255): {}",
-                    e.pixels_over, e.worst, e.reason
-                ));
-            }
         } else if over > 0 {
             failures.push(format!(
                 "{label}: {over} pixels differ by more than {TOLERANCE}/255 (worst {worst}/255)"

@@ -166,6 +166,10 @@ pub enum BevyBindingKind {
     },
     /// A filtering sampler for the texture at `texture_binding`.
     Sampler { texture_binding: u32 },
+    /// The lights the host's vertex stage reads (`var<uniform> shadeloom_vertex_lights`,
+    /// [`vertex::VERTEX_LIGHTS_STRUCT`]: four frame-record `Light`s, `size` bytes), which the
+    /// app fills: Bevy binds its own lights for the fragment stage only.
+    VertexLights { size: u64 },
 }
 
 /// The material bind group's layout: the material block at binding 0 when there are
@@ -211,6 +215,16 @@ pub fn layout(r: &Reflection) -> Vec<BevyBinding> {
             }),
             BindingKind::UniformBuffer { .. } => {}
         }
+    }
+    if vertex::reads_vertex_lights(r) {
+        out.push(BevyBinding {
+            binding: vertex::vertex_lights_binding(r),
+            wgsl_name: vertex::VERTEX_LIGHTS_VAR.into(),
+            field: "vertex_lights".into(),
+            kind: BevyBindingKind::VertexLights {
+                size: crate::frame::LIGHT_SIZE * u64::from(LIGHT_COUNT),
+            },
+        });
     }
     // A sampler is declared on its texture's field (`#[sampler(N)]` under `#[texture(M)]`).
     let texture_fields: Vec<(u32, String)> = out
@@ -312,6 +326,17 @@ impl Host for Bevy {
                         MATERIAL_GROUP,
                         b.binding,
                         format!("#[sampler({})] on {}", b.binding, b.field),
+                    ),
+                    BevyBindingKind::VertexLights { size } => (
+                        MATERIAL_GROUP,
+                        b.binding,
+                        format!(
+                            "#[uniform({})] {}: {} ({size} bytes, ShaderType): the lights the \
+                             vertex stage reads, the app's to fill",
+                            b.binding,
+                            b.field,
+                            vertex::VERTEX_LIGHTS_STRUCT
+                        ),
                     ),
                 };
                 TargetSlot {
@@ -511,6 +536,10 @@ pub(crate) fn write_bindings(w: &mut String, layout: &[BevyBinding]) {
                 TextureDimension::Cube => ValueType::TextureCube.wgsl(),
             },
             BevyBindingKind::Sampler { .. } => ValueType::Sampler.wgsl(),
+            BevyBindingKind::VertexLights { .. } => {
+                vertex::write_vertex_lights(w, b.binding);
+                continue;
+            }
         };
         let _ = writeln!(
             w,

@@ -97,6 +97,8 @@ pub fn extension_layout(material: &CompiledMaterial) -> Result<Vec<BevyBinding>,
                 binding: EXTENSION_BINDING_BASE,
                 ..b.clone()
             }),
+            // The extension keeps Bevy's vertex shader (no vertex function): never laid out.
+            BevyBindingKind::VertexLights { .. } => {}
             BevyBindingKind::Texture { dimension, .. } => {
                 let slot = moved.len() as u32;
                 let message = if dimension != TextureDimension::D2 {

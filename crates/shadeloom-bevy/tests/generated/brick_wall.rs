@@ -42,6 +42,26 @@ impl Default for BrickWallUniforms {
     }
 }
 
+/// One light of the vertex stage's (the shader's `Light`, a frame-record slot).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+pub struct ShadeloomVertexLight {
+    /// A directional light's direction towards it (w 0), or a position (w 1).
+    pub position: Vec4,
+    /// Colour times intensity (lux; candela = lumens / 4 pi) times the camera's exposure; w
+    /// the range (0: none).
+    pub color: Vec4,
+    /// A spot light's cone (`shadeloom_core::frame::spot_cone`), else zero.
+    pub spot: Vec4,
+}
+
+/// The lights the vertex stage reads (`ShadeloomVertexLights` in the shader): Bevy binds its own
+/// lights for the fragment stage only, so the app fills these each frame (the shadeloom-bevy
+/// plugin does: src/vertex_lights.rs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+pub struct ShadeloomVertexLights {
+    pub lights: [ShadeloomVertexLight; 4],
+}
+
 /// The `brick wall` material for `MeshMaterial3d`.
 #[derive(Asset, TypePath, AsBindGroup, Clone, Debug, Default)]
 pub struct BrickWallMaterial {
@@ -59,9 +79,15 @@ pub struct BrickWallMaterial {
     #[texture(5)]
     #[sampler(6)]
     pub albedo: Handle<Image>,
+    /// The lights the vertex stage reads (`shadeloom_vertex_lights` in the shader).
+    #[uniform(7)]
+    pub vertex_lights: ShadeloomVertexLights,
 }
 
 impl Material for BrickWallMaterial {
+    fn vertex_shader() -> ShaderRef {
+        SHADER_PATH.into()
+    }
     fn fragment_shader() -> ShaderRef {
         SHADER_PATH.into()
     }

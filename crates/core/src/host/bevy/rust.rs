@@ -208,7 +208,10 @@ pub(crate) fn write_rust_for(
             );
         }
     }
-    if r.uniform_size > 0 {
+    let vertex_lights = layout
+        .iter()
+        .any(|b| matches!(b.kind, BevyBindingKind::VertexLights { .. }));
+    if r.uniform_size > 0 || vertex_lights {
         w.push_str("use bevy::render::render_resource::{AsBindGroup, ShaderType};\n");
     } else {
         w.push_str("use bevy::render::render_resource::AsBindGroup;\n");
@@ -254,6 +257,33 @@ pub(crate) fn write_rust_for(
             let _ = writeln!(w, "            {field}: {},", rust_value(u.ty, &value));
         }
         w.push_str("        }\n    }\n}\n\n");
+    }
+    if vertex_lights {
+        let _ = writeln!(
+            w,
+            "/// One light of the vertex stage's (the shader's `Light`, a frame-record slot).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+pub struct ShadeloomVertexLight {{
+    /// A directional light's direction towards it (w 0), or a position (w 1).
+    pub position: Vec4,
+    /// Colour times intensity (lux; candela = lumens / 4 pi) times the camera's exposure; w
+    /// the range (0: none).
+    pub color: Vec4,
+    /// A spot light's cone (`shadeloom_core::frame::spot_cone`), else zero.
+    pub spot: Vec4,
+}}
+
+/// The lights the vertex stage reads (`{}` in the shader): Bevy binds its own
+/// lights for the fragment stage only, so the app fills these each frame (the shadeloom-bevy
+/// plugin does: src/vertex_lights.rs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+pub struct {0} {{
+    pub lights: [ShadeloomVertexLight; {}],
+}}
+",
+            super::vertex::VERTEX_LIGHTS_STRUCT,
+            crate::frame::MAX_LIGHTS
+        );
     }
     let what = match kind {
         RustKind::Material => "material for `MeshMaterial3d`",
@@ -309,12 +339,29 @@ pub(crate) fn write_rust_for(
                 );
             }
             BevyBindingKind::Sampler { .. } => {}
+            BevyBindingKind::VertexLights { .. } => {
+                let _ = writeln!(
+                    w,
+                    "    /// The lights the vertex stage reads (`{}` in the shader).\n    #[uniform({})]\n    pub {}: {},",
+                    b.wgsl_name,
+                    b.binding,
+                    b.field,
+                    super::vertex::VERTEX_LIGHTS_STRUCT
+                );
+            }
         }
     }
     w.push_str("}\n\n");
+    // A vertex stage of the host's own (the `.wesl`'s `vertex`, reading Bevy's attribute
+    // locations) replaces Bevy's mesh vertex shader.
+    let vertex = if kind == RustKind::Material && super::vertex::has_vertex_stage(r) {
+        "    fn vertex_shader() -> ShaderRef {\n        SHADER_PATH.into()\n    }\n"
+    } else {
+        ""
+    };
     let _ = writeln!(
         w,
-        "impl {} for {} {{\n    fn fragment_shader() -> ShaderRef {{\n        SHADER_PATH.into()\n    }}\n}}",
+        "impl {} for {} {{\n{vertex}    fn fragment_shader() -> ShaderRef {{\n        SHADER_PATH.into()\n    }}\n}}",
         match kind {
             RustKind::Material => "Material",
             RustKind::Extension => "MaterialExtension",

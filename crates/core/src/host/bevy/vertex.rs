@@ -9,11 +9,16 @@
 //! `position_world_to_clip`, `mesh_normal_local_to_world`, `mesh_tangent_local_to_world`),
 //! reading the mesh attributes at Bevy's locations plus the occlusion at
 //! [`OCCLUSION_LOCATION`], and a `ShadeloomVertexOutput` (Bevy's field names, then the
-//! occlusion and the varyings) the fragment takes instead of Bevy's `VertexOutput`. Not
+//! occlusion and the varyings) the fragment takes instead of Bevy's `VertexOutput`. Bevy binds
+//! its lights for the fragment stage only, so a vertex function whose surface reads lights gets
+//! them from the material bind group instead: a uniform of its own, [`VERTEX_LIGHTS_VAR`] at
+//! [`vertex_lights_binding`] (the frame record's four light slots, which the plugin fills each
+//! frame from Bevy's lights, `crates/shadeloom-bevy/src/vertex_lights.rs`). Not
 //! supported there: skinning, morph targets and compressed vertex attributes (Bevy's own
 //! vertex shader's `SKINNED`, `MORPH_TARGETS`, `VERTEX_*_COMPRESSED`).
 
-use super::{LIGHTS_FIELD, SURFACE_FEEDS, SurfaceFeed};
+use super::{LIGHT_COUNT, LIGHTS_FIELD, SURFACE_FEEDS, SurfaceFeed};
+use crate::frame::LIGHT_STRUCT;
 use crate::reflect::Reflection;
 use std::fmt::Write as _;
 
@@ -32,6 +37,32 @@ pub const OCCLUSION_FEED: SurfaceFeed = SurfaceFeed {
     value: "mesh.occlusion",
     needs: None,
 };
+
+/// The vertex stage's lights: the uniform's variable and struct (four `Light`s, the frame
+/// record's slots).
+pub const VERTEX_LIGHTS_VAR: &str = "shadeloom_vertex_lights";
+pub const VERTEX_LIGHTS_STRUCT: &str = "ShadeloomVertexLights";
+
+/// Whether the vertex stage reads lights: the graph has a vertex function and its surface reads
+/// lights (the uniform [`VERTEX_LIGHTS_VAR`] is then bound).
+pub fn reads_vertex_lights(r: &Reflection) -> bool {
+    r.vertex_function.is_some() && r.surface.iter().any(|f| f.name == LIGHTS_FIELD)
+}
+
+/// The vertex lights' binding in the material bind group: after the reflection's own.
+pub fn vertex_lights_binding(r: &Reflection) -> u32 {
+    r.bindings.iter().map(|b| b.binding + 1).max().unwrap_or(1)
+}
+
+/// The vertex lights' struct and uniform at `binding` of the material bind group.
+pub(super) fn write_vertex_lights(w: &mut String, binding: u32) {
+    let _ = writeln!(
+        w,
+        "struct {VERTEX_LIGHTS_STRUCT} {{\n    lights: array<{LIGHT_STRUCT}, {LIGHT_COUNT}u>,\n}}\n\
+         @group(constants::MATERIAL_BIND_GROUP) @binding({binding}) var<uniform> \
+         {VERTEX_LIGHTS_VAR}: {VERTEX_LIGHTS_STRUCT};"
+    );
+}
 
 /// One mesh attribute the vertex stage reads: the surface field it serves, the shader
 /// location (Bevy's), the input field, its WGSL type, the output field and the Bevy mesh
@@ -188,13 +219,19 @@ pub(super) fn write_vertex_stage(
     }
     if let Some(function) = &r.vertex_function {
         // The surface record per vertex: the same fill as the fragment's, over this
-        // vertex's values. No lights: Bevy binds them for the fragment stage only, so a graph
-        // whose vertex-stage nodes read them has no vertex function (they run per fragment).
+        // vertex's values; the lights from the material's own uniform (Bevy binds its lights
+        // for the fragment stage only).
         if !r.surface.is_empty() {
             w.push_str("    var surface: Surface;\n");
         }
         for f in feeds.iter().filter(|f| f.field != LIGHTS_FIELD) {
             let _ = writeln!(w, "    surface.{} = {};", f.field, f.value);
+        }
+        if reads_vertex_lights(r) {
+            let _ = writeln!(
+                w,
+                "    surface.{LIGHTS_FIELD} = {VERTEX_LIGHTS_VAR}.lights;"
+            );
         }
         let _ = writeln!(w, "    let varyings = {function}({args});");
         for v in &r.varyings {
@@ -218,9 +255,11 @@ pub(super) fn is_varying(r: &Reflection, field: &str) -> bool {
     r.vertex_function.is_some() && r.varyings.iter().any(|v| v.name == field)
 }
 
-/// Whether Bevy's vertex stage can fill surface field `field` per vertex: all but the lights
-/// (Bevy finds a fragment's point and spot lights by its cluster).
+/// Whether Bevy's vertex stage can fill surface field `field` per vertex: what the mesh and
+/// view give, the occlusion, and the lights (from [`VERTEX_LIGHTS_VAR`]: Bevy finds a
+/// fragment's point and spot lights by its cluster, which a vertex has none of).
 pub(super) fn fills_per_vertex(field: &str) -> bool {
-    field != LIGHTS_FIELD
-        && (field == OCCLUSION_FIELD || SURFACE_FEEDS.iter().any(|s| s.field == field))
+    field == LIGHTS_FIELD
+        || field == OCCLUSION_FIELD
+        || SURFACE_FEEDS.iter().any(|s| s.field == field)
 }
