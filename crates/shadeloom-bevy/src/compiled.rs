@@ -59,6 +59,21 @@ impl ShadeloomCompiled {
         sampler_descriptor(&self.reflection, name)
     }
 
+    /// The texture bindings without an image yet: each one's name (`t0`, ...) and texture
+    /// (its source, `@environment`, `@mesh.normal`, ..., and dimension).
+    pub fn unset_textures(
+        &self,
+    ) -> impl Iterator<Item = (&str, &shadeloom_core::TextureDesc)> + '_ {
+        self.reflection
+            .textures()
+            .filter(|(b, _, _)| {
+                self.textures
+                    .iter()
+                    .any(|(n, h)| n == &b.name && h.is_none())
+            })
+            .map(|(b, texture, _)| (b.name.as_str(), texture))
+    }
+
     /// Sets the image of texture binding `name` (`t0`, ...).
     pub fn set_texture(&mut self, name: &str, image: Handle<Image>) -> Result<(), String> {
         let slot = self

@@ -36,7 +36,6 @@ use bevy::prelude::*;
 use bevy::render::render_resource::{Extent3d, TextureDataOrder, TextureDimension, TextureFormat};
 use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
 use shadeloom_assets::env::CubeImage;
-use shadeloom_core::reflect::BindingKind;
 
 /// Side and samples per texel of the `@dfg` table (those of shadeloom's wgpu back end).
 const DFG_SIZE: usize = 32;
@@ -269,20 +268,8 @@ enum Target {
 /// The (binding, role) pairs of `compiled`'s environment roles that are still unset.
 fn unset_roles(compiled: &ShadeloomCompiled) -> Vec<(String, Role)> {
     compiled
-        .reflection
-        .bindings
-        .iter()
-        .filter_map(|b| {
-            let BindingKind::Texture { texture, .. } = &b.kind else {
-                return None;
-            };
-            let unset = compiled
-                .textures
-                .iter()
-                .any(|(n, h)| n == &b.name && h.is_none());
-            let role = Role::of(&texture.source, texture.dimension)?;
-            unset.then(|| (b.name.clone(), role))
-        })
+        .unset_textures()
+        .filter_map(|(name, t)| Some((name.to_string(), Role::of(&t.source, t.dimension)?)))
         .collect()
 }
 

@@ -18,7 +18,6 @@ use bevy::asset::RenderAssetUsages;
 use bevy::prelude::*;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use shadeloom_assets::mesh::gltf_material::MESH_TEXTURES;
-use shadeloom_core::reflect::BindingKind;
 use std::collections::HashMap;
 
 /// The StandardMaterial's texture for `@mesh.<slot>`; `None` for a role glTF has no slot for.
@@ -60,20 +59,9 @@ fn default_image(role: &str) -> Option<Image> {
 /// The unset `@mesh.*` bindings of `compiled` and their roles.
 fn unset_mesh_roles(compiled: &ShadeloomCompiled) -> Vec<(String, String)> {
     compiled
-        .reflection
-        .bindings
-        .iter()
-        .filter_map(|b| {
-            let BindingKind::Texture { texture, .. } = &b.kind else {
-                return None;
-            };
-            let unset = compiled
-                .textures
-                .iter()
-                .any(|(n, h)| n == &b.name && h.is_none());
-            (unset && texture.source.starts_with("@mesh."))
-                .then(|| (b.name.clone(), texture.source.clone()))
-        })
+        .unset_textures()
+        .filter(|(_, t)| t.source.starts_with("@mesh."))
+        .map(|(name, t)| (name.to_string(), t.source.clone()))
         .collect()
 }
 

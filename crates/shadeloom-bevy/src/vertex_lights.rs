@@ -85,7 +85,6 @@ type LightQuery<'w, 's, L> = Query<
 
 /// Fills every [`ShadeloomMaterial`]'s vertex-stage lights (module docs); a material is
 /// touched only when its lights change.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn fill_vertex_lights(
     meshes: Query<(
         Entity,

@@ -19,10 +19,9 @@
 //! pictures in target/tmp/bevy-hdri-check/out.
 
 use bevy::asset::LoadState;
-use bevy::camera::Exposure;
 use bevy::light::GlobalAmbientLight;
 use bevy::prelude::*;
-use shadeloom_bevy::{ShadeloomLit, ShadeloomMaterial};
+use shadeloom_bevy::ShadeloomMaterial;
 use std::path::{Path, PathBuf};
 
 #[allow(dead_code)]
@@ -35,7 +34,7 @@ mod harness;
 #[path = "pbr/phong.rs"]
 mod phong;
 use compare::{CLEAR, compare, sphere};
-use harness::{Readbacks, save_png, settled, sphere_view_through, unpadded};
+use harness::{Readbacks, save_png, settled, unpadded};
 
 const SIZE: u32 = 64;
 const MIN_DRAWN: usize = 800;
@@ -182,32 +181,16 @@ fn setup(
 ) {
     let mesh = meshes.add(sphere());
     for (i, c) in CASES.iter().enumerate() {
-        let (_, layer, origin) = sphere_view_through(
+        phong::spawn_sphere(
             &mut commands,
             &mut images,
             &shared.readbacks,
             i,
-            SIZE,
-            Exposure::default(),
-            40.0,
+            &mesh,
+            &assets,
+            format!("hdri_{}.ron", c.name),
+            c.lit,
         );
-        let file = format!("hdri_{}.ron", c.name);
-        let mut sphere = commands.spawn((
-            Mesh3d(mesh.clone()),
-            Transform::from_translation(origin),
-            layer,
-        ));
-        if c.lit {
-            sphere.insert(ShadeloomLit {
-                base: StandardMaterial {
-                    base_color: Color::BLACK,
-                    ..default()
-                },
-                extension: assets.load(file),
-            });
-        } else {
-            sphere.insert(MeshMaterial3d::<ShadeloomMaterial>(assets.load(file)));
-        }
     }
     commands.insert_resource(Missing(assets.load("hdri_missing.ron")));
 }

@@ -209,34 +209,63 @@ pub fn spawn(
 ) {
     let mesh = meshes.add(sphere());
     for (k, c) in CASES.iter().enumerate() {
-        let (camera, layer, origin) = sphere_view_through(
+        let camera = spawn_sphere(
             commands,
             images,
             readbacks,
             first + k,
-            crate::SIZE,
-            Exposure::default(),
-            FOVY_DEGREES,
+            &mesh,
+            assets,
+            format!("phong_{}.ron", c.name),
+            c.lit,
         );
-        let file = format!("phong_{}.ron", c.name);
-        let mut sphere = commands.spawn((
-            Mesh3d(mesh.clone()),
-            Transform::from_translation(origin),
-            layer,
-        ));
-        if c.lit {
-            sphere.insert(ShadeloomLit {
-                base: StandardMaterial {
-                    base_color: Color::BLACK,
-                    ..default()
-                },
-                extension: assets.load(file),
-            });
-        } else {
-            sphere.insert(MeshMaterial3d::<ShadeloomMaterial>(assets.load(file)));
+        if !c.lit {
             commands.entity(camera).insert(light.clone());
         }
     }
+}
+
+/// Picture `index`: its camera (the CLI's 40 degrees, 3.2 m away) and `mesh` drawn with the
+/// material `file` loads, as the engine-lit extension over a black StandardMaterial when `lit`
+/// (Bevy adds nothing to its emissive there without lights), else as a standalone
+/// `ShadeloomMaterial`. Returns the camera. Shared with tests/hdri.rs.
+#[allow(clippy::too_many_arguments)]
+pub fn spawn_sphere(
+    commands: &mut Commands,
+    images: &mut Assets<Image>,
+    readbacks: &Readbacks,
+    index: usize,
+    mesh: &Handle<Mesh>,
+    assets: &AssetServer,
+    file: String,
+    lit: bool,
+) -> Entity {
+    let (camera, layer, origin) = sphere_view_through(
+        commands,
+        images,
+        readbacks,
+        index,
+        crate::SIZE,
+        Exposure::default(),
+        FOVY_DEGREES,
+    );
+    let mut sphere = commands.spawn((
+        Mesh3d(mesh.clone()),
+        Transform::from_translation(origin),
+        layer,
+    ));
+    if lit {
+        sphere.insert(ShadeloomLit {
+            base: StandardMaterial {
+                base_color: Color::BLACK,
+                ..default()
+            },
+            extension: assets.load(file),
+        });
+    } else {
+        sphere.insert(MeshMaterial3d::<ShadeloomMaterial>(assets.load(file)));
+    }
+    camera
 }
 
 /// An 8-bit RGBA PNG's bytes.
