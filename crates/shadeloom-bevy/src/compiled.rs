@@ -27,12 +27,17 @@ pub struct ShadeloomCompiled {
     /// The material block's bytes in WGSL layout (the reflection's `uniforms`); write one
     /// parameter with [`ShadeloomCompiled::set`].
     pub uniforms: Vec<u8>,
+    /// The lights the standalone material's own vertex stage reads (core's
+    /// `BevyBindingKind::VertexLights`: four frame-record lights), filled each frame by the
+    /// plugin from Bevy's lights (src/vertex_lights.rs); empty when the vertex stage reads none.
+    pub vertex_lights: Vec<u8>,
     /// Per texture binding (by the shader's name, `t0`, `t1`, ...) its image. File textures are
-    /// loaded and generated `@` patterns made by the loader; for a `ShadeloomMaterial` the
-    /// plugin fills the environment roles (`@irradiance`, `@specular_ggx`, `@dfg`, cube
-    /// `@environment`) from the scene's `EnvironmentMapLight`; the rest (`@specular`,
-    /// `@mesh.*`, cube files) are the app's to set with [`ShadeloomCompiled::set_texture`], and
-    /// the material is not drawn until they are.
+    /// loaded and generated `@` patterns made by the loader; the plugin fills the environment
+    /// roles (`@irradiance`, `@specular`, `@specular_ggx`, `@dfg`, `@environment`) of both
+    /// materials from the scene's `EnvironmentMapLight`, and an engine-lit material's
+    /// `@mesh.*` from its StandardMaterial; the rest (a `ShadeloomMaterial`'s `@mesh.*`, cube
+    /// files) are the app's to set with [`ShadeloomCompiled::set_texture`], and the material
+    /// is not drawn until they are.
     pub textures: Vec<(String, Option<Handle<Image>>)>,
     /// The reflection, for `set` and the app (the extension's `slots` say which output feeds
     /// which `PbrInput` field).
@@ -52,6 +57,21 @@ impl ShadeloomCompiled {
     /// ImageSampler::Descriptor(material.sampler("t0"))`), as the loader does for file textures.
     pub fn sampler(&self, name: &str) -> bevy::image::ImageSamplerDescriptor {
         sampler_descriptor(&self.reflection, name)
+    }
+
+    /// The texture bindings without an image yet: each one's name (`t0`, ...) and texture
+    /// (its source, `@environment`, `@mesh.normal`, ..., and dimension).
+    pub fn unset_textures(
+        &self,
+    ) -> impl Iterator<Item = (&str, &shadeloom_core::TextureDesc)> + '_ {
+        self.reflection
+            .textures()
+            .filter(|(b, _, _)| {
+                self.textures
+                    .iter()
+                    .any(|(n, h)| n == &b.name && h.is_none())
+            })
+            .map(|(b, texture, _)| (b.name.as_str(), texture))
     }
 
     /// Sets the image of texture binding `name` (`t0`, ...).
@@ -106,6 +126,7 @@ impl<A: CompiledAsset> AssetLoader for ShadeloomLoader<A> {
             shader: loaded.shader,
             layout: Arc::new(layout),
             uniforms: reflection.default_uniform_bytes(),
+            vertex_lights: Vec::new(),
             textures: loaded.textures,
             reflection: Arc::new(reflection),
         }))
