@@ -13,7 +13,7 @@ mod parts;
 mod write;
 
 use crate::types::{Value, ValueType};
-pub(crate) use parts::{Components, FieldName, Member};
+pub(crate) use parts::{Components, Element, FieldName, Member};
 use std::rc::Rc;
 pub(crate) use write::Writer;
 
@@ -72,9 +72,11 @@ pub(crate) enum Kind {
     Value(ValueId),
     /// A name core wrote itself (uniform fields, varyings, module bindings).
     Ident(Rc<str>),
-    /// A field of a record core declares (`frame.view_proj`, `fragment.uv0`,
-    /// `frame.lights[1].color`): written from its parts, so reading one allocates no name.
+    /// A field of a record core declares (`frame.view_proj`, `fragment.uv0`): written from its
+    /// parts, so reading one allocates no name.
     Member(Member),
+    /// A member of an element of an array core declares (`frame.lights[1].color`).
+    Element(Element),
     Float(f32),
     Int(i32),
     Bool(bool),
@@ -182,42 +184,21 @@ impl Expr {
     }
     /// `record.field` of a record core declares.
     pub(crate) fn member(record: &'static str, field: &'static str, ty: Ty) -> Expr {
-        Expr::new(
-            Kind::Member(Member {
-                record,
-                field: FieldName::Static(field),
-                index: None,
-                member: None,
-            }),
-            ty,
-        )
+        let field = FieldName::Static(field);
+        Expr::new(Kind::Member(Member { record, field }), ty)
     }
     /// `record.field` where the field's name was handed out for this module.
     pub(crate) fn shared_member(record: &'static str, field: Rc<str>, ty: Ty) -> Expr {
-        Expr::new(
-            Kind::Member(Member {
-                record,
-                field: FieldName::Shared(field),
-                index: None,
-                member: None,
-            }),
-            ty,
-        )
+        let field = FieldName::Shared(field);
+        Expr::new(Kind::Member(Member { record, field }), ty)
     }
-    /// `record.field[index].member`: one field of an array of structs.
-    pub(crate) fn element_member(
-        record: &'static str,
-        field: &'static str,
-        index: u8,
-        member: &'static str,
-        ty: Ty,
-    ) -> Expr {
+    /// `array[index].member`: one field of an array of structs.
+    pub(crate) fn element(array: &'static str, index: u8, member: &'static str, ty: Ty) -> Expr {
         Expr::new(
-            Kind::Member(Member {
-                record,
-                field: FieldName::Static(field),
-                index: Some(index),
-                member: Some(member),
+            Kind::Element(Element {
+                array,
+                index,
+                member,
             }),
             ty,
         )
@@ -353,7 +334,7 @@ impl Expr {
         match &self.0.kind {
             Kind::Ident(name) => !name.contains(['.', '[']),
             // A field is a load per use.
-            Kind::Member(_) => false,
+            Kind::Member(_) | Kind::Element(_) => false,
             kind => matches!(
                 kind,
                 Kind::Value(_) | Kind::Float(_) | Kind::Int(_) | Kind::Bool(_) | Kind::Const(_)
@@ -727,5 +708,27 @@ pub(crate) fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
         | Kind::Construct(_, args)
         | Kind::Snippet(_, args) => args.iter().for_each(|a| visit(a, f)),
         _ => {}
+    }
+}
+
+#[cfg(test)]
+mod size_tests {
+    use super::*;
+
+    /// Every expression node is one allocation of this size: the largest variants (a call's
+    /// arguments, a 3x3 constant, a record field) fit in 40 bytes beside the tag, and the
+    /// type, unit flag and marks in what the alignment leaves.
+    #[test]
+    fn an_expression_node_stays_small() {
+        assert!(
+            std::mem::size_of::<Kind>() <= 48,
+            "{}",
+            std::mem::size_of::<Kind>()
+        );
+        assert!(
+            std::mem::size_of::<Node>() <= 64,
+            "{}",
+            std::mem::size_of::<Node>()
+        );
     }
 }

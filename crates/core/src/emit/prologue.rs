@@ -77,13 +77,16 @@ pub(super) fn frame_var(shape: Shape) -> &'static str {
 
 /// Field `field` of light slot `slot` of the frame block (or the surface record).
 pub(super) fn light(shape: Shape, slot: u8, field: LightField) -> Expr {
-    Expr::element_member(
-        frame_var(shape),
-        FrameField::Lights.name(),
-        slot,
-        field.name(),
-        Ty::Vec4,
-    )
+    Expr::element(lights_array(shape), slot, field.name(), Ty::Vec4)
+}
+
+/// The lights array of `shape`'s record: [`frame_var`]`.lights`, spelt out so that reading a
+/// light formats nothing.
+fn lights_array(shape: Shape) -> &'static str {
+    match shape {
+        Shape::EntryPoints => "frame.lights",
+        Shape::Functions => "surface.lights",
+    }
 }
 
 /// The surface record's field holding the lights, and its type (the frame block's).
@@ -304,6 +307,14 @@ pub(super) fn fragment_world(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_lights_array_is_the_records_lights_field() {
+        for shape in [Shape::EntryPoints, Shape::Functions] {
+            let composed = format!("{}.{}", frame_var(shape), FrameField::Lights.name());
+            assert_eq!(lights_array(shape), composed);
+        }
+    }
 
     #[test]
     fn vertex_arguments_are_prefixed_attribute_names() {

@@ -3,13 +3,20 @@
 
 use std::rc::Rc;
 
-/// The parts of a [`Kind::Member`]: `record.field`, then `[index]` and `.member` if given.
+/// The parts of a [`super::Kind::Member`]: `record.field`.
 #[derive(Debug, Clone)]
 pub(crate) struct Member {
     pub record: &'static str,
     pub field: FieldName,
-    pub index: Option<u8>,
-    pub member: Option<&'static str>,
+}
+
+/// The parts of a [`super::Kind::Element`]: `array[index].member`, `array` a path core
+/// declares (`frame.lights`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Element {
+    pub array: &'static str,
+    pub index: u8,
+    pub member: &'static str,
 }
 
 /// A field's name: declared in Rust, or handed out by [`super::names::Names`].

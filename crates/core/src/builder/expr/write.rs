@@ -27,13 +27,9 @@ impl Writer<'_> {
                 out.push_str(m.record);
                 out.push('.');
                 out.push_str(m.field.as_str());
-                if let Some(i) = m.index {
-                    let _ = write!(out, "[{i}]");
-                }
-                if let Some(member) = m.member {
-                    out.push('.');
-                    out.push_str(member);
-                }
+            }
+            Kind::Element(e) => {
+                let _ = write!(out, "{}[{}].{}", e.array, e.index, e.member);
             }
             Kind::Float(x) => {
                 if min > 0 && x.is_sign_negative() && !x.is_nan() {
