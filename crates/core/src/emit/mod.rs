@@ -105,8 +105,9 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
             });
         }
     }
-    // Room for a few names per node: outputs, and the lets of the larger nodes.
-    let mut names = Names::with_capacity(linked.nodes.len() * 2 + 128);
+    // About four names per node (outputs, and the lets of the larger nodes: 132 for
+    // gltf_pbr's 33): a small material allocates a small table.
+    let mut names = Names::with_capacity(linked.nodes.len() * 4);
     let prefixes: Vec<String> = (0..linked.nodes.len()).map(node_prefix).collect();
     // Output ports first: `n<topological index>_<port>`, the names a reader of the WGSL sees.
     let outputs: Vec<Vec<Option<ValueId>>> = linked
