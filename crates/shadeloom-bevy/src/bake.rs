@@ -135,34 +135,12 @@ pub(crate) fn float_image(data: &TextureData) -> Image {
     let Texels::Float(texels) = &data.texels else {
         unreachable!("the bakes are float")
     };
-    let mut bytes = Vec::new();
-    for layer in 0..data.layers {
-        for level in 0..data.mip_levels {
-            bytes.extend(half_bytes(
-                texels[data.level_range(layer, level)].iter().copied(),
-            ));
-        }
-    }
-    let mut image = Image::new_uninit(
-        Extent3d {
-            width: data.width,
-            height: data.height,
-            depth_or_array_layers: data.layers,
-        },
-        TextureDimension::D2,
+    crate::patterns::layer_major_image(
+        data,
+        data.mip_levels,
         TextureFormat::Rgba16Float,
-        RenderAssetUsages::RENDER_WORLD,
-    );
-    image.data = Some(bytes);
-    image.data_order = TextureDataOrder::LayerMajor;
-    image.texture_descriptor.mip_level_count = data.mip_levels;
-    if data.layers == 6 {
-        image.texture_view_descriptor = Some(TextureViewDescriptor {
-            dimension: Some(TextureViewDimension::Cube),
-            ..default()
-        });
-    }
-    image
+        |bytes, range| bytes.extend(half_bytes(texels[range].iter().copied())),
+    )
 }
 
 /// Cube levels (base first, each a size half the last's) as one RGBA16F cube image with that

@@ -24,15 +24,28 @@ pub(crate) fn pattern_image(
         (Texels::Unorm8(_), false) => TextureFormat::Rgba8Unorm,
         (Texels::Float(_), _) => TextureFormat::Rgba32Float,
     };
-    // Layer by layer, each with its levels: wgpu's layer-major order.
+    let mut image = layer_major_image(data, levels, format, |bytes, range| match &data.texels {
+        Texels::Unorm8(v) => bytes.extend_from_slice(&v[range]),
+        Texels::Float(v) => bytes.extend(v[range].iter().flat_map(|f| f.to_le_bytes())),
+    });
+    image.sampler = ImageSampler::Descriptor(sampler);
+    image
+}
+
+/// `data`'s first `levels` levels of every layer as one Bevy image of `format`, six layers
+/// viewed as a cube. `texel_bytes` appends the bytes of one level's texels (`data`'s range of
+/// them), which it writes layer by layer, each with its levels: Bevy's `LayerMajor` order,
+/// wgpu's.
+pub(crate) fn layer_major_image(
+    data: &TextureData,
+    levels: u32,
+    format: TextureFormat,
+    mut texel_bytes: impl FnMut(&mut Vec<u8>, std::ops::Range<usize>),
+) -> Image {
     let mut bytes = Vec::new();
     for layer in 0..data.layers {
         for level in 0..levels {
-            let range = data.level_range(layer, level);
-            match &data.texels {
-                Texels::Unorm8(v) => bytes.extend_from_slice(&v[range]),
-                Texels::Float(v) => bytes.extend(v[range].iter().flat_map(|f| f.to_le_bytes())),
-            }
+            texel_bytes(&mut bytes, data.level_range(layer, level));
         }
     }
     let mut image = Image::new_uninit(
@@ -48,7 +61,6 @@ pub(crate) fn pattern_image(
     image.data = Some(bytes);
     image.data_order = TextureDataOrder::LayerMajor;
     image.texture_descriptor.mip_level_count = levels;
-    image.sampler = ImageSampler::Descriptor(sampler);
     if data.layers == 6 {
         image.texture_view_descriptor = Some(TextureViewDescriptor {
             dimension: Some(TextureViewDimension::Cube),
