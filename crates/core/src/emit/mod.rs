@@ -5,7 +5,9 @@
 //! - [`crate::builder`] (the layer below): every identifier, the typed expressions, the
 //!   [`NodeBuilder`] nodes write with, liveness and the text of statements;
 //! - [`interface`]: bindings, attributes, varyings and the uniform block, decided first;
-//! - [`entry`]: the entry points' bodies (core's prologue, the nodes, the stores).
+//! - [`shared`]: the [`Shape`] and what every body builder reads;
+//! - [`prologue`]: where each builtin's value comes from (attributes, varyings, the frame);
+//! - [`entry`]: the bodies (the prologue, the nodes, the stores) in either shape.
 
 mod entry;
 mod prologue;

@@ -19,7 +19,7 @@ pub(crate) struct Element {
     pub member: &'static str,
 }
 
-/// A field's name: declared in Rust, or handed out by [`super::names::Names`].
+/// A field's name: declared in Rust, or handed out by [`crate::builder::names::Names`].
 #[derive(Debug, Clone)]
 pub(crate) enum FieldName {
     Static(&'static str),
