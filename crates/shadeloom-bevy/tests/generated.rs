@@ -48,6 +48,12 @@ fn generated_material_blocks_have_the_shaders_layout() {
         sh_uffizi::ShUffiziUniforms::min_size().get(),
         uniform_size("sh_uffizi")
     );
+    // The vertex stage's lights (brick_wall's `to-tangent-space` reads them) are the frame
+    // record's lights as core describes them.
+    assert_eq!(
+        brick_wall::ShadeloomVertexLights::min_size().get(),
+        shadeloom_core::frame::LIGHT_SIZE * u64::from(shadeloom_core::frame::MAX_LIGHTS)
+    );
     // The defaults are the RON file's.
     assert_eq!(brick_wall::BrickWallUniforms::default().lit_exponent, 24.0);
     let _ = brick_wall::BrickWallMaterial::default();
