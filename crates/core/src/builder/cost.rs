@@ -54,8 +54,8 @@ pub(crate) fn declarations() -> String {
 /// Texture lookups `e` makes when evaluated.
 pub(crate) fn samples_in(e: &Expr) -> u32 {
     let mut n = 0;
-    visit(e, &mut |x| {
-        if let Kind::Call(name, _) = &x.0.kind
+    visit(e, &mut |kind| {
+        if let Kind::Call(name, _) = kind
             && name.starts_with("textureSample")
         {
             n += 1;

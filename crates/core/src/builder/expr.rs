@@ -8,12 +8,15 @@ pub(crate) use super::names::ValueId;
 use super::snippet::{Helper, Snippet};
 pub use super::ty::Ty;
 
+mod arena;
 mod ops;
 mod parts;
 mod write;
 
 use crate::types::{Value, ValueType};
+pub(crate) use arena::{Args, Node, Scope};
 pub(crate) use parts::{Components, Element, FieldName, Member};
+use std::marker::PhantomData;
 use std::rc::Rc;
 pub(crate) use write::Writer;
 
@@ -85,96 +88,106 @@ pub(crate) enum Kind {
     Neg(Expr),
     Not(Expr),
     /// A WGSL builtin function.
-    Call(&'static str, Vec<Expr>),
+    Call(&'static str, Args),
     /// A module-scope helper function (written once per module when a live statement calls it).
-    Helper(&'static Helper, Vec<Expr>),
-    Construct(Ty, Vec<Expr>),
+    Helper(&'static Helper, Args),
+    Construct(Ty, Args),
     Swizzle(Expr, Components),
     Index(Expr, u32),
     /// Checked raw WGSL ([`Snippet`]) with its arguments.
-    Snippet(Rc<Snippet>, Vec<Expr>),
+    Snippet(Rc<Snippet>, Args),
     /// A misuse, reported with the node's id when the node's code is collected.
     Invalid(Rc<str>),
 }
 
-#[derive(Debug)]
-pub(crate) struct Node {
-    pub kind: Kind,
-    pub ty: Ty,
-    /// Unit length or zero, never NaN (core's builtins, safe normalizations, declared outputs).
-    pub unit: bool,
-    /// What the tree holds somewhere ([`Node::INVALID`], [`Node::READS_COUNTER`]), known when it
-    /// is built so that checking a statement does not walk its expression.
-    pub(crate) holds: u8,
-}
-
-impl Node {
-    /// A misuse ([`Kind::Invalid`]).
-    pub(crate) const INVALID: u8 = 1;
-    /// A read of a cost counter ([`super::cost`]).
-    pub(crate) const READS_COUNTER: u8 = 2;
-    /// A call of a module-scope [`Helper`].
-    pub(crate) const CALLS_HELPER: u8 = 4;
-}
-
-/// What `kind`'s tree holds: its own mark and its operands'.
-fn holds(kind: &Kind) -> u8 {
-    let of = |e: &Expr| e.0.holds;
+/// What `kind`'s tree holds ([`Node::INVALID`], [`Node::READS_COUNTER`],
+/// [`Node::CALLS_HELPER`]): its own mark and its operands'.
+fn holds(kind: &Kind, args: &[Expr]) -> u8 {
+    let of = |e: &Expr| e.holds;
+    let operands = args.iter().fold(0, |h, a| h | of(a));
     match kind {
         Kind::Invalid(_) => Node::INVALID,
         Kind::Binary(_, a, b) => of(a) | of(b),
         Kind::Neg(a) | Kind::Not(a) | Kind::Swizzle(a, _) | Kind::Index(a, _) => of(a),
-        Kind::Helper(_, args) => args.iter().fold(Node::CALLS_HELPER, |h, a| h | of(a)),
-        Kind::Call(_, args) | Kind::Construct(_, args) | Kind::Snippet(_, args) => {
-            args.iter().fold(0, |h, a| h | of(a))
-        }
-        _ => 0,
+        Kind::Helper(..) => Node::CALLS_HELPER | operands,
+        _ => operands,
     }
 }
 
-/// A typed WGSL expression (cheap to clone).
-#[derive(Debug, Clone)]
-pub struct Expr(pub(crate) Rc<Node>);
+/// A typed WGSL expression: a handle to a node in the emission's arena, carrying what is asked
+/// of it most (its type, whether it is unit length, what its tree holds). Cheap to clone; not
+/// `Send`, as the arena is the thread's.
+#[derive(Clone)]
+pub struct Expr {
+    index: u32,
+    ty: Ty,
+    epoch: u16,
+    /// Unit length or zero, never NaN (core's builtins, safe normalizations, declared outputs).
+    unit: bool,
+    /// What the tree holds somewhere ([`Node::INVALID`], [`Node::READS_COUNTER`],
+    /// [`Node::CALLS_HELPER`]), known when it is built so that checking a statement does not
+    /// walk its expression.
+    holds: u8,
+    not_send: PhantomData<*const ()>,
+}
+
+impl std::fmt::Debug for Expr {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        arena::read(|a| {
+            let mut d = f.debug_struct("Expr");
+            match a.kind(self) {
+                Kind::Call(name, args) => d.field("call", name).field("args", &a.args(*args)),
+                Kind::Helper(h, args) => d.field("helper", &h.name).field("args", &a.args(*args)),
+                Kind::Construct(t, args) => d.field("construct", t).field("args", &a.args(*args)),
+                Kind::Snippet(_, args) => d.field("snippet", &a.args(*args)),
+                kind => d.field("kind", kind),
+            };
+            d.field("ty", &self.ty).field("unit", &self.unit).finish()
+        })
+    }
+}
 
 impl Expr {
-    pub(crate) fn new(kind: Kind, ty: Ty) -> Expr {
-        Expr(Rc::new(Node {
-            holds: holds(&kind),
-            kind,
+    fn with_marks(kind: Kind, ty: Ty, holds: u8) -> Expr {
+        let (index, epoch) = arena::push(kind);
+        Expr {
+            index,
             ty,
+            epoch,
             unit: false,
-        }))
+            holds,
+            not_send: PhantomData,
+        }
+    }
+    pub(crate) fn new(kind: Kind, ty: Ty) -> Expr {
+        let marks = holds(&kind, &[]);
+        Expr::with_marks(kind, ty, marks)
+    }
+    /// A node with arguments (a call, a helper call, a constructor, a snippet): `make` builds
+    /// its kind from the stored arguments.
+    pub(crate) fn with_args(args: &[Expr], ty: Ty, make: impl FnOnce(Args) -> Kind) -> Expr {
+        let stored = arena::push_args(args.iter().cloned());
+        let kind = make(stored);
+        let marks = holds(&kind, args);
+        Expr::with_marks(kind, ty, marks)
+    }
+    /// Runs `f` on this expression's node.
+    pub(crate) fn with_kind<R>(&self, f: impl FnOnce(&Kind) -> R) -> R {
+        arena::read(|a| f(a.kind(self)))
     }
     /// Whether the tree holds what `mark` names ([`Node::INVALID`], [`Node::READS_COUNTER`],
     /// [`Node::CALLS_HELPER`]).
     pub(crate) fn holds(&self, mark: u8) -> bool {
-        self.0.holds & mark != 0
+        self.holds & mark != 0
     }
     /// A name marked as reading a cost counter.
     pub(crate) fn counter(name: &'static str) -> Expr {
-        Expr(Rc::new(Node {
-            kind: Kind::Ident(name.into()),
-            ty: Ty::U32,
-            unit: false,
-            holds: Node::READS_COUNTER,
-        }))
+        Expr::with_marks(Kind::Ident(name.into()), Ty::U32, Node::READS_COUNTER)
     }
+    /// The same node, known (or no longer known) to be unit length: a mark on the handle.
     pub(crate) fn with_unit(mut self, unit: bool) -> Expr {
-        if self.0.unit == unit {
-            return self;
-        }
-        // A tree nobody else holds yet (a value just bound) is marked in place.
-        if let Some(node) = Rc::get_mut(&mut self.0) {
-            node.unit = unit;
-            return self;
-        }
-        let kind = self.0.kind.clone();
-        Expr(Rc::new(Node {
-            kind,
-            ty: self.0.ty,
-            unit,
-            holds: self.0.holds,
-        }))
+        self.unit = unit;
+        self
     }
     pub(crate) fn invalid(message: impl Into<String>, ty: Ty) -> Expr {
         Expr::new(Kind::Invalid(message.into().into()), ty)
@@ -261,20 +274,17 @@ impl Expr {
             return args[0].clone();
         }
         // Constant vectors fold; a splat stays one, so arithmetic can keep the scalar.
-        if args.len() > 1
-            && args.iter().all(|a| matches!(a.0.kind, Kind::Float(_)))
-            && ty.is_float_vector()
-        {
+        if args.len() > 1 && ty.is_float_vector() && args.iter().all(|a| a.literal().is_some()) {
             let f: Vec<f32> = args.iter().map(|a| a.literal().unwrap_or(0.0)).collect();
             if let Some(v) = ty.value_type().and_then(|t| Value::from_floats(t, &f)) {
                 return Expr::constant(v);
             }
         }
-        Expr::new(Kind::Construct(ty, args.to_vec()), ty)
+        Expr::with_args(args, ty, |args| Kind::Construct(ty, args))
     }
 
     pub fn ty(&self) -> Ty {
-        self.0.ty
+        self.ty
     }
     /// The node's promise that this value is unit length (or zero, never NaN) where core
     /// cannot see it (a guarded `normalize`, a helper's result): consumers then skip their
@@ -284,54 +294,47 @@ impl Expr {
     }
     /// Whether core knows this to be unit length (or zero, never NaN).
     pub fn is_unit(&self) -> bool {
-        self.0.unit
+        self.unit
     }
     /// The value of an `f32` literal.
     pub fn literal(&self) -> Option<f32> {
-        match self.0.kind {
+        self.with_kind(|k| match *k {
             Kind::Float(x) => Some(x),
             _ => None,
-        }
+        })
     }
     /// Whether every component is the constant `x` (a literal, a constant vector or a splat).
     pub fn is_constant(&self, x: f32) -> bool {
-        match &self.0.kind {
-            Kind::Float(v) => *v == x,
-            Kind::Const(v) => v.ty() != ValueType::Mat3 && v.to_floats().iter().all(|c| *c == x),
-            Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
-                args[0].is_constant(x)
-            }
-            _ => false,
-        }
+        arena::read(|a| is_constant_in(a, self, x))
     }
     /// A constant vector of length 1 or 0 (what [`Expr::is_unit`] promises).
     pub(crate) fn is_unit_constant(&self) -> bool {
-        match &self.0.kind {
+        self.with_kind(|k| match k {
             Kind::Const(v) if v.ty() != ValueType::Mat3 => {
                 let l2: f32 = v.to_floats().iter().map(|x| x * x).sum();
                 l2 == 0.0 || (l2 - 1.0).abs() < 1e-6
             }
             _ => false,
-        }
+        })
     }
     pub(crate) fn is_invalid(&self) -> bool {
-        matches!(self.0.kind, Kind::Invalid(_))
+        // Only an invalid tree can be invalid at its root.
+        self.holds(Node::INVALID) && self.with_kind(|k| matches!(k, Kind::Invalid(_)))
     }
     /// The `f32` behind a splat (`vec3<f32>(x)`), which WGSL arithmetic takes as is.
-    fn splatted_scalar(&self) -> Option<&Expr> {
-        match &self.0.kind {
-            Kind::Construct(t, args)
-                if t.is_float_vector() && args.len() == 1 && args[0].ty() == Ty::F32 =>
-            {
-                Some(&args[0])
+    fn splatted_scalar(&self) -> Option<Expr> {
+        arena::read(|a| match a.kind(self) {
+            Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
+                let arg = &a.args(*args)[0];
+                (arg.ty() == Ty::F32).then(|| arg.clone())
             }
             _ => None,
-        }
+        })
     }
     /// Whether writing the expression twice costs nothing: local names and literals (a field of
     /// a struct or a uniform is a load per use).
     pub(crate) fn is_trivial(&self) -> bool {
-        match &self.0.kind {
+        self.with_kind(|k| match k {
             Kind::Ident(name) => !name.contains(['.', '[']),
             // A field is a load per use.
             Kind::Member(_) | Kind::Element(_) => false,
@@ -339,7 +342,7 @@ impl Expr {
                 kind,
                 Kind::Value(_) | Kind::Float(_) | Kind::Int(_) | Kind::Bool(_) | Kind::Const(_)
             ),
-        }
+        })
     }
 
     fn binary(op: BinOp, a: &Expr, b: &Expr) -> Expr {
@@ -397,10 +400,10 @@ impl Expr {
         // A splat next to a vector of its type stays scalar: WGSL takes `vecN op f32`.
         if matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div) {
             if let (Some(s), true) = (a.splatted_scalar(), tb == ty && tb.is_float_vector()) {
-                return Expr::new(Kind::Binary(op, s.clone(), b.clone()), ty);
+                return Expr::new(Kind::Binary(op, s, b.clone()), ty);
             }
             if let (Some(s), true) = (b.splatted_scalar(), ta == ty && ta.is_float_vector()) {
-                return Expr::new(Kind::Binary(op, a.clone(), s.clone()), ty);
+                return Expr::new(Kind::Binary(op, a.clone(), s), ty);
             }
         }
         Expr::new(Kind::Binary(op, a.clone(), b.clone()), ty)
@@ -411,7 +414,7 @@ impl Expr {
         if let Some(bad) = args.iter().find(|a| a.is_invalid()) {
             return bad.clone();
         }
-        Expr::new(Kind::Call(name, args.to_vec()), ty)
+        Expr::with_args(args, ty, |args| Kind::Call(name, args))
     }
 
     fn same_type_call(&self, name: &'static str, others: &[&Expr]) -> Expr {
@@ -503,7 +506,7 @@ impl Expr {
     }
     /// `mix(self, other, t)`; `t` may be an `f32` for vectors.
     pub fn mix(&self, other: &Expr, t: &Expr) -> Expr {
-        let t = t.splatted_scalar().cloned().unwrap_or_else(|| t.clone());
+        let t = t.splatted_scalar().unwrap_or_else(|| t.clone());
         if other.ty() != self.ty() || (t.ty() != self.ty() && t.ty() != Ty::F32) {
             return Expr::invalid(
                 format!("`mix` of {}, {} and {}", self.ty(), other.ty(), t.ty()),
@@ -597,7 +600,10 @@ impl Expr {
                     && components.chars().all(valid)
                     && let Some(letters) = Components::new(components) =>
             {
-                if let Kind::Const(v) = &self.0.kind {
+                if let Some(v) = self.with_kind(|k| match k {
+                    Kind::Const(v) => Some(v.clone()),
+                    _ => None,
+                }) {
                     let f = v.to_floats();
                     let picked: Vec<f32> = components
                         .chars()
@@ -682,10 +688,13 @@ pub fn select(if_false: &Expr, if_true: &Expr, condition: &Expr) -> Expr {
         );
     }
     let unit = if_false.is_unit() && if_true.is_unit();
-    match condition.0.kind {
-        Kind::Bool(true) => if_true.clone(),
-        Kind::Bool(false) => if_false.clone(),
-        _ => Expr::call(
+    match condition.with_kind(|k| match *k {
+        Kind::Bool(b) => Some(b),
+        _ => None,
+    }) {
+        Some(true) => if_true.clone(),
+        Some(false) => if_false.clone(),
+        None => Expr::call(
             "select",
             &[if_false.clone(), if_true.clone(), condition.clone()],
             if_true.ty(),
@@ -694,20 +703,38 @@ pub fn select(if_false: &Expr, if_true: &Expr, condition: &Expr) -> Expr {
     }
 }
 
-/// Calls `f` on every sub-expression of `e` (pre-order).
-pub(crate) fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
-    f(e);
-    match &e.0.kind {
-        Kind::Binary(_, a, b) => {
-            visit(a, f);
-            visit(b, f);
+/// Calls `f` on the kind of every sub-expression of `e` (pre-order). `f` must not build
+/// expressions (the arena is borrowed for reading).
+pub(crate) fn visit(e: &Expr, f: &mut dyn FnMut(&Kind)) {
+    arena::read(|a| visit_in(a, e, f));
+}
+
+fn visit_in(a: &arena::Arena, e: &Expr, f: &mut dyn FnMut(&Kind)) {
+    let kind = a.kind(e);
+    f(kind);
+    match kind {
+        Kind::Binary(_, x, y) => {
+            visit_in(a, x, f);
+            visit_in(a, y, f);
         }
-        Kind::Neg(a) | Kind::Not(a) | Kind::Swizzle(a, _) | Kind::Index(a, _) => visit(a, f),
+        Kind::Neg(x) | Kind::Not(x) | Kind::Swizzle(x, _) | Kind::Index(x, _) => visit_in(a, x, f),
         Kind::Call(_, args)
         | Kind::Helper(_, args)
         | Kind::Construct(_, args)
-        | Kind::Snippet(_, args) => args.iter().for_each(|a| visit(a, f)),
+        | Kind::Snippet(_, args) => a.args(*args).iter().for_each(|x| visit_in(a, x, f)),
         _ => {}
+    }
+}
+
+/// [`Expr::is_constant`] with the arena borrowed.
+fn is_constant_in(a: &arena::Arena, e: &Expr, x: f32) -> bool {
+    match a.kind(e) {
+        Kind::Float(v) => *v == x,
+        Kind::Const(v) => v.ty() != ValueType::Mat3 && v.to_floats().iter().all(|c| *c == x),
+        Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
+            is_constant_in(a, &a.args(*args)[0], x)
+        }
+        _ => false,
     }
 }
 
@@ -715,20 +742,44 @@ pub(crate) fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
 mod size_tests {
     use super::*;
 
-    /// Every expression node is one allocation of this size: the largest variants (a call's
-    /// arguments, a 3x3 constant, a record field) fit in 40 bytes beside the tag, and the
-    /// type, unit flag and marks in what the alignment leaves.
+    /// A handle is 16 bytes (index, type, epoch, marks); a node in the arena 56: the largest
+    /// variants (a 3x3 constant, a record field) fit in 40 bytes beside the tag.
     #[test]
-    fn an_expression_node_stays_small() {
+    fn an_expression_stays_small() {
+        assert!(
+            std::mem::size_of::<Expr>() <= 16,
+            "{}",
+            std::mem::size_of::<Expr>()
+        );
         assert!(
             std::mem::size_of::<Kind>() <= 48,
             "{}",
             std::mem::size_of::<Kind>()
         );
         assert!(
-            std::mem::size_of::<Node>() <= 64,
+            std::mem::size_of::<Node>() <= 56,
             "{}",
             std::mem::size_of::<Node>()
         );
+    }
+
+    /// A handle kept past the emission that built it is caught, not read as another node.
+    #[test]
+    fn a_handle_that_outlives_its_scope_panics() {
+        let kept = {
+            let _scope = Scope::open();
+            Expr::f32(2.0)
+        };
+        let _scope = Scope::open();
+        let _other = Expr::f32(3.0);
+        let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| kept.literal()));
+        assert!(read.is_err());
+        // One built before the scope opened stays readable inside and after it.
+        let outer = Expr::f32(4.0);
+        {
+            let _inner = Scope::open();
+            assert_eq!(outer.literal(), Some(4.0));
+        }
+        assert_eq!(outer.literal(), Some(4.0));
     }
 }

@@ -296,8 +296,8 @@ impl<'a> NodeBuilder<'a> {
             return true;
         }
         let mut bad = None;
-        self::expr::visit(e, &mut |x| {
-            if let Kind::Invalid(m) = &x.0.kind
+        self::expr::visit(e, &mut |kind| {
+            if let Kind::Invalid(m) = kind
                 && bad.is_none()
             {
                 bad = Some(m.clone());
@@ -475,7 +475,7 @@ impl<'a> NodeBuilder<'a> {
                     ));
                     return Expr::invalid("", ret);
                 }
-                Expr::new(Kind::Helper(helper, args.to_vec()), ret)
+                Expr::with_args(args, ret, |args| Kind::Helper(helper, args))
             }
             Err(e) => {
                 self.misuse(format!("helper `{}`: {e}", helper.name));
@@ -488,10 +488,10 @@ impl<'a> NodeBuilder<'a> {
     pub fn snippet(&mut self, template: &str, args: &[(&str, &Expr)], ty: Ty) -> Expr {
         let names: Vec<&str> = args.iter().map(|(n, _)| *n).collect();
         match Snippet::parse(template, &names) {
-            Ok(s) => Expr::new(
-                Kind::Snippet(Rc::new(s), args.iter().map(|(_, e)| (*e).clone()).collect()),
-                ty,
-            ),
+            Ok(s) => {
+                let values: Vec<Expr> = args.iter().map(|(_, e)| (*e).clone()).collect();
+                Expr::with_args(&values, ty, |values| Kind::Snippet(Rc::new(s), values))
+            }
             Err(e) => {
                 self.misuse(e);
                 Expr::invalid("", ty)

@@ -33,8 +33,8 @@ pub(crate) fn liveness(body: &Body, value_count: usize) -> Vec<bool> {
 }
 
 fn mark_expr(e: &Expr, live: &mut [bool], changed: &mut bool) {
-    visit(e, &mut |x| {
-        if let Kind::Value(id) = x.0.kind
+    visit(e, &mut |kind| {
+        if let Kind::Value(id) = *kind
             && !live[id.0 as usize]
         {
             live[id.0 as usize] = true;
@@ -203,8 +203,8 @@ impl<'a> Render<'a> {
         if !e.holds(super::expr::Node::CALLS_HELPER) {
             return;
         }
-        visit(e, &mut |x| {
-            if let Kind::Helper(h, _) = &x.0.kind {
+        visit(e, &mut |kind| {
+            if let Kind::Helper(h, _) = kind {
                 match self.helpers.get(h.name) {
                     Some((known, first)) if *known != *h && self.conflict.is_none() => {
                         self.conflict = Some((h.name, *first, owner));

@@ -138,8 +138,8 @@ fn weight(s: &Stmt, live: &[bool]) -> usize {
 /// Every value `s` reads or assigns, nested statements included.
 fn uses(s: &Stmt, f: &mut dyn FnMut(ValueId)) {
     let expr = |e: &Expr, f: &mut dyn FnMut(ValueId)| {
-        visit(e, &mut |x| {
-            if let Kind::Value(id) = x.0.kind {
+        visit(e, &mut |kind| {
+            if let Kind::Value(id) = *kind {
                 f(id);
             }
         })

@@ -85,6 +85,8 @@ pub fn emit_shaped(linked: &Linked, shape: Shape) -> Result<Emitted, GraphError>
 /// Emits the module as `host` chose: the body is the same graph code either way; the shape
 /// decides what feeds it (varyings and bindings, or a surface record and parameters).
 pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphError> {
+    // The module's expression nodes live until it is written, and go together.
+    let _nodes = crate::builder::expr::Scope::open();
     let shape = host.shape;
     // The entry-point shape draws the material: its fragment writes `color`.
     if shape == Shape::EntryPoints

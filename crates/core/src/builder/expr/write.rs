@@ -2,7 +2,8 @@
 //! comparisons and `&` / `|`, and the parts of fields and swizzles written without a string of
 //! their own.
 
-use super::{Expr, Kind};
+use super::arena::Arena;
+use super::{Expr, Kind, arena};
 use crate::builder::snippet::Piece;
 use crate::types::write_float_literal;
 
@@ -13,14 +14,14 @@ pub(crate) struct Writer<'a> {
 
 impl Writer<'_> {
     pub fn write(&self, e: &Expr, out: &mut String) {
-        self.write_prec(e, 0, out);
+        arena::read(|arena| self.write_prec(arena, e, 0, out));
     }
 
     /// Writes `e`, in parentheses when its operator binds looser than `min` (or is an operand
     /// of `&`/`|` or of a comparison, which WGSL forbids without them).
-    fn write_prec(&self, e: &Expr, min: u8, out: &mut String) {
+    fn write_prec(&self, arena: &Arena, e: &Expr, min: u8, out: &mut String) {
         use std::fmt::Write;
-        match &e.0.kind {
+        match arena.kind(e) {
             Kind::Value(id) => out.push_str(self.names.get(*id)),
             Kind::Ident(s) => out.push_str(s),
             Kind::Member(m) => {
@@ -50,7 +51,7 @@ impl Writer<'_> {
                 let _ = write!(out, "{b}");
             }
             Kind::Const(v) => v.write_wgsl(out),
-            Kind::Binary(op, a, b) => {
+            Kind::Binary(op, x, y) => {
                 let p = op.precedence();
                 // WGSL's grammar: comparisons do not chain, and `&` / `|` take unary operands
                 // (`a < b | c` is rejected by parsers that follow it, Tint and wesl; naga takes
@@ -64,37 +65,37 @@ impl Writer<'_> {
                 if paren {
                     out.push('(');
                 }
-                self.write_prec(a, tight, out);
+                self.write_prec(arena, x, tight, out);
                 out.push(' ');
                 out.push_str(op.symbol());
                 out.push(' ');
                 // Left-associative: a right operand of equal precedence needs parentheses.
-                self.write_prec(b, tight.max(p + 1), out);
+                self.write_prec(arena, y, tight.max(p + 1), out);
                 if paren {
                     out.push(')');
                 }
             }
-            Kind::Neg(a) => {
+            Kind::Neg(x) => {
                 out.push('-');
-                self.write_prec(a, 6, out);
+                self.write_prec(arena, x, 6, out);
             }
-            Kind::Not(a) => {
+            Kind::Not(x) => {
                 out.push('!');
-                self.write_prec(a, 6, out);
+                self.write_prec(arena, x, 6, out);
             }
-            Kind::Call(name, args) => self.write_call(name, args, out),
-            Kind::Helper(h, args) => self.write_call(h.name, args, out),
+            Kind::Call(name, args) => self.write_call(arena, name, arena.args(*args), out),
+            Kind::Helper(h, args) => self.write_call(arena, h.name, arena.args(*args), out),
             Kind::Construct(ty, args) => {
                 ty.write_wgsl(out);
-                self.write_arguments(args, out);
+                self.write_arguments(arena, arena.args(*args), out);
             }
-            Kind::Swizzle(a, c) => {
-                self.write_prec(a, 7, out);
+            Kind::Swizzle(x, c) => {
+                self.write_prec(arena, x, 7, out);
                 out.push('.');
                 out.push_str(c.as_str());
             }
-            Kind::Index(a, i) => {
-                self.write_prec(a, 7, out);
+            Kind::Index(x, i) => {
+                self.write_prec(arena, x, 7, out);
                 let _ = write!(out, "[{i}]");
             }
             Kind::Snippet(s, args) => {
@@ -106,7 +107,7 @@ impl Writer<'_> {
                     match p {
                         Piece::Text(t) => out.push_str(t),
                         // Arguments are atomic or parenthesized.
-                        Piece::Arg(i) => self.write_prec(&args[*i], 7, out),
+                        Piece::Arg(i) => self.write_prec(arena, &arena.args(*args)[*i], 7, out),
                     }
                 }
                 if min > 0 {
@@ -117,18 +118,18 @@ impl Writer<'_> {
         }
     }
 
-    fn write_call(&self, name: &str, args: &[Expr], out: &mut String) {
+    fn write_call(&self, arena: &Arena, name: &str, args: &[Expr], out: &mut String) {
         out.push_str(name);
-        self.write_arguments(args, out);
+        self.write_arguments(arena, args, out);
     }
 
-    fn write_arguments(&self, args: &[Expr], out: &mut String) {
+    fn write_arguments(&self, arena: &Arena, args: &[Expr], out: &mut String) {
         out.push('(');
         for (i, a) in args.iter().enumerate() {
             if i > 0 {
                 out.push_str(", ");
             }
-            self.write_prec(a, 0, out);
+            self.write_prec(arena, a, 0, out);
         }
         out.push(')');
     }

@@ -1,0 +1,154 @@
+//! Where expression nodes live: one arena per thread, in the style of naga's IR arenas. An
+//! [`Expr`] is a small handle into it (an index, its type and marks), so building a node is a
+//! push rather than an allocation, and a module's nodes are dropped together when its emission
+//! ends. Emission builds a few hundred to a few hundred thousand nodes and keeps every one until
+//! the module is written; before the arena, one allocation and one free per node were about a
+//! third of emit's instructions (callgrind, `gltf_pbr`).
+//!
+//! A [`Scope`] (opened by emission) gives the nodes built inside it back when it closes. A
+//! handle that outlives its scope is caught: every node records the arena's epoch when it was
+//! built, the epoch moves on at each close, and reading a handle whose epoch is not its node's
+//! panics with a message, rather than reading another module's node.
+
+use super::{Expr, Kind};
+use std::cell::RefCell;
+
+/// A node as the arena stores it: what its handle does not carry.
+#[derive(Debug)]
+pub(crate) struct Node {
+    pub kind: Kind,
+    epoch: u16,
+}
+
+impl Node {
+    /// A misuse ([`Kind::Invalid`]), one of the marks an [`Expr`] carries for its tree.
+    pub(crate) const INVALID: u8 = 1;
+    /// A read of a cost counter ([`crate::builder::cost`]).
+    pub(crate) const READS_COUNTER: u8 = 2;
+    /// A call of a module-scope [`crate::builder::snippet::Helper`].
+    pub(crate) const CALLS_HELPER: u8 = 4;
+}
+
+/// The arguments of a call, a helper call, a constructor or a snippet: a run of handles in the
+/// arena's argument list.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Args {
+    start: u32,
+    len: u32,
+}
+
+impl Args {
+    pub fn len(self) -> usize {
+        self.len as usize
+    }
+}
+
+pub(crate) struct Arena {
+    nodes: Vec<Node>,
+    args: Vec<Expr>,
+    epoch: u16,
+    open_scopes: u32,
+}
+
+thread_local! {
+    static ARENA: RefCell<Arena> = const {
+        RefCell::new(Arena { nodes: Vec::new(), args: Vec::new(), epoch: 0, open_scopes: 0 })
+    };
+}
+
+/// Nodes beyond this many are given back to the allocator when the last scope closes: a
+/// process that once emitted a 100,000-node graph does not keep its nodes' memory.
+const KEPT_CAPACITY: usize = 1 << 16;
+
+impl Arena {
+    /// The node behind `e`.
+    pub fn node(&self, e: &Expr) -> &Node {
+        match self.nodes.get(e.index as usize) {
+            Some(node) if node.epoch == e.epoch => node,
+            _ => stale(),
+        }
+    }
+    pub fn kind(&self, e: &Expr) -> &Kind {
+        &self.node(e).kind
+    }
+    pub fn args(&self, args: Args) -> &[Expr] {
+        &self.args[args.start as usize..][..args.len as usize]
+    }
+}
+
+#[cold]
+fn stale() -> ! {
+    panic!(
+        "a shader expression was used after the emission that built it ended \
+         (an `Expr` belongs to the module being emitted)"
+    )
+}
+
+/// Runs `f` with the arena borrowed for reading. `f` must not build expressions.
+pub(crate) fn read<R>(f: impl FnOnce(&Arena) -> R) -> R {
+    ARENA.with(|a| f(&a.borrow()))
+}
+
+/// Stores `kind`; the caller makes the handle from the returned index and epoch.
+pub(crate) fn push(kind: Kind) -> (u32, u16) {
+    ARENA.with(|a| {
+        let mut a = a.borrow_mut();
+        let index = u32::try_from(a.nodes.len()).expect("fewer than 2^32 expression nodes");
+        let epoch = a.epoch;
+        a.nodes.push(Node { kind, epoch });
+        (index, epoch)
+    })
+}
+
+/// Stores a run of arguments.
+pub(crate) fn push_args(args: impl IntoIterator<Item = Expr>) -> Args {
+    ARENA.with(|a| {
+        let mut a = a.borrow_mut();
+        let start = a.args.len();
+        a.args.extend(args);
+        let len = a.args.len() - start;
+        Args {
+            start: u32::try_from(start).expect("fewer than 2^32 arguments"),
+            len: len as u32,
+        }
+    })
+}
+
+/// While alive, the nodes built are the scope's; closing it drops them.
+pub(crate) struct Scope {
+    nodes: usize,
+    args: usize,
+}
+
+impl Scope {
+    pub fn open() -> Scope {
+        ARENA.with(|a| {
+            let mut a = a.borrow_mut();
+            a.open_scopes += 1;
+            Scope {
+                nodes: a.nodes.len(),
+                args: a.args.len(),
+            }
+        })
+    }
+}
+
+impl Drop for Scope {
+    fn drop(&mut self) {
+        ARENA.with(|a| {
+            // Unwinding out of a read: the arena is left as it is rather than a second panic.
+            let Ok(mut a) = a.try_borrow_mut() else {
+                return;
+            };
+            a.open_scopes -= 1;
+            a.epoch = a.epoch.wrapping_add(1);
+            // Dropping a node touches no other node (names and snippets are `Rc`s).
+            a.nodes.truncate(self.nodes);
+            a.args.truncate(self.args);
+            if a.open_scopes == 0 && a.nodes.capacity() > KEPT_CAPACITY {
+                a.nodes.shrink_to(KEPT_CAPACITY);
+                a.args.shrink_to(KEPT_CAPACITY);
+            }
+        });
+    }
+}
