@@ -4,9 +4,11 @@
 //! are impossible by construction, not by convention.
 
 use crate::ident::sanitize;
-use rustc_hash::FxHashSet;
+use hashbrown::HashTable;
+use rustc_hash::{FxHashSet, FxHasher};
 #[cfg(test)]
 use std::collections::HashSet;
+use std::hash::Hasher;
 use std::rc::Rc;
 
 /// Words WGSL reserves or that the module declares at module scope.
@@ -69,24 +71,51 @@ pub struct ValueId(pub(crate) u32);
 
 /// The identifier table of one module.
 ///
-/// A name is built once, in a reused buffer, and stored once: the value table and the set of
-/// taken names share it (`Rc<str>`), so binding a value costs one allocation.
-#[derive(Debug, Default)]
+/// Names are written back to back into one string and found again through a hash table of
+/// their indices, so handing out a name allocates nothing of its own (a module takes a few
+/// names per node; before, each was a shared string of its own).
+#[derive(Default)]
 pub(crate) struct Names {
-    values: Vec<Rc<str>>,
-    /// Names handed out. [`RESERVED`] is checked beside it rather than copied in, so that the
-    /// table holds only what this module took.
-    taken: FxHashSet<Rc<str>>,
+    /// Every name handed out, back to back.
+    text: String,
+    /// Where each name is in `text`, and its hash.
+    spans: Vec<NameSpan>,
+    /// The name of each value (an index into `spans`).
+    values: Vec<u32>,
+    /// The names taken now (indices into `spans`). [`RESERVED`] is checked beside it rather
+    /// than copied in, so that the table holds only what this module took.
+    taken: HashTable<u32>,
     /// Names taken inside the open [`Names::scoped`] calls, freed as each one closes.
-    scope_log: Vec<Rc<str>>,
+    scope_log: Vec<u32>,
     open_scopes: usize,
-    buffer: String,
+}
+
+#[derive(Clone, Copy)]
+struct NameSpan {
+    start: u32,
+    end: u32,
+    hash: u64,
+}
+
+impl std::fmt::Debug for Names {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Names")
+            .field("values", &self.values.len())
+            .field("taken", &self.taken.len())
+            .finish()
+    }
 }
 
 /// [`RESERVED`] and [`BUILTIN_FUNCTIONS`]: the words no handed-out name may be, as one set
 /// built once per process.
 static UNAVAILABLE: std::sync::LazyLock<FxHashSet<&'static str>> =
     std::sync::LazyLock::new(|| RESERVED.iter().chain(BUILTIN_FUNCTIONS).copied().collect());
+
+fn hash_name(name: &str) -> u64 {
+    let mut h = FxHasher::default();
+    h.write(name.as_bytes());
+    h.finish()
+}
 
 impl Names {
     pub fn new() -> Self {
@@ -96,54 +125,70 @@ impl Names {
     /// A table with room for about `n` names.
     pub fn with_capacity(n: usize) -> Self {
         Names {
+            text: String::with_capacity(n * 12),
+            spans: Vec::with_capacity(n),
             values: Vec::with_capacity(n),
-            taken: FxHashSet::with_capacity_and_hasher(n, Default::default()),
+            taken: HashTable::with_capacity(n),
             ..Names::default()
         }
+    }
+
+    fn name(&self, k: u32) -> &str {
+        let span = self.spans[k as usize];
+        &self.text[span.start as usize..span.end as usize]
     }
 
     /// A fresh identifier `prefix_hint` (or `hint` without a prefix), suffixed `_2`, `_3` .. when
     /// taken.
     pub fn fresh(&mut self, prefix: &str, hint: &str) -> String {
-        self.take(prefix, hint).to_string()
+        let k = self.take(prefix, hint);
+        self.name(k).to_string()
     }
 
-    fn is_free(&self, name: &str) -> bool {
-        !self.taken.contains(name) && !UNAVAILABLE.contains(name)
+    /// Whether the name at `text[start..]` may be handed out, and its hash.
+    fn is_free(&self, start: usize) -> (bool, u64) {
+        let name = &self.text[start..];
+        let hash = hash_name(name);
+        let taken = self.taken.find(hash, |&k| self.name(k) == name).is_some();
+        (!taken && !UNAVAILABLE.contains(name), hash)
     }
 
-    /// [`Names::fresh`], stored: the returned name is the one in the taken set.
-    fn take(&mut self, prefix: &str, hint: &str) -> Rc<str> {
-        let mut name = std::mem::take(&mut self.buffer);
-        name.clear();
+    /// [`Names::fresh`], stored: the index of the name in the table.
+    fn take(&mut self, prefix: &str, hint: &str) -> u32 {
+        let start = self.text.len();
         if !prefix.is_empty() {
             // Every node output is named here (`n<k>_<port>`): no formatting machinery.
-            name.push_str(prefix);
-            name.push('_');
+            self.text.push_str(prefix);
+            self.text.push('_');
         }
-        name.push_str(&sanitize(hint));
-        if !self.is_free(&name) {
+        self.text.push_str(&sanitize(hint));
+        let (mut free, mut hash) = self.is_free(start);
+        if !free {
             // Builtin functions (`dot`, `select`...) never match: every node name has a prefix,
             // and core's own unprefixed names are checked against the few it uses.
-            let base = name.len();
+            let base = self.text.len();
             let mut k = 2usize;
-            loop {
-                name.truncate(base);
-                name.push('_');
-                push_decimal(&mut name, k);
-                if self.is_free(&name) {
-                    break;
-                }
+            while !free {
+                self.text.truncate(base);
+                self.text.push('_');
+                push_decimal(&mut self.text, k);
+                (free, hash) = self.is_free(start);
                 k += 1;
             }
         }
-        let taken: Rc<str> = Rc::from(name.as_str());
-        self.buffer = name;
-        self.taken.insert(taken.clone());
+        let index = u32::try_from(self.spans.len()).expect("fewer than 2^32 names");
+        self.spans.push(NameSpan {
+            start: start as u32,
+            end: u32::try_from(self.text.len()).expect("names shorter than 4 GiB"),
+            hash,
+        });
+        let spans = &self.spans;
+        self.taken
+            .insert_unique(hash, index, |&k| spans[k as usize].hash);
         if self.open_scopes > 0 {
-            self.scope_log.push(taken.clone());
+            self.scope_log.push(index);
         }
-        taken
+        index
     }
 
     /// A statement-bound value named [`Names::fresh`].
@@ -162,26 +207,29 @@ impl Names {
         self.open_scopes += 1;
         let r = f(self);
         self.open_scopes -= 1;
-        for name in self.scope_log.drain(mark..) {
-            self.taken.remove(&name);
+        for k in self.scope_log.drain(mark..) {
+            let hash = self.spans[k as usize].hash;
+            if let Ok(entry) = self.taken.find_entry(hash, |&t| t == k) {
+                entry.remove();
+            }
         }
         r
     }
 
     pub fn get(&self, id: ValueId) -> &str {
-        &self.values[id.0 as usize]
+        self.name(self.values[id.0 as usize])
     }
 
-    /// [`Names::get`], shared rather than copied.
+    /// [`Names::get`] as a string of its own, to be shared.
     pub fn get_shared(&self, id: ValueId) -> Rc<str> {
-        self.values[id.0 as usize].clone()
+        Rc::from(self.get(id))
     }
 
     /// Gives value `id` a module-wide name of its own (a value carried between the parts of a
     /// split body becomes a module-scope variable: its stage-local name could be taken by the
     /// other stage).
     pub fn rename_module_wide(&mut self, id: ValueId) {
-        let old = self.values[id.0 as usize].clone();
+        let old = self.get(id).to_string();
         let name = self.take("carried", &old);
         self.values[id.0 as usize] = name;
     }
