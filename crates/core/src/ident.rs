@@ -6,12 +6,16 @@
 /// digits and single underscores, not starting with a digit or underscore.
 pub fn is_safe_suffix(s: &str) -> bool {
     let bytes = s.as_bytes();
+    // One pass (every emitted name is checked): the alphabet, and no `__`.
+    let mut previous = b'_';
     !bytes.is_empty()
         && bytes[0].is_ascii_lowercase()
-        && bytes
-            .iter()
-            .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || *b == b'_')
-        && !s.contains("__")
+        && bytes.iter().all(|&b| {
+            let ok =
+                b.is_ascii_lowercase() || b.is_ascii_digit() || (b == b'_' && previous != b'_');
+            previous = b;
+            ok
+        })
 }
 
 /// Maps any text onto the safe alphabet (used only for names declared by node code, as a
@@ -61,5 +65,8 @@ mod tests {
         }
         assert!(!is_safe_suffix("a b"));
         assert!(!is_safe_suffix("_a"));
+        assert!(!is_safe_suffix("a__b"));
+        assert!(!is_safe_suffix("n1__"));
+        assert!(is_safe_suffix("n1_out_2"));
     }
 }

@@ -262,6 +262,16 @@ pub fn float_literal(x: f32) -> String {
 /// [`float_literal`], appended to `out`.
 pub fn write_float_literal(out: &mut String, x: f32) {
     use std::fmt::Write;
+    // Whole numbers (most literals: 0, 1, 2, light counts) as `{:?}` writes them, without the
+    // shortest-digits search: below 2^24 an f32 is exact, and `{:?}` writes `-0.0`, `3.0`.
+    if x.fract() == 0.0 && x.abs() < 16_777_216.0 {
+        if x.is_sign_negative() {
+            out.push('-');
+        }
+        crate::builder::names::push_decimal(out, x.abs() as usize);
+        out.push_str(".0");
+        return;
+    }
     let start = out.len();
     let _ = write!(out, "{x:?}");
     // `{:?}` writes `1.0`, `1e-20`, `inf`, `NaN`: only a bare integer lacks a float marker
@@ -376,6 +386,46 @@ mod tests {
     fn names_round_trip() {
         for t in ValueType::ALL {
             assert_eq!(ValueType::from_name(t.name()), Some(t));
+        }
+    }
+
+    /// The whole-number shortcut writes what `{:?}` writes, at the edges too.
+    #[test]
+    fn float_literals_match_the_debug_form() {
+        let debug = |x: f32| {
+            let d = format!("{x:?}");
+            if d.contains(['.', 'e', 'i', 'N']) {
+                d
+            } else {
+                d + ".0"
+            }
+        };
+        let edges = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            3.0,
+            1e-20,
+            1e7,
+            16_777_215.0,
+            16_777_216.0,
+            -16_777_215.0,
+            1e16,
+            3e38,
+            f32::INFINITY,
+            f32::NAN,
+            0.1,
+            123456.5,
+        ];
+        for x in edges
+            .into_iter()
+            .chain((-3000..3000).map(|k| k as f32 * 7.0))
+        {
+            let mut out = String::new();
+            write_float_literal(&mut out, x);
+            assert_eq!(out, debug(x), "{x}");
         }
     }
 }

@@ -323,13 +323,7 @@ impl Expr {
     }
     /// The `f32` behind a splat (`vec3<f32>(x)`), which WGSL arithmetic takes as is.
     fn splatted_scalar(&self) -> Option<Expr> {
-        arena::read(|a| match a.kind(self) {
-            Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
-                let arg = &a.args(*args)[0];
-                (arg.ty() == Ty::F32).then(|| arg.clone())
-            }
-            _ => None,
-        })
+        arena::read(|a| splatted_scalar_in(a, self))
     }
     /// Whether writing the expression twice costs nothing: local names and literals (a field of
     /// a struct or a uniform is a load per use).
@@ -374,39 +368,12 @@ impl Expr {
                 ta,
             );
         };
-        // Constant folding: literal operands, and identities that keep the result type.
-        if let (Some(x), Some(y)) = (a.literal(), b.literal()) {
-            let folded = match op {
-                BinOp::Add => Some(x + y),
-                BinOp::Sub => Some(x - y),
-                BinOp::Mul => Some(x * y),
-                BinOp::Div if y != 0.0 => Some(x / y),
-                _ => None,
-            };
-            if let Some(v) = folded.filter(|v| v.is_finite()) {
-                return Expr::f32(v);
-            }
+        // Constant folding, identities and splats, with both operands read at once.
+        match arena::read(|arena| fold_binary(arena, op, a, b, ty)) {
+            Folded::Literal(v) => Expr::f32(v),
+            Folded::Operand(e) => e,
+            Folded::Binary(x, y) => Expr::new(Kind::Binary(op, x, y), ty),
         }
-        let keeps = |e: &Expr| e.ty() == ty;
-        match op {
-            BinOp::Mul if b.is_constant(1.0) && keeps(a) => return a.clone(),
-            BinOp::Mul if a.is_constant(1.0) && keeps(b) => return b.clone(),
-            BinOp::Div if b.is_constant(1.0) && keeps(a) => return a.clone(),
-            BinOp::Add if b.is_constant(0.0) && keeps(a) => return a.clone(),
-            BinOp::Add if a.is_constant(0.0) && keeps(b) => return b.clone(),
-            BinOp::Sub if b.is_constant(0.0) && keeps(a) => return a.clone(),
-            _ => {}
-        }
-        // A splat next to a vector of its type stays scalar: WGSL takes `vecN op f32`.
-        if matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div) {
-            if let (Some(s), true) = (a.splatted_scalar(), tb == ty && tb.is_float_vector()) {
-                return Expr::new(Kind::Binary(op, s, b.clone()), ty);
-            }
-            if let (Some(s), true) = (b.splatted_scalar(), ta == ty && ta.is_float_vector()) {
-                return Expr::new(Kind::Binary(op, a.clone(), s), ty);
-            }
-        }
-        Expr::new(Kind::Binary(op, a.clone(), b.clone()), ty)
     }
 
     /// A builtin function call whose result type is `ty`.
@@ -723,6 +690,76 @@ fn visit_in(a: &arena::Arena, e: &Expr, f: &mut dyn FnMut(&Kind)) {
         | Kind::Construct(_, args)
         | Kind::Snippet(_, args) => a.args(*args).iter().for_each(|x| visit_in(a, x, f)),
         _ => {}
+    }
+}
+
+/// What [`Expr::binary`] builds once its operands are read.
+enum Folded {
+    Literal(f32),
+    /// One operand is the result (an identity: `x * 1`, `x + 0`..).
+    Operand(Expr),
+    Binary(Expr, Expr),
+}
+
+/// Constant folding: literal operands, and identities that keep the result type `ty`; a splat
+/// next to a vector of its type stays scalar (WGSL takes `vecN op f32`).
+fn fold_binary(arena: &arena::Arena, op: BinOp, a: &Expr, b: &Expr, ty: Ty) -> Folded {
+    let literal = |e: &Expr| match arena.kind(e) {
+        Kind::Float(x) => Some(*x),
+        _ => None,
+    };
+    if let (Some(x), Some(y)) = (literal(a), literal(b)) {
+        let folded = match op {
+            BinOp::Add => Some(x + y),
+            BinOp::Sub => Some(x - y),
+            BinOp::Mul => Some(x * y),
+            BinOp::Div if y != 0.0 => Some(x / y),
+            _ => None,
+        };
+        if let Some(v) = folded.filter(|v| v.is_finite()) {
+            return Folded::Literal(v);
+        }
+    }
+    let keeps = |e: &Expr| e.ty() == ty;
+    let constant = |e: &Expr, x: f32| is_constant_in(arena, e, x);
+    let identity = match op {
+        BinOp::Mul if keeps(a) && constant(b, 1.0) => Some(a),
+        BinOp::Mul if keeps(b) && constant(a, 1.0) => Some(b),
+        BinOp::Div if keeps(a) && constant(b, 1.0) => Some(a),
+        BinOp::Add if keeps(a) && constant(b, 0.0) => Some(a),
+        BinOp::Add if keeps(b) && constant(a, 0.0) => Some(b),
+        BinOp::Sub if keeps(a) && constant(b, 0.0) => Some(a),
+        _ => None,
+    };
+    if let Some(e) = identity {
+        return Folded::Operand(e.clone());
+    }
+    let (ta, tb) = (a.ty(), b.ty());
+    if matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div) {
+        if tb == ty
+            && tb.is_float_vector()
+            && let Some(s) = splatted_scalar_in(arena, a)
+        {
+            return Folded::Binary(s, b.clone());
+        }
+        if ta == ty
+            && ta.is_float_vector()
+            && let Some(s) = splatted_scalar_in(arena, b)
+        {
+            return Folded::Binary(a.clone(), s);
+        }
+    }
+    Folded::Binary(a.clone(), b.clone())
+}
+
+/// The `f32` behind a splat (`vec3<f32>(x)`), which WGSL arithmetic takes as is.
+fn splatted_scalar_in(arena: &arena::Arena, e: &Expr) -> Option<Expr> {
+    match arena.kind(e) {
+        Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
+            let arg = &arena.args(*args)[0];
+            (arg.ty() == Ty::F32).then(|| arg.clone())
+        }
+        _ => None,
     }
 }
 

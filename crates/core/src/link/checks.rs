@@ -23,8 +23,9 @@ fn unknown(name: &str, known: &[&str]) -> Option<(String, Option<String>)> {
 }
 
 /// Input `port` of `node` (kind `kind`) is one of `known`.
+/// `node` is called only to report an error: this runs for every port of every node.
 pub(crate) fn check_input(
-    node: &NodeAt,
+    node: impl FnOnce() -> NodeAt,
     kind: &str,
     port: &str,
     known: &[&str],
@@ -32,7 +33,7 @@ pub(crate) fn check_input(
     match unknown(port, known) {
         None => Ok(()),
         Some((known, suggestion)) => Err(GraphError::UnknownInput {
-            node: node.clone(),
+            node: node(),
             kind: kind.to_string(),
             port: port.to_string(),
             known,
@@ -42,8 +43,9 @@ pub(crate) fn check_input(
 }
 
 /// Parameter `param` of `node` (kind `kind`) is one of `known`.
+/// `node` is called only to report an error.
 pub(crate) fn check_param(
-    node: &NodeAt,
+    node: impl FnOnce() -> NodeAt,
     kind: &str,
     param: &str,
     known: &[&str],
@@ -53,7 +55,7 @@ pub(crate) fn check_param(
         Some(u) => u,
     };
     Err(GraphError::UnknownParam {
-        node: node.clone(),
+        node: node(),
         kind: kind.to_string(),
         param: param.to_string(),
         known,

@@ -122,7 +122,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
                 signature.inputs.iter().map(|i| i.name),
             );
             for port in gn.inputs.keys() {
-                check_input(&at(graph, index), gn.node.kind(), port, &known)?;
+                check_input(|| at(graph, index), gn.node.kind(), port, &known)?;
             }
             let mut out = Vec::new();
             for spec in &signature.inputs {
@@ -208,6 +208,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
         } = instance[index]
             .take()
             .expect("visited nodes are instantiated");
+        let base = base.as_ref().unwrap_or(&signature);
         diagnostics.extend(note);
         let gn = &graph.nodes[index];
         let mut feeds = Vec::with_capacity(signature.inputs.len());
@@ -268,7 +269,7 @@ pub fn link_in(graph: &Graph, scene: &Scene) -> Result<Linked, GraphError> {
             signature.params.iter().map(|p| p.name),
         );
         for name in gn.params.keys() {
-            check_param(&at(graph, index), node.kind(), name, &known)?;
+            check_param(|| at(graph, index), node.kind(), name, &known)?;
         }
         let mut params = Vec::with_capacity(signature.params.len());
         let mut constant = Vec::with_capacity(signature.params.len());
@@ -386,7 +387,8 @@ type ChildrenOf<'a> = dyn Fn(usize, &Signature, &Signature) -> Result<Vec<usize>
 struct Instance {
     node: Arc<dyn Node>,
     signature: Signature,
-    base: Signature,
+    /// The signature before specialization, where it differs (most nodes keep theirs).
+    base: Option<Signature>,
     note: Option<Diagnostic>,
 }
 
@@ -423,22 +425,28 @@ fn push(
     let original = &graph.nodes[index].node;
     let base = original.signature();
     let cx = scene_notes::context(graph, scene, index, &base);
-    let (node, signature, note): (Arc<dyn Node>, Signature, _) = match original.specialize_in(&cx) {
+    let instance_of = match original.specialize_in(&cx) {
         Some(special) => {
             let node: Arc<dyn Node> = Arc::from(special.node);
             let signature = node.signature();
             let note = Diagnostic::new(Some(at(graph, index)), special.kind, special.reason);
-            (node, signature, Some(note))
+            Instance {
+                node,
+                signature,
+                base: Some(base),
+                note: Some(note),
+            }
         }
-        None => (original.clone(), base.clone(), None),
+        None => Instance {
+            node: original.clone(),
+            signature: base,
+            base: None,
+            note: None,
+        },
     };
-    let kids = children(index, &base, &signature)?;
-    instance[index] = Some(Instance {
-        node,
-        signature,
-        base,
-        note,
-    });
+    let base = instance_of.base.as_ref().unwrap_or(&instance_of.signature);
+    let kids = children(index, base, &instance_of.signature)?;
+    instance[index] = Some(instance_of);
     state[index] = Visit::OnStack;
     stack.push((index, kids, 0));
     Ok(())

@@ -394,7 +394,7 @@ impl<'a> Loader<'a> {
             for (node, port) in targets {
                 let kind = decl.nodes.get(node).map_or("", |n| n.kind.as_str());
                 let unknown = |known: &[&str]| {
-                    link::check_input(&NodeAt::unlocated(node), kind, port, known)
+                    link::check_input(|| NodeAt::unlocated(node), kind, port, known)
                         .map_err(|e| self.fail(ipos, MaterialErrorKind::Graph(e)))
                 };
                 match declared.get(node) {
@@ -506,7 +506,7 @@ impl<'a> Loader<'a> {
                 _ => return Err(Fail),
             };
             let known: Vec<&str> = known.iter().map(String::as_str).collect();
-            if let Err(e) = link::check_input(&NodeAt::unlocated(id), &n.kind, port, &known) {
+            if let Err(e) = link::check_input(|| NodeAt::unlocated(id), &n.kind, port, &known) {
                 result = Err(self.fail(pos, MaterialErrorKind::Graph(e)));
             }
         }
@@ -526,7 +526,7 @@ impl<'a> Loader<'a> {
         for (param, value) in &n.params.0 {
             let pos = pos_in(&["params", param.as_str()]);
             let known: Vec<&str> = sig.params.iter().map(|p| p.name).collect();
-            if let Err(e) = link::check_param(&NodeAt::unlocated(id), &n.kind, param, &known) {
+            if let Err(e) = link::check_param(|| NodeAt::unlocated(id), &n.kind, param, &known) {
                 result = Err(self.fail(pos, MaterialErrorKind::Graph(e)));
                 continue;
             }
