@@ -195,6 +195,10 @@ impl Expr {
     pub(crate) fn ident(name: &str, ty: Ty) -> Expr {
         Expr::new(Kind::Ident(name.into()), ty)
     }
+    /// [`Expr::ident`] of a name already shared (a binding's).
+    pub(crate) fn shared_ident(name: Rc<str>, ty: Ty) -> Expr {
+        Expr::new(Kind::Ident(name), ty)
+    }
     /// `record.field` of a record core declares.
     pub(crate) fn member(record: &'static str, field: &'static str, ty: Ty) -> Expr {
         let field = FieldName::Static(field);

@@ -115,13 +115,15 @@ impl Texture {
                 Ty::Vec4,
             );
         }
-        let mut args = vec![
-            Expr::ident(&self.texture, self.ty()),
-            Expr::ident(&self.sampler, Ty::Sampler),
+        let bindings = [
+            Expr::shared_ident(self.texture.clone(), self.ty()),
+            Expr::shared_ident(self.sampler.clone(), Ty::Sampler),
             coords.clone(),
         ];
-        args.extend_from_slice(extra);
-        Expr::call(name, &args, Ty::Vec4)
+        match extra {
+            [] => Expr::call(name, &bindings, Ty::Vec4),
+            _ => Expr::call(name, &[&bindings[..], extra].concat(), Ty::Vec4),
+        }
     }
     /// `textureSample`: implicit derivatives, fragment stage, uniform control flow.
     pub fn sample(&self, coords: &Expr) -> Expr {

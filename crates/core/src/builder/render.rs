@@ -21,15 +21,27 @@ pub(crate) struct Body {
 /// later statements feed earlier ones, take further passes.
 pub(crate) fn liveness(body: &Body, value_count: usize) -> Vec<bool> {
     let mut live = vec![false; value_count];
+    // Without a loop, one backward pass is the fixed point: nothing is read before it is bound.
+    let loops = body.blocks.iter().any(|(_, stmts)| has_loop(stmts));
     loop {
         let mut changed = false;
         for (_, stmts) in body.blocks.iter().rev() {
             mark_block(stmts, &mut live, &mut changed);
         }
-        if !changed {
+        if !changed || !loops {
             return live;
         }
     }
+}
+
+fn has_loop(stmts: &[Stmt]) -> bool {
+    stmts.iter().any(|s| match s {
+        Stmt::Loop(_) | Stmt::For { .. } => true,
+        Stmt::If {
+            then, otherwise, ..
+        } => has_loop(then) || has_loop(otherwise),
+        _ => false,
+    })
 }
 
 fn mark_expr(e: &Expr, live: &mut [bool], changed: &mut bool) {

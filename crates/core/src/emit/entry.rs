@@ -6,7 +6,7 @@ use super::interface::{Interface, stage_slot};
 use super::prologue::{
     VertexWorld, attribute_expr, builtin_value, fragment_world, frame, surface_fields, vertex_world,
 };
-use super::shared::{SURFACE_VAR, Shape, Shared};
+use super::shared::{PerNode, SURFACE_VAR, Shape, Shared};
 use crate::builder::expr::{Expr, Ty, ValueId};
 use crate::builder::names::Names;
 use crate::builder::render::Body;
@@ -208,7 +208,7 @@ fn node_block(
     let linked = shared.linked;
     let i = shared.interface;
     let n = &linked.nodes[k];
-    let mut b = NodeBuilder::new(names, &shared.prefixes[k], stage);
+    let mut b = NodeBuilder::new(names, shared.prefixes.get(k), stage);
     let sig = &n.signature;
     b.inputs.reserve_exact(sig.inputs.len());
     b.params.reserve_exact(sig.params.len());
@@ -322,8 +322,8 @@ fn epilogue(
 
 fn texture_handle(t: &super::interface::TextureNames) -> Texture {
     Texture {
-        texture: t.texture.as_str().into(),
-        sampler: t.sampler.as_str().into(),
+        texture: t.texture.clone(),
+        sampler: t.sampler.clone(),
         dimension: t.dimension,
     }
 }
@@ -337,16 +337,14 @@ pub(crate) enum VaryingSource {
 }
 
 /// The parameter expressions of every node (`material.<field>`, or the scene constant).
-pub(crate) fn param_exprs(linked: &Linked, i: &Interface) -> Vec<Vec<Expr>> {
-    linked
-        .nodes
-        .iter()
-        .enumerate()
-        .map(|(k, n)| {
-            let params = n.signature.params.iter().zip(&n.params).zip(&n.constant);
+pub(crate) fn param_exprs(linked: &Linked, i: &Interface) -> PerNode<Expr> {
+    PerNode::build(linked.nodes.len(), |k, exprs| {
+        let n = &linked.nodes[k];
+        let params = n.signature.params.iter().zip(&n.params).zip(&n.constant);
+        exprs.extend(
             params
                 .enumerate()
-                .map(|(p, ((spec, value), constant))| {
+                .map(move |(p, ((spec, value), constant))| {
                     let ty = match spec.ty {
                         ParamType::Value(t) => Ty::from(t),
                         ParamType::Vec4Array(n) => Ty::Vec4Array(n),
@@ -359,9 +357,8 @@ pub(crate) fn param_exprs(linked: &Linked, i: &Interface) -> Vec<Vec<Expr>> {
                         .get(&(k, p))
                         .map(|&f| &i.uniform_fields[f])
                         .expect("the interface plans a field for every non-literal parameter");
-                    Expr::ident(&format!("{MATERIAL_VAR}.{}", field.wgsl_name), ty)
-                })
-                .collect()
-        })
-        .collect()
+                    Expr::shared_member(MATERIAL_VAR, field.wgsl_name.as_str().into(), ty)
+                }),
+        );
+    })
 }

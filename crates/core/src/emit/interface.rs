@@ -16,8 +16,9 @@ use std::collections::{BTreeMap, BTreeSet};
 /// The texture and sampler binding names of one resource.
 #[derive(Debug, Clone)]
 pub(crate) struct TextureNames {
-    pub texture: String,
-    pub sampler: String,
+    /// Shared with every expression that names the binding.
+    pub texture: std::rc::Rc<str>,
+    pub sampler: std::rc::Rc<str>,
     pub dimension: TextureDimension,
 }
 
@@ -93,11 +94,18 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
 
     let mut textures = Vec::with_capacity(nodes.len());
     let mut count = 0usize;
+    let mut hint = String::new();
     for (k, n) in nodes.iter().enumerate() {
         let mut mine = Vec::new();
         for spec in &n.signature.resources {
-            let texture = names.fresh("", &format!("t{count}"));
-            let sampler = names.fresh("", &format!("{texture}_sampler"));
+            hint.clear();
+            hint.push('t');
+            crate::builder::push_decimal(&mut hint, count);
+            let texture = names.fresh("", &hint);
+            hint.clear();
+            hint.push_str(&texture);
+            hint.push_str("_sampler");
+            let sampler = names.fresh("", &hint);
             count += 1;
             let ty = match spec.texture.dimension {
                 TextureDimension::D2 => ValueType::Texture2d,
@@ -112,7 +120,7 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
                     sampler_binding: next_binding + 1,
                 },
                 wgsl_type: ty.wgsl().into(),
-                name: texture.clone(),
+                name: texture.to_string(),
                 nodes: users.clone(),
                 stages: vec![Stage::Fragment],
             });
@@ -129,8 +137,8 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
             });
             next_binding += 2;
             mine.push(TextureNames {
-                texture,
-                sampler,
+                texture: texture.into(),
+                sampler: sampler.into(),
                 dimension: spec.texture.dimension,
             });
         }

@@ -112,24 +112,16 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
     // About four names per node (outputs, and the lets of the larger nodes: 132 for
     // gltf_pbr's 33): a small material allocates a small table.
     let mut names = Names::with_capacity(linked.nodes.len() * 4);
-    let prefixes: Vec<String> = (0..linked.nodes.len()).map(node_prefix).collect();
+    let prefixes = shared::Prefixes::new(linked.nodes.len());
     // Output ports first: `n<topological index>_<port>`, the names a reader of the WGSL sees.
-    let outputs: Vec<Vec<Option<ValueId>>> = linked
-        .nodes
-        .iter()
-        .zip(&prefixes)
-        .map(|(n, prefix)| {
-            let sig = &n.signature;
-            sig.outputs
-                .iter()
-                .map(|o| {
-                    let resource =
-                        o.ty.is_resource() && sig.resources.iter().any(|r| r.name == o.name);
-                    (!resource).then(|| names.value(prefix, o.name))
-                })
-                .collect()
-        })
-        .collect();
+    let outputs = shared::PerNode::build(linked.nodes.len(), |k, values| {
+        let sig = &linked.nodes[k].signature;
+        let prefix = prefixes.get(k);
+        values.extend(sig.outputs.iter().map(|o| {
+            let resource = o.ty.is_resource() && sig.resources.iter().any(|r| r.name == o.name);
+            (!resource).then(|| names.value(prefix, o.name))
+        }));
+    });
     let interface = interface::plan(linked, &mut names)?;
     let shared = Shared {
         linked,
@@ -465,8 +457,7 @@ fn emit_functions(
     })
 }
 
-/// The host's header line and a blank line, when it wants one.
-/// `n<k>`: the prefix of node `k`'s names.
+/// `n<k>`: the prefix of node `k`'s names (as [`shared::Prefixes`] holds them).
 fn node_prefix(k: usize) -> String {
     let mut prefix = String::with_capacity(8);
     prefix.push('n');
@@ -474,6 +465,7 @@ fn node_prefix(k: usize) -> String {
     prefix
 }
 
+/// The host's header line and a blank line, when it wants one.
 fn write_header(w: &mut String, host: &HostInterface) {
     if let Some(header) = host.header {
         w.push_str(header);
@@ -522,7 +514,7 @@ fn surface_readers(linked: &Linked, stage: Option<Stage>) -> BTreeMap<&'static s
 fn varyings(
     linked: &Linked,
     i: &interface::Interface,
-    outputs: &[Vec<Option<ValueId>>],
+    outputs: &shared::PerNode<Option<ValueId>>,
     names: &Names,
 ) -> Vec<(Varying, VaryingSource)> {
     let mut list: Vec<(String, ValueType, VaryingSource)> = Vec::new();
