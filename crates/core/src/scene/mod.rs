@@ -140,8 +140,16 @@ impl Scene {
     /// The constant declared for parameter `param` of node `id`: `node.param`, or `node`
     /// alone for a node's only parameter (a material `uniforms:` entry).
     pub fn constant(&self, id: &str, param: &str, only_param: bool) -> Option<&Constant> {
+        // Asked for every parameter of every live node: most scenes declare no constant.
+        if self.constants.is_empty() {
+            return None;
+        }
+        let mut key = String::with_capacity(id.len() + 1 + param.len());
+        key.push_str(id);
+        key.push('.');
+        key.push_str(param);
         self.constants
-            .get(&format!("{id}.{param}"))
+            .get(&key)
             .or_else(|| only_param.then(|| self.constants.get(id)).flatten())
     }
 
