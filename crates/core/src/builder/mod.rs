@@ -508,7 +508,7 @@ impl<'a> NodeBuilder<'a> {
         if v.is_unit() {
             return v;
         }
-        let v = self.bind(&format!("{hint}_raw"), v);
+        let v = self.bind(&[hint, "_raw"].concat(), v);
         let n = &v * v.dot(&v).max(&Expr::f32(1e-30)).inverse_sqrt();
         self.let_(hint, n.with_unit(true))
     }
@@ -520,17 +520,17 @@ impl<'a> NodeBuilder<'a> {
         if v.is_unit() {
             return v;
         }
-        let v = self.bind(&format!("{hint}_in"), v);
+        let v = self.bind(&[hint, "_in"].concat(), v);
         let m = self.let_(
-            &format!("{hint}_m"),
+            &[hint, "_m"].concat(),
             v.x().abs().max(&v.y().abs()).max(&v.z().abs()),
         );
         let ok = self.let_(
-            &format!("{hint}_ok"),
+            &[hint, "_ok"].concat(),
             m.gt(&Expr::f32(0.0)) & m.le(&Expr::f32(f32::MAX)),
         );
         let w = self.let_(
-            &format!("{hint}_w"),
+            &[hint, "_w"].concat(),
             &v / self::expr::select(&Expr::f32(1.0), &m, &ok),
         );
         let unit = &w * w.dot(&w).max(&Expr::f32(1.0)).inverse_sqrt();

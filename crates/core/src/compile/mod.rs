@@ -65,7 +65,7 @@ pub fn validate_for(
     } = emitted;
     let module = parse(&wgsl, &source_map)?;
     let info = validate_module(&module, &wgsl, &source_map)?;
-    let reflection = reflection::build(interface, &module, &info, host.as_ref())?;
+    let reflection = reflection::build(interface, linked, &module, &info, host.as_ref())?;
     let mut material = CompiledMaterial {
         name: linked.name.clone(),
         wgsl,

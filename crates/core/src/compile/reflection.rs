@@ -8,6 +8,7 @@ use super::describe;
 use crate::compiled::Host;
 use crate::emit::{InterfaceRecord, Shape};
 use crate::error::{CompileError, NagaError, NagaSource};
+use crate::link::Linked;
 use crate::reflect::{
     BlockLayout, MATERIAL_STRUCT, OutputInfo, OutputSlot, Reflection, UniformField,
 };
@@ -16,6 +17,7 @@ use crate::reflect::{
 /// names (which need the whole compiled material) are the host's, added by the caller.
 pub(crate) fn build(
     interface: InterfaceRecord,
+    linked: &Linked,
     module: &naga::Module,
     info: &naga::valid::ModuleInfo,
     host: &dyn Host,
@@ -24,6 +26,7 @@ pub(crate) fn build(
         vertex_entry,
         fragment_entry,
         mut bindings,
+        texture_owners,
         material_block,
         uniform_fields,
         vertex_attributes,
@@ -36,8 +39,18 @@ pub(crate) fn build(
     let (uniforms, uniform_size) = if uniform_fields.is_empty() {
         (Vec::new(), 0)
     } else {
-        material_layout(module, uniform_fields)?
+        material_layout(module, uniform_fields, linked)?
     };
+    let textures = bindings.iter_mut().filter(|b| {
+        matches!(
+            b.kind,
+            crate::reflect::BindingKind::Texture { .. }
+                | crate::reflect::BindingKind::Sampler { .. }
+        )
+    });
+    for (b, owner) in textures.zip(texture_owners) {
+        b.nodes = crate::emit::texture_users(linked, owner);
+    }
     if let Some(block) = material_block {
         // Binding 0 of the material group: after the frame block, before the textures.
         let at = bindings
@@ -99,6 +112,7 @@ pub(crate) fn build(
 fn material_layout(
     module: &naga::Module,
     planned: Vec<crate::emit::PlannedField>,
+    linked: &Linked,
 ) -> Result<(Vec<UniformField>, u64), CompileError> {
     let error = |stage: &'static str, message: String, source: NagaSource| NagaError {
         stage,
@@ -140,15 +154,19 @@ fn material_layout(
         let member = by_name
             .get(f.wgsl_name.as_str())
             .ok_or_else(|| missing(format!("field `{}` of {MATERIAL_STRUCT}", f.wgsl_name)))?;
+        // Named here rather than by the emitter: the strings are the reflection's alone.
+        let node = &linked.ids[f.node].id;
+        let live = &linked.nodes[f.node];
+        let param = live.signature.params[f.param].name;
         fields.push(UniformField {
-            name: f.name,
-            node: f.node,
-            param: f.param,
+            name: format!("{node}.{param}"),
+            node: node.clone(),
+            param: param.to_string(),
             wgsl_name: f.wgsl_name,
             ty: f.ty,
             offset: u64::from(member.offset),
             size: u64::from(layouter[member.ty].size),
-            default: f.default,
+            default: live.params[f.param].clone(),
             domain: f.domain,
             scene: f.scene,
         });

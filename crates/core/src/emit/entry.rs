@@ -185,7 +185,7 @@ pub(crate) fn vertex_function_body(
     for (v, source) in varyings {
         if let VaryingSource::Node(id) = source {
             epi.effect(
-                &format!("out.{} = ", v.name),
+                &["out.", v.name.as_str(), " = "].concat(),
                 Expr::value(*id, Ty::from(v.ty)),
             );
         }
@@ -289,7 +289,7 @@ fn epilogue(
                     VaryingSource::Node(id) => Some(Expr::value(*id, Ty::from(v.ty))),
                 };
                 if let Some(value) = value {
-                    epi.effect(&format!("out.{} = ", v.name), value);
+                    epi.effect(&["out.", v.name.as_str(), " = "].concat(), value);
                 }
             }
             epi.effect("return ", Expr::ident("out", Ty::Vec4));

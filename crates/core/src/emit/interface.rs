@@ -42,8 +42,12 @@ pub(crate) struct Interface {
     /// Per node, its resources' binding names in signature order.
     pub textures: Vec<Vec<TextureNames>>,
     /// The frame block and every texture and sampler; the material block's binding joins them
-    /// once naga has sized it.
+    /// once naga has sized it. Texture and sampler bindings name no reader yet: see
+    /// `texture_owners`.
     pub bindings: Vec<Binding>,
+    /// The node owning each texture and sampler binding, in their order: the reflection lists
+    /// the readers ([`texture_users`]).
+    pub texture_owners: Vec<usize>,
     pub vertex_attributes: Vec<VertexAttribute>,
 }
 
@@ -93,6 +97,7 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
     let mut next_binding = u32::from(material_block.is_some());
 
     let mut textures = Vec::with_capacity(nodes.len());
+    let mut texture_owners = Vec::new();
     let mut count = 0usize;
     let mut hint = String::new();
     for (k, n) in nodes.iter().enumerate() {
@@ -111,7 +116,7 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
                 TextureDimension::D2 => ValueType::Texture2d,
                 TextureDimension::Cube => ValueType::TextureCube,
             };
-            let users = texture_users(linked, k);
+            texture_owners.extend([k, k]);
             bindings.push(Binding {
                 group: MATERIAL_GROUP,
                 binding: next_binding,
@@ -121,7 +126,7 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
                 },
                 wgsl_type: ty.wgsl().into(),
                 name: texture.to_string(),
-                nodes: users.clone(),
+                nodes: Vec::new(),
                 stages: vec![Stage::Fragment],
             });
             bindings.push(Binding {
@@ -132,7 +137,7 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
                 },
                 wgsl_type: "sampler".into(),
                 name: sampler.clone(),
-                nodes: users,
+                nodes: Vec::new(),
                 stages: vec![Stage::Fragment],
             });
             next_binding += 2;
@@ -165,6 +170,7 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
         material_block,
         textures,
         bindings,
+        texture_owners,
         vertex_attributes,
     })
 }
@@ -256,13 +262,12 @@ fn attributes_of(
 /// comes from; its offset and size are naga's, read when the reflection is built.
 #[derive(Debug, Clone)]
 pub(crate) struct PlannedField {
-    /// `node_id.param` as a person wrote it.
-    pub name: String,
-    pub node: String,
-    pub param: String,
+    /// The node (topological index) and its parameter (index in its signature): the
+    /// reflection names the field from them (`node_id.param`) and reads its default there.
+    pub node: usize,
+    pub param: usize,
     pub wgsl_name: String,
     pub ty: ParamType,
-    pub default: ParamValue,
     pub domain: ParamDomain,
     pub scene: Option<crate::SceneFeed>,
 }
@@ -317,6 +322,7 @@ fn uniform_fields(linked: &Linked) -> UniformPlan {
     let mut field_of = BTreeMap::new();
     let mut stages: BTreeSet<Stage> = BTreeSet::new();
     let mut users: Vec<String> = Vec::new();
+    let mut prefix = String::new();
     for (k, n) in linked.nodes.iter().enumerate() {
         let params = n.signature.params.iter().zip(&n.params).zip(&n.constant);
         for (p, ((spec, value), constant)) in params.enumerate() {
@@ -326,13 +332,14 @@ fn uniform_fields(linked: &Linked) -> UniformPlan {
             }
             let id = &linked.ids[k].id;
             field_of.insert((k, p), fields.len());
+            prefix.clear();
+            prefix.push('n');
+            crate::builder::push_decimal(&mut prefix, k);
             fields.push(PlannedField {
-                name: format!("{id}.{}", spec.name),
-                node: id.clone(),
-                param: spec.name.to_string(),
-                wgsl_name: field_names.fresh(&super::node_prefix(k), spec.name),
+                node: k,
+                param: p,
+                wgsl_name: field_names.fresh(&prefix, spec.name),
                 ty: spec.ty,
-                default: value.clone(),
                 domain: spec.domain,
                 scene: spec.scene,
             });
@@ -350,7 +357,7 @@ fn uniform_fields(linked: &Linked) -> UniformPlan {
 }
 
 /// Ids of the nodes reading the texture owned by node `owner` (the owner itself first).
-fn texture_users(linked: &Linked, owner: usize) -> Vec<String> {
+pub(crate) fn texture_users(linked: &Linked, owner: usize) -> Vec<String> {
     let mut users = vec![linked.ids[owner].id.clone()];
     for (k, n) in linked.nodes.iter().enumerate() {
         if n.feeds

@@ -38,7 +38,7 @@ use crate::signature::Stage;
 use crate::types::ValueType;
 use entry::VaryingSource;
 use function::{Function, Parameter, render_bodies, write_function};
-pub(crate) use interface::{MaterialBlock, PlannedField};
+pub(crate) use interface::{MaterialBlock, PlannedField, texture_users};
 use shared::Shared;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
@@ -61,6 +61,9 @@ pub(crate) struct InterfaceRecord {
     pub fragment_entry: String,
     /// The frame block, textures and samplers (the function shape: textures and samplers).
     pub bindings: Vec<Binding>,
+    /// The owner of each texture and sampler binding, in their order (the reflection lists
+    /// their readers).
+    pub texture_owners: Vec<usize>,
     pub material_block: Option<MaterialBlock>,
     pub uniform_fields: Vec<PlannedField>,
     pub vertex_attributes: Vec<VertexAttribute>,
@@ -180,7 +183,12 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
         .vertex_attributes
         .iter()
         .map(|a| Parameter {
-            attribute: format!("@location({}) ", a.location),
+            attribute: {
+                let mut at = String::from("@location(");
+                crate::builder::push_decimal(&mut at, a.location as usize);
+                at.push_str(") ");
+                at
+            },
             name: prologue::vertex_argument(a.attribute).to_string(),
             ty: a.ty.wgsl().to_string(),
         })
@@ -229,6 +237,7 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
         vertex_entry: VERTEX_ENTRY.into(),
         fragment_entry: FRAGMENT_ENTRY.into(),
         bindings: interface.bindings,
+        texture_owners: interface.texture_owners,
         material_block: interface.material_block,
         uniform_fields: interface.uniform_fields,
         vertex_attributes: interface.vertex_attributes,
@@ -442,6 +451,7 @@ fn emit_functions(
             .filter(|b| !matches!(b.kind, BindingKind::UniformBuffer { .. }))
             .cloned()
             .collect(),
+        texture_owners: interface.texture_owners.clone(),
         // The material values are a parameter here, not a binding.
         material_block: None,
         uniform_fields: interface.uniform_fields.clone(),
@@ -455,14 +465,6 @@ fn emit_functions(
         source_map: map,
         interface: record,
     })
-}
-
-/// `n<k>`: the prefix of node `k`'s names (as [`shared::Prefixes`] holds them).
-fn node_prefix(k: usize) -> String {
-    let mut prefix = String::with_capacity(8);
-    prefix.push('n');
-    crate::builder::push_decimal(&mut prefix, k);
-    prefix
 }
 
 /// The host's header line and a blank line, when it wants one.

@@ -198,7 +198,7 @@ pub(super) fn builtin_value(
     shared: &Shared,
 ) -> Expr {
     let shape = shared.shape;
-    let hint = format!("b_{}", builtin.name());
+    let hint = ["b_", &builtin.name()].concat();
     let frame = |field: FrameField| frame(shape, field);
     let attribute_expr = |a: Attribute, stage: Stage| attribute_expr(a, stage, shape);
     let position = world.position.clone();
@@ -224,7 +224,7 @@ pub(super) fn builtin_value(
         (Builtin::Attribute(Attribute::Tangent), Stage::Fragment) => {
             // Interpolation can shrink w between mirrored vertices; only its sign matters.
             let t = attribute_expr(Attribute::Tangent, stage);
-            let xyz = b.safe_normalize(&format!("{hint}_xyz"), t.xyz());
+            let xyz = b.safe_normalize(&[&hint, "_xyz"].concat(), t.xyz());
             let w = select(
                 &Expr::f32(-1.0),
                 &Expr::f32(1.0),
@@ -265,7 +265,7 @@ pub(super) fn builtin_value(
                 Some(LightKind::Point) => b.safe_normalize(&hint, light.xyz() - position),
                 None => {
                     // One load of the light's position for both of its uses.
-                    let light = b.let_(&format!("{hint}_light"), light);
+                    let light = b.let_(&[&hint, "_light"].concat(), light);
                     b.safe_normalize(&hint, light.xyz() - position * light.w())
                 }
             }
