@@ -9,12 +9,14 @@ use super::snippet::{Helper, Snippet};
 pub use super::ty::Ty;
 
 mod arena;
+mod fold;
 mod ops;
 mod parts;
 mod write;
 
 use crate::types::{Value, ValueType};
 pub(crate) use arena::{Args, Node, Scope};
+use fold::{Folded, fold_binary, is_constant_in, splatted_scalar_in};
 pub(crate) use parts::{Components, Element, FieldName, Member};
 use std::marker::PhantomData;
 use std::rc::Rc;
@@ -694,133 +696,5 @@ fn visit_in(a: &arena::Arena, e: &Expr, f: &mut dyn FnMut(&Kind)) {
         | Kind::Construct(_, args)
         | Kind::Snippet(_, args) => a.args(*args).iter().for_each(|x| visit_in(a, x, f)),
         _ => {}
-    }
-}
-
-/// What [`Expr::binary`] builds once its operands are read.
-enum Folded {
-    Literal(f32),
-    /// One operand is the result (an identity: `x * 1`, `x + 0`..).
-    Operand(Expr),
-    Binary(Expr, Expr),
-}
-
-/// Constant folding: literal operands, and identities that keep the result type `ty`; a splat
-/// next to a vector of its type stays scalar (WGSL takes `vecN op f32`).
-fn fold_binary(arena: &arena::Arena, op: BinOp, a: &Expr, b: &Expr, ty: Ty) -> Folded {
-    let literal = |e: &Expr| match arena.kind(e) {
-        Kind::Float(x) => Some(*x),
-        _ => None,
-    };
-    if let (Some(x), Some(y)) = (literal(a), literal(b)) {
-        let folded = match op {
-            BinOp::Add => Some(x + y),
-            BinOp::Sub => Some(x - y),
-            BinOp::Mul => Some(x * y),
-            BinOp::Div if y != 0.0 => Some(x / y),
-            _ => None,
-        };
-        if let Some(v) = folded.filter(|v| v.is_finite()) {
-            return Folded::Literal(v);
-        }
-    }
-    let keeps = |e: &Expr| e.ty() == ty;
-    let constant = |e: &Expr, x: f32| is_constant_in(arena, e, x);
-    let identity = match op {
-        BinOp::Mul if keeps(a) && constant(b, 1.0) => Some(a),
-        BinOp::Mul if keeps(b) && constant(a, 1.0) => Some(b),
-        BinOp::Div if keeps(a) && constant(b, 1.0) => Some(a),
-        BinOp::Add if keeps(a) && constant(b, 0.0) => Some(a),
-        BinOp::Add if keeps(b) && constant(a, 0.0) => Some(b),
-        BinOp::Sub if keeps(a) && constant(b, 0.0) => Some(a),
-        _ => None,
-    };
-    if let Some(e) = identity {
-        return Folded::Operand(e.clone());
-    }
-    let (ta, tb) = (a.ty(), b.ty());
-    if matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div) {
-        if tb == ty
-            && tb.is_float_vector()
-            && let Some(s) = splatted_scalar_in(arena, a)
-        {
-            return Folded::Binary(s, b.clone());
-        }
-        if ta == ty
-            && ta.is_float_vector()
-            && let Some(s) = splatted_scalar_in(arena, b)
-        {
-            return Folded::Binary(a.clone(), s);
-        }
-    }
-    Folded::Binary(a.clone(), b.clone())
-}
-
-/// The `f32` behind a splat (`vec3<f32>(x)`), which WGSL arithmetic takes as is.
-fn splatted_scalar_in(arena: &arena::Arena, e: &Expr) -> Option<Expr> {
-    match arena.kind(e) {
-        Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
-            let arg = &arena.args(*args)[0];
-            (arg.ty() == Ty::F32).then(|| arg.clone())
-        }
-        _ => None,
-    }
-}
-
-/// [`Expr::is_constant`] with the arena borrowed.
-fn is_constant_in(a: &arena::Arena, e: &Expr, x: f32) -> bool {
-    match a.kind(e) {
-        Kind::Float(v) => *v == x,
-        Kind::Const(v) => v.ty() != ValueType::Mat3 && v.to_floats().iter().all(|c| *c == x),
-        Kind::Construct(t, args) if t.is_float_vector() && args.len() == 1 => {
-            is_constant_in(a, &a.args(*args)[0], x)
-        }
-        _ => false,
-    }
-}
-
-#[cfg(test)]
-mod size_tests {
-    use super::*;
-
-    /// A handle is 16 bytes (index, type, epoch, marks); a node in the arena 56: the largest
-    /// variants (a 3x3 constant, a record field) fit in 40 bytes beside the tag.
-    #[test]
-    fn an_expression_stays_small() {
-        assert!(
-            std::mem::size_of::<Expr>() <= 16,
-            "{}",
-            std::mem::size_of::<Expr>()
-        );
-        assert!(
-            std::mem::size_of::<Kind>() <= 48,
-            "{}",
-            std::mem::size_of::<Kind>()
-        );
-        assert!(
-            std::mem::size_of::<Node>() <= 56,
-            "{}",
-            std::mem::size_of::<Node>()
-        );
-    }
-
-    /// A handle kept past the emission that built it is caught, not read as another node.
-    #[test]
-    fn a_handle_that_outlives_its_scope_panics() {
-        let kept = {
-            let _scope = Scope::open();
-            Expr::f32(2.0)
-        };
-        let _scope = Scope::open();
-        let _other = Expr::f32(3.0);
-        let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| kept.literal()));
-        assert!(read.is_err());
-        // One built before the scope opened stays readable inside and after it.
-        let outer = Expr::f32(4.0);
-        {
-            let _inner = Scope::open();
-            assert_eq!(outer.literal(), Some(4.0));
-        }
-        assert_eq!(outer.literal(), Some(4.0));
     }
 }

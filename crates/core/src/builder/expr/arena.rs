@@ -152,3 +152,49 @@ impl Drop for Scope {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A handle is 16 bytes (index, type, epoch, marks); a node in the arena 56: the largest
+    /// variants (a 3x3 constant, a record field) fit in 40 bytes beside the tag.
+    #[test]
+    fn an_expression_stays_small() {
+        assert!(
+            std::mem::size_of::<Expr>() <= 16,
+            "{}",
+            std::mem::size_of::<Expr>()
+        );
+        assert!(
+            std::mem::size_of::<Kind>() <= 48,
+            "{}",
+            std::mem::size_of::<Kind>()
+        );
+        assert!(
+            std::mem::size_of::<Node>() <= 56,
+            "{}",
+            std::mem::size_of::<Node>()
+        );
+    }
+
+    /// A handle kept past the emission that built it is caught, not read as another node.
+    #[test]
+    fn a_handle_that_outlives_its_scope_panics() {
+        let kept = {
+            let _scope = Scope::open();
+            Expr::f32(2.0)
+        };
+        let _scope = Scope::open();
+        let _other = Expr::f32(3.0);
+        let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| kept.literal()));
+        assert!(read.is_err());
+        // One built before the scope opened stays readable inside and after it.
+        let outer = Expr::f32(4.0);
+        {
+            let _inner = Scope::open();
+            assert_eq!(outer.literal(), Some(4.0));
+        }
+        assert_eq!(outer.literal(), Some(4.0));
+    }
+}
