@@ -259,6 +259,23 @@ pub fn float_literal(x: f32) -> String {
     out
 }
 
+/// Appends `k` in decimal, without the formatting machinery.
+pub(crate) fn push_decimal(out: &mut String, mut k: usize) {
+    let mut digits = [0u8; 20];
+    let mut n = 0;
+    loop {
+        digits[n] = b'0' + (k % 10) as u8;
+        n += 1;
+        k /= 10;
+        if k == 0 {
+            break;
+        }
+    }
+    for d in digits[..n].iter().rev() {
+        out.push(char::from(*d));
+    }
+}
+
 /// [`float_literal`], appended to `out`.
 pub fn write_float_literal(out: &mut String, x: f32) {
     use std::fmt::Write;
@@ -268,7 +285,7 @@ pub fn write_float_literal(out: &mut String, x: f32) {
         if x.is_sign_negative() {
             out.push('-');
         }
-        crate::builder::names::push_decimal(out, x.abs() as usize);
+        push_decimal(out, x.abs() as usize);
         out.push_str(".0");
         return;
     }

@@ -9,7 +9,6 @@
 pub mod cost;
 pub mod expr;
 pub(crate) mod names;
-pub(crate) use names::push_decimal;
 pub mod ports;
 pub(crate) mod render;
 pub mod snippet;

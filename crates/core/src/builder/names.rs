@@ -4,6 +4,7 @@
 //! are impossible by construction, not by convention.
 
 use crate::ident::sanitize;
+use crate::types::push_decimal;
 use hashbrown::HashTable;
 use rustc_hash::{FxHashSet, FxHasher};
 #[cfg(test)]
@@ -236,23 +237,6 @@ impl Names {
 
     pub fn value_count(&self) -> usize {
         self.values.len()
-    }
-}
-
-/// Appends `k` in decimal, without the formatting machinery.
-pub(crate) fn push_decimal(out: &mut String, mut k: usize) {
-    let mut digits = [0u8; 20];
-    let mut n = 0;
-    loop {
-        digits[n] = b'0' + (k % 10) as u8;
-        n += 1;
-        k /= 10;
-        if k == 0 {
-            break;
-        }
-    }
-    for d in digits[..n].iter().rev() {
-        out.push(char::from(*d));
     }
 }
 

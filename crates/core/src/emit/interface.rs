@@ -105,7 +105,7 @@ pub(crate) fn plan(linked: &Linked, names: &mut Names) -> Result<Interface, Grap
         for spec in &n.signature.resources {
             hint.clear();
             hint.push('t');
-            crate::builder::push_decimal(&mut hint, count);
+            crate::types::push_decimal(&mut hint, count);
             let texture = names.fresh("", &hint);
             hint.clear();
             hint.push_str(&texture);
@@ -334,7 +334,7 @@ fn uniform_fields(linked: &Linked) -> UniformPlan {
             field_of.insert((k, p), fields.len());
             prefix.clear();
             prefix.push('n');
-            crate::builder::push_decimal(&mut prefix, k);
+            crate::types::push_decimal(&mut prefix, k);
             fields.push(PlannedField {
                 node: k,
                 param: p,

@@ -185,7 +185,7 @@ pub fn emit_for(linked: &Linked, host: &HostInterface) -> Result<Emitted, GraphE
         .map(|a| Parameter {
             attribute: {
                 let mut at = String::from("@location(");
-                crate::builder::push_decimal(&mut at, a.location as usize);
+                crate::types::push_decimal(&mut at, a.location as usize);
                 at.push_str(") ");
                 at
             },

@@ -66,7 +66,7 @@ impl Prefixes {
         let mut ends = Vec::with_capacity(nodes);
         for k in 0..nodes {
             text.push('n');
-            crate::builder::push_decimal(&mut text, k);
+            crate::types::push_decimal(&mut text, k);
             ends.push(text.len() as u32);
         }
         Prefixes { text, ends }
