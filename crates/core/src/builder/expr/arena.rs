@@ -2,13 +2,14 @@
 //! [`Expr`] is a small handle into it (an index, its type and marks), so building a node is a
 //! push rather than an allocation, and a module's nodes are dropped together when its emission
 //! ends. Emission builds a few hundred to a few hundred thousand nodes and keeps every one until
-//! the module is written; before the arena, one allocation and one free per node were about a
-//! third of emit's instructions (callgrind, `gltf_pbr`).
+//! the module is written. Before the arena each node was an `Rc` of its own, and moving to it
+//! cut emit's instructions by 6-19% per example material (callgrind, system allocator).
 //!
 //! A [`Scope`] (opened by emission) gives the nodes built inside it back when it closes. A
 //! handle that outlives its scope is caught: every node records the arena's epoch when it was
 //! built, the epoch moves on at each close, and reading a handle whose epoch is not its node's
-//! panics with a message, rather than reading another module's node.
+//! panics with a message, rather than reading another module's node. The epoch is 16 bits, so
+//! a handle kept across exactly 65,536 emissions would go unnoticed.
 
 use super::{Expr, Kind};
 use std::cell::RefCell;
