@@ -45,7 +45,11 @@ impl Args {
 }
 
 pub(crate) struct Arena {
-    nodes: Vec<Node>,
+    /// Nodes in chunks of [`CHUNK`]: a growing arena never copies its nodes, nor holds an old
+    /// and a new buffer at once (for a 100,000-node graph, tens of megabytes).
+    chunks: Vec<Vec<Node>>,
+    /// How many nodes the chunks hold.
+    len: usize,
     args: Vec<Expr>,
     epoch: u16,
     open_scopes: u32,
@@ -53,18 +57,28 @@ pub(crate) struct Arena {
 
 thread_local! {
     static ARENA: RefCell<Arena> = const {
-        RefCell::new(Arena { nodes: Vec::new(), args: Vec::new(), epoch: 0, open_scopes: 0 })
+        RefCell::new(Arena {
+            chunks: Vec::new(),
+            len: 0,
+            args: Vec::new(),
+            epoch: 0,
+            open_scopes: 0,
+        })
     };
 }
 
-/// Nodes beyond this many are given back to the allocator when the last scope closes: a
+/// Nodes per chunk.
+const CHUNK: usize = 4096;
+
+/// Chunks beyond this many are given back to the allocator when the last scope closes: a
 /// process that once emitted a 100,000-node graph does not keep its nodes' memory.
-const KEPT_CAPACITY: usize = 1 << 16;
+const KEPT_CHUNKS: usize = 4;
 
 impl Arena {
     /// The node behind `e`.
     pub fn node(&self, e: &Expr) -> &Node {
-        match self.nodes.get(e.index as usize) {
+        let i = e.index as usize;
+        match self.chunks.get(i / CHUNK).and_then(|c| c.get(i % CHUNK)) {
             Some(node) if node.epoch == e.epoch => node,
             _ => stale(),
         }
@@ -94,9 +108,14 @@ pub(crate) fn read<R>(f: impl FnOnce(&Arena) -> R) -> R {
 pub(crate) fn push(kind: Kind) -> (u32, u16) {
     ARENA.with(|a| {
         let mut a = a.borrow_mut();
-        let index = u32::try_from(a.nodes.len()).expect("fewer than 2^32 expression nodes");
+        let index = u32::try_from(a.len).expect("fewer than 2^32 expression nodes");
         let epoch = a.epoch;
-        a.nodes.push(Node { kind, epoch });
+        let chunk = a.len / CHUNK;
+        if chunk == a.chunks.len() {
+            a.chunks.push(Vec::with_capacity(CHUNK));
+        }
+        a.chunks[chunk].push(Node { kind, epoch });
+        a.len += 1;
         (index, epoch)
     })
 }
@@ -127,7 +146,7 @@ impl Scope {
             let mut a = a.borrow_mut();
             a.open_scopes += 1;
             Scope {
-                nodes: a.nodes.len(),
+                nodes: a.len,
                 args: a.args.len(),
             }
         })
@@ -144,11 +163,16 @@ impl Drop for Scope {
             a.open_scopes -= 1;
             a.epoch = a.epoch.wrapping_add(1);
             // Dropping a node touches no other node (names and snippets are `Rc`s).
-            a.nodes.truncate(self.nodes);
+            let (full, rest) = (self.nodes / CHUNK, self.nodes % CHUNK);
+            // Empty chunks stay allocated, for the next emission to fill.
+            for (k, chunk) in a.chunks.iter_mut().enumerate().skip(full) {
+                chunk.truncate(if k == full { rest } else { 0 });
+            }
+            a.len = self.nodes;
             a.args.truncate(self.args);
-            if a.open_scopes == 0 && a.nodes.capacity() > KEPT_CAPACITY {
-                a.nodes.shrink_to(KEPT_CAPACITY);
-                a.args.shrink_to(KEPT_CAPACITY);
+            if a.open_scopes == 0 && a.chunks.len() > KEPT_CHUNKS {
+                a.chunks.truncate(KEPT_CHUNKS);
+                a.args.shrink_to(KEPT_CHUNKS * CHUNK);
             }
         });
     }
