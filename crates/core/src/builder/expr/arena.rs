@@ -222,4 +222,16 @@ mod tests {
         }
         assert_eq!(outer.literal(), Some(4.0));
     }
+
+    /// Handles stay valid across chunk boundaries, and a closed scope's chunks are reused.
+    #[test]
+    fn nodes_past_a_chunk_read_back() {
+        for round in 0..2 {
+            let _scope = Scope::open();
+            let many: Vec<Expr> = (0..3 * CHUNK + 7).map(|k| Expr::f32(k as f32)).collect();
+            for (k, e) in many.iter().enumerate() {
+                assert_eq!(e.literal(), Some(k as f32), "round {round}, node {k}");
+            }
+        }
+    }
 }
