@@ -23,29 +23,20 @@ use bevy::camera::visibility::RenderLayers;
 use bevy::prelude::*;
 use shadeloom_core::frame::{LightRecord, MAX_LIGHTS, spot_cone};
 use shadeloom_core::host::bevy::BevyBindingKind;
+use shadeloom_techniques::punctual::{reference_cone, reference_falloff};
 
-/// A light's record and its brightness at `p` (the fragment stage's measure).
+/// A light's record and its brightness at `p` (the fragment stage's measure): the luminance of
+/// its colour times the `punctual` technique's falloff and cone, whose CPU references these are.
+/// (They take the workspace's glam, not Bevy's.)
 fn brightness(light: &LightRecord, p: Vec3) -> f32 {
-    let pos = Vec4::from_array(light.position);
-    let to = pos.truncate() - p * pos.w;
-    let d2 = to.length_squared();
-    let mut falloff = 1.0;
-    if pos.w > 0.0 {
-        let range = light.color[3];
-        let window = if range > 0.0 {
-            let q = d2 / (range * range).max(1e-30);
-            let s = (1.0 - q * q).clamp(0.0, 1.0);
-            s * s
-        } else {
-            1.0
-        };
-        falloff = window / d2.max(1e-4);
-    }
-    let l = to / d2.max(1e-30).sqrt();
-    let spot = Vec4::from_array(light.spot);
-    let cone = ((-l).dot(spot.truncate()) + spot.w + 1.0).clamp(0.0, 1.0);
+    let position = glam::Vec4::from_array(light.position);
+    let p = glam::Vec3::from_array(p.to_array());
+    let to = position.truncate() - p * position.w;
+    let l = to / to.length_squared().max(1e-30).sqrt();
+    let falloff = reference_falloff(position, p, light.color[3]);
+    let cone = reference_cone(glam::Vec4::from_array(light.spot), l);
     let [r, g, b, _] = light.color;
-    (0.2126 * r + 0.7152 * g + 0.0722 * b) * falloff * cone * cone
+    (0.2126 * r + 0.7152 * g + 0.0722 * b) * falloff * cone
 }
 
 /// The records' bytes in the uniform's layout (the frame record's `Light`s, 48 bytes each).
@@ -120,7 +111,15 @@ pub(crate) fn fill_vertex_lights(
         let c = c.to_linear();
         [c.red * k, c.green * k, c.blue * k]
     };
-    let candela = |lumens: f32| lumens / (4.0 * std::f32::consts::PI);
+    // A point or spot light's record: candela from lumens, at its translation.
+    let punctual = |color: Color, lumens: f32, range: f32, t: &GlobalTransform, spot: [f32; 4]| {
+        let [r, g, b] = linear(color, lumens / (4.0 * std::f32::consts::PI) * exposure);
+        LightRecord {
+            position: t.translation().extend(1.0).to_array(),
+            color: [r, g, b, range],
+            spot,
+        }
+    };
     for id in wanted {
         let Some((_, _, at, layers)) = meshes
             .iter()
@@ -157,32 +156,15 @@ pub(crate) fn fill_vertex_lights(
             point
                 .iter()
                 .filter(|(_, _, _, l)| seen(*l))
-                .map(|(e, p, t, _)| {
-                    let [r, g, b] = linear(p.color, candela(p.intensity) * exposure);
-                    (
-                        e,
-                        LightRecord {
-                            position: t.translation().extend(1.0).to_array(),
-                            color: [r, g, b, p.range],
-                            spot: [0.0; 4],
-                        },
-                    )
-                })
+                .map(|(e, p, t, _)| (e, punctual(p.color, p.intensity, p.range, t, [0.0; 4])))
                 .collect(),
         );
         sorted(
             spot.iter()
                 .filter(|(_, _, _, l)| seen(*l))
                 .map(|(e, s, t, _)| {
-                    let [r, g, b] = linear(s.color, candela(s.intensity) * exposure);
-                    (
-                        e,
-                        LightRecord {
-                            position: t.translation().extend(1.0).to_array(),
-                            color: [r, g, b, s.range],
-                            spot: spot_cone(t.forward().to_array(), s.inner_angle, s.outer_angle),
-                        },
-                    )
+                    let cone = spot_cone(t.forward().to_array(), s.inner_angle, s.outer_angle);
+                    (e, punctual(s.color, s.intensity, s.range, t, cone))
                 })
                 .collect(),
         );
